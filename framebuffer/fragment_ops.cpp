@@ -1,0 +1,346 @@
+#include "framebuffer/fragment_ops.hpp"
+
+#include "framebuffer/units.hpp"
+
+namespace onyx {
+
+int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span,
+                        UnitCounters& c) {
+  const HardwareConfig& hw = fb.config();
+  const size_t row = static_cast<size_t>(span.y) * hw.width + span.x0;
+  const bool use_stencil = st.stencil.enabled && fb.has_stencil();
+  const uint32_t smax = stencil_max(hw.stencil_bits);
+  const StencilFaceState& sf =
+      (st.stencil.two_sided && span.facing == Face::Back) ? st.stencil.back : st.stencil.front;
+  uint16_t* stencil = use_stencil ? fb.stencil() + row : nullptr;
+
+  // The Z buffers this draw tests, and the one it writes.
+  int tested[HardwareConfig::kMaxDepthBuffers];
+  int ntested = 0;
+  for (int b = 0; b < hw.depth_buffers; ++b)
+    if (st.depth.func[b] != CompareFunc::None) tested[ntested++] = b;
+  uint32_t* zwrite = st.depth.write >= 0 ? fb.depth(st.depth.write) + row : nullptr;
+
+  int passed = 0;
+  for (int i = 0; i < span.n; ++i) {
+    if (!span.alive[i]) continue;
+    uint32_t s = 0;
+    if (use_stencil) {
+      s = stencil[i];
+      ++c.stencil_tests;
+      c.memory_bytes_read += 2;
+      if (!stencil_test(sf, s, smax)) {
+        ++c.stencil_fails;
+        const uint32_t ns = stencil_update(sf, sf.sfail, s, smax);
+        if (ns != s) {
+          stencil[i] = static_cast<uint16_t>(ns);
+          ++c.stencil_writes;
+          c.memory_bytes_written += 2;
+        }
+        span.alive[i] = 0;
+        continue;
+      }
+    }
+    bool zpass = true;
+    for (int t = 0; t < ntested && zpass; ++t) {
+      const int b = tested[t];
+      ++c.depth_tests;
+      c.memory_bytes_read += 4;
+      zpass = compare(st.depth.func[b], span.z[i], fb.depth(b)[row + i]);
+    }
+    if (!zpass) {
+      ++c.depth_fails;
+      if (use_stencil) {
+        const uint32_t ns = stencil_update(sf, sf.zfail, s, smax);
+        if (ns != s) {
+          stencil[i] = static_cast<uint16_t>(ns);
+          ++c.stencil_writes;
+          c.memory_bytes_written += 2;
+        }
+      }
+      span.alive[i] = 0;
+      continue;
+    }
+    if (use_stencil) {
+      const uint32_t ns = stencil_update(sf, sf.zpass, s, smax);
+      if (ns != s) {
+        stencil[i] = static_cast<uint16_t>(ns);
+        ++c.stencil_writes;
+        c.memory_bytes_written += 2;
+      }
+    }
+    if (zwrite) {
+      zwrite[i] = span.z[i];
+      ++c.depth_writes;
+      c.memory_bytes_written += 4;
+    }
+    ++passed;
+  }
+  c.occlusion_passed += static_cast<uint64_t>(passed);
+  return passed;
+}
+
+void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span,
+                 const float* rgba, UnitCounters& c) {
+  const HardwareConfig& hw = fb.config();
+  const size_t row = static_cast<size_t>(span.y) * hw.width + span.x0;
+  const uint32_t wm = st.color_write_mask;
+  if (wm == 0) return;  // colour writes disabled: the blend unit does no work
+  const bool replace = blend_is_replace(st.blend);
+  if (hw.color_format == ColorFormat::RGBA8) {
+    uint32_t* dst = fb.color8(st.draw_buffer) + row;
+    for (int i = 0; i < span.n; ++i) {
+      if (!span.alive[i]) continue;
+      const float* f = rgba + 4 * i;
+      const uint32_t src = pack8({unorm8(f[0]), unorm8(f[1]), unorm8(f[2]), unorm8(f[3])});
+      const uint32_t d = dst[i];
+      uint32_t out = src;
+      if (!replace) {
+        out = blend8(st.blend, src, d);
+        c.memory_bytes_read += 4;
+      }
+      dst[i] = (d & ~wm) | (out & wm);
+      ++c.blend_fragments;
+      ++c.color_writes;
+      c.memory_bytes_written += 4;
+    }
+  } else {
+    float* dst = fb.color32f(st.draw_buffer) + row * 4;
+    for (int i = 0; i < span.n; ++i) {
+      if (!span.alive[i]) continue;
+      const float* f = rgba + 4 * i;
+      float* d = dst + 4 * i;
+      const Rgba32f s{f[0], f[1], f[2], f[3]};
+      Rgba32f out = s;
+      if (!replace) {
+        out = blend32f(st.blend, s, {d[0], d[1], d[2], d[3]});
+        c.memory_bytes_read += 16;
+      }
+      for (int ch = 0; ch < 4; ++ch)
+        if (channel_written(wm, ch)) d[ch] = out[ch];
+      ++c.blend_fragments;
+      ++c.color_writes;
+      c.memory_bytes_written += 16;
+    }
+  }
+}
+
+void clear_rect(const ClearRequest& req, FrameBuffers& fb, const Rect& r, UnitCounters& c) {
+  const HardwareConfig& hw = fb.config();
+  const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
+  if (npix == 0) return;
+  for (int b = 0; b < hw.color_buffers; ++b) {
+    if (!(req.color_buffers & (1u << b))) continue;
+    const uint32_t wm = req.color_write_mask;
+    if (hw.color_format == ColorFormat::RGBA8) {
+      const uint32_t v = pack8({unorm8(req.color[0]), unorm8(req.color[1]), unorm8(req.color[2]),
+                                unorm8(req.color[3])});
+      for (int y = r.y; y < r.y1(); ++y) {
+        uint32_t* p = fb.color8(b) + static_cast<size_t>(y) * hw.width;
+        for (int x = r.x; x < r.x1(); ++x) p[x] = (p[x] & ~wm) | (v & wm);
+      }
+      c.memory_bytes_written += npix * 4;
+    } else {
+      for (int y = r.y; y < r.y1(); ++y) {
+        float* p = fb.color32f(b) + static_cast<size_t>(y) * hw.width * 4;
+        for (int x = r.x; x < r.x1(); ++x)
+          for (int ch = 0; ch < 4; ++ch)
+            if (channel_written(wm, ch)) p[4 * x + ch] = req.color[ch];
+      }
+      c.memory_bytes_written += npix * 16;
+    }
+    c.fullscreen_clear_pixels += npix;
+  }
+  for (int b = 0; b < hw.depth_buffers; ++b) {
+    if (!(req.depth_buffers & (1u << b))) continue;
+    for (int y = r.y; y < r.y1(); ++y) {
+      uint32_t* p = fb.depth(b) + static_cast<size_t>(y) * hw.width;
+      for (int x = r.x; x < r.x1(); ++x) p[x] = req.depth[b];
+    }
+    c.fullscreen_clear_pixels += npix;
+    c.memory_bytes_written += npix * 4;
+  }
+  if (req.stencil && fb.has_stencil()) {
+    const uint32_t wm = req.stencil_write_mask & stencil_max(hw.stencil_bits);
+    const uint32_t v = req.stencil_value & wm;
+    for (int y = r.y; y < r.y1(); ++y) {
+      uint16_t* p = fb.stencil() + static_cast<size_t>(y) * hw.width;
+      for (int x = r.x; x < r.x1(); ++x) p[x] = static_cast<uint16_t>((p[x] & ~wm) | v);
+    }
+    c.fullscreen_clear_pixels += npix;
+    c.memory_bytes_written += npix * 2;
+  }
+  if (req.accum && fb.has_accum()) {
+    if (hw.accum_format == AccumFormat::Float32) {
+      for (int y = r.y; y < r.y1(); ++y) {
+        float* p = fb.accum32f() + static_cast<size_t>(y) * hw.width * 4;
+        for (int x = r.x; x < r.x1(); ++x)
+          for (int ch = 0; ch < 4; ++ch) p[4 * x + ch] = req.accum_value[ch];
+      }
+      c.memory_bytes_written += npix * 16;
+    } else {
+      int16_t q[4];
+      for (int ch = 0; ch < 4; ++ch) q[ch] = saturate16(accum_fixed(req.accum_value[ch]));
+      for (int y = r.y; y < r.y1(); ++y) {
+        int16_t* p = fb.accum16() + static_cast<size_t>(y) * hw.width * 4;
+        for (int x = r.x; x < r.x1(); ++x)
+          for (int ch = 0; ch < 4; ++ch) p[4 * x + ch] = q[ch];
+      }
+      c.memory_bytes_written += npix * 8;
+    }
+    c.fullscreen_clear_pixels += npix;
+  }
+}
+
+void apply_stencil_rect(const StencilState& st, FrameBuffers& fb, const Rect& r, UnitCounters& c) {
+  const HardwareConfig& hw = fb.config();
+  const uint32_t smax = stencil_max(hw.stencil_bits);
+  const StencilFaceState& f = st.front;
+  for (int y = r.y; y < r.y1(); ++y) {
+    uint16_t* p = fb.stencil() + static_cast<size_t>(y) * hw.width;
+    for (int x = r.x; x < r.x1(); ++x) {
+      const uint32_t s = p[x];
+      const StencilOp op = stencil_test(f, s, smax) ? f.zpass : f.sfail;
+      const uint32_t ns = stencil_update(f, op, s, smax);
+      if (ns != s) {
+        p[x] = static_cast<uint16_t>(ns);
+        ++c.stencil_writes;
+      }
+    }
+  }
+  const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
+  c.stencil_tests += npix;
+  c.fullscreen_applystencil_pixels += npix;
+  c.memory_bytes_read += npix * 2;
+  c.memory_bytes_written += npix * 2;
+}
+
+namespace {
+
+// Colour buffer pixel as floats in [0, 1] (RGBA8) or as stored (RGBA32F).
+inline Rgba32f read_color(const FrameBuffers& fb, int b, size_t idx) {
+  if (fb.config().color_format == ColorFormat::RGBA8) {
+    const Rgba8 c = unpack8(fb.color8(b)[idx]);
+    return {static_cast<float>(c[0]) / 255.0f, static_cast<float>(c[1]) / 255.0f,
+            static_cast<float>(c[2]) / 255.0f, static_cast<float>(c[3]) / 255.0f};
+  }
+  const float* p = fb.color32f(b) + idx * 4;
+  return {p[0], p[1], p[2], p[3]};
+}
+
+}  // namespace
+
+void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCounters& c) {
+  const HardwareConfig& hw = fb.config();
+  const bool fixed = hw.accum_format != AccumFormat::Float32;
+  const bool rgba8 = hw.color_format == ColorFormat::RGBA8;
+  const double v = req.value;
+  const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
+  const uint32_t accum_bytes = fixed ? 8 : 16;
+  const uint32_t color_bytes = rgba8 ? 4 : 16;
+  for (int y = r.y; y < r.y1(); ++y) {
+    for (int x = r.x; x < r.x1(); ++x) {
+      const size_t idx = static_cast<size_t>(y) * hw.width + x;
+      int16_t* a16 = fixed ? fb.accum16() + idx * 4 : nullptr;
+      float* a32 = fixed ? nullptr : fb.accum32f() + idx * 4;
+      switch (req.op) {
+        case AccumOp::Clear:
+          break;  // handled by clear_rect
+        case AccumOp::Accumulate:
+        case AccumOp::Load: {
+          const Rgba32f col = read_color(fb, req.color_buffer, idx);
+          for (int ch = 0; ch < 4; ++ch) {
+            const double add = static_cast<double>(col[ch]) * v;
+            if (fixed) {
+              const long long base = req.op == AccumOp::Load ? 0 : a16[ch];
+              a16[ch] = saturate16(base + accum_fixed(add));
+            } else {
+              const float base = req.op == AccumOp::Load ? 0.0f : a32[ch];
+              a32[ch] = base + static_cast<float>(add);
+            }
+          }
+          break;
+        }
+        case AccumOp::Add:
+          for (int ch = 0; ch < 4; ++ch) {
+            if (fixed) a16[ch] = saturate16(a16[ch] + accum_fixed(v));
+            else a32[ch] = a32[ch] + static_cast<float>(v);
+          }
+          break;
+        case AccumOp::Mult:
+          for (int ch = 0; ch < 4; ++ch) {
+            if (fixed) a16[ch] = saturate16(std::llround(static_cast<double>(a16[ch]) * v));
+            else a32[ch] = a32[ch] * static_cast<float>(v);
+          }
+          break;
+        case AccumOp::Return:
+        case AccumOp::ReturnBlend: {
+          Rgba32f src;
+          for (int ch = 0; ch < 4; ++ch) {
+            const double a = fixed ? static_cast<double>(a16[ch]) / 32767.0 : a32[ch];
+            double out = a * v;
+            if (rgba8) out = std::clamp(out, 0.0, 1.0);
+            src[ch] = static_cast<float>(out);
+          }
+          const uint32_t wm = req.color_write_mask;
+          if (rgba8) {
+            uint32_t* d = fb.color8(req.color_buffer) + idx;
+            const uint32_t s8 = pack8({unorm8(src[0]), unorm8(src[1]), unorm8(src[2]), unorm8(src[3])});
+            const uint32_t out = req.op == AccumOp::ReturnBlend ? blend8(req.blend, s8, *d) : s8;
+            *d = (*d & ~wm) | (out & wm);
+          } else {
+            float* d = fb.color32f(req.color_buffer) + idx * 4;
+            const Rgba32f out =
+                req.op == AccumOp::ReturnBlend ? blend32f(req.blend, src, {d[0], d[1], d[2], d[3]}) : src;
+            for (int ch = 0; ch < 4; ++ch)
+              if (channel_written(wm, ch)) d[ch] = out[ch];
+          }
+          break;
+        }
+      }
+    }
+  }
+  c.fullscreen_accum_pixels += npix;
+  switch (req.op) {
+    case AccumOp::Accumulate:
+      c.memory_bytes_read += npix * (accum_bytes + color_bytes);
+      c.memory_bytes_written += npix * accum_bytes;
+      break;
+    case AccumOp::Load:
+      c.memory_bytes_read += npix * color_bytes;
+      c.memory_bytes_written += npix * accum_bytes;
+      break;
+    case AccumOp::Add:
+    case AccumOp::Mult:
+      c.memory_bytes_read += npix * accum_bytes;
+      c.memory_bytes_written += npix * accum_bytes;
+      break;
+    case AccumOp::Return:
+      c.memory_bytes_read += npix * accum_bytes;
+      c.memory_bytes_written += npix * color_bytes;
+      c.color_writes += npix;
+      break;
+    case AccumOp::ReturnBlend:
+      c.memory_bytes_read += npix * (accum_bytes + color_bytes);
+      c.memory_bytes_written += npix * color_bytes;
+      c.blend_fragments += npix;
+      c.color_writes += npix;
+      break;
+    case AccumOp::Clear:
+      break;
+  }
+}
+
+void copy_depth_rect(int src, int dst, FrameBuffers& fb, const Rect& r, UnitCounters& c) {
+  const HardwareConfig& hw = fb.config();
+  for (int y = r.y; y < r.y1(); ++y) {
+    const size_t row = static_cast<size_t>(y) * hw.width;
+    for (int x = r.x; x < r.x1(); ++x) fb.depth(dst)[row + x] = fb.depth(src)[row + x];
+  }
+  const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
+  c.fullscreen_copy_pixels += npix;
+  c.memory_bytes_read += npix * 4;
+  c.memory_bytes_written += npix * 4;
+}
+
+}  // namespace onyx

@@ -1,0 +1,66 @@
+// The per-fragment operations, one function per spec step in GL order (stencil test, depth test
+// over every tested Z buffer, stencil update, blend, write mask, write), working on one row span
+// of a tile; and the full-screen operations (clear, applystencil, accumulation, copy) over a
+// rectangle. This is the reference path: readable, scalar.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "framebuffer/buffers.hpp"
+#include "framebuffer/counters.hpp"
+#include "framebuffer/state.hpp"
+
+namespace onyx {
+
+constexpr int kMaxSpan = HardwareConfig::kMaxTileSize;
+
+struct FragmentSpan {
+  int x0 = 0;
+  int y = 0;
+  int n = 0;
+  Face facing = Face::Front;
+  uint8_t alive[kMaxSpan];  // coverage in, survivors of depth and stencil out
+  uint32_t z[kMaxSpan];     // quantized depth in the configured format
+};
+
+// Stencil test, depth test against every tested Z buffer, stencil update, depth write.
+// Clears alive[i] of fragments that fail; returns how many passed (the occlusion count).
+int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span,
+                        UnitCounters& c);
+
+// Blend and write the alive fragments; rgba holds 4 floats per span slot, clamped to [0, 1].
+void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span,
+                 const float* rgba, UnitCounters& c);
+
+struct ClearRequest {
+  uint32_t color_buffers = 0;  // bit i: clear colour buffer i
+  std::array<float, 4> color{0, 0, 0, 0};
+  uint32_t color_write_mask = 0xFFFFFFFFu;
+  uint32_t depth_buffers = 0;  // bit i: clear Z buffer i
+  std::array<uint32_t, 4> depth{};  // quantized values per buffer
+  bool stencil = false;
+  uint32_t stencil_value = 0;
+  uint32_t stencil_write_mask = 0xFFFFFFFFu;
+  bool accum = false;
+  std::array<float, 4> accum_value{0, 0, 0, 0};
+};
+void clear_rect(const ClearRequest& req, FrameBuffers& fb, const Rect& r, UnitCounters& c);
+
+// applystencil: the stencil test and update of every pixel at once, no geometry (section 2.3).
+// The depth test counts as passed: fail pixels take sfail, the others zpass (front face state).
+void apply_stencil_rect(const StencilState& st, FrameBuffers& fb, const Rect& r, UnitCounters& c);
+
+struct AccumRequest {
+  AccumOp op = AccumOp::Accumulate;
+  float value = 1.0f;
+  int color_buffer = 0;  // read by ACCUMULATE/LOAD, written by RETURN/RETURN_BLEND
+  BlendState blend;      // RETURN_BLEND only
+  uint32_t color_write_mask = 0xFFFFFFFFu;
+};
+void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCounters& c);
+
+// Z buffer copy (the per-iteration cost the TZ buffer removes, section 3.3.2).
+void copy_depth_rect(int src, int dst, FrameBuffers& fb, const Rect& r, UnitCounters& c);
+
+}  // namespace onyx

@@ -1,0 +1,85 @@
+// Plain state of the fragment units (DESIGN.md rule 2), with the hardware's defaults as member
+// initializers. The Context keeps the current values and hands each draw an immutable copy.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "framebuffer/enums.hpp"
+
+namespace onyx {
+
+// One face of the stencil unit, in the GL form. The dissertation's stencil(COMP, CVAL, PASS,
+// PVAL) is translated into this form by the Context (see Context::stencil).
+struct StencilFaceState {
+  CompareFunc func = CompareFunc::Always;  // F(ref & value_mask, stored & value_mask)
+  uint32_t ref = 0;
+  uint32_t value_mask = 0xFFFFFFFFu;
+  StencilOp sfail = StencilOp::Keep;
+  StencilOp zfail = StencilOp::Keep;
+  StencilOp zpass = StencilOp::Keep;
+  uint32_t write_mask = 0xFFFFFFFFu;
+  // The value REPLACE writes. GL's form sets it equal to ref; the dissertation's form has a
+  // separate PASS VALUE.
+  uint32_t replace_value = 0;
+};
+
+struct StencilState {
+  bool enabled = false;
+  // Named extension "two_sided_stencil" (section 9.3.1): back-facing fragments use `back`.
+  bool two_sided = false;
+  StencilFaceState front;
+  StencilFaceState back;
+};
+
+// The depth unit with N Z buffers (section 3.3.1). A fragment passes iff it passes every buffer
+// whose function is not NONE; it then writes the one designated buffer, if any.
+struct DepthState {
+  std::array<CompareFunc, 4> func{CompareFunc::Less, CompareFunc::None, CompareFunc::None,
+                                  CompareFunc::None};
+  int write = 0;  // the zwrite designation; -1 = none
+};
+
+struct BlendChannel {
+  BlendFactor src = BlendFactor::One;
+  BlendFactor dst = BlendFactor::Zero;
+  BlendEquation equation = BlendEquation::Add;
+};
+
+// Colour and alpha functions set apart (cblendfunction / ablendfunction, section 3.3.1).
+// ONE, ZERO, ADD for both is "no blending" (IRIS GL's default).
+struct BlendState {
+  BlendChannel color;
+  BlendChannel alpha;
+  std::array<float, 4> constant{0.0f, 0.0f, 0.0f, 0.0f};
+};
+
+struct Rect {
+  int x = 0, y = 0, width = 0, height = 0;
+  int x1() const { return x + width; }
+  int y1() const { return y + height; }
+  bool empty() const { return width <= 0 || height <= 0; }
+};
+
+inline Rect intersect(const Rect& a, const Rect& b) {
+  const int x0 = a.x > b.x ? a.x : b.x;
+  const int y0 = a.y > b.y ? a.y : b.y;
+  const int x1 = a.x1() < b.x1() ? a.x1() : b.x1();
+  const int y1 = a.y1() < b.y1() ? a.y1() : b.y1();
+  return Rect{x0, y0, x1 - x0 > 0 ? x1 - x0 : 0, y1 - y0 > 0 ? y1 - y0 : 0};
+}
+
+// Everything the per-fragment units need for one draw.
+struct FragmentState {
+  StencilState stencil;
+  DepthState depth;
+  BlendState blend;
+  // wmpack: a per-bit write mask over the packed RGBA8 pixel, byte 0 = R ... byte 3 = A.
+  // For float buffers a channel is written iff any bit of its byte is set.
+  uint32_t color_write_mask = 0xFFFFFFFFu;
+  int draw_buffer = 0;
+  bool scissor_enabled = false;
+  Rect scissor;
+};
+
+}  // namespace onyx

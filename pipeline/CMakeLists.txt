@@ -1,0 +1,2 @@
+add_library(onyx_pipeline STATIC context.cpp stats.cpp)
+target_link_libraries(onyx_pipeline PUBLIC onyx_raster glm::glm)

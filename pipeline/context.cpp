@@ -1,0 +1,831 @@
+#include "pipeline/context.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "framebuffer/error.hpp"
+#include "framebuffer/units.hpp"
+#include "raster/thread_pool.hpp"
+
+namespace onyx {
+
+// ---- images ----
+const void* ColorImage::data() const {
+  return format == ColorFormat::RGBA8 ? static_cast<const void*>(rgba8.data())
+                                      : static_cast<const void*>(rgba32f.data());
+}
+size_t ColorImage::bytes() const {
+  return format == ColorFormat::RGBA8 ? rgba8.size() : rgba32f.size() * sizeof(float);
+}
+double DepthImage::unit(size_t i) const { return depth_to_unit(values[i], format); }
+
+// ---- recorded commands ----
+struct Context::Command {
+  enum class Type : uint8_t { Draw, Clear, ApplyStencil, Accum, CopyDepth };
+  Type type = Type::Draw;
+  int pass = 0;    // batch-local pass slot
+  int query = -1;  // batch-local query slot
+  uint32_t state = 0;
+  uint32_t tri_begin = 0, tri_end = 0;
+  Rect rect;
+  ClearRequest clear;
+  StencilState stencil;
+  AccumRequest accum;
+  int src = 0, dst = 0;
+};
+
+struct Context::Impl {
+  std::vector<DrawState> states;
+  std::vector<Command> commands;
+  TriangleStore store;
+  int tiles_x = 0, tiles_y = 0, tile = 64;
+  std::vector<std::vector<uint32_t>> bins;
+
+  std::vector<PassRecord> passes;
+  std::vector<int> pass_stack;
+  int unscoped = -1;
+  std::vector<int> pass_slot;       // per pass: batch slot or -1
+  std::vector<int> batch_passes;    // batch slot -> pass index
+
+  std::vector<uint64_t> query_value;
+  std::vector<int> query_slot;      // per query: batch slot or -1
+  std::vector<int> batch_queries;   // batch slot -> query id
+  int active_query = -1;
+
+  std::vector<ClipVertex> vertices;  // scratch for the geometry stage
+};
+
+namespace {
+
+std::string fmt_vec(const glm::vec3& v) {
+  std::ostringstream s;
+  s << "(" << v.x << ", " << v.y << ", " << v.z << ")";
+  return s.str();
+}
+
+CompareFunc thesis_to_gl(CompareFunc f) {
+  // The dissertation compares "stored F CVAL"; GL compares "ref F stored".
+  switch (f) {
+    case CompareFunc::Less: return CompareFunc::Greater;
+    case CompareFunc::LEqual: return CompareFunc::GEqual;
+    case CompareFunc::Greater: return CompareFunc::Less;
+    case CompareFunc::GEqual: return CompareFunc::LEqual;
+    case CompareFunc::None: return CompareFunc::Always;
+    default: return f;
+  }
+}
+
+StencilOp thesis_pass_op(ThesisStencilPass p) {
+  switch (p) {
+    case ThesisStencilPass::Replace: return StencilOp::Replace;
+    case ThesisStencilPass::Clear: return StencilOp::Zero;
+    case ThesisStencilPass::Inc: return StencilOp::Incr;
+    case ThesisStencilPass::Dec: return StencilOp::Decr;
+    case ThesisStencilPass::Keep: return StencilOp::Keep;
+  }
+  return StencilOp::Keep;
+}
+
+bool valid(CompareFunc f) { return static_cast<unsigned>(f) <= static_cast<unsigned>(CompareFunc::None); }
+bool valid(StencilOp o) { return static_cast<unsigned>(o) <= static_cast<unsigned>(StencilOp::Invert); }
+bool valid(BlendFactor f) {
+  return static_cast<unsigned>(f) <= static_cast<unsigned>(BlendFactor::SrcAlphaSaturate);
+}
+bool valid(BlendEquation e) { return static_cast<unsigned>(e) <= static_cast<unsigned>(BlendEquation::Max); }
+
+[[noreturn]] void bad_enum(const char* call, const char* what, unsigned v) {
+  throw Error(std::string(call) + ": unknown " + what + " value " + std::to_string(v));
+}
+
+}  // namespace
+
+Context::Context(const HardwareConfig& hw) : hw_(hw) {
+  hw_.validate();
+  fb_ = std::make_unique<FrameBuffers>(hw_);
+  pool_ = std::make_unique<ThreadPool>(resolved_thread_count(hw_));
+  impl_ = std::make_unique<Impl>();
+  impl_->tile = hw_.tile_size;
+  impl_->tiles_x = (hw_.width + hw_.tile_size - 1) / hw_.tile_size;
+  impl_->tiles_y = (hw_.height + hw_.tile_size - 1) / hw_.tile_size;
+  impl_->bins.resize(static_cast<size_t>(impl_->tiles_x) * impl_->tiles_y);
+  for (auto& s : stacks_) s.assign(1, glm::mat4(1.0f));
+  viewport_ = Rect{0, 0, hw_.width, hw_.height};
+  state_.fs.scissor = viewport_;
+  for (auto& p : clip_planes_) p = glm::vec4(0.0f);
+}
+
+Context::~Context() = default;
+
+std::vector<std::string> Context::extensions() {
+  return {"dz_buffer",          // N Z buffers with their own compare functions (3.3.1)
+          "split_blend",        // cblendfunction / ablendfunction (3.3.1)
+          "blend_da_x_msa",     // the DA x (1 - SA) and SA x (1 - DA) factors (3.3.1)
+          "accum_return_blend", // RETURN through the blend function (3.3.1)
+          "apply_stencil",      // applystencil over the whole screen
+          "two_sided_stencil",  // stencil op chosen by facing (9.3.1)
+          "blend_minmax",       // MIN / MAX blend equations (dual depth peeling)
+          "depth_copy"};        // Z buffer to Z buffer copy, counted
+}
+
+void Context::require(const Requirements& r, const std::string& technique) const {
+  auto fail = [&](const std::string& what) {
+    throw Error(technique + " needs " + what + "; the hardware configuration is: " + hw_.describe());
+  };
+  if (hw_.depth_buffers < r.depth_buffers)
+    fail(std::to_string(r.depth_buffers) + " Z buffers (depth_buffers=" +
+         std::to_string(r.depth_buffers) + ")");
+  if (hw_.stencil_bits < r.stencil_bits)
+    fail(std::to_string(r.stencil_bits) + " stencil bits (stencil_bits=" + std::to_string(r.stencil_bits) + ")");
+  if (hw_.color_buffers < r.color_buffers)
+    fail(std::to_string(r.color_buffers) + " colour buffers (color_buffers=" +
+         std::to_string(r.color_buffers) + ")");
+  if (r.accumulation && hw_.accum_format == AccumFormat::None)
+    fail("an accumulation buffer (accum_format=int16 or float32)");
+}
+
+// ---- checks ----
+void Context::check_depth_buffer(const char* call, int buffer) const {
+  if (buffer < 0 || buffer >= hw_.depth_buffers)
+    throw Error(std::string(call) + ": Z buffer " + std::to_string(buffer) +
+                " is not configured (the hardware has " + std::to_string(hw_.depth_buffers) +
+                " Z buffer" + (hw_.depth_buffers == 1 ? "" : "s") + ", 0.." +
+                std::to_string(hw_.depth_buffers - 1) + ")");
+}
+void Context::check_stencil(const char* call) const {
+  if (hw_.stencil_bits == 0)
+    throw Error(std::string(call) + ": the hardware has no stencil planes (stencil_bits=0)");
+}
+void Context::check_color_buffer(const char* call, int buffer) const {
+  if (buffer < 0 || buffer >= hw_.color_buffers)
+    throw Error(std::string(call) + ": colour buffer " + std::to_string(buffer) +
+                " is not configured (the hardware has " + std::to_string(hw_.color_buffers) +
+                ", 0.." + std::to_string(hw_.color_buffers - 1) + ")");
+}
+void Context::check_accum(const char* call) const {
+  if (hw_.accum_format == AccumFormat::None)
+    throw Error(std::string(call) + ": the hardware has no accumulation buffer (accum_format=none)");
+}
+
+// ---- matrices ----
+void Context::matrix_mode(MatrixMode m) {
+  if (static_cast<unsigned>(m) > 2) bad_enum("matrix_mode", "matrix mode", static_cast<unsigned>(m));
+  matrix_mode_ = m;
+}
+void Context::push_matrix() {
+  auto& s = stacks_[static_cast<int>(matrix_mode_)];
+  if (s.size() >= 64) throw Error("push_matrix: matrix stack overflow (depth 64)");
+  s.push_back(s.back());
+}
+void Context::pop_matrix() {
+  auto& s = stacks_[static_cast<int>(matrix_mode_)];
+  if (s.size() <= 1) throw Error("pop_matrix: matrix stack underflow");
+  s.pop_back();
+}
+void Context::load_identity() { stacks_[static_cast<int>(matrix_mode_)].back() = glm::mat4(1.0f); }
+void Context::load_matrix(const glm::mat4& m) { stacks_[static_cast<int>(matrix_mode_)].back() = m; }
+void Context::mult_matrix(const glm::mat4& m) {
+  auto& top = stacks_[static_cast<int>(matrix_mode_)].back();
+  top = top * m;
+}
+void Context::translate(const glm::vec3& t) { mult_matrix(glm::translate(glm::mat4(1.0f), t)); }
+void Context::rotate(float degrees, const glm::vec3& axis) {
+  mult_matrix(glm::rotate(glm::mat4(1.0f), glm::radians(degrees), axis));
+}
+void Context::scale(const glm::vec3& s) { mult_matrix(glm::scale(glm::mat4(1.0f), s)); }
+void Context::perspective(float fovy, float aspect, float zn, float zf) {
+  if (!(zn > 0.0f) || !(zf > zn) || !(fovy > 0.0f && fovy < 180.0f) || !(aspect > 0.0f))
+    throw Error("perspective: need 0 < near < far and 0 < fovy < 180 and aspect > 0 (got fovy=" +
+                std::to_string(fovy) + " aspect=" + std::to_string(aspect) + " near=" +
+                std::to_string(zn) + " far=" + std::to_string(zf) + ")");
+  mult_matrix(glm::perspective(glm::radians(fovy), aspect, zn, zf));
+}
+void Context::ortho(float l, float r, float b, float t, float zn, float zf) {
+  if (l == r || b == t || zn == zf) throw Error("ortho: the view volume is empty");
+  mult_matrix(glm::ortho(l, r, b, t, zn, zf));
+}
+void Context::look_at(const glm::vec3& eye, const glm::vec3& center, const glm::vec3& up) {
+  mult_matrix(glm::lookAt(eye, center, up));
+}
+const glm::mat4& Context::matrix(MatrixMode m) const { return stacks_[static_cast<int>(m)].back(); }
+
+// ---- viewport, rasterizer ----
+void Context::viewport(int x, int y, int w, int h) {
+  if (w <= 0 || h <= 0 || w > HardwareConfig::kMaxDimension || h > HardwareConfig::kMaxDimension)
+    throw Error("viewport: size " + std::to_string(w) + "x" + std::to_string(h) +
+                " is out of range [1, " + std::to_string(HardwareConfig::kMaxDimension) + "]");
+  viewport_ = Rect{x, y, w, h};
+  raster_dirty_ = true;
+}
+void Context::depth_range(double zn, double zf) {
+  if (!(zn >= 0.0 && zn <= 1.0 && zf >= 0.0 && zf <= 1.0))
+    throw Error("depth_range: values must lie in [0, 1] (got " + std::to_string(zn) + ", " +
+                std::to_string(zf) + ")");
+  raster_.depth_near = zn;
+  raster_.depth_far = zf;
+  raster_dirty_ = true;
+}
+void Context::scissor(int x, int y, int w, int h) {
+  if (w < 0 || h < 0) throw Error("scissor: negative size");
+  state_.fs.scissor = Rect{x, y, w, h};
+  state_dirty_ = raster_dirty_ = true;
+}
+void Context::scissor_enable(bool on) {
+  state_.fs.scissor_enabled = on;
+  state_dirty_ = raster_dirty_ = true;
+}
+void Context::cull_face(CullMode m) {
+  if (static_cast<unsigned>(m) > 3) bad_enum("cull_face", "cull mode", static_cast<unsigned>(m));
+  raster_.cull = m;
+  raster_dirty_ = true;
+}
+void Context::front_face_ccw(bool ccw) {
+  raster_.front_ccw = ccw;
+  raster_dirty_ = true;
+}
+void Context::clip_plane(int i, const glm::vec4& plane) {
+  if (i < 0 || i >= kMaxUserClipPlanes)
+    throw Error("clip_plane: plane " + std::to_string(i) + " out of range [0, " +
+                std::to_string(kMaxUserClipPlanes - 1) + "]");
+  if (!std::isfinite(plane.x) || !std::isfinite(plane.y) || !std::isfinite(plane.z) || !std::isfinite(plane.w))
+    throw Error("clip_plane: plane " + std::to_string(i) + " has a non-finite coefficient");
+  // Eye-space plane p: p . (M v) = (M^T p) . v, so the plane kept is p M^-1 applied to eye
+  // coordinates of later vertices: GL stores p * inverse(modelview) at specification time.
+  clip_planes_[i] = plane * glm::inverse(matrix(MatrixMode::ModelView));
+}
+void Context::clip_plane_enable(int i, bool on) {
+  if (i < 0 || i >= kMaxUserClipPlanes)
+    throw Error("clip_plane_enable: plane " + std::to_string(i) + " out of range [0, " +
+                std::to_string(kMaxUserClipPlanes - 1) + "]");
+  if (on) clip_enabled_ |= 1u << i;
+  else clip_enabled_ &= ~(1u << i);
+  raster_dirty_ = true;
+}
+
+void Context::color(const glm::vec4& c) { current_color_ = c; }
+
+// ---- depth ----
+void Context::depth_function(int buffer, CompareFunc f) {
+  check_depth_buffer("depth_function", buffer);
+  if (!valid(f)) bad_enum("depth_function", "compare function", static_cast<unsigned>(f));
+  state_.fs.depth.func[buffer] = f;
+  state_dirty_ = true;
+}
+void Context::depth_write(int buffer) {
+  if (buffer != kNoBuffer) check_depth_buffer("depth_write", buffer);
+  state_.fs.depth.write = buffer;
+  state_dirty_ = true;
+}
+void Context::depth_clear(int buffer, double value) {
+  check_depth_buffer("depth_clear", buffer);
+  if (!(value >= 0.0 && value <= 1.0))
+    throw Error("depth_clear: value " + std::to_string(value) + " is outside [0, 1] (ZMIN = 0, ZMAX = 1)");
+  fb_->ensure_depth(buffer);
+  Command cmd;
+  cmd.type = Command::Type::Clear;
+  cmd.clear.depth_buffers = 1u << buffer;
+  cmd.clear.depth[buffer] = quantize_depth(value, hw_.depth_format);
+  cmd.rect = state_.fs.scissor_enabled ? intersect(state_.fs.scissor, Rect{0, 0, hw_.width, hw_.height})
+                                       : Rect{0, 0, hw_.width, hw_.height};
+  impl_->passes[current_pass()].counters.fullscreen_clears += 1;
+  push_command(std::move(cmd));
+}
+void Context::copy_depth(int src, int dst) {
+  check_depth_buffer("copy_depth", src);
+  check_depth_buffer("copy_depth", dst);
+  fb_->ensure_depth(src);
+  fb_->ensure_depth(dst);
+  Command cmd;
+  cmd.type = Command::Type::CopyDepth;
+  cmd.src = src;
+  cmd.dst = dst;
+  cmd.rect = Rect{0, 0, hw_.width, hw_.height};
+  impl_->passes[current_pass()].counters.fullscreen_copy_ops += 1;
+  push_command(std::move(cmd));
+}
+
+// ---- stencil ----
+void Context::stencil(CompareFunc comp, uint32_t cval, ThesisStencilPass pass, uint32_t pval) {
+  check_stencil("stencil");
+  if (!valid(comp)) bad_enum("stencil", "compare function", static_cast<unsigned>(comp));
+  if (static_cast<unsigned>(pass) > static_cast<unsigned>(ThesisStencilPass::Keep))
+    bad_enum("stencil", "pass function", static_cast<unsigned>(pass));
+  const uint32_t maxv = stencil_max(hw_.stencil_bits);
+  if (cval > maxv || pval > maxv)
+    throw Error("stencil: value " + std::to_string(cval > maxv ? cval : pval) + " exceeds the " +
+                std::to_string(hw_.stencil_bits) + " stencil bits (max " + std::to_string(maxv) + ")");
+  StencilFaceState f;
+  f.func = thesis_to_gl(comp);
+  f.ref = cval;
+  f.sfail = f.zfail = StencilOp::Keep;
+  f.zpass = thesis_pass_op(pass);
+  f.replace_value = pval;
+  state_.fs.stencil.enabled = true;
+  state_.fs.stencil.front = f;
+  state_.fs.stencil.back = f;
+  state_dirty_ = true;
+}
+void Context::stencil_enable(bool on) {
+  if (on) check_stencil("stencil_enable");
+  state_.fs.stencil.enabled = on;
+  state_dirty_ = true;
+}
+void Context::stencil_func_face(Face face, CompareFunc f, uint32_t ref, uint32_t mask) {
+  check_stencil("stencil_func");
+  if (!valid(f)) bad_enum("stencil_func", "compare function", static_cast<unsigned>(f));
+  const uint32_t maxv = stencil_max(hw_.stencil_bits);
+  if (ref > maxv)
+    throw Error("stencil_func: reference value " + std::to_string(ref) + " exceeds the " +
+                std::to_string(hw_.stencil_bits) + " stencil bits (max " + std::to_string(maxv) + ")");
+  StencilFaceState& s = face == Face::Front ? state_.fs.stencil.front : state_.fs.stencil.back;
+  s.func = f;
+  s.ref = ref;
+  s.replace_value = ref;
+  s.value_mask = mask;
+  state_dirty_ = true;
+}
+void Context::stencil_func(CompareFunc f, uint32_t ref, uint32_t mask) {
+  stencil_func_face(Face::Front, f, ref, mask);
+  stencil_func_face(Face::Back, f, ref, mask);
+}
+void Context::stencil_op_face(Face face, StencilOp sfail, StencilOp zfail, StencilOp zpass) {
+  check_stencil("stencil_op");
+  for (StencilOp o : {sfail, zfail, zpass})
+    if (!valid(o)) bad_enum("stencil_op", "stencil operation", static_cast<unsigned>(o));
+  StencilFaceState& s = face == Face::Front ? state_.fs.stencil.front : state_.fs.stencil.back;
+  s.sfail = sfail;
+  s.zfail = zfail;
+  s.zpass = zpass;
+  state_dirty_ = true;
+}
+void Context::stencil_op(StencilOp sfail, StencilOp zfail, StencilOp zpass) {
+  stencil_op_face(Face::Front, sfail, zfail, zpass);
+  stencil_op_face(Face::Back, sfail, zfail, zpass);
+}
+void Context::stencil_write_mask(uint32_t mask) {
+  check_stencil("stencil_write_mask");
+  state_.fs.stencil.front.write_mask = mask;
+  state_.fs.stencil.back.write_mask = mask;
+  state_dirty_ = true;
+}
+void Context::two_sided_stencil(bool on) {
+  check_stencil("two_sided_stencil");
+  state_.fs.stencil.two_sided = on;
+  state_dirty_ = true;
+}
+void Context::apply_stencil() {
+  check_stencil("apply_stencil");
+  fb_->ensure_stencil();
+  Command cmd;
+  cmd.type = Command::Type::ApplyStencil;
+  cmd.stencil = state_.fs.stencil;
+  cmd.rect = state_.fs.scissor_enabled ? intersect(state_.fs.scissor, Rect{0, 0, hw_.width, hw_.height})
+                                       : Rect{0, 0, hw_.width, hw_.height};
+  impl_->passes[current_pass()].counters.fullscreen_applystencil_ops += 1;
+  push_command(std::move(cmd));
+}
+
+// ---- colour ----
+void Context::color_write_mask(uint32_t mask) {
+  state_.fs.color_write_mask = mask;
+  state_dirty_ = true;
+}
+void Context::color_mask(bool r, bool g, bool b, bool a) {
+  color_write_mask((r ? 0xFFu : 0u) | (g ? 0xFF00u : 0u) | (b ? 0xFF0000u : 0u) | (a ? 0xFF000000u : 0u));
+}
+void Context::blend_function(BlendFactor s, BlendFactor d) {
+  color_blend_function(s, d);
+  alpha_blend_function(s, d);
+}
+void Context::color_blend_function(BlendFactor s, BlendFactor d) {
+  if (!valid(s)) bad_enum("color_blend_function", "blend factor", static_cast<unsigned>(s));
+  if (!valid(d)) bad_enum("color_blend_function", "blend factor", static_cast<unsigned>(d));
+  state_.fs.blend.color.src = s;
+  state_.fs.blend.color.dst = d;
+  state_dirty_ = true;
+}
+void Context::alpha_blend_function(BlendFactor s, BlendFactor d) {
+  if (!valid(s)) bad_enum("alpha_blend_function", "blend factor", static_cast<unsigned>(s));
+  if (!valid(d)) bad_enum("alpha_blend_function", "blend factor", static_cast<unsigned>(d));
+  state_.fs.blend.alpha.src = s;
+  state_.fs.blend.alpha.dst = d;
+  state_dirty_ = true;
+}
+void Context::blend_equation(BlendEquation c, BlendEquation a) {
+  if (!valid(c)) bad_enum("blend_equation", "blend equation", static_cast<unsigned>(c));
+  if (!valid(a)) bad_enum("blend_equation", "blend equation", static_cast<unsigned>(a));
+  state_.fs.blend.color.equation = c;
+  state_.fs.blend.alpha.equation = a;
+  state_dirty_ = true;
+}
+void Context::blend_color(const glm::vec4& c) {
+  state_.fs.blend.constant = {c.r, c.g, c.b, c.a};
+  state_dirty_ = true;
+}
+void Context::draw_buffer(int i) {
+  check_color_buffer("draw_buffer", i);
+  state_.fs.draw_buffer = i;
+  state_dirty_ = true;
+}
+void Context::read_buffer(int i) {
+  check_color_buffer("read_buffer", i);
+  read_buffer_ = i;
+}
+
+// ---- clears ----
+void Context::clear_color(const glm::vec4& c) { clear_color_ = c; }
+void Context::clear_depth(double v) {
+  if (!(v >= 0.0 && v <= 1.0)) throw Error("clear_depth: value " + std::to_string(v) + " is outside [0, 1]");
+  clear_depth_ = v;
+}
+void Context::clear_stencil(uint32_t v) {
+  check_stencil("clear_stencil");
+  const uint32_t maxv = stencil_max(hw_.stencil_bits);
+  if (v > maxv)
+    throw Error("clear_stencil: value " + std::to_string(v) + " exceeds the " +
+                std::to_string(hw_.stencil_bits) + " stencil bits (max " + std::to_string(maxv) + ")");
+  clear_stencil_ = v;
+}
+void Context::clear_accum(const glm::vec4& c) { clear_accum_ = c; }
+
+void Context::clear(uint32_t bits) {
+  if (bits & ~uint32_t{kClearColor | kClearDepth | kClearStencil | kClearAccum})
+    throw Error("clear: unknown clear bits 0x" + std::to_string(bits));
+  if (bits == 0) return;
+  Command cmd;
+  cmd.type = Command::Type::Clear;
+  ClearRequest& r = cmd.clear;
+  if (bits & kClearColor) {
+    fb_->ensure_color(state_.fs.draw_buffer);
+    r.color_buffers = 1u << state_.fs.draw_buffer;
+    r.color = {clear_color_.r, clear_color_.g, clear_color_.b, clear_color_.a};
+    r.color_write_mask = state_.fs.color_write_mask;
+  }
+  if (bits & kClearDepth) {
+    for (int b = 0; b < hw_.depth_buffers; ++b) {
+      fb_->ensure_depth(b);
+      r.depth_buffers |= 1u << b;
+      r.depth[b] = quantize_depth(clear_depth_, hw_.depth_format);
+    }
+  }
+  if (bits & kClearStencil) {
+    check_stencil("clear");
+    fb_->ensure_stencil();
+    r.stencil = true;
+    r.stencil_value = clear_stencil_;
+    r.stencil_write_mask = state_.fs.stencil.front.write_mask;
+  }
+  if (bits & kClearAccum) {
+    check_accum("clear");
+    fb_->ensure_accum();
+    r.accum = true;
+    r.accum_value = {clear_accum_.r, clear_accum_.g, clear_accum_.b, clear_accum_.a};
+  }
+  cmd.rect = state_.fs.scissor_enabled ? intersect(state_.fs.scissor, Rect{0, 0, hw_.width, hw_.height})
+                                       : Rect{0, 0, hw_.width, hw_.height};
+  impl_->passes[current_pass()].counters.fullscreen_clears += 1;
+  push_command(std::move(cmd));
+}
+
+// ---- accumulation ----
+void Context::accumulate(AccumOp op, float value) {
+  check_accum("accumulate");
+  if (static_cast<unsigned>(op) > static_cast<unsigned>(AccumOp::ReturnBlend))
+    bad_enum("accumulate", "operation", static_cast<unsigned>(op));
+  if (!std::isfinite(value)) throw Error("accumulate: value is not finite");
+  fb_->ensure_accum();
+  if (op == AccumOp::Clear) {
+    const glm::vec4 keep = clear_accum_;
+    clear_accum_ = glm::vec4(0.0f);
+    clear(kClearAccum);
+    clear_accum_ = keep;
+    return;
+  }
+  Command cmd;
+  cmd.type = Command::Type::Accum;
+  cmd.accum.op = op;
+  cmd.accum.value = value;
+  const bool reads = op == AccumOp::Accumulate || op == AccumOp::Load;
+  cmd.accum.color_buffer = reads ? read_buffer_ : state_.fs.draw_buffer;
+  if (reads || op == AccumOp::Return || op == AccumOp::ReturnBlend) fb_->ensure_color(cmd.accum.color_buffer);
+  cmd.accum.blend = state_.fs.blend;
+  cmd.accum.color_write_mask = state_.fs.color_write_mask;
+  cmd.rect = state_.fs.scissor_enabled ? intersect(state_.fs.scissor, Rect{0, 0, hw_.width, hw_.height})
+                                       : Rect{0, 0, hw_.width, hw_.height};
+  impl_->passes[current_pass()].counters.fullscreen_accum_ops += 1;
+  push_command(std::move(cmd));
+}
+
+// ---- passes ----
+int Context::current_pass() {
+  Impl& m = *impl_;
+  if (!m.pass_stack.empty()) return m.pass_stack.back();
+  if (m.unscoped < 0) {
+    m.unscoped = static_cast<int>(m.passes.size());
+    m.passes.push_back(PassRecord{PassKind::Unscoped, "unscoped", 0, 0, {}});
+    m.pass_slot.push_back(-1);
+  }
+  return m.unscoped;
+}
+
+void Context::begin_pass(PassKind kind, std::string label) {
+  if (static_cast<unsigned>(kind) >= static_cast<unsigned>(kPassKindCount))
+    bad_enum("begin_pass", "pass kind", static_cast<unsigned>(kind));
+  if (kind == PassKind::Unscoped) throw Error("begin_pass: 'unscoped' is not a kind a pass can have");
+  Impl& m = *impl_;
+  const int depth = static_cast<int>(m.pass_stack.size());
+  m.pass_stack.push_back(static_cast<int>(m.passes.size()));
+  m.passes.push_back(PassRecord{kind, std::move(label), depth, 0, {}});
+  m.pass_slot.push_back(-1);
+}
+
+void Context::end_pass() {
+  if (impl_->pass_stack.empty()) throw Error("end_pass: no pass is open");
+  impl_->pass_stack.pop_back();
+}
+
+// ---- queries ----
+int Context::begin_query() {
+  if (impl_->active_query >= 0) throw Error("begin_query: a query is already active");
+  impl_->active_query = static_cast<int>(impl_->query_value.size());
+  impl_->query_value.push_back(0);
+  impl_->query_slot.push_back(-1);
+  return impl_->active_query;
+}
+void Context::end_query() {
+  if (impl_->active_query < 0) throw Error("end_query: no query is active");
+  impl_->active_query = -1;
+}
+uint64_t Context::query_result(int id) {
+  if (id < 0 || id >= static_cast<int>(impl_->query_value.size()))
+    throw Error("query_result: unknown query " + std::to_string(id));
+  if (id == impl_->active_query) throw Error("query_result: query " + std::to_string(id) + " is still active");
+  if (impl_->query_slot[id] >= 0) flush();
+  return impl_->query_value[id];
+}
+
+// ---- recording ----
+int Context::current_state_index() {
+  if (state_dirty_ || impl_->states.empty()) {
+    impl_->states.push_back(state_);
+    state_dirty_ = false;
+  }
+  return static_cast<int>(impl_->states.size()) - 1;
+}
+
+void Context::push_command(Command&& cmd) {
+  Impl& m = *impl_;
+  const int pass = current_pass();
+  if (m.pass_slot[pass] < 0) {
+    m.pass_slot[pass] = static_cast<int>(m.batch_passes.size());
+    m.batch_passes.push_back(pass);
+  }
+  cmd.pass = m.pass_slot[pass];
+  if (cmd.type == Command::Type::Draw && m.active_query >= 0) {
+    const int q = m.active_query;
+    if (m.query_slot[q] < 0) {
+      m.query_slot[q] = static_cast<int>(m.batch_queries.size());
+      m.batch_queries.push_back(q);
+    }
+    cmd.query = m.query_slot[q];
+  }
+  m.passes[pass].commands += 1;
+  m.commands.push_back(std::move(cmd));
+}
+
+const RasterSetup& Context::raster_setup() {
+  if (raster_dirty_) {
+    const Rect fbr{0, 0, hw_.width, hw_.height};
+    Rect bounds = intersect(viewport_, fbr);
+    if (state_.fs.scissor_enabled) bounds = intersect(bounds, state_.fs.scissor);
+    raster_.viewport = viewport_;
+    raster_.bounds = bounds;
+    raster_.subpixel_bits = hw_.subpixel_bits;
+    const ClipSetup g = guard_band_for(viewport_);
+    raster_.clip.guard_x = g.guard_x;
+    raster_.clip.guard_y = g.guard_y;
+    raster_.clip.user_planes = clip_enabled_;
+    raster_.clip.nvar = 4;
+    raster_dirty_ = false;
+  }
+  return raster_;
+}
+
+void Context::draw_triangles(const VertexInput& v, std::span<const uint32_t> indices) {
+  draw("draw_triangles", v, indices, false);
+}
+void Context::draw_lines(const VertexInput& v, std::span<const uint32_t> indices) {
+  draw("draw_lines", v, indices, true);
+}
+
+void Context::draw(const char* call, const VertexInput& v, std::span<const uint32_t> indices, bool lines) {
+  const size_t nv = v.positions.size();
+  const size_t per = lines ? 2 : 3;
+  const size_t count = indices.empty() ? nv : indices.size();
+  auto size_error = [&](const char* what, size_t n) {
+    throw Error(std::string(call) + ": " + what + " has " + std::to_string(n) + " entries but there are " +
+                std::to_string(nv) + " positions");
+  };
+  if (!v.normals.empty() && v.normals.size() != nv) size_error("normals", v.normals.size());
+  if (!v.colors.empty() && v.colors.size() != nv) size_error("colors", v.colors.size());
+  if (!v.texcoords.empty() && v.texcoords.size() != nv) size_error("texcoords", v.texcoords.size());
+  if (count % per != 0)
+    throw Error(std::string(call) + ": " + std::to_string(count) + (indices.empty() ? " vertices" : " indices") +
+                " is not a multiple of " + std::to_string(per));
+  for (size_t i = 0; i < indices.size(); ++i)
+    if (indices[i] >= nv)
+      throw Error(std::string(call) + ": index " + std::to_string(i) + " is " + std::to_string(indices[i]) +
+                  " but there are only " + std::to_string(nv) + " positions");
+  for (size_t i = 0; i < nv; ++i) {
+    const glm::vec3& p = v.positions[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw Error(std::string(call) + ": vertex " + std::to_string(i) + " has a non-finite position " + fmt_vec(p));
+  }
+  if (count == 0) return;
+
+  // Buffers this draw touches exist from now on.
+  const FragmentState& fs = state_.fs;
+  if (fs.color_write_mask != 0) fb_->ensure_color(fs.draw_buffer);
+  for (int b = 0; b < hw_.depth_buffers; ++b)
+    if (fs.depth.func[b] != CompareFunc::None) fb_->ensure_depth(b);
+  if (fs.depth.write >= 0) fb_->ensure_depth(fs.depth.write);
+  if (fs.stencil.enabled) fb_->ensure_stencil();
+
+  const RasterSetup& rs = raster_setup();
+  Impl& m = *impl_;
+  UnitCounters& c = m.passes[current_pass()].counters;
+
+  // Geometry stage: transform every vertex once.
+  const glm::mat4& mv = matrix(MatrixMode::ModelView);
+  const glm::mat4 mvp = matrix(MatrixMode::Projection) * mv;
+  m.vertices.resize(nv);
+  for (size_t i = 0; i < nv; ++i) {
+    ClipVertex& out = m.vertices[i];
+    const glm::vec4 p(v.positions[i], 1.0f);
+    const glm::vec4 clip = mvp * p;
+    out.pos[0] = clip.x;
+    out.pos[1] = clip.y;
+    out.pos[2] = clip.z;
+    out.pos[3] = clip.w;
+    if (clip_enabled_) {
+      const glm::vec4 eye = mv * p;
+      for (int k = 0; k < kMaxUserClipPlanes; ++k)
+        out.clip[k] = (clip_enabled_ & (1u << k)) ? glm::dot(clip_planes_[k], eye) : 0.0f;
+    } else {
+      for (float& d : out.clip) d = 0.0f;
+    }
+    const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
+    out.var[0] = col.r;
+    out.var[1] = col.g;
+    out.var[2] = col.b;
+    out.var[3] = col.a;
+  }
+  c.geometry_vertices_in += nv;
+
+  Command cmd;
+  cmd.type = Command::Type::Draw;
+  cmd.state = static_cast<uint32_t>(current_state_index());
+  cmd.tri_begin = static_cast<uint32_t>(m.store.tris.size());
+  for (size_t i = 0; i < count; i += per) {
+    const size_t before = m.store.tris.size();
+    auto at = [&](size_t k) -> const ClipVertex& {
+      return m.vertices[indices.empty() ? k : indices[k]];
+    };
+    if (lines) setup_line(at(i), at(i + 1), rs, m.store, c);
+    else setup_triangle(at(i), at(i + 1), at(i + 2), rs, m.store, c);
+    // Bin what was set up.
+    for (size_t t = before; t < m.store.tris.size(); ++t) {
+      const SetupTriangle& st = m.store.tris[t];
+      const int tx0 = st.x0 / m.tile, tx1 = (st.x1 - 1) / m.tile;
+      const int ty0 = st.y0 / m.tile, ty1 = (st.y1 - 1) / m.tile;
+      for (int ty = ty0; ty <= ty1; ++ty)
+        for (int tx = tx0; tx <= tx1; ++tx)
+          m.bins[static_cast<size_t>(ty) * m.tiles_x + tx].push_back(static_cast<uint32_t>(t));
+      c.setup_tile_bins += static_cast<uint64_t>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
+    }
+  }
+  cmd.tri_end = static_cast<uint32_t>(m.store.tris.size());
+  push_command(std::move(cmd));
+}
+
+// ---- execution ----
+void Context::flush() {
+  Impl& m = *impl_;
+  if (m.commands.empty()) return;
+  const int ntiles = m.tiles_x * m.tiles_y;
+  const size_t nb = m.batch_passes.size();
+  const size_t nq = m.batch_queries.size();
+  std::vector<UnitCounters> counters(static_cast<size_t>(ntiles) * nb);
+  std::vector<uint64_t> queries(static_cast<size_t>(ntiles) * nq, 0);
+  const int S = hw_.subpixel_bits;
+
+  pool_->run(ntiles, [&](int tile) {
+    const int tx = tile % m.tiles_x, ty = tile / m.tiles_x;
+    const Rect tr = intersect(Rect{tx * m.tile, ty * m.tile, m.tile, m.tile}, Rect{0, 0, hw_.width, hw_.height});
+    const std::vector<uint32_t>& bin = m.bins[static_cast<size_t>(tile)];
+    size_t cursor = 0;
+    for (const Command& cmd : m.commands) {
+      UnitCounters& c = counters[static_cast<size_t>(tile) * nb + cmd.pass];
+      switch (cmd.type) {
+        case Command::Type::Draw: {
+          const DrawState& ds = m.states[cmd.state];
+          const uint64_t before = c.occlusion_passed;
+          while (cursor < bin.size() && bin[cursor] < cmd.tri_end) {
+            const SetupTriangle& t = m.store.tris[bin[cursor++]];
+            rasterize_triangle(t, m.store.planes.data(), ds.fs, ds.shade, S, tr, *fb_, c);
+          }
+          if (cmd.query >= 0) queries[static_cast<size_t>(tile) * nq + cmd.query] += c.occlusion_passed - before;
+          break;
+        }
+        case Command::Type::Clear: clear_rect(cmd.clear, *fb_, intersect(cmd.rect, tr), c); break;
+        case Command::Type::ApplyStencil: apply_stencil_rect(cmd.stencil, *fb_, intersect(cmd.rect, tr), c); break;
+        case Command::Type::Accum: accum_rect(cmd.accum, *fb_, intersect(cmd.rect, tr), c); break;
+        case Command::Type::CopyDepth: copy_depth_rect(cmd.src, cmd.dst, *fb_, intersect(cmd.rect, tr), c); break;
+      }
+    }
+  });
+
+  // Sum per-tile results in tile order: deterministic for any thread count.
+  for (int tile = 0; tile < ntiles; ++tile) {
+    for (size_t b = 0; b < nb; ++b) m.passes[m.batch_passes[b]].counters += counters[tile * nb + b];
+    for (size_t q = 0; q < nq; ++q) m.query_value[m.batch_queries[q]] += queries[tile * nq + q];
+  }
+  for (int p : m.batch_passes) m.pass_slot[p] = -1;
+  for (int q : m.batch_queries) m.query_slot[q] = -1;
+  m.batch_passes.clear();
+  m.batch_queries.clear();
+  m.commands.clear();
+  m.store.clear();
+  for (auto& b : m.bins) b.clear();
+  // Keep the current state as the first snapshot of the next batch.
+  m.states.clear();
+  state_dirty_ = true;
+}
+
+void Context::finish() { flush(); }
+
+ColorImage Context::read_color(int buffer) {
+  check_color_buffer("read_color", buffer);
+  flush();
+  fb_->ensure_color(buffer);
+  ColorImage img;
+  img.width = hw_.width;
+  img.height = hw_.height;
+  img.format = hw_.color_format;
+  const size_t n = fb_->pixel_count();
+  if (hw_.color_format == ColorFormat::RGBA8) {
+    img.rgba8.resize(n * 4);
+    std::memcpy(img.rgba8.data(), fb_->color8(buffer), n * 4);
+  } else {
+    img.rgba32f.assign(fb_->color32f(buffer), fb_->color32f(buffer) + n * 4);
+  }
+  return img;
+}
+
+DepthImage Context::read_depth(int buffer) {
+  check_depth_buffer("read_depth", buffer);
+  flush();
+  fb_->ensure_depth(buffer);
+  DepthImage img;
+  img.width = hw_.width;
+  img.height = hw_.height;
+  img.format = hw_.depth_format;
+  img.values.assign(fb_->depth(buffer), fb_->depth(buffer) + fb_->pixel_count());
+  return img;
+}
+
+StencilImage Context::read_stencil() {
+  check_stencil("read_stencil");
+  flush();
+  fb_->ensure_stencil();
+  StencilImage img;
+  img.width = hw_.width;
+  img.height = hw_.height;
+  img.bits = hw_.stencil_bits;
+  img.values.assign(fb_->stencil(), fb_->stencil() + fb_->pixel_count());
+  return img;
+}
+
+FrameStats Context::stats() {
+  flush();
+  FrameStats s;
+  s.passes = impl_->passes;
+  for (const auto& p : s.passes) s.total += p.counters;
+  return s;
+}
+
+void Context::reset_stats() {
+  flush();
+  if (!impl_->pass_stack.empty()) throw Error("reset_stats: a pass is still open");
+  impl_->passes.clear();
+  impl_->pass_slot.clear();
+  impl_->unscoped = -1;
+}
+
+bool Context::has_color_buffer(int i) const { return i >= 0 && i < hw_.color_buffers && fb_->has_color(i); }
+bool Context::has_depth_buffer(int i) const { return i >= 0 && i < hw_.depth_buffers && fb_->has_depth(i); }
+bool Context::has_stencil_buffer() const { return fb_->has_stencil(); }
+
+}  // namespace onyx

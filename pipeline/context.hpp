@@ -1,0 +1,246 @@
+// The Context: the GL-like API of the emulated extended pipeline. Techniques use only this
+// (DESIGN.md rule 1). State calls mirror the dissertation's IRIS GL calls (README table);
+// draws and full-screen operations are recorded into a command list, binned to tiles, and run
+// per tile at a sync point (a readback, a query result, stats, finish).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "framebuffer/buffers.hpp"
+#include "framebuffer/config.hpp"
+#include "framebuffer/fragment_ops.hpp"
+#include "framebuffer/state.hpp"
+#include "pipeline/stats.hpp"
+#include "raster/rasterize.hpp"
+#include "raster/setup.hpp"
+
+namespace onyx {
+
+class ThreadPool;
+
+enum class MatrixMode : uint8_t { ModelView, Projection, Texture };
+
+// Vertex arrays of one draw. positions is required; the others are optional (empty) or have
+// one entry per position.
+struct VertexInput {
+  std::span<const glm::vec3> positions;
+  std::span<const glm::vec3> normals;
+  std::span<const glm::vec4> colors;     // empty: the current colour
+  std::span<const glm::vec4> texcoords;  // (s, t, r, q)
+};
+
+// Clear targets (bitwise or).
+enum ClearBits : uint32_t {
+  kClearColor = 1u,    // the current draw buffer
+  kClearDepth = 2u,    // every configured Z buffer (depth_clear clears one)
+  kClearStencil = 4u,
+  kClearAccum = 8u,
+};
+
+// What a technique needs of the hardware; Context::require checks it before rendering.
+struct Requirements {
+  int depth_buffers = 1;
+  int stencil_bits = 0;
+  int color_buffers = 1;
+  bool accumulation = false;
+};
+
+struct ColorImage {  // a colour buffer read back: RGBA, rows bottom to top
+  int width = 0, height = 0;
+  ColorFormat format = ColorFormat::RGBA8;
+  std::vector<uint8_t> rgba8;   // 4 bytes per pixel (RGBA8)
+  std::vector<float> rgba32f;   // 4 floats per pixel (RGBA32F)
+  const void* data() const;
+  size_t bytes() const;
+};
+
+struct DepthImage {
+  int width = 0, height = 0;
+  DepthFormat format = DepthFormat::Fixed24;
+  std::vector<uint32_t> values;  // raw stored values
+  double unit(size_t i) const;   // value in [0, 1]
+};
+
+struct StencilImage {
+  int width = 0, height = 0;
+  int bits = 0;
+  std::vector<uint16_t> values;
+};
+
+class Context {
+ public:
+  static constexpr int kNoBuffer = -1;
+
+  explicit Context(const HardwareConfig& hw);
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  const HardwareConfig& config() const { return hw_; }
+  // Throws onyx::Error naming `technique` and what is missing.
+  void require(const Requirements& r, const std::string& technique) const;
+  static std::vector<std::string> extensions();
+
+  // ---- matrices ----
+  void matrix_mode(MatrixMode m);
+  void push_matrix();
+  void pop_matrix();
+  void load_identity();
+  void load_matrix(const glm::mat4& m);
+  void mult_matrix(const glm::mat4& m);
+  void translate(const glm::vec3& t);
+  void rotate(float degrees, const glm::vec3& axis);
+  void scale(const glm::vec3& s);
+  void perspective(float fovy_degrees, float aspect, float z_near, float z_far);
+  void ortho(float left, float right, float bottom, float top, float z_near, float z_far);
+  void look_at(const glm::vec3& eye, const glm::vec3& center, const glm::vec3& up);
+  const glm::mat4& matrix(MatrixMode m) const;
+
+  // ---- viewport, rasterizer ----
+  void viewport(int x, int y, int width, int height);
+  void depth_range(double z_near, double z_far);
+  void scissor(int x, int y, int width, int height);
+  void scissor_enable(bool on);
+  void cull_face(CullMode m);
+  void front_face_ccw(bool ccw);
+  // User clip plane i in eye space (a, b, c, d): kept where a x + b y + c z + d w >= 0. As in
+  // GL, the plane is transformed by the inverse modelview matrix current when it is specified.
+  void clip_plane(int i, const glm::vec4& plane);
+  void clip_plane_enable(int i, bool on);
+
+  // ---- current vertex attributes ----
+  void color(const glm::vec4& c);
+
+  // ---- depth unit (section 3.3.1) ----
+  void depth_function(int buffer, CompareFunc f);  // zfunction(buf, F)
+  void depth_write(int buffer);                    // zwrite(buf); kNoBuffer = none
+  void depth_clear(int buffer, double value);      // zclear(buf, v): 0 = ZMIN, 1 = ZMAX
+  void copy_depth(int src, int dst);               // a Z buffer copy (counted)
+  int depth_write_buffer() const { return state_.fs.depth.write; }
+
+  // ---- stencil unit ----
+  // The dissertation's form stencil(COMP, CVAL, PASS, PVAL) (section 2.3): enables the test;
+  // the stored value is compared with CVAL ("stored COMP CVAL"); PASS is applied with PVAL
+  // where both the stencil and depth tests pass, the value is kept elsewhere. INC and DEC step
+  // by one and saturate; CLEAR writes 0; NONE as COMP always passes.
+  void stencil(CompareFunc comp, uint32_t cval, ThesisStencilPass pass, uint32_t pval);
+  // GL's form. face: Front, Back, or both (the default) — separate faces are the two_sided
+  // extension and take effect when two_sided_stencil(true).
+  void stencil_enable(bool on);
+  void stencil_func(CompareFunc f, uint32_t ref, uint32_t mask);
+  void stencil_op(StencilOp sfail, StencilOp zfail, StencilOp zpass);
+  void stencil_write_mask(uint32_t mask);
+  void stencil_func_face(Face face, CompareFunc f, uint32_t ref, uint32_t mask);
+  void stencil_op_face(Face face, StencilOp sfail, StencilOp zfail, StencilOp zpass);
+  void two_sided_stencil(bool on);  // named extension "two_sided_stencil"
+  void apply_stencil();             // applystencil(): the stencil operation over the screen
+
+  // ---- colour: write mask and blend unit ----
+  void color_write_mask(uint32_t mask);  // wmpack(mask): per bit, byte 0 = R .. byte 3 = A
+  void color_mask(bool r, bool g, bool b, bool a);
+  void blend_function(BlendFactor s, BlendFactor d);        // blendfunction
+  void color_blend_function(BlendFactor s, BlendFactor d);  // cblendfunction
+  void alpha_blend_function(BlendFactor s, BlendFactor d);  // ablendfunction
+  void blend_equation(BlendEquation color, BlendEquation alpha);
+  void blend_color(const glm::vec4& c);
+  void draw_buffer(int i);
+  void read_buffer(int i);
+
+  // ---- clears ----
+  void clear_color(const glm::vec4& c);
+  void clear_depth(double value);  // the value kClearDepth writes
+  void clear_stencil(uint32_t value);
+  void clear_accum(const glm::vec4& c);
+  void clear(uint32_t bits);
+
+  // ---- accumulation unit: accbuf(op) ----
+  // ACCUMULATE and LOAD read the read buffer; RETURN and RETURN_BLEND write the draw buffer
+  // (RETURN_BLEND through the current blend function: the proposed extension of 3.3.1).
+  void accumulate(AccumOp op, float value = 1.0f);
+
+  // ---- draws ----
+  void draw_triangles(const VertexInput& v, std::span<const uint32_t> indices = {});
+  void draw_lines(const VertexInput& v, std::span<const uint32_t> indices = {});
+
+  // ---- queries: occlusion counter ("something was drawn") ----
+  int begin_query();
+  void end_query();
+  uint64_t query_result(int id);  // syncs if needed
+
+  // ---- passes ----
+  void begin_pass(PassKind kind, std::string label);
+  void end_pass();
+
+  // ---- sync, readback, stats ----
+  void finish();
+  ColorImage read_color(int buffer);
+  DepthImage read_depth(int buffer);
+  StencilImage read_stencil();
+  FrameStats stats();
+  void reset_stats();
+  bool has_color_buffer(int i) const;
+  bool has_depth_buffer(int i) const;
+  bool has_stencil_buffer() const;
+
+ private:
+  struct DrawState {
+    FragmentState fs;
+    ShadeState shade;
+  };
+  struct Command;
+  struct Impl;
+
+  void check_depth_buffer(const char* call, int buffer) const;
+  void check_stencil(const char* call) const;
+  void check_color_buffer(const char* call, int buffer) const;
+  void check_accum(const char* call) const;
+  const RasterSetup& raster_setup();
+  int current_state_index();
+  int current_pass();
+  void push_command(Command&& cmd);
+  void draw(const char* call, const VertexInput& v, std::span<const uint32_t> indices, bool lines);
+  void flush();
+
+  HardwareConfig hw_;
+  std::unique_ptr<FrameBuffers> fb_;
+  std::unique_ptr<ThreadPool> pool_;
+  std::unique_ptr<Impl> impl_;
+
+  DrawState state_;
+  bool state_dirty_ = true;
+  MatrixMode matrix_mode_ = MatrixMode::ModelView;
+  std::vector<glm::mat4> stacks_[3];
+  glm::vec4 current_color_{1, 1, 1, 1};
+  glm::vec4 clear_color_{0, 0, 0, 0};
+  double clear_depth_ = 1.0;
+  uint32_t clear_stencil_ = 0;
+  glm::vec4 clear_accum_{0, 0, 0, 0};
+  int read_buffer_ = 0;
+  RasterSetup raster_;
+  bool raster_dirty_ = true;
+  Rect viewport_;
+  glm::vec4 clip_planes_[kMaxUserClipPlanes];
+  uint32_t clip_enabled_ = 0;
+};
+
+// RAII pass scope.
+class PassScope {
+ public:
+  PassScope(Context& ctx, PassKind kind, std::string label) : ctx_(ctx) {
+    ctx_.begin_pass(kind, std::move(label));
+  }
+  ~PassScope() { ctx_.end_pass(); }
+  PassScope(const PassScope&) = delete;
+  PassScope& operator=(const PassScope&) = delete;
+
+ private:
+  Context& ctx_;
+};
+
+}  // namespace onyx

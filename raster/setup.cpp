@@ -1,0 +1,250 @@
+#include "raster/setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace onyx {
+namespace {
+
+struct WinVertex {
+  int64_t x, y;    // fixed point, subpixel_bits fraction bits
+  double px, py;   // the same in pixels (exact)
+  double z;        // window depth
+  float invw;
+  const float* var;
+};
+
+bool finite_vertex(const ClipVertex& v) {
+  for (float p : v.pos)
+    if (!std::isfinite(p)) return false;
+  return true;
+}
+
+// (x, y, z, w) lexicographic order of clip positions: the canonical first vertex.
+bool position_less(const ClipVertex& a, const ClipVertex& b) {
+  for (int k = 0; k < 4; ++k) {
+    if (a.pos[k] < b.pos[k]) return true;
+    if (a.pos[k] > b.pos[k]) return false;
+  }
+  return false;
+}
+
+WinVertex to_window(const ClipVertex& v, const RasterSetup& rs) {
+  const double w = v.pos[3];
+  const double nx = v.pos[0] / w, ny = v.pos[1] / w, nz = v.pos[2] / w;
+  const double scale = static_cast<double>(int64_t{1} << rs.subpixel_bits);
+  const double xw = rs.viewport.x + (nx + 1.0) * 0.5 * rs.viewport.width;
+  const double yw = rs.viewport.y + (ny + 1.0) * 0.5 * rs.viewport.height;
+  WinVertex r;
+  r.x = static_cast<int64_t>(std::floor(xw * scale + 0.5));
+  r.y = static_cast<int64_t>(std::floor(yw * scale + 0.5));
+  r.px = static_cast<double>(r.x) / scale;
+  r.py = static_cast<double>(r.y) / scale;
+  r.z = rs.depth_near + (rs.depth_far - rs.depth_near) * (nz * 0.5 + 0.5);
+  r.invw = static_cast<float>(1.0 / w);
+  r.var = v.var;
+  return r;
+}
+
+inline int64_t area2(const WinVertex& a, const WinVertex& b, const WinVertex& c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+inline int64_t floor_div(int64_t a, int64_t b) {  // b > 0
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+// Plane of f over the triangle: df/dx, df/dy from three samples (pixel units).
+inline void plane(const WinVertex* v, double f0, double f1, double f2, double det, double& dx,
+                  double& dy) {
+  const double x1 = v[1].px - v[0].px, y1 = v[1].py - v[0].py;
+  const double x2 = v[2].px - v[0].px, y2 = v[2].py - v[0].py;
+  dx = ((f1 - f0) * y2 - (f2 - f0) * y1) / det;
+  dy = (x1 * (f2 - f0) - x2 * (f1 - f0)) / det;
+}
+
+// One triangle in window space whose signed area has sign `sign`.
+void emit(const WinVertex* v, int64_t a2, Face facing, int nvar, const RasterSetup& rs,
+          TriangleStore& out, UnitCounters& c) {
+  const int S = rs.subpixel_bits;
+  const int64_t one = int64_t{1} << S;
+  const int64_t half = one >> 1;
+  const int sign = a2 > 0 ? 1 : -1;
+
+  SetupTriangle t;
+  for (int i = 0; i < 3; ++i) {
+    const WinVertex& a = v[(i + 1) % 3];
+    const WinVertex& b = v[(i + 2) % 3];
+    int64_t A = -(b.y - a.y), B = b.x - a.x;
+    int64_t C = -(A * a.x + B * a.y);
+    const int64_t ddx = sign * (b.x - a.x), ddy = sign * (b.y - a.y);
+    A *= sign;
+    B *= sign;
+    C *= sign;
+    const bool top_left = ddy < 0 || (ddy == 0 && ddx < 0);
+    if (!top_left) C -= 1;
+    t.ea[i] = A;
+    t.eb[i] = B;
+    t.ec[i] = C;
+  }
+  const int64_t minx = std::min({v[0].x, v[1].x, v[2].x}), maxx = std::max({v[0].x, v[1].x, v[2].x});
+  const int64_t miny = std::min({v[0].y, v[1].y, v[2].y}), maxy = std::max({v[0].y, v[1].y, v[2].y});
+  // Pixel x is sampled at x*one + half: first pixel with sample >= min, last with sample <= max.
+  int64_t px0 = floor_div(minx - half + one - 1, one), px1 = floor_div(maxx - half, one) + 1;
+  int64_t py0 = floor_div(miny - half + one - 1, one), py1 = floor_div(maxy - half, one) + 1;
+  px0 = std::max<int64_t>(px0, rs.bounds.x);
+  py0 = std::max<int64_t>(py0, rs.bounds.y);
+  px1 = std::min<int64_t>(px1, rs.bounds.x1());
+  py1 = std::min<int64_t>(py1, rs.bounds.y1());
+  if (px0 >= px1 || py0 >= py1) return;  // covers no pixel centre inside the bounds
+  t.x0 = static_cast<int32_t>(px0);
+  t.x1 = static_cast<int32_t>(px1);
+  t.y0 = static_cast<int32_t>(py0);
+  t.y1 = static_cast<int32_t>(py1);
+
+  const double det = (v[1].px - v[0].px) * (v[2].py - v[0].py) - (v[2].px - v[0].px) * (v[1].py - v[0].py);
+  t.zx = v[0].px;
+  t.zy = v[0].py;
+  t.z0 = v[0].z;
+  plane(v, v[0].z, v[1].z, v[2].z, det, t.dzdx, t.dzdy);
+
+  t.ax = static_cast<float>(v[0].px);
+  t.ay = static_cast<float>(v[0].py);
+  t.attr = static_cast<uint32_t>(out.planes.size());
+  t.nvar = static_cast<uint16_t>(nvar);
+  t.facing = facing;
+  for (int k = -1; k < nvar; ++k) {
+    double f[3];
+    for (int i = 0; i < 3; ++i) f[i] = k < 0 ? v[i].invw : static_cast<double>(v[i].var[k]) * v[i].invw;
+    double dx, dy;
+    plane(v, f[0], f[1], f[2], det, dx, dy);
+    out.planes.push_back(static_cast<float>(f[0]));
+    out.planes.push_back(static_cast<float>(dx));
+    out.planes.push_back(static_cast<float>(dy));
+  }
+  out.tris.push_back(t);
+  ++c.setup_triangles_setup;
+}
+
+}  // namespace
+
+ClipSetup guard_band_for(const Rect& viewport) {
+  ClipSetup s;
+  s.guard_x = 1.0f + 2.0f * kGuardBandPixels / static_cast<float>(std::max(viewport.width, 1));
+  s.guard_y = 1.0f + 2.0f * kGuardBandPixels / static_cast<float>(std::max(viewport.height, 1));
+  return s;
+}
+
+void setup_triangle(const ClipVertex& in0, const ClipVertex& in1, const ClipVertex& in2,
+                    const RasterSetup& rs, TriangleStore& out, UnitCounters& c) {
+  ++c.geometry_triangles_in;
+  if (!finite_vertex(in0) || !finite_vertex(in1) || !finite_vertex(in2)) {
+    ++c.geometry_primitives_nonfinite;
+    return;
+  }
+  // Canonical rotation.
+  const ClipVertex* src[3] = {&in0, &in1, &in2};
+  int first = 0;
+  if (position_less(in1, *src[first])) first = 1;
+  if (position_less(in2, *src[first])) first = 2;
+
+  ClipVertex poly[kMaxClipPolygon];
+  const ClipSetup& cs = rs.clip;
+  uint32_t any = 0, all = ~0u;
+  for (int i = 0; i < 3; ++i) {
+    poly[i] = *src[(first + i) % 3];
+    const uint32_t code = clip_outcode(poly[i], cs);
+    any |= code;
+    all &= code;
+  }
+  if (all) {
+    ++c.clip_primitives_rejected;
+    return;
+  }
+  int n = 3;
+  if (any) {
+    ++c.clip_primitives_clipped;
+    n = clip_polygon(poly, 3, any, cs);
+    if (n < 3) return;
+  }
+  WinVertex w[kMaxClipPolygon];
+  for (int i = 0; i < n; ++i) {
+    if (!(poly[i].pos[3] > 0.0f)) {  // a point at or behind the eye survived (degenerate input)
+      ++c.setup_triangles_degenerate;
+      return;
+    }
+    w[i] = to_window(poly[i], rs);
+  }
+  int64_t total = 0;
+  for (int i = 1; i + 1 < n; ++i) total += area2(w[0], w[i], w[i + 1]);
+  if (total == 0) {
+    ++c.setup_triangles_degenerate;
+    return;
+  }
+  const bool ccw = total > 0;
+  const Face facing = (ccw == rs.front_ccw) ? Face::Front : Face::Back;
+  if (rs.cull == CullMode::FrontAndBack || (rs.cull == CullMode::Front && facing == Face::Front) ||
+      (rs.cull == CullMode::Back && facing == Face::Back)) {
+    ++c.setup_triangles_culled;
+    return;
+  }
+  for (int i = 1; i + 1 < n; ++i) {
+    const WinVertex tri[3] = {w[0], w[i], w[i + 1]};
+    const int64_t a2 = area2(tri[0], tri[1], tri[2]);
+    // A fan piece whose orientation disagrees with the polygon's is a snapping sliver.
+    if (a2 == 0 || (a2 > 0) != ccw) {
+      ++c.setup_triangles_degenerate;
+      continue;
+    }
+    emit(tri, a2, facing, cs.nvar, rs, out, c);
+  }
+}
+
+void setup_line(const ClipVertex& in_a, const ClipVertex& in_b, const RasterSetup& rs,
+                TriangleStore& out, UnitCounters& c) {
+  ++c.geometry_lines_in;
+  if (!finite_vertex(in_a) || !finite_vertex(in_b)) {
+    ++c.geometry_primitives_nonfinite;
+    return;
+  }
+  ClipVertex a = in_a, b = in_b;
+  if (position_less(b, a)) std::swap(a, b);  // canonical direction
+  const ClipSetup& cs = rs.clip;
+  const uint32_t ca = clip_outcode(a, cs), cb = clip_outcode(b, cs);
+  if (ca & cb) {
+    ++c.clip_primitives_rejected;
+    return;
+  }
+  if (ca | cb) {
+    ++c.clip_primitives_clipped;
+    if (!clip_segment(a, b, ca | cb, cs)) return;
+  }
+  if (!(a.pos[3] > 0.0f) || !(b.pos[3] > 0.0f)) return;
+  const WinVertex wa = to_window(a, rs), wb = to_window(b, rs);
+  const int64_t dx = wb.x - wa.x, dy = wb.y - wa.y;
+  if (dx == 0 && dy == 0) {
+    ++c.setup_triangles_degenerate;
+    return;
+  }
+  const int64_t half = (int64_t{1} << rs.subpixel_bits) >> 1;
+  const bool xmajor = (dx < 0 ? -dx : dx) >= (dy < 0 ? -dy : dy);
+  const int64_t ox = xmajor ? 0 : half, oy = xmajor ? half : 0;
+  const double scale = static_cast<double>(int64_t{1} << rs.subpixel_bits);
+  auto offset = [&](const WinVertex& v, int s) {
+    WinVertex r = v;
+    r.x += s * ox;
+    r.y += s * oy;
+    r.px = static_cast<double>(r.x) / scale;
+    r.py = static_cast<double>(r.y) / scale;
+    return r;
+  };
+  const WinVertex q[4] = {offset(wa, -1), offset(wb, -1), offset(wb, 1), offset(wa, 1)};
+  const WinVertex t0[3] = {q[0], q[1], q[2]};
+  const WinVertex t1[3] = {q[0], q[2], q[3]};
+  for (const WinVertex* t : {t0, t1}) {
+    const int64_t a2 = area2(t[0], t[1], t[2]);
+    if (a2 != 0) emit(t, a2, Face::Front, cs.nvar, rs, out, c);
+  }
+}
+
+}  // namespace onyx

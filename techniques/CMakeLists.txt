@@ -1,0 +1,2 @@
+add_library(onyx_techniques STATIC back_to_front.cpp)
+target_link_libraries(onyx_techniques PUBLIC onyx_pipeline)

@@ -1,0 +1,166 @@
+#include "tools/demo.hpp"
+
+#include <charconv>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "framebuffer/error.hpp"
+
+namespace onyx {
+namespace {
+
+struct Mesh {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec4> colors;
+  std::vector<uint32_t> indices;
+  void quad(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& d,
+            const glm::vec4& col) {
+    const auto base = static_cast<uint32_t>(positions.size());
+    for (const auto& p : {a, b, c, d}) {
+      positions.push_back(p);
+      colors.push_back(col);
+    }
+    for (uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u}) indices.push_back(base + k);
+  }
+  void draw(Context& ctx) const {
+    VertexInput v;
+    v.positions = positions;
+    v.colors = colors;
+    ctx.draw_triangles(v, indices);
+  }
+  void draw_outline(Context& ctx) const {
+    std::vector<uint32_t> lines;
+    for (size_t q = 0; q + 5 < indices.size(); q += 6) {
+      const uint32_t a = indices[q], b = indices[q + 1], c = indices[q + 2], d = indices[q + 5];
+      for (uint32_t e : {a, b, b, c, c, d, d, a}) lines.push_back(e);
+    }
+    std::vector<glm::vec4> black(positions.size(), glm::vec4(0.05f, 0.05f, 0.05f, 1.0f));
+    VertexInput v;
+    v.positions = positions;
+    v.colors = black;
+    ctx.draw_lines(v, lines);
+  }
+};
+
+Mesh make_floor() {
+  Mesh m;
+  const int n = 8;
+  const float s = 6.0f / static_cast<float>(n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const float x0 = -3.0f + static_cast<float>(i) * s, z0 = -3.0f + static_cast<float>(j) * s;
+      const bool dark = (i + j) % 2 == 0;
+      const glm::vec4 col = dark ? glm::vec4(0.25f, 0.27f, 0.32f, 1.0f) : glm::vec4(0.85f, 0.83f, 0.78f, 1.0f);
+      m.quad({x0, 0, z0 + s}, {x0 + s, 0, z0 + s}, {x0 + s, 0, z0}, {x0, 0, z0}, col);
+    }
+  return m;
+}
+
+Mesh make_box(const glm::vec3& lo, const glm::vec3& hi) {
+  Mesh m;
+  const glm::vec3 p[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                          {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+  const glm::vec4 c(0.9f, 0.55f, 0.15f, 1.0f);
+  m.quad(p[4], p[5], p[6], p[7], c);           // front (+z)
+  m.quad(p[1], p[0], p[3], p[2], c * 0.6f);    // back
+  m.quad(p[0], p[4], p[7], p[3], c * 0.75f);   // left
+  m.quad(p[5], p[1], p[2], p[6], c * 0.85f);   // right
+  m.quad(p[3], p[7], p[6], p[2], c * 1.0f);    // top
+  for (auto& col : m.colors) col.a = 1.0f;
+  return m;
+}
+
+// A vertical quad through the origin rotated about y, lifted by `y0`.
+Mesh make_panel(float degrees, float half_width, float y0, float y1, const glm::vec4& col) {
+  const glm::mat4 r = glm::rotate(glm::mat4(1.0f), glm::radians(degrees), glm::vec3(0, 1, 0));
+  auto at = [&](float x, float y) { return glm::vec3(r * glm::vec4(x, y, 0.0f, 1.0f)); };
+  Mesh m;
+  m.quad(at(-half_width, y0), at(half_width, y0), at(half_width, y1), at(-half_width, y1), col);
+  return m;
+}
+
+bool parse_int(const std::string& v, int& out) {
+  auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
+  return ec == std::errc() && p == v.data() + v.size();
+}
+
+}  // namespace
+
+const std::map<std::string, std::string>& demo_setting_help() {
+  static const std::map<std::string, std::string> help{
+      {"transparency.variant", "two-pass (stencil tagging, default) or one-pass (second image buffer)"},
+      {"transparency.max_iterations", "upper bound on DZ iterations, 1..255 (default 16)"},
+      {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
+  };
+  return help;
+}
+
+void apply_demo_setting(DemoSettings& s, const std::string& key, const std::string& value) {
+  if (key == "transparency.variant") {
+    if (value == "two-pass") s.two_pass = true;
+    else if (value == "one-pass") s.two_pass = false;
+    else throw Error("--set transparency.variant: expected two-pass or one-pass, got '" + value + "'");
+  } else if (key == "transparency.max_iterations") {
+    int n = 0;
+    if (!parse_int(value, n) || n < 1 || n > 255)
+      throw Error("--set transparency.max_iterations: expected an integer in 1..255, got '" + value + "'");
+    s.max_iterations = n;
+  } else if (key == "demo.wireframe") {
+    if (value == "on") s.wireframe = true;
+    else if (value == "off") s.wireframe = false;
+    else throw Error("--set demo.wireframe: expected on or off, got '" + value + "'");
+  } else {
+    std::string known;
+    for (const auto& [k, h] : demo_setting_help()) known += (known.empty() ? "" : ", ") + k;
+    throw Error("--set: unknown setting '" + key + "' (known: " + known + ")");
+  }
+}
+
+DemoResult render_demo(Context& ctx, const DemoSettings& s) {
+  const HardwareConfig& hw = ctx.config();
+  static const Mesh floor = make_floor();
+  static const Mesh box = make_box({-1.6f, 0.0f, -2.2f}, {-0.4f, 1.1f, -1.0f});
+  static const std::vector<Mesh> panels = {
+      make_panel(30.0f, 1.3f, 0.15f, 1.75f, {0.95f, 0.15f, 0.15f, 0.5f}),
+      make_panel(-35.0f, 1.3f, 0.05f, 1.55f, {0.15f, 0.85f, 0.25f, 0.5f}),
+      make_panel(90.0f, 1.1f, 0.4f, 1.3f, {0.2f, 0.35f, 0.95f, 0.45f}),
+  };
+
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_identity();
+  ctx.perspective(45.0f, static_cast<float>(hw.width) / static_cast<float>(hw.height), 0.5f, 30.0f);
+  ctx.matrix_mode(MatrixMode::ModelView);
+  ctx.load_identity();
+  ctx.look_at({2.2f, 2.4f, 5.2f}, {0.0f, 0.7f, 0.0f}, {0, 1, 0});
+
+  {
+    PassScope pass(ctx, PassKind::Clear, "clear");
+    ctx.clear_color({0.55f, 0.62f, 0.72f, 1.0f});
+    ctx.clear(kClearColor);
+  }
+  TransparentScene scene;
+  scene.draw_opaque = [&](Context& c) {
+    floor.draw(c);
+    box.draw(c);
+  };
+  for (const Mesh& p : panels) scene.surfaces.push_back([&p](Context& c) { p.draw(c); });
+
+  BackToFrontOptions opt;
+  opt.two_pass = s.two_pass;
+  opt.max_iterations = s.max_iterations;
+  DemoResult r;
+  r.transparency = render_back_to_front(ctx, scene, opt);
+
+  if (s.wireframe) {
+    PassScope pass(ctx, PassKind::Overlay, "wireframe");
+    ctx.depth_function(0, CompareFunc::Always);
+    ctx.depth_write(Context::kNoBuffer);
+    for (const Mesh& p : panels) p.draw_outline(ctx);
+    ctx.depth_function(0, CompareFunc::Less);
+    ctx.depth_write(0);
+  }
+  return r;
+}
+
+}  // namespace onyx
