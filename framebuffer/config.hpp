@@ -22,7 +22,7 @@ struct HardwareConfig {
   int height = 512;
   ColorFormat color_format = ColorFormat::RGBA8;
   int color_buffers = 2;                 // the second image buffer of section 3.3.2
-  int depth_buffers = 3;                 // a TZ buffer; 1 = classic Z buffer
+  int depth_buffers = 2;                 // a DZ buffer; 3 = TZ, 1 = classic Z buffer
   DepthFormat depth_format = DepthFormat::Fixed24;
   int stencil_bits = 8;                  // 0 = no stencil planes
   AccumFormat accum_format = AccumFormat::Int16;

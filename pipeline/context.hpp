@@ -109,8 +109,9 @@ class Context {
   void scissor_enable(bool on);
   void cull_face(CullMode m);
   void front_face_ccw(bool ccw);
-  // User clip plane i in eye space (a, b, c, d): kept where a x + b y + c z + d w >= 0. As in
-  // GL, the plane is transformed by the inverse modelview matrix current when it is specified.
+  // User clip plane i (a, b, c, d): kept where a x + b y + c z + d w >= 0. As in GL, the plane
+  // is given in the coordinates of the modelview matrix current when it is specified (identity:
+  // eye space) and stored in eye space, transformed by that matrix's inverse.
   void clip_plane(int i, const glm::vec4& plane);
   void clip_plane_enable(int i, bool on);
 

@@ -7,3 +7,6 @@ foreach(src ${ONYX_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE onyx_io GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
+
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:onyx>)
+set_tests_properties(cli PROPERTIES TIMEOUT 120)

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# End-to-end checks of the onyx command line: help, bad input (clear message, non-zero exit, no
+# file written), and that renders with different tile sizes and thread counts agree.
+set -u
+onyx=$1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+fails=0
+passes=0
+check() {  # check NAME CONDITION...
+  local name=$1; shift
+  if "$@"; then passes=$((passes + 1)); else echo "FAIL: $name"; fails=$((fails + 1)); fi
+}
+expect_fail() {  # expect_fail NAME PATTERN ARGS...: non-zero exit, stderr matches PATTERN
+  local name=$1 pattern=$2; shift 2
+  local err rc
+  err=$("$onyx" "$@" 2>&1 >/dev/null); rc=$?
+  if [ $rc -ne 0 ] && grep -qiE -e "$pattern" <<<"$err"; then passes=$((passes + 1))
+  else echo "FAIL: $name (exit $rc): $err"; fails=$((fails + 1)); fi
+}
+hash_of() { sed -n 's/.*"color_hash": "\([0-9a-f]*\)".*/\1/p' "$1"; }
+
+check "help exits 0 and lists render" bash -c "'$onyx' --help | grep -q 'render'"
+check "render --help documents --set keys" bash -c "'$onyx' render --help | grep -q 'transparency.variant'"
+expect_fail "no command" "usage" 
+expect_fail "unknown command" "unknown command 'rendr'" rendr
+expect_fail "unknown option" "unknown option '--bogus'" render --bogus
+expect_fail "missing value" "--out expects a value" render --out
+expect_fail "zero width" "width = 0" render --width 0
+expect_fail "huge height" "height = 20000" render --height 20000
+expect_fail "bad tile" "tile_size" render --tile 3
+expect_fail "bad hw key" "unknown key 'zbuffers'" render --hw zbuffers=2
+expect_fail "bad hw value" "depth_format" render --hw depth_format=fixed7
+expect_fail "bad setting" "unknown setting 'transparency.mode'" render --set transparency.mode=x
+expect_fail "bad setting value" "transparency.variant" render --set transparency.variant=three-pass
+expect_fail "bad extension" "extension must be .png or .exr" render --out "$dir/x.jpg"
+expect_fail "too few Z buffers" "2 Z buffers" render --hw depth_buffers=1 --out "$dir/none.png"
+check "no file after a refused render" test ! -e "$dir/none.png"
+expect_fail "unwritable path" "cannot write" render --out "$dir/no/such/dir/x.png"
+check "no partial file left" bash -c "! ls '$dir'/no 2>/dev/null"
+
+"$onyx" render --width 200 --height 150 --out "$dir/a.png" --stats "$dir/a.json" --threads 1 --tile 16 >/dev/null
+check "png written" test -s "$dir/a.png"
+check "stats written" test -s "$dir/a.json"
+for key in time_ms color_hash passes units total; do
+  check "stats has $key" grep -q "\"$key\"" "$dir/a.json"
+done
+check "color_hash is 16 hex digits" bash -c "[[ \$(sed -n 's/.*\"color_hash\": \"\\([0-9a-f]*\\)\".*/\\1/p' '$dir/a.json') =~ ^[0-9a-f]{16}$ ]]"
+"$onyx" render --width 200 --height 150 --stats "$dir/b.json" --threads 2 --tile 64 >/dev/null
+"$onyx" render --width 200 --height 150 --stats "$dir/c.json" --threads 3 --tile 8 --set transparency.variant=one-pass >/dev/null
+check "same hash: threads 1 tile 16 vs threads 2 tile 64" test "$(hash_of "$dir/a.json")" = "$(hash_of "$dir/b.json")"
+check "same hash: one-pass variant, threads 3 tile 8" test "$(hash_of "$dir/a.json")" = "$(hash_of "$dir/c.json")"
+"$onyx" render --width 64 --height 48 --out "$dir/a.exr" --dump-buffers "$dir/buffers" >/dev/null
+check "exr written" test -s "$dir/a.exr"
+check "buffer pictures written" test -s "$dir/buffers/color0.png" -a -s "$dir/buffers/depth0.png" -a -s "$dir/buffers/stencil.png"
+
+echo "$passes passed, $fails failed"
+[ $fails -eq 0 ]

@@ -1,0 +1,239 @@
+// The Context API at its edge: clear errors for invalid calls, requirements, lazy buffers,
+// pass scopes and their counters, occlusion queries.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "framebuffer/error.hpp"
+#include "pipeline/context.hpp"
+
+namespace onyx {
+namespace {
+
+HardwareConfig tiny() {
+  HardwareConfig hw;
+  hw.width = 32;
+  hw.height = 24;
+  hw.threads = 1;
+  hw.tile_size = 16;
+  return hw;
+}
+
+// Expects `fn` to throw onyx::Error whose message contains every one of `parts`.
+template <typename F>
+void expect_error(F&& fn, std::initializer_list<const char*> parts) {
+  try {
+    fn();
+    ADD_FAILURE() << "expected onyx::Error";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+  }
+}
+
+void pixel_projection(Context& ctx) {
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_identity();
+  ctx.ortho(0, static_cast<float>(ctx.config().width), 0, static_cast<float>(ctx.config().height), -1, 1);
+  ctx.matrix_mode(MatrixMode::ModelView);
+  ctx.load_identity();
+}
+
+void quad(Context& ctx, float x0, float y0, float x1, float y1) {
+  const glm::vec3 p[4] = {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}};
+  const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+  VertexInput v;
+  v.positions = p;
+  ctx.draw_triangles(v, idx);
+}
+
+TEST(HardwareConfigErrors, NameTheFieldAndValue) {
+  for (auto [key, value] : std::initializer_list<std::pair<const char*, const char*>>{
+           {"width", "0"}, {"height", "16385"}, {"depth_buffers", "5"}, {"depth_buffers", "0"},
+           {"stencil_bits", "17"}, {"subpixel_bits", "3"}, {"subpixel_bits", "9"}, {"tile_size", "4"},
+           {"color_buffers", "0"}}) {
+    HardwareConfig hw;
+    hw.set(key, value);
+    expect_error([&] { hw.validate(); }, {key, value});
+    expect_error([&] { Context ctx(hw); }, {key});
+  }
+  HardwareConfig hw;
+  expect_error([&] { hw.set("depth_bufers", "2"); }, {"unknown key", "depth_bufers", "depth_buffers"});
+  expect_error([&] { hw.set("width", "12x"); }, {"width", "12x"});
+  expect_error([&] { hw.set("depth_format", "fixed20"); }, {"depth_format", "fixed20"});
+}
+
+TEST(ContextErrors, UnknownEnumsNameTheCallAndValue) {
+  Context ctx(tiny());
+  expect_error([&] { ctx.depth_function(0, static_cast<CompareFunc>(42)); }, {"depth_function", "42"});
+  expect_error([&] { ctx.stencil_op(StencilOp::Keep, static_cast<StencilOp>(99), StencilOp::Keep); },
+               {"stencil_op", "99"});
+  expect_error([&] { ctx.blend_function(static_cast<BlendFactor>(77), BlendFactor::One); },
+               {"blend_function", "77"});
+  expect_error([&] { ctx.blend_equation(BlendEquation::Add, static_cast<BlendEquation>(9)); },
+               {"blend_equation", "9"});
+  expect_error([&] { ctx.accumulate(static_cast<AccumOp>(50)); }, {"accumulate", "50"});
+  expect_error([&] { ctx.cull_face(static_cast<CullMode>(8)); }, {"cull_face", "8"});
+  expect_error([&] { ctx.clear(0x100); }, {"clear"});
+}
+
+TEST(ContextErrors, ZBufferIndexMustBeConfigured) {
+  HardwareConfig hw = tiny();
+  hw.depth_buffers = 2;
+  Context ctx(hw);
+  expect_error([&] { ctx.depth_function(2, CompareFunc::Less); }, {"depth_function", "Z buffer 2", "2 Z buffers"});
+  expect_error([&] { ctx.depth_write(3); }, {"depth_write", "Z buffer 3"});
+  expect_error([&] { ctx.depth_clear(-2, 1.0); }, {"depth_clear", "Z buffer -2"});
+  expect_error([&] { ctx.depth_clear(0, 1.5); }, {"depth_clear", "1.5"});
+  expect_error([&] { ctx.read_depth(2); }, {"read_depth"});
+  ctx.depth_write(Context::kNoBuffer);  // none is valid
+  ctx.depth_function(1, CompareFunc::Greater);
+}
+
+TEST(ContextErrors, StencilValuesMustFitTheConfiguredBits) {
+  HardwareConfig hw = tiny();
+  hw.stencil_bits = 4;
+  Context ctx(hw);
+  expect_error([&] { ctx.stencil_func(CompareFunc::Equal, 16, 0xF); }, {"stencil_func", "16", "4 stencil bits", "15"});
+  expect_error([&] { ctx.stencil(CompareFunc::Equal, 3, ThesisStencilPass::Replace, 200); }, {"stencil", "200"});
+  expect_error([&] { ctx.clear_stencil(99); }, {"clear_stencil", "99"});
+  ctx.stencil_func(CompareFunc::Equal, 15, 0xF);
+
+  hw.stencil_bits = 0;
+  Context none(hw);
+  expect_error([&] { none.stencil_enable(true); }, {"stencil_enable", "no stencil planes"});
+  expect_error([&] { none.apply_stencil(); }, {"apply_stencil", "no stencil planes"});
+  expect_error([&] { none.clear(kClearStencil); }, {"clear", "no stencil planes"});
+}
+
+TEST(ContextErrors, MissingUnitsAreErrorsBeforeRendering) {
+  HardwareConfig hw = tiny();
+  hw.accum_format = AccumFormat::None;
+  hw.color_buffers = 1;
+  hw.depth_buffers = 2;
+  Context ctx(hw);
+  expect_error([&] { ctx.accumulate(AccumOp::Accumulate); }, {"accumulate", "no accumulation buffer"});
+  expect_error([&] { ctx.draw_buffer(1); }, {"draw_buffer", "colour buffer 1"});
+  Requirements r;
+  r.depth_buffers = 3;
+  expect_error([&] { ctx.require(r, "tri-z transparency"); }, {"tri-z transparency", "3 Z buffers"});
+  r = Requirements{};
+  r.accumulation = true;
+  expect_error([&] { ctx.require(r, "soft shadows"); }, {"soft shadows", "accumulation"});
+}
+
+TEST(ContextErrors, BadDrawsNameTheVertexOrIndex) {
+  Context ctx(tiny());
+  const glm::vec3 p[3] = {{0, 0, 0}, {1, std::numeric_limits<float>::quiet_NaN(), 0}, {0, 1, 0}};
+  VertexInput v;
+  v.positions = p;
+  expect_error([&] { ctx.draw_triangles(v); }, {"draw_triangles", "vertex 1", "nan"});
+  const glm::vec3 q[3] = {{0, 0, 0}, {1, 0, 0}, {0, std::numeric_limits<float>::infinity(), 0}};
+  v.positions = q;
+  expect_error([&] { ctx.draw_lines(v, std::vector<uint32_t>{0, 2}); }, {"draw_lines", "vertex 2", "inf"});
+  const glm::vec3 ok[3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  v.positions = ok;
+  expect_error([&] { ctx.draw_triangles(v, std::vector<uint32_t>{0, 1, 3}); }, {"draw_triangles", "index 2", "3"});
+  expect_error([&] { ctx.draw_triangles(v, std::vector<uint32_t>{0, 1}); }, {"draw_triangles", "multiple of 3"});
+  const glm::vec4 colors[2] = {};
+  v.colors = colors;
+  expect_error([&] { ctx.draw_triangles(v); }, {"draw_triangles", "colors"});
+  expect_error([&] { ctx.viewport(0, 0, 0, 10); }, {"viewport"});
+  expect_error([&] { ctx.pop_matrix(); }, {"pop_matrix", "underflow"});
+  expect_error([&] { ctx.clip_plane(8, glm::vec4(1)); }, {"clip_plane", "8"});
+  expect_error([&] { ctx.end_pass(); }, {"end_pass"});
+  expect_error([&] { ctx.query_result(7); }, {"query_result", "7"});
+}
+
+TEST(Context, BuffersExistOnlyWhenUsed) {
+  HardwareConfig hw = tiny();
+  hw.depth_buffers = 3;
+  Context ctx(hw);
+  pixel_projection(ctx);
+  ctx.depth_function(0, CompareFunc::None);
+  ctx.depth_write(Context::kNoBuffer);
+  quad(ctx, 0, 0, 10, 10);
+  ctx.finish();
+  EXPECT_TRUE(ctx.has_color_buffer(0));
+  EXPECT_FALSE(ctx.has_color_buffer(1));
+  EXPECT_FALSE(ctx.has_depth_buffer(0));
+  EXPECT_FALSE(ctx.has_stencil_buffer());
+  ctx.depth_function(1, CompareFunc::Less);
+  quad(ctx, 0, 0, 10, 10);
+  EXPECT_TRUE(ctx.has_depth_buffer(1));
+  EXPECT_FALSE(ctx.has_depth_buffer(2));
+}
+
+TEST(Context, PassScopesCarryKindLabelAndCounters) {
+  Context ctx(tiny());
+  pixel_projection(ctx);
+  {
+    PassScope p(ctx, PassKind::Opaque, "first");
+    ctx.clear(kClearColor | kClearDepth);
+    quad(ctx, 0, 0, 8, 4);  // 32 pixels
+  }
+  {
+    PassScope p(ctx, PassKind::DepthOnly, "second");
+    ctx.color_write_mask(0);
+    ctx.depth_function(0, CompareFunc::Always);
+    quad(ctx, 0, 0, 4, 4);  // 16 pixels
+  }
+  const FrameStats s = ctx.stats();
+  ASSERT_EQ(s.passes.size(), 2u);
+  EXPECT_EQ(s.pass_count(), 2);
+  EXPECT_EQ(s.pass_count(PassKind::Opaque), 1);
+  EXPECT_EQ(s.passes[0].label, "first");
+  EXPECT_EQ(s.passes[0].counters.raster_fragments, 32u);
+  EXPECT_EQ(s.passes[0].counters.color_writes, 32u);
+  EXPECT_EQ(s.passes[0].counters.fullscreen_clears, 1u);
+  // kClearDepth clears every configured Z buffer (2 by default) besides the colour buffer.
+  EXPECT_EQ(s.passes[0].counters.fullscreen_clear_pixels, 3u * 32 * 24);
+  EXPECT_EQ(s.passes[1].counters.raster_fragments, 16u);
+  EXPECT_EQ(s.passes[1].counters.color_writes, 0u);
+  EXPECT_EQ(s.passes[1].counters.depth_writes, 16u);
+  EXPECT_EQ(s.total.raster_fragments, 48u);
+}
+
+TEST(Context, OcclusionQueryCountsFragmentsThatPassed) {
+  Context ctx(tiny());
+  pixel_projection(ctx);
+  ctx.clear(kClearDepth);
+  int q = ctx.begin_query();
+  quad(ctx, 2, 2, 12, 7);  // 50 pixels
+  ctx.end_query();
+  EXPECT_EQ(ctx.query_result(q), 50u);
+  // The same quad again with LESS: nothing is nearer, nothing drawn.
+  q = ctx.begin_query();
+  quad(ctx, 2, 2, 12, 7);
+  ctx.end_query();
+  EXPECT_EQ(ctx.query_result(q), 0u);
+  ctx.depth_function(0, CompareFunc::LEqual);
+  q = ctx.begin_query();
+  quad(ctx, 0, 0, 12, 7);
+  ctx.end_query();
+  EXPECT_EQ(ctx.query_result(q), 84u);
+}
+
+TEST(Context, ClipPlaneIsGivenInEyeSpace) {
+  Context ctx(tiny());
+  pixel_projection(ctx);
+  // As in GL, the plane is given in the coordinates of the modelview current when it is
+  // specified and stored in eye space: under a translation by +10 in x, x >= 15 there is
+  // eye x >= 25 ...
+  ctx.push_matrix();
+  ctx.translate({10, 0, 0});
+  ctx.clip_plane(0, {1, 0, 0, -15});
+  ctx.pop_matrix();
+  ctx.clip_plane_enable(0, true);
+  // ... and stays there: drawn with the identity modelview, pixels 25..31 remain.
+  const int q = ctx.begin_query();
+  ctx.depth_function(0, CompareFunc::Always);
+  quad(ctx, 0, 0, 32, 1);
+  ctx.end_query();
+  EXPECT_EQ(ctx.query_result(q), 7u);
+}
+
+}  // namespace
+}  // namespace onyx
