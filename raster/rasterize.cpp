@@ -7,6 +7,44 @@
 
 namespace onyx {
 
+namespace {
+
+inline int64_t floor_div(int64_t a, int64_t b) {  // b > 0
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+}  // namespace
+
+// The pixels i in [lo, hi) of a row whose centres satisfy E_k >= 0 for all three edges, solved
+// exactly in integers: E_k(i) = e_k + i * step_k with step_k = ea_k << S. This is the same set a
+// per-pixel test of the three signs gives (tests/raster_test.cpp checks coverage rules).
+bool covered_interval(const SetupTriangle& t, int64_t sx0, int64_t sy, int S, int& lo, int& hi) {
+  for (int k = 0; k < 3; ++k) {
+    const int64_t e = t.ea[k] * sx0 + t.eb[k] * sy + t.ec[k];
+    const int64_t step = t.ea[k] << S;
+    if (step == 0) {
+      if (e < 0) return false;
+    } else if (step > 0) {
+      // e + i step >= 0  <=>  i >= ceil(-e / step)
+      const int64_t first = -floor_div(e, step);
+      if (first > lo) lo = first > hi ? hi : static_cast<int>(first);
+    } else {
+      // e + i step >= 0  <=>  i <= floor(e / -step)
+      const int64_t last = floor_div(e, -step) + 1;
+      if (last < hi) hi = last < lo ? lo : static_cast<int>(last);
+    }
+  }
+  return lo < hi;
+}
+
+bool covers_pixel(const SetupTriangle& t, int x, int y, int S) {
+  const int64_t half = (int64_t{1} << S) >> 1;
+  const int64_t sx = (int64_t{x} << S) + half, sy = (int64_t{y} << S) + half;
+  for (int k = 0; k < 3; ++k)
+    if (t.ea[k] * sx + t.eb[k] * sy + t.ec[k] < 0) return false;
+  return true;
+}
+
 float interpolate_varying(const SetupTriangle& t, const float* planes, int k, int x, int y) {
   const float* p = planes + t.attr;
   const float dx = (static_cast<float>(x) + 0.5f) - t.ax;
@@ -33,34 +71,22 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
 
   FragmentSpan span;
   span.facing = t.facing;
-  span.x0 = x0;
-  span.n = x1 - x0;
   alignas(16) float rgba[4 * kMaxSpan];
 
   for (int y = y0; y < y1; ++y) {
     const int64_t sy = (int64_t{y} << S) + half;
-    int64_t e[3], step[3];
-    for (int i = 0; i < 3; ++i) {
-      e[i] = t.ea[i] * sx0 + t.eb[i] * sy + t.ec[i];
-      step[i] = t.ea[i] << S;
-    }
-    int covered = 0;
-    for (int i = 0; i < span.n; ++i) {
-      const bool in = (e[0] | e[1] | e[2]) >= 0;  // all three non-negative
-      span.alive[i] = in;
-      covered += in;
-      e[0] += step[0];
-      e[1] += step[1];
-      e[2] += step[2];
-    }
-    if (covered == 0) continue;
-    c.raster_fragments += static_cast<uint64_t>(covered);
+    int lo = 0, hi = x1 - x0;
+    if (!covered_interval(t, sx0, sy, S, lo, hi)) continue;
+    span.x0 = x0 + lo;
+    span.n = hi - lo;
+    for (int i = 0; i < span.n; ++i) span.alive[i] = 1;
+    c.raster_fragments += static_cast<uint64_t>(span.n);
     span.y = y;
     const double pyc = (static_cast<double>(y) + 0.5) - t.zy;
     const double zrow = t.z0 + t.dzdy * pyc;
     for (int i = 0; i < span.n; ++i) {
       if (!span.alive[i]) continue;
-      const double pxc = (static_cast<double>(x0 + i) + 0.5) - t.zx;
+      const double pxc = (static_cast<double>(span.x0 + i) + 0.5) - t.zx;
       span.z[i] = quantize_depth(zrow + t.dzdx * pxc, dfmt);
     }
     const int passed = depth_stencil_stage(fs, fb, span, c);
@@ -73,7 +99,7 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
       if (!sh.color_from_varyings || t.nvar < 4) {
         for (int ch = 0; ch < 4; ++ch) out[ch] = sh.constant_color[ch];
       } else {
-        const float dx = (static_cast<float>(x0 + i) + 0.5f) - t.ax;
+        const float dx = (static_cast<float>(span.x0 + i) + 0.5f) - t.ax;
         const float invw = p[0] + p[1] * dx + p[2] * dy;
         const float w = 1.0f / invw;
         for (int ch = 0; ch < 4; ++ch) {

@@ -20,6 +20,14 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
                         const ShadeState& sh, int subpixel_bits, const Rect& tile, FrameBuffers& fb,
                         UnitCounters& c);
 
+// The reference coverage rule: pixel (x, y)'s centre lies inside t (every biased E_k >= 0).
+bool covers_pixel(const SetupTriangle& t, int x, int y, int subpixel_bits);
+// The fast form used by rasterize_triangle: narrows [lo, hi) (pixel offsets from the pixel whose
+// fixed-point sample x is sx0, on the row whose sample y is sy) to the pixels covered, solving
+// the three edge inequalities exactly in integers. Returns false if none is covered. Must equal
+// covers_pixel on every pixel (tests/fast_path_test.cpp).
+bool covered_interval(const SetupTriangle& t, int64_t sx0, int64_t sy, int subpixel_bits, int& lo, int& hi);
+
 // Perspective-correct varying k (k = -1: 1/w) of triangle t at the centre of pixel (x, y).
 float interpolate_varying(const SetupTriangle& t, const float* planes, int k, int x, int y);
 
