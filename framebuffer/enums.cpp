@@ -158,14 +158,4 @@ std::optional<ColorFormat> parse_color_format(std::string_view s) { return parse
 std::optional<DepthFormat> parse_depth_format(std::string_view s) { return parse_in(kDepthFormat, s); }
 std::optional<AccumFormat> parse_accum_format(std::string_view s) { return parse_in(kAccumFormat, s); }
 
-int depth_bits(DepthFormat f) {
-  switch (f) {
-    case DepthFormat::Fixed16: return 16;
-    case DepthFormat::Fixed24: return 24;
-    case DepthFormat::Fixed32: return 32;
-    case DepthFormat::Float32: return 32;
-  }
-  return 0;
-}
-
 }  // namespace onyx

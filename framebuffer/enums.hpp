@@ -66,6 +66,14 @@ std::optional<DepthFormat> parse_depth_format(std::string_view s);
 std::optional<AccumFormat> parse_accum_format(std::string_view s);
 
 // Bits of a depth format (Float32 counts as 32).
-int depth_bits(DepthFormat f);
+constexpr int depth_bits(DepthFormat f) {
+  switch (f) {
+    case DepthFormat::Fixed16: return 16;
+    case DepthFormat::Fixed24: return 24;
+    case DepthFormat::Fixed32: return 32;
+    case DepthFormat::Float32: return 32;
+  }
+  return 0;
+}
 
 }  // namespace onyx

@@ -4,8 +4,8 @@
 
 namespace onyx {
 
-int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span,
-                        UnitCounters& c) {
+int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span,
+                                  UnitCounters& c) {
   const HardwareConfig& hw = fb.config();
   const size_t row = static_cast<size_t>(span.y) * hw.width + span.x0;
   const bool use_stencil = st.stencil.enabled && fb.has_stencil();
@@ -78,6 +78,116 @@ int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan&
   }
   c.occlusion_passed += static_cast<uint64_t>(passed);
   return passed;
+}
+
+namespace {
+
+// Compare as a 3-bit truth table over (less, equal, greater), indexed without branches.
+constexpr uint8_t kCompareBits[9] = {
+    0b000,  // NEVER
+    0b001,  // LESS
+    0b011,  // LEQUAL
+    0b010,  // EQUAL
+    0b100,  // GREATER
+    0b110,  // GEQUAL
+    0b101,  // NOTEQUAL
+    0b111,  // ALWAYS
+    0b111,  // NONE
+};
+inline uint32_t compare_bits(uint8_t table, uint32_t a, uint32_t b) {
+  const uint32_t k = static_cast<uint32_t>(a > b) * 2u + static_cast<uint32_t>(a == b);
+  return (table >> k) & 1u;
+}
+
+// The same operations as the reference, with the per-draw decisions hoisted out of the loop,
+// branch-free compares and counters kept in locals.
+template <bool kStencil>
+int depth_stencil_fast(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
+  const HardwareConfig& hw = fb.config();
+  const size_t row = static_cast<size_t>(span.y) * hw.width + span.x0;
+  const uint32_t smax = stencil_max(hw.stencil_bits);
+  const StencilFaceState& sf =
+      (st.stencil.two_sided && span.facing == Face::Back) ? st.stencil.back : st.stencil.front;
+  uint16_t* stencil = kStencil ? fb.stencil() + row : nullptr;
+  const uint32_t* zbuf[HardwareConfig::kMaxDepthBuffers];
+  uint8_t ztab[HardwareConfig::kMaxDepthBuffers];
+  int ntested = 0;
+  for (int b = 0; b < hw.depth_buffers; ++b)
+    if (st.depth.func[b] != CompareFunc::None) {
+      zbuf[ntested] = fb.depth(b) + row;
+      ztab[ntested++] = kCompareBits[static_cast<int>(st.depth.func[b])];
+    }
+  uint32_t* zwrite = st.depth.write >= 0 ? fb.depth(st.depth.write) + row : nullptr;
+  const uint8_t stab = kCompareBits[static_cast<int>(sf.func)];
+  const uint32_t smask = sf.value_mask & smax;
+  const uint32_t sref = sf.ref & smask;
+
+  uint64_t stests = 0, sfails = 0, swrites = 0, ztests = 0, zfails = 0, zwrites = 0;
+  int passed = 0;
+  for (int i = 0; i < span.n; ++i) {
+    if (!span.alive[i]) continue;
+    uint32_t s = 0;
+    if constexpr (kStencil) {
+      s = stencil[i];
+      ++stests;
+      if (!compare_bits(stab, sref, s & smask)) {
+        ++sfails;
+        const uint32_t ns = stencil_update(sf, sf.sfail, s, smax);
+        if (ns != s) {
+          stencil[i] = static_cast<uint16_t>(ns);
+          ++swrites;
+        }
+        span.alive[i] = 0;
+        continue;
+      }
+    }
+    const uint32_t z = span.z[i];
+    uint32_t zpass = 1;
+    int t = 0;
+    for (; t < ntested && zpass; ++t) zpass = compare_bits(ztab[t], z, zbuf[t][i]);
+    ztests += static_cast<uint64_t>(t);
+    if (!zpass) {
+      ++zfails;
+      if constexpr (kStencil) {
+        const uint32_t ns = stencil_update(sf, sf.zfail, s, smax);
+        if (ns != s) {
+          stencil[i] = static_cast<uint16_t>(ns);
+          ++swrites;
+        }
+      }
+      span.alive[i] = 0;
+      continue;
+    }
+    if constexpr (kStencil) {
+      const uint32_t ns = stencil_update(sf, sf.zpass, s, smax);
+      if (ns != s) {
+        stencil[i] = static_cast<uint16_t>(ns);
+        ++swrites;
+      }
+    }
+    if (zwrite) {
+      zwrite[i] = z;
+      ++zwrites;
+    }
+    ++passed;
+  }
+  c.stencil_tests += stests;
+  c.stencil_fails += sfails;
+  c.stencil_writes += swrites;
+  c.depth_tests += ztests;
+  c.depth_fails += zfails;
+  c.depth_writes += zwrites;
+  c.memory_bytes_read += 2 * stests + 4 * ztests;
+  c.memory_bytes_written += 2 * swrites + 4 * zwrites;
+  c.occlusion_passed += static_cast<uint64_t>(passed);
+  return passed;
+}
+
+}  // namespace
+
+int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
+  if (st.stencil.enabled && fb.has_stencil()) return depth_stencil_fast<true>(st, fb, span, c);
+  return depth_stencil_fast<false>(st, fb, span, c);
 }
 
 void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span,
@@ -269,7 +379,7 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
           break;
         case AccumOp::Mult:
           for (int ch = 0; ch < 4; ++ch) {
-            if (fixed) a16[ch] = saturate16(std::llround(static_cast<double>(a16[ch]) * v));
+            if (fixed) a16[ch] = saturate16(round_half_away(static_cast<double>(a16[ch]) * v));
             else a32[ch] = a32[ch] * static_cast<float>(v);
           }
           break;

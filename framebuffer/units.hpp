@@ -40,19 +40,28 @@ inline bool compare(CompareFunc f, uint32_t a, uint32_t b) {
 }
 
 // ---- depth ----
-inline uint32_t quantize_depth(double z, DepthFormat f) {
-  if (!(z > 0.0)) z = 0.0;  // also maps NaN and -0 to +0
-  if (z > 1.0) z = 1.0;
-  if (f == DepthFormat::Float32) {
-    const float v = static_cast<float>(z);
-    uint32_t bits;
-    std::memcpy(&bits, &v, 4);
-    return bits;
+// Depth quantization with the per-format constant hoisted (the hot form). Truncation equals
+// floor here because z * maxv + 0.5 >= 0.
+struct DepthQuantizer {
+  bool is_float = false;
+  double maxv = 0.0;
+  explicit DepthQuantizer(DepthFormat f)
+      : is_float(f == DepthFormat::Float32),
+        maxv(static_cast<double>((uint64_t{1} << depth_bits(f)) - 1)) {}
+  uint32_t operator()(double z) const {
+    if (!(z > 0.0)) z = 0.0;  // also maps NaN and -0 to +0
+    if (z > 1.0) z = 1.0;
+    if (is_float) {
+      const float v = static_cast<float>(z);
+      uint32_t bits;
+      std::memcpy(&bits, &v, 4);
+      return bits;
+    }
+    return static_cast<uint32_t>(static_cast<uint64_t>(z * maxv + 0.5));
   }
-  const int n = depth_bits(f);
-  const double maxv = static_cast<double>((uint64_t{1} << n) - 1);
-  return static_cast<uint32_t>(std::floor(z * maxv + 0.5));
-}
+};
+
+inline uint32_t quantize_depth(double z, DepthFormat f) { return DepthQuantizer(f)(z); }
 
 inline double depth_to_unit(uint32_t q, DepthFormat f) {
   if (f == DepthFormat::Float32) {
@@ -96,10 +105,12 @@ inline bool stencil_test(const StencilFaceState& f, uint32_t stored, uint32_t ma
 // ---- blend, RGBA8 ----
 inline uint32_t div255(uint32_t x) { return (x + 127u) / 255u; }
 
+// floor(v * 255 + 0.5) of v clamped to [0, 1]; truncation equals floor for the non-negative
+// argument, and needs no libm call.
 inline uint8_t unorm8(float v) {
   if (!(v > 0.0f)) return 0;
   if (v >= 1.0f) return 255;
-  return static_cast<uint8_t>(std::floor(v * 255.0f + 0.5f));
+  return static_cast<uint8_t>(static_cast<int>(v * 255.0f + 0.5f));
 }
 
 using Rgba8 = std::array<uint32_t, 4>;  // channels 0..255, widened
@@ -228,7 +239,19 @@ inline bool channel_written(uint32_t mask, int ch) { return ((mask >> (8 * ch)) 
 inline int16_t saturate16(long long v) {
   return static_cast<int16_t>(std::clamp<long long>(v, -32768, 32767));
 }
-inline long long accum_fixed(double v) { return std::llround(v * 32767.0); }
+// llround (half away from zero) without the libm call: t = trunc(x) is exact, and so is
+// x - t for |x| < 2^52, so comparing the fraction with 1/2 rounds exactly as llround does.
+inline long long round_half_away(double x) {
+  if (!(x == x)) return 0;
+  if (x > 9.0e18) return static_cast<long long>(9.0e18);
+  if (x < -9.0e18) return -static_cast<long long>(9.0e18);
+  const auto t = static_cast<long long>(x);
+  const double frac = x - static_cast<double>(t);
+  if (frac >= 0.5) return t + 1;
+  if (frac <= -0.5) return t - 1;
+  return t;
+}
+inline long long accum_fixed(double v) { return round_half_away(v * 32767.0); }
 inline float accum_to_float(int16_t q) { return static_cast<float>(q) / 32767.0f; }
 
 }  // namespace onyx

@@ -65,7 +65,7 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
   const int S = subpixel_bits;
   const int64_t half = (int64_t{1} << S) >> 1;
   const int64_t sx0 = (int64_t{x0} << S) + half;
-  const DepthFormat dfmt = fb.config().depth_format;
+  const DepthQuantizer quantize(fb.config().depth_format);
   const bool want_color = fs.color_write_mask != 0;
   const float* p = planes + t.attr;
 
@@ -84,11 +84,8 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     span.y = y;
     const double pyc = (static_cast<double>(y) + 0.5) - t.zy;
     const double zrow = t.z0 + t.dzdy * pyc;
-    for (int i = 0; i < span.n; ++i) {
-      if (!span.alive[i]) continue;
-      const double pxc = (static_cast<double>(span.x0 + i) + 0.5) - t.zx;
-      span.z[i] = quantize_depth(zrow + t.dzdx * pxc, dfmt);
-    }
+    const double px0 = (static_cast<double>(span.x0) + 0.5) - t.zx;
+    for (int i = 0; i < span.n; ++i) span.z[i] = quantize(zrow + t.dzdx * (px0 + static_cast<double>(i)));
     const int passed = depth_stencil_stage(fs, fb, span, c);
     if (passed == 0 || !want_color) continue;
 
