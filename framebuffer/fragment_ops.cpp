@@ -327,15 +327,18 @@ void apply_stencil_rect(const StencilState& st, FrameBuffers& fb, const Rect& r,
 
 namespace {
 
-// Colour buffer pixel as floats in [0, 1] (RGBA8) or as stored (RGBA32F).
-inline Rgba32f read_color(const FrameBuffers& fb, int b, size_t idx) {
-  if (fb.config().color_format == ColorFormat::RGBA8) {
-    const Rgba8 c = unpack8(fb.color8(b)[idx]);
-    return {static_cast<float>(c[0]) / 255.0f, static_cast<float>(c[1]) / 255.0f,
-            static_cast<float>(c[2]) / 255.0f, static_cast<float>(c[3]) / 255.0f};
-  }
-  const float* p = fb.color32f(b) + idx * 4;
-  return {p[0], p[1], p[2], p[3]};
+// Colour channel ch of a pixel as a fraction: exact (c / 255 in double) for RGBA8.
+inline double color_fraction(const FrameBuffers& fb, int b, size_t idx, int ch) {
+  if (fb.config().color_format == ColorFormat::RGBA8)
+    return static_cast<double>((fb.color8(b)[idx] >> (8 * ch)) & 0xFFu) / 255.0;
+  return fb.color32f(b)[idx * 4 + ch];
+}
+
+// floor(x + 1/2) of x clamped to [0, 255], x = value * 255 computed in double.
+inline uint32_t round_to_byte(double x) {
+  if (!(x > 0.0)) return 0;
+  if (x >= 255.0) return 255;
+  return static_cast<uint32_t>(x + 0.5);
 }
 
 }  // namespace
@@ -358,15 +361,18 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
           break;  // handled by clear_rect
         case AccumOp::Accumulate:
         case AccumOp::Load: {
-          const Rgba32f col = read_color(fb, req.color_buffer, idx);
+          const bool rgba8_src = rgba8;
           for (int ch = 0; ch < 4; ++ch) {
-            const double add = static_cast<double>(col[ch]) * v;
             if (fixed) {
+              // llround(c v 32767 / 255) for an RGBA8 channel c: one rounding of the exact value.
+              const double q = rgba8_src
+                  ? static_cast<double>((fb.color8(req.color_buffer)[idx] >> (8 * ch)) & 0xFFu) * v * 32767.0 / 255.0
+                  : static_cast<double>(fb.color32f(req.color_buffer)[idx * 4 + ch]) * v * 32767.0;
               const long long base = req.op == AccumOp::Load ? 0 : a16[ch];
-              a16[ch] = saturate16(base + accum_fixed(add));
+              a16[ch] = saturate16(base + round_half_away(q));
             } else {
               const float base = req.op == AccumOp::Load ? 0.0f : a32[ch];
-              a32[ch] = base + static_cast<float>(add);
+              a32[ch] = base + static_cast<float>(color_fraction(fb, req.color_buffer, idx, ch) * v);
             }
           }
           break;
@@ -385,20 +391,21 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
           break;
         case AccumOp::Return:
         case AccumOp::ReturnBlend: {
-          Rgba32f src;
-          for (int ch = 0; ch < 4; ++ch) {
-            const double a = fixed ? static_cast<double>(a16[ch]) / 32767.0 : a32[ch];
-            double out = a * v;
-            if (rgba8) out = std::clamp(out, 0.0, 1.0);
-            src[ch] = static_cast<float>(out);
-          }
           const uint32_t wm = req.color_write_mask;
           if (rgba8) {
+            // floor(acc / 32767 * v * 255 + 1/2), clamped: computed in double as acc v 255 / 32767.
+            Rgba8 q;
+            for (int ch = 0; ch < 4; ++ch)
+              q[ch] = round_to_byte(fixed ? static_cast<double>(a16[ch]) * v * 255.0 / 32767.0
+                                          : static_cast<double>(a32[ch]) * v * 255.0);
             uint32_t* d = fb.color8(req.color_buffer) + idx;
-            const uint32_t s8 = pack8({unorm8(src[0]), unorm8(src[1]), unorm8(src[2]), unorm8(src[3])});
+            const uint32_t s8 = pack8(q);
             const uint32_t out = req.op == AccumOp::ReturnBlend ? blend8(req.blend, s8, *d) : s8;
             *d = (*d & ~wm) | (out & wm);
           } else {
+            Rgba32f src;
+            for (int ch = 0; ch < 4; ++ch)
+              src[ch] = static_cast<float>((fixed ? static_cast<double>(a16[ch]) / 32767.0 : a32[ch]) * v);
             float* d = fb.color32f(req.color_buffer) + idx * 4;
             const Rgba32f out =
                 req.op == AccumOp::ReturnBlend ? blend32f(req.blend, src, {d[0], d[1], d[2], d[3]}) : src;

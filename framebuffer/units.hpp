@@ -105,12 +105,13 @@ inline bool stencil_test(const StencilFaceState& f, uint32_t stored, uint32_t ma
 // ---- blend, RGBA8 ----
 inline uint32_t div255(uint32_t x) { return (x + 127u) / 255u; }
 
-// floor(v * 255 + 0.5) of v clamped to [0, 1]; truncation equals floor for the non-negative
-// argument, and needs no libm call.
+// floor(v * 255 + 0.5) of v clamped to [0, 1], evaluated in double: exact for every float v
+// (in float, v * 255 rounds up to n + 1/2 just below some midpoints). Truncation equals floor
+// for the non-negative argument, and needs no libm call.
 inline uint8_t unorm8(float v) {
   if (!(v > 0.0f)) return 0;
   if (v >= 1.0f) return 255;
-  return static_cast<uint8_t>(static_cast<int>(v * 255.0f + 0.5f));
+  return static_cast<uint8_t>(static_cast<int>(static_cast<double>(v) * 255.0 + 0.5));
 }
 
 using Rgba8 = std::array<uint32_t, 4>;  // channels 0..255, widened

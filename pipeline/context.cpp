@@ -316,7 +316,9 @@ void Context::stencil(CompareFunc comp, uint32_t cval, ThesisStencilPass pass, u
   if (cval > maxv || pval > maxv)
     throw Error("stencil: value " + std::to_string(cval > maxv ? cval : pval) + " exceeds the " +
                 std::to_string(hw_.stencil_bits) + " stencil bits (max " + std::to_string(maxv) + ")");
+  // The write mask is separate state (IRIS GL's swritemask); the thesis form has no compare mask.
   StencilFaceState f;
+  f.write_mask = state_.fs.stencil.front.write_mask;
   f.func = thesis_to_gl(comp);
   f.ref = cval;
   f.sfail = f.zfail = StencilOp::Keep;
@@ -324,6 +326,7 @@ void Context::stencil(CompareFunc comp, uint32_t cval, ThesisStencilPass pass, u
   f.replace_value = pval;
   state_.fs.stencil.enabled = true;
   state_.fs.stencil.front = f;
+  f.write_mask = state_.fs.stencil.back.write_mask;
   state_.fs.stencil.back = f;
   state_dirty_ = true;
 }

@@ -33,8 +33,13 @@ WinVertex to_window(const ClipVertex& v, const RasterSetup& rs) {
   const double w = v.pos[3];
   const double nx = v.pos[0] / w, ny = v.pos[1] / w, nz = v.pos[2] / w;
   const double scale = static_cast<double>(int64_t{1} << rs.subpixel_bits);
-  const double xw = rs.viewport.x + (nx + 1.0) * 0.5 * rs.viewport.width;
-  const double yw = rs.viewport.y + (ny + 1.0) * 0.5 * rs.viewport.height;
+  // Clipping keeps vertices on the guard band; the clamp (a pixel beyond it) only guards the
+  // integer conversion against rounding, so products of snapped coordinates stay in 64 bits.
+  const double lim = kGuardBandPixels + 1.0;
+  const double xw = std::clamp(rs.viewport.x + (nx + 1.0) * 0.5 * rs.viewport.width,
+                               rs.viewport.x - lim, rs.viewport.x1() + lim);
+  const double yw = std::clamp(rs.viewport.y + (ny + 1.0) * 0.5 * rs.viewport.height,
+                               rs.viewport.y - lim, rs.viewport.y1() + lim);
   WinVertex r;
   r.x = static_cast<int64_t>(std::floor(xw * scale + 0.5));
   r.y = static_cast<int64_t>(std::floor(yw * scale + 0.5));

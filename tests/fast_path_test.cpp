@@ -143,7 +143,7 @@ TEST(FastPath, RoundHalfAwayEqualsLlround) {
 TEST(FastPath, Unorm8AndDepthQuantizerFollowTheirFloorDefinitions) {
   for (int i = 0; i <= 100000; ++i) {
     const float v = static_cast<float>(i) / 100000.0f;
-    ASSERT_EQ(unorm8(v), static_cast<uint8_t>(std::floor(v * 255.0f + 0.5f))) << v;
+    ASSERT_EQ(unorm8(v), static_cast<uint8_t>(std::floor(static_cast<double>(v) * 255.0 + 0.5))) << v;
   }
   const DepthQuantizer q24(DepthFormat::Fixed24), q32(DepthFormat::Fixed32);
   for (int i = 0; i <= 100000; ++i) {

@@ -42,7 +42,7 @@ Hashes render(HardwareConfig hw, bool two_pass) {
 
 TEST(Golden, DemoTwoPassRgba8Fixed24) {
   const Hashes h = render(HardwareConfig{}, true);
-  EXPECT_EQ(h.color, "e1fb540f8614f7f7");
+  EXPECT_EQ(h.color, "5ef1da9cfeaed76a");
   EXPECT_EQ(h.depth0, "e35fedc282203553");
   EXPECT_EQ(h.depth1, "80a69197c1fb9325");
   EXPECT_EQ(h.stencil, "0a6fb8af536edb25");
@@ -69,7 +69,7 @@ TEST(Golden, DemoFixed16DepthFourSubpixelBits) {
   hw.depth_format = DepthFormat::Fixed16;
   hw.subpixel_bits = 4;
   const Hashes h = render(hw, true);
-  EXPECT_EQ(h.color, "51bb22caef29618c");
+  EXPECT_EQ(h.color, "7c0ea3f5bd7d9e0e");
   EXPECT_EQ(h.depth0, "86ac015f3ac8f877");
 }
 
