@@ -811,6 +811,25 @@ StencilImage Context::read_stencil() {
   return img;
 }
 
+AccumImage Context::read_accum() {
+  check_accum("read_accum");
+  flush();
+  fb_->ensure_accum();
+  AccumImage img;
+  img.width = hw_.width;
+  img.height = hw_.height;
+  img.format = hw_.accum_format;
+  const size_t n = fb_->pixel_count() * 4;
+  if (hw_.accum_format == AccumFormat::Float32) {
+    img.values.assign(fb_->accum32f(), fb_->accum32f() + n);
+  } else {
+    img.raw16.assign(fb_->accum16(), fb_->accum16() + n);
+    img.values.resize(n);
+    for (size_t i = 0; i < n; ++i) img.values[i] = static_cast<float>(img.raw16[i]) / 32767.0f;
+  }
+  return img;
+}
+
 FrameStats Context::stats() {
   flush();
   FrameStats s;
@@ -830,5 +849,6 @@ void Context::reset_stats() {
 bool Context::has_color_buffer(int i) const { return i >= 0 && i < hw_.color_buffers && fb_->has_color(i); }
 bool Context::has_depth_buffer(int i) const { return i >= 0 && i < hw_.depth_buffers && fb_->has_depth(i); }
 bool Context::has_stencil_buffer() const { return fb_->has_stencil(); }
+bool Context::has_accum_buffer() const { return fb_->has_accum(); }
 
 }  // namespace onyx

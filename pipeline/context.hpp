@@ -73,6 +73,13 @@ struct StencilImage {
   std::vector<uint16_t> values;
 };
 
+struct AccumImage {  // the accumulation buffer read back: 4 values per pixel
+  int width = 0, height = 0;
+  AccumFormat format = AccumFormat::Int16;
+  std::vector<int16_t> raw16;  // Int16: stored values (v * 32767)
+  std::vector<float> values;   // every format: the values as numbers (raw / 32767 for Int16)
+};
+
 class Context {
  public:
   static constexpr int kNoBuffer = -1;
@@ -183,11 +190,13 @@ class Context {
   ColorImage read_color(int buffer);
   DepthImage read_depth(int buffer);
   StencilImage read_stencil();
+  AccumImage read_accum();
   FrameStats stats();
   void reset_stats();
   bool has_color_buffer(int i) const;
   bool has_depth_buffer(int i) const;
   bool has_stencil_buffer() const;
+  bool has_accum_buffer() const;
 
  private:
   struct DrawState {

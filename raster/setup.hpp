@@ -3,7 +3,7 @@
 // attribute planes. Everything is computed once per primitive, in a canonical vertex order, and
 // shared by every tile (DESIGN.md rule 5).
 //
-// Conventions (docs/raster.md):
+// Conventions (docs/arithmetic.md):
 // - Window coordinates are GL's: pixel (0, 0) at the bottom left, y up. Pixel (x, y) is sampled
 //   at its centre (x + 1/2, y + 1/2).
 // - Positions snap to round-to-nearest multiples of 2^-S pixel, S = subpixel_bits (4..8).

@@ -119,6 +119,18 @@ void write_stencil_image(const std::string& path, const StencilImage& img) {
   write_file(path, img.width, img.height, 3, OIIO::TypeDesc::UINT8, rgb.data());
 }
 
+void write_accum_image(const std::string& path, const AccumImage& img) {
+  const size_t npix = static_cast<size_t>(img.width) * img.height;
+  if (lower_ext(path) == ".exr") {
+    write_file(path, img.width, img.height, 4, OIIO::TypeDesc::FLOAT, img.values.data());
+    return;
+  }
+  std::vector<uint8_t> rgb(npix * 3);
+  for (size_t i = 0; i < npix; ++i)
+    for (int k = 0; k < 3; ++k) rgb[i * 3 + k] = unorm8(img.values[i * 4 + k]);
+  write_file(path, img.width, img.height, 3, OIIO::TypeDesc::UINT8, rgb.data());
+}
+
 uint64_t fnv1a64(const void* data, size_t bytes) {
   uint64_t h = 0xcbf29ce484222325ull;
   const auto* p = static_cast<const uint8_t*>(data);

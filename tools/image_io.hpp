@@ -21,6 +21,9 @@ void write_depth_image(const std::string& path, const DepthImage& img);
 // Stencil planes: value 0 black, every other value its own colour from a fixed palette.
 void write_stencil_image(const std::string& path, const StencilImage& img);
 
+// Accumulation buffer: .exr keeps the signed values; .png shows them clamped to [0, 1].
+void write_accum_image(const std::string& path, const AccumImage& img);
+
 // FNV-1a 64 of raw bytes, printed as 16 hex digits.
 uint64_t fnv1a64(const void* data, size_t bytes);
 std::string hex64(uint64_t v);

@@ -40,7 +40,8 @@ render options:
                         threads
   --dump-buffers DIR    also write every allocated buffer as a picture: color<i>.png,
                         depth<i>.png (grey: near white, far black; never written: dark blue)
-                        and stencil.png (a colour per stencil value)
+                        stencil.png (a colour per stencil value), and accum.png (clamped)
+                        with accum.exr (signed values)
   -h, --help            print this text
 
 settings (--set):
@@ -124,6 +125,11 @@ int render(int argc, char** argv) {
     for (int i = 0; i < o.hw.depth_buffers; ++i)
       if (ctx.has_depth_buffer(i)) write_depth_image(o.dump + "/depth" + std::to_string(i) + ".png", ctx.read_depth(i));
     if (ctx.has_stencil_buffer()) write_stencil_image(o.dump + "/stencil.png", ctx.read_stencil());
+    if (ctx.has_accum_buffer()) {
+      const AccumImage acc = ctx.read_accum();
+      write_accum_image(o.dump + "/accum.png", acc);
+      write_accum_image(o.dump + "/accum.exr", acc);
+    }
   }
   if (!o.stats.empty()) {
     nlohmann::json j;
