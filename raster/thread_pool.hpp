@@ -1,5 +1,7 @@
 // A fixed pool of worker threads that runs a batch of independent tasks (tiles). Which worker
 // runs which tile does not matter: a tile's work touches only that tile's pixels and counters.
+// Multipass rendering syncs often with little work per batch, so idle workers spin briefly
+// (yielding) before they sleep, and the caller spins briefly before it sleeps on completion.
 #pragma once
 
 #include <atomic>
@@ -33,8 +35,8 @@ class ThreadPool {
   const std::function<void(int)>* fn_ = nullptr;
   int count_ = 0;
   std::atomic<int> next_{0};
-  int busy_ = 0;
-  uint64_t generation_ = 0;
+  std::atomic<uint64_t> generation_{0};
+  std::atomic<int> remaining_{0};  // workers still draining the current batch
   bool stop_ = false;
 };
 
