@@ -3,6 +3,19 @@
 #include "framebuffer/units.hpp"
 
 namespace onyx {
+namespace {
+
+// The stencil update of one pixel: op through the write mask; counts a write if the value changed.
+inline void update_stencil(uint16_t& stored, const StencilFaceState& f, StencilOp op, uint32_t s,
+                           uint32_t smax, uint64_t& writes) {
+  const uint32_t ns = stencil_update(f, op, s, smax);
+  if (ns != s) {
+    stored = static_cast<uint16_t>(ns);
+    ++writes;
+  }
+}
+
+}  // namespace
 
 int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span,
                                   UnitCounters& c) {
@@ -21,6 +34,7 @@ int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, Fra
     if (st.depth.func[b] != CompareFunc::None) tested[ntested++] = b;
   uint32_t* zwrite = st.depth.write >= 0 ? fb.depth(st.depth.write) + row : nullptr;
 
+  const uint64_t stencil_writes_before = c.stencil_writes;
   int passed = 0;
   for (int i = 0; i < span.n; ++i) {
     if (!span.alive[i]) continue;
@@ -31,12 +45,7 @@ int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, Fra
       c.memory_bytes_read += 2;
       if (!stencil_test(sf, s, smax)) {
         ++c.stencil_fails;
-        const uint32_t ns = stencil_update(sf, sf.sfail, s, smax);
-        if (ns != s) {
-          stencil[i] = static_cast<uint16_t>(ns);
-          ++c.stencil_writes;
-          c.memory_bytes_written += 2;
-        }
+        update_stencil(stencil[i], sf, sf.sfail, s, smax, c.stencil_writes);
         span.alive[i] = 0;
         continue;
       }
@@ -51,23 +60,13 @@ int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, Fra
     if (!zpass) {
       ++c.depth_fails;
       if (use_stencil) {
-        const uint32_t ns = stencil_update(sf, sf.zfail, s, smax);
-        if (ns != s) {
-          stencil[i] = static_cast<uint16_t>(ns);
-          ++c.stencil_writes;
-          c.memory_bytes_written += 2;
-        }
+        update_stencil(stencil[i], sf, sf.zfail, s, smax, c.stencil_writes);
       }
       span.alive[i] = 0;
       continue;
     }
     if (use_stencil) {
-      const uint32_t ns = stencil_update(sf, sf.zpass, s, smax);
-      if (ns != s) {
-        stencil[i] = static_cast<uint16_t>(ns);
-        ++c.stencil_writes;
-        c.memory_bytes_written += 2;
-      }
+      update_stencil(stencil[i], sf, sf.zpass, s, smax, c.stencil_writes);
     }
     if (zwrite) {
       zwrite[i] = span.z[i];
@@ -76,6 +75,7 @@ int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, Fra
     }
     ++passed;
   }
+  c.memory_bytes_written += 2 * (c.stencil_writes - stencil_writes_before);
   c.occlusion_passed += static_cast<uint64_t>(passed);
   return passed;
 }
@@ -132,11 +132,7 @@ int depth_stencil_fast(const FragmentState& st, FrameBuffers& fb, FragmentSpan& 
       ++stests;
       if (!compare_bits(stab, sref, s & smask)) {
         ++sfails;
-        const uint32_t ns = stencil_update(sf, sf.sfail, s, smax);
-        if (ns != s) {
-          stencil[i] = static_cast<uint16_t>(ns);
-          ++swrites;
-        }
+        update_stencil(stencil[i], sf, sf.sfail, s, smax, swrites);
         span.alive[i] = 0;
         continue;
       }
@@ -149,21 +145,13 @@ int depth_stencil_fast(const FragmentState& st, FrameBuffers& fb, FragmentSpan& 
     if (!zpass) {
       ++zfails;
       if constexpr (kStencil) {
-        const uint32_t ns = stencil_update(sf, sf.zfail, s, smax);
-        if (ns != s) {
-          stencil[i] = static_cast<uint16_t>(ns);
-          ++swrites;
-        }
+        update_stencil(stencil[i], sf, sf.zfail, s, smax, swrites);
       }
       span.alive[i] = 0;
       continue;
     }
     if constexpr (kStencil) {
-      const uint32_t ns = stencil_update(sf, sf.zpass, s, smax);
-      if (ns != s) {
-        stencil[i] = static_cast<uint16_t>(ns);
-        ++swrites;
-      }
+      update_stencil(stencil[i], sf, sf.zpass, s, smax, swrites);
     }
     if (zwrite) {
       zwrite[i] = z;
