@@ -26,10 +26,14 @@ if command -v jq >/dev/null 2>&1; then
   jq -r '
     def num: if . == null then "" elif . >= 100 then (. * 10 | round / 10 | tostring)
              else (. * 1000 | round / 1000 | tostring) end;
-    .benchmarks[] | select(.aggregate_name == "median")
-    | [.run_name, "\(.real_time | num) \(.time_unit)",
-       (to_entries | map(select(.key | IN("Mpixel", "Mtri", "us_per_pass", "frag_per_tri")))
-        | map("\(.key)=\(.value | num)") | join(" "))]
+    (.benchmarks | map(select(.aggregate_name == "cv") | {key: .run_name, value: .real_time})
+     | from_entries) as $cv
+    | ["benchmark", "median time", "median counters", "cv (time)"],
+      (.benchmarks[] | select(.aggregate_name == "median")
+       | [.run_name, "\(.real_time | num) \(.time_unit)",
+          (to_entries | map(select(.key | IN("Mpixel", "Mtri", "us_per_pass", "frag_per_tri")))
+           | map("\(.key)=\(.value | num)") | join(" ")),
+          "\($cv[.run_name] * 1000 | round / 10)%"])
     | @tsv' out/bench.json | column -t -s $'\t'
 else
   echo "(jq is not installed: see the median rows above)"

@@ -2,6 +2,7 @@
 // SRC_ALPHA, ONE_MINUS_SRC_ALPHA), one small triangle, then finish(), at 1024x1024.
 // Time per iteration is microseconds per pass; us_per_pass repeats it as a counter.
 #include <chrono>
+#include <string>
 
 #include "bench/bench_common.hpp"
 
@@ -39,7 +40,7 @@ void BM_TinyDrawStateChange_usPerPass(benchmark::State& state) {
   const TinyTriangle tri;
   bool on = false;
   tri.draw(ctx);  // warm-up
-  ctx.finish();
+  const uint64_t per_draw = ctx.stats().total.raster_fragments;
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
     if constexpr (kScoped) ctx.begin_pass(PassKind::Other, "tiny");
@@ -52,6 +53,10 @@ void BM_TinyDrawStateChange_usPerPass(benchmark::State& state) {
   const auto t1 = std::chrono::steady_clock::now();
   state.counters["us_per_pass"] =
       std::chrono::duration<double, std::micro>(t1 - t0).count() / static_cast<double>(state.iterations());
+  const uint64_t want = per_draw * (static_cast<uint64_t>(state.iterations()) + 1);
+  const uint64_t got = ctx.stats().total.raster_fragments;
+  if (per_draw == 0 || got != want)
+    state.SkipWithError(("expected " + std::to_string(want) + " fragments, got " + std::to_string(got)).c_str());
 }
 BENCHMARK(BM_TinyDrawStateChange_usPerPass<false>)
     ->Name("BM_TinyDrawStateChange_usPerPass")

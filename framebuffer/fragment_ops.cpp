@@ -187,21 +187,27 @@ void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& 
   const bool replace = blend_is_replace(st.blend);
   if (hw.color_format == ColorFormat::RGBA8) {
     uint32_t* dst = fb.color8(st.draw_buffer) + row;
+    const Blend8Mode mode = blend8_mode(st.blend);
+    uint64_t n = 0;
     for (int i = 0; i < span.n; ++i) {
       if (!span.alive[i]) continue;
       const float* f = rgba + 4 * i;
       const uint32_t src = pack8({unorm8(f[0]), unorm8(f[1]), unorm8(f[2]), unorm8(f[3])});
       const uint32_t d = dst[i];
-      uint32_t out = src;
-      if (!replace) {
-        out = blend8(st.blend, src, d);
-        c.memory_bytes_read += 4;
+      uint32_t out;
+      switch (mode) {
+        case Blend8Mode::Replace: out = src; break;
+        case Blend8Mode::Additive: out = blend8_additive(src, d); break;
+        case Blend8Mode::SrcAlphaOver: out = blend8_over(src, d); break;
+        default: out = blend8(st.blend, src, d); break;
       }
       dst[i] = (d & ~wm) | (out & wm);
-      ++c.blend_fragments;
-      ++c.color_writes;
-      c.memory_bytes_written += 4;
+      ++n;
     }
+    c.blend_fragments += n;
+    c.color_writes += n;
+    c.memory_bytes_written += 4 * n;
+    if (!replace) c.memory_bytes_read += 4 * n;
   } else {
     float* dst = fb.color32f(st.draw_buffer) + row * 4;
     for (int i = 0; i < span.n; ++i) {

@@ -175,6 +175,44 @@ inline uint32_t blend8(const BlendState& b, uint32_t src, uint32_t dst) {
   return pack8(out);
 }
 
+// Blend modes with a direct RGBA8 formula, chosen once per draw; each equals blend8 for every
+// (src, dst) (tests/fast_path_test.cpp checks them exhaustively per channel).
+enum class Blend8Mode : uint8_t { Replace, Additive, SrcAlphaOver, General };
+
+inline bool channel_is(const BlendChannel& c, BlendFactor s, BlendFactor d) {
+  return c.src == s && c.dst == d && c.equation == BlendEquation::Add;
+}
+
+inline Blend8Mode blend8_mode(const BlendState& b) {
+  if (channel_is(b.color, BlendFactor::One, BlendFactor::Zero) && channel_is(b.alpha, BlendFactor::One, BlendFactor::Zero))
+    return Blend8Mode::Replace;
+  if (channel_is(b.color, BlendFactor::One, BlendFactor::One) && channel_is(b.alpha, BlendFactor::One, BlendFactor::One))
+    return Blend8Mode::Additive;
+  if (channel_is(b.color, BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha) &&
+      channel_is(b.alpha, BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha))
+    return Blend8Mode::SrcAlphaOver;
+  return Blend8Mode::General;
+}
+
+// ONE, ONE: div255(255 s + 255 d) = s + d exactly, saturated.
+inline uint32_t blend8_additive(uint32_t src, uint32_t dst) {
+  uint32_t out = 0;
+  for (int ch = 0; ch < 4; ++ch) {
+    const uint32_t v = ((src >> (8 * ch)) & 0xFFu) + ((dst >> (8 * ch)) & 0xFFu);
+    out |= (v > 255u ? 255u : v) << (8 * ch);
+  }
+  return out;
+}
+
+// SA, MSA: div255(s sa + d (255 - sa)), never above 255.
+inline uint32_t blend8_over(uint32_t src, uint32_t dst) {
+  const uint32_t sa = src >> 24, msa = 255u - sa;
+  uint32_t out = 0;
+  for (int ch = 0; ch < 4; ++ch)
+    out |= div255(((src >> (8 * ch)) & 0xFFu) * sa + ((dst >> (8 * ch)) & 0xFFu) * msa) << (8 * ch);
+  return out;
+}
+
 inline bool blend_is_replace(const BlendState& b) {
   return b.color.src == BlendFactor::One && b.color.dst == BlendFactor::Zero &&
          b.color.equation == BlendEquation::Add && b.alpha.src == BlendFactor::One &&

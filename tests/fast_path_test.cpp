@@ -128,6 +128,24 @@ TEST(FastPath, DepthStencilStageEqualsReference) {
       }
 }
 
+TEST(FastPath, DirectBlendModesEqualTheGeneralRule) {
+  BlendState add, over;
+  add.color = add.alpha = {BlendFactor::One, BlendFactor::One, BlendEquation::Add};
+  over.color = over.alpha = {BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha, BlendEquation::Add};
+  ASSERT_EQ(blend8_mode(add), Blend8Mode::Additive);
+  ASSERT_EQ(blend8_mode(over), Blend8Mode::SrcAlphaOver);
+  ASSERT_EQ(blend8_mode(BlendState{}), Blend8Mode::Replace);
+  for (uint32_t sa = 0; sa < 256; ++sa)
+    for (uint32_t v = 0; v < 256; ++v)
+      for (uint32_t d : {0u, 1u, 77u, 128u, 254u, 255u}) {
+        // Vary every channel: source (v, 255 - v, v ^ 0x5A, sa), destination (d, v, 255 - d, v).
+        const uint32_t src = pack8({v, 255 - v, v ^ 0x5Au, sa});
+        const uint32_t dst = pack8({d, v, 255 - d, v});
+        ASSERT_EQ(blend8_additive(src, dst), blend8(add, src, dst));
+        ASSERT_EQ(blend8_over(src, dst), blend8(over, src, dst));
+      }
+}
+
 TEST(FastPath, RoundHalfAwayEqualsLlround) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-70000.0, 70000.0);
