@@ -43,6 +43,21 @@ struct Context::Impl {
   TriangleStore store;
   int tiles_x = 0, tiles_y = 0, tile = 64;
   std::vector<std::vector<uint32_t>> bins;
+  // Tiles some command of this batch touches; only they run at the sync (a tiny pass costs one
+  // tile, not the whole screen).
+  std::vector<uint8_t> tile_active;
+  std::vector<int> active_tiles;
+  void activate(int index) {
+    if (!tile_active[static_cast<size_t>(index)]) {
+      tile_active[static_cast<size_t>(index)] = 1;
+      active_tiles.push_back(index);
+    }
+  }
+  void activate(const Rect& r) {
+    if (r.empty()) return;
+    for (int ty = r.y / tile; ty <= (r.y1() - 1) / tile; ++ty)
+      for (int tx = r.x / tile; tx <= (r.x1() - 1) / tile; ++tx) activate(ty * tiles_x + tx);
+  }
 
   std::vector<PassRecord> passes;
   std::vector<int> pass_stack;
@@ -111,6 +126,7 @@ Context::Context(const HardwareConfig& hw) : hw_(hw) {
   impl_->tiles_x = (hw_.width + hw_.tile_size - 1) / hw_.tile_size;
   impl_->tiles_y = (hw_.height + hw_.tile_size - 1) / hw_.tile_size;
   impl_->bins.resize(static_cast<size_t>(impl_->tiles_x) * impl_->tiles_y);
+  impl_->tile_active.assign(impl_->bins.size(), 0);
   for (auto& s : stacks_) s.assign(1, glm::mat4(1.0f));
   viewport_ = Rect{0, 0, hw_.width, hw_.height};
   state_.fs.scissor = viewport_;
@@ -595,6 +611,7 @@ void Context::push_command(Command&& cmd) {
     cmd.query = m.query_slot[q];
   }
   m.passes[pass].commands += 1;
+  if (cmd.type != Command::Type::Draw) m.activate(cmd.rect);
   m.commands.push_back(std::move(cmd));
 }
 
@@ -704,8 +721,10 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
       const int tx0 = st.x0 / m.tile, tx1 = (st.x1 - 1) / m.tile;
       const int ty0 = st.y0 / m.tile, ty1 = (st.y1 - 1) / m.tile;
       for (int ty = ty0; ty <= ty1; ++ty)
-        for (int tx = tx0; tx <= tx1; ++tx)
+        for (int tx = tx0; tx <= tx1; ++tx) {
           m.bins[static_cast<size_t>(ty) * m.tiles_x + tx].push_back(static_cast<uint32_t>(t));
+          m.activate(ty * m.tiles_x + tx);
+        }
       c.setup_tile_bins += static_cast<uint64_t>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
     }
   }
@@ -717,20 +736,23 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
 void Context::flush() {
   Impl& m = *impl_;
   if (m.commands.empty()) return;
-  const int ntiles = m.tiles_x * m.tiles_y;
+  // Tiles run in any order on any thread; their results are summed in tile order below.
+  std::sort(m.active_tiles.begin(), m.active_tiles.end());
+  const int nactive = static_cast<int>(m.active_tiles.size());
   const size_t nb = m.batch_passes.size();
   const size_t nq = m.batch_queries.size();
-  std::vector<UnitCounters> counters(static_cast<size_t>(ntiles) * nb);
-  std::vector<uint64_t> queries(static_cast<size_t>(ntiles) * nq, 0);
+  std::vector<UnitCounters> counters(static_cast<size_t>(nactive) * nb);
+  std::vector<uint64_t> queries(static_cast<size_t>(nactive) * nq, 0);
   const int S = hw_.subpixel_bits;
 
-  pool_->run(ntiles, [&](int tile) {
+  pool_->run(nactive, [&](int slot) {
+    const int tile = m.active_tiles[static_cast<size_t>(slot)];
     const int tx = tile % m.tiles_x, ty = tile / m.tiles_x;
     const Rect tr = intersect(Rect{tx * m.tile, ty * m.tile, m.tile, m.tile}, Rect{0, 0, hw_.width, hw_.height});
     const std::vector<uint32_t>& bin = m.bins[static_cast<size_t>(tile)];
     size_t cursor = 0;
     for (const Command& cmd : m.commands) {
-      UnitCounters& c = counters[static_cast<size_t>(tile) * nb + cmd.pass];
+      UnitCounters& c = counters[static_cast<size_t>(slot) * nb + cmd.pass];
       switch (cmd.type) {
         case Command::Type::Draw: {
           const DrawState& ds = m.states[cmd.state];
@@ -739,7 +761,7 @@ void Context::flush() {
             const SetupTriangle& t = m.store.tris[bin[cursor++]];
             rasterize_triangle(t, m.store.planes.data(), ds.fs, ds.shade, S, tr, *fb_, c);
           }
-          if (cmd.query >= 0) queries[static_cast<size_t>(tile) * nq + cmd.query] += c.occlusion_passed - before;
+          if (cmd.query >= 0) queries[static_cast<size_t>(slot) * nq + cmd.query] += c.occlusion_passed - before;
           break;
         }
         case Command::Type::Clear: clear_rect(cmd.clear, *fb_, intersect(cmd.rect, tr), c); break;
@@ -751,17 +773,21 @@ void Context::flush() {
   });
 
   // Sum per-tile results in tile order: deterministic for any thread count.
-  for (int tile = 0; tile < ntiles; ++tile) {
-    for (size_t b = 0; b < nb; ++b) m.passes[m.batch_passes[b]].counters += counters[tile * nb + b];
-    for (size_t q = 0; q < nq; ++q) m.query_value[m.batch_queries[q]] += queries[tile * nq + q];
+  for (int slot = 0; slot < nactive; ++slot) {
+    for (size_t b = 0; b < nb; ++b) m.passes[m.batch_passes[b]].counters += counters[slot * nb + b];
+    for (size_t q = 0; q < nq; ++q) m.query_value[m.batch_queries[q]] += queries[slot * nq + q];
   }
+  for (int tile : m.active_tiles) {
+    m.bins[static_cast<size_t>(tile)].clear();
+    m.tile_active[static_cast<size_t>(tile)] = 0;
+  }
+  m.active_tiles.clear();
   for (int p : m.batch_passes) m.pass_slot[p] = -1;
   for (int q : m.batch_queries) m.query_slot[q] = -1;
   m.batch_passes.clear();
   m.batch_queries.clear();
   m.commands.clear();
   m.store.clear();
-  for (auto& b : m.bins) b.clear();
   // Keep the current state as the first snapshot of the next batch.
   m.states.clear();
   state_dirty_ = true;

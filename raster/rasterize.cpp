@@ -51,8 +51,9 @@ float interpolate_varying(const SetupTriangle& t, const float* planes, int k, in
   const float dy = (static_cast<float>(y) + 0.5f) - t.ay;
   const float invw = p[0] + p[1] * dx + p[2] * dy;
   if (k < 0) return invw;
-  const float w = 1.0f / invw;
   const float* q = p + 3 * (k + 1);
+  if (t.flat_color && k < 4) return q[0];
+  const float w = 1.0f / invw;
   return (q[0] + q[1] * dx + q[2] * dy) * w;
 }
 
@@ -90,21 +91,24 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     if (passed == 0 || !want_color) continue;
 
     const float dy = (static_cast<float>(y) + 0.5f) - t.ay;
-    for (int i = 0; i < span.n; ++i) {
-      if (!span.alive[i]) continue;
-      float* out = rgba + 4 * i;
-      if (!sh.color_from_varyings || t.nvar < 4) {
-        for (int ch = 0; ch < 4; ++ch) out[ch] = sh.constant_color[ch];
-      } else {
+    if (!sh.color_from_varyings || t.nvar < 4 || t.flat_color) {
+      float flat[4];
+      for (int ch = 0; ch < 4; ++ch)
+        flat[ch] = std::clamp(sh.color_from_varyings && t.nvar >= 4 ? p[3 * (ch + 1)] : sh.constant_color[ch], 0.0f, 1.0f);
+      for (int i = 0; i < span.n; ++i)
+        for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = flat[ch];
+    } else {
+      for (int i = 0; i < span.n; ++i) {
+        if (!span.alive[i]) continue;
+        float* out = rgba + 4 * i;
         const float dx = (static_cast<float>(span.x0 + i) + 0.5f) - t.ax;
         const float invw = p[0] + p[1] * dx + p[2] * dy;
         const float w = 1.0f / invw;
         for (int ch = 0; ch < 4; ++ch) {
           const float* q = p + 3 * (ch + 1);
-          out[ch] = (q[0] + q[1] * dx + q[2] * dy) * w;
+          out[ch] = std::clamp((q[0] + q[1] * dx + q[2] * dy) * w, 0.0f, 1.0f);
         }
       }
-      for (int ch = 0; ch < 4; ++ch) out[ch] = std::clamp(out[ch], 0.0f, 1.0f);
     }
     color_stage(fs, fb, span, rgba, c);
   }

@@ -118,7 +118,16 @@ void emit(const WinVertex* v, int64_t a2, Face facing, int nvar, const RasterSet
   t.attr = static_cast<uint32_t>(out.planes.size());
   t.nvar = static_cast<uint16_t>(nvar);
   t.facing = facing;
+  t.flat_color = nvar >= 4;
+  for (int k = 0; k < 4 && t.flat_color; ++k)
+    t.flat_color = v[0].var[k] == v[1].var[k] && v[0].var[k] == v[2].var[k];
   for (int k = -1; k < nvar; ++k) {
+    if (t.flat_color && k >= 0 && k < 4) {
+      out.planes.push_back(v[0].var[k]);
+      out.planes.push_back(0.0f);
+      out.planes.push_back(0.0f);
+      continue;
+    }
     double f[3];
     for (int i = 0; i < 3; ++i) f[i] = k < 0 ? v[i].invw : static_cast<double>(v[i].var[k]) * v[i].invw;
     double dx, dy;

@@ -53,6 +53,9 @@ struct SetupTriangle {
   uint32_t attr;                // offset in TriangleStore::planes: (1 + nvar) x {a, d/dx, d/dy}
   uint16_t nvar;
   Face facing;
+  // Varyings 0..3 (the colour) are equal at the three vertices: the colour is that value exactly
+  // at every pixel, and its planes hold (colour, 0, 0) instead of colour/w.
+  bool flat_color;
 };
 
 // Triangles set up for one batch of commands (between two sync points).

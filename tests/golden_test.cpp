@@ -42,7 +42,7 @@ Hashes render(HardwareConfig hw, bool two_pass) {
 
 TEST(Golden, DemoTwoPassRgba8Fixed24) {
   const Hashes h = render(HardwareConfig{}, true);
-  EXPECT_EQ(h.color, "5ef1da9cfeaed76a");
+  EXPECT_EQ(h.color, "d19fe2464b16addd");
   EXPECT_EQ(h.depth0, "e35fedc282203553");
   EXPECT_EQ(h.depth1, "80a69197c1fb9325");
   EXPECT_EQ(h.stencil, "0a6fb8af536edb25");
@@ -60,7 +60,7 @@ TEST(Golden, DemoFloatColourFloatDepth) {
   hw.depth_format = DepthFormat::Float32;
   hw.accum_format = AccumFormat::Float32;
   const Hashes h = render(hw, false);
-  EXPECT_EQ(h.color, "c8a93c27b405fb42");
+  EXPECT_EQ(h.color, "19a3f2a8d349051f");
   EXPECT_EQ(h.depth0, "9a3c534ccf7e8b71");
 }
 
@@ -69,7 +69,7 @@ TEST(Golden, DemoFixed16DepthFourSubpixelBits) {
   hw.depth_format = DepthFormat::Fixed16;
   hw.subpixel_bits = 4;
   const Hashes h = render(hw, true);
-  EXPECT_EQ(h.color, "7c0ea3f5bd7d9e0e");
+  EXPECT_EQ(h.color, "9ef2a2f928493d62");
   EXPECT_EQ(h.depth0, "86ac015f3ac8f877");
 }
 
