@@ -8,6 +8,7 @@
 
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
+#include "pipeline/trace.hpp"
 #include "raster/thread_pool.hpp"
 
 namespace onyx {
@@ -72,6 +73,33 @@ struct Context::Impl {
 
   std::vector<ClipVertex> vertices;  // scratch for the geometry stage
 };
+
+// Records a call at the API edge: only the outermost call of a nest (blend_function calls
+// color_blend_function and alpha_blend_function; only the first is a line of the trace).
+struct Context::TraceScope {
+  const Context& ctx;
+  bool top;
+  explicit TraceScope(const Context& c) : ctx(c), top(c.trace_depth_++ == 0) {}
+  ~TraceScope() { --ctx.trace_depth_; }
+  TraceScope(const TraceScope&) = delete;
+  TraceScope& operator=(const TraceScope&) = delete;
+};
+#define ONYX_TRACE(...)                        \
+  const TraceScope trace_scope_(*this);        \
+  if (trace_scope_.top && trace_) trace_->call(__VA_ARGS__)
+
+void Context::start_trace(std::ostream& out) {
+  if (trace_) throw Error("start_trace: a trace is already being recorded");
+  trace_ = std::make_unique<TraceWriter>(out);
+  trace_->header(hw_);
+}
+
+void Context::stop_trace() {
+  if (!trace_) return;
+  trace_->call("end");
+  trace_->flush();
+  trace_.reset();
+}
 
 namespace {
 
@@ -147,6 +175,7 @@ std::vector<std::string> Context::extensions() {
 }
 
 void Context::require(const Requirements& r, const std::string& technique) const {
+  ONYX_TRACE("require", technique, r.depth_buffers, r.stencil_bits, r.color_buffers, r.accumulation);
   auto fail = [&](const std::string& what) {
     throw Error(technique + " needs " + what + "; the hardware configuration is: " + hw_.describe());
   };
@@ -187,31 +216,49 @@ void Context::check_accum(const char* call) const {
 
 // ---- matrices ----
 void Context::matrix_mode(MatrixMode m) {
+  ONYX_TRACE("matrix_mode", m);
   if (static_cast<unsigned>(m) > 2) bad_enum("matrix_mode", "matrix mode", static_cast<unsigned>(m));
   matrix_mode_ = m;
 }
 void Context::push_matrix() {
+  ONYX_TRACE("push_matrix");
   auto& s = stacks_[static_cast<int>(matrix_mode_)];
   if (s.size() >= 64) throw Error("push_matrix: matrix stack overflow (depth 64)");
   s.push_back(s.back());
 }
 void Context::pop_matrix() {
+  ONYX_TRACE("pop_matrix");
   auto& s = stacks_[static_cast<int>(matrix_mode_)];
   if (s.size() <= 1) throw Error("pop_matrix: matrix stack underflow");
   s.pop_back();
 }
-void Context::load_identity() { stacks_[static_cast<int>(matrix_mode_)].back() = glm::mat4(1.0f); }
-void Context::load_matrix(const glm::mat4& m) { stacks_[static_cast<int>(matrix_mode_)].back() = m; }
+void Context::load_identity() {
+  ONYX_TRACE("load_identity");
+  stacks_[static_cast<int>(matrix_mode_)].back() = glm::mat4(1.0f);
+}
+void Context::load_matrix(const glm::mat4& m) {
+  ONYX_TRACE("load_matrix", m);
+  stacks_[static_cast<int>(matrix_mode_)].back() = m;
+}
 void Context::mult_matrix(const glm::mat4& m) {
+  ONYX_TRACE("mult_matrix", m);
   auto& top = stacks_[static_cast<int>(matrix_mode_)].back();
   top = top * m;
 }
-void Context::translate(const glm::vec3& t) { mult_matrix(glm::translate(glm::mat4(1.0f), t)); }
+void Context::translate(const glm::vec3& t) {
+  ONYX_TRACE("translate", t);
+  mult_matrix(glm::translate(glm::mat4(1.0f), t));
+}
 void Context::rotate(float degrees, const glm::vec3& axis) {
+  ONYX_TRACE("rotate", degrees, axis);
   mult_matrix(glm::rotate(glm::mat4(1.0f), glm::radians(degrees), axis));
 }
-void Context::scale(const glm::vec3& s) { mult_matrix(glm::scale(glm::mat4(1.0f), s)); }
+void Context::scale(const glm::vec3& s) {
+  ONYX_TRACE("scale", s);
+  mult_matrix(glm::scale(glm::mat4(1.0f), s));
+}
 void Context::perspective(float fovy, float aspect, float zn, float zf) {
+  ONYX_TRACE("perspective", fovy, aspect, zn, zf);
   if (!(zn > 0.0f) || !(zf > zn) || !(fovy > 0.0f && fovy < 180.0f) || !(aspect > 0.0f))
     throw Error("perspective: need 0 < near < far and 0 < fovy < 180 and aspect > 0 (got fovy=" +
                 std::to_string(fovy) + " aspect=" + std::to_string(aspect) + " near=" +
@@ -219,16 +266,19 @@ void Context::perspective(float fovy, float aspect, float zn, float zf) {
   mult_matrix(glm::perspective(glm::radians(fovy), aspect, zn, zf));
 }
 void Context::ortho(float l, float r, float b, float t, float zn, float zf) {
+  ONYX_TRACE("ortho", l, r, b, t, zn, zf);
   if (l == r || b == t || zn == zf) throw Error("ortho: the view volume is empty");
   mult_matrix(glm::ortho(l, r, b, t, zn, zf));
 }
 void Context::look_at(const glm::vec3& eye, const glm::vec3& center, const glm::vec3& up) {
+  ONYX_TRACE("look_at", eye, center, up);
   mult_matrix(glm::lookAt(eye, center, up));
 }
 const glm::mat4& Context::matrix(MatrixMode m) const { return stacks_[static_cast<int>(m)].back(); }
 
 // ---- viewport, rasterizer ----
 void Context::viewport(int x, int y, int w, int h) {
+  ONYX_TRACE("viewport", x, y, w, h);
   if (w <= 0 || h <= 0 || w > HardwareConfig::kMaxDimension || h > HardwareConfig::kMaxDimension)
     throw Error("viewport: size " + std::to_string(w) + "x" + std::to_string(h) +
                 " is out of range [1, " + std::to_string(HardwareConfig::kMaxDimension) + "]");
@@ -236,6 +286,7 @@ void Context::viewport(int x, int y, int w, int h) {
   raster_dirty_ = true;
 }
 void Context::depth_range(double zn, double zf) {
+  ONYX_TRACE("depth_range", zn, zf);
   if (!(zn >= 0.0 && zn <= 1.0 && zf >= 0.0 && zf <= 1.0))
     throw Error("depth_range: values must lie in [0, 1] (got " + std::to_string(zn) + ", " +
                 std::to_string(zf) + ")");
@@ -244,24 +295,29 @@ void Context::depth_range(double zn, double zf) {
   raster_dirty_ = true;
 }
 void Context::scissor(int x, int y, int w, int h) {
+  ONYX_TRACE("scissor", x, y, w, h);
   if (w < 0 || h < 0) throw Error("scissor: negative size");
   state_.fs.scissor = Rect{x, y, w, h};
   state_dirty_ = raster_dirty_ = true;
 }
 void Context::scissor_enable(bool on) {
+  ONYX_TRACE("scissor_enable", on);
   state_.fs.scissor_enabled = on;
   state_dirty_ = raster_dirty_ = true;
 }
 void Context::cull_face(CullMode m) {
+  ONYX_TRACE("cull_face", m);
   if (static_cast<unsigned>(m) > 3) bad_enum("cull_face", "cull mode", static_cast<unsigned>(m));
   raster_.cull = m;
   raster_dirty_ = true;
 }
 void Context::front_face_ccw(bool ccw) {
+  ONYX_TRACE("front_face_ccw", ccw);
   raster_.front_ccw = ccw;
   raster_dirty_ = true;
 }
 void Context::clip_plane(int i, const glm::vec4& plane) {
+  ONYX_TRACE("clip_plane", i, plane);
   if (i < 0 || i >= kMaxUserClipPlanes)
     throw Error("clip_plane: plane " + std::to_string(i) + " out of range [0, " +
                 std::to_string(kMaxUserClipPlanes - 1) + "]");
@@ -272,6 +328,7 @@ void Context::clip_plane(int i, const glm::vec4& plane) {
   clip_planes_[i] = plane * glm::inverse(matrix(MatrixMode::ModelView));
 }
 void Context::clip_plane_enable(int i, bool on) {
+  ONYX_TRACE("clip_plane_enable", i, on);
   if (i < 0 || i >= kMaxUserClipPlanes)
     throw Error("clip_plane_enable: plane " + std::to_string(i) + " out of range [0, " +
                 std::to_string(kMaxUserClipPlanes - 1) + "]");
@@ -280,21 +337,27 @@ void Context::clip_plane_enable(int i, bool on) {
   raster_dirty_ = true;
 }
 
-void Context::color(const glm::vec4& c) { current_color_ = c; }
+void Context::color(const glm::vec4& c) {
+  ONYX_TRACE("color", c);
+  current_color_ = c;
+}
 
 // ---- depth ----
 void Context::depth_function(int buffer, CompareFunc f) {
+  ONYX_TRACE("depth_function", buffer, f);
   check_depth_buffer("depth_function", buffer);
   if (!valid(f)) bad_enum("depth_function", "compare function", static_cast<unsigned>(f));
   state_.fs.depth.func[buffer] = f;
   state_dirty_ = true;
 }
 void Context::depth_write(int buffer) {
+  ONYX_TRACE("depth_write", buffer);
   if (buffer != kNoBuffer) check_depth_buffer("depth_write", buffer);
   state_.fs.depth.write = buffer;
   state_dirty_ = true;
 }
 void Context::depth_clear(int buffer, double value) {
+  ONYX_TRACE("depth_clear", buffer, value);
   check_depth_buffer("depth_clear", buffer);
   if (!(value >= 0.0 && value <= 1.0))
     throw Error("depth_clear: value " + std::to_string(value) + " is outside [0, 1] (ZMIN = 0, ZMAX = 1)");
@@ -309,6 +372,7 @@ void Context::depth_clear(int buffer, double value) {
   push_command(std::move(cmd));
 }
 void Context::copy_depth(int src, int dst) {
+  ONYX_TRACE("copy_depth", src, dst);
   check_depth_buffer("copy_depth", src);
   check_depth_buffer("copy_depth", dst);
   fb_->ensure_depth(src);
@@ -324,6 +388,7 @@ void Context::copy_depth(int src, int dst) {
 
 // ---- stencil ----
 void Context::stencil(CompareFunc comp, uint32_t cval, ThesisStencilPass pass, uint32_t pval) {
+  ONYX_TRACE("stencil", comp, cval, pass, pval);
   check_stencil("stencil");
   if (!valid(comp)) bad_enum("stencil", "compare function", static_cast<unsigned>(comp));
   if (static_cast<unsigned>(pass) > static_cast<unsigned>(ThesisStencilPass::Keep))
@@ -347,11 +412,13 @@ void Context::stencil(CompareFunc comp, uint32_t cval, ThesisStencilPass pass, u
   state_dirty_ = true;
 }
 void Context::stencil_enable(bool on) {
+  ONYX_TRACE("stencil_enable", on);
   if (on) check_stencil("stencil_enable");
   state_.fs.stencil.enabled = on;
   state_dirty_ = true;
 }
 void Context::stencil_func_face(Face face, CompareFunc f, uint32_t ref, uint32_t mask) {
+  ONYX_TRACE("stencil_func_face", face, f, ref, mask);
   check_stencil("stencil_func");
   if (!valid(f)) bad_enum("stencil_func", "compare function", static_cast<unsigned>(f));
   const uint32_t maxv = stencil_max(hw_.stencil_bits);
@@ -366,10 +433,12 @@ void Context::stencil_func_face(Face face, CompareFunc f, uint32_t ref, uint32_t
   state_dirty_ = true;
 }
 void Context::stencil_func(CompareFunc f, uint32_t ref, uint32_t mask) {
+  ONYX_TRACE("stencil_func", f, ref, mask);
   stencil_func_face(Face::Front, f, ref, mask);
   stencil_func_face(Face::Back, f, ref, mask);
 }
 void Context::stencil_op_face(Face face, StencilOp sfail, StencilOp zfail, StencilOp zpass) {
+  ONYX_TRACE("stencil_op_face", face, sfail, zfail, zpass);
   check_stencil("stencil_op");
   for (StencilOp o : {sfail, zfail, zpass})
     if (!valid(o)) bad_enum("stencil_op", "stencil operation", static_cast<unsigned>(o));
@@ -380,21 +449,25 @@ void Context::stencil_op_face(Face face, StencilOp sfail, StencilOp zfail, Stenc
   state_dirty_ = true;
 }
 void Context::stencil_op(StencilOp sfail, StencilOp zfail, StencilOp zpass) {
+  ONYX_TRACE("stencil_op", sfail, zfail, zpass);
   stencil_op_face(Face::Front, sfail, zfail, zpass);
   stencil_op_face(Face::Back, sfail, zfail, zpass);
 }
 void Context::stencil_write_mask(uint32_t mask) {
+  ONYX_TRACE("stencil_write_mask", mask);
   check_stencil("stencil_write_mask");
   state_.fs.stencil.front.write_mask = mask;
   state_.fs.stencil.back.write_mask = mask;
   state_dirty_ = true;
 }
 void Context::two_sided_stencil(bool on) {
+  ONYX_TRACE("two_sided_stencil", on);
   check_stencil("two_sided_stencil");
   state_.fs.stencil.two_sided = on;
   state_dirty_ = true;
 }
 void Context::apply_stencil() {
+  ONYX_TRACE("apply_stencil");
   check_stencil("apply_stencil");
   fb_->ensure_stencil();
   Command cmd;
@@ -408,17 +481,21 @@ void Context::apply_stencil() {
 
 // ---- colour ----
 void Context::color_write_mask(uint32_t mask) {
+  ONYX_TRACE("color_write_mask", mask);
   state_.fs.color_write_mask = mask;
   state_dirty_ = true;
 }
 void Context::color_mask(bool r, bool g, bool b, bool a) {
+  ONYX_TRACE("color_mask", r, g, b, a);
   color_write_mask((r ? 0xFFu : 0u) | (g ? 0xFF00u : 0u) | (b ? 0xFF0000u : 0u) | (a ? 0xFF000000u : 0u));
 }
 void Context::blend_function(BlendFactor s, BlendFactor d) {
+  ONYX_TRACE("blend_function", s, d);
   color_blend_function(s, d);
   alpha_blend_function(s, d);
 }
 void Context::color_blend_function(BlendFactor s, BlendFactor d) {
+  ONYX_TRACE("color_blend_function", s, d);
   if (!valid(s)) bad_enum("color_blend_function", "blend factor", static_cast<unsigned>(s));
   if (!valid(d)) bad_enum("color_blend_function", "blend factor", static_cast<unsigned>(d));
   state_.fs.blend.color.src = s;
@@ -426,6 +503,7 @@ void Context::color_blend_function(BlendFactor s, BlendFactor d) {
   state_dirty_ = true;
 }
 void Context::alpha_blend_function(BlendFactor s, BlendFactor d) {
+  ONYX_TRACE("alpha_blend_function", s, d);
   if (!valid(s)) bad_enum("alpha_blend_function", "blend factor", static_cast<unsigned>(s));
   if (!valid(d)) bad_enum("alpha_blend_function", "blend factor", static_cast<unsigned>(d));
   state_.fs.blend.alpha.src = s;
@@ -433,6 +511,7 @@ void Context::alpha_blend_function(BlendFactor s, BlendFactor d) {
   state_dirty_ = true;
 }
 void Context::blend_equation(BlendEquation c, BlendEquation a) {
+  ONYX_TRACE("blend_equation", c, a);
   if (!valid(c)) bad_enum("blend_equation", "blend equation", static_cast<unsigned>(c));
   if (!valid(a)) bad_enum("blend_equation", "blend equation", static_cast<unsigned>(a));
   state_.fs.blend.color.equation = c;
@@ -440,26 +519,34 @@ void Context::blend_equation(BlendEquation c, BlendEquation a) {
   state_dirty_ = true;
 }
 void Context::blend_color(const glm::vec4& c) {
+  ONYX_TRACE("blend_color", c);
   state_.fs.blend.constant = {c.r, c.g, c.b, c.a};
   state_dirty_ = true;
 }
 void Context::draw_buffer(int i) {
+  ONYX_TRACE("draw_buffer", i);
   check_color_buffer("draw_buffer", i);
   state_.fs.draw_buffer = i;
   state_dirty_ = true;
 }
 void Context::read_buffer(int i) {
+  ONYX_TRACE("read_buffer", i);
   check_color_buffer("read_buffer", i);
   read_buffer_ = i;
 }
 
 // ---- clears ----
-void Context::clear_color(const glm::vec4& c) { clear_color_ = c; }
+void Context::clear_color(const glm::vec4& c) {
+  ONYX_TRACE("clear_color", c);
+  clear_color_ = c;
+}
 void Context::clear_depth(double v) {
+  ONYX_TRACE("clear_depth", v);
   if (!(v >= 0.0 && v <= 1.0)) throw Error("clear_depth: value " + std::to_string(v) + " is outside [0, 1]");
   clear_depth_ = v;
 }
 void Context::clear_stencil(uint32_t v) {
+  ONYX_TRACE("clear_stencil", v);
   check_stencil("clear_stencil");
   const uint32_t maxv = stencil_max(hw_.stencil_bits);
   if (v > maxv)
@@ -467,9 +554,13 @@ void Context::clear_stencil(uint32_t v) {
                 std::to_string(hw_.stencil_bits) + " stencil bits (max " + std::to_string(maxv) + ")");
   clear_stencil_ = v;
 }
-void Context::clear_accum(const glm::vec4& c) { clear_accum_ = c; }
+void Context::clear_accum(const glm::vec4& c) {
+  ONYX_TRACE("clear_accum", c);
+  clear_accum_ = c;
+}
 
 void Context::clear(uint32_t bits) {
+  ONYX_TRACE("clear", bits);
   if (bits & ~uint32_t{kClearColor | kClearDepth | kClearStencil | kClearAccum})
     throw Error("clear: unknown clear bits 0x" + std::to_string(bits));
   if (bits == 0) return;
@@ -510,6 +601,7 @@ void Context::clear(uint32_t bits) {
 
 // ---- accumulation ----
 void Context::accumulate(AccumOp op, float value) {
+  ONYX_TRACE("accumulate", op, value);
   check_accum("accumulate");
   if (static_cast<unsigned>(op) > static_cast<unsigned>(AccumOp::ReturnBlend))
     bad_enum("accumulate", "operation", static_cast<unsigned>(op));
@@ -550,6 +642,7 @@ int Context::current_pass() {
 }
 
 void Context::begin_pass(PassKind kind, std::string label) {
+  ONYX_TRACE("begin_pass", kind, label);
   if (static_cast<unsigned>(kind) >= static_cast<unsigned>(kPassKindCount))
     bad_enum("begin_pass", "pass kind", static_cast<unsigned>(kind));
   if (kind == PassKind::Unscoped) throw Error("begin_pass: 'unscoped' is not a kind a pass can have");
@@ -561,12 +654,14 @@ void Context::begin_pass(PassKind kind, std::string label) {
 }
 
 void Context::end_pass() {
+  ONYX_TRACE("end_pass");
   if (impl_->pass_stack.empty()) throw Error("end_pass: no pass is open");
   impl_->pass_stack.pop_back();
 }
 
 // ---- queries ----
 int Context::begin_query() {
+  ONYX_TRACE("begin_query");
   if (impl_->active_query >= 0) throw Error("begin_query: a query is already active");
   impl_->active_query = static_cast<int>(impl_->query_value.size());
   impl_->query_value.push_back(0);
@@ -574,6 +669,7 @@ int Context::begin_query() {
   return impl_->active_query;
 }
 void Context::end_query() {
+  ONYX_TRACE("end_query");
   if (impl_->active_query < 0) throw Error("end_query: no query is active");
   impl_->active_query = -1;
 }
@@ -582,7 +678,9 @@ uint64_t Context::query_result(int id) {
     throw Error("query_result: unknown query " + std::to_string(id));
   if (id == impl_->active_query) throw Error("query_result: query " + std::to_string(id) + " is still active");
   if (impl_->query_slot[id] >= 0) flush();
-  return impl_->query_value[id];
+  const uint64_t v = impl_->query_value[id];
+  ONYX_TRACE("query_result", id, static_cast<unsigned long long>(v));
+  return v;
 }
 
 // ---- recording ----
@@ -634,9 +732,11 @@ const RasterSetup& Context::raster_setup() {
 }
 
 void Context::draw_triangles(const VertexInput& v, std::span<const uint32_t> indices) {
+  ONYX_TRACE("draw_triangles", v, indices);
   draw("draw_triangles", v, indices, false);
 }
 void Context::draw_lines(const VertexInput& v, std::span<const uint32_t> indices) {
+  ONYX_TRACE("draw_lines", v, indices);
   draw("draw_lines", v, indices, true);
 }
 
@@ -793,9 +893,13 @@ void Context::flush() {
   state_dirty_ = true;
 }
 
-void Context::finish() { flush(); }
+void Context::finish() {
+  ONYX_TRACE("finish");
+  flush();
+}
 
 ColorImage Context::read_color(int buffer) {
+  ONYX_TRACE("read_color", buffer);
   check_color_buffer("read_color", buffer);
   flush();
   fb_->ensure_color(buffer);
@@ -814,6 +918,7 @@ ColorImage Context::read_color(int buffer) {
 }
 
 DepthImage Context::read_depth(int buffer) {
+  ONYX_TRACE("read_depth", buffer);
   check_depth_buffer("read_depth", buffer);
   flush();
   fb_->ensure_depth(buffer);
@@ -826,6 +931,7 @@ DepthImage Context::read_depth(int buffer) {
 }
 
 StencilImage Context::read_stencil() {
+  ONYX_TRACE("read_stencil");
   check_stencil("read_stencil");
   flush();
   fb_->ensure_stencil();
@@ -838,6 +944,7 @@ StencilImage Context::read_stencil() {
 }
 
 AccumImage Context::read_accum() {
+  ONYX_TRACE("read_accum");
   check_accum("read_accum");
   flush();
   fb_->ensure_accum();
@@ -865,6 +972,7 @@ FrameStats Context::stats() {
 }
 
 void Context::reset_stats() {
+  ONYX_TRACE("reset_stats");
   flush();
   if (!impl_->pass_stack.empty()) throw Error("reset_stats: a pass is still open");
   impl_->passes.clear();

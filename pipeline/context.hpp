@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iosfwd>
 #include <memory>
 #include <span>
 #include <string>
@@ -23,6 +24,7 @@
 namespace onyx {
 
 class ThreadPool;
+class TraceWriter;
 
 enum class MatrixMode : uint8_t { ModelView, Projection, Texture };
 
@@ -185,6 +187,13 @@ class Context {
   void begin_pass(PassKind kind, std::string label);
   void end_pass();
 
+  // ---- trace (docs/trace.md) ----
+  // Records the hardware configuration, then every later call, one line each, into `out`
+  // (which must outlive the recording) until stop_trace.
+  void start_trace(std::ostream& out);
+  void stop_trace();
+  bool tracing() const { return trace_ != nullptr; }
+
   // ---- sync, readback, stats ----
   void finish();
   ColorImage read_color(int buffer);
@@ -205,6 +214,7 @@ class Context {
   };
   struct Command;
   struct Impl;
+  struct TraceScope;
 
   void check_depth_buffer(const char* call, int buffer) const;
   void check_stencil(const char* call) const;
@@ -237,6 +247,8 @@ class Context {
   Rect viewport_;
   glm::vec4 clip_planes_[kMaxUserClipPlanes];
   uint32_t clip_enabled_ = 0;
+  std::unique_ptr<TraceWriter> trace_;
+  mutable int trace_depth_ = 0;
 };
 
 // RAII pass scope.

@@ -54,5 +54,19 @@ check "same hash: one-pass variant, threads 3 tile 8" test "$(hash_of "$dir/a.js
 check "exr written" test -s "$dir/a.exr"
 check "buffer pictures written" test -s "$dir/buffers/color0.png" -a -s "$dir/buffers/depth0.png" -a -s "$dir/buffers/stencil.png"
 
+# Traces: record, replay to the same hash, step through passes, refuse a too-small budget.
+"$onyx" render --width 96 --height 64 --trace "$dir/demo.trace" --stats "$dir/t.json" >/dev/null
+check "trace written" test -s "$dir/demo.trace"
+check "no partial trace left" test ! -e "$dir/demo.trace.partial"
+"$onyx" replay "$dir/demo.trace" --stats "$dir/r.json" --dump-passes "$dir/passes" --threads 2 --tile 16 >/dev/null
+check "replay gives the recorded hash" test "$(hash_of "$dir/t.json")" = "$(hash_of "$dir/r.json")"
+check "pass pictures written" bash -c "ls '$dir/passes' | grep -q '^000-clear-clear.color.png$' && ls '$dir/passes' | grep -q 'transparency-layer_1_colour.stencil.png'"
+expect_fail "replay under 1 stencil bit names the call" "demo.trace:[0-9]+: require: .*2 stencil bits" replay "$dir/demo.trace" --hw stencil_bits=1
+expect_fail "replay of a missing file" "cannot read trace" replay "$dir/none.trace"
+head -c 300 "$dir/demo.trace" > "$dir/cut.trace"
+expect_fail "truncated trace" "cut.trace:[0-9]+" replay "$dir/cut.trace"
+expect_fail "replay without a file" "needs a trace file" replay
+expect_fail "render-only option refused by replay" "unknown option '--set' for replay" replay "$dir/demo.trace" --set a=b
+
 echo "$passes passed, $fails failed"
 [ $fails -eq 0 ]

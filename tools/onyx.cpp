@@ -1,14 +1,15 @@
 // onyx: the command line of the emulated extended pipeline.
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
+#include "pipeline/replay.hpp"
 #include "tools/demo.hpp"
 #include "tools/image_io.hpp"
 #include "tools/stats_json.hpp"
@@ -22,35 +23,43 @@ constexpr const char* kUsage = R"(usage: onyx <command> [options]
 commands:
   render    render the built-in demo (opaque floor and box, three interpenetrating
             transparent quads composited back to front with the DZ buffer)
+  replay    replay a recorded trace: onyx replay FILE.trace [options]
   help      print this text
 
-render options:
+options of render and replay:
   --out FILE            write colour buffer 0 as RGB: FILE.png (8-bit) or FILE.exr (float)
   --alpha               keep the buffer's alpha channel in --out (RGBA)
   --stats FILE          write JSON: time_ms, color_hash, passes by kind, unit counters
-  --width N             image width in pixels (default 512, max 16384)
-  --height N            image height in pixels (default 512, max 16384)
-  --threads N           tile worker threads (default 0 = the hardware's)
-  --tile N              tile size in pixels, 8..256 (default 64)
-  --set KEY=VALUE       technique and quality setting (repeatable; see below)
   --hw KEY=VALUE        hardware configuration (repeatable): width, height, color_format
                         (rgba8|rgba32f), color_buffers (1..4), depth_buffers (1..4),
                         depth_format (fixed16|fixed24|fixed32|float32), stencil_bits (0..16),
                         accum_format (none|int16|float32), subpixel_bits (4..8), tile_size,
-                        threads
-  --dump-buffers DIR    also write every allocated buffer as a picture: color<i>.png,
-                        depth<i>.png (grey: near white, far black; never written: dark blue)
+                        threads; for replay, overrides the recorded configuration
+  --threads N           tile worker threads (default 0 = the hardware's)
+  --tile N              tile size in pixels, 8..256 (default 64)
+  --dump-buffers DIR    also write every allocated buffer as a picture at the end: color<i>.png,
+                        depth<i>.png (grey: near white, far black; never written: dark blue),
                         stencil.png (a colour per stencil value), and accum.png (clamped)
                         with accum.exr (signed values)
-  -h, --help            print this text
+
+render only:
+  --width N             image width in pixels (default 512, max 16384)
+  --height N            image height in pixels (default 512, max 16384)
+  --set KEY=VALUE       technique and quality setting (repeatable; see below)
+  --trace FILE          record the frame's command stream (docs/trace.md)
+
+replay only:
+  --dump-passes DIR     after each pass, write the colour buffer and the stencil picture,
+                        numbered and labelled: DIR/NNN-kind-label.color.png, .stencil.png
 
 settings (--set):
 )";
 
 struct Options {
-  std::string out, stats, dump;
+  std::string out, stats, dump, trace, dump_passes, input;
   bool alpha = false;
   HardwareConfig hw;
+  std::vector<std::pair<std::string, std::string>> hw_sets;
   DemoSettings demo;
 };
 
@@ -70,9 +79,16 @@ std::pair<std::string, std::string> split_kv(const std::string& opt, const std::
   return {s.substr(0, eq), s.substr(eq + 1)};
 }
 
-Options parse_render(int argc, char** argv) {
+bool has_ext(const std::string& path, std::initializer_list<const char*> exts) {
+  std::string e = std::filesystem::path(path).extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* x : exts)
+    if (e == x) return true;
+  return false;
+}
+
+Options parse(int argc, char** argv, bool replay) {
   Options o;
-  std::vector<std::pair<std::string, std::string>> hw_sets;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -86,43 +102,39 @@ Options parse_render(int argc, char** argv) {
     else if (a == "--alpha") o.alpha = true;
     else if (a == "--stats") o.stats = value();
     else if (a == "--dump-buffers") o.dump = value();
-    else if (a == "--width") hw_sets.emplace_back("width", value());
-    else if (a == "--height") hw_sets.emplace_back("height", value());
-    else if (a == "--threads") hw_sets.emplace_back("threads", value());
-    else if (a == "--tile") hw_sets.emplace_back("tile_size", value());
-    else if (a == "--hw") hw_sets.push_back(split_kv(a, value()));
-    else if (a == "--set") {
+    else if (a == "--threads") o.hw_sets.emplace_back("threads", value());
+    else if (a == "--tile") o.hw_sets.emplace_back("tile_size", value());
+    else if (a == "--hw") o.hw_sets.push_back(split_kv(a, value()));
+    else if (!replay && a == "--width") o.hw_sets.emplace_back("width", value());
+    else if (!replay && a == "--height") o.hw_sets.emplace_back("height", value());
+    else if (!replay && a == "--trace") o.trace = value();
+    else if (!replay && a == "--set") {
       const auto [k, v] = split_kv(a, value());
       apply_demo_setting(o.demo, k, v);
-    } else usage_error("unknown option '" + a + "'");
+    } else if (replay && a == "--dump-passes") o.dump_passes = value();
+    else if (replay && !a.empty() && a[0] != '-' && o.input.empty()) o.input = a;
+    else usage_error("unknown option '" + a + "'" + (replay ? " for replay" : " for render"));
   }
-  for (const auto& [k, v] : hw_sets) o.hw.set(k, v);
-  o.hw.validate();
-  for (const std::string* f : {&o.out}) {
-    if (f->empty()) continue;
-    const std::string ext = std::filesystem::path(*f).extension().string();
-    if (ext != ".png" && ext != ".exr" && ext != ".PNG" && ext != ".EXR")
-      usage_error("--out '" + *f + "': the extension must be .png or .exr");
-  }
+  if (replay && o.input.empty()) usage_error("replay needs a trace file: onyx replay FILE.trace");
+  for (const auto& [k, v] : o.hw_sets) o.hw.set(k, v);  // for replay, checked against the trace later
+  if (!replay) o.hw.validate();
+  if (!o.out.empty() && !has_ext(o.out, {".png", ".exr"}))
+    usage_error("--out '" + o.out + "': the extension must be .png or .exr");
   return o;
 }
 
-int render(int argc, char** argv) {
-  const Options o = parse_render(argc, argv);
-  const auto t0 = std::chrono::steady_clock::now();
-  Context ctx(o.hw);
-  const DemoResult r = render_demo(ctx, o.demo);
+// Everything both commands write once the frame is done.
+void write_outputs(Context& ctx, const Options& o, double ms, nlohmann::json extra) {
   const ColorImage img = ctx.read_color(0);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const FrameStats stats = ctx.stats();
   const std::string hash = hex64(fnv1a64(img.data(), img.bytes()));
-
+  const HardwareConfig& hw = ctx.config();
   if (!o.out.empty()) write_color_image(o.out, img, o.alpha);
   if (!o.dump.empty()) {
     std::filesystem::create_directories(o.dump);
-    for (int i = 0; i < o.hw.color_buffers; ++i)
+    for (int i = 0; i < hw.color_buffers; ++i)
       if (ctx.has_color_buffer(i)) write_color_image(o.dump + "/color" + std::to_string(i) + ".png", ctx.read_color(i));
-    for (int i = 0; i < o.hw.depth_buffers; ++i)
+    for (int i = 0; i < hw.depth_buffers; ++i)
       if (ctx.has_depth_buffer(i)) write_depth_image(o.dump + "/depth" + std::to_string(i) + ".png", ctx.read_depth(i));
     if (ctx.has_stencil_buffer()) write_stencil_image(o.dump + "/stencil.png", ctx.read_stencil());
     if (ctx.has_accum_buffer()) {
@@ -132,20 +144,88 @@ int render(int argc, char** argv) {
     }
   }
   if (!o.stats.empty()) {
-    nlohmann::json j;
+    nlohmann::json j = std::move(extra);
     j["time_ms"] = ms;
     j["color_hash"] = hash;
-    j["hardware"] = hardware_json(o.hw);
+    j["hardware"] = hardware_json(hw);
     j["passes"] = passes_json(stats);
     j["units"] = counters_json(stats.total);
     j["pass_list"] = pass_list_json(stats);
-    j["transparency"]["layers"] = r.transparency.layers;
-    j["transparency"]["drawn_per_iteration"] = r.transparency.drawn;
     write_json_file(o.stats, j);
   }
-  std::cout << "onyx render: " << o.hw.width << "x" << o.hw.height << ", " << stats.pass_count()
-            << " passes, " << r.transparency.layers << " transparency layers, " << ms << " ms, color_hash "
-            << hash << (o.out.empty() ? "" : ", wrote " + o.out) << "\n";
+  std::cout << hw.width << "x" << hw.height << ", " << stats.pass_count() << " passes, " << ms
+            << " ms, color_hash " << hash << (o.out.empty() ? "" : ", wrote " + o.out) << "\n";
+}
+
+int render(int argc, char** argv) {
+  const Options o = parse(argc, argv, false);
+  const std::string trace_tmp = o.trace + ".partial";
+  std::ofstream trace_file;
+  if (!o.trace.empty()) {
+    trace_file.open(trace_tmp, std::ios::binary);
+    if (!trace_file) throw Error("cannot write '" + o.trace + "'");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Context ctx(o.hw);
+  if (!o.trace.empty()) ctx.start_trace(trace_file);
+  DemoResult r;
+  try {
+    r = render_demo(ctx, o.demo);
+    ctx.read_color(0);
+  } catch (...) {
+    if (!o.trace.empty()) {
+      ctx.stop_trace();
+      trace_file.close();
+      std::remove(trace_tmp.c_str());
+    }
+    throw;
+  }
+  if (!o.trace.empty()) {
+    ctx.stop_trace();
+    trace_file.close();
+    if (!trace_file) throw Error("cannot write '" + o.trace + "'");
+    std::filesystem::rename(trace_tmp, o.trace);
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json extra;
+  extra["transparency"]["layers"] = r.transparency.layers;
+  extra["transparency"]["drawn_per_iteration"] = r.transparency.drawn;
+  std::cout << "onyx render: " << r.transparency.layers << " transparency layers, ";
+  write_outputs(ctx, o, ms, std::move(extra));
+  return 0;
+}
+
+std::string file_safe(const std::string& s) {
+  std::string out;
+  for (char c : s) out.push_back(std::isalnum(static_cast<unsigned char>(c)) ? c : '_');
+  return out;
+}
+
+int replay(int argc, char** argv) {
+  const Options o = parse(argc, argv, true);
+  ReplayOptions ro;
+  ro.hw_overrides = o.hw_sets;
+  if (!o.dump_passes.empty()) {
+    std::filesystem::create_directories(o.dump_passes);
+    ro.on_pass_end = [&](Context& ctx, int ordinal, PassKind kind, const std::string& label) {
+      char num[16];
+      std::snprintf(num, sizeof num, "%03d", ordinal);
+      const std::string base = o.dump_passes + "/" + num + "-" + std::string(to_string(kind)) + "-" + file_safe(label);
+      write_color_image(base + ".color.png", ctx.read_color(0));
+      if (ctx.has_stencil_buffer()) write_stencil_image(base + ".stencil.png", ctx.read_stencil());
+    };
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  ReplayResult res = replay_trace_file(o.input, ro);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto& w : res.warnings) std::cerr << "onyx replay: warning: " << w << "\n";
+  nlohmann::json extra;
+  extra["trace"]["file"] = o.input;
+  extra["trace"]["calls"] = res.lines;
+  extra["trace"]["recorded_hardware"] = hardware_json(res.recorded);
+  extra["trace"]["warnings"] = res.warnings;
+  std::cout << "onyx replay: " << res.lines << " calls, ";
+  write_outputs(*res.context, o, ms, std::move(extra));
   return 0;
 }
 
@@ -159,6 +239,7 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   try {
     if (cmd == "render") return render(argc, argv);
+    if (cmd == "replay") return replay(argc, argv);
     if (cmd == "help" || cmd == "-h" || cmd == "--help") {
       print_usage(std::cout);
       return 0;

@@ -1,0 +1,85 @@
+#include "pipeline/trace.hpp"
+
+#include "framebuffer/error.hpp"
+#include "pipeline/context.hpp"
+
+namespace onyx {
+
+std::string_view to_string(MatrixMode m) {
+  switch (m) {
+    case MatrixMode::ModelView: return "modelview";
+    case MatrixMode::Projection: return "projection";
+    case MatrixMode::Texture: return "texture";
+  }
+  return "?";
+}
+
+std::string_view to_string(Face f) { return f == Face::Front ? "front" : "back"; }
+
+void TraceWriter::header(const HardwareConfig& hw) {
+  out_ << kTraceMagic << ' ' << kTraceVersion << '\n';
+  out_ << "hw " << hw.describe() << '\n';
+}
+
+void TraceWriter::put(std::string_view s) {
+  out_ << " \"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out_ << '\\';
+    if (c == '\n') {
+      out_ << "\\n";
+      continue;
+    }
+    out_ << c;
+  }
+  out_ << '"';
+}
+
+void TraceWriter::put(const VertexInput& v) {
+  put(static_cast<unsigned long>(v.positions.size()));
+  put(!v.normals.empty());
+  put(!v.colors.empty());
+  put(!v.texcoords.empty());
+  for (const auto& p : v.positions) put(p);
+  for (const auto& n : v.normals) put(n);
+  for (const auto& c : v.colors) put(c);
+  for (const auto& t : v.texcoords) put(t);
+}
+
+void TraceWriter::put(std::span<const uint32_t> indices) {
+  put(static_cast<unsigned long>(indices.size()));
+  for (uint32_t i : indices) put(i);
+}
+
+std::vector<std::string> split_trace_line(std::string_view line, const std::string& where) {
+  std::vector<std::string> words;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    if (i >= line.size()) break;
+    std::string w;
+    if (line[i] == '"') {
+      ++i;
+      bool closed = false;
+      while (i < line.size()) {
+        const char c = line[i++];
+        if (c == '"') {
+          closed = true;
+          break;
+        }
+        if (c == '\\' && i < line.size()) {
+          const char e = line[i++];
+          w.push_back(e == 'n' ? '\n' : e);
+        } else {
+          w.push_back(c);
+        }
+      }
+      if (!closed) throw Error(where + ": unterminated string");
+    } else {
+      while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') w.push_back(line[i++]);
+    }
+    words.push_back(std::move(w));
+  }
+  return words;
+}
+
+}  // namespace onyx

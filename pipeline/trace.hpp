@@ -1,0 +1,82 @@
+// The command trace (docs/trace.md): a line-oriented text file, a header with the hardware
+// configuration and then one Context call per line, self-contained. Numbers are written in the
+// shortest form that reads back to the same bits (std::to_chars), so a replay is bit-exact.
+#pragma once
+
+#include <charconv>
+#include <cstdint>
+#include <ostream>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "framebuffer/config.hpp"
+#include "framebuffer/enums.hpp"
+#include "pipeline/stats.hpp"
+
+namespace onyx {
+
+enum class MatrixMode : uint8_t;
+struct VertexInput;
+
+constexpr std::string_view kTraceMagic = "onyx-trace";
+constexpr int kTraceVersion = 1;
+
+std::string_view to_string(MatrixMode m);
+std::string_view to_string(Face f);
+
+class TraceWriter {
+ public:
+  explicit TraceWriter(std::ostream& out) : out_(out) {}
+  void header(const HardwareConfig& hw);
+
+  template <typename... Args>
+  void call(std::string_view name, const Args&... args) {
+    out_ << name;
+    (put(args), ...);
+    out_ << '\n';
+  }
+  void flush() { out_.flush(); }
+
+ private:
+  template <typename T>
+  void put_number(T v) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out_ << ' ';
+    out_.write(buf, r.ptr - buf);
+  }
+  void put(int v) { put_number(v); }
+  void put(unsigned v) { put_number(v); }
+  void put(unsigned long v) { put_number(v); }
+  void put(unsigned long long v) { put_number(v); }
+  void put(bool v) { out_ << (v ? " 1" : " 0"); }
+  void put(float v) { put_number(v); }
+  void put(double v) { put_number(v); }
+  void put(std::string_view s);
+  void put(const std::string& s) { put(std::string_view(s)); }
+  void put(const char* s) { put(std::string_view(s)); }
+  void put(const glm::vec3& v) { put(v.x), put(v.y), put(v.z); }
+  void put(const glm::vec4& v) { put(v.x), put(v.y), put(v.z), put(v.w); }
+  void put(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c) put(m[c]);
+  }
+  template <typename E>
+    requires std::is_enum_v<E>
+  void put(E e) {
+    out_ << ' ' << to_string(e);
+  }
+  void put(const VertexInput& v);
+  void put(std::span<const uint32_t> indices);
+
+  std::ostream& out_;
+};
+
+// One line split into words: bare words, or "quoted strings" with \" and \\ escapes.
+// Throws onyx::Error with `where` ("file:line") on an unterminated string.
+std::vector<std::string> split_trace_line(std::string_view line, const std::string& where);
+
+}  // namespace onyx

@@ -1,0 +1,288 @@
+// The command trace: record -> replay is bit-identical; replay under another hardware
+// configuration renders or stops with an error naming the line and the call; malformed traces
+// stop with an error naming the line, never a crash.
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+
+#include "framebuffer/error.hpp"
+#include "pipeline/context.hpp"
+#include "pipeline/replay.hpp"
+#include "tools/demo.hpp"
+#include "tools/image_io.hpp"
+
+namespace onyx {
+namespace {
+
+std::string buffers_hash(Context& ctx) {
+  const ColorImage c = ctx.read_color(0);
+  uint64_t h = fnv1a64(c.data(), c.bytes());
+  for (int i = 0; i < ctx.config().depth_buffers; ++i)
+    if (ctx.has_depth_buffer(i)) {
+      const DepthImage d = ctx.read_depth(i);
+      h ^= fnv1a64(d.values.data(), d.values.size() * 4) + static_cast<uint64_t>(i);
+    }
+  if (ctx.has_stencil_buffer()) {
+    const StencilImage s = ctx.read_stencil();
+    h ^= fnv1a64(s.values.data(), s.values.size() * 2) * 3;
+  }
+  return hex64(h);
+}
+
+// Renders the demo while recording; returns the trace text and the buffers' hash.
+std::pair<std::string, std::string> record_demo(const HardwareConfig& hw, const DemoSettings& s) {
+  std::ostringstream trace;
+  Context ctx(hw);
+  ctx.start_trace(trace);
+  render_demo(ctx, s);
+  const std::string h = buffers_hash(ctx);
+  ctx.stop_trace();
+  return {trace.str(), h};
+}
+
+ReplayResult replay_text(const std::string& text, const ReplayOptions& opt = {}) {
+  std::istringstream in(text);
+  return replay_trace(in, "t.trace", opt);
+}
+
+// The golden configurations of tests/golden_test.cpp.
+std::vector<HardwareConfig> golden_configs() {
+  std::vector<HardwareConfig> v(3);
+  for (auto& hw : v) {
+    hw.width = 160;
+    hw.height = 120;
+  }
+  v[1].color_format = ColorFormat::RGBA32F;
+  v[1].depth_format = DepthFormat::Float32;
+  v[1].accum_format = AccumFormat::Float32;
+  v[2].depth_format = DepthFormat::Fixed16;
+  v[2].subpixel_bits = 4;
+  return v;
+}
+
+TEST(Trace, RecordReplayIsBitIdenticalForTheGoldenRenders) {
+  for (const HardwareConfig& hw : golden_configs())
+    for (bool two_pass : {true, false}) {
+      DemoSettings s;
+      s.two_pass = two_pass;
+      s.wireframe = true;
+      const auto [text, hash] = record_demo(hw, s);
+      ReplayResult r = replay_text(text);
+      EXPECT_EQ(buffers_hash(*r.context), hash) << hw.describe() << " two_pass=" << two_pass;
+      EXPECT_TRUE(r.warnings.empty());
+      EXPECT_GT(r.lines, 50u);
+    }
+}
+
+TEST(Trace, ReplayStatsMatchTheRecording) {
+  HardwareConfig hw;
+  hw.width = 96;
+  hw.height = 64;
+  std::ostringstream trace;
+  Context ctx(hw);
+  ctx.start_trace(trace);
+  render_demo(ctx, DemoSettings{});
+  const FrameStats a = ctx.stats();
+  ctx.stop_trace();
+  ReplayResult r = replay_text(trace.str());
+  const FrameStats b = r.context->stats();
+  ASSERT_EQ(a.passes.size(), b.passes.size());
+  for (size_t i = 0; i < a.passes.size(); ++i) {
+    EXPECT_EQ(a.passes[i].label, b.passes[i].label);
+    EXPECT_TRUE(a.passes[i].counters == b.passes[i].counters) << a.passes[i].label;
+  }
+}
+
+// Every call of the API, recorded and replayed, on one thread and on three.
+TEST(Trace, EveryCallRoundTrips) {
+  HardwareConfig hw;
+  hw.width = 40;
+  hw.height = 30;
+  hw.depth_buffers = 3;
+  hw.threads = 1;
+  std::ostringstream trace;
+  std::string hash;
+  {
+    Context ctx(hw);
+    ctx.start_trace(trace);
+    const glm::vec3 p[4] = {{-1, -1, 0.5f}, {1, -1, -0.5f}, {1, 1, 0.2f}, {-1, 1, 0}};
+    const glm::vec3 n[4] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+    const glm::vec4 c[4] = {{1, 0, 0, 0.5f}, {0, 1, 0, 1}, {0, 0, 1, 0.25f}, {1, 1, 1, 1}};
+    const glm::vec4 t[4] = {{0, 0, 0, 1}, {1, 0, 0, 1}, {1, 1, 0, 1}, {0, 1, 0, 1}};
+    const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+    const uint32_t lines[4] = {0, 2, 1, 3};
+    VertexInput v{p, n, c, t};
+    ctx.matrix_mode(MatrixMode::Projection);
+    ctx.load_identity();
+    ctx.ortho(-1.2f, 1.2f, -1.2f, 1.2f, -1, 1);
+    ctx.matrix_mode(MatrixMode::ModelView);
+    ctx.load_identity();
+    ctx.begin_pass(PassKind::Scene, "every \"call\"");
+    ctx.require(Requirements{3, 4, 2, true}, "round trip");
+    ctx.viewport(1, 2, 36, 26);
+    ctx.depth_range(0.1, 0.9);
+    ctx.scissor(0, 0, 38, 28);
+    ctx.scissor_enable(true);
+    ctx.cull_face(CullMode::Front);
+    ctx.front_face_ccw(false);
+    ctx.push_matrix();
+    ctx.translate({0.1f, 0, 0});
+    ctx.rotate(10.0f, {0, 0, 1});
+    ctx.scale({0.9f, 0.95f, 1});
+    ctx.clip_plane(0, {1, 0.2f, 0, 0.8f});
+    ctx.clip_plane_enable(0, true);
+    ctx.color({0.3f, 0.6f, 0.9f, 1});
+    ctx.clear_color({0.1f, 0.2f, 0.3f, 0.4f});
+    ctx.clear_depth(1.0);
+    ctx.clear_stencil(1);
+    ctx.clear_accum({0.1f, 0, 0, 0});
+    ctx.clear(kClearColor | kClearDepth | kClearStencil | kClearAccum);
+    ctx.depth_function(0, CompareFunc::LEqual);
+    ctx.depth_function(2, CompareFunc::GEqual);
+    ctx.depth_clear(2, 0.0);
+    ctx.depth_write(1);
+    ctx.stencil(CompareFunc::GEqual, 1, ThesisStencilPass::Inc, 0);
+    ctx.stencil_write_mask(0x7);
+    ctx.two_sided_stencil(true);
+    ctx.stencil_func_face(Face::Back, CompareFunc::Always, 2, 0xF);
+    ctx.stencil_op_face(Face::Back, StencilOp::Keep, StencilOp::Invert, StencilOp::IncrWrap);
+    ctx.blend_function(BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha);
+    ctx.alpha_blend_function(BlendFactor::DstAlphaTimesOneMinusSrcAlpha, BlendFactor::One);
+    ctx.blend_color({0.5f, 0.5f, 0.5f, 0.5f});
+    ctx.blend_equation(BlendEquation::Add, BlendEquation::Max);
+    const int q = ctx.begin_query();
+    ctx.draw_triangles(v, idx);
+    ctx.end_query();
+    ctx.query_result(q);
+    ctx.cull_face(CullMode::None);
+    VertexInput three{std::span(p, 3), std::span(n, 3), std::span(c, 3), std::span(t, 3)};
+    ctx.draw_triangles(three);  // non-indexed
+    ctx.pop_matrix();
+    ctx.color_mask(true, false, true, true);
+    ctx.draw_lines(v, lines);
+    ctx.color_write_mask(0xFFFFFFFFu);
+    ctx.stencil_enable(true);
+    ctx.stencil_func(CompareFunc::Equal, 2, 0x3);
+    ctx.stencil_op(StencilOp::Keep, StencilOp::Keep, StencilOp::Zero);
+    ctx.apply_stencil();
+    ctx.stencil_enable(false);
+    ctx.copy_depth(1, 0);
+    ctx.read_buffer(0);
+    ctx.accumulate(AccumOp::Accumulate, 0.5f);
+    ctx.accumulate(AccumOp::Mult, 1.5f);
+    ctx.accumulate(AccumOp::Add, -0.1f);
+    ctx.draw_buffer(1);
+    ctx.accumulate(AccumOp::Load, 1.0f);
+    ctx.color_blend_function(BlendFactor::One, BlendFactor::One);
+    ctx.accumulate(AccumOp::ReturnBlend, 0.75f);
+    ctx.draw_buffer(0);
+    ctx.accumulate(AccumOp::Return, 1.0f);
+    ctx.load_matrix(glm::mat4(2.0f));
+    ctx.mult_matrix(glm::mat4(0.5f));
+    ctx.perspective(60, 1.3f, 0.1f, 10);
+    ctx.look_at({0, 0, 2}, {0, 0, 0}, {0, 1, 0});
+    ctx.end_pass();
+    ctx.finish();
+    hash = buffers_hash(ctx);
+    ctx.stop_trace();
+  }
+  for (const char* threads : {"1", "3"}) {
+    ReplayOptions opt;
+    opt.hw_overrides = {{"threads", threads}, {"tile_size", "16"}};
+    ReplayResult r = replay_text(trace.str(), opt);
+    EXPECT_EQ(buffers_hash(*r.context), hash) << "threads " << threads;
+    const UnitCounters u = r.context->stats().total;
+    EXPECT_GT(u.color_writes, 100u);
+    EXPECT_GT(u.stencil_writes, 0u);
+    EXPECT_GT(u.fullscreen_accum_pixels, 0u);
+    EXPECT_GT(u.fullscreen_copy_pixels, 0u);
+    EXPECT_GT(u.clip_primitives_clipped, 0u);
+  }
+}
+
+// Expects replay of `text` to fail with a message containing every part.
+void expect_replay_error(const std::string& text, std::initializer_list<const char*> parts) {
+  try {
+    replay_text(text);
+    ADD_FAILURE() << "expected an error for:\n" << text;
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+  }
+}
+
+const std::string kHead = "onyx-trace 1\nhw width=16 height=16 threads=1\n";
+
+TEST(Trace, MalformedTracesNameTheLine) {
+  expect_replay_error("", {"empty file"});
+  expect_replay_error("not-a-trace 1\n", {"t.trace:1", "not an onyx trace"});
+  expect_replay_error("onyx-trace 7\n", {"t.trace:1", "version 7"});
+  expect_replay_error("onyx-trace 1\n", {"ends before its 'hw' line"});
+  expect_replay_error("onyx-trace 1\nhw width=0\nend\n", {"width = 0"});
+  expect_replay_error("onyx-trace 1\nhw colour=3\nend\n", {"t.trace:2", "unknown key 'colour'"});
+  expect_replay_error(kHead + "frobnicate 1 2\nend\n", {"t.trace:3", "frobnicate", "unknown call"});
+  expect_replay_error(kHead + "depth_function 0\nend\n", {"t.trace:3", "depth_function", "too few arguments"});
+  expect_replay_error(kHead + "depth_function 0 LESS 7\nend\n", {"t.trace:3", "too many arguments"});
+  expect_replay_error(kHead + "viewport 0 0 ten 10\nend\n", {"t.trace:3", "viewport", "'ten'"});
+  expect_replay_error(kHead + "color 1 0 0 x1\nend\n", {"t.trace:3", "expected a number"});
+  expect_replay_error(kHead + "depth_function 0 SOMETIMES\nend\n", {"t.trace:3", "unknown compare function 'SOMETIMES'"});
+  expect_replay_error(kHead + "depth_function 5 LESS\nend\n", {"t.trace:3", "Z buffer 5 is not configured"});
+  expect_replay_error(kHead + "depth_clear 0 2\nend\n", {"t.trace:3", "depth_clear", "outside [0, 1]"});
+  expect_replay_error(kHead + "stencil EQUAL 300 KEEP 0\nend\n", {"t.trace:3", "stencil", "300"});
+  expect_replay_error(kHead + "begin_pass scene \"unterminated\nend\n", {"t.trace:3", "unterminated string"});
+  expect_replay_error(kHead + "draw_triangles 1000000000 0 0 0 1 2 3\nend\n", {"t.trace:3", "declares 1000000000 vertices"});
+  expect_replay_error(kHead + "draw_triangles 3 0 0 0 0 0 0 1 0 0 0 1 0 3 0 1 9\nend\n", {"t.trace:3", "index 2 is 9"});
+  expect_replay_error(kHead + "draw_triangles 3 0 0 0 0 0 0 1 0 0 0 nan 0 0\nend\n", {"t.trace:3", "non-finite"});
+  expect_replay_error(kHead + "clear 1\n", {"without its 'end' line", "truncated"});
+  expect_replay_error(kHead + "begin_pass scene \"open\"\nend\n", {"ends inside pass 'open'"});
+  expect_replay_error(kHead + "end\nclear 1\n", {"t.trace:4", "after the 'end' line"});
+  expect_replay_error(kHead + "end_pass\nend\n", {"t.trace:3", "no pass is open"});
+}
+
+TEST(Trace, ReplayUnderTooFewStencilBitsNamesTheCall) {
+  HardwareConfig hw;
+  hw.width = 64;
+  hw.height = 48;
+  const auto [text, hash] = record_demo(hw, DemoSettings{});
+  ReplayOptions opt;
+  opt.hw_overrides = {{"stencil_bits", "1"}};
+  try {
+    replay_text(text, opt);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("t.trace:"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("require"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("2 stencil bits"), std::string::npos) << msg;
+  }
+  // Without the technique's declaration, the stencil call itself is refused.
+  std::string stripped;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("require", 0) != 0) stripped += line + "\n";
+  try {
+    replay_text(stripped, opt);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("stencil: value 2 exceeds the 1 stencil bits"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Trace, ReplayUnderAnotherBudgetRendersAndWarnsWhereQueriesDiffer) {
+  HardwareConfig hw;
+  hw.width = 64;
+  hw.height = 48;
+  const auto [text, hash] = record_demo(hw, DemoSettings{});
+  ReplayOptions opt;
+  opt.hw_overrides = {{"depth_format", "fixed16"}, {"stencil_bits", "4"}};
+  ReplayResult r = replay_text(text, opt);
+  EXPECT_EQ(r.used.depth_format, DepthFormat::Fixed16);
+  EXPECT_EQ(r.recorded.depth_format, DepthFormat::Fixed24);
+  opt.hw_overrides = {{"width", "80"}};
+  r = replay_text(text, opt);
+  EXPECT_FALSE(r.warnings.empty());  // more pixels, other query counts
+}
+
+}  // namespace
+}  // namespace onyx
