@@ -37,6 +37,9 @@ void HardwareConfig::validate() const {
   check_range("subpixel_bits", subpixel_bits, 4, 8);
   check_range("tile_size", tile_size, 8, kMaxTileSize);
   check_range("threads", threads, 0, 256);
+  if (!(max_shininess >= 1.0f && max_shininess <= 1.0e6f))
+    throw Error("hardware configuration: max_shininess = " + std::to_string(max_shininess) +
+                " is out of range [1, 1e6]");
 }
 
 void HardwareConfig::set(std::string_view key, std::string_view value) {
@@ -52,6 +55,12 @@ void HardwareConfig::set(std::string_view key, std::string_view value) {
   else if (key == "subpixel_bits") subpixel_bits = parse_int(key, value);
   else if (key == "tile_size") tile_size = parse_int(key, value);
   else if (key == "threads") threads = parse_int(key, value);
+  else if (key == "max_shininess") {
+    float v = 0;
+    auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+    if (ec != std::errc() || p != value.data() + value.size()) throw bad("a number");
+    max_shininess = v;
+  }
   else if (key == "color_format") {
     auto f = parse_color_format(value);
     if (!f) throw bad("rgba8 or rgba32f");
@@ -74,7 +83,7 @@ void HardwareConfig::set(std::string_view key, std::string_view value) {
 
 std::vector<std::string> HardwareConfig::keys() {
   return {"width", "height", "color_format", "color_buffers", "depth_buffers", "depth_format",
-          "stencil_bits", "accum_format", "subpixel_bits", "tile_size", "threads"};
+          "stencil_bits", "accum_format", "subpixel_bits", "tile_size", "threads", "max_shininess"};
 }
 
 std::string HardwareConfig::describe() const {
@@ -84,6 +93,9 @@ std::string HardwareConfig::describe() const {
     << " depth_format=" << to_string(depth_format) << " stencil_bits=" << stencil_bits
     << " accum_format=" << to_string(accum_format) << " subpixel_bits=" << subpixel_bits
     << " tile_size=" << tile_size << " threads=" << threads;
+  char buf[32];  // shortest form that reads back to the same float (the trace header uses it)
+  const auto r = std::to_chars(buf, buf + sizeof buf, max_shininess);
+  s << " max_shininess=" << std::string_view(buf, static_cast<size_t>(r.ptr - buf));
   return s.str();
 }
 

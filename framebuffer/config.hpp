@@ -29,6 +29,9 @@ struct HardwareConfig {
   int subpixel_bits = 8;                 // 4..8
   int tile_size = 64;                    // 8..256, pixels per side
   int threads = 0;                       // 0 = the hardware's thread count
+  // The lighting unit's specular exponent cap: the dissertation's hardware (IRIS GL) capped
+  // shininess at 128 (section 6.2); a larger material shininess is clamped to it.
+  float max_shininess = 128.0f;
 
   // Throws onyx::Error naming the field and the value.
   void validate() const;

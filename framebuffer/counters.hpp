@@ -8,6 +8,7 @@ namespace onyx {
 
 #define ONYX_UNIT_COUNTERS(X)                                                         \
   X(geometry, vertices_in)            /* vertices transformed */                      \
+  X(geometry, vertices_lit)           /* vertices through the lighting equation */    \
   X(geometry, triangles_in)           /* triangles submitted */                       \
   X(geometry, lines_in)               /* lines submitted */                           \
   X(geometry, primitives_nonfinite)   /* dropped: non-finite after transform */       \

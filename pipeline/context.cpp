@@ -159,6 +159,7 @@ Context::Context(const HardwareConfig& hw) : hw_(hw) {
   viewport_ = Rect{0, 0, hw_.width, hw_.height};
   state_.fs.scissor = viewport_;
   for (auto& p : clip_planes_) p = glm::vec4(0.0f);
+  lighting_.max_shininess = hw_.max_shininess;
 }
 
 Context::~Context() = default;
@@ -171,7 +172,8 @@ std::vector<std::string> Context::extensions() {
           "apply_stencil",      // applystencil over the whole screen
           "two_sided_stencil",  // stencil op chosen by facing (9.3.1)
           "blend_minmax",       // MIN / MAX blend equations (dual depth peeling)
-          "depth_copy"};        // Z buffer to Z buffer copy, counted
+          "depth_copy",         // Z buffer to Z buffer copy, counted
+          "per_pixel_lighting"};  // the lighting equation per fragment
 }
 
 void Context::require(const Requirements& r, const std::string& technique) const {
@@ -340,6 +342,111 @@ void Context::clip_plane_enable(int i, bool on) {
 void Context::color(const glm::vec4& c) {
   ONYX_TRACE("color", c);
   current_color_ = c;
+}
+void Context::normal(const glm::vec3& n) {
+  ONYX_TRACE("normal", n);
+  if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z))
+    throw Error("normal: non-finite normal " + fmt_vec(n));
+  current_normal_ = n;
+}
+
+// ---- lighting ----
+// A change is applied to a copy, validated, then kept: a refused call leaves the state as it was.
+template <typename F>
+void Context::change_lighting(const char* call, F&& change) {
+  LightingState next = lighting_;
+  change(next);
+  try {
+    validate(next);
+  } catch (const Error& e) {
+    throw Error(std::string(call) + ": " + e.what());
+  }
+  lighting_ = next;
+  state_dirty_ = raster_dirty_ = true;
+}
+
+namespace {
+void check_light(const char* call, int i) {
+  if (i < 0 || i >= kMaxLights)
+    throw Error(std::string(call) + ": light " + std::to_string(i) + " out of range [0, " +
+                std::to_string(kMaxLights - 1) + "]");
+}
+}  // namespace
+
+void Context::lighting_enable(bool on) {
+  ONYX_TRACE("lighting_enable", on);
+  change_lighting("lighting_enable", [&](LightingState& l) { l.enabled = on; });
+}
+void Context::light_enable(int i, bool on) {
+  ONYX_TRACE("light_enable", i, on);
+  check_light("light_enable", i);
+  change_lighting("light_enable", [&](LightingState& l) { l.lights[static_cast<size_t>(i)].enabled = on; });
+}
+void Context::light_position(int i, const glm::vec4& position) {
+  ONYX_TRACE("light_position", i, position);
+  check_light("light_position", i);
+  const glm::vec4 eye = light_position_to_eye(matrix(MatrixMode::ModelView), position);
+  change_lighting("light_position", [&](LightingState& l) { l.lights[static_cast<size_t>(i)].position = eye; });
+}
+void Context::light_color(int i, const glm::vec4& ambient, const glm::vec4& diffuse, const glm::vec4& specular) {
+  ONYX_TRACE("light_color", i, ambient, diffuse, specular);
+  check_light("light_color", i);
+  change_lighting("light_color", [&](LightingState& l) {
+    auto& L = l.lights[static_cast<size_t>(i)];
+    L.ambient = ambient;
+    L.diffuse = diffuse;
+    L.specular = specular;
+  });
+}
+void Context::light_spot(int i, const glm::vec3& direction, float exponent, float cutoff_degrees) {
+  ONYX_TRACE("light_spot", i, direction, exponent, cutoff_degrees);
+  check_light("light_spot", i);
+  const glm::vec3 eye = spot_direction_to_eye(matrix(MatrixMode::ModelView), direction);
+  change_lighting("light_spot", [&](LightingState& l) {
+    auto& L = l.lights[static_cast<size_t>(i)];
+    L.spot_direction = eye;
+    L.spot_exponent = exponent;
+    L.spot_cutoff = cutoff_degrees;
+  });
+}
+void Context::light_attenuation(int i, float constant, float linear, float quadratic) {
+  ONYX_TRACE("light_attenuation", i, constant, linear, quadratic);
+  check_light("light_attenuation", i);
+  change_lighting("light_attenuation", [&](LightingState& l) {
+    auto& L = l.lights[static_cast<size_t>(i)];
+    L.constant_attenuation = constant;
+    L.linear_attenuation = linear;
+    L.quadratic_attenuation = quadratic;
+  });
+}
+void Context::material(MaterialFace face, const Material& m) {
+  ONYX_TRACE("material", face, m);
+  if (static_cast<unsigned>(face) > 2) bad_enum("material", "face", static_cast<unsigned>(face));
+  change_lighting("material", [&](LightingState& l) {
+    if (face != MaterialFace::Back) l.front = m;
+    if (face != MaterialFace::Front) l.back = m;
+  });
+}
+void Context::light_model_ambient(const glm::vec4& c) {
+  ONYX_TRACE("light_model_ambient", c);
+  change_lighting("light_model_ambient", [&](LightingState& l) { l.global_ambient = c; });
+}
+void Context::light_model_local_viewer(bool on) {
+  ONYX_TRACE("light_model_local_viewer", on);
+  change_lighting("light_model_local_viewer", [&](LightingState& l) { l.local_viewer = on; });
+}
+void Context::light_model_two_sided(bool on) {
+  ONYX_TRACE("light_model_two_sided", on);
+  change_lighting("light_model_two_sided", [&](LightingState& l) { l.two_sided = on; });
+}
+void Context::specular_model(SpecularModel m) {
+  ONYX_TRACE("specular_model", m);
+  if (static_cast<unsigned>(m) > 1) bad_enum("specular_model", "specular model", static_cast<unsigned>(m));
+  change_lighting("specular_model", [&](LightingState& l) { l.specular_model = m; });
+}
+void Context::per_pixel_lighting(bool on) {
+  ONYX_TRACE("per_pixel_lighting", on);
+  change_lighting("per_pixel_lighting", [&](LightingState& l) { l.per_pixel = on; });
 }
 
 // ---- depth ----
@@ -686,6 +793,8 @@ uint64_t Context::query_result(int id) {
 // ---- recording ----
 int Context::current_state_index() {
   if (state_dirty_ || impl_->states.empty()) {
+    state_.shade.per_pixel_lighting = lighting_.enabled && lighting_.per_pixel;
+    if (state_.shade.per_pixel_lighting) state_.shade.lighting = lighting_;
     impl_->states.push_back(state_);
     state_dirty_ = false;
   }
@@ -725,7 +834,12 @@ const RasterSetup& Context::raster_setup() {
     raster_.clip.guard_x = g.guard_x;
     raster_.clip.guard_y = g.guard_y;
     raster_.clip.user_planes = clip_enabled_;
-    raster_.clip.nvar = 4;
+    const bool lit = lighting_.enabled;
+    int nvar = kVarColor + 4;
+    if (lit && lighting_.two_sided && !lighting_.per_pixel) nvar = kVarBackColor + 4;
+    if (lit && lighting_.per_pixel) nvar = kVarEyeNormal + 3;
+    raster_.clip.nvar = nvar;
+    raster_.two_sided_color = lit && lighting_.two_sided && !lighting_.per_pixel;
     raster_dirty_ = false;
   }
   return raster_;
@@ -780,6 +894,8 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   // Geometry stage: transform every vertex once.
   const glm::mat4& mv = matrix(MatrixMode::ModelView);
   const glm::mat4 mvp = matrix(MatrixMode::Projection) * mv;
+  const bool lit = lighting_.enabled;
+  const glm::mat3 nm = lit ? normal_matrix(mv) : glm::mat3(1.0f);
   m.vertices.resize(nv);
   for (size_t i = 0; i < nv; ++i) {
     ClipVertex& out = m.vertices[i];
@@ -796,13 +912,31 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     } else {
       for (float& d : out.clip) d = 0.0f;
     }
-    const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
-    out.var[0] = col.r;
-    out.var[1] = col.g;
-    out.var[2] = col.b;
-    out.var[3] = col.a;
+    if (!lit) {
+      const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
+      for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = col[k];
+      continue;
+    }
+    const glm::vec4 e4 = mv * p;
+    const glm::vec3 eye = glm::vec3(e4) / e4.w;
+    const glm::vec3 en = nm * (v.normals.empty() ? current_normal_ : v.normals[i]);
+    if (lighting_.per_pixel) {
+      for (int k = 0; k < 3; ++k) {
+        out.var[kVarEyePos + k] = eye[k];
+        out.var[kVarEyeNormal + k] = en[k];
+      }
+      for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = 1.0f;
+      continue;
+    }
+    const glm::vec4 front = light_vertex(lighting_, eye, en, false);
+    for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = front[k];
+    if (lighting_.two_sided) {
+      const glm::vec4 back = light_vertex(lighting_, eye, en, true);
+      for (int k = 0; k < 4; ++k) out.var[kVarBackColor + k] = back[k];
+    }
   }
   c.geometry_vertices_in += nv;
+  if (lit) c.geometry_vertices_lit += nv;
 
   Command cmd;
   cmd.type = Command::Type::Draw;

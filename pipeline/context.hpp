@@ -27,6 +27,7 @@ class ThreadPool;
 class TraceWriter;
 
 enum class MatrixMode : uint8_t { ModelView, Projection, Texture };
+enum class MaterialFace : uint8_t { Front, Back, FrontAndBack };
 
 // Vertex arrays of one draw. positions is required; the others are optional (empty) or have
 // one entry per position.
@@ -126,6 +127,25 @@ class Context {
 
   // ---- current vertex attributes ----
   void color(const glm::vec4& c);
+  void normal(const glm::vec3& n);  // used by draws without normals
+
+  // ---- lighting: the geometry stage's Gouraud Phong/Blinn (section 6.2; raster/lighting.hpp) ----
+  // Positions and spot directions are transformed by the modelview current at the call, as in
+  // GL. Shininess is clamped to the hardware's max_shininess.
+  void lighting_enable(bool on);
+  void light_enable(int i, bool on);
+  void light_position(int i, const glm::vec4& position);  // w = 0: directional
+  void light_color(int i, const glm::vec4& ambient, const glm::vec4& diffuse, const glm::vec4& specular);
+  void light_spot(int i, const glm::vec3& direction, float exponent, float cutoff_degrees);
+  void light_attenuation(int i, float constant, float linear, float quadratic);
+  void material(MaterialFace face, const Material& m);
+  void light_model_ambient(const glm::vec4& c);
+  void light_model_local_viewer(bool on);
+  void light_model_two_sided(bool on);
+  void specular_model(SpecularModel m);
+  // Named extension "per_pixel_lighting": the equation per fragment, not per vertex.
+  void per_pixel_lighting(bool on);
+  const LightingState& lighting() const { return lighting_; }
 
   // ---- depth unit (section 3.3.1) ----
   void depth_function(int buffer, CompareFunc f);  // zfunction(buf, F)
@@ -237,6 +257,10 @@ class Context {
   MatrixMode matrix_mode_ = MatrixMode::ModelView;
   std::vector<glm::mat4> stacks_[3];
   glm::vec4 current_color_{1, 1, 1, 1};
+  glm::vec3 current_normal_{0, 0, 1};
+  LightingState lighting_;
+  template <typename F>
+  void change_lighting(const char* call, F&& change);
   glm::vec4 clear_color_{0, 0, 0, 0};
   double clear_depth_ = 1.0;
   uint32_t clear_stencil_ = 0;

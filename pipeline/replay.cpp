@@ -111,6 +111,17 @@ std::optional<ThesisStencilPass> parse_thesis_pass(std::string_view s) {
   return std::nullopt;
 }
 
+std::optional<MaterialFace> parse_material_face(std::string_view s) {
+  for (MaterialFace f : {MaterialFace::Front, MaterialFace::Back, MaterialFace::FrontAndBack})
+    if (to_string(f) == s) return f;
+  return std::nullopt;
+}
+std::optional<SpecularModel> parse_specular_model(std::string_view s) {
+  for (SpecularModel m : {SpecularModel::Phong, SpecularModel::Blinn})
+    if (to_string(m) == s) return m;
+  return std::nullopt;
+}
+
 CompareFunc cmp(Args& a) { return a.enumeration<CompareFunc>(parse_compare_func, "compare function"); }
 StencilOp sop(Args& a) { return a.enumeration<StencilOp>(parse_stencil_op, "stencil operation"); }
 BlendFactor bf(Args& a) { return a.enumeration<BlendFactor>(parse_blend_factor, "blend factor"); }
@@ -218,6 +229,50 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
       ONYX_REPLAY("clip_plane", { const int i = a.i32(); const auto p = a.v4(); a.done(); r.ctx.clip_plane(i, p); }),
       ONYX_REPLAY("clip_plane_enable", { const int i = a.i32(); const bool on = a.boolean(); a.done(); r.ctx.clip_plane_enable(i, on); }),
       ONYX_REPLAY("color", { const auto c = a.v4(); a.done(); r.ctx.color(c); }),
+      ONYX_REPLAY("normal", { const auto n = a.v3(); a.done(); r.ctx.normal(n); }),
+      ONYX_REPLAY("lighting_enable", { const bool on = a.boolean(); a.done(); r.ctx.lighting_enable(on); }),
+      ONYX_REPLAY("light_enable", { const int i = a.i32(); const bool on = a.boolean(); a.done(); r.ctx.light_enable(i, on); }),
+      ONYX_REPLAY("light_position", { const int i = a.i32(); const auto p = a.v4(); a.done(); r.ctx.light_position(i, p); }),
+      ONYX_REPLAY("light_color",
+                  {
+                    const int i = a.i32();
+                    const auto am = a.v4(), di = a.v4(), sp = a.v4();
+                    a.done();
+                    r.ctx.light_color(i, am, di, sp);
+                  }),
+      ONYX_REPLAY("light_spot",
+                  {
+                    const int i = a.i32();
+                    const auto d = a.v3();
+                    const float e = a.f32(), cut = a.f32();
+                    a.done();
+                    r.ctx.light_spot(i, d, e, cut);
+                  }),
+      ONYX_REPLAY("light_attenuation",
+                  {
+                    const int i = a.i32();
+                    const float k0 = a.f32(), k1 = a.f32(), k2 = a.f32();
+                    a.done();
+                    r.ctx.light_attenuation(i, k0, k1, k2);
+                  }),
+      ONYX_REPLAY("material",
+                  {
+                    const auto f = a.enumeration<MaterialFace>(parse_material_face, "material face");
+                    Material m;
+                    m.emission = a.v4();
+                    m.ambient = a.v4();
+                    m.diffuse = a.v4();
+                    m.specular = a.v4();
+                    m.shininess = a.f32();
+                    a.done();
+                    r.ctx.material(f, m);
+                  }),
+      ONYX_REPLAY("light_model_ambient", { const auto c = a.v4(); a.done(); r.ctx.light_model_ambient(c); }),
+      ONYX_REPLAY("light_model_local_viewer", { const bool on = a.boolean(); a.done(); r.ctx.light_model_local_viewer(on); }),
+      ONYX_REPLAY("light_model_two_sided", { const bool on = a.boolean(); a.done(); r.ctx.light_model_two_sided(on); }),
+      ONYX_REPLAY("specular_model",
+                  { const auto m = a.enumeration<SpecularModel>(parse_specular_model, "specular model"); a.done(); r.ctx.specular_model(m); }),
+      ONYX_REPLAY("per_pixel_lighting", { const bool on = a.boolean(); a.done(); r.ctx.per_pixel_lighting(on); }),
       ONYX_REPLAY("depth_function", { const int b = a.i32(); const auto f = cmp(a); a.done(); r.ctx.depth_function(b, f); }),
       ONYX_REPLAY("depth_write", { const int b = a.i32(); a.done(); r.ctx.depth_write(b); }),
       ONYX_REPLAY("depth_clear", { const int b = a.i32(); const double v = a.f64(); a.done(); r.ctx.depth_clear(b, v); }),

@@ -16,6 +16,21 @@ std::string_view to_string(MatrixMode m) {
 
 std::string_view to_string(Face f) { return f == Face::Front ? "front" : "back"; }
 
+std::string_view to_string(MaterialFace f) {
+  switch (f) {
+    case MaterialFace::Front: return "front";
+    case MaterialFace::Back: return "back";
+    case MaterialFace::FrontAndBack: return "front_and_back";
+  }
+  return "?";
+}
+
+std::string_view to_string(SpecularModel m) { return m == SpecularModel::Phong ? "phong" : "blinn"; }
+
+void TraceWriter::put(const Material& m) {
+  put(m.emission), put(m.ambient), put(m.diffuse), put(m.specular), put(m.shininess);
+}
+
 void TraceWriter::header(const HardwareConfig& hw) {
   out_ << kTraceMagic << ' ' << kTraceVersion << '\n';
   out_ << "hw " << hw.describe() << '\n';

@@ -20,13 +20,18 @@
 namespace onyx {
 
 enum class MatrixMode : uint8_t;
+enum class MaterialFace : uint8_t;
+enum class SpecularModel : uint8_t;
 struct VertexInput;
+struct Material;
 
 constexpr std::string_view kTraceMagic = "onyx-trace";
 constexpr int kTraceVersion = 1;
 
 std::string_view to_string(MatrixMode m);
 std::string_view to_string(Face f);
+std::string_view to_string(MaterialFace f);
+std::string_view to_string(SpecularModel m);
 
 class TraceWriter {
  public:
@@ -70,6 +75,7 @@ class TraceWriter {
     out_ << ' ' << to_string(e);
   }
   void put(const VertexInput& v);
+  void put(const Material& m);
   void put(std::span<const uint32_t> indices);
 
   std::ostream& out_;

@@ -1,2 +1,2 @@
-add_library(onyx_raster STATIC clip.cpp setup.cpp rasterize.cpp thread_pool.cpp)
-target_link_libraries(onyx_raster PUBLIC onyx_framebuffer Threads::Threads)
+add_library(onyx_raster STATIC clip.cpp setup.cpp rasterize.cpp thread_pool.cpp lighting.cpp)
+target_link_libraries(onyx_raster PUBLIC onyx_framebuffer glm::glm Threads::Threads)

@@ -91,10 +91,24 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     if (passed == 0 || !want_color) continue;
 
     const float dy = (static_cast<float>(y) + 0.5f) - t.ay;
-    if (!sh.color_from_varyings || t.nvar < 4 || t.flat_color) {
+    if (sh.per_pixel_lighting) {
+      const bool back = t.facing == Face::Back && sh.lighting.two_sided;
+      for (int i = 0; i < span.n; ++i) {
+        if (!span.alive[i]) continue;
+        const float dx = (static_cast<float>(span.x0 + i) + 0.5f) - t.ax;
+        const float w = 1.0f / (p[0] + p[1] * dx + p[2] * dy);
+        auto at = [&](int k) {
+          const float* q = p + 3 * (k + 1);
+          return (q[0] + q[1] * dx + q[2] * dy) * w;
+        };
+        const glm::vec3 eye(at(kVarEyePos), at(kVarEyePos + 1), at(kVarEyePos + 2));
+        const glm::vec3 normal(at(kVarEyeNormal), at(kVarEyeNormal + 1), at(kVarEyeNormal + 2));
+        const glm::vec4 lit = light_vertex(sh.lighting, eye, normal, back);
+        for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = lit[ch];
+      }
+    } else if (t.nvar < 4 || t.flat_color) {
       float flat[4];
-      for (int ch = 0; ch < 4; ++ch)
-        flat[ch] = std::clamp(sh.color_from_varyings && t.nvar >= 4 ? p[3 * (ch + 1)] : sh.constant_color[ch], 0.0f, 1.0f);
+      for (int ch = 0; ch < 4; ++ch) flat[ch] = t.nvar < 4 ? 1.0f : std::clamp(p[3 * (ch + 1)], 0.0f, 1.0f);
       for (int i = 0; i < span.n; ++i)
         for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = flat[ch];
     } else {

@@ -5,15 +5,17 @@
 #include "framebuffer/buffers.hpp"
 #include "framebuffer/counters.hpp"
 #include "framebuffer/state.hpp"
+#include "raster/lighting.hpp"
 #include "raster/setup.hpp"
 
 namespace onyx {
 
-// The per-fragment colour computation before the blend unit. Varyings 0..3 are the colour
-// (Gouraud-interpolated, perspective-correct); later stages (texture, fog) extend this.
+// The per-fragment colour computation before the blend unit: the Gouraud-interpolated
+// (perspective-correct) colour of varyings kVarColor.., or, under the per_pixel_lighting
+// extension, the lighting equation evaluated at the interpolated eye position and normal.
 struct ShadeState {
-  bool color_from_varyings = true;
-  float constant_color[4] = {1, 1, 1, 1};  // used when color_from_varyings is false
+  bool per_pixel_lighting = false;
+  LightingState lighting;  // read only when per_pixel_lighting
 };
 
 void rasterize_triangle(const SetupTriangle& t, const float* planes, const FragmentState& fs,

@@ -202,6 +202,9 @@ void setup_triangle(const ClipVertex& in0, const ClipVertex& in1, const ClipVert
     ++c.setup_triangles_culled;
     return;
   }
+  if (rs.two_sided_color && facing == Face::Back)
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < 4; ++k) poly[i].var[kVarColor + k] = poly[i].var[kVarBackColor + k];
   for (int i = 1; i + 1 < n; ++i) {
     const WinVertex tri[3] = {w[0], w[i], w[i + 1]};
     const int64_t a2 = area2(tri[0], tri[1], tri[2]);

@@ -36,6 +36,8 @@ struct RasterSetup {
   int subpixel_bits = 8;
   CullMode cull = CullMode::None;
   bool front_ccw = true;
+  // Two-sided lighting: back-facing triangles take their colour from the back-colour slots.
+  bool two_sided_color = false;
   ClipSetup clip;
 };
 

@@ -5,7 +5,14 @@
 
 namespace onyx {
 
-constexpr int kMaxVaryings = 16;    // colour(4) texcoord(4) fog(1) ... (see pipeline/geometry.hpp)
+// Varying slots. A draw carries the prefix it needs (ClipSetup::nvar).
+constexpr int kVarColor = 0;        // r g b a (the front colour under two-sided lighting)
+constexpr int kVarTexCoord = 4;     // s t r q (projective: divided by q per fragment)
+constexpr int kVarFog = 8;          // eye distance, for fog
+constexpr int kVarBackColor = 9;    // r g b a, two-sided lighting
+constexpr int kVarEyePos = 13;      // per-pixel lighting: eye-space position
+constexpr int kVarEyeNormal = 16;   // and normal
+constexpr int kMaxVaryings = 19;
 constexpr int kMaxUserClipPlanes = 8;
 
 struct ClipVertex {

@@ -1,0 +1,109 @@
+// The lighting unit of the geometry stage: GL 1.x / IRIS GL fixed-function lighting, evaluated
+// per vertex for Gouraud interpolation (the hardware shading model of section 6.1: "the
+// cosine-based Phong lighting model is used to determine vertex intensities while Gouraud
+// shading interpolates between neighboring vertices"). Plain state (DESIGN.md rule 2) and one
+// pure reference function; the Context owns the state and calls light_vertex per vertex.
+//
+// The equation (GL 1.5 section 2.14.1), for the material m of the face and eye-space vertex p:
+//   c = m.emission + global_ambient * m.ambient
+//     + sum over enabled lights i, in index order, of
+//       att_i * spot_i * (m.ambient * La_i + max(N.L, 0) * m.diffuse * Ld_i
+//                         + (N.L > 0 ? max(s, 0)^shininess : 0) * m.specular * Ls_i)
+//   s = R.V with R = reflect(-L, N) (Phong) or N.H with H = normalize(L + V) (Blinn, GL's)
+//   rgb clamped to [0, 1]; alpha = m.diffuse alpha, clamped.
+//
+// Not implemented: GL_SEPARATE_SPECULAR_COLOR, colour material (glColorMaterial), colour
+// index lighting. Normals are always normalized (GL_NORMALIZE on).
+//
+// The unit lives in raster/ (it depends on glm and onyx::Error only) because the raster stage
+// evaluates the same equation per fragment for the "per_pixel_lighting" extension.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
+namespace onyx {
+
+inline constexpr int kMaxLights = 8;
+
+// One light source (glLight / IRIS GL lmdef(DEFLIGHT)). GL's defaults; light 0 differs (white
+// diffuse and specular), see default_lights().
+struct LightSource {
+  bool enabled = false;
+  // Eye space (transformed by the modelview current when it was given: light_position_to_eye).
+  // w = 0: directional, towards (x, y, z); w != 0: positional at (x, y, z) / w.
+  glm::vec4 position{0.0f, 0.0f, 1.0f, 0.0f};
+  glm::vec4 ambient{0.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec4 diffuse{0.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec4 specular{0.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec3 spot_direction{0.0f, 0.0f, -1.0f};  // eye space; normalized when used
+  float spot_exponent = 0.0f;                   // [0, 128], as GL
+  float spot_cutoff = 180.0f;                   // degrees, [0, 90] or 180 (not a spot)
+  float constant_attenuation = 1.0f;
+  float linear_attenuation = 0.0f;
+  float quadratic_attenuation = 0.0f;
+};
+
+// glMaterial / lmdef(DEFMATERIAL), GL's defaults.
+struct Material {
+  glm::vec4 emission{0.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1.0f};
+  glm::vec4 diffuse{0.8f, 0.8f, 0.8f, 1.0f};
+  glm::vec4 specular{0.0f, 0.0f, 0.0f, 1.0f};
+  float shininess = 0.0f;  // >= 0; above LightingState::max_shininess it is clamped
+};
+
+// The specular dot product raised to the shininess. The dissertation notes (section 6.1) that
+// what hardware calls "Phong" is usually Blinn's model; both are offered.
+enum class SpecularModel : uint8_t {
+  Phong,  // R.V, R = reflect(-L, N)
+  Blinn,  // N.H, H = normalize(L + V): GL's
+};
+
+// GL's light defaults: every light black except light 0, whose diffuse and specular are white.
+std::array<LightSource, kMaxLights> default_lights();
+
+struct LightingState {
+  bool enabled = false;  // off: the vertex colour is the current colour (the caller's choice)
+  std::array<LightSource, kMaxLights> lights = default_lights();
+  glm::vec4 global_ambient{0.2f, 0.2f, 0.2f, 1.0f};  // GL_LIGHT_MODEL_AMBIENT
+  bool local_viewer = false;  // false: infinite viewer, V = (0, 0, 1)
+  bool two_sided = false;     // back faces use `back` and the negated normal
+  SpecularModel specular_model = SpecularModel::Blinn;
+  Material front;
+  Material back;
+  // The specular exponent cap of the dissertation's hardware (IRIS GL's SHININESS range,
+  // 0..128); a larger shininess is clamped to it, not rejected.
+  float max_shininess = 128.0f;
+  // Named extension "per_pixel_lighting": the raster stage evaluates light_vertex per fragment
+  // with the perspective-interpolated eye position and normal instead of interpolating vertex
+  // colours (raster/rasterize.cpp). light_vertex itself does not depend on it.
+  bool per_pixel = false;
+};
+
+// Throws onyx::Error naming the field and the value: a non-finite number anywhere, a negative
+// shininess or max_shininess, a negative attenuation or all three zero, a spot exponent outside
+// [0, 128], a spot cutoff outside [0, 90] and not 180, a zero spot direction on a spot light.
+void validate(const LightingState& s);
+
+// The lit colour of one vertex (or fragment). eye_pos and eye_normal are in eye space; the
+// normal need not be unit length (a zero normal lights as if N.L = 0 for every light).
+// back_face with two_sided: the back material and -N; back_face without two_sided: the front
+// material and N, as GL. Evaluates the equation whether or not s.enabled; s is assumed valid
+// (validate), a state that is not gives finite or clamped but unspecified colours.
+glm::vec4 light_vertex(const LightingState& s, const glm::vec3& eye_pos, const glm::vec3& eye_normal,
+                       bool back_face);
+
+// GL transforms a light position by the modelview current when glLight(GL_POSITION) is called.
+glm::vec4 light_position_to_eye(const glm::mat4& modelview, const glm::vec4& object_pos);
+// ... and a spot direction by its upper 3x3 (a direction, not a normal).
+glm::vec3 spot_direction_to_eye(const glm::mat4& modelview, const glm::vec3& object_dir);
+
+// Normals go to eye space by the inverse transpose of the modelview's upper 3x3, computed as
+// the cofactor matrix over the determinant. A singular matrix gives the cofactor matrix alone:
+// the limit direction of the normals (light_vertex normalizes them anyway).
+glm::mat3 normal_matrix(const glm::mat4& modelview);
+
+}  // namespace onyx
