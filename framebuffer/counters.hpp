@@ -19,6 +19,9 @@ namespace onyx {
   X(setup, triangles_setup)           /* triangles set up and binned */               \
   X(setup, tile_bins)                 /* (triangle, tile) pairs binned */             \
   X(raster, fragments)                /* covered pixels */                            \
+  X(texture, samples)                 /* textured fragments */                        \
+  X(texture, texel_reads)             /* texels read (1 nearest, 4 bilinear) */       \
+  X(fog, fragments)                   /* fogged fragments */                          \
   X(stencil, tests)                                                                   \
   X(stencil, fails)                                                                   \
   X(stencil, writes)                                                                  \

@@ -444,6 +444,90 @@ void Context::specular_model(SpecularModel m) {
   if (static_cast<unsigned>(m) > 1) bad_enum("specular_model", "specular model", static_cast<unsigned>(m));
   change_lighting("specular_model", [&](LightingState& l) { l.specular_model = m; });
 }
+// ---- texture ----
+void Context::texture_image(const Texture& t) {
+  ONYX_TRACE("texture_image", t);
+  try {
+    validate(t);
+  } catch (const Error& e) {
+    throw Error(std::string("texture_image: ") + e.what());
+  }
+  texture_image_ = std::make_shared<const Texture>(t);
+  state_dirty_ = true;
+}
+void Context::texture_enable(bool on) {
+  ONYX_TRACE("texture_enable", on);
+  texture_.enabled = on;
+  state_dirty_ = raster_dirty_ = true;
+}
+void Context::texture_filter(TexFilter f) {
+  ONYX_TRACE("texture_filter", f);
+  if (static_cast<unsigned>(f) > 1) bad_enum("texture_filter", "filter", static_cast<unsigned>(f));
+  texture_.filter = f;
+  state_dirty_ = true;
+}
+void Context::texture_wrap(TexWrap ws, TexWrap wt) {
+  ONYX_TRACE("texture_wrap", ws, wt);
+  for (TexWrap w : {ws, wt})
+    if (static_cast<unsigned>(w) > 1) bad_enum("texture_wrap", "wrap mode", static_cast<unsigned>(w));
+  texture_.wrap_s = ws;
+  texture_.wrap_t = wt;
+  state_dirty_ = true;
+}
+void Context::texture_env(TexEnv env, const glm::vec4& color) {
+  ONYX_TRACE("texture_env", env, color);
+  if (static_cast<unsigned>(env) > 3) bad_enum("texture_env", "environment", static_cast<unsigned>(env));
+  texture_.env = env;
+  texture_.env_color = {color.r, color.g, color.b, color.a};
+  state_dirty_ = true;
+}
+void Context::texgen(int coord, TexGenMode mode, const glm::vec4& plane) {
+  ONYX_TRACE("texgen", coord, mode, plane);
+  if (coord < 0 || coord > 3) throw Error("texgen: coordinate " + std::to_string(coord) + " out of range [0, 3] (s, t, r, q)");
+  if (static_cast<unsigned>(mode) > 2) bad_enum("texgen", "mode", static_cast<unsigned>(mode));
+  for (int k = 0; k < 4; ++k)
+    if (!std::isfinite(plane[k])) throw Error("texgen: the plane has a non-finite coefficient");
+  TexGenCoord& g = texgen_.coord[static_cast<size_t>(coord)];
+  g.mode = mode;
+  if (mode == TexGenMode::EyeLinear) g.eye_plane = eye_plane(matrix(MatrixMode::ModelView), plane);
+  if (mode == TexGenMode::ObjectLinear) g.object_plane = plane;
+}
+
+// ---- fog: validated at draw time, since start and end are set one after the other ----
+void Context::fog_enable(bool on) {
+  ONYX_TRACE("fog_enable", on);
+  fog_.enabled = on;
+  state_dirty_ = raster_dirty_ = true;
+}
+void Context::fog_mode(FogMode m) {
+  ONYX_TRACE("fog_mode", m);
+  if (static_cast<unsigned>(m) > 2) bad_enum("fog_mode", "fog mode", static_cast<unsigned>(m));
+  fog_.mode = m;
+  state_dirty_ = true;
+}
+void Context::fog_range(float start, float end) {
+  ONYX_TRACE("fog_range", start, end);
+  fog_.start = start;
+  fog_.end = end;
+  state_dirty_ = true;
+}
+void Context::fog_density(float d) {
+  ONYX_TRACE("fog_density", d);
+  fog_.density = d;
+  state_dirty_ = true;
+}
+void Context::fog_color(const glm::vec4& c) {
+  ONYX_TRACE("fog_color", c);
+  fog_.color = {c.r, c.g, c.b, c.a};
+  state_dirty_ = true;
+}
+
+void Context::color_material(bool on) {
+  ONYX_TRACE("color_material", on);
+  color_material_ = on;
+  state_dirty_ = true;
+}
+
 void Context::per_pixel_lighting(bool on) {
   ONYX_TRACE("per_pixel_lighting", on);
   change_lighting("per_pixel_lighting", [&](LightingState& l) { l.per_pixel = on; });
@@ -794,7 +878,11 @@ uint64_t Context::query_result(int id) {
 int Context::current_state_index() {
   if (state_dirty_ || impl_->states.empty()) {
     state_.shade.per_pixel_lighting = lighting_.enabled && lighting_.per_pixel;
+    state_.shade.color_material = color_material_;
     if (state_.shade.per_pixel_lighting) state_.shade.lighting = lighting_;
+    state_.shade.texture = texture_;
+    state_.shade.texture_image = texture_.enabled ? texture_image_ : nullptr;
+    state_.shade.fog = fog_;
     impl_->states.push_back(state_);
     state_dirty_ = false;
   }
@@ -836,7 +924,9 @@ const RasterSetup& Context::raster_setup() {
     raster_.clip.user_planes = clip_enabled_;
     const bool lit = lighting_.enabled;
     int nvar = kVarColor + 4;
-    if (lit && lighting_.two_sided && !lighting_.per_pixel) nvar = kVarBackColor + 4;
+    if (texture_.enabled) nvar = std::max(nvar, kVarTexCoord + 4);
+    if (fog_.enabled) nvar = std::max(nvar, kVarFog + 1);
+    if (lit && lighting_.two_sided && !lighting_.per_pixel) nvar = std::max(nvar, kVarBackColor + 4);
     if (lit && lighting_.per_pixel) nvar = kVarEyeNormal + 3;
     raster_.clip.nvar = nvar;
     raster_.two_sided_color = lit && lighting_.two_sided && !lighting_.per_pixel;
@@ -879,6 +969,16 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   }
   if (count == 0) return;
 
+  if (texture_.enabled && !texture_image_)
+    throw Error(std::string(call) + ": texturing is enabled but no texture_image was given");
+  if (fog_.enabled) {
+    try {
+      validate(fog_);
+    } catch (const Error& e) {
+      throw Error(std::string(call) + ": " + e.what());
+    }
+  }
+
   // Buffers this draw touches exist from now on.
   const FragmentState& fs = state_.fs;
   if (fs.color_write_mask != 0) fb_->ensure_color(fs.draw_buffer);
@@ -896,6 +996,8 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   const glm::mat4 mvp = matrix(MatrixMode::Projection) * mv;
   const bool lit = lighting_.enabled;
   const glm::mat3 nm = lit ? normal_matrix(mv) : glm::mat3(1.0f);
+  const glm::mat4& tex = matrix(MatrixMode::Texture);
+
   m.vertices.resize(nv);
   for (size_t i = 0; i < nv; ++i) {
     ClipVertex& out = m.vertices[i];
@@ -912,12 +1014,18 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     } else {
       for (float& d : out.clip) d = 0.0f;
     }
+    const glm::vec4 e4 = (lit || texture_.enabled || fog_.enabled) ? mv * p : glm::vec4(0.0f);
+    if (texture_.enabled) {
+      const glm::vec4 given = v.texcoords.empty() ? glm::vec4(0, 0, 0, 1) : v.texcoords[i];
+      const glm::vec4 tc = tex * onyx::texgen(texgen_, p, e4, given);
+      for (int k = 0; k < 4; ++k) out.var[kVarTexCoord + k] = tc[k];
+    }
+    if (fog_.enabled) out.var[kVarFog] = glm::length(glm::vec3(e4) / e4.w);
     if (!lit) {
       const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
       for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = col[k];
       continue;
     }
-    const glm::vec4 e4 = mv * p;
     const glm::vec3 eye = glm::vec3(e4) / e4.w;
     const glm::vec3 en = nm * (v.normals.empty() ? current_normal_ : v.normals[i]);
     if (lighting_.per_pixel) {
@@ -925,13 +1033,19 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
         out.var[kVarEyePos + k] = eye[k];
         out.var[kVarEyeNormal + k] = en[k];
       }
-      for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = 1.0f;
+      const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
+      for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = color_material_ ? col[k] : 1.0f;
       continue;
     }
-    const glm::vec4 front = light_vertex(lighting_, eye, en, false);
+    Material front_m = lighting_.front, back_m = lighting_.back;
+    if (color_material_) {
+      const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
+      front_m.ambient = front_m.diffuse = back_m.ambient = back_m.diffuse = col;
+    }
+    const glm::vec4 front = light_vertex(lighting_, front_m, eye, en, false);
     for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = front[k];
     if (lighting_.two_sided) {
-      const glm::vec4 back = light_vertex(lighting_, eye, en, true);
+      const glm::vec4 back = light_vertex(lighting_, back_m, eye, en, true);
       for (int k = 0; k < 4; ++k) out.var[kVarBackColor + k] = back[k];
     }
   }

@@ -143,9 +143,29 @@ class Context {
   void light_model_local_viewer(bool on);
   void light_model_two_sided(bool on);
   void specular_model(SpecularModel m);
+  // GL's colour material (AMBIENT_AND_DIFFUSE): the vertex colour (or the current colour)
+  // stands for the material's ambient and diffuse colour, alpha included, on both faces.
+  void color_material(bool on);
   // Named extension "per_pixel_lighting": the equation per fragment, not per vertex.
   void per_pixel_lighting(bool on);
   const LightingState& lighting() const { return lighting_; }
+
+  // ---- texture: one 2D RGBA8 texture unit (raster/texture.hpp), projective coordinates ----
+  void texture_image(const Texture& t);  // copies the texels; validates the size
+  void texture_enable(bool on);
+  void texture_filter(TexFilter f);
+  void texture_wrap(TexWrap s, TexWrap t);
+  void texture_env(TexEnv env, const glm::vec4& color);
+  // Texgen for coordinate i (0..3 = s, t, r, q). EyeLinear planes are transformed by the inverse
+  // of the modelview current at the call (as GL); ObjectLinear planes are kept as given.
+  void texgen(int coord, TexGenMode mode, const glm::vec4& plane);
+
+  // ---- fog: linear, exp, exp2 on the eye distance |eye position| (raster/fog.hpp) ----
+  void fog_enable(bool on);
+  void fog_mode(FogMode m);
+  void fog_range(float start, float end);
+  void fog_density(float d);
+  void fog_color(const glm::vec4& c);
 
   // ---- depth unit (section 3.3.1) ----
   void depth_function(int buffer, CompareFunc f);  // zfunction(buf, F)
@@ -259,6 +279,11 @@ class Context {
   glm::vec4 current_color_{1, 1, 1, 1};
   glm::vec3 current_normal_{0, 0, 1};
   LightingState lighting_;
+  bool color_material_ = false;
+  TextureState texture_;
+  std::shared_ptr<const Texture> texture_image_;
+  TexGenState texgen_;
+  FogState fog_;
   template <typename F>
   void change_lighting(const char* call, F&& change);
   glm::vec4 clear_color_{0, 0, 0, 0};

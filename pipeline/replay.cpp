@@ -122,6 +122,18 @@ std::optional<SpecularModel> parse_specular_model(std::string_view s) {
   return std::nullopt;
 }
 
+template <typename E, size_t N>
+std::optional<E> parse_among(std::string_view s, const E (&values)[N]) {
+  for (E v : values)
+    if (to_string(v) == s) return v;
+  return std::nullopt;
+}
+constexpr TexFilter kFilters[] = {TexFilter::Nearest, TexFilter::Bilinear};
+constexpr TexWrap kWraps[] = {TexWrap::Repeat, TexWrap::Clamp};
+constexpr TexEnv kEnvs[] = {TexEnv::Modulate, TexEnv::Replace, TexEnv::Decal, TexEnv::Blend};
+constexpr TexGenMode kTexGens[] = {TexGenMode::Off, TexGenMode::ObjectLinear, TexGenMode::EyeLinear};
+constexpr FogMode kFogModes[] = {FogMode::Linear, FogMode::Exp, FogMode::Exp2};
+
 CompareFunc cmp(Args& a) { return a.enumeration<CompareFunc>(parse_compare_func, "compare function"); }
 StencilOp sop(Args& a) { return a.enumeration<StencilOp>(parse_stencil_op, "stencil operation"); }
 BlendFactor bf(Args& a) { return a.enumeration<BlendFactor>(parse_blend_factor, "blend factor"); }
@@ -272,6 +284,56 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
       ONYX_REPLAY("light_model_two_sided", { const bool on = a.boolean(); a.done(); r.ctx.light_model_two_sided(on); }),
       ONYX_REPLAY("specular_model",
                   { const auto m = a.enumeration<SpecularModel>(parse_specular_model, "specular model"); a.done(); r.ctx.specular_model(m); }),
+      ONYX_REPLAY("texture_image",
+                  {
+                    Texture tx;
+                    tx.width = a.i32();
+                    tx.height = a.i32();
+                    if (tx.width <= 0 || tx.height <= 0 || tx.width > kMaxTextureSize || tx.height > kMaxTextureSize)
+                      a.fail("texture size " + std::to_string(tx.width) + "x" + std::to_string(tx.height) +
+                             " is out of range [1, " + std::to_string(kMaxTextureSize) + "]");
+                    const size_t n = static_cast<size_t>(tx.width) * static_cast<size_t>(tx.height);
+                    if (n > a.remaining())
+                      a.fail("declares " + std::to_string(n) + " texels but the line holds only " +
+                             std::to_string(a.remaining()));
+                    tx.texels.reserve(n);
+                    for (size_t i = 0; i < n; ++i) tx.texels.push_back(a.u32());
+                    a.done();
+                    r.ctx.texture_image(tx);
+                  }),
+      ONYX_REPLAY("texture_enable", { const bool on = a.boolean(); a.done(); r.ctx.texture_enable(on); }),
+      ONYX_REPLAY("texture_filter",
+                  { const auto f = a.enumeration<TexFilter>([](std::string_view w) { return parse_among(w, kFilters); }, "filter"); a.done(); r.ctx.texture_filter(f); }),
+      ONYX_REPLAY("texture_wrap",
+                  {
+                    auto parse = [](std::string_view w) { return parse_among(w, kWraps); };
+                    const auto ws = a.enumeration<TexWrap>(parse, "wrap mode");
+                    const auto wt = a.enumeration<TexWrap>(parse, "wrap mode");
+                    a.done();
+                    r.ctx.texture_wrap(ws, wt);
+                  }),
+      ONYX_REPLAY("texture_env",
+                  {
+                    const auto e = a.enumeration<TexEnv>([](std::string_view w) { return parse_among(w, kEnvs); }, "texture environment");
+                    const auto c = a.v4();
+                    a.done();
+                    r.ctx.texture_env(e, c);
+                  }),
+      ONYX_REPLAY("texgen",
+                  {
+                    const int i = a.i32();
+                    const auto m = a.enumeration<TexGenMode>([](std::string_view w) { return parse_among(w, kTexGens); }, "texgen mode");
+                    const auto pl = a.v4();
+                    a.done();
+                    r.ctx.texgen(i, m, pl);
+                  }),
+      ONYX_REPLAY("fog_enable", { const bool on = a.boolean(); a.done(); r.ctx.fog_enable(on); }),
+      ONYX_REPLAY("fog_mode",
+                  { const auto m = a.enumeration<FogMode>([](std::string_view w) { return parse_among(w, kFogModes); }, "fog mode"); a.done(); r.ctx.fog_mode(m); }),
+      ONYX_REPLAY("fog_range", { const float s0 = a.f32(), s1 = a.f32(); a.done(); r.ctx.fog_range(s0, s1); }),
+      ONYX_REPLAY("fog_density", { const float d = a.f32(); a.done(); r.ctx.fog_density(d); }),
+      ONYX_REPLAY("fog_color", { const auto c = a.v4(); a.done(); r.ctx.fog_color(c); }),
+      ONYX_REPLAY("color_material", { const bool on = a.boolean(); a.done(); r.ctx.color_material(on); }),
       ONYX_REPLAY("per_pixel_lighting", { const bool on = a.boolean(); a.done(); r.ctx.per_pixel_lighting(on); }),
       ONYX_REPLAY("depth_function", { const int b = a.i32(); const auto f = cmp(a); a.done(); r.ctx.depth_function(b, f); }),
       ONYX_REPLAY("depth_write", { const int b = a.i32(); a.done(); r.ctx.depth_write(b); }),

@@ -27,6 +27,40 @@ std::string_view to_string(MaterialFace f) {
 
 std::string_view to_string(SpecularModel m) { return m == SpecularModel::Phong ? "phong" : "blinn"; }
 
+std::string_view to_string(TexFilter f) { return f == TexFilter::Nearest ? "nearest" : "bilinear"; }
+std::string_view to_string(TexWrap w) { return w == TexWrap::Repeat ? "repeat" : "clamp"; }
+std::string_view to_string(TexEnv e) {
+  switch (e) {
+    case TexEnv::Modulate: return "modulate";
+    case TexEnv::Replace: return "replace";
+    case TexEnv::Decal: return "decal";
+    case TexEnv::Blend: return "blend";
+  }
+  return "?";
+}
+std::string_view to_string(TexGenMode m) {
+  switch (m) {
+    case TexGenMode::Off: return "off";
+    case TexGenMode::ObjectLinear: return "object_linear";
+    case TexGenMode::EyeLinear: return "eye_linear";
+  }
+  return "?";
+}
+std::string_view to_string(FogMode m) {
+  switch (m) {
+    case FogMode::Linear: return "linear";
+    case FogMode::Exp: return "exp";
+    case FogMode::Exp2: return "exp2";
+  }
+  return "?";
+}
+
+// Texels inline, as packed RGBA8 integers: the trace stays one self-contained file.
+void TraceWriter::put(const Texture& t) {
+  put(t.width), put(t.height);
+  for (uint32_t texel : t.texels) put(texel);
+}
+
 void TraceWriter::put(const Material& m) {
   put(m.emission), put(m.ambient), put(m.diffuse), put(m.specular), put(m.shininess);
 }

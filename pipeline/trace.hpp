@@ -16,6 +16,8 @@
 #include "framebuffer/config.hpp"
 #include "framebuffer/enums.hpp"
 #include "pipeline/stats.hpp"
+#include "raster/fog.hpp"
+#include "raster/texture.hpp"
 
 namespace onyx {
 
@@ -32,6 +34,11 @@ std::string_view to_string(MatrixMode m);
 std::string_view to_string(Face f);
 std::string_view to_string(MaterialFace f);
 std::string_view to_string(SpecularModel m);
+std::string_view to_string(TexFilter f);
+std::string_view to_string(TexWrap w);
+std::string_view to_string(TexEnv e);
+std::string_view to_string(TexGenMode m);
+std::string_view to_string(FogMode m);
 
 class TraceWriter {
  public:
@@ -76,6 +83,7 @@ class TraceWriter {
   }
   void put(const VertexInput& v);
   void put(const Material& m);
+  void put(const Texture& t);
   void put(std::span<const uint32_t> indices);
 
   std::ostream& out_;

@@ -148,7 +148,12 @@ void validate(const LightingState& s) {
 glm::vec4 light_vertex(const LightingState& s, const glm::vec3& eye_pos, const glm::vec3& eye_normal,
                        bool back_face) {
   const bool back = back_face && s.two_sided;
-  const Material& m = back ? s.back : s.front;
+  return light_vertex(s, back ? s.back : s.front, eye_pos, eye_normal, back_face);
+}
+
+glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec3& eye_pos,
+                       const glm::vec3& eye_normal, bool back_face) {
+  const bool back = back_face && s.two_sided;
   const glm::vec3 n = direction(back ? -eye_normal : eye_normal).unit;
   const glm::vec3 v = s.local_viewer ? direction(-eye_pos).unit : glm::vec3(0.0f, 0.0f, 1.0f);
   const float shininess = std::min(std::max(m.shininess, 0.0f), s.max_shininess);

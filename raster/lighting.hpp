@@ -95,6 +95,10 @@ void validate(const LightingState& s);
 // (validate), a state that is not gives finite or clamped but unspecified colours.
 glm::vec4 light_vertex(const LightingState& s, const glm::vec3& eye_pos, const glm::vec3& eye_normal,
                        bool back_face);
+// The same with the material given (colour material: the vertex colour as ambient and diffuse).
+// back_face still selects the negated normal under two-sided lighting.
+glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec3& eye_pos,
+                       const glm::vec3& eye_normal, bool back_face);
 
 // GL transforms a light position by the modelview current when glLight(GL_POSITION) is called.
 glm::vec4 light_position_to_eye(const glm::mat4& modelview, const glm::vec4& object_pos);

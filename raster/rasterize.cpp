@@ -57,6 +57,50 @@ float interpolate_varying(const SetupTriangle& t, const float* planes, int k, in
   return (q[0] + q[1] * dx + q[2] * dy) * w;
 }
 
+namespace {
+
+// Texture environment then fog for the alive fragments of a span, colours already in rgba.
+void texture_and_fog(const SetupTriangle& t, const float* p, const ShadeState& sh, const FragmentSpan& span,
+                     float dy, float* rgba, UnitCounters& c) {
+  const bool tex = sh.texture.enabled && t.nvar >= kVarTexCoord + 4;
+  const bool fog = sh.fog.enabled && t.nvar >= kVarFog + 1;
+  const uint64_t reads = sh.texture.filter == TexFilter::Bilinear ? 4 : 1;
+  uint64_t n = 0;
+  for (int i = 0; i < span.n; ++i) {
+    if (!span.alive[i]) continue;
+    ++n;
+    float* out = rgba + 4 * i;
+    const float dx = (static_cast<float>(span.x0 + i) + 0.5f) - t.ax;
+    auto plane = [&](int k) {
+      const float* q = p + 3 * (k + 1);
+      return q[0] + q[1] * dx + q[2] * dy;
+    };
+    std::array<float, 4> col{out[0], out[1], out[2], out[3]};
+    if (tex) {
+      // (s/w, t/w, r/w, q/w) are affine in screen space; w cancels in the divide by q.
+      const float stq[4] = {plane(kVarTexCoord), plane(kVarTexCoord + 1), plane(kVarTexCoord + 2),
+                            plane(kVarTexCoord + 3)};
+      float s = 0, tt = 0;
+      // At or behind the projector's plane (q <= 0) nothing is projected: a transparent black texel.
+      const std::array<float, 4> texel =
+          project(stq, s, tt) ? sample(*sh.texture_image, sh.texture, s, tt) : std::array<float, 4>{0, 0, 0, 0};
+      col = apply_env(sh.texture.env, col, texel, sh.texture.env_color);
+    }
+    if (fog) {
+      const float w = 1.0f / plane(-1);
+      col = apply_fog(sh.fog, col, fog_factor(sh.fog, plane(kVarFog) * w));
+    }
+    for (int ch = 0; ch < 4; ++ch) out[ch] = std::clamp(col[ch], 0.0f, 1.0f);
+  }
+  if (tex) {
+    c.texture_samples += n;
+    c.texture_texel_reads += n * reads;
+  }
+  if (fog) c.fog_fragments += n;
+}
+
+}  // namespace
+
 void rasterize_triangle(const SetupTriangle& t, const float* planes, const FragmentState& fs,
                         const ShadeState& sh, int subpixel_bits, const Rect& tile, FrameBuffers& fb,
                         UnitCounters& c) {
@@ -103,7 +147,15 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
         };
         const glm::vec3 eye(at(kVarEyePos), at(kVarEyePos + 1), at(kVarEyePos + 2));
         const glm::vec3 normal(at(kVarEyeNormal), at(kVarEyeNormal + 1), at(kVarEyeNormal + 2));
-        const glm::vec4 lit = light_vertex(sh.lighting, eye, normal, back);
+        glm::vec4 lit;
+        if (sh.color_material) {
+          Material m = back ? sh.lighting.back : sh.lighting.front;
+          for (int k = 0; k < 4; ++k)  // flat colour planes hold the colour itself (setup.hpp)
+            m.ambient[k] = m.diffuse[k] = t.flat_color ? p[3 * (kVarColor + k + 1)] : at(kVarColor + k);
+          lit = light_vertex(sh.lighting, m, eye, normal, back);
+        } else {
+          lit = light_vertex(sh.lighting, eye, normal, back);
+        }
         for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = lit[ch];
       }
     } else if (t.nvar < 4 || t.flat_color) {
@@ -124,6 +176,7 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
         }
       }
     }
+    if (sh.texture.enabled || sh.fog.enabled) texture_and_fog(t, p, sh, span, dy, rgba, c);
     color_stage(fs, fb, span, rgba, c);
   }
 }

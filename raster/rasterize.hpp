@@ -5,7 +5,11 @@
 #include "framebuffer/buffers.hpp"
 #include "framebuffer/counters.hpp"
 #include "framebuffer/state.hpp"
+#include <memory>
+
+#include "raster/fog.hpp"
 #include "raster/lighting.hpp"
+#include "raster/texture.hpp"
 #include "raster/setup.hpp"
 
 namespace onyx {
@@ -13,9 +17,15 @@ namespace onyx {
 // The per-fragment colour computation before the blend unit: the Gouraud-interpolated
 // (perspective-correct) colour of varyings kVarColor.., or, under the per_pixel_lighting
 // extension, the lighting equation evaluated at the interpolated eye position and normal.
+// Then, as in GL: the texture environment (a sample at the projected (s/q, t/q) of varyings
+// kVarTexCoord..), then fog on the interpolated eye distance (kVarFog), then a clamp to [0, 1].
 struct ShadeState {
   bool per_pixel_lighting = false;
   LightingState lighting;  // read only when per_pixel_lighting
+  bool color_material = false;  // per-pixel: the interpolated colour is the ambient and diffuse
+  TextureState texture;
+  std::shared_ptr<const Texture> texture_image;  // set iff texture.enabled
+  FogState fog;
 };
 
 void rasterize_triangle(const SetupTriangle& t, const float* planes, const FragmentState& fs,

@@ -54,6 +54,14 @@ check "same hash: one-pass variant, threads 3 tile 8" test "$(hash_of "$dir/a.js
 check "exr written" test -s "$dir/a.exr"
 check "buffer pictures written" test -s "$dir/buffers/color0.png" -a -s "$dir/buffers/depth0.png" -a -s "$dir/buffers/stencil.png"
 
+# The fixed-function stages through the demo.
+"$onyx" render --width 96 --height 64 --set demo.lighting=per-pixel --set demo.texture=checker --set demo.fog=linear \
+  --out "$dir/lit.png" --stats "$dir/lit.json" >/dev/null
+check "lit, textured, fogged render" test -s "$dir/lit.png"
+check "lit render counts lighting, texture, fog" bash -c "grep -q '\"samples\": [1-9]' '$dir/lit.json' && grep -q '\"vertices_lit\": [1-9]' '$dir/lit.json'"
+expect_fail "missing texture file" "cannot|no such|not" render --set demo.texture="$dir/none.png"
+expect_fail "bad lighting setting" "demo.lighting" render --set demo.lighting=phong
+
 # Traces: record, replay to the same hash, step through passes, refuse a too-small budget.
 "$onyx" render --width 96 --height 64 --trace "$dir/demo.trace" --stats "$dir/t.json" >/dev/null
 check "trace written" test -s "$dir/demo.trace"

@@ -6,20 +6,26 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "framebuffer/error.hpp"
+#include "tools/texture_io.hpp"
 
 namespace onyx {
 namespace {
 
 struct Mesh {
   std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;
   std::vector<glm::vec4> colors;
+  std::vector<glm::vec4> texcoords;  // the floor: world x, z / 6
   std::vector<uint32_t> indices;
   void quad(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& d,
             const glm::vec4& col) {
     const auto base = static_cast<uint32_t>(positions.size());
+    const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
     for (const auto& p : {a, b, c, d}) {
       positions.push_back(p);
+      normals.push_back(n);
       colors.push_back(col);
+      texcoords.emplace_back(p.x / 6.0f + 0.5f, p.z / 6.0f + 0.5f, 0.0f, 1.0f);
     }
     for (uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u}) indices.push_back(base + k);
   }
@@ -27,6 +33,8 @@ struct Mesh {
     VertexInput v;
     v.positions = positions;
     v.colors = colors;
+    if (ctx.lighting().enabled) v.normals = normals;
+    v.texcoords = texcoords;
     ctx.draw_triangles(v, indices);
   }
   void draw_outline(Context& ctx) const {
@@ -92,6 +100,9 @@ const std::map<std::string, std::string>& demo_setting_help() {
       {"transparency.variant", "two-pass (stencil tagging, default) or one-pass (second image buffer)"},
       {"transparency.max_iterations", "upper bound on DZ iterations, 1..255 (default 16)"},
       {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
+      {"demo.texture", "off (default), checker, or an image file (PNG, EXR, ...): texture the floor"},
+      {"demo.fog", "off (default), linear, exp or exp2: fog on the eye distance"},
+      {"demo.lighting", "off (default), gouraud or per-pixel: a spot light and a sun, Blinn specular"},
   };
   return help;
 }
@@ -110,6 +121,16 @@ void apply_demo_setting(DemoSettings& s, const std::string& key, const std::stri
     if (value == "on") s.wireframe = true;
     else if (value == "off") s.wireframe = false;
     else throw Error("--set demo.wireframe: expected on or off, got '" + value + "'");
+  } else if (key == "demo.texture") {
+    s.texture = value == "off" ? "" : value;
+  } else if (key == "demo.fog") {
+    if (value != "off" && value != "linear" && value != "exp" && value != "exp2")
+      throw Error("--set demo.fog: expected off, linear, exp or exp2, got '" + value + "'");
+    s.fog = value;
+  } else if (key == "demo.lighting") {
+    if (value != "off" && value != "gouraud" && value != "per-pixel")
+      throw Error("--set demo.lighting: expected off, gouraud or per-pixel, got '" + value + "'");
+    s.lighting = value;
   } else {
     std::string known;
     for (const auto& [k, h] : demo_setting_help()) known += (known.empty() ? "" : ", ") + k;
@@ -139,9 +160,45 @@ DemoResult render_demo(Context& ctx, const DemoSettings& s) {
     ctx.clear_color({0.55f, 0.62f, 0.72f, 1.0f});
     ctx.clear(kClearColor);
   }
+  if (s.lighting != "off") {
+    ctx.lighting_enable(true);
+    ctx.per_pixel_lighting(s.lighting == "per-pixel");
+    ctx.light_model_two_sided(true);
+    ctx.light_enable(0, true);  // a spot above the floor, looking down
+    ctx.light_position(0, {0.8f, 3.5f, 1.0f, 1.0f});
+    ctx.light_color(0, {0.05f, 0.05f, 0.05f, 1}, {1.0f, 0.95f, 0.85f, 1}, {1, 1, 1, 1});
+    ctx.light_spot(0, {-0.2f, -1.0f, -0.2f}, 8.0f, 45.0f);
+    ctx.light_attenuation(0, 1.0f, 0.05f, 0.01f);
+    ctx.light_enable(1, true);  // a dim sun
+    ctx.light_position(1, {-0.4f, 1.0f, 0.6f, 0.0f});
+    ctx.light_color(1, {0, 0, 0, 1}, {0.35f, 0.38f, 0.45f, 1}, {0.2f, 0.2f, 0.2f, 1});
+    Material m;
+    m.ambient = {0.3f, 0.3f, 0.3f, 1};
+    m.diffuse = {0.85f, 0.85f, 0.85f, 1};
+    m.specular = {0.6f, 0.6f, 0.6f, 1};
+    m.shininess = 40.0f;
+    ctx.material(MaterialFace::FrontAndBack, m);
+    ctx.color_material(true);  // the vertex colours (and the panels' alpha) stand for the material
+  }
+  if (s.fog != "off") {
+    ctx.fog_enable(true);
+    ctx.fog_mode(s.fog == "linear" ? FogMode::Linear : s.fog == "exp" ? FogMode::Exp : FogMode::Exp2);
+    ctx.fog_range(4.0f, 11.0f);
+    ctx.fog_density(s.fog == "exp" ? 0.15f : 0.12f);
+    ctx.fog_color({0.55f, 0.62f, 0.72f, 1.0f});
+  }
+  const bool textured = !s.texture.empty();
+  if (textured) {
+    ctx.texture_image(s.texture == "checker" ? make_checker_texture(64, 64, 2, 0xFFFFFFFFu, 0xFF8C8C8Cu)
+                                             : load_texture(s.texture));
+    ctx.texture_filter(TexFilter::Bilinear);
+    ctx.texture_env(TexEnv::Modulate, glm::vec4(0.0f));
+  }
   TransparentScene scene;
   scene.draw_opaque = [&](Context& c) {
+    if (textured) c.texture_enable(true);
     floor.draw(c);
+    if (textured) c.texture_enable(false);
     box.draw(c);
   };
   for (const Mesh& p : panels) scene.surfaces.push_back([&p](Context& c) { p.draw(c); });

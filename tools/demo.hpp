@@ -16,6 +16,9 @@ struct DemoSettings {
   bool two_pass = true;     // transparency.variant=two-pass|one-pass
   int max_iterations = 16;  // transparency.max_iterations
   bool wireframe = false;   // demo.wireframe=on|off: outline the transparent quads
+  std::string texture;      // demo.texture=off|checker|FILE: texture the floor (modulate)
+  std::string fog = "off";  // demo.fog=off|linear|exp|exp2
+  std::string lighting = "off";  // demo.lighting=off|gouraud|per-pixel: a spot and a sun
 };
 
 // Known --set keys with their help text.
