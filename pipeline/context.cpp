@@ -1001,6 +1001,7 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   m.vertices.resize(nv);
   for (size_t i = 0; i < nv; ++i) {
     ClipVertex& out = m.vertices[i];
+    for (float& x : out.var) x = 0.0f;  // slots this draw does not use still interpolate as 0
     const glm::vec4 p(v.positions[i], 1.0f);
     const glm::vec4 clip = mvp * p;
     out.pos[0] = clip.x;
