@@ -40,10 +40,12 @@ find_package(PkgConfig REQUIRED)
 # Debian's OpenImageIO CMake config is broken (names a missing OpenCV include dir): pkg-config.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(nlohmann_json REQUIRED)
+find_package(TinyGLTF REQUIRED)
 
 add_subdirectory(framebuffer)
 add_subdirectory(raster)
 add_subdirectory(pipeline)
+add_subdirectory(scenes)
 add_subdirectory(techniques)
 add_subdirectory(tools)
 

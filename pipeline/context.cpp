@@ -685,21 +685,20 @@ void Context::blend_function(BlendFactor s, BlendFactor d) {
   color_blend_function(s, d);
   alpha_blend_function(s, d);
 }
+void Context::set_blend_factors(const char* call, BlendChannel& channel, BlendFactor s, BlendFactor d) {
+  for (BlendFactor f : {s, d})
+    if (!valid(f)) bad_enum(call, "blend factor", static_cast<unsigned>(f));
+  channel.src = s;
+  channel.dst = d;
+  state_dirty_ = true;
+}
 void Context::color_blend_function(BlendFactor s, BlendFactor d) {
   ONYX_TRACE("color_blend_function", s, d);
-  if (!valid(s)) bad_enum("color_blend_function", "blend factor", static_cast<unsigned>(s));
-  if (!valid(d)) bad_enum("color_blend_function", "blend factor", static_cast<unsigned>(d));
-  state_.fs.blend.color.src = s;
-  state_.fs.blend.color.dst = d;
-  state_dirty_ = true;
+  set_blend_factors("color_blend_function", state_.fs.blend.color, s, d);
 }
 void Context::alpha_blend_function(BlendFactor s, BlendFactor d) {
   ONYX_TRACE("alpha_blend_function", s, d);
-  if (!valid(s)) bad_enum("alpha_blend_function", "blend factor", static_cast<unsigned>(s));
-  if (!valid(d)) bad_enum("alpha_blend_function", "blend factor", static_cast<unsigned>(d));
-  state_.fs.blend.alpha.src = s;
-  state_.fs.blend.alpha.dst = d;
-  state_dirty_ = true;
+  set_blend_factors("alpha_blend_function", state_.fs.blend.alpha, s, d);
 }
 void Context::blend_equation(BlendEquation c, BlendEquation a) {
   ONYX_TRACE("blend_equation", c, a);

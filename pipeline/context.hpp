@@ -260,6 +260,7 @@ class Context {
   void check_stencil(const char* call) const;
   void check_color_buffer(const char* call, int buffer) const;
   void check_accum(const char* call) const;
+  void set_blend_factors(const char* call, BlendChannel& channel, BlendFactor s, BlendFactor d);
   const RasterSetup& raster_setup();
   int current_state_index();
   int current_pass();

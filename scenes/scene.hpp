@@ -1,0 +1,179 @@
+// The scene model: what a technique needs to know about a scene, independent of the file format
+// (scenes/gltf_loader.hpp fills it from glTF 2.0).
+//
+// A SceneMesh is one triangle primitive of one glTF mesh instanced at one node: its vertices in
+// object space, its world matrix, and the derived topology:
+// - Welding. Vertices whose OBJECT-space positions are bit-identical (with -0 taken as +0) are one
+//   welded vertex. Welding in object space, not after the world transform, keeps the adjacency
+//   valid while the object moves (set_world): equal object positions stay equal after any
+//   transform, and a moving mesh never has to be re-welded. Vertices that differ only in normal,
+//   colour or texture coordinate (the split vertices of a flat-shaded cube) are welded.
+// - Edges. Each edge is the sorted pair of welded vertex ids, with the triangles that use it in
+//   ascending order. Triangles with a repeated welded vertex (zero area by construction) are
+//   listed in `degenerate` and take no part in the edges, the manifold test or the faces.
+// - closed_manifold: every edge has exactly two triangles, which traverse it in opposite
+//   directions (a closed, consistently oriented surface: shadow volumes can use its silhouette).
+// - Planar faces, for meshes whose material is specular (mirror, refractive, partial): the
+//   triangles are grouped into faces, each a connected (through shared edges) set of coplanar
+//   triangles: unit normals within kPlanarNormalTolerance of the face's first triangle and every
+//   vertex within kPlanarDistanceTolerance x (bounding-box diagonal) of its plane. The rule a
+//   specular mesh must obey (build_planar_faces throws onyx::Error naming the mesh otherwise):
+//     1. it is made of planar faces: two adjacent triangles are either in the same face or meet
+//        at a crease of at least kMinSpecularCreaseDegrees (a finely tessellated curved surface
+//        is refused: the dissertation's reflection and refraction are per plane, section 3);
+//     2. it has at most kMaxSpecularFaces faces (each face costs passes at every recursion);
+//     3. each face is a simple polygon: its boundary edges form exactly one loop (no holes, no
+//        bow ties) and no edge is shared by more than two of its triangles;
+//     4. it has at least one non-degenerate triangle.
+//   A face carries its plane (n, d) in object space, n the unit normal on the front (counter-
+//   clockwise) side, dot(n, p) + d = 0 on the face, and its outline: the boundary loop as vertex
+//   indices, counter-clockwise seen from the front, starting at the smallest welded id.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "raster/texture.hpp"
+
+namespace onyx {
+
+// ---- materials ----
+enum class AlphaMode : uint8_t { Opaque, Mask, Blend };
+
+// onyx's specular kinds (extras.onyx.specular): "mirror", "refractive", "partial".
+enum class SpecularKind : uint8_t { None, Mirror, Refractive, Partial };
+
+struct SceneMaterial {
+  std::string name;
+  // pbrMetallicRoughness
+  glm::vec4 base_color{1.0f, 1.0f, 1.0f, 1.0f};
+  int base_color_texture = -1;  // index into Scene::textures, -1 = none (TEXCOORD_0 only)
+  float metallic = 1.0f;
+  float roughness = 1.0f;
+  glm::vec3 emissive{0.0f, 0.0f, 0.0f};
+  AlphaMode alpha_mode = AlphaMode::Opaque;
+  float alpha_cutoff = 0.5f;  // used by Mask
+  bool double_sided = false;
+  // KHR_materials_transmission, KHR_materials_ior, KHR_materials_specular
+  float transmission = 0.0f;
+  float ior = 1.5f;
+  float specular_factor = 1.0f;
+  glm::vec3 specular_color{1.0f, 1.0f, 1.0f};
+  // extras.onyx (defaults when absent)
+  SpecularKind specular = SpecularKind::None;
+  float reflectance = 1.0f;       // [0, 1]: fraction a mirror / partial surface reflects
+  float transmittance = -1.0f;    // [0, 1]; -1 in the file's absence = `transmission`
+  float ward_alpha = -1.0f;       // > 0; -1 in the file's absence = roughness^2 (glTF's alpha)
+  float translucency_fog = 0.0f;  // >= 0: fog range behind translucent glass, 0 = clear
+  float shear_jitter = 0.0f;      // >= 0: stochastic shear jitter (translucency), 0 = none
+  float area_light_radius = 0.0f; // >= 0: radius of an emitter's area for soft shadows
+
+  bool is_specular() const { return specular != SpecularKind::None; }
+};
+
+// ---- lights (KHR_lights_punctual) ----
+enum class LightType : uint8_t { Point, Spot, Directional };
+
+struct SceneLight {
+  std::string name;
+  LightType type = LightType::Point;
+  glm::vec3 color{1.0f, 1.0f, 1.0f};
+  float intensity = 1.0f;          // candela (point, spot) or lux (directional), as glTF
+  float range = 0.0f;              // 0 = infinite
+  float inner_cone = 0.0f;         // radians, spot only
+  float outer_cone = 0.7853982f;   // radians, spot only (pi / 4, glTF's default)
+  glm::vec3 position{0.0f};        // world; the node's origin
+  glm::vec3 direction{0.0f, 0.0f, -1.0f};  // world, unit; the node's -Z (the light shines along)
+};
+
+// ---- cameras ----
+struct SceneCamera {
+  std::string name;
+  bool perspective = true;
+  float yfov = 0.0f;    // radians
+  float aspect = 0.0f;  // 0 = not given (use the viewport's)
+  float xmag = 0.0f;    // orthographic half extents
+  float ymag = 0.0f;
+  float znear = 0.0f;
+  float zfar = 0.0f;    // 0 = infinite (perspective only)
+  glm::mat4 world{1.0f};  // camera to world; the camera looks along its -Z, +Y up
+};
+
+// ---- meshes ----
+constexpr float kPlanarNormalTolerance = 1e-5f;     // 1 - dot(n, n_face) at most (~0.26 degree)
+constexpr float kPlanarDistanceTolerance = 1e-5f;   // times the object-space bbox diagonal
+constexpr float kMinSpecularCreaseDegrees = 10.0f;
+constexpr size_t kMaxSpecularFaces = 64;
+
+struct MeshEdge {
+  uint32_t v0 = 0, v1 = 0;         // welded ids, v0 < v1
+  std::vector<uint32_t> triangles; // ascending
+};
+
+struct PlanarFace {
+  glm::vec4 plane{0.0f};           // object space: (n, d), |n| = 1
+  std::vector<uint32_t> triangles; // ascending
+  std::vector<uint32_t> outline;   // vertex indices (into positions), counter-clockwise
+};
+
+struct SceneMesh {
+  std::string name;     // the glTF mesh's name, or "meshes[i]"
+  std::string source;   // "nodes[n] meshes[i].primitives[p]", for messages
+  std::vector<glm::vec3> positions;  // object space
+  std::vector<glm::vec3> normals;    // object space, one per vertex (or empty)
+  std::vector<glm::vec4> colors;     // COLOR_0 as RGBA (or empty)
+  std::vector<glm::vec4> texcoords;  // TEXCOORD_0 as (s, t, 0, 1) (or empty)
+  std::vector<uint32_t> indices;     // triangles, 3 per triangle
+  int material = -1;                 // index into Scene::materials
+  glm::mat4 world{1.0f};             // object to world
+  bool changed = true;  // set by set_world; a technique clears it after rebuilding what it caches
+
+  // Topology (build_topology).
+  std::vector<uint32_t> weld;        // vertex -> welded id
+  std::vector<uint32_t> weld_vertex; // welded id -> its first vertex
+  std::vector<MeshEdge> edges;       // sorted by (v0, v1)
+  std::vector<std::array<uint32_t, 3>> triangle_edges;  // edges of triangle t (degenerate: ~0u)
+  std::vector<uint32_t> degenerate;  // triangles with a repeated welded vertex
+  bool closed_manifold = false;
+
+  // World-space bounding box of the positions (update_bounds); empty mesh: min > max.
+  glm::vec3 bounds_min{1.0f};
+  glm::vec3 bounds_max{-1.0f};
+
+  // Specular meshes only (build_planar_faces).
+  std::vector<PlanarFace> faces;
+
+  size_t triangle_count() const { return indices.size() / 3; }
+};
+
+// Welds, builds the edges and the manifold flag. Indices must be < positions.size().
+void build_topology(SceneMesh& mesh);
+// World bounding box from positions and world.
+void update_bounds(SceneMesh& mesh);
+// Groups the triangles into planar faces under the rule above; throws onyx::Error naming the
+// mesh (name and source) and the reason. Needs build_topology first.
+void build_planar_faces(SceneMesh& mesh);
+// Moves the mesh: new world matrix, bounds updated, changed = true. Topology and faces (object
+// space) stay valid.
+void set_world(SceneMesh& mesh, const glm::mat4& world);
+
+// A face's plane and outline in world space.
+glm::vec4 world_plane(const SceneMesh& mesh, const PlanarFace& face);
+std::vector<glm::vec3> world_outline(const SceneMesh& mesh, const PlanarFace& face);
+
+struct Scene {
+  std::vector<SceneMesh> meshes;
+  std::vector<SceneMaterial> materials;  // a primitive without a material uses a default one
+  std::vector<SceneLight> lights;
+  std::vector<SceneCamera> cameras;
+  std::vector<Texture> textures;  // RGBA8, row 0 at the bottom; indexed like glTF's textures
+};
+
+// build_topology, update_bounds, and build_planar_faces for every specular mesh.
+void finalize(Scene& scene);
+
+}  // namespace onyx
