@@ -1,4 +1,5 @@
-add_library(onyx_io STATIC image_io.cpp stats_json.cpp demo.cpp texture_io.cpp)
+add_library(onyx_io STATIC image_io.cpp stats_json.cpp demo.cpp texture_io.cpp scene_render.cpp)
+target_compile_definitions(onyx_io PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(onyx_io PUBLIC onyx_techniques onyx_scenes PkgConfig::OIIO nlohmann_json::nlohmann_json)
 
 add_executable(onyx onyx.cpp)

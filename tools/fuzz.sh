@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Fuzz the trace parser and replay with libFuzzer (clang, ASan, UBSan) for a bounded time.
-#   tools/fuzz.sh [SECONDS]   (default 60)
-# Seeds: traces recorded from the demo by build/bin/onyx (built by `tools/run test`), plus the
-# malformed lines of tests/trace_test.cpp's spirit. Crashes are written to out/fuzz/.
+# Fuzz the trace replay and the glTF loader with libFuzzer (clang, ASan, UBSan), each for a
+# bounded time.
+#   tools/fuzz.sh [SECONDS]   (default 60, per target)
+# Seeds: traces recorded from the demo by build/bin/onyx (built by `tools/run test`) and small
+# hand-written ones; the bundled scenes (scenes/data, the smaller ones). Crashes are written to
+# out/fuzz/crashes/.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -13,9 +15,13 @@ if ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q 'inst
 fi
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
       -DONYX_FUZZ=ON -DONYX_BUILD_TESTS=OFF -DONYX_BUILD_BENCH=OFF -DONYX_WERROR=ON >/dev/null
-cmake --build "$build" --target trace_fuzz
+cmake --build "$build" --target trace_fuzz gltf_fuzz
 corpus=out/fuzz/corpus
-mkdir -p "$corpus" out/fuzz/crashes
+mkdir -p "$corpus" out/fuzz/crashes out/fuzz/gltf-corpus
+for f in scenes/data/*.gltf; do
+  [ -f "$f" ] && [ "$(stat -c %s "$f")" -lt 300000 ] && cp "$f" out/fuzz/gltf-corpus/
+done
+printf '{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],"bufferViews":[{"buffer":0,"byteLength":36}],"buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]}' > out/fuzz/gltf-corpus/triangle.gltf
 if [ -x build/bin/onyx ]; then
   build/bin/onyx render --width 24 --height 16 --trace "$corpus/demo-two-pass.trace" >/dev/null
   build/bin/onyx render --width 24 --height 16 --set transparency.variant=one-pass --set demo.wireframe=on \
@@ -25,4 +31,7 @@ printf 'onyx-trace 1\nhw width=8 height=8\nclear 15\nend\n' > "$corpus/tiny.trac
 printf 'onyx-trace 1\nhw width=8 height=8\nbegin_pass scene "a \\"b\\""\ndraw_triangles 3 0 1 0 0 0 0 1 0 0 0 1 0 1 0 0 1 0 1 0 1 0 0 1 1 0\nend_pass\nend\n' > "$corpus/draw.trace"
 echo "fuzzing the trace replay for ${seconds}s"
 "$build/bin/trace_fuzz" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -max_len=20000 \
-  -artifact_prefix=out/fuzz/crashes/ -print_final_stats=1 "$corpus" 2>&1 | tail -n 15
+  -artifact_prefix=out/fuzz/crashes/trace- -print_final_stats=1 "$corpus" 2>&1 | tail -n 6
+echo "fuzzing the glTF loader for ${seconds}s"
+"$build/bin/gltf_fuzz" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -max_len=300000 \
+  -artifact_prefix=out/fuzz/crashes/gltf- -print_final_stats=1 out/fuzz/gltf-corpus 2>&1 | tail -n 6

@@ -11,7 +11,9 @@
 #include "pipeline/context.hpp"
 #include "pipeline/replay.hpp"
 #include "tools/demo.hpp"
+#include "scenes/gltf_loader.hpp"
 #include "tools/image_io.hpp"
+#include "tools/scene_render.hpp"
 #include "tools/stats_json.hpp"
 
 namespace {
@@ -21,8 +23,11 @@ using namespace onyx;
 constexpr const char* kUsage = R"(usage: onyx <command> [options]
 
 commands:
-  render    render the built-in demo (opaque floor and box, three interpenetrating
-            transparent quads composited back to front with the DZ buffer)
+  render    render a glTF scene: onyx render [SCENE] [options], SCENE a .gltf/.glb file
+            or a bundled scene name (onyx scenes); without SCENE, the built-in demo
+            (opaque floor and box, three interpenetrating transparent quads composited
+            back to front with the DZ buffer)
+  scenes    list the bundled scenes
   replay    replay a recorded trace: onyx replay FILE.trace [options]
   help      print this text
 
@@ -112,7 +117,7 @@ Options parse(int argc, char** argv, bool replay) {
       const auto [k, v] = split_kv(a, value());
       apply_demo_setting(o.demo, k, v);
     } else if (replay && a == "--dump-passes") o.dump_passes = value();
-    else if (replay && !a.empty() && a[0] != '-' && o.input.empty()) o.input = a;
+    else if (!a.empty() && a[0] != '-' && o.input.empty()) o.input = a;
     else usage_error("unknown option '" + a + "'" + (replay ? " for replay" : " for render"));
   }
   if (replay && o.input.empty()) usage_error("replay needs a trace file: onyx replay FILE.trace");
@@ -169,8 +174,11 @@ int render(int argc, char** argv) {
   Context ctx(o.hw);
   if (!o.trace.empty()) ctx.start_trace(trace_file);
   DemoResult r;
+  SceneRenderResult sr;
+  const bool scene = !o.input.empty();
   try {
-    r = render_demo(ctx, o.demo);
+    if (scene) sr = render_scene(ctx, load_gltf(resolve_scene(o.input)));
+    else r = render_demo(ctx, o.demo);
     ctx.read_color(0);
   } catch (...) {
     if (!o.trace.empty()) {
@@ -188,9 +196,21 @@ int render(int argc, char** argv) {
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json extra;
-  extra["transparency"]["layers"] = r.transparency.layers;
-  extra["transparency"]["drawn_per_iteration"] = r.transparency.drawn;
-  std::cout << "onyx render: " << r.transparency.layers << " transparency layers, ";
+  if (scene) {
+    extra["scene"]["name"] = o.input;
+    extra["scene"]["meshes_drawn"] = sr.meshes_drawn;
+    extra["scene"]["triangles"] = sr.triangles;
+    extra["scene"]["lights_used"] = sr.lights_used;
+    extra["scene"]["lights_ignored"] = sr.lights_ignored;
+    std::cout << "onyx render: " << o.input << ", " << sr.meshes_drawn << " meshes, " << sr.triangles
+              << " triangles, " << sr.lights_used << " lights, ";
+    if (sr.lights_ignored > 0)
+      std::cerr << "onyx render: warning: " << sr.lights_ignored << " lights beyond the lighting unit's 8 are ignored\n";
+  } else {
+    extra["transparency"]["layers"] = r.transparency.layers;
+    extra["transparency"]["drawn_per_iteration"] = r.transparency.drawn;
+    std::cout << "onyx render: " << r.transparency.layers << " transparency layers, ";
+  }
   write_outputs(ctx, o, ms, std::move(extra));
   return 0;
 }
@@ -240,6 +260,10 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "render") return render(argc, argv);
     if (cmd == "replay") return replay(argc, argv);
+    if (cmd == "scenes") {
+      for (const auto& n : bundled_scene_names()) std::cout << n << "\n";
+      return 0;
+    }
     if (cmd == "help" || cmd == "-h" || cmd == "--help") {
       print_usage(std::cout);
       return 0;

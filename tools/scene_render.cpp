@@ -1,0 +1,210 @@
+#include "tools/scene_render.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "framebuffer/error.hpp"
+
+#ifndef ONYX_SOURCE_DIR
+#define ONYX_SOURCE_DIR "."
+#endif
+
+namespace onyx {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+void set_camera(Context& ctx, const Scene& scene) {
+  const HardwareConfig& hw = ctx.config();
+  const float aspect = static_cast<float>(hw.width) / static_cast<float>(hw.height);
+  glm::mat4 view(1.0f);
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_identity();
+  if (!scene.cameras.empty()) {
+    const SceneCamera& c = scene.cameras.front();
+    if (c.perspective) {
+      const float zfar = c.zfar > c.znear ? c.zfar : c.znear * 1.0e4f;
+      ctx.perspective(c.yfov * 180.0f / kPi, aspect, c.znear, zfar);
+    } else {
+      ctx.ortho(-c.xmag, c.xmag, -c.ymag, c.ymag, c.znear, c.zfar);
+    }
+    view = glm::inverse(c.world);
+  } else {
+    // No camera: look at the scene's bounds from the front, above.
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const SceneMesh& m : scene.meshes) {
+      lo = glm::min(lo, m.bounds_min);
+      hi = glm::max(hi, m.bounds_max);
+    }
+    if (scene.meshes.empty()) lo = hi = glm::vec3(0.0f);
+    const glm::vec3 center = 0.5f * (lo + hi);
+    const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+    ctx.perspective(45.0f, aspect, radius * 0.05f, radius * 10.0f);
+    view = glm::lookAt(center + glm::vec3(0.0f, 0.5f, 2.5f) * radius, center, glm::vec3(0, 1, 0));
+  }
+  ctx.matrix_mode(MatrixMode::ModelView);
+  ctx.load_matrix(view);
+}
+
+// glTF lights in GL terms: a point or spot light of intensity I candela falls off as I / d^2,
+// which is GL's attenuation with kc = kl = 0 and kq = 1 / I; a directional light of E lux has
+// colour E (clamped by the lighting unit's clamp of the sum).
+int set_lights(Context& ctx, const Scene& scene, int& ignored) {
+  int n = 0;
+  for (const SceneLight& l : scene.lights) {
+    if (n == kMaxLights) {
+      ++ignored;
+      continue;
+    }
+    const glm::vec4 color(l.color, 1.0f);
+    ctx.light_enable(n, true);
+    if (l.type == LightType::Directional) {
+      ctx.light_position(n, glm::vec4(-l.direction, 0.0f));
+      ctx.light_color(n, glm::vec4(0, 0, 0, 1), color * std::min(l.intensity, 4.0f), color * std::min(l.intensity, 4.0f));
+      ctx.light_attenuation(n, 1.0f, 0.0f, 0.0f);
+      ctx.light_spot(n, {0, 0, -1}, 0.0f, 180.0f);
+    } else {
+      ctx.light_position(n, glm::vec4(l.position, 1.0f));
+      ctx.light_color(n, glm::vec4(0, 0, 0, 1), color, color);
+      ctx.light_attenuation(n, 0.0f, 0.0f, 1.0f / std::max(l.intensity, 1e-6f));
+      if (l.type == LightType::Spot) {
+        const float outer = std::clamp(l.outer_cone * 180.0f / kPi, 0.0f, 90.0f);
+        const float inner = std::clamp(l.inner_cone * 180.0f / kPi, 0.0f, outer);
+        // A softer edge for a smaller inner cone: the exponent GL uses for the falloff.
+        const float exponent = outer > 0.0f ? 8.0f * (1.0f - inner / outer) : 0.0f;
+        ctx.light_spot(n, l.direction, exponent, outer);
+      } else {
+        ctx.light_spot(n, {0, 0, -1}, 0.0f, 180.0f);
+      }
+    }
+    ++n;
+  }
+  for (int i = n; i < kMaxLights; ++i) ctx.light_enable(i, false);
+  return n;
+}
+
+Material material_of(const SceneMaterial& m, bool ambient_pass) {
+  Material out;
+  const glm::vec4 base = m.base_color;
+  out.diffuse = base;
+  out.ambient = base;
+  out.emission = ambient_pass ? glm::vec4(m.emissive, 1.0f) : glm::vec4(0, 0, 0, 1);
+  // Dielectric F0 of 0.04 for rough plastics, the base colour for metals; Blinn exponent from
+  // roughness (alpha = roughness^2, n = 2 / alpha^2 - 2, the usual Beckmann-Phong match).
+  const float f0 = 0.04f + (1.0f - 0.04f) * m.metallic;
+  out.specular = glm::vec4(glm::vec3(f0) * m.specular_factor * m.specular_color, 1.0f);
+  const float alpha = std::max(m.roughness * m.roughness, 0.02f);
+  out.shininess = std::min(2.0f / (alpha * alpha) - 2.0f, 1.0e4f);
+  return out;
+}
+
+void draw_mesh(Context& ctx, const Scene& scene, const SceneMesh& mesh, const glm::mat4& view, bool ambient_pass) {
+  const SceneMaterial* sm = mesh.material >= 0 ? &scene.materials[static_cast<size_t>(mesh.material)] : nullptr;
+  ctx.material(MaterialFace::FrontAndBack, sm ? material_of(*sm, ambient_pass) : Material{});
+  ctx.cull_face(sm && sm->double_sided ? CullMode::None : CullMode::Back);
+  const bool textured = sm && sm->base_color_texture >= 0 && !mesh.texcoords.empty();
+  if (textured) {
+    ctx.texture_image(scene.textures[static_cast<size_t>(sm->base_color_texture)]);
+    ctx.texture_env(TexEnv::Modulate, glm::vec4(0.0f));
+  }
+  ctx.texture_enable(textured);
+  ctx.load_matrix(view * mesh.world);
+  VertexInput v;
+  v.positions = mesh.positions;
+  v.normals = mesh.normals;
+  v.texcoords = mesh.texcoords;
+  ctx.draw_triangles(v, mesh.indices);
+}
+
+}  // namespace
+
+SceneRenderResult render_scene(Context& ctx, const Scene& scene) {
+  SceneRenderResult r;
+  set_camera(ctx, scene);
+  const glm::mat4 view = ctx.matrix(MatrixMode::ModelView);
+  ctx.light_model_two_sided(true);
+  ctx.light_model_local_viewer(true);
+  ctx.lighting_enable(true);
+  r.lights_used = set_lights(ctx, scene, r.lights_ignored);
+  auto blended = [&](const SceneMesh& m) {
+    return m.material >= 0 && scene.materials[static_cast<size_t>(m.material)].alpha_mode == AlphaMode::Blend;
+  };
+  {
+    PassScope pass(ctx, PassKind::Clear, "clear");
+    ctx.clear_color({0.05f, 0.05f, 0.06f, 1.0f});
+    ctx.clear(kClearColor | kClearDepth);
+  }
+  {
+    // Ambient only (section 6.1.1): lights off, normal Z.
+    PassScope pass(ctx, PassKind::Opaque, "ambient");
+    for (int i = 0; i < r.lights_used; ++i) ctx.light_enable(i, false);
+    ctx.light_model_ambient({0.25f, 0.25f, 0.25f, 1.0f});
+    ctx.depth_function(0, CompareFunc::Less);
+    ctx.depth_write(0);
+    for (const SceneMesh& m : scene.meshes)
+      if (!blended(m)) {
+        draw_mesh(ctx, scene, m, view, true);
+        ++r.meshes_drawn;
+        r.triangles += m.triangle_count();
+      }
+  }
+  if (r.lights_used > 0) {
+    // The lights, added where the depth is EQUAL to the ambient pass's (the same Z, bit for bit).
+    PassScope pass(ctx, PassKind::Lighting, "lights");
+    for (int i = 0; i < r.lights_used; ++i) ctx.light_enable(i, true);
+    ctx.light_model_ambient({0, 0, 0, 1});
+    ctx.depth_function(0, CompareFunc::Equal);
+    ctx.depth_write(Context::kNoBuffer);
+    ctx.blend_function(BlendFactor::One, BlendFactor::One);
+    for (const SceneMesh& m : scene.meshes)
+      if (!blended(m)) draw_mesh(ctx, scene, m, view, false);
+  }
+  {
+    PassScope pass(ctx, PassKind::Transparency, "blended, unsorted");
+    ctx.light_model_ambient({0.25f, 0.25f, 0.25f, 1.0f});
+    ctx.depth_function(0, CompareFunc::Less);
+    ctx.depth_write(Context::kNoBuffer);
+    ctx.blend_function(BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha);
+    for (const SceneMesh& m : scene.meshes)
+      if (blended(m)) {
+        draw_mesh(ctx, scene, m, view, true);
+        ++r.meshes_drawn;
+        r.triangles += m.triangle_count();
+      }
+  }
+  ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
+  ctx.depth_write(0);
+  ctx.depth_function(0, CompareFunc::Less);
+  ctx.texture_enable(false);
+  ctx.lighting_enable(false);
+  return r;
+}
+
+std::vector<std::string> bundled_scene_names() {
+  std::vector<std::string> names;
+  const std::filesystem::path dir = std::filesystem::path(ONYX_SOURCE_DIR) / "scenes" / "data";
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string resolve_scene(const std::string& s) {
+  const std::string ext = std::filesystem::path(s).extension().string();
+  if (ext == ".gltf" || ext == ".glb") return s;
+  const std::filesystem::path dir = std::filesystem::path(ONYX_SOURCE_DIR) / "scenes" / "data";
+  for (const char* e : {".gltf", ".glb"}) {
+    const auto p = dir / (s + e);
+    if (std::filesystem::exists(p)) return p.string();
+  }
+  std::string known;
+  for (const auto& n : bundled_scene_names()) known += (known.empty() ? "" : ", ") + n;
+  throw Error("unknown scene '" + s + "': give a .gltf or .glb file or a bundled scene (" +
+              (known.empty() ? "none found in " + dir.string() : known) + ")");
+}
+
+}  // namespace onyx

@@ -1,0 +1,31 @@
+// Rendering a loaded glTF scene with what the pipeline has so far: the scene's first camera,
+// up to 8 of its lights, and the light accumulation of section 6.1.1 without shadows: an
+// ambient pass with normal Z, then one additive pass with depth EQUAL for the lights. Blended
+// (alphaMode BLEND) meshes follow, lit in one pass and blended over, unsorted (the sorted
+// transparency of section 3.3 is issue 6). Specular materials are drawn with their base colour
+// until the specular techniques (issue 5) land.
+#pragma once
+
+#include <string>
+
+#include "pipeline/context.hpp"
+#include "scenes/scene.hpp"
+
+namespace onyx {
+
+struct SceneRenderResult {
+  int lights_used = 0;
+  int lights_ignored = 0;  // beyond the 8 the lighting unit has
+  size_t meshes_drawn = 0;
+  size_t triangles = 0;
+};
+
+SceneRenderResult render_scene(Context& ctx, const Scene& scene);
+
+// The bundled scenes: names of scenes/data/*.gltf in the source tree, sorted.
+std::vector<std::string> bundled_scene_names();
+// A bundled name (e.g. "bathroom") to its path; a path ending in .gltf or .glb is returned as
+// is. Throws onyx::Error listing the bundled names for an unknown name.
+std::string resolve_scene(const std::string& name_or_path);
+
+}  // namespace onyx
