@@ -1,2 +1,10 @@
+# The scene suite generator: glm and nlohmann_json only (no pipeline), so make_scenes builds on
+# its own; onyx_scenes carries it too (PUBLIC), so whatever links onyx_scenes can regenerate.
+add_library(onyx_scene_suite STATIC scene_suite.cpp)
+target_link_libraries(onyx_scene_suite PUBLIC glm::glm PRIVATE onyx_options nlohmann_json::nlohmann_json)
+target_include_directories(onyx_scene_suite PUBLIC ${CMAKE_SOURCE_DIR})
+add_executable(make_scenes make_scenes.cpp)
+target_link_libraries(make_scenes PRIVATE onyx_scene_suite onyx_options)
+
 add_library(onyx_scenes STATIC scene.cpp gltf_loader.cpp)
-target_link_libraries(onyx_scenes PUBLIC onyx_pipeline glm::glm PRIVATE TinyGLTF::TinyGLTF)
+target_link_libraries(onyx_scenes PUBLIC onyx_pipeline glm::glm onyx_scene_suite PRIVATE TinyGLTF::TinyGLTF)

@@ -10,3 +10,6 @@ endforeach()
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:onyx>)
 set_tests_properties(cli PROPERTIES TIMEOUT 120)
+
+add_test(NAME gltf_validator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_scenes.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(gltf_validator PROPERTIES TIMEOUT 300)

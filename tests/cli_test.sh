@@ -62,6 +62,16 @@ check "lit render counts lighting, texture, fog" bash -c "grep -q '\"samples\": 
 expect_fail "missing texture file" "cannot|no such|not" render --set demo.texture="$dir/none.png"
 expect_fail "bad lighting setting" "demo.lighting" render --set demo.lighting=phong
 
+# Scenes.
+check "scenes lists the bundled scenes" bash -c "'$onyx' scenes | grep -qx bathroom && [ \$('$onyx' scenes | wc -l) -ge 7 ]"
+"$onyx" render bathroom --width 80 --height 60 --out "$dir/bath.png" --stats "$dir/bath.json" >/dev/null
+check "bathroom renders" test -s "$dir/bath.png"
+check "bathroom stats name 4 lights" grep -q '"lights_used": 4' "$dir/bath.json"
+expect_fail "unknown scene" "unknown scene 'kitchen'.*bathroom" render kitchen
+printf '{"asset":{"version":"2.0"},' > "$dir/broken.gltf"
+expect_fail "broken glTF" "broken.gltf" render "$dir/broken.gltf" --out "$dir/broken.png"
+check "no image for a broken scene" test ! -e "$dir/broken.png"
+
 # Traces: record, replay to the same hash, step through passes, refuse a too-small budget.
 "$onyx" render --width 96 --height 64 --trace "$dir/demo.trace" --stats "$dir/t.json" >/dev/null
 check "trace written" test -s "$dir/demo.trace"

@@ -1,0 +1,703 @@
+// The scene suite generator (scenes/scene_suite.hpp).
+#include "scenes/scene_suite.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
+
+namespace onyx {
+namespace {
+
+using json = nlohmann::json;
+using glm::dvec2;
+using glm::dvec3;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// ---- encodings ----
+
+std::string base64(const std::vector<unsigned char>& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (unsigned{in[i]} << 16) | (unsigned{in[i + 1]} << 8) | in[i + 2];
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += t[(v >> 6) & 63];
+    out += t[v & 63];
+  }
+  if (i + 1 == in.size()) {
+    const unsigned v = unsigned{in[i]} << 16;
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == in.size()) {
+    const unsigned v = (unsigned{in[i]} << 16) | (unsigned{in[i + 1]} << 8);
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += t[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+uint32_t crc32(const unsigned char* p, size_t n) {
+  static const std::array<uint32_t, 256> table = [] {
+    std::array<uint32_t, 256> tb{};
+    for (uint32_t i = 0; i < 256; ++i) {
+      uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      tb[i] = c;
+    }
+    return tb;
+  }();
+  uint32_t c = 0xFFFFFFFFu;
+  for (size_t i = 0; i < n; ++i) c = table[(c ^ p[i]) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+void put_be32(std::vector<unsigned char>& out, uint32_t v) {
+  for (int s = 24; s >= 0; s -= 8) out.push_back(static_cast<unsigned char>((v >> s) & 0xFFu));
+}
+
+void png_chunk(std::vector<unsigned char>& out, const char* type, const std::vector<unsigned char>& data) {
+  put_be32(out, static_cast<uint32_t>(data.size()));
+  std::vector<unsigned char> body(type, type + 4);
+  body.insert(body.end(), data.begin(), data.end());
+  out.insert(out.end(), body.begin(), body.end());
+  put_be32(out, crc32(body.data(), body.size()));
+}
+
+// An RGB8 image (row 0 at the top, as PNG stores it) as a PNG: zlib with stored (uncompressed)
+// deflate blocks.
+std::vector<unsigned char> png_rgb(uint32_t w, uint32_t h, const std::vector<unsigned char>& rgb) {
+  std::vector<unsigned char> raw;
+  for (uint32_t y = 0; y < h; ++y) {
+    raw.push_back(0);  // filter: none
+    raw.insert(raw.end(), rgb.begin() + static_cast<std::ptrdiff_t>(y * w * 3),
+               rgb.begin() + static_cast<std::ptrdiff_t>((y + 1) * w * 3));
+  }
+  std::vector<unsigned char> z = {0x78, 0x01};
+  for (size_t off = 0; off < raw.size() || off == 0; off += 65535) {
+    const size_t n = std::min<size_t>(65535, raw.size() - off);
+    const bool last = off + n >= raw.size();
+    z.push_back(last ? 1 : 0);
+    const auto len = static_cast<uint16_t>(n);
+    const auto nlen = static_cast<uint16_t>(~len);
+    z.push_back(static_cast<unsigned char>(len & 0xFFu));
+    z.push_back(static_cast<unsigned char>(len >> 8));
+    z.push_back(static_cast<unsigned char>(nlen & 0xFFu));
+    z.push_back(static_cast<unsigned char>(nlen >> 8));
+    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(off),
+             raw.begin() + static_cast<std::ptrdiff_t>(off + n));
+    if (last) break;
+  }
+  uint32_t a = 1, b = 0;
+  for (unsigned char c : raw) {
+    a = (a + c) % 65521u;
+    b = (b + a) % 65521u;
+  }
+  put_be32(z, (b << 16) | a);
+
+  std::vector<unsigned char> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  std::vector<unsigned char> ihdr;
+  put_be32(ihdr, w);
+  put_be32(ihdr, h);
+  ihdr.insert(ihdr.end(), {8, 2, 0, 0, 0});  // 8 bits, RGB, deflate, adaptive filters, no interlace
+  png_chunk(out, "IHDR", ihdr);
+  png_chunk(out, "IDAT", z);
+  png_chunk(out, "IEND", {});
+  return out;
+}
+
+// 16x16 stained glass: coloured panes separated by dark lead lines.
+std::vector<unsigned char> stained_glass_png() {
+  const unsigned char panes[4][3] = {{200, 40, 40}, {40, 80, 200}, {230, 190, 40}, {40, 160, 70}};
+  std::vector<unsigned char> rgb;
+  for (uint32_t y = 0; y < 16; ++y) {
+    for (uint32_t x = 0; x < 16; ++x) {
+      const bool lead = x % 8 == 0 || y % 8 == 0 || x == y || x + y == 15;
+      const unsigned char* c = panes[((y / 8) * 2 + x / 8 + (x > y ? 1 : 0)) % 4];
+      for (int k = 0; k < 3; ++k) rgb.push_back(lead ? 30 : c[k]);
+    }
+  }
+  return png_rgb(16, 16, rgb);
+}
+
+std::vector<unsigned char> checker_png(const std::array<unsigned char, 3>& c0, const std::array<unsigned char, 3>& c1) {
+  std::vector<unsigned char> rgb;
+  for (uint32_t y = 0; y < 16; ++y) {
+    for (uint32_t x = 0; x < 16; ++x) {
+      const auto& c = ((x / 4 + y / 4) % 2 == 0) ? c0 : c1;
+      rgb.insert(rgb.end(), c.begin(), c.end());
+    }
+  }
+  return png_rgb(16, 16, rgb);
+}
+
+// ---- geometry (world space, double until written) ----
+
+struct Mesh {
+  std::vector<dvec3> pos, nrm;
+  std::vector<dvec2> uv;
+  std::vector<uint32_t> idx;
+
+  uint32_t vertex(const dvec3& p, const dvec3& n, const dvec2& t) {
+    pos.push_back(p);
+    nrm.push_back(glm::normalize(n));
+    uv.push_back(t);
+    return static_cast<uint32_t>(pos.size() - 1);
+  }
+  // Counter-clockwise seen from the side the vertex normals point to (flips it otherwise).
+  void triangle(uint32_t a, uint32_t b, uint32_t c) {
+    const dvec3 fn = glm::cross(pos[b] - pos[a], pos[c] - pos[a]);
+    if (glm::dot(fn, nrm[a] + nrm[b] + nrm[c]) < 0.0) std::swap(b, c);
+    idx.insert(idx.end(), {a, b, c});
+  }
+};
+
+// A rectangle: centre c, unit normal n (its front), half width hw along u = cross(up, n) and
+// half height hh along v = cross(n, u); texture coordinates 0..1.
+void add_quad(Mesh& m, const dvec3& c, const dvec3& n_in, const dvec3& up, double hw, double hh) {
+  const dvec3 n = glm::normalize(n_in);
+  const dvec3 u = glm::normalize(glm::cross(up, n));
+  const dvec3 v = glm::normalize(glm::cross(n, u));
+  const uint32_t a = m.vertex(c - u * hw - v * hh, n, {0, 0});
+  const uint32_t b = m.vertex(c + u * hw - v * hh, n, {1, 0});
+  const uint32_t d = m.vertex(c + u * hw + v * hh, n, {1, 1});
+  const uint32_t e = m.vertex(c - u * hw + v * hh, n, {0, 1});
+  m.triangle(a, b, d);
+  m.triangle(a, d, e);
+}
+
+dvec3 up_for(const dvec3& n) { return std::abs(n.y) > 0.9 ? dvec3(0, 0, -1) : dvec3(0, 1, 0); }
+
+// An axis-aligned box (outward faces); open_top leaves out the +Y face (not manifold).
+void add_box(Mesh& m, const dvec3& c, const dvec3& h, bool open_top = false) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int s = -1; s <= 1; s += 2) {
+      if (open_top && axis == 1 && s == 1) continue;
+      dvec3 n(0.0);
+      n[axis] = s;
+      const dvec3 up = up_for(n);
+      const dvec3 u = glm::normalize(glm::cross(up, n));
+      const dvec3 v = glm::cross(n, u);
+      const double hw = std::abs(glm::dot(u, h)), hh = std::abs(glm::dot(v, h));
+      add_quad(m, c + n * h[axis], n, up, hw, hh);
+    }
+  }
+}
+
+// A UV sphere: triangle fans at the poles, so no triangle is degenerate.
+void add_sphere(Mesh& m, const dvec3& c, double r, uint32_t slices, uint32_t stacks) {
+  const auto base = static_cast<uint32_t>(m.pos.size());
+  const uint32_t row = slices + 1;
+  for (uint32_t i = 0; i <= stacks; ++i) {
+    const double th = kPi * i / stacks;
+    for (uint32_t j = 0; j <= slices; ++j) {
+      const double ph = 2.0 * kPi * (j % slices) / slices;
+      const double st = (i == 0 || i == stacks) ? 0.0 : std::sin(th);  // exact poles (welded)
+      const double ct = i == 0 ? 1.0 : i == stacks ? -1.0 : std::cos(th);
+      const dvec3 n(st * std::cos(ph), ct, st * std::sin(ph));
+      m.vertex(c + n * r, n, {double(j) / slices, 1.0 - double(i) / stacks});
+    }
+  }
+  for (uint32_t i = 0; i < stacks; ++i) {
+    for (uint32_t j = 0; j < slices; ++j) {
+      const uint32_t a = base + i * row + j, b = a + 1, d = a + row, e = d + 1;
+      if (i != 0) m.triangle(a, b, e);
+      if (i + 1 != stacks) m.triangle(a, e, d);
+    }
+  }
+}
+
+// A torus around the Y axis, wrapping without seam vertices (a closed manifold).
+void add_torus(Mesh& m, const dvec3& c, double major, double minor, uint32_t nu, uint32_t nv) {
+  const auto base = static_cast<uint32_t>(m.pos.size());
+  for (uint32_t i = 0; i < nu; ++i) {
+    const double ph = 2.0 * kPi * i / nu;
+    const dvec3 radial(std::cos(ph), 0.0, std::sin(ph));
+    for (uint32_t j = 0; j < nv; ++j) {
+      const double th = 2.0 * kPi * j / nv;
+      // A gentle ripple on the tube makes the surface less regular (still smooth).
+      const double r = minor * (1.0 + 0.04 * std::sin(7.0 * ph + 3.0 * th));
+      const dvec3 n = radial * std::cos(th) + dvec3(0, std::sin(th), 0);
+      m.vertex(c + radial * major + n * r, n, {double(i) / nu, double(j) / nv});
+    }
+  }
+  // Normals: recompute from the rippled surface (central differences of the grid).
+  for (uint32_t i = 0; i < nu; ++i) {
+    for (uint32_t j = 0; j < nv; ++j) {
+      const dvec3 du = m.pos[base + ((i + 1) % nu) * nv + j] - m.pos[base + ((i + nu - 1) % nu) * nv + j];
+      const dvec3 dv = m.pos[base + i * nv + (j + 1) % nv] - m.pos[base + i * nv + (j + nv - 1) % nv];
+      dvec3 n = glm::normalize(glm::cross(dv, du));
+      if (glm::dot(n, m.nrm[base + i * nv + j]) < 0.0) n = -n;
+      m.nrm[base + i * nv + j] = n;
+    }
+  }
+  for (uint32_t i = 0; i < nu; ++i) {
+    for (uint32_t j = 0; j < nv; ++j) {
+      const uint32_t a = base + i * nv + j, b = base + ((i + 1) % nu) * nv + j;
+      const uint32_t d = base + i * nv + (j + 1) % nv, e = base + ((i + 1) % nu) * nv + (j + 1) % nv;
+      m.triangle(a, b, e);
+      m.triangle(a, e, d);
+    }
+  }
+}
+
+// An open truncated cone (a lamp shade) around the Y axis: radius r0 at y0, r1 at y1.
+void add_shade(Mesh& m, const dvec3& c, double r0, double y0, double r1, double y1, uint32_t segments) {
+  const auto base = static_cast<uint32_t>(m.pos.size());
+  const double slope = (r0 - r1) / (y1 - y0);
+  for (uint32_t j = 0; j <= segments; ++j) {
+    const double ph = 2.0 * kPi * (j % segments) / segments;
+    const dvec3 radial(std::cos(ph), 0.0, std::sin(ph));
+    const dvec3 n = radial + dvec3(0, slope, 0);
+    m.vertex(c + radial * r0 + dvec3(0, y0, 0), n, {double(j) / segments, 0});
+    m.vertex(c + radial * r1 + dvec3(0, y1, 0), n, {double(j) / segments, 1});
+  }
+  for (uint32_t j = 0; j < segments; ++j) {
+    const uint32_t a = base + 2 * j, b = a + 2, d = a + 1, e = a + 3;
+    m.triangle(a, b, e);
+    m.triangle(a, e, d);
+  }
+}
+
+// ---- the glTF writer ----
+
+double round6(double x) {
+  const double r = std::round(x * 1e6) / 1e6;
+  return r == 0.0 ? 0.0 : r;  // no -0
+}
+
+json vec(const dvec3& v) { return json::array({round6(v.x), round6(v.y), round6(v.z)}); }
+
+class Gltf {
+ public:
+  int material(json m) {
+    if (m.contains("extensions")) {
+      for (auto& [k, v] : m["extensions"].items()) extensions_.insert(k);
+    }
+    textured_.push_back(m["pbrMetallicRoughness"].contains("baseColorTexture"));
+    materials_.push_back(std::move(m));
+    return static_cast<int>(materials_.size() - 1);
+  }
+
+  int texture(const std::vector<unsigned char>& png) {
+    if (samplers_.empty()) {
+      samplers_.push_back({{"magFilter", 9729}, {"minFilter", 9729}, {"wrapS", 10497}, {"wrapT", 10497}});
+    }
+    images_.push_back({{"mimeType", "image/png"}, {"uri", "data:image/png;base64," + base64(png)}});
+    textures_.push_back({{"sampler", 0}, {"source", images_.size() - 1}});
+    return static_cast<int>(textures_.size() - 1);
+  }
+
+  void mesh(const std::string& name, const Mesh& m, int mat) {
+    std::vector<float> p, n, t;
+    json lo = json::array(), hi = json::array();
+    std::array<float, 3> mn{}, mx{};
+    for (size_t i = 0; i < m.pos.size(); ++i) {
+      for (int k = 0; k < 3; ++k) {
+        const float pf = static_cast<float>(m.pos[i][k]) + 0.0f;  // + 0.0f: no -0
+        p.push_back(pf);
+        n.push_back(static_cast<float>(m.nrm[i][k]) + 0.0f);
+        mn[static_cast<size_t>(k)] = i == 0 ? pf : std::min(mn[static_cast<size_t>(k)], pf);
+        mx[static_cast<size_t>(k)] = i == 0 ? pf : std::max(mx[static_cast<size_t>(k)], pf);
+      }
+      t.push_back(static_cast<float>(m.uv[i].x));
+      t.push_back(static_cast<float>(m.uv[i].y));
+    }
+    for (int k = 0; k < 3; ++k) {
+      lo.push_back(double{mn[static_cast<size_t>(k)]});
+      hi.push_back(double{mx[static_cast<size_t>(k)]});
+    }
+    const size_t count = m.pos.size();
+    json pa = accessor(view(p.data(), p.size() * 4, 34962), 5126, count, "VEC3");
+    pa["min"] = lo;
+    pa["max"] = hi;
+    accessors_.push_back(pa);
+    const size_t ip = accessors_.size() - 1;
+    accessors_.push_back(accessor(view(n.data(), n.size() * 4, 34962), 5126, count, "VEC3"));
+    const size_t in = accessors_.size() - 1;
+    // TEXCOORD_0 only where a texture reads it.
+    const bool with_uv = textured_[static_cast<size_t>(mat)];
+    size_t it = 0;
+    if (with_uv) {
+      accessors_.push_back(accessor(view(t.data(), t.size() * 4, 34962), 5126, count, "VEC2"));
+      it = accessors_.size() - 1;
+    }
+    accessors_.push_back(accessor(view(m.idx.data(), m.idx.size() * 4, 34963), 5125, m.idx.size(), "SCALAR"));
+    const size_t ii = accessors_.size() - 1;
+    json attributes = {{"POSITION", ip}, {"NORMAL", in}};
+    if (with_uv) attributes["TEXCOORD_0"] = it;
+    json prim = {{"attributes", attributes}, {"indices", ii}, {"material", mat}, {"mode", 4}};
+    meshes_.push_back({{"name", name}, {"primitives", json::array({prim})}});
+    nodes_.push_back({{"name", name}, {"mesh", meshes_.size() - 1}});
+  }
+
+  void point_light(const std::string& name, const dvec3& p, const dvec3& color, double intensity) {
+    lights_.push_back({{"name", name}, {"type", "point"}, {"color", vec(color)}, {"intensity", intensity}});
+    light_node(name, p, nullptr);
+  }
+
+  void spot_light(const std::string& name, const dvec3& p, const dvec3& target, const dvec3& color,
+                  double intensity, double inner, double outer) {
+    lights_.push_back({{"name", name}, {"type", "spot"}, {"color", vec(color)}, {"intensity", intensity},
+                       {"spot", {{"innerConeAngle", inner}, {"outerConeAngle", outer}}}});
+    light_node(name, p, &target);
+  }
+
+  void camera(const std::string& name, const dvec3& eye, const dvec3& target, double yfov) {
+    cameras_.push_back({{"name", name}, {"type", "perspective"},
+                        {"perspective", {{"aspectRatio", round6(4.0 / 3.0)}, {"yfov", yfov},
+                                         {"znear", 0.05}, {"zfar", 100.0}}}});
+    json node = {{"name", name}, {"camera", cameras_.size() - 1}, {"translation", vec(eye)},
+                 {"rotation", look_rotation(eye, target)}};
+    nodes_.push_back(node);
+  }
+
+  std::string finish(const std::string& scene_name) const {
+    json root;
+    root["asset"] = {{"version", "2.0"}, {"generator", "onyx scenes/make_scenes"}};
+    std::vector<unsigned char> bin = bin_;
+    root["buffers"] = json::array({{{"byteLength", bin.size()},
+                                    {"uri", "data:application/octet-stream;base64," + base64(bin)}}});
+    root["bufferViews"] = views_;
+    root["accessors"] = accessors_;
+    root["meshes"] = meshes_;
+    root["materials"] = materials_;
+    root["nodes"] = nodes_;
+    if (!cameras_.empty()) root["cameras"] = cameras_;
+    if (!images_.empty()) {
+      root["images"] = images_;
+      root["textures"] = textures_;
+      root["samplers"] = samplers_;
+    }
+    std::set<std::string> ext = extensions_;
+    if (!lights_.empty()) {
+      root["extensions"] = {{"KHR_lights_punctual", {{"lights", lights_}}}};
+      ext.insert("KHR_lights_punctual");
+    }
+    if (!ext.empty()) root["extensionsUsed"] = json(std::vector<std::string>(ext.begin(), ext.end()));
+    json all = json::array();
+    for (size_t i = 0; i < nodes_.size(); ++i) all.push_back(i);
+    root["scene"] = 0;
+    root["scenes"] = json::array({{{"name", scene_name}, {"nodes", all}}});
+    return root.dump(1) + "\n";
+  }
+
+ private:
+  size_t view(const void* data, size_t bytes, int target) {
+    while (bin_.size() % 4 != 0) bin_.push_back(0);
+    const size_t off = bin_.size();
+    bin_.resize(off + bytes);
+    std::memcpy(bin_.data() + off, data, bytes);
+    views_.push_back({{"buffer", 0}, {"byteOffset", off}, {"byteLength", bytes}, {"target", target}});
+    return views_.size() - 1;
+  }
+
+  static json accessor(size_t v, int component, size_t count, const char* type) {
+    return {{"bufferView", v}, {"componentType", component}, {"count", count}, {"type", type}};
+  }
+
+  // The rotation taking the node's -Z to (target - eye), +Y kept as up as possible.
+  static json look_rotation(const dvec3& eye, const dvec3& target) {
+    const dvec3 f = glm::normalize(target - eye);
+    const dvec3 up = std::abs(f.y) > 0.99 ? dvec3(0, 0, -1) : dvec3(0, 1, 0);
+    const dvec3 r = glm::normalize(glm::cross(f, up));
+    const dvec3 u = glm::cross(r, f);
+    const glm::dquat q = glm::normalize(glm::quat_cast(glm::dmat3(r, u, -f)));
+    return json::array({round6(q.x), round6(q.y), round6(q.z), round6(q.w)});
+  }
+
+  void light_node(const std::string& name, const dvec3& p, const dvec3* target) {
+    json node = {{"name", name}, {"translation", vec(p)},
+                 {"extensions", {{"KHR_lights_punctual", {{"light", lights_.size() - 1}}}}}};
+    if (target != nullptr) node["rotation"] = look_rotation(p, *target);
+    nodes_.push_back(node);
+  }
+
+  std::vector<unsigned char> bin_;
+  json views_ = json::array(), accessors_ = json::array(), meshes_ = json::array();
+  json materials_ = json::array(), nodes_ = json::array(), cameras_ = json::array();
+  json images_ = json::array(), textures_ = json::array(), samplers_ = json::array();
+  json lights_ = json::array();
+  std::set<std::string> extensions_;
+  std::vector<bool> textured_;  // per material: has a baseColorTexture
+};
+
+json pbr(const std::string& name, const dvec3& c, double alpha = 1.0, double metallic = 0.0, double roughness = 0.8) {
+  return {{"name", name},
+          {"pbrMetallicRoughness", {{"baseColorFactor", {c.x, c.y, c.z, alpha}},
+                                    {"metallicFactor", metallic}, {"roughnessFactor", roughness}}}};
+}
+
+json textured(const std::string& name, int tex) {
+  json m = pbr(name, {1, 1, 1});
+  m["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", tex}};
+  return m;
+}
+
+json mirror(const std::string& name, double reflectance) {
+  json m = pbr(name, {0.95, 0.95, 0.95}, 1.0, 1.0, 0.0);
+  m["extras"] = {{"onyx", {{"specular", "mirror"}, {"reflectance", reflectance}}}};
+  return m;
+}
+
+json glass(const std::string& name, json onyx_extras) {
+  json m = pbr(name, {0.95, 0.97, 1.0}, 1.0, 0.0, 0.0);
+  m["extensions"] = {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+                     {"KHR_materials_ior", {{"ior", 1.5}}}};
+  onyx_extras["specular"] = "refractive";
+  m["extras"] = {{"onyx", onyx_extras}};
+  return m;
+}
+
+// ---- the scenes ----
+
+std::string bathroom() {
+  Gltf g;
+  const dvec3 up(0, 1, 0);
+  // Room 6 x 2.8 x 6 m, walls and ceiling facing in.
+  Mesh walls;
+  add_quad(walls, {0, 1.4, -3}, {0, 0, 1}, up, 3, 1.4);
+  add_quad(walls, {0, 1.4, 3}, {0, 0, -1}, up, 3, 1.4);
+  add_quad(walls, {-3, 1.4, 0}, {1, 0, 0}, up, 3, 1.4);
+  add_quad(walls, {3, 1.4, 0}, {-1, 0, 0}, up, 3, 1.4);
+  add_quad(walls, {0, 2.8, 0}, {0, -1, 0}, {0, 0, -1}, 3, 3);
+  g.mesh("walls", walls, g.material(pbr("tiles", {0.85, 0.88, 0.9})));
+  // Partially specular floor.
+  Mesh floor;
+  add_quad(floor, {0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 3, 3);
+  json fm = pbr("polished floor", {0.45, 0.42, 0.4}, 1.0, 0.0, 0.2);
+  fm["extras"] = {{"onyx", {{"specular", "partial"}, {"reflectance", 0.3}}}};
+  g.mesh("floor", floor, g.material(fm));
+  // Wall mirror over the basin on the back wall.
+  Mesh mir;
+  add_quad(mir, {0, 1.55, -2.99}, {0, 0, 1}, up, 0.6, 0.45);
+  g.mesh("wall mirror", mir, g.material(mirror("mirror", 0.9)));
+  Mesh basin;
+  add_box(basin, {0, 0.8, -2.75}, {0.35, 0.08, 0.22});
+  g.mesh("basin", basin, g.material(pbr("porcelain", {0.95, 0.95, 0.93}, 1.0, 0.0, 0.3)));
+  // Tub in the back left corner.
+  Mesh tub;
+  add_box(tub, {-2.2, 0.3, -1.6}, {0.75, 0.3, 1.35});
+  g.mesh("tub", tub, g.material(pbr("enamel", {0.97, 0.97, 0.97}, 1.0, 0.0, 0.25)));
+  // Shower in the back right corner: a glass door (thin slab) in front of a tray.
+  Mesh tray;
+  add_box(tray, {2.4, 0.04, -2.4}, {0.58, 0.04, 0.58});
+  g.mesh("shower tray", tray, g.material(pbr("tray", {0.8, 0.8, 0.82})));
+  Mesh door_glass;
+  add_box(door_glass, {2.4, 1.05, -1.8}, {0.55, 0.95, 0.006});
+  g.mesh("shower door", door_glass, g.material(glass("shower glass", {{"transmittance", 0.9}, {"reflectance", 0.08}})));
+  // Entrance door on the right wall with a stained glass window.
+  Mesh door;
+  add_box(door, {2.97, 1.0, 1.5}, {0.03, 1.0, 0.45});
+  g.mesh("door", door, g.material(pbr("wood", {0.45, 0.28, 0.15})));
+  Mesh window;
+  add_quad(window, {2.935, 1.45, 1.5}, {-1, 0, 0}, up, 0.25, 0.35);
+  json wm = textured("stained glass", g.texture(stained_glass_png()));
+  wm["alphaMode"] = "BLEND";
+  wm["pbrMetallicRoughness"]["baseColorFactor"] = {1.0, 1.0, 1.0, 0.7};
+  wm["doubleSided"] = true;
+  g.mesh("stained glass", window, g.material(wm));
+  // Four lights: two ceiling points, a spot over the tub and one on the mirror.
+  g.point_light("ceiling left", {-1.2, 2.6, 0.5}, {1.0, 0.95, 0.85}, 8.0);
+  g.point_light("ceiling right", {1.2, 2.6, 0.5}, {1.0, 0.95, 0.85}, 8.0);
+  g.spot_light("tub spot", {-2.0, 2.7, -1.2}, {-2.2, 0.3, -1.6}, {1.0, 1.0, 1.0}, 15.0, 0.3, 0.6);
+  g.spot_light("mirror spot", {0, 2.6, -2.2}, {0, 1.2, -2.9}, {1.0, 0.98, 0.9}, 10.0, 0.35, 0.7);
+  g.camera("view", {0.3, 1.6, 2.6}, {-0.1, 1.1, -3.0}, 0.9);
+  return g.finish("bathroom");
+}
+
+std::string mirrors() {
+  Gltf g;
+  const dvec3 up(0, 1, 0);
+  Mesh floor;
+  add_quad(floor, {0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 4, 4);
+  g.mesh("floor", floor, g.material(pbr("floor", {0.5, 0.45, 0.4})));
+  const int mm = g.material(mirror("mirror", 0.92));
+  Mesh back, front, side;
+  add_quad(back, {0, 1.3, -3}, {0, 0, 1}, up, 2.5, 1.2);
+  add_quad(front, {0, 1.3, 3}, {0, 0, -1}, up, 2.5, 1.2);
+  add_quad(side, {-3.5, 1.3, 0}, {1, 0, 0}, up, 2.5, 1.2);
+  g.mesh("mirror back", back, mm);
+  g.mesh("mirror front", front, mm);
+  g.mesh("mirror side", side, mm);
+  const dvec3 colors[3] = {{0.8, 0.2, 0.15}, {0.2, 0.6, 0.25}, {0.2, 0.3, 0.85}};
+  const dvec3 centres[3] = {{-1.0, 0.3, -0.5}, {0.6, 0.5, 0.4}, {0.2, 0.2, -1.6}};
+  const dvec3 halves[3] = {{0.3, 0.3, 0.3}, {0.25, 0.5, 0.25}, {0.4, 0.2, 0.2}};
+  for (int i = 0; i < 3; ++i) {
+    Mesh b;
+    add_box(b, centres[i], halves[i]);
+    g.mesh("box " + std::to_string(i), b, g.material(pbr("box " + std::to_string(i), colors[i])));
+  }
+  g.point_light("lamp", {0.5, 2.8, 0.5}, {1, 1, 1}, 12.0);
+  g.camera("view", {1.8, 1.5, 2.4}, {-0.6, 0.8, -3.0}, 0.9);
+  return g.finish("mirrors");
+}
+
+std::string glass_stack() {
+  Gltf g;
+  const dvec3 up(0, 1, 0);
+  Mesh bg;
+  add_quad(bg, {0, 0, -5}, {0, 0, 1}, up, 4, 3);
+  g.mesh("background", bg, g.material(textured("background", g.texture(checker_png({220, 220, 220}, {60, 60, 60})))));
+  const dvec3 colors[8] = {{1, 0.2, 0.2}, {0.2, 1, 0.2}, {0.2, 0.3, 1}, {1, 1, 0.2},
+                           {1, 0.2, 1}, {0.2, 1, 1}, {1, 0.6, 0.2}, {0.6, 0.2, 1}};
+  for (int i = 0; i < 8; ++i) {
+    Mesh layer;
+    const double x = -1.4 + 0.4 * i, y = (i % 2 == 0 ? -0.3 : 0.3), z = -4.5 + 0.5 * i;
+    add_quad(layer, {x, y, z}, {0, 0, 1}, up, 1.2, 0.9);
+    json m = pbr("layer " + std::to_string(i), colors[i], 0.3 + 0.3 * i / 7.0);
+    m["alphaMode"] = "BLEND";
+    m["doubleSided"] = true;
+    g.mesh("layer " + std::to_string(i), layer, g.material(m));
+  }
+  // Two transparent quads crossing each other (and some layers) at +-35 degrees about Y.
+  for (int i = 0; i < 2; ++i) {
+    const double a = (i == 0 ? 1.0 : -1.0) * 35.0 * kPi / 180.0;
+    Mesh q;
+    add_quad(q, {0, 0, -2.0}, {std::sin(a), 0, std::cos(a)}, up, 1.5, 1.0);
+    json m = pbr("crossing " + std::to_string(i), i == 0 ? dvec3(0.9, 0.9, 0.3) : dvec3(0.3, 0.9, 0.9), 0.45);
+    m["alphaMode"] = "BLEND";
+    m["doubleSided"] = true;
+    g.mesh("crossing " + std::to_string(i), q, g.material(m));
+  }
+  g.point_light("light", {0, 3, 2}, {1, 1, 1}, 20.0);
+  g.camera("view", {0.3, 0.2, 3.0}, {0, 0, -3}, 0.9);
+  return g.finish("glass-stack");
+}
+
+std::string shadows() {
+  Gltf g;
+  Mesh floor;
+  add_quad(floor, {0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 8, 8);
+  g.mesh("floor", floor, g.material(pbr("floor", {0.7, 0.7, 0.7})));
+  Mesh closed;
+  add_box(closed, {-1.6, 0.5, -0.4}, {0.5, 0.5, 0.5});
+  g.mesh("closed box", closed, g.material(pbr("closed box", {0.8, 0.3, 0.2})));
+  Mesh open;
+  add_box(open, {1.6, 0.4, -0.4}, {0.45, 0.4, 0.45}, true);
+  json om = pbr("open box", {0.2, 0.5, 0.8});
+  om["doubleSided"] = true;
+  g.mesh("open box", open, g.material(om));
+  Mesh card;
+  add_quad(card, {0, 1.0, -1.8}, glm::normalize(dvec3(0, 0.4, 1)), {0, 1, 0}, 0.6, 0.4);
+  json cm = pbr("card", {0.3, 0.8, 0.3});
+  cm["doubleSided"] = true;
+  g.mesh("card", card, g.material(cm));
+  // The lamp: a point light inside an open shade; the camera, lower than the shade's rim and off
+  // to the side, sits in the shade's shadow.
+  const dvec3 lamp(0, 3.0, 0);
+  Mesh shade;
+  add_shade(shade, {lamp.x, 0, lamp.z}, 0.5, 2.6, 0.3, 3.4, 32);
+  json sm = pbr("shade", {0.9, 0.85, 0.7});
+  sm["doubleSided"] = true;
+  g.mesh("lamp shade", shade, g.material(sm));
+  g.point_light("bulb", lamp, {1, 0.95, 0.85}, 25.0);
+  g.camera("view", {0.4, 2.2, 4.0}, {0, 0.5, -0.5}, 0.9);
+  return g.finish("shadows");
+}
+
+std::string frosted() {
+  Gltf g;
+  const dvec3 up(0, 1, 0);
+  Mesh floor;
+  add_quad(floor, {0, 0, -2}, {0, 1, 0}, {0, 0, -1}, 5, 5);
+  g.mesh("floor", floor, g.material(pbr("floor", {0.6, 0.6, 0.6})));
+  Mesh pane;
+  add_box(pane, {0, 1.1, 0}, {1.6, 1.1, 0.01});
+  g.mesh("frosted pane", pane, g.material(glass("frosted glass", {{"translucency_fog", 0.5}, {"shear_jitter", 0.02},
+                                                                   {"transmittance", 0.85}, {"reflectance", 0.05}})));
+  const int t0 = g.texture(checker_png({230, 60, 50}, {240, 240, 230}));
+  const int t1 = g.texture(checker_png({40, 90, 220}, {240, 240, 230}));
+  const int t2 = g.texture(stained_glass_png());
+  const double dist[3] = {0.15, 0.8, 2.5};
+  const double xs[3] = {-0.9, 0.2, 1.0};
+  const int tex[3] = {t0, t1, t2};
+  for (int i = 0; i < 3; ++i) {
+    Mesh b;
+    add_box(b, {xs[i], 0.4 + 0.2 * i, -dist[i] - 0.3}, {0.3, 0.4 + 0.2 * i, 0.3});
+    g.mesh("object at " + std::to_string(i), b, g.material(textured("object " + std::to_string(i), tex[i])));
+  }
+  Mesh poster;
+  add_quad(poster, {0, 1.5, -6}, {0, 0, 1}, up, 2.0, 1.2);
+  g.mesh("poster", poster, g.material(textured("poster", t2)));
+  g.point_light("light", {0, 3.0, -1.5}, {1, 1, 1}, 20.0);
+  g.camera("view", {0.2, 1.2, 3.0}, {0, 0.9, -2}, 0.9);
+  return g.finish("frosted");
+}
+
+std::string clip_probe() {
+  Gltf g;
+  Mesh floor;
+  add_quad(floor, {0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 4, 4);
+  g.mesh("floor", floor, g.material(pbr("floor", {0.6, 0.6, 0.6})));
+  Mesh torus;
+  add_torus(torus, {0, 0.8, 0}, 1.4, 0.5, 160, 160);
+  g.mesh("dense torus", torus, g.material(pbr("probe", {0.7, 0.6, 0.3}, 1.0, 0.0, 0.5)));
+  g.point_light("light", {1.5, 4.0, 2.0}, {1, 1, 1}, 30.0);
+  g.camera("view", {0, 2.6, 4.2}, {0, 0.6, 0}, 0.8);
+  return g.finish("clip-probe");
+}
+
+std::string brdf() {
+  Gltf g;
+  Mesh floor;
+  add_quad(floor, {0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 7, 4);
+  g.mesh("floor", floor, g.material(pbr("floor", {0.35, 0.35, 0.35})));
+  const double alphas[5] = {0.05, 0.1, 0.2, 0.3, 0.4};
+  for (int i = 0; i < 5; ++i) {
+    Mesh s;
+    add_sphere(s, {-4.0 + 2.0 * i, 0.8, 0}, 0.8, 48, 24);
+    json m = pbr("ward " + std::to_string(i), {0.75, 0.3, 0.2}, 1.0, 0.0, round6(std::sqrt(alphas[i])));
+    m["extras"] = {{"onyx", {{"ward_alpha", alphas[i]}}}};
+    g.mesh("sphere " + std::to_string(i), s, g.material(m));
+  }
+  g.point_light("light", {1.0, 5.0, 4.0}, {1, 1, 1}, 60.0);
+  g.camera("view", {0, 2.2, 7.5}, {0, 0.7, 0}, 0.8);
+  return g.finish("brdf");
+}
+
+}  // namespace
+
+std::vector<std::string> scene_suite_names() {
+  return {"bathroom", "mirrors", "glass-stack", "shadows", "frosted", "clip-probe", "brdf"};
+}
+
+std::string scene_suite_gltf(const std::string& name) {
+  if (name == "bathroom") return bathroom();
+  if (name == "mirrors") return mirrors();
+  if (name == "glass-stack") return glass_stack();
+  if (name == "shadows") return shadows();
+  if (name == "frosted") return frosted();
+  if (name == "clip-probe") return clip_probe();
+  if (name == "brdf") return brdf();
+  throw std::invalid_argument("unknown suite scene '" + name + "'");
+}
+
+void write_scene_suite(const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  for (const std::string& name : scene_suite_names()) {
+    const std::string text = scene_suite_gltf(name);
+    const std::string path = (std::filesystem::path(dir) / (name + ".gltf")).string();
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.close();
+    if (!out) throw std::runtime_error(path + ": cannot write");
+  }
+}
+
+}  // namespace onyx

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Validates every scenes/data/*.gltf with the Khronos glTF validator (npm package gltf-validator).
+# usage: validate_scenes.sh [SOURCE_DIR] [BUILD_DIR]
+# The package is installed once into BUILD_DIR/npm. One line per file; non-zero exit if any file
+# has an error (warnings and infos are printed but do not fail).
+set -euo pipefail
+SRC="${1:-$(cd "$(dirname "$0")/.." && pwd)}"
+BUILD_DIR="${2:-${BUILD_DIR:-$SRC/build}}"
+NPM_DIR="$BUILD_DIR/npm"
+if [ ! -f "$NPM_DIR/node_modules/gltf-validator/package.json" ]; then
+  mkdir -p "$NPM_DIR"
+  npm install --silent --no-audit --no-fund --prefix "$NPM_DIR" gltf-validator >&2
+fi
+shopt -s nullglob
+files=("$SRC"/scenes/data/*.gltf)
+if [ ${#files[@]} -eq 0 ]; then
+  echo "no scenes/data/*.gltf under $SRC" >&2
+  exit 1
+fi
+NODE_PATH="$NPM_DIR/node_modules" node - "${files[@]}" <<'JS'
+const fs = require('fs');
+const path = require('path');
+const validator = require('gltf-validator');
+(async () => {
+  let failed = 0;
+  for (const file of process.argv.slice(2)) {
+    const data = new Uint8Array(fs.readFileSync(file));
+    const dir = path.dirname(file);
+    try {
+      const report = await validator.validateBytes(data, {
+        uri: path.basename(file),
+        maxIssues: 0,
+        externalResourceFunction: (uri) => new Promise((resolve, reject) => {
+          fs.readFile(path.join(dir, decodeURIComponent(uri)), (err, d) => err ? reject(err.toString()) : resolve(new Uint8Array(d)));
+        }),
+      });
+      const is = report.issues;
+      console.log(`${path.basename(file)}: ${is.numErrors} errors, ${is.numWarnings} warnings, ${is.numInfos} infos, ${is.numHints} hints`);
+      for (const m of is.messages) {
+        if (m.severity <= (process.env.VERBOSE ? 3 : 1)) console.log(`  ${['error', 'warning', 'info', 'hint'][m.severity]} ${m.code} ${m.pointer || ''}: ${m.message}`);
+      }
+      if (is.numErrors > 0) failed++;
+    } catch (e) {
+      console.log(`${path.basename(file)}: validator failed: ${e}`);
+      failed++;
+    }
+  }
+  process.exit(failed ? 1 : 0);
+})();
+JS
