@@ -21,6 +21,7 @@ mkdir -p "$corpus" out/fuzz/crashes out/fuzz/gltf-corpus
 for f in scenes/data/*.gltf; do
   [ -f "$f" ] && [ "$(stat -c %s "$f")" -lt 300000 ] && cp "$f" out/fuzz/gltf-corpus/
 done
+cp tests/data/gltf-malformed/*.gltf out/fuzz/gltf-corpus/
 printf '{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],"bufferViews":[{"buffer":0,"byteLength":36}],"buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]}' > out/fuzz/gltf-corpus/triangle.gltf
 if [ -x build/bin/onyx ]; then
   build/bin/onyx render --width 24 --height 16 --trace "$corpus/demo-two-pass.trace" >/dev/null
