@@ -25,32 +25,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 // ---- encodings ----
 
-std::string base64(const std::vector<unsigned char>& in) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((in.size() + 2) / 3 * 4);
-  size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {
-    const unsigned v = (unsigned{in[i]} << 16) | (unsigned{in[i + 1]} << 8) | in[i + 2];
-    out += t[(v >> 18) & 63];
-    out += t[(v >> 12) & 63];
-    out += t[(v >> 6) & 63];
-    out += t[v & 63];
-  }
-  if (i + 1 == in.size()) {
-    const unsigned v = unsigned{in[i]} << 16;
-    out += t[(v >> 18) & 63];
-    out += t[(v >> 12) & 63];
-    out += "==";
-  } else if (i + 2 == in.size()) {
-    const unsigned v = (unsigned{in[i]} << 16) | (unsigned{in[i + 1]} << 8);
-    out += t[(v >> 18) & 63];
-    out += t[(v >> 12) & 63];
-    out += t[(v >> 6) & 63];
-    out += '=';
-  }
-  return out;
-}
 
 uint32_t crc32(const unsigned char* p, size_t n) {
   static const std::array<uint32_t, 256> table = [] {
@@ -298,7 +272,7 @@ class Gltf {
     if (samplers_.empty()) {
       samplers_.push_back({{"magFilter", 9729}, {"minFilter", 9729}, {"wrapS", 10497}, {"wrapT", 10497}});
     }
-    images_.push_back({{"mimeType", "image/png"}, {"uri", "data:image/png;base64," + base64(png)}});
+    images_.push_back({{"mimeType", "image/png"}, {"uri", "data:image/png;base64," + base64_encode(png)}});
     textures_.push_back({{"sampler", 0}, {"source", images_.size() - 1}});
     return static_cast<int>(textures_.size() - 1);
   }
@@ -372,7 +346,7 @@ class Gltf {
     root["asset"] = {{"version", "2.0"}, {"generator", "onyx scenes/make_scenes"}};
     std::vector<unsigned char> bin = bin_;
     root["buffers"] = json::array({{{"byteLength", bin.size()},
-                                    {"uri", "data:application/octet-stream;base64," + base64(bin)}}});
+                                    {"uri", "data:application/octet-stream;base64," + base64_encode(bin)}}});
     root["bufferViews"] = views_;
     root["accessors"] = accessors_;
     root["meshes"] = meshes_;
@@ -672,6 +646,33 @@ std::string brdf() {
 }
 
 }  // namespace
+
+std::string base64_encode(const std::vector<unsigned char>& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (unsigned{in[i]} << 16) | (unsigned{in[i + 1]} << 8) | in[i + 2];
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += t[(v >> 6) & 63];
+    out += t[v & 63];
+  }
+  if (i + 1 == in.size()) {
+    const unsigned v = unsigned{in[i]} << 16;
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == in.size()) {
+    const unsigned v = (unsigned{in[i]} << 16) | (unsigned{in[i + 1]} << 8);
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += t[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
 
 std::vector<std::string> scene_suite_names() {
   return {"bathroom", "mirrors", "glass-stack", "shadows", "frosted", "clip-probe", "brdf"};

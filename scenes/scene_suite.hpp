@@ -24,4 +24,7 @@ std::string scene_suite_gltf(const std::string& name);
 // Writes every scene as DIR/<name>.gltf (creating DIR). Throws std::runtime_error on an I/O error.
 void write_scene_suite(const std::string& dir);
 
+// Standard base64 (RFC 4648, with padding), as glTF data: URIs use it.
+std::string base64_encode(const std::vector<unsigned char>& in);
+
 }  // namespace onyx
