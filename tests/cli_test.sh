@@ -62,6 +62,12 @@ check "lit render counts lighting, texture, fog" bash -c "grep -q '\"samples\": 
 expect_fail "missing texture file" "cannot|no such|not" render --set demo.texture="$dir/none.png"
 expect_fail "bad lighting setting" "demo.lighting" render --set demo.lighting=phong
 
+# Front-to-back transparency: the TZ buffer needs a third Z buffer; TZ and DZ agree.
+expect_fail "TZ without a third Z buffer" "needs 3 Z buffers" render --set transparency.order=front-to-back
+"$onyx" render --width 96 --height 64 --set transparency.order=front-to-back --hw depth_buffers=3 --stats "$dir/tz.json" >/dev/null
+"$onyx" render --width 96 --height 64 --set transparency.order=front-to-back --set transparency.zbuffer=dz --stats "$dir/dz.json" >/dev/null
+check "front-to-back TZ and DZ give the same image" test "$(hash_of "$dir/tz.json")" = "$(hash_of "$dir/dz.json")"
+
 # Scenes.
 check "scenes lists the bundled scenes" bash -c "'$onyx' scenes | grep -qx bathroom && [ \$('$onyx' scenes | wc -l) -ge 7 ]"
 "$onyx" render bathroom --width 80 --height 60 --out "$dir/bath.png" --stats "$dir/bath.json" >/dev/null

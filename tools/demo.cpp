@@ -99,6 +99,8 @@ const std::map<std::string, std::string>& demo_setting_help() {
   static const std::map<std::string, std::string> help{
       {"transparency.variant", "two-pass (stencil tagging, default) or one-pass (second image buffer)"},
       {"transparency.max_iterations", "upper bound on DZ iterations, 1..255 (default 16)"},
+      {"transparency.order", "back-to-front (default) or front-to-back (section 3.3.2)"},
+      {"transparency.zbuffer", "front-to-back only: tz (default; needs --hw depth_buffers=3), dz (opaque redrawn each layer) or dz-copy (a depth copy each layer; 3 Z buffers)"},
       {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
       {"demo.texture", "off (default), checker, or an image file (PNG, EXR, ...): texture the floor"},
       {"demo.fog", "off (default), linear, exp or exp2: fog on the eye distance"},
@@ -117,6 +119,15 @@ void apply_demo_setting(DemoSettings& s, const std::string& key, const std::stri
     if (!parse_int(value, n) || n < 1 || n > 255)
       throw Error("--set transparency.max_iterations: expected an integer in 1..255, got '" + value + "'");
     s.max_iterations = n;
+  } else if (key == "transparency.order") {
+    if (value != "back-to-front" && value != "front-to-back")
+      throw Error("--set transparency.order: expected back-to-front or front-to-back, got '" + value + "'");
+    s.order = value;
+  } else if (key == "transparency.zbuffer") {
+    if (value == "tz") s.ftb = FrontToBackVariant::Tz;
+    else if (value == "dz") s.ftb = FrontToBackVariant::Dz;
+    else if (value == "dz-copy") s.ftb = FrontToBackVariant::DzCopy;
+    else throw Error("--set transparency.zbuffer: expected tz, dz or dz-copy, got '" + value + "'");
   } else if (key == "demo.wireframe") {
     if (value == "on") s.wireframe = true;
     else if (value == "off") s.wireframe = false;
@@ -203,11 +214,20 @@ DemoResult render_demo(Context& ctx, const DemoSettings& s) {
   };
   for (const Mesh& p : panels) scene.surfaces.push_back([&p](Context& c) { p.draw(c); });
 
-  BackToFrontOptions opt;
-  opt.two_pass = s.two_pass;
-  opt.max_iterations = s.max_iterations;
   DemoResult r;
-  r.transparency = render_back_to_front(ctx, scene, opt);
+  if (s.order == "front-to-back") {
+    FrontToBackOptions opt;
+    opt.variant = s.ftb;
+    opt.max_iterations = s.max_iterations;
+    const FrontToBackResult f = render_front_to_back(ctx, scene, opt);
+    r.transparency.layers = f.layers;
+    r.transparency.drawn = f.drawn;
+  } else {
+    BackToFrontOptions opt;
+    opt.two_pass = s.two_pass;
+    opt.max_iterations = s.max_iterations;
+    r.transparency = render_back_to_front(ctx, scene, opt);
+  }
 
   if (s.wireframe) {
     PassScope pass(ctx, PassKind::Overlay, "wireframe");

@@ -9,11 +9,14 @@
 
 #include "pipeline/context.hpp"
 #include "techniques/back_to_front.hpp"
+#include "techniques/front_to_back.hpp"
 
 namespace onyx {
 
 struct DemoSettings {
-  bool two_pass = true;     // transparency.variant=two-pass|one-pass
+  bool two_pass = true;     // transparency.variant=two-pass|one-pass (back to front)
+  std::string order = "back-to-front";  // transparency.order=back-to-front|front-to-back
+  FrontToBackVariant ftb = FrontToBackVariant::Tz;  // transparency.zbuffer=dz|tz|dz-copy
   int max_iterations = 16;  // transparency.max_iterations
   bool wireframe = false;   // demo.wireframe=on|off: outline the transparent quads
   std::string texture;      // demo.texture=off|checker|FILE: texture the floor (modulate)
@@ -27,7 +30,7 @@ const std::map<std::string, std::string>& demo_setting_help();
 void apply_demo_setting(DemoSettings& s, const std::string& key, const std::string& value);
 
 struct DemoResult {
-  BackToFrontResult transparency;
+  BackToFrontResult transparency;  // layers and drawn per iteration, whichever order ran
 };
 
 // Renders one frame into ctx (colour buffer 0).
