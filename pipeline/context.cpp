@@ -557,8 +557,7 @@ void Context::depth_clear(int buffer, double value) {
   cmd.type = Command::Type::Clear;
   cmd.clear.depth_buffers = 1u << buffer;
   cmd.clear.depth[buffer] = quantize_depth(value, hw_.depth_format);
-  cmd.rect = state_.fs.scissor_enabled ? intersect(state_.fs.scissor, Rect{0, 0, hw_.width, hw_.height})
-                                       : Rect{0, 0, hw_.width, hw_.height};
+  cmd.rect = screen_region();
   impl_->passes[current_pass()].counters.fullscreen_clears += 1;
   push_command(std::move(cmd));
 }
@@ -664,8 +663,7 @@ void Context::apply_stencil() {
   Command cmd;
   cmd.type = Command::Type::ApplyStencil;
   cmd.stencil = state_.fs.stencil;
-  cmd.rect = state_.fs.scissor_enabled ? intersect(state_.fs.scissor, Rect{0, 0, hw_.width, hw_.height})
-                                       : Rect{0, 0, hw_.width, hw_.height};
+  cmd.rect = screen_region();
   impl_->passes[current_pass()].counters.fullscreen_applystencil_ops += 1;
   push_command(std::move(cmd));
 }
@@ -783,8 +781,7 @@ void Context::clear(uint32_t bits) {
     r.accum = true;
     r.accum_value = {clear_accum_.r, clear_accum_.g, clear_accum_.b, clear_accum_.a};
   }
-  cmd.rect = state_.fs.scissor_enabled ? intersect(state_.fs.scissor, Rect{0, 0, hw_.width, hw_.height})
-                                       : Rect{0, 0, hw_.width, hw_.height};
+  cmd.rect = screen_region();
   impl_->passes[current_pass()].counters.fullscreen_clears += 1;
   push_command(std::move(cmd));
 }
@@ -813,8 +810,7 @@ void Context::accumulate(AccumOp op, float value) {
   if (reads || op == AccumOp::Return || op == AccumOp::ReturnBlend) fb_->ensure_color(cmd.accum.color_buffer);
   cmd.accum.blend = state_.fs.blend;
   cmd.accum.color_write_mask = state_.fs.color_write_mask;
-  cmd.rect = state_.fs.scissor_enabled ? intersect(state_.fs.scissor, Rect{0, 0, hw_.width, hw_.height})
-                                       : Rect{0, 0, hw_.width, hw_.height};
+  cmd.rect = screen_region();
   impl_->passes[current_pass()].counters.fullscreen_accum_ops += 1;
   push_command(std::move(cmd));
 }
@@ -878,7 +874,8 @@ int Context::current_state_index() {
   if (state_dirty_ || impl_->states.empty()) {
     state_.shade.per_pixel_lighting = lighting_.enabled && lighting_.per_pixel;
     state_.shade.color_material = color_material_;
-    if (state_.shade.per_pixel_lighting) state_.shade.lighting = lighting_;
+    state_.shade.lighting =
+        state_.shade.per_pixel_lighting ? std::make_shared<const LightingState>(lighting_) : nullptr;
     state_.shade.texture = texture_;
     state_.shade.texture_image = texture_.enabled ? texture_image_ : nullptr;
     state_.shade.fog = fog_;
@@ -907,6 +904,12 @@ void Context::push_command(Command&& cmd) {
   m.passes[pass].commands += 1;
   if (cmd.type != Command::Type::Draw) m.activate(cmd.rect);
   m.commands.push_back(std::move(cmd));
+}
+
+// What a full-screen operation covers: the screen, cut by the scissor when it is enabled.
+Rect Context::screen_region() const {
+  const Rect screen{0, 0, hw_.width, hw_.height};
+  return state_.fs.scissor_enabled ? intersect(state_.fs.scissor, screen) : screen;
 }
 
 const RasterSetup& Context::raster_setup() {

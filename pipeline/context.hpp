@@ -262,6 +262,7 @@ class Context {
   void check_accum(const char* call) const;
   void set_blend_factors(const char* call, BlendChannel& channel, BlendFactor s, BlendFactor d);
   const RasterSetup& raster_setup();
+  Rect screen_region() const;
   int current_state_index();
   int current_pass();
   void push_command(Command&& cmd);

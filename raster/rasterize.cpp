@@ -9,6 +9,12 @@ namespace onyx {
 
 namespace {
 
+// Plane k of a triangle (k = -1: 1/w; k >= 0: varying k over w) at (dx, dy) from its reference.
+inline float plane_at(const float* p, int k, float dx, float dy) {
+  const float* q = p + 3 * (k + 1);
+  return q[0] + q[1] * dx + q[2] * dy;
+}
+
 inline int64_t floor_div(int64_t a, int64_t b) {  // b > 0
   return a >= 0 ? a / b : -((-a + b - 1) / b);
 }
@@ -49,12 +55,10 @@ float interpolate_varying(const SetupTriangle& t, const float* planes, int k, in
   const float* p = planes + t.attr;
   const float dx = (static_cast<float>(x) + 0.5f) - t.ax;
   const float dy = (static_cast<float>(y) + 0.5f) - t.ay;
-  const float invw = p[0] + p[1] * dx + p[2] * dy;
+  const float invw = plane_at(p, -1, dx, dy);
   if (k < 0) return invw;
-  const float* q = p + 3 * (k + 1);
-  if (t.flat_color && k < 4) return q[0];
-  const float w = 1.0f / invw;
-  return (q[0] + q[1] * dx + q[2] * dy) * w;
+  if (t.flat_color && k < 4) return p[3 * (k + 1)];
+  return plane_at(p, k, dx, dy) * (1.0f / invw);
 }
 
 namespace {
@@ -71,10 +75,7 @@ void texture_and_fog(const SetupTriangle& t, const float* p, const ShadeState& s
     ++n;
     float* out = rgba + 4 * i;
     const float dx = (static_cast<float>(span.x0 + i) + 0.5f) - t.ax;
-    auto plane = [&](int k) {
-      const float* q = p + 3 * (k + 1);
-      return q[0] + q[1] * dx + q[2] * dy;
-    };
+    auto plane = [&](int k) { return plane_at(p, k, dx, dy); };
     std::array<float, 4> col{out[0], out[1], out[2], out[3]};
     if (tex) {
       // (s/w, t/w, r/w, q/w) are affine in screen space; w cancels in the divide by q.
@@ -136,25 +137,22 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
 
     const float dy = (static_cast<float>(y) + 0.5f) - t.ay;
     if (sh.per_pixel_lighting) {
-      const bool back = t.facing == Face::Back && sh.lighting.two_sided;
+      const bool back = t.facing == Face::Back && sh.lighting->two_sided;
       for (int i = 0; i < span.n; ++i) {
         if (!span.alive[i]) continue;
         const float dx = (static_cast<float>(span.x0 + i) + 0.5f) - t.ax;
-        const float w = 1.0f / (p[0] + p[1] * dx + p[2] * dy);
-        auto at = [&](int k) {
-          const float* q = p + 3 * (k + 1);
-          return (q[0] + q[1] * dx + q[2] * dy) * w;
-        };
+        const float w = 1.0f / plane_at(p, -1, dx, dy);
+        auto at = [&](int k) { return plane_at(p, k, dx, dy) * w; };
         const glm::vec3 eye(at(kVarEyePos), at(kVarEyePos + 1), at(kVarEyePos + 2));
         const glm::vec3 normal(at(kVarEyeNormal), at(kVarEyeNormal + 1), at(kVarEyeNormal + 2));
         glm::vec4 lit;
         if (sh.color_material) {
-          Material m = back ? sh.lighting.back : sh.lighting.front;
+          Material m = back ? sh.lighting->back : sh.lighting->front;
           for (int k = 0; k < 4; ++k)  // flat colour planes hold the colour itself (setup.hpp)
             m.ambient[k] = m.diffuse[k] = t.flat_color ? p[3 * (kVarColor + k + 1)] : at(kVarColor + k);
-          lit = light_vertex(sh.lighting, m, eye, normal, back);
+          lit = light_vertex(*sh.lighting, m, eye, normal, back);
         } else {
-          lit = light_vertex(sh.lighting, eye, normal, back);
+          lit = light_vertex(*sh.lighting, eye, normal, back);
         }
         for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = lit[ch];
       }
@@ -168,12 +166,8 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
         if (!span.alive[i]) continue;
         float* out = rgba + 4 * i;
         const float dx = (static_cast<float>(span.x0 + i) + 0.5f) - t.ax;
-        const float invw = p[0] + p[1] * dx + p[2] * dy;
-        const float w = 1.0f / invw;
-        for (int ch = 0; ch < 4; ++ch) {
-          const float* q = p + 3 * (ch + 1);
-          out[ch] = std::clamp((q[0] + q[1] * dx + q[2] * dy) * w, 0.0f, 1.0f);
-        }
+        const float w = 1.0f / plane_at(p, -1, dx, dy);
+        for (int ch = 0; ch < 4; ++ch) out[ch] = std::clamp(plane_at(p, kVarColor + ch, dx, dy) * w, 0.0f, 1.0f);
       }
     }
     if (sh.texture.enabled || sh.fog.enabled) texture_and_fog(t, p, sh, span, dy, rgba, c);

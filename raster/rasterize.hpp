@@ -21,7 +21,8 @@ namespace onyx {
 // kVarTexCoord..), then fog on the interpolated eye distance (kVarFog), then a clamp to [0, 1].
 struct ShadeState {
   bool per_pixel_lighting = false;
-  LightingState lighting;  // read only when per_pixel_lighting
+  // Set iff per_pixel_lighting: shared, so a state snapshot does not copy eight lights.
+  std::shared_ptr<const LightingState> lighting;
   bool color_material = false;  // per-pixel: the interpolated colour is the ambient and diffuse
   TextureState texture;
   std::shared_ptr<const Texture> texture_image;  // set iff texture.enabled

@@ -6,22 +6,18 @@
 #include "framebuffer/error.hpp"
 
 namespace onyx {
-namespace {
-
-int bits_for(size_t n) {
+int stencil_bits_for_ids(size_t n) {
   int b = 0;
   while ((size_t{1} << b) <= n) ++b;
   return b;
 }
-
-}  // namespace
 
 BackToFrontResult render_back_to_front(Context& ctx, const TransparentScene& scene,
                                        const BackToFrontOptions& opt) {
   Requirements req;
   req.depth_buffers = 2;
   if (opt.two_pass) {
-    req.stencil_bits = bits_for(scene.surfaces.size());
+    req.stencil_bits = stencil_bits_for_ids(scene.surfaces.size());
   } else {
     req.color_buffers = 2;
     req.accumulation = true;

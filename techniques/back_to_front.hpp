@@ -40,6 +40,9 @@ struct BackToFrontResult {
   std::vector<uint64_t> drawn;            // fragments that passed the depth test, per iteration
 };
 
+// Stencil bits needed to tag n surfaces with the ids 1..n (0 = untagged).
+int stencil_bits_for_ids(size_t n);
+
 // Needs 2 Z buffers; the two-pass variant needs stencil bits for the surface ids, the one-pass
 // variant 2 colour buffers and an accumulation buffer. Renders into colour buffer 0.
 BackToFrontResult render_back_to_front(Context& ctx, const TransparentScene& scene,

@@ -8,12 +8,6 @@
 namespace onyx {
 namespace {
 
-int bits_for(size_t n) {
-  int b = 0;
-  while ((size_t{1} << b) <= n) ++b;
-  return b;
-}
-
 const char* name_of(FrontToBackVariant v) {
   switch (v) {
     case FrontToBackVariant::Dz: return "front-to-back transparency (DZ, opaque redrawn)";
@@ -30,7 +24,7 @@ FrontToBackResult render_front_to_back(Context& ctx, const TransparentScene& sce
   Requirements req;
   req.depth_buffers = opt.variant == FrontToBackVariant::Dz ? 2 : 3;
   req.accumulation = true;
-  req.stencil_bits = bits_for(scene.surfaces.size());
+  req.stencil_bits = stencil_bits_for_ids(scene.surfaces.size());
   ctx.require(req, name_of(opt.variant));
   if (opt.max_iterations < 1) throw Error("front-to-back transparency: max_iterations must be >= 1");
 

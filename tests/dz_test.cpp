@@ -10,6 +10,7 @@
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
+#include "tests/support/quad.hpp"
 #include "techniques/back_to_front.hpp"
 
 namespace onyx {
@@ -17,19 +18,7 @@ namespace {
 
 constexpr int kW = 48, kH = 40;
 
-struct Quad {
-  float x0, y0, x1, y1, z;  // pixels; z in eye space (negative = in front of the eye)
-  glm::vec4 color;
-  void draw(Context& ctx) const {
-    const glm::vec3 p[4] = {{x0, y0, z}, {x1, y0, z}, {x1, y1, z}, {x0, y1, z}};
-    const glm::vec4 c[4] = {color, color, color, color};
-    const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
-    VertexInput v;
-    v.positions = p;
-    v.colors = c;
-    ctx.draw_triangles(v, idx);
-  }
-};
+using test::Quad;
 
 HardwareConfig small_hw(int threads = 1, int tile = 16) {
   HardwareConfig hw;
@@ -82,8 +71,7 @@ uint32_t pack_color(const glm::vec4& c) {
 uint32_t reference_pixel(const LayerSet& s, int x, int y) {
   std::vector<const Quad*> hits;
   for (const Quad& q : s.layers) {
-    const float cx = static_cast<float>(x) + 0.5f, cy = static_cast<float>(y) + 0.5f;
-    if (cx >= q.x0 && cx < q.x1 && cy >= q.y0 && cy < q.y1) hits.push_back(&q);
+    if (q.covers(x, y)) hits.push_back(&q);
   }
   std::sort(hits.begin(), hits.end(), [](const Quad* a, const Quad* b) { return a->z < b->z; });
   BlendState b;

@@ -13,6 +13,7 @@
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
+#include "tests/support/quad.hpp"
 #include "techniques/back_to_front.hpp"
 #include "techniques/front_to_back.hpp"
 
@@ -21,23 +22,7 @@ namespace {
 
 constexpr int kW = 48, kH = 40;
 
-struct Quad {
-  float x0, y0, x1, y1, z;
-  glm::vec4 color;
-  void draw(Context& ctx) const {
-    const glm::vec3 p[4] = {{x0, y0, z}, {x1, y0, z}, {x1, y1, z}, {x0, y1, z}};
-    const glm::vec4 c[4] = {color, color, color, color};
-    const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
-    VertexInput v;
-    v.positions = p;
-    v.colors = c;
-    ctx.draw_triangles(v, idx);
-  }
-  bool covers(int x, int y) const {
-    const float cx = static_cast<float>(x) + 0.5f, cy = static_cast<float>(y) + 0.5f;
-    return cx >= x0 && cx < x1 && cy >= y0 && cy < y1;
-  }
-};
+using test::Quad;
 
 struct Layers {
   std::vector<Quad> opaque;
