@@ -22,13 +22,9 @@
 #include <vector>
 
 #include "pipeline/context.hpp"
+#include "techniques/transparency.hpp"
 
 namespace onyx {
-
-struct TransparentScene {
-  std::function<void(Context&)> draw_opaque;                // with colour
-  std::vector<std::function<void(Context&)>> surfaces;      // one transparent surface each
-};
 
 struct BackToFrontOptions {
   bool two_pass = true;

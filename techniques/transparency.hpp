@@ -1,0 +1,73 @@
+// Sorted transparency behind one interface (section 3.3 and the comparators of later practice):
+// the dissertation's DZ/TZ methods, dual depth peeling, weighted blended OIT and the exact
+// CPU reference, all written against the Context API only.
+//
+// The scene: an opaque part and transparent surfaces, each drawn by a callback that issues its
+// draws with whatever shading state it needs but leaves the depth, stencil, blend and colour
+// mask state to the technique. Alpha is opacity.
+//
+// Fragments of equal depth (the rule every method here keeps, the reference included): two
+// transparent fragments of different surfaces at one pixel and one depth are both composited,
+// the surface with the higher index over the one with the lower index (as if drawn in surface
+// order with blending). A transparent fragment at exactly the opaque depth is hidden (strict
+// LESS against the opaque surface, as a Z buffer with LESS would do).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "pipeline/context.hpp"
+
+namespace onyx {
+
+struct TransparentScene {
+  // Draws the opaque objects with colour; the technique has set the depth test and write.
+  // May be empty (no opaque objects). With TransparencyOptions::opaque_zbuffer >= 0 it is
+  // called only by methods that redraw the opaque depth (ftb-dz), colour writes off.
+  std::function<void(Context&)> draw_opaque;
+  std::vector<std::function<void(Context&)>> surfaces;  // one transparent surface each
+};
+
+enum class TransparencyMethod : uint8_t {
+  Btf2,       // back to front, DZ buffer, two passes per iteration (stencil-tagged colour)
+  Btf1,       // back to front, DZ buffer, one pass (second image buffer + blending return)
+  FtbDz,      // front to back, DZ buffer, opaque depth redrawn each iteration
+  FtbTz,      // front to back, TZ buffer (STATIC holds the opaque depth)
+  FtbCopy,    // front to back, DZ buffer plus a depth copy per iteration
+  DualPeel,   // dual depth peeling (min-max), later practice
+  Wboit,      // weighted blended order-independent transparency, one pass, approximate
+  Reference,  // every fragment captured, sorted and composited on the CPU
+};
+
+std::string to_string(TransparencyMethod m);
+// "btf2", "btf1", "ftb-dz", "ftb-tz", "ftb-copy", "dual-peel", "wboit", "reference".
+bool parse_transparency_method(const std::string& s, TransparencyMethod& out);
+std::vector<TransparencyMethod> all_transparency_methods();
+bool is_exact(TransparencyMethod m);  // every method but wboit
+
+struct TransparencyOptions {
+  TransparencyMethod method = TransparencyMethod::Btf2;
+  int max_iterations = 64;
+  // The shrinking stencil area of section 3.3.2 (DZ methods): a pixel where an iteration drew
+  // nothing is closed for every later iteration.
+  bool shrink = true;
+  // >= 0: the opaque image is already in colour buffer 0 and its depth in this Z buffer
+  // (e.g. a clip rendering, chapter 8); the method starts from it instead of drawing the
+  // opaque objects. -1: the method draws scene.draw_opaque itself.
+  int opaque_zbuffer = -1;
+};
+
+struct TransparencyResult {
+  TransparencyMethod method = TransparencyMethod::Btf2;
+  int iterations = 0;            // iterations run, the last (empty) one included
+  int layers = 0;                // iterations that drew something
+  std::vector<uint64_t> drawn;   // fragments that passed the depth test, per iteration
+};
+
+// Renders into colour buffer 0. Checks the hardware (Context::require) before drawing anything.
+TransparencyResult render_transparency(Context& ctx, const TransparentScene& scene,
+                                       const TransparencyOptions& opt);
+
+}  // namespace onyx
