@@ -18,11 +18,11 @@
 //  - DzCopy:  the opaque depth is saved once in a third Z buffer that is never tested and copied
 //             into CURRENT each iteration (the per-iteration cost the TZ buffer removes).
 // The layer's colour then goes in as in back_to_front's two-pass variant: a depth pass tags the
-// stencil with the winning surface's id, a colour pass (Z off) blends each surface where the
-// stencil holds its id. (A one-pass variant through a second image buffer would need the
-// accumulation buffer, which here holds the opaque image: not built.)
-// Surfaces at exactly the depth of the previous layer are not peeled (GREATER), as in
-// back_to_front (LESS).
+// stencil with the kept surface's id, a colour pass blends each surface where the stencil holds
+// its fresh id. (A one-pass variant through a second image buffer would need the accumulation
+// buffer, which here holds the opaque image: not built.) These are the ftb-dz, ftb-tz and
+// ftb-copy methods of techniques/transparency.hpp, written in techniques/transparency.cpp
+// (equal depths: the rule of transparency.hpp).
 #pragma once
 
 #include <cstdint>
@@ -37,6 +37,7 @@ enum class FrontToBackVariant : uint8_t { Dz, Tz, DzCopy };
 struct FrontToBackOptions {
   FrontToBackVariant variant = FrontToBackVariant::Tz;
   int max_iterations = 64;
+  bool shrink = true;
 };
 
 struct FrontToBackResult {

@@ -63,6 +63,7 @@ struct TransparencyResult {
   TransparencyMethod method = TransparencyMethod::Btf2;
   int iterations = 0;            // iterations run, the last (empty) one included
   int layers = 0;                // iterations that drew something
+  bool complete = false;         // the last iteration drew nothing (not stopped by max_iterations)
   std::vector<uint64_t> drawn;   // fragments that passed the depth test, per iteration
 };
 

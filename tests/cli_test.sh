@@ -85,7 +85,7 @@ check "no partial trace left" test ! -e "$dir/demo.trace.partial"
 "$onyx" replay "$dir/demo.trace" --stats "$dir/r.json" --dump-passes "$dir/passes" --threads 2 --tile 16 >/dev/null
 check "replay gives the recorded hash" test "$(hash_of "$dir/t.json")" = "$(hash_of "$dir/r.json")"
 check "pass pictures written" bash -c "ls '$dir/passes' | grep -q '^000-clear-clear.color.png$' && ls '$dir/passes' | grep -q 'transparency-layer_1_colour.stencil.png'"
-expect_fail "replay under 1 stencil bit names the call" "demo.trace:[0-9]+: require: .*2 stencil bits" replay "$dir/demo.trace" --hw stencil_bits=1
+expect_fail "replay under 1 stencil bit names the call" "demo.trace:[0-9]+: require: .*4 stencil bits" replay "$dir/demo.trace" --hw stencil_bits=1
 expect_fail "replay of a missing file" "cannot read trace" replay "$dir/none.trace"
 head -c 300 "$dir/demo.trace" > "$dir/cut.trace"
 expect_fail "truncated trace" "cut.trace:[0-9]+" replay "$dir/cut.trace"

@@ -43,9 +43,9 @@ Hashes render(HardwareConfig hw, bool two_pass) {
 TEST(Golden, DemoTwoPassRgba8Fixed24) {
   const Hashes h = render(HardwareConfig{}, true);
   EXPECT_EQ(h.color, "d19fe2464b16addd");
-  EXPECT_EQ(h.depth0, "e35fedc282203553");
-  EXPECT_EQ(h.depth1, "80a69197c1fb9325");
-  EXPECT_EQ(h.stencil, "0a6fb8af536edb25");
+  EXPECT_EQ(h.depth0, "80a69197c1fb9325");  // CURRENT of the last, empty iteration: ZMIN
+  EXPECT_EQ(h.depth1, "e35fedc282203553");  // the nearest layer's depth
+  EXPECT_EQ(h.stencil, "1bb8591be748fcf0");
 }
 
 TEST(Golden, DemoOnePassMatchesTwoPassColour) {
@@ -61,7 +61,7 @@ TEST(Golden, DemoFloatColourFloatDepth) {
   hw.accum_format = AccumFormat::Float32;
   const Hashes h = render(hw, false);
   EXPECT_EQ(h.color, "19a3f2a8d349051f");
-  EXPECT_EQ(h.depth0, "9a3c534ccf7e8b71");
+  EXPECT_EQ(h.depth1, "9a3c534ccf7e8b71");
 }
 
 TEST(Golden, DemoFixed16DepthFourSubpixelBits) {
@@ -70,7 +70,7 @@ TEST(Golden, DemoFixed16DepthFourSubpixelBits) {
   hw.subpixel_bits = 4;
   const Hashes h = render(hw, true);
   EXPECT_EQ(h.color, "9ef2a2f928493d62");
-  EXPECT_EQ(h.depth0, "86ac015f3ac8f877");
+  EXPECT_EQ(h.depth1, "86ac015f3ac8f877");
 }
 
 }  // namespace

@@ -254,7 +254,7 @@ TEST(Trace, ReplayUnderTooFewStencilBitsNamesTheCall) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("t.trace:"), std::string::npos) << msg;
     EXPECT_NE(msg.find("require"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("2 stencil bits"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("4 stencil bits"), std::string::npos) << msg;
   }
   // Without the technique's declaration, the stencil call itself is refused.
   std::string stripped;
@@ -265,7 +265,7 @@ TEST(Trace, ReplayUnderTooFewStencilBitsNamesTheCall) {
     replay_text(stripped, opt);
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("stencil: value 2 exceeds the 1 stencil bits"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("clear_stencil: value 4 exceeds the 1 stencil bits"), std::string::npos) << e.what();
   }
 }
 
