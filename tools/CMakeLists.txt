@@ -1,4 +1,4 @@
-add_library(onyx_io STATIC image_io.cpp stats_json.cpp demo.cpp texture_io.cpp scene_render.cpp)
+add_library(onyx_io STATIC image_io.cpp stats_json.cpp settings.cpp demo.cpp texture_io.cpp scene_render.cpp)
 target_compile_definitions(onyx_io PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(onyx_io PUBLIC onyx_techniques onyx_scenes PkgConfig::OIIO nlohmann_json::nlohmann_json)
 

@@ -1,6 +1,5 @@
 #include "tools/demo.hpp"
 
-#include <charconv>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -88,66 +87,7 @@ Mesh make_panel(float degrees, float half_width, float y0, float y1, const glm::
   return m;
 }
 
-bool parse_int(const std::string& v, int& out) {
-  auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
-  return ec == std::errc() && p == v.data() + v.size();
-}
-
 }  // namespace
-
-const std::map<std::string, std::string>& demo_setting_help() {
-  static const std::map<std::string, std::string> help{
-      {"transparency.variant", "two-pass (stencil tagging, default) or one-pass (second image buffer)"},
-      {"transparency.max_iterations", "upper bound on DZ iterations, 1..255 (default 16)"},
-      {"transparency.order", "back-to-front (default) or front-to-back (section 3.3.2)"},
-      {"transparency.zbuffer", "front-to-back only: tz (default; needs --hw depth_buffers=3), dz (opaque redrawn each layer) or dz-copy (a depth copy each layer; 3 Z buffers)"},
-      {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
-      {"demo.texture", "off (default), checker, or an image file (PNG, EXR, ...): texture the floor"},
-      {"demo.fog", "off (default), linear, exp or exp2: fog on the eye distance"},
-      {"demo.lighting", "off (default), gouraud or per-pixel: a spot light and a sun, Blinn specular"},
-  };
-  return help;
-}
-
-void apply_demo_setting(DemoSettings& s, const std::string& key, const std::string& value) {
-  if (key == "transparency.variant") {
-    if (value == "two-pass") s.two_pass = true;
-    else if (value == "one-pass") s.two_pass = false;
-    else throw Error("--set transparency.variant: expected two-pass or one-pass, got '" + value + "'");
-  } else if (key == "transparency.max_iterations") {
-    int n = 0;
-    if (!parse_int(value, n) || n < 1 || n > 255)
-      throw Error("--set transparency.max_iterations: expected an integer in 1..255, got '" + value + "'");
-    s.max_iterations = n;
-  } else if (key == "transparency.order") {
-    if (value != "back-to-front" && value != "front-to-back")
-      throw Error("--set transparency.order: expected back-to-front or front-to-back, got '" + value + "'");
-    s.order = value;
-  } else if (key == "transparency.zbuffer") {
-    if (value == "tz") s.ftb = FrontToBackVariant::Tz;
-    else if (value == "dz") s.ftb = FrontToBackVariant::Dz;
-    else if (value == "dz-copy") s.ftb = FrontToBackVariant::DzCopy;
-    else throw Error("--set transparency.zbuffer: expected tz, dz or dz-copy, got '" + value + "'");
-  } else if (key == "demo.wireframe") {
-    if (value == "on") s.wireframe = true;
-    else if (value == "off") s.wireframe = false;
-    else throw Error("--set demo.wireframe: expected on or off, got '" + value + "'");
-  } else if (key == "demo.texture") {
-    s.texture = value == "off" ? "" : value;
-  } else if (key == "demo.fog") {
-    if (value != "off" && value != "linear" && value != "exp" && value != "exp2")
-      throw Error("--set demo.fog: expected off, linear, exp or exp2, got '" + value + "'");
-    s.fog = value;
-  } else if (key == "demo.lighting") {
-    if (value != "off" && value != "gouraud" && value != "per-pixel")
-      throw Error("--set demo.lighting: expected off, gouraud or per-pixel, got '" + value + "'");
-    s.lighting = value;
-  } else {
-    std::string known;
-    for (const auto& [k, h] : demo_setting_help()) known += (known.empty() ? "" : ", ") + k;
-    throw Error("--set: unknown setting '" + key + "' (known: " + known + ")");
-  }
-}
 
 DemoResult render_demo(Context& ctx, const DemoSettings& s) {
   const HardwareConfig& hw = ctx.config();
@@ -215,19 +155,7 @@ DemoResult render_demo(Context& ctx, const DemoSettings& s) {
   for (const Mesh& p : panels) scene.surfaces.push_back([&p](Context& c) { p.draw(c); });
 
   DemoResult r;
-  if (s.order == "front-to-back") {
-    FrontToBackOptions opt;
-    opt.variant = s.ftb;
-    opt.max_iterations = s.max_iterations;
-    const FrontToBackResult f = render_front_to_back(ctx, scene, opt);
-    r.transparency.layers = f.layers;
-    r.transparency.drawn = f.drawn;
-  } else {
-    BackToFrontOptions opt;
-    opt.two_pass = s.two_pass;
-    opt.max_iterations = s.max_iterations;
-    r.transparency = render_back_to_front(ctx, scene, opt);
-  }
+  r.transparency = render_transparency(ctx, scene, s.transparency_options());
 
   if (s.wireframe) {
     PassScope pass(ctx, PassKind::Overlay, "wireframe");

@@ -75,7 +75,7 @@ struct Options {
 
 void print_usage(std::ostream& os) {
   os << kUsage;
-  for (const auto& [k, h] : demo_setting_help()) os << "  " << k << ": " << h << "\n";
+  for (const auto& [k, h] : setting_help()) os << "  " << k << ": " << h << "\n";
 }
 
 std::pair<std::string, std::string> split_kv(const std::string& opt, const std::string& s) {
@@ -115,7 +115,7 @@ Options parse(int argc, char** argv, bool replay) {
     else if (!replay && a == "--trace") o.trace = value();
     else if (!replay && a == "--set") {
       const auto [k, v] = split_kv(a, value());
-      apply_demo_setting(o.demo, k, v);
+      apply_setting(o.demo, k, v);
     } else if (replay && a == "--dump-passes") o.dump_passes = value();
     else if (!a.empty() && a[0] != '-' && o.input.empty()) o.input = a;
     else usage_error("unknown option '" + a + "'" + (replay ? " for replay" : " for render"));

@@ -1,0 +1,42 @@
+// The --set settings of `onyx render`, shared by the built-in demo and the glTF scenes.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "techniques/transparency.hpp"
+
+namespace onyx {
+
+struct RenderSettings {
+  // ---- sorted transparency (section 3.3) ----
+  bool method_set = false;                               // transparency.method given
+  TransparencyMethod method = TransparencyMethod::Btf2;  // transparency.method
+  int max_iterations = 16;                               // transparency.max_iterations
+  bool shrink = true;                                    // transparency.shrink=on|off
+  // The demo's first spelling of the method (kept): transparency.variant / .order / .zbuffer.
+  bool two_pass = true;
+  std::string order = "back-to-front";
+  TransparencyMethod ftb = TransparencyMethod::FtbTz;
+  // ---- clipping and transparency surfaces (chapter 8), scenes only ----
+  std::string clip_surface;         // clip.surface=MESH|none; empty: the scene's marked clip surface
+  std::string clip_mode = "clip";   // clip.mode=clip|transparent
+  float clip_alpha = 0.3f;          // clip.alpha: opacity of the geometry a transparency surface reveals
+  bool clip_wireframe = true;       // clip.wireframe=on|off
+  // ---- the demo ----
+  bool wireframe = false;         // demo.wireframe=on|off: outline the transparent quads
+  std::string texture;            // demo.texture=off|checker|FILE: texture the floor (modulate)
+  std::string fog = "off";        // demo.fog=off|linear|exp|exp2
+  std::string lighting = "off";   // demo.lighting=off|gouraud|per-pixel: a spot and a sun
+
+  // The method in effect: transparency.method, else the demo's order/variant/zbuffer.
+  TransparencyMethod effective_method() const;
+  TransparencyOptions transparency_options() const;
+};
+
+// Known --set keys with their help text.
+const std::map<std::string, std::string>& setting_help();
+// Applies one --set key=value; throws onyx::Error naming the key or value.
+void apply_setting(RenderSettings& s, const std::string& key, const std::string& value);
+
+}  // namespace onyx
