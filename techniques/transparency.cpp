@@ -121,6 +121,8 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
   req.stencil_bits = st.bits;
   req.depth_buffers = (btf || m == TransparencyMethod::FtbDz) ? 2 : 3;
   if (given && req.depth_buffers < opt.opaque_zbuffer + 1) req.depth_buffers = opt.opaque_zbuffer + 1;
+  // (The buffers other than opaque_zbuffer are taken in order below; with 2 buffers and
+  // opaque_zbuffer 1 they are 0 and, for the 3-buffer methods, 2.)
   req.accumulation = one_pass || !btf;
   req.color_buffers = one_pass ? 2 : 1;
   ctx.require(req, technique_name(m));
@@ -141,6 +143,9 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
     if (btf) {
       previous = opaque_z;
       current = others[0];
+    } else if (m == TransparencyMethod::FtbDz) {  // redrawn each iteration: its buffer is free
+      previous = others[0];
+      current = opaque_z;
     } else {
       previous = others[0];
       current = others[1];

@@ -177,7 +177,7 @@ int render(int argc, char** argv) {
   SceneRenderResult sr;
   const bool scene = !o.input.empty();
   try {
-    if (scene) sr = render_scene(ctx, load_gltf(resolve_scene(o.input)));
+    if (scene) sr = render_scene(ctx, load_gltf(resolve_scene(o.input)), o.demo);
     else r = render_demo(ctx, o.demo);
     ctx.read_color(0);
   } catch (...) {
@@ -196,20 +196,31 @@ int render(int argc, char** argv) {
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json extra;
+  const TransparencyResult& tr = scene ? sr.transparency : r.transparency;
+  const bool transparent = !scene || sr.transparent_meshes > 0;
   if (scene) {
     extra["scene"]["name"] = o.input;
     extra["scene"]["meshes_drawn"] = sr.meshes_drawn;
     extra["scene"]["triangles"] = sr.triangles;
     extra["scene"]["lights_used"] = sr.lights_used;
     extra["scene"]["lights_ignored"] = sr.lights_ignored;
+    extra["scene"]["transparent_meshes"] = sr.transparent_meshes;
     std::cout << "onyx render: " << o.input << ", " << sr.meshes_drawn << " meshes, " << sr.triangles
               << " triangles, " << sr.lights_used << " lights, ";
     if (sr.lights_ignored > 0)
       std::cerr << "onyx render: warning: " << sr.lights_ignored << " lights beyond the lighting unit's 8 are ignored\n";
   } else {
-    extra["transparency"]["layers"] = r.transparency.layers;
-    extra["transparency"]["drawn_per_iteration"] = r.transparency.drawn;
-    std::cout << "onyx render: " << r.transparency.layers << " transparency layers, ";
+    std::cout << "onyx render: ";
+  }
+  if (transparent) {
+    nlohmann::json& t = extra["transparency"];
+    t["method"] = to_string(tr.method);
+    t["iterations"] = tr.iterations;
+    t["layers"] = tr.layers;
+    t["complete"] = tr.complete;
+    t["drawn_per_iteration"] = tr.drawn;
+    std::cout << to_string(tr.method) << " " << tr.layers << " transparency layers"
+              << (tr.complete ? "" : " (stopped at transparency.max_iterations)") << ", ";
   }
   write_outputs(ctx, o, ms, std::move(extra));
   return 0;

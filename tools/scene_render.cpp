@@ -119,9 +119,50 @@ void draw_mesh(Context& ctx, const Scene& scene, const SceneMesh& mesh, const gl
   ctx.draw_triangles(v, mesh.indices);
 }
 
+bool is_blended(const Scene& scene, const SceneMesh& m) {
+  return m.material >= 0 && scene.materials[static_cast<size_t>(m.material)].alpha_mode == AlphaMode::Blend;
+}
+
+// The opaque meshes lit with the light accumulation of section 6.1.1 into Z buffer `zbuffer`:
+// ambient only with LESS and writes, then the lights added where the depth is EQUAL (the same Z,
+// bit for bit). The other Z buffers' tests are left as they are (a clip surface's CLIPBUF).
+void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
+                     SceneRenderResult& r) {
+  {
+    PassScope pass(ctx, PassKind::Opaque, "ambient");
+    for (int i = 0; i < lights; ++i) ctx.light_enable(i, false);
+    ctx.light_model_ambient({0.25f, 0.25f, 0.25f, 1.0f});
+    ctx.depth_function(zbuffer, CompareFunc::Less);
+    ctx.depth_write(zbuffer);
+    ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
+    for (const SceneMesh& m : scene.meshes)
+      if (!is_blended(scene, m)) {
+        draw_mesh(ctx, scene, m, view, true);
+        ++r.meshes_drawn;
+        r.triangles += m.triangle_count();
+      }
+  }
+  if (lights > 0) {
+    PassScope pass(ctx, PassKind::Lighting, "lights");
+    for (int i = 0; i < lights; ++i) ctx.light_enable(i, true);
+    ctx.light_model_ambient({0, 0, 0, 1});
+    ctx.depth_function(zbuffer, CompareFunc::Equal);
+    ctx.depth_write(Context::kNoBuffer);
+    ctx.blend_function(BlendFactor::One, BlendFactor::One);
+    for (const SceneMesh& m : scene.meshes)
+      if (!is_blended(scene, m)) draw_mesh(ctx, scene, m, view, false);
+  }
+  // Lit in one pass from here on (the transparent surfaces).
+  for (int i = 0; i < lights; ++i) ctx.light_enable(i, true);
+  ctx.light_model_ambient({0.25f, 0.25f, 0.25f, 1.0f});
+  ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
+  ctx.depth_function(zbuffer, CompareFunc::Less);
+  ctx.depth_write(zbuffer);
+}
+
 }  // namespace
 
-SceneRenderResult render_scene(Context& ctx, const Scene& scene) {
+SceneRenderResult render_scene(Context& ctx, const Scene& scene, const RenderSettings& settings) {
   SceneRenderResult r;
   set_camera(ctx, scene);
   const glm::mat4 view = ctx.matrix(MatrixMode::ModelView);
@@ -129,53 +170,34 @@ SceneRenderResult render_scene(Context& ctx, const Scene& scene) {
   ctx.light_model_local_viewer(true);
   ctx.lighting_enable(true);
   r.lights_used = set_lights(ctx, scene, r.lights_ignored);
-  auto blended = [&](const SceneMesh& m) {
-    return m.material >= 0 && scene.materials[static_cast<size_t>(m.material)].alpha_mode == AlphaMode::Blend;
-  };
   {
     PassScope pass(ctx, PassKind::Clear, "clear");
     ctx.clear_color({0.05f, 0.05f, 0.06f, 1.0f});
     ctx.clear(kClearColor | kClearDepth);
   }
-  {
-    // Ambient only (section 6.1.1): lights off, normal Z.
-    PassScope pass(ctx, PassKind::Opaque, "ambient");
-    for (int i = 0; i < r.lights_used; ++i) ctx.light_enable(i, false);
-    ctx.light_model_ambient({0.25f, 0.25f, 0.25f, 1.0f});
-    ctx.depth_function(0, CompareFunc::Less);
-    ctx.depth_write(0);
+  for (int b = 1; b < ctx.config().depth_buffers; ++b) ctx.depth_function(b, CompareFunc::None);
+  draw_opaque_lit(ctx, scene, view, r.lights_used, 0, r);
+
+  // The blended meshes: sorted transparency (section 3.3) over the opaque image in Z buffer 0.
+  TransparentScene t;
+  t.draw_opaque = [&](Context& c) {  // the opaque depth again (ftb-dz), colour writes off
     for (const SceneMesh& m : scene.meshes)
-      if (!blended(m)) {
-        draw_mesh(ctx, scene, m, view, true);
-        ++r.meshes_drawn;
-        r.triangles += m.triangle_count();
-      }
-  }
-  if (r.lights_used > 0) {
-    // The lights, added where the depth is EQUAL to the ambient pass's (the same Z, bit for bit).
-    PassScope pass(ctx, PassKind::Lighting, "lights");
-    for (int i = 0; i < r.lights_used; ++i) ctx.light_enable(i, true);
-    ctx.light_model_ambient({0, 0, 0, 1});
-    ctx.depth_function(0, CompareFunc::Equal);
-    ctx.depth_write(Context::kNoBuffer);
-    ctx.blend_function(BlendFactor::One, BlendFactor::One);
-    for (const SceneMesh& m : scene.meshes)
-      if (!blended(m)) draw_mesh(ctx, scene, m, view, false);
-  }
-  {
-    PassScope pass(ctx, PassKind::Transparency, "blended, unsorted");
-    ctx.light_model_ambient({0.25f, 0.25f, 0.25f, 1.0f});
-    ctx.depth_function(0, CompareFunc::Less);
-    ctx.depth_write(Context::kNoBuffer);
-    ctx.blend_function(BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha);
-    for (const SceneMesh& m : scene.meshes)
-      if (blended(m)) {
-        draw_mesh(ctx, scene, m, view, true);
-        ++r.meshes_drawn;
-        r.triangles += m.triangle_count();
-      }
+      if (!is_blended(scene, m)) draw_mesh(c, scene, m, view, true);
+  };
+  for (const SceneMesh& m : scene.meshes)
+    if (is_blended(scene, m)) {
+      t.surfaces.push_back([&](Context& c) { draw_mesh(c, scene, m, view, true); });
+      ++r.meshes_drawn;
+      r.triangles += m.triangle_count();
+    }
+  if (!t.surfaces.empty()) {
+    TransparencyOptions opt = settings.transparency_options();
+    opt.opaque_zbuffer = 0;
+    r.transparency = render_transparency(ctx, t, opt);
+    r.transparent_meshes = t.surfaces.size();
   }
   ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
+  for (int b = 0; b < ctx.config().depth_buffers; ++b) ctx.depth_function(b, CompareFunc::None);
   ctx.depth_write(0);
   ctx.depth_function(0, CompareFunc::Less);
   ctx.texture_enable(false);

@@ -1,15 +1,17 @@
 // Rendering a loaded glTF scene with what the pipeline has so far: the scene's first camera,
 // up to 8 of its lights, and the light accumulation of section 6.1.1 without shadows: an
 // ambient pass with normal Z, then one additive pass with depth EQUAL for the lights. Blended
-// (alphaMode BLEND) meshes follow, lit in one pass and blended over, unsorted (the sorted
-// transparency of section 3.3 is issue 6). Specular materials are drawn with their base colour
-// until the specular techniques (issue 5) land.
+// (alphaMode BLEND) meshes follow, lit in one pass, composited by the sorted transparency method
+// of the settings (section 3.3; techniques/transparency.hpp). Specular materials are drawn with
+// their base colour until the specular techniques (issue 5) land.
 #pragma once
 
 #include <string>
 
 #include "pipeline/context.hpp"
 #include "scenes/scene.hpp"
+#include "techniques/transparency.hpp"
+#include "tools/settings.hpp"
 
 namespace onyx {
 
@@ -18,9 +20,11 @@ struct SceneRenderResult {
   int lights_ignored = 0;  // beyond the 8 the lighting unit has
   size_t meshes_drawn = 0;
   size_t triangles = 0;
+  size_t transparent_meshes = 0;    // alphaMode BLEND meshes, composited by the transparency method
+  TransparencyResult transparency;  // when there were any
 };
 
-SceneRenderResult render_scene(Context& ctx, const Scene& scene);
+SceneRenderResult render_scene(Context& ctx, const Scene& scene, const RenderSettings& settings);
 
 // The bundled scenes: names of scenes/data/*.gltf in the source tree, sorted.
 std::vector<std::string> bundled_scene_names();
