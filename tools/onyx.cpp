@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <sstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -53,9 +55,9 @@ render only:
   --set KEY=VALUE       technique and quality setting (repeatable; see below)
   --trace FILE          record the frame's command stream (docs/trace.md)
 
-replay only:
   --dump-passes DIR     after each pass, write the colour buffer and the stencil picture,
                         numbered and labelled: DIR/NNN-kind-label.color.png, .stencil.png
+                        (render: the frame is recorded and replayed to take the pictures)
 
 settings (--set):
 )";
@@ -116,7 +118,7 @@ Options parse(int argc, char** argv, bool replay) {
     else if (!replay && a == "--set") {
       const auto [k, v] = split_kv(a, value());
       apply_setting(o.demo, k, v);
-    } else if (replay && a == "--dump-passes") o.dump_passes = value();
+    } else if (a == "--dump-passes") o.dump_passes = value();
     else if (!a.empty() && a[0] != '-' && o.input.empty()) o.input = a;
     else usage_error("unknown option '" + a + "'" + (replay ? " for replay" : " for render"));
   }
@@ -162,37 +164,58 @@ void write_outputs(Context& ctx, const Options& o, double ms, nlohmann::json ext
             << " ms, color_hash " << hash << (o.out.empty() ? "" : ", wrote " + o.out) << "\n";
 }
 
+std::string file_safe(const std::string& s) {
+  std::string out;
+  for (char c : s) out.push_back(std::isalnum(static_cast<unsigned char>(c)) ? c : '_');
+  return out;
+}
+
+// The --dump-passes pictures, taken after each pass of a replay.
+std::function<void(Context&, int, PassKind, const std::string&)> pass_dumper(const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  return [dir](Context& ctx, int ordinal, PassKind kind, const std::string& label) {
+    char num[16];
+    std::snprintf(num, sizeof num, "%03d", ordinal);
+    const std::string base = dir + "/" + num + "-" + std::string(to_string(kind)) + "-" + file_safe(label);
+    write_color_image(base + ".color.png", ctx.read_color(0));
+    if (ctx.has_stencil_buffer()) write_stencil_image(base + ".stencil.png", ctx.read_stencil());
+  };
+}
+
 int render(int argc, char** argv) {
   const Options o = parse(argc, argv, false);
-  const std::string trace_tmp = o.trace + ".partial";
-  std::ofstream trace_file;
-  if (!o.trace.empty()) {
-    trace_file.open(trace_tmp, std::ios::binary);
-    if (!trace_file) throw Error("cannot write '" + o.trace + "'");
-  }
+  // --trace and --dump-passes record the frame's command stream in memory; the file is written
+  // whole at the end (never a half-finished trace), the pass pictures come from its replay.
+  const bool recording = !o.trace.empty() || !o.dump_passes.empty();
+  std::ostringstream trace_text;
   const auto t0 = std::chrono::steady_clock::now();
   Context ctx(o.hw);
-  if (!o.trace.empty()) ctx.start_trace(trace_file);
+  if (recording) ctx.start_trace(trace_text);
   DemoResult r;
   SceneRenderResult sr;
   const bool scene = !o.input.empty();
-  try {
-    if (scene) sr = render_scene(ctx, load_gltf(resolve_scene(o.input)), o.demo);
-    else r = render_demo(ctx, o.demo);
-    ctx.read_color(0);
-  } catch (...) {
-    if (!o.trace.empty()) {
-      ctx.stop_trace();
-      trace_file.close();
-      std::remove(trace_tmp.c_str());
-    }
-    throw;
-  }
+  if (scene) sr = render_scene(ctx, load_gltf(resolve_scene(o.input)), o.demo);
+  else r = render_demo(ctx, o.demo);
+  ctx.read_color(0);
+  if (recording) ctx.stop_trace();
   if (!o.trace.empty()) {
-    ctx.stop_trace();
-    trace_file.close();
-    if (!trace_file) throw Error("cannot write '" + o.trace + "'");
-    std::filesystem::rename(trace_tmp, o.trace);
+    const std::string tmp = o.trace + ".partial";
+    {
+      std::ofstream f(tmp, std::ios::binary);
+      f << trace_text.str();
+      if (!f) {
+        std::remove(tmp.c_str());
+        throw Error("cannot write '" + o.trace + "'");
+      }
+    }
+    std::filesystem::rename(tmp, o.trace);
+  }
+  if (!o.dump_passes.empty()) {
+    std::istringstream in(trace_text.str());
+    ReplayOptions ro;
+    ro.on_pass_end = pass_dumper(o.dump_passes);
+    const ReplayResult rr = replay_trace(in, "render", ro);
+    std::cout << "onyx render: wrote " << rr.context->stats().pass_count() << " pass pictures to " << o.dump_passes << "\n";
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json extra;
@@ -226,26 +249,11 @@ int render(int argc, char** argv) {
   return 0;
 }
 
-std::string file_safe(const std::string& s) {
-  std::string out;
-  for (char c : s) out.push_back(std::isalnum(static_cast<unsigned char>(c)) ? c : '_');
-  return out;
-}
-
 int replay(int argc, char** argv) {
   const Options o = parse(argc, argv, true);
   ReplayOptions ro;
   ro.hw_overrides = o.hw_sets;
-  if (!o.dump_passes.empty()) {
-    std::filesystem::create_directories(o.dump_passes);
-    ro.on_pass_end = [&](Context& ctx, int ordinal, PassKind kind, const std::string& label) {
-      char num[16];
-      std::snprintf(num, sizeof num, "%03d", ordinal);
-      const std::string base = o.dump_passes + "/" + num + "-" + std::string(to_string(kind)) + "-" + file_safe(label);
-      write_color_image(base + ".color.png", ctx.read_color(0));
-      if (ctx.has_stencil_buffer()) write_stencil_image(base + ".stencil.png", ctx.read_stencil());
-    };
-  }
+  if (!o.dump_passes.empty()) ro.on_pass_end = pass_dumper(o.dump_passes);
   const auto t0 = std::chrono::steady_clock::now();
   ReplayResult res = replay_trace_file(o.input, ro);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
