@@ -31,6 +31,7 @@ namespace onyx {
   X(blend, fragments)                 /* fragments through the blend unit */          \
   X(color, writes)                                                                    \
   X(occlusion, passed)                /* fragments that passed depth and stencil */   \
+  X(capture, fragments)               /* fragments recorded by fragment_capture */    \
   X(fullscreen, clear_pixels)         /* pixels cleared, any buffer */                \
   X(fullscreen, clears)               /* clear operations */                          \
   X(fullscreen, applystencil_pixels)                                                  \

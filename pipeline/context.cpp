@@ -36,6 +36,7 @@ struct Context::Command {
   StencilState stencil;
   AccumRequest accum;
   int src = 0, dst = 0;
+  int capture = -1;  // Draw under fragment_capture: its draw ordinal since begin
 };
 
 struct Context::Impl {
@@ -72,6 +73,13 @@ struct Context::Impl {
   int active_query = -1;
 
   std::vector<ClipVertex> vertices;  // scratch for the geometry stage
+
+  // fragment_capture
+  bool capturing = false;
+  uint32_t capture_draws = 0;              // draw calls since begin_fragment_capture
+  bool batch_captures = false;             // some command of this batch captures
+  std::vector<uint32_t> tri_primitive;     // per set-up triangle of the batch: its primitive
+  std::vector<CapturedFragment> captured;  // merged per flush in tile order, sorted at end
 };
 
 // Records a call at the API edge: only the outermost call of a nest (blend_function calls
@@ -173,7 +181,8 @@ std::vector<std::string> Context::extensions() {
           "two_sided_stencil",  // stencil op chosen by facing (9.3.1)
           "blend_minmax",       // MIN / MAX blend equations (dual depth peeling)
           "depth_copy",         // Z buffer to Z buffer copy, counted
-          "per_pixel_lighting"};  // the lighting equation per fragment
+          "per_pixel_lighting",  // the lighting equation per fragment
+          "fragment_capture"};   // record the fragments that pass (exact references)
 }
 
 void Context::require(const Requirements& r, const std::string& technique) const {
@@ -815,6 +824,38 @@ void Context::accumulate(AccumOp op, float value) {
   push_command(std::move(cmd));
 }
 
+// ---- fragment capture ----
+void Context::begin_fragment_capture() {
+  ONYX_TRACE("begin_fragment_capture");
+  if (impl_->capturing)
+    throw Error("begin_fragment_capture: a capture is already active (captures do not nest; call "
+                "end_fragment_capture first)");
+  impl_->capturing = true;
+  impl_->capture_draws = 0;
+  impl_->captured.clear();
+}
+
+std::vector<CapturedFragment> Context::end_fragment_capture() {
+  ONYX_TRACE("end_fragment_capture");
+  if (!impl_->capturing) throw Error("end_fragment_capture: no capture is active (call begin_fragment_capture first)");
+  flush();
+  impl_->capturing = false;
+  std::vector<CapturedFragment> out = std::move(impl_->captured);
+  impl_->captured.clear();
+  // Per flush the records arrive tile by tile, and a pixel belongs to one tile, whose fragments
+  // come in submission order; the key is (y, x, draw, primitive), and the stable sort keeps
+  // submission order for anything the key does not separate. Nothing depends on the tiling.
+  std::stable_sort(out.begin(), out.end(), [](const CapturedFragment& a, const CapturedFragment& b) {
+    if (a.y != b.y) return a.y < b.y;
+    if (a.x != b.x) return a.x < b.x;
+    if (a.draw != b.draw) return a.draw < b.draw;
+    return a.primitive < b.primitive;
+  });
+  return out;
+}
+
+bool Context::capturing_fragments() const { return impl_->capturing; }
+
 // ---- passes ----
 int Context::current_pass() {
   Impl& m = *impl_;
@@ -969,7 +1010,10 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       throw Error(std::string(call) + ": vertex " + std::to_string(i) + " has a non-finite position " + fmt_vec(p));
   }
-  if (count == 0) return;
+  if (count == 0) {
+    if (impl_->capturing) ++impl_->capture_draws;
+    return;
+  }
 
   if (texture_.enabled && !texture_image_)
     throw Error(std::string(call) + ": texturing is enabled but no texture_image was given");
@@ -1059,6 +1103,10 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   cmd.type = Command::Type::Draw;
   cmd.state = static_cast<uint32_t>(current_state_index());
   cmd.tri_begin = static_cast<uint32_t>(m.store.tris.size());
+  if (m.capturing) {
+    cmd.capture = static_cast<int>(m.capture_draws++);
+    m.batch_captures = true;
+  }
   for (size_t i = 0; i < count; i += per) {
     const size_t before = m.store.tris.size();
     auto at = [&](size_t k) -> const ClipVertex& {
@@ -1066,6 +1114,7 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     };
     if (lines) setup_line(at(i), at(i + 1), rs, m.store, c);
     else setup_triangle(at(i), at(i + 1), at(i + 2), rs, m.store, c);
+    m.tri_primitive.resize(m.store.tris.size(), static_cast<uint32_t>(i / per));
     // Bin what was set up.
     for (size_t t = before; t < m.store.tris.size(); ++t) {
       const SetupTriangle& st = m.store.tris[t];
@@ -1094,6 +1143,7 @@ void Context::flush() {
   const size_t nq = m.batch_queries.size();
   std::vector<UnitCounters> counters(static_cast<size_t>(nactive) * nb);
   std::vector<uint64_t> queries(static_cast<size_t>(nactive) * nq, 0);
+  std::vector<std::vector<CapturedFragment>> captures(m.batch_captures ? static_cast<size_t>(nactive) : 0);
   const int S = hw_.subpixel_bits;
 
   pool_->run(nactive, [&](int slot) {
@@ -1108,9 +1158,16 @@ void Context::flush() {
         case Command::Type::Draw: {
           const DrawState& ds = m.states[cmd.state];
           const uint64_t before = c.occlusion_passed;
+          FragmentCaptureSink sink;
+          if (cmd.capture >= 0) {
+            sink.out = &captures[static_cast<size_t>(slot)];
+            sink.draw = static_cast<uint32_t>(cmd.capture);
+          }
           while (cursor < bin.size() && bin[cursor] < cmd.tri_end) {
-            const SetupTriangle& t = m.store.tris[bin[cursor++]];
-            rasterize_triangle(t, m.store.planes.data(), ds.fs, ds.shade, S, tr, *fb_, c);
+            const uint32_t ti = bin[cursor++];
+            sink.primitive = m.tri_primitive[ti];
+            rasterize_triangle(m.store.tris[ti], m.store.planes.data(), ds.fs, ds.shade, S, tr, *fb_, c,
+                               sink.out ? &sink : nullptr);
           }
           if (cmd.query >= 0) queries[static_cast<size_t>(slot) * nq + cmd.query] += c.occlusion_passed - before;
           break;
@@ -1128,6 +1185,8 @@ void Context::flush() {
     for (size_t b = 0; b < nb; ++b) m.passes[m.batch_passes[b]].counters += counters[slot * nb + b];
     for (size_t q = 0; q < nq; ++q) m.query_value[m.batch_queries[q]] += queries[slot * nq + q];
   }
+  for (auto& tile_records : captures) m.captured.insert(m.captured.end(), tile_records.begin(), tile_records.end());
+  m.batch_captures = false;
   for (int tile : m.active_tiles) {
     m.bins[static_cast<size_t>(tile)].clear();
     m.tile_active[static_cast<size_t>(tile)] = 0;
@@ -1139,6 +1198,7 @@ void Context::flush() {
   m.batch_queries.clear();
   m.commands.clear();
   m.store.clear();
+  m.tri_primitive.clear();
   // Keep the current state as the first snapshot of the next batch.
   m.states.clear();
   state_dirty_ = true;

@@ -18,6 +18,7 @@
 #include "framebuffer/fragment_ops.hpp"
 #include "framebuffer/state.hpp"
 #include "pipeline/stats.hpp"
+#include "raster/capture.hpp"
 #include "raster/rasterize.hpp"
 #include "raster/setup.hpp"
 
@@ -222,6 +223,24 @@ class Context {
   int begin_query();
   void end_query();
   uint64_t query_result(int id);  // syncs if needed
+
+  // ---- fragment capture: named extension "fragment_capture" ----
+  // Between begin and end, every fragment of a draw that passes all the fragment tests (the
+  // scissor, the stencil test, every tested Z buffer) is recorded as a CapturedFragment
+  // (raster/capture.hpp): its pixel, its depth as the depth unit saw it (the quantized value and
+  // that value back in [0, 1]), its colour as it enters the blend unit (float, after texture,
+  // fog and lighting, and after the depth_color replacement), the ordinal of its draw call since
+  // begin (from 0; every accepted draw_triangles / draw_lines call counts, even an empty one),
+  // the index of its triangle or line within that draw, and its facing. Processing is otherwise
+  // unchanged: the fragments are blended and written as usual (set the masks to write nothing).
+  // Full-screen operations (clear, apply_stencil, accumulate, copies, draw_pixels) make no
+  // fragments. end returns the records sorted by (y, x) and, at one pixel, in submission order
+  // (draw, primitive): the same for every tile size and thread count. Captures do not nest;
+  // end without begin is an error. Counted as capture.fragments. In a trace both calls are
+  // lines; replay runs them and discards the records.
+  void begin_fragment_capture();
+  std::vector<CapturedFragment> end_fragment_capture();
+  bool capturing_fragments() const;
 
   // ---- passes ----
   void begin_pass(PassKind kind, std::string label);

@@ -394,6 +394,8 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                   { const auto op = a.enumeration<AccumOp>(parse_accum_op, "accumulation operation"); const float v = a.f32(); a.done(); r.ctx.accumulate(op, v); }),
       ONYX_REPLAY("draw_triangles", { const Geometry g = read_geometry(a); a.done(); r.ctx.draw_triangles(g.input(), g.indices); }),
       ONYX_REPLAY("draw_lines", { const Geometry g = read_geometry(a); a.done(); r.ctx.draw_lines(g.input(), g.indices); }),
+      ONYX_REPLAY("begin_fragment_capture", { a.done(); r.ctx.begin_fragment_capture(); }),
+      ONYX_REPLAY("end_fragment_capture", { a.done(); r.ctx.end_fragment_capture(); }),
       ONYX_REPLAY("begin_query", { a.done(); r.ctx.begin_query(); }),
       ONYX_REPLAY("end_query", { a.done(); r.ctx.end_query(); }),
       ONYX_REPLAY("query_result",

@@ -100,11 +100,31 @@ void texture_and_fog(const SetupTriangle& t, const float* p, const ShadeState& s
   if (fog) c.fog_fragments += n;
 }
 
+// The capture extension: one record per fragment that passed, with the colour the blend unit
+// is about to receive.
+void record_fragments(const FragmentCaptureSink& sink, const FragmentSpan& span, const float* rgba,
+                      DepthFormat format, UnitCounters& c) {
+  for (int i = 0; i < span.n; ++i) {
+    if (!span.alive[i]) continue;
+    CapturedFragment f;
+    f.x = span.x0 + i;
+    f.y = span.y;
+    f.depth_raw = span.z[i];
+    f.depth = depth_to_unit(span.z[i], format);
+    f.color = glm::vec4(rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]);
+    f.draw = sink.draw;
+    f.primitive = sink.primitive;
+    f.front_facing = span.facing == Face::Front;
+    sink.out->push_back(f);
+    ++c.capture_fragments;
+  }
+}
+
 }  // namespace
 
 void rasterize_triangle(const SetupTriangle& t, const float* planes, const FragmentState& fs,
                         const ShadeState& sh, int subpixel_bits, const Rect& tile, FrameBuffers& fb,
-                        UnitCounters& c) {
+                        UnitCounters& c, const FragmentCaptureSink* capture) {
   const int x0 = std::max(t.x0, tile.x), x1 = std::min(t.x1, tile.x1());
   const int y0 = std::max(t.y0, tile.y), y1 = std::min(t.y1, tile.y1());
   if (x0 >= x1 || y0 >= y1) return;
@@ -133,7 +153,7 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     const double px0 = (static_cast<double>(span.x0) + 0.5) - t.zx;
     for (int i = 0; i < span.n; ++i) span.z[i] = quantize(zrow + t.dzdx * (px0 + static_cast<double>(i)));
     const int passed = depth_stencil_stage(fs, fb, span, c);
-    if (passed == 0 || !want_color) continue;
+    if (passed == 0 || !(want_color || capture)) continue;
 
     const float dy = (static_cast<float>(y) + 0.5f) - t.ay;
     if (sh.per_pixel_lighting) {
@@ -171,6 +191,7 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
       }
     }
     if (sh.texture.enabled || sh.fog.enabled) texture_and_fog(t, p, sh, span, dy, rgba, c);
+    if (capture) record_fragments(*capture, span, rgba, fb.config().depth_format, c);
     color_stage(fs, fb, span, rgba, c);
   }
 }

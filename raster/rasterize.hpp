@@ -7,6 +7,7 @@
 #include "framebuffer/state.hpp"
 #include <memory>
 
+#include "raster/capture.hpp"
 #include "raster/fog.hpp"
 #include "raster/lighting.hpp"
 #include "raster/texture.hpp"
@@ -29,9 +30,12 @@ struct ShadeState {
   FogState fog;
 };
 
+// With a capture sink, every fragment that passes the depth and stencil stage is recorded with
+// its shaded colour (which is then computed even when colour writes are off), before the
+// colour stage runs as usual.
 void rasterize_triangle(const SetupTriangle& t, const float* planes, const FragmentState& fs,
                         const ShadeState& sh, int subpixel_bits, const Rect& tile, FrameBuffers& fb,
-                        UnitCounters& c);
+                        UnitCounters& c, const FragmentCaptureSink* capture = nullptr);
 
 // The reference coverage rule: pixel (x, y)'s centre lies inside t (every biased E_k >= 0).
 bool covers_pixel(const SetupTriangle& t, int x, int y, int subpixel_bits);

@@ -151,10 +151,12 @@ TEST(Trace, EveryCallRoundTrips) {
     ctx.alpha_blend_function(BlendFactor::DstAlphaTimesOneMinusSrcAlpha, BlendFactor::One);
     ctx.blend_color({0.5f, 0.5f, 0.5f, 0.5f});
     ctx.blend_equation(BlendEquation::Add, BlendEquation::Max);
+    ctx.begin_fragment_capture();
     const int q = ctx.begin_query();
     ctx.draw_triangles(v, idx);
     ctx.end_query();
     ctx.query_result(q);
+    EXPECT_FALSE(ctx.end_fragment_capture().empty());
     ctx.cull_face(CullMode::None);
     VertexInput three{std::span(p, 3), std::span(n, 3), std::span(c, 3), std::span(t, 3)};
     ctx.draw_triangles(three);  // non-indexed
@@ -187,6 +189,8 @@ TEST(Trace, EveryCallRoundTrips) {
     hash = buffers_hash(ctx);
     ctx.stop_trace();
   }
+  for (const char* call : {"\nbegin_fragment_capture\n", "\nend_fragment_capture\n"})
+    EXPECT_NE(trace.str().find(call), std::string::npos) << call;
   for (const char* threads : {"1", "3"}) {
     ReplayOptions opt;
     opt.hw_overrides = {{"threads", threads}, {"tile_size", "16"}};
@@ -198,6 +202,8 @@ TEST(Trace, EveryCallRoundTrips) {
     EXPECT_GT(u.fullscreen_accum_pixels, 0u);
     EXPECT_GT(u.fullscreen_copy_pixels, 0u);
     EXPECT_GT(u.clip_primitives_clipped, 0u);
+    EXPECT_GT(u.capture_fragments, 0u);
+    EXPECT_FALSE(r.context->capturing_fragments());
   }
 }
 
