@@ -34,12 +34,15 @@ namespace onyx {
   X(capture, fragments)               /* fragments recorded by fragment_capture */    \
   X(fullscreen, clear_pixels)         /* pixels cleared, any buffer */                \
   X(fullscreen, clears)               /* clear operations */                          \
+  X(fullscreen, depth_clears)         /* clear operations that clear a Z buffer */    \
   X(fullscreen, applystencil_pixels)                                                  \
   X(fullscreen, applystencil_ops)                                                     \
   X(fullscreen, accum_pixels)                                                         \
   X(fullscreen, accum_ops)                                                            \
   X(fullscreen, copy_pixels)                                                          \
-  X(fullscreen, copy_ops)                                                             \
+  X(fullscreen, copy_ops)             /* Z copies and colour-to-depth copies */       \
+  X(fullscreen, draw_pixels_pixels)                                                   \
+  X(fullscreen, draw_pixels_ops)                                                      \
   X(memory, bytes_read)               /* buffer bytes read by the units */            \
   X(memory, bytes_written)            /* buffer bytes written by the units */
 

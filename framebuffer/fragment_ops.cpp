@@ -454,4 +454,49 @@ void copy_depth_rect(int src, int dst, FrameBuffers& fb, const Rect& r, UnitCoun
   c.memory_bytes_written += npix * 4;
 }
 
+void copy_color_to_depth_rect(int src, int ch, int dst, FrameBuffers& fb, const Rect& r, UnitCounters& c) {
+  const HardwareConfig& hw = fb.config();
+  const DepthQuantizer quantize(hw.depth_format);
+  const bool rgba8 = hw.color_format == ColorFormat::RGBA8;
+  for (int y = r.y; y < r.y1(); ++y) {
+    const size_t row = static_cast<size_t>(y) * hw.width;
+    for (int x = r.x; x < r.x1(); ++x) {
+      const size_t idx = row + x;
+      // An RGBA8 channel c means c / 255 (exact in double); a float channel is its value.
+      fb.depth(dst)[idx] = rgba8 ? quantize(static_cast<double>((fb.color8(src)[idx] >> (8 * ch)) & 0xFFu) / 255.0)
+                                 : color_to_depth(fb.color32f(src)[idx * 4 + ch], quantize);
+    }
+  }
+  const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
+  c.fullscreen_copy_pixels += npix;
+  c.memory_bytes_read += npix * (rgba8 ? 1 : 4);
+  c.memory_bytes_written += npix * 4;
+}
+
+void draw_pixels_rect(int buffer, const uint8_t* rgba8, const float* rgba32f, uint32_t wm, FrameBuffers& fb,
+                      const Rect& r, UnitCounters& c) {
+  const HardwareConfig& hw = fb.config();
+  const bool is8 = hw.color_format == ColorFormat::RGBA8;
+  for (int y = r.y; y < r.y1(); ++y) {
+    const size_t row = static_cast<size_t>(y) * hw.width;
+    for (int x = r.x; x < r.x1(); ++x) {
+      const size_t idx = row + x;
+      if (is8) {
+        const uint8_t* s = rgba8 + 4 * idx;
+        const uint32_t v = pack8({s[0], s[1], s[2], s[3]});
+        uint32_t& d = fb.color8(buffer)[idx];
+        d = (d & ~wm) | (v & wm);
+      } else {
+        float* d = fb.color32f(buffer) + 4 * idx;
+        for (int ch = 0; ch < 4; ++ch)
+          if (channel_written(wm, ch)) d[ch] = rgba32f[4 * idx + ch];
+      }
+    }
+  }
+  const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
+  c.fullscreen_draw_pixels_pixels += npix;
+  c.color_writes += npix;
+  c.memory_bytes_written += npix * (is8 ? 4 : 16);
+}
+
 }  // namespace onyx

@@ -67,4 +67,15 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
 // Z buffer copy (the per-iteration cost the TZ buffer removes, section 3.3.2).
 void copy_depth_rect(int src, int dst, FrameBuffers& fb, const Rect& r, UnitCounters& c);
 
+// The color_to_depth extension: channel ch (0..3 = R, G, B, A) of colour buffer `src` converted
+// to the Z format by the depth unit's quantizer (units.hpp color_to_depth; an RGBA8 channel is
+// its value c / 255) and stored in Z buffer `dst`.
+void copy_color_to_depth_rect(int src, int ch, int dst, FrameBuffers& fb, const Rect& r, UnitCounters& c);
+
+// glDrawPixels at the window origin: a full-frame image (rgba8: 4 bytes per pixel, or rgba32f:
+// 4 floats per pixel, matching the colour format) written into colour buffer `buffer` within r,
+// through the write mask only: no blending, no tests.
+void draw_pixels_rect(int buffer, const uint8_t* rgba8, const float* rgba32f, uint32_t write_mask,
+                      FrameBuffers& fb, const Rect& r, UnitCounters& c);
+
 }  // namespace onyx

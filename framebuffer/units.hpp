@@ -73,6 +73,14 @@ inline double depth_to_unit(uint32_t q, DepthFormat f) {
   return static_cast<double>(q) / static_cast<double>((uint64_t{1} << n) - 1);
 }
 
+// The depth_color and color_to_depth extensions: a stored depth as a colour channel (float,
+// the value in [0, 1] rounded once to float) and a colour channel back to the Z format (the
+// depth unit's own quantizer on the channel's value). fixed16, fixed24 and float32 survive the
+// round trip exactly (tests/extensions_test.cpp, every value); fixed32 does not (a float keeps
+// 24 bits: the value comes back within 2^7 steps, i.e. within 2^-25 of the depth).
+inline float depth_to_color(uint32_t q, DepthFormat f) { return static_cast<float>(depth_to_unit(q, f)); }
+inline uint32_t color_to_depth(float c, const DepthQuantizer& quantize) { return quantize(static_cast<double>(c)); }
+
 // ---- stencil ----
 inline uint32_t stencil_max(int bits) { return bits >= 32 ? 0xFFFFFFFFu : (1u << bits) - 1u; }
 

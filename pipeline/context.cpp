@@ -25,7 +25,7 @@ double DepthImage::unit(size_t i) const { return depth_to_unit(values[i], format
 
 // ---- recorded commands ----
 struct Context::Command {
-  enum class Type : uint8_t { Draw, Clear, ApplyStencil, Accum, CopyDepth };
+  enum class Type : uint8_t { Draw, Clear, ApplyStencil, Accum, CopyDepth, ColorToDepth, DrawPixels };
   Type type = Type::Draw;
   int pass = 0;    // batch-local pass slot
   int query = -1;  // batch-local query slot
@@ -36,6 +36,9 @@ struct Context::Command {
   StencilState stencil;
   AccumRequest accum;
   int src = 0, dst = 0;
+  int channel = 0;                          // ColorToDepth
+  std::shared_ptr<const ColorImage> image;  // DrawPixels
+  uint32_t color_write_mask = 0xFFFFFFFFu;  // DrawPixels
   int capture = -1;  // Draw under fragment_capture: its draw ordinal since begin
 };
 
@@ -182,7 +185,9 @@ std::vector<std::string> Context::extensions() {
           "blend_minmax",       // MIN / MAX blend equations (dual depth peeling)
           "depth_copy",         // Z buffer to Z buffer copy, counted
           "per_pixel_lighting",  // the lighting equation per fragment
-          "fragment_capture"};   // record the fragments that pass (exact references)
+          "fragment_capture",    // record the fragments that pass (exact references)
+          "depth_color",         // the fragment's depth as its colour (min-max depth)
+          "color_to_depth"};     // a colour channel converted into a Z buffer, counted
 }
 
 void Context::require(const Requirements& r, const std::string& technique) const {
@@ -568,6 +573,7 @@ void Context::depth_clear(int buffer, double value) {
   cmd.clear.depth[buffer] = quantize_depth(value, hw_.depth_format);
   cmd.rect = screen_region();
   impl_->passes[current_pass()].counters.fullscreen_clears += 1;
+  impl_->passes[current_pass()].counters.fullscreen_depth_clears += 1;
   push_command(std::move(cmd));
 }
 void Context::copy_depth(int src, int dst) {
@@ -581,6 +587,23 @@ void Context::copy_depth(int src, int dst) {
   cmd.src = src;
   cmd.dst = dst;
   cmd.rect = Rect{0, 0, hw_.width, hw_.height};
+  impl_->passes[current_pass()].counters.fullscreen_copy_ops += 1;
+  push_command(std::move(cmd));
+}
+void Context::copy_color_to_depth(int color_buffer, int channel, int depth_buffer) {
+  ONYX_TRACE("copy_color_to_depth", color_buffer, channel, depth_buffer);
+  check_color_buffer("copy_color_to_depth", color_buffer);
+  if (channel < 0 || channel > 3)
+    throw Error("copy_color_to_depth: channel " + std::to_string(channel) + " out of range [0, 3] (R, G, B, A)");
+  check_depth_buffer("copy_color_to_depth", depth_buffer);
+  fb_->ensure_color(color_buffer);
+  fb_->ensure_depth(depth_buffer);
+  Command cmd;
+  cmd.type = Command::Type::ColorToDepth;
+  cmd.src = color_buffer;
+  cmd.channel = channel;
+  cmd.dst = depth_buffer;
+  cmd.rect = screen_region();
   impl_->passes[current_pass()].counters.fullscreen_copy_ops += 1;
   push_command(std::move(cmd));
 }
@@ -731,6 +754,37 @@ void Context::read_buffer(int i) {
   check_color_buffer("read_buffer", i);
   read_buffer_ = i;
 }
+void Context::fragment_depth_color(bool on) {
+  ONYX_TRACE("fragment_depth_color", on);
+  depth_color_ = on;
+  state_dirty_ = true;
+}
+void Context::draw_pixels(const ColorImage& image) {
+  ONYX_TRACE("draw_pixels", image);
+  if (image.width != hw_.width || image.height != hw_.height)
+    throw Error("draw_pixels: the image is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                " but the framebuffer is " + std::to_string(hw_.width) + "x" + std::to_string(hw_.height) +
+                " (the image is drawn at the window origin and must cover the framebuffer)");
+  if (image.format != hw_.color_format)
+    throw Error("draw_pixels: the image's format is " + std::string(to_string(image.format)) +
+                " but the colour buffers are " + std::string(to_string(hw_.color_format)));
+  const size_t need = fb_->pixel_count() * 4;
+  const size_t have = image.format == ColorFormat::RGBA8 ? image.rgba8.size() : image.rgba32f.size();
+  if (have != need)
+    throw Error("draw_pixels: the image holds " + std::to_string(have) + " values but a " +
+                std::to_string(image.width) + "x" + std::to_string(image.height) + " " +
+                std::string(to_string(image.format)) + " image has " + std::to_string(need));
+  const int buffer = state_.fs.draw_buffer;
+  fb_->ensure_color(buffer);
+  Command cmd;
+  cmd.type = Command::Type::DrawPixels;
+  cmd.dst = buffer;
+  cmd.image = std::make_shared<const ColorImage>(image);
+  cmd.color_write_mask = state_.fs.color_write_mask;
+  cmd.rect = screen_region();
+  impl_->passes[current_pass()].counters.fullscreen_draw_pixels_ops += 1;
+  push_command(std::move(cmd));
+}
 
 // ---- clears ----
 void Context::clear_color(const glm::vec4& c) {
@@ -791,7 +845,9 @@ void Context::clear(uint32_t bits) {
     r.accum_value = {clear_accum_.r, clear_accum_.g, clear_accum_.b, clear_accum_.a};
   }
   cmd.rect = screen_region();
-  impl_->passes[current_pass()].counters.fullscreen_clears += 1;
+  UnitCounters& c = impl_->passes[current_pass()].counters;
+  c.fullscreen_clears += 1;
+  if (bits & kClearDepth) c.fullscreen_depth_clears += 1;
   push_command(std::move(cmd));
 }
 
@@ -920,6 +976,7 @@ int Context::current_state_index() {
     state_.shade.texture = texture_;
     state_.shade.texture_image = texture_.enabled ? texture_image_ : nullptr;
     state_.shade.fog = fog_;
+    state_.shade.depth_color = depth_color_;
     impl_->states.push_back(state_);
     state_dirty_ = false;
   }
@@ -1176,6 +1233,13 @@ void Context::flush() {
         case Command::Type::ApplyStencil: apply_stencil_rect(cmd.stencil, *fb_, intersect(cmd.rect, tr), c); break;
         case Command::Type::Accum: accum_rect(cmd.accum, *fb_, intersect(cmd.rect, tr), c); break;
         case Command::Type::CopyDepth: copy_depth_rect(cmd.src, cmd.dst, *fb_, intersect(cmd.rect, tr), c); break;
+        case Command::Type::ColorToDepth:
+          copy_color_to_depth_rect(cmd.src, cmd.channel, cmd.dst, *fb_, intersect(cmd.rect, tr), c);
+          break;
+        case Command::Type::DrawPixels:
+          draw_pixels_rect(cmd.dst, cmd.image->rgba8.data(), cmd.image->rgba32f.data(), cmd.color_write_mask, *fb_,
+                           intersect(cmd.rect, tr), c);
+          break;
       }
     }
   });

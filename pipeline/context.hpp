@@ -173,6 +173,16 @@ class Context {
   void depth_write(int buffer);                    // zwrite(buf); kNoBuffer = none
   void depth_clear(int buffer, double value);      // zclear(buf, v): 0 = ZMIN, 1 = ZMAX
   void copy_depth(int src, int dst);               // a Z buffer copy (counted)
+  // Named extension "color_to_depth": channel `channel` (0..3 = R, G, B, A) of colour buffer
+  // `color_buffer` converted to the Z buffer's format by the depth unit's own quantizer (a value
+  // outside [0, 1] clamps, NaN gives 0; an RGBA8 channel c is the value c / 255) and stored in Z
+  // buffer `depth_buffer`, over the screen cut by the scissor. Counted as a copy
+  // (fullscreen.copy_ops, copy_pixels). With an RGBA32F colour buffer holding depths written by
+  // depth_color, the round trip is exact for fixed16, fixed24 and float32 Z buffers (every value:
+  // tests/extensions_test.cpp). For fixed32 it is not: a float keeps 24 bits, so a value comes
+  // back within 2^7 steps of 2^-32 (within 2^-25). Through an RGBA8 colour buffer the depth keeps
+  // only 8 bits (a value comes back within 1/510 of where it was), for every Z format.
+  void copy_color_to_depth(int color_buffer, int channel, int depth_buffer);
   int depth_write_buffer() const { return state_.fs.depth.write; }
 
   // ---- stencil unit ----
@@ -202,6 +212,18 @@ class Context {
   void blend_color(const glm::vec4& c);
   void draw_buffer(int i);
   void read_buffer(int i);
+  // Named extension "depth_color": while on, every fragment's colour is replaced, before the
+  // blend unit, by (z, z, z, z), z its window depth exactly as the depth unit sees it (the
+  // quantized value back in [0, 1], rounded once to float). With an RGBA32F colour buffer
+  // cleared to (1, 1, 1, 0) and blend_equation(Min, Max) one pass gives every pixel's nearest
+  // depth in R, G, B and farthest in A (dual depth peeling's min-max pass).
+  void fragment_depth_color(bool on);
+
+  // GL 1.0's glDrawPixels at the window origin into the current draw buffer: `image` must have
+  // the framebuffer's size and the colour format (a read_color image has). Written through the
+  // colour write mask and the scissor only: no blending, no depth or stencil test, no
+  // fragments. Counted as fullscreen.draw_pixels_ops and draw_pixels_pixels.
+  void draw_pixels(const ColorImage& image);
 
   // ---- clears ----
   void clear_color(const glm::vec4& c);
@@ -301,6 +323,7 @@ class Context {
   glm::vec3 current_normal_{0, 0, 1};
   LightingState lighting_;
   bool color_material_ = false;
+  bool depth_color_ = false;
   TextureState texture_;
   std::shared_ptr<const Texture> texture_image_;
   TexGenState texgen_;

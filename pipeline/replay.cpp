@@ -339,6 +339,37 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
       ONYX_REPLAY("depth_write", { const int b = a.i32(); a.done(); r.ctx.depth_write(b); }),
       ONYX_REPLAY("depth_clear", { const int b = a.i32(); const double v = a.f64(); a.done(); r.ctx.depth_clear(b, v); }),
       ONYX_REPLAY("copy_depth", { const int s = a.i32(), d = a.i32(); a.done(); r.ctx.copy_depth(s, d); }),
+      ONYX_REPLAY("copy_color_to_depth",
+                  { const int c = a.i32(), ch = a.i32(), d = a.i32(); a.done(); r.ctx.copy_color_to_depth(c, ch, d); }),
+      ONYX_REPLAY("fragment_depth_color", { const bool on = a.boolean(); a.done(); r.ctx.fragment_depth_color(on); }),
+      ONYX_REPLAY("draw_pixels",
+                  {
+                    ColorImage img;
+                    img.width = a.i32();
+                    img.height = a.i32();
+                    img.format = a.enumeration<ColorFormat>(parse_color_format, "colour format");
+                    if (img.width <= 0 || img.height <= 0 || img.width > HardwareConfig::kMaxDimension ||
+                        img.height > HardwareConfig::kMaxDimension)
+                      a.fail("image size " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                             " is out of range [1, " + std::to_string(HardwareConfig::kMaxDimension) + "]");
+                    const size_t n = static_cast<size_t>(img.width) * static_cast<size_t>(img.height) *
+                                     (img.format == ColorFormat::RGBA8 ? 1 : 4);
+                    if (n > a.remaining())
+                      a.fail("declares " + std::to_string(n) + " values but the line holds only " +
+                             std::to_string(a.remaining()));
+                    if (img.format == ColorFormat::RGBA8) {
+                      img.rgba8.reserve(n * 4);
+                      for (size_t i = 0; i < n; ++i) {
+                        const uint32_t p = a.u32();
+                        for (int ch = 0; ch < 4; ++ch) img.rgba8.push_back(static_cast<uint8_t>(p >> (8 * ch)));
+                      }
+                    } else {
+                      img.rgba32f.reserve(n);
+                      for (size_t i = 0; i < n; ++i) img.rgba32f.push_back(a.f32());
+                    }
+                    a.done();
+                    r.ctx.draw_pixels(img);
+                  }),
       ONYX_REPLAY("stencil",
                   {
                     const auto c = cmp(a);

@@ -61,6 +61,19 @@ void TraceWriter::put(const Texture& t) {
   for (uint32_t texel : t.texels) put(texel);
 }
 
+// draw_pixels images inline: width, height, format, then per pixel a packed RGBA8 integer (as
+// texels) or four floats (RGBA32F, each in the shortest form that reads back to its bits).
+void TraceWriter::put(const ColorImage& img) {
+  put(img.width), put(img.height), put(img.format);
+  if (img.format == ColorFormat::RGBA8) {
+    for (size_t i = 0; i + 3 < img.rgba8.size(); i += 4)
+      put(static_cast<unsigned>(img.rgba8[i] | (img.rgba8[i + 1] << 8) | (img.rgba8[i + 2] << 16) |
+                                (static_cast<unsigned>(img.rgba8[i + 3]) << 24)));
+  } else {
+    for (float v : img.rgba32f) put(v);
+  }
+}
+
 void TraceWriter::put(const Material& m) {
   put(m.emission), put(m.ambient), put(m.diffuse), put(m.specular), put(m.shininess);
 }

@@ -26,6 +26,7 @@ enum class MaterialFace : uint8_t;
 enum class SpecularModel : uint8_t;
 struct VertexInput;
 struct Material;
+struct ColorImage;
 
 constexpr std::string_view kTraceMagic = "onyx-trace";
 constexpr int kTraceVersion = 1;
@@ -84,6 +85,7 @@ class TraceWriter {
   void put(const VertexInput& v);
   void put(const Material& m);
   void put(const Texture& t);
+  void put(const ColorImage& img);
   void put(std::span<const uint32_t> indices);
 
   std::ostream& out_;

@@ -156,7 +156,14 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     if (passed == 0 || !(want_color || capture)) continue;
 
     const float dy = (static_cast<float>(y) + 0.5f) - t.ay;
-    if (sh.per_pixel_lighting) {
+    if (sh.depth_color) {
+      const DepthFormat format = fb.config().depth_format;
+      for (int i = 0; i < span.n; ++i) {
+        if (!span.alive[i]) continue;
+        const float z = depth_to_color(span.z[i], format);
+        for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = z;
+      }
+    } else if (sh.per_pixel_lighting) {
       const bool back = t.facing == Face::Back && sh.lighting->two_sided;
       for (int i = 0; i < span.n; ++i) {
         if (!span.alive[i]) continue;
@@ -190,7 +197,7 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
         for (int ch = 0; ch < 4; ++ch) out[ch] = std::clamp(plane_at(p, kVarColor + ch, dx, dy) * w, 0.0f, 1.0f);
       }
     }
-    if (sh.texture.enabled || sh.fog.enabled) texture_and_fog(t, p, sh, span, dy, rgba, c);
+    if (!sh.depth_color && (sh.texture.enabled || sh.fog.enabled)) texture_and_fog(t, p, sh, span, dy, rgba, c);
     if (capture) record_fragments(*capture, span, rgba, fb.config().depth_format, c);
     color_stage(fs, fb, span, rgba, c);
   }

@@ -28,6 +28,10 @@ struct ShadeState {
   TextureState texture;
   std::shared_ptr<const Texture> texture_image;  // set iff texture.enabled
   FogState fog;
+  // The depth_color extension: the colour is (z, z, z, z), z the fragment's quantized depth back
+  // in [0, 1] as a float (units.hpp depth_to_color); nothing of the shading survives, so it is
+  // not evaluated (no texture samples, no fog, no lighting).
+  bool depth_color = false;
 };
 
 // With a capture sink, every fragment that passes the depth and stencil stage is recorded with

@@ -3,6 +3,7 @@
 // stop with an error naming the line, never a crash.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -170,6 +171,19 @@ TEST(Trace, EveryCallRoundTrips) {
     ctx.apply_stencil();
     ctx.stencil_enable(false);
     ctx.copy_depth(1, 0);
+    ctx.fragment_depth_color(true);
+    ctx.draw_triangles(three);
+    ctx.fragment_depth_color(false);
+    ctx.copy_color_to_depth(0, 1, 2);
+    {
+      ColorImage img;
+      img.width = hw.width;
+      img.height = hw.height;
+      for (int i = 0; i < hw.width * hw.height * 4; ++i) img.rgba8.push_back(static_cast<uint8_t>(i * 37 + 5));
+      ctx.color_write_mask(0x00FF00FFu);
+      ctx.draw_pixels(img);
+      ctx.color_write_mask(0xFFFFFFFFu);
+    }
     ctx.read_buffer(0);
     ctx.accumulate(AccumOp::Accumulate, 0.5f);
     ctx.accumulate(AccumOp::Mult, 1.5f);
@@ -203,8 +217,67 @@ TEST(Trace, EveryCallRoundTrips) {
     EXPECT_GT(u.fullscreen_copy_pixels, 0u);
     EXPECT_GT(u.clip_primitives_clipped, 0u);
     EXPECT_GT(u.capture_fragments, 0u);
+    EXPECT_EQ(u.fullscreen_draw_pixels_ops, 1u);
+    EXPECT_GT(u.fullscreen_draw_pixels_pixels, 0u);
+    EXPECT_GT(u.fullscreen_depth_clears, 0u);
     EXPECT_FALSE(r.context->capturing_fragments());
   }
+}
+
+// RGBA32F images inline (odd floats, infinities and NaN among them), depth_color with MIN/MAX
+// and color_to_depth: the replay's buffers are the recording's, bit for bit.
+TEST(Trace, FloatImagesAndDepthColourRoundTripBitExactly) {
+  HardwareConfig hw;
+  hw.width = 24;
+  hw.height = 20;
+  hw.color_format = ColorFormat::RGBA32F;
+  hw.color_buffers = 2;
+  hw.threads = 1;
+  auto hash_all = [](Context& ctx) {
+    uint64_t h = 0;
+    for (int b = 0; b < 2; ++b) {
+      const ColorImage c = ctx.read_color(b);
+      h = h * 31 + fnv1a64(c.data(), c.bytes());
+      const DepthImage d = ctx.read_depth(b);
+      h = h * 31 + fnv1a64(d.values.data(), d.values.size() * 4);
+    }
+    return h;
+  };
+  std::ostringstream trace;
+  uint64_t hash = 0;
+  {
+    Context ctx(hw);
+    ctx.start_trace(trace);
+    ctx.matrix_mode(MatrixMode::Projection);
+    ctx.ortho(0, 24, 0, 20, 0.5f, 20.0f);
+    ctx.matrix_mode(MatrixMode::ModelView);
+    ColorImage img;
+    img.width = hw.width;
+    img.height = hw.height;
+    img.format = ColorFormat::RGBA32F;
+    const float odd[8] = {1e-30f, -0.0f, 3.4e38f, 0.1f, std::numeric_limits<float>::infinity(),
+                          std::numeric_limits<float>::quiet_NaN(), -7.25f, std::numeric_limits<float>::denorm_min()};
+    for (int i = 0; i < hw.width * hw.height * 4; ++i) img.rgba32f.push_back(odd[i % 8] * (i % 3 == 0 ? 1.0f : 0.5f));
+    ctx.draw_pixels(img);
+    ctx.draw_buffer(1);
+    ctx.clear_color({1, 1, 1, 0});
+    ctx.clear(kClearColor);
+    ctx.depth_function(0, CompareFunc::None);
+    ctx.fragment_depth_color(true);
+    ctx.blend_equation(BlendEquation::Min, BlendEquation::Max);
+    const glm::vec3 p[6] = {{1, 1, -1}, {23, 3, -19}, {9, 19, -7}, {22, 18, -2}, {2, 12, -15}, {14, 0.5f, -9}};
+    VertexInput v;
+    v.positions = p;
+    ctx.draw_triangles(v);
+    ctx.fragment_depth_color(false);
+    ctx.copy_color_to_depth(1, 0, 0);
+    ctx.copy_color_to_depth(1, 3, 1);
+    hash = hash_all(ctx);
+    ctx.stop_trace();
+  }
+  EXPECT_NE(trace.str().find("draw_pixels 24 20 rgba32f 1e-30 "), std::string::npos);
+  ReplayResult r = replay_text(trace.str());
+  EXPECT_EQ(hash_all(*r.context), hash);
 }
 
 // Expects replay of `text` to fail with a message containing every part.
@@ -244,6 +317,12 @@ TEST(Trace, MalformedTracesNameTheLine) {
   expect_replay_error(kHead + "begin_pass scene \"open\"\nend\n", {"ends inside pass 'open'"});
   expect_replay_error(kHead + "end\nclear 1\n", {"t.trace:4", "after the 'end' line"});
   expect_replay_error(kHead + "end_pass\nend\n", {"t.trace:3", "no pass is open"});
+  expect_replay_error(kHead + "draw_pixels 16 16 rgba8 1 2 3\nend\n", {"t.trace:3", "draw_pixels", "declares 256 values"});
+  expect_replay_error(kHead + "draw_pixels 16 16 rgb5 1\nend\n", {"t.trace:3", "unknown colour format 'rgb5'"});
+  expect_replay_error(kHead + "draw_pixels 0 16 rgba8\nend\n", {"t.trace:3", "image size 0x16"});
+  expect_replay_error(kHead + "draw_pixels 2 1 rgba8 1 2\nend\n", {"t.trace:3", "draw_pixels: the image is 2x1"});
+  expect_replay_error(kHead + "copy_color_to_depth 0 5 0\nend\n", {"t.trace:3", "channel 5"});
+  expect_replay_error(kHead + "end_fragment_capture\nend\n", {"t.trace:3", "no capture is active"});
 }
 
 TEST(Trace, ReplayUnderTooFewStencilBitsNamesTheCall) {
