@@ -25,7 +25,7 @@ double DepthImage::unit(size_t i) const { return depth_to_unit(values[i], format
 
 // ---- recorded commands ----
 struct Context::Command {
-  enum class Type : uint8_t { Draw, Clear, ApplyStencil, Accum, CopyDepth };
+  enum class Type : uint8_t { Draw, Clear, ApplyStencil, Accum, CopyDepth, ColorToDepth, DrawPixels };
   Type type = Type::Draw;
   int pass = 0;    // batch-local pass slot
   int query = -1;  // batch-local query slot
@@ -36,6 +36,10 @@ struct Context::Command {
   StencilState stencil;
   AccumRequest accum;
   int src = 0, dst = 0;
+  int channel = 0;                          // ColorToDepth
+  std::shared_ptr<const ColorImage> image;  // DrawPixels
+  uint32_t color_write_mask = 0xFFFFFFFFu;  // DrawPixels
+  int capture = -1;  // Draw under fragment_capture: its draw ordinal since begin
 };
 
 struct Context::Impl {
@@ -72,6 +76,13 @@ struct Context::Impl {
   int active_query = -1;
 
   std::vector<ClipVertex> vertices;  // scratch for the geometry stage
+
+  // fragment_capture
+  bool capturing = false;
+  uint32_t capture_draws = 0;              // draw calls since begin_fragment_capture
+  bool batch_captures = false;             // some command of this batch captures
+  std::vector<uint32_t> tri_primitive;     // per set-up triangle of the batch: its primitive
+  std::vector<CapturedFragment> captured;  // merged per flush in tile order, sorted at end
 };
 
 // Records a call at the API edge: only the outermost call of a nest (blend_function calls
@@ -173,7 +184,10 @@ std::vector<std::string> Context::extensions() {
           "two_sided_stencil",  // stencil op chosen by facing (9.3.1)
           "blend_minmax",       // MIN / MAX blend equations (dual depth peeling)
           "depth_copy",         // Z buffer to Z buffer copy, counted
-          "per_pixel_lighting"};  // the lighting equation per fragment
+          "per_pixel_lighting",  // the lighting equation per fragment
+          "fragment_capture",    // record the fragments that pass (exact references)
+          "depth_color",         // the fragment's depth as its colour (min-max depth)
+          "color_to_depth"};     // a colour channel converted into a Z buffer, counted
 }
 
 void Context::require(const Requirements& r, const std::string& technique) const {
@@ -559,6 +573,7 @@ void Context::depth_clear(int buffer, double value) {
   cmd.clear.depth[buffer] = quantize_depth(value, hw_.depth_format);
   cmd.rect = screen_region();
   impl_->passes[current_pass()].counters.fullscreen_clears += 1;
+  impl_->passes[current_pass()].counters.fullscreen_depth_clears += 1;
   push_command(std::move(cmd));
 }
 void Context::copy_depth(int src, int dst) {
@@ -572,6 +587,23 @@ void Context::copy_depth(int src, int dst) {
   cmd.src = src;
   cmd.dst = dst;
   cmd.rect = Rect{0, 0, hw_.width, hw_.height};
+  impl_->passes[current_pass()].counters.fullscreen_copy_ops += 1;
+  push_command(std::move(cmd));
+}
+void Context::copy_color_to_depth(int color_buffer, int channel, int depth_buffer) {
+  ONYX_TRACE("copy_color_to_depth", color_buffer, channel, depth_buffer);
+  check_color_buffer("copy_color_to_depth", color_buffer);
+  if (channel < 0 || channel > 3)
+    throw Error("copy_color_to_depth: channel " + std::to_string(channel) + " out of range [0, 3] (R, G, B, A)");
+  check_depth_buffer("copy_color_to_depth", depth_buffer);
+  fb_->ensure_color(color_buffer);
+  fb_->ensure_depth(depth_buffer);
+  Command cmd;
+  cmd.type = Command::Type::ColorToDepth;
+  cmd.src = color_buffer;
+  cmd.channel = channel;
+  cmd.dst = depth_buffer;
+  cmd.rect = screen_region();
   impl_->passes[current_pass()].counters.fullscreen_copy_ops += 1;
   push_command(std::move(cmd));
 }
@@ -722,6 +754,37 @@ void Context::read_buffer(int i) {
   check_color_buffer("read_buffer", i);
   read_buffer_ = i;
 }
+void Context::fragment_depth_color(bool on) {
+  ONYX_TRACE("fragment_depth_color", on);
+  depth_color_ = on;
+  state_dirty_ = true;
+}
+void Context::draw_pixels(const ColorImage& image) {
+  ONYX_TRACE("draw_pixels", image);
+  if (image.width != hw_.width || image.height != hw_.height)
+    throw Error("draw_pixels: the image is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                " but the framebuffer is " + std::to_string(hw_.width) + "x" + std::to_string(hw_.height) +
+                " (the image is drawn at the window origin and must cover the framebuffer)");
+  if (image.format != hw_.color_format)
+    throw Error("draw_pixels: the image's format is " + std::string(to_string(image.format)) +
+                " but the colour buffers are " + std::string(to_string(hw_.color_format)));
+  const size_t need = fb_->pixel_count() * 4;
+  const size_t have = image.format == ColorFormat::RGBA8 ? image.rgba8.size() : image.rgba32f.size();
+  if (have != need)
+    throw Error("draw_pixels: the image holds " + std::to_string(have) + " values but a " +
+                std::to_string(image.width) + "x" + std::to_string(image.height) + " " +
+                std::string(to_string(image.format)) + " image has " + std::to_string(need));
+  const int buffer = state_.fs.draw_buffer;
+  fb_->ensure_color(buffer);
+  Command cmd;
+  cmd.type = Command::Type::DrawPixels;
+  cmd.dst = buffer;
+  cmd.image = std::make_shared<const ColorImage>(image);
+  cmd.color_write_mask = state_.fs.color_write_mask;
+  cmd.rect = screen_region();
+  impl_->passes[current_pass()].counters.fullscreen_draw_pixels_ops += 1;
+  push_command(std::move(cmd));
+}
 
 // ---- clears ----
 void Context::clear_color(const glm::vec4& c) {
@@ -782,7 +845,9 @@ void Context::clear(uint32_t bits) {
     r.accum_value = {clear_accum_.r, clear_accum_.g, clear_accum_.b, clear_accum_.a};
   }
   cmd.rect = screen_region();
-  impl_->passes[current_pass()].counters.fullscreen_clears += 1;
+  UnitCounters& c = impl_->passes[current_pass()].counters;
+  c.fullscreen_clears += 1;
+  if (bits & kClearDepth) c.fullscreen_depth_clears += 1;
   push_command(std::move(cmd));
 }
 
@@ -814,6 +879,38 @@ void Context::accumulate(AccumOp op, float value) {
   impl_->passes[current_pass()].counters.fullscreen_accum_ops += 1;
   push_command(std::move(cmd));
 }
+
+// ---- fragment capture ----
+void Context::begin_fragment_capture() {
+  ONYX_TRACE("begin_fragment_capture");
+  if (impl_->capturing)
+    throw Error("begin_fragment_capture: a capture is already active (captures do not nest; call "
+                "end_fragment_capture first)");
+  impl_->capturing = true;
+  impl_->capture_draws = 0;
+  impl_->captured.clear();
+}
+
+std::vector<CapturedFragment> Context::end_fragment_capture() {
+  ONYX_TRACE("end_fragment_capture");
+  if (!impl_->capturing) throw Error("end_fragment_capture: no capture is active (call begin_fragment_capture first)");
+  flush();
+  impl_->capturing = false;
+  std::vector<CapturedFragment> out = std::move(impl_->captured);
+  impl_->captured.clear();
+  // Per flush the records arrive tile by tile, and a pixel belongs to one tile, whose fragments
+  // come in submission order; the key is (y, x, draw, primitive), and the stable sort keeps
+  // submission order for anything the key does not separate. Nothing depends on the tiling.
+  std::stable_sort(out.begin(), out.end(), [](const CapturedFragment& a, const CapturedFragment& b) {
+    if (a.y != b.y) return a.y < b.y;
+    if (a.x != b.x) return a.x < b.x;
+    if (a.draw != b.draw) return a.draw < b.draw;
+    return a.primitive < b.primitive;
+  });
+  return out;
+}
+
+bool Context::capturing_fragments() const { return impl_->capturing; }
 
 // ---- passes ----
 int Context::current_pass() {
@@ -879,6 +976,7 @@ int Context::current_state_index() {
     state_.shade.texture = texture_;
     state_.shade.texture_image = texture_.enabled ? texture_image_ : nullptr;
     state_.shade.fog = fog_;
+    state_.shade.depth_color = depth_color_;
     impl_->states.push_back(state_);
     state_dirty_ = false;
   }
@@ -969,7 +1067,10 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       throw Error(std::string(call) + ": vertex " + std::to_string(i) + " has a non-finite position " + fmt_vec(p));
   }
-  if (count == 0) return;
+  if (count == 0) {
+    if (impl_->capturing) ++impl_->capture_draws;
+    return;
+  }
 
   if (texture_.enabled && !texture_image_)
     throw Error(std::string(call) + ": texturing is enabled but no texture_image was given");
@@ -1059,6 +1160,10 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   cmd.type = Command::Type::Draw;
   cmd.state = static_cast<uint32_t>(current_state_index());
   cmd.tri_begin = static_cast<uint32_t>(m.store.tris.size());
+  if (m.capturing) {
+    cmd.capture = static_cast<int>(m.capture_draws++);
+    m.batch_captures = true;
+  }
   for (size_t i = 0; i < count; i += per) {
     const size_t before = m.store.tris.size();
     auto at = [&](size_t k) -> const ClipVertex& {
@@ -1066,6 +1171,7 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     };
     if (lines) setup_line(at(i), at(i + 1), rs, m.store, c);
     else setup_triangle(at(i), at(i + 1), at(i + 2), rs, m.store, c);
+    m.tri_primitive.resize(m.store.tris.size(), static_cast<uint32_t>(i / per));
     // Bin what was set up.
     for (size_t t = before; t < m.store.tris.size(); ++t) {
       const SetupTriangle& st = m.store.tris[t];
@@ -1094,6 +1200,7 @@ void Context::flush() {
   const size_t nq = m.batch_queries.size();
   std::vector<UnitCounters> counters(static_cast<size_t>(nactive) * nb);
   std::vector<uint64_t> queries(static_cast<size_t>(nactive) * nq, 0);
+  std::vector<std::vector<CapturedFragment>> captures(m.batch_captures ? static_cast<size_t>(nactive) : 0);
   const int S = hw_.subpixel_bits;
 
   pool_->run(nactive, [&](int slot) {
@@ -1108,9 +1215,16 @@ void Context::flush() {
         case Command::Type::Draw: {
           const DrawState& ds = m.states[cmd.state];
           const uint64_t before = c.occlusion_passed;
+          FragmentCaptureSink sink;
+          if (cmd.capture >= 0) {
+            sink.out = &captures[static_cast<size_t>(slot)];
+            sink.draw = static_cast<uint32_t>(cmd.capture);
+          }
           while (cursor < bin.size() && bin[cursor] < cmd.tri_end) {
-            const SetupTriangle& t = m.store.tris[bin[cursor++]];
-            rasterize_triangle(t, m.store.planes.data(), ds.fs, ds.shade, S, tr, *fb_, c);
+            const uint32_t ti = bin[cursor++];
+            sink.primitive = m.tri_primitive[ti];
+            rasterize_triangle(m.store.tris[ti], m.store.planes.data(), ds.fs, ds.shade, S, tr, *fb_, c,
+                               sink.out ? &sink : nullptr);
           }
           if (cmd.query >= 0) queries[static_cast<size_t>(slot) * nq + cmd.query] += c.occlusion_passed - before;
           break;
@@ -1119,6 +1233,13 @@ void Context::flush() {
         case Command::Type::ApplyStencil: apply_stencil_rect(cmd.stencil, *fb_, intersect(cmd.rect, tr), c); break;
         case Command::Type::Accum: accum_rect(cmd.accum, *fb_, intersect(cmd.rect, tr), c); break;
         case Command::Type::CopyDepth: copy_depth_rect(cmd.src, cmd.dst, *fb_, intersect(cmd.rect, tr), c); break;
+        case Command::Type::ColorToDepth:
+          copy_color_to_depth_rect(cmd.src, cmd.channel, cmd.dst, *fb_, intersect(cmd.rect, tr), c);
+          break;
+        case Command::Type::DrawPixels:
+          draw_pixels_rect(cmd.dst, cmd.image->rgba8.data(), cmd.image->rgba32f.data(), cmd.color_write_mask, *fb_,
+                           intersect(cmd.rect, tr), c);
+          break;
       }
     }
   });
@@ -1128,6 +1249,8 @@ void Context::flush() {
     for (size_t b = 0; b < nb; ++b) m.passes[m.batch_passes[b]].counters += counters[slot * nb + b];
     for (size_t q = 0; q < nq; ++q) m.query_value[m.batch_queries[q]] += queries[slot * nq + q];
   }
+  for (auto& tile_records : captures) m.captured.insert(m.captured.end(), tile_records.begin(), tile_records.end());
+  m.batch_captures = false;
   for (int tile : m.active_tiles) {
     m.bins[static_cast<size_t>(tile)].clear();
     m.tile_active[static_cast<size_t>(tile)] = 0;
@@ -1139,6 +1262,7 @@ void Context::flush() {
   m.batch_queries.clear();
   m.commands.clear();
   m.store.clear();
+  m.tri_primitive.clear();
   // Keep the current state as the first snapshot of the next batch.
   m.states.clear();
   state_dirty_ = true;
