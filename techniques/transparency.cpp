@@ -38,6 +38,7 @@
 
 #include "framebuffer/error.hpp"
 #include "techniques/back_to_front.hpp"
+#include "techniques/transparency_reference.hpp"
 
 namespace onyx {
 
@@ -314,6 +315,7 @@ TransparencyResult render_transparency(Context& ctx, const TransparentScene& sce
     case TransparencyMethod::FtbDz:
     case TransparencyMethod::FtbTz:
     case TransparencyMethod::FtbCopy: return render_dz(ctx, scene, opt);
+    case TransparencyMethod::Reference: return render_reference(ctx, scene, opt);
     default: break;
   }
   throw Error("transparency: method '" + to_string(opt.method) + "' is not built in this version");
