@@ -191,7 +191,7 @@ std::vector<std::string> Context::extensions() {
 }
 
 void Context::require(const Requirements& r, const std::string& technique) const {
-  ONYX_TRACE("require", technique, r.depth_buffers, r.stencil_bits, r.color_buffers, r.accumulation);
+  ONYX_TRACE("require", technique, r.depth_buffers, r.stencil_bits, r.color_buffers, r.accumulation, r.float_color);
   auto fail = [&](const std::string& what) {
     throw Error(technique + " needs " + what + "; the hardware configuration is: " + hw_.describe());
   };
@@ -205,6 +205,8 @@ void Context::require(const Requirements& r, const std::string& technique) const
          std::to_string(r.color_buffers) + ")");
   if (r.accumulation && hw_.accum_format == AccumFormat::None)
     fail("an accumulation buffer (accum_format=int16 or float32)");
+  if (r.float_color && hw_.color_format != ColorFormat::RGBA32F)
+    fail("RGBA32F colour buffers (--hw color_format=rgba32f)");
 }
 
 // ---- checks ----

@@ -53,6 +53,7 @@ struct Requirements {
   int stencil_bits = 0;
   int color_buffers = 1;
   bool accumulation = false;
+  bool float_color = false;  // RGBA32F colour buffers (sums above 1, depths as colours)
 };
 
 struct ColorImage {  // a colour buffer read back: RGBA, rows bottom to top

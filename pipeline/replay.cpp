@@ -208,6 +208,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     q.stencil_bits = a.i32();
                     q.color_buffers = a.i32();
                     q.accumulation = a.boolean();
+                    if (a.remaining() > 0) q.float_color = a.boolean();  // absent in older traces
                     a.done();
                     r.ctx.require(q, technique);
                   }),
