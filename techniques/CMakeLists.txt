@@ -1,2 +1,2 @@
-add_library(onyx_techniques STATIC back_to_front.cpp front_to_back.cpp dual_peel.cpp)
+add_library(onyx_techniques STATIC back_to_front.cpp front_to_back.cpp dual_peel.cpp wboit.cpp)
 target_link_libraries(onyx_techniques PUBLIC onyx_pipeline)

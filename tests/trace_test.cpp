@@ -10,6 +10,8 @@
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
 #include "pipeline/replay.hpp"
+#include "techniques/dual_peel.hpp"
+#include "techniques/wboit.hpp"
 #include "tools/demo.hpp"
 #include "tools/image_io.hpp"
 
@@ -278,6 +280,67 @@ TEST(Trace, FloatImagesAndDepthColourRoundTripBitExactly) {
   EXPECT_NE(trace.str().find("draw_pixels 24 20 rgba32f 1e-30 "), std::string::npos);
   ReplayResult r = replay_text(trace.str());
   EXPECT_EQ(hash_all(*r.context), hash);
+}
+
+// The comparator techniques record and replay bit for bit: dual peeling (queries decide its
+// loop; depth_color and color_to_depth every iteration) and WBOIT (its host resolve is an inline
+// draw_pixels image).
+TEST(Trace, DualPeelAndWboitReplayBitExactly) {
+  HardwareConfig hw;
+  hw.width = 32;
+  hw.height = 24;
+  hw.color_format = ColorFormat::RGBA32F;
+  hw.color_buffers = 3;
+  hw.depth_buffers = 3;
+  hw.threads = 2;
+  const glm::vec3 p[9] = {{1, 1, -3}, {30, 4, -9}, {12, 22, -5}, {2, 20, -2}, {31, 18, -12}, {20, 1, -7},
+                          {0, 0, -15}, {32, 0, -15}, {16, 24, -15}};
+  const glm::vec4 c[9] = {{1, 0, 0, 0.5f}, {1, 0, 0, 0.5f}, {1, 0, 0, 0.5f}, {0, 1, 0, 0.3f}, {0, 1, 0, 0.3f},
+                          {0, 1, 0, 0.3f}, {0.2f, 0.2f, 0.2f, 1}, {0.2f, 0.2f, 0.2f, 1}, {0.2f, 0.2f, 0.2f, 1}};
+  auto tri = [&](int first) {
+    return [&, first](Context& ctx) {
+      VertexInput v;
+      v.positions = std::span(p + first, 3);
+      v.colors = std::span(c + first, 3);
+      ctx.draw_triangles(v);
+    };
+  };
+  TransparentScene scene;
+  scene.draw_opaque = tri(6);
+  scene.surfaces = {tri(0), tri(3)};
+  for (TransparencyMethod m : {TransparencyMethod::DualPeel, TransparencyMethod::Wboit}) {
+    std::ostringstream trace;
+    std::vector<float> image;
+    {
+      Context ctx(hw);
+      ctx.start_trace(trace);
+      ctx.matrix_mode(MatrixMode::Projection);
+      ctx.ortho(0, 32, 0, 24, 0.5f, 20.0f);
+      ctx.matrix_mode(MatrixMode::ModelView);
+      TransparencyOptions opt;
+      opt.method = m;
+      if (m == TransparencyMethod::DualPeel) render_dual_peel(ctx, scene, opt);
+      else render_wboit(ctx, scene, opt);
+      image = ctx.read_color(0).rgba32f;
+      ctx.stop_trace();
+    }
+    ReplayOptions opt;
+    opt.hw_overrides = {{"threads", "3"}, {"tile_size", "8"}};
+    ReplayResult r = replay_text(trace.str(), opt);
+    EXPECT_EQ(r.context->read_color(0).rgba32f, image);
+    EXPECT_TRUE(r.warnings.empty());
+    // Replay under RGBA8 stops at the technique's declaration.
+    opt.hw_overrides = {{"color_format", "rgba8"}};
+    try {
+      replay_text(trace.str(), opt);
+      ADD_FAILURE() << "expected an error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("require: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("color_format=rgba32f"), std::string::npos) << e.what();
+    }
+  }
+  // A require line of a trace written before float_color existed (four numbers) still reads.
+  EXPECT_NO_THROW(replay_text("onyx-trace 1\nhw width=16 height=16 threads=1\nrequire \"old\" 1 0 1 0\nend\n"));
 }
 
 // Expects replay of `text` to fail with a message containing every part.
