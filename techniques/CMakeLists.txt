@@ -1,2 +1,3 @@
-add_library(onyx_techniques STATIC back_to_front.cpp front_to_back.cpp dual_peel.cpp wboit.cpp)
+add_library(onyx_techniques STATIC transparency.cpp transparency_reference.cpp back_to_front.cpp front_to_back.cpp
+  dual_peel.cpp wboit.cpp)
 target_link_libraries(onyx_techniques PUBLIC onyx_pipeline)
