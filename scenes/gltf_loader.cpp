@@ -48,6 +48,7 @@ class Loader {
   void load_materials(Scene& s) const;
   void load_textures(Scene& s) const;
   void load_primitive(Scene& s, size_t node, size_t mesh, size_t prim, const glm::mat4& world);
+  bool mesh_is_clip_surface(size_t mesh) const;
   glm::mat4 local_matrix(size_t node) const;
   double finite(double v, const std::string& where) const {
     if (!std::isfinite(v)) fail(where, "not a finite number");
@@ -352,6 +353,8 @@ void Loader::load_materials(Scene& s) const {
           sm.shear_jitter = number_in(*this, v, kp, 0, 1e30);
         } else if (key == "area_light_radius") {
           sm.area_light_radius = number_in(*this, v, kp, 0, 1e30);
+        } else if (key == "clip_surface") {
+          fail(kp, "clip_surface is a mesh's key: put it in the mesh's extras.onyx, not the material's");
         } else {
           fail(kp, "unknown onyx parameter (known: specular, reflectance, transmittance, "
                    "ward_alpha, translucency_fog, shear_jitter, area_light_radius)");
@@ -415,6 +418,27 @@ void Loader::load_textures(Scene& s) const {
   }
 }
 
+// A mesh's extras.onyx: clip_surface (a boolean) is the only key.
+bool Loader::mesh_is_clip_surface(size_t mi) const {
+  const tinygltf::Value& extras = m_.meshes[mi].extras;
+  if (!extras.IsObject() || !extras.Has("onyx")) return false;
+  const std::string op = idx("meshes", mi) + ".extras.onyx";
+  const tinygltf::Value& o = extras.Get("onyx");
+  if (!o.IsObject()) fail(op, "must be an object");
+  bool clip = false;
+  for (const std::string& key : o.Keys()) {
+    const tinygltf::Value& v = o.Get(key);
+    const std::string kp = op + "." + key;
+    if (key == "clip_surface") {
+      if (!v.IsBool()) fail(kp, "must be true or false");
+      clip = v.Get<bool>();
+    } else {
+      fail(kp, "unknown onyx parameter of a mesh (known: clip_surface)");
+    }
+  }
+  return clip;
+}
+
 void Loader::load_primitive(Scene& s, size_t ni, size_t mi, size_t pi, const glm::mat4& world) {
   const tinygltf::Mesh& gmesh = m_.meshes[mi];
   const tinygltf::Primitive& p = gmesh.primitives[pi];
@@ -450,6 +474,7 @@ void Loader::load_primitive(Scene& s, size_t ni, size_t mi, size_t pi, const glm
   SceneMesh sm;
   sm.name = mname;
   sm.source = idx("nodes", ni) + " " + pp;
+  sm.clip_surface = mesh_is_clip_surface(mi);
   sm.world = world;
   sm.positions.resize(nv);
   for (size_t v = 0; v < nv; ++v) {

@@ -130,6 +130,9 @@ struct SceneMesh {
   std::vector<uint32_t> indices;     // triangles, 3 per triangle
   int material = -1;                 // index into Scene::materials
   glm::mat4 world{1.0f};             // object to world
+  // The glTF mesh's extras.onyx.clip_surface: the mesh is a clipping surface (chapter 8), a role
+  // of the geometry rather than of its look (it is drawn without colour), so it is the mesh's.
+  bool clip_surface = false;
   bool changed = true;  // set by set_world; a technique clears it after rebuilding what it caches
 
   // Topology (build_topology).

@@ -415,6 +415,39 @@ TEST(SceneErrors, BadOnyxExtras) {
                   "materials[0].extras.onyx.reflectance");
 }
 
+// A mesh's extras (extras.onyx.clip_surface, chapter 8's clipping surface).
+std::string with_mesh_extras(const std::string& extras) {
+  std::string j = one_mesh(quad());
+  const std::string name = "\"name\":\"thing\",";
+  j.replace(j.find(name), name.size(), name + "\"extras\":" + extras + ",");
+  return j;
+}
+
+TEST(Scene, ClipSurfaceIsAMeshKey) {
+  EXPECT_FALSE(load_gltf(write("plain.gltf", one_mesh(quad()))).meshes.at(0).clip_surface);
+  EXPECT_TRUE(load_gltf(write("clip.gltf", with_mesh_extras("{\"onyx\":{\"clip_surface\":true}}"))).meshes.at(0).clip_surface);
+  EXPECT_FALSE(load_gltf(write("noclip.gltf", with_mesh_extras("{\"onyx\":{\"clip_surface\":false}}"))).meshes.at(0).clip_surface);
+  // Other extras (not onyx's) are the file's own business.
+  EXPECT_FALSE(load_gltf(write("other.gltf", with_mesh_extras("{\"note\":1}"))).meshes.at(0).clip_surface);
+}
+
+TEST(SceneErrors, BadClipSurfaceExtras) {
+  // (A JSON null is not among them: tinygltf drops null members, so it reads as absent.)
+  for (const char* bad : {"1", "\"true\"", "[true]", "{\"on\":true}"}) {
+    const std::string e = error_of(write("clipbad.gltf", with_mesh_extras(std::string("{\"onyx\":{\"clip_surface\":") + bad + "}}")));
+    EXPECT_CONTAINS(e, "clipbad.gltf");
+    EXPECT_CONTAINS(e, "meshes[0].extras.onyx.clip_surface: must be true or false");
+  }
+  EXPECT_CONTAINS(error_of(write("clipkey.gltf", with_mesh_extras("{\"onyx\":{\"clip_surfaces\":true}}"))),
+                  "meshes[0].extras.onyx.clip_surfaces: unknown onyx parameter of a mesh (known: clip_surface)");
+  EXPECT_CONTAINS(error_of(write("clipobj.gltf", with_mesh_extras("{\"onyx\":true}"))),
+                  "meshes[0].extras.onyx: must be an object");
+  // On a material it is refused with a pointer to where it belongs.
+  const std::string mat = "{\"extras\":{\"onyx\":{\"clip_surface\":true}}}";
+  EXPECT_CONTAINS(error_of(write("clipmat.gltf", one_mesh(quad(), "{\"mesh\":0}", mat))),
+                  "materials[0].extras.onyx.clip_surface: clip_surface is a mesh's key");
+}
+
 TEST(SceneErrors, NodeCycle) {
   const std::string e = error_of(write("cycle.gltf", one_mesh(quad(), "{\"mesh\":0,\"children\":[0]}")));
   EXPECT_CONTAINS(e, "cycle.gltf");
