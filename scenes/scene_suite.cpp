@@ -230,6 +230,33 @@ void add_torus(Mesh& m, const dvec3& c, double major, double minor, uint32_t nu,
   }
 }
 
+// A bowl: the hemisphere of radius r around c on the side opposite `axis` (unit), open towards
+// +axis, its normals pointing in (the concave side faces the way the bowl opens). Seen from a
+// point on the open side each line of sight meets it at most once. A fan closes the pole.
+void add_bowl(Mesh& m, const dvec3& c, double r, const dvec3& axis, uint32_t slices, uint32_t stacks) {
+  const auto base = static_cast<uint32_t>(m.pos.size());
+  const dvec3 a = glm::normalize(axis);
+  const dvec3 u = glm::normalize(glm::cross(up_for(a), a));
+  const dvec3 v = glm::cross(a, u);
+  const uint32_t row = slices + 1;
+  for (uint32_t i = 0; i <= stacks; ++i) {  // i = 0: the rim; i = stacks: the pole (-axis)
+    const double th = 0.5 * kPi * i / stacks;
+    const double ct = i == stacks ? 0.0 : std::cos(th), st = i == stacks ? 1.0 : std::sin(th);
+    for (uint32_t j = 0; j <= slices; ++j) {
+      const double ph = 2.0 * kPi * (j % slices) / slices;
+      const dvec3 out = (u * std::cos(ph) + v * std::sin(ph)) * ct - a * st;
+      m.vertex(c + out * r, -out, {double(j) / slices, double(i) / stacks});
+    }
+  }
+  for (uint32_t i = 0; i < stacks; ++i) {
+    for (uint32_t j = 0; j < slices; ++j) {
+      const uint32_t p = base + i * row + j, q = p + 1, d = p + row, e = d + 1;
+      m.triangle(p, q, e);
+      if (i + 1 != stacks) m.triangle(p, e, d);
+    }
+  }
+}
+
 // An open truncated cone (a lamp shade) around the Y axis: radius r0 at y0, r1 at y1.
 void add_shade(Mesh& m, const dvec3& c, double r0, double y0, double r1, double y1, uint32_t segments) {
   const auto base = static_cast<uint32_t>(m.pos.size());
@@ -277,7 +304,8 @@ class Gltf {
     return static_cast<int>(textures_.size() - 1);
   }
 
-  void mesh(const std::string& name, const Mesh& m, int mat) {
+  // `extras`: the glTF mesh's extras (null: none).
+  void mesh(const std::string& name, const Mesh& m, int mat, const json& extras = nullptr) {
     std::vector<float> p, n, t;
     json lo = json::array(), hi = json::array();
     std::array<float, 3> mn{}, mx{};
@@ -316,7 +344,9 @@ class Gltf {
     json attributes = {{"POSITION", ip}, {"NORMAL", in}};
     if (with_uv) attributes["TEXCOORD_0"] = it;
     json prim = {{"attributes", attributes}, {"indices", ii}, {"material", mat}, {"mode", 4}};
-    meshes_.push_back({{"name", name}, {"primitives", json::array({prim})}});
+    json mesh = {{"name", name}, {"primitives", json::array({prim})}};
+    if (!extras.is_null()) mesh["extras"] = extras;
+    meshes_.push_back(mesh);
     nodes_.push_back({{"name", name}, {"mesh", meshes_.size() - 1}});
   }
 
@@ -621,9 +651,24 @@ std::string clip_probe() {
   g.mesh("floor", floor, g.material(pbr("floor", {0.6, 0.6, 0.6})));
   Mesh torus;
   add_torus(torus, {0, 0.8, 0}, 1.4, 0.5, 160, 160);
-  g.mesh("dense torus", torus, g.material(pbr("probe", {0.7, 0.6, 0.3}, 1.0, 0.0, 0.5)));
+  // Double-sided: where a clip opens the tube, its inside (the back faces) is what is seen.
+  json tm = pbr("probe", {0.7, 0.6, 0.3}, 1.0, 0.0, 0.5);
+  tm["doubleSided"] = true;
+  g.mesh("dense torus", torus, g.material(tm));
+  // The clip surface (chapter 8): a bowl around the front of the tube, open towards the camera,
+  // so that every line of sight meets it once. It cuts the tube through; the clip shows the
+  // tube's inside and the floor behind. Its material is a faint glass, for viewers that do not
+  // know the extras key and draw it as an object.
+  const dvec3 eye(0, 2.6, 4.2);
+  const dvec3 cut(0, 0.8, 1.4);
+  Mesh bowl;
+  add_bowl(bowl, cut, 0.9, eye - cut, 48, 12);
+  json bm = pbr("clip surface", {0.6, 0.8, 1.0}, 0.2, 0.0, 0.1);
+  bm["alphaMode"] = "BLEND";
+  bm["doubleSided"] = true;
+  g.mesh("clip surface", bowl, g.material(bm), {{"onyx", {{"clip_surface", true}}}});
   g.point_light("light", {1.5, 4.0, 2.0}, {1, 1, 1}, 30.0);
-  g.camera("view", {0, 2.6, 4.2}, {0, 0.6, 0}, 0.8);
+  g.camera("view", eye, {0, 0.6, 0}, 0.8);
   return g.finish("clip-probe");
 }
 

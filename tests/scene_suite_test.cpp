@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -234,7 +235,20 @@ TEST(SceneSuite, FrostedHasTranslucencyAndObjectsBehind) {
   EXPECT_GE(*distances.rbegin() / *distances.begin(), 10.0f);  // near and far
 }
 
-TEST(SceneSuite, ClipProbeIsDense) {
+std::vector<std::array<glm::vec3, 3>> world_triangles(const SceneMesh& m) {
+  std::vector<std::array<glm::vec3, 3>> out(m.triangle_count());
+  for (size_t t = 0; t < out.size(); ++t)
+    for (size_t k = 0; k < 3; ++k) out[t][k] = glm::vec3(m.world * glm::vec4(m.positions[m.indices[3 * t + k]], 1.0f));
+  return out;
+}
+
+bool segment_hits_any(const glm::vec3& p0, const glm::vec3& p1, const std::vector<std::array<glm::vec3, 3>>& tris) {
+  for (const auto& t : tris)
+    if (segment_hits(p0, p1, t[0], t[1], t[2])) return true;
+  return false;
+}
+
+TEST(SceneSuite, ClipProbeIsDenseAndHasAClipSurface) {
   const Scene s = load("clip-probe");
   size_t most = 0;
   for (const SceneMesh& m : s.meshes) most = std::max(most, m.triangle_count());
@@ -242,6 +256,48 @@ TEST(SceneSuite, ClipProbeIsDense) {
   const SceneMesh* torus = find_mesh(s, "dense torus");
   ASSERT_NE(torus, nullptr);
   EXPECT_TRUE(torus->closed_manifold);
+  EXPECT_TRUE(material_of(s, *torus).double_sided);  // its inside shows where the clip opens it
+  size_t clips = 0;
+  for (const SceneMesh& m : s.meshes) clips += m.clip_surface ? 1 : 0;
+  EXPECT_EQ(clips, 1u);
+  const SceneMesh* clip = find_mesh(s, "clip surface");
+  ASSERT_NE(clip, nullptr);
+  EXPECT_TRUE(clip->clip_surface);
+  EXPECT_EQ(material_of(s, *clip).alpha_mode, AlphaMode::Blend);  // faint, where drawn as an object
+
+  // The clip cuts into the torus from the camera side: a vertex is cut away when its line of
+  // sight meets the clip surface beyond it. Some are, all on the camera's side, and most are not.
+  const glm::vec3 eye(s.cameras.at(0).world[3]);
+  const auto bowl = world_triangles(*clip);
+  size_t cut = 0, kept = 0;
+  for (size_t v = 0; v < torus->positions.size(); v += 37) {
+    const glm::vec3 p(torus->world * glm::vec4(torus->positions[v], 1.0f));
+    if (segment_hits_any(p, p + 10.0f * (p - eye), bowl)) {
+      ++cut;
+      EXPECT_GT(p.z, 0.5f) << "a cut vertex on the far side of the torus";
+    } else {
+      ++kept;
+    }
+  }
+  EXPECT_GE(cut, 10u);
+  EXPECT_GT(kept, 4 * cut);
+  // Through the bottom of the bowl the line of sight reaches the floor with no torus between.
+  glm::vec3 deepest = bowl[0][0];
+  for (const auto& t : bowl)
+    for (const glm::vec3& p : t)
+      if (glm::length(p - eye) > glm::length(deepest - eye)) deepest = p;
+  const glm::vec3 dir = deepest - eye;
+  ASSERT_LT(dir.y, 0.0f);
+  const glm::vec3 floor_hit = eye + (-eye.y / dir.y) * dir;
+  const SceneMesh* floor = find_mesh(s, "floor");
+  ASSERT_NE(floor, nullptr);
+  EXPECT_GT(floor_hit.x, floor->bounds_min.x);
+  EXPECT_LT(floor_hit.x, floor->bounds_max.x);
+  EXPECT_GT(floor_hit.z, floor->bounds_min.z);
+  EXPECT_LT(floor_hit.z, floor->bounds_max.z);
+  EXPECT_FALSE(segment_hits_any(deepest + 1e-3f * dir, floor_hit, world_triangles(*torus)));
+  // And the same line of sight does meet the torus in front of the bowl: the clip opens it there.
+  EXPECT_TRUE(segment_hits_any(eye, deepest, world_triangles(*torus)));
 }
 
 TEST(SceneSuite, BrdfSpheresOfIncreasingRoughness) {
