@@ -662,7 +662,7 @@ std::string clip_probe() {
   const dvec3 eye(0, 2.6, 4.2);
   const dvec3 cut(0, 0.8, 1.4);
   Mesh bowl;
-  add_bowl(bowl, cut, 0.9, eye - cut, 48, 12);
+  add_bowl(bowl, cut, 0.75, eye - cut, 40, 10);  // deeper than the tube (0.52), above the floor
   json bm = pbr("clip surface", {0.6, 0.8, 1.0}, 0.2, 0.0, 0.1);
   bm["alphaMode"] = "BLEND";
   bm["doubleSided"] = true;

@@ -264,6 +264,7 @@ TEST(SceneSuite, ClipProbeIsDenseAndHasAClipSurface) {
   ASSERT_NE(clip, nullptr);
   EXPECT_TRUE(clip->clip_surface);
   EXPECT_EQ(material_of(s, *clip).alpha_mode, AlphaMode::Blend);  // faint, where drawn as an object
+  EXPECT_GT(clip->bounds_min.y, 0.0f);  // it does not cut the floor
 
   // The clip cuts into the torus from the camera side: a vertex is cut away when its line of
   // sight meets the clip surface beyond it. Some are, all on the camera's side, and most are not.
