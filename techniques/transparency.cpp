@@ -38,7 +38,9 @@
 
 #include "framebuffer/error.hpp"
 #include "techniques/back_to_front.hpp"
+#include "techniques/dual_peel.hpp"
 #include "techniques/transparency_reference.hpp"
+#include "techniques/wboit.hpp"
 
 namespace onyx {
 
@@ -315,10 +317,11 @@ TransparencyResult render_transparency(Context& ctx, const TransparentScene& sce
     case TransparencyMethod::FtbDz:
     case TransparencyMethod::FtbTz:
     case TransparencyMethod::FtbCopy: return render_dz(ctx, scene, opt);
+    case TransparencyMethod::DualPeel: return render_dual_peel(ctx, scene, opt);
+    case TransparencyMethod::Wboit: return render_wboit(ctx, scene, opt);
     case TransparencyMethod::Reference: return render_reference(ctx, scene, opt);
-    default: break;
   }
-  throw Error("transparency: method '" + to_string(opt.method) + "' is not built in this version");
+  throw Error("transparency: unknown method " + std::to_string(static_cast<int>(opt.method)));
 }
 
 }  // namespace onyx

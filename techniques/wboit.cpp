@@ -89,6 +89,7 @@ TransparencyResult render_wboit(Context& ctx, const TransparentScene& scene, con
   }
   result.iterations = 1;
   result.layers = result.drawn[0] > 0 ? 1 : 0;
+  result.complete = true;  // one pass: nothing is left undrawn (the composite is approximate)
 
   ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
   ctx.clear_color(glm::vec4(0.0f));

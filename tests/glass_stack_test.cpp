@@ -82,7 +82,8 @@ TEST_P(GlassStack, ExactMethodEqualsTheReferenceWithin1Lsb) {
 
 INSTANTIATE_TEST_SUITE_P(Methods, GlassStack,
                          ::testing::Values(TransparencyMethod::Btf2, TransparencyMethod::Btf1, TransparencyMethod::FtbDz,
-                                           TransparencyMethod::FtbTz, TransparencyMethod::FtbCopy),
+                                           TransparencyMethod::FtbTz, TransparencyMethod::FtbCopy,
+                                           TransparencyMethod::DualPeel),
                          [](const auto& p) {
                            std::string n = to_string(p.param);
                            std::replace(n.begin(), n.end(), '-', '_');
