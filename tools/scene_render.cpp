@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -160,9 +161,11 @@ void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, in
   ctx.depth_write(zbuffer);
 }
 
-}  // namespace
+using TransparencyStep = std::function<TransparencyResult(Context&, const TransparentScene&, const TransparencyOptions&)>;
 
-SceneRenderResult render_scene(Context& ctx, const Scene& scene, const RenderSettings& settings) {
+// render_scene with the sorted-transparency step given (render_transparency, or a capture).
+SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const RenderSettings& settings,
+                                    const TransparencyStep& transparency) {
   SceneRenderResult r;
   set_camera(ctx, scene);
   const glm::mat4 view = ctx.matrix(MatrixMode::ModelView);
@@ -193,7 +196,7 @@ SceneRenderResult render_scene(Context& ctx, const Scene& scene, const RenderSet
   if (!t.surfaces.empty()) {
     TransparencyOptions opt = settings.transparency_options();
     opt.opaque_zbuffer = 0;
-    r.transparency = render_transparency(ctx, t, opt);
+    r.transparency = transparency(ctx, t, opt);
     r.transparent_meshes = t.surfaces.size();
   }
   ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
@@ -203,6 +206,23 @@ SceneRenderResult render_scene(Context& ctx, const Scene& scene, const RenderSet
   ctx.texture_enable(false);
   ctx.lighting_enable(false);
   return r;
+}
+
+}  // namespace
+
+SceneRenderResult render_scene(Context& ctx, const Scene& scene, const RenderSettings& settings) {
+  return render_scene_with(ctx, scene, settings, render_transparency);
+}
+
+ReferenceComposite capture_scene_reference(Context& ctx, const Scene& scene, const RenderSettings& settings) {
+  ReferenceComposite rc;
+  render_scene_with(ctx, scene, settings, [&rc](Context& c, const TransparentScene& t, const TransparencyOptions& opt) {
+    rc = capture_reference(c, t, opt);
+    TransparencyResult tr;
+    tr.method = TransparencyMethod::Reference;
+    return tr;
+  });
+  return rc;
 }
 
 std::vector<std::string> bundled_scene_names() {

@@ -11,6 +11,7 @@
 #include "pipeline/context.hpp"
 #include "scenes/scene.hpp"
 #include "techniques/transparency.hpp"
+#include "techniques/transparency_reference.hpp"
 #include "tools/settings.hpp"
 
 namespace onyx {
@@ -25,6 +26,12 @@ struct SceneRenderResult {
 };
 
 SceneRenderResult render_scene(Context& ctx, const Scene& scene, const RenderSettings& settings);
+
+// For studies: render_scene with the transparency step replaced by capture_reference, so the
+// result holds the scene's opaque image and every transparent fragment in front of it (empty
+// when the scene has no blended meshes); ReferenceComposite::composite(k) then gives the exact
+// composite of the nearest k layers. Colour buffer 0 holds the opaque image afterwards.
+ReferenceComposite capture_scene_reference(Context& ctx, const Scene& scene, const RenderSettings& settings);
 
 // The bundled scenes: names of scenes/data/*.gltf in the source tree, sorted.
 std::vector<std::string> bundled_scene_names();
