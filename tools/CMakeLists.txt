@@ -1,6 +1,10 @@
-add_library(onyx_io STATIC image_io.cpp stats_json.cpp settings.cpp demo.cpp texture_io.cpp scene_render.cpp)
+add_library(onyx_io STATIC image_io.cpp stats_json.cpp settings.cpp demo.cpp texture_io.cpp scene_render.cpp
+            raster_plot.cpp)
 target_compile_definitions(onyx_io PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(onyx_io PUBLIC onyx_techniques onyx_scenes PkgConfig::OIIO nlohmann_json::nlohmann_json)
 
 add_executable(onyx onyx.cpp)
 target_link_libraries(onyx PRIVATE onyx_io)
+
+add_executable(onyx_study transparency_study.cpp)
+target_link_libraries(onyx_study PRIVATE onyx_io)
