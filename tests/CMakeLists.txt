@@ -13,3 +13,7 @@ set_tests_properties(cli PROPERTIES TIMEOUT 120)
 
 add_test(NAME gltf_validator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_scenes.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(gltf_validator PROPERTIES TIMEOUT 300)
+
+# transparency_study_test runs the onyx_study executable.
+target_compile_definitions(transparency_study_test PRIVATE ONYX_STUDY_EXE="$<TARGET_FILE:onyx_study>")
+add_dependencies(transparency_study_test onyx_study)
