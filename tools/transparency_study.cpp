@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -53,8 +54,10 @@ options:
                        color_format=rgba8 accum_format=float32 stencil_bits=8; dual-peel and
                        wboit (float-only) always run with color_format=rgba32f. Each row
                        records the configuration it used.
-  --set KEY=VALUE      render setting passed to every scene (repeatable; see onyx --help).
-                       clip-probe has transparent geometry only with --set clip.mode=transparent
+  --set [SCENE:]KEY=VALUE
+                       render setting (repeatable; see onyx --help), for every scene or, with
+                       SCENE: (a scene argument as given), for that scene only. clip-probe has
+                       transparent geometry only with --set clip-probe:clip.mode=transparent
                        (where render_scene supports it); transparency.method and
                        transparency.max_iterations are set by the study (max_iterations 255
                        for the table).
@@ -92,7 +95,9 @@ int parse_positive(const std::string& opt, const std::string& v) {
 
 struct Options {
   std::vector<std::string> scenes;
-  std::vector<std::pair<std::string, std::string>> hw_sets, settings;
+  std::vector<std::pair<std::string, std::string>> hw_sets;
+  struct Setting { std::string scene, key, value; };  // scene empty: every scene
+  std::vector<Setting> settings;
   int repeat = 5;
   std::string study = "glass-stack";
   std::string json_path, markdown_path, plot_path;
@@ -115,10 +120,16 @@ Options parse(int argc, char** argv) {
     else if (a == "--height") o.hw_sets.emplace_back("height", std::to_string(parse_positive(a, value())));
     else if (a == "--hw") o.hw_sets.push_back(split_kv(a, value()));
     else if (a == "--set") {
-      auto kv = split_kv(a, value());
-      if (kv.first == "transparency.method" || kv.first == "transparency.max_iterations")
-        usage_error("--set " + kv.first + " is chosen by the study");
-      o.settings.push_back(std::move(kv));
+      auto [k, v] = split_kv(a, value());
+      std::string scene;
+      if (const auto colon = k.find(':'); colon != std::string::npos) {
+        scene = k.substr(0, colon);
+        k = k.substr(colon + 1);
+        if (scene.empty() || k.empty()) usage_error("--set expects [SCENE:]KEY=VALUE, got '" + std::string(argv[i]) + "'");
+      }
+      if (k == "transparency.method" || k == "transparency.max_iterations")
+        usage_error("--set " + k + " is chosen by the study");
+      o.settings.push_back({scene, k, v});
     } else if (a == "--repeat") o.repeat = parse_positive(a, value());
     else if (a == "--study") o.study = value();
     else if (a == "--json") o.json_path = value();
@@ -239,10 +250,19 @@ std::string kinds_text(const json& passes) {
   return s;
 }
 
-RenderSettings make_settings(const Options& o) {
+// The settings of one scene; an empty name checks every setting (scene-scoped ones included).
+RenderSettings make_settings(const Options& o, const std::string& scene) {
   RenderSettings s;
-  for (const auto& [k, v] : o.settings) apply_setting(s, k, v);
+  for (const auto& x : o.settings)
+    if (scene.empty() || x.scene.empty() || x.scene == scene) apply_setting(s, x.key, x.value);
   return s;
+}
+
+json settings_json(const Options& o, const std::string& scene) {
+  json j = json::object();
+  for (const auto& x : o.settings)
+    if (x.scene.empty() || x.scene == scene) j[x.key] = x.value;
+  return j;
 }
 
 HardwareConfig make_config(const Options& o, bool rgba32f) {
@@ -255,19 +275,21 @@ HardwareConfig make_config(const Options& o, bool rgba32f) {
 
 json table(const Options& o, std::string& markdown) {
   json rows = json::array();
-  const RenderSettings settings = make_settings(o);
   std::ostringstream md;
   md << "| scene | method | colour | passes | passes by kind | iterations | layers | ms (median of " << o.repeat
      << ") | bytes/pixel | Z clears | depth copies | draw_pixels | max LSB | RMS LSB | pixels > 1 LSB |\n"
      << "|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   std::map<std::string, std::string> configs;  // short name -> describe()
+  std::set<std::string> no_transparency;       // scenes without blended meshes under their settings
   for (const std::string& name : o.scenes) {
     const Scene scene = load_gltf(resolve_scene(name));
+    const RenderSettings settings = make_settings(o, name);
     std::map<std::string, ColorImage> reference;  // by configuration
     for (TransparencyMethod m : all_transparency_methods()) {
       const HardwareConfig hw = make_config(o, float_only(m));
       configs[short_config(hw)] = hw.describe();
-      json row{{"scene", name}, {"method", to_string(m)}, {"config", short_config(hw)}, {"hardware", hardware_json(hw)}};
+      json row{{"scene", name}, {"method", to_string(m)}, {"config", short_config(hw)}, {"hardware", hardware_json(hw)},
+               {"settings", settings_json(o, name)}};
       try {
         const std::string key = hw.describe();
         if (!reference.count(key)) {
@@ -298,6 +320,7 @@ json table(const Options& o, std::string& markdown) {
                   << r.stats.pass_count() << " passes, " << r.result.transparency.layers << " layers, "
                   << fmt(median(r.ms), 2) << " ms, " << r.memory["total"] << " B/px, error max " << err.max_lsb
                   << " rms " << fmt(err.rms_lsb, 3) << " LSB\n";
+        if (r.result.transparent_meshes == 0) no_transparency.insert(name);
         if (r.result.transparent_meshes == 0)
           std::cerr << "onyx_study: warning: " << name << " has no blended meshes under these settings\n";
       } catch (const Error& e) {
@@ -310,6 +333,8 @@ json table(const Options& o, std::string& markdown) {
       rows.push_back(std::move(row));
     }
   }
+  for (const std::string& n : no_transparency)
+    md << "\n" << n << ": no blended meshes under its settings, so every method drew the opaque image only.\n";
   md << "\nConfigurations (colour column):\n\n";
   for (const auto& [k, v] : configs) md << "- " << k << ": `" << v << "`\n";
   markdown = md.str();
@@ -318,7 +343,7 @@ json table(const Options& o, std::string& markdown) {
 
 // The error against the number of iterations (the plot).
 json study(const Options& o, std::string& markdown) {
-  const RenderSettings settings = make_settings(o);
+  const RenderSettings settings = make_settings(o, o.study);
   const HardwareConfig hw = make_config(o, false);
   const Scene scene = load_gltf(resolve_scene(o.study));
   const Render ref = render(hw, scene, settings, TransparencyMethod::Reference, 255, 1);
@@ -328,7 +353,7 @@ json study(const Options& o, std::string& markdown) {
     rc = capture_scene_reference(ctx, scene, settings);
   }
   const int L = std::min(255, rc.max_depth_complexity + 1);
-  json j{{"scene", o.study}, {"hardware", hardware_json(hw)}, {"config", short_config(hw)},
+  json j{{"scene", o.study}, {"settings", settings_json(o, o.study)}, {"hardware", hardware_json(hw)}, {"config", short_config(hw)},
          {"max_depth_complexity", rc.max_depth_complexity}, {"L", L}};
   uint64_t covered = 0;
   for (size_t p = 0; p + 1 < rc.start.size(); ++p) covered += rc.start[p + 1] > rc.start[p];
@@ -433,7 +458,7 @@ int main(int argc, char** argv) {
   try {
     const Options o = parse(argc, argv);
     try {
-      make_settings(o);
+      make_settings(o, "");
       make_config(o, false);
     } catch (const Error& e) {
       usage_error(e.what());
@@ -441,8 +466,6 @@ int main(int argc, char** argv) {
     std::string md_table, md_study;
     json out;
     out["repeat"] = o.repeat;
-    out["settings"] = json::object();
-    for (const auto& [k, v] : o.settings) out["settings"][k] = v;
     out["rows"] = table(o, md_table);
     if (o.study != "none") out["error_vs_iterations"] = study(o, md_study);
     if (!o.json_path.empty()) write_json_file(o.json_path, out);
