@@ -74,7 +74,8 @@ ClipSurfaceResult render_clip_surface(Context& ctx, const ClipSurfaceScene& s, c
     ctx.depth_write(Context::kNoBuffer);
     TransparencyOptions t = o.transparency;
     t.opaque_zbuffer = kClipDrawBuffer;
-    result.transparency = render_transparency(ctx, TransparentScene{{}, s.transparent_segments}, t);
+    const TransparentScene ts{{}, s.transparent_segments};
+    result.transparency = o.transparency_step ? o.transparency_step(ctx, ts, t) : render_transparency(ctx, ts, t);
   }
   // Leave the usual state behind.
   ctx.color_write_mask(0xFFFFFFFFu);

@@ -489,7 +489,7 @@ TEST(TransparencySurface, IsTheCutAwayGeometryCompositedOverTheClip) {
     SCOPED_TRACE(to_string(m));
     ClipSurfaceOptions o;
     o.transparency.method = m;
-    const HardwareConfig hw = hw_with(clip_surface_depth_buffers({ClipMode::Transparent, true, o.transparency}));
+    const HardwareConfig hw = hw_with(clip_surface_depth_buffers({ClipMode::Transparent, true, o.transparency, {}}));
     o.mode = ClipMode::Clip;
     const Rendered clip = render_mode(t, hw, o);  // the clip rendering, its wireframe included
     o.mode = ClipMode::Transparent;

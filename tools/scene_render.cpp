@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "framebuffer/error.hpp"
+#include "techniques/clip_surface.hpp"
 
 #ifndef ONYX_SOURCE_DIR
 #define ONYX_SOURCE_DIR "."
@@ -102,9 +103,13 @@ Material material_of(const SceneMaterial& m, bool ambient_pass) {
   return out;
 }
 
-void draw_mesh(Context& ctx, const Scene& scene, const SceneMesh& mesh, const glm::mat4& view, bool ambient_pass) {
+// alpha >= 0 replaces the material's opacity (the geometry a transparency surface reveals).
+void draw_mesh(Context& ctx, const Scene& scene, const SceneMesh& mesh, const glm::mat4& view, bool ambient_pass,
+               float alpha = -1.0f) {
   const SceneMaterial* sm = mesh.material >= 0 ? &scene.materials[static_cast<size_t>(mesh.material)] : nullptr;
-  ctx.material(MaterialFace::FrontAndBack, sm ? material_of(*sm, ambient_pass) : Material{});
+  Material mat = sm ? material_of(*sm, ambient_pass) : Material{};
+  if (alpha >= 0.0f) mat.diffuse.a = mat.ambient.a = alpha;
+  ctx.material(MaterialFace::FrontAndBack, mat);
   ctx.cull_face(sm && sm->double_sided ? CullMode::None : CullMode::Back);
   const bool textured = sm && sm->base_color_texture >= 0 && !mesh.texcoords.empty();
   if (textured) {
@@ -128,7 +133,7 @@ bool is_blended(const Scene& scene, const SceneMesh& m) {
 // ambient only with LESS and writes, then the lights added where the depth is EQUAL (the same Z,
 // bit for bit). The other Z buffers' tests are left as they are (a clip surface's CLIPBUF).
 void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
-                     SceneRenderResult& r) {
+                     const std::vector<const SceneMesh*>& meshes, SceneRenderResult& r) {
   {
     PassScope pass(ctx, PassKind::Opaque, "ambient");
     for (int i = 0; i < lights; ++i) ctx.light_enable(i, false);
@@ -136,12 +141,11 @@ void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, in
     ctx.depth_function(zbuffer, CompareFunc::Less);
     ctx.depth_write(zbuffer);
     ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
-    for (const SceneMesh& m : scene.meshes)
-      if (!is_blended(scene, m)) {
-        draw_mesh(ctx, scene, m, view, true);
-        ++r.meshes_drawn;
-        r.triangles += m.triangle_count();
-      }
+    for (const SceneMesh* m : meshes) {
+      draw_mesh(ctx, scene, *m, view, true);
+      ++r.meshes_drawn;
+      r.triangles += m->triangle_count();
+    }
   }
   if (lights > 0) {
     PassScope pass(ctx, PassKind::Lighting, "lights");
@@ -150,8 +154,7 @@ void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, in
     ctx.depth_function(zbuffer, CompareFunc::Equal);
     ctx.depth_write(Context::kNoBuffer);
     ctx.blend_function(BlendFactor::One, BlendFactor::One);
-    for (const SceneMesh& m : scene.meshes)
-      if (!is_blended(scene, m)) draw_mesh(ctx, scene, m, view, false);
+    for (const SceneMesh* m : meshes) draw_mesh(ctx, scene, *m, view, false);
   }
   // Lit in one pass from here on (the transparent surfaces).
   for (int i = 0; i < lights; ++i) ctx.light_enable(i, true);
@@ -159,6 +162,23 @@ void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, in
   ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
   ctx.depth_function(zbuffer, CompareFunc::Less);
   ctx.depth_write(zbuffer);
+}
+
+// The clipping surface the settings choose: clip.surface names a mesh, "none" turns it off,
+// and by default it is the mesh the scene marks as its clip surface (if any).
+const SceneMesh* clip_mesh(const Scene& scene, const RenderSettings& settings) {
+  if (settings.clip_surface == "none") return nullptr;
+  if (settings.clip_surface.empty()) {
+    for (const SceneMesh& m : scene.meshes)
+      if (m.clip_surface) return &m;
+    return nullptr;
+  }
+  std::string names;
+  for (const SceneMesh& m : scene.meshes) {
+    if (m.name == settings.clip_surface) return &m;
+    names += (names.empty() ? "'" : ", '") + m.name + "'";
+  }
+  throw Error("--set clip.surface: the scene has no mesh named '" + settings.clip_surface + "' (meshes: " + names + ")");
 }
 
 using TransparencyStep = std::function<TransparencyResult(Context&, const TransparentScene&, const TransparencyOptions&)>;
@@ -179,25 +199,92 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
     ctx.clear(kClearColor | kClearDepth);
   }
   for (int b = 1; b < ctx.config().depth_buffers; ++b) ctx.depth_function(b, CompareFunc::None);
-  draw_opaque_lit(ctx, scene, view, r.lights_used, 0, r);
-
-  // The blended meshes: sorted transparency (section 3.3) over the opaque image in Z buffer 0.
-  TransparentScene t;
+  // Roles: the clipping surface (drawn only as a clip), opaque meshes, blended meshes.
+  const SceneMesh* clip = clip_mesh(scene, settings);
+  std::vector<const SceneMesh*> opaque, blended;
+  for (const SceneMesh& m : scene.meshes) {
+    if (&m == clip || m.clip_surface) continue;  // a marked clip surface is a tool, not an object
+    (is_blended(scene, m) ? blended : opaque).push_back(&m);
+  }
+  TransparentScene t;  // the blended meshes, sorted (section 3.3)
   t.draw_opaque = [&](Context& c) {  // the opaque depth again (ftb-dz), colour writes off
-    for (const SceneMesh& m : scene.meshes)
-      if (!is_blended(scene, m)) draw_mesh(c, scene, m, view, true);
+    for (const SceneMesh* m : opaque) draw_mesh(c, scene, *m, view, true);
   };
-  for (const SceneMesh& m : scene.meshes)
-    if (is_blended(scene, m)) {
-      t.surfaces.push_back([&](Context& c) { draw_mesh(c, scene, m, view, true); });
-      ++r.meshes_drawn;
-      r.triangles += m.triangle_count();
+  for (const SceneMesh* m : blended) {
+    t.surfaces.push_back([&scene, &view, m](Context& c) { draw_mesh(c, scene, *m, view, true); });
+    ++r.meshes_drawn;
+    r.triangles += m->triangle_count();
+  }
+  TransparencyOptions opt = settings.transparency_options();
+  opt.opaque_zbuffer = 0;
+
+  if (!clip) {
+    draw_opaque_lit(ctx, scene, view, r.lights_used, 0, opaque, r);
+    if (!t.surfaces.empty()) {
+      r.transparency = transparency(ctx, t, opt);
+      r.transparent_meshes = t.surfaces.size();
     }
-  if (!t.surfaces.empty()) {
-    TransparencyOptions opt = settings.transparency_options();
-    opt.opaque_zbuffer = 0;
-    r.transparency = transparency(ctx, t, opt);
-    r.transparent_meshes = t.surfaces.size();
+  } else {
+    // Chapter 8: the clipping surface, or the transparency surface.
+    r.clip_surface = clip->name;
+    ClipSurfaceScene cs;
+    cs.draw_clip_surface = [&](Context& c) {
+      c.load_matrix(view * clip->world);
+      VertexInput v;
+      v.positions = clip->positions;
+      c.draw_triangles(v, clip->indices);
+    };
+    cs.draw_scene = [&](Context& c, int zbuffer) { draw_opaque_lit(c, scene, view, r.lights_used, zbuffer, opaque, r); };
+    const bool transparent_mode = settings.clip_mode == "transparent";
+    if (transparent_mode) {
+      // Everything the clip may cut away, as transparent surfaces: the opaque meshes at
+      // clip.alpha (the same triangles, transforms and culling as draw_scene: the same depths),
+      // and the blended meshes with their own opacity.
+      for (const SceneMesh* m : opaque)
+        cs.transparent_segments.push_back(
+            [&scene, &view, m, a = settings.clip_alpha](Context& c) { draw_mesh(c, scene, *m, view, true, a); });
+      cs.transparent_segments.insert(cs.transparent_segments.end(), t.surfaces.begin(), t.surfaces.end());
+    }
+    std::vector<uint32_t> edges;  // the clip surface's edges, each once
+    {
+      std::vector<std::pair<uint32_t, uint32_t>> e;
+      for (size_t i = 0; i + 2 < clip->indices.size(); i += 3)
+        for (int k = 0; k < 3; ++k) {
+          uint32_t a = clip->indices[i + static_cast<size_t>(k)], b = clip->indices[i + static_cast<size_t>((k + 1) % 3)];
+          if (a > b) std::swap(a, b);
+          e.emplace_back(a, b);
+        }
+      std::sort(e.begin(), e.end());
+      e.erase(std::unique(e.begin(), e.end()), e.end());
+      for (const auto& [a, b] : e) {
+        edges.push_back(a);
+        edges.push_back(b);
+      }
+    }
+    cs.draw_clip_wireframe = [&](Context& c) {
+      c.lighting_enable(false);
+      c.texture_enable(false);
+      c.color({0.85f, 0.9f, 1.0f, 1.0f});
+      c.load_matrix(view * clip->world);
+      VertexInput v;
+      v.positions = clip->positions;
+      c.draw_lines(v, edges);
+      c.lighting_enable(true);
+    };
+    ClipSurfaceOptions co;
+    co.mode = transparent_mode ? ClipMode::Transparent : ClipMode::Clip;
+    co.wireframe = settings.clip_wireframe;
+    co.transparency = opt;
+    co.transparency_step = transparency;
+    const ClipSurfaceResult cr = render_clip_surface(ctx, cs, co);
+    if (transparent_mode) {
+      r.transparency = cr.transparency;
+      r.transparent_meshes = cs.transparent_segments.size();
+    } else if (!t.surfaces.empty()) {
+      // Blended meshes are composited over the clip rendering, not clipped themselves.
+      r.transparency = transparency(ctx, t, opt);
+      r.transparent_meshes = t.surfaces.size();
+    }
   }
   ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
   for (int b = 0; b < ctx.config().depth_buffers; ++b) ctx.depth_function(b, CompareFunc::None);

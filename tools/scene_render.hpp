@@ -21,6 +21,7 @@ struct SceneRenderResult {
   int lights_ignored = 0;  // beyond the 8 the lighting unit has
   size_t meshes_drawn = 0;
   size_t triangles = 0;
+  std::string clip_surface;         // the mesh used as a clipping surface (chapter 8), if any
   size_t transparent_meshes = 0;    // alphaMode BLEND meshes, composited by the transparency method
   TransparencyResult transparency;  // when there were any
 };
