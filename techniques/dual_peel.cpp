@@ -91,7 +91,10 @@ TransparencyResult render_dual_peel(Context& ctx, const TransparentScene& scene,
     }
     ++result.iterations;
     result.drawn.push_back(drawn);
-    if (drawn == 0) break;
+    if (drawn == 0) {
+      result.complete = true;
+      break;
+    }
     {
       PassScope pass(ctx, PassKind::Transparency, tag + " front");
       ctx.draw_buffer(kFront);

@@ -46,7 +46,8 @@
 //
 // Counts: iterations = iterations run, the empty one included; layers = depth layers peeled,
 // one per (c) or (d) pass that composited something: 2 per iteration except possibly the last.
-// At max_iterations the loop stops and the layers still inside the interval are not drawn.
+// At max_iterations the loop stops and the layers still inside the interval are not drawn
+// (complete = false; true when the last iteration found nothing).
 // The state left behind: blending off (ONE, ZERO, ADD), Z buffer 0 tested LESS and written, the
 // others NONE, draw and read buffer 0, all colour channels written, depth_color off, clear
 // colour 0.

@@ -88,6 +88,7 @@ TransparencyResult render_wboit(Context& ctx, const TransparentScene& scene, con
     ctx.draw_pixels(out);
   }
   result.iterations = 1;
+  result.complete = true;  // every fragment is in the sums: nothing is left for another pass
   result.layers = result.drawn[0] > 0 ? 1 : 0;
 
   ctx.blend_function(BlendFactor::One, BlendFactor::Zero);

@@ -41,7 +41,8 @@
 // a = 1/2), the same for either order: uniform weights cannot tell the nearer layer, which is
 // what McGuire's depth weight approximates.
 //
-// Counts: iterations = 1, layers = 1 if any transparent fragment passed, drawn = {that count}.
+// Counts: iterations = 1, layers = 1 if any transparent fragment passed, drawn = {that count},
+// complete = true (every fragment is in the sums; the approximation is in the weights).
 // The state left behind is the ordinary one (dual_peel.hpp).
 #pragma once
 

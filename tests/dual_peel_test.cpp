@@ -94,6 +94,7 @@ TEST_P(DualPeel, PeelsTwoLayersPerIterationAndEqualsTheSortedComposite) {
   EXPECT_EQ(r.result.layers, k);
   ASSERT_EQ(r.result.drawn.size(), static_cast<size_t>(r.result.iterations));
   EXPECT_EQ(r.result.drawn.back(), 0u);
+  EXPECT_TRUE(r.result.complete);
   for (size_t i = 0; i + 1 < r.result.drawn.size(); ++i) EXPECT_GT(r.result.drawn[i], 0u);
   const Diff d = compare(r.image, s);
   EXPECT_LE(d.worst, 1) << k << " layers";
@@ -213,6 +214,7 @@ TEST(DualPeel, MaxIterationsStopsWithTheMiddleLayersMissing) {
   EXPECT_EQ(r.result.iterations, 2);
   EXPECT_EQ(r.result.layers, 4);
   EXPECT_GT(r.result.drawn.back(), 0u);
+  EXPECT_FALSE(r.result.complete);
   EXPECT_GT(compare(r.image, s).over_one, 100);
 }
 

@@ -129,6 +129,7 @@ TEST(Wboit, OneLayerIsExact) {
   EXPECT_EQ(r.result.method, TransparencyMethod::Wboit);
   EXPECT_EQ(r.result.iterations, 1);
   EXPECT_EQ(r.result.layers, 1);
+  EXPECT_TRUE(r.result.complete);
   const Measure m = measure(r.image, s);
   EXPECT_LE(m.worst, 1e-6);
 }
