@@ -90,7 +90,6 @@ TransparencyResult render_wboit(Context& ctx, const TransparentScene& scene, con
   result.iterations = 1;
   result.complete = true;  // every fragment is in the sums: nothing is left for another pass
   result.layers = result.drawn[0] > 0 ? 1 : 0;
-  result.complete = true;  // one pass: nothing is left undrawn (the composite is approximate)
 
   ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
   ctx.clear_color(glm::vec4(0.0f));
