@@ -22,7 +22,8 @@ int clip_surface_depth_buffers(const ClipSurfaceOptions& o) {
   if (o.mode == ClipMode::Clip) return 2;
   switch (o.transparency.method) {
     case TransparencyMethod::FtbTz:
-    case TransparencyMethod::FtbCopy: return 3;
+    case TransparencyMethod::FtbCopy:
+    case TransparencyMethod::FtbDz: return 3;
     default: return 2;
   }
 }
@@ -74,7 +75,20 @@ ClipSurfaceResult render_clip_surface(Context& ctx, const ClipSurfaceScene& s, c
     ctx.depth_write(Context::kNoBuffer);
     TransparencyOptions t = o.transparency;
     t.opaque_zbuffer = kClipDrawBuffer;
-    const TransparentScene ts{{}, s.transparent_segments};
+    TransparentScene ts{{}, s.transparent_segments};
+    if (t.method == TransparencyMethod::FtbDz) {
+      // ftb-dz redraws the opaque depth every iteration: here the clip rendering's, drawn again
+      // beyond CLIPBUF (kept out of the method's hands) into the Z buffer the method writes.
+      t.reserved_zbuffer = kClipClipBuffer;
+      ts.draw_opaque = [&s](Context& c) {
+        const int zbuffer = c.depth_write_buffer();
+        c.depth_function(kClipClipBuffer, CompareFunc::Greater);
+        s.draw_scene(c, zbuffer);
+        c.depth_function(kClipClipBuffer, CompareFunc::None);
+        c.depth_function(zbuffer, CompareFunc::Less);
+        c.depth_write(zbuffer);
+      };
+    }
     result.transparency = o.transparency_step ? o.transparency_step(ctx, ts, t) : render_transparency(ctx, ts, t);
   }
   // Leave the usual state behind.

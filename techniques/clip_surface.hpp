@@ -43,8 +43,8 @@
 //   btf2, btf1        2: PREVIOUS = DRAWBUF, CURRENT = CLIPBUF's buffer
 //   ftb-tz            3: DRAWBUF is STATIC, buffers 1 and 2 are PREVIOUS and CURRENT
 //   ftb-copy          3: DRAWBUF is the saved depth copied into CURRENT, 1 and 2 peel
-//   ftb-dz            -: redraws the opaque depth each iteration; the clip rendering cannot be
-//                       redrawn that way, so render_transparency refuses it (no draw_opaque)
+//   ftb-dz            3: redraws the opaque depth each iteration: the clip rendering again,
+//                       beyond CLIPBUF, which the method keeps out of its hands (reserved)
 //   dual-peel, wboit, reference: as render_transparency requires (checked there; not built
 //                       in render_transparency yet)
 // render_clip_surface checks these Z buffers before drawing anything; the method's other needs

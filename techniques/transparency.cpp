@@ -33,6 +33,7 @@
 // same state), so EQUAL selects exactly the kept fragment.
 #include "techniques/transparency.hpp"
 
+#include <algorithm>
 #include <string>
 #include <utility>
 
@@ -124,6 +125,11 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
   req.stencil_bits = st.bits;
   req.depth_buffers = (btf || m == TransparencyMethod::FtbDz) ? 2 : 3;
   if (given && req.depth_buffers < opt.opaque_zbuffer + 1) req.depth_buffers = opt.opaque_zbuffer + 1;
+  if (opt.reserved_zbuffer >= 0) {
+    if (!given || opt.reserved_zbuffer == opt.opaque_zbuffer)
+      throw Error(std::string(technique_name(m)) + ": reserved_zbuffer needs a given opaque image in another Z buffer");
+    req.depth_buffers = std::max(req.depth_buffers + 1, opt.reserved_zbuffer + 1);
+  }
   // (The buffers other than opaque_zbuffer are taken in order below; with 2 buffers and
   // opaque_zbuffer 1 they are 0 and, for the 3-buffer methods, 2.)
   req.accumulation = one_pass || !btf;
@@ -141,8 +147,8 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
   if (given) {
     opaque_z = opt.opaque_zbuffer;
     int others[2], k = 0;
-    for (int b = 0; b < 3 && k < 2; ++b)
-      if (b != opaque_z) others[k++] = b;
+    for (int b = 0; b < 4 && k < 2; ++b)
+      if (b != opaque_z && b != opt.reserved_zbuffer) others[k++] = b;
     if (btf) {
       previous = opaque_z;
       current = others[0];

@@ -57,6 +57,9 @@ struct TransparencyOptions {
   // (e.g. a clip rendering, chapter 8); the method starts from it instead of drawing the
   // opaque objects. -1: the method draws scene.draw_opaque itself.
   int opaque_zbuffer = -1;
+  // >= 0: a Z buffer the method leaves alone (a clip surface's CLIPBUF, which draw_opaque tests
+  // when ftb-dz redraws the clip rendering). DZ methods only.
+  int reserved_zbuffer = -1;
 };
 
 struct TransparencyResult {

@@ -517,18 +517,20 @@ TEST(TransparencySurface, IsTheCutAwayGeometryCompositedOverTheClip) {
   }
 }
 
-TEST(TransparencySurface, FtbDzIsRefused) {
-  // ftb-dz redraws the opaque depth every iteration; the clip rendering cannot be redrawn so.
+TEST(TransparencySurface, FtbDzRedrawsTheClipRenderingAndEqualsFtbTz) {
+  // ftb-dz redraws the opaque depth every iteration: the clip rendering, beyond CLIPBUF, which
+  // it must leave alone. Its arithmetic is ftb-tz's, so the bits are the same.
   const TransparentSetup t = transparent_setup();
-  ClipSurfaceOptions o;
-  o.mode = ClipMode::Transparent;
-  o.transparency.method = TransparencyMethod::FtbDz;
-  try {
-    render_mode(t, hw_with(3), o);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("draw_opaque"), std::string::npos) << e.what();
-  }
+  ClipSurfaceOptions dz, tz;
+  dz.mode = tz.mode = ClipMode::Transparent;
+  dz.transparency.method = TransparencyMethod::FtbDz;
+  tz.transparency.method = TransparencyMethod::FtbTz;
+  const auto a = render_mode(t, hw_with(3), dz);
+  const auto b = render_mode(t, hw_with(3), tz);
+  EXPECT_EQ(a.result.transparency.layers, 2);
+  EXPECT_EQ(a.result.transparency.layers, b.result.transparency.layers);
+  EXPECT_EQ(a.color, b.color);
+  EXPECT_THROW(render_mode(t, hw_with(2), dz), Error);  // three Z buffers: DRAWBUF, CLIPBUF, PREVIOUS
 }
 
 // ---- errors ----

@@ -234,7 +234,16 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
       v.positions = clip->positions;
       c.draw_triangles(v, clip->indices);
     };
-    cs.draw_scene = [&](Context& c, int zbuffer) { draw_opaque_lit(c, scene, view, r.lights_used, zbuffer, opaque, r); };
+    bool counted = false;
+    cs.draw_scene = [&](Context& c, int zbuffer) {  // counted once (ftb-dz draws it again each iteration)
+      SceneRenderResult counts;
+      draw_opaque_lit(c, scene, view, r.lights_used, zbuffer, opaque, counts);
+      if (!counted) {
+        r.meshes_drawn += counts.meshes_drawn;
+        r.triangles += counts.triangles;
+        counted = true;
+      }
+    };
     const bool transparent_mode = settings.clip_mode == "transparent";
     if (transparent_mode) {
       // Everything the clip may cut away, as transparent surfaces: the opaque meshes at
