@@ -1,12 +1,6 @@
 #include "techniques/back_to_front.hpp"
 
 namespace onyx {
-int stencil_bits_for_ids(size_t n) {
-  int b = 0;
-  while ((size_t{1} << b) <= n) ++b;
-  return b;
-}
-
 BackToFrontResult render_back_to_front(Context& ctx, const TransparentScene& scene,
                                        const BackToFrontOptions& opt) {
   TransparencyOptions o;

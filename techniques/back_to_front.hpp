@@ -30,9 +30,6 @@ struct BackToFrontResult {
   std::vector<uint64_t> drawn;            // fragments that passed the depth test, per iteration
 };
 
-// Stencil bits needed to tag n surfaces with the ids 1..n (0 = untagged).
-int stencil_bits_for_ids(size_t n);
-
 // Needs 2 Z buffers and stencil bits for the surface ids (plus 1, plus 1 more with shrink); the
 // one-pass variant also 2 colour buffers and an accumulation buffer. Renders into colour buffer 0.
 BackToFrontResult render_back_to_front(Context& ctx, const TransparentScene& scene,

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "framebuffer/error.hpp"
+#include "techniques/common.hpp"
 
 namespace onyx {
 namespace {
@@ -10,10 +11,6 @@ namespace {
 std::string technique_name(const ClipSurfaceOptions& o) {
   if (o.mode == ClipMode::Clip) return "clipping surface";
   return "transparency surface (" + to_string(o.transparency.method) + ")";
-}
-
-void all_depth_tests_off(Context& ctx) {
-  for (int b = 0; b < ctx.config().depth_buffers; ++b) ctx.depth_function(b, CompareFunc::None);
 }
 
 }  // namespace
@@ -39,7 +36,7 @@ ClipSurfaceResult render_clip_surface(Context& ctx, const ClipSurfaceScene& s, c
   ClipSurfaceResult result;
   {
     PassScope pass(ctx, PassKind::DepthOnly, "clip surface: farthest Z into CLIPBUF");
-    all_depth_tests_off(ctx);                                   // zfunction(DRAWBUF, NONE)
+    depth_tests_off(ctx);                                   // zfunction(DRAWBUF, NONE)
     ctx.depth_clear(kClipClipBuffer, 0.0);                      // zclear(CLIPBUF, ZMIN)
     ctx.depth_function(kClipClipBuffer, CompareFunc::Greater);  // reverse Z sort
     ctx.depth_write(kClipClipBuffer);
@@ -63,7 +60,7 @@ ClipSurfaceResult render_clip_surface(Context& ctx, const ClipSurfaceScene& s, c
   }
   if (o.wireframe && s.draw_clip_wireframe) {
     PassScope pass(ctx, PassKind::Overlay, "clip surface wireframe");
-    all_depth_tests_off(ctx);
+    depth_tests_off(ctx);
     ctx.depth_function(kClipDrawBuffer, CompareFunc::LEqual);
     ctx.depth_write(Context::kNoBuffer);
     ctx.color_write_mask(0xFFFFFFFFu);
@@ -71,7 +68,7 @@ ClipSurfaceResult render_clip_surface(Context& ctx, const ClipSurfaceScene& s, c
     s.draw_clip_wireframe(ctx);
   }
   if (o.mode == ClipMode::Transparent) {
-    all_depth_tests_off(ctx);
+    depth_tests_off(ctx);
     ctx.depth_write(Context::kNoBuffer);
     TransparencyOptions t = o.transparency;
     t.opaque_zbuffer = kClipDrawBuffer;
@@ -91,12 +88,7 @@ ClipSurfaceResult render_clip_surface(Context& ctx, const ClipSurfaceScene& s, c
     }
     result.transparency = o.transparency_step ? o.transparency_step(ctx, ts, t) : render_transparency(ctx, ts, t);
   }
-  // Leave the usual state behind.
-  ctx.color_write_mask(0xFFFFFFFFu);
-  ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
-  all_depth_tests_off(ctx);
-  ctx.depth_function(0, CompareFunc::Less);
-  ctx.depth_write(0);
+  restore_ordinary_state(ctx);
   return result;
 }
 

@@ -4,29 +4,13 @@
 #include <string>
 
 #include "framebuffer/error.hpp"
+#include "techniques/common.hpp"
 
 namespace onyx {
 namespace {
 
 constexpr const char* kName = "dual depth peeling";
 constexpr int kImage = 0, kMinMax = 1, kFront = 2;  // colour buffers
-
-void depth_tests_off(Context& ctx) {
-  for (int b = 0; b < ctx.config().depth_buffers; ++b) ctx.depth_function(b, CompareFunc::None);
-}
-
-// The opaque objects into colour buffer 0 with LESS into Z buffer `zbuffer`.
-void draw_opaque(Context& ctx, const TransparentScene& scene, int zbuffer) {
-  PassScope pass(ctx, PassKind::Opaque, "dual peel opaque");
-  ctx.draw_buffer(kImage);
-  ctx.color_write_mask(0xFFFFFFFFu);
-  ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
-  depth_tests_off(ctx);
-  ctx.depth_clear(zbuffer, 1.0);
-  ctx.depth_function(zbuffer, CompareFunc::Less);
-  ctx.depth_write(zbuffer);
-  if (scene.draw_opaque) scene.draw_opaque(ctx);
-}
 
 }  // namespace
 
@@ -51,7 +35,7 @@ TransparencyResult render_dual_peel(Context& ctx, const TransparentScene& scene,
 
   TransparencyResult result;
   result.method = TransparencyMethod::DualPeel;
-  if (opt.opaque_zbuffer < 0) draw_opaque(ctx, scene, opaque);
+  if (opt.opaque_zbuffer < 0) draw_opaque_pass(ctx, scene, opaque, "dual peel opaque");
   ctx.stencil_enable(false);
   ctx.color_write_mask(0xFFFFFFFFu);
   ctx.depth_write(Context::kNoBuffer);
@@ -131,12 +115,8 @@ TransparencyResult render_dual_peel(Context& ctx, const TransparentScene& scene,
   for (size_t i = 0; i < front_queries.size(); ++i)
     result.layers += (ctx.query_result(front_queries[i]) > 0) + (ctx.query_result(back_queries[i]) > 0);
 
-  ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
   ctx.clear_color(glm::vec4(0.0f));
-  depth_tests_off(ctx);
-  ctx.depth_function(0, CompareFunc::Less);
-  ctx.depth_write(0);
-  ctx.read_buffer(kImage);
+  restore_ordinary_state(ctx);
   return result;
 }
 

@@ -38,7 +38,7 @@
 #include <utility>
 
 #include "framebuffer/error.hpp"
-#include "techniques/back_to_front.hpp"
+#include "techniques/common.hpp"
 #include "techniques/dual_peel.hpp"
 #include "techniques/transparency_reference.hpp"
 #include "techniques/wboit.hpp"
@@ -76,6 +76,12 @@ bool parse_transparency_method(const std::string& s, TransparencyMethod& out) {
 
 bool is_exact(TransparencyMethod m) { return m != TransparencyMethod::Wboit; }
 
+int stencil_bits_for_ids(size_t n) {
+  int b = 0;
+  while ((size_t{1} << b) <= n) ++b;
+  return b;
+}
+
 namespace {
 
 bool back_to_front(TransparencyMethod m) { return m == TransparencyMethod::Btf2 || m == TransparencyMethod::Btf1; }
@@ -107,10 +113,6 @@ StencilLayout stencil_layout(size_t surfaces, bool shrink) {
   l.n_bit[1] = shrink ? 1u << (l.id_bits + 1) : l.n_bit[0];
   l.bits = l.id_bits + (shrink ? 2 : 1);
   return l;
-}
-
-void all_depth_tests_off(Context& ctx) {
-  for (int b = 0; b < ctx.config().depth_buffers; ++b) ctx.depth_function(b, CompareFunc::None);
 }
 
 TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const TransparencyOptions& opt) {
@@ -165,16 +167,7 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
 
   TransparencyResult result;
   result.method = m;
-  if (!given) {
-    PassScope pass(ctx, PassKind::Opaque, "opaque objects");
-    ctx.draw_buffer(0);
-    all_depth_tests_off(ctx);
-    ctx.depth_clear(opaque_z, 1.0);  // ZMAX
-    ctx.depth_function(opaque_z, CompareFunc::Less);
-    ctx.depth_write(opaque_z);
-    ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
-    if (scene.draw_opaque) scene.draw_opaque(ctx);
-  }
+  if (!given) draw_opaque_pass(ctx, scene, opaque_z, "opaque objects");
   if (!btf) {
     PassScope pass(ctx, PassKind::Accumulation, "save the opaque image");
     ctx.read_buffer(0);
@@ -203,7 +196,7 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
     uint64_t drawn = 0;
     {
       PassScope pass(ctx, one_pass ? PassKind::Transparency : PassKind::DepthOnly, label + (one_pass ? "" : " depth"));
-      all_depth_tests_off(ctx);
+      depth_tests_off(ctx);
       if (btf) {
         ctx.depth_clear(current, 0.0);  // ZMIN, for "furthest"
       } else if (m == TransparencyMethod::FtbDz) {
@@ -274,7 +267,7 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
     } else {
       PassScope pass(ctx, PassKind::Transparency, label + " colour");
       ctx.color_write_mask(0xFFFFFFFFu);
-      all_depth_tests_off(ctx);
+      depth_tests_off(ctx);
       ctx.depth_function(current, CompareFunc::Equal);  // the kept fragment only (file comment)
       ctx.depth_write(Context::kNoBuffer);
       ctx.stencil_op(StencilOp::Keep, StencilOp::Keep, StencilOp::Keep);
@@ -300,14 +293,7 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
     ctx.blend_function(BlendFactor::OneMinusDstAlpha, BlendFactor::One);
     ctx.accumulate(AccumOp::ReturnBlend, 1.0f);
   }
-  // Leave the usual state behind.
-  ctx.color_write_mask(0xFFFFFFFFu);
-  ctx.draw_buffer(0);
-  ctx.read_buffer(0);
-  ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
-  all_depth_tests_off(ctx);
-  ctx.depth_function(0, CompareFunc::Less);
-  ctx.depth_write(0);
+  restore_ordinary_state(ctx);
   return result;
 }
 

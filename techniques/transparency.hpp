@@ -46,6 +46,8 @@ std::string to_string(TransparencyMethod m);
 bool parse_transparency_method(const std::string& s, TransparencyMethod& out);
 std::vector<TransparencyMethod> all_transparency_methods();
 bool is_exact(TransparencyMethod m);  // every method but wboit
+// Stencil bits needed to tag n surfaces with the ids 1..n (0 = untagged).
+int stencil_bits_for_ids(size_t n);
 
 struct TransparencyOptions {
   TransparencyMethod method = TransparencyMethod::Btf2;

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "framebuffer/error.hpp"
+#include "techniques/common.hpp"
 
 namespace onyx {
 namespace {
@@ -39,16 +40,8 @@ ReferenceComposite capture_reference(Context& ctx, const TransparentScene& scene
   req.depth_buffers = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer + 1 : 1;
   ctx.require(req, "transparency reference (fragment capture)");
   const int opaque_z = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer : 0;
-  for (int b = 0; b < ctx.config().depth_buffers; ++b) ctx.depth_function(b, CompareFunc::None);
-  if (opt.opaque_zbuffer < 0) {
-    PassScope pass(ctx, PassKind::Opaque, "opaque objects");
-    ctx.draw_buffer(0);
-    ctx.depth_clear(opaque_z, 1.0);
-    ctx.depth_function(opaque_z, CompareFunc::Less);
-    ctx.depth_write(opaque_z);
-    ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
-    if (scene.draw_opaque) scene.draw_opaque(ctx);
-  }
+  depth_tests_off(ctx);
+  if (opt.opaque_zbuffer < 0) draw_opaque_pass(ctx, scene, opaque_z, "opaque objects");
   ReferenceComposite rc;
   rc.width = ctx.config().width;
   rc.height = ctx.config().height;

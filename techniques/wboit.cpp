@@ -4,16 +4,13 @@
 #include <string>
 
 #include "framebuffer/error.hpp"
+#include "techniques/common.hpp"
 
 namespace onyx {
 namespace {
 
 constexpr const char* kName = "weighted blended OIT";
 constexpr int kImage = 0, kAccum = 1, kReveal = 2;  // colour buffers
-
-void depth_tests_off(Context& ctx) {
-  for (int b = 0; b < ctx.config().depth_buffers; ++b) ctx.depth_function(b, CompareFunc::None);
-}
 
 }  // namespace
 
@@ -29,16 +26,7 @@ TransparencyResult render_wboit(Context& ctx, const TransparentScene& scene, con
   result.method = TransparencyMethod::Wboit;
   ctx.stencil_enable(false);
   ctx.color_write_mask(0xFFFFFFFFu);
-  if (opt.opaque_zbuffer < 0) {
-    PassScope pass(ctx, PassKind::Opaque, "wboit opaque");
-    ctx.draw_buffer(kImage);
-    ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
-    depth_tests_off(ctx);
-    ctx.depth_clear(opaque, 1.0);
-    ctx.depth_function(opaque, CompareFunc::Less);
-    ctx.depth_write(opaque);
-    if (scene.draw_opaque) scene.draw_opaque(ctx);
-  }
+  if (opt.opaque_zbuffer < 0) draw_opaque_pass(ctx, scene, opaque, "wboit opaque");
   depth_tests_off(ctx);
   ctx.depth_function(opaque, CompareFunc::Less);
   ctx.depth_write(Context::kNoBuffer);
@@ -91,12 +79,8 @@ TransparencyResult render_wboit(Context& ctx, const TransparentScene& scene, con
   result.complete = true;  // every fragment is in the sums: nothing is left for another pass
   result.layers = result.drawn[0] > 0 ? 1 : 0;
 
-  ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
   ctx.clear_color(glm::vec4(0.0f));
-  depth_tests_off(ctx);
-  ctx.depth_function(0, CompareFunc::Less);
-  ctx.depth_write(0);
-  ctx.read_buffer(kImage);
+  restore_ordinary_state(ctx);
   return result;
 }
 

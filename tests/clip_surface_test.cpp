@@ -70,13 +70,6 @@ HardwareConfig hw_with(int depth_buffers, int tile = 16, int threads = 2) {
   return hw;
 }
 
-void pixel_projection(Context& ctx) {
-  ctx.matrix_mode(MatrixMode::Projection);
-  ctx.load_identity();
-  ctx.ortho(0, kW, 0, kH, 0.5f, 20.0f);
-  ctx.matrix_mode(MatrixMode::ModelView);
-  ctx.load_identity();
-}
 
 void clear_colour(Context& ctx) {
   ctx.clear_color({0.0f, 0.0f, 0.0f, 0.0f});
@@ -103,7 +96,7 @@ Image read(Context& ctx) { return {ctx.read_color(0).rgba8, ctx.read_depth(0).va
 
 Image clipped(const ClipScene& s, uint64_t* clip_fragments = nullptr, int tile = 16, int threads = 2) {
   Context ctx(hw_with(2, tile, threads));
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   clear_colour(ctx);
   const ClipSurfaceResult r = render_clip_surface(ctx, scene_of(s), {});
   if (clip_fragments) *clip_fragments = r.clip_fragments;
@@ -113,7 +106,7 @@ Image clipped(const ClipScene& s, uint64_t* clip_fragments = nullptr, int tile =
 // Ordinary Z buffering (buffer 0 LESS) of `objects`, optionally with user clip planes.
 Image plain(const std::vector<Quad>& objects, const std::vector<glm::vec4>& planes = {}) {
   Context ctx(hw_with(2));
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   clear_colour(ctx);
   ctx.clear(kClearDepth);
   for (size_t i = 0; i < planes.size(); ++i) {
@@ -224,7 +217,7 @@ TEST(ClipSurface, CutsWhatLiesOnItAndIgnoresTheCallersCulling) {
                                      {0, 28, 40, 36, -10.25f, {0.1f, 0.8f, 0.2f, 1.0f}}};
   ClipScene s{objects, {{32, 8, 8, 40, 10.0f, 0.0f, 0.0f}}};  // x0 > x1: clockwise
   Context ctx(hw_with(2));
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   clear_colour(ctx);
   ctx.cull_face(CullMode::Back);
   const ClipSurfaceResult r = render_clip_surface(ctx, scene_of(s), {});
@@ -350,7 +343,7 @@ TEST(ClipSurface, WireframeIsDepthTestedAgainstTheClipRendering) {
   const uint32_t wire = 0xFFFFFFFFu;
   auto run = [&](bool wireframe, FrameStats* stats) {
     Context ctx(hw_with(2));
-    pixel_projection(ctx);
+    test::pixel_projection(ctx, kW, kH);
     clear_colour(ctx);
     ClipSurfaceScene c = scene_of(s);
     c.draw_clip_wireframe = [&](Context& cx) {
@@ -395,7 +388,7 @@ uint32_t pack(const glm::vec4& c) { return pack8({unorm8(c.r), unorm8(c.g), unor
 // The stored depth of a screen-aligned quad (read back from a rendering of it alone).
 uint32_t stored_depth(const Quad& q) {
   Context ctx(hw_with(2));
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   ctx.clear(kClearDepth);
   q.draw(ctx);
   return ctx.read_depth(0).values[static_cast<size_t>(q.y0) * kW + static_cast<size_t>(q.x0)];
@@ -460,7 +453,7 @@ void wire_outline(Context& ctx) {  // the clip surface's outline, in white
 
 Rendered render_mode(const TransparentSetup& t, const HardwareConfig& hw, ClipSurfaceOptions o) {
   Context ctx(hw);
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   clear_colour(ctx);
   ClipSurfaceScene c;
   c.draw_clip_surface = [&t](Context& cx) { t.clip.draw(cx); };
@@ -539,7 +532,7 @@ TEST(ClipSurface, TooFewZBuffersAreRefusedBeforeDrawing) {
   const TransparentSetup t = transparent_setup();
   auto message = [&](const HardwareConfig& hw, const ClipSurfaceOptions& o, uint64_t* fragments) {
     Context ctx(hw);
-    pixel_projection(ctx);
+    test::pixel_projection(ctx, kW, kH);
     ClipSurfaceScene c;
     c.draw_clip_surface = [&t](Context& cx) { t.clip.draw(cx); };
     c.draw_scene = [&t](Context& cx, int) {
@@ -602,7 +595,7 @@ TEST(ClipSurface, PassesAndTheStateLeftBehind) {
   ClipSurfaceOptions o;
   o.mode = ClipMode::Transparent;
   Context ctx(hw_with(2));
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   ClipSurfaceScene c;
   c.draw_clip_surface = [&t](Context& cx) { t.clip.draw(cx); };
   int zbuffer_seen = -1;

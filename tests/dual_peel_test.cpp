@@ -37,13 +37,6 @@ HardwareConfig dual_hw(int tile = 16, int threads = 2) {
   return hw;
 }
 
-void pixel_projection(Context& ctx) {
-  ctx.matrix_mode(MatrixMode::Projection);
-  ctx.load_identity();
-  ctx.ortho(0, kLayersW, 0, kLayersH, 0.5f, 20.0f);
-  ctx.matrix_mode(MatrixMode::ModelView);
-  ctx.load_identity();
-}
 
 struct Outcome {
   TransparencyResult result;
@@ -53,7 +46,7 @@ struct Outcome {
 
 Outcome run(const Layers& s, const HardwareConfig& hw, TransparencyOptions opt = {}) {
   Context ctx(hw);
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kLayersW, kLayersH);
   opt.method = TransparencyMethod::DualPeel;
   Outcome r;
   r.result = render_dual_peel(ctx, test::scene_of(s), opt);
@@ -153,7 +146,7 @@ TEST(DualPeel, StartsFromAGivenOpaqueImageAndKeepsItsZBuffer) {
     HardwareConfig hw = dual_hw();
     hw.depth_buffers = zbuffer + 1;
     Context ctx(hw);
-    pixel_projection(ctx);
+    test::pixel_projection(ctx, kLayersW, kLayersH);
     ctx.depth_function(0, CompareFunc::None);
     ctx.depth_write(zbuffer);
     ctx.depth_function(zbuffer, CompareFunc::Less);
@@ -257,7 +250,7 @@ TEST(DualPeel, RefusesHardwareItCannotRunOn) {
 TEST(DualPeel, LeavesTheOrdinaryState) {
   const Layers s = test::make_layers(3);
   Context ctx(dual_hw());
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kLayersW, kLayersH);
   render_dual_peel(ctx, test::scene_of(s), {});
   const Quad q{0, 0, kLayersW, kLayersH, -1.0f, {0.3f, 0.2f, 0.1f, 0.5f}};
   q.draw(ctx);

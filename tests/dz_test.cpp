@@ -29,13 +29,6 @@ HardwareConfig small_hw(int threads = 1, int tile = 16) {
   return hw;
 }
 
-void pixel_projection(Context& ctx) {
-  ctx.matrix_mode(MatrixMode::Projection);
-  ctx.load_identity();
-  ctx.ortho(0, kW, 0, kH, 0.5f, 20.0f);  // eye z in [-20, -0.5]
-  ctx.matrix_mode(MatrixMode::ModelView);
-  ctx.load_identity();
-}
 
 struct LayerSet {
   Quad background{0, 0, kW, kH, -19.0f, {0.2f, 0.3f, 0.4f, 1.0f}};
@@ -88,7 +81,7 @@ TEST_P(DzBackToFront, PeelsExactlyKLayersThenNothing) {
   const auto [k, two_pass] = GetParam();
   const LayerSet s = stacked(k);
   Context ctx(small_hw());
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   BackToFrontOptions opt;
   opt.two_pass = two_pass;
   opt.max_iterations = 32;
@@ -116,7 +109,7 @@ INSTANTIATE_TEST_SUITE_P(Layers, DzBackToFront,
 TEST(DzBackToFront, StopsAtMaxIterations) {
   const LayerSet s = stacked(6);
   Context ctx(small_hw());
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   BackToFrontOptions opt;
   opt.max_iterations = 4;
   const BackToFrontResult r = render_back_to_front(ctx, scene_of(s), opt);
@@ -143,7 +136,7 @@ TEST(DzBackToFront, SameBitsForAnyTileSizeAndThreadCount) {
   for (int tile : {8, 16, 64})
     for (int threads : {1, 2, 3}) {
       Context ctx(small_hw(threads, tile));
-      pixel_projection(ctx);
+      test::pixel_projection(ctx, kW, kH);
       render_back_to_front(ctx, scene_of(s), {});
       const ColorImage img = ctx.read_color(0);
       if (first.empty()) first = img.rgba8;

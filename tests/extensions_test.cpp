@@ -37,13 +37,6 @@ HardwareConfig small(int tile = 16, int threads = 2) {
   return hw;
 }
 
-void pixel_projection(Context& ctx) {
-  ctx.matrix_mode(MatrixMode::Projection);
-  ctx.load_identity();
-  ctx.ortho(0, kW, 0, kH, 0.5f, 20.0f);
-  ctx.matrix_mode(MatrixMode::ModelView);
-  ctx.load_identity();
-}
 
 template <typename F>
 void expect_error(F&& fn, std::initializer_list<const char*> parts) {
@@ -79,7 +72,7 @@ TEST(FragmentCapture, IsNamed) {
 
 TEST(FragmentCapture, RecordsExactlyTheFragmentsThatPass) {
   Context ctx(small());
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   const Quad a{0, 0, 20, 16, -5.0f, {0.8f, 0.1f, 0.2f, 0.5f}};
   const Quad b{10, 8, 30, 24, -3.0f, {0.1f, 0.7f, 0.3f, 0.25f}};
   const Quad hidden{4, 2, 9, 7, -8.0f, {1, 1, 1, 1}};  // behind a everywhere
@@ -142,7 +135,7 @@ TEST(FragmentCapture, FollowsEveryFragmentTestAndIgnoresTheMasks) {
   auto run = [&](bool write_nothing) {
     Run r;
     Context ctx(small(8, 3));
-    pixel_projection(ctx);
+    test::pixel_projection(ctx, kW, kH);
     ctx.clear_stencil(0);
     ctx.clear(kClearColor | kClearDepth | kClearStencil);
     base.draw(ctx);
@@ -192,7 +185,7 @@ TEST(FragmentCapture, ColourIsWhatTheBlendUnitReceives) {
   HardwareConfig hw = small(16, 2);
   hw.color_format = ColorFormat::RGBA32F;
   Context ctx(hw);
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   Texture tex;
   tex.width = tex.height = 2;
   tex.texels = {0xFF0000FFu, 0xFF00FF00u, 0xFFFF0000u, 0x80FFFFFFu};
@@ -232,7 +225,7 @@ TEST(FragmentCapture, DepthIsTheQuantizedValueInEveryFormat) {
     HardwareConfig hw = small();
     hw.depth_format = fmt;
     Context ctx(hw);
-    pixel_projection(ctx);
+    test::pixel_projection(ctx, kW, kH);
     const glm::vec3 p[3] = {{1, 1, -1}, {47, 5, -19}, {20, 39, -9}};
     VertexInput v;
     v.positions = p;
@@ -255,7 +248,7 @@ TEST(FragmentCapture, DepthIsTheQuantizedValueInEveryFormat) {
 // draws issued before begin are not recorded even if they have not run yet; facing is recorded.
 TEST(FragmentCapture, DrawOrdinalsFacingAndSyncPoints) {
   Context ctx(small());
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   ctx.depth_function(0, CompareFunc::Always);
   const Quad before{0, 0, 10, 10, -5, {1, 0, 0, 1}};
   before.draw(ctx);  // pending, not captured
@@ -309,7 +302,7 @@ TEST(FragmentCapture, NestingAndEndWithoutBeginAreErrors) {
 // and blending, captured under every tile size and thread count: the same records, bit for bit.
 std::vector<CapturedFragment> capture_mixed_scene(int tile, int threads) {
   Context ctx(small(tile, threads));
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   ctx.clear_stencil(0);
   ctx.clear(kClearColor | kClearDepth | kClearStencil);
   ctx.begin_fragment_capture();
@@ -380,7 +373,7 @@ struct MinMax {
 };
 MinMax min_max_pass(const HardwareConfig& hw) {
   Context ctx(hw);
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   ctx.draw_buffer(1);
   ctx.clear_color({1, 1, 1, 0});
   ctx.clear(kClearColor);
@@ -404,7 +397,7 @@ MinMax min_max_pass(const HardwareConfig& hw) {
 // The scene's Z buffer under LESS (from ZMAX) or GREATER (from ZMIN): the nearest or farthest depth.
 DepthImage separate_render(const HardwareConfig& hw, bool nearest) {
   Context ctx(hw);
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   ctx.depth_clear(0, nearest ? 1.0 : 0.0);
   ctx.depth_function(0, nearest ? CompareFunc::Less : CompareFunc::Greater);
   draw_depth_scene(ctx);
@@ -466,7 +459,7 @@ TEST(DepthColor, SameBitsForEveryTileSizeAndThreadCount) {
 // The colour the blend unit receives is (z, z, z, z); the shading is not evaluated at all.
 TEST(DepthColor, ReplacesTheShadedColourBeforeTheBlendUnit) {
   Context ctx(float_color(DepthFormat::Fixed24));
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   Texture tex;
   tex.width = tex.height = 1;
   tex.texels = {0xFF336699u};
@@ -580,7 +573,7 @@ TEST(ColorToDepth, ThroughRgba8TheDepthKeepsEightBits) {
   HardwareConfig hw = small();
   hw.depth_format = DepthFormat::Fixed16;
   Context ctx(hw);
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   ctx.fragment_depth_color(true);
   draw_depth_scene(ctx);  // LESS into Z buffer 0, the nearest depth as colour into colour buffer 0
   ctx.copy_color_to_depth(0, 0, 1);

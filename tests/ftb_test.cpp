@@ -13,47 +13,19 @@
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
-#include "tests/support/quad.hpp"
+#include "tests/support/layers.hpp"
 #include "techniques/back_to_front.hpp"
 #include "techniques/front_to_back.hpp"
 
 namespace onyx {
 namespace {
 
-constexpr int kW = 48, kH = 40;
+constexpr int kW = test::kLayersW, kH = test::kLayersH;
 
+using test::Layers;
+using test::make_layers;
 using test::Quad;
-
-struct Layers {
-  std::vector<Quad> opaque;
-  std::vector<Quad> transparent;
-};
-
-// k staggered quads at distinct depths, not submitted in depth order; an opaque background and
-// an opaque block that hides part of them.
-Layers make_layers(int k) {
-  Layers s;
-  s.opaque.push_back({0, 0, kW, kH, -19.0f, {0.2f, 0.3f, 0.4f, 1.0f}});
-  s.opaque.push_back({30, 20, 44, 36, -6.0f, {0.9f, 0.8f, 0.1f, 1.0f}});
-  for (int i = 0; i < k; ++i) {
-    const int order = i % 2 == 0 ? i / 2 : k - 1 - i / 2;
-    const float fi = static_cast<float>(i);
-    s.transparent.push_back({4.0f + 2.0f * fi, 4.0f + fi, 40.0f - fi, 34.0f - 2.0f * fi,
-                             -2.0f - 1.5f * static_cast<float>(order),
-                             {0.1f + 0.1f * static_cast<float>(i % 8), 0.9f - 0.1f * static_cast<float>(i % 7),
-                              0.3f + 0.07f * fi, 0.25f + 0.07f * static_cast<float>(i % 5)}});
-  }
-  return s;
-}
-
-TransparentScene scene_of(const Layers& s) {
-  TransparentScene scene;
-  scene.draw_opaque = [&s](Context& c) {
-    for (const Quad& q : s.opaque) q.draw(c);
-  };
-  for (const Quad& q : s.transparent) scene.surfaces.push_back([&q](Context& c) { q.draw(c); });
-  return scene;
-}
+using test::scene_of;
 
 uint32_t pack(const glm::vec4& c) { return pack8({unorm8(c.r), unorm8(c.g), unorm8(c.b), unorm8(c.a)}); }
 
@@ -87,13 +59,6 @@ HardwareConfig hw_for(FrontToBackVariant v) {
   return hw;
 }
 
-void pixel_projection(Context& ctx) {
-  ctx.matrix_mode(MatrixMode::Projection);
-  ctx.load_identity();
-  ctx.ortho(0, kW, 0, kH, 0.5f, 20.0f);
-  ctx.matrix_mode(MatrixMode::ModelView);
-  ctx.load_identity();
-}
 
 class FrontToBack : public ::testing::TestWithParam<std::tuple<int, FrontToBackVariant>> {};
 
@@ -101,7 +66,7 @@ TEST_P(FrontToBack, PeelsKLayersAndEqualsTheSortedComposite) {
   const auto [k, variant] = GetParam();
   const Layers s = make_layers(k);
   Context ctx(hw_for(variant));
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   FrontToBackOptions opt;
   opt.variant = variant;
   const FrontToBackResult r = render_front_to_back(ctx, scene_of(s), opt);
@@ -131,7 +96,7 @@ TEST(FrontToBack, VariantsAgreeAndDifferInCost) {
   int i = 0;
   for (FrontToBackVariant v : {FrontToBackVariant::Dz, FrontToBackVariant::Tz, FrontToBackVariant::DzCopy}) {
     Context ctx(hw_for(v));
-    pixel_projection(ctx);
+    test::pixel_projection(ctx, kW, kH);
     FrontToBackOptions opt;
     opt.variant = v;
     render_front_to_back(ctx, scene_of(s), opt);
@@ -154,8 +119,8 @@ TEST(FrontToBack, MatchesBackToFrontWithinRounding) {
   const Layers s = make_layers(4);
   HardwareConfig hw = hw_for(FrontToBackVariant::Tz);
   Context a(hw), b(hw);
-  pixel_projection(a);
-  pixel_projection(b);
+  test::pixel_projection(a, kW, kH);
+  test::pixel_projection(b, kW, kH);
   render_front_to_back(a, scene_of(s), {});
   render_back_to_front(b, scene_of(s), {});
   const ColorImage ia = a.read_color(0), ib = b.read_color(0);

@@ -82,13 +82,6 @@ HardwareConfig hw_for(TransparencyMethod m, int tile = 16, int threads = 2) {
   return hw;
 }
 
-void pixel_projection(Context& ctx) {
-  ctx.matrix_mode(MatrixMode::Projection);
-  ctx.load_identity();
-  ctx.ortho(0, kW, 0, kH, 0.5f, 20.0f);
-  ctx.matrix_mode(MatrixMode::ModelView);
-  ctx.load_identity();
-}
 
 TransparentScene scene_of(const Scene& s) {
   TransparentScene t;
@@ -110,7 +103,7 @@ struct Outcome {
 
 Outcome run(const Scene& s, TransparencyOptions opt, int tile = 16, int threads = 2) {
   Context ctx(hw_for(opt.method, tile, threads));
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   Outcome r;
   r.result = render_transparency(ctx, scene_of(s), opt);
   r.image = ctx.read_color(0);
@@ -235,7 +228,7 @@ TEST(Transparency, AGivenOpaqueImageStartsThePeel) {
     HardwareConfig hw = hw_for(m);
     hw.depth_buffers = 3;
     Context ctx(hw);
-    pixel_projection(ctx);
+    test::pixel_projection(ctx, kW, kH);
     ctx.depth_function(0, CompareFunc::None);
     ctx.depth_clear(2, 1.0);
     ctx.depth_function(2, CompareFunc::Less);
@@ -262,7 +255,7 @@ TEST(Transparency, TzWithTwoZBuffersIsRefusedBeforeDrawing) {
   HardwareConfig hw = hw_for(TransparencyMethod::FtbTz);
   hw.depth_buffers = 2;
   Context ctx(hw);
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kW, kH);
   const Scene s = coplanar_scene();
   TransparencyOptions opt;
   opt.method = TransparencyMethod::FtbTz;

@@ -41,13 +41,6 @@ HardwareConfig wboit_hw(int tile = 16, int threads = 2) {
   return hw;
 }
 
-void pixel_projection(Context& ctx) {
-  ctx.matrix_mode(MatrixMode::Projection);
-  ctx.load_identity();
-  ctx.ortho(0, kLayersW, 0, kLayersH, 0.5f, 20.0f);
-  ctx.matrix_mode(MatrixMode::ModelView);
-  ctx.load_identity();
-}
 
 struct Outcome {
   TransparencyResult result;
@@ -57,7 +50,7 @@ struct Outcome {
 
 Outcome run(const Layers& s, const HardwareConfig& hw, TransparencyOptions opt = {}) {
   Context ctx(hw);
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kLayersW, kLayersH);
   opt.method = TransparencyMethod::Wboit;
   Outcome r;
   r.result = render_wboit(ctx, test::scene_of(s), opt);
@@ -198,7 +191,7 @@ TEST(Wboit, StartsFromAGivenOpaqueImage) {
   HardwareConfig hw = wboit_hw();
   hw.depth_buffers = 2;
   Context ctx(hw);
-  pixel_projection(ctx);
+  test::pixel_projection(ctx, kLayersW, kLayersH);
   ctx.depth_function(0, CompareFunc::None);
   ctx.depth_function(1, CompareFunc::Less);
   ctx.depth_write(1);

@@ -1,7 +1,7 @@
 // Transparency test scenes of screen-aligned quads and their exact sorted composite, computed
 // in double from the quads themselves (no pipeline arithmetic): the reference that the
-// comparator methods (dual peeling, WBOIT) are measured against. make_layers is the scene of
-// tests/ftb_test.cpp.
+// comparator methods (dual peeling, WBOIT) are measured against; tests/ftb_test.cpp peels the
+// same scene.
 #pragma once
 
 #include <algorithm>

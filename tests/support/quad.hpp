@@ -27,4 +27,14 @@ struct Quad {
   }
 };
 
+// An orthographic projection in pixels: x in [0, w), y in [0, h), eye z in [-20, -0.5]; the
+// modelview matrix is the identity.
+inline void pixel_projection(Context& ctx, int w, int h) {
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_identity();
+  ctx.ortho(0, static_cast<float>(w), 0, static_cast<float>(h), 0.5f, 20.0f);
+  ctx.matrix_mode(MatrixMode::ModelView);
+  ctx.load_identity();
+}
+
 }  // namespace onyx::test

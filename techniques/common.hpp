@@ -1,0 +1,22 @@
+// Pieces of state handling every technique here shares, against the Context only.
+#pragma once
+
+#include <string>
+
+#include "pipeline/context.hpp"
+#include "techniques/transparency.hpp"
+
+namespace onyx {
+
+// zfunction(buf, NONE) for every configured Z buffer.
+void depth_tests_off(Context& ctx);
+
+// The opaque objects with colour into colour buffer 0: Z buffer `zbuffer` cleared to ZMAX,
+// tested LESS and written, the other Z buffers not tested, blending off. One Opaque pass.
+void draw_opaque_pass(Context& ctx, const TransparentScene& scene, int zbuffer, std::string label);
+
+// The state a technique leaves behind: colour buffer 0 drawn and read, every channel written,
+// blending off (ONE, ZERO), Z buffer 0 tested LESS and written, the others not tested.
+void restore_ordinary_state(Context& ctx);
+
+}  // namespace onyx
