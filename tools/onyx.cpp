@@ -230,6 +230,23 @@ int render(int argc, char** argv) {
     extra["scene"]["transparent_meshes"] = sr.transparent_meshes;
     std::cout << "onyx render: " << o.input << ", " << sr.meshes_drawn << " meshes, " << sr.triangles
               << " triangles, " << sr.lights_used << " lights, ";
+    if (sr.specular_active) {
+      const SpecularOptions& so = o.demo.specular;
+      nlohmann::json& sp = extra["specular"];
+      sp["faces"] = sr.specular_faces;
+      sp["depth"] = so.depth;
+      sp["viewpoint"] = to_string(so.viewpoint);
+      sp["correction"] = to_string(so.correction);
+      sp["images"] = sr.specular.images;
+      sp["wholly_reflective"] = sr.specular.wholly_reflective;
+      sp["translucent_samples"] = sr.specular.translucent_samples;
+      nlohmann::json levels = nlohmann::json::array();
+      for (const SpecularLevelCount& l : sr.specular.levels)
+        levels.push_back({{"level", l.level}, {"images", l.images}, {"culled", l.culled}, {"predicted", l.predicted}});
+      sp["levels"] = levels;
+      std::cout << sr.specular.images << " specular images (" << sr.specular_faces << " faces, depth " << so.depth
+                << "), ";
+    }
     if (sr.lights_ignored > 0)
       std::cerr << "onyx render: warning: " << sr.lights_ignored << " lights beyond the lighting unit's 8 are ignored\n";
   } else {

@@ -18,38 +18,7 @@ namespace onyx {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-
-void set_camera(Context& ctx, const Scene& scene) {
-  const HardwareConfig& hw = ctx.config();
-  const float aspect = static_cast<float>(hw.width) / static_cast<float>(hw.height);
-  glm::mat4 view(1.0f);
-  ctx.matrix_mode(MatrixMode::Projection);
-  ctx.load_identity();
-  if (!scene.cameras.empty()) {
-    const SceneCamera& c = scene.cameras.front();
-    if (c.perspective) {
-      const float zfar = c.zfar > c.znear ? c.zfar : c.znear * 1.0e4f;
-      ctx.perspective(c.yfov * 180.0f / kPi, aspect, c.znear, zfar);
-    } else {
-      ctx.ortho(-c.xmag, c.xmag, -c.ymag, c.ymag, c.znear, c.zfar);
-    }
-    view = glm::inverse(c.world);
-  } else {
-    // No camera: look at the scene's bounds from the front, above.
-    glm::vec3 lo(1e30f), hi(-1e30f);
-    for (const SceneMesh& m : scene.meshes) {
-      lo = glm::min(lo, m.bounds_min);
-      hi = glm::max(hi, m.bounds_max);
-    }
-    if (scene.meshes.empty()) lo = hi = glm::vec3(0.0f);
-    const glm::vec3 center = 0.5f * (lo + hi);
-    const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
-    ctx.perspective(45.0f, aspect, radius * 0.05f, radius * 10.0f);
-    view = glm::lookAt(center + glm::vec3(0.0f, 0.5f, 2.5f) * radius, center, glm::vec3(0, 1, 0));
-  }
-  ctx.matrix_mode(MatrixMode::ModelView);
-  ctx.load_matrix(view);
-}
+constexpr glm::vec4 kBackground{0.05f, 0.05f, 0.06f, 1.0f};
 
 // glTF lights in GL terms: a point or spot light of intensity I candela falls off as I / d^2,
 // which is GL's attenuation with kc = kl = 0 and kq = 1 / I; a directional light of E lux has
@@ -103,14 +72,33 @@ Material material_of(const SceneMaterial& m, bool ambient_pass) {
   return out;
 }
 
+// A mesh's triangles to draw: all of them, or one planar face of a specular mesh (its triangles
+// drawn alone give the same depths as the whole mesh: the same vertices and matrices).
+struct DrawItem {
+  const SceneMesh* mesh = nullptr;
+  std::vector<uint32_t> indices;  // empty: mesh->indices
+  int face = -1;                  // the specular face (index into the SpecularScene), -1 = none
+  const std::vector<uint32_t>& triangles() const { return indices.empty() ? mesh->indices : indices; }
+};
+
+const SceneMaterial* material_ptr(const Scene& scene, const SceneMesh& mesh) {
+  return mesh.material >= 0 ? &scene.materials[static_cast<size_t>(mesh.material)] : nullptr;
+}
+
+// Refractive meshes are seen from inside (the far faces of a slab through its near face): drawn
+// double-sided like a glTF doubleSided material.
+CullMode cull_of(const SceneMaterial* sm) {
+  return sm && (sm->double_sided || sm->specular == SpecularKind::Refractive) ? CullMode::None : CullMode::Back;
+}
+
 // alpha >= 0 replaces the material's opacity (the geometry a transparency surface reveals).
 void draw_mesh(Context& ctx, const Scene& scene, const SceneMesh& mesh, const glm::mat4& view, bool ambient_pass,
-               float alpha = -1.0f) {
-  const SceneMaterial* sm = mesh.material >= 0 ? &scene.materials[static_cast<size_t>(mesh.material)] : nullptr;
+               float alpha = -1.0f, const std::vector<uint32_t>* indices = nullptr) {
+  const SceneMaterial* sm = material_ptr(scene, mesh);
   Material mat = sm ? material_of(*sm, ambient_pass) : Material{};
   if (alpha >= 0.0f) mat.diffuse.a = mat.ambient.a = alpha;
   ctx.material(MaterialFace::FrontAndBack, mat);
-  ctx.cull_face(sm && sm->double_sided ? CullMode::None : CullMode::Back);
+  ctx.cull_face(cull_of(sm));
   const bool textured = sm && sm->base_color_texture >= 0 && !mesh.texcoords.empty();
   if (textured) {
     ctx.texture_image(scene.textures[static_cast<size_t>(sm->base_color_texture)]);
@@ -122,7 +110,12 @@ void draw_mesh(Context& ctx, const Scene& scene, const SceneMesh& mesh, const gl
   v.positions = mesh.positions;
   v.normals = mesh.normals;
   v.texcoords = mesh.texcoords;
-  ctx.draw_triangles(v, mesh.indices);
+  ctx.draw_triangles(v, indices ? *indices : mesh.indices);
+}
+
+void draw_item(Context& ctx, const Scene& scene, const DrawItem& d, const glm::mat4& view, bool ambient_pass,
+               float alpha = -1.0f) {
+  draw_mesh(ctx, scene, *d.mesh, view, ambient_pass, alpha, &d.triangles());
 }
 
 bool is_blended(const Scene& scene, const SceneMesh& m) {
@@ -132,8 +125,9 @@ bool is_blended(const Scene& scene, const SceneMesh& m) {
 // The opaque meshes lit with the light accumulation of section 6.1.1 into Z buffer `zbuffer`:
 // ambient only with LESS and writes, then the lights added where the depth is EQUAL (the same Z,
 // bit for bit). The other Z buffers' tests are left as they are (a clip surface's CLIPBUF).
+// The specular face `exclude` (the one a specular image is seen through) is left out.
 void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
-                     const std::vector<const SceneMesh*>& meshes, SceneRenderResult& r) {
+                     const std::vector<DrawItem>& items, SceneRenderResult& r, int exclude = -1) {
   {
     PassScope pass(ctx, PassKind::Opaque, "ambient");
     for (int i = 0; i < lights; ++i) ctx.light_enable(i, false);
@@ -141,10 +135,11 @@ void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, in
     ctx.depth_function(zbuffer, CompareFunc::Less);
     ctx.depth_write(zbuffer);
     ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
-    for (const SceneMesh* m : meshes) {
-      draw_mesh(ctx, scene, *m, view, true);
+    for (const DrawItem& d : items) {
+      if (d.face >= 0 && d.face == exclude) continue;
+      draw_item(ctx, scene, d, view, true);
       ++r.meshes_drawn;
-      r.triangles += m->triangle_count();
+      r.triangles += d.triangles().size() / 3;
     }
   }
   if (lights > 0) {
@@ -154,7 +149,8 @@ void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, in
     ctx.depth_function(zbuffer, CompareFunc::Equal);
     ctx.depth_write(Context::kNoBuffer);
     ctx.blend_function(BlendFactor::One, BlendFactor::One);
-    for (const SceneMesh* m : meshes) draw_mesh(ctx, scene, *m, view, false);
+    for (const DrawItem& d : items)
+      if (d.face < 0 || d.face != exclude) draw_item(ctx, scene, d, view, false);
   }
   // Lit in one pass from here on (the transparent surfaces).
   for (int i = 0; i < lights; ++i) ctx.light_enable(i, true);
@@ -162,6 +158,139 @@ void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, in
   ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
   ctx.depth_function(zbuffer, CompareFunc::Less);
   ctx.depth_write(zbuffer);
+}
+
+}  // namespace
+
+void set_scene_camera(Context& ctx, const Scene& scene) {
+  const HardwareConfig& hw = ctx.config();
+  const float aspect = static_cast<float>(hw.width) / static_cast<float>(hw.height);
+  glm::mat4 view(1.0f);
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_identity();
+  if (!scene.cameras.empty()) {
+    const SceneCamera& c = scene.cameras.front();
+    if (c.perspective) {
+      const float zfar = c.zfar > c.znear ? c.zfar : c.znear * 1.0e4f;
+      ctx.perspective(c.yfov * 180.0f / kPi, aspect, c.znear, zfar);
+    } else {
+      ctx.ortho(-c.xmag, c.xmag, -c.ymag, c.ymag, c.znear, c.zfar);
+    }
+    view = glm::inverse(c.world);
+  } else {
+    // No camera: look at the scene's bounds from the front, above.
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const SceneMesh& m : scene.meshes) {
+      lo = glm::min(lo, m.bounds_min);
+      hi = glm::max(hi, m.bounds_max);
+    }
+    if (scene.meshes.empty()) lo = hi = glm::vec3(0.0f);
+    const glm::vec3 center = 0.5f * (lo + hi);
+    const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+    ctx.perspective(45.0f, aspect, radius * 0.05f, radius * 10.0f);
+    view = glm::lookAt(center + glm::vec3(0.0f, 0.5f, 2.5f) * radius, center, glm::vec3(0, 1, 0));
+  }
+  ctx.matrix_mode(MatrixMode::ModelView);
+  ctx.load_matrix(view);
+}
+
+SpecularFace specular_face_of(const Scene& scene, const SceneMesh& mesh, size_t k) {
+  const SceneMaterial* sm = material_ptr(scene, mesh);
+  if (!sm || !sm->is_specular() || k >= mesh.faces.size())
+    throw Error("specular_face_of: mesh '" + mesh.name + "' has no specular face " + std::to_string(k));
+  const PlanarFace& pf = mesh.faces[k];
+  SpecularFace f;
+  f.kind = sm->specular == SpecularKind::Mirror    ? SpecularFaceKind::Mirror
+           : sm->specular == SpecularKind::Partial ? SpecularFaceKind::Partial
+                                                   : SpecularFaceKind::Refractive;
+  f.plane = glm::dvec4(world_plane(mesh, pf));
+  for (const glm::vec3& p : world_outline(mesh, pf)) f.outline.emplace_back(p);
+  f.weight = f.kind == SpecularFaceKind::Refractive ? (sm->transmittance >= 0.0f ? sm->transmittance : sm->transmission)
+                                                    : sm->reflectance;
+  f.ior = sm->ior;
+  f.fog_distance = sm->translucency_fog;
+  f.shear = sm->shear_jitter;
+  // Fog towards the glass's own colour in the room's light (the ambient level of the lighting).
+  f.fog_color = glm::vec4(glm::vec3(sm->base_color) * 0.8f, 1.0f);
+  f.name = mesh.name + (mesh.faces.size() > 1 ? " face " + std::to_string(k) : "");
+  return f;
+}
+
+std::vector<SpecularFace> scene_specular_faces(const Scene& scene) {
+  std::vector<SpecularFace> faces;
+  for (const SceneMesh& m : scene.meshes) {
+    const SceneMaterial* sm = material_ptr(scene, m);
+    if (m.clip_surface || !sm || !sm->is_specular() || sm->alpha_mode == AlphaMode::Blend) continue;
+    for (size_t k = 0; k < m.faces.size(); ++k) faces.push_back(specular_face_of(scene, m, k));
+  }
+  return faces;
+}
+
+namespace {
+
+// The specular images (chapter 3; techniques/specular.hpp) of the scene's specular meshes: every
+// planar face a SpecularFace, the opaque items (specular faces among them) the scene of every
+// level, lit with the lights placed under that level's view.
+SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSettings& settings,
+                             std::vector<DrawItem>& items, int lights, SceneRenderResult& r) {
+  SpecularScene ss;
+  ss.view = ctx.matrix(MatrixMode::ModelView);
+  ss.projection = ctx.matrix(MatrixMode::Projection);
+  ss.background = kBackground;
+  std::vector<DrawItem> split;
+  for (const DrawItem& d : items) {
+    const SceneMaterial* sm = material_ptr(scene, *d.mesh);
+    if (!sm || !sm->is_specular() || d.mesh->faces.empty()) {
+      split.push_back(d);
+      continue;
+    }
+    for (size_t k = 0; k < d.mesh->faces.size(); ++k) {
+      const PlanarFace& pf = d.mesh->faces[k];
+      DrawItem item;
+      item.mesh = d.mesh;
+      for (uint32_t t : pf.triangles)
+        for (int c = 0; c < 3; ++c) item.indices.push_back(d.mesh->indices[3 * size_t{t} + static_cast<size_t>(c)]);
+      item.face = static_cast<int>(ss.faces.size());
+      ss.faces.push_back(specular_face_of(scene, *d.mesh, k));
+      split.push_back(std::move(item));
+    }
+  }
+  items = std::move(split);
+  for (const DrawItem& d : items) {
+    if (d.face < 0) continue;
+    SpecularFace& f = ss.faces[static_cast<size_t>(d.face)];
+    const DrawItem* item = &d;
+    f.draw_face = [&scene, item](Context& c, const glm::mat4& view) {
+      c.cull_face(cull_of(material_ptr(scene, *item->mesh)));
+      c.load_matrix(view * item->mesh->world);
+      VertexInput v;
+      v.positions = item->mesh->positions;
+      c.draw_triangles(v, item->indices);
+    };
+    f.draw_surface = [&scene, item, lights](Context& c, const glm::mat4& view) {
+      c.lighting_enable(true);
+      c.load_matrix(view);
+      int ignored = 0;
+      set_lights(c, scene, ignored);
+      for (int i = lights; i < kMaxLights; ++i) c.light_enable(i, false);
+      c.light_model_ambient({0.25f, 0.25f, 0.25f, 1.0f});
+      draw_item(c, scene, *item, view, true);
+    };
+  }
+  ss.draw_scene = [&](Context& c, const SpecularView& v) {
+    c.lighting_enable(true);
+    c.load_matrix(v.view);
+    int ignored = 0;
+    set_lights(c, scene, ignored);
+    SceneRenderResult counts;
+    draw_opaque_lit(c, scene, v.view, lights, 0, items, counts, v.face);
+    if (v.level == 0) {
+      r.meshes_drawn += counts.meshes_drawn;
+      r.triangles += counts.triangles;
+    }
+  };
+  r.specular_faces = ss.faces.size();
+  return render_specular(ctx, ss, settings.specular);
 }
 
 // The clipping surface the settings choose: clip.surface names a mesh, "none" turns it off,
@@ -187,7 +316,7 @@ using TransparencyStep = std::function<TransparencyResult(Context&, const Transp
 SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const RenderSettings& settings,
                                     const TransparencyStep& transparency) {
   SceneRenderResult r;
-  set_camera(ctx, scene);
+  set_scene_camera(ctx, scene);
   const glm::mat4 view = ctx.matrix(MatrixMode::ModelView);
   ctx.light_model_two_sided(true);
   ctx.light_model_local_viewer(true);
@@ -195,20 +324,22 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
   r.lights_used = set_lights(ctx, scene, r.lights_ignored);
   {
     PassScope pass(ctx, PassKind::Clear, "clear");
-    ctx.clear_color({0.05f, 0.05f, 0.06f, 1.0f});
+    ctx.clear_color(kBackground);
     ctx.clear(kClearColor | kClearDepth);
   }
   for (int b = 1; b < ctx.config().depth_buffers; ++b) ctx.depth_function(b, CompareFunc::None);
   // Roles: the clipping surface (drawn only as a clip), opaque meshes, blended meshes.
   const SceneMesh* clip = clip_mesh(scene, settings);
-  std::vector<const SceneMesh*> opaque, blended;
+  std::vector<DrawItem> opaque;
+  std::vector<const SceneMesh*> blended;
   for (const SceneMesh& m : scene.meshes) {
     if (&m == clip || m.clip_surface) continue;  // a marked clip surface is a tool, not an object
-    (is_blended(scene, m) ? blended : opaque).push_back(&m);
+    if (is_blended(scene, m)) blended.push_back(&m);
+    else opaque.push_back(DrawItem{&m, {}, -1});
   }
   TransparentScene t;  // the blended meshes, sorted (section 3.3)
   t.draw_opaque = [&](Context& c) {  // the opaque depth again (ftb-dz), colour writes off
-    for (const SceneMesh* m : opaque) draw_mesh(c, scene, *m, view, true);
+    for (const DrawItem& d : opaque) draw_item(c, scene, d, view, true);
   };
   for (const SceneMesh* m : blended) {
     t.surfaces.push_back([&scene, &view, m](Context& c) { draw_mesh(c, scene, *m, view, true); });
@@ -219,7 +350,15 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
   opt.opaque_zbuffer = 0;
 
   if (!clip) {
-    draw_opaque_lit(ctx, scene, view, r.lights_used, 0, opaque, r);
+    if (settings.specular.enabled && std::any_of(opaque.begin(), opaque.end(), [&](const DrawItem& d) {
+          const SceneMaterial* sm = material_ptr(scene, *d.mesh);
+          return sm && sm->is_specular();
+        })) {
+      r.specular = draw_specular(ctx, scene, settings, opaque, r.lights_used, r);
+      r.specular_active = true;
+    } else {
+      draw_opaque_lit(ctx, scene, view, r.lights_used, 0, opaque, r);
+    }
     if (!t.surfaces.empty()) {
       r.transparency = transparency(ctx, t, opt);
       r.transparent_meshes = t.surfaces.size();
@@ -249,9 +388,9 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
       // Everything the clip may cut away, as transparent surfaces: the opaque meshes at
       // clip.alpha (the same triangles, transforms and culling as draw_scene: the same depths),
       // and the blended meshes with their own opacity.
-      for (const SceneMesh* m : opaque)
+      for (const DrawItem& d : opaque)
         cs.transparent_segments.push_back(
-            [&scene, &view, m, a = settings.clip_alpha](Context& c) { draw_mesh(c, scene, *m, view, true, a); });
+            [&scene, &view, m = d.mesh, a = settings.clip_alpha](Context& c) { draw_mesh(c, scene, *m, view, true, a); });
       cs.transparent_segments.insert(cs.transparent_segments.end(), t.surfaces.begin(), t.surfaces.end());
     }
     std::vector<uint32_t> edges;  // the clip surface's edges, each once

@@ -2,14 +2,18 @@
 // up to 8 of its lights, and the light accumulation of section 6.1.1 without shadows: an
 // ambient pass with normal Z, then one additive pass with depth EQUAL for the lights. Blended
 // (alphaMode BLEND) meshes follow, lit in one pass, composited by the sorted transparency method
-// of the settings (section 3.3; techniques/transparency.hpp). Specular materials are drawn with
-// their base colour until the specular techniques (issue 5) land.
+// of the settings (section 3.3; techniques/transparency.hpp). Specular meshes (mirror, partial,
+// refractive) are split into their planar faces and drawn with the specular images of chapter 3
+// (techniques/specular.hpp) when the scene is not clipped; in a clipped scene (chapter 8) and
+// inside specular images, blended meshes are not drawn in the images and specular faces in a
+// clip rendering show their own look.
 #pragma once
 
 #include <string>
 
 #include "pipeline/context.hpp"
 #include "scenes/scene.hpp"
+#include "techniques/specular.hpp"
 #include "techniques/transparency.hpp"
 #include "techniques/transparency_reference.hpp"
 #include "tools/settings.hpp"
@@ -24,9 +28,22 @@ struct SceneRenderResult {
   std::string clip_surface;         // the mesh used as a clipping surface (chapter 8), if any
   size_t transparent_meshes = 0;    // alphaMode BLEND meshes, composited by the transparency method
   TransparencyResult transparency;  // when there were any
+  bool specular_active = false;     // the specular images were drawn (specular meshes, specular.enabled)
+  size_t specular_faces = 0;
+  SpecularResult specular;
 };
 
 SceneRenderResult render_scene(Context& ctx, const Scene& scene, const RenderSettings& settings);
+
+// The projection and modelview (the view) of the scene's first camera for the context's size, or
+// a view of the scene's bounds when it has none.
+void set_scene_camera(Context& ctx, const Scene& scene);
+
+// The specular face k of a specular mesh (geometry and material; no draw callbacks), and every
+// specular face of the scene in the order render_scene numbers them (meshes in file order, an
+// alphaMode BLEND or clip-surface mesh skipped).
+SpecularFace specular_face_of(const Scene& scene, const SceneMesh& mesh, size_t k);
+std::vector<SpecularFace> scene_specular_faces(const Scene& scene);
 
 // For studies: render_scene with the transparency step replaced by capture_reference, so the
 // result holds the scene's opaque image and every transparent fragment in front of it (empty

@@ -1,6 +1,7 @@
 #include "tools/settings.hpp"
 
 #include <charconv>
+#include <cstdio>
 #include <cstdlib>
 
 #include "framebuffer/error.hpp"
@@ -17,6 +18,21 @@ bool parse_on_off(const std::string& key, const std::string& v) {
   if (v == "on") return true;
   if (v == "off") return false;
   throw Error("--set " + key + ": expected on or off, got '" + v + "'");
+}
+
+std::string format_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+double parse_number(const std::string& key, const std::string& v, double lo, double hi) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(x >= lo && x <= hi))
+    throw Error("--set " + key + ": expected a number in " + format_number(lo) + ".." + format_number(hi) + ", got '" + v +
+                "'");
+  return x;
 }
 
 std::string method_list() {
@@ -63,6 +79,20 @@ const std::map<std::string, std::string>& setting_help() {
                     "(it is drawn transparent over the clip rendering: the transparency surface)"},
       {"clip.alpha", "scenes, clip.mode=transparent: opacity of the revealed geometry, 0..1 (default 0.3)"},
       {"clip.wireframe", "scenes: on (default) or off: draw the clip surface as lines afterwards"},
+      {"specular.enabled", "scenes: on (default) or off: the specular images of mirrors, partially specular and "
+                           "refractive faces (chapter 3); off draws every face with its own look"},
+      {"reflection.depth", "scenes: levels of specular images (reflections of reflections, refractions), 0..8 "
+                           "(default 2: a refracting slab needs 2, in and out); needs depth <= 2^stencil_bits - 1"},
+      {"refraction.viewpoint", "scenes: tangent (default: the paraxial tangent law of appendix B) or snell (the camera "
+                               "rotated by Snell's law about its view axis' hit point, the original implementation)"},
+      {"refraction.correction", "scenes: image (default: the image_transform extension, a 3x3 map after projection, "
+                                "depth kept), 4x4 (the map in the projection with zero Z scale: no Z-buffering in the "
+                                "refracted image) or none (appendix A)"},
+      {"translucency.samples", "scenes: stochastically sheared images per translucent face, accumulated, 1..1024 "
+                               "(default 8; 1 = fog only; needs the accumulation buffer)"},
+      {"translucency.shear", "scenes: multiplier m on each translucent material's shear_jitter, >= 0 (default 1)"},
+      {"translucency.fog_max", "scenes: fog range beyond a translucent face in scene units, >= 0, or material "
+                               "(default: each material's translucency_fog)"},
       {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
       {"demo.texture", "off (default), checker, or an image file (PNG, EXR, ...): texture the floor"},
       {"demo.fog", "off (default), linear, exp or exp2: fog on the eye distance"},
@@ -111,6 +141,29 @@ void apply_setting(RenderSettings& s, const std::string& key, const std::string&
     s.clip_alpha = static_cast<float>(a);
   } else if (key == "clip.wireframe") {
     s.clip_wireframe = parse_on_off(key, value);
+  } else if (key == "specular.enabled") {
+    s.specular.enabled = parse_on_off(key, value);
+  } else if (key == "reflection.depth") {
+    int n = 0;
+    if (!parse_int(value, n) || n < 0 || n > kMaxSpecularDepth)
+      throw Error("--set reflection.depth: expected an integer in 0.." + std::to_string(kMaxSpecularDepth) + ", got '" +
+                  value + "'");
+    s.specular.depth = n;
+  } else if (key == "refraction.viewpoint") {
+    if (!parse_refraction_viewpoint(value, s.specular.viewpoint))
+      throw Error("--set refraction.viewpoint: expected tangent or snell, got '" + value + "'");
+  } else if (key == "refraction.correction") {
+    if (!parse_refraction_correction(value, s.specular.correction))
+      throw Error("--set refraction.correction: expected none, 4x4 or image, got '" + value + "'");
+  } else if (key == "translucency.samples") {
+    int n = 0;
+    if (!parse_int(value, n) || n < 1 || n > 1024)
+      throw Error("--set translucency.samples: expected an integer in 1..1024, got '" + value + "'");
+    s.specular.translucency_samples = n;
+  } else if (key == "translucency.shear") {
+    s.specular.shear_scale = parse_number(key, value, 0.0, 1e6);
+  } else if (key == "translucency.fog_max") {
+    s.specular.fog_max = value == "material" ? -1.0 : parse_number(key, value, 0.0, 1e12);
   } else if (key == "demo.wireframe") {
     s.wireframe = parse_on_off(key, value);
   } else if (key == "demo.texture") {

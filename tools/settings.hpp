@@ -4,6 +4,7 @@
 #include <map>
 #include <string>
 
+#include "techniques/specular.hpp"
 #include "techniques/transparency.hpp"
 
 namespace onyx {
@@ -23,6 +24,8 @@ struct RenderSettings {
   std::string clip_mode = "clip";   // clip.mode=clip|transparent
   float clip_alpha = 0.3f;          // clip.alpha: opacity of the geometry a transparency surface reveals
   bool clip_wireframe = true;       // clip.wireframe=on|off
+  // ---- specular surfaces (chapter 3), scenes only ----
+  SpecularOptions specular;  // specular.enabled, reflection.depth, refraction.*, translucency.*
   // ---- the demo ----
   bool wireframe = false;         // demo.wireframe=on|off: outline the transparent quads
   std::string texture;            // demo.texture=off|checker|FILE: texture the floor (modulate)
