@@ -490,7 +490,13 @@ std::string bathroom() {
   // Wall mirror over the basin on the back wall.
   Mesh mir;
   add_quad(mir, {0, 1.55, -2.99}, {0, 0, 1}, up, 0.6, 0.45);
-  g.mesh("wall mirror", mir, g.material(mirror("mirror", 0.9)));
+  const int mirror_material = g.material(mirror("mirror", 0.9));
+  g.mesh("wall mirror", mir, mirror_material);
+  // A mirror on the front wall behind the camera, facing the wall mirror: the wall mirror shows
+  // it, and in it the wall mirror again (reflections of reflections, section 5.2).
+  Mesh front_mirror;
+  add_quad(front_mirror, {-0.6, 1.45, 2.99}, {0, 0, -1}, up, 0.7, 0.6);
+  g.mesh("front mirror", front_mirror, mirror_material);
   Mesh basin;
   add_box(basin, {0, 0.8, -2.75}, {0.35, 0.08, 0.22});
   g.mesh("basin", basin, g.material(pbr("porcelain", {0.95, 0.95, 0.93}, 1.0, 0.0, 0.3)));
@@ -505,6 +511,11 @@ std::string bathroom() {
   Mesh door_glass;
   add_box(door_glass, {2.4, 1.05, -1.8}, {0.55, 0.95, 0.006});
   g.mesh("shower door", door_glass, g.material(glass("shower glass", {{"transmittance", 0.9}, {"reflectance", 0.08}})));
+  // A frosted bath screen standing on the tub's rim (translucency, section 3.4).
+  Mesh screen;
+  add_box(screen, {-1.47, 1.15, -2.1}, {0.012, 0.55, 0.55});
+  g.mesh("bath screen", screen, g.material(glass("frosted screen", {{"translucency_fog", 0.6}, {"shear_jitter", 0.03},
+                                                                     {"transmittance", 0.85}, {"reflectance", 0.05}})));
   // Entrance door on the right wall with a stained glass window.
   Mesh door;
   add_box(door, {2.97, 1.0, 1.5}, {0.03, 1.0, 0.45});
@@ -521,7 +532,7 @@ std::string bathroom() {
   g.point_light("ceiling right", {1.2, 2.6, 0.5}, {1.0, 0.95, 0.85}, 8.0);
   g.spot_light("tub spot", {-2.0, 2.7, -1.2}, {-2.2, 0.3, -1.6}, {1.0, 1.0, 1.0}, 15.0, 0.3, 0.6);
   g.spot_light("mirror spot", {0, 2.6, -2.2}, {0, 1.2, -2.9}, {1.0, 0.98, 0.9}, 10.0, 0.35, 0.7);
-  g.camera("view", {0.3, 1.6, 2.6}, {-0.1, 1.1, -3.0}, 0.9);
+  g.camera("view", {0.6, 1.65, 2.6}, {-0.2, 1.0, -2.6}, 1.1);
   return g.finish("bathroom");
 }
 

@@ -127,15 +127,16 @@ struct Frame {
     ctx.apply_stencil();
   }
 
-  // The mask's Z at the far plane and its colour the background: a cleared sub-screen.
-  void reset_mask(const SpecularView& v, const SpecularFace& f) {
+  // The mask's Z at the far plane and its colour the background: a cleared sub-screen. Behind a
+  // translucent face the background is beyond the fog's end: the fog colour.
+  void reset_mask(const SpecularView& v, const SpecularFace& f, const SpecularView& child) {
     PassScope pass(ctx, PassKind::Stencil, "reset " + f.name);
     ctx.fog_enable(false);
     ctx.stencil(CompareFunc::Equal, 0, ThesisStencilPass::Keep, 0);
     ctx.color_mask(true, true, true, true);
     ctx.lighting_enable(false);
     ctx.texture_enable(false);
-    ctx.color(scene.background);
+    ctx.color(child.fog ? child.fog_color : scene.background);
     ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
     ctx.depth_function(0, CompareFunc::Always);
     ctx.depth_write(0);
@@ -215,7 +216,7 @@ struct Frame {
         }
         const int n = opt.translucency_samples;
         for (int s = 0; s < n; ++s) {
-          reset_mask(v, f);
+          reset_mask(v, f, child);
           SpecularView cs = child;
           cs.view_d = child.view_d * shear_matrix(f.plane, shear_jitter(f, shear, opt.seed, face, s));
           cs.view = glm::mat4(cs.view_d);
@@ -231,7 +232,7 @@ struct Frame {
         ctx.scissor_enable(false);
         result.translucent_samples += n;
       } else {
-        reset_mask(v, f);
+        reset_mask(v, f, child);
         draw_level(child);
       }
       ++count.images;

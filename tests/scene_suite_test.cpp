@@ -119,7 +119,7 @@ TEST(SceneSuite, Bathroom) {
     if (mat.specular == SpecularKind::Partial && mat.reflectance == 0.3f) ++partial;
     if (mat.base_color_texture >= 0) ++textured;
   }
-  EXPECT_EQ(mirror_faces, 1u);
+  EXPECT_EQ(mirror_faces, 2u);  // the wall mirror and the front mirror facing it
   EXPECT_GE(refractive, 1u);
   EXPECT_EQ(partial, 1u);
   EXPECT_GE(textured, 1u);
