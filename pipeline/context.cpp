@@ -187,7 +187,8 @@ std::vector<std::string> Context::extensions() {
           "per_pixel_lighting",  // the lighting equation per fragment
           "fragment_capture",    // record the fragments that pass (exact references)
           "depth_color",         // the fragment's depth as its colour (min-max depth)
-          "color_to_depth"};     // a colour channel converted into a Z buffer, counted
+          "color_to_depth",      // a colour channel converted into a Z buffer, counted
+          "fog_plane"};          // fog on the distance from a plane (3.4)
 }
 
 void Context::require(const Requirements& r, const std::string& technique) const {
@@ -531,6 +532,13 @@ void Context::fog_density(float d) {
   ONYX_TRACE("fog_density", d);
   fog_.density = d;
   state_dirty_ = true;
+}
+void Context::fog_plane(bool on, const glm::vec4& plane) {
+  ONYX_TRACE("fog_plane", on, plane);
+  if (!std::isfinite(plane.x) || !std::isfinite(plane.y) || !std::isfinite(plane.z) || !std::isfinite(plane.w))
+    throw Error("fog_plane: the plane has a non-finite coefficient");
+  fog_plane_on_ = on;
+  fog_plane_ = plane * glm::inverse(matrix(MatrixMode::ModelView));
 }
 void Context::fog_color(const glm::vec4& c) {
   ONYX_TRACE("fog_color", c);
@@ -1126,7 +1134,8 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
       const glm::vec4 tc = tex * onyx::texgen(texgen_, p, e4, given);
       for (int k = 0; k < 4; ++k) out.var[kVarTexCoord + k] = tc[k];
     }
-    if (fog_.enabled) out.var[kVarFog] = glm::length(glm::vec3(e4) / e4.w);
+    if (fog_.enabled)
+      out.var[kVarFog] = fog_plane_on_ ? glm::dot(fog_plane_, e4) / e4.w : glm::length(glm::vec3(e4) / e4.w);
     if (!lit) {
       const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
       for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = col[k];

@@ -168,6 +168,13 @@ class Context {
   void fog_range(float start, float end);
   void fog_density(float d);
   void fog_color(const glm::vec4& c);
+  // Named extension "fog_plane" (section 3.4 asks for "a more versatile fog function supporting a
+  // general linear transform"): while on, the fog coordinate of a vertex is its signed distance
+  // a x + b y + c z + d w from the plane (a, b, c, d) instead of its eye distance; the plane is
+  // given like a clip plane, in the coordinates of the modelview matrix current at the call, and
+  // stored in eye space. Linear in eye space, so the perspective-correct interpolation is exact
+  // across a triangle. Translucency fogs from a refracting plane with it.
+  void fog_plane(bool on, const glm::vec4& plane);
 
   // ---- depth unit (section 3.3.1) ----
   void depth_function(int buffer, CompareFunc f);  // zfunction(buf, F)
@@ -329,6 +336,8 @@ class Context {
   std::shared_ptr<const Texture> texture_image_;
   TexGenState texgen_;
   FogState fog_;
+  bool fog_plane_on_ = false;
+  glm::vec4 fog_plane_{0.0f};
   template <typename F>
   void change_lighting(const char* call, F&& change);
   glm::vec4 clear_color_{0, 0, 0, 0};

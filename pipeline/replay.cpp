@@ -240,6 +240,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
       ONYX_REPLAY("cull_face", { const auto m = a.enumeration<CullMode>(parse_cull, "cull mode"); a.done(); r.ctx.cull_face(m); }),
       ONYX_REPLAY("front_face_ccw", { const bool on = a.boolean(); a.done(); r.ctx.front_face_ccw(on); }),
       ONYX_REPLAY("clip_plane", { const int i = a.i32(); const auto p = a.v4(); a.done(); r.ctx.clip_plane(i, p); }),
+      ONYX_REPLAY("fog_plane", { const bool on = a.boolean(); const auto p = a.v4(); a.done(); r.ctx.fog_plane(on, p); }),
       ONYX_REPLAY("clip_plane_enable", { const int i = a.i32(); const bool on = a.boolean(); a.done(); r.ctx.clip_plane_enable(i, on); }),
       ONYX_REPLAY("color", { const auto c = a.v4(); a.done(); r.ctx.color(c); }),
       ONYX_REPLAY("normal", { const auto n = a.v3(); a.done(); r.ctx.normal(n); }),

@@ -116,6 +116,8 @@ struct Frame {
     ctx.clip_plane_enable(opt.clip_plane, v.has_clip);
     ctx.fog_enable(v.fog);
     if (v.fog) {
+      ctx.load_matrix(v.view);
+      ctx.fog_plane(true, glm::vec4(v.fog_plane));
       ctx.fog_mode(FogMode::Linear);
       ctx.fog_range(static_cast<float>(v.fog_start), static_cast<float>(v.fog_end));
       ctx.fog_color(v.fog_color);
@@ -336,11 +338,15 @@ SpecularView specular_child_view(const SpecularView& parent, const SpecularScene
   c.view = glm::mat4(c.view_d);
   const bool translucent = f.fog_distance > 0.0 || f.shear > 0.0;
   const double fog = !translucent ? 0.0 : opt.fog_max >= 0.0 ? opt.fog_max : f.fog_distance;
-  if (fog > 0.0) {
-    // Section 3.4: fog from the refracting plane to the material's distance beyond it.
+  if (fog > 0.0 && !parent.fog) {
+    // Section 3.4: fog from the refracting plane to the material's distance beyond it, on the
+    // distance from the plane itself (the fog_plane extension) rather than from the eye: "a more
+    // versatile fog function supporting a general linear transform". The first translucent face
+    // on the path sets it (a slab's far face does not restart it).
     c.fog = true;
-    c.fog_start = std::abs(plane_distance(f.plane, c.eye()));
-    c.fog_end = c.fog_start + fog;
+    c.fog_plane = c.clip;
+    c.fog_start = 0.0;
+    c.fog_end = fog;
     c.fog_color = f.fog_color;
   }
   return c;
@@ -390,6 +396,7 @@ SpecularResult render_specular(Context& ctx, const SpecularScene& scene, const S
   if (opt.correction == RefractionCorrection::Image) { TEMP_IMAGE_TRANSFORM(ctx, glm::dmat3(1.0)); }
   ctx.front_face_ccw(true);
   ctx.fog_enable(false);
+  ctx.fog_plane(false, glm::vec4(0.0f));
   ctx.matrix_mode(MatrixMode::Projection);
   ctx.load_matrix(scene.projection);
   ctx.matrix_mode(MatrixMode::ModelView);

@@ -44,9 +44,10 @@
 // from the real eye (the rigid virtual camera and a 2D projective map agree on every point).
 //
 // Translucency (section 3.4): a face is translucent when its fog_distance or its shear is > 0.
-// Behind a translucent face, linear fog from the face's
-// plane (the perpendicular distance from the level's eye) to fog_distance beyond it, towards the
-// face's fog colour; with shear > 0 and samples > 1, the image is drawn `samples` times, each with
+// Behind a translucent face, linear fog from the face's plane to fog_distance beyond it, towards
+// the face's fog colour, on the distance from the plane (the fog_plane extension, not the eye
+// distance: eye-distance fog starting at the plane's perpendicular distance fogs an oblique view
+// at the glass itself); with shear > 0 and samples > 1, the image is drawn `samples` times, each with
 // a stochastic X-Y shear about the face's normal (P -> P + j L(P), j in the face's plane, |j|
 // <= shear), accumulated with weight 1/samples in the accumulation buffer and returned (the
 // listing of section 3.4). The jitter comes from a counter-based generator seeded by
@@ -87,6 +88,7 @@ struct SpecularView {
   bool has_clip = false;       // the clip plane at the face this level is seen through
   glm::dvec4 clip{0.0};        // world: kept where dot(n, p) + d >= 0
   bool fog = false;            // translucency fog behind a face on the path
+  glm::dvec4 fog_plane{0.0};   // world: the fog coordinate is the distance from this plane
   double fog_start = 0.0, fog_end = 0.0;
   glm::vec4 fog_color{0.0f};
   bool in_accumulation = false;  // inside a sheared image (the accumulation buffer is in use)
