@@ -78,6 +78,22 @@ printf '{"asset":{"version":"2.0"},' > "$dir/broken.gltf"
 expect_fail "broken glTF" "broken.gltf" render "$dir/broken.gltf" --out "$dir/broken.png"
 check "no image for a broken scene" test ! -e "$dir/broken.png"
 
+# Specular images (chapter 3).
+"$onyx" render mirrors --width 96 --height 96 --set reflection.depth=3 --stats "$dir/m.json" --trace "$dir/m.trace" >/dev/null
+check "mirrors at depth 3 reports its specular images" grep -q '"specular_image": [1-9]' "$dir/m.json"
+check "mirrors stats give three levels" bash -c "grep -o '\"level\": [0-9]' '$dir/m.json' | sort -u | wc -l | grep -qx 3"
+"$onyx" replay "$dir/m.trace" --stats "$dir/mr.json" >/dev/null
+check "the specular frame replays to the recorded hash" test "$(hash_of "$dir/m.json")" = "$(hash_of "$dir/mr.json")"
+expect_fail "depth beyond the stencil bits" "reflection.depth=4.*needs 3 stencil bits" render mirrors --width 32 --height 32 --hw stencil_bits=2 --set reflection.depth=4 --out "$dir/nope.png"
+check "no image for a refused depth" test ! -e "$dir/nope.png"
+expect_fail "depth out of range" "reflection.depth: expected an integer in 0..8, got '9'" render mirrors --set reflection.depth=9
+expect_fail "unknown correction" "refraction.correction: expected none, 4x4 or image" render frosted --set refraction.correction=5x5
+expect_fail "translucency without an accumulation buffer" "accumulation" render frosted --width 32 --height 32 --hw accum_format=none
+for c in none 4x4 image; do
+  "$onyx" render frosted --width 48 --height 48 --set refraction.correction=$c --set translucency.samples=2 --out "$dir/fr-$c.png" >/dev/null
+  check "frosted renders with correction $c" test -s "$dir/fr-$c.png"
+done
+
 # Traces: record, replay to the same hash, step through passes, refuse a too-small budget.
 "$onyx" render --width 96 --height 64 --trace "$dir/demo.trace" --stats "$dir/t.json" >/dev/null
 check "trace written" test -s "$dir/demo.trace"
