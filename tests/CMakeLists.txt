@@ -17,3 +17,7 @@ set_tests_properties(gltf_validator PROPERTIES TIMEOUT 300)
 # transparency_study_test runs the onyx_study executable.
 target_compile_definitions(transparency_study_test PRIVATE ONYX_STUDY_EXE="$<TARGET_FILE:onyx_study>")
 add_dependencies(transparency_study_test onyx_study)
+
+# refraction_error_test calls the library (tools/refraction_error_lib) and runs onyx_refraction_error.
+target_compile_definitions(refraction_error_test PRIVATE ONYX_REFRACTION_ERROR_EXE="$<TARGET_FILE:onyx_refraction_error>")
+add_dependencies(refraction_error_test onyx_refraction_error)

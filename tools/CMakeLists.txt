@@ -1,5 +1,5 @@
 add_library(onyx_io STATIC image_io.cpp stats_json.cpp settings.cpp demo.cpp texture_io.cpp scene_render.cpp
-            raster_plot.cpp)
+            raster_plot.cpp refraction_error_lib.cpp)
 target_compile_definitions(onyx_io PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(onyx_io PUBLIC onyx_techniques onyx_scenes PkgConfig::OIIO nlohmann_json::nlohmann_json)
 
@@ -8,3 +8,6 @@ target_link_libraries(onyx PRIVATE onyx_io)
 
 add_executable(onyx_study transparency_study.cpp)
 target_link_libraries(onyx_study PRIVATE onyx_io)
+
+add_executable(onyx_refraction_error refraction_error.cpp)
+target_link_libraries(onyx_refraction_error PRIVATE onyx_io)
