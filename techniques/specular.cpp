@@ -281,9 +281,19 @@ SpecularView specular_child_view(const SpecularView& parent, const SpecularScene
   const SpecularFace& f = scene.faces.at(static_cast<size_t>(face));
   const glm::dvec3 e = parent.eye();
   const double side = plane_distance(f.plane, e);
-  const bool reflect = face_wholly_reflective(f, e);
+  const glm::dvec3 ie = parent.critical_eye();
+  const bool reflect = face_wholly_reflective(f, ie);
   if (reflective) *reflective = reflect;
   SpecularView c = parent;
+  c.has_incidence_eye = true;
+  if (reflect) {
+    c.incidence_eye = glm::dvec3(reflection_matrix(f.plane) * glm::dvec4(ie, 1.0));
+  } else {
+    const double ie_side = plane_distance(f.plane, ie);
+    const double ie_eta = ie_side > 0.0 ? f.ior : 1.0 / f.ior;
+    const SnellRotation r = snell_rotation_about(ie, face_centre(f), f.plane, ie_eta);
+    c.incidence_eye = glm::dvec3(r.rotation * glm::dvec4(ie, 1.0));
+  }
   c.level = parent.level + 1;
   c.face = face;
   c.has_clip = true;

@@ -92,6 +92,14 @@ struct SpecularView {
   double fog_start = 0.0, fog_end = 0.0;
   glm::vec4 fog_color{0.0f};
   bool in_accumulation = false;  // inside a sheared image (the accumulation buffer is in use)
+  // The eye the critical-angle test looks from: the real eye at level 0, then moved along the
+  // light's path (reflected by mirrors, rotated by Snell's bend at each refraction), so that the
+  // line from it to the next face's centre is the refracted ray. A tangent-law eye is displaced
+  // along the normal only: from it, a parallel slab's far face would look beyond its critical
+  // angle where no ray is (bench/refraction_error.sh found it).
+  bool has_incidence_eye = false;
+  glm::dvec3 incidence_eye{0.0};
+  glm::dvec3 critical_eye() const { return has_incidence_eye ? incidence_eye : eye(); }
   glm::dvec3 eye() const;      // the level's eye in world coordinates
 };
 
