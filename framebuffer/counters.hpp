@@ -18,6 +18,7 @@ namespace onyx {
   X(setup, triangles_degenerate)      /* zero area after snapping */                  \
   X(setup, triangles_setup)           /* triangles set up and binned */               \
   X(setup, tile_bins)                 /* (triangle, tile) pairs binned */             \
+  X(setup, image_transformed)         /* primitives through image_transform's H */    \
   X(raster, fragments)                /* covered pixels */                            \
   X(texture, samples)                 /* textured fragments */                        \
   X(texture, texel_reads)             /* texels read (1 nearest, 4 bilinear) */       \

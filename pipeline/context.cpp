@@ -187,7 +187,8 @@ std::vector<std::string> Context::extensions() {
           "per_pixel_lighting",  // the lighting equation per fragment
           "fragment_capture",    // record the fragments that pass (exact references)
           "depth_color",         // the fragment's depth as its colour (min-max depth)
-          "color_to_depth"};     // a colour channel converted into a Z buffer, counted
+          "color_to_depth",      // a colour channel converted into a Z buffer, counted
+          "image_transform"};    // a 2D projective map after projection, depth kept (3.2)
 }
 
 void Context::require(const Requirements& r, const std::string& technique) const {
@@ -352,6 +353,18 @@ void Context::clip_plane_enable(int i, bool on) {
                 std::to_string(kMaxUserClipPlanes - 1) + "]");
   if (on) clip_enabled_ |= 1u << i;
   else clip_enabled_ &= ~(1u << i);
+  raster_dirty_ = true;
+}
+
+void Context::image_transform(const glm::dmat3& h) {
+  ONYX_TRACE("image_transform", h);
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r)
+      if (!std::isfinite(h[c][r]))
+        throw Error("image_transform: entry (row " + std::to_string(r) + ", column " + std::to_string(c) +
+                    ") is not finite (" + std::to_string(h[c][r]) + ")");
+  image_transform_ = h;
+  raster_.image = make_image_transform(h);
   raster_dirty_ = true;
 }
 

@@ -126,6 +126,38 @@ class Context {
   // eye space) and stored in eye space, transformed by that matrix's inverse.
   void clip_plane(int i, const glm::vec4& plane);
   void clip_plane_enable(int i, bool on);
+  // Named extension "image_transform" (section 3.2, appendix A): a 2D projective map of window
+  // coordinates after projection, with depth kept. Refraction warps the image seen from the
+  // virtual viewpoint so that the refracting face's quadrilateral lands on its quadrilateral in
+  // the normal image ("inserted directly at the end of the rendering pipeline"). h maps window
+  // coordinates (pixels, (0, 0) at the bottom left, y up), column vectors, glm's h[column][row]:
+  // (x', y', w') = h (x, y, 1), and the point lands at (x'/w', y'/w'); w' is its w_h. Doubles, so
+  // a map solved from four point pairs is used as solved. Every entry must be finite. It is state:
+  // every later draw_triangles and draw_lines goes through it until it is changed; a positive
+  // multiple of the identity (the default) turns it off, and then every bit is as if it had never
+  // been called. In detail (docs/arithmetic.md):
+  // - Positions: each vertex's window position is mapped before snapping; snapping, the top-left
+  //   rule, the edge functions, facing and culling act on the mapped positions. A mirroring h
+  //   (det < 0) flips the facing: the window-space winding is what the hardware sees.
+  // - Depth is kept: every point of a primitive gets the window depth it has without the map
+  //   (depth range included). In the mapped screen depth is no longer affine; z/w_h and 1/w_h
+  //   are, and the depth unit gets their ratio, one division per fragment (the same bits for every
+  //   tile size, thread count and vertex rotation).
+  // - Attributes stay perspective-correct: the weight 1/w_c of a vertex becomes 1/(w_c w_h).
+  // - Clipping: first in clip space exactly as without the map (near, far, the user clip planes,
+  //   the guard band about the untransformed viewport). What is visible is decided in the mapped
+  //   window: the image is cut to the viewport and the scissor there, so geometry outside the
+  //   viewport that h brings into it is drawn, as if h were part of the projection. Then, in
+  //   double, two more clips: the horizon, keeping w_h = a x + b y + c >= 2^-20 |(a, b)| (h scaled
+  //   to its largest entry in [1/2, 1)), i.e. 2^-20 pixel on the visible side of the line w_h = 0
+  //   (an affine h, a = b = 0, keeps everything iff c > 0), so nothing at or beyond the horizon is
+  //   drawn (h and -h differ: -h keeps what h drops); and the guard band about the viewport in
+  //   the mapped window (kGuardBandPixels), so snapped coordinates stay in range for any h. An h
+  //   with w_h = 0 everywhere (h = 0 too) draws nothing.
+  // - Lines stay one pixel wide in the mapped window.
+  // Counted as setup.image_transformed, per primitive that reaches the map.
+  void image_transform(const glm::dmat3& h);
+  const glm::dmat3& image_transform_matrix() const { return image_transform_; }
 
   // ---- current vertex attributes ----
   void color(const glm::vec4& c);
@@ -341,6 +373,7 @@ class Context {
   Rect viewport_;
   glm::vec4 clip_planes_[kMaxUserClipPlanes];
   uint32_t clip_enabled_ = 0;
+  glm::dmat3 image_transform_{1.0};
   std::unique_ptr<TraceWriter> trace_;
   mutable int trace_depth_ = 0;
 };

@@ -241,6 +241,14 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
       ONYX_REPLAY("front_face_ccw", { const bool on = a.boolean(); a.done(); r.ctx.front_face_ccw(on); }),
       ONYX_REPLAY("clip_plane", { const int i = a.i32(); const auto p = a.v4(); a.done(); r.ctx.clip_plane(i, p); }),
       ONYX_REPLAY("clip_plane_enable", { const int i = a.i32(); const bool on = a.boolean(); a.done(); r.ctx.clip_plane_enable(i, on); }),
+      ONYX_REPLAY("image_transform",
+                  {
+                    glm::dmat3 h;
+                    for (int c = 0; c < 3; ++c)
+                      for (int row = 0; row < 3; ++row) h[c][row] = a.f64();
+                    a.done();
+                    r.ctx.image_transform(h);
+                  }),
       ONYX_REPLAY("color", { const auto c = a.v4(); a.done(); r.ctx.color(c); }),
       ONYX_REPLAY("normal", { const auto n = a.v3(); a.done(); r.ctx.normal(n); }),
       ONYX_REPLAY("lighting_enable", { const bool on = a.boolean(); a.done(); r.ctx.lighting_enable(on); }),

@@ -77,6 +77,10 @@ class TraceWriter {
   void put(const glm::mat4& m) {
     for (int c = 0; c < 4; ++c) put(m[c]);
   }
+  void put(const glm::dmat3& m) {
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) put(m[c][r]);
+  }
   template <typename E>
     requires std::is_enum_v<E>
   void put(E e) {

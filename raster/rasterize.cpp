@@ -151,7 +151,15 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     const double pyc = (static_cast<double>(y) + 0.5) - t.zy;
     const double zrow = t.z0 + t.dzdy * pyc;
     const double px0 = (static_cast<double>(span.x0) + 0.5) - t.zx;
-    for (int i = 0; i < span.n; ++i) span.z[i] = quantize(zrow + t.dzdx * (px0 + static_cast<double>(i)));
+    if (!t.projective_depth) {
+      for (int i = 0; i < span.n; ++i) span.z[i] = quantize(zrow + t.dzdx * (px0 + static_cast<double>(i)));
+    } else {  // image_transform: the kept depth, (z q) / q per fragment (setup.hpp)
+      const double qrow = t.q0 + t.dqdy * pyc;
+      for (int i = 0; i < span.n; ++i) {
+        const double d = px0 + static_cast<double>(i);
+        span.z[i] = quantize((zrow + t.dzdx * d) / (qrow + t.dqdx * d));
+      }
+    }
     const int passed = depth_stencil_stage(fs, fb, span, c);
     if (passed == 0 || !(want_color || capture)) continue;
 

@@ -11,6 +11,7 @@ struct WinVertex {
   double px, py;   // the same in pixels (exact)
   double z;        // window depth
   float invw;
+  double q;        // image_transform: 1/w_h (scaled per primitive; setup.hpp)
   const float* var;
 };
 
@@ -47,8 +48,96 @@ WinVertex to_window(const ClipVertex& v, const RasterSetup& rs) {
   r.py = static_cast<double>(r.y) / scale;
   r.z = rs.depth_near + (rs.depth_far - rs.depth_near) * (nz * 0.5 + 0.5);
   r.invw = static_cast<float>(1.0 / w);
+  r.q = 1.0;
   r.var = v.var;
   return r;
+}
+
+// ---- image_transform (raster/image_transform.hpp) ----
+
+TransformBand transform_band(const Rect& vp) {
+  const double g = kGuardBandPixels;
+  return TransformBand{vp.x - g, vp.x1() + g, vp.y - g, vp.y1() + g};
+}
+
+// A transformed vertex snapped as to_window snaps an untransformed one; false if its position is
+// not finite (rounding in a degenerate map). The second clipper keeps it on the guard band, the
+// clamp (a pixel beyond) only guards the integer conversion.
+bool to_window(const TransformedVertex& v, const RasterSetup& rs, WinVertex& r) {
+  const double x = v.p / v.r, y = v.q / v.r;
+  if (!(v.r > 0.0) || !std::isfinite(x) || !std::isfinite(y)) return false;
+  const double scale = static_cast<double>(int64_t{1} << rs.subpixel_bits);
+  const double lim = kGuardBandPixels + 1.0;
+  const double xw = std::clamp(x, rs.viewport.x - lim, rs.viewport.x1() + lim);
+  const double yw = std::clamp(y, rs.viewport.y - lim, rs.viewport.y1() + lim);
+  r.x = static_cast<int64_t>(std::floor(xw * scale + 0.5));
+  r.y = static_cast<int64_t>(std::floor(yw * scale + 0.5));
+  r.px = static_cast<double>(r.x) / scale;
+  r.py = static_cast<double>(r.y) / scale;
+  const double nz = v.z / v.w;  // the window depth the vertex has without the transform
+  r.z = rs.depth_near + (rs.depth_far - rs.depth_near) * (nz * 0.5 + 0.5);
+  r.var = v.var;
+  return true;
+}
+
+// The perspective weights of a transformed primitive: 1/(w_c w_h) for the attributes and 1/w_h
+// for depth. Only their ratios matter, so each is scaled by one power of two per primitive (its
+// largest value into [1/2, 1)): exact, and within float range for any H. False if they are not
+// finite (w_h at the double limit).
+bool set_weights(const TransformedVertex* tv, WinVertex* w, int n) {
+  double a[kMaxTransformedPolygon], q[kMaxTransformedPolygon];
+  double amax = 0.0, qmax = 0.0;
+  for (int i = 0; i < n; ++i) {
+    a[i] = 1.0 / (tv[i].w * tv[i].r);
+    q[i] = 1.0 / tv[i].r;
+    amax = std::max(amax, a[i]);
+    qmax = std::max(qmax, q[i]);
+  }
+  if (!std::isfinite(amax) || !std::isfinite(qmax) || !(amax > 0.0) || !(qmax > 0.0)) return false;
+  int ea = 0, eq = 0;
+  (void)std::frexp(amax, &ea);
+  (void)std::frexp(qmax, &eq);
+  for (int i = 0; i < n; ++i) {
+    w[i].invw = static_cast<float>(std::ldexp(a[i], -ea));
+    w[i].q = std::ldexp(q[i], -eq);
+  }
+  return true;
+}
+
+// image_transform for a polygon out of the clip-space clipper: H, the horizon and the guard band
+// of the mapped window, then the window vertices and their weights, into tv and w. Returns the
+// vertex count left (< 3: nothing to draw). `clipped`: the clip-space clipper has counted it.
+int map_polygon(const ClipVertex* poly, int n, bool clipped, const RasterSetup& rs, TransformedVertex* tv,
+                WinVertex* w, UnitCounters& c) {
+  ++c.setup_image_transformed;
+  const TransformBand band = transform_band(rs.viewport);
+  const int nvar = rs.clip.nvar;
+  uint32_t any = 0, all = ~0u;
+  for (int i = 0; i < n; ++i) {
+    tv[i] = transform_vertex(poly[i], rs.viewport, rs.image, nvar);
+    const uint32_t code = transform_outcode(tv[i], rs.image, band);
+    any |= code;
+    all &= code;
+  }
+  if (all) {
+    ++c.clip_primitives_rejected;
+    return 0;
+  }
+  if (any) {
+    if (!clipped) ++c.clip_primitives_clipped;
+    n = clip_transformed_polygon(tv, n, any, rs.image, band, nvar);
+    if (n < 3) return 0;
+  }
+  for (int i = 0; i < n; ++i)
+    if (!to_window(tv[i], rs, w[i])) {
+      ++c.setup_triangles_degenerate;
+      return 0;
+    }
+  if (!set_weights(tv, w, n)) {
+    ++c.setup_triangles_degenerate;
+    return 0;
+  }
+  return n;
 }
 
 inline int64_t area2(const WinVertex& a, const WinVertex& b, const WinVertex& c) {
@@ -110,8 +199,20 @@ void emit(const WinVertex* v, int64_t a2, Face facing, int nvar, const RasterSet
   const double det = (v[1].px - v[0].px) * (v[2].py - v[0].py) - (v[2].px - v[0].px) * (v[1].py - v[0].py);
   t.zx = v[0].px;
   t.zy = v[0].py;
-  t.z0 = v[0].z;
-  plane(v, v[0].z, v[1].z, v[2].z, det, t.dzdx, t.dzdy);
+  t.projective_depth = rs.image.enabled;
+  if (t.projective_depth) {
+    // z q and q are affine in the transformed screen; their ratio is the kept depth.
+    const double f0 = v[0].z * v[0].q, f1 = v[1].z * v[1].q, f2 = v[2].z * v[2].q;
+    t.z0 = f0;
+    plane(v, f0, f1, f2, det, t.dzdx, t.dzdy);
+    t.q0 = v[0].q;
+    plane(v, v[0].q, v[1].q, v[2].q, det, t.dqdx, t.dqdy);
+  } else {
+    t.z0 = v[0].z;
+    plane(v, v[0].z, v[1].z, v[2].z, det, t.dzdx, t.dzdy);
+    t.q0 = 1.0;
+    t.dqdx = t.dqdy = 0.0;
+  }
 
   t.ax = static_cast<float>(v[0].px);
   t.ay = static_cast<float>(v[0].py);
@@ -181,13 +282,23 @@ void setup_triangle(const ClipVertex& in0, const ClipVertex& in1, const ClipVert
     n = clip_polygon(poly, 3, any, cs);
     if (n < 3) return;
   }
-  WinVertex w[kMaxClipPolygon];
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n; ++i)
     if (!(poly[i].pos[3] > 0.0f)) {  // a point at or behind the eye survived (degenerate input)
       ++c.setup_triangles_degenerate;
       return;
     }
-    w[i] = to_window(poly[i], rs);
+  WinVertex w[kMaxTransformedPolygon];
+  float* vars[kMaxTransformedPolygon];
+  TransformedVertex tv[kMaxTransformedPolygon];
+  if (!rs.image.enabled) {
+    for (int i = 0; i < n; ++i) {
+      w[i] = to_window(poly[i], rs);
+      vars[i] = poly[i].var;
+    }
+  } else {
+    n = map_polygon(poly, n, any != 0, rs, tv, w, c);
+    if (n < 3) return;
+    for (int i = 0; i < n; ++i) vars[i] = tv[i].var;
   }
   int64_t total = 0;
   for (int i = 1; i + 1 < n; ++i) total += area2(w[0], w[i], w[i + 1]);
@@ -204,7 +315,7 @@ void setup_triangle(const ClipVertex& in0, const ClipVertex& in1, const ClipVert
   }
   if (rs.two_sided_color && facing == Face::Back)
     for (int i = 0; i < n; ++i)
-      for (int k = 0; k < 4; ++k) poly[i].var[kVarColor + k] = poly[i].var[kVarBackColor + k];
+      for (int k = 0; k < 4; ++k) vars[i][kVarColor + k] = vars[i][kVarBackColor + k];
   for (int i = 1; i + 1 < n; ++i) {
     const WinVertex tri[3] = {w[0], w[i], w[i + 1]};
     const int64_t a2 = area2(tri[0], tri[1], tri[2]);
@@ -237,7 +348,33 @@ void setup_line(const ClipVertex& in_a, const ClipVertex& in_b, const RasterSetu
     if (!clip_segment(a, b, ca | cb, cs)) return;
   }
   if (!(a.pos[3] > 0.0f) || !(b.pos[3] > 0.0f)) return;
-  const WinVertex wa = to_window(a, rs), wb = to_window(b, rs);
+  WinVertex wa, wb;
+  TransformedVertex tv[2];
+  if (!rs.image.enabled) {
+    wa = to_window(a, rs);
+    wb = to_window(b, rs);
+  } else {
+    ++c.setup_image_transformed;
+    const TransformBand band = transform_band(rs.viewport);
+    tv[0] = transform_vertex(a, rs.viewport, rs.image, cs.nvar);
+    tv[1] = transform_vertex(b, rs.viewport, rs.image, cs.nvar);
+    const uint32_t ta = transform_outcode(tv[0], rs.image, band), tb = transform_outcode(tv[1], rs.image, band);
+    if (ta & tb) {
+      ++c.clip_primitives_rejected;
+      return;
+    }
+    if (ta | tb) {
+      if (!(ca | cb)) ++c.clip_primitives_clipped;
+      if (!clip_transformed_segment(tv[0], tv[1], ta | tb, rs.image, band, cs.nvar)) return;
+    }
+    WinVertex ends[2];
+    if (!to_window(tv[0], rs, ends[0]) || !to_window(tv[1], rs, ends[1]) || !set_weights(tv, ends, 2)) {
+      ++c.setup_triangles_degenerate;
+      return;
+    }
+    wa = ends[0];
+    wb = ends[1];
+  }
   const int64_t dx = wb.x - wa.x, dy = wb.y - wa.y;
   if (dx == 0 && dy == 0) {
     ++c.setup_triangles_degenerate;

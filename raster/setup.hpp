@@ -14,6 +14,11 @@
 //   or a top edge ("top" = the visual top of the image, the larger y).
 // - Depth: window z is affine in screen space; z(p) = z0 + dzdx (px - x0) + dzdy (py - y0) in
 //   double, from the snapped positions, then quantized by the depth unit.
+// - Under the image_transform extension (raster/image_transform.hpp) each vertex's window
+//   position goes through H after the clip-space clipper and a second clipper (the horizon and
+//   the guard band of the transformed window); snapping, the fill rule, facing and culling act on
+//   the transformed positions. Depth is then projective in screen space: the planes hold z q and
+//   q, q = 1/w_h, and z(p) = (z q)(p) / q(p) per fragment (SetupTriangle::projective_depth).
 //
 // Not implemented: wide lines, line stipple, polygon offset, multisampling, points.
 #pragma once
@@ -25,6 +30,7 @@
 #include "framebuffer/enums.hpp"
 #include "framebuffer/state.hpp"
 #include "raster/clip.hpp"
+#include "raster/image_transform.hpp"
 
 namespace onyx {
 
@@ -39,6 +45,7 @@ struct RasterSetup {
   // Two-sided lighting: back-facing triangles take their colour from the back-colour slots.
   bool two_sided_color = false;
   ClipSetup clip;
+  ImageTransform image;  // the image_transform extension; off by default
 };
 
 // Guard band: snapped coordinates stay within this many pixels outside the viewport, so that
@@ -50,7 +57,8 @@ struct SetupTriangle {
   int64_t ea[3], eb[3], ec[3];  // E_i = ea x + eb y + ec at fixed-point sample (x, y); covered
                                 // iff every E_i >= 0 (the top-left bias is folded into ec)
   int32_t x0, y0, x1, y1;       // pixel bounding box [x0, x1) x [y0, y1) within bounds
-  double zx, zy, z0, dzdx, dzdy;  // depth plane about (zx, zy) in pixels
+  double zx, zy, z0, dzdx, dzdy;  // depth plane about (zx, zy) in pixels (projective: of z q)
+  double q0, dqdx, dqdy;          // projective depth only: the plane of q = 1/w_h about (zx, zy)
   float ax, ay;                 // attribute planes about (ax, ay) in pixels
   uint32_t attr;                // offset in TriangleStore::planes: (1 + nvar) x {a, d/dx, d/dy}
   uint16_t nvar;
@@ -58,6 +66,9 @@ struct SetupTriangle {
   // Varyings 0..3 (the colour) are equal at the three vertices: the colour is that value exactly
   // at every pixel, and its planes hold (colour, 0, 0) instead of colour/w.
   bool flat_color;
+  // image_transform: depth is (z0 + dzdx dx + dzdy dy) / (q0 + dqdx dx + dqdy dy). Off, the affine
+  // plane alone (q0 = 1, dqdx = dqdy = 0 unused).
+  bool projective_depth;
 };
 
 // Triangles set up for one batch of commands (between two sync points).

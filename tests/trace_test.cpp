@@ -178,6 +178,15 @@ TEST(Trace, EveryCallRoundTrips) {
     ctx.fragment_depth_color(false);
     ctx.copy_color_to_depth(0, 1, 2);
     {
+      glm::dmat3 h(1.0);  // the image_transform extension: a perspective warp, then off again
+      h[0] = glm::dvec3(0.9, 0.1, 1.0 / 300.0);
+      h[2] = glm::dvec3(3.5, -2.0, 1.0);
+      ctx.image_transform(h);
+      ctx.draw_triangles(three);
+      ctx.draw_lines(v, lines);
+      ctx.image_transform(glm::dmat3(1.0));
+    }
+    {
       ColorImage img;
       img.width = hw.width;
       img.height = hw.height;
@@ -222,6 +231,7 @@ TEST(Trace, EveryCallRoundTrips) {
     EXPECT_EQ(u.fullscreen_draw_pixels_ops, 1u);
     EXPECT_GT(u.fullscreen_draw_pixels_pixels, 0u);
     EXPECT_GT(u.fullscreen_depth_clears, 0u);
+    EXPECT_EQ(u.setup_image_transformed, 3u);
     EXPECT_FALSE(r.context->capturing_fragments());
   }
 }
