@@ -8,7 +8,6 @@
 #include "framebuffer/error.hpp"
 #include "techniques/specular_math.hpp"
 
-#define TEMP_IMAGE_TRANSFORM(c, m) ((void)(c), (void)(m))
 namespace onyx {
 
 std::string_view to_string(RefractionViewpoint v) { return v == RefractionViewpoint::Tangent ? "tangent" : "snell"; }
@@ -107,7 +106,7 @@ struct Frame {
     ctx.matrix_mode(MatrixMode::Projection);
     ctx.load_matrix(glm::mat4(v.projection));
     ctx.matrix_mode(MatrixMode::ModelView);
-    if (opt.correction == RefractionCorrection::Image) { TEMP_IMAGE_TRANSFORM(ctx, v.image); }
+    if (opt.correction == RefractionCorrection::Image) ctx.image_transform(v.image);
     ctx.front_face_ccw(!v.flip);
     if (v.has_clip) {
       ctx.load_matrix(v.view);
@@ -403,7 +402,7 @@ SpecularResult render_specular(Context& ctx, const SpecularScene& scene, const S
   // The ordinary state back.
   if (depth > 0) ctx.stencil_enable(false);
   ctx.clip_plane_enable(opt.clip_plane, false);
-  if (opt.correction == RefractionCorrection::Image) { TEMP_IMAGE_TRANSFORM(ctx, glm::dmat3(1.0)); }
+  if (opt.correction == RefractionCorrection::Image) ctx.image_transform(glm::dmat3(1.0));
   ctx.front_face_ccw(true);
   ctx.fog_enable(false);
   ctx.fog_plane(false, glm::vec4(0.0f));
