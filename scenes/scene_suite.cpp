@@ -155,6 +155,27 @@ void add_quad(Mesh& m, const dvec3& c, const dvec3& n_in, const dvec3& up, doubl
   m.triangle(a, d, e);
 }
 
+// add_quad cut into nx x ny cells: a receiver the per-vertex (Gouraud) lighting can shade, and
+// whose shadows (chapter 4) the light passes can show.
+void add_grid(Mesh& m, const dvec3& c, const dvec3& n_in, const dvec3& up, double hw, double hh, int nx, int ny) {
+  const dvec3 n = glm::normalize(n_in);
+  const dvec3 u = glm::normalize(glm::cross(up, n));
+  const dvec3 v = glm::normalize(glm::cross(n, u));
+  std::vector<uint32_t> id;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const double s = static_cast<double>(i) / nx, t = static_cast<double>(j) / ny;
+      id.push_back(m.vertex(c + u * (hw * (2 * s - 1)) + v * (hh * (2 * t - 1)), n, {s, t}));
+    }
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const uint32_t a = id[static_cast<size_t>(j * (nx + 1) + i)], b = a + 1;
+      const uint32_t e = id[static_cast<size_t>((j + 1) * (nx + 1) + i)], d = e + 1;
+      m.triangle(a, b, d);
+      m.triangle(a, d, e);
+    }
+}
+
 dvec3 up_for(const dvec3& n) { return std::abs(n.y) > 0.9 ? dvec3(0, 0, -1) : dvec3(0, 1, 0); }
 
 // An axis-aligned box (outward faces); open_top leaves out the +Y face (not manifold).
@@ -598,7 +619,7 @@ std::string glass_stack() {
 std::string shadows() {
   Gltf g;
   Mesh floor;
-  add_quad(floor, {0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 8, 8);
+  add_grid(floor, {0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 8, 8, 24, 24);
   g.mesh("floor", floor, g.material(pbr("floor", {0.7, 0.7, 0.7})));
   Mesh closed;
   add_box(closed, {-1.6, 0.5, -0.4}, {0.5, 0.5, 0.5});

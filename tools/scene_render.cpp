@@ -9,6 +9,7 @@
 
 #include "framebuffer/error.hpp"
 #include "techniques/clip_surface.hpp"
+#include "techniques/shadow_volumes.hpp"
 
 #ifndef ONYX_SOURCE_DIR
 #define ONYX_SOURCE_DIR "."
@@ -126,38 +127,122 @@ bool is_blended(const Scene& scene, const SceneMesh& m) {
 // ambient only with LESS and writes, then the lights added where the depth is EQUAL (the same Z,
 // bit for bit). The other Z buffers' tests are left as they are (a clip surface's CLIPBUF).
 // The specular face `exclude` (the one a specular image is seen through) is left out.
-void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
-                     const std::vector<DrawItem>& items, SceneRenderResult& r, int exclude = -1) {
-  {
-    PassScope pass(ctx, PassKind::Opaque, "ambient");
-    for (int i = 0; i < lights; ++i) ctx.light_enable(i, false);
-    ctx.light_model_ambient({0.25f, 0.25f, 0.25f, 1.0f});
-    ctx.depth_function(zbuffer, CompareFunc::Less);
-    ctx.depth_write(zbuffer);
-    ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
-    for (const DrawItem& d : items) {
-      if (d.face >= 0 && d.face == exclude) continue;
-      draw_item(ctx, scene, d, view, true);
-      ++r.meshes_drawn;
-      r.triangles += d.triangles().size() / 3;
-    }
+void draw_ambient_pass(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
+                       const std::vector<DrawItem>& items, SceneRenderResult& r, int exclude) {
+  for (int i = 0; i < lights; ++i) ctx.light_enable(i, false);
+  ctx.lighting_enable(true);
+  ctx.light_model_ambient({0.25f, 0.25f, 0.25f, 1.0f});
+  ctx.depth_function(zbuffer, CompareFunc::Less);
+  ctx.depth_write(zbuffer);
+  ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
+  for (const DrawItem& d : items) {
+    if (d.face >= 0 && d.face == exclude) continue;
+    draw_item(ctx, scene, d, view, true);
+    ++r.meshes_drawn;
+    r.triangles += d.triangles().size() / 3;
   }
-  if (lights > 0) {
-    PassScope pass(ctx, PassKind::Lighting, "lights");
-    for (int i = 0; i < lights; ++i) ctx.light_enable(i, true);
-    ctx.light_model_ambient({0, 0, 0, 1});
-    ctx.depth_function(zbuffer, CompareFunc::Equal);
-    ctx.depth_write(Context::kNoBuffer);
-    ctx.blend_function(BlendFactor::One, BlendFactor::One);
-    for (const DrawItem& d : items)
-      if (d.face < 0 || d.face != exclude) draw_item(ctx, scene, d, view, false);
-  }
-  // Lit in one pass from here on (the transparent surfaces).
+}
+
+// The lights (only `only` when >= 0) added where the depth is EQUAL.
+void draw_lights_pass(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
+                      const std::vector<DrawItem>& items, int exclude, int only = -1) {
+  for (int i = 0; i < lights; ++i) ctx.light_enable(i, only < 0 || i == only);
+  ctx.lighting_enable(true);
+  ctx.light_model_ambient({0, 0, 0, 1});
+  ctx.depth_function(zbuffer, CompareFunc::Equal);
+  ctx.depth_write(Context::kNoBuffer);
+  ctx.blend_function(BlendFactor::One, BlendFactor::One);
+  for (const DrawItem& d : items)
+    if (d.face < 0 || d.face != exclude) draw_item(ctx, scene, d, view, false);
+}
+
+// Lit in one pass from here on (the transparent surfaces).
+void one_pass_lighting(Context& ctx, int lights, int zbuffer) {
   for (int i = 0; i < lights; ++i) ctx.light_enable(i, true);
   ctx.light_model_ambient({0.25f, 0.25f, 0.25f, 1.0f});
   ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
   ctx.depth_function(zbuffer, CompareFunc::Less);
   ctx.depth_write(zbuffer);
+}
+
+void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
+                     const std::vector<DrawItem>& items, SceneRenderResult& r, int exclude = -1) {
+  {
+    PassScope pass(ctx, PassKind::Opaque, "ambient");
+    draw_ambient_pass(ctx, scene, view, lights, zbuffer, items, r, exclude);
+  }
+  if (lights > 0) {
+    PassScope pass(ctx, PassKind::Lighting, "lights");
+    draw_lights_pass(ctx, scene, view, lights, zbuffer, items, exclude);
+  }
+  one_pass_lighting(ctx, lights, zbuffer);
+}
+
+// The opaque meshes as shadow casters (chapter 4), in world space, with their edge adjacency.
+std::vector<ShadowCaster> shadow_casters(const std::vector<DrawItem>& items) {
+  std::vector<ShadowCaster> casters;
+  for (const DrawItem& d : items) {
+    if (d.face >= 0) continue;  // a specular face casts with its mesh (not split here)
+    const SceneMesh& m = *d.mesh;
+    ShadowCaster c;
+    c.name = m.name;
+    for (const glm::vec3& p : m.positions) c.positions.emplace_back(glm::dvec3(m.world * glm::vec4(p, 1.0f)));
+    c.indices = m.indices;
+    for (const MeshEdge& e : m.edges) {
+      c.edges.push_back({m.weld_vertex[e.v0], m.weld_vertex[e.v1]});
+      c.edge_triangles.push_back(e.triangles);
+    }
+    c.closed_manifold = m.closed_manifold;
+    casters.push_back(std::move(c));
+  }
+  return casters;
+}
+
+// The scene's lights as the shadow technique sees them (world positions; the lighting unit's index).
+std::vector<ShadowLight> shadow_lights(const Scene& scene, int lights) {
+  std::vector<ShadowLight> out;
+  for (int i = 0; i < lights && i < static_cast<int>(scene.lights.size()); ++i) {
+    const SceneLight& l = scene.lights[static_cast<size_t>(i)];
+    ShadowLight s;
+    s.index = i;
+    s.position = l.type == LightType::Directional ? glm::dvec4(-glm::dvec3(l.direction), 0.0) : glm::dvec4(glm::dvec3(l.position), 1.0);
+    out.push_back(s);
+  }
+  return out;
+}
+
+// The light accumulation with shadow volumes (chapter 4, section 6.1.1).
+ShadowResult draw_shadowed(Context& ctx, const Scene& scene, const RenderSettings& settings, const glm::mat4& view,
+                           const std::vector<DrawItem>& items, int lights, SceneRenderResult& r) {
+  ShadowScene ss;
+  ss.casters = shadow_casters(items);
+  ss.lights = shadow_lights(scene, lights);
+  ss.view = view;
+  ss.draw_ambient = [&](Context& c) { draw_ambient_pass(c, scene, view, lights, 0, items, r, -1); };
+  ss.draw_lit = [&](Context& c, int light) { draw_lights_pass(c, scene, view, lights, 0, items, -1, light); };
+  ShadowOptions opt = settings.shadows;
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const SceneMesh& m : scene.meshes) lo = glm::min(lo, m.bounds_min), hi = glm::max(hi, m.bounds_max);
+  // Past every receiver: the scene's diagonal beyond the caster (z-pass needs no far end; the
+  // capped method's second rendering and z-fail need theirs inside the far plane, 100 m in the
+  // bundled scenes' cameras, or z-fail's infinite one).
+  opt.extrusion = std::max(1.5 * static_cast<double>(glm::length(hi - lo)), 1.0);
+  const ShadowResult res = render_shadowed(ctx, ss, opt);
+  one_pass_lighting(ctx, lights, 0);
+  return res;
+}
+
+// z-fail needs the far end of every volume drawn: the projection's far plane moved to infinity
+// (GL's infinite perspective: the same near plane, P[2][2] = -1, P[3][2] = -2 near).
+void infinite_far_plane(Context& ctx) {
+  glm::mat4 p = ctx.matrix(MatrixMode::Projection);
+  if (p[2][3] != -1.0f || p[3][3] != 0.0f) return;  // not a perspective projection
+  const float near = p[3][2] / (p[2][2] - 1.0f);
+  p[2][2] = -1.0f;
+  p[3][2] = -2.0f * near;
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_matrix(p);
+  ctx.matrix_mode(MatrixMode::ModelView);
 }
 
 }  // namespace
@@ -356,6 +441,10 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
         })) {
       r.specular = draw_specular(ctx, scene, settings, opaque, r.lights_used, r);
       r.specular_active = true;
+    } else if (settings.shadows.enabled && r.lights_used > 0 && ctx.config().stencil_bits > 0) {
+      if (settings.shadows.method == ShadowMethod::ZFail) infinite_far_plane(ctx);
+      r.shadows = draw_shadowed(ctx, scene, settings, view, opaque, r.lights_used, r);
+      r.shadows_active = true;
     } else {
       draw_opaque_lit(ctx, scene, view, r.lights_used, 0, opaque, r);
     }

@@ -13,6 +13,7 @@
 
 #include "pipeline/context.hpp"
 #include "scenes/scene.hpp"
+#include "techniques/shadow_volumes.hpp"
 #include "techniques/specular.hpp"
 #include "techniques/transparency.hpp"
 #include "techniques/transparency_reference.hpp"
@@ -31,6 +32,8 @@ struct SceneRenderResult {
   bool specular_active = false;     // the specular images were drawn (specular meshes, specular.enabled)
   size_t specular_faces = 0;
   SpecularResult specular;
+  bool shadows_active = false;      // shadow volumes were drawn (shadows.enabled, lights, stencil planes)
+  ShadowResult shadows;
 };
 
 SceneRenderResult render_scene(Context& ctx, const Scene& scene, const RenderSettings& settings);

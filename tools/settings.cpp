@@ -93,6 +93,13 @@ const std::map<std::string, std::string>& setting_help() {
       {"translucency.shear", "scenes: multiplier m on each translucent material's shear_jitter, >= 0 (default 1)"},
       {"translucency.fog_max", "scenes: fog range beyond a translucent face in scene units, >= 0, or material "
                                "(default: each material's translucency_fog)"},
+      {"shadows.enabled", "scenes: on (default) or off: shadow volumes per light (chapter 4) in scenes without "
+                          "specular or clip surfaces (the recursive frame with specular images is not built yet)"},
+      {"shadows.method", "scenes: capped (default: z-pass with the dissertation's cap where the camera is inside a "
+                         "volume), zpass (no cap: wrong with the camera inside a volume) or zfail (Carmack's reverse, "
+                         "capped volumes, an infinite far plane)"},
+      {"shadows.two_sided", "scenes: off (default) or on: count both facings in one pass (the two_sided_stencil "
+                            "extension)"},
       {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
       {"demo.texture", "off (default), checker, or an image file (PNG, EXR, ...): texture the floor"},
       {"demo.fog", "off (default), linear, exp or exp2: fog on the eye distance"},
@@ -164,6 +171,13 @@ void apply_setting(RenderSettings& s, const std::string& key, const std::string&
     s.specular.shear_scale = parse_number(key, value, 0.0, 1e6);
   } else if (key == "translucency.fog_max") {
     s.specular.fog_max = value == "material" ? -1.0 : parse_number(key, value, 0.0, 1e12);
+  } else if (key == "shadows.enabled") {
+    s.shadows.enabled = parse_on_off(key, value);
+  } else if (key == "shadows.method") {
+    if (!parse_shadow_method(value, s.shadows.method))
+      throw Error("--set shadows.method: expected capped, zpass or zfail, got '" + value + "'");
+  } else if (key == "shadows.two_sided") {
+    s.shadows.two_sided = parse_on_off(key, value);
   } else if (key == "demo.wireframe") {
     s.wireframe = parse_on_off(key, value);
   } else if (key == "demo.texture") {

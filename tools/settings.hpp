@@ -4,6 +4,7 @@
 #include <map>
 #include <string>
 
+#include "techniques/shadow_volumes.hpp"
 #include "techniques/specular.hpp"
 #include "techniques/transparency.hpp"
 
@@ -26,6 +27,8 @@ struct RenderSettings {
   bool clip_wireframe = true;       // clip.wireframe=on|off
   // ---- specular surfaces (chapter 3), scenes only ----
   SpecularOptions specular;  // specular.enabled, reflection.depth, refraction.*, translucency.*
+  // ---- shadow volumes (chapter 4), scenes only ----
+  ShadowOptions shadows;  // shadows.enabled, shadows.method, shadows.two_sided
   // ---- the demo ----
   bool wireframe = false;         // demo.wireframe=on|off: outline the transparent quads
   std::string texture;            // demo.texture=off|checker|FILE: texture the floor (modulate)

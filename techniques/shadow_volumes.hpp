@@ -1,0 +1,155 @@
+// Shadow volumes (chapter 4.1) and the light accumulation of section 6.1.1, against the Context
+// API only.
+//
+// Volumes (build_shadow_volume). Per caster and light:
+// - A closed manifold caster (every edge shared by two triangles in opposite directions) casts
+//   its silhouette: the edges between a triangle facing the light and one facing away (the
+//   inner-product test of section 4.1.1), each extruded away from the light into a side quad.
+// - A mesh that is not a closed manifold, or one with a triangle edge-on to the light (where the
+//   inner-product test fails), falls back to a volume from every triangle: each triangle's prism.
+//   This is correct but costlier. A triangle facing away from the light is turned round, since an
+//   open mesh shadows from both sides.
+// - Winding: every face of a volume is wound counter-clockwise seen from outside, so a ray
+//   entering the volume crosses a front face.
+// - Caps: the light cap (the caster's light-facing triangles) and the dark cap (its other
+//   triangles, extruded) close the volume for z-fail and for the capped method's second
+//   rendering.
+// - Extrusion: every extruded vertex is `extrusion` beyond its original along the ray from the
+//   light (a directional light: along its direction). It must reach past every receiver, and for
+//   z-pass stay inside the far plane; z-fail needs its far end inside the view volume too, so the
+//   scene renderer gives z-fail an infinite far plane.
+//
+// Counting (the plus-minus method of [BB84]):
+// - Stencil: the stencil holds SHAD_ZERO, three quarters of its range (section 5.2), where
+//   nothing is counted; the area below SHAD_MIN (half the range) is left to the specular
+//   recursion. Colour and Z writes are off while counting.
+// - zpass: front faces INCR and back faces DECR where the depth test passes.
+// - zfail (Carmack's reverse): back faces INCR and front faces DECR where it fails, with both
+//   caps.
+// - capped: the dissertation's method. It counts like zpass. Where the camera is inside a
+//   caster's volume (section 4.1.2's test: the light-to-eye segment against the caster's
+//   bounding box, then against its triangles, a hit between the light and the eye), it draws
+//   that volume a second time with the silhouette's near vertices moved to the light, Z off and
+//   the increments reversed. This pyramid is closed by the dark cap here: the dissertation's
+//   pyramid was open at its base, so a ray leaving through the base was not counted.
+// - The pyramid with Z off counts +1 exactly where the near plane lies inside it: the image-space
+//   cap of section 4.1.2.
+// - Two-sided stencil: the named extension (section 9.3.1) counts both facings in one pass
+//   instead of two, and the passes saved are counted.
+//
+// Lighting (6.1.1): an ambient-only pass with normal Z, then per light: the stencil set to
+// SHAD_ZERO, the volumes counted, and the light added with depth EQUAL where the stencil is still
+// SHAD_ZERO (lit).
+//
+// Budget: the counts at a pixel stay within [SHAD_MIN, max]: render_shadowed refuses, before
+// drawing, a scene whose shadow complexity exceeds either headroom. The complexity is the sum
+// over casters of how many of its volumes a ray can be inside at once, sampled from the light
+// through every triangle's centre.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "pipeline/context.hpp"
+
+namespace onyx {
+
+enum class ShadowMethod : uint8_t { Capped, ZPass, ZFail };
+std::string_view to_string(ShadowMethod m);
+bool parse_shadow_method(const std::string& s, ShadowMethod& out);
+
+struct ShadowCaster {
+  std::string name;
+  std::vector<glm::dvec3> positions;  // world space
+  std::vector<uint32_t> indices;      // triangles
+  // Edges between welded vertices: the two vertex indices (into positions) and the triangles
+  // using the edge (ascending). Empty: no adjacency, every face casts.
+  std::vector<std::array<uint32_t, 2>> edges;
+  std::vector<std::vector<uint32_t>> edge_triangles;
+  bool closed_manifold = false;
+  uint64_t version = 0;  // bumped by the owner when the caster moves (the cache's update flag)
+};
+
+struct ShadowVolume {
+  std::vector<glm::vec3> sides;      // triangles, three vertices each
+  std::vector<glm::vec3> light_cap;
+  std::vector<glm::vec3> dark_cap;
+  std::vector<glm::vec3> pyramid;    // the sides with their near vertices at the light, and the dark cap
+  bool every_face = false;
+  size_t silhouette_edges = 0;
+  int complexity = 0;                // volumes of this caster a ray can be inside at once (sampled)
+};
+
+// light: (position, 1) for a point or spot light, (direction towards the light, 0) for a
+// directional light.
+ShadowVolume build_shadow_volume(const ShadowCaster& caster, const glm::dvec4& light, double extrusion);
+
+// The capped method's test: is `eye` inside the caster's shadow from `light`?
+bool eye_in_shadow(const ShadowCaster& caster, const glm::dvec4& light, const glm::dvec3& eye);
+
+struct ShadowLight {
+  int index = 0;         // the lighting unit's light
+  glm::dvec4 position{0, 0, 0, 1};  // world; w = 0: directional (towards the light)
+};
+
+struct ShadowScene {
+  std::vector<ShadowCaster> casters;
+  std::vector<ShadowLight> lights;
+  glm::mat4 view{1.0f};  // the camera's world-to-eye matrix (the volumes are drawn with it)
+  // Every object, ambient only, Z buffer 0 LESS with writes (section 6.1.1's first pass).
+  std::function<void(Context&)> draw_ambient;
+  // Every object lit by `light` alone, added (ONE, ONE) where the depth is EQUAL, no Z writes.
+  // The technique sets the stencil test; the callback must not change it.
+  std::function<void(Context&, int light)> draw_lit;
+};
+
+struct ShadowOptions {
+  bool enabled = true;                       // shadows.enabled
+  ShadowMethod method = ShadowMethod::Capped;  // shadows.method
+  bool two_sided = false;                    // shadows.two_sided: the two_sided_stencil extension
+  double extrusion = 100.0;                  // scene units beyond the caster
+};
+
+struct ShadowResult {
+  int64_t volumes_built = 0;
+  int64_t volumes_reused = 0;
+  int64_t caps = 0;                 // capped method: second renderings (camera inside)
+  int64_t volume_passes = 0;        // stencil-counting passes drawn
+  int64_t two_sided_saved = 0;      // passes the two-sided extension saved
+  int complexity = 0;               // the budget's shadow complexity (largest over the lights)
+  uint32_t shad_zero = 0, shad_min = 0;
+};
+
+// Volumes kept per caster and light, rebuilt only when the caster's version or the light moved.
+class ShadowVolumeCache {
+ public:
+  const ShadowVolume& get(size_t caster, const ShadowCaster& c, size_t light, const glm::dvec4& pos, double extrusion,
+                          bool* built);
+  void clear() { entries_.clear(); }
+
+ private:
+  struct Entry {
+    uint64_t version = 0;
+    glm::dvec4 light{0.0};
+    double extrusion = 0.0;
+    ShadowVolume volume;
+  };
+  std::map<std::pair<size_t, size_t>, Entry> entries_;
+};
+
+uint32_t shadow_zero(int stencil_bits);  // SHAD_ZERO: three quarters of the stencil range
+uint32_t shadow_min(int stencil_bits);   // SHAD_MIN: half of it
+
+// The ambient pass and the shadowed light passes. Throws onyx::Error before drawing when the
+// stencil cannot hold the shadow complexity (or there is no stencil). With opt.enabled false:
+// the ambient pass and unshadowed light passes.
+ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const ShadowOptions& opt,
+                             ShadowVolumeCache* cache = nullptr);
+
+}  // namespace onyx
