@@ -88,6 +88,38 @@ int sampled_complexity(const ShadowCaster& c, const glm::dvec4& light, bool ever
 
 }  // namespace
 
+ShadowCaster make_shadow_caster(std::string name, std::vector<glm::dvec3> positions, std::vector<uint32_t> indices) {
+  ShadowCaster c;
+  c.name = std::move(name);
+  c.positions = std::move(positions);
+  c.indices = std::move(indices);
+  // Weld: the first vertex at each position.
+  std::map<std::array<double, 3>, uint32_t> first;
+  std::vector<uint32_t> weld(c.positions.size());
+  for (size_t i = 0; i < c.positions.size(); ++i) {
+    const glm::dvec3 p = c.positions[i];
+    weld[i] = first.try_emplace({p.x + 0.0, p.y + 0.0, p.z + 0.0}, static_cast<uint32_t>(i)).first->second;
+  }
+  // Directed edges per undirected edge.
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<std::pair<uint32_t, bool>>> edges;  // -> (triangle, a<b)
+  for (size_t t = 0; t + 2 < c.indices.size(); t += 3)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = weld[c.indices[t + static_cast<size_t>(k)]], b = weld[c.indices[t + static_cast<size_t>((k + 1) % 3)]];
+      if (a == b) continue;
+      edges[{std::min(a, b), std::max(a, b)}].push_back({static_cast<uint32_t>(t / 3), a < b});
+    }
+  c.closed_manifold = !edges.empty();
+  for (const auto& [e, uses] : edges) {
+    c.edges.push_back({e.first, e.second});
+    std::vector<uint32_t> tris;
+    for (const auto& u : uses) tris.push_back(u.first);
+    std::sort(tris.begin(), tris.end());
+    c.edge_triangles.push_back(tris);
+    if (uses.size() != 2 || uses[0].second == uses[1].second) c.closed_manifold = false;
+  }
+  return c;
+}
+
 ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light, double extrusion) {
   ShadowVolume v;
   const size_t n = c.indices.size() / 3;

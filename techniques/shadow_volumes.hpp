@@ -76,6 +76,11 @@ struct ShadowCaster {
   uint64_t version = 0;  // bumped by the owner when the caster moves (the cache's update flag)
 };
 
+// A caster from a world-space triangle list: vertices at bit-identical positions welded, the
+// edges and the triangles using each, and the closed-manifold test (every edge used by two
+// triangles in opposite directions), as scenes/scene.hpp builds them for a SceneMesh.
+ShadowCaster make_shadow_caster(std::string name, std::vector<glm::dvec3> positions, std::vector<uint32_t> indices);
+
 struct ShadowVolume {
   std::vector<glm::vec3> sides;      // triangles, three vertices each
   std::vector<glm::vec3> light_cap;

@@ -1,0 +1,298 @@
+// Shadow volumes (techniques/shadow_volumes.hpp, chapter 4.1, section 6.1.1) against the exact
+// shadow computed on the CPU: a pixel whose floor point (the pixel centre's ray on the floor)
+// sees the light past a caster is shadowed, every other floor pixel is lit. Pixels whose centre
+// lies within 1/16 pixel of a shadow edge are left out (the rasterized volume decides at the
+// snapped sub-pixel grid). Each method (capped, zpass, zfail, two-sided or not) against a box
+// (closed manifold: its silhouette) and an open box (every face); with the camera inside a
+// volume, capped and zfail are exact and zpass is not; the budget, the cache, the passes the
+// two-sided extension saves, and tile/thread invariance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "framebuffer/error.hpp"
+#include "pipeline/context.hpp"
+#include "techniques/shadow_volumes.hpp"
+#include "tests/support/objects.hpp"
+
+namespace onyx {
+namespace {
+
+constexpr int kW = 240, kH = 180;
+using test::Object;
+
+struct ShadowTest {
+  Object floor = test::quad({0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 8, 8, {1, 1, 1, 1});
+  std::vector<Object> casters;
+  glm::dvec3 light{-2.5, 2.2, -2.0};  // behind and left: the shadows fall towards the camera
+  glm::vec3 eye{0.0f, 6.0f, 6.0f}, at{0.0f, 0.0f, 0.0f};
+  glm::mat4 view, projection;
+
+  ShadowScene scene() {
+    view = glm::lookAt(eye, at, glm::vec3(0, 1, 0));
+    ShadowScene s;
+    for (const Object& o : casters) {
+      std::vector<glm::dvec3> p(o.positions.begin(), o.positions.end());
+      s.casters.push_back(make_shadow_caster("caster", p, o.indices));
+    }
+    s.lights.push_back({0, glm::dvec4(light, 1.0)});
+    s.view = view;
+    // Ambient: 0.2 everywhere; the light adds 0.5 where it is lit. Unlit colours: two values.
+    auto everything = [this](Context& c, float level) {
+      c.lighting_enable(false);
+      c.cull_face(CullMode::None);
+      for (const Object* o : all()) {
+        Object x = *o;
+        x.color = {level, level, level, 1};
+        test::draw(c, x, view);
+      }
+    };
+    s.draw_ambient = [everything](Context& c) {
+      c.depth_function(0, CompareFunc::Less);
+      c.depth_write(0);
+      c.blend_function(BlendFactor::One, BlendFactor::Zero);
+      everything(c, 0.2f);
+    };
+    s.draw_lit = [everything](Context& c, int) {
+      c.depth_function(0, CompareFunc::Equal);
+      c.depth_write(Context::kNoBuffer);
+      c.blend_function(BlendFactor::One, BlendFactor::One);
+      everything(c, 0.5f);
+      c.blend_function(BlendFactor::One, BlendFactor::Zero);
+    };
+    return s;
+  }
+  std::vector<const Object*> all() const {
+    std::vector<const Object*> v{&floor};
+    for (const Object& o : casters) v.push_back(&o);
+    return v;
+  }
+};
+
+HardwareConfig hw(int stencil_bits = 8) { return test::hardware(kW, kH, stencil_bits); }
+
+struct Render {
+  std::vector<uint8_t> rgba;
+  ShadowResult result;
+};
+
+Render render(ShadowTest& t, ShadowOptions o, const HardwareConfig& h = hw(), ShadowVolumeCache* cache = nullptr) {
+  Context ctx(h);
+  ShadowScene s = t.scene();
+  t.projection = glm::perspective(glm::radians(60.0f), static_cast<float>(kW) / kH, 0.1f, 100.0f);
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_matrix(t.projection);
+  ctx.matrix_mode(MatrixMode::ModelView);
+  ctx.clear_color({0, 0, 0, 1});
+  ctx.clear(kClearColor | kClearDepth);
+  o.extrusion = 60.0;
+  Render r;
+  r.result = render_shadowed(ctx, s, o, cache);
+  r.rgba = ctx.read_color(0).rgba8;
+  return r;
+}
+
+bool hit(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c,
+         double tmax, double* t_out = nullptr) {
+  // Plane then inside-edges test (independent of the technique's Moller-Trumbore).
+  const glm::dvec3 n = glm::cross(b - a, c - a);
+  const double den = glm::dot(n, d);
+  if (den == 0.0) return false;
+  const double t = glm::dot(n, a - o) / den;
+  if (!(t > 1e-9 && t < tmax)) return false;
+  const glm::dvec3 p = o + t * d;
+  const double s0 = glm::dot(glm::cross(b - a, p - a), n), s1 = glm::dot(glm::cross(c - b, p - b), n),
+               s2 = glm::dot(glm::cross(a - c, p - c), n);
+  if (t_out) *t_out = t;
+  return (s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0);
+}
+
+// The exact state at window position (x, y): -1 not the floor, 0 lit, 1 shadowed.
+int exact(const ShadowTest& t, double x, double y) {
+  const glm::dvec4 ndc(2.0 * x / kW - 1.0, 2.0 * y / kH - 1.0, -1.0, 1.0);
+  const glm::dmat4 inv = glm::inverse(glm::dmat4(t.projection) * glm::dmat4(t.view));
+  glm::dvec4 n = inv * ndc, f = inv * glm::dvec4(ndc.x, ndc.y, 1.0, 1.0);
+  const glm::dvec3 o = glm::dvec3(n) / n.w, d = glm::dvec3(f) / f.w - o;
+  if (d.y >= 0.0) return -1;
+  const double tf = -o.y / d.y;
+  const glm::dvec3 p = o + tf * d;
+  if (std::abs(p.x) > 8 || std::abs(p.z) > 8) return -1;
+  for (const Object& c : t.casters)  // a caster in front of the floor point
+    for (size_t i = 0; i < c.indices.size(); i += 3)
+      if (hit(o, d, c.positions[c.indices[i]], c.positions[c.indices[i + 1]], c.positions[c.indices[i + 2]], tf * (1 - 1e-9)))
+        return -1;
+  const glm::dvec3 to = t.light - p;
+  for (const Object& c : t.casters)
+    for (size_t i = 0; i < c.indices.size(); i += 3)
+      if (hit(p, to, c.positions[c.indices[i]], c.positions[c.indices[i + 1]], c.positions[c.indices[i + 2]], 1.0))
+        return 1;
+  return 0;
+}
+
+struct Compare {
+  int lit = 0, shadowed = 0, wrong = 0, edge = 0;
+};
+
+Compare compare(const ShadowTest& t, const std::vector<uint8_t>& img) {
+  Compare c;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const double cx = x + 0.5, cy = y + 0.5;
+      const int s = exact(t, cx, cy);
+      if (s < 0) continue;
+      bool boundary = false;
+      for (double dx : {-1.0 / 16, 1.0 / 16})
+        for (double dy : {-1.0 / 16, 1.0 / 16}) boundary = boundary || exact(t, cx + dx, cy + dy) != s;
+      if (boundary) {
+        ++c.edge;
+        continue;
+      }
+      const uint8_t v = img[4 * (static_cast<size_t>(y) * kW + static_cast<size_t>(x))];
+      const int got = (v == 178 || v == 179) ? 0 : v == 51 ? 1 : 2;  // 0.7 lit, 0.2 shadowed
+      if (got != s) ++c.wrong;
+      (s ? c.shadowed : c.lit) += 1;
+    }
+  return c;
+}
+
+ShadowOptions method(ShadowMethod m, bool two_sided = false) {
+  ShadowOptions o;
+  o.method = m;
+  o.two_sided = two_sided;
+  return o;
+}
+
+TEST(ShadowVolumes, BoxOnAPlaneMatchesTheExactShadowForEveryMethod) {
+  ShadowTest t;
+  t.casters.push_back(test::box({0.3f, 0.5f, -0.2f}, {0.4f, 0.5f, 0.3f}, {1, 1, 1, 1}));
+  ASSERT_TRUE(t.scene().casters[0].closed_manifold);
+  for (ShadowMethod m : {ShadowMethod::Capped, ShadowMethod::ZPass, ShadowMethod::ZFail})
+    for (bool two : {false, true}) {
+      const Render r = render(t, method(m, two));
+      const Compare c = compare(t, r.rgba);
+      EXPECT_EQ(c.wrong, 0) << to_string(m) << (two ? " two-sided" : "");
+      EXPECT_GT(c.shadowed, 1000);
+      EXPECT_GT(c.lit, 20000);
+      EXPECT_EQ(r.result.caps, 0) << "the camera is outside every volume";
+    }
+  const ShadowVolume v = build_shadow_volume(t.scene().casters[0], glm::dvec4(t.light, 1.0), 10.0);
+  EXPECT_FALSE(v.every_face);
+  EXPECT_GE(v.silhouette_edges, 4u);
+  EXPECT_EQ(v.complexity, 1);
+}
+
+TEST(ShadowVolumes, NonManifoldCasterCastsTheExactShadow) {
+  ShadowTest t;
+  // An open box (no top): not a closed manifold, so every face casts.
+  Object open = test::box({-0.4f, 0.4f, 0.3f}, {0.45f, 0.4f, 0.35f}, {1, 1, 1, 1});
+  open.indices.erase(open.indices.begin() + 18, open.indices.begin() + 24);  // the +y face (axis 1, s = +1)
+  t.casters.push_back(open);
+  ASSERT_FALSE(t.scene().casters[0].closed_manifold);
+  for (ShadowMethod m : {ShadowMethod::Capped, ShadowMethod::ZFail}) {
+    const Render r = render(t, method(m));
+    const Compare c = compare(t, r.rgba);
+    EXPECT_EQ(c.wrong, 0) << to_string(m);
+    EXPECT_GT(c.shadowed, 1000);
+  }
+  EXPECT_TRUE(build_shadow_volume(t.scene().casters[0], glm::dvec4(t.light, 1.0), 10.0).every_face);
+}
+
+TEST(ShadowVolumes, CameraInsideAVolumeCappedAndZfailAreExactZpassIsNot) {
+  ShadowTest t;
+  // A large shade over the camera: the camera is in its shadow, the floor far around is lit.
+  t.casters.push_back(test::quad({0, 4, 0}, {0, -1, 0}, {0, 0, -1}, 1.2f, 1.2f, {1, 1, 1, 1}));
+  t.light = {0.0, 6.0, 0.0};
+  t.eye = {0.3f, 1.5f, 0.6f};
+  t.at = {0.0f, 0.0f, -5.0f};
+  ASSERT_TRUE(eye_in_shadow(t.scene().casters[0], glm::dvec4(t.light, 1.0), glm::dvec3(t.eye)));
+  for (ShadowMethod m : {ShadowMethod::Capped, ShadowMethod::ZFail, ShadowMethod::ZPass}) {
+    const Render r = render(t, method(m));
+    const Compare c = compare(t, r.rgba);
+    if (m == ShadowMethod::ZPass) {
+      EXPECT_GT(c.wrong, 5000) << "z-pass without a cap inverts the shadow";
+    } else {
+      EXPECT_EQ(c.wrong, 0) << to_string(m);
+    }
+    EXPECT_GT(c.shadowed, 5000);
+    EXPECT_GT(c.lit, 2000);
+    EXPECT_EQ(r.result.caps, m == ShadowMethod::Capped ? 1 : 0);
+  }
+  // The dissertation's test says no for an eye beside the shadow, or beyond the light.
+  const ShadowCaster c = t.scene().casters[0];
+  EXPECT_FALSE(eye_in_shadow(c, glm::dvec4(t.light, 1.0), {6.0, 1.5, 0.0}));
+  EXPECT_FALSE(eye_in_shadow(c, glm::dvec4(t.light, 1.0), {0.0, 8.0, 0.0}));
+}
+
+TEST(ShadowVolumes, StencilTooSmallForTheComplexityIsRefusedBeforeDrawing) {
+  ShadowTest t;
+  t.casters.push_back(test::box({0.3f, 0.5f, -0.2f}, {0.4f, 0.5f, 0.3f}, {1, 1, 1, 1}));
+  Context ctx(hw(2));  // SHAD_ZERO 3 = the maximum: no room to count up
+  ShadowScene s = t.scene();
+  try {
+    render_shadowed(ctx, s, ShadowOptions{});
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("2 stencil bits"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ctx.stats().total.raster_fragments, 0u);
+  EXPECT_EQ(shadow_zero(8), 192u);
+  EXPECT_EQ(shadow_min(8), 128u);
+  Context ok(hw(4));
+  EXPECT_NO_THROW(render_shadowed(ok, s, ShadowOptions{}));
+}
+
+TEST(ShadowVolumes, CacheRebuildsOnlyWhatMoved) {
+  ShadowTest t;
+  t.casters.push_back(test::box({0.3f, 0.5f, -0.2f}, {0.4f, 0.5f, 0.3f}, {1, 1, 1, 1}));
+  t.casters.push_back(test::box({-1.5f, 0.3f, 0.5f}, {0.3f, 0.3f, 0.3f}, {1, 1, 1, 1}));
+  ShadowVolumeCache cache;
+  const Render a = render(t, ShadowOptions{}, hw(), &cache);
+  EXPECT_EQ(a.result.volumes_built, 2);
+  EXPECT_EQ(a.result.volumes_reused, 0);
+  const Render b = render(t, ShadowOptions{}, hw(), &cache);
+  EXPECT_EQ(b.result.volumes_built, 0);
+  EXPECT_EQ(b.result.volumes_reused, 2);
+  EXPECT_EQ(a.rgba, b.rgba);
+  // Move the second caster: its version changes, only it is rebuilt.
+  for (glm::vec3& p : t.casters[1].positions) p.x += 0.5f;
+  Context ctx(hw());
+  ShadowScene s = t.scene();
+  s.casters[1].version = 1;
+  ctx.clear(kClearColor | kClearDepth);
+  ShadowOptions o;
+  o.extrusion = 60.0;  // as render() gives
+  const ShadowResult r = render_shadowed(ctx, s, o, &cache);
+  EXPECT_EQ(r.volumes_built, 1);
+  EXPECT_EQ(r.volumes_reused, 1);
+}
+
+TEST(ShadowVolumes, TwoSidedStencilSavesHalfTheCountingPassesSameImage) {
+  ShadowTest t;
+  t.casters.push_back(test::box({0.3f, 0.5f, -0.2f}, {0.4f, 0.5f, 0.3f}, {1, 1, 1, 1}));
+  const Render one = render(t, method(ShadowMethod::ZFail, false));
+  const Render two = render(t, method(ShadowMethod::ZFail, true));
+  EXPECT_EQ(one.rgba, two.rgba);
+  EXPECT_EQ(one.result.volume_passes, 2);
+  EXPECT_EQ(two.result.volume_passes, 1);
+  EXPECT_EQ(two.result.two_sided_saved, 1);
+}
+
+TEST(ShadowVolumes, SameBitsForAnyTileSizeAndThreadCount) {
+  ShadowTest t;
+  t.casters.push_back(test::box({0.3f, 0.5f, -0.2f}, {0.4f, 0.5f, 0.3f}, {1, 1, 1, 1}));
+  t.casters.push_back(test::quad({-1, 1.2f, 1}, {0, 1, 0.3f}, {0, 0, -1}, 0.5f, 0.4f, {1, 1, 1, 1}));
+  HardwareConfig a = hw(), b = hw();
+  a.tile_size = 16;
+  a.threads = 1;
+  b.tile_size = 64;
+  b.threads = 2;
+  EXPECT_EQ(render(t, ShadowOptions{}, a).rgba, render(t, ShadowOptions{}, b).rgba);
+}
+
+}  // namespace
+}  // namespace onyx
