@@ -561,7 +561,7 @@ std::string mirrors() {
   Gltf g;
   const dvec3 up(0, 1, 0);
   Mesh floor;
-  add_quad(floor, {0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 4, 4);
+  add_grid(floor, {0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 4, 4, 16, 16);
   g.mesh("floor", floor, g.material(pbr("floor", {0.5, 0.45, 0.4})));
   const int mm = g.material(mirror("mirror", 0.92));
   Mesh back, front, side;

@@ -283,6 +283,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     return glm::dvec3(e) / e.w;
   }();
 
+  const bool area = opt.level_area;
   {
     PassScope pass(ctx, PassKind::Opaque, "ambient");
     scene.draw_ambient(ctx);
@@ -291,8 +292,9 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     const ShadowLight& light = scene.lights[l];
     if (shadows) {
       {
+        // The area to SHAD_ZERO: the whole screen, or the level's area (stencil 0).
         PassScope pass(ctx, PassKind::Clear, "shadow zero");
-        ctx.stencil(CompareFunc::None, 0, ThesisStencilPass::Replace, r.shad_zero);
+        ctx.stencil(area ? CompareFunc::Equal : CompareFunc::None, 0, ThesisStencilPass::Replace, r.shad_zero);
         ctx.apply_stencil();
       }
       ctx.color_mask(false, false, false, false);
@@ -301,7 +303,9 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
       ctx.texture_enable(false);
       ctx.fog_enable(false);
       ctx.stencil_enable(true);
-      ctx.stencil_func(CompareFunc::Always, 0, 0xFFFFu);
+      // Count where the stencil holds a shadow count (>= SHAD_MIN: GL's "ref <= stored").
+      if (area) ctx.stencil_func(CompareFunc::LEqual, r.shad_min, 0xFFFFu);
+      else ctx.stencil_func(CompareFunc::Always, 0, 0xFFFFu);
       ctx.load_matrix(scene.view);
       const bool zfail = opt.method == ShadowMethod::ZFail;
       // One counting pass (two-sided) or two (front, then back faces).
@@ -363,8 +367,15 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
       PassScope pass(ctx, PassKind::Lighting, "light " + std::to_string(light.index));
       scene.draw_lit(ctx, light.index);
     }
+    if (shadows && area) {
+      // Section 5.2: every shadow value back to 0, the level's area again.
+      PassScope pass(ctx, PassKind::Clear, "shadow values to 0");
+      ctx.stencil(CompareFunc::GEqual, r.shad_min, ThesisStencilPass::Replace, 0);
+      ctx.apply_stencil();
+    }
   }
-  if (shadows) ctx.stencil_enable(false);
+  if (area) ctx.stencil(CompareFunc::Equal, 0, ThesisStencilPass::Keep, 0);
+  else if (shadows) ctx.stencil_enable(false);
   ctx.depth_function(0, CompareFunc::Less);
   ctx.depth_write(0);
   ctx.cull_face(CullMode::Back);

@@ -37,6 +37,11 @@
 // - Two-sided stencil: the named extension (section 9.3.1) counts both facings in one pass
 //   instead of two, and the passes saved are counted.
 //
+// Inside a specular image (a level below the first) count with z-fail: the level's clip plane
+// cuts the volumes at the specular face, so z-pass counts from the face (wrong wherever the face
+// itself is in shadow), while z-fail counts behind the receiver, which the clip plane never cuts.
+// z-fail needs the far ends: give the frame an infinite far plane.
+//
 // Lighting (6.1.1): an ambient-only pass with normal Z, then per light: the stencil set to
 // SHAD_ZERO, the volumes counted, and the light added with depth EQUAL where the stencil is still
 // SHAD_ZERO (lit).
@@ -119,6 +124,13 @@ struct ShadowOptions {
   ShadowMethod method = ShadowMethod::Capped;  // shadows.method
   bool two_sided = false;                    // shadows.two_sided: the two_sided_stencil extension
   double extrusion = 100.0;                  // scene units beyond the caster
+  // The recursive frame of chapter 5 (section 5.2's stenciling): draw only in the caller's area,
+  // the pixels whose stencil is 0 (a specular level's area, with the caller's EQUAL 0 test set).
+  // Per light the area becomes SHAD_ZERO, the volumes count only where the stencil is at least
+  // SHAD_MIN, the light is added where it is SHAD_ZERO, and every value from SHAD_MIN up goes back
+  // to 0; the EQUAL 0 test is set again at the end. The caller's values (the recursion levels)
+  // must stay below SHAD_MIN.
+  bool level_area = false;
 };
 
 struct ShadowResult {

@@ -375,6 +375,10 @@ SpecularResult render_specular(Context& ctx, const SpecularScene& scene, const S
     if (depth > 0 && f.shear * opt.shear_scale > 0.0 && opt.translucency_samples > 1) req.accumulation = true;
   ctx.require(req, "specular images (reflection.depth=" + std::to_string(depth) + ": the stencil counts " +
                        std::to_string(depth) + " levels of recursion, section 5.2)");
+  if (opt.stencil_limit > 0 && depth > 0 && static_cast<uint32_t>(depth) >= opt.stencil_limit)
+    throw Error("specular: reflection.depth=" + std::to_string(depth) + " needs stencil values up to " +
+                std::to_string(depth) + ", but the shadows use the values from " + std::to_string(opt.stencil_limit) +
+                " up (section 5.2's SHAD_MIN, half of the stencil range): give --hw stencil_bits more bits");
   const HardwareConfig& hw = ctx.config();
   SpecularResult result;
   const int64_t n = static_cast<int64_t>(scene.faces.size());

@@ -124,8 +124,10 @@ struct SpecularFace {
 struct SpecularScene {
   // Everything at one level: every object lit, the specular faces with their own look, except
   // the face `v.face` the level is seen through. Loads its matrices as v.view x object; must not
-  // change the stencil test, the clip planes, the projection, fog, the front-face winding or the
-  // image transform (the technique owns them). Z buffer 0, its own depth tests (LESS, EQUAL).
+  // change the clip planes, the projection, fog, the front-face winding or the image transform
+  // (the technique owns them). Z buffer 0, its own depth tests (LESS, EQUAL). The stencil test is
+  // EQUAL 0 (the level's area); the scene may use the values from SpecularOptions::stencil_limit
+  // up (shadows, section 5.2) if it gives them back as 0 and sets EQUAL 0 again.
   std::function<void(Context&, const SpecularView& v)> draw_scene;
   std::vector<SpecularFace> faces;
   glm::mat4 view{1.0f};          // the camera (level 0)
@@ -145,6 +147,8 @@ struct SpecularOptions {
   uint64_t seed = 1;
   bool cull = true;             // a face whose mask draws nothing spawns no image
   int clip_plane = 0;           // the user clip plane the technique uses
+  uint32_t stencil_limit = 0;   // > 0: the scene's shadows use the stencil values from here up
+                                // (SHAD_MIN); the recursion's values must stay below
 };
 constexpr int kMaxSpecularDepth = 8;
 

@@ -211,6 +211,15 @@ std::vector<ShadowLight> shadow_lights(const Scene& scene, int lights) {
   return out;
 }
 
+// Past every receiver: the scene's diagonal beyond the caster (z-pass needs no far end; the
+// capped method's second rendering and z-fail need theirs inside the far plane, 100 m in the
+// bundled scenes' cameras, or z-fail's infinite one).
+double shadow_extrusion(const Scene& scene) {
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const SceneMesh& m : scene.meshes) lo = glm::min(lo, m.bounds_min), hi = glm::max(hi, m.bounds_max);
+  return std::max(1.5 * static_cast<double>(glm::length(hi - lo)), 1.0);
+}
+
 // The light accumulation with shadow volumes (chapter 4, section 6.1.1).
 ShadowResult draw_shadowed(Context& ctx, const Scene& scene, const RenderSettings& settings, const glm::mat4& view,
                            const std::vector<DrawItem>& items, int lights, SceneRenderResult& r) {
@@ -221,12 +230,7 @@ ShadowResult draw_shadowed(Context& ctx, const Scene& scene, const RenderSetting
   ss.draw_ambient = [&](Context& c) { draw_ambient_pass(c, scene, view, lights, 0, items, r, -1); };
   ss.draw_lit = [&](Context& c, int light) { draw_lights_pass(c, scene, view, lights, 0, items, -1, light); };
   ShadowOptions opt = settings.shadows;
-  glm::vec3 lo(1e30f), hi(-1e30f);
-  for (const SceneMesh& m : scene.meshes) lo = glm::min(lo, m.bounds_min), hi = glm::max(hi, m.bounds_max);
-  // Past every receiver: the scene's diagonal beyond the caster (z-pass needs no far end; the
-  // capped method's second rendering and z-fail need theirs inside the far plane, 100 m in the
-  // bundled scenes' cameras, or z-fail's infinite one).
-  opt.extrusion = std::max(1.5 * static_cast<double>(glm::length(hi - lo)), 1.0);
+  opt.extrusion = shadow_extrusion(scene);
   const ShadowResult res = render_shadowed(ctx, ss, opt);
   one_pass_lighting(ctx, lights, 0);
   return res;
@@ -362,20 +366,66 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       draw_item(c, scene, *item, view, true);
     };
   }
+  // Shadows in every level (the recursive frame of chapter 5): the casters are the opaque meshes,
+  // the specular ones whole; refractive meshes cast none (light through glass is the light
+  // volumes' part, not built yet).
+  const bool shadowed = settings.shadows.enabled && lights > 0 && ctx.config().stencil_bits > 0;
+  std::vector<ShadowCaster> casters;
+  if (shadowed) {
+    std::vector<DrawItem> whole;
+    std::vector<const SceneMesh*> seen;
+    for (const DrawItem& d : items) {
+      const SceneMaterial* sm = material_ptr(scene, *d.mesh);
+      if (sm && sm->specular == SpecularKind::Refractive) continue;
+      if (std::find(seen.begin(), seen.end(), d.mesh) != seen.end()) continue;
+      seen.push_back(d.mesh);
+      whole.push_back(DrawItem{d.mesh, {}, -1});
+    }
+    casters = shadow_casters(whole);
+  }
+  ShadowVolumeCache cache;  // one build per caster and light, every level reuses it
   ss.draw_scene = [&](Context& c, const SpecularView& v) {
     c.lighting_enable(true);
     c.load_matrix(v.view);
     int ignored = 0;
     set_lights(c, scene, ignored);
     SceneRenderResult counts;
-    draw_opaque_lit(c, scene, v.view, lights, 0, items, counts, v.face);
+    if (shadowed) {
+      ShadowScene sh;
+      sh.casters = casters;
+      sh.lights = shadow_lights(scene, lights);
+      sh.view = v.view;
+      sh.draw_ambient = [&](Context& cc) { draw_ambient_pass(cc, scene, v.view, lights, 0, items, counts, v.face); };
+      sh.draw_lit = [&](Context& cc, int light) { draw_lights_pass(cc, scene, v.view, lights, 0, items, v.face, light); };
+      ShadowOptions so = settings.shadows;
+      so.extrusion = shadow_extrusion(scene);
+      so.level_area = true;
+      if (v.level > 0) so.method = ShadowMethod::ZFail;  // the level's clip plane cuts z-pass's count
+      const ShadowResult sr = render_shadowed(c, sh, so, &cache);
+      r.shadows.volumes_built += sr.volumes_built;
+      r.shadows.volumes_reused += sr.volumes_reused;
+      r.shadows.caps += sr.caps;
+      r.shadows.volume_passes += sr.volume_passes;
+      r.shadows.two_sided_saved += sr.two_sided_saved;
+      r.shadows.complexity = std::max(r.shadows.complexity, sr.complexity);
+      r.shadows.shad_zero = sr.shad_zero;
+      r.shadows.shad_min = sr.shad_min;
+      one_pass_lighting(c, lights, 0);
+    } else {
+      draw_opaque_lit(c, scene, v.view, lights, 0, items, counts, v.face);
+    }
     if (v.level == 0) {
       r.meshes_drawn += counts.meshes_drawn;
       r.triangles += counts.triangles;
     }
   };
   r.specular_faces = ss.faces.size();
-  return render_specular(ctx, ss, settings.specular);
+  SpecularOptions so = settings.specular;
+  if (shadowed) {
+    so.stencil_limit = shadow_min(ctx.config().stencil_bits);
+    r.shadows_active = true;
+  }
+  return render_specular(ctx, ss, so);
 }
 
 // The clipping surface the settings choose: clip.surface names a mesh, "none" turns it off,
@@ -439,6 +489,7 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
           const SceneMaterial* sm = material_ptr(scene, *d.mesh);
           return sm && sm->is_specular();
         })) {
+      if (settings.shadows.enabled && r.lights_used > 0 && ctx.config().stencil_bits > 0) infinite_far_plane(ctx);
       r.specular = draw_specular(ctx, scene, settings, opaque, r.lights_used, r);
       r.specular_active = true;
     } else if (settings.shadows.enabled && r.lights_used > 0 && ctx.config().stencil_bits > 0) {
