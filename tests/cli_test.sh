@@ -94,6 +94,20 @@ for c in none 4x4 image; do
   check "frosted renders with correction $c" test -s "$dir/fr-$c.png"
 done
 
+# Shadow volumes (chapter 4).
+for m in capped zfail zpass; do
+  "$onyx" render shadows --width 96 --height 72 --set shadows.method=$m --stats "$dir/sh-$m.json" >/dev/null
+done
+check "shadows report their volumes" grep -q '"volumes_built": [1-9]' "$dir/sh-capped.json"
+check "capped draws a cap for the camera inside the shade's shadow" grep -q '"caps": [1-9]' "$dir/sh-capped.json"
+check "capped and zfail give the same image" test "$(hash_of "$dir/sh-capped.json")" = "$(hash_of "$dir/sh-zfail.json")"
+check "zpass without a cap does not" test "$(hash_of "$dir/sh-capped.json")" != "$(hash_of "$dir/sh-zpass.json")"
+"$onyx" render shadows --width 96 --height 72 --set shadows.two_sided=on --stats "$dir/sh-two.json" >/dev/null
+check "two-sided stencil: the same image" test "$(hash_of "$dir/sh-capped.json")" = "$(hash_of "$dir/sh-two.json")"
+check "two-sided stencil saves passes" grep -q '"two_sided_passes_saved": [1-9]' "$dir/sh-two.json"
+expect_fail "unknown shadow method" "shadows.method: expected capped, zpass or zfail" render shadows --set shadows.method=soft
+expect_fail "shadows need more than 2 stencil bits" "2 stencil bits" render shadows --width 32 --height 32 --hw stencil_bits=2
+
 # Traces: record, replay to the same hash, step through passes, refuse a too-small budget.
 "$onyx" render --width 96 --height 64 --trace "$dir/demo.trace" --stats "$dir/t.json" >/dev/null
 check "trace written" test -s "$dir/demo.trace"

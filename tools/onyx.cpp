@@ -230,6 +230,22 @@ int render(int argc, char** argv) {
     extra["scene"]["transparent_meshes"] = sr.transparent_meshes;
     std::cout << "onyx render: " << o.input << ", " << sr.meshes_drawn << " meshes, " << sr.triangles
               << " triangles, " << sr.lights_used << " lights, ";
+    if (sr.shadows_active) {
+      const ShadowOptions& so = o.demo.shadows;
+      nlohmann::json& sh = extra["shadows"];
+      sh["method"] = to_string(so.method);
+      sh["two_sided"] = so.two_sided;
+      sh["volumes_built"] = sr.shadows.volumes_built;
+      sh["volumes_reused"] = sr.shadows.volumes_reused;
+      sh["caps"] = sr.shadows.caps;
+      sh["volume_passes"] = sr.shadows.volume_passes;
+      sh["two_sided_passes_saved"] = sr.shadows.two_sided_saved;
+      sh["complexity"] = sr.shadows.complexity;
+      sh["shad_zero"] = sr.shadows.shad_zero;
+      sh["shad_min"] = sr.shadows.shad_min;
+      std::cout << "shadows " << to_string(so.method) << " (" << sr.shadows.volumes_built << " volumes built, "
+                << sr.shadows.volumes_reused << " reused), ";
+    }
     if (sr.specular_active) {
       const SpecularOptions& so = o.demo.specular;
       nlohmann::json& sp = extra["specular"];
