@@ -192,6 +192,70 @@ ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light,
   return v;
 }
 
+ShadowVolume transform_shadow_volume(const ShadowVolume& v, const glm::dmat4& m) {
+  ShadowVolume out = v;
+  const bool flip = glm::determinant(glm::dmat3(m)) < 0.0;
+  for (std::vector<glm::vec3>* list : {&out.sides, &out.light_cap, &out.dark_cap, &out.pyramid}) {
+    for (glm::vec3& p : *list) p = glm::vec3(glm::dvec3(m * glm::dvec4(glm::dvec3(p), 1.0)));
+    if (flip)  // a mirror turns the winding round: keep the faces outward
+      for (size_t i = 0; i + 2 < list->size(); i += 3) std::swap((*list)[i + 1], (*list)[i + 2]);
+  }
+  return out;
+}
+
+VirtualLight mirror_light(const std::vector<ShadowCaster>& casters, size_t source, const glm::dvec4& light,
+                          const glm::dvec4& plane, const std::vector<glm::dvec3>& outline, double weight,
+                          double extrusion, std::string name) {
+  VirtualLight vl;
+  vl.source = static_cast<int>(source);
+  vl.name = std::move(name);
+  vl.weight = weight;
+  const glm::dvec3 n(plane);
+  glm::dmat4 m(1.0);  // M_r = I - 2 N L^T (appendix B)
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) m[c][r] -= 2.0 * n[r] * n[c];
+  for (int r = 0; r < 3; ++r) m[3][r] -= 2.0 * n[r] * plane.w;
+  vl.transform = m;
+  vl.position = m * light;
+  const auto side = [&](const glm::dvec3& p) { return glm::dot(n, p) + plane.w; };
+  const double lit_side = light.w != 0.0 ? side(glm::dvec3(light) / light.w) : glm::dot(n, glm::dvec3(light));
+  vl.active = lit_side > 0.0 && outline.size() >= 3;
+  if (!vl.active) return vl;
+  // The light volume: the face as its near cap, the outline extruded away from the virtual light,
+  // the far cap; every triangle turned outward about the volume's centre (it is convex).
+  std::vector<glm::dvec3> far;
+  for (const glm::dvec3& p : outline) far.push_back(extrude(vl.position, p, extrusion));
+  glm::dvec3 centre(0.0);
+  for (size_t i = 0; i < outline.size(); ++i) centre += outline[i] + far[i];
+  centre /= 2.0 * static_cast<double>(outline.size());
+  std::vector<glm::dvec3> tris;
+  for (size_t i = 1; i + 1 < outline.size(); ++i) {
+    tris.insert(tris.end(), {outline[0], outline[i], outline[i + 1]});
+    tris.insert(tris.end(), {far[0], far[i], far[i + 1]});
+  }
+  for (size_t i = 0; i < outline.size(); ++i) {
+    const size_t j = (i + 1) % outline.size();
+    tris.insert(tris.end(), {outline[i], outline[j], far[j]});
+    tris.insert(tris.end(), {outline[i], far[j], far[i]});
+  }
+  for (size_t i = 0; i + 2 < tris.size(); i += 3) {
+    const glm::dvec3 nrm = glm::cross(tris[i + 1] - tris[i], tris[i + 2] - tris[i]);
+    if (glm::dot(nrm, tris[i] - centre) < 0.0) std::swap(tris[i + 1], tris[i + 2]);
+    push(vl.light_volume, tris[i], tris[i + 1], tris[i + 2]);
+  }
+  // Casters with a vertex in front of the face: they shadow the reflected light after the face
+  // (from the virtual light) and before it (their stored volume, reclassified by M_r). Casters
+  // wholly behind the face are not on any path of its light.
+  for (size_t c = 0; c < casters.size(); ++c) {
+    const bool in_front = std::any_of(casters[c].positions.begin(), casters[c].positions.end(),
+                                      [&](const glm::dvec3& p) { return side(p) > 1e-9; });
+    if (!in_front) continue;
+    vl.direct_casters.push_back(c);
+    vl.reflected_casters.push_back(c);
+  }
+  return vl;
+}
+
 bool eye_in_shadow(const ShadowCaster& c, const glm::dvec4& light, const glm::dvec3& eye) {
   // Section 4.1.2: the light-to-view segment against the caster's bounding box, then the caster,
   // then the distances: the hit must lie between the light and the eye.
@@ -271,6 +335,15 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
       }
       r.complexity = std::max(r.complexity, complexity);
     }
+    // A virtual light counts its light volume (one down) and its casters twice over (after and
+    // before the bounce): bounded by the source's complexity, twice, and one.
+    for (const VirtualLight& vl : scene.virtual_lights) {
+      if (!vl.active) continue;
+      int complexity = 1;
+      for (size_t c : vl.direct_casters) complexity += volumes[static_cast<size_t>(vl.source)][c]->complexity;
+      for (size_t c : vl.reflected_casters) complexity += volumes[static_cast<size_t>(vl.source)][c]->complexity;
+      r.complexity = std::max(r.complexity, complexity);
+    }
     const int64_t up = static_cast<int64_t>(max - r.shad_zero), down = static_cast<int64_t>(r.shad_zero - r.shad_min);
     if (r.complexity > up || r.complexity > down)
       throw Error("shadow volumes: a ray can be inside " + std::to_string(r.complexity) +
@@ -284,95 +357,160 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
   }();
 
   const bool area = opt.level_area;
-  {
-    PassScope pass(ctx, PassKind::Opaque, "ambient");
-    scene.draw_ambient(ctx);
-  }
-  for (size_t l = 0; l < scene.lights.size(); ++l) {
-    const ShadowLight& light = scene.lights[l];
-    if (shadows) {
-      {
-        // The area to SHAD_ZERO: the whole screen, or the level's area (stencil 0).
-        PassScope pass(ctx, PassKind::Clear, "shadow zero");
-        ctx.stencil(area ? CompareFunc::Equal : CompareFunc::None, 0, ThesisStencilPass::Replace, r.shad_zero);
-        ctx.apply_stencil();
+  // One counting pass (two-sided) or two (front faces, then back faces) over `lists`: zpass
+  // INCR front / DECR back where the depth passes, zfail INCR back / DECR front where it fails;
+  // `reversed` swaps the two (the capped method's second rendering, light volumes).
+  auto count = [&](const std::vector<const std::vector<glm::vec3>*>& lists, bool zfail, bool reversed,
+                   CompareFunc depth, const std::string& label) {
+    StencilOp front = zfail ? StencilOp::Decr : StencilOp::Incr, back = zfail ? StencilOp::Incr : StencilOp::Decr;
+    if (reversed) std::swap(front, back);
+    ctx.depth_function(0, depth);
+    auto ops = [&](Face f, StencilOp op) {
+      if (zfail) ctx.stencil_op_face(f, StencilOp::Keep, op, StencilOp::Keep);
+      else ctx.stencil_op_face(f, StencilOp::Keep, StencilOp::Keep, op);
+    };
+    if (opt.two_sided) {
+      PassScope pass(ctx, PassKind::ShadowVolume, label);
+      ctx.two_sided_stencil(true);
+      ops(Face::Front, front);
+      ops(Face::Back, back);
+      ctx.cull_face(CullMode::None);
+      for (const auto* list : lists) draw_list(ctx, *list);
+      ctx.two_sided_stencil(false);
+      ++r.volume_passes;
+      ++r.two_sided_saved;
+    } else {
+      for (int side = 0; side < 2; ++side) {
+        PassScope pass(ctx, PassKind::ShadowVolume, label + (side == 0 ? " front" : " back"));
+        ops(Face::Front, side == 0 ? front : back);
+        ops(Face::Back, side == 0 ? front : back);
+        ctx.cull_face(side == 0 ? CullMode::Back : CullMode::Front);
+        for (const auto* list : lists) draw_list(ctx, *list);
+        ++r.volume_passes;
       }
-      ctx.color_mask(false, false, false, false);
-      ctx.depth_write(Context::kNoBuffer);
-      ctx.lighting_enable(false);
-      ctx.texture_enable(false);
-      ctx.fog_enable(false);
-      ctx.stencil_enable(true);
-      // Count where the stencil holds a shadow count (>= SHAD_MIN: GL's "ref <= stored").
-      if (area) ctx.stencil_func(CompareFunc::LEqual, r.shad_min, 0xFFFFu);
-      else ctx.stencil_func(CompareFunc::Always, 0, 0xFFFFu);
-      ctx.load_matrix(scene.view);
-      const bool zfail = opt.method == ShadowMethod::ZFail;
-      // One counting pass (two-sided) or two (front, then back faces).
-      auto count = [&](const std::vector<const std::vector<glm::vec3>*>& lists, StencilOp front, StencilOp back,
-                       bool on_fail, CompareFunc depth, const std::string& label) {
-        ctx.depth_function(0, depth);
-        auto ops = [&](Face f, StencilOp op) {
-          if (on_fail) ctx.stencil_op_face(f, StencilOp::Keep, op, StencilOp::Keep);
-          else ctx.stencil_op_face(f, StencilOp::Keep, StencilOp::Keep, op);
-        };
-        if (opt.two_sided) {
-          PassScope pass(ctx, PassKind::ShadowVolume, label);
-          ctx.two_sided_stencil(true);
-          ops(Face::Front, front);
-          ops(Face::Back, back);
-          ctx.cull_face(CullMode::None);
-          for (const auto* list : lists) draw_list(ctx, *list);
-          ctx.two_sided_stencil(false);
-          ++r.volume_passes;
-          ++r.two_sided_saved;
-        } else {
-          for (int side = 0; side < 2; ++side) {
-            PassScope pass(ctx, PassKind::ShadowVolume, label + (side == 0 ? " front" : " back"));
-            ops(Face::Front, side == 0 ? front : back);
-            ops(Face::Back, side == 0 ? front : back);
-            ctx.cull_face(side == 0 ? CullMode::Back : CullMode::Front);
-            for (const auto* list : lists) draw_list(ctx, *list);
-            ++r.volume_passes;
-          }
-        }
-      };
-      std::vector<const std::vector<glm::vec3>*> lists;
-      for (const ShadowVolume* v : volumes[l]) {
-        lists.push_back(&v->sides);
-        if (zfail) {
-          lists.push_back(&v->light_cap);
-          lists.push_back(&v->dark_cap);
-        }
-      }
-      const std::string name = "light " + std::to_string(light.index);
-      if (zfail) count(lists, StencilOp::Decr, StencilOp::Incr, true, CompareFunc::Less, "zfail " + name);
-      else count(lists, StencilOp::Incr, StencilOp::Decr, false, CompareFunc::Less, "zpass " + name);
-      if (opt.method == ShadowMethod::Capped) {
-        // The image-space cap for every volume the camera is inside: the pyramid, Z off, reversed.
-        std::vector<const std::vector<glm::vec3>*> capped;
-        for (size_t c = 0; c < scene.casters.size(); ++c)
-          if (eye_in_shadow(scene.casters[c], light.position, eye)) capped.push_back(&volumes[l][c]->pyramid);
-        if (!capped.empty()) {
-          count(capped, StencilOp::Decr, StencilOp::Incr, false, CompareFunc::Always, "cap " + name);
-          r.caps += static_cast<int64_t>(capped.size());
-        }
-      }
-      ctx.cull_face(CullMode::Back);
-      ctx.color_mask(true, true, true, true);
-      ctx.stencil_func(CompareFunc::Equal, r.shad_zero, 0xFFFFu);
-      ctx.stencil_op(StencilOp::Keep, StencilOp::Keep, StencilOp::Keep);
     }
+  };
+  // The counting state: the area at SHAD_ZERO, colour and Z writes off, counting where the
+  // stencil holds a count (>= SHAD_MIN: GL's "ref <= stored") in a level's area.
+  auto begin_counting = [&](const std::string& label) {
     {
-      PassScope pass(ctx, PassKind::Lighting, "light " + std::to_string(light.index));
-      scene.draw_lit(ctx, light.index);
+      PassScope pass(ctx, PassKind::Clear, "shadow zero " + label);
+      ctx.stencil(area ? CompareFunc::Equal : CompareFunc::None, 0, ThesisStencilPass::Replace, r.shad_zero);
+      ctx.apply_stencil();
     }
-    if (shadows && area) {
+    ctx.color_mask(false, false, false, false);
+    ctx.depth_write(Context::kNoBuffer);
+    ctx.lighting_enable(false);
+    ctx.texture_enable(false);
+    ctx.fog_enable(false);
+    ctx.stencil_enable(true);
+    if (area) ctx.stencil_func(CompareFunc::LEqual, r.shad_min, 0xFFFFu);
+    else ctx.stencil_func(CompareFunc::Always, 0, 0xFFFFu);
+    ctx.load_matrix(scene.view);
+  };
+  // Lit where the count is `lit` (SHAD_ZERO; one below it inside a light volume).
+  auto light_where = [&](uint32_t lit, int light, const std::string& label) {
+    ctx.cull_face(CullMode::Back);
+    ctx.color_mask(true, true, true, true);
+    ctx.stencil_func(CompareFunc::Equal, lit, 0xFFFFu);
+    ctx.stencil_op(StencilOp::Keep, StencilOp::Keep, StencilOp::Keep);
+    {
+      PassScope pass(ctx, PassKind::Lighting, label);
+      scene.draw_lit(ctx, light);
+    }
+    if (area) {
       // Section 5.2: every shadow value back to 0, the level's area again.
       PassScope pass(ctx, PassKind::Clear, "shadow values to 0");
       ctx.stencil(CompareFunc::GEqual, r.shad_min, ThesisStencilPass::Replace, 0);
       ctx.apply_stencil();
     }
+  };
+  {
+    PassScope pass(ctx, PassKind::Opaque, "ambient");
+    scene.draw_ambient(ctx);
+  }
+  const bool zfail = opt.method == ShadowMethod::ZFail;
+  for (size_t l = 0; l < scene.lights.size(); ++l) {
+    const ShadowLight& light = scene.lights[l];
+    const std::string name = "light " + std::to_string(light.index);
+    if (!shadows) {
+      PassScope pass(ctx, PassKind::Lighting, name);
+      scene.draw_lit(ctx, light.index);
+      continue;
+    }
+    begin_counting(name);
+    std::vector<const std::vector<glm::vec3>*> lists;
+    for (const ShadowVolume* v : volumes[l]) {
+      lists.push_back(&v->sides);
+      if (zfail) {
+        lists.push_back(&v->light_cap);
+        lists.push_back(&v->dark_cap);
+      }
+    }
+    count(lists, zfail, false, CompareFunc::Less, (zfail ? "zfail " : "zpass ") + name);
+    if (opt.method == ShadowMethod::Capped) {
+      // The image-space cap for every volume the camera is inside: the pyramid, Z off, reversed.
+      std::vector<const std::vector<glm::vec3>*> capped;
+      for (size_t c = 0; c < scene.casters.size(); ++c)
+        if (eye_in_shadow(scene.casters[c], light.position, eye)) capped.push_back(&volumes[l][c]->pyramid);
+      if (!capped.empty()) {
+        count(capped, false, true, CompareFunc::Always, "cap " + name);
+        r.caps += static_cast<int64_t>(capped.size());
+      }
+    }
+    light_where(r.shad_zero, light.index, name);
+  }
+  // Light from specular faces (section 4.3): a virtual light lights its light volume, counted one
+  // below SHAD_ZERO (z-fail, reversed), less the shadows of its casters: the ones in front of the
+  // face from the virtual light, and the stored volumes of the real light reclassified by the
+  // face's transform.
+  for (const VirtualLight& vl : scene.virtual_lights) {
+    if (!shadows) break;
+    if (!vl.active) continue;
+    const std::string name = "virtual light " + vl.name;
+    const size_t src = static_cast<size_t>(vl.source);
+    // The cache keys a virtual light after the real ones.
+    const size_t key = scene.lights.size() + static_cast<size_t>(&vl - scene.virtual_lights.data());
+    std::vector<const ShadowVolume*> own;
+    for (size_t c : vl.direct_casters) {
+      bool built = false;
+      own.push_back(&vc.get(c, scene.casters[c], key, vl.position, opt.extrusion, &built));
+      (built ? r.volumes_built : r.volumes_reused) += 1;
+    }
+    std::vector<ShadowVolume> moved;
+    for (size_t c : vl.reflected_casters) {
+      moved.push_back(transform_shadow_volume(*volumes[src][c], vl.transform));
+      ++r.volumes_reclassified;
+    }
+    begin_counting(name);
+    std::vector<const std::vector<glm::vec3>*> lv{&vl.light_volume};
+    count(lv, true, true, CompareFunc::Less, "light volume " + vl.name);
+    std::vector<const std::vector<glm::vec3>*> lists;
+    std::vector<const ShadowVolume*> all = own;
+    for (const ShadowVolume& v : moved) all.push_back(&v);
+    for (const ShadowVolume* v : all) {
+      lists.push_back(&v->sides);
+      lists.push_back(&v->light_cap);
+      lists.push_back(&v->dark_cap);
+    }
+    count(lists, true, false, CompareFunc::Less, "zfail " + name);
+    // The source light moved to the virtual position, its colour times the face's weight.
+    const LightSource saved = ctx.lighting().lights[static_cast<size_t>(scene.lights[src].index)];
+    const int li = scene.lights[src].index;
+    const glm::dmat4 view_d(scene.view);
+    const glm::dvec3 dir_world = glm::dvec3(glm::inverse(view_d) * glm::dvec4(glm::dvec3(saved.spot_direction), 0.0));
+    ctx.load_matrix(scene.view);
+    ctx.light_position(li, glm::vec4(vl.position));
+    ctx.light_spot(li, glm::vec3(glm::dvec3(vl.transform * glm::dvec4(dir_world, 0.0))), saved.spot_exponent, saved.spot_cutoff);
+    const float w = static_cast<float>(vl.weight);
+    ctx.light_color(li, saved.ambient * w, saved.diffuse * w, saved.specular * w);
+    light_where(r.shad_zero - 1u, li, name);
+    ctx.load_identity();
+    ctx.light_position(li, saved.position);
+    ctx.light_spot(li, saved.spot_direction, saved.spot_exponent, saved.spot_cutoff);
+    ctx.light_color(li, saved.ambient, saved.diffuse, saved.specular);
+    ctx.load_matrix(scene.view);
+    ++r.light_volumes;
   }
   if (area) ctx.stencil(CompareFunc::Equal, 0, ThesisStencilPass::Keep, 0);
   else if (shadows) ctx.stencil_enable(false);

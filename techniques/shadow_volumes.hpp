@@ -103,6 +103,32 @@ ShadowVolume build_shadow_volume(const ShadowCaster& caster, const glm::dvec4& l
 // The capped method's test: is `eye` inside the caster's shadow from `light`?
 bool eye_in_shadow(const ShadowCaster& caster, const glm::dvec4& light, const glm::dvec3& eye);
 
+// A stored volume moved by a specular transform (section 4.2's reclassification): the volume of
+// the caster mirrored, from the light mirrored, without rebuilding it. A mirroring transform
+// (det < 0) has its triangles rewound so that they stay outward.
+ShadowVolume transform_shadow_volume(const ShadowVolume& v, const glm::dmat4& m);
+
+// Light from a specular face (section 4.3, Virtual Position Recursion, a single bounce): the
+// source light mirrored by the face, its light volume (the region the reflected light reaches:
+// the face's outline extruded away from the virtual light, closed by the face and a far cap), the
+// face's weight (its reflectance), and the casters that shadow it: those with a vertex in front of
+// the face, both from the virtual light (after the bounce) and reclassified by the face's
+// transform (before it).
+struct VirtualLight {
+  int source = 0;                  // index into ShadowScene::lights
+  std::string name;
+  glm::dvec4 position{0.0};        // world (the mirrored light)
+  glm::dmat4 transform{1.0};       // the face's transform (M_r)
+  double weight = 1.0;             // the light's colour is scaled by it
+  bool active = false;             // the light is on the face's front side
+  std::vector<glm::vec3> light_volume;
+  std::vector<size_t> direct_casters;     // indices into ShadowScene::casters
+  std::vector<size_t> reflected_casters;
+};
+VirtualLight mirror_light(const std::vector<ShadowCaster>& casters, size_t source, const glm::dvec4& light,
+                          const glm::dvec4& plane, const std::vector<glm::dvec3>& outline, double weight,
+                          double extrusion, std::string name);
+
 struct ShadowLight {
   int index = 0;         // the lighting unit's light
   glm::dvec4 position{0, 0, 0, 1};  // world; w = 0: directional (towards the light)
@@ -117,6 +143,9 @@ struct ShadowScene {
   // Every object lit by `light` alone, added (ONE, ONE) where the depth is EQUAL, no Z writes.
   // The technique sets the stencil test; the callback must not change it.
   std::function<void(Context&, int light)> draw_lit;
+  // Light from mirrors (light_volumes.enabled): each lit by its source's lighting-unit light,
+  // moved to the virtual position and scaled by the weight while it is drawn.
+  std::vector<VirtualLight> virtual_lights;
 };
 
 struct ShadowOptions {
@@ -140,6 +169,8 @@ struct ShadowResult {
   int64_t volume_passes = 0;        // stencil-counting passes drawn
   int64_t two_sided_saved = 0;      // passes the two-sided extension saved
   int complexity = 0;               // the budget's shadow complexity (largest over the lights)
+  int64_t volumes_reclassified = 0; // stored volumes moved by a specular transform (not rebuilt)
+  int64_t light_volumes = 0;        // virtual lights drawn through their light volumes
   uint32_t shad_zero = 0, shad_min = 0;
 };
 

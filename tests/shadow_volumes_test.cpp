@@ -296,3 +296,171 @@ TEST(ShadowVolumes, SameBitsForAnyTileSizeAndThreadCount) {
 
 }  // namespace
 }  // namespace onyx
+
+namespace onyx {
+namespace {
+
+// Light from a mirror (section 4.3): the floor is lit by the light and by its reflection in a
+// wall mirror; a box shadows both. The exact answer per floor point P: direct light iff the
+// segment P -> L is free; reflected light iff the segment P -> L' (the mirrored light) crosses the
+// mirror at X and both P -> X and X -> L are free.
+TEST(ShadowVolumes, LightFromAMirrorAndItsShadowsMatchTheMirroredGeometry) {
+  const glm::dvec4 plane(1, 0, 0, 2);  // the mirror at x = -2, facing +x
+  const glm::dvec3 light(0.0, 1.6, 0.0);
+  Object mirror = test::quad({-2, 1, 0}, {1, 0, 0}, {0, 1, 0}, 1.2f, 0.8f, {1, 1, 1, 1});
+  Object box = test::box({-0.9f, 0.35f, 0.25f}, {0.25f, 0.35f, 0.25f}, {1, 1, 1, 1});
+  Object floor = test::quad({0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 6, 6, {1, 1, 1, 1});
+  const glm::mat4 view = glm::lookAt(glm::vec3(2.0f, 6.0f, 3.0f), glm::vec3(-1.0f, 0.0f, 0.0f), glm::vec3(0, 1, 0));
+  const glm::mat4 proj = glm::perspective(glm::radians(60.0f), static_cast<float>(kW) / kH, 0.1f, 100.0f);
+  ShadowScene s;
+  for (const Object* o : {&mirror, &box}) {
+    std::vector<glm::dvec3> p(o->positions.begin(), o->positions.end());
+    s.casters.push_back(make_shadow_caster("caster", p, o->indices));
+  }
+  s.lights.push_back({0, glm::dvec4(light, 1.0)});
+  s.view = view;
+  const std::vector<glm::dvec3> outline(mirror.positions.begin(), mirror.positions.end());
+  s.virtual_lights.push_back(mirror_light(s.casters, 0, glm::dvec4(light, 1.0), plane, outline, 0.5, 60.0, "mirror"));
+  ASSERT_TRUE(s.virtual_lights[0].active);
+  EXPECT_EQ(s.virtual_lights[0].direct_casters, std::vector<size_t>{1}) << "the box; the mirror lies on its plane";
+  auto everything = [&](Context& c, float level) {
+    c.lighting_enable(false);
+    c.cull_face(CullMode::None);
+    for (const Object* o : {&floor, &mirror, &box}) {
+      Object x = *o;
+      x.color = {level, level, level, 1};
+      test::draw(c, x, view);
+    }
+  };
+  s.draw_ambient = [&](Context& c) {
+    c.depth_function(0, CompareFunc::Less);
+    c.depth_write(0);
+    c.blend_function(BlendFactor::One, BlendFactor::Zero);
+    everything(c, 0.2f);
+  };
+  s.draw_lit = [&](Context& c, int i) {  // 0.4 times the light's (possibly scaled) colour
+    c.depth_function(0, CompareFunc::Equal);
+    c.depth_write(Context::kNoBuffer);
+    c.blend_function(BlendFactor::One, BlendFactor::One);
+    everything(c, 0.4f * c.lighting().lights[static_cast<size_t>(i)].diffuse.r);
+    c.blend_function(BlendFactor::One, BlendFactor::Zero);
+  };
+  Context ctx(hw());
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_matrix(proj);
+  ctx.matrix_mode(MatrixMode::ModelView);
+  ctx.load_matrix(view);
+  ctx.light_color(0, {0, 0, 0, 1}, {1, 1, 1, 1}, {1, 1, 1, 1});
+  ctx.clear_color({0, 0, 0, 1});
+  ctx.clear(kClearColor | kClearDepth);
+  ShadowOptions o;
+  o.method = ShadowMethod::ZFail;
+  o.extrusion = 60.0;
+  const ShadowResult res = render_shadowed(ctx, s, o);
+  EXPECT_EQ(res.light_volumes, 1);
+  EXPECT_EQ(res.volumes_reclassified, 1);
+  const std::vector<uint8_t> img = ctx.read_color(0).rgba8;
+  EXPECT_EQ(ctx.lighting().lights[0].diffuse.r, 1.0f) << "the light is given back";
+
+  const glm::dvec3 virt(-4.0, 1.6, 0.0);
+  auto blocked = [&](const glm::dvec3& a, const glm::dvec3& b) {
+    for (size_t i = 0; i < box.indices.size(); i += 3)
+      if (hit(a, b - a, box.positions[box.indices[i]], box.positions[box.indices[i + 1]], box.positions[box.indices[i + 2]], 1.0))
+        return true;
+    return false;
+  };
+  auto state = [&](double x, double y) -> int {  // bit 0 direct, bit 1 reflected; -1 not the floor
+    const glm::dvec4 ndc(2.0 * x / kW - 1.0, 2.0 * y / kH - 1.0, -1.0, 1.0);
+    const glm::dmat4 inv = glm::inverse(glm::dmat4(proj) * glm::dmat4(view));
+    const glm::dvec4 n = inv * ndc, f = inv * glm::dvec4(ndc.x, ndc.y, 1.0, 1.0);
+    const glm::dvec3 o3 = glm::dvec3(n) / n.w, d = glm::dvec3(f) / f.w - o3;
+    const double t = -o3.y / d.y;
+    const glm::dvec3 p = o3 + t * d;
+    if (!(d.y < 0) || p.x < -1.95 || std::abs(p.x) > 6 || std::abs(p.z) > 6) return -1;
+    if (blocked(o3, p)) return -1;  // the box in front
+    int st = blocked(p, light) ? 0 : 1;
+    const double u = (-2.0 - p.x) / (virt.x - p.x);  // where P -> L' meets x = -2
+    const glm::dvec3 xm = p + u * (virt - p);
+    if (u > 0 && u < 1 && std::abs(xm.z) < 1.2 && xm.y > 0.2 && xm.y < 1.8 && !blocked(p, xm) && !blocked(xm, light))
+      st |= 2;
+    return st;
+  };
+  int counts[4] = {0, 0, 0, 0}, wrong = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const double cx = x + 0.5, cy = y + 0.5;
+      const int st = state(cx, cy);
+      if (st < 0) continue;
+      bool edge = false;
+      for (double dx : {-1.0 / 16, 1.0 / 16})
+        for (double dy : {-1.0 / 16, 1.0 / 16}) edge = edge || state(cx + dx, cy + dy) != st;
+      if (edge) continue;
+      const int v = img[4 * (static_cast<size_t>(y) * kW + static_cast<size_t>(x))];
+      const int expect = static_cast<int>(std::lround(255.0 * (0.2 + ((st & 1) ? 0.4 : 0.0) + ((st & 2) ? 0.2 : 0.0))));
+      if (std::abs(v - expect) > 1) ++wrong;
+      ++counts[st];
+    }
+  EXPECT_EQ(wrong, 0);
+  for (int k = 0; k < 4; ++k) EXPECT_GT(counts[k], 60) << "state " << k;
+}
+
+TEST(ShadowVolumes, AReclassifiedVolumeEqualsARebuiltOne) {
+  const glm::dvec4 plane(glm::normalize(glm::dvec3(1, 0.2, -0.3)), 1.5);
+  Object o = test::box({0.3f, 0.5f, -0.2f}, {0.4f, 0.5f, 0.3f}, {1, 1, 1, 1});
+  std::vector<glm::dvec3> p(o.positions.begin(), o.positions.end());
+  const ShadowCaster c = make_shadow_caster("box", p, o.indices);
+  const VirtualLight vl = mirror_light({c}, 0, {1.0, 3.0, 2.0, 1.0}, plane, {{0, 0, 0}, {0, 1, 0}, {0, 1, 1}}, 1.0, 20.0, "m");
+  // The mirrored caster built directly: mirrored positions, the winding turned round.
+  std::vector<glm::dvec3> mp;
+  for (const glm::dvec3& q : p) mp.emplace_back(vl.transform * glm::dvec4(q, 1.0));
+  std::vector<uint32_t> mi = o.indices;
+  for (size_t i = 0; i < mi.size(); i += 3) std::swap(mi[i + 1], mi[i + 2]);
+  const ShadowCaster mc = make_shadow_caster("mirrored box", mp, mi);
+  const ShadowVolume rebuilt = build_shadow_volume(mc, vl.position, 20.0);
+  const ShadowVolume moved = transform_shadow_volume(build_shadow_volume(c, {1.0, 3.0, 2.0, 1.0}, 20.0), vl.transform);
+  // The same triangles (each up to rotation of its corners), in some order.
+  auto canon = [](const std::vector<glm::vec3>& t) {
+    std::vector<std::array<double, 9>> out;
+    for (size_t i = 0; i + 2 < t.size(); i += 3) {
+      size_t k = 0;  // start at the smallest corner: a rotation keeps the winding
+      for (size_t j = 1; j < 3; ++j)
+        if (std::tie(t[i + j].x, t[i + j].y, t[i + j].z) < std::tie(t[i + k].x, t[i + k].y, t[i + k].z)) k = j;
+      std::array<double, 9> a;
+      for (size_t j = 0; j < 3; ++j)
+        for (int d = 0; d < 3; ++d) a[3 * j + static_cast<size_t>(d)] = std::round(t[i + (k + j) % 3][d] * 1e4) / 1e4;
+      out.push_back(a);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  // Side quads: two triangles each, split along either diagonal; compare the corner sets and the
+  // outward normal.
+  auto quads = [](const std::vector<glm::vec3>& t) {
+    std::vector<std::array<double, 15>> out;
+    for (size_t i = 0; i + 5 < t.size(); i += 6) {
+      std::vector<std::array<double, 3>> corners;
+      for (size_t j = 0; j < 6; ++j) {
+        const std::array<double, 3> v{std::round(t[i + j].x * 1e4) / 1e4, std::round(t[i + j].y * 1e4) / 1e4,
+                                      std::round(t[i + j].z * 1e4) / 1e4};
+        if (std::find(corners.begin(), corners.end(), v) == corners.end()) corners.push_back(v);
+      }
+      std::sort(corners.begin(), corners.end());
+      const glm::dvec3 n = glm::normalize(glm::cross(glm::dvec3(t[i + 1] - t[i]), glm::dvec3(t[i + 2] - t[i])));
+      std::array<double, 15> a{};
+      for (size_t j = 0; j < 4 && j < corners.size(); ++j)
+        for (size_t d = 0; d < 3; ++d) a[3 * j + d] = corners[j][d];
+      for (int d = 0; d < 3; ++d) a[12 + static_cast<size_t>(d)] = std::round(n[d] * 1e3) / 1e3;
+      out.push_back(a);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  EXPECT_EQ(quads(moved.sides), quads(rebuilt.sides));
+  EXPECT_EQ(canon(moved.light_cap), canon(rebuilt.light_cap));
+  EXPECT_EQ(canon(moved.dark_cap), canon(rebuilt.dark_cap));
+  EXPECT_EQ(moved.silhouette_edges, rebuilt.silhouette_edges);
+  EXPECT_FALSE(rebuilt.sides.empty());
+}
+
+}  // namespace
+}  // namespace onyx
