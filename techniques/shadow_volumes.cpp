@@ -120,7 +120,8 @@ ShadowCaster make_shadow_caster(std::string name, std::vector<glm::dvec3> positi
   return c;
 }
 
-ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light, double extrusion) {
+ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light, double extrusion,
+                                 const std::vector<Bounds>* receivers) {
   ShadowVolume v;
   const size_t n = c.indices.size() / 3;
   // Facing of every triangle: > 0 towards the light, < 0 away, 0 edge-on (or degenerate).
@@ -157,6 +158,20 @@ ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light,
     if (v.every_face) {
       if (facing[t] == 0) continue;           // edge-on: a prism of no volume
       if (facing[t] < 0) std::swap(p[1], p[2]);  // an open mesh shadows from both sides
+      if (receivers) {
+        // Nothing behind the triangle's plane (away from the light): the prism holds nothing.
+        const glm::dvec3 nrm = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+        bool behind = false;
+        for (const Bounds& b : *receivers)
+          for (int k = 0; k < 8 && !behind; ++k) {
+            const glm::dvec3 q((k & 1) ? b.max.x : b.min.x, (k & 2) ? b.max.y : b.min.y, (k & 4) ? b.max.z : b.min.z);
+            behind = glm::dot(nrm, q - p[0]) < -1e-7;  // beyond a tenth of a micron
+          }
+        if (!behind) {
+          ++v.prisms_skipped;
+          continue;
+        }
+      }
       for (int k = 0; k < 3; ++k) side(p[k], p[(k + 1) % 3]);
       push(v.light_cap, p[0], p[1], p[2]);
       push(v.dark_cap, extrude(light, p[0], extrusion), extrude(light, p[2], extrusion), extrude(light, p[1], extrusion));
@@ -284,12 +299,12 @@ bool eye_in_shadow(const ShadowCaster& c, const glm::dvec4& light, const glm::dv
 }
 
 const ShadowVolume& ShadowVolumeCache::get(size_t caster, const ShadowCaster& c, size_t light, const glm::dvec4& pos,
-                                           double extrusion, bool* built) {
+                                           double extrusion, bool* built, const std::vector<Bounds>* receivers) {
   auto [it, fresh] = entries_.try_emplace({caster, light});
   Entry& e = it->second;
   const bool stale = fresh || e.version != c.version || e.light != pos || e.extrusion != extrusion;
   if (stale) {
-    e.volume = build_shadow_volume(c, pos, extrusion);
+    e.volume = build_shadow_volume(c, pos, extrusion, receivers);
     e.version = c.version;
     e.light = pos;
     e.extrusion = extrusion;
@@ -315,6 +330,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
   const bool shadows = opt.enabled && !scene.casters.empty() && !scene.lights.empty();
   ShadowVolumeCache local;
   ShadowVolumeCache& vc = cache ? *cache : local;
+  const std::vector<Bounds>* rec = scene.receivers.empty() ? nullptr : &scene.receivers;
   // Build (or fetch) every volume first: the budget is checked before anything is drawn.
   std::vector<std::vector<const ShadowVolume*>> volumes(scene.lights.size());
   if (shadows) {
@@ -328,8 +344,9 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
       int complexity = 0;
       for (size_t c = 0; c < scene.casters.size(); ++c) {
         bool built = false;
-        const ShadowVolume& v = vc.get(c, scene.casters[c], l, scene.lights[l].position, opt.extrusion, &built);
+        const ShadowVolume& v = vc.get(c, scene.casters[c], l, scene.lights[l].position, opt.extrusion, &built, rec);
         (built ? r.volumes_built : r.volumes_reused) += 1;
+        if (built) r.prisms_skipped += static_cast<int64_t>(v.prisms_skipped);
         volumes[l].push_back(&v);
         complexity += v.complexity;
       }
@@ -362,7 +379,8 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
   // `reversed` swaps the two (the capped method's second rendering, light volumes).
   auto count = [&](const std::vector<const std::vector<glm::vec3>*>& lists, bool zfail, bool reversed,
                    CompareFunc depth, const std::string& label) {
-    StencilOp front = zfail ? StencilOp::Decr : StencilOp::Incr, back = zfail ? StencilOp::Incr : StencilOp::Decr;
+    StencilOp front = zfail ? StencilOp::DecrWrap : StencilOp::IncrWrap,
+              back = zfail ? StencilOp::IncrWrap : StencilOp::DecrWrap;
     if (reversed) std::swap(front, back);
     ctx.depth_function(0, depth);
     auto ops = [&](Face f, StencilOp op) {
@@ -404,7 +422,11 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     ctx.texture_enable(false);
     ctx.fog_enable(false);
     ctx.stencil_enable(true);
-    if (area) ctx.stencil_func(CompareFunc::LEqual, r.shad_min, 0xFFFFu);
+    // Modular counting in the bits below SHAD_MIN's (the write mask keeps SHAD_MIN's bit, which
+    // marks the counting area): the order in which faces arrive cannot saturate a count, whatever
+    // the depth complexity; only the net count, within the budget, has to fit.
+    ctx.stencil_write_mask(r.shad_min - 1u);
+    if (area) ctx.stencil_func(CompareFunc::Equal, r.shad_min, r.shad_min);
     else ctx.stencil_func(CompareFunc::Always, 0, 0xFFFFu);
     ctx.load_matrix(scene.view);
   };
@@ -412,6 +434,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
   auto light_where = [&](uint32_t lit, int light, const std::string& label) {
     ctx.cull_face(CullMode::Back);
     ctx.color_mask(true, true, true, true);
+    ctx.stencil_write_mask(0xFFFFu);
     ctx.stencil_func(CompareFunc::Equal, lit, 0xFFFFu);
     ctx.stencil_op(StencilOp::Keep, StencilOp::Keep, StencilOp::Keep);
     {
@@ -474,7 +497,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     std::vector<const ShadowVolume*> own;
     for (size_t c : vl.direct_casters) {
       bool built = false;
-      own.push_back(&vc.get(c, scene.casters[c], key, vl.position, opt.extrusion, &built));
+      own.push_back(&vc.get(c, scene.casters[c], key, vl.position, opt.extrusion, &built, rec));
       (built ? r.volumes_built : r.volumes_reused) += 1;
     }
     std::vector<ShadowVolume> moved;

@@ -46,7 +46,10 @@
 // SHAD_ZERO, the volumes counted, and the light added with depth EQUAL where the stencil is still
 // SHAD_ZERO (lit).
 //
-// Budget: the counts at a pixel stay within [SHAD_MIN, max]: render_shadowed refuses, before
+// Budget: the counts are modular in the bits below SHAD_MIN's (INCR_WRAP / DECR_WRAP under a
+// write mask that keeps SHAD_MIN's bit, the mark of the counting area), so the order of the faces
+// cannot saturate a count (a saturating count lost shadows behind floors of many prisms); the net
+// count at a pixel must stay within [SHAD_MIN, max] of SHAD_ZERO: render_shadowed refuses, before
 // drawing, a scene whose shadow complexity exceeds either headroom. The complexity is the sum
 // over casters of how many of its volumes a ray can be inside at once, sampled from the light
 // through every triangle's centre.
@@ -93,12 +96,20 @@ struct ShadowVolume {
   std::vector<glm::vec3> pyramid;    // the sides with their near vertices at the light, and the dark cap
   bool every_face = false;
   size_t silhouette_edges = 0;
+  size_t prisms_skipped = 0;         // every-face prisms with no receiver behind their triangle
   int complexity = 0;                // volumes of this caster a ray can be inside at once (sampled)
 };
 
 // light: (position, 1) for a point or spot light, (direction towards the light, 0) for a
 // directional light.
-ShadowVolume build_shadow_volume(const ShadowCaster& caster, const glm::dvec4& light, double extrusion);
+// receivers: world bounding boxes (min, max) of everything that can be shadowed; when given, an
+// every-face prism is left out if no receiver corner lies behind its triangle's plane (seen from
+// the light): such a prism holds nothing (a floor or a wall facing the light inside a room).
+struct Bounds {
+  glm::dvec3 min{0.0}, max{0.0};
+};
+ShadowVolume build_shadow_volume(const ShadowCaster& caster, const glm::dvec4& light, double extrusion,
+                                 const std::vector<Bounds>* receivers = nullptr);
 
 // The capped method's test: is `eye` inside the caster's shadow from `light`?
 bool eye_in_shadow(const ShadowCaster& caster, const glm::dvec4& light, const glm::dvec3& eye);
@@ -146,6 +157,8 @@ struct ShadowScene {
   // Light from mirrors (light_volumes.enabled): each lit by its source's lighting-unit light,
   // moved to the virtual position and scaled by the weight while it is drawn.
   std::vector<VirtualLight> virtual_lights;
+  // Everything that can be shadowed (empty: not known, every prism is drawn).
+  std::vector<Bounds> receivers;
 };
 
 struct ShadowOptions {
@@ -171,6 +184,7 @@ struct ShadowResult {
   int complexity = 0;               // the budget's shadow complexity (largest over the lights)
   int64_t volumes_reclassified = 0; // stored volumes moved by a specular transform (not rebuilt)
   int64_t light_volumes = 0;        // virtual lights drawn through their light volumes
+  int64_t prisms_skipped = 0;       // every-face prisms with no receiver behind them (built volumes)
   uint32_t shad_zero = 0, shad_min = 0;
 };
 
@@ -178,7 +192,7 @@ struct ShadowResult {
 class ShadowVolumeCache {
  public:
   const ShadowVolume& get(size_t caster, const ShadowCaster& c, size_t light, const glm::dvec4& pos, double extrusion,
-                          bool* built);
+                          bool* built, const std::vector<Bounds>* receivers = nullptr);
   void clear() { entries_.clear(); }
 
  private:

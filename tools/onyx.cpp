@@ -241,6 +241,9 @@ int render(int argc, char** argv) {
       sh["volume_passes"] = sr.shadows.volume_passes;
       sh["two_sided_passes_saved"] = sr.shadows.two_sided_saved;
       sh["complexity"] = sr.shadows.complexity;
+      sh["volumes_reclassified"] = sr.shadows.volumes_reclassified;
+      sh["light_volumes"] = sr.shadows.light_volumes;
+      sh["prisms_skipped"] = sr.shadows.prisms_skipped;
       sh["shad_zero"] = sr.shadows.shad_zero;
       sh["shad_min"] = sr.shadows.shad_min;
       std::cout << "shadows " << to_string(so.method) << " (" << sr.shadows.volumes_built << " volumes built, "

@@ -211,6 +211,14 @@ std::vector<ShadowLight> shadow_lights(const Scene& scene, int lights) {
   return out;
 }
 
+// Every mesh can receive a shadow: their world bounding boxes.
+std::vector<Bounds> receiver_bounds(const Scene& scene) {
+  std::vector<Bounds> out;
+  for (const SceneMesh& m : scene.meshes)
+    if (m.bounds_min.x <= m.bounds_max.x) out.push_back({glm::dvec3(m.bounds_min), glm::dvec3(m.bounds_max)});
+  return out;
+}
+
 // Past every receiver: the scene's diagonal beyond the caster (z-pass needs no far end; the
 // capped method's second rendering and z-fail need theirs inside the far plane, 100 m in the
 // bundled scenes' cameras, or z-fail's infinite one).
@@ -227,6 +235,7 @@ ShadowResult draw_shadowed(Context& ctx, const Scene& scene, const RenderSetting
   ss.casters = shadow_casters(items);
   ss.lights = shadow_lights(scene, lights);
   ss.view = view;
+  ss.receivers = receiver_bounds(scene);
   ss.draw_ambient = [&](Context& c) { draw_ambient_pass(c, scene, view, lights, 0, items, r, -1); };
   ss.draw_lit = [&](Context& c, int light) { draw_lights_pass(c, scene, view, lights, 0, items, -1, light); };
   ShadowOptions opt = settings.shadows;
@@ -383,6 +392,20 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
     }
     casters = shadow_casters(whole);
   }
+  // Light from the mirrors and partially specular faces (section 4.3): a virtual light per light
+  // and face, with the face's reflectance.
+  std::vector<VirtualLight> virtual_lights;
+  if (shadowed && settings.light_volumes) {
+    const std::vector<ShadowLight> sl = shadow_lights(scene, lights);
+    for (size_t l = 0; l < sl.size(); ++l)
+      for (const SpecularFace& f : ss.faces) {
+        if (f.kind == SpecularFaceKind::Refractive) continue;
+        VirtualLight vl = mirror_light(casters, l, sl[l].position, f.plane, f.outline, f.weight, shadow_extrusion(scene),
+                                       f.name + " / light " + std::to_string(sl[l].index));
+        if (vl.active) virtual_lights.push_back(std::move(vl));
+      }
+  }
+  const std::vector<Bounds> receivers = receiver_bounds(scene);
   ShadowVolumeCache cache;  // one build per caster and light, every level reuses it
   ss.draw_scene = [&](Context& c, const SpecularView& v) {
     c.lighting_enable(true);
@@ -395,6 +418,10 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       sh.casters = casters;
       sh.lights = shadow_lights(scene, lights);
       sh.view = v.view;
+      // Light from mirrors in the primary image only: inside a specular image every virtual light
+      // would cost its passes again for light that is a few percent of the image's own.
+      if (v.level == 0) sh.virtual_lights = virtual_lights;
+      sh.receivers = receivers;
       sh.draw_ambient = [&](Context& cc) { draw_ambient_pass(cc, scene, v.view, lights, 0, items, counts, v.face); };
       sh.draw_lit = [&](Context& cc, int light) { draw_lights_pass(cc, scene, v.view, lights, 0, items, v.face, light); };
       ShadowOptions so = settings.shadows;
@@ -408,6 +435,9 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       r.shadows.volume_passes += sr.volume_passes;
       r.shadows.two_sided_saved += sr.two_sided_saved;
       r.shadows.complexity = std::max(r.shadows.complexity, sr.complexity);
+      r.shadows.volumes_reclassified += sr.volumes_reclassified;
+      r.shadows.light_volumes += sr.light_volumes;
+      r.shadows.prisms_skipped += sr.prisms_skipped;
       r.shadows.shad_zero = sr.shad_zero;
       r.shadows.shad_min = sr.shad_min;
       one_pass_lighting(c, lights, 0);

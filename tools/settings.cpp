@@ -100,6 +100,9 @@ const std::map<std::string, std::string>& setting_help() {
                          "capped volumes, an infinite far plane)"},
       {"shadows.two_sided", "scenes: off (default) or on: count both facings in one pass (the two_sided_stencil "
                             "extension)"},
+      {"light_volumes.enabled", "scenes: on (default) or off: light reflected by mirrors and partially specular "
+                                "faces, through their light volumes, with shadows before and after the bounce "
+                                "(section 4.3; needs shadows.enabled)"},
       {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
       {"demo.texture", "off (default), checker, or an image file (PNG, EXR, ...): texture the floor"},
       {"demo.fog", "off (default), linear, exp or exp2: fog on the eye distance"},
@@ -178,6 +181,8 @@ void apply_setting(RenderSettings& s, const std::string& key, const std::string&
       throw Error("--set shadows.method: expected capped, zpass or zfail, got '" + value + "'");
   } else if (key == "shadows.two_sided") {
     s.shadows.two_sided = parse_on_off(key, value);
+  } else if (key == "light_volumes.enabled") {
+    s.light_volumes = parse_on_off(key, value);
   } else if (key == "demo.wireframe") {
     s.wireframe = parse_on_off(key, value);
   } else if (key == "demo.texture") {
