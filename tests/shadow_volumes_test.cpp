@@ -464,3 +464,135 @@ TEST(ShadowVolumes, AReclassifiedVolumeEqualsARebuiltOne) {
 
 }  // namespace
 }  // namespace onyx
+
+#include "techniques/specular.hpp"
+
+namespace onyx {
+namespace {
+
+// A shadow seen in a mirror (the recursive frame, section 5.2): the specular level lights its own
+// area with shadow volumes. Inside the mirror, every floor pixel that the reflected ray reaches
+// is lit or shadowed as the exact test says for that reflected floor point.
+TEST(ShadowVolumes, AShadowSeenInAMirrorMatchesTheMirroredView) {
+  const glm::dvec4 plane(0, 0, 1, 3);  // the mirror at z = -3, facing +z
+  const glm::dvec3 light(-1.8, 1.4, -2.7);
+  Object mirror = test::quad({0, 1.2f, -3}, {0, 0, 1}, {0, 1, 0}, 2.5f, 1.1f, {1, 0, 1, 1});
+  Object box = test::box({-0.7f, 0.5f, -1.9f}, {0.25f, 0.5f, 0.25f}, {1, 1, 1, 1});
+  Object floor = test::quad({0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 6, 6, {1, 1, 1, 1});
+  const glm::mat4 view = glm::lookAt(glm::vec3(0.8f, 1.4f, 2.5f), glm::vec3(0.0f, 0.6f, -3.0f), glm::vec3(0, 1, 0));
+  const glm::mat4 proj = glm::perspective(glm::radians(60.0f), static_cast<float>(kW) / kH, 0.1f, 100.0f);
+  std::vector<ShadowCaster> casters;
+  {
+    std::vector<glm::dvec3> p(box.positions.begin(), box.positions.end());
+    casters.push_back(make_shadow_caster("box", p, box.indices));
+  }
+  SpecularScene ss;
+  ss.view = view;
+  ss.projection = proj;
+  SpecularFace f;
+  f.kind = SpecularFaceKind::Mirror;
+  f.plane = plane;
+  for (const glm::vec3& q : mirror.positions) f.outline.emplace_back(q);
+  f.weight = 1.0;
+  f.name = "mirror";
+  f.draw_face = [&](Context& c, const glm::mat4& v) {
+    c.cull_face(CullMode::None);
+    test::draw(c, mirror, v);
+  };
+  f.draw_surface = f.draw_face;
+  ss.faces.push_back(f);
+  ShadowVolumeCache cache;
+  ss.draw_scene = [&](Context& c, const SpecularView& v) {
+    ShadowScene sh;
+    sh.casters = casters;
+    sh.lights.push_back({0, glm::dvec4(light, 1.0)});
+    sh.view = v.view;
+    auto everything = [&](Context& cc, float level) {
+      cc.lighting_enable(false);
+      cc.cull_face(CullMode::None);
+      for (const Object* o : {&floor, &box, &mirror}) {
+        if (o == &mirror && v.face == 0) continue;
+        Object x = *o;
+        x.color = {level, level, level, 1};
+        test::draw(cc, x, v.view);
+      }
+    };
+    sh.draw_ambient = [&](Context& cc) {
+      cc.depth_function(0, CompareFunc::Less);
+      cc.depth_write(0);
+      cc.blend_function(BlendFactor::One, BlendFactor::Zero);
+      everything(cc, 0.2f);
+    };
+    sh.draw_lit = [&](Context& cc, int) {
+      cc.depth_function(0, CompareFunc::Equal);
+      cc.depth_write(Context::kNoBuffer);
+      cc.blend_function(BlendFactor::One, BlendFactor::One);
+      everything(cc, 0.5f);
+      cc.blend_function(BlendFactor::One, BlendFactor::Zero);
+    };
+    ShadowOptions o;
+    o.level_area = true;
+    o.extrusion = 60.0;
+    o.method = v.level > 0 ? ShadowMethod::ZFail : ShadowMethod::Capped;
+    render_shadowed(c, sh, o, &cache);
+  };
+  Context ctx(hw());
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_matrix(proj);
+  ctx.matrix_mode(MatrixMode::ModelView);
+  ctx.load_matrix(view);
+  ctx.clear_color({0, 0, 0, 1});
+  ctx.clear(kClearColor | kClearDepth);
+  SpecularOptions so;
+  so.depth = 1;
+  so.stencil_limit = shadow_min(8);
+  const SpecularResult sr = render_specular(ctx, ss, so);
+  ASSERT_EQ(sr.images, 1);
+  const std::vector<uint8_t> img = ctx.read_color(0).rgba8;
+
+  auto blocked = [&](const glm::dvec3& a, const glm::dvec3& b) {
+    for (size_t i = 0; i < box.indices.size(); i += 3)
+      if (hit(a, b - a, box.positions[box.indices[i]], box.positions[box.indices[i + 1]], box.positions[box.indices[i + 2]], 1.0))
+        return true;
+    return false;
+  };
+  // -1: not a floor point seen in the mirror; else 1 shadowed, 0 lit.
+  auto state = [&](double x, double y) -> int {
+    const glm::dvec4 ndc(2.0 * x / kW - 1.0, 2.0 * y / kH - 1.0, -1.0, 1.0);
+    const glm::dmat4 inv = glm::inverse(glm::dmat4(proj) * glm::dmat4(view));
+    const glm::dvec4 n = inv * ndc, fa = inv * glm::dvec4(ndc.x, ndc.y, 1.0, 1.0);
+    const glm::dvec3 o3 = glm::dvec3(n) / n.w, d = glm::dvec3(fa) / fa.w - o3;
+    if (!(d.z < 0)) return -1;
+    const double tm = (-3.0 - o3.z) / d.z;  // the mirror plane
+    const glm::dvec3 m = o3 + tm * d;
+    if (std::abs(m.x) > 2.5 || m.y < 0.1 || m.y > 2.3) return -1;
+    if (blocked(o3, m)) return -1;  // the box in front of the mirror
+    const glm::dvec3 r(d.x, d.y, -d.z);  // the reflected direction
+    if (!(r.y < 0)) return -1;
+    const double tf = -m.y / r.y;
+    const glm::dvec3 p = m + tf * r;
+    if (std::abs(p.x) > 6 || std::abs(p.z) > 6) return -1;
+    if (blocked(m, p)) return -1;  // the box itself, seen in the mirror
+    return blocked(p, light) ? 1 : 0;
+  };
+  int lit = 0, shadowed = 0, wrong = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const double cx = x + 0.5, cy = y + 0.5;
+      const int st = state(cx, cy);
+      if (st < 0) continue;
+      bool edge = false;
+      for (double dx : {-1.0 / 16, 1.0 / 16})
+        for (double dy : {-1.0 / 16, 1.0 / 16}) edge = edge || state(cx + dx, cy + dy) != st;
+      if (edge) continue;
+      const int v = img[4 * (static_cast<size_t>(y) * kW + static_cast<size_t>(x))];
+      if (std::abs(v - (st ? 51 : 179)) > 1) ++wrong;
+      (st ? shadowed : lit) += 1;
+    }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(shadowed, 200);
+  EXPECT_GT(lit, 1000);
+}
+
+}  // namespace
+}  // namespace onyx
