@@ -531,7 +531,12 @@ std::string bathroom() {
   g.mesh("shower tray", tray, g.material(pbr("tray", {0.8, 0.8, 0.82})));
   Mesh door_glass;
   add_box(door_glass, {2.4, 1.05, -1.8}, {0.55, 0.95, 0.006});
-  g.mesh("shower door", door_glass, g.material(glass("shower glass", {{"transmittance", 0.9}, {"reflectance", 0.08}})));
+  // The door's glass is patterned (the stained glass of the entrance door's window): the light
+  // through it is filtered by the pattern (figure 4.14).
+  const int stained = g.texture(stained_glass_png());
+  json shower_glass = glass("shower glass", {{"transmittance", 0.9}, {"reflectance", 0.08}});
+  shower_glass["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", stained}};
+  g.mesh("shower door", door_glass, g.material(shower_glass));
   // A frosted bath screen standing on the tub's rim (translucency, section 3.4).
   Mesh screen;
   add_box(screen, {-1.47, 1.15, -2.1}, {0.012, 0.55, 0.55});
@@ -543,7 +548,7 @@ std::string bathroom() {
   g.mesh("door", door, g.material(pbr("wood", {0.45, 0.28, 0.15})));
   Mesh window;
   add_quad(window, {2.935, 1.45, 1.5}, {-1, 0, 0}, up, 0.25, 0.35);
-  json wm = textured("stained glass", g.texture(stained_glass_png()));
+  json wm = textured("stained glass", stained);
   wm["alphaMode"] = "BLEND";
   wm["pbrMetallicRoughness"]["baseColorFactor"] = {1.0, 1.0, 1.0, 0.7};
   wm["doubleSided"] = true;

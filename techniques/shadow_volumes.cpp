@@ -218,6 +218,85 @@ ShadowVolume transform_shadow_volume(const ShadowVolume& v, const glm::dmat4& m)
   return out;
 }
 
+namespace {
+
+// The region a light reaches through a convex face: the face as the near cap, the outline
+// extruded away from the light, the far cap; every triangle turned outward about the centre.
+std::vector<glm::vec3> light_volume(const glm::dvec4& light, const std::vector<glm::dvec3>& outline, double extrusion) {
+  std::vector<glm::dvec3> far;
+  for (const glm::dvec3& p : outline) far.push_back(extrude(light, p, extrusion));
+  glm::dvec3 centre(0.0);
+  for (size_t i = 0; i < outline.size(); ++i) centre += outline[i] + far[i];
+  centre /= 2.0 * static_cast<double>(outline.size());
+  std::vector<glm::dvec3> tris;
+  for (size_t i = 1; i + 1 < outline.size(); ++i) {
+    tris.insert(tris.end(), {outline[0], outline[i], outline[i + 1]});
+    tris.insert(tris.end(), {far[0], far[i], far[i + 1]});
+  }
+  for (size_t i = 0; i < outline.size(); ++i) {
+    const size_t j = (i + 1) % outline.size();
+    tris.insert(tris.end(), {outline[i], outline[j], far[j]});
+    tris.insert(tris.end(), {outline[i], far[j], far[i]});
+  }
+  std::vector<glm::vec3> out;
+  for (size_t i = 0; i + 2 < tris.size(); i += 3) {
+    const glm::dvec3 nrm = glm::cross(tris[i + 1] - tris[i], tris[i + 2] - tris[i]);
+    if (glm::dot(nrm, tris[i] - centre) < 0.0) std::swap(tris[i + 1], tris[i + 2]);
+    push(out, tris[i], tris[i + 1], tris[i + 2]);
+  }
+  return out;
+}
+
+}  // namespace
+
+VirtualLight glass_light(size_t casters, size_t own_caster, size_t source, const glm::dvec4& light,
+                         const glm::dvec4& plane, const std::vector<glm::dvec3>& outline,
+                         const std::vector<glm::dvec2>& uv, double transmittance, const Texture* filter,
+                         double extrusion, std::string name) {
+  VirtualLight vl;
+  vl.source = static_cast<int>(source);
+  vl.name = std::move(name);
+  vl.weight = transmittance;
+  vl.position = light;
+  vl.through = true;
+  const glm::dvec3 n(plane);
+  const double a = light.w != 0.0 ? glm::dot(n, glm::dvec3(light) / light.w) + plane.w : glm::dot(n, glm::dvec3(light));
+  // The light must reach the face's front; a face edge-on to the light passes none.
+  vl.active = a > 1e-9 && outline.size() >= 3 && light.w != 0.0;
+  if (!vl.active) return vl;
+  vl.light_volume = light_volume(light, outline, extrusion);
+  for (size_t c = 0; c < casters; ++c)
+    if (c != own_caster) vl.direct_casters.push_back(c);
+  if (filter && uv.size() == outline.size() && outline.size() >= 4) {
+    // Texture coordinates of a receiver point P: where the ray from the light through P meets the
+    // face's plane, X = (a P - L d(P)) / (a - d(P)), d the plane's distance; the face's (u, v) is
+    // affine in X on the plane (from corners 0, 1 and 3). Everything is linear in P before the
+    // division by q = a - d(P): four texgen planes, the texture unit divides (projective texture).
+    const glm::dvec3 l = glm::dvec3(light) / light.w, x0 = outline[0];
+    const glm::dvec3 e1 = outline[1] - x0, e2 = outline[3] - x0;
+    // The dual basis of (e1, e2) in the plane.
+    const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2), det = g11 * g22 - g12 * g12;
+    if (std::abs(det) > 1e-300) {
+      const glm::dvec3 d1 = (g22 * e1 - g12 * e2) / det, d2 = (g11 * e2 - g12 * e1) / det;
+      const glm::dvec2 du = uv[1] - uv[0], dv = uv[3] - uv[0];
+      auto coords = [&](const glm::dvec3& p) {  // (s_h, t_h, q) at P
+        const double dp = glm::dot(n, p) + plane.w, q = a - dp;
+        const glm::dvec3 xh = a * p - l * dp - x0 * q;  // (X - X0) q
+        const double s1 = glm::dot(xh, d1), s2 = glm::dot(xh, d2);
+        return glm::dvec3(uv[0].x * q + du.x * s1 + dv.x * s2, uv[0].y * q + du.y * s1 + dv.y * s2, q);
+      };
+      const glm::dvec3 f0 = coords(glm::dvec3(0.0));
+      const glm::dvec3 fx = coords({1, 0, 0}) - f0, fy = coords({0, 1, 0}) - f0, fz = coords({0, 0, 1}) - f0;
+      vl.filter_planes[0] = {fx[0], fy[0], fz[0], f0[0]};
+      vl.filter_planes[1] = {fx[1], fy[1], fz[1], f0[1]};
+      vl.filter_planes[2] = {0, 0, 0, 0};
+      vl.filter_planes[3] = {fx[2], fy[2], fz[2], f0[2]};
+      vl.filter = filter;
+    }
+  }
+  return vl;
+}
+
 VirtualLight mirror_light(const std::vector<ShadowCaster>& casters, size_t source, const glm::dvec4& light,
                           const glm::dvec4& plane, const std::vector<glm::dvec3>& outline, double weight,
                           double extrusion, std::string name) {
@@ -236,28 +315,7 @@ VirtualLight mirror_light(const std::vector<ShadowCaster>& casters, size_t sourc
   const double lit_side = light.w != 0.0 ? side(glm::dvec3(light) / light.w) : glm::dot(n, glm::dvec3(light));
   vl.active = lit_side > 0.0 && outline.size() >= 3;
   if (!vl.active) return vl;
-  // The light volume: the face as its near cap, the outline extruded away from the virtual light,
-  // the far cap; every triangle turned outward about the volume's centre (it is convex).
-  std::vector<glm::dvec3> far;
-  for (const glm::dvec3& p : outline) far.push_back(extrude(vl.position, p, extrusion));
-  glm::dvec3 centre(0.0);
-  for (size_t i = 0; i < outline.size(); ++i) centre += outline[i] + far[i];
-  centre /= 2.0 * static_cast<double>(outline.size());
-  std::vector<glm::dvec3> tris;
-  for (size_t i = 1; i + 1 < outline.size(); ++i) {
-    tris.insert(tris.end(), {outline[0], outline[i], outline[i + 1]});
-    tris.insert(tris.end(), {far[0], far[i], far[i + 1]});
-  }
-  for (size_t i = 0; i < outline.size(); ++i) {
-    const size_t j = (i + 1) % outline.size();
-    tris.insert(tris.end(), {outline[i], outline[j], far[j]});
-    tris.insert(tris.end(), {outline[i], far[j], far[i]});
-  }
-  for (size_t i = 0; i + 2 < tris.size(); i += 3) {
-    const glm::dvec3 nrm = glm::cross(tris[i + 1] - tris[i], tris[i + 2] - tris[i]);
-    if (glm::dot(nrm, tris[i] - centre) < 0.0) std::swap(tris[i + 1], tris[i + 2]);
-    push(vl.light_volume, tris[i], tris[i + 1], tris[i + 2]);
-  }
+  vl.light_volume = light_volume(vl.position, outline, extrusion);
   // Casters with a vertex in front of the face: they shadow the reflected light after the face
   // (from the virtual light) and before it (their stored volume, reclassified by M_r). Casters
   // wholly behind the face are not on any path of its light.
@@ -431,7 +489,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     ctx.load_matrix(scene.view);
   };
   // Lit where the count is `lit` (SHAD_ZERO; one below it inside a light volume).
-  auto light_where = [&](uint32_t lit, int light, const std::string& label) {
+  auto light_where = [&](uint32_t lit, int light, const std::string& label, bool keep_texture = false) {
     ctx.cull_face(CullMode::Back);
     ctx.color_mask(true, true, true, true);
     ctx.stencil_write_mask(0xFFFFu);
@@ -439,7 +497,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     ctx.stencil_op(StencilOp::Keep, StencilOp::Keep, StencilOp::Keep);
     {
       PassScope pass(ctx, PassKind::Lighting, label);
-      scene.draw_lit(ctx, light);
+      scene.draw_lit(ctx, light, keep_texture);
     }
     if (area) {
       // Section 5.2: every shadow value back to 0, the level's area again.
@@ -458,7 +516,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     const std::string name = "light " + std::to_string(light.index);
     if (!shadows) {
       PassScope pass(ctx, PassKind::Lighting, name);
-      scene.draw_lit(ctx, light.index);
+      scene.draw_lit(ctx, light.index, false);
       continue;
     }
     begin_counting(name);
@@ -496,12 +554,17 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     const size_t key = scene.lights.size() + static_cast<size_t>(&vl - scene.virtual_lights.data());
     std::vector<const ShadowVolume*> own;
     for (size_t c : vl.direct_casters) {
+      if (vl.through) {  // the light itself: its stored volumes
+        own.push_back(volumes[src][c]);
+        ++r.volumes_reused;
+        continue;
+      }
       bool built = false;
       own.push_back(&vc.get(c, scene.casters[c], key, vl.position, opt.extrusion, &built, rec));
       (built ? r.volumes_built : r.volumes_reused) += 1;
     }
     std::vector<ShadowVolume> moved;
-    for (size_t c : vl.reflected_casters) {
+    for (size_t c : (vl.through ? std::vector<size_t>{} : vl.reflected_casters)) {
       moved.push_back(transform_shadow_volume(*volumes[src][c], vl.transform));
       ++r.volumes_reclassified;
     }
@@ -527,7 +590,21 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     ctx.light_spot(li, glm::vec3(glm::dvec3(vl.transform * glm::dvec4(dir_world, 0.0))), saved.spot_exponent, saved.spot_cutoff);
     const float w = static_cast<float>(vl.weight);
     ctx.light_color(li, saved.ambient * w, saved.diffuse * w, saved.specular * w);
-    light_where(r.shad_zero - 1u, li, name);
+    if (vl.filter) {
+      // Figure 4.14: the face's texture projected from the light filters its light.
+      ctx.texture_image(*vl.filter);
+      ctx.texture_env(TexEnv::Modulate, glm::vec4(0.0f));
+      ctx.texture_filter(TexFilter::Bilinear);
+      ctx.texture_wrap(TexWrap::Clamp, TexWrap::Clamp);
+      for (int k = 0; k < 4; ++k) ctx.texgen(k, TexGenMode::EyeLinear, glm::vec4(vl.filter_planes[k]));
+      ctx.texture_enable(true);
+      ++r.filtered;
+    }
+    light_where(r.shad_zero - 1u, li, name, vl.filter != nullptr);
+    if (vl.filter) {
+      for (int k = 0; k < 4; ++k) ctx.texgen(k, TexGenMode::Off, glm::vec4(k == 0, k == 1, k == 2, k == 3));
+      ctx.texture_enable(false);
+    }
     ctx.load_identity();
     ctx.light_position(li, saved.position);
     ctx.light_spot(li, saved.spot_direction, saved.spot_exponent, saved.spot_cutoff);

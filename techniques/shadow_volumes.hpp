@@ -65,6 +65,7 @@
 #include <glm/glm.hpp>
 
 #include "pipeline/context.hpp"
+#include "raster/texture.hpp"
 
 namespace onyx {
 
@@ -135,10 +136,26 @@ struct VirtualLight {
   std::vector<glm::vec3> light_volume;
   std::vector<size_t> direct_casters;     // indices into ShadowScene::casters
   std::vector<size_t> reflected_casters;
+  // Light through a transparent face (glass_light): the source's own volumes shadow it (the face's
+  // own caster left out), and the face's texture, projected from the light, filters it.
+  bool through = false;
+  const Texture* filter = nullptr;
+  glm::dvec4 filter_planes[4]{};  // world texgen planes for (s, t, r, q): the projection from the light
 };
 VirtualLight mirror_light(const std::vector<ShadowCaster>& casters, size_t source, const glm::dvec4& light,
                           const glm::dvec4& plane, const std::vector<glm::dvec3>& outline, double weight,
                           double extrusion, std::string name);
+
+// Light through a transparent face (section 4.3's light volumes for refraction, figure 4.14's
+// filtering): the light volume behind the face from the light itself (a thin slab displaces the
+// light by its thickness times 1 - 1/n, millimetres: the light is taken unrefracted), the light's
+// colour times the face's transmittance, shadowed by every caster but the face's own
+// (`own_caster`), and filtered by `filter` (the face's texture, or nullptr) projected from the
+// light through the face, whose outline corners 0, 1 and 3 carry the texture coordinates uv.
+VirtualLight glass_light(size_t casters, size_t own_caster, size_t source, const glm::dvec4& light,
+                         const glm::dvec4& plane, const std::vector<glm::dvec3>& outline,
+                         const std::vector<glm::dvec2>& uv, double transmittance, const Texture* filter,
+                         double extrusion, std::string name);
 
 struct ShadowLight {
   int index = 0;         // the lighting unit's light
@@ -152,8 +169,9 @@ struct ShadowScene {
   // Every object, ambient only, Z buffer 0 LESS with writes (section 6.1.1's first pass).
   std::function<void(Context&)> draw_ambient;
   // Every object lit by `light` alone, added (ONE, ONE) where the depth is EQUAL, no Z writes.
-  // The technique sets the stencil test; the callback must not change it.
-  std::function<void(Context&, int light)> draw_lit;
+  // The technique sets the stencil test; the callback must not change it. keep_texture: the
+  // technique has set the texture unit (a light filter); the objects' own textures stay off.
+  std::function<void(Context&, int light, bool keep_texture)> draw_lit;
   // Light from mirrors (light_volumes.enabled): each lit by its source's lighting-unit light,
   // moved to the virtual position and scaled by the weight while it is drawn.
   std::vector<VirtualLight> virtual_lights;
@@ -184,6 +202,7 @@ struct ShadowResult {
   int complexity = 0;               // the budget's shadow complexity (largest over the lights)
   int64_t volumes_reclassified = 0; // stored volumes moved by a specular transform (not rebuilt)
   int64_t light_volumes = 0;        // virtual lights drawn through their light volumes
+  int64_t filtered = 0;             // of them, filtered by a projected texture
   int64_t prisms_skipped = 0;       // every-face prisms with no receiver behind them (built volumes)
   uint32_t shad_zero = 0, shad_min = 0;
 };

@@ -58,7 +58,7 @@ struct ShadowTest {
       c.blend_function(BlendFactor::One, BlendFactor::Zero);
       everything(c, 0.2f);
     };
-    s.draw_lit = [everything](Context& c, int) {
+    s.draw_lit = [everything](Context& c, int, bool) {
       c.depth_function(0, CompareFunc::Equal);
       c.depth_write(Context::kNoBuffer);
       c.blend_function(BlendFactor::One, BlendFactor::One);
@@ -338,7 +338,7 @@ TEST(ShadowVolumes, LightFromAMirrorAndItsShadowsMatchTheMirroredGeometry) {
     c.blend_function(BlendFactor::One, BlendFactor::Zero);
     everything(c, 0.2f);
   };
-  s.draw_lit = [&](Context& c, int i) {  // 0.4 times the light's (possibly scaled) colour
+  s.draw_lit = [&](Context& c, int i, bool) {  // 0.4 times the light's (possibly scaled) colour
     c.depth_function(0, CompareFunc::Equal);
     c.depth_write(Context::kNoBuffer);
     c.blend_function(BlendFactor::One, BlendFactor::One);
@@ -523,7 +523,7 @@ TEST(ShadowVolumes, AShadowSeenInAMirrorMatchesTheMirroredView) {
       cc.blend_function(BlendFactor::One, BlendFactor::Zero);
       everything(cc, 0.2f);
     };
-    sh.draw_lit = [&](Context& cc, int) {
+    sh.draw_lit = [&](Context& cc, int, bool) {
       cc.depth_function(0, CompareFunc::Equal);
       cc.depth_write(Context::kNoBuffer);
       cc.blend_function(BlendFactor::One, BlendFactor::One);
@@ -592,6 +592,95 @@ TEST(ShadowVolumes, AShadowSeenInAMirrorMatchesTheMirroredView) {
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(shadowed, 200);
   EXPECT_GT(lit, 1000);
+}
+
+}  // namespace
+}  // namespace onyx
+
+namespace onyx {
+namespace {
+
+// Light through a textured glass (figure 4.14): the glass shadows the light, its light volume
+// gives back the light times the transmittance, filtered by the glass's texture projected from
+// the light. A 2 x 2 texture of four colours over a horizontal pane: each quadrant of the pane's
+// projection on the floor is lit by its texel's colour.
+TEST(ShadowVolumes, LightThroughTexturedGlassIsFilteredByTheProjectedTexture) {
+  const glm::dvec3 light(0.0, 4.0, 0.0);
+  Object pane = test::quad({0, 2, 0}, {0, 1, 0}, {0, 0, -1}, 0.8f, 0.8f, {1, 1, 1, 1});
+  Object floor = test::quad({0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 6, 6, {1, 1, 1, 1});
+  // RGBA8 texels, row 0 at the bottom: red, green / blue, white.
+  Texture tex;
+  tex.width = tex.height = 2;
+  tex.texels = {0xFF0000FFu, 0xFF00FF00u, 0xFFFF0000u, 0xFFFFFFFFu};
+  const glm::mat4 view = glm::lookAt(glm::vec3(0.0f, 7.0f, 0.01f), glm::vec3(0.0f, 0.0f, 0.0f), glm::vec3(0, 0, -1));
+  const glm::mat4 proj = glm::perspective(glm::radians(60.0f), static_cast<float>(kW) / kH, 0.1f, 100.0f);
+  ShadowScene s;
+  {
+    std::vector<glm::dvec3> p(pane.positions.begin(), pane.positions.end());
+    s.casters.push_back(make_shadow_caster("pane", p, pane.indices));
+  }
+  s.lights.push_back({0, glm::dvec4(light, 1.0)});
+  s.view = view;
+  const glm::dvec4 plane(0, 1, 0, -2);
+  const std::vector<glm::dvec3> outline(pane.positions.begin(), pane.positions.end());
+  const std::vector<glm::dvec2> uv{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  s.virtual_lights.push_back(glass_light(1, 0, 0, glm::dvec4(light, 1.0), plane, outline, uv, 0.5, &tex, 60.0, "pane"));
+  ASSERT_TRUE(s.virtual_lights[0].active);
+  auto floor_only = [&](Context& c, float level) {
+    c.lighting_enable(false);
+    c.cull_face(CullMode::None);
+    Object x = floor;
+    x.color = {level, level, level, 1};
+    test::draw(c, x, view);
+  };
+  s.draw_ambient = [&](Context& c) {
+    c.depth_function(0, CompareFunc::Less);
+    c.depth_write(0);
+    c.blend_function(BlendFactor::One, BlendFactor::Zero);
+    c.texture_enable(false);
+    floor_only(c, 0.2f);
+  };
+  s.draw_lit = [&](Context& c, int i, bool keep) {
+    if (!keep) c.texture_enable(false);
+    c.depth_function(0, CompareFunc::Equal);
+    c.depth_write(Context::kNoBuffer);
+    c.blend_function(BlendFactor::One, BlendFactor::One);
+    floor_only(c, 0.8f * c.lighting().lights[static_cast<size_t>(i)].diffuse.r);
+    c.blend_function(BlendFactor::One, BlendFactor::Zero);
+  };
+  Context ctx(hw());
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_matrix(proj);
+  ctx.matrix_mode(MatrixMode::ModelView);
+  ctx.load_matrix(view);
+  ctx.light_color(0, {0, 0, 0, 1}, {1, 1, 1, 1}, {1, 1, 1, 1});
+  ctx.clear_color({0, 0, 0, 1});
+  ctx.clear(kClearColor | kClearDepth);
+  ShadowOptions o;
+  o.method = ShadowMethod::ZFail;
+  o.extrusion = 60.0;
+  const ShadowResult r = render_shadowed(ctx, s, o);
+  EXPECT_EQ(r.filtered, 1);
+  const std::vector<uint8_t> img = ctx.read_color(0).rgba8;
+  // The pane's shadow on the floor: the corners (+-0.8, 2, +-0.8) from (0, 4, 0) land at
+  // (+-1.6, 0, +-1.6). Quadrant centres at (+-0.8, 0, +-0.8) (uv 0.25 / 0.75); outside at 2.5.
+  const glm::mat4 pv = proj * view;
+  auto at = [&](glm::vec3 p) {
+    const glm::vec4 c = pv * glm::vec4(p, 1.0f);
+    const int x = static_cast<int>((c.x / c.w + 1) * 0.5f * kW), y = static_cast<int>((c.y / c.w + 1) * 0.5f * kH);
+    const uint8_t* px = &img[4 * (static_cast<size_t>(y) * kW + static_cast<size_t>(x))];
+    return glm::ivec3(px[0], px[1], px[2]);
+  };
+  // Ambient 0.2 (51); lit outside: + 0.8 (255 clamped: 1.0); under the glass: + 0.8 x 0.5 x texel.
+  // Bilinear sampling near a texel centre and the projective interpolation leave a few LSB.
+  auto near = [](glm::ivec3 a, glm::ivec3 b) { return glm::all(glm::lessThanEqual(glm::abs(a - b), glm::ivec3(3))); };
+  EXPECT_EQ(at({2.5f, 0, 2.5f}), glm::ivec3(255, 255, 255));
+  const int lit = 51 + 102;  // 0.2 + 0.4
+  // uv (u, v) = the pane's corners: u along +x, v along -z (corner 3 = (-0.8, 2, -0.8) has v = 1).
+  EXPECT_TRUE(near(at({-0.8f, 0, 0.8f}), glm::ivec3(lit, 51, 51))) << "u < 1/2, v < 1/2: red";
+  EXPECT_TRUE(near(at({0.8f, 0, 0.8f}), glm::ivec3(51, lit, 51))) << "u > 1/2, v < 1/2: green";
+  EXPECT_TRUE(near(at({-0.8f, 0, -0.8f}), glm::ivec3(51, 51, lit))) << "u < 1/2, v > 1/2: blue";
+  EXPECT_TRUE(near(at({0.8f, 0, -0.8f}), glm::ivec3(lit, lit, lit))) << "u > 1/2, v > 1/2: white";
 }
 
 }  // namespace

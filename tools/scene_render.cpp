@@ -93,19 +93,22 @@ CullMode cull_of(const SceneMaterial* sm) {
 }
 
 // alpha >= 0 replaces the material's opacity (the geometry a transparency surface reveals).
+// keep_texture: leave the texture unit as it is (a light filter of the shadow technique).
 void draw_mesh(Context& ctx, const Scene& scene, const SceneMesh& mesh, const glm::mat4& view, bool ambient_pass,
-               float alpha = -1.0f, const std::vector<uint32_t>* indices = nullptr) {
+               float alpha = -1.0f, const std::vector<uint32_t>* indices = nullptr, bool keep_texture = false) {
   const SceneMaterial* sm = material_ptr(scene, mesh);
   Material mat = sm ? material_of(*sm, ambient_pass) : Material{};
   if (alpha >= 0.0f) mat.diffuse.a = mat.ambient.a = alpha;
   ctx.material(MaterialFace::FrontAndBack, mat);
   ctx.cull_face(cull_of(sm));
   const bool textured = sm && sm->base_color_texture >= 0 && !mesh.texcoords.empty();
-  if (textured) {
-    ctx.texture_image(scene.textures[static_cast<size_t>(sm->base_color_texture)]);
-    ctx.texture_env(TexEnv::Modulate, glm::vec4(0.0f));
+  if (!keep_texture) {
+    if (textured) {
+      ctx.texture_image(scene.textures[static_cast<size_t>(sm->base_color_texture)]);
+      ctx.texture_env(TexEnv::Modulate, glm::vec4(0.0f));
+    }
+    ctx.texture_enable(textured);
   }
-  ctx.texture_enable(textured);
   ctx.load_matrix(view * mesh.world);
   VertexInput v;
   v.positions = mesh.positions;
@@ -115,8 +118,8 @@ void draw_mesh(Context& ctx, const Scene& scene, const SceneMesh& mesh, const gl
 }
 
 void draw_item(Context& ctx, const Scene& scene, const DrawItem& d, const glm::mat4& view, bool ambient_pass,
-               float alpha = -1.0f) {
-  draw_mesh(ctx, scene, *d.mesh, view, ambient_pass, alpha, &d.triangles());
+               float alpha = -1.0f, bool keep_texture = false) {
+  draw_mesh(ctx, scene, *d.mesh, view, ambient_pass, alpha, &d.triangles(), keep_texture);
 }
 
 bool is_blended(const Scene& scene, const SceneMesh& m) {
@@ -145,7 +148,7 @@ void draw_ambient_pass(Context& ctx, const Scene& scene, const glm::mat4& view, 
 
 // The lights (only `only` when >= 0) added where the depth is EQUAL.
 void draw_lights_pass(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
-                      const std::vector<DrawItem>& items, int exclude, int only = -1) {
+                      const std::vector<DrawItem>& items, int exclude, int only = -1, bool keep_texture = false) {
   for (int i = 0; i < lights; ++i) ctx.light_enable(i, only < 0 || i == only);
   ctx.lighting_enable(true);
   ctx.light_model_ambient({0, 0, 0, 1});
@@ -153,7 +156,7 @@ void draw_lights_pass(Context& ctx, const Scene& scene, const glm::mat4& view, i
   ctx.depth_write(Context::kNoBuffer);
   ctx.blend_function(BlendFactor::One, BlendFactor::One);
   for (const DrawItem& d : items)
-    if (d.face < 0 || d.face != exclude) draw_item(ctx, scene, d, view, false);
+    if (d.face < 0 || d.face != exclude) draw_item(ctx, scene, d, view, false, -1.0f, keep_texture);
 }
 
 // Lit in one pass from here on (the transparent surfaces).
@@ -237,7 +240,7 @@ ShadowResult draw_shadowed(Context& ctx, const Scene& scene, const RenderSetting
   ss.view = view;
   ss.receivers = receiver_bounds(scene);
   ss.draw_ambient = [&](Context& c) { draw_ambient_pass(c, scene, view, lights, 0, items, r, -1); };
-  ss.draw_lit = [&](Context& c, int light) { draw_lights_pass(c, scene, view, lights, 0, items, -1, light); };
+  ss.draw_lit = [&](Context& c, int light, bool keep) { draw_lights_pass(c, scene, view, lights, 0, items, -1, light, keep); };
   ShadowOptions opt = settings.shadows;
   opt.extrusion = shadow_extrusion(scene);
   const ShadowResult res = render_shadowed(ctx, ss, opt);
@@ -332,6 +335,7 @@ namespace {
 SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSettings& settings,
                              std::vector<DrawItem>& items, int lights, SceneRenderResult& r) {
   SpecularScene ss;
+  std::vector<std::pair<const SceneMesh*, size_t>> face_of;  // ss.faces[i] is face face_of[i].second of its mesh
   ss.view = ctx.matrix(MatrixMode::ModelView);
   ss.projection = ctx.matrix(MatrixMode::Projection);
   ss.background = kBackground;
@@ -350,6 +354,7 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
         for (int c = 0; c < 3; ++c) item.indices.push_back(d.mesh->indices[3 * size_t{t} + static_cast<size_t>(c)]);
       item.face = static_cast<int>(ss.faces.size());
       ss.faces.push_back(specular_face_of(scene, *d.mesh, k));
+      face_of.emplace_back(d.mesh, k);
       split.push_back(std::move(item));
     }
   }
@@ -380,14 +385,15 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
   // volumes' part, not built yet).
   const bool shadowed = settings.shadows.enabled && lights > 0 && ctx.config().stencil_bits > 0;
   std::vector<ShadowCaster> casters;
+  std::vector<const SceneMesh*> caster_mesh;  // casters[i] is caster_mesh[i]
   if (shadowed) {
     std::vector<DrawItem> whole;
-    std::vector<const SceneMesh*> seen;
     for (const DrawItem& d : items) {
+      if (std::find(caster_mesh.begin(), caster_mesh.end(), d.mesh) != caster_mesh.end()) continue;
+      // Glass casts its shadow only where its light volume gives the light back.
       const SceneMaterial* sm = material_ptr(scene, *d.mesh);
-      if (sm && sm->specular == SpecularKind::Refractive) continue;
-      if (std::find(seen.begin(), seen.end(), d.mesh) != seen.end()) continue;
-      seen.push_back(d.mesh);
+      if (!settings.light_volumes && sm && sm->specular == SpecularKind::Refractive) continue;
+      caster_mesh.push_back(d.mesh);
       whole.push_back(DrawItem{d.mesh, {}, -1});
     }
     casters = shadow_casters(whole);
@@ -397,11 +403,39 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
   std::vector<VirtualLight> virtual_lights;
   if (shadowed && settings.light_volumes) {
     const std::vector<ShadowLight> sl = shadow_lights(scene, lights);
+    auto area = [](const SpecularFace& f) {
+      glm::dvec3 a(0.0);
+      for (size_t i = 1; i + 1 < f.outline.size(); ++i) a += glm::cross(f.outline[i] - f.outline[0], f.outline[i + 1] - f.outline[0]);
+      return 0.5 * glm::length(a);
+    };
     for (size_t l = 0; l < sl.size(); ++l)
-      for (const SpecularFace& f : ss.faces) {
-        if (f.kind == SpecularFaceKind::Refractive) continue;
-        VirtualLight vl = mirror_light(casters, l, sl[l].position, f.plane, f.outline, f.weight, shadow_extrusion(scene),
-                                       f.name + " / light " + std::to_string(sl[l].index));
+      for (size_t fi = 0; fi < ss.faces.size(); ++fi) {
+        const SpecularFace& f = ss.faces[fi];
+        const std::string name = f.name + " / light " + std::to_string(sl[l].index);
+        if (f.kind != SpecularFaceKind::Refractive) {
+          VirtualLight vl = mirror_light(casters, l, sl[l].position, f.plane, f.outline, f.weight, shadow_extrusion(scene), name);
+          if (vl.active) virtual_lights.push_back(std::move(vl));
+          continue;
+        }
+        // Light through glass (figure 4.14): the faces of the mesh that are at least a tenth of its
+        // largest; the glass's texture filters the light (light_volumes.filter).
+        const SceneMesh* mesh = face_of[fi].first;
+        const size_t k = face_of[fi].second;
+        double largest = 0.0;
+        for (size_t g = 0; g < ss.faces.size(); ++g)
+          if (face_of[g].first == mesh) largest = std::max(largest, area(ss.faces[g]));
+        if (area(f) < 0.1 * largest) continue;
+        const PlanarFace& pf = mesh->faces[k];
+        std::vector<glm::dvec2> uv;
+        if (!mesh->texcoords.empty())
+          for (uint32_t vi : pf.outline) uv.emplace_back(mesh->texcoords[vi].x, mesh->texcoords[vi].y);
+        const SceneMaterial* sm = material_ptr(scene, *mesh);
+        const Texture* filter = settings.light_filter && sm && sm->base_color_texture >= 0 && !uv.empty()
+                                    ? &scene.textures[static_cast<size_t>(sm->base_color_texture)]
+                                    : nullptr;
+        const size_t own = static_cast<size_t>(std::find(caster_mesh.begin(), caster_mesh.end(), mesh) - caster_mesh.begin());
+        VirtualLight vl = glass_light(casters.size(), own, l, sl[l].position, f.plane, f.outline, uv, f.weight, filter,
+                                      shadow_extrusion(scene), name);
         if (vl.active) virtual_lights.push_back(std::move(vl));
       }
   }
@@ -423,7 +457,9 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       if (v.level == 0) sh.virtual_lights = virtual_lights;
       sh.receivers = receivers;
       sh.draw_ambient = [&](Context& cc) { draw_ambient_pass(cc, scene, v.view, lights, 0, items, counts, v.face); };
-      sh.draw_lit = [&](Context& cc, int light) { draw_lights_pass(cc, scene, v.view, lights, 0, items, v.face, light); };
+      sh.draw_lit = [&](Context& cc, int light, bool keep) {
+        draw_lights_pass(cc, scene, v.view, lights, 0, items, v.face, light, keep);
+      };
       ShadowOptions so = settings.shadows;
       so.extrusion = shadow_extrusion(scene);
       so.level_area = true;

@@ -101,8 +101,10 @@ const std::map<std::string, std::string>& setting_help() {
       {"shadows.two_sided", "scenes: off (default) or on: count both facings in one pass (the two_sided_stencil "
                             "extension)"},
       {"light_volumes.enabled", "scenes: on (default) or off: light reflected by mirrors and partially specular "
-                                "faces, through their light volumes, with shadows before and after the bounce "
-                                "(section 4.3; needs shadows.enabled)"},
+                                "faces and passed by glass, through their light volumes, with shadows before and after "
+                                "the bounce (section 4.3; needs shadows.enabled); off: glass casts no shadow"},
+      {"light_volumes.filter", "scenes: on (default) or off: a textured glass filters the light through it by its "
+                               "texture projected from the light (figure 4.14)"},
       {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
       {"demo.texture", "off (default), checker, or an image file (PNG, EXR, ...): texture the floor"},
       {"demo.fog", "off (default), linear, exp or exp2: fog on the eye distance"},
@@ -183,6 +185,8 @@ void apply_setting(RenderSettings& s, const std::string& key, const std::string&
     s.shadows.two_sided = parse_on_off(key, value);
   } else if (key == "light_volumes.enabled") {
     s.light_volumes = parse_on_off(key, value);
+  } else if (key == "light_volumes.filter") {
+    s.light_filter = parse_on_off(key, value);
   } else if (key == "demo.wireframe") {
     s.wireframe = parse_on_off(key, value);
   } else if (key == "demo.texture") {

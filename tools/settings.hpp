@@ -29,7 +29,8 @@ struct RenderSettings {
   SpecularOptions specular;  // specular.enabled, reflection.depth, refraction.*, translucency.*
   // ---- shadow volumes (chapter 4), scenes only ----
   ShadowOptions shadows;  // shadows.enabled, shadows.method, shadows.two_sided
-  bool light_volumes = true;  // light_volumes.enabled: light from mirrors (section 4.3)
+  bool light_volumes = true;  // light_volumes.enabled: light from mirrors and through glass (section 4.3)
+  bool light_filter = true;   // light_volumes.filter: glass's texture filters its light (figure 4.14)
   // ---- the demo ----
   bool wireframe = false;         // demo.wireframe=on|off: outline the transparent quads
   std::string texture;            // demo.texture=off|checker|FILE: texture the floor (modulate)
