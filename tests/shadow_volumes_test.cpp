@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -165,6 +166,47 @@ ShadowOptions method(ShadowMethod m, bool two_sided = false) {
   o.method = m;
   o.two_sided = two_sided;
   return o;
+}
+
+// The two passes of the unlit test scenes: ambient 0.2, then `lit` times light i's diffuse red
+// (a virtual light's scaled colour) added where depth is EQUAL; the texture unit is left alone
+// when the technique filters the light.
+void set_passes(ShadowScene& s, std::function<void(Context&, float)> draw, float lit) {
+  s.draw_ambient = [draw](Context& c) {
+    c.depth_function(0, CompareFunc::Less);
+    c.depth_write(0);
+    c.blend_function(BlendFactor::One, BlendFactor::Zero);
+    c.texture_enable(false);
+    draw(c, 0.2f);
+  };
+  s.draw_lit = [draw, lit](Context& c, int i, bool keep) {
+    if (!keep) c.texture_enable(false);
+    c.depth_function(0, CompareFunc::Equal);
+    c.depth_write(Context::kNoBuffer);
+    c.blend_function(BlendFactor::One, BlendFactor::One);
+    draw(c, lit * c.lighting().lights[static_cast<size_t>(i)].diffuse.r);
+    c.blend_function(BlendFactor::One, BlendFactor::Zero);
+  };
+}
+
+// render_shadowed (z-fail) with the camera, light 0 white, colour and Z cleared.
+Render render_at(const glm::mat4& proj, const glm::mat4& view, const ShadowScene& s) {
+  Context ctx(hw());
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_matrix(proj);
+  ctx.matrix_mode(MatrixMode::ModelView);
+  ctx.load_matrix(view);
+  ctx.light_color(0, {0, 0, 0, 1}, {1, 1, 1, 1}, {1, 1, 1, 1});
+  ctx.clear_color({0, 0, 0, 1});
+  ctx.clear(kClearColor | kClearDepth);
+  ShadowOptions o;
+  o.method = ShadowMethod::ZFail;
+  o.extrusion = 60.0;
+  Render r;
+  r.result = render_shadowed(ctx, s, o);
+  r.rgba = ctx.read_color(0).rgba8;
+  EXPECT_EQ(ctx.lighting().lights[0].diffuse.r, 1.0f) << "the light is given back";
+  return r;
 }
 
 TEST(ShadowVolumes, BoxOnAPlaneMatchesTheExactShadowForEveryMethod) {
@@ -323,44 +365,23 @@ TEST(ShadowVolumes, LightFromAMirrorAndItsShadowsMatchTheMirroredGeometry) {
   s.virtual_lights.push_back(mirror_light(s.casters, 0, glm::dvec4(light, 1.0), plane, outline, 0.5, 60.0, "mirror"));
   ASSERT_TRUE(s.virtual_lights[0].active);
   EXPECT_EQ(s.virtual_lights[0].direct_casters, std::vector<size_t>{1}) << "the box; the mirror lies on its plane";
-  auto everything = [&](Context& c, float level) {
-    c.lighting_enable(false);
-    c.cull_face(CullMode::None);
-    for (const Object* o : {&floor, &mirror, &box}) {
-      Object x = *o;
-      x.color = {level, level, level, 1};
-      test::draw(c, x, view);
-    }
-  };
-  s.draw_ambient = [&](Context& c) {
-    c.depth_function(0, CompareFunc::Less);
-    c.depth_write(0);
-    c.blend_function(BlendFactor::One, BlendFactor::Zero);
-    everything(c, 0.2f);
-  };
-  s.draw_lit = [&](Context& c, int i, bool) {  // 0.4 times the light's (possibly scaled) colour
-    c.depth_function(0, CompareFunc::Equal);
-    c.depth_write(Context::kNoBuffer);
-    c.blend_function(BlendFactor::One, BlendFactor::One);
-    everything(c, 0.4f * c.lighting().lights[static_cast<size_t>(i)].diffuse.r);
-    c.blend_function(BlendFactor::One, BlendFactor::Zero);
-  };
-  Context ctx(hw());
-  ctx.matrix_mode(MatrixMode::Projection);
-  ctx.load_matrix(proj);
-  ctx.matrix_mode(MatrixMode::ModelView);
-  ctx.load_matrix(view);
-  ctx.light_color(0, {0, 0, 0, 1}, {1, 1, 1, 1}, {1, 1, 1, 1});
-  ctx.clear_color({0, 0, 0, 1});
-  ctx.clear(kClearColor | kClearDepth);
-  ShadowOptions o;
-  o.method = ShadowMethod::ZFail;
-  o.extrusion = 60.0;
-  const ShadowResult res = render_shadowed(ctx, s, o);
+  set_passes(
+      s,
+      [&](Context& c, float level) {
+        c.lighting_enable(false);
+        c.cull_face(CullMode::None);
+        for (const Object* o : {&floor, &mirror, &box}) {
+          Object x = *o;
+          x.color = {level, level, level, 1};
+          test::draw(c, x, view);
+        }
+      },
+      0.4f);
+  const Render rendered = render_at(proj, view, s);
+  const ShadowResult& res = rendered.result;
   EXPECT_EQ(res.light_volumes, 1);
   EXPECT_EQ(res.volumes_reclassified, 1);
-  const std::vector<uint8_t> img = ctx.read_color(0).rgba8;
-  EXPECT_EQ(ctx.lighting().lights[0].diffuse.r, 1.0f) << "the light is given back";
+  const std::vector<uint8_t>& img = rendered.rgba;
 
   const glm::dvec3 virt(-4.0, 1.6, 0.0);
   auto blocked = [&](const glm::dvec3& a, const glm::dvec3& b) {
@@ -626,42 +647,20 @@ TEST(ShadowVolumes, LightThroughTexturedGlassIsFilteredByTheProjectedTexture) {
   const std::vector<glm::dvec2> uv{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   s.virtual_lights.push_back(glass_light(1, 0, 0, glm::dvec4(light, 1.0), plane, outline, uv, 0.5, &tex, 60.0, "pane"));
   ASSERT_TRUE(s.virtual_lights[0].active);
-  auto floor_only = [&](Context& c, float level) {
-    c.lighting_enable(false);
-    c.cull_face(CullMode::None);
-    Object x = floor;
-    x.color = {level, level, level, 1};
-    test::draw(c, x, view);
-  };
-  s.draw_ambient = [&](Context& c) {
-    c.depth_function(0, CompareFunc::Less);
-    c.depth_write(0);
-    c.blend_function(BlendFactor::One, BlendFactor::Zero);
-    c.texture_enable(false);
-    floor_only(c, 0.2f);
-  };
-  s.draw_lit = [&](Context& c, int i, bool keep) {
-    if (!keep) c.texture_enable(false);
-    c.depth_function(0, CompareFunc::Equal);
-    c.depth_write(Context::kNoBuffer);
-    c.blend_function(BlendFactor::One, BlendFactor::One);
-    floor_only(c, 0.8f * c.lighting().lights[static_cast<size_t>(i)].diffuse.r);
-    c.blend_function(BlendFactor::One, BlendFactor::Zero);
-  };
-  Context ctx(hw());
-  ctx.matrix_mode(MatrixMode::Projection);
-  ctx.load_matrix(proj);
-  ctx.matrix_mode(MatrixMode::ModelView);
-  ctx.load_matrix(view);
-  ctx.light_color(0, {0, 0, 0, 1}, {1, 1, 1, 1}, {1, 1, 1, 1});
-  ctx.clear_color({0, 0, 0, 1});
-  ctx.clear(kClearColor | kClearDepth);
-  ShadowOptions o;
-  o.method = ShadowMethod::ZFail;
-  o.extrusion = 60.0;
-  const ShadowResult r = render_shadowed(ctx, s, o);
+  set_passes(
+      s,
+      [&](Context& c, float level) {
+        c.lighting_enable(false);
+        c.cull_face(CullMode::None);
+        Object x = floor;
+        x.color = {level, level, level, 1};
+        test::draw(c, x, view);
+      },
+      0.8f);
+  const Render rendered = render_at(proj, view, s);
+  const ShadowResult& r = rendered.result;
+  const std::vector<uint8_t>& img = rendered.rgba;
   EXPECT_EQ(r.filtered, 1);
-  const std::vector<uint8_t> img = ctx.read_color(0).rgba8;
   // The pane's shadow on the floor: the corners (+-0.8, 2, +-0.8) from (0, 4, 0) land at
   // (+-1.6, 0, +-1.6). Quadrant centres at (+-0.8, 0, +-0.8) (uv 0.25 / 0.75); outside at 2.5.
   const glm::mat4 pv = proj * view;
