@@ -220,6 +220,20 @@ ShadowVolume transform_shadow_volume(const ShadowVolume& v, const glm::dmat4& m)
 
 namespace {
 
+glm::dmat4 reflection_of(const glm::dvec4& plane) {  // M_r = I - 2 N L^T (appendix B)
+  const glm::dvec3 n(plane);
+  glm::dmat4 m(1.0);
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) m[c][r] -= 2.0 * n[r] * n[c];
+  for (int r = 0; r < 3; ++r) m[3][r] -= 2.0 * n[r] * plane.w;
+  return m;
+}
+
+bool in_front(const ShadowCaster& c, const glm::dvec4& plane) {  // a vertex strictly in front
+  return std::any_of(c.positions.begin(), c.positions.end(),
+                     [&](const glm::dvec3& p) { return glm::dot(glm::dvec3(plane), p) + plane.w > 1e-9; });
+}
+
 // The region a light reaches through a convex face: the face as the near cap, the outline
 // extruded away from the light, the far cap; every triangle turned outward about the centre.
 std::vector<glm::vec3> light_volume(const glm::dvec4& light, const std::vector<glm::dvec3>& outline, double extrusion) {
@@ -264,9 +278,15 @@ VirtualLight glass_light(size_t casters, size_t own_caster, size_t source, const
   // The light must reach the face's front; a face edge-on to the light passes none.
   vl.active = a > 1e-9 && outline.size() >= 3 && light.w != 0.0;
   if (!vl.active) return vl;
-  vl.light_volume = light_volume(light, outline, extrusion);
+  vl.light_volumes.push_back(light_volume(light, outline, extrusion));
+  vl.planes.push_back(plane);
+  vl.outlines.push_back(outline);
+  LightStage st;
+  st.position = light;
+  st.source = true;
   for (size_t c = 0; c < casters; ++c)
-    if (c != own_caster) vl.direct_casters.push_back(c);
+    if (c != own_caster) st.casters.push_back(c);
+  vl.stages.push_back(std::move(st));
   if (filter && uv.size() == outline.size() && outline.size() >= 4) {
     // Texture coordinates of a receiver point P: where the ray from the light through P meets the
     // face's plane, X = (a P - L d(P)) / (a - d(P)), d the plane's distance; the face's (u, v) is
@@ -305,27 +325,73 @@ VirtualLight mirror_light(const std::vector<ShadowCaster>& casters, size_t sourc
   vl.name = std::move(name);
   vl.weight = weight;
   const glm::dvec3 n(plane);
-  glm::dmat4 m(1.0);  // M_r = I - 2 N L^T (appendix B)
-  for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) m[c][r] -= 2.0 * n[r] * n[c];
-  for (int r = 0; r < 3; ++r) m[3][r] -= 2.0 * n[r] * plane.w;
+  const glm::dmat4 m = reflection_of(plane);
   vl.transform = m;
   vl.position = m * light;
   const auto side = [&](const glm::dvec3& p) { return glm::dot(n, p) + plane.w; };
   const double lit_side = light.w != 0.0 ? side(glm::dvec3(light) / light.w) : glm::dot(n, glm::dvec3(light));
   vl.active = lit_side > 0.0 && outline.size() >= 3;
   if (!vl.active) return vl;
-  vl.light_volume = light_volume(vl.position, outline, extrusion);
+  vl.light_volumes.push_back(light_volume(vl.position, outline, extrusion));
+  vl.planes.push_back(plane);
+  vl.outlines.push_back(outline);
   // Casters with a vertex in front of the face: they shadow the reflected light after the face
   // (from the virtual light) and before it (their stored volume, reclassified by M_r). Casters
   // wholly behind the face are not on any path of its light.
-  for (size_t c = 0; c < casters.size(); ++c) {
-    const bool in_front = std::any_of(casters[c].positions.begin(), casters[c].positions.end(),
-                                      [&](const glm::dvec3& p) { return side(p) > 1e-9; });
-    if (!in_front) continue;
-    vl.direct_casters.push_back(c);
-    vl.reflected_casters.push_back(c);
+  LightStage after, before;
+  after.position = vl.position;
+  before.position = light;
+  before.transform = m;
+  before.source = true;
+  for (size_t c = 0; c < casters.size(); ++c)
+    if (in_front(casters[c], plane)) {
+      after.casters.push_back(c);
+      before.casters.push_back(c);
+    }
+  vl.stages = {after, before};
+  return vl;
+}
+
+VirtualLight second_bounce(const std::vector<ShadowCaster>& casters, const VirtualLight& first, const glm::dvec4& plane,
+                           const std::vector<glm::dvec3>& outline, double weight, int clip_levels, double extrusion,
+                           std::string name) {
+  VirtualLight vl;
+  vl.source = first.source;
+  vl.name = std::move(name);
+  vl.weight = first.weight * weight;
+  const glm::dmat4 m = reflection_of(plane);
+  vl.transform = m * first.transform;
+  vl.position = m * first.position;
+  const glm::dvec3 n(plane);
+  const double lit_side = first.position.w != 0.0 ? glm::dot(n, glm::dvec3(first.position) / first.position.w) + plane.w
+                                                  : glm::dot(n, glm::dvec3(first.position));
+  vl.active = first.active && !first.through && lit_side > 0.0 && outline.size() >= 3 && first.planes.size() == 1;
+  if (!vl.active) return vl;
+  vl.light_volumes.push_back(light_volume(vl.position, outline, extrusion));
+  if (clip_levels >= 2) {
+    // The first face seen in this one: its outline mirrored, the pyramid from the new virtual
+    // light through it.
+    std::vector<glm::dvec3> mirrored;
+    for (const glm::dvec3& p : first.outlines[0]) mirrored.emplace_back(m * glm::dvec4(p, 1.0));
+    std::reverse(mirrored.begin(), mirrored.end());
+    vl.light_volumes.push_back(light_volume(vl.position, mirrored, extrusion));
   }
+  vl.planes = {first.planes[0], plane};
+  vl.outlines = {first.outlines[0], outline};
+  LightStage after, between, before;
+  after.position = vl.position;
+  between.position = first.position;
+  between.transform = m;
+  before.position = first.stages.back().position;  // the source light
+  before.transform = vl.transform;
+  before.source = true;
+  for (size_t c = 0; c < casters.size(); ++c) {
+    const bool front_second = in_front(casters[c], plane), front_first = in_front(casters[c], first.planes[0]);
+    if (front_second) after.casters.push_back(c);
+    if (front_second && front_first) between.casters.push_back(c);
+    if (front_first) before.casters.push_back(c);
+  }
+  vl.stages = {after, between, before};
   return vl;
 }
 
@@ -414,9 +480,9 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     // before the bounce): bounded by the source's complexity, twice, and one.
     for (const VirtualLight& vl : scene.virtual_lights) {
       if (!vl.active) continue;
-      int complexity = 1;
-      for (size_t c : vl.direct_casters) complexity += volumes[static_cast<size_t>(vl.source)][c]->complexity;
-      for (size_t c : vl.reflected_casters) complexity += volumes[static_cast<size_t>(vl.source)][c]->complexity;
+      int complexity = static_cast<int>(vl.light_volumes.size());
+      for (const LightStage& st : vl.stages)
+        for (size_t c : st.casters) complexity += volumes[static_cast<size_t>(vl.source)][c]->complexity;
       r.complexity = std::max(r.complexity, complexity);
     }
     const int64_t up = static_cast<int64_t>(max - r.shad_zero), down = static_cast<int64_t>(r.shad_zero - r.shad_min);
@@ -550,26 +616,34 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     if (!vl.active) continue;
     const std::string name = "virtual light " + vl.name;
     const size_t src = static_cast<size_t>(vl.source);
-    // The cache keys a virtual light after the real ones.
-    const size_t key = scene.lights.size() + static_cast<size_t>(&vl - scene.virtual_lights.data());
+    // The cache keys a virtual light's stages after the real lights.
+    const size_t base = scene.lights.size() + 4 * static_cast<size_t>(&vl - scene.virtual_lights.data());
     std::vector<const ShadowVolume*> own;
-    for (size_t c : vl.direct_casters) {
-      if (vl.through) {  // the light itself: its stored volumes
-        own.push_back(volumes[src][c]);
-        ++r.volumes_reused;
-        continue;
-      }
-      bool built = false;
-      own.push_back(&vc.get(c, scene.casters[c], key, vl.position, opt.extrusion, &built, rec));
-      (built ? r.volumes_built : r.volumes_reused) += 1;
-    }
     std::vector<ShadowVolume> moved;
-    for (size_t c : (vl.through ? std::vector<size_t>{} : vl.reflected_casters)) {
-      moved.push_back(transform_shadow_volume(*volumes[src][c], vl.transform));
-      ++r.volumes_reclassified;
+    for (size_t si = 0; si < vl.stages.size(); ++si) {
+      const LightStage& st = vl.stages[si];
+      const bool identity = st.transform == glm::dmat4(1.0);
+      for (size_t c : st.casters) {
+        const ShadowVolume* v = nullptr;
+        if (st.source) {
+          v = volumes[src][c];
+          ++r.volumes_reused;
+        } else {
+          bool built = false;
+          v = &vc.get(c, scene.casters[c], base + si, st.position, opt.extrusion, &built, rec);
+          (built ? r.volumes_built : r.volumes_reused) += 1;
+        }
+        if (identity) {
+          own.push_back(v);
+        } else {
+          moved.push_back(transform_shadow_volume(*v, st.transform));
+          ++r.volumes_reclassified;
+        }
+      }
     }
     begin_counting(name);
-    std::vector<const std::vector<glm::vec3>*> lv{&vl.light_volume};
+    std::vector<const std::vector<glm::vec3>*> lv;
+    for (const auto& v : vl.light_volumes) lv.push_back(&v);
     count(lv, true, true, CompareFunc::Less, "light volume " + vl.name);
     std::vector<const std::vector<glm::vec3>*> lists;
     std::vector<const ShadowVolume*> all = own;
@@ -600,7 +674,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
       ctx.texture_enable(true);
       ++r.filtered;
     }
-    light_where(r.shad_zero - 1u, li, name, vl.filter != nullptr);
+    light_where(r.shad_zero - static_cast<uint32_t>(vl.light_volumes.size()), li, name, vl.filter != nullptr);
     if (vl.filter) {
       for (int k = 0; k < 4; ++k) ctx.texgen(k, TexGenMode::Off, glm::vec4(k == 0, k == 1, k == 2, k == 3));
       ctx.texture_enable(false);

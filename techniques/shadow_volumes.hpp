@@ -126,18 +126,32 @@ ShadowVolume transform_shadow_volume(const ShadowVolume& v, const glm::dmat4& m)
 // face's weight (its reflectance), and the casters that shadow it: those with a vertex in front of
 // the face, both from the virtual light (after the bounce) and reclassified by the face's
 // transform (before it).
+// One set of shadows of a virtual light: the casters' volumes from `position` (the source light
+// itself: its stored volumes), moved by `transform` (the specular transforms after that point of
+// the path: the reclassification of section 4.2).
+struct LightStage {
+  glm::dvec4 position{0.0};
+  glm::dmat4 transform{1.0};
+  bool source = false;          // position is the source light's: reuse its volumes
+  std::vector<size_t> casters;  // indices into ShadowScene::casters
+};
+
 struct VirtualLight {
   int source = 0;                  // index into ShadowScene::lights
   std::string name;
-  glm::dvec4 position{0.0};        // world (the mirrored light)
-  glm::dmat4 transform{1.0};       // the face's transform (M_r)
+  glm::dvec4 position{0.0};        // world (the light mirrored along its path)
+  glm::dmat4 transform{1.0};       // the path's transform (M_r; M_g M_f for two bounces)
   double weight = 1.0;             // the light's colour is scaled by it
-  bool active = false;             // the light is on the face's front side
-  std::vector<glm::vec3> light_volume;
-  std::vector<size_t> direct_casters;     // indices into ShadowScene::casters
-  std::vector<size_t> reflected_casters;
-  // Light through a transparent face (glass_light): the source's own volumes shadow it (the face's
-  // own caster left out), and the face's texture, projected from the light, filters it.
+  bool active = false;             // the light reaches the face's front side
+  // The light volumes whose intersection the light reaches (the clip levels: one per face of the
+  // path, or only the last); each counted one down.
+  std::vector<std::vector<glm::vec3>> light_volumes;
+  std::vector<LightStage> stages;
+  // The faces of the path (planes and outlines), for longer paths.
+  std::vector<glm::dvec4> planes;
+  std::vector<std::vector<glm::dvec3>> outlines;
+  // Light through a transparent face (glass_light): the face's texture, projected from the light,
+  // filters it.
   bool through = false;
   const Texture* filter = nullptr;
   glm::dvec4 filter_planes[4]{};  // world texgen planes for (s, t, r, q): the projection from the light
@@ -145,6 +159,16 @@ struct VirtualLight {
 VirtualLight mirror_light(const std::vector<ShadowCaster>& casters, size_t source, const glm::dvec4& light,
                           const glm::dvec4& plane, const std::vector<glm::dvec3>& outline, double weight,
                           double extrusion, std::string name);
+// The second bounce (section 4.3's multiple bounces): the light of `first` (a mirror_light)
+// reflected again by the face (plane, outline, weight). clip_levels 2: its light volume is the
+// intersection of the pyramid through this face with the first face's, mirrored (the light that
+// reached this face through the first); 1: this face's alone (too much light where the first face
+// did not send any). Shadows: after the second bounce from the new virtual light, between the
+// faces from the first one (moved by this face's transform), and before the first face from the
+// source (moved by both).
+VirtualLight second_bounce(const std::vector<ShadowCaster>& casters, const VirtualLight& first, const glm::dvec4& plane,
+                           const std::vector<glm::dvec3>& outline, double weight, int clip_levels, double extrusion,
+                           std::string name);
 
 // Light through a transparent face (section 4.3's light volumes for refraction, figure 4.14's
 // filtering): the light volume behind the face from the light itself (a thin slab displaces the

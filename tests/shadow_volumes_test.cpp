@@ -364,7 +364,8 @@ TEST(ShadowVolumes, LightFromAMirrorAndItsShadowsMatchTheMirroredGeometry) {
   const std::vector<glm::dvec3> outline(mirror.positions.begin(), mirror.positions.end());
   s.virtual_lights.push_back(mirror_light(s.casters, 0, glm::dvec4(light, 1.0), plane, outline, 0.5, 60.0, "mirror"));
   ASSERT_TRUE(s.virtual_lights[0].active);
-  EXPECT_EQ(s.virtual_lights[0].direct_casters, std::vector<size_t>{1}) << "the box; the mirror lies on its plane";
+  ASSERT_EQ(s.virtual_lights[0].stages.size(), 2u);
+  EXPECT_EQ(s.virtual_lights[0].stages[0].casters, std::vector<size_t>{1}) << "the box; the mirror lies on its plane";
   set_passes(
       s,
       [&](Context& c, float level) {
@@ -680,6 +681,89 @@ TEST(ShadowVolumes, LightThroughTexturedGlassIsFilteredByTheProjectedTexture) {
   EXPECT_TRUE(near(at({0.8f, 0, 0.8f}), glm::ivec3(51, lit, 51))) << "u > 1/2, v < 1/2: green";
   EXPECT_TRUE(near(at({-0.8f, 0, -0.8f}), glm::ivec3(51, 51, lit))) << "u < 1/2, v > 1/2: blue";
   EXPECT_TRUE(near(at({0.8f, 0, -0.8f}), glm::ivec3(lit, lit, lit))) << "u > 1/2, v > 1/2: white";
+}
+
+}  // namespace
+}  // namespace onyx
+
+namespace onyx {
+namespace {
+
+// Two bounces (section 4.3's multiple bounces): a small high mirror f and a large mirror g facing
+// it; the light reflected by f, then by g, reaches the floor where the ray from the floor point to
+// the twice-mirrored light passes through g and through f's image in g. With two clip levels the
+// lit region is that intersection exactly; with one (g's volume alone) it is too large.
+TEST(ShadowVolumes, TwoBouncesIntersectTheirLightVolumes) {
+  const glm::dvec3 light(0.0, 1.0, 0.0);
+  const glm::dvec4 pf(1, 0, 0, 2), pg(-1, 0, 0, 2);  // f at x = -2 facing +x, g at x = 2 facing -x
+  Object f = test::quad({-2, 0.6f, 0}, {1, 0, 0}, {0, 1, 0}, 0.3f, 0.3f, {1, 1, 1, 1});
+  Object g = test::quad({2, 1.3f, 0}, {-1, 0, 0}, {0, 1, 0}, 2.0f, 1.2f, {1, 1, 1, 1});
+  Object floor = test::quad({0, 0, 0}, {0, 1, 0}, {0, 0, -1}, 6, 6, {1, 1, 1, 1});
+  const glm::mat4 view = glm::lookAt(glm::vec3(0.0f, 6.0f, 0.01f), glm::vec3(0.0f, 0.0f, 0.0f), glm::vec3(0, 0, -1));
+  const glm::mat4 proj = glm::perspective(glm::radians(70.0f), static_cast<float>(kW) / kH, 0.1f, 100.0f);
+  ShadowScene s;
+  for (const Object* o : {&f, &g}) {
+    std::vector<glm::dvec3> p(o->positions.begin(), o->positions.end());
+    s.casters.push_back(make_shadow_caster("mirror", p, o->indices));
+  }
+  s.lights.push_back({0, glm::dvec4(light, 1.0)});
+  s.view = view;
+  const std::vector<glm::dvec3> of(f.positions.begin(), f.positions.end()), og(g.positions.begin(), g.positions.end());
+  const VirtualLight first = mirror_light(s.casters, 0, glm::dvec4(light, 1.0), pf, of, 1.0, 60.0, "f");
+  ASSERT_TRUE(first.active);
+  set_passes(
+      s,
+      [&](Context& c, float level) {
+        c.lighting_enable(false);
+        c.cull_face(CullMode::None);
+        Object x = floor;
+        x.color = {level, level, level, 1};
+        test::draw(c, x, view);
+      },
+      0.4f);
+  const glm::dvec3 l2(8.0, 1.0, 0.0);  // M_g M_f L
+  auto inside = [](const glm::dvec3& p, const glm::dvec3& q, double x, double y0, double y1, double z) {
+    const double t = (x - p.x) / (q.x - p.x);  // where p -> q crosses the plane x
+    if (!(t > 0 && t < 1)) return false;
+    const glm::dvec3 h = p + t * (q - p);
+    return h.y > y0 && h.y < y1 && std::abs(h.z) < z;
+  };
+  int wrong[3] = {0, 0, 0}, lit = 0, dark = 0;
+  for (int levels : {1, 2}) {
+    s.virtual_lights = {second_bounce(s.casters, first, pg, og, 0.5, levels, 60.0, "f, g")};
+    ASSERT_TRUE(s.virtual_lights[0].active);
+    EXPECT_EQ(s.virtual_lights[0].light_volumes.size(), static_cast<size_t>(levels));
+    EXPECT_EQ(glm::dvec3(s.virtual_lights[0].position), l2);
+    const Render rendered = render_at(proj, view, s);
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) {
+        auto state = [&](double px, double py) {
+          const glm::dvec4 ndc(2.0 * px / kW - 1.0, 2.0 * py / kH - 1.0, -1.0, 1.0);
+          const glm::dmat4 inv = glm::inverse(glm::dmat4(proj) * glm::dmat4(view));
+          const glm::dvec4 n = inv * ndc, fa = inv * glm::dvec4(ndc.x, ndc.y, 1.0, 1.0);
+          const glm::dvec3 o3 = glm::dvec3(n) / n.w, d = glm::dvec3(fa) / fa.w - o3;
+          const glm::dvec3 p = o3 + (-o3.y / d.y) * d;
+          if (p.x < -1.95 || p.x > 1.95 || std::abs(p.z) > 5.5) return -1;
+          // Through g (x = 2) and through f's image in g (x = 6).
+          return inside(p, l2, 2.0, 0.1, 2.5, 2.0) && inside(p, l2, 6.0, 0.3, 0.9, 0.3) ? 1 : 0;
+        };
+        const double cx = x + 0.5, cy = y + 0.5;
+        const int st = state(cx, cy);
+        if (st < 0) continue;
+        bool edge = false;
+        for (double dx : {-1.0 / 16, 1.0 / 16})
+          for (double dy : {-1.0 / 16, 1.0 / 16}) edge = edge || state(cx + dx, cy + dy) != st;
+        if (edge) continue;
+        const int v = rendered.rgba[4 * (static_cast<size_t>(y) * kW + static_cast<size_t>(x))];
+        const int expect = st ? 204 : 153;  // 0.2 + 0.4 direct (+ 0.4 x 0.5 twice reflected)
+        if (std::abs(v - expect) > 1) ++wrong[levels];
+        if (levels == 2) (st ? lit : dark) += 1;
+      }
+  }
+  EXPECT_EQ(wrong[2], 0) << "two clip levels: the intersection";
+  EXPECT_GT(wrong[1], 200) << "one clip level lights too much";
+  EXPECT_GT(lit, 500);
+  EXPECT_GT(dark, 5000);
 }
 
 }  // namespace

@@ -413,8 +413,18 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
         const SpecularFace& f = ss.faces[fi];
         const std::string name = f.name + " / light " + std::to_string(sl[l].index);
         if (f.kind != SpecularFaceKind::Refractive) {
+          if (settings.specular_bounces < 1) continue;
           VirtualLight vl = mirror_light(casters, l, sl[l].position, f.plane, f.outline, f.weight, shadow_extrusion(scene), name);
-          if (vl.active) virtual_lights.push_back(std::move(vl));
+          if (!vl.active) continue;
+          if (settings.specular_bounces >= 2)
+            for (const SpecularFace& g : ss.faces) {
+              if (&g == &f || g.kind == SpecularFaceKind::Refractive) continue;
+              VirtualLight v2 = second_bounce(casters, vl, g.plane, g.outline, g.weight, settings.clip_levels,
+                                              shadow_extrusion(scene), f.name + ", " + g.name + " / light " +
+                                                                           std::to_string(sl[l].index));
+              if (v2.active) virtual_lights.push_back(std::move(v2));
+            }
+          virtual_lights.push_back(std::move(vl));
           continue;
         }
         // Light through glass (figure 4.14): the faces of the mesh that are at least a tenth of its

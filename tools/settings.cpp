@@ -105,6 +105,10 @@ const std::map<std::string, std::string>& setting_help() {
                                 "the bounce (section 4.3; needs shadows.enabled); off: glass casts no shadow"},
       {"light_volumes.filter", "scenes: on (default) or off: a textured glass filters the light through it by its "
                                "texture projected from the light (figure 4.14)"},
+      {"shadows.specular_bounces", "scenes: 0, 1 (default) or 2: how many mirror or partially specular bounces the "
+                                   "light takes (with its shadows before, between and after them)"},
+      {"light_volumes.clip_levels", "scenes: 2 (default) or 1: a twice-reflected light's volume is the intersection "
+                                    "of both faces' volumes, or the last face's alone (cheaper, too much light)"},
       {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
       {"demo.texture", "off (default), checker, or an image file (PNG, EXR, ...): texture the floor"},
       {"demo.fog", "off (default), linear, exp or exp2: fog on the eye distance"},
@@ -187,6 +191,16 @@ void apply_setting(RenderSettings& s, const std::string& key, const std::string&
     s.light_volumes = parse_on_off(key, value);
   } else if (key == "light_volumes.filter") {
     s.light_filter = parse_on_off(key, value);
+  } else if (key == "shadows.specular_bounces") {
+    int n = 0;
+    if (!parse_int(value, n) || n < 0 || n > 2)
+      throw Error("--set shadows.specular_bounces: expected 0, 1 or 2, got '" + value + "'");
+    s.specular_bounces = n;
+  } else if (key == "light_volumes.clip_levels") {
+    int n = 0;
+    if (!parse_int(value, n) || n < 1 || n > 2)
+      throw Error("--set light_volumes.clip_levels: expected 1 or 2, got '" + value + "'");
+    s.clip_levels = n;
   } else if (key == "demo.wireframe") {
     s.wireframe = parse_on_off(key, value);
   } else if (key == "demo.texture") {

@@ -31,6 +31,8 @@ struct RenderSettings {
   ShadowOptions shadows;  // shadows.enabled, shadows.method, shadows.two_sided
   bool light_volumes = true;  // light_volumes.enabled: light from mirrors and through glass (section 4.3)
   bool light_filter = true;   // light_volumes.filter: glass's texture filters its light (figure 4.14)
+  int specular_bounces = 1;   // shadows.specular_bounces: mirror bounces the light takes, 0..2
+  int clip_levels = 2;        // light_volumes.clip_levels: a two-bounce light volume's faces intersected
   // ---- the demo ----
   bool wireframe = false;         // demo.wireframe=on|off: outline the transparent quads
   std::string texture;            // demo.texture=off|checker|FILE: texture the floor (modulate)
