@@ -38,7 +38,9 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 settings=(
   "default (capped, light volumes, depth 2)|"
-  "no light from mirrors|--set light_volumes.enabled=off"
+  "two bounces (clip levels 2)|--set shadows.specular_bounces=2"
+  "two bounces, one clip level|--set shadows.specular_bounces=2 --set light_volumes.clip_levels=1"
+  "no light from mirrors or through glass|--set light_volumes.enabled=off"
   "no shadows|--set shadows.enabled=off"
   "specular depth 1|--set reflection.depth=1"
   "z-fail|--set shadows.method=zfail"

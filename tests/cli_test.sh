@@ -105,6 +105,9 @@ check "zpass without a cap does not" test "$(hash_of "$dir/sh-capped.json")" != 
 "$onyx" render shadows --width 96 --height 72 --set shadows.two_sided=on --stats "$dir/sh-two.json" >/dev/null
 check "two-sided stencil: the same image" test "$(hash_of "$dir/sh-capped.json")" = "$(hash_of "$dir/sh-two.json")"
 check "two-sided stencil saves passes" grep -q '"two_sided_passes_saved": [1-9]' "$dir/sh-two.json"
+"$onyx" render mirrors --width 64 --height 64 --set shadows.specular_bounces=2 --stats "$dir/b2.json" >/dev/null
+check "two bounces draw light volumes" grep -q '"light_volumes": [1-9]' "$dir/b2.json"
+expect_fail "three bounces refused" "shadows.specular_bounces: expected 0, 1 or 2" render mirrors --set shadows.specular_bounces=3
 expect_fail "unknown shadow method" "shadows.method: expected capped, zpass or zfail" render shadows --set shadows.method=soft
 expect_fail "shadows need more than 2 stencil bits" "2 stencil bits" render shadows --width 32 --height 32 --hw stencil_bits=2
 
