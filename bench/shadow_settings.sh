@@ -5,10 +5,10 @@
 # frame's time (median of --repeat runs). Writes out/shadow_settings.{md,json}.
 #
 # Predicted shadow generations (the dissertation's formula lost its exponents in the text; this
-# is the count the frame would make with no culling): L x (1 + I) + L x m, with L lights, I the
-# specular images predicted for n mutually visible faces to depth d (sum over levels i = 1..d of
-# n (n - 1)^(i - 1)), and m the mirror and partially specular faces (a light volume each, in the
-# primary image).
+# is the count the frame would make with no culling): L x (1 + I), with L lights and I the
+# specular images predicted for n mutually visible faces to depth d (the sum over levels
+# i = 1..d of n (n - 1)^(i - 1)); the light volumes (virtual lights of mirrors and glass, in the
+# primary image) are counted beside them.
 #
 #   bench/shadow_settings.sh [--repeat N] [--size WxH] [SCENE]
 set -euo pipefail
@@ -65,9 +65,10 @@ tmp, repeat, scene, rows = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[
 md = ["# Varying shadow settings: %s (table 7.3)" % scene, "",
       "Measured by `bench/shadow_settings.sh`; time is the median of %d runs; the pictures are "
       "out/shadow_settings_K.png (K = the row, from 0). Shadow generations: lights lit with shadow "
-      "volumes per image, plus light volumes; predicted = L (1 + I) + L m without culling (see the script)." % repeat, "",
-      "| setting | passes | shadow_volume | specular_image | lighting | shadow generations (measured / predicted) | volumes built / reused / reclassified | ms |",
-      "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+      "volumes per image; predicted = L (1 + I) without culling (see the script); light volumes: the "
+      "virtual lights of mirrors and glass drawn." % repeat, "",
+      "| setting | passes | shadow_volume | specular_image | lighting | shadow generations (measured / predicted) | light volumes | volumes built / reused / reclassified | ms |",
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
 out = []
 for k, row in enumerate(rows):
     name = row.split("|")[0]
@@ -75,18 +76,16 @@ for k, row in enumerate(rows):
     j = runs[0]
     ms = statistics.median(x["time_ms"] for x in runs)
     p = j["passes"]
-    gens = sum(1 for q in j["pass_list"] if q["label"].startswith("shadow zero"))
+    lvs = sum(1 for q in j["pass_list"] if q["label"].startswith("shadow zero virtual"))
+    gens = sum(1 for q in j["pass_list"] if q["label"].startswith("shadow zero")) - lvs
     sh = j.get("shadows", {})
     sp = j.get("specular", {})
     lights = j["scene"]["lights_used"]
     images = sum(l["predicted"] for l in sp.get("levels", []))
-    mirrors = sh.get("light_volumes", 0) and None
-    # m: the light volumes drawn per light (primary image); 0 when light volumes are off.
-    m = (sh.get("light_volumes", 0) // lights) if lights else 0
-    predicted = lights * (1 + images) + lights * m if sh else 0
+    predicted = lights * (1 + images) if sh else 0
     rec = "%d / %d / %d" % (sh.get("volumes_built", 0), sh.get("volumes_reused", 0), sh.get("volumes_reclassified", 0))
-    md.append("| %s | %d | %d | %d | %d | %d / %d | %s | %.1f |" % (name, p["total"], p.get("shadow_volume", 0),
-              p.get("specular_image", 0), p.get("lighting", 0), gens, predicted, rec, ms))
+    md.append("| %s | %d | %d | %d | %d | %d / %d | %d | %s | %.1f |" % (name, p["total"], p.get("shadow_volume", 0),
+              p.get("specular_image", 0), p.get("lighting", 0), gens, predicted, lvs, rec, ms))
     out.append({"setting": name, "passes": p, "shadow_generations": gens, "predicted_generations": predicted,
                 "shadows": sh, "time_ms": ms})
 base = "out/shadow_settings"
