@@ -23,7 +23,6 @@ namespace onyx {
 namespace {
 
 constexpr int kW = 320, kH = 240;
-constexpr double kPi = 3.14159265358979323846;
 
 using test::Object;
 using test::box;
