@@ -204,7 +204,8 @@ TEST(SpecularMath, RefractDirectionObeysSnell) {
       const glm::dvec3 tan_d = du - glm::dot(du, nu) * nu, tan_t = *t - glm::dot(*t, nu) * nu;
       EXPECT_GE(glm::dot(tan_d, tan_t), 0.0);
     }
-    EXPECT_GT(refracted, 100);
+    EXPECT_GT(refracted, 60);  // ~25% of 400 for eta = 1 / 1.5 (|cos| > 0.745); the samples depend on the
+                               // compiler (the order it evaluates the rng calls in an expression)
     if (eta < 1.0) {
       EXPECT_GT(reflected, 20);
     } else {
