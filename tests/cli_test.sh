@@ -99,6 +99,7 @@ for m in capped zfail zpass; do
   "$onyx" render shadows --width 96 --height 72 --set shadows.method=$m --stats "$dir/sh-$m.json" >/dev/null
 done
 check "shadows report their volumes" grep -q '"volumes_built": [1-9]' "$dir/sh-capped.json"
+check "shadows report generations measured and predicted" bash -c "grep -q '\"generations\": [1-9]' '$dir/sh-capped.json' && grep -q '\"generations_predicted\": [1-9]' '$dir/sh-capped.json'"
 check "capped draws a cap for the camera inside the shade's shadow" grep -q '"caps": [1-9]' "$dir/sh-capped.json"
 check "capped and zfail give the same image" test "$(hash_of "$dir/sh-capped.json")" = "$(hash_of "$dir/sh-zfail.json")"
 check "zpass without a cap does not" test "$(hash_of "$dir/sh-capped.json")" != "$(hash_of "$dir/sh-zpass.json")"

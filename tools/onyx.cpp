@@ -281,6 +281,20 @@ int render(int argc, char** argv) {
     std::cout << to_string(tr.method) << " " << tr.layers << " transparency layers"
               << (tr.complete ? "" : " (stopped at transparency.max_iterations)") << ", ";
   }
+  if (scene && sr.shadows_active) {
+    // Section 7.2's count beside the measured one: one shadow generation per light and image,
+    // L (1 + I) with I the specular images predicted for mutually visible faces without culling
+    // (the dissertation's exponents were lost in the text: this is the count the frame would
+    // make), and the generations measured (the lights lit with shadow volumes, light volumes
+    // apart).
+    int64_t predicted_images = 0;
+    for (const SpecularLevelCount& l : sr.specular.levels) predicted_images += l.predicted;
+    int64_t measured = 0;
+    for (const PassRecord& p : ctx.stats().passes)
+      if (p.label.rfind("shadow zero light", 0) == 0) ++measured;
+    extra["shadows"]["generations"] = measured;
+    extra["shadows"]["generations_predicted"] = static_cast<int64_t>(sr.lights_used) * (1 + predicted_images);
+  }
   write_outputs(ctx, o, ms, std::move(extra));
   return 0;
 }
