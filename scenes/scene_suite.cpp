@@ -660,7 +660,7 @@ std::string frosted() {
   g.mesh("floor", floor, g.material(pbr("floor", {0.6, 0.6, 0.6})));
   Mesh pane;
   add_box(pane, {0, 1.1, 0}, {1.6, 1.1, 0.01});
-  g.mesh("frosted pane", pane, g.material(glass("frosted glass", {{"translucency_fog", 0.5}, {"shear_jitter", 0.02},
+  g.mesh("frosted pane", pane, g.material(glass("frosted glass", {{"translucency_fog", 2.0}, {"shear_jitter", 0.02},
                                                                    {"transmittance", 0.85}, {"reflectance", 0.05}})));
   const int t0 = g.texture(checker_png({230, 60, 50}, {240, 240, 230}));
   const int t1 = g.texture(checker_png({40, 90, 220}, {240, 240, 230}));

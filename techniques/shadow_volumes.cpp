@@ -544,7 +544,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     ctx.depth_write(Context::kNoBuffer);
     ctx.lighting_enable(false);
     ctx.texture_enable(false);
-    ctx.fog_enable(false);
+    // Fog is left as the caller set it (colour writes are off here; the lit passes need it).
     ctx.stencil_enable(true);
     // Modular counting in the bits below SHAD_MIN's (the write mask keeps SHAD_MIN's bit, which
     // marks the counting area): the order in which faces arrive cannot saturate a count, whatever

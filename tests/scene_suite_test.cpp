@@ -219,7 +219,7 @@ TEST(SceneSuite, FrostedHasTranslucencyAndObjectsBehind) {
     const SceneMaterial& mat = material_of(s, m);
     if (mat.specular == SpecularKind::Refractive) {
       pane = &m;
-      EXPECT_FLOAT_EQ(mat.translucency_fog, 0.5f);
+      EXPECT_FLOAT_EQ(mat.translucency_fog, 2.0f);  // the objects at 0.15, 0.8 and 2.5 m fade in turn
       EXPECT_FLOAT_EQ(mat.shear_jitter, 0.02f);
       EXPECT_FLOAT_EQ(mat.ior, 1.5f);
     }

@@ -147,8 +147,12 @@ void draw_ambient_pass(Context& ctx, const Scene& scene, const glm::mat4& view, 
 }
 
 // The lights (only `only` when >= 0) added where the depth is EQUAL.
+// fog: the fog colour of a fogged level (translucency): an additive pass fogs towards black, so
+// that the fog colour is added once, by the ambient pass (f (a + l) + (1 - f) fog), not once per pass.
 void draw_lights_pass(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
-                      const std::vector<DrawItem>& items, int exclude, int only = -1, bool keep_texture = false) {
+                      const std::vector<DrawItem>& items, int exclude, int only = -1, bool keep_texture = false,
+                      const glm::vec4* fog = nullptr) {
+  if (fog) ctx.fog_color({0.0f, 0.0f, 0.0f, fog->a});
   for (int i = 0; i < lights; ++i) ctx.light_enable(i, only < 0 || i == only);
   ctx.lighting_enable(true);
   ctx.light_model_ambient({0, 0, 0, 1});
@@ -157,6 +161,7 @@ void draw_lights_pass(Context& ctx, const Scene& scene, const glm::mat4& view, i
   ctx.blend_function(BlendFactor::One, BlendFactor::One);
   for (const DrawItem& d : items)
     if (d.face < 0 || d.face != exclude) draw_item(ctx, scene, d, view, false, -1.0f, keep_texture);
+  if (fog) ctx.fog_color(*fog);
 }
 
 // Lit in one pass from here on (the transparent surfaces).
@@ -169,14 +174,15 @@ void one_pass_lighting(Context& ctx, int lights, int zbuffer) {
 }
 
 void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
-                     const std::vector<DrawItem>& items, SceneRenderResult& r, int exclude = -1) {
+                     const std::vector<DrawItem>& items, SceneRenderResult& r, int exclude = -1,
+                     const glm::vec4* fog = nullptr) {
   {
     PassScope pass(ctx, PassKind::Opaque, "ambient");
     draw_ambient_pass(ctx, scene, view, lights, zbuffer, items, r, exclude);
   }
   if (lights > 0) {
     PassScope pass(ctx, PassKind::Lighting, "lights");
-    draw_lights_pass(ctx, scene, view, lights, zbuffer, items, exclude);
+    draw_lights_pass(ctx, scene, view, lights, zbuffer, items, exclude, -1, false, fog);
   }
   one_pass_lighting(ctx, lights, zbuffer);
 }
@@ -468,7 +474,7 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       sh.receivers = receivers;
       sh.draw_ambient = [&](Context& cc) { draw_ambient_pass(cc, scene, v.view, lights, 0, items, counts, v.face); };
       sh.draw_lit = [&](Context& cc, int light, bool keep) {
-        draw_lights_pass(cc, scene, v.view, lights, 0, items, v.face, light, keep);
+        draw_lights_pass(cc, scene, v.view, lights, 0, items, v.face, light, keep, v.fog ? &v.fog_color : nullptr);
       };
       ShadowOptions so = settings.shadows;
       so.extrusion = shadow_extrusion(scene);
@@ -488,7 +494,7 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       r.shadows.shad_min = sr.shad_min;
       one_pass_lighting(c, lights, 0);
     } else {
-      draw_opaque_lit(c, scene, v.view, lights, 0, items, counts, v.face);
+      draw_opaque_lit(c, scene, v.view, lights, 0, items, counts, v.face, v.fog ? &v.fog_color : nullptr);
     }
     if (v.level == 0) {
       r.meshes_drawn += counts.meshes_drawn;
