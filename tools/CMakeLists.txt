@@ -9,5 +9,8 @@ target_link_libraries(onyx PRIVATE onyx_io)
 add_executable(onyx_study transparency_study.cpp)
 target_link_libraries(onyx_study PRIVATE onyx_io)
 
+add_executable(onyx_ward_fit ward_fit.cpp)
+target_link_libraries(onyx_ward_fit PRIVATE onyx_io)
+
 add_executable(onyx_refraction_error refraction_error.cpp)
 target_link_libraries(onyx_refraction_error PRIVATE onyx_io)
