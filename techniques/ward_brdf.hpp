@@ -32,7 +32,9 @@ namespace onyx {
 // Ward 1992 ("Measuring and modeling anisotropic reflection", eq. 5a, isotropic case), the
 // dissertation's "full Gaussian" specular term:
 //   rho_s exp(-tan^2(delta) / alpha^2) / (4 pi alpha^2 sqrt(cos(theta_i) cos(theta_o))).
-// Its directional albedo exceeds 1 at grazing incidence for rough surfaces (tests show it).
+// Its directional albedo is ~cos(theta_i) for smooth surfaces and diverges as
+// 1 / sqrt(cos(theta_i)) at grazing incidence: above 1 within ~0.1 degree of the horizon for
+// alpha >= 0.35 (tests show both).
 double ward_brdf(const glm::dvec3& n, const glm::dvec3& l, const glm::dvec3& v, double alpha,
                  double rho_s = 1.0);
 

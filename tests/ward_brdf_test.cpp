@@ -125,8 +125,7 @@ double albedo(F f, double theta_i, double alpha) {
 }
 
 TEST(WardBrdf, BoundedAlbedoAtMostOneWard1992Exceeds) {
-  const double incidences[] = {deg(0), deg(30), deg(60), deg(80), deg(89)};
-  double ward_max = 0.0;
+  const double incidences[] = {deg(0), deg(30), deg(60), deg(80), deg(89), deg(89.9)};
   for (double alpha : {0.05, 0.1, 0.2, 0.35, 0.5}) {
     for (double ti : incidences) {
       const double ab = albedo(ward_bounded_brdf, ti, alpha);
@@ -134,14 +133,24 @@ TEST(WardBrdf, BoundedAlbedoAtMostOneWard1992Exceeds) {
       std::printf("alpha %.2f theta_i %4.1f deg: albedo bounded %.4f, ward 1992 %.4f\n", alpha, ti * 180.0 / kPi, ab,
                   aw);
       EXPECT_LE(ab, 1.0 + 1e-3) << "alpha " << alpha << " theta_i " << ti;
-      EXPECT_GT(ab, 0.0);
-      ward_max = std::max(ward_max, aw);
-      if (alpha == 0.5 && ti == deg(89)) {
-        EXPECT_GT(aw, 1.0) << "Ward 1992 at grazing incidence, alpha 0.5";
+      EXPECT_GT(ab, 0.4);
+      // Ward 1992 for a smooth surface: the lobe is about the mirror direction, where
+      // f cos(theta_o) dw_o = exp(.) / (pi alpha^2) cos(theta_i) dw_h (dw_o = 4 (v.h) dw_h, h = n),
+      // and the Beckmann-like exp(.) / (pi alpha^2) integrates to ~1 over dw_h: albedo ~ cos(theta_i).
+      if (alpha == 0.05 && ti <= deg(60)) {
+        EXPECT_NEAR(aw, std::cos(ti), 0.02) << ti;
+      }
+      // ... and near grazing the 1 / sqrt(cos(theta_i)) factor wins: above 1 for rough surfaces.
+      if (alpha >= 0.35 && ti == deg(89.9)) {
+        EXPECT_GT(aw, 1.0) << "Ward 1992, alpha " << alpha;
       }
     }
   }
-  EXPECT_GT(ward_max, 1.0);
+  // It diverges as 1 / sqrt(cos(theta_i)): ten times closer to the horizon, ~sqrt(10) times the albedo.
+  const double a1 = albedo(ward_brdf, deg(89.9), 0.5), a2 = albedo(ward_brdf, deg(89.99), 0.5);
+  EXPECT_NEAR(a2 / a1, std::sqrt(std::cos(deg(89.9)) / std::cos(deg(89.99))), 0.1);
+  EXPECT_GT(a2, 4.0);
+  EXPECT_LE(albedo(ward_bounded_brdf, deg(89.99), 0.5), 1.0 + 1e-3);
 }
 
 TEST(WardFit, RecoversSyntheticPhong) {

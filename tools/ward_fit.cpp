@@ -123,16 +123,17 @@ int main(int argc, char** argv) {
       int marker;
     };
     const Style styles[3] = {{214, 39, 40, 0}, {31, 119, 180, 1}, {120, 200, 120, 2}};
-    PlotPanel pn{"exponent n", "alpha", "log10 n", {}, 0.0};
-    PlotPanel pk{"reflectance k_s", "alpha", "log10 k_s", {}, 0.0};
+    // x is 100 alpha: raster_plot puts x ticks at integer steps of at least 1.
+    PlotPanel pn{"exponent n", "100 alpha", "log10 n", {}, 0.0};
+    PlotPanel pk{"reflectance k_s", "100 alpha", "log10 k_s", {}, 0.0};
     double k_min = 0.0;
     for (size_t v = 0; v < 3; ++v) {
       PlotCurve cn{to_string(variants[v]), styles[v].r, styles[v].g, styles[v].b, styles[v].marker, {}, {}};
       PlotCurve ck = cn;
       for (size_t i = 0; i < alpha.size(); ++i) {
-        cn.x.push_back(alpha[i]);
+        cn.x.push_back(100.0 * alpha[i]);
         cn.y.push_back(std::log10(fits[v][i].n));
-        ck.x.push_back(alpha[i]);
+        ck.x.push_back(100.0 * alpha[i]);
         ck.y.push_back(std::log10(fits[v][i].k_s));
         k_min = std::min(k_min, std::floor(ck.y.back()));
       }
