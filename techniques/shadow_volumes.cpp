@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "framebuffer/error.hpp"
+#include "techniques/specular_math.hpp"
 
 namespace onyx {
 
@@ -23,6 +24,21 @@ bool parse_shadow_method(const std::string& s, ShadowMethod& out) {
   else if (s == "zfail") out = ShadowMethod::ZFail;
   else return false;
   return true;
+}
+
+void ShadowResult::add(const ShadowResult& o) {
+  volumes_built += o.volumes_built;
+  volumes_reused += o.volumes_reused;
+  caps += o.caps;
+  volume_passes += o.volume_passes;
+  two_sided_saved += o.two_sided_saved;
+  complexity = std::max(complexity, o.complexity);
+  shad_zero = o.shad_zero;
+  shad_min = o.shad_min;
+  volumes_reclassified += o.volumes_reclassified;
+  light_volumes += o.light_volumes;
+  filtered += o.filtered;
+  prisms_skipped += o.prisms_skipped;
 }
 
 uint32_t shadow_zero(int bits) { return bits <= 0 ? 0u : static_cast<uint32_t>((3ull << bits) / 4); }
@@ -220,18 +236,14 @@ ShadowVolume transform_shadow_volume(const ShadowVolume& v, const glm::dmat4& m)
 
 namespace {
 
-glm::dmat4 reflection_of(const glm::dvec4& plane) {  // M_r = I - 2 N L^T (appendix B)
-  const glm::dvec3 n(plane);
-  glm::dmat4 m(1.0);
-  for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) m[c][r] -= 2.0 * n[r] * n[c];
-  for (int r = 0; r < 3; ++r) m[3][r] -= 2.0 * n[r] * plane.w;
-  return m;
+// The light's signed distance from the plane (a directional light: the cosine of its direction).
+double light_side(const glm::dvec4& plane, const glm::dvec4& light) {
+  return light.w != 0.0 ? plane_distance(plane, glm::dvec3(light) / light.w) : glm::dot(glm::dvec3(plane), glm::dvec3(light));
 }
 
 bool in_front(const ShadowCaster& c, const glm::dvec4& plane) {  // a vertex strictly in front
   return std::any_of(c.positions.begin(), c.positions.end(),
-                     [&](const glm::dvec3& p) { return glm::dot(glm::dvec3(plane), p) + plane.w > 1e-9; });
+                     [&](const glm::dvec3& p) { return plane_distance(plane, p) > 1e-9; });
 }
 
 // The region a light reaches through a convex face: the face as the near cap, the outline
@@ -274,7 +286,7 @@ VirtualLight glass_light(size_t casters, size_t own_caster, size_t source, const
   vl.position = light;
   vl.through = true;
   const glm::dvec3 n(plane);
-  const double a = light.w != 0.0 ? glm::dot(n, glm::dvec3(light) / light.w) + plane.w : glm::dot(n, glm::dvec3(light));
+  const double a = light_side(plane, light);
   // The light must reach the face's front; a face edge-on to the light passes none.
   vl.active = a > 1e-9 && outline.size() >= 3 && light.w != 0.0;
   if (!vl.active) return vl;
@@ -324,13 +336,10 @@ VirtualLight mirror_light(const std::vector<ShadowCaster>& casters, size_t sourc
   vl.source = static_cast<int>(source);
   vl.name = std::move(name);
   vl.weight = weight;
-  const glm::dvec3 n(plane);
-  const glm::dmat4 m = reflection_of(plane);
+  const glm::dmat4 m = reflection_matrix(plane);
   vl.transform = m;
   vl.position = m * light;
-  const auto side = [&](const glm::dvec3& p) { return glm::dot(n, p) + plane.w; };
-  const double lit_side = light.w != 0.0 ? side(glm::dvec3(light) / light.w) : glm::dot(n, glm::dvec3(light));
-  vl.active = lit_side > 0.0 && outline.size() >= 3;
+  vl.active = light_side(plane, light) > 0.0 && outline.size() >= 3;
   if (!vl.active) return vl;
   vl.light_volumes.push_back(light_volume(vl.position, outline, extrusion));
   vl.planes.push_back(plane);
@@ -359,13 +368,11 @@ VirtualLight second_bounce(const std::vector<ShadowCaster>& casters, const Virtu
   vl.source = first.source;
   vl.name = std::move(name);
   vl.weight = first.weight * weight;
-  const glm::dmat4 m = reflection_of(plane);
+  const glm::dmat4 m = reflection_matrix(plane);
   vl.transform = m * first.transform;
   vl.position = m * first.position;
-  const glm::dvec3 n(plane);
-  const double lit_side = first.position.w != 0.0 ? glm::dot(n, glm::dvec3(first.position) / first.position.w) + plane.w
-                                                  : glm::dot(n, glm::dvec3(first.position));
-  vl.active = first.active && !first.through && lit_side > 0.0 && outline.size() >= 3 && first.planes.size() == 1;
+  vl.active = first.active && !first.through && light_side(plane, first.position) > 0.0 && outline.size() >= 3 &&
+              first.planes.size() == 1;
   if (!vl.active) return vl;
   vl.light_volumes.push_back(light_volume(vl.position, outline, extrusion));
   if (clip_levels >= 2) {

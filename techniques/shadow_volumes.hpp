@@ -228,6 +228,8 @@ struct ShadowResult {
   int64_t light_volumes = 0;        // virtual lights drawn through their light volumes
   int64_t filtered = 0;             // of them, filtered by a projected texture
   int64_t prisms_skipped = 0;       // every-face prisms with no receiver behind them (built volumes)
+  // Another frame part's counts added to these (the levels of a specular frame).
+  void add(const ShadowResult& o);
   uint32_t shad_zero = 0, shad_min = 0;
 };
 

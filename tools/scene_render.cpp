@@ -123,7 +123,8 @@ void draw_item(Context& ctx, const Scene& scene, const DrawItem& d, const glm::m
 }
 
 bool is_blended(const Scene& scene, const SceneMesh& m) {
-  return m.material >= 0 && scene.materials[static_cast<size_t>(m.material)].alpha_mode == AlphaMode::Blend;
+  const SceneMaterial* sm = material_ptr(scene, m);
+  return sm && sm->alpha_mode == AlphaMode::Blend;
 }
 
 // The opaque meshes lit with the light accumulation of section 6.1.1 into Z buffer `zbuffer`:
@@ -406,6 +407,7 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
   }
   // Light from the mirrors and partially specular faces (section 4.3): a virtual light per light
   // and face, with the face's reflectance.
+  const double extrusion = shadow_extrusion(scene);  // the scene's bounds, once
   std::vector<VirtualLight> virtual_lights;
   if (shadowed && settings.light_volumes) {
     const std::vector<ShadowLight> sl = shadow_lights(scene, lights);
@@ -420,13 +422,13 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
         const std::string name = f.name + " / light " + std::to_string(sl[l].index);
         if (f.kind != SpecularFaceKind::Refractive) {
           if (settings.specular_bounces < 1) continue;
-          VirtualLight vl = mirror_light(casters, l, sl[l].position, f.plane, f.outline, f.weight, shadow_extrusion(scene), name);
+          VirtualLight vl = mirror_light(casters, l, sl[l].position, f.plane, f.outline, f.weight, extrusion, name);
           if (!vl.active) continue;
           if (settings.specular_bounces >= 2)
             for (const SpecularFace& g : ss.faces) {
               if (&g == &f || g.kind == SpecularFaceKind::Refractive) continue;
               VirtualLight v2 = second_bounce(casters, vl, g.plane, g.outline, g.weight, settings.clip_levels,
-                                              shadow_extrusion(scene), f.name + ", " + g.name + " / light " +
+                                              extrusion, f.name + ", " + g.name + " / light " +
                                                                            std::to_string(sl[l].index));
               if (v2.active) virtual_lights.push_back(std::move(v2));
             }
@@ -451,7 +453,7 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
                                     : nullptr;
         const size_t own = static_cast<size_t>(std::find(caster_mesh.begin(), caster_mesh.end(), mesh) - caster_mesh.begin());
         VirtualLight vl = glass_light(casters.size(), own, l, sl[l].position, f.plane, f.outline, uv, f.weight, filter,
-                                      shadow_extrusion(scene), name);
+                                      extrusion, name);
         if (vl.active) virtual_lights.push_back(std::move(vl));
       }
   }
@@ -477,21 +479,10 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
         draw_lights_pass(cc, scene, v.view, lights, 0, items, v.face, light, keep, v.fog ? &v.fog_color : nullptr);
       };
       ShadowOptions so = settings.shadows;
-      so.extrusion = shadow_extrusion(scene);
+      so.extrusion = extrusion;
       so.level_area = true;
       if (v.level > 0) so.method = ShadowMethod::ZFail;  // the level's clip plane cuts z-pass's count
-      const ShadowResult sr = render_shadowed(c, sh, so, &cache);
-      r.shadows.volumes_built += sr.volumes_built;
-      r.shadows.volumes_reused += sr.volumes_reused;
-      r.shadows.caps += sr.caps;
-      r.shadows.volume_passes += sr.volume_passes;
-      r.shadows.two_sided_saved += sr.two_sided_saved;
-      r.shadows.complexity = std::max(r.shadows.complexity, sr.complexity);
-      r.shadows.volumes_reclassified += sr.volumes_reclassified;
-      r.shadows.light_volumes += sr.light_volumes;
-      r.shadows.prisms_skipped += sr.prisms_skipped;
-      r.shadows.shad_zero = sr.shad_zero;
-      r.shadows.shad_min = sr.shad_min;
+      r.shadows.add(render_shadowed(c, sh, so, &cache));
       one_pass_lighting(c, lights, 0);
     } else {
       draw_opaque_lit(c, scene, v.view, lights, 0, items, counts, v.face, v.fog ? &v.fog_color : nullptr);
