@@ -471,7 +471,7 @@ void Context::light_model_two_sided(bool on) {
 }
 void Context::specular_model(SpecularModel m) {
   ONYX_TRACE("specular_model", m);
-  if (static_cast<unsigned>(m) > 1) bad_enum("specular_model", "specular model", static_cast<unsigned>(m));
+  if (static_cast<unsigned>(m) > 3) bad_enum("specular_model", "specular model", static_cast<unsigned>(m));
   change_lighting("specular_model", [&](LightingState& l) { l.specular_model = m; });
 }
 // ---- texture ----

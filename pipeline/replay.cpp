@@ -117,7 +117,7 @@ std::optional<MaterialFace> parse_material_face(std::string_view s) {
   return std::nullopt;
 }
 std::optional<SpecularModel> parse_specular_model(std::string_view s) {
-  for (SpecularModel m : {SpecularModel::Phong, SpecularModel::Blinn})
+  for (SpecularModel m : {SpecularModel::Phong, SpecularModel::Blinn, SpecularModel::FitPhong, SpecularModel::Ward})
     if (to_string(m) == s) return m;
   return std::nullopt;
 }
@@ -286,6 +286,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     m.diffuse = a.v4();
                     m.specular = a.v4();
                     m.shininess = a.f32();
+                    if (a.remaining() > 0) m.roughness = a.f32();  // absent in older traces
                     a.done();
                     r.ctx.material(f, m);
                   }),

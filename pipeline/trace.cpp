@@ -25,7 +25,15 @@ std::string_view to_string(MaterialFace f) {
   return "?";
 }
 
-std::string_view to_string(SpecularModel m) { return m == SpecularModel::Phong ? "phong" : "blinn"; }
+std::string_view to_string(SpecularModel m) {
+  switch (m) {
+    case SpecularModel::Phong: return "phong";
+    case SpecularModel::Blinn: return "blinn";
+    case SpecularModel::FitPhong: return "fit-phong";
+    case SpecularModel::Ward: return "ward";
+  }
+  return "?";
+}
 
 std::string_view to_string(TexFilter f) { return f == TexFilter::Nearest ? "nearest" : "bilinear"; }
 std::string_view to_string(TexWrap w) { return w == TexWrap::Repeat ? "repeat" : "clamp"; }
@@ -75,7 +83,7 @@ void TraceWriter::put(const ColorImage& img) {
 }
 
 void TraceWriter::put(const Material& m) {
-  put(m.emission), put(m.ambient), put(m.diffuse), put(m.specular), put(m.shininess);
+  put(m.emission), put(m.ambient), put(m.diffuse), put(m.specular), put(m.shininess), put(m.roughness);
 }
 
 void TraceWriter::header(const HardwareConfig& hw) {

@@ -28,10 +28,13 @@
 #include <string>
 
 #include "framebuffer/error.hpp"
+#include "raster/ward_brdf.hpp"
 
 namespace onyx {
 
 namespace {
+
+constexpr double kPiD = 3.14159265358979323846;
 
 float dot3(const glm::vec3& a, const glm::vec3& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
 
@@ -98,6 +101,8 @@ void validate_material(const std::string& name, const Material& m) {
   check_finite(name + ".specular", m.specular);
   check_finite(name + ".shininess", m.shininess);
   if (m.shininess < 0.0f) fail(name + ".shininess", num(m.shininess), "is negative");
+  check_finite(name + ".roughness", m.roughness);
+  if (m.roughness < 0.0f) fail(name + ".roughness", num(m.roughness), "is negative");
 }
 
 void validate_light(const std::string& name, const LightSource& l) {
@@ -157,6 +162,16 @@ glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec
   const glm::vec3 n = direction(back ? -eye_normal : eye_normal).unit;
   const glm::vec3 v = s.local_viewer ? direction(-eye_pos).unit : glm::vec3(0.0f, 0.0f, 1.0f);
   const float shininess = std::min(std::max(m.shininess, 0.0f), s.max_shininess);
+  // The physically based models (section 6.2): Ward's alpha, and for FitPhong its fitted lobe.
+  const bool ward = s.specular_model == SpecularModel::Ward;
+  const bool fitted = s.specular_model == SpecularModel::FitPhong;
+  const float alpha = std::clamp(m.roughness, kMinWardAlpha, kMaxWardAlpha);
+  float fit_scale = 0.0f, fit_exponent = 0.0f;
+  if (fitted) {
+    const PhongFitParams f = phong_fit_for(alpha);
+    fit_scale = static_cast<float>(kPiD * f.k_s);
+    fit_exponent = std::min(static_cast<float>(f.n), s.max_shininess);
+  }
 
   float c[3];
   for (int k = 0; k < 3; ++k) c[k] = m.emission[k] + s.global_ambient[k] * m.ambient[k];
@@ -181,15 +196,19 @@ glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec
     const float ndotl = dot3(n, l);
     float spec = 0.0f;
     if (ndotl > 0.0f) {
-      float sdot;
-      if (s.specular_model == SpecularModel::Phong) {
+      if (ward) {
+        // pi f_ward (N.L), in double (ward_brdf's precision), rounded once.
+        const double f = ward_brdf(glm::dvec3(n), glm::dvec3(l), glm::dvec3(v), static_cast<double>(alpha));
+        spec = static_cast<float>(kPiD * f * static_cast<double>(ndotl));
+      } else if (s.specular_model == SpecularModel::Phong) {
         const float two_ndotl = 2.0f * ndotl;
         const glm::vec3 r{two_ndotl * n.x - l.x, two_ndotl * n.y - l.y, two_ndotl * n.z - l.z};
-        sdot = dot3(r, v);
+        const float sdot = dot3(r, v);
+        spec = std::pow(std::max(sdot, 0.0f), shininess);
       } else {
-        sdot = dot3(n, direction(l + v).unit);
+        const float sdot = dot3(n, direction(l + v).unit);
+        spec = fitted ? fit_scale * std::pow(std::max(sdot, 0.0f), fit_exponent) : std::pow(std::max(sdot, 0.0f), shininess);
       }
-      spec = std::pow(std::max(sdot, 0.0f), shininess);
     }
     const float diff = std::max(ndotl, 0.0f);
     const float scale = att * spot;

@@ -53,13 +53,36 @@ struct Material {
   glm::vec4 diffuse{0.8f, 0.8f, 0.8f, 1.0f};
   glm::vec4 specular{0.0f, 0.0f, 0.0f, 1.0f};
   float shininess = 0.0f;  // >= 0; above LightingState::max_shininess it is clamped
+  // Ward's roughness alpha (RMS surface slope) for the FitPhong and Ward models (chapter 6.2);
+  // >= 0, used clamped to [kMinWardAlpha, kMaxWardAlpha]. The other models ignore it.
+  float roughness = 0.0f;
 };
+
+// The range of Ward alphas the FitPhong table covers (and the Ward model is evaluated at): below
+// 0.02 the lobe is narrower than any exponent the fit can reach, above 1 it is no longer a lobe.
+inline constexpr float kMinWardAlpha = 0.02f;
+inline constexpr float kMaxWardAlpha = 1.0f;
 
 // The specular dot product raised to the shininess. The dissertation notes (section 6.1) that
 // what hardware calls "Phong" is usually Blinn's model; both are offered.
+//
+// The two physically based models of section 6.2 read the material's specular colour as Ward's
+// specular reflectance rho_s and its roughness as Ward's alpha. Their specular term replaces
+// max(s, 0)^shininess * m.specular with:
+//   FitPhong: pi k_s(alpha) max(N.H, 0)^n(alpha) * m.specular: the hardware's Blinn term with the
+//             parameters of the fit of section 6.2 to Ward's Gaussian under the rendering
+//             equation (raster/ward_brdf.hpp: phong_fit_for), n clamped to max_shininess like
+//             any exponent of the hardware;
+//   Ward:     pi f_ward(N, L, V; alpha) (N.L) * m.specular: Ward's 1992 isotropic BRDF itself
+//             (ward_brdf), the reference the fit approximates.
+// The factor pi: the unit's diffuse term m.diffuse (N.L) Ld is pi times the radiance of a
+// Lambertian surface of albedo m.diffuse under irradiance Ld (N.L), so a BRDF f contributes
+// pi f (N.L) Ls on the same scale.
 enum class SpecularModel : uint8_t {
-  Phong,  // R.V, R = reflect(-L, N)
-  Blinn,  // N.H, H = normalize(L + V): GL's
+  Phong,     // R.V, R = reflect(-L, N)
+  Blinn,     // N.H, H = normalize(L + V): GL's
+  FitPhong,  // Blinn with Ward-fitted k_s and n (section 6.2)
+  Ward,      // Ward's BRDF evaluated (per pixel with per_pixel_lighting)
 };
 
 // GL's light defaults: every light black except light 0, whose diffuse and specular are white.

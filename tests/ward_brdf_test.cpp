@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "framebuffer/error.hpp"
-#include "techniques/ward_brdf.hpp"
+#include "raster/ward_brdf.hpp"
 
 namespace onyx {
 namespace {

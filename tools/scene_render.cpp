@@ -68,8 +68,11 @@ Material material_of(const SceneMaterial& m, bool ambient_pass) {
   // roughness (alpha = roughness^2, n = 2 / alpha^2 - 2, the usual Beckmann-Phong match).
   const float f0 = 0.04f + (1.0f - 0.04f) * m.metallic;
   out.specular = glm::vec4(glm::vec3(f0) * m.specular_factor * m.specular_color, 1.0f);
-  const float alpha = std::max(m.roughness * m.roughness, 0.02f);
+  // The same alpha is Ward's for lighting.model=fit-phong and ward (section 6.2), whose specular
+  // colour is then Ward's rho_s.
+  const float alpha = std::max(m.roughness * m.roughness, kMinWardAlpha);
   out.shininess = std::min(2.0f / (alpha * alpha) - 2.0f, 1.0e4f);
+  out.roughness = alpha;
   return out;
 }
 
@@ -528,6 +531,8 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
   const glm::mat4 view = ctx.matrix(MatrixMode::ModelView);
   ctx.light_model_two_sided(true);
   ctx.light_model_local_viewer(true);
+  ctx.specular_model(settings.lighting_model);
+  ctx.per_pixel_lighting(settings.per_pixel_lighting());
   ctx.lighting_enable(true);
   r.lights_used = set_lights(ctx, scene, r.lights_ignored);
   {

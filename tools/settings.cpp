@@ -93,8 +93,8 @@ const std::map<std::string, std::string>& setting_help() {
       {"translucency.shear", "scenes: multiplier m on each translucent material's shear_jitter, >= 0 (default 1)"},
       {"translucency.fog_max", "scenes: fog range beyond a translucent face in scene units, >= 0, or material "
                                "(default: each material's translucency_fog)"},
-      {"shadows.enabled", "scenes: on (default) or off: shadow volumes per light (chapter 4) in scenes without "
-                          "specular or clip surfaces (the recursive frame with specular images is not built yet)"},
+      {"shadows.enabled", "scenes: on (default) or off: shadow volumes per light (chapter 4), in every specular "
+                          "image too (the recursive frame of chapter 5); not in clipped scenes (chapter 8)"},
       {"shadows.method", "scenes: capped (default: z-pass with the dissertation's cap where the camera is inside a "
                          "volume), zpass (no cap: wrong with the camera inside a volume) or zfail (Carmack's reverse, "
                          "capped volumes, an infinite far plane)"},
@@ -109,6 +109,11 @@ const std::map<std::string, std::string>& setting_help() {
                                    "light takes (with its shadows before, between and after them)"},
       {"light_volumes.clip_levels", "scenes: 2 (default) or 1: a twice-reflected light's volume is the intersection "
                                     "of both faces' volumes, or the last face's alone (cheaper, too much light)"},
+      {"lighting.model", "scenes: blinn (default: GL's N.H lobe, the exponent from the material's roughness), phong "
+                         "(R.V), fit-phong (the N.H lobe with k_s and n fitted to Ward's Gaussian at the material's "
+                         "alpha = roughness^2, section 6.2) or ward (Ward's 1992 BRDF itself, per pixel by default)"},
+      {"lighting.per_pixel", "scenes: auto (default: per pixel for lighting.model=ward, per vertex (Gouraud) "
+                             "otherwise), on or off: the per_pixel_lighting extension"},
       {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
       {"demo.texture", "off (default), checker, or an image file (PNG, EXR, ...): texture the floor"},
       {"demo.fog", "off (default), linear, exp or exp2: fog on the eye distance"},
@@ -201,6 +206,14 @@ void apply_setting(RenderSettings& s, const std::string& key, const std::string&
     if (!parse_int(value, n) || n < 1 || n > 2)
       throw Error("--set light_volumes.clip_levels: expected 1 or 2, got '" + value + "'");
     s.clip_levels = n;
+  } else if (key == "lighting.model") {
+    if (value == "blinn") s.lighting_model = SpecularModel::Blinn;
+    else if (value == "phong") s.lighting_model = SpecularModel::Phong;
+    else if (value == "fit-phong") s.lighting_model = SpecularModel::FitPhong;
+    else if (value == "ward") s.lighting_model = SpecularModel::Ward;
+    else throw Error("--set lighting.model: expected blinn, phong, fit-phong or ward, got '" + value + "'");
+  } else if (key == "lighting.per_pixel") {
+    s.per_pixel = value == "auto" ? -1 : parse_on_off(key, value) ? 1 : 0;
   } else if (key == "demo.wireframe") {
     s.wireframe = parse_on_off(key, value);
   } else if (key == "demo.texture") {

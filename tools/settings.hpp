@@ -7,6 +7,7 @@
 #include "techniques/shadow_volumes.hpp"
 #include "techniques/specular.hpp"
 #include "techniques/transparency.hpp"
+#include "raster/lighting.hpp"
 
 namespace onyx {
 
@@ -33,6 +34,11 @@ struct RenderSettings {
   bool light_filter = true;   // light_volumes.filter: glass's texture filters its light (figure 4.14)
   int specular_bounces = 1;   // shadows.specular_bounces: mirror bounces the light takes, 0..2
   int clip_levels = 2;        // light_volumes.clip_levels: a two-bounce light volume's faces intersected
+  // ---- illumination (chapter 6), scenes only ----
+  SpecularModel lighting_model = SpecularModel::Blinn;  // lighting.model
+  // lighting.per_pixel: -1 auto (per pixel for ward only), 0 off, 1 on (the per_pixel_lighting extension)
+  int per_pixel = -1;
+  bool per_pixel_lighting() const { return per_pixel < 0 ? lighting_model == SpecularModel::Ward : per_pixel == 1; }
   // ---- the demo ----
   bool wireframe = false;         // demo.wireframe=on|off: outline the transparent quads
   std::string texture;            // demo.texture=off|checker|FILE: texture the floor (modulate)

@@ -1,4 +1,4 @@
-#include "techniques/ward_brdf.hpp"
+#include "raster/ward_brdf.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -231,6 +231,36 @@ std::vector<LobeSample> ward_fit_samples(double alpha, WardFitVariant variant, c
 
 PhongFit fit_phong_to_ward(double alpha, WardFitVariant variant, const FitGrid& grid) {
   return fit_phong_lobe(ward_fit_samples(alpha, variant, grid));
+}
+
+const std::vector<PhongFitEntry>& phong_fit_table() {
+  static const std::vector<PhongFitEntry> table = [] {
+    std::vector<PhongFitEntry> t;
+    FitGrid grid;
+    grid.phong_carries_cos = false;
+    const double lo = std::log(0.02), hi = std::log(1.0);
+    for (int i = 0; i < kPhongFitTableSize; ++i) {
+      PhongFitEntry e;
+      e.alpha = std::exp(lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(kPhongFitTableSize - 1));
+      e.fit = fit_phong_to_ward(e.alpha, WardFitVariant::RenderingEquation, grid);
+      t.push_back(e);
+    }
+    return t;
+  }();
+  return table;
+}
+
+PhongFitParams phong_fit_for(double alpha) {
+  const std::vector<PhongFitEntry>& t = phong_fit_table();
+  if (!(alpha > t.front().alpha)) return {t.front().fit.k_s, t.front().fit.n};  // also NaN
+  if (alpha >= t.back().alpha) return {t.back().fit.k_s, t.back().fit.n};
+  size_t i = 1;
+  while (t[i].alpha < alpha) ++i;
+  const PhongFitEntry& a = t[i - 1];
+  const PhongFitEntry& b = t[i];
+  const double u = (std::log(alpha) - std::log(a.alpha)) / (std::log(b.alpha) - std::log(a.alpha));
+  auto lerp_log = [u](double x, double y) { return std::exp(std::log(x) + u * (std::log(y) - std::log(x))); };
+  return {lerp_log(a.fit.k_s, b.fit.k_s), lerp_log(a.fit.n, b.fit.n)};
 }
 
 }  // namespace onyx

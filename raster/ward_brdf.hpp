@@ -131,4 +131,26 @@ std::vector<LobeSample> ward_fit_samples(double alpha, WardFitVariant variant, c
 // Section 6.2's fit of the Phong (Blinn half-vector) term to Ward's Gaussian at roughness alpha.
 PhongFit fit_phong_to_ward(double alpha, WardFitVariant variant, const FitGrid& grid = {});
 
+// ---- the fitted lobe of the lighting unit's FitPhong model ---------------------------------
+
+// The fit the lighting unit uses: RenderingEquation with a bare model (FitGrid::phong_carries_cos
+// false; the unit's specular term carries no N.L), on the default grid, at kPhongFitTableSize
+// alphas log-spaced over [0.02, 1] (raster/lighting.hpp's kMinWardAlpha..kMaxWardAlpha), computed
+// once on first use (about 0.3 s) and kept.
+inline constexpr int kPhongFitTableSize = 33;
+struct PhongFitEntry {
+  double alpha = 0.0;
+  PhongFit fit;
+};
+const std::vector<PhongFitEntry>& phong_fit_table();
+
+struct PhongFitParams {
+  double k_s = 0.0;
+  double n = 0.0;
+};
+// (k_s, n) at alpha, clamped to the table's range: interpolated linearly in (log alpha, log k_s)
+// and (log alpha, log n) between the two table entries around alpha (both follow alpha^-2 closely,
+// so the interpolation error is far below the fit's own residual; tests/ward_brdf_test.cpp).
+PhongFitParams phong_fit_for(double alpha);
+
 }  // namespace onyx
