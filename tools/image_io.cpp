@@ -1,4 +1,5 @@
 #include "tools/image_io.hpp"
+#include "tools/image_file.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -156,6 +157,18 @@ std::vector<uint8_t> to_rgba8_top_down(const ColorImage& img) {
           img.format == ColorFormat::RGBA8 ? img.rgba8[src] : unorm8(img.rgba32f[src]);
     }
   return out;
+}
+
+std::unique_ptr<OIIO::ImageInput> open_image_input(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(what + ": no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw Error(what + " is not a regular file");
+  // PNG and TIFF readers premultiply colour by alpha unless asked not to: keep the values as stored.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
+  if (!in) throw Error(what + " cannot be read: " + OIIO::geterror());
+  return in;
 }
 
 }  // namespace onyx

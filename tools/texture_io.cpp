@@ -7,19 +7,13 @@
 #include <OpenImageIO/imageio.h>
 
 #include "framebuffer/error.hpp"
+#include "tools/image_file.hpp"
 
 namespace onyx {
 
 Texture load_texture(const std::string& path) {
   const std::string what = "load_texture: '" + path + "'";
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Error(what + ": no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(what + " is not a regular file");
-  // PNG and TIFF readers premultiply alpha unless asked not to; a texture keeps it straight.
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) throw Error(what + " cannot be read: " + OIIO::geterror());
+  auto in = open_image_input(path, what);
   const OIIO::ImageSpec& spec = in->spec();
   const std::string size = std::to_string(spec.width) + "x" + std::to_string(spec.height);
   if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
