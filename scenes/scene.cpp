@@ -302,4 +302,42 @@ void finalize(Scene& scene) {
   }
 }
 
+SceneMesh subdivide_mesh(const SceneMesh& mesh, int levels) {
+  if (levels < 0 || levels > 6)
+    throw Error("subdivide_mesh: mesh '" + mesh.name + "': levels " + std::to_string(levels) + " is outside 0..6");
+  SceneMesh out = mesh;
+  for (int level = 0; level < levels; ++level) {
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
+    std::vector<uint32_t> indices;
+    indices.reserve(out.indices.size() * 4);
+    auto midpoint = [&](uint32_t a, uint32_t b) {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      const uint32_t n = static_cast<uint32_t>(out.positions.size());
+      // (p_a + p_b) / 2 is the same whichever way round the edge is met.
+      out.positions.push_back((out.positions[a] + out.positions[b]) * 0.5f);
+      if (!out.normals.empty()) {
+        const glm::vec3 s = out.normals[a] + out.normals[b];
+        const float len = glm::length(s);
+        out.normals.push_back(len > 0.0f ? s / len : out.normals[a]);
+      }
+      if (!out.colors.empty()) out.colors.push_back((out.colors[a] + out.colors[b]) * 0.5f);
+      if (!out.texcoords.empty()) out.texcoords.push_back((out.texcoords[a] + out.texcoords[b]) * 0.5f);
+      mid.emplace(key, n);
+      return n;
+    };
+    for (size_t t = 0; t + 2 < out.indices.size(); t += 3) {
+      const uint32_t a = out.indices[t], b = out.indices[t + 1], c = out.indices[t + 2];
+      const uint32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+      indices.insert(indices.end(), {a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca});
+    }
+    out.indices = std::move(indices);
+  }
+  out.faces.clear();
+  build_topology(out);
+  update_bounds(out);
+  return out;
+}
+
 }  // namespace onyx

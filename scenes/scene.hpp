@@ -164,6 +164,14 @@ void build_planar_faces(SceneMesh& mesh);
 // space) stay valid.
 void set_world(SceneMesh& mesh, const glm::mat4& world);
 
+// The mesh with every triangle split into four at its edges' midpoints, `levels` times (4^levels
+// triangles for each): the same surface, finer vertices (the patches of a radiosity solution,
+// drawn with their vertex colours). A midpoint is shared by the two triangles of its edge and
+// computed symmetrically, so the mesh stays watertight; normals, colours and texture coordinates
+// are interpolated (normals renormalised). Topology and bounds are rebuilt; planar faces are not
+// (call build_planar_faces for a specular mesh). Throws onyx::Error for levels outside 0..6.
+SceneMesh subdivide_mesh(const SceneMesh& mesh, int levels);
+
 // A face's plane and outline in world space.
 glm::vec4 world_plane(const SceneMesh& mesh, const PlanarFace& face);
 std::vector<glm::vec3> world_outline(const SceneMesh& mesh, const PlanarFace& face);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 
 #include "framebuffer/error.hpp"
@@ -39,6 +40,7 @@ void ShadowResult::add(const ShadowResult& o) {
   light_volumes += o.light_volumes;
   filtered += o.filtered;
   prisms_skipped += o.prisms_skipped;
+  volumes_jittered += o.volumes_jittered;
 }
 
 uint32_t shadow_zero(int bits) { return bits <= 0 ? 0u : static_cast<uint32_t>((3ull << bits) / 4); }
@@ -159,13 +161,19 @@ ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light,
     const glm::dvec3 ea = extrude(light, a, extrusion), eb = extrude(light, b, extrusion);
     push(v.sides, b, a, ea);
     push(v.sides, b, ea, eb);
+    push(v.sides_origin, b, a, a);
+    push(v.sides_origin, b, a, b);
     // The capped method's pyramid: the near vertices at the light (a directional light's apex is
     // at infinity: the side stays a quad, far behind the caster, which is what it approaches).
     if (light.w != 0.0) {
-      push(v.pyramid, glm::dvec3(light) / light.w, ea, eb);
+      const glm::dvec3 apex = glm::dvec3(light) / light.w;
+      push(v.pyramid, apex, ea, eb);
+      push(v.pyramid_origin, apex, a, b);
     } else {
       push(v.pyramid, b, a, ea);
       push(v.pyramid, b, ea, eb);
+      push(v.pyramid_origin, b, a, a);
+      push(v.pyramid_origin, b, a, b);
     }
   };
   for (size_t t = 0; t < n; ++t) {
@@ -191,11 +199,13 @@ ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light,
       for (int k = 0; k < 3; ++k) side(p[k], p[(k + 1) % 3]);
       push(v.light_cap, p[0], p[1], p[2]);
       push(v.dark_cap, extrude(light, p[0], extrusion), extrude(light, p[2], extrusion), extrude(light, p[1], extrusion));
+      push(v.dark_cap_origin, p[0], p[2], p[1]);
     } else if (facing[t] > 0) {
       push(v.light_cap, p[0], p[1], p[2]);
     } else {
       // The dark side, extruded: it faces away from the light, outward at the far end.
       push(v.dark_cap, extrude(light, p[0], extrusion), extrude(light, p[1], extrusion), extrude(light, p[2], extrusion));
+      push(v.dark_cap_origin, p[0], p[1], p[2]);
     }
   }
   if (!v.every_face) {
@@ -219,6 +229,7 @@ ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light,
     }
   }
   v.pyramid.insert(v.pyramid.end(), v.dark_cap.begin(), v.dark_cap.end());
+  v.pyramid_origin.insert(v.pyramid_origin.end(), v.dark_cap_origin.begin(), v.dark_cap_origin.end());
   v.complexity = sampled_complexity(c, light, v.every_face);
   return v;
 }
@@ -226,11 +237,74 @@ ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light,
 ShadowVolume transform_shadow_volume(const ShadowVolume& v, const glm::dmat4& m) {
   ShadowVolume out = v;
   const bool flip = glm::determinant(glm::dmat3(m)) < 0.0;
-  for (std::vector<glm::vec3>* list : {&out.sides, &out.light_cap, &out.dark_cap, &out.pyramid}) {
+  for (std::vector<glm::vec3>* list : {&out.sides, &out.light_cap, &out.dark_cap, &out.pyramid, &out.sides_origin,
+                                       &out.dark_cap_origin, &out.pyramid_origin}) {
     for (glm::vec3& p : *list) p = glm::vec3(glm::dvec3(m * glm::dvec4(glm::dvec3(p), 1.0)));
     if (flip)  // a mirror turns the winding round: keep the faces outward
       for (size_t i = 0; i + 2 < list->size(); i += 3) std::swap((*list)[i + 1], (*list)[i + 2]);
   }
+  return out;
+}
+
+std::string_view to_string(SoftShadowJitter j) {
+  switch (j) {
+    case SoftShadowJitter::Exact: return "exact";
+    case SoftShadowJitter::Approx: return "approx";
+    case SoftShadowJitter::ApproxRatio: return "approx-ratio";
+  }
+  return "?";
+}
+
+bool parse_soft_shadow_jitter(const std::string& s, SoftShadowJitter& out) {
+  for (SoftShadowJitter j : {SoftShadowJitter::Exact, SoftShadowJitter::Approx, SoftShadowJitter::ApproxRatio})
+    if (s == to_string(j)) {
+      out = j;
+      return true;
+    }
+  return false;
+}
+
+double jitter_constant(const ShadowCaster& c, const glm::dvec3& centre, double extrusion) {
+  if (c.positions.empty()) return 0.0;
+  glm::dvec3 sum(0.0);
+  for (const glm::dvec3& p : c.positions) sum += p;
+  const double d = glm::length(sum / static_cast<double>(c.positions.size()) - centre);
+  return d > 0.0 ? extrusion / d : 0.0;
+}
+
+ShadowVolume jitter_shadow_volume(const ShadowVolume& v, const glm::dvec3& centre, const glm::dvec3& jitter,
+                                  SoftShadowJitter mode, double constant) {
+  if (mode == SoftShadowJitter::Exact)
+    throw Error("jitter_shadow_volume: the exact jitter rebuilds the volume from the jittered light");
+  ShadowVolume out = v;
+  const glm::vec3 apex(centre);
+  auto move = [&](std::vector<glm::vec3>& list, const std::vector<glm::vec3>& origin) {
+    if (origin.size() != list.size())
+      throw Error("jitter_shadow_volume: the volume has no extrusion origins (not built by build_shadow_volume)");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const glm::dvec3 p(list[i]), o(origin[i]);
+      if (list[i] == origin[i]) {
+        if (origin[i] == apex) list[i] = glm::vec3(p + jitter);  // the pyramid's apex: the light itself
+        continue;                                               // on the caster: stays
+      }
+      if (mode == SoftShadowJitter::Approx) {
+        list[i] = glm::vec3(p - constant * jitter);
+        continue;
+      }
+      // The lever about the caster vertex (figure "Jittered Light Shadow Volumes"): the far vertex
+      // moves against the light by b2 / b1, for the jitter's part across the ray (its part along
+      // the ray does not move a vertex extruded by a fixed length).
+      const glm::dvec3 ray = o - centre;
+      const double b1 = glm::length(ray);
+      if (!(b1 > 0.0)) continue;
+      const glm::dvec3 u = ray / b1;
+      const glm::dvec3 across = jitter - glm::dot(jitter, u) * u;
+      list[i] = glm::vec3(p - (glm::length(p - o) / b1) * across);
+    }
+  };
+  move(out.sides, v.sides_origin);
+  move(out.dark_cap, v.dark_cap_origin);
+  move(out.pyramid, v.pyramid_origin);
   return out;
 }
 
@@ -464,6 +538,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
   const std::vector<Bounds>* rec = scene.receivers.empty() ? nullptr : &scene.receivers;
   // Build (or fetch) every volume first: the budget is checked before anything is drawn.
   std::vector<std::vector<const ShadowVolume*>> volumes(scene.lights.size());
+  std::deque<ShadowVolume> jittered;  // the approximations' moved copies (stable addresses)
   if (shadows) {
     Requirements req;
     req.stencil_bits = 2;
@@ -475,10 +550,23 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
       int complexity = 0;
       for (size_t c = 0; c < scene.casters.size(); ++c) {
         bool built = false;
-        const ShadowVolume& v = vc.get(c, scene.casters[c], l, scene.lights[l].position, opt.extrusion, &built, rec);
+        const ShadowLight& sl = scene.lights[l];
+        // A jittered point light under an approximation: the centre's volume (built once, kept),
+        // moved (section 6.1.2).
+        const bool approx = opt.jitter != SoftShadowJitter::Exact && sl.position.w != 0.0 && sl.jitter != glm::dvec3(0.0);
+        const glm::dvec3 centre = glm::dvec3(sl.position) / (sl.position.w != 0.0 ? sl.position.w : 1.0) - sl.jitter;
+        const ShadowVolume& v = vc.get(c, scene.casters[c], l, approx ? glm::dvec4(centre, 1.0) : sl.position,
+                                       opt.extrusion, &built, rec);
         (built ? r.volumes_built : r.volumes_reused) += 1;
         if (built) r.prisms_skipped += static_cast<int64_t>(v.prisms_skipped);
-        volumes[l].push_back(&v);
+        if (approx) {
+          jittered.push_back(jitter_shadow_volume(v, centre, sl.jitter, opt.jitter,
+                                                  jitter_constant(scene.casters[c], centre, opt.extrusion)));
+          ++r.volumes_jittered;
+          volumes[l].push_back(&jittered.back());
+        } else {
+          volumes[l].push_back(&v);
+        }
         complexity += v.complexity;
       }
       r.complexity = std::max(r.complexity, complexity);

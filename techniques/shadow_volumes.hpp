@@ -73,6 +73,22 @@ enum class ShadowMethod : uint8_t { Capped, ZPass, ZFail };
 std::string_view to_string(ShadowMethod m);
 bool parse_shadow_method(const std::string& s, ShadowMethod& out);
 
+// How a jittered light's volumes follow it (soft shadows, section 6.1.2: "Jittered Light Shadow
+// Volumes" and "Jitter Approximation Shadow Volumes"):
+// - Exact: rebuilt from the jittered light (silhouette and extrusion).
+// - Approx: the volume of the light's centre, with every extruded (far) vertex moved by
+//   -C j, j the light's jitter and C one constant per caster: the extrusion over the distance
+//   from the light's centre to the caster's centroid (the dissertation's constant multiplier,
+//   "the jitter size as compared to the distances involved is relatively minute").
+// - ApproxRatio: the dissertation's exact variant: each far vertex with its own ratio b2 / b1 (its
+//   extrusion over its caster vertex's distance from the light), for the jitter's part across the
+//   ray through the vertex (the part along the ray does not move a vertex extruded by a fixed
+//   length): the far vertex's movement to first order. Both approximations keep the centre's
+//   silhouette and caps; that, and the first order, is their error.
+enum class SoftShadowJitter : uint8_t { Exact, Approx, ApproxRatio };
+std::string_view to_string(SoftShadowJitter j);
+bool parse_soft_shadow_jitter(const std::string& s, SoftShadowJitter& out);
+
 struct ShadowCaster {
   std::string name;
   std::vector<glm::dvec3> positions;  // world space
@@ -99,6 +115,10 @@ struct ShadowVolume {
   size_t silhouette_edges = 0;
   size_t prisms_skipped = 0;         // every-face prisms with no receiver behind their triangle
   int complexity = 0;                // volumes of this caster a ray can be inside at once (sampled)
+  // Per vertex of sides, dark_cap and pyramid: the caster vertex it was extruded from (the vertex
+  // itself when it lies on the caster; the light for the pyramid's apex). The jitter
+  // approximations move the extruded vertices by it (jitter_shadow_volume).
+  std::vector<glm::vec3> sides_origin, dark_cap_origin, pyramid_origin;
 };
 
 // light: (position, 1) for a point or spot light, (direction towards the light, 0) for a
@@ -119,6 +139,16 @@ bool eye_in_shadow(const ShadowCaster& caster, const glm::dvec4& light, const gl
 // the caster mirrored, from the light mirrored, without rebuilding it. A mirroring transform
 // (det < 0) has its triangles rewound so that they stay outward.
 ShadowVolume transform_shadow_volume(const ShadowVolume& v, const glm::dmat4& m);
+
+// A stored volume of a point light at `centre` moved for the light at centre + jitter by the
+// approximation `mode` (Approx or ApproxRatio; see SoftShadowJitter), with `constant` Approx's C.
+// Caster vertices stay; extruded vertices move by -C jitter (Approx) or by -(|far - origin| /
+// |origin - centre|) times the jitter's part across the ray (ApproxRatio); the pyramid's apex moves
+// with the light. Exact throws (it rebuilds).
+ShadowVolume jitter_shadow_volume(const ShadowVolume& v, const glm::dvec3& centre, const glm::dvec3& jitter,
+                                  SoftShadowJitter mode, double constant);
+// Approx's constant for a caster: extrusion / |centroid of the caster's vertices - centre|.
+double jitter_constant(const ShadowCaster& c, const glm::dvec3& centre, double extrusion);
 
 // Light from a specular face (section 4.3, Virtual Position Recursion, a single bounce): the
 // source light mirrored by the face, its light volume (the region the reflected light reaches:
@@ -184,6 +214,9 @@ VirtualLight glass_light(size_t casters, size_t own_caster, size_t source, const
 struct ShadowLight {
   int index = 0;         // the lighting unit's light
   glm::dvec4 position{0, 0, 0, 1};  // world; w = 0: directional (towards the light)
+  // A jittered light (soft shadows): position is the jittered one, position - jitter the light's
+  // centre, from which ShadowOptions::jitter's approximations move the stored volumes.
+  glm::dvec3 jitter{0.0};
 };
 
 struct ShadowScene {
@@ -215,6 +248,8 @@ struct ShadowOptions {
   // to 0; the EQUAL 0 test is set again at the end. The caller's values (the recursion levels)
   // must stay below SHAD_MIN.
   bool level_area = false;
+  // How the volumes of a jittered light (ShadowLight::jitter) follow it (soft_shadows.jitter).
+  SoftShadowJitter jitter = SoftShadowJitter::Exact;
 };
 
 struct ShadowResult {
@@ -228,6 +263,7 @@ struct ShadowResult {
   int64_t light_volumes = 0;        // virtual lights drawn through their light volumes
   int64_t filtered = 0;             // of them, filtered by a projected texture
   int64_t prisms_skipped = 0;       // every-face prisms with no receiver behind them (built volumes)
+  int64_t volumes_jittered = 0;     // stored volumes moved by a jitter approximation (not rebuilt)
   // Another frame part's counts added to these (the levels of a specular frame).
   void add(const ShadowResult& o);
   uint32_t shad_zero = 0, shad_min = 0;

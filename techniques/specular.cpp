@@ -232,6 +232,14 @@ struct Frame {
         }
         ctx.scissor_enable(false);
         result.translucent_samples += n;
+      } else if (shear > 0.0 && opt.shear_sample >= 0 && !v.in_accumulation) {
+        // One sheared image of the caller's accumulated frame.
+        reset_mask(v, f, child);
+        SpecularView cs = child;
+        cs.view_d = child.view_d * shear_matrix(f.plane, shear_jitter(f, shear, opt.seed, face, opt.shear_sample));
+        cs.view = glm::mat4(cs.view_d);
+        draw_level(cs);
+        ++result.translucent_samples;
       } else {
         reset_mask(v, f, child);
         draw_level(child);

@@ -141,6 +141,9 @@ struct SpecularOptions {
   RefractionViewpoint viewpoint = RefractionViewpoint::Tangent;
   RefractionCorrection correction = RefractionCorrection::Image;
   int translucency_samples = 8; // sheared images per translucent face (1 = no scattering)
+  // >= 0 with translucency_samples 1: one image sheared by that sample's jitter, not accumulated
+  // (the caller accumulates whole frames: soft shadows and antialiasing own the buffer).
+  int shear_sample = -1;
   double shear_scale = 1.0;     // translucency.shear: multiplier m on each face's shear (figure 3.15)
   double fog_max = -1.0;        // translucency.fog_max: the fog's range beyond the plane for every
                                 // translucent face (0 = no fog); < 0: each face's own fog_distance

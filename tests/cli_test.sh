@@ -112,6 +112,42 @@ expect_fail "three bounces refused" "shadows.specular_bounces: expected 0, 1 or 
 expect_fail "unknown shadow method" "shadows.method: expected capped, zpass or zfail" render shadows --set shadows.method=soft
 expect_fail "shadows need more than 2 stencil bits" "2 stencil bits" render shadows --width 32 --height 32 --hw stencil_bits=2
 
+# Chapter 6: lighting models, soft shadows, antialiasing, the indirect term; onyx compare.
+for m in blinn phong fit-phong ward; do
+  "$onyx" render brdf --width 64 --height 48 --set lighting.model=$m --stats "$dir/lm-$m.json" >/dev/null
+done
+check "four lighting models, four images" test "$(for m in blinn phong fit-phong ward; do hash_of "$dir/lm-$m.json"; done | sort -u | wc -l)" = 4
+check "ward is per pixel by default" grep -q '"per_pixel": true' "$dir/lm-ward.json"
+expect_fail "unknown lighting model" "lighting.model: expected blinn, phong, fit-phong or ward" render brdf --set lighting.model=cook
+"$onyx" render shadows --width 64 --height 48 --set soft_shadows.samples=4 --set soft_shadows.radius=0.1 --stats "$dir/ss1.json" >/dev/null
+"$onyx" render shadows --width 64 --height 48 --set soft_shadows.samples=4 --set soft_shadows.radius=0.1 --stats "$dir/ss2.json" --threads 1 --tile 16 >/dev/null
+"$onyx" render shadows --width 64 --height 48 --set soft_shadows.samples=4 --set soft_shadows.radius=0.1 --set seed=9 --stats "$dir/ss3.json" >/dev/null
+"$onyx" render shadows --width 64 --height 48 --set soft_shadows.samples=4 --set soft_shadows.radius=0.1 --set soft_shadows.jitter=approx-ratio --stats "$dir/ss4.json" >/dev/null
+check "soft shadows accumulate their frames" grep -q '"frames": 4' "$dir/ss1.json"
+check "soft shadows: the same seed, the same image (any tiles and threads)" test "$(hash_of "$dir/ss1.json")" = "$(hash_of "$dir/ss2.json")"
+check "soft shadows: another seed, another image" test "$(hash_of "$dir/ss1.json")" != "$(hash_of "$dir/ss3.json")"
+check "approx-ratio moves stored volumes" grep -q '"volumes_jittered": [1-9]' "$dir/ss4.json"
+"$onyx" render shadows --width 64 --height 48 --set aa.samples=4 --set soft_shadows.samples=2 --stats "$dir/aa.json" >/dev/null
+check "aa and soft shadows: lcm frames" grep -q '"frames": 4' "$dir/aa.json"
+expect_fail "table sizes are named" "2, 3, 4, 5, 6, 8, 9, 12, 16, 24, 32" render shadows --set soft_shadows.samples=7 --set soft_shadows.pattern=table --out "$dir/none2.png"
+check "no file after a refused soft render" test ! -e "$dir/none2.png"
+expect_fail "soft shadows need the accumulation buffer" "accumulation" render shadows --set soft_shadows.samples=2 --hw accum_format=none
+expect_fail "unknown jitter" "soft_shadows.jitter: expected exact, approx or approx-ratio" render shadows --set soft_shadows.jitter=rough
+"$onyx" render shadows --width 64 --height 48 --set indirect=radiosity --set radiosity.shots=20 --set radiosity.patch=1.5 \
+  --stats "$dir/rad.json" --out "$dir/rad.png" >/dev/null
+"$onyx" render shadows --width 64 --height 48 --set indirect=none --stats "$dir/none.json" --out "$dir/none.png" >/dev/null
+check "radiosity reports its patches and shots" bash -c "grep -q '\"patches\": [1-9]' '$dir/rad.json' && grep -q '\"shots\": 20' '$dir/rad.json'"
+check "indirect none and radiosity differ" test "$(hash_of "$dir/rad.json")" != "$(hash_of "$dir/none.json")"
+expect_fail "unknown indirect" "indirect: expected none, constant or radiosity" render shadows --set indirect=photons
+expect_fail "unknown radiosity.apply" "radiosity.apply: expected vertex or image" render shadows --set radiosity.apply=both
+"$onyx" compare "$dir/rad.png" "$dir/rad.png" > "$dir/same.json"
+check "compare: identical images, rmse 0 and psnr null" bash -c "grep -q '\"rmse\": 0' '$dir/same.json' && grep -q '\"psnr\": null' '$dir/same.json'"
+"$onyx" compare "$dir/rad.png" "$dir/none.png" --map "$dir/diff.png" --json "$dir/diff.json" >/dev/null 2>&1
+check "compare writes the map and the JSON" test -s "$dir/diff.png" -a -s "$dir/diff.json"
+check "compare: different images, rmse above 0" bash -c "! grep -q '\"rmse\": 0,' '$dir/diff.json'"
+expect_fail "compare needs two images" "compare needs two images" compare "$dir/rad.png"
+expect_fail "compare of different sizes" "64x48" compare "$dir/rad.png" "$dir/a.png"
+
 # Traces: record, replay to the same hash, step through passes, refuse a too-small budget.
 "$onyx" render --width 96 --height 64 --trace "$dir/demo.trace" --stats "$dir/t.json" >/dev/null
 check "trace written" test -s "$dir/demo.trace"

@@ -19,6 +19,7 @@
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
 #include "techniques/shadow_volumes.hpp"
+#include "tests/support/grey_passes.hpp"
 #include "tests/support/objects.hpp"
 
 namespace onyx {
@@ -44,28 +45,7 @@ struct ShadowTest {
     s.lights.push_back({0, glm::dvec4(light, 1.0)});
     s.view = view;
     // Ambient: 0.2 everywhere; the light adds 0.5 where it is lit. Unlit colours: two values.
-    auto everything = [this](Context& c, float level) {
-      c.lighting_enable(false);
-      c.cull_face(CullMode::None);
-      for (const Object* o : all()) {
-        Object x = *o;
-        x.color = {level, level, level, 1};
-        test::draw(c, x, view);
-      }
-    };
-    s.draw_ambient = [everything](Context& c) {
-      c.depth_function(0, CompareFunc::Less);
-      c.depth_write(0);
-      c.blend_function(BlendFactor::One, BlendFactor::Zero);
-      everything(c, 0.2f);
-    };
-    s.draw_lit = [everything](Context& c, int, bool) {
-      c.depth_function(0, CompareFunc::Equal);
-      c.depth_write(Context::kNoBuffer);
-      c.blend_function(BlendFactor::One, BlendFactor::One);
-      everything(c, 0.5f);
-      c.blend_function(BlendFactor::One, BlendFactor::Zero);
-    };
+    test::set_grey_passes(s, all(), view);
     return s;
   }
   std::vector<const Object*> all() const {

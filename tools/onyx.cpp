@@ -1,5 +1,6 @@
 // onyx: the command line of the emulated extended pipeline.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,11 +10,15 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
 #include "pipeline/replay.hpp"
+#include "pipeline/trace.hpp"
 #include "tools/demo.hpp"
 #include "scenes/gltf_loader.hpp"
+#include "tools/image_compare.hpp"
 #include "tools/image_io.hpp"
 #include "tools/scene_render.hpp"
 #include "tools/stats_json.hpp"
@@ -31,6 +36,12 @@ commands:
             back to front with the DZ buffer)
   scenes    list the bundled scenes
   replay    replay a recorded trace: onyx replay FILE.trace [options]
+  compare   compare two images: onyx compare A B [--map DIFF.png] [--threshold T] [--scale S]
+            [--json FILE]; prints JSON (rmse, psnr (null when identical), max_abs, mean_abs,
+            threshold, over_pixels, over_share) over the RGB values as stored (PNG v/255, EXR
+            floats); --map writes the per-pixel largest channel error as a false-colour PNG
+            (black 0 .. white S, S default the largest error; a legend below) or as raw EXR;
+            --threshold: a pixel is "over" when its error exceeds T (default 0.01)
   help      print this text
 
 options of render and replay:
@@ -194,8 +205,19 @@ int render(int argc, char** argv) {
   DemoResult r;
   SceneRenderResult sr;
   const bool scene = !o.input.empty();
-  if (scene) sr = render_scene(ctx, load_gltf(resolve_scene(o.input)), o.demo);
-  else r = render_demo(ctx, o.demo);
+  if (scene) {
+    // Progress on stderr for an accumulated image (soft shadows, antialiasing) when it is a terminal.
+    const bool tty = isatty(fileno(stderr)) != 0;
+    auto progress = [tty](const std::string& stage, int done, int total) {
+      if (!tty) return;
+      std::fprintf(stderr, "\ronyx render: %s %d/%d   ", stage.c_str(), done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+      std::fflush(stderr);
+    };
+    sr = render_scene(ctx, load_gltf(resolve_scene(o.input)), o.demo, progress);
+  } else {
+    r = render_demo(ctx, o.demo);
+  }
   ctx.read_color(0);
   if (recording) ctx.stop_trace();
   if (!o.trace.empty()) {
@@ -246,6 +268,7 @@ int render(int argc, char** argv) {
       sh["prisms_skipped"] = sr.shadows.prisms_skipped;
       sh["shad_zero"] = sr.shadows.shad_zero;
       sh["shad_min"] = sr.shadows.shad_min;
+      sh["volumes_jittered"] = sr.shadows.volumes_jittered;
       std::cout << "shadows " << to_string(so.method) << " (" << sr.shadows.volumes_built << " volumes built, "
                 << sr.shadows.volumes_reused << " reused), ";
     }
@@ -265,6 +288,27 @@ int render(int argc, char** argv) {
       sp["levels"] = levels;
       std::cout << sr.specular.images << " specular images (" << sr.specular_faces << " faces, depth " << so.depth
                 << "), ";
+    }
+    {
+      const RenderSettings& s = o.demo;
+      nlohmann::json& il = extra["illumination"];
+      il["lighting_model"] = to_string(s.lighting_model);
+      il["per_pixel"] = s.per_pixel_lighting();
+      il["frames"] = sr.frames;
+      il["soft_shadows"] = {{"samples", s.soft_samples}, {"pattern", to_string(s.soft_pattern)},
+                            {"jitter", to_string(s.shadows.jitter)}, {"radius", s.soft_radius}};
+      il["aa"] = {{"samples", s.aa_samples}, {"pattern", to_string(s.aa_pattern)}};
+      il["indirect"] = s.indirect;
+      il["exposure"] = s.exposure;
+      if (s.indirect == "radiosity") {
+        il["radiosity"] = {{"patches", sr.radiosity.patches}, {"shots", sr.radiosity.shots},
+                           {"unshot_fraction", sr.radiosity.unshot_fraction}, {"apply", s.radiosity_image ? "image" : "vertex"},
+                           {"patch_size", s.radiosity_patch}, {"lights_left_out", sr.radiosity.lights_left_out},
+                           {"ambient", {sr.radiosity.ambient.r, sr.radiosity.ambient.g, sr.radiosity.ambient.b}},
+                           {"ms", sr.radiosity.ms}};
+        std::cout << "radiosity " << sr.radiosity.patches << " patches " << sr.radiosity.shots << " shots, ";
+      }
+      if (sr.frames > 1) std::cout << sr.frames << " frames accumulated, ";
     }
     if (sr.lights_ignored > 0)
       std::cerr << "onyx render: warning: " << sr.lights_ignored << " lights beyond the lighting unit's 8 are ignored\n";
@@ -293,9 +337,64 @@ int render(int argc, char** argv) {
     for (const PassRecord& p : ctx.stats().passes)
       if (p.label.rfind("shadow zero light", 0) == 0) ++measured;
     extra["shadows"]["generations"] = measured;
-    extra["shadows"]["generations_predicted"] = static_cast<int64_t>(sr.lights_used) * (1 + predicted_images);
+    extra["shadows"]["generations_predicted"] = static_cast<int64_t>(sr.lights_used) * (1 + predicted_images) * sr.frames;
   }
   write_outputs(ctx, o, ms, std::move(extra));
+  return 0;
+}
+
+int compare(int argc, char** argv) {
+  std::vector<std::string> files;
+  std::string map, json;
+  CompareOptions opt;
+  double scale = 0.0;
+  auto number = [&](int& i, const std::string& flag) {
+    if (i + 1 >= argc) usage_error(flag + " needs a value");
+    const std::string v = argv[++i];
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !std::isfinite(x) || x < 0.0)
+      usage_error(flag + ": expected a number >= 0, got '" + v + "'");
+    return x;
+  };
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--map" || a == "--json") {
+      if (i + 1 >= argc) usage_error(a + " needs a file");
+      (a == "--map" ? map : json) = argv[++i];
+    } else if (a == "--threshold") {
+      opt.threshold = number(i, a);
+    } else if (a == "--scale") {
+      scale = number(i, a);
+    } else if (a == "-h" || a == "--help") {
+      print_usage(std::cout);
+      return 0;
+    } else if (!a.empty() && a[0] == '-') {
+      usage_error("compare: unknown option '" + a + "'");
+    } else {
+      files.push_back(a);
+    }
+  }
+  if (files.size() != 2) usage_error("compare needs two images, got " + std::to_string(files.size()));
+  const CompareResult r = compare_images(read_rgb_image(files[0]), read_rgb_image(files[1]), opt);
+  const std::string text = compare_json(r);
+  if (!map.empty()) write_error_map(map, r, scale);
+  if (!json.empty()) {
+    const std::string tmp = json + ".partial";
+    {
+      std::ofstream f(tmp);
+      f << text << "\n";
+      if (!f) {
+        std::remove(tmp.c_str());
+        throw Error("cannot write '" + json + "'");
+      }
+    }
+    std::filesystem::rename(tmp, json);
+  }
+  std::cout << text << "\n";
+  if (!map.empty())
+    std::cerr << "onyx compare: wrote " << map << " (black 0 .. white "
+              << (scale > 0.0 ? scale : (r.max_abs > 0.0 ? r.max_abs : 1.0)) << ")\n";
   return 0;
 }
 
@@ -329,6 +428,7 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "render") return render(argc, argv);
     if (cmd == "replay") return replay(argc, argv);
+    if (cmd == "compare") return compare(argc, argv);
     if (cmd == "scenes") {
       for (const auto& n : bundled_scene_names()) std::cout << n << "\n";
       return 0;

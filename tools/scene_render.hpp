@@ -9,6 +9,7 @@
 // clip rendering show their own look.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "pipeline/context.hpp"
@@ -20,6 +21,15 @@
 #include "tools/settings.hpp"
 
 namespace onyx {
+
+struct RadiosityReport {  // the radiosity solution of indirect=radiosity (section 6.3)
+  size_t patches = 0;
+  int shots = 0;
+  double unshot_fraction = 0.0;
+  int lights_left_out = 0;  // directional lights: not in the solution
+  glm::dvec3 ambient{0.0};  // the ambient estimate of the unshot power (radiosity.ambient)
+  double ms = 0.0;
+};
 
 struct SceneRenderResult {
   int lights_used = 0;
@@ -34,13 +44,21 @@ struct SceneRenderResult {
   SpecularResult specular;
   bool shadows_active = false;      // shadow volumes were drawn (shadows.enabled, lights, stencil planes)
   ShadowResult shadows;
+  int frames = 1;                   // accumulated frames (soft shadows, antialiasing)
+  RadiosityReport radiosity;        // indirect=radiosity
 };
 
-SceneRenderResult render_scene(Context& ctx, const Scene& scene, const RenderSettings& settings);
+// With soft_shadows.samples or aa.samples above 1: lcm(both) frames accumulated (section 6.1.2);
+// the result's counts are the first frame's, the shadow counts summed over the frames. With
+// indirect=radiosity the radiosity solution comes first, on the scene with its diffuse meshes
+// subdivided. progress(stage, done, total) reports both ("radiosity shot", "frame").
+SceneRenderResult render_scene(Context& ctx, const Scene& scene, const RenderSettings& settings,
+                               const std::function<void(const std::string&, int, int)>& progress = {});
 
 // The projection and modelview (the view) of the scene's first camera for the context's size, or
 // a view of the scene's bounds when it has none.
-void set_scene_camera(Context& ctx, const Scene& scene);
+// pixel_jitter: the image moved by that many pixels (antialiasing's camera jitter).
+void set_scene_camera(Context& ctx, const Scene& scene, const glm::dvec2& pixel_jitter = glm::dvec2(0.0));
 
 // The specular face k of a specular mesh (geometry and material; no draw callbacks), and every
 // specular face of the scene in the order render_scene numbers them (meshes in file order, an

@@ -114,6 +114,35 @@ const std::map<std::string, std::string>& setting_help() {
                          "alpha = roughness^2, section 6.2) or ward (Ward's 1992 BRDF itself, per pixel by default)"},
       {"lighting.per_pixel", "scenes: auto (default: per pixel for lighting.model=ward, per vertex (Gouraud) "
                              "otherwise), on or off: the per_pixel_lighting extension"},
+      {"soft_shadows.samples", "scenes: jittered light positions per point light, 1..1024 (default 1: hard "
+                               "shadows); the frames are accumulated (section 6.1.2; needs the accumulation buffer)"},
+      {"soft_shadows.pattern", "scenes: stratified (default), table (the jitter tables: 2, 3, 4, 5, 6, 8, 9, 12, 16, "
+                               "24, 32 or 66 samples) or halton: where the light's samples lie on its disc"},
+      {"soft_shadows.jitter", "scenes: exact (default: every sample's volumes rebuilt), approx (the centre's volumes "
+                              "with the far vertices moved by the jitter times a constant per caster) or approx-ratio "
+                              "(times each vertex's distance ratio; section 6.1.2)"},
+      {"soft_shadows.radius", "scenes: the radius of each point light's disc, in scene units, >= 0 (default 0.15)"},
+      {"aa.samples", "scenes: jittered camera positions (antialiasing), 1..1024 (default 1); with soft_shadows.samples "
+                     "the frames are lcm(aa.samples, soft_shadows.samples)"},
+      {"aa.pattern", "scenes: stratified (default), table or halton: the sub-pixel camera offsets"},
+      {"indirect", "scenes: constant (default: a global ambient of 0.25 in the first pass), none, or radiosity (the "
+                   "indirect part of a progressive-refinement radiosity solution, total minus first bounce, as the "
+                   "vertex colours of the diffuse meshes in the first pass; section 6.3)"},
+      {"radiosity.shots", "scenes, indirect=radiosity: shooting iterations after the first bounce, 0..100000 (default "
+                          "200; 0: until 0.1% of the power is left unshot)"},
+      {"radiosity.patch", "scenes, indirect=radiosity: the diffuse meshes are subdivided (midpoint splits) until every "
+                          "edge is at most this long, in scene units, > 0 (default 0.35); every pass draws the "
+                          "subdivided meshes"},
+      {"radiosity.apply", "scenes, indirect=radiosity: vertex (default: the first pass's colours, seen in specular "
+                          "images too) or image (added to the finished image where a diffuse mesh is seen; masked at "
+                          "specular faces)"},
+      {"radiosity.ambient", "scenes, indirect=radiosity: on (default) or off: the light not shot yet, spread as "
+                            "Cohen et al.'s ambient term (the unshot power over the area, interreflected at the mean "
+                            "reflectance)"},
+      {"lighting.exposure", "scenes: every light's intensity, every emission and the constant ambient scaled by "
+                            "this, > 0 (default 1): the image's exposure before the clamp to [0, 1]"},
+      {"seed", "scenes: the seed of every stochastic choice (translucency shears, stratified and halton "
+               "patterns), an integer >= 0 (default 1)"},
       {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
       {"demo.texture", "off (default), checker, or an image file (PNG, EXR, ...): texture the floor"},
       {"demo.fog", "off (default), linear, exp or exp2: fog on the eye distance"},
@@ -214,6 +243,46 @@ void apply_setting(RenderSettings& s, const std::string& key, const std::string&
     else throw Error("--set lighting.model: expected blinn, phong, fit-phong or ward, got '" + value + "'");
   } else if (key == "lighting.per_pixel") {
     s.per_pixel = value == "auto" ? -1 : parse_on_off(key, value) ? 1 : 0;
+  } else if (key == "soft_shadows.samples" || key == "aa.samples") {
+    int n = 0;
+    if (!parse_int(value, n) || n < 1 || n > 1024)
+      throw Error("--set " + key + ": expected an integer in 1..1024, got '" + value + "'");
+    (key == "aa.samples" ? s.aa_samples : s.soft_samples) = n;
+  } else if (key == "soft_shadows.pattern" || key == "aa.pattern") {
+    SamplePattern p{};
+    if (!parse_sample_pattern(value, p))
+      throw Error("--set " + key + ": expected stratified, table or halton, got '" + value + "'");
+    (key == "aa.pattern" ? s.aa_pattern : s.soft_pattern) = p;
+  } else if (key == "soft_shadows.jitter") {
+    if (!parse_soft_shadow_jitter(value, s.shadows.jitter))
+      throw Error("--set soft_shadows.jitter: expected exact, approx or approx-ratio, got '" + value + "'");
+  } else if (key == "soft_shadows.radius") {
+    s.soft_radius = parse_number(key, value, 0.0, 1e6);
+  } else if (key == "indirect") {
+    if (value != "none" && value != "constant" && value != "radiosity")
+      throw Error("--set indirect: expected none, constant or radiosity, got '" + value + "'");
+    s.indirect = value;
+  } else if (key == "radiosity.shots") {
+    int n = 0;
+    if (!parse_int(value, n) || n < 0 || n > 100000)
+      throw Error("--set radiosity.shots: expected an integer in 0..100000, got '" + value + "'");
+    s.radiosity_shots = n;
+  } else if (key == "radiosity.patch") {
+    s.radiosity_patch = parse_number(key, value, 1e-6, 1e12);
+  } else if (key == "radiosity.apply") {
+    if (value != "vertex" && value != "image")
+      throw Error("--set radiosity.apply: expected vertex or image, got '" + value + "'");
+    s.radiosity_image = value == "image";
+  } else if (key == "radiosity.ambient") {
+    s.radiosity_ambient = parse_on_off(key, value);
+  } else if (key == "lighting.exposure") {
+    s.exposure = static_cast<float>(parse_number(key, value, 1e-6, 1e6));
+  } else if (key == "seed") {
+    unsigned long long n = 0;
+    auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), n);
+    if (ec != std::errc() || p != value.data() + value.size())
+      throw Error("--set seed: expected an integer >= 0, got '" + value + "'");
+    s.specular.seed = n;
   } else if (key == "demo.wireframe") {
     s.wireframe = parse_on_off(key, value);
   } else if (key == "demo.texture") {

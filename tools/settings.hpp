@@ -6,6 +6,7 @@
 
 #include "techniques/shadow_volumes.hpp"
 #include "techniques/specular.hpp"
+#include "techniques/sample_pattern.hpp"
 #include "techniques/transparency.hpp"
 #include "raster/lighting.hpp"
 
@@ -39,6 +40,20 @@ struct RenderSettings {
   // lighting.per_pixel: -1 auto (per pixel for ward only), 0 off, 1 on (the per_pixel_lighting extension)
   int per_pixel = -1;
   bool per_pixel_lighting() const { return per_pixel < 0 ? lighting_model == SpecularModel::Ward : per_pixel == 1; }
+  // Soft shadows and antialiasing (section 6.1.2): whole frames with jittered lights and camera,
+  // accumulated. soft_shadows.jitter is shadows.jitter.
+  int soft_samples = 1;                                  // soft_shadows.samples
+  SamplePattern soft_pattern = SamplePattern::Stratified;  // soft_shadows.pattern
+  double soft_radius = 0.15;                             // soft_shadows.radius: the area light's radius
+  int aa_samples = 1;                                    // aa.samples
+  SamplePattern aa_pattern = SamplePattern::Stratified;  // aa.pattern
+  // The ambient term (section 6.3): indirect=none|constant|radiosity.
+  std::string indirect = "constant";
+  int radiosity_shots = 200;            // radiosity.shots: shooting iterations after the first bounce (0: to 0.1% unshot)
+  double radiosity_patch = 0.35;        // radiosity.patch: diffuse meshes subdivided to edges of at most this (scene units)
+  bool radiosity_image = false;         // radiosity.apply=image: added in image space instead of the first pass
+  bool radiosity_ambient = true;        // radiosity.ambient: Cohen et al.'s estimate of the unshot light added
+  float exposure = 1.0f;                // lighting.exposure: every light, emission and the ambient scaled
   // ---- the demo ----
   bool wireframe = false;         // demo.wireframe=on|off: outline the transparent quads
   std::string texture;            // demo.texture=off|checker|FILE: texture the floor (modulate)
