@@ -392,3 +392,27 @@ TEST(ImageCompare, JsonParsesBackWithTheSameNumbers) {
 
 }  // namespace
 }  // namespace onyx
+
+namespace onyx {
+namespace {
+
+TEST(ImageCompare, SignedDifferenceIsGreyWhereEqualAndShowsTheSign) {
+  const ScratchDir dir;
+  RgbImage a = uniform(3, 2, 0.5f), b = uniform(3, 2, 0.5f);
+  at(a, 1, 0, 0) = 0.75f;  // a brighter in red: 0.5 + 2 * 0.25 = 1
+  at(a, 2, 1, 2) = 0.4f;   // a darker in blue: 0.5 - 2 * 0.1 = 0.3
+  const std::string path = dir.path("signed.png");
+  write_difference_image(path, a, b, 2.0);
+  const RgbImage d = read_rgb_image(path);
+  ASSERT_EQ(d.width, 3);
+  ASSERT_EQ(d.height, 2);
+  EXPECT_EQ(at(d, 0, 0, 0), 128.0f / 255.0f);  // equal: mid grey (0.5 rounds to 128)
+  EXPECT_EQ(at(d, 1, 0, 0), 1.0f);
+  EXPECT_EQ(at(d, 1, 0, 1), 128.0f / 255.0f);
+  EXPECT_NEAR(at(d, 2, 1, 2), 0.3f, 0.5f / 255.0f);
+  EXPECT_NE(thrown_message([&] { write_difference_image(dir.path("x.png"), a, uniform(2, 2, 0.f)); }).find("3x2"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace onyx

@@ -14,3 +14,6 @@ target_link_libraries(onyx_ward_fit PRIVATE onyx_io)
 
 add_executable(onyx_refraction_error refraction_error.cpp)
 target_link_libraries(onyx_refraction_error PRIVATE onyx_io)
+
+add_executable(onyx_montage montage.cpp)
+target_link_libraries(onyx_montage PRIVATE onyx_io)

@@ -256,4 +256,30 @@ std::string compare_json(const CompareResult& r) {
   return j.dump(2);
 }
 
+void write_difference_image(const std::string& path, const RgbImage& a, const RgbImage& b, double gain) {
+  const std::string what = "write_difference_image: '" + path + "'";
+  if (a.width != b.width || a.height != b.height)
+    throw Error(what + ": image A is " + size_text(a.width, a.height) + " but image B is " + size_text(b.width, b.height));
+  if (!std::isfinite(gain)) throw Error(what + ": the gain " + std::to_string(gain) + " is not finite");
+  const size_t npix = static_cast<size_t>(std::max(a.width, 0)) * std::max(a.height, 0);
+  if (npix == 0 || a.rgb.size() != 3 * npix || b.rgb.size() != 3 * npix)
+    throw Error(what + ": the images are empty or their data does not match their size");
+  ColorImage img;
+  img.width = a.width;
+  img.height = a.height;
+  img.format = ColorFormat::RGBA8;
+  img.rgba8.resize(4 * npix);
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const size_t src = 3 * (static_cast<size_t>(y) * a.width + x);
+      const size_t dst = 4 * (static_cast<size_t>(a.height - 1 - y) * a.width + x);  // bottom-up rows
+      for (int c = 0; c < 3; ++c) {
+        const double d = 0.5 + gain * (static_cast<double>(a.rgb[src + c]) - static_cast<double>(b.rgb[src + c]));
+        img.rgba8[dst + c] = static_cast<uint8_t>(std::lround(std::clamp(d, 0.0, 1.0) * 255.0));
+      }
+      img.rgba8[dst + 3] = 255;
+    }
+  write_color_image(path, img);
+}
+
 }  // namespace onyx

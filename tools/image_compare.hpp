@@ -83,4 +83,9 @@ void write_error_map(const std::string& path, const CompareResult& r, double sca
 // written with enough digits to parse back to the same doubles.
 std::string compare_json(const CompareResult& r);
 
+// The signed difference picture of figure 6.12 ("a gray RGB value of 128 from a range of 256
+// representing the zero value"): per channel 0.5 + gain (a - b), clamped to [0, 1], as PNG. The
+// sizes must agree (throws naming both).
+void write_difference_image(const std::string& path, const RgbImage& a, const RgbImage& b, double gain = 1.0);
+
 }  // namespace onyx

@@ -37,11 +37,12 @@ commands:
   scenes    list the bundled scenes
   replay    replay a recorded trace: onyx replay FILE.trace [options]
   compare   compare two images: onyx compare A B [--map DIFF.png] [--threshold T] [--scale S]
-            [--json FILE]; prints JSON (rmse, psnr (null when identical), max_abs, mean_abs,
+            [--json FILE] [--signed FILE.png [--gain G]]; prints JSON (rmse, psnr (null when identical), max_abs, mean_abs,
             threshold, over_pixels, over_share) over the RGB values as stored (PNG v/255, EXR
             floats); --map writes the per-pixel largest channel error as a false-colour PNG
             (black 0 .. white S, S default the largest error; a legend below) or as raw EXR;
-            --threshold: a pixel is "over" when its error exceeds T (default 0.01)
+            --threshold: a pixel is "over" when its error exceeds T (default 0.01); --signed
+            writes 0.5 + G (A - B) per channel (grey is equal; figure 6.12's difference images)
   help      print this text
 
 options of render and replay:
@@ -345,9 +346,9 @@ int render(int argc, char** argv) {
 
 int compare(int argc, char** argv) {
   std::vector<std::string> files;
-  std::string map, json;
+  std::string map, json, signed_map;
   CompareOptions opt;
-  double scale = 0.0;
+  double scale = 0.0, gain = 1.0;
   auto number = [&](int& i, const std::string& flag) {
     if (i + 1 >= argc) usage_error(flag + " needs a value");
     const std::string v = argv[++i];
@@ -359,9 +360,11 @@ int compare(int argc, char** argv) {
   };
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--map" || a == "--json") {
+    if (a == "--map" || a == "--json" || a == "--signed") {
       if (i + 1 >= argc) usage_error(a + " needs a file");
-      (a == "--map" ? map : json) = argv[++i];
+      (a == "--map" ? map : a == "--json" ? json : signed_map) = argv[++i];
+    } else if (a == "--gain") {
+      gain = number(i, a);
     } else if (a == "--threshold") {
       opt.threshold = number(i, a);
     } else if (a == "--scale") {
@@ -376,9 +379,11 @@ int compare(int argc, char** argv) {
     }
   }
   if (files.size() != 2) usage_error("compare needs two images, got " + std::to_string(files.size()));
-  const CompareResult r = compare_images(read_rgb_image(files[0]), read_rgb_image(files[1]), opt);
+  const RgbImage a = read_rgb_image(files[0]), b = read_rgb_image(files[1]);
+  const CompareResult r = compare_images(a, b, opt);
   const std::string text = compare_json(r);
   if (!map.empty()) write_error_map(map, r, scale);
+  if (!signed_map.empty()) write_difference_image(signed_map, a, b, gain);
   if (!json.empty()) {
     const std::string tmp = json + ".partial";
     {
