@@ -134,15 +134,16 @@ PhongFit fit_phong_to_ward(double alpha, WardFitVariant variant, const FitGrid& 
 // ---- the fitted lobe of the lighting unit's FitPhong model ---------------------------------
 
 // The fit the lighting unit uses: RenderingEquation with a bare model (FitGrid::phong_carries_cos
-// false; the unit's specular term carries no N.L), on the default grid, at kPhongFitTableSize
-// alphas log-spaced over [0.02, 1] (raster/lighting.hpp's kMinWardAlpha..kMaxWardAlpha), computed
-// once on first use (about 0.3 s) and kept.
+// false; the unit's specular term carries no N.L), on phong_fit_table_grid() (61 steps per angle),
+// at kPhongFitTableSize alphas log-spaced over [0.02, 1] (raster/lighting.hpp's
+// kMinWardAlpha..kMaxWardAlpha), computed once on first use and kept.
 inline constexpr int kPhongFitTableSize = 33;
 struct PhongFitEntry {
   double alpha = 0.0;
   PhongFit fit;
 };
 const std::vector<PhongFitEntry>& phong_fit_table();
+FitGrid phong_fit_table_grid();
 
 struct PhongFitParams {
   double k_s = 0.0;

@@ -149,14 +149,18 @@ TEST(LightingModels, FitTableInterpolatesTheFitsBetweenItsEntries) {
   const PhongFitParams at = phong_fit_for(t[10].alpha);
   EXPECT_NEAR(at.k_s, t[10].fit.k_s, 1e-9 * t[10].fit.k_s);
   EXPECT_NEAR(at.n, t[10].fit.n, 1e-9 * t[10].fit.n);
-  // Between entries: within 2% of a direct fit at that alpha (the same grid and variant).
-  FitGrid grid;
-  grid.phong_carries_cos = false;
+  // Between entries: within 2% of a direct fit at that alpha (the same grid and variant), and the
+  // table's coarser grid within 1% of the default grid's fit.
+  FitGrid fine;
+  fine.phong_carries_cos = false;
   for (double alpha : {0.031, 0.077, 0.19, 0.41}) {
-    const PhongFit direct = fit_phong_to_ward(alpha, WardFitVariant::RenderingEquation, grid);
+    const PhongFit direct = fit_phong_to_ward(alpha, WardFitVariant::RenderingEquation, phong_fit_table_grid());
     const PhongFitParams p = phong_fit_for(alpha);
     EXPECT_NEAR(p.k_s, direct.k_s, 0.02 * direct.k_s) << alpha;
     EXPECT_NEAR(p.n, direct.n, 0.02 * direct.n) << alpha;
+    const PhongFit reference = fit_phong_to_ward(alpha, WardFitVariant::RenderingEquation, fine);
+    EXPECT_NEAR(direct.k_s, reference.k_s, 0.01 * reference.k_s) << alpha;
+    EXPECT_NEAR(direct.n, reference.n, 0.01 * reference.n) << alpha;
   }
   // The fits the table holds: rougher is broader and dimmer.
   for (size_t i = 1; i < t.size(); ++i) {

@@ -22,6 +22,7 @@
 #include "tools/image_io.hpp"
 #include "tools/scene_render.hpp"
 #include "tools/stats_json.hpp"
+#include "tools/sweep.hpp"
 
 namespace {
 
@@ -43,6 +44,12 @@ commands:
             (black 0 .. white S, S default the largest error; a legend below) or as raw EXR;
             --threshold: a pixel is "over" when its error exceeds T (default 0.01); --signed
             writes 0.5 + G (A - B) per channel (grey is equal; figure 6.12's difference images)
+  sweep     render every combination of a grid of settings, timed, against a reference:
+            onyx sweep SCENE --grid KEY=V1,V2,... [--grid ...] --out RESULTS.csv [--repeat N]
+            [--reference REF.exr [--reference-ms MS]] [--width/--height/--set/--hw/--threads/
+            --tile as render]; writes the CSV (passes by kind, median ms, error against REF),
+            RESULTS.md (a report), RESULTS_time_error.png (time against RMSE, the Pareto front
+            marked) and, when reflection.depth is swept, RESULTS_passes.png
   help      print this text
 
 options of render and replay:
@@ -403,6 +410,65 @@ int compare(int argc, char** argv) {
   return 0;
 }
 
+int sweep(int argc, char** argv) {
+  SweepOptions so;
+  std::vector<char*> rest{argv[0], argv[1]};
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage_error(a + " expects a value");
+      return argv[++i];
+    };
+    if (a == "--grid") {
+      try {
+        so.grid.push_back(parse_sweep_axis(value()));
+      } catch (const Error& e) {
+        usage_error(e.what());
+      }
+    } else if (a == "--repeat") {
+      const std::string v = value();
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < 1 || n > 100) usage_error("--repeat: expected 1..100, got '" + v + "'");
+      so.repeat = static_cast<int>(n);
+    } else if (a == "--reference") {
+      so.reference = value();
+    } else if (a == "--reference-ms") {
+      const std::string v = value();
+      char* end = nullptr;
+      so.reference_ms = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(so.reference_ms > 0.0)) usage_error("--reference-ms: expected a time > 0, got '" + v + "'");
+    } else if (a == "--out") {
+      so.out_csv = value();
+    } else if (a == "--set") {
+      so.sets.push_back(split_kv(a, value()));
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  const Options o = parse(static_cast<int>(rest.size()), rest.data(), false);
+  if (o.input.empty()) usage_error("sweep needs a scene: onyx sweep SCENE --grid KEY=V1,V2 --out RESULTS.csv");
+  if (so.grid.empty()) usage_error("sweep needs at least one --grid KEY=V1,V2,...");
+  if (so.out_csv.empty() || !has_ext(so.out_csv, {".csv"})) usage_error("sweep needs --out FILE.csv");
+  if (so.reference_ms > 0.0 && so.reference.empty()) usage_error("--reference-ms needs --reference");
+  so.scene = o.input;
+  so.hw = o.hw;
+  const bool tty = isatty(fileno(stderr)) != 0;
+  const SweepResult r = run_sweep(so, [tty](int done, int total, const std::string& label) {
+    if (!tty) return;
+    const int width = 30, filled = total > 0 ? done * width / total : width;
+    std::fprintf(stderr, "\ronyx sweep: [%s%s] %d/%d %-40.40s", std::string(static_cast<size_t>(filled), '#').c_str(),
+                 std::string(static_cast<size_t>(width - filled), '.').c_str(), done, total, label.c_str());
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  });
+  const std::vector<std::string> written = write_sweep_outputs(so, r);
+  std::cout << "onyx sweep: " << so.scene << ", " << r.rows.size() << " combinations x " << so.repeat << " runs, wrote";
+  for (const std::string& w : written) std::cout << " " << w;
+  std::cout << "\n";
+  return 0;
+}
+
 int replay(int argc, char** argv) {
   const Options o = parse(argc, argv, true);
   ReplayOptions ro;
@@ -434,6 +500,7 @@ int main(int argc, char** argv) {
     if (cmd == "render") return render(argc, argv);
     if (cmd == "replay") return replay(argc, argv);
     if (cmd == "compare") return compare(argc, argv);
+    if (cmd == "sweep") return sweep(argc, argv);
     if (cmd == "scenes") {
       for (const auto& n : bundled_scene_names()) std::cout << n << "\n";
       return 0;

@@ -128,7 +128,7 @@ void draw_panel(RgbRaster& img, const PlotPanel& p, int x0, int y0, int x1, int 
   img.text((ax0 + ax1) / 2 - RgbRaster::text_width(p.x_label) / 2, ay1 + 18, p.x_label, 0, 0, 0);
   img.text(x0 + 4, (ay0 + ay1) / 2 + RgbRaster::text_width(p.y_label) / 2, p.y_label, 0, 0, 0, 1, true);
   for (const auto& c : p.curves) {
-    for (size_t i = 1; i < c.x.size(); ++i)
+    for (size_t i = 1; c.lines && i < c.x.size(); ++i)
       img.line(px(c.x[i - 1]), py(c.y[i - 1]), px(c.x[i]), py(c.y[i]), c.r, c.g, c.b, 2);
     for (size_t i = 0; i < c.x.size(); ++i) marker(img, px(c.x[i]), py(c.y[i]), c.marker, c.r, c.g, c.b);
   }
@@ -182,13 +182,19 @@ RgbRaster plot_panels(const std::string& title, const std::vector<PlotPanel>& pa
   const int pw = width / n;
   for (int i = 0; i < static_cast<int>(panels.size()); ++i)
     draw_panel(img, panels[static_cast<size_t>(i)], i * pw, top, (i + 1) * pw - 1, height - legend_h - 1);
-  // The legend: the first panel's curves (the panels share them), in one row.
-  if (!panels.empty()) {
+  // The legend: every label once (panels that share curves list them once), in one row.
+  std::vector<const PlotCurve*> legend;
+  for (const auto& p : panels)
+    for (const auto& c : p.curves)
+      if (std::none_of(legend.begin(), legend.end(), [&](const PlotCurve* l) { return l->label == c.label; }))
+        legend.push_back(&c);
+  if (!legend.empty()) {
     int total = 0;
-    for (const auto& c : panels[0].curves) total += 30 + RgbRaster::text_width(c.label) + 18;
+    for (const PlotCurve* c : legend) total += 30 + RgbRaster::text_width(c->label) + 18;
     int x = std::max(4, width / 2 - total / 2);
     const int y = height - legend_h / 2 - 2;
-    for (const auto& c : panels[0].curves) {
+    for (const PlotCurve* cp : legend) {
+      const PlotCurve& c = *cp;
       img.line(x, y, x + 22, y, c.r, c.g, c.b, 2);
       marker(img, x + 11, y, c.marker, c.r, c.g, c.b);
       x += 30;

@@ -14,6 +14,7 @@ struct PlotCurve {
   uint8_t r = 0, g = 0, b = 0;
   int marker = 0;                  // 0 square, 1 diamond, 2 cross
   std::vector<double> x, y;
+  bool lines = true;               // false: markers only (a scatter)
 };
 
 struct PlotPanel {

@@ -81,6 +81,8 @@ const std::map<std::string, std::string>& setting_help() {
       {"clip.wireframe", "scenes: on (default) or off: draw the clip surface as lines afterwards"},
       {"specular.enabled", "scenes: on (default) or off: the specular images of mirrors, partially specular and "
                            "refractive faces (chapter 3); off draws every face with its own look"},
+      {"specular.cull", "scenes: on (default) or off: a face whose mask draws nothing (an occlusion query) spawns no "
+                        "image; off draws every image the recursion predicts, n (n - 1)^(i - 1) at level i"},
       {"reflection.depth", "scenes: levels of specular images (reflections of reflections, refractions), 0..8 "
                            "(default 2: a refracting slab needs 2, in and out); needs depth <= 2^stencil_bits - 1"},
       {"refraction.viewpoint", "scenes: tangent (default: the paraxial tangent law of appendix B) or snell (the camera "
@@ -193,6 +195,8 @@ void apply_setting(RenderSettings& s, const std::string& key, const std::string&
     s.clip_wireframe = parse_on_off(key, value);
   } else if (key == "specular.enabled") {
     s.specular.enabled = parse_on_off(key, value);
+  } else if (key == "specular.cull") {
+    s.specular.cull = parse_on_off(key, value);
   } else if (key == "reflection.depth") {
     int n = 0;
     if (!parse_int(value, n) || n < 0 || n > kMaxSpecularDepth)
