@@ -6,6 +6,7 @@
 # 0.5 + 4 (model - ward)), the error maps at one scale, and the time (median of --repeat runs).
 # Three settings per scene:
 #   lobe:      every model per pixel, one frame, hard shadows, the constant ambient: the lobes alone;
+#   uncapped:  lobe with the exponent cap lifted (--hw max_shininess=100000): the fit as fitted;
 #   hardware:  phong, blinn and fit-phong per vertex (Gouraud, as the hardware draws them), ward per
 #              pixel: the local model as the pipeline has it;
 #   total:     hardware, with soft shadows (16 samples, radius 0.1), antialiasing (4) and the
@@ -47,9 +48,10 @@ exposure_of() { case "$1" in bathroom) echo 0.15 ;; *) echo 1 ;; esac; }
 models=(ward phong blinn fit-phong)
 for scene in "${scenes[@]}"; do
   e=$(exposure_of "$scene")
-  for setting in lobe hardware total; do
+  for setting in lobe uncapped hardware total; do
     args=(--set lighting.exposure="$e")
     [ "$setting" = lobe ] && args+=(--set lighting.per_pixel=on)
+    [ "$setting" = uncapped ] && args+=(--set lighting.per_pixel=on --hw max_shininess=100000)
     [ "$setting" = total ] && args+=(--set soft_shadows.samples=16 --set soft_shadows.radius=0.1 --set aa.samples=4
                                      --set indirect=radiosity --set radiosity.patch=0.7)
     for m in "${models[@]}"; do
@@ -81,7 +83,8 @@ tmp, repeat, size, scenes = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv
 md = ["# Total scene illumination against per-pixel Ward (section 6.4, figure 6.12)", "",
       "Measured by `bench/total_illumination.sh` at %s; each model's image against lighting.model=ward "
       "(per pixel); off = pixels whose largest channel differs by more than 2/255; time is the median of %d "
-      "runs. lobe: every model per pixel, one frame, hard shadows, constant ambient; hardware: the "
+      "runs. lobe: every model per pixel, one frame, hard shadows, constant ambient; uncapped: lobe "
+      "with --hw max_shininess=100000 (the hardware's cap of 128 lifted); hardware: the "
       "same with phong, blinn and fit-phong per vertex (Gouraud); total: hardware with 16 soft-shadow "
       "samples, 4 antialiasing samples and the radiosity indirect term. Figures: out/total_illumination/SCENE-SETTING.png "
       "(ward | phong | fit-phong; phong - ward | fit-phong - ward (grey = equal, gain 4) | the fit-phong error map)."
@@ -89,7 +92,7 @@ md = ["# Total scene illumination against per-pixel Ward (section 6.4, figure 6.
       "| scene | setting | model | RMSE vs ward | max | off | passes | ms |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
 out = []
 for scene in scenes:
-    for setting in ["lobe", "hardware", "total"]:
+    for setting in ["lobe", "uncapped", "hardware", "total"]:
         for m in ["ward", "phong", "blinn", "fit-phong"]:
             runs = [json.load(open(os.path.join(tmp, "%s-%s-%s-%d.json" % (scene, setting, m, r)))) for r in range(1, repeat + 1)]
             ms = statistics.median(x["time_ms"] for x in runs)

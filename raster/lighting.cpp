@@ -168,7 +168,8 @@ glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec
   const float alpha = std::clamp(m.roughness, kMinWardAlpha, kMaxWardAlpha);
   float fit_scale = 0.0f, fit_exponent = 0.0f;
   if (fitted) {
-    const PhongFitParams f = phong_fit_for(alpha);
+    // The fit under the hardware's exponent cap: past it, k_s fitted again for the capped lobe.
+    const PhongFitParams f = phong_fit_for(alpha, static_cast<double>(s.max_shininess));
     fit_scale = static_cast<float>(kPiD * f.k_s);
     fit_exponent = std::min(static_cast<float>(f.n), s.max_shininess);
   }

@@ -71,8 +71,9 @@ inline constexpr float kMaxWardAlpha = 1.0f;
 // max(s, 0)^shininess * m.specular with:
 //   FitPhong: pi k_s(alpha) max(N.H, 0)^n(alpha) * m.specular: the hardware's Blinn term with the
 //             parameters of the fit of section 6.2 to Ward's Gaussian under the rendering
-//             equation (raster/ward_brdf.hpp: phong_fit_for), n clamped to max_shininess like
-//             any exponent of the hardware;
+//             equation (raster/ward_brdf.hpp: phong_fit_for), fitted with n <= max_shininess
+//             (where the free fit's n is above the hardware's cap, k_s is fitted again for the
+//             capped lobe);
 //   Ward:     pi f_ward(N, L, V; alpha) (N.L) * m.specular: Ward's 1992 isotropic BRDF itself
 //             (ward_brdf), the reference the fit approximates.
 // The factor pi: the unit's diffuse term m.diffuse (N.L) Ld is pi times the radiance of a

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "framebuffer/error.hpp"
 
@@ -256,8 +260,36 @@ FitGrid phong_fit_table_grid() {
   return grid;
 }
 
-PhongFitParams phong_fit_for(double alpha) {
-  const std::vector<PhongFitEntry>& t = phong_fit_table();
+const std::vector<PhongFitEntry>& phong_fit_table(double max_exponent) {
+  if (!(max_exponent < std::numeric_limits<double>::infinity())) return phong_fit_table();
+  const double cap = std::max(max_exponent, 0.02);  // fit_phong_lobe's n range starts at 0.01
+  // One capped table per cap, built once; a thread asks again for the cap it used last without
+  // the lock (the per-pixel path calls this per fragment).
+  static std::mutex mutex;
+  static std::vector<std::pair<double, std::unique_ptr<std::vector<PhongFitEntry>>>> tables;
+  thread_local double last_cap = -1.0;
+  thread_local const std::vector<PhongFitEntry>* last = nullptr;
+  if (last && last_cap == cap) return *last;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const std::vector<PhongFitEntry>* found = nullptr;
+  for (const auto& [c, t] : tables)
+    if (c == cap) found = t.get();
+  if (!found) {
+    auto t = std::make_unique<std::vector<PhongFitEntry>>(phong_fit_table());
+    for (PhongFitEntry& e : *t)
+      if (e.fit.n > cap)
+        e.fit = fit_phong_lobe(ward_fit_samples(e.alpha, WardFitVariant::RenderingEquation, phong_fit_table_grid()), 1.0e-2,
+                               cap);
+    found = t.get();
+    tables.emplace_back(cap, std::move(t));
+  }
+  last_cap = cap;
+  last = found;
+  return *found;
+}
+
+PhongFitParams phong_fit_for(double alpha, double max_exponent) {
+  const std::vector<PhongFitEntry>& t = phong_fit_table(max_exponent);
   if (!(alpha > t.front().alpha)) return {t.front().fit.k_s, t.front().fit.n};  // also NaN
   if (alpha >= t.back().alpha) return {t.back().fit.k_s, t.back().fit.n};
   size_t i = 1;

@@ -20,6 +20,7 @@
 // is reconstructed from the surviving words and figure labels and from Ward 1992, and says so.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -149,9 +150,15 @@ struct PhongFitParams {
   double k_s = 0.0;
   double n = 0.0;
 };
+// The table under a cap on the exponent (the hardware's max_shininess): every entry whose fitted n
+// exceeds it fitted again with n <= max_exponent (the two-parameter fit on the same samples, whose
+// best n is then the cap, with the k_s that goes with it). Built once per cap; thread-safe.
+const std::vector<PhongFitEntry>& phong_fit_table(double max_exponent);
+
 // (k_s, n) at alpha, clamped to the table's range: interpolated linearly in (log alpha, log k_s)
-// and (log alpha, log n) between the two table entries around alpha (both follow alpha^-2 closely,
-// so the interpolation error is far below the fit's own residual; tests/ward_brdf_test.cpp).
-PhongFitParams phong_fit_for(double alpha);
+// and (log alpha, log n) between the two entries around alpha of the table under max_exponent
+// (both follow alpha^-2 closely, so the interpolation error is far below the fit's own residual;
+// tests/lighting_models_test.cpp).
+PhongFitParams phong_fit_for(double alpha, double max_exponent = std::numeric_limits<double>::infinity());
 
 }  // namespace onyx

@@ -82,18 +82,28 @@ TEST(LightingModels, FitPhongIsBlinnWithTheFittedParameters) {
   }
 }
 
-TEST(LightingModels, FitPhongExponentIsCappedLikeAnyHardwareExponent) {
-  // alpha 0.05 fits n ~ 800: with the hardware's cap of 128 the lobe is the n = 128 one.
+TEST(LightingModels, FitPhongUnderTheExponentCapIsFittedAgain) {
+  // alpha 0.05 fits n ~ 800 freely; under the hardware's cap of 128 the lobe is the n = 128 one
+  // with its own k_s, fitted again on the same samples.
   const float alpha = 0.05f;
-  const PhongFitParams p = phong_fit_for(alpha);
-  ASSERT_GT(p.n, 128.0);
+  const PhongFitParams free_fit = phong_fit_for(alpha);
+  const PhongFitParams capped_fit = phong_fit_for(alpha, 128.0);
+  ASSERT_GT(free_fit.n, 128.0);
+  EXPECT_NEAR(capped_fit.n, 128.0, 1e-6);
+  EXPECT_LT(capped_fit.k_s, 0.75 * free_fit.k_s);  // a broader lobe, a lower peak (measured 0.55)
+  for (const PhongFitEntry& e : phong_fit_table(128.0)) EXPECT_LE(e.fit.n, 128.0 * (1.0 + 1e-9)) << e.alpha;
+  // The constraint cannot fit better than the free fit.
+  const std::vector<PhongFitEntry>& free_table = phong_fit_table();
+  const std::vector<PhongFitEntry>& capped_table = phong_fit_table(128.0);
+  for (size_t i = 0; i < free_table.size(); ++i)
+    EXPECT_GE(capped_table[i].fit.chi_square, free_table[i].fit.chi_square * (1.0 - 1e-12)) << i;
   const Geometry g{{0, 0, -4}, {0.05f, 0, 1}, {0, 0, 0}};
   LightingState capped = specular_only(SpecularModel::FitPhong, alpha, glm::vec4(g.light, 1));
   capped.max_shininess = 128.0f;
   LightingState blinn = specular_only(SpecularModel::Blinn, alpha, glm::vec4(g.light, 1));
   for (Material* m : {&blinn.front, &blinn.back}) {
     m->shininess = 128.0f;
-    m->specular = glm::vec4(glm::vec3(capped.front.specular) * static_cast<float>(kPi * p.k_s), 1);
+    m->specular = glm::vec4(glm::vec3(capped.front.specular) * static_cast<float>(kPi * capped_fit.k_s), 1);
   }
   const glm::vec4 a = light_vertex(capped, g.pos, g.normal, false);
   const glm::vec4 b = light_vertex(blinn, g.pos, g.normal, false);
