@@ -148,6 +148,19 @@ check "compare: different images, rmse above 0" bash -c "! grep -q '\"rmse\": 0,
 expect_fail "compare needs two images" "compare needs two images" compare "$dir/rad.png"
 expect_fail "compare of different sizes" "64x48" compare "$dir/rad.png" "$dir/a.png"
 
+# onyx sweep (chapter 7): a grid against a reference image; bad input refused before rendering.
+"$onyx" render mirrors --width 48 --height 40 --set reflection.depth=4 --out "$dir/sref.png" >/dev/null
+"$onyx" sweep mirrors --width 48 --height 40 --grid reflection.depth=1,2 --grid shadows.two_sided=off,on --repeat 1 \
+  --reference "$dir/sref.png" --reference-ms 1000 --out "$dir/sweep.csv" >/dev/null
+check "sweep writes the CSV, plots and report" test -s "$dir/sweep.csv" -a -s "$dir/sweep.md" -a -s "$dir/sweep_time_error.png" -a -s "$dir/sweep_passes.png"
+check "sweep CSV: a header and four rows" test "$(wc -l < "$dir/sweep.csv")" = 5
+check "sweep CSV has the error columns" bash -c "head -1 '$dir/sweep.csv' | grep -q 'rmse,psnr,max_abs,mean_abs,over_share,pareto'"
+expect_fail "sweep: a bad grid value" "reflection.depth: expected an integer" sweep mirrors --grid reflection.depth=1,99 --out "$dir/bad.csv"
+expect_fail "sweep: a grid without values" "expected KEY=V1,V2" sweep mirrors --grid reflection.depth --out "$dir/bad.csv"
+expect_fail "sweep needs --out" "needs --out FILE.csv" sweep mirrors --grid reflection.depth=1,2
+expect_fail "sweep: a reference of another size" "48x40" sweep mirrors --width 64 --height 40 --grid reflection.depth=1 --reference "$dir/sref.png" --out "$dir/bad.csv"
+check "no CSV after a refused sweep" test ! -e "$dir/bad.csv"
+
 # Traces: record, replay to the same hash, step through passes, refuse a too-small budget.
 "$onyx" render --width 96 --height 64 --trace "$dir/demo.trace" --stats "$dir/t.json" >/dev/null
 check "trace written" test -s "$dir/demo.trace"
