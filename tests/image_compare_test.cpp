@@ -416,3 +416,24 @@ TEST(ImageCompare, SignedDifferenceIsGreyWhereEqualAndShowsTheSign) {
 
 }  // namespace
 }  // namespace onyx
+
+namespace onyx {
+namespace {
+
+// write_color_image(keep_alpha) stores the colour as it is, not divided by alpha (OIIO took the
+// buffer as premultiplied before image_io set oiio:UnassociatedAlpha).
+TEST(ImageCompare, ColourWithAlphaIsWrittenUnpremultiplied) {
+  const ScratchDir dir;
+  ColorImage c;
+  c.width = 1;
+  c.height = 1;
+  c.format = ColorFormat::RGBA8;
+  c.rgba8 = {200, 100, 50, 128};
+  const std::string path = dir.path("alpha.png");
+  write_color_image(path, c, true);
+  const RgbImage back = read_rgb_image(path);
+  EXPECT_EQ(back.rgb, (std::vector<float>{200.0f / 255.0f, 100.0f / 255.0f, 50.0f / 255.0f}));
+}
+
+}  // namespace
+}  // namespace onyx

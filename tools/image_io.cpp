@@ -31,6 +31,9 @@ void write_file(const std::string& path, int w, int h, int channels, OIIO::TypeD
   auto out = OIIO::ImageOutput::create(tmp);
   if (!out) throw Error("cannot write '" + path + "': " + OIIO::geterror());
   OIIO::ImageSpec spec(w, h, channels, type);
+  // The buffer's alpha is blend state, not a premultiplied coverage: OIIO must not divide the
+  // colour by it when it writes PNG's unassociated alpha.
+  if (channels == 4) spec.attribute("oiio:UnassociatedAlpha", 1);
   if (!out->open(tmp, spec)) throw Error("cannot write '" + path + "': " + out->geterror());
   const size_t pixel_bytes = static_cast<size_t>(channels) * type.size();
   const size_t row_bytes = pixel_bytes * static_cast<size_t>(w);
