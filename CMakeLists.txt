@@ -48,6 +48,7 @@ add_subdirectory(pipeline)
 add_subdirectory(scenes)
 add_subdirectory(techniques)
 add_subdirectory(tools)
+add_subdirectory(bench/reference)  # the reference ray tracer (onyx reference)
 
 if(ONYX_FUZZ)
   add_executable(trace_fuzz tests/fuzz/trace_fuzz.cpp)

@@ -21,3 +21,6 @@ add_dependencies(transparency_study_test onyx_study)
 # refraction_error_test calls the library (tools/refraction_error_lib) and runs onyx_refraction_error.
 target_compile_definitions(refraction_error_test PRIVATE ONYX_REFRACTION_ERROR_EXE="$<TARGET_FILE:onyx_refraction_error>")
 add_dependencies(refraction_error_test onyx_refraction_error)
+
+# reference_test drives the reference ray tracer (bench/reference).
+target_link_libraries(reference_test PRIVATE onyx_reference)

@@ -4,7 +4,7 @@ target_compile_definitions(onyx_io PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
 target_link_libraries(onyx_io PUBLIC onyx_techniques onyx_radiosity onyx_scenes PkgConfig::OIIO nlohmann_json::nlohmann_json)
 
 add_executable(onyx onyx.cpp)
-target_link_libraries(onyx PRIVATE onyx_io)
+target_link_libraries(onyx PRIVATE onyx_io onyx_reference)
 
 add_executable(onyx_study transparency_study.cpp)
 target_link_libraries(onyx_study PRIVATE onyx_io)

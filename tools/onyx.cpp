@@ -1,4 +1,5 @@
 // onyx: the command line of the emulated extended pipeline.
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 
 #include <unistd.h>
 
+#include "bench/reference/reference.hpp"
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
 #include "pipeline/replay.hpp"
@@ -43,6 +45,12 @@ commands:
             (black 0 .. white S, S default the largest error; a legend below) or as raw EXR;
             --threshold: a pixel is "over" when its error exceeds T (default 0.01); --signed
             writes 0.5 + G (A - B) per channel (grey is equal; figure 6.12's difference images)
+  reference render a glTF scene with the reference ray tracer (bench/reference, Embree): the same
+            camera, lights, materials and settings, exact visibility and optics, as the ground
+            truth for compare: onyx reference SCENE --out REF.exr|.png [--spp N] [--width N]
+            [--height N] [--set KEY=VALUE]... [--stats FILE.json] [--threads N]; --spp: camera
+            samples per pixel, stratified, 1..4096 (default 1); the reference.* settings below
+            are its own (docs/reference.md)
   help      print this text
 
 options of render and replay:
@@ -403,6 +411,112 @@ int compare(int argc, char** argv) {
   return 0;
 }
 
+// onyx reference: the reference ray tracer on a scene, with render's --width, --height, --set,
+// --stats and --threads (the same checks and messages), and its own --spp.
+int reference(int argc, char** argv) {
+  std::string input, out, stats;
+  HardwareConfig hw;  // width, height and threads, checked as render checks them
+  RenderSettings settings;
+  int spp = 1;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage_error(a + " expects a value");
+      return argv[++i];
+    };
+    if (a == "-h" || a == "--help") {
+      print_usage(std::cout);
+      return 0;
+    } else if (a == "--out") out = value();
+    else if (a == "--stats") stats = value();
+    else if (a == "--width") hw.set("width", value());
+    else if (a == "--height") hw.set("height", value());
+    else if (a == "--threads") hw.set("threads", value());
+    else if (a == "--set") {
+      const auto [k, v] = split_kv(a, value());
+      apply_setting(settings, k, v);
+    } else if (a == "--spp") {
+      const std::string v = value();
+      int n = 0;
+      const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+      if (ec != std::errc() || p != v.data() + v.size() || n < 1 || n > kMaxReferenceSpp)
+        usage_error("--spp: expected an integer in 1.." + std::to_string(kMaxReferenceSpp) + ", got '" + v + "'");
+      spp = n;
+    } else if (!a.empty() && a[0] != '-' && input.empty()) input = a;
+    else usage_error("unknown option '" + a + "' for reference");
+  }
+  if (input.empty()) usage_error("reference needs a scene: onyx reference SCENE --out REF.exr");
+  if (out.empty() && stats.empty()) usage_error("reference needs --out FILE.exr|.png (or --stats FILE)");
+  hw.validate();
+  if (!out.empty() && !has_ext(out, {".png", ".exr"}))
+    usage_error("--out '" + out + "': the extension must be .png or .exr");
+  const Scene scene = load_gltf(resolve_scene(input));
+  ReferenceOptions opt;
+  opt.width = hw.width;
+  opt.height = hw.height;
+  opt.threads = hw.threads;
+  opt.spp = spp;
+  if (isatty(fileno(stderr)) != 0)
+    opt.progress = [last = -1](int done, int total) mutable {
+      constexpr int kBar = 30;
+      const int percent = static_cast<int>(int64_t{done} * 100 / total);
+      if (percent == last && done != total) return;  // at most 101 updates
+      last = percent;
+      const int filled = static_cast<int>(int64_t{done} * kBar / total);
+      const std::string bar =
+          std::string(static_cast<size_t>(filled), '#') + std::string(static_cast<size_t>(kBar - filled), '.');
+      std::fprintf(stderr, "\ronyx reference: [%s] %d/%d tiles", bar.c_str(), done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+      std::fflush(stderr);
+    };
+  const ReferenceResult r = render_reference(scene, settings, opt);
+  const std::string hash = hex64(fnv1a64(r.image.data(), r.image.bytes()));
+  if (!out.empty()) write_color_image(out, r.image);
+  if (!stats.empty()) {
+    const ReferenceModel& m = r.model;
+    nlohmann::json j;
+    j["command"] = "reference";
+    j["scene"] = {{"name", input},
+                  {"meshes", m.meshes},
+                  {"triangles", m.triangles},
+                  {"specular_faces", m.specular_faces},
+                  {"lights_used", m.lights_used},
+                  {"lights_ignored", m.lights_ignored}};
+    if (!m.clip_surface.empty()) j["scene"]["clip_surface_left_out"] = m.clip_surface;
+    j["time_ms"] = r.ms;
+    j["color_hash"] = hash;
+    j["width"] = opt.width;
+    j["height"] = opt.height;
+    j["spp"] = spp;
+    j["threads"] = r.threads;
+    j["rays"] = {{"total", r.rays.total()}, {"camera", r.rays.camera}, {"specular", r.rays.specular},
+                 {"shadow", r.rays.shadow}, {"indirect", r.rays.indirect}, {"glossy", r.rays.glossy}};
+    j["settings"] = {{"reflection_depth", m.depth},
+                     {"lighting_model", to_string(settings.lighting_model)},
+                     {"exposure", settings.exposure},
+                     {"indirect", m.indirect},
+                     {"ambient", m.ambient},
+                     {"bounces", m.bounces},
+                     {"glossy", m.glossy},
+                     {"blend_shadows", m.blend_shadows},
+                     {"soft_shadow_samples", m.soft_samples},
+                     {"soft_shadow_radius", m.soft_radius},
+                     {"translucency_samples", m.shear_samples},
+                     {"seed", settings.specular.seed}};
+    write_json_file(stats, j);
+  }
+  if (r.model.lights_ignored > 0)
+    std::cerr << "onyx reference: warning: " << r.model.lights_ignored
+              << " lights beyond the lighting unit's 8 are ignored\n";
+  if (!r.model.clip_surface.empty())
+    std::cerr << "onyx reference: note: the clip surface '" << r.model.clip_surface
+              << "' is left out; clipping (chapter 8) is not modelled\n";
+  std::cout << "onyx reference: " << input << ", " << opt.width << "x" << opt.height << ", spp " << spp << ", "
+            << r.rays.total() << " rays, " << r.threads << " threads, " << r.ms << " ms, color_hash " << hash
+            << (out.empty() ? "" : ", wrote " + out) << "\n";
+  return 0;
+}
+
 int replay(int argc, char** argv) {
   const Options o = parse(argc, argv, true);
   ReplayOptions ro;
@@ -434,6 +548,7 @@ int main(int argc, char** argv) {
     if (cmd == "render") return render(argc, argv);
     if (cmd == "replay") return replay(argc, argv);
     if (cmd == "compare") return compare(argc, argv);
+    if (cmd == "reference") return reference(argc, argv);
     if (cmd == "scenes") {
       for (const auto& n : bundled_scene_names()) std::cout << n << "\n";
       return 0;

@@ -141,6 +141,16 @@ const std::map<std::string, std::string>& setting_help() {
                             "reflectance)"},
       {"lighting.exposure", "scenes: every light's intensity, every emission and the constant ambient scaled by "
                             "this, > 0 (default 1): the image's exposure before the clamp to [0, 1]"},
+      {"reference.indirect", "onyx reference: auto (default: as indirect says: none, constant, or path for radiosity), "
+                             "none, constant (the global ambient of 0.25 x lighting.exposure) or path (diffuse "
+                             "interreflection path-traced, reference.bounces bounces, replacing the ambient)"},
+      {"reference.bounces", "onyx reference, reference.indirect=path: diffuse bounces, 1..16 (default 2)"},
+      {"reference.blend_shadows", "onyx reference: off (default: alphaMode BLEND surfaces cast no shadow, as in onyx "
+                                  "render, where they are no shadow casters) or on (each passes 1 - alpha of the light: "
+                                  "its coverage)"},
+      {"reference.glossy", "onyx reference: off (default) or on: the glossy reflection of the surroundings by "
+                           "sampling Ward's BRDF (rho_s the specular colour, the material's alpha) on every surface "
+                           "that is not a specular face, to reflection.depth levels"},
       {"seed", "scenes: the seed of every stochastic choice (translucency shears, stratified and halton "
                "patterns), an integer >= 0 (default 1)"},
       {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
@@ -283,6 +293,19 @@ void apply_setting(RenderSettings& s, const std::string& key, const std::string&
     if (ec != std::errc() || p != value.data() + value.size())
       throw Error("--set seed: expected an integer >= 0, got '" + value + "'");
     s.specular.seed = n;
+  } else if (key == "reference.indirect") {
+    if (value != "auto" && value != "none" && value != "constant" && value != "path")
+      throw Error("--set reference.indirect: expected auto, none, constant or path, got '" + value + "'");
+    s.reference_indirect = value;
+  } else if (key == "reference.bounces") {
+    int n = 0;
+    if (!parse_int(value, n) || n < 1 || n > 16)
+      throw Error("--set reference.bounces: expected an integer in 1..16, got '" + value + "'");
+    s.reference_bounces = n;
+  } else if (key == "reference.glossy") {
+    s.reference_glossy = parse_on_off(key, value);
+  } else if (key == "reference.blend_shadows") {
+    s.reference_blend_shadows = parse_on_off(key, value);
   } else if (key == "demo.wireframe") {
     s.wireframe = parse_on_off(key, value);
   } else if (key == "demo.texture") {

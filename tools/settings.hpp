@@ -54,6 +54,11 @@ struct RenderSettings {
   bool radiosity_image = false;         // radiosity.apply=image: added in image space instead of the first pass
   bool radiosity_ambient = true;        // radiosity.ambient: Cohen et al.'s estimate of the unshot light added
   float exposure = 1.0f;                // lighting.exposure: every light, emission and the ambient scaled
+  // ---- the reference ray tracer (bench/reference: onyx reference), ignored by onyx render ----
+  std::string reference_indirect = "auto";  // reference.indirect=auto|none|constant|path
+  int reference_bounces = 2;                // reference.bounces: diffuse bounces of reference.indirect=path, 1..16
+  bool reference_glossy = false;            // reference.glossy=on|off: glossy reflection sampled from Ward's BRDF
+  bool reference_blend_shadows = false;     // reference.blend_shadows=on|off: BLEND surfaces pass 1 - alpha of the light
   // ---- the demo ----
   bool wireframe = false;         // demo.wireframe=on|off: outline the transparent quads
   std::string texture;            // demo.texture=off|checker|FILE: texture the floor (modulate)
