@@ -24,3 +24,6 @@ add_dependencies(refraction_error_test onyx_refraction_error)
 
 # reference_test drives the reference ray tracer (bench/reference).
 target_link_libraries(reference_test PRIVATE onyx_reference)
+
+# sweep_test runs the sweep (tools/sweep.hpp), which renders references itself.
+target_link_libraries(sweep_test PRIVATE onyx_sweep)

@@ -161,6 +161,22 @@ expect_fail "sweep needs --out" "needs --out FILE.csv" sweep mirrors --grid refl
 expect_fail "sweep: a reference of another size" "48x40" sweep mirrors --width 64 --height 40 --grid reflection.depth=1 --reference "$dir/sref.png" --out "$dir/bad.csv"
 check "no CSV after a refused sweep" test ! -e "$dir/bad.csv"
 
+# onyx reference, compare and sweep on the four scenes of issue 9.
+for sc in bathroom mirrors glass-stack shadows; do
+  "$onyx" reference $sc --width 40 --height 32 --out "$dir/ref-$sc.exr" --stats "$dir/ref-$sc.json" >/dev/null
+  check "reference $sc written" test -s "$dir/ref-$sc.exr"
+  "$onyx" render $sc --width 40 --height 32 --out "$dir/onyx-$sc.png" >/dev/null
+  "$onyx" compare "$dir/onyx-$sc.png" "$dir/ref-$sc.exr" --json "$dir/cmp-$sc.json" >/dev/null
+  check "compare $sc against its reference" grep -q '"rmse"' "$dir/cmp-$sc.json"
+  "$onyx" sweep $sc --width 40 --height 32 --repeat 1 --grid lighting.per_pixel=off,on --reference-spp 1 \
+    --out "$dir/sw-$sc.csv" >/dev/null
+  check "sweep $sc with its own reference" test -s "$dir/sw-$sc.csv" -a -s "$dir/sw-${sc}_reference.exr" -a -s "$dir/sw-$sc.md"
+done
+check "the reference reports its rays" grep -q '"rays"' "$dir/ref-mirrors.json"
+expect_fail "reference: spp out of range" "spp" reference mirrors --spp 0 --out "$dir/none3.exr"
+check "no file after a refused reference" test ! -e "$dir/none3.exr"
+expect_fail "sweep: both references" "not both" sweep mirrors --grid reflection.depth=1 --reference "$dir/sref.png" --reference-spp 1 --out "$dir/bad.csv"
+
 # Traces: record, replay to the same hash, step through passes, refuse a too-small budget.
 "$onyx" render --width 96 --height 64 --trace "$dir/demo.trace" --stats "$dir/t.json" >/dev/null
 check "trace written" test -s "$dir/demo.trace"

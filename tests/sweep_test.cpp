@@ -118,6 +118,30 @@ TEST(Sweep, RowsPassesErrorsAndOutputs) {
     EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
 }
 
+TEST(Sweep, RendersItsOwnReferenceWithTheRayTracer) {
+  const auto dir = scratch();
+  SweepOptions o;
+  o.scene = "shadows";
+  o.hw = small();
+  o.repeat = 1;
+  o.grid = {parse_sweep_axis("lighting.per_pixel=off,on")};
+  o.reference_spp = 1;
+  o.out_csv = (dir / "s.csv").string();
+  const SweepResult r = run_sweep(o);
+  ASSERT_EQ(r.rows.size(), 2u);
+  EXPECT_GT(r.reference_ms, 0.0);
+  EXPECT_NE(r.reference_label.find("spp 1"), std::string::npos);
+  ASSERT_TRUE(r.rows[0].compared && r.rows[1].compared);
+  // The reference shades per pixel: per-pixel lighting is nearer it than Gouraud.
+  EXPECT_LT(r.rows[1].error.rmse, r.rows[0].error.rmse);
+  const std::vector<std::string> written = write_sweep_outputs(o, r);
+  EXPECT_TRUE(std::filesystem::exists(dir / "s_reference.exr"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "s_reference.png"));
+  EXPECT_NE(slurp((dir / "s.md").string()).find("times as long"), std::string::npos);
+  o.reference = (dir / "s_reference.png").string();
+  EXPECT_THROW(run_sweep(o), Error);  // both a reference image and --reference-spp
+}
+
 TEST(Sweep, BadInputIsRefusedBeforeRendering) {
   const auto dir = scratch();
   SweepOptions o;

@@ -48,8 +48,10 @@ commands:
             writes 0.5 + G (A - B) per channel (grey is equal; figure 6.12's difference images)
   sweep     render every combination of a grid of settings, timed, against a reference:
             onyx sweep SCENE --grid KEY=V1,V2,... [--grid ...] --out RESULTS.csv [--repeat N]
-            [--reference REF.exr [--reference-ms MS]] [--width/--height/--set/--hw/--threads/
-            --tile as render]; writes the CSV (passes by kind, median ms, error against REF),
+            [--reference REF.exr [--reference-ms MS] | --reference-spp N] [--width/--height/--set/
+            --hw/--threads/--tile as render]; --reference-spp renders the reference with the ray
+            tracer at the base settings first (timed, written as RESULTS_reference.exr/.png);
+            writes the CSV (passes by kind, median ms, error against the reference),
             RESULTS.md (a report), RESULTS_time_error.png (time against RMSE, the Pareto front
             marked) and, when reflection.depth is swept, RESULTS_passes.png
   reference render a glTF scene with the reference ray tracer (bench/reference, Embree): the same
@@ -441,6 +443,13 @@ int sweep(int argc, char** argv) {
       so.repeat = static_cast<int>(n);
     } else if (a == "--reference") {
       so.reference = value();
+    } else if (a == "--reference-spp") {
+      const std::string v = value();
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < 1 || n > kMaxReferenceSpp)
+        usage_error("--reference-spp: expected 1.." + std::to_string(kMaxReferenceSpp) + ", got '" + v + "'");
+      so.reference_spp = static_cast<int>(n);
     } else if (a == "--reference-ms") {
       const std::string v = value();
       char* end = nullptr;
@@ -459,6 +468,7 @@ int sweep(int argc, char** argv) {
   if (so.grid.empty()) usage_error("sweep needs at least one --grid KEY=V1,V2,...");
   if (so.out_csv.empty() || !has_ext(so.out_csv, {".csv"})) usage_error("sweep needs --out FILE.csv");
   if (so.reference_ms > 0.0 && so.reference.empty()) usage_error("--reference-ms needs --reference");
+  if (so.reference_spp > 0 && !so.reference.empty()) usage_error("give --reference or --reference-spp, not both");
   so.scene = o.input;
   so.hw = o.hw;
   const bool tty = isatty(fileno(stderr)) != 0;

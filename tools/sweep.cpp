@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bench/reference/reference.hpp"
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
 #include "scenes/gltf_loader.hpp"
@@ -101,6 +102,11 @@ SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int
       apply_setting(probe, a.key, v);
     }
   }
+  if (opt.reference_spp < 0 || opt.reference_spp > kMaxReferenceSpp)
+    throw Error("sweep: --reference-spp " + std::to_string(opt.reference_spp) + " is outside 1.." +
+                std::to_string(kMaxReferenceSpp));
+  if (opt.reference_spp > 0 && !opt.reference.empty())
+    throw Error("sweep: give --reference or --reference-spp, not both");
   RgbImage reference;
   if (!opt.reference.empty()) {
     reference = read_rgb_image(opt.reference);
@@ -114,6 +120,24 @@ SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int
   result.grid = opt.grid;
   result.width = opt.hw.width;
   result.height = opt.hw.height;
+  result.reference_ms = opt.reference_ms;
+  result.reference_label = opt.reference_label;
+  if (opt.reference_spp > 0) {
+    // The ray tracer on the base settings, timed (its own clock: the tracing, not the loading).
+    if (progress) progress(0, 1, "reference");
+    ReferenceOptions ro;
+    ro.width = opt.hw.width;
+    ro.height = opt.hw.height;
+    ro.spp = opt.reference_spp;
+    ro.threads = opt.hw.threads;
+    ReferenceResult rr = render_reference(scene, base, ro);
+    reference = to_rgb_image(rr.image);
+    result.reference_ms = rr.ms;
+    result.reference_label = "onyx reference, spp " + std::to_string(opt.reference_spp) + ", " + std::to_string(rr.rays.total()) +
+                             " rays, " + number(rr.ms, 4) + " ms";
+    result.reference_image = std::move(rr.image);
+  }
+  const bool compare = !reference.rgb.empty();
   size_t combos = 1;
   for (const SweepAxis& a : opt.grid) combos *= a.values.size();
   if (combos > 10000) throw Error("sweep: " + std::to_string(combos) + " combinations; at most 10000");
@@ -150,7 +174,7 @@ SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int
           row.specular_culled += l.culled;
           row.specular_predicted += l.predicted;
         }
-        if (!opt.reference.empty()) {
+        if (compare) {
           row.error = compare_images(to_rgb_image(img), reference);
           row.error.error.clear();
           row.compared = true;
@@ -211,6 +235,14 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
   }
   write_text(opt.out_csv, c.str());
   written.push_back(opt.out_csv);
+  std::string reference_png;
+  if (r.reference_image.width > 0) {
+    write_color_image(stem + "_reference.exr", r.reference_image);
+    reference_png = stem + "_reference.png";
+    write_color_image(reference_png, r.reference_image);
+    written.push_back(stem + "_reference.exr");
+    written.push_back(reference_png);
+  }
 
   // ---- the plots ----
   std::string time_plot, pass_plot;
@@ -272,8 +304,9 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
     for (const auto& [k, v] : opt.sets) md << " `" << k << "=" << v << "`";
     md << ".";
   }
+  const std::string ref_name = !opt.reference.empty() ? opt.reference : std::filesystem::path(reference_png).filename().string();
   if (compared)
-    md << " Errors are against `" << opt.reference << "`" << (opt.reference_label.empty() ? "" : " (" + opt.reference_label + ")")
+    md << " Errors are against `" << ref_name << "`" << (r.reference_label.empty() ? "" : " (" + r.reference_label + ")")
        << ": RMSE over the RGB values, the share of pixels off by more than " << number(r.rows.front().error.threshold)
        << ".";
   md << "\n\n";
@@ -297,15 +330,15 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
          << " | " << number(100.0 * row.error.over_share, 3) << "% | " << (row.pareto ? "yes" : "") << " |";
     md << "\n";
   }
-  if (compared && opt.reference_ms > 0.0) {
+  if (compared && r.reference_ms > 0.0) {
     // Section 7's claim (5-50 times the speed of a comparable ray-traced image): the reference's
     // time over onyx's for the most accurate combination.
     const SweepRow* best = nullptr;
     for (const SweepRow& row : r.rows)
       if (!best || row.error.rmse < best->error.rmse) best = &row;
-    md << "\nSpeed against the reference (" << number(opt.reference_ms, 4) << " ms): the most accurate combination ("
+    md << "\nSpeed against the reference (" << number(r.reference_ms, 4) << " ms): the most accurate combination ("
        << label_of(r.grid, best->values) << ", RMSE " << number(best->error.rmse, 4) << ") takes "
-       << number(best->ms_median, 4) << " ms: the reference takes " << number(opt.reference_ms / best->ms_median, 3)
+       << number(best->ms_median, 4) << " ms: the reference takes " << number(r.reference_ms / best->ms_median, 3)
        << " times as long.\n";
   }
   const std::string report = stem + ".md";

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "framebuffer/config.hpp"
+#include "pipeline/context.hpp"
 #include "tools/image_compare.hpp"
 
 namespace onyx {
@@ -35,6 +36,9 @@ struct SweepOptions {
   std::string reference;                                    // reference image ("": no error columns)
   double reference_ms = -1.0;                               // the reference's own time (< 0: unknown)
   std::string reference_label;                              // how the reference was made (for the report)
+  // > 0 with no reference image: the reference ray tracer (bench/reference) renders the base
+  // settings at this many samples per pixel first, timed; its image is written beside the CSV.
+  int reference_spp = 0;
   std::string out_csv;                                      // results.csv; plots and report beside it
 };
 
@@ -55,6 +59,9 @@ struct SweepResult {
   std::vector<SweepAxis> grid;
   std::vector<SweepRow> rows;
   int width = 0, height = 0;
+  double reference_ms = -1.0;     // the reference's time (given, or measured with reference_spp)
+  std::string reference_label;    // how it was made
+  ColorImage reference_image;     // the rendered reference (reference_spp), empty otherwise
 };
 
 // Checks every setting and value first (applies each to a copy of the base): a bad key or value
@@ -62,7 +69,8 @@ struct SweepResult {
 SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int, const std::string&)>& progress = {});
 
 // The outputs: the CSV (one row per combination, RFC 4180 quoting), the plots (PNG) and the
-// report (Markdown) beside it (same stem: STEM.md, STEM_time_error.png, STEM_passes.png). Each
+// report (Markdown) beside it (same stem: STEM.md, STEM_time_error.png, STEM_passes.png, and
+// STEM_reference.exr / .png when the sweep rendered its reference). Each
 // file is written whole (temporary name, then renamed). Returns the paths written.
 std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const SweepResult& r);
 
