@@ -17,3 +17,7 @@ target_link_libraries(onyx_refraction_error PRIVATE onyx_io)
 
 add_executable(onyx_montage montage.cpp)
 target_link_libraries(onyx_montage PRIVATE onyx_io)
+
+target_sources(onyx_io PRIVATE stability_lib.cpp)
+add_executable(onyx_stability stability.cpp)
+target_link_libraries(onyx_stability PRIVATE onyx_io)
