@@ -308,6 +308,28 @@ ShadowVolume jitter_shadow_volume(const ShadowVolume& v, const glm::dvec3& centr
   return out;
 }
 
+ShadowCaster clip_caster(const ShadowCaster& c, const glm::dvec4& plane) {
+  std::vector<glm::dvec3> positions;
+  std::vector<uint32_t> indices;
+  for (size_t t = 0; t + 2 < c.indices.size(); t += 3) {
+    // Sutherland-Hodgman against plane_distance > 0, then a fan.
+    std::vector<glm::dvec3> poly;
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 a = c.positions[c.indices[t + static_cast<size_t>(k)]];
+      const glm::dvec3 b = c.positions[c.indices[t + static_cast<size_t>((k + 1) % 3)]];
+      const double da = plane_distance(plane, a), db = plane_distance(plane, b);
+      if (da > 0.0) poly.push_back(a);
+      if ((da > 0.0) != (db > 0.0)) poly.push_back(a + (b - a) * (da / (da - db)));
+    }
+    for (size_t k = 1; k + 1 < poly.size(); ++k) {
+      const uint32_t base = static_cast<uint32_t>(positions.size());
+      positions.insert(positions.end(), {poly[0], poly[k], poly[k + 1]});
+      indices.insert(indices.end(), {base, base + 1, base + 2});
+    }
+  }
+  return make_shadow_caster(c.name + " (in front of a face)", std::move(positions), std::move(indices));
+}
+
 namespace {
 
 // The light's signed distance from the plane (a directional light: the cosine of its direction).
@@ -318,6 +340,11 @@ double light_side(const glm::dvec4& plane, const glm::dvec4& light) {
 bool in_front(const ShadowCaster& c, const glm::dvec4& plane) {  // a vertex strictly in front
   return std::any_of(c.positions.begin(), c.positions.end(),
                      [&](const glm::dvec3& p) { return plane_distance(plane, p) > 1e-9; });
+}
+
+bool wholly_in_front(const ShadowCaster& c, const glm::dvec4& plane) {  // no vertex behind (on it counts as in front)
+  return std::all_of(c.positions.begin(), c.positions.end(),
+                     [&](const glm::dvec3& p) { return plane_distance(plane, p) >= -1e-9; });
 }
 
 // The region a light reaches through a convex face: the face as the near cap, the outline
@@ -426,11 +453,20 @@ VirtualLight mirror_light(const std::vector<ShadowCaster>& casters, size_t sourc
   before.position = light;
   before.transform = m;
   before.source = true;
-  for (size_t c = 0; c < casters.size(); ++c)
-    if (in_front(casters[c], plane)) {
+  for (size_t c = 0; c < casters.size(); ++c) {
+    if (!in_front(casters[c], plane)) continue;
+    if (wholly_in_front(casters[c], plane)) {
       after.casters.push_back(c);
       before.casters.push_back(c);
+    } else {
+      // Partly behind the face (the wall a mirror hangs on, with the room's other walls): its part
+      // behind the face is on no path of the reflected light, and would shadow all of it.
+      ShadowCaster front = clip_caster(casters[c], plane);
+      if (front.indices.empty()) continue;
+      after.clipped.push_back(front);
+      before.clipped.push_back(std::move(front));
     }
+  }
   vl.stages = {after, before};
   return vl;
 }
@@ -576,8 +612,10 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     for (const VirtualLight& vl : scene.virtual_lights) {
       if (!vl.active) continue;
       int complexity = static_cast<int>(vl.light_volumes.size());
-      for (const LightStage& st : vl.stages)
+      for (const LightStage& st : vl.stages) {
         for (size_t c : st.casters) complexity += volumes[static_cast<size_t>(vl.source)][c]->complexity;
+        for (const ShadowCaster& cc : st.clipped) complexity += build_shadow_volume(cc, st.position, opt.extrusion, rec).complexity;
+      }
       r.complexity = std::max(r.complexity, complexity);
     }
     const int64_t up = static_cast<int64_t>(max - r.shad_zero), down = static_cast<int64_t>(r.shad_zero - r.shad_min);
@@ -715,9 +753,20 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     const size_t base = scene.lights.size() + 4 * static_cast<size_t>(&vl - scene.virtual_lights.data());
     std::vector<const ShadowVolume*> own;
     std::vector<ShadowVolume> moved;
+    std::deque<ShadowVolume> cut;  // the clipped casters' volumes (stable addresses)
     for (size_t si = 0; si < vl.stages.size(); ++si) {
       const LightStage& st = vl.stages[si];
       const bool identity = st.transform == glm::dmat4(1.0);
+      for (const ShadowCaster& cc : st.clipped) {
+        cut.push_back(build_shadow_volume(cc, st.position, opt.extrusion, rec));
+        ++r.volumes_built;
+        if (identity) {
+          own.push_back(&cut.back());
+        } else {
+          moved.push_back(transform_shadow_volume(cut.back(), st.transform));
+          ++r.volumes_reclassified;
+        }
+      }
       for (size_t c : st.casters) {
         const ShadowVolume* v = nullptr;
         if (st.source) {

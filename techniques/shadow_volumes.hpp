@@ -164,7 +164,15 @@ struct LightStage {
   glm::dmat4 transform{1.0};
   bool source = false;          // position is the source light's: reuse its volumes
   std::vector<size_t> casters;  // indices into ShadowScene::casters
+  // Casters that lie partly behind the face, cut to its front (clip_caster): only that part is on
+  // the light's path (a wall the mirror hangs on would otherwise shadow the whole reflected light,
+  // from the virtual light behind it). Their volumes are built for the stage, from `position`.
+  std::vector<ShadowCaster> clipped;
 };
+
+// The part of a caster strictly in front of the plane (each triangle clipped, the pieces fanned),
+// welded like make_shadow_caster; empty when nothing is in front.
+ShadowCaster clip_caster(const ShadowCaster& c, const glm::dvec4& plane);
 
 struct VirtualLight {
   int source = 0;                  // index into ShadowScene::lights

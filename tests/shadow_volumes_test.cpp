@@ -19,6 +19,7 @@
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
 #include "techniques/shadow_volumes.hpp"
+#include "techniques/specular_math.hpp"
 #include "tests/support/grey_passes.hpp"
 #include "tests/support/objects.hpp"
 
@@ -744,6 +745,52 @@ TEST(ShadowVolumes, TwoBouncesIntersectTheirLightVolumes) {
   EXPECT_GT(wrong[1], 200) << "one clip level lights too much";
   EXPECT_GT(lit, 500);
   EXPECT_GT(dark, 5000);
+}
+
+}  // namespace
+}  // namespace onyx
+
+namespace onyx {
+namespace {
+
+// A room whose back wall the mirror hangs on, 1 cm behind the mirror's plane: the walls are one
+// caster with vertices in front of the face. Its part behind the face is on no path of the
+// mirror's light; whole, the back wall would shadow all of it from the virtual light behind it.
+TEST(ShadowVolumes, AMirrorsWallIsCutToTheFrontOfTheFace) {
+  std::vector<glm::dvec3> p;
+  std::vector<uint32_t> idx;
+  auto quad = [&](glm::dvec3 a, glm::dvec3 b, glm::dvec3 c, glm::dvec3 d) {
+    const uint32_t base = static_cast<uint32_t>(p.size());
+    p.insert(p.end(), {a, b, c, d});
+    idx.insert(idx.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  };
+  quad({-2, 0, -2.01}, {2, 0, -2.01}, {2, 3, -2.01}, {-2, 3, -2.01});  // back wall
+  quad({-2, 0, 2}, {-2, 0, -2.01}, {-2, 3, -2.01}, {-2, 3, 2});        // left wall
+  quad({2, 0, -2.01}, {2, 0, 2}, {2, 3, 2}, {2, 3, -2.01});            // right wall
+  const std::vector<ShadowCaster> casters{make_shadow_caster("walls", p, idx),
+                                          make_shadow_caster("box", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {0, 1, 2})};
+  const glm::dvec4 plane(0, 0, 1, 2);  // z = -2, facing +z
+  const std::vector<glm::dvec3> outline{{-0.5, 1, -2}, {0.5, 1, -2}, {0.5, 2, -2}, {-0.5, 2, -2}};
+  const VirtualLight vl = mirror_light(casters, 0, {0, 2.5, 0, 1}, plane, outline, 0.9, 50.0, "mirror");
+  ASSERT_TRUE(vl.active);
+  ASSERT_EQ(vl.stages.size(), 2u);
+  for (const LightStage& st : vl.stages) {
+    EXPECT_EQ(st.casters, (std::vector<size_t>{1}));  // the box, wholly in front, by index
+    ASSERT_EQ(st.clipped.size(), 1u);                 // the walls, cut
+    const ShadowCaster& cut = st.clipped[0];
+    double area = 0.0;
+    for (size_t t = 0; t + 2 < cut.indices.size(); t += 3) {
+      const glm::dvec3 a = cut.positions[cut.indices[t]], b = cut.positions[cut.indices[t + 1]],
+                       c = cut.positions[cut.indices[t + 2]];
+      EXPECT_GT(plane_distance(plane, a), -1e-12);
+      EXPECT_GT(plane_distance(plane, b), -1e-12);
+      EXPECT_GT(plane_distance(plane, c), -1e-12);
+      area += 0.5 * glm::length(glm::cross(b - a, c - a));
+    }
+    EXPECT_NEAR(area, 2 * 3 * 4.0, 1e-9);  // the side walls in front of z = -2; no back wall
+  }
+  // Nothing in front: nothing left.
+  EXPECT_TRUE(clip_caster(casters[0], glm::dvec4(0, 0, 1, -10)).indices.empty());
 }
 
 }  // namespace
