@@ -238,18 +238,7 @@ int render(int argc, char** argv) {
   }
   ctx.read_color(0);
   if (recording) ctx.stop_trace();
-  if (!o.trace.empty()) {
-    const std::string tmp = o.trace + ".partial";
-    {
-      std::ofstream f(tmp, std::ios::binary);
-      f << trace_text.str();
-      if (!f) {
-        std::remove(tmp.c_str());
-        throw Error("cannot write '" + o.trace + "'");
-      }
-    }
-    std::filesystem::rename(tmp, o.trace);
-  }
+  if (!o.trace.empty()) write_text_file(o.trace, trace_text.str());
   if (!o.dump_passes.empty()) {
     std::istringstream in(trace_text.str());
     ReplayOptions ro;
@@ -401,18 +390,7 @@ int compare(int argc, char** argv) {
   const std::string text = compare_json(r);
   if (!map.empty()) write_error_map(map, r, scale);
   if (!signed_map.empty()) write_difference_image(signed_map, a, b, gain);
-  if (!json.empty()) {
-    const std::string tmp = json + ".partial";
-    {
-      std::ofstream f(tmp);
-      f << text << "\n";
-      if (!f) {
-        std::remove(tmp.c_str());
-        throw Error("cannot write '" + json + "'");
-      }
-    }
-    std::filesystem::rename(tmp, json);
-  }
+  if (!json.empty()) write_text_file(json, text + "\n");
   std::cout << text << "\n";
   if (!map.empty())
     std::cerr << "onyx compare: wrote " << map << " (black 0 .. white "

@@ -344,24 +344,6 @@ void write_sweep_plot(const std::string& path, const SlabSweep& sw, const std::v
 
 // ---- text --------------------------------------------------------------------------------------
 
-void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw Error("cannot write '" + path + "'");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw Error("cannot write '" + path + "': " + ec.message());
-  }
-}
-
 std::string scene_markdown(const SceneRun& run) {
   const RefractionError& r = run.error;
   std::ostringstream md;
@@ -560,7 +542,7 @@ int run(const Options& o) {
     std::cerr << kName << ": wrote the plots to " << o.plot_dir << "\n";
   }
   if (!o.json_path.empty()) write_json_file(o.json_path, out);
-  if (!o.md_path.empty()) write_text(o.md_path, md.str());
+  if (!o.md_path.empty()) write_text_file(o.md_path, md.str());
   if (o.json_path.empty() && o.md_path.empty()) std::cout << md.str();
   return 0;
 }

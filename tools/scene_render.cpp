@@ -32,7 +32,7 @@ constexpr glm::vec4 kBackground{0.05f, 0.05f, 0.06f, 1.0f};
 // to the finished image where its depth is the diffuse mesh's (the image-space variant, masked at
 // specular faces, whose images the radiosity image does not have).
 struct IndirectLight {
-  float ambient = 0.25f;  // the global ambient level of the lighting unit (indirect=constant)
+  float ambient = kConstantAmbient;  // the global ambient level of the lighting unit
   std::map<const SceneMesh*, std::vector<glm::vec4>> colors;
   bool image_space = false;
   const std::vector<glm::vec4>* vertex_colors(const SceneMesh& m) const {
@@ -98,6 +98,8 @@ int set_lights(Context& ctx, const Scene& scene, int& ignored, const FrameSample
   return n;
 }
 
+}  // namespace
+
 Material material_of(const SceneMaterial& m, bool ambient_pass) {
   Material out;
   const glm::vec4 base = m.base_color;
@@ -115,6 +117,8 @@ Material material_of(const SceneMaterial& m, bool ambient_pass) {
   out.roughness = std::max(m.ward_alpha, kMinWardAlpha);
   return out;
 }
+
+namespace {
 
 // A mesh's triangles to draw: all of them, or one planar face of a specular mesh (its triangles
 // drawn alone give the same depths as the whole mesh: the same vertices and matrices).
@@ -608,6 +612,11 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
   return render_specular(ctx, ss, so);
 }
 
+using TransparencyStep = std::function<TransparencyResult(Context&, const TransparentScene&, const TransparencyOptions&)>;
+
+// render_scene with the sorted-transparency step given (render_transparency, or a capture).
+}  // namespace
+
 // The clipping surface the settings choose: clip.surface names a mesh, "none" turns it off,
 // and by default it is the mesh the scene marks as its clip surface (if any).
 const SceneMesh* clip_mesh(const Scene& scene, const RenderSettings& settings) {
@@ -625,9 +634,8 @@ const SceneMesh* clip_mesh(const Scene& scene, const RenderSettings& settings) {
   throw Error("--set clip.surface: the scene has no mesh named '" + settings.clip_surface + "' (meshes: " + names + ")");
 }
 
-using TransparencyStep = std::function<TransparencyResult(Context&, const TransparentScene&, const TransparencyOptions&)>;
+namespace {
 
-// render_scene with the sorted-transparency step given (render_transparency, or a capture).
 SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const RenderSettings& settings,
                                     const TransparencyStep& transparency, const FrameSample& fs = {}) {
   SceneRenderResult r;
@@ -915,7 +923,7 @@ SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSet
     for (SceneMaterial& m : exposed.materials) m.emissive *= settings.exposure;
     use = &exposed;
   }
-  indirect.ambient = settings.indirect == "none" ? 0.0f : 0.25f * settings.exposure;
+  indirect.ambient = settings.indirect == "none" ? 0.0f : kConstantAmbient * settings.exposure;
   if (settings.indirect == "radiosity") {
     refined = radiosity_scene(*use, settings.radiosity_patch);
     indirect = solve_indirect(refined, settings, resolved_thread_count(ctx.config()), report, progress);

@@ -52,6 +52,18 @@ struct SceneRenderResult {
 // the result's counts are the first frame's, the shadow counts summed over the frames. With
 // indirect=radiosity the radiosity solution comes first, on the scene with its diffuse meshes
 // subdivided. progress(stage, done, total) reports both ("radiosity shot", "frame").
+// The constant ambient of indirect=constant (the lighting unit's global ambient, times
+// lighting.exposure).
+inline constexpr float kConstantAmbient = 0.25f;
+
+// A scene material as the lighting unit's (base colour as ambient and diffuse, F0 and the
+// Beckmann-matched shininess, Ward's alpha; the emission only in the ambient pass).
+Material material_of(const SceneMaterial& m, bool ambient_pass);
+
+// The clipping surface the settings choose (chapter 8): clip.surface names a mesh, "none" turns it
+// off, by default the mesh the scene marks; nullptr for none. Throws onyx::Error for an unknown name.
+const SceneMesh* clip_mesh(const Scene& scene, const RenderSettings& settings);
+
 SceneRenderResult render_scene(Context& ctx, const Scene& scene, const RenderSettings& settings,
                                const std::function<void(const std::string&, int, int)>& progress = {});
 

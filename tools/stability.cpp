@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "framebuffer/error.hpp"
+#include "tools/stats_json.hpp"
 #include "techniques/specular.hpp"
 #include "tools/image_io.hpp"
 #include "tools/raster_plot.hpp"
@@ -62,18 +63,6 @@ std::string g3(double v) { return std::isinf(v) ? "unresolved" : fmt("%.3g", v);
 std::string f2(double v) { return fmt("%.2f", v); }
 std::string pct(double v) { return fmt("%.2f%%", 100.0 * v); }
 std::string share(double v) { return v < 0.0 ? "-" : pct(v); }
-
-void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f) throw Error("cannot write " + tmp);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error("cannot rename " + tmp + " to " + path + ": " + ec.message());
-}
 
 double lg(double v) { return std::log10(std::max(v, 1e-300)); }
 
@@ -168,7 +157,7 @@ std::string sweep_depth(const std::string& dir) {
       labels.push_back(std::string(to_string(f)) + " " + g3(r));
     }
   write_color_image(dir + "/depth_zfight.png", montage(imgs, labels, 3));
-  write_text(dir + "/depth.csv", csv.str());
+  write_text_file(dir + "/depth.csv", csv.str());
   std::ostringstream out;
   out << "## 1. depth: near/far ratio\n\nfar = " << opt.far << ", front planes from eye distance " << opt.distance
       << " (the probes spread over one step of the format), separations on a grid of 2^(1/"
@@ -221,7 +210,7 @@ std::string sweep_subpixel(const std::string& dir) {
                                {PlotPanel{"", "subpixel bits S", "shift / subpixel", {shift, axis, bound, abound}, 0.0}}, 640, 380));
   write_color_image(dir + "/subpixel_fan.png",
                     montage({render_subpixel_fan(4, 48, 4), render_subpixel_fan(8, 48, 4)}, {"S=4", "S=8"}, 2));
-  write_text(dir + "/subpixel.csv", csv.str());
+  write_text_file(dir + "/subpixel.csv", csv.str());
   std::ostringstream out;
   out << "## 2. subpixel: snapping bits\n\n" << opt.size << " x " << opt.size << " window, " << opt.triangles
       << " random triangles and " << opt.triangles << " axis-aligned rectangles, " << opt.slivers << " slivers "
@@ -267,7 +256,7 @@ std::string sweep_offset(const std::string& dir) {
     labels.push_back(off == 0 ? "origin" : g3(off));
   }
   write_color_image(dir + "/offset_images.png", montage(imgs, labels, 5));
-  write_text(dir + "/offset.csv", csv.str());
+  write_text_file(dir + "/offset.csv", csv.str());
   std::ostringstream out;
   out << "## 3. offset: far from the origin\n\nA unit cube on a floor, the camera " << opt.camera_distance
       << " units away, " << opt.width << " x " << opt.height << ", fov " << opt.fov_degrees
@@ -316,7 +305,7 @@ std::string sweep_grazing(const std::string& dir) {
   write_raster_png(dir + "/grazing_equal.png",
                    plot_panels("depth EQUAL after another tessellation",
                                {PlotPanel{"", "-log10 (90 - angle)", "% matched", curves, 0.0}}, 760, 400));
-  write_text(dir + "/grazing.csv", csv.str());
+  write_text_file(dir + "/grazing.csv", csv.str());
   std::ostringstream out;
   const GrazingOptions opt;
   out << "## 4. grazing: a plane seen edge-on\n\nA " << 2 * opt.half_size << " square plane " << opt.distance
@@ -366,7 +355,7 @@ std::string sweep_refraction(const std::string& dir) {
   PlotPanel a{"RMS error below the critical angle", "angle - critical angle (deg)", "log10 px", rms, -2.0};
   PlotPanel b{"mode mismatch", "angle - critical angle (deg)", "% of pixels", mis, 0.0};
   write_raster_png(dir + "/refraction_critical.png", plot_panels("looking out of glass towards the critical angle", {a, b}, 900, 400));
-  write_text(dir + "/refraction.csv", csv.str());
+  write_text_file(dir + "/refraction.csv", csv.str());
   std::ostringstream out;
   out << "## 5. refraction: the critical angle\n\nThe camera in glass (ior " << opt.glass_ior
       << ") looking out through a plane face at air 0.5 behind it (slab_setup's block with index 1/" << opt.glass_ior
@@ -406,7 +395,7 @@ std::string sweep_stencil(const std::string& dir) {
     csv << '\n';
     md << '\n';
   }
-  write_text(dir + "/stencil.csv", csv.str());
+  write_text_file(dir + "/stencil.csv", csv.str());
   std::ostringstream out;
   out << "## 6. stencil: recursion depth against stencil bits\n\nAnalytic budget (techniques/specular.hpp, shadow_volumes.hpp) "
          "and what render_specular / render_shadowed accept (bits 1..8; complexity tried up to 8, one past the budget)."
@@ -486,7 +475,7 @@ std::string sweep_accum(const std::string& dir) {
   }
   write_raster_png(dir + "/accum_levels.png", pic);
 
-  write_text(dir + "/accum.csv", csv.str());
+  write_text_file(dir + "/accum.csv", csv.str());
   std::ostringstream out;
   out << "## 7. accum: the mean of N images\n\nRGBA8 images drawn with draw_pixels, ACCUMULATE(1/N) each, read back "
          "(value) and RETURN(1) (returned). constant: every image the ramp 0..255 (each pixel one level); ramp: image i "
@@ -527,7 +516,7 @@ std::string sweep_equal(const std::string& dir) {
   write_raster_png(dir + "/equal_tessellation.png",
                    plot_panels("depth EQUAL after the other diagonal",
                                {PlotPanel{"", "log10 length/width", "% matched", curves, 0.0}}, 640, 380));
-  write_text(dir + "/equal.csv", csv.str());
+  write_text_file(dir + "/equal.csv", csv.str());
   const EqualOptions opt;
   std::ostringstream out;
   out << "## 8. equal: depth-EQUAL multipass on long thin quads\n\n" << opt.quads << " rectangles " << opt.length
@@ -578,12 +567,12 @@ int main(int argc, char** argv) {
       const std::string md = s.run(dir);
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::cerr << kName << ": " << s.name << " done in " << fmt("%.1f", secs) << " s\n";
-      write_text(dir + "/" + s.name + ".md", md);
+      write_text_file(dir + "/" + s.name + ".md", md);
       body << md << "\n";
       times << "| " << s.name << " | " << fmt("%.1f", secs) << " |\n";
     }
     summary << times.str() << "\n" << body.str();
-    write_text(dir + "/summary.md", summary.str());
+    write_text_file(dir + "/summary.md", summary.str());
   } catch (const Error& e) {
     std::cerr << kName << ": " << e.what() << "\n";
     return 1;

@@ -58,12 +58,12 @@ nlohmann::json hardware_json(const HardwareConfig& hw) {
   return j;
 }
 
-void write_json_file(const std::string& path, const nlohmann::json& j) {
+void write_text_file(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".partial";
   {
-    std::ofstream f(tmp);
+    std::ofstream f(tmp, std::ios::binary);
     if (!f) throw Error("cannot write '" + path + "': cannot open it for writing");
-    f << j.dump(2) << "\n";
+    f << text;
     if (!f) {
       std::remove(tmp.c_str());
       throw Error("cannot write '" + path + "': write failed");
@@ -76,5 +76,7 @@ void write_json_file(const std::string& path, const nlohmann::json& j) {
     throw Error("cannot write '" + path + "': " + ec.message());
   }
 }
+
+void write_json_file(const std::string& path, const nlohmann::json& j) { write_text_file(path, j.dump(2) + "\n"); }
 
 }  // namespace onyx

@@ -15,5 +15,8 @@ nlohmann::json hardware_json(const HardwareConfig& hw);
 
 // Writes JSON to path (temporary file + rename). Throws onyx::Error naming the file.
 void write_json_file(const std::string& path, const nlohmann::json& j);
+// Any text written whole: a temporary name, then renamed (no half-finished file). Throws
+// onyx::Error naming the file.
+void write_text_file(const std::string& path, const std::string& text);
 
 }  // namespace onyx

@@ -10,6 +10,7 @@
 
 #include "bench/reference/reference.hpp"
 #include "framebuffer/error.hpp"
+#include "tools/stats_json.hpp"
 #include "pipeline/context.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "tools/image_io.hpp"
@@ -19,25 +20,6 @@
 
 namespace onyx {
 namespace {
-
-// A file written whole: a temporary name, then renamed (no half-finished output).
-void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw Error("sweep: cannot write '" + path + "'");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw Error("sweep: cannot write '" + path + "': " + ec.message());
-  }
-}
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -233,7 +215,7 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
         << number(row.error.mean_abs) << "," << number(row.error.over_share) << "," << (row.pareto ? 1 : 0);
     c << "," << row.color_hash << "\n";
   }
-  write_text(opt.out_csv, c.str());
+  write_text_file(opt.out_csv, c.str());
   written.push_back(opt.out_csv);
   std::string reference_png;
   if (r.reference_image.width > 0) {
@@ -342,7 +324,7 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
        << " times as long.\n";
   }
   const std::string report = stem + ".md";
-  write_text(report, md.str());
+  write_text_file(report, md.str());
   written.push_back(report);
   return written;
 }

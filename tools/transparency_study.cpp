@@ -439,19 +439,6 @@ json study(const Options& o, std::string& markdown) {
   return j;
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw Error("cannot write '" + path + "'");
-    }
-  }
-  std::filesystem::rename(tmp, path);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -469,7 +456,7 @@ int main(int argc, char** argv) {
     out["rows"] = table(o, md_table);
     if (o.study != "none") out["error_vs_iterations"] = study(o, md_study);
     if (!o.json_path.empty()) write_json_file(o.json_path, out);
-    if (!o.markdown_path.empty()) write_text(o.markdown_path, md_table + md_study);
+    if (!o.markdown_path.empty()) write_text_file(o.markdown_path, md_table + md_study);
     if (o.json_path.empty() && o.markdown_path.empty()) std::cout << md_table << md_study;
     return 0;
   } catch (const onyx::Error& e) {

@@ -74,21 +74,10 @@ glm::dvec3 shear_jitter(const glm::dvec4& plane, double bound, uint64_t seed, in
 
 // ---- the scene as the renderer sees it -------------------------------------------------------
 
-// tools/scene_render.cpp's material_of, for one pass that holds both the ambient pass's emission
+// The renderer's material (material_of) for one pass that holds both the ambient pass's emission
 // and the lights' terms.
 Material lit_material(const SceneMaterial* sm) {
-  if (!sm) return Material{};  // a primitive without a material: GL's defaults, as the renderer
-  Material out;
-  const glm::vec4 base = sm->base_color;
-  out.diffuse = base;
-  out.ambient = base;
-  out.emission = glm::vec4(sm->emissive, 1.0f);
-  const float f0 = 0.04f + (1.0f - 0.04f) * sm->metallic;
-  out.specular = glm::vec4(glm::vec3(f0) * sm->specular_factor * sm->specular_color, 1.0f);
-  const float alpha = std::max(sm->roughness * sm->roughness, 0.02f);
-  out.shininess = std::min(2.0f / (alpha * alpha) - 2.0f, 1.0e4f);
-  out.roughness = std::max(sm->ward_alpha, kMinWardAlpha);
-  return out;
+  return sm ? material_of(*sm, true) : Material{};  // no material: GL's defaults, as the renderer
 }
 
 struct MeshData {
@@ -492,7 +481,7 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& s, i
   std::string indirect = s.reference_indirect;
   if (indirect == "auto") indirect = s.indirect == "none" ? "none" : s.indirect == "radiosity" ? "path" : "constant";
   model.indirect = indirect;
-  ambient = indirect == "constant" ? 0.25f * s.exposure : 0.0f;
+  ambient = indirect == "constant" ? kConstantAmbient * s.exposure : 0.0f;
   model.ambient = ambient;
   model.bounces = indirect == "path" ? s.reference_bounces : 0;
   model.glossy = s.reference_glossy;
@@ -502,24 +491,9 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& s, i
   model.soft_radius = s.soft_samples > 1 ? s.soft_radius : 0.0;
   model.shear_samples = s.specular.translucency_samples;
 
-  // The clipping surface the scene renderer would use (its clip_mesh): left out, as every mesh
-  // marked as one (a tool, not an object). What it clips is not modelled.
-  const SceneMesh* clip = nullptr;
-  if (s.clip_surface.empty()) {
-    for (const SceneMesh& m : scene.meshes)
-      if (m.clip_surface) {
-        clip = &m;
-        break;
-      }
-  } else if (s.clip_surface != "none") {
-    std::string names;
-    for (const SceneMesh& m : scene.meshes) {
-      if (m.name == s.clip_surface) clip = &m;
-      names += (names.empty() ? "'" : ", '") + m.name + "'";
-    }
-    if (!clip)
-      throw Error("--set clip.surface: the scene has no mesh named '" + s.clip_surface + "' (meshes: " + names + ")");
-  }
+  // The clipping surface the scene renderer would use: left out, as every mesh marked as one (a
+  // tool, not an object). What it clips is not modelled.
+  const SceneMesh* clip = clip_mesh(scene, s);
   if (clip) model.clip_surface = clip->name;
 
   glm::dvec3 lo(1e300), hi(-1e300);
