@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "framebuffer/formats.hpp"
 #include "framebuffer/enums.hpp"
 #include "framebuffer/state.hpp"
 
@@ -40,38 +41,7 @@ inline bool compare(CompareFunc f, uint32_t a, uint32_t b) {
 }
 
 // ---- depth ----
-// Depth quantization with the per-format constant hoisted (the hot form). Truncation equals
-// floor here because z * maxv + 0.5 >= 0.
-struct DepthQuantizer {
-  bool is_float = false;
-  double maxv = 0.0;
-  explicit DepthQuantizer(DepthFormat f)
-      : is_float(f == DepthFormat::Float32),
-        maxv(static_cast<double>((uint64_t{1} << depth_bits(f)) - 1)) {}
-  uint32_t operator()(double z) const {
-    if (!(z > 0.0)) z = 0.0;  // also maps NaN and -0 to +0
-    if (z > 1.0) z = 1.0;
-    if (is_float) {
-      const float v = static_cast<float>(z);
-      uint32_t bits;
-      std::memcpy(&bits, &v, 4);
-      return bits;
-    }
-    return static_cast<uint32_t>(static_cast<uint64_t>(z * maxv + 0.5));
-  }
-};
-
-inline uint32_t quantize_depth(double z, DepthFormat f) { return DepthQuantizer(f)(z); }
-
-inline double depth_to_unit(uint32_t q, DepthFormat f) {
-  if (f == DepthFormat::Float32) {
-    float v;
-    std::memcpy(&v, &q, 4);
-    return v;
-  }
-  const int n = depth_bits(f);
-  return static_cast<double>(q) / static_cast<double>((uint64_t{1} << n) - 1);
-}
+// The depth formats' numbers (DepthQuantizer, quantize_depth, depth_to_unit): depth_format.hpp.
 
 // The depth_color and color_to_depth extensions: a stored depth as a colour channel (float,
 // the value in [0, 1] rounded once to float) and a colour channel back to the Z format (the
@@ -113,14 +83,7 @@ inline bool stencil_test(const StencilFaceState& f, uint32_t stored, uint32_t ma
 // ---- blend, RGBA8 ----
 inline uint32_t div255(uint32_t x) { return (x + 127u) / 255u; }
 
-// floor(v * 255 + 0.5) of v clamped to [0, 1], evaluated in double: exact for every float v
-// (in float, v * 255 rounds up to n + 1/2 just below some midpoints). Truncation equals floor
-// for the non-negative argument, and needs no libm call.
-inline uint8_t unorm8(float v) {
-  if (!(v > 0.0f)) return 0;
-  if (v >= 1.0f) return 255;
-  return static_cast<uint8_t>(static_cast<int>(static_cast<double>(v) * 255.0 + 0.5));
-}
+// unorm8, the RGBA8 channel of a value: formats.hpp.
 
 using Rgba8 = std::array<uint32_t, 4>;  // channels 0..255, widened
 

@@ -9,6 +9,10 @@
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/trace.hpp"
+#include "framebuffer/buffers.hpp"
+#include "framebuffer/fragment_ops.hpp"
+#include "raster/rasterize.hpp"
+#include "raster/setup.hpp"
 #include "raster/thread_pool.hpp"
 
 namespace onyx {
@@ -41,6 +45,13 @@ struct Context::Command {
   uint32_t color_write_mask = 0xFFFFFFFFu;  // DrawPixels
   int capture = -1;  // Draw under fragment_capture: its draw ordinal since begin
 };
+
+struct Context::DrawState {
+  FragmentState fs;
+  ShadeState shade;
+};
+
+int Context::depth_write_buffer() const { return state_->fs.depth.write; }
 
 struct Context::Impl {
   std::vector<DrawState> states;
@@ -156,7 +167,8 @@ bool valid(BlendEquation e) { return static_cast<unsigned>(e) <= static_cast<uns
 
 }  // namespace
 
-Context::Context(const HardwareConfig& hw) : hw_(hw) {
+Context::Context(const HardwareConfig& hw)
+    : hw_(hw), state_(std::make_unique<DrawState>()), raster_(std::make_unique<RasterSetup>()) {
   hw_.validate();
   fb_ = std::make_unique<FrameBuffers>(hw_);
   pool_ = std::make_unique<ThreadPool>(resolved_thread_count(hw_));
@@ -168,7 +180,7 @@ Context::Context(const HardwareConfig& hw) : hw_(hw) {
   impl_->tile_active.assign(impl_->bins.size(), 0);
   for (auto& s : stacks_) s.assign(1, glm::mat4(1.0f));
   viewport_ = Rect{0, 0, hw_.width, hw_.height};
-  state_.fs.scissor = viewport_;
+  state_->fs.scissor = viewport_;
   for (auto& p : clip_planes_) p = glm::vec4(0.0f);
   lighting_.max_shininess = hw_.max_shininess;
 }
@@ -310,30 +322,30 @@ void Context::depth_range(double zn, double zf) {
   if (!(zn >= 0.0 && zn <= 1.0 && zf >= 0.0 && zf <= 1.0))
     throw Error("depth_range: values must lie in [0, 1] (got " + std::to_string(zn) + ", " +
                 std::to_string(zf) + ")");
-  raster_.depth_near = zn;
-  raster_.depth_far = zf;
+  raster_->depth_near = zn;
+  raster_->depth_far = zf;
   raster_dirty_ = true;
 }
 void Context::scissor(int x, int y, int w, int h) {
   ONYX_TRACE("scissor", x, y, w, h);
   if (w < 0 || h < 0) throw Error("scissor: negative size");
-  state_.fs.scissor = Rect{x, y, w, h};
+  state_->fs.scissor = Rect{x, y, w, h};
   state_dirty_ = raster_dirty_ = true;
 }
 void Context::scissor_enable(bool on) {
   ONYX_TRACE("scissor_enable", on);
-  state_.fs.scissor_enabled = on;
+  state_->fs.scissor_enabled = on;
   state_dirty_ = raster_dirty_ = true;
 }
 void Context::cull_face(CullMode m) {
   ONYX_TRACE("cull_face", m);
   if (static_cast<unsigned>(m) > 3) bad_enum("cull_face", "cull mode", static_cast<unsigned>(m));
-  raster_.cull = m;
+  raster_->cull = m;
   raster_dirty_ = true;
 }
 void Context::front_face_ccw(bool ccw) {
   ONYX_TRACE("front_face_ccw", ccw);
-  raster_.front_ccw = ccw;
+  raster_->front_ccw = ccw;
   raster_dirty_ = true;
 }
 void Context::clip_plane(int i, const glm::vec4& plane) {
@@ -365,7 +377,7 @@ void Context::image_transform(const glm::dmat3& h) {
         throw Error("image_transform: entry (row " + std::to_string(r) + ", column " + std::to_string(c) +
                     ") is not finite (" + std::to_string(h[c][r]) + ")");
   image_transform_ = h;
-  raster_.image = make_image_transform(h);
+  raster_->image = make_image_transform(h);
   raster_dirty_ = true;
 }
 
@@ -575,13 +587,13 @@ void Context::depth_function(int buffer, CompareFunc f) {
   ONYX_TRACE("depth_function", buffer, f);
   check_depth_buffer("depth_function", buffer);
   if (!valid(f)) bad_enum("depth_function", "compare function", static_cast<unsigned>(f));
-  state_.fs.depth.func[buffer] = f;
+  state_->fs.depth.func[buffer] = f;
   state_dirty_ = true;
 }
 void Context::depth_write(int buffer) {
   ONYX_TRACE("depth_write", buffer);
   if (buffer != kNoBuffer) check_depth_buffer("depth_write", buffer);
-  state_.fs.depth.write = buffer;
+  state_->fs.depth.write = buffer;
   state_dirty_ = true;
 }
 void Context::depth_clear(int buffer, double value) {
@@ -644,22 +656,22 @@ void Context::stencil(CompareFunc comp, uint32_t cval, ThesisStencilPass pass, u
                 std::to_string(hw_.stencil_bits) + " stencil bits (max " + std::to_string(maxv) + ")");
   // The write mask is separate state (IRIS GL's swritemask); the thesis form has no compare mask.
   StencilFaceState f;
-  f.write_mask = state_.fs.stencil.front.write_mask;
+  f.write_mask = state_->fs.stencil.front.write_mask;
   f.func = thesis_to_gl(comp);
   f.ref = cval;
   f.sfail = f.zfail = StencilOp::Keep;
   f.zpass = thesis_pass_op(pass);
   f.replace_value = pval;
-  state_.fs.stencil.enabled = true;
-  state_.fs.stencil.front = f;
-  f.write_mask = state_.fs.stencil.back.write_mask;
-  state_.fs.stencil.back = f;
+  state_->fs.stencil.enabled = true;
+  state_->fs.stencil.front = f;
+  f.write_mask = state_->fs.stencil.back.write_mask;
+  state_->fs.stencil.back = f;
   state_dirty_ = true;
 }
 void Context::stencil_enable(bool on) {
   ONYX_TRACE("stencil_enable", on);
   if (on) check_stencil("stencil_enable");
-  state_.fs.stencil.enabled = on;
+  state_->fs.stencil.enabled = on;
   state_dirty_ = true;
 }
 void Context::stencil_func_face(Face face, CompareFunc f, uint32_t ref, uint32_t mask) {
@@ -670,7 +682,7 @@ void Context::stencil_func_face(Face face, CompareFunc f, uint32_t ref, uint32_t
   if (ref > maxv)
     throw Error("stencil_func: reference value " + std::to_string(ref) + " exceeds the " +
                 std::to_string(hw_.stencil_bits) + " stencil bits (max " + std::to_string(maxv) + ")");
-  StencilFaceState& s = face == Face::Front ? state_.fs.stencil.front : state_.fs.stencil.back;
+  StencilFaceState& s = face == Face::Front ? state_->fs.stencil.front : state_->fs.stencil.back;
   s.func = f;
   s.ref = ref;
   s.replace_value = ref;
@@ -687,7 +699,7 @@ void Context::stencil_op_face(Face face, StencilOp sfail, StencilOp zfail, Stenc
   check_stencil("stencil_op");
   for (StencilOp o : {sfail, zfail, zpass})
     if (!valid(o)) bad_enum("stencil_op", "stencil operation", static_cast<unsigned>(o));
-  StencilFaceState& s = face == Face::Front ? state_.fs.stencil.front : state_.fs.stencil.back;
+  StencilFaceState& s = face == Face::Front ? state_->fs.stencil.front : state_->fs.stencil.back;
   s.sfail = sfail;
   s.zfail = zfail;
   s.zpass = zpass;
@@ -701,14 +713,14 @@ void Context::stencil_op(StencilOp sfail, StencilOp zfail, StencilOp zpass) {
 void Context::stencil_write_mask(uint32_t mask) {
   ONYX_TRACE("stencil_write_mask", mask);
   check_stencil("stencil_write_mask");
-  state_.fs.stencil.front.write_mask = mask;
-  state_.fs.stencil.back.write_mask = mask;
+  state_->fs.stencil.front.write_mask = mask;
+  state_->fs.stencil.back.write_mask = mask;
   state_dirty_ = true;
 }
 void Context::two_sided_stencil(bool on) {
   ONYX_TRACE("two_sided_stencil", on);
   check_stencil("two_sided_stencil");
-  state_.fs.stencil.two_sided = on;
+  state_->fs.stencil.two_sided = on;
   state_dirty_ = true;
 }
 void Context::apply_stencil() {
@@ -717,7 +729,7 @@ void Context::apply_stencil() {
   fb_->ensure_stencil();
   Command cmd;
   cmd.type = Command::Type::ApplyStencil;
-  cmd.stencil = state_.fs.stencil;
+  cmd.stencil = state_->fs.stencil;
   cmd.rect = screen_region();
   impl_->passes[current_pass()].counters.fullscreen_applystencil_ops += 1;
   push_command(std::move(cmd));
@@ -726,7 +738,7 @@ void Context::apply_stencil() {
 // ---- colour ----
 void Context::color_write_mask(uint32_t mask) {
   ONYX_TRACE("color_write_mask", mask);
-  state_.fs.color_write_mask = mask;
+  state_->fs.color_write_mask = mask;
   state_dirty_ = true;
 }
 void Context::color_mask(bool r, bool g, bool b, bool a) {
@@ -747,29 +759,29 @@ void Context::set_blend_factors(const char* call, BlendChannel& channel, BlendFa
 }
 void Context::color_blend_function(BlendFactor s, BlendFactor d) {
   ONYX_TRACE("color_blend_function", s, d);
-  set_blend_factors("color_blend_function", state_.fs.blend.color, s, d);
+  set_blend_factors("color_blend_function", state_->fs.blend.color, s, d);
 }
 void Context::alpha_blend_function(BlendFactor s, BlendFactor d) {
   ONYX_TRACE("alpha_blend_function", s, d);
-  set_blend_factors("alpha_blend_function", state_.fs.blend.alpha, s, d);
+  set_blend_factors("alpha_blend_function", state_->fs.blend.alpha, s, d);
 }
 void Context::blend_equation(BlendEquation c, BlendEquation a) {
   ONYX_TRACE("blend_equation", c, a);
   if (!valid(c)) bad_enum("blend_equation", "blend equation", static_cast<unsigned>(c));
   if (!valid(a)) bad_enum("blend_equation", "blend equation", static_cast<unsigned>(a));
-  state_.fs.blend.color.equation = c;
-  state_.fs.blend.alpha.equation = a;
+  state_->fs.blend.color.equation = c;
+  state_->fs.blend.alpha.equation = a;
   state_dirty_ = true;
 }
 void Context::blend_color(const glm::vec4& c) {
   ONYX_TRACE("blend_color", c);
-  state_.fs.blend.constant = {c.r, c.g, c.b, c.a};
+  state_->fs.blend.constant = {c.r, c.g, c.b, c.a};
   state_dirty_ = true;
 }
 void Context::draw_buffer(int i) {
   ONYX_TRACE("draw_buffer", i);
   check_color_buffer("draw_buffer", i);
-  state_.fs.draw_buffer = i;
+  state_->fs.draw_buffer = i;
   state_dirty_ = true;
 }
 void Context::read_buffer(int i) {
@@ -797,13 +809,13 @@ void Context::draw_pixels(const ColorImage& image) {
     throw Error("draw_pixels: the image holds " + std::to_string(have) + " values but a " +
                 std::to_string(image.width) + "x" + std::to_string(image.height) + " " +
                 std::string(to_string(image.format)) + " image has " + std::to_string(need));
-  const int buffer = state_.fs.draw_buffer;
+  const int buffer = state_->fs.draw_buffer;
   fb_->ensure_color(buffer);
   Command cmd;
   cmd.type = Command::Type::DrawPixels;
   cmd.dst = buffer;
   cmd.image = std::make_shared<const ColorImage>(image);
-  cmd.color_write_mask = state_.fs.color_write_mask;
+  cmd.color_write_mask = state_->fs.color_write_mask;
   cmd.rect = screen_region();
   impl_->passes[current_pass()].counters.fullscreen_draw_pixels_ops += 1;
   push_command(std::move(cmd));
@@ -842,10 +854,10 @@ void Context::clear(uint32_t bits) {
   cmd.type = Command::Type::Clear;
   ClearRequest& r = cmd.clear;
   if (bits & kClearColor) {
-    fb_->ensure_color(state_.fs.draw_buffer);
-    r.color_buffers = 1u << state_.fs.draw_buffer;
+    fb_->ensure_color(state_->fs.draw_buffer);
+    r.color_buffers = 1u << state_->fs.draw_buffer;
     r.color = {clear_color_.r, clear_color_.g, clear_color_.b, clear_color_.a};
-    r.color_write_mask = state_.fs.color_write_mask;
+    r.color_write_mask = state_->fs.color_write_mask;
   }
   if (bits & kClearDepth) {
     for (int b = 0; b < hw_.depth_buffers; ++b) {
@@ -859,7 +871,7 @@ void Context::clear(uint32_t bits) {
     fb_->ensure_stencil();
     r.stencil = true;
     r.stencil_value = clear_stencil_;
-    r.stencil_write_mask = state_.fs.stencil.front.write_mask;
+    r.stencil_write_mask = state_->fs.stencil.front.write_mask;
   }
   if (bits & kClearAccum) {
     check_accum("clear");
@@ -894,10 +906,10 @@ void Context::accumulate(AccumOp op, float value) {
   cmd.accum.op = op;
   cmd.accum.value = value;
   const bool reads = op == AccumOp::Accumulate || op == AccumOp::Load;
-  cmd.accum.color_buffer = reads ? read_buffer_ : state_.fs.draw_buffer;
+  cmd.accum.color_buffer = reads ? read_buffer_ : state_->fs.draw_buffer;
   if (reads || op == AccumOp::Return || op == AccumOp::ReturnBlend) fb_->ensure_color(cmd.accum.color_buffer);
-  cmd.accum.blend = state_.fs.blend;
-  cmd.accum.color_write_mask = state_.fs.color_write_mask;
+  cmd.accum.blend = state_->fs.blend;
+  cmd.accum.color_write_mask = state_->fs.color_write_mask;
   cmd.rect = screen_region();
   impl_->passes[current_pass()].counters.fullscreen_accum_ops += 1;
   push_command(std::move(cmd));
@@ -992,15 +1004,15 @@ uint64_t Context::query_result(int id) {
 // ---- recording ----
 int Context::current_state_index() {
   if (state_dirty_ || impl_->states.empty()) {
-    state_.shade.per_pixel_lighting = lighting_.enabled && lighting_.per_pixel;
-    state_.shade.color_material = color_material_;
-    state_.shade.lighting =
-        state_.shade.per_pixel_lighting ? std::make_shared<const LightingState>(lighting_) : nullptr;
-    state_.shade.texture = texture_;
-    state_.shade.texture_image = texture_.enabled ? texture_image_ : nullptr;
-    state_.shade.fog = fog_;
-    state_.shade.depth_color = depth_color_;
-    impl_->states.push_back(state_);
+    state_->shade.per_pixel_lighting = lighting_.enabled && lighting_.per_pixel;
+    state_->shade.color_material = color_material_;
+    state_->shade.lighting =
+        state_->shade.per_pixel_lighting ? std::make_shared<const LightingState>(lighting_) : nullptr;
+    state_->shade.texture = texture_;
+    state_->shade.texture_image = texture_.enabled ? texture_image_ : nullptr;
+    state_->shade.fog = fog_;
+    state_->shade.depth_color = depth_color_;
+    impl_->states.push_back(*state_);
     state_dirty_ = false;
   }
   return static_cast<int>(impl_->states.size()) - 1;
@@ -1030,32 +1042,32 @@ void Context::push_command(Command&& cmd) {
 // What a full-screen operation covers: the screen, cut by the scissor when it is enabled.
 Rect Context::screen_region() const {
   const Rect screen{0, 0, hw_.width, hw_.height};
-  return state_.fs.scissor_enabled ? intersect(state_.fs.scissor, screen) : screen;
+  return state_->fs.scissor_enabled ? intersect(state_->fs.scissor, screen) : screen;
 }
 
 const RasterSetup& Context::raster_setup() {
   if (raster_dirty_) {
     const Rect fbr{0, 0, hw_.width, hw_.height};
     Rect bounds = intersect(viewport_, fbr);
-    if (state_.fs.scissor_enabled) bounds = intersect(bounds, state_.fs.scissor);
-    raster_.viewport = viewport_;
-    raster_.bounds = bounds;
-    raster_.subpixel_bits = hw_.subpixel_bits;
+    if (state_->fs.scissor_enabled) bounds = intersect(bounds, state_->fs.scissor);
+    raster_->viewport = viewport_;
+    raster_->bounds = bounds;
+    raster_->subpixel_bits = hw_.subpixel_bits;
     const ClipSetup g = guard_band_for(viewport_);
-    raster_.clip.guard_x = g.guard_x;
-    raster_.clip.guard_y = g.guard_y;
-    raster_.clip.user_planes = clip_enabled_;
+    raster_->clip.guard_x = g.guard_x;
+    raster_->clip.guard_y = g.guard_y;
+    raster_->clip.user_planes = clip_enabled_;
     const bool lit = lighting_.enabled;
     int nvar = kVarColor + 4;
     if (texture_.enabled) nvar = std::max(nvar, kVarTexCoord + 4);
     if (fog_.enabled) nvar = std::max(nvar, kVarFog + 1);
     if (lit && lighting_.two_sided && !lighting_.per_pixel) nvar = std::max(nvar, kVarBackColor + 4);
     if (lit && lighting_.per_pixel) nvar = kVarEyeNormal + 3;
-    raster_.clip.nvar = nvar;
-    raster_.two_sided_color = lit && lighting_.two_sided && !lighting_.per_pixel;
+    raster_->clip.nvar = nvar;
+    raster_->two_sided_color = lit && lighting_.two_sided && !lighting_.per_pixel;
     raster_dirty_ = false;
   }
-  return raster_;
+  return *raster_;
 }
 
 void Context::draw_triangles(const VertexInput& v, std::span<const uint32_t> indices) {
@@ -1106,7 +1118,7 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   }
 
   // Buffers this draw touches exist from now on.
-  const FragmentState& fs = state_.fs;
+  const FragmentState& fs = state_->fs;
   if (fs.color_write_mask != 0) fb_->ensure_color(fs.draw_buffer);
   for (int b = 0; b < hw_.depth_buffers; ++b)
     if (fs.depth.func[b] != CompareFunc::None) fb_->ensure_depth(b);

@@ -13,19 +13,22 @@
 
 #include <glm/glm.hpp>
 
-#include "framebuffer/buffers.hpp"
 #include "framebuffer/config.hpp"
-#include "framebuffer/fragment_ops.hpp"
 #include "framebuffer/state.hpp"
 #include "pipeline/stats.hpp"
 #include "raster/capture.hpp"
-#include "raster/rasterize.hpp"
-#include "raster/setup.hpp"
+#include "raster/fog.hpp"
+#include "raster/lighting.hpp"
+#include "raster/texture.hpp"
 
 namespace onyx {
 
+// The units' implementation stays behind the API (DESIGN.md: code above pipeline/ sees only the
+// vocabulary): the buffers, the rasterizer's setup and the shading snapshot are opaque here.
+class FrameBuffers;
 class ThreadPool;
 class TraceWriter;
+struct RasterSetup;
 
 enum class MatrixMode : uint8_t { ModelView, Projection, Texture };
 enum class MaterialFace : uint8_t { Front, Back, FrontAndBack };
@@ -223,7 +226,7 @@ class Context {
   // back within 2^7 steps of 2^-32 (within 2^-25). Through an RGBA8 colour buffer the depth keeps
   // only 8 bits (a value comes back within 1/510 of where it was), for every Z format.
   void copy_color_to_depth(int color_buffer, int channel, int depth_buffer);
-  int depth_write_buffer() const { return state_.fs.depth.write; }
+  int depth_write_buffer() const;
 
   // ---- stencil unit ----
   // The dissertation's form stencil(COMP, CVAL, PASS, PVAL) (section 2.3): enables the test;
@@ -329,10 +332,7 @@ class Context {
   bool has_accum_buffer() const;
 
  private:
-  struct DrawState {
-    FragmentState fs;
-    ShadeState shade;
-  };
+  struct DrawState;  // the fragment and shading state a draw snapshots (context.cpp)
   struct Command;
   struct Impl;
   struct TraceScope;
@@ -355,7 +355,7 @@ class Context {
   std::unique_ptr<ThreadPool> pool_;
   std::unique_ptr<Impl> impl_;
 
-  DrawState state_;
+  std::unique_ptr<DrawState> state_;
   bool state_dirty_ = true;
   MatrixMode matrix_mode_ = MatrixMode::ModelView;
   std::vector<glm::mat4> stacks_[3];
@@ -377,10 +377,10 @@ class Context {
   uint32_t clear_stencil_ = 0;
   glm::vec4 clear_accum_{0, 0, 0, 0};
   int read_buffer_ = 0;
-  RasterSetup raster_;
+  std::unique_ptr<RasterSetup> raster_;
   bool raster_dirty_ = true;
   Rect viewport_;
-  glm::vec4 clip_planes_[kMaxUserClipPlanes];
+  glm::vec4 clip_planes_[HardwareConfig::kMaxClipPlanes];
   uint32_t clip_enabled_ = 0;
   glm::dmat3 image_transform_{1.0};
   std::unique_ptr<TraceWriter> trace_;

@@ -23,7 +23,6 @@ namespace onyx {
 
 enum class MatrixMode : uint8_t;
 enum class MaterialFace : uint8_t;
-enum class SpecularModel : uint8_t;
 struct VertexInput;
 struct Material;
 struct ColorImage;
@@ -34,7 +33,6 @@ constexpr int kTraceVersion = 1;
 std::string_view to_string(MatrixMode m);
 std::string_view to_string(Face f);
 std::string_view to_string(MaterialFace f);
-std::string_view to_string(SpecularModel m);
 std::string_view to_string(TexFilter f);
 std::string_view to_string(TexWrap w);
 std::string_view to_string(TexEnv e);

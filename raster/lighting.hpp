@@ -20,6 +20,7 @@
 #pragma once
 
 #include <array>
+#include <string_view>
 #include <cstdint>
 
 #include <glm/glm.hpp>
@@ -85,6 +86,7 @@ enum class SpecularModel : uint8_t {
   FitPhong,  // Blinn with Ward-fitted k_s and n (section 6.2)
   Ward,      // Ward's BRDF evaluated (per pixel with per_pixel_lighting)
 };
+std::string_view to_string(SpecularModel m);  // the trace's and the settings' names (pipeline/trace.cpp)
 
 // GL's light defaults: every light black except light 0, whose diffuse and specular are white.
 std::array<LightSource, kMaxLights> default_lights();

@@ -25,7 +25,7 @@
 //
 // Not implemented: mipmaps (one filter serves minification and magnification), texture borders,
 // GL_CLAMP (the border-blending clamp), 1D and 3D textures (r is carried but not used), the
-// luminance/intensity base formats (a texture is always RGBA; see tools/texture_io.hpp), sphere
+// luminance/intensity base formats (a texture is always RGBA; see io/texture_io.hpp), sphere
 // map texgen.
 #pragma once
 

@@ -3,6 +3,8 @@
 
 #include <cstdint>
 
+#include "framebuffer/config.hpp"
+
 namespace onyx {
 
 // Varying slots. A draw carries the prefix it needs (ClipSetup::nvar).
@@ -13,7 +15,7 @@ constexpr int kVarBackColor = 9;    // r g b a, two-sided lighting
 constexpr int kVarEyePos = 13;      // per-pixel lighting: eye-space position
 constexpr int kVarEyeNormal = 16;   // and normal
 constexpr int kMaxVaryings = 19;
-constexpr int kMaxUserClipPlanes = 8;
+constexpr int kMaxUserClipPlanes = HardwareConfig::kMaxClipPlanes;
 
 struct ClipVertex {
   float pos[4];                       // clip coordinates x, y, z, w

@@ -13,7 +13,7 @@
 
 #include <tiny_gltf.h>  // a system header (/usr/include): its warnings are not ours
 
-#include "framebuffer/error.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <unordered_map>
 
-#include "framebuffer/error.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 

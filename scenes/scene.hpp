@@ -37,7 +37,7 @@
 
 #include <glm/glm.hpp>
 
-#include "raster/texture.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 

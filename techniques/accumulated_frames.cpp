@@ -4,7 +4,7 @@
 #include <numeric>
 #include <string>
 
-#include "framebuffer/error.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 

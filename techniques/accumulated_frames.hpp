@@ -9,7 +9,7 @@
 
 #include <glm/glm.hpp>
 
-#include "pipeline/context.hpp"
+#include "pipeline/api.hpp"
 #include "techniques/sample_pattern.hpp"
 
 namespace onyx {

@@ -14,7 +14,7 @@
 #include <functional>
 #include <vector>
 
-#include "pipeline/context.hpp"
+#include "pipeline/api.hpp"
 #include "techniques/transparency.hpp"
 
 namespace onyx {

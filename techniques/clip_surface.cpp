@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "framebuffer/error.hpp"
+#include "pipeline/api.hpp"
 #include "techniques/common.hpp"
 
 namespace onyx {

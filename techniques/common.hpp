@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "pipeline/context.hpp"
+#include "pipeline/api.hpp"
 #include "techniques/transparency.hpp"
 
 namespace onyx {

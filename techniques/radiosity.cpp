@@ -12,7 +12,7 @@
 
 #include <embree3/rtcore.h>
 
-#include "framebuffer/error.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 namespace {

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <numbers>
 
-#include "framebuffer/error.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 namespace {

@@ -5,7 +5,7 @@
 #include <deque>
 #include <limits>
 
-#include "framebuffer/error.hpp"
+#include "pipeline/api.hpp"
 #include "techniques/specular_math.hpp"
 
 namespace onyx {
@@ -41,6 +41,7 @@ void ShadowResult::add(const ShadowResult& o) {
   filtered += o.filtered;
   prisms_skipped += o.prisms_skipped;
   volumes_jittered += o.volumes_jittered;
+  generations += o.generations;
 }
 
 uint32_t shadow_zero(int bits) { return bits <= 0 ? 0u : static_cast<uint32_t>((3ull << bits) / 4); }
@@ -719,6 +720,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
       continue;
     }
     begin_counting(name);
+    ++r.generations;
     std::vector<const std::vector<glm::vec3>*> lists;
     for (const ShadowVolume* v : volumes[l]) {
       lists.push_back(&v->sides);

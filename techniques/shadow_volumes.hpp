@@ -64,8 +64,7 @@
 
 #include <glm/glm.hpp>
 
-#include "pipeline/context.hpp"
-#include "raster/texture.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 
@@ -272,6 +271,7 @@ struct ShadowResult {
   int64_t filtered = 0;             // of them, filtered by a projected texture
   int64_t prisms_skipped = 0;       // every-face prisms with no receiver behind them (built volumes)
   int64_t volumes_jittered = 0;     // stored volumes moved by a jitter approximation (not rebuilt)
+  int64_t generations = 0;          // shadow generations: a real light's volumes counted for one image (section 7.2)
   // Another frame part's counts added to these (the levels of a specular frame).
   void add(const ShadowResult& o);
   uint32_t shad_zero = 0, shad_min = 0;

@@ -63,7 +63,7 @@
 
 #include <glm/glm.hpp>
 
-#include "pipeline/context.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 
@@ -96,7 +96,7 @@ struct SpecularView {
   // light's path (reflected by mirrors, rotated by Snell's bend at each refraction), so that the
   // line from it to the next face's centre is the refracted ray. A tangent-law eye is displaced
   // along the normal only: from it, a parallel slab's far face would look beyond its critical
-  // angle where no ray is (bench/refraction_error.sh found it).
+  // angle where no ray is (bench/studies/refraction_error.sh found it).
   bool has_incidence_eye = false;
   glm::dvec3 incidence_eye{0.0};
   glm::dvec3 critical_eye() const { return has_incidence_eye ? incidence_eye : eye(); }

@@ -6,7 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "framebuffer/error.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 namespace {

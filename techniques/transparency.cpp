@@ -37,7 +37,7 @@
 #include <string>
 #include <utility>
 
-#include "framebuffer/error.hpp"
+#include "pipeline/api.hpp"
 #include "techniques/common.hpp"
 #include "techniques/dual_peel.hpp"
 #include "techniques/transparency_reference.hpp"

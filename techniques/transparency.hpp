@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/context.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 

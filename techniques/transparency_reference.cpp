@@ -16,7 +16,7 @@
 #include <cmath>
 #include <string>
 
-#include "framebuffer/error.hpp"
+#include "pipeline/api.hpp"
 #include "techniques/common.hpp"
 
 namespace onyx {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <string>
 
-#include "framebuffer/error.hpp"
+#include "pipeline/api.hpp"
 #include "techniques/common.hpp"
 
 namespace onyx {

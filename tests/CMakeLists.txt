@@ -1,10 +1,44 @@
 # Every tests/*_test.cpp is one GoogleTest program; ctest runs each test case on its own.
 include(GoogleTest)
+
+# A test links the library of each folder it includes (and its tests/support headers include),
+# and nothing else: one target per folder, so a framebuffer truth-table test builds without the
+# frame, Embree or OpenImageIO. The first prefix that matches names the target.
+set(ONYX_INCLUDE_PREFIXES bench/studies/ bench/reference/ techniques/frame/ techniques/radiosity
+    techniques/ io/ scenes/ pipeline/ raster/ framebuffer/)
+set(ONYX_PREFIX_TARGETS onyx_studies onyx_reference onyx_frame onyx_radiosity
+    onyx_techniques onyx_io onyx_scenes onyx_pipeline onyx_raster onyx_framebuffer)
+function(onyx_included_libraries file out)
+  file(STRINGS ${file} lines REGEX "^#include \"")
+  set(libs)
+  foreach(line IN LISTS lines)
+    string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" inc "${line}")
+    if(inc MATCHES "^tests/support/")
+      onyx_included_libraries(${CMAKE_SOURCE_DIR}/${inc} sub)
+      list(APPEND libs ${sub})
+      continue()
+    endif()
+    set(i 0)
+    foreach(prefix IN LISTS ONYX_INCLUDE_PREFIXES)
+      string(FIND "${inc}" "${prefix}" at)
+      if(at EQUAL 0)
+        list(GET ONYX_PREFIX_TARGETS ${i} target)
+        list(APPEND libs ${target})
+        break()
+      endif()
+      math(EXPR i "${i} + 1")
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES libs)
+  set(${out} ${libs} PARENT_SCOPE)
+endfunction()
+
 file(GLOB ONYX_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${ONYX_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE onyx_io GTest::gtest_main)
+  onyx_included_libraries(${src} libs)
+  target_link_libraries(${name} PRIVATE ${libs} GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
 
@@ -18,12 +52,15 @@ set_tests_properties(gltf_validator PROPERTIES TIMEOUT 300)
 target_compile_definitions(transparency_study_test PRIVATE ONYX_STUDY_EXE="$<TARGET_FILE:onyx_study>")
 add_dependencies(transparency_study_test onyx_study)
 
-# refraction_error_test calls the library (tools/refraction_error_lib) and runs onyx_refraction_error.
+# refraction_error_test calls the library (bench/studies/refraction_error_lib) and runs onyx_refraction_error.
 target_compile_definitions(refraction_error_test PRIVATE ONYX_REFRACTION_ERROR_EXE="$<TARGET_FILE:onyx_refraction_error>")
 add_dependencies(refraction_error_test onyx_refraction_error)
 
-# reference_test drives the reference ray tracer (bench/reference).
-target_link_libraries(reference_test PRIVATE onyx_reference)
-
-# sweep_test runs the sweep (tools/sweep.hpp), which renders references itself.
-target_link_libraries(sweep_test PRIVATE onyx_sweep)
+# The layering rule of DESIGN.md, read from every #include (tests/layering/check_layers.py), and
+# the checker's own test (it must fail on a bad include). Debian's python3 (tools/run installs it).
+find_program(ONYX_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT ONYX_PYTHON3)
+  find_program(ONYX_PYTHON3 NAMES python3 REQUIRED)
+endif()
+add_test(NAME layering COMMAND ${ONYX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.py ${CMAKE_SOURCE_DIR})
+add_test(NAME layering_checker COMMAND ${ONYX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers_test.py)

@@ -2,7 +2,7 @@
 // quads crossing them and each other) against the exact reference (fragments captured, sorted
 // and composited in double): within 1 LSB per RGB channel on every pixel, iterations = layers
 // + 1. The colour buffers are RGBA32F so that the comparison is of the methods, not of 8-bit
-// rounding; at RGBA8 the rounding of each layer's blend adds up (bench/transparency_study.sh
+// rounding; at RGBA8 the rounding of each layer's blend adds up (bench/studies/transparency_study.sh
 // measures it), and the back-to-front methods stay within the bound derived below.
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 
 #include "scenes/gltf_loader.hpp"
 #include "techniques/transparency.hpp"
-#include "tools/scene_render.hpp"
+#include "techniques/frame/scene_render.hpp"
 
 namespace onyx {
 namespace {

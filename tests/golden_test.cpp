@@ -7,8 +7,8 @@
 #include <string>
 
 #include "pipeline/context.hpp"
-#include "tools/demo.hpp"
-#include "tools/image_io.hpp"
+#include "techniques/frame/demo.hpp"
+#include "io/image_io.hpp"
 
 namespace onyx {
 namespace {

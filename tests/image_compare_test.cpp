@@ -1,4 +1,4 @@
-// The image comparison behind `onyx compare` (tools/image_compare.hpp): statistics against
+// The image comparison behind `onyx compare` (io/image_compare.hpp): statistics against
 // hand-computed values, symmetry, the refusals (sizes, non-finite values, missing and unreadable
 // files), exact PNG and EXR round trips through write_color_image, the error map's ramp and
 // legend, and the JSON text.
@@ -22,8 +22,8 @@
 #include <nlohmann/json.hpp>
 
 #include "framebuffer/error.hpp"
-#include "tools/image_compare.hpp"
-#include "tools/image_io.hpp"
+#include "io/image_compare.hpp"
+#include "io/image_io.hpp"
 
 namespace onyx {
 namespace {

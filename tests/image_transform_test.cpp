@@ -25,7 +25,7 @@
 #include "pipeline/context.hpp"
 #include "pipeline/replay.hpp"
 #include "pipeline/trace.hpp"
-#include "tools/image_io.hpp"
+#include "io/image_io.hpp"
 
 namespace onyx {
 namespace {

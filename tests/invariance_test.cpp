@@ -16,7 +16,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "pipeline/context.hpp"
-#include "tools/image_io.hpp"
+#include "io/image_io.hpp"
 
 namespace onyx {
 namespace {

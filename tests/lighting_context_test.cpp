@@ -11,7 +11,7 @@
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
 #include "pipeline/replay.hpp"
-#include "tools/image_io.hpp"
+#include "io/image_io.hpp"
 
 namespace onyx {
 namespace {

@@ -15,7 +15,7 @@
 #include "framebuffer/error.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "tests/support/objects.hpp"
-#include "tools/scene_render.hpp"
+#include "techniques/frame/scene_render.hpp"
 
 namespace onyx {
 namespace {

@@ -1,4 +1,4 @@
-// The refraction error measurement (tools/refraction_error_lib.hpp) and onyx_refraction_error:
+// The refraction error measurement (bench/studies/refraction_error_lib.hpp) and onyx_refraction_error:
 // the exact tracer against Snell's law computed from angles, the approximations' error where the
 // paraxial theory says it is small (the centre at normal incidence) and how it behaves with the
 // incidence angle, the 4x4 and image corrections' shared geometry on the frosted scene, and the
@@ -20,8 +20,8 @@
 #include "framebuffer/error.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/specular_math.hpp"
-#include "tools/refraction_error_lib.hpp"
-#include "tools/scene_render.hpp"
+#include "bench/studies/refraction_error_lib.hpp"
+#include "techniques/frame/scene_render.hpp"
 
 #ifndef ONYX_REFRACTION_ERROR_EXE
 #error "ONYX_REFRACTION_ERROR_EXE: the path of onyx_refraction_error"

@@ -1,4 +1,4 @@
-// Numerical stability at the extremes (docs/stability.md, tools/stability_lib.hpp): small instances
+// Numerical stability at the extremes (docs/stability.md, bench/studies/stability_lib.hpp): small instances
 // of onyx_stability's sweeps, each asserting the bound the document states.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <string>
 
 #include "techniques/specular.hpp"
-#include "tools/stability_lib.hpp"
+#include "bench/studies/stability_lib.hpp"
 
 namespace onyx {
 namespace {

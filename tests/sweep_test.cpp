@@ -1,4 +1,4 @@
-// The sweep of `onyx sweep` (tools/sweep.hpp): combinations in grid order, passes by kind, the
+// The sweep of `onyx sweep` (bench/studies/sweep.hpp): combinations in grid order, passes by kind, the
 // error against a reference image, the Pareto front, the CSV and the report; bad settings and a
 // reference of another size are refused before anything is rendered or written.
 #include <gtest/gtest.h>
@@ -14,10 +14,10 @@
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
 #include "scenes/gltf_loader.hpp"
-#include "tools/image_io.hpp"
-#include "tools/scene_render.hpp"
-#include "tools/settings.hpp"
-#include "tools/sweep.hpp"
+#include "io/image_io.hpp"
+#include "techniques/frame/scene_render.hpp"
+#include "techniques/frame/settings.hpp"
+#include "bench/studies/sweep.hpp"
 
 namespace onyx {
 namespace {

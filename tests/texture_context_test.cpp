@@ -12,8 +12,8 @@
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
 #include "pipeline/replay.hpp"
-#include "tools/demo.hpp"
-#include "tools/image_io.hpp"
+#include "techniques/frame/demo.hpp"
+#include "io/image_io.hpp"
 
 namespace onyx {
 namespace {

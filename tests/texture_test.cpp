@@ -1,4 +1,4 @@
-// The texture unit (raster/texture.hpp) and texture files (tools/texture_io.hpp).
+// The texture unit (raster/texture.hpp) and texture files (io/texture_io.hpp).
 //
 // Expected values are hand-computed from the rules written at the top of raster/texture.hpp:
 // NEAREST i = floor(s W); BILINEAR U = floor(256 s W + 1/2) - 128, i0 = floor(U / 256),
@@ -24,7 +24,7 @@
 
 #include "framebuffer/error.hpp"
 #include "raster/texture.hpp"
-#include "tools/texture_io.hpp"
+#include "io/texture_io.hpp"
 
 namespace onyx {
 namespace {

@@ -12,8 +12,8 @@
 #include "pipeline/replay.hpp"
 #include "techniques/dual_peel.hpp"
 #include "techniques/wboit.hpp"
-#include "tools/demo.hpp"
-#include "tools/image_io.hpp"
+#include "techniques/frame/demo.hpp"
+#include "io/image_io.hpp"
 
 namespace onyx {
 namespace {

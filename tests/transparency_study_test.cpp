@@ -24,7 +24,7 @@
 
 #include "scenes/gltf_loader.hpp"
 #include "techniques/transparency.hpp"
-#include "tools/scene_render.hpp"
+#include "techniques/frame/scene_render.hpp"
 
 #ifndef ONYX_STUDY_EXE
 #error "ONYX_STUDY_EXE: the path of onyx_study"

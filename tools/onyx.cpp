@@ -1,5 +1,5 @@
 // onyx: the command line of the emulated extended pipeline.
-#include <charconv>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,20 +11,17 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
 
 #include "bench/reference/reference.hpp"
-#include "framebuffer/error.hpp"
-#include "pipeline/context.hpp"
-#include "pipeline/replay.hpp"
-#include "pipeline/trace.hpp"
-#include "tools/demo.hpp"
+#include "io/cli.hpp"
+#include "pipeline/api.hpp"
+#include "techniques/frame/demo.hpp"
 #include "scenes/gltf_loader.hpp"
-#include "tools/image_compare.hpp"
-#include "tools/image_io.hpp"
-#include "tools/scene_render.hpp"
-#include "tools/stats_json.hpp"
-#include "tools/sweep.hpp"
+#include "io/image_compare.hpp"
+#include "io/image_io.hpp"
+#include "techniques/frame/scene_render.hpp"
+#include "io/stats_json.hpp"
+#include "bench/studies/sweep.hpp"
 
 namespace {
 
@@ -99,62 +96,40 @@ struct Options {
   DemoSettings demo;
 };
 
-[[noreturn]] void usage_error(const std::string& msg) {
-  std::cerr << "onyx: " << msg << "\n(run 'onyx --help' for usage)\n";
-  std::exit(2);
-}
+[[noreturn]] void usage_error(const std::string& msg) { cli::usage_error("onyx", msg); }
 
 void print_usage(std::ostream& os) {
   os << kUsage;
   for (const auto& [k, h] : setting_help()) os << "  " << k << ": " << h << "\n";
 }
 
-std::pair<std::string, std::string> split_kv(const std::string& opt, const std::string& s) {
-  const auto eq = s.find('=');
-  if (eq == std::string::npos || eq == 0) usage_error(opt + " expects KEY=VALUE, got '" + s + "'");
-  return {s.substr(0, eq), s.substr(eq + 1)};
-}
-
-bool has_ext(const std::string& path, std::initializer_list<const char*> exts) {
-  std::string e = std::filesystem::path(path).extension().string();
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  for (const char* x : exts)
-    if (e == x) return true;
-  return false;
-}
-
 Options parse(int argc, char** argv, bool replay) {
   Options o;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(a + " expects a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
+  for (cli::ArgReader a("onyx", argc, argv, 2); a.next();) {
+    if (a.is_help()) {
       print_usage(std::cout);
       std::exit(0);
-    } else if (a == "--out") o.out = value();
-    else if (a == "--alpha") o.alpha = true;
-    else if (a == "--stats") o.stats = value();
-    else if (a == "--dump-buffers") o.dump = value();
-    else if (a == "--threads") o.hw_sets.emplace_back("threads", value());
-    else if (a == "--tile") o.hw_sets.emplace_back("tile_size", value());
-    else if (a == "--hw") o.hw_sets.push_back(split_kv(a, value()));
-    else if (!replay && a == "--width") o.hw_sets.emplace_back("width", value());
-    else if (!replay && a == "--height") o.hw_sets.emplace_back("height", value());
-    else if (!replay && a == "--trace") o.trace = value();
-    else if (!replay && a == "--set") {
-      const auto [k, v] = split_kv(a, value());
+    } else if (a.is("--out")) o.out = a.value();
+    else if (a.is("--alpha")) o.alpha = true;
+    else if (a.is("--stats")) o.stats = a.value();
+    else if (a.is("--dump-buffers")) o.dump = a.value();
+    else if (a.is("--threads")) o.hw_sets.emplace_back("threads", a.value());
+    else if (a.is("--tile")) o.hw_sets.emplace_back("tile_size", a.value());
+    else if (a.is("--hw")) o.hw_sets.push_back(a.key_value());
+    else if (!replay && a.is("--width")) o.hw_sets.emplace_back("width", a.value());
+    else if (!replay && a.is("--height")) o.hw_sets.emplace_back("height", a.value());
+    else if (!replay && a.is("--trace")) o.trace = a.value();
+    else if (!replay && a.is("--set")) {
+      const auto [k, v] = a.key_value();
       apply_setting(o.demo, k, v);
-    } else if (a == "--dump-passes") o.dump_passes = value();
-    else if (!a.empty() && a[0] != '-' && o.input.empty()) o.input = a;
-    else usage_error("unknown option '" + a + "'" + (replay ? " for replay" : " for render"));
+    } else if (a.is("--dump-passes")) o.dump_passes = a.value();
+    else if (a.positional() && o.input.empty()) o.input = a.arg();
+    else a.unknown(replay ? "replay" : "render");
   }
   if (replay && o.input.empty()) usage_error("replay needs a trace file: onyx replay FILE.trace");
   for (const auto& [k, v] : o.hw_sets) o.hw.set(k, v);  // for replay, checked against the trace later
   if (!replay) o.hw.validate();
-  if (!o.out.empty() && !has_ext(o.out, {".png", ".exr"}))
+  if (!o.out.empty() && !cli::has_extension(o.out, {".png", ".exr"}))
     usage_error("--out '" + o.out + "': the extension must be .png or .exr");
   return o;
 }
@@ -225,14 +200,9 @@ int render(int argc, char** argv) {
   const bool scene = !o.input.empty();
   if (scene) {
     // Progress on stderr for an accumulated image (soft shadows, antialiasing) when it is a terminal.
-    const bool tty = isatty(fileno(stderr)) != 0;
-    auto progress = [tty](const std::string& stage, int done, int total) {
-      if (!tty) return;
-      std::fprintf(stderr, "\ronyx render: %s %d/%d   ", stage.c_str(), done, total);
-      if (done == total) std::fprintf(stderr, "\n");
-      std::fflush(stderr);
-    };
-    sr = render_scene(ctx, load_gltf(resolve_scene(o.input)), o.demo, progress);
+    cli::Progress progress("onyx render", "");
+    sr = render_scene(ctx, load_gltf(resolve_scene(o.input)), o.demo,
+                      [&progress](const std::string& stage, int done, int total) { progress(stage, done, total); });
   } else {
     r = render_demo(ctx, o.demo);
   }
@@ -340,10 +310,7 @@ int render(int argc, char** argv) {
     // apart).
     int64_t predicted_images = 0;
     for (const SpecularLevelCount& l : sr.specular.levels) predicted_images += l.predicted;
-    int64_t measured = 0;
-    for (const PassRecord& p : ctx.stats().passes)
-      if (p.label.rfind("shadow zero light", 0) == 0) ++measured;
-    extra["shadows"]["generations"] = measured;
+    extra["shadows"]["generations"] = sr.shadows.generations;
     extra["shadows"]["generations_predicted"] = static_cast<int64_t>(sr.lights_used) * (1 + predicted_images) * sr.frames;
   }
   write_outputs(ctx, o, ms, std::move(extra));
@@ -355,34 +322,19 @@ int compare(int argc, char** argv) {
   std::string map, json, signed_map;
   CompareOptions opt;
   double scale = 0.0, gain = 1.0;
-  auto number = [&](int& i, const std::string& flag) {
-    if (i + 1 >= argc) usage_error(flag + " needs a value");
-    const std::string v = argv[++i];
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0' || !std::isfinite(x) || x < 0.0)
-      usage_error(flag + ": expected a number >= 0, got '" + v + "'");
-    return x;
-  };
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--map" || a == "--json" || a == "--signed") {
-      if (i + 1 >= argc) usage_error(a + " needs a file");
-      (a == "--map" ? map : a == "--json" ? json : signed_map) = argv[++i];
-    } else if (a == "--gain") {
-      gain = number(i, a);
-    } else if (a == "--threshold") {
-      opt.threshold = number(i, a);
-    } else if (a == "--scale") {
-      scale = number(i, a);
-    } else if (a == "-h" || a == "--help") {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (cli::ArgReader a("onyx", argc, argv, 2); a.next();) {
+    if (a.is("--map")) map = a.value();
+    else if (a.is("--json")) json = a.value();
+    else if (a.is("--signed")) signed_map = a.value();
+    else if (a.is("--gain")) gain = a.double_value(0.0, kInf);
+    else if (a.is("--threshold")) opt.threshold = a.double_value(0.0, kInf);
+    else if (a.is("--scale")) scale = a.double_value(0.0, kInf);
+    else if (a.is_help()) {
       print_usage(std::cout);
       return 0;
-    } else if (!a.empty() && a[0] == '-') {
-      usage_error("compare: unknown option '" + a + "'");
-    } else {
-      files.push_back(a);
-    }
+    } else if (a.positional()) files.push_back(a.arg());
+    else a.unknown("compare");
   }
   if (files.size() != 2) usage_error("compare needs two images, got " + std::to_string(files.size()));
   const RgbImage a = read_rgb_image(files[0]), b = read_rgb_image(files[1]);
@@ -401,63 +353,34 @@ int compare(int argc, char** argv) {
 int sweep(int argc, char** argv) {
   SweepOptions so;
   std::vector<char*> rest{argv[0], argv[1]};
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(a + " expects a value");
-      return argv[++i];
-    };
-    if (a == "--grid") {
+  for (cli::ArgReader a("onyx", argc, argv, 2); a.next();) {
+    if (a.is("--grid")) {
       try {
-        so.grid.push_back(parse_sweep_axis(value()));
+        so.grid.push_back(parse_sweep_axis(a.value()));
       } catch (const Error& e) {
         usage_error(e.what());
       }
-    } else if (a == "--repeat") {
-      const std::string v = value();
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || n < 1 || n > 100) usage_error("--repeat: expected 1..100, got '" + v + "'");
-      so.repeat = static_cast<int>(n);
-    } else if (a == "--reference") {
-      so.reference = value();
-    } else if (a == "--reference-spp") {
-      const std::string v = value();
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || n < 1 || n > kMaxReferenceSpp)
-        usage_error("--reference-spp: expected 1.." + std::to_string(kMaxReferenceSpp) + ", got '" + v + "'");
-      so.reference_spp = static_cast<int>(n);
-    } else if (a == "--reference-ms") {
-      const std::string v = value();
-      char* end = nullptr;
-      so.reference_ms = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(so.reference_ms > 0.0)) usage_error("--reference-ms: expected a time > 0, got '" + v + "'");
-    } else if (a == "--out") {
-      so.out_csv = value();
-    } else if (a == "--set") {
-      so.sets.push_back(split_kv(a, value()));
-    } else {
-      rest.push_back(argv[i]);
-    }
+    } else if (a.is("--repeat")) so.repeat = a.int_value(1, 100);
+    else if (a.is("--reference")) so.reference = a.value();
+    else if (a.is("--reference-spp")) so.reference_spp = a.int_value(1, kMaxReferenceSpp);
+    else if (a.is("--reference-ms")) {
+      so.reference_ms = a.double_value(0.0, std::numeric_limits<double>::infinity());
+      if (!(so.reference_ms > 0.0)) usage_error("--reference-ms: expected a time > 0");
+    } else if (a.is("--out")) so.out_csv = a.value();
+    else if (a.is("--set")) so.sets.push_back(a.key_value());
+    else rest.push_back(argv[a.index()]);  // render's options, parsed below
   }
   const Options o = parse(static_cast<int>(rest.size()), rest.data(), false);
   if (o.input.empty()) usage_error("sweep needs a scene: onyx sweep SCENE --grid KEY=V1,V2 --out RESULTS.csv");
   if (so.grid.empty()) usage_error("sweep needs at least one --grid KEY=V1,V2,...");
-  if (so.out_csv.empty() || !has_ext(so.out_csv, {".csv"})) usage_error("sweep needs --out FILE.csv");
+  if (so.out_csv.empty() || !cli::has_extension(so.out_csv, {".csv"})) usage_error("sweep needs --out FILE.csv");
   if (so.reference_ms > 0.0 && so.reference.empty()) usage_error("--reference-ms needs --reference");
   if (so.reference_spp > 0 && !so.reference.empty()) usage_error("give --reference or --reference-spp, not both");
   so.scene = o.input;
   so.hw = o.hw;
-  const bool tty = isatty(fileno(stderr)) != 0;
-  const SweepResult r = run_sweep(so, [tty](int done, int total, const std::string& label) {
-    if (!tty) return;
-    const int width = 30, filled = total > 0 ? done * width / total : width;
-    std::fprintf(stderr, "\ronyx sweep: [%s%s] %d/%d %-40.40s", std::string(static_cast<size_t>(filled), '#').c_str(),
-                 std::string(static_cast<size_t>(width - filled), '.').c_str(), done, total, label.c_str());
-    if (done == total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  });
+  cli::Progress progress("onyx sweep", "");
+  const SweepResult r =
+      run_sweep(so, [&progress](int done, int total, const std::string& label) { progress(label, done, total); });
   const std::vector<std::string> written = write_sweep_outputs(so, r);
   std::cout << "onyx sweep: " << so.scene << ", " << r.rows.size() << " combinations x " << so.repeat << " runs, wrote";
   for (const std::string& w : written) std::cout << " " << w;
@@ -472,37 +395,26 @@ int reference(int argc, char** argv) {
   HardwareConfig hw;  // width, height and threads, checked as render checks them
   RenderSettings settings;
   int spp = 1;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(a + " expects a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
+  for (cli::ArgReader a("onyx", argc, argv, 2); a.next();) {
+    if (a.is_help()) {
       print_usage(std::cout);
       return 0;
-    } else if (a == "--out") out = value();
-    else if (a == "--stats") stats = value();
-    else if (a == "--width") hw.set("width", value());
-    else if (a == "--height") hw.set("height", value());
-    else if (a == "--threads") hw.set("threads", value());
-    else if (a == "--set") {
-      const auto [k, v] = split_kv(a, value());
+    } else if (a.is("--out")) out = a.value();
+    else if (a.is("--stats")) stats = a.value();
+    else if (a.is("--width")) hw.set("width", a.value());
+    else if (a.is("--height")) hw.set("height", a.value());
+    else if (a.is("--threads")) hw.set("threads", a.value());
+    else if (a.is("--set")) {
+      const auto [k, v] = a.key_value();
       apply_setting(settings, k, v);
-    } else if (a == "--spp") {
-      const std::string v = value();
-      int n = 0;
-      const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
-      if (ec != std::errc() || p != v.data() + v.size() || n < 1 || n > kMaxReferenceSpp)
-        usage_error("--spp: expected an integer in 1.." + std::to_string(kMaxReferenceSpp) + ", got '" + v + "'");
-      spp = n;
-    } else if (!a.empty() && a[0] != '-' && input.empty()) input = a;
-    else usage_error("unknown option '" + a + "' for reference");
+    } else if (a.is("--spp")) spp = a.int_value(1, kMaxReferenceSpp);
+    else if (a.positional() && input.empty()) input = a.arg();
+    else a.unknown("reference");
   }
   if (input.empty()) usage_error("reference needs a scene: onyx reference SCENE --out REF.exr");
   if (out.empty() && stats.empty()) usage_error("reference needs --out FILE.exr|.png (or --stats FILE)");
   hw.validate();
-  if (!out.empty() && !has_ext(out, {".png", ".exr"}))
+  if (!out.empty() && !cli::has_extension(out, {".png", ".exr"}))
     usage_error("--out '" + out + "': the extension must be .png or .exr");
   const Scene scene = load_gltf(resolve_scene(input));
   ReferenceOptions opt;
@@ -510,19 +422,9 @@ int reference(int argc, char** argv) {
   opt.height = hw.height;
   opt.threads = hw.threads;
   opt.spp = spp;
-  if (isatty(fileno(stderr)) != 0)
-    opt.progress = [last = -1](int done, int total) mutable {
-      constexpr int kBar = 30;
-      const int percent = static_cast<int>(int64_t{done} * 100 / total);
-      if (percent == last && done != total) return;  // at most 101 updates
-      last = percent;
-      const int filled = static_cast<int>(int64_t{done} * kBar / total);
-      const std::string bar =
-          std::string(static_cast<size_t>(filled), '#') + std::string(static_cast<size_t>(kBar - filled), '.');
-      std::fprintf(stderr, "\ronyx reference: [%s] %d/%d tiles", bar.c_str(), done, total);
-      if (done == total) std::fprintf(stderr, "\n");
-      std::fflush(stderr);
-    };
+  opt.progress = [progress = cli::Progress("onyx reference", "tiles")](int done, int total) mutable {
+    progress(done, total);
+  };
   const ReferenceResult r = render_reference(scene, settings, opt);
   const std::string hash = hex64(fnv1a64(r.image.data(), r.image.bytes()));
   if (!out.empty()) write_color_image(out, r.image);

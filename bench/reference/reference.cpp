@@ -19,23 +19,19 @@
 
 #include <embree3/rtcore.h>
 
-#include "framebuffer/error.hpp"
-#include "raster/lighting.hpp"
-#include "raster/texture.hpp"
-#include "raster/ward_brdf.hpp"
+#include "pipeline/api.hpp"
 #include "techniques/accumulated_frames.hpp"
 #include "techniques/sample_pattern.hpp"
 #include "techniques/specular.hpp"
 #include "techniques/specular_math.hpp"
-#include "tools/scene_render.hpp"
+#include "techniques/frame/scene_render.hpp"
 
 namespace onyx {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-// The scene renderer's clear colour (tools/scene_render.cpp kBackground), also the background of
-// every specular image.
-const glm::dvec3 kBackground{0.05f, 0.05f, 0.06f};
+// The frame's clear colour (scenes/conventions.hpp), also the background of every specular image.
+const glm::dvec3 kBackgroundRgb{glm::vec3(kBackground)};
 constexpr int kMaxLayers = 64;  // blended surfaces composited along one ray; farther ones are passed
 // light_vertex clamps its sum to [0, 1]. Evaluated on lights, ambient and emission scaled by
 // 2^-8 and the result scaled back, it gives the unclamped sum bit for bit (a power of two
@@ -493,7 +489,7 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& s, i
 
   // The clipping surface the scene renderer would use: left out, as every mesh marked as one (a
   // tool, not an object). What it clips is not modelled.
-  const SceneMesh* clip = clip_mesh(scene, s);
+  const SceneMesh* clip = clip_mesh(scene, s.clip_surface);
   if (clip) model.clip_surface = clip->name;
 
   glm::dvec3 lo(1e300), hi(-1e300);
@@ -535,7 +531,7 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& s, i
       md.triangle_normal.push_back(len > 0.0 ? c / len : glm::dvec3(0.0));
     }
     md.face_of.assign(md.triangle_normal.size(), -1);
-    // tools/scene_render.cpp's cull_of: refractive meshes are seen from inside.
+    // techniques/frame/scene_render.cpp's cull_of: refractive meshes are seen from inside.
     md.cull = !(sm && (sm->double_sided || sm->specular == SpecularKind::Refractive));
     md.blended = sm && sm->alpha_mode == AlphaMode::Blend;
     md.glass = !md.blended && sm && sm->specular == SpecularKind::Refractive;
@@ -567,7 +563,7 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& s, i
   model.meshes = meshes.size();
   model.specular_faces = faces.size();
 
-  // tools/scene_render.cpp's set_lights: I candela falls off as I / d^2 (GL's kq = 1 / I), a
+  // techniques/frame/scene_render.cpp's set_lights: I candela falls off as I / d^2 (GL's kq = 1 / I), a
   // spot's outer cone is the cutoff and the cones' ratio the exponent, a directional light of
   // E lux has colour min(E, 4). The first 8 lights; the rest are ignored, as the lighting unit's.
   for (const SceneLight& l : scene.lights) {
@@ -609,15 +605,9 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& s, i
   }
   model.lights_used = static_cast<int>(lights.size());
 
-  // The camera: set_scene_camera's projection and view, for this size.
-  HardwareConfig hw;
-  hw.width = w;
-  hw.height = h;
-  hw.threads = 1;
-  Context ctx(hw);
-  set_scene_camera(ctx, scene);
-  unproject =
-      glm::inverse(glm::dmat4(ctx.matrix(MatrixMode::Projection)) * glm::dmat4(ctx.matrix(MatrixMode::ModelView)));
+  // The camera: the frame's projection and view, for this size.
+  const CameraMatrices cam = scene_camera(scene, w, h);
+  unproject = glm::inverse(glm::dmat4(cam.projection) * glm::dmat4(cam.view));
 
   build_embree();
 }
@@ -814,7 +804,7 @@ glm::dvec3 ReferenceTracer::Impl::trace(ReferenceRay ray, Exclude ex, const Path
   // then composited over it back to front (SRC_ALPHA, ONE_MINUS_SRC_ALPHA, exactly sorted).
   std::array<glm::dvec4, kMaxLayers> layers;
   int n = 0;
-  glm::dvec3 c = st.fog.on ? st.fog.color : kBackground;  // behind translucent glass the background is fogged away
+  glm::dvec3 c = st.fog.on ? st.fog.color : kBackgroundRgb;  // behind translucent glass the background is fogged away
   for (int guard = 0; guard < 4 * kMaxLayers; ++guard) {
     const Hit h = intersect(ray, ex, true);
     if (!h.hit) break;

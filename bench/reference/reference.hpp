@@ -1,7 +1,7 @@
 // The reference ray tracer (issue 9, chapter 7's "comparable ray-traced image"): the ground truth
 // that onyx's multipass images are measured against (`onyx reference SCENE --out ref.exr`, then
 // `onyx compare onyx.png ref.exr`). It renders the same glTF scene under the same conventions as
-// the scene renderer (tools/scene_render.cpp: its camera, lights, materials, ambient term,
+// the scene renderer (techniques/frame/scene_render.cpp: its camera, lights, materials, ambient term,
 // specular weights and translucency fog), with exact visibility and exact optics instead of the
 // pipeline's approximations. Embree 3 casts the rays (one build thread, the SSE2 kernels, as the
 // radiosity preprocess: the same answer on every machine). No Context: a CPU library.
@@ -41,9 +41,9 @@
 
 #include <glm/glm.hpp>
 
-#include "pipeline/context.hpp"
+#include "pipeline/api.hpp"
 #include "scenes/scene.hpp"
-#include "tools/settings.hpp"
+#include "techniques/frame/settings.hpp"
 
 namespace onyx {
 

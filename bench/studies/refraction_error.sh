@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Build onyx_refraction_error in Release and measure the refraction approximations' error against
+# exact Snell refraction (bench/studies/refraction_error.cpp): frosted and bathroom at 512x512, every
+# combination of refraction.viewpoint (tangent, snell) and refraction.correction (none, 4x4,
+# image), and the angle sweep of one plate of glass at 256x256.
+# Writes out/refraction_error.json, out/refraction_error.md, out/refraction_rms.png,
+# out/refraction_sweep.png, out/refraction_sweep_other_path.png and the per-pixel error maps
+# out/refraction_maps/SCENE_VIEWPOINT_CORRECTION.png.
+#   bench/studies/refraction_error.sh [extra onyx_refraction_error arguments, e.g. --depth 3]
+# Environment: BUILD_DIR (default build-refraction), ONYX_JOBS (build jobs, default nproc).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+cd "$root"
+
+build=${BUILD_DIR:-build-refraction}
+jobs=${ONYX_JOBS:-$(nproc)}
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j "$jobs" --target onyx_refraction_error
+
+mkdir -p out
+"$build/bin/onyx_refraction_error" frosted bathroom \
+  --width 512 --height 512 --sweep-size 256 \
+  --json out/refraction_error.json \
+  --md out/refraction_error.md \
+  --map-dir out/refraction_maps \
+  --plot-dir out \
+  "$@"
+echo
+cat out/refraction_error.md

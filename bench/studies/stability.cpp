@@ -1,0 +1,584 @@
+// onyx_stability: numerical stability at the extremes (issue 9, part 5; docs/stability.md). Runs
+// the sweeps of bench/studies/stability_lib.hpp and writes their CSVs, plots, pictures and a Markdown
+// summary.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pipeline/api.hpp"
+#include "io/stats_json.hpp"
+#include "techniques/specular.hpp"
+#include "io/image_io.hpp"
+#include "bench/studies/raster_plot.hpp"
+#include "bench/studies/stability_lib.hpp"
+
+namespace {
+
+using namespace onyx;
+
+constexpr const char* kName = "onyx_stability";
+
+constexpr const char* kUsage = R"(usage: onyx_stability SWEEP [--out DIR]
+
+Numerical stability of the pipeline at the extremes (docs/stability.md). SWEEP is one of
+  depth       near/far ratio 1e-1 .. 1e-7 at fixed16, fixed24, fixed32 and float32 depth: the
+              smallest separation of two parallel planes the Z test orders, against the
+              analytic resolution; a picture of z-fighting
+  subpixel    sub-pixel bits 4..8: the largest edge shift snapping causes, sliver coverage
+  offset      geometry and camera 1e3 .. 1e7 units from the origin: edge and depth jitter
+  grazing     a plane at 0 .. 89.99 degrees: coverage, depth slope, depth-EQUAL redraws
+  refraction  refraction out of glass approaching the critical angle (tangent law, Snell)
+  stencil     what each stencil budget allows: recursion depth, shadow complexity
+  accum       the mean of 1 .. 1024 images in int16 and float32 accumulation
+  equal       depth-EQUAL redraws of long thin quads, aspect 1:10 .. 1:10000
+  all         every sweep
+For each sweep DIR/SWEEP.csv, DIR/SWEEP.md and pictures DIR/SWEEP_*.png; DIR/summary.md holds
+the Markdown of the sweeps run, with their run times. Progress goes to stderr.
+
+options:
+  --out DIR   output directory (default out/stability), created if missing
+  -h, --help  print this text
+
+exit status: 0 done, 1 a file could not be written, 2 usage error, 3 internal error.
+)";
+
+[[noreturn]] void usage_error(const std::string& msg) {
+  std::cerr << kName << ": " << msg << "\n(run '" << kName << " --help' for usage)\n";
+  std::exit(2);
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+std::string g3(double v) { return std::isinf(v) ? "unresolved" : fmt("%.3g", v); }
+std::string f2(double v) { return fmt("%.2f", v); }
+std::string pct(double v) { return fmt("%.2f%%", 100.0 * v); }
+std::string share(double v) { return v < 0.0 ? "-" : pct(v); }
+
+double lg(double v) { return std::log10(std::max(v, 1e-300)); }
+
+const DepthFormat kFormats[] = {DepthFormat::Fixed16, DepthFormat::Fixed24, DepthFormat::Fixed32, DepthFormat::Float32};
+const uint8_t kColours[][3] = {{200, 40, 40}, {40, 110, 200}, {30, 150, 60}, {150, 60, 170}, {230, 140, 20}, {90, 90, 90}};
+
+PlotCurve curve(const std::string& label, int k, int marker = 0) {
+  PlotCurve c;
+  c.label = label;
+  c.r = kColours[k % 6][0];
+  c.g = kColours[k % 6][1];
+  c.b = kColours[k % 6][2];
+  c.marker = marker;
+  return c;
+}
+
+struct Sweep {
+  std::string name;
+  std::function<std::string(const std::string& dir)> run;  // returns the Markdown
+};
+
+// ---- 1. depth --------------------------------------------------------------------------------
+
+std::string sweep_depth(const std::string& dir) {
+  const DepthResolutionOptions opt;
+  const std::vector<double> ratios{1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7};
+  std::ostringstream csv, md;
+  csv << "format,ratio,near,far,distance,spread,format_bound,clip_bound,position_bound,bound,resolved,half\n";
+  md << "| format | near/far | near | one step, exact | one step, float clip | float spacing | bound | resolved | half ordered | resolved / bound |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  std::vector<PlotCurve> measured, analytic;
+  for (size_t k = 0; k < 4; ++k) {
+    const DepthFormat f = kFormats[k];
+    const std::string shortname = f == DepthFormat::Float32 ? "float" : std::to_string(depth_bits(f));
+    PlotCurve m = curve(shortname, static_cast<int>(k)), a = curve(shortname + " bound", static_cast<int>(k), 2);
+    for (double r : ratios) {
+      std::cerr << "  depth " << to_string(f) << " ratio " << r << "\n";
+      const DepthResolution d = measure_depth_resolution(f, r, opt);
+      csv << to_string(f) << ',' << r << ',' << d.near << ',' << d.far << ',' << d.distance << ',' << d.spread << ',' << d.format_bound << ','
+          << d.clip_bound << ',' << d.position_bound << ',' << d.bound() << ',' << d.resolved << ',' << d.half << '\n';
+      md << "| " << to_string(f) << " | " << g3(r) << " | " << g3(d.near) << " | " << g3(d.format_bound) << " | "
+         << g3(d.clip_bound) << " | " << g3(d.position_bound) << " | " << g3(d.bound()) << " | " << g3(d.resolved)
+         << " | " << g3(d.half) << " | " << (std::isinf(d.resolved) || std::isinf(d.bound()) ? "-" : f2(d.resolved / d.bound())) << " |\n";
+      if (!std::isinf(d.resolved)) {
+        m.x.push_back(lg(r));
+        m.y.push_back(lg(d.resolved));
+      }
+      if (!std::isinf(d.bound())) {
+        a.x.push_back(lg(r));
+        a.y.push_back(lg(d.bound()));
+      }
+    }
+    measured.push_back(m);
+    analytic.push_back(a);
+  }
+  // Reversed Z: float32 with depth_range(1, 0), where the float's fine steps are at the far end.
+  PlotCurve rev_curve = curve("float rev", 4, 1);
+  {
+    DepthResolutionOptions rev = opt;
+    rev.reversed = true;
+    for (double r : ratios) {
+      std::cerr << "  depth float32 reversed ratio " << r << "\n";
+      const DepthResolution d = measure_depth_resolution(DepthFormat::Float32, r, rev);
+      if (!std::isinf(d.resolved)) {
+        rev_curve.x.push_back(lg(r));
+        rev_curve.y.push_back(lg(d.resolved));
+      }
+      csv << "float32-reversed," << r << ',' << d.near << ',' << d.far << ',' << d.distance << ',' << d.spread << ','
+          << d.format_bound << ',' << d.clip_bound << ',' << d.position_bound << ',' << d.bound() << ',' << d.resolved << ','
+          << d.half << '\n';
+      md << "| float32, depth_range(1, 0) | " << g3(r) << " | " << g3(d.near) << " | " << g3(d.format_bound) << " | "
+         << g3(d.clip_bound) << " | " << g3(d.position_bound) << " | " << g3(d.bound()) << " | " << g3(d.resolved)
+         << " | " << g3(d.half) << " | " << (std::isinf(d.resolved) || std::isinf(d.bound()) ? "-" : f2(d.resolved / d.bound()))
+         << " |\n";
+    }
+  }
+  std::vector<PlotCurve> all;
+  for (size_t k = 0; k < 4; ++k) {
+    all.push_back(measured[k]);
+    all.push_back(analytic[k]);
+  }
+  all.push_back(rev_curve);
+  write_raster_png(dir + "/depth_resolution.png",
+                   plot_panels("smallest separation ordered at 500 of far 1000",
+                               {PlotPanel{"", "log10 near/far", "log10 separation", all, -6.0}}, 900, 440));
+  // Z-fighting: a floor and a plane 1 cm above it, eye height 1.
+  std::vector<ColorImage> imgs;
+  std::vector<std::string> labels;
+  for (DepthFormat f : kFormats)
+    for (double r : {1e-3, 1e-5, 1e-7}) {
+      imgs.push_back(render_zfight(f, r, 1000.0, 0.01, 160, 80));
+      labels.push_back(std::string(to_string(f)) + " " + g3(r));
+    }
+  write_color_image(dir + "/depth_zfight.png", montage(imgs, labels, 3));
+  write_text_file(dir + "/depth.csv", csv.str());
+  std::ostringstream out;
+  out << "## 1. depth: near/far ratio\n\nfar = " << opt.far << ", front planes from eye distance " << opt.distance
+      << " (the probes spread over one step of the format), separations on a grid of 2^(1/"
+      << opt.steps_per_octave << "); every column in eye-distance units.\n\n"
+      << md.str() << "\n![resolution](depth_resolution.png)\n\n![z-fighting](depth_zfight.png)\n";
+  return out.str();
+}
+
+// ---- 2. subpixel -----------------------------------------------------------------------------
+
+std::string sweep_subpixel(const std::string& dir) {
+  const SubpixelOptions opt;
+  std::ostringstream csv, md;
+  csv << "bits,vertex_bound,edge_bound,max_shift,max_shift_axis,changed,covered";
+  for (double w : opt.sliver_widths) csv << ",coverage_mean_w" << w << ",coverage_max_w" << w;
+  csv << '\n';
+  md << "| S | 2^-S px | vertex bound | edge bound | largest shift | shift / 2^-S | axis-aligned shift (Chebyshev) | pixels changed |";
+  for (double w : opt.sliver_widths) md << " sliver " << w << " px: mean, max error |";
+  md << "\n|";
+  for (size_t i = 0; i < 8 + opt.sliver_widths.size(); ++i) md << " --- |";
+  md << '\n';
+  PlotCurve shift = curve("largest shift", 0), axis = curve("axis-aligned", 1, 1), bound = curve("bound sqrt2/2", 5, 2),
+            abound = curve("bound 1/2", 4, 2);
+  for (int s = 4; s <= 8; ++s) {
+    std::cerr << "  subpixel " << s << "\n";
+    const SubpixelResult r = measure_subpixel(s, opt);
+    const double unit = std::ldexp(1.0, -s);
+    csv << s << ',' << r.vertex_bound << ',' << r.edge_bound << ',' << r.max_shift << ',' << r.max_shift_axis << ','
+        << r.changed << ',' << r.covered;
+    md << "| " << s << " | " << g3(unit) << " | " << g3(r.vertex_bound) << " | " << g3(r.edge_bound) << " | "
+       << g3(r.max_shift) << " | " << f2(r.max_shift / unit) << " | " << g3(r.max_shift_axis) << " | "
+       << pct(static_cast<double>(r.changed) / static_cast<double>(std::max<uint64_t>(r.covered, 1))) << " |";
+    for (size_t i = 0; i < r.widths.size(); ++i) {
+      csv << ',' << r.coverage_mean[i] << ',' << r.coverage_max[i];
+      md << ' ' << pct(r.coverage_mean[i]) << ", " << pct(r.coverage_max[i]) << " |";
+    }
+    csv << '\n';
+    md << '\n';
+    shift.x.push_back(s);
+    shift.y.push_back(r.max_shift / unit);
+    axis.x.push_back(s);
+    axis.y.push_back(r.max_shift_axis / unit);
+    bound.x.push_back(s);
+    bound.y.push_back(r.edge_bound / unit);
+    abound.x.push_back(s);
+    abound.y.push_back(r.vertex_bound / unit);
+  }
+  write_raster_png(dir + "/subpixel_shift.png",
+                   plot_panels("edge shift from snapping, in subpixel units",
+                               {PlotPanel{"", "subpixel bits S", "shift / subpixel", {shift, axis, bound, abound}, 0.0}}, 640, 380));
+  write_color_image(dir + "/subpixel_fan.png",
+                    montage({render_subpixel_fan(4, 48, 4), render_subpixel_fan(8, 48, 4)}, {"S=4", "S=8"}, 2));
+  write_text_file(dir + "/subpixel.csv", csv.str());
+  std::ostringstream out;
+  out << "## 2. subpixel: snapping bits\n\n" << opt.size << " x " << opt.size << " window, " << opt.triangles
+      << " random triangles and " << opt.triangles << " axis-aligned rectangles, " << opt.slivers << " slivers "
+      << opt.sliver_length << " px long per width (vertices on a 2^-16 grid, window = object coordinates).\n\n"
+      << md.str() << "\n![shift](subpixel_shift.png)\n\n![fan](subpixel_fan.png)\n\n"
+      << "Fan: white covered by both, red only by the snapped slivers, blue only by the exact ones.\n";
+  return out.str();
+}
+
+// ---- 3. offset -------------------------------------------------------------------------------
+
+std::string sweep_offset(const std::string& dir) {
+  const OffsetOptions opt;
+  const std::vector<double> offsets{1e3, 3e3, 1e4, 3e4, 1e5, 3e5, 1e6, 3e6, 1e7};
+  std::ostringstream csv, md;
+  csv << "offset,ulp,nearest,predicted_px,bound_px,object_pixels,changed,max_edge_shift_px,max_depth,max_depth_distance,broken\n";
+  md << "| offset | ulp(offset) | 1 ulp at the nearest depth, px | bound px | pixels changed | largest edge shift px | shift / 1 ulp | depth change (window) | depth change (units) | broken |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  PlotCurve meas = curve("largest edge shift", 0), pred = curve("bound", 5, 2);
+  for (double off : offsets) {
+    std::cerr << "  offset " << off << "\n";
+    const OffsetResult r = measure_offset(off, opt);
+    const double ulp = r.predicted_px * r.nearest / (0.5 * opt.height / std::tan(opt.fov_degrees * 3.14159265358979 / 360.0));
+    csv << off << ',' << ulp << ',' << r.nearest << ',' << r.predicted_px << ',' << r.bound() << ',' << r.object_pixels << ',' << r.changed << ',' << r.max_edge_shift << ','
+        << r.max_depth << ',' << r.max_depth_distance << ',' << r.broken() << '\n';
+    md << "| " << g3(off) << " | " << g3(ulp) << " | " << g3(r.predicted_px) << " | " << g3(r.bound()) << " | " << pct(static_cast<double>(r.changed) / static_cast<double>(r.object_pixels))
+       << " | " << g3(r.max_edge_shift) << " | " << (r.predicted_px > 0 ? f2(r.max_edge_shift / r.predicted_px) : "-")
+       << " | " << g3(r.max_depth) << " | " << g3(r.max_depth_distance) << " | " << (r.broken() ? "yes" : "no") << " |\n";
+    if (r.max_edge_shift > 0) {
+      meas.x.push_back(lg(off));
+      meas.y.push_back(lg(r.max_edge_shift));
+    }
+    pred.x.push_back(lg(off));
+    pred.y.push_back(lg(r.bound()));
+  }
+  write_raster_png(dir + "/offset_shift.png",
+                   plot_panels("edge jitter against the distance from the origin",
+                               {PlotPanel{"", "log10 offset", "log10 pixels", {meas, pred}, -3.0}}, 640, 380));
+  std::vector<ColorImage> imgs;
+  std::vector<std::string> labels;
+  for (double off : {0.0, 1e5, 1e6, 3e6, 1e7}) {
+    imgs.push_back(render_offset(off, opt));
+    labels.push_back(off == 0 ? "origin" : g3(off));
+  }
+  write_color_image(dir + "/offset_images.png", montage(imgs, labels, 5));
+  write_text_file(dir + "/offset.csv", csv.str());
+  std::ostringstream out;
+  out << "## 3. offset: far from the origin\n\nA unit cube on a floor, the camera " << opt.camera_distance
+      << " units away, " << opt.width << " x " << opt.height << ", fov " << opt.fov_degrees
+      << "; everything moved by offset x (1, 1, 1) (float positions, look_at in float), against the same at the origin.\n\n"
+      << md.str() << "\n![shift](offset_shift.png)\n\n![images](offset_images.png)\n";
+  return out.str();
+}
+
+// ---- 4. grazing ------------------------------------------------------------------------------
+
+std::string sweep_grazing(const std::string& dir) {
+  const std::vector<double> angles{0, 30, 60, 75, 80, 85, 88, 89, 89.5, 89.8, 89.9, 89.95, 89.99};
+  std::ostringstream csv, md;
+  csv << "format,angle,covered,exact,grid_twice,grid_holes,slope,slope_steps,max_depth_diff,depth_bound,same,rotated,other_diagonal,grid\n";
+  md << "| format | angle | pixels | exact pixels | grid hit twice | grid holes | depth slope (window per px) | in steps | diagonals' depth difference | bound | EQUAL same | rotated | other diagonal | 8x8 grid |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  std::vector<PlotCurve> curves;
+  int k = 0;
+  for (DepthFormat f : {DepthFormat::Fixed16, DepthFormat::Fixed24, DepthFormat::Float32}) {
+    GrazingOptions opt;
+    opt.format = f;
+    PlotCurve diag = curve(std::string(to_string(f)) + " other diagonal", k, 0), grid = curve(std::string(to_string(f)) + " 8x8 grid", k, 2);
+    for (double a : angles) {
+      std::cerr << "  grazing " << to_string(f) << " " << a << "\n";
+      const GrazingResult r = measure_grazing(a, opt);
+      csv << to_string(f) << ',' << a << ',' << r.covered << ',' << r.exact << ',' << r.grid_twice << ',' << r.grid_holes << ','
+          << r.slope << ',' << r.slope_steps << ',' << r.max_depth_diff << ',' << r.depth_bound << ',' << r.same << ',' << r.rotated << ',' << r.other_diagonal << ','
+          << r.grid << '\n';
+      md << "| " << to_string(f) << " | " << a << " | " << r.covered << " | " << r.exact << " | " << r.grid_twice << " | "
+         << r.grid_holes << " | " << g3(r.slope) << " | " << g3(r.slope_steps) << " | " << g3(r.max_depth_diff)
+         << " | " << g3(r.depth_bound) << " | " << share(r.same) << " | "
+         << share(r.rotated) << " | " << share(r.other_diagonal) << " | " << share(r.grid) << " |\n";
+      if (r.covered == 0) continue;
+      const double x = -lg(90.0 - a);
+      diag.x.push_back(x);
+      diag.y.push_back(100.0 * r.other_diagonal);
+      grid.x.push_back(x);
+      grid.y.push_back(100.0 * r.grid);
+    }
+    if (f != DepthFormat::Float32) {  // float32 measures as fixed24 (its ulp at depth near 1 is 2^-24)
+      curves.push_back(diag);
+      curves.push_back(grid);
+    }
+    ++k;
+  }
+  write_raster_png(dir + "/grazing_equal.png",
+                   plot_panels("depth EQUAL after another tessellation",
+                               {PlotPanel{"", "-log10 (90 - angle)", "% matched", curves, 0.0}}, 760, 400));
+  write_text_file(dir + "/grazing.csv", csv.str());
+  std::ostringstream out;
+  const GrazingOptions opt;
+  out << "## 4. grazing: a plane seen edge-on\n\nA " << 2 * opt.half_size << " square plane " << opt.distance
+      << " from the camera (fov 30, " << opt.size << " x " << opt.size << "), at an angle to its normal. The first pass "
+      << "draws it as two triangles with LESS; the EQUAL pass redraws it.\n\n"
+      << md.str() << "\n![equal](grazing_equal.png)\n";
+  return out.str();
+}
+
+// ---- 5. refraction ---------------------------------------------------------------------------
+
+std::string sweep_refraction(const std::string& dir) {
+  const CriticalOptions opt;
+  std::cerr << "  refraction\n";
+  const std::vector<CriticalPoint> pts = measure_critical(opt);
+  std::ostringstream csv, md;
+  csv << "angle,critical,offset,through";
+  for (const auto& c : pts[0].combos) csv << ',' << c.label << "_measured," << c.label << "_rms_px," << c.label << "_max_px," << c.label << "_mismatch_share";
+  csv << '\n';
+  md << "| angle | from critical | pixels through the face |";
+  for (const auto& c : pts[0].combos) md << ' ' << c.label << " RMS px | max px | mode mismatch |";
+  md << "\n| --- | --- | --- |";
+  for (size_t i = 0; i < pts[0].combos.size(); ++i) md << " --- | --- | --- |";
+  md << '\n';
+  std::vector<PlotCurve> rms, mis;
+  for (size_t i = 0; i < pts[0].combos.size(); ++i) {
+    rms.push_back(curve(pts[0].combos[i].label, static_cast<int>(i)));
+    mis.push_back(curve(pts[0].combos[i].label, static_cast<int>(i)));
+  }
+  for (const CriticalPoint& p : pts) {
+    csv << p.angle << ',' << p.critical << ',' << p.angle - p.critical << ',' << p.through;
+    md << "| " << f2(p.angle) << " | " << f2(p.angle - p.critical) << " | " << p.through << " |";
+    for (size_t i = 0; i < p.combos.size(); ++i) {
+      const auto& c = p.combos[i];
+      csv << ',' << c.measured << ',' << c.rms << ',' << c.max << ',' << c.mismatch_share;
+      md << ' ' << g3(c.rms) << " | " << g3(c.max) << " | " << pct(c.mismatch_share) << " |";
+      if (c.measured > 0 && p.angle < p.critical) {  // beyond it the image is a mirror's: exact
+        rms[i].x.push_back(p.angle - p.critical);
+        rms[i].y.push_back(lg(c.rms));
+      }
+      mis[i].x.push_back(p.angle - p.critical);
+      mis[i].y.push_back(100.0 * c.mismatch_share);
+    }
+    csv << '\n';
+    md << '\n';
+  }
+  PlotPanel a{"RMS error below the critical angle", "angle - critical angle (deg)", "log10 px", rms, -2.0};
+  PlotPanel b{"mode mismatch", "angle - critical angle (deg)", "% of pixels", mis, 0.0};
+  write_raster_png(dir + "/refraction_critical.png", plot_panels("looking out of glass towards the critical angle", {a, b}, 900, 400));
+  write_text_file(dir + "/refraction.csv", csv.str());
+  std::ostringstream out;
+  out << "## 5. refraction: the critical angle\n\nThe camera in glass (ior " << opt.glass_ior
+      << ") looking out through a plane face at air 0.5 behind it (slab_setup's block with index 1/" << opt.glass_ior
+      << ", a ceiling behind the camera for the totally reflected rays), " << opt.size << " x " << opt.size << ", fov "
+      << opt.fov_degrees << "; critical angle " << f2(pts[0].critical) << " degrees.\n\n"
+      << md.str() << "\n![critical](refraction_critical.png)\n";
+  return out.str();
+}
+
+// ---- 6. stencil ------------------------------------------------------------------------------
+
+std::string sweep_stencil(const std::string& dir) {
+  std::ostringstream csv, md;
+  csv << "bits,specular_depth,shad_zero,shad_min,shadowed_depth,shadow_complexity,accepted_specular_depth,accepted_shadowed_depth,accepted_complexity,deepest_level_drawn\n";
+  md << "| stencil bits | depth alone | SHAD_ZERO | SHAD_MIN | depth with shadows | shadow complexity | accepted: depth alone | with shadows | complexity | deepest level drawn |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (int bits = 1; bits <= 16; ++bits) {
+    const StencilBudget b = stencil_budget(bits);
+    StencilCheck c;
+    const bool checked = bits <= 8;
+    if (checked) {
+      std::cerr << "  stencil " << bits << "\n";
+      c = check_stencil_budget(bits, std::min(8, b.shadow_complexity + 1));
+    }
+    csv << bits << ',' << b.specular_depth << ',' << b.shad_zero << ',' << b.shad_min << ',' << b.shadowed_depth << ','
+        << b.shadow_complexity;
+    md << "| " << bits << " | " << b.specular_depth << " | " << b.shad_zero << " | " << b.shad_min << " | " << b.shadowed_depth
+       << " | " << b.shadow_complexity << " |";
+    if (checked) {
+      csv << ',' << c.specular_depth << ',' << c.shadowed_depth << ',' << c.shadow_complexity << ',' << c.deepest_level_drawn;
+      md << ' ' << c.specular_depth << " | " << c.shadowed_depth << " | " << c.shadow_complexity << (c.shadow_complexity == 8 ? "+" : "")
+         << " | " << (c.deepest_level_drawn ? "yes" : "no") << " |";
+    } else {
+      csv << ",,,,";
+      md << " | | | |";
+    }
+    csv << '\n';
+    md << '\n';
+  }
+  write_text_file(dir + "/stencil.csv", csv.str());
+  std::ostringstream out;
+  out << "## 6. stencil: recursion depth against stencil bits\n\nAnalytic budget (techniques/specular.hpp, shadow_volumes.hpp) "
+         "and what render_specular / render_shadowed accept (bits 1..8; complexity tried up to 8, one past the budget)."
+         " Depth is capped at kMaxSpecularDepth = " << kMaxSpecularDepth << ".\n\n" << md.str();
+  return out.str();
+}
+
+// ---- 7. accum --------------------------------------------------------------------------------
+
+std::string sweep_accum(const std::string& dir) {
+  const std::vector<int> ns{1, 2, 3, 4, 8, 10, 16, 32, 64, 100, 128, 129, 200, 256, 512, 1000, 1024};
+  std::ostringstream csv, md;
+  csv << "format,pattern,samples,max_value_error,value_bound,max_return_error,pixels,misrounded,lost\n";
+  md << "| format | pattern | N | value error (levels) | bound | returned error (levels) | pixels misrounded | non-zero means lost |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  std::vector<PlotCurve> curves;
+  int k = 0;
+  for (AccumFormat f : {AccumFormat::Int16, AccumFormat::Float32})
+    for (AccumPattern p : {AccumPattern::Constant, AccumPattern::Ramp}) {
+      const std::string pname = p == AccumPattern::Constant ? "constant" : "ramp";
+      PlotCurve c = curve(std::string(to_string(f)) + " " + pname, k++, p == AccumPattern::Constant ? 0 : 1);
+      for (int n : ns) {
+        const AccumResult r = measure_accum(f, p, n);
+        csv << to_string(f) << ',' << pname << ',' << n << ',' << r.max_value_error << ',' << r.value_bound << ','
+            << r.max_return_error << ',' << r.pixels << ',' << r.misrounded << ',' << r.lost << '\n';
+        md << "| " << to_string(f) << " | " << pname << " | " << n << " | " << g3(r.max_value_error) << " | "
+           << g3(r.value_bound) << " | " << g3(r.max_return_error) << " | " << r.misrounded << " | " << r.lost << " |\n";
+        c.x.push_back(std::log2(n));
+        c.y.push_back(lg(r.max_value_error + 1e-7));
+      }
+      curves.push_back(c);
+    }
+  PlotCurve b = curve("int16 bound", 5, 2);
+  for (int n : ns) {
+    b.x.push_back(std::log2(n));
+    b.y.push_back(lg(255.0 * n * 0.5 / 32767.0));
+  }
+  curves.push_back(b);
+  write_raster_png(dir + "/accum_error.png",
+                   plot_panels("accumulated mean of N images: error in 8-bit levels",
+                               {PlotPanel{"", "log2 N", "log10 levels", curves, -7.0}}, 760, 400));
+  // A picture: the returned constant ramp's error per level (columns) for each N (rows), int16.
+  const std::vector<int> rows{1, 16, 64, 128, 129, 256, 512, 1024};
+  const int cell = 12, left = 60;
+  RgbRaster pic(left + 2 * 256 + 4, static_cast<int>(rows.size()) * cell + 16);
+  for (size_t j = 0; j < rows.size(); ++j) {
+    HardwareConfig hw = stability_hw(256, 1);
+    hw.accum_format = AccumFormat::Int16;
+    Context ctx(hw);
+    ColorImage img;
+    img.width = 256;
+    img.height = 1;
+    img.rgba8.assign(256 * 4, 255);
+    for (int x = 0; x < 256; ++x)
+      for (int ch = 0; ch < 3; ++ch) img.rgba8[4 * static_cast<size_t>(x) + static_cast<size_t>(ch)] = static_cast<uint8_t>(x);
+    ctx.clear(kClearAccum);
+    for (int i = 0; i < rows[j]; ++i) {
+      ctx.draw_pixels(img);
+      ctx.accumulate(AccumOp::Accumulate, 1.0f / static_cast<float>(rows[j]));
+    }
+    ctx.accumulate(AccumOp::Return, 1.0f);
+    const ColorImage out = ctx.read_color(0);
+    const int y0 = static_cast<int>(j) * cell;
+    pic.text(4, y0 + 3, "N=" + std::to_string(rows[j]), 0, 0, 0);
+    for (int x = 0; x < 256; ++x) {
+      const int got = out.rgba8[4 * static_cast<size_t>(x)], e = got - x;
+      uint8_t c[3] = {235, 235, 235};
+      if (x > 0 && got == 0) c[0] = 0, c[1] = 0, c[2] = 0;
+      else if (e > 0) c[0] = 255, c[1] = static_cast<uint8_t>(std::max(0, 200 - 50 * e)), c[2] = c[1];
+      else if (e < 0) c[2] = 255, c[0] = static_cast<uint8_t>(std::max(0, 200 + 50 * e)), c[1] = c[0];
+      pic.fill_rect(left + 2 * x, y0 + 1, left + 2 * x + 1, y0 + cell - 2, c[0], c[1], c[2]);
+    }
+  }
+  for (int lv : {0, 64, 128, 192, 255}) {
+    const std::string t = std::to_string(lv);
+    pic.text(left + 2 * lv - RgbRaster::text_width(t) / 2, static_cast<int>(rows.size()) * cell + 5, t, 0, 0, 0);
+  }
+  write_raster_png(dir + "/accum_levels.png", pic);
+
+  write_text_file(dir + "/accum.csv", csv.str());
+  std::ostringstream out;
+  out << "## 7. accum: the mean of N images\n\nRGBA8 images drawn with draw_pixels, ACCUMULATE(1/N) each, read back "
+         "(value) and RETURN(1) (returned). constant: every image the ramp 0..255 (each pixel one level); ramp: image i "
+         "holds (x + 97 i) mod 256. Errors against the exact mean in 8-bit levels; misrounded: returned more than 1/2 "
+         "level from the mean.\n\n"
+      << md.str() << "\n![error](accum_error.png)\n\n![levels](accum_levels.png)\n\n"
+      << "Levels picture (int16, constant images): columns are the levels 0..255, a row per N; red returned too "
+         "high, blue too low (darker: more levels), black lost (returned 0).\n";
+  return out.str();
+}
+
+// ---- 8. equal --------------------------------------------------------------------------------
+
+std::string sweep_equal(const std::string& dir) {
+  const std::vector<double> aspects{1.0, 3e-1, 1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4};
+  std::ostringstream csv, md;
+  csv << "format,aspect,written,same,rotated,other_diagonal,max_depth_diff,depth_bound\n";
+  md << "| format | aspect | pixels written | EQUAL same | rotated | other diagonal | depth difference (window) | bound |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  std::vector<PlotCurve> curves;
+  int k = 0;
+  for (DepthFormat f : kFormats) {
+    EqualOptions opt;
+    opt.format = f;
+    PlotCurve c = curve(std::string(to_string(f)), k++);
+    for (double a : aspects) {
+      std::cerr << "  equal " << to_string(f) << " " << a << "\n";
+      const EqualResult r = measure_equal(a, opt);
+      csv << to_string(f) << ',' << a << ',' << r.written << ',' << r.same << ',' << r.rotated << ',' << r.other_diagonal << ','
+          << r.max_depth_diff << ',' << r.depth_bound << '\n';
+      md << "| " << to_string(f) << " | 1:" << std::lround(1.0 / a) << " | " << r.written << " | " << pct(r.same) << " | "
+         << pct(r.rotated) << " | " << pct(r.other_diagonal) << " | " << g3(r.max_depth_diff) << " | " << g3(r.depth_bound) << " |\n";
+      c.x.push_back(lg(1.0 / a));
+      c.y.push_back(100.0 * r.other_diagonal);
+    }
+    curves.push_back(c);
+  }
+  write_raster_png(dir + "/equal_tessellation.png",
+                   plot_panels("depth EQUAL after the other diagonal",
+                               {PlotPanel{"", "log10 length/width", "% matched", curves, 0.0}}, 640, 380));
+  write_text_file(dir + "/equal.csv", csv.str());
+  const EqualOptions opt;
+  std::ostringstream out;
+  out << "## 8. equal: depth-EQUAL multipass on long thin quads\n\n" << opt.quads << " rectangles " << opt.length
+      << " px long per aspect in a " << opt.size << " x " << opt.size << " window (window = object coordinates), depth "
+      << "gradient " << g3(opt.gradient) << " per pixel in a random direction; first pass diagonal 0-2 with LESS, then "
+      << "EQUAL with the same triangles, each rotated (a b c -> b c a), and the other diagonal 1-3.\n\n"
+      << md.str() << "\n![tessellation](equal_tessellation.png)\n";
+  return out.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string which, dir = "out/stability";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      return 0;
+    } else if (a == "--out") {
+      if (i + 1 >= argc) usage_error("--out expects a directory");
+      dir = argv[++i];
+    } else if (!a.empty() && a[0] != '-' && which.empty()) {
+      which = a;
+    } else {
+      usage_error("unknown argument '" + a + "'");
+    }
+  }
+  const std::vector<Sweep> sweeps{{"depth", sweep_depth},       {"subpixel", sweep_subpixel}, {"offset", sweep_offset},
+                                  {"grazing", sweep_grazing},   {"refraction", sweep_refraction},
+                                  {"stencil", sweep_stencil},   {"accum", sweep_accum},       {"equal", sweep_equal}};
+  if (which.empty()) usage_error("name a sweep (or all)");
+  bool known = which == "all";
+  for (const Sweep& s : sweeps) known = known || s.name == which;
+  if (!known) usage_error("unknown sweep '" + which + "'");
+  try {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw Error("cannot create the output directory " + dir + ": " + ec.message());
+    std::ostringstream summary, times;
+    summary << "# onyx_stability " << which << "\n\n";
+    times << "| sweep | seconds |\n| --- | --- |\n";
+    std::ostringstream body;
+    for (const Sweep& s : sweeps) {
+      if (which != "all" && which != s.name) continue;
+      std::cerr << kName << ": " << s.name << "\n";
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::string md = s.run(dir);
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::cerr << kName << ": " << s.name << " done in " << fmt("%.1f", secs) << " s\n";
+      write_text_file(dir + "/" + s.name + ".md", md);
+      body << md << "\n";
+      times << "| " << s.name << " | " << fmt("%.1f", secs) << " |\n";
+    }
+    summary << times.str() << "\n" << body.str();
+    write_text_file(dir + "/summary.md", summary.str());
+  } catch (const Error& e) {
+    std::cerr << kName << ": " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << kName << ": internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}

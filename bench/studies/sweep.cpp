@@ -1,0 +1,331 @@
+#include "bench/studies/sweep.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "bench/reference/reference.hpp"
+#include "pipeline/api.hpp"
+#include "io/stats_json.hpp"
+#include "scenes/gltf_loader.hpp"
+#include "io/image_io.hpp"
+#include "bench/studies/raster_plot.hpp"
+#include "techniques/frame/scene_render.hpp"
+#include "techniques/frame/settings.hpp"
+
+namespace onyx {
+namespace {
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string number(double x, int digits = 6) {
+  if (!std::isfinite(x)) return x > 0 ? "inf" : "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
+
+std::string label_of(const std::vector<SweepAxis>& grid, const std::vector<std::string>& values) {
+  std::string s;
+  for (size_t i = 0; i < grid.size(); ++i) s += (i ? " " : "") + grid[i].key + "=" + values[i];
+  return s.empty() ? "base" : s;
+}
+
+}  // namespace
+
+SweepAxis parse_sweep_axis(const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw Error("--grid '" + text + "': expected KEY=V1,V2,... (a --set key and its values)");
+  SweepAxis a;
+  a.key = text.substr(0, eq);
+  std::string rest = text.substr(eq + 1);
+  size_t start = 0;
+  while (true) {
+    const size_t comma = rest.find(',', start);
+    const std::string v = rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (v.empty()) throw Error("--grid '" + text + "': an empty value");
+    a.values.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return a;
+}
+
+SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int, const std::string&)>& progress) {
+  if (opt.repeat < 1 || opt.repeat > 100) throw Error("sweep: --repeat " + std::to_string(opt.repeat) + " is outside 1..100");
+  opt.hw.validate();
+  if (!opt.out_csv.empty()) {
+    // The outputs are written at the end: a path that cannot be written is refused now.
+    const std::filesystem::path csv(opt.out_csv);
+    if (csv.extension() != ".csv") throw Error("sweep: --out '" + opt.out_csv + "' must end in .csv");
+    const std::filesystem::path dir = csv.parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
+      throw Error("sweep: --out '" + opt.out_csv + "': the directory '" + dir.string() + "' does not exist");
+  }
+  RenderSettings base;
+  for (const auto& [k, v] : opt.sets) apply_setting(base, k, v);
+  // Every value of every axis checked before anything is rendered.
+  for (const SweepAxis& a : opt.grid) {
+    if (a.values.empty()) throw Error("--grid " + a.key + ": no values");
+    for (const std::string& v : a.values) {
+      RenderSettings probe = base;
+      apply_setting(probe, a.key, v);
+    }
+  }
+  if (opt.reference_spp < 0 || opt.reference_spp > kMaxReferenceSpp)
+    throw Error("sweep: --reference-spp " + std::to_string(opt.reference_spp) + " is outside 1.." +
+                std::to_string(kMaxReferenceSpp));
+  if (opt.reference_spp > 0 && !opt.reference.empty())
+    throw Error("sweep: give --reference or --reference-spp, not both");
+  RgbImage reference;
+  if (!opt.reference.empty()) {
+    reference = read_rgb_image(opt.reference);
+    if (reference.width != opt.hw.width || reference.height != opt.hw.height)
+      throw Error("sweep: the reference '" + opt.reference + "' is " + std::to_string(reference.width) + "x" +
+                  std::to_string(reference.height) + " but the sweep renders " + std::to_string(opt.hw.width) + "x" +
+                  std::to_string(opt.hw.height) + " (give the same --width and --height)");
+  }
+  const Scene scene = load_gltf(resolve_scene(opt.scene));
+  SweepResult result;
+  result.grid = opt.grid;
+  result.width = opt.hw.width;
+  result.height = opt.hw.height;
+  result.reference_ms = opt.reference_ms;
+  result.reference_label = opt.reference_label;
+  if (opt.reference_spp > 0) {
+    // The ray tracer on the base settings, timed (its own clock: the tracing, not the loading).
+    if (progress) progress(0, 1, "reference");
+    ReferenceOptions ro;
+    ro.width = opt.hw.width;
+    ro.height = opt.hw.height;
+    ro.spp = opt.reference_spp;
+    ro.threads = opt.hw.threads;
+    ReferenceResult rr = render_reference(scene, base, ro);
+    reference = to_rgb_image(rr.image);
+    result.reference_ms = rr.ms;
+    result.reference_label = "onyx reference, spp " + std::to_string(opt.reference_spp) + ", " + std::to_string(rr.rays.total()) +
+                             " rays, " + number(rr.ms, 4) + " ms";
+    result.reference_image = std::move(rr.image);
+  }
+  const bool compare = !reference.rgb.empty();
+  size_t combos = 1;
+  for (const SweepAxis& a : opt.grid) combos *= a.values.size();
+  if (combos > 10000) throw Error("sweep: " + std::to_string(combos) + " combinations; at most 10000");
+  const int total = static_cast<int>(combos) * opt.repeat;
+  int done = 0;
+  for (size_t c = 0; c < combos; ++c) {
+    SweepRow row;
+    RenderSettings s = base;
+    size_t rest = c;
+    row.values.resize(opt.grid.size());
+    for (size_t i = opt.grid.size(); i-- > 0;) {  // the last axis varies fastest
+      const SweepAxis& a = opt.grid[i];
+      row.values[i] = a.values[rest % a.values.size()];
+      rest /= a.values.size();
+    }
+    for (size_t i = 0; i < opt.grid.size(); ++i) apply_setting(s, opt.grid[i].key, row.values[i]);
+    const std::string label = label_of(opt.grid, row.values);
+    std::vector<double> ms;
+    for (int r = 0; r < opt.repeat; ++r) {
+      Context ctx(opt.hw);
+      const auto t0 = std::chrono::steady_clock::now();
+      const SceneRenderResult sr = render_scene(ctx, scene, s);
+      const ColorImage img = ctx.read_color(0);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      if (r == 0) {
+        row.color_hash = hex64(fnv1a64(img.data(), img.bytes()));
+        const FrameStats& st = ctx.stats();
+        row.passes = st.pass_count();
+        for (const PassRecord& p : st.passes)
+          if (p.kind != PassKind::Unscoped) ++row.passes_by_kind[std::string(to_string(p.kind))];
+        row.frames = sr.frames;
+        for (const SpecularLevelCount& l : sr.specular.levels) {
+          row.specular_images += l.images;
+          row.specular_culled += l.culled;
+          row.specular_predicted += l.predicted;
+        }
+        if (compare) {
+          row.error = compare_images(to_rgb_image(img), reference);
+          row.error.error.clear();
+          row.compared = true;
+        }
+      }
+      ++done;
+      if (progress) progress(done, total, label);
+    }
+    std::sort(ms.begin(), ms.end());
+    row.ms_min = ms.front();
+    row.ms_median = ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
+    result.rows.push_back(std::move(row));
+  }
+  // The Pareto front of time against error: no other row is at least as fast and as accurate,
+  // and better in one.
+  for (SweepRow& a : result.rows) {
+    if (!a.compared) continue;
+    a.pareto = std::none_of(result.rows.begin(), result.rows.end(), [&](const SweepRow& b) {
+      return &a != &b && b.ms_median <= a.ms_median && b.error.rmse <= a.error.rmse &&
+             (b.ms_median < a.ms_median || b.error.rmse < a.error.rmse);
+    });
+  }
+  return result;
+}
+
+std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const SweepResult& r) {
+  std::vector<std::string> written;
+  const std::filesystem::path csv(opt.out_csv);
+  if (csv.extension() != ".csv") throw Error("sweep: --out '" + opt.out_csv + "' must end in .csv");
+  const std::string stem = (csv.parent_path() / csv.stem()).string();
+  std::vector<std::string> kinds;
+  for (const SweepRow& row : r.rows)
+    for (const auto& [k, n] : row.passes_by_kind)
+      if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
+  std::sort(kinds.begin(), kinds.end());
+  const bool compared = !r.rows.empty() && r.rows.front().compared;
+
+  // ---- the CSV ----
+  std::ostringstream c;
+  for (const SweepAxis& a : r.grid) c << csv_field(a.key) << ",";
+  c << "ms_median,ms_min,passes";
+  for (const std::string& k : kinds) c << ",passes_" << k;
+  c << ",frames,specular_images,specular_culled,specular_predicted";
+  if (compared) c << ",rmse,psnr,max_abs,mean_abs,over_share,pareto";
+  c << ",color_hash\n";
+  for (const SweepRow& row : r.rows) {
+    for (const std::string& v : row.values) c << csv_field(v) << ",";
+    c << number(row.ms_median) << "," << number(row.ms_min) << "," << row.passes;
+    for (const std::string& k : kinds) {
+      const auto it = row.passes_by_kind.find(k);
+      c << "," << (it == row.passes_by_kind.end() ? 0 : it->second);
+    }
+    c << "," << row.frames << "," << row.specular_images << "," << row.specular_culled << "," << row.specular_predicted;
+    if (compared)
+      c << "," << number(row.error.rmse) << "," << number(row.error.psnr) << "," << number(row.error.max_abs) << ","
+        << number(row.error.mean_abs) << "," << number(row.error.over_share) << "," << (row.pareto ? 1 : 0);
+    c << "," << row.color_hash << "\n";
+  }
+  write_text_file(opt.out_csv, c.str());
+  written.push_back(opt.out_csv);
+  std::string reference_png;
+  if (r.reference_image.width > 0) {
+    write_color_image(stem + "_reference.exr", r.reference_image);
+    reference_png = stem + "_reference.png";
+    write_color_image(reference_png, r.reference_image);
+    written.push_back(stem + "_reference.exr");
+    written.push_back(reference_png);
+  }
+
+  // ---- the plots ----
+  std::string time_plot, pass_plot;
+  if (compared) {
+    PlotPanel p;
+    p.title = "time against error";
+    p.x_label = "ms (median)";
+    p.y_label = "rmse";
+    PlotCurve all{"combination", 70, 110, 200, 0, {}, {}, false};
+    PlotCurve front{"pareto front", 220, 60, 40, 1, {}, {}, true};
+    std::vector<const SweepRow*> f;
+    for (const SweepRow& row : r.rows) {
+      all.x.push_back(row.ms_median);
+      all.y.push_back(row.error.rmse);
+      if (row.pareto) f.push_back(&row);
+    }
+    std::sort(f.begin(), f.end(), [](const SweepRow* a, const SweepRow* b) { return a->ms_median < b->ms_median; });
+    for (const SweepRow* row : f) front.x.push_back(row->ms_median), front.y.push_back(row->error.rmse);
+    p.curves = {all, front};
+    time_plot = stem + "_time_error.png";
+    write_raster_png(time_plot, plot_panels(opt.scene + ": time against error", {p}, 760, 480));
+    written.push_back(time_plot);
+  }
+  const auto depth_axis = std::find_if(r.grid.begin(), r.grid.end(), [](const SweepAxis& a) { return a.key == "reflection.depth"; });
+  if (depth_axis != r.grid.end() && !r.rows.empty()) {
+    // Passes and specular images against the depth (the rows whose other values are the first
+    // row's), with the images predicted without culling (n (n - 1)^(i - 1) summed over the
+    // levels, as render_specular counts them).
+    const size_t di = static_cast<size_t>(depth_axis - r.grid.begin());
+    PlotPanel passes{"passes", "reflection.depth", "passes", {}, 0.0};
+    PlotPanel images{"specular images", "reflection.depth", "images", {}, 0.0};
+    PlotCurve measured{"passes measured", 70, 110, 200, 0, {}, {}, true};
+    PlotCurve img{"images drawn", 40, 160, 90, 2, {}, {}, true};
+    PlotCurve pred{"images predicted (no culling)", 220, 60, 40, 1, {}, {}, true};
+    for (const SweepRow& row : r.rows) {
+      bool same = true;
+      for (size_t i = 0; i < r.grid.size(); ++i)
+        if (i != di && row.values[i] != r.rows.front().values[i]) same = false;
+      if (!same) continue;
+      const double d = std::strtod(row.values[di].c_str(), nullptr);
+      measured.x.push_back(d), measured.y.push_back(static_cast<double>(row.passes));
+      img.x.push_back(d), img.y.push_back(static_cast<double>(row.specular_images));
+      pred.x.push_back(d), pred.y.push_back(static_cast<double>(row.specular_predicted));
+    }
+    passes.curves = {measured};
+    images.curves = {img, pred};
+    pass_plot = stem + "_passes.png";
+    write_raster_png(pass_plot, plot_panels(opt.scene + ": passes against recursion depth", {passes, images}, 960, 420));
+    written.push_back(pass_plot);
+  }
+
+  // ---- the report ----
+  std::ostringstream md;
+  md << "# Sweep: " << opt.scene << "\n\n";
+  md << r.width << "x" << r.height << ", " << r.rows.size() << " combinations, each timed " << opt.repeat
+     << " times (the median is reported; the machine is shared, so times are noisy).";
+  if (!opt.sets.empty()) {
+    md << " Base settings:";
+    for (const auto& [k, v] : opt.sets) md << " `" << k << "=" << v << "`";
+    md << ".";
+  }
+  const std::string ref_name = !opt.reference.empty() ? opt.reference : std::filesystem::path(reference_png).filename().string();
+  if (compared)
+    md << " Errors are against `" << ref_name << "`" << (r.reference_label.empty() ? "" : " (" + r.reference_label + ")")
+       << ": RMSE over the RGB values, the share of pixels off by more than " << number(r.rows.front().error.threshold)
+       << ".";
+  md << "\n\n";
+  if (!time_plot.empty())
+    md << "![time against error](" << std::filesystem::path(time_plot).filename().string() << ")\n\n";
+  if (!pass_plot.empty()) md << "![passes against depth](" << std::filesystem::path(pass_plot).filename().string() << ")\n\n";
+  md << "|";
+  for (const SweepAxis& a : r.grid) md << " " << a.key << " |";
+  md << " ms | passes | frames | specular images (culled / predicted) |";
+  if (compared) md << " RMSE | PSNR | off | pareto |";
+  md << "\n|";
+  for (size_t i = 0; i < r.grid.size() + 4 + (compared ? 4 : 0); ++i) md << " --- |";
+  md << "\n";
+  for (const SweepRow& row : r.rows) {
+    md << "|";
+    for (const std::string& v : row.values) md << " " << v << " |";
+    md << " " << number(row.ms_median, 4) << " | " << row.passes << " | " << row.frames << " | " << row.specular_images
+       << " (" << row.specular_culled << " / " << row.specular_predicted << ") |";
+    if (compared)
+      md << " " << number(row.error.rmse, 4) << " | " << (std::isfinite(row.error.psnr) ? number(row.error.psnr, 4) : "inf")
+         << " | " << number(100.0 * row.error.over_share, 3) << "% | " << (row.pareto ? "yes" : "") << " |";
+    md << "\n";
+  }
+  if (compared && r.reference_ms > 0.0) {
+    // Section 7's claim (5-50 times the speed of a comparable ray-traced image): the reference's
+    // time over onyx's for the most accurate combination.
+    const SweepRow* best = nullptr;
+    for (const SweepRow& row : r.rows)
+      if (!best || row.error.rmse < best->error.rmse) best = &row;
+    md << "\nSpeed against the reference (" << number(r.reference_ms, 4) << " ms): the most accurate combination ("
+       << label_of(r.grid, best->values) << ", RMSE " << number(best->error.rmse, 4) << ") takes "
+       << number(best->ms_median, 4) << " ms: the reference takes " << number(r.reference_ms / best->ms_median, 3)
+       << " times as long.\n";
+  }
+  const std::string report = stem + ".md";
+  write_text_file(report, md.str());
+  written.push_back(report);
+  return written;
+}
+
+}  // namespace onyx

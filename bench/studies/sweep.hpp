@@ -1,0 +1,76 @@
+// The sweep of `onyx sweep` (chapter 7's study of speed against accuracy): every combination of
+// a grid of --set values rendered in-process, each timed (median of several runs), its passes
+// counted by kind, and its image compared with a reference image (the ray tracer's, or any
+// image of the same size). Writes the CSV, plots (time against error with the Pareto front;
+// passes against recursion depth with the predicted curve when reflection.depth is swept) and a
+// Markdown report that embeds them.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pipeline/api.hpp"
+#include "io/image_compare.hpp"
+
+namespace onyx {
+
+struct SweepAxis {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+// "key=v1,v2,..." to an axis; throws onyx::Error naming the text (no '=', no key, an empty value).
+SweepAxis parse_sweep_axis(const std::string& text);
+
+struct SweepOptions {
+  std::string scene;                                        // a bundled name or a .gltf / .glb
+  HardwareConfig hw;                                        // --width, --height, --hw, --threads, --tile
+  std::vector<std::pair<std::string, std::string>> sets;    // --set: the base settings
+  std::vector<SweepAxis> grid;                              // --grid, in order (the last varies fastest)
+  int repeat = 3;                                           // timed runs per combination (the median is kept)
+  std::string reference;                                    // reference image ("": no error columns)
+  double reference_ms = -1.0;                               // the reference's own time (< 0: unknown)
+  std::string reference_label;                              // how the reference was made (for the report)
+  // > 0 with no reference image: the reference ray tracer (bench/reference) renders the base
+  // settings at this many samples per pixel first, timed; its image is written beside the CSV.
+  int reference_spp = 0;
+  std::string out_csv;                                      // results.csv; plots and report beside it
+};
+
+struct SweepRow {
+  std::vector<std::string> values;  // one per axis
+  double ms_median = 0.0, ms_min = 0.0;
+  int64_t passes = 0;
+  std::map<std::string, int64_t> passes_by_kind;  // PassKind names
+  int frames = 1;
+  int64_t specular_images = 0, specular_culled = 0, specular_predicted = 0;
+  std::string color_hash;
+  bool compared = false;
+  CompareResult error;  // against the reference (error vector dropped)
+  bool pareto = false;  // on the time-error front (no other row is both faster and more accurate)
+};
+
+struct SweepResult {
+  std::vector<SweepAxis> grid;
+  std::vector<SweepRow> rows;
+  int width = 0, height = 0;
+  double reference_ms = -1.0;     // the reference's time (given, or measured with reference_spp)
+  std::string reference_label;    // how it was made
+  ColorImage reference_image;     // the rendered reference (reference_spp), empty otherwise
+};
+
+// Checks every setting and value first (applies each to a copy of the base): a bad key or value
+// throws onyx::Error before anything is rendered. progress(done, total, label) after each run.
+SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int, const std::string&)>& progress = {});
+
+// The outputs: the CSV (one row per combination, RFC 4180 quoting), the plots (PNG) and the
+// report (Markdown) beside it (same stem: STEM.md, STEM_time_error.png, STEM_passes.png, and
+// STEM_reference.exr / .png when the sweep rendered its reference). Each
+// file is written whole (temporary name, then renamed). Returns the paths written.
+std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const SweepResult& r);
+
+}  // namespace onyx

@@ -1,0 +1,176 @@
+#include "io/image_io.hpp"
+#include "io/image_file.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+
+#include <OpenImageIO/imageio.h>
+
+#include "pipeline/api.hpp"
+
+namespace onyx {
+namespace {
+
+std::string lower_ext(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+// Writes rows given bottom-to-top as a top-to-bottom image file (temp file + rename).
+void write_file(const std::string& path, int w, int h, int channels, OIIO::TypeDesc type,
+                const void* bottom_up) {
+  const std::string ext = lower_ext(path);
+  if (ext != ".png" && ext != ".exr")
+    throw Error("cannot write '" + path + "': the extension must be .png or .exr");
+  const std::string tmp = path + ".partial" + ext;
+  auto out = OIIO::ImageOutput::create(tmp);
+  if (!out) throw Error("cannot write '" + path + "': " + OIIO::geterror());
+  OIIO::ImageSpec spec(w, h, channels, type);
+  // The buffer's alpha is blend state, not a premultiplied coverage: OIIO must not divide the
+  // colour by it when it writes PNG's unassociated alpha.
+  if (channels == 4) spec.attribute("oiio:UnassociatedAlpha", 1);
+  if (!out->open(tmp, spec)) throw Error("cannot write '" + path + "': " + out->geterror());
+  const size_t pixel_bytes = static_cast<size_t>(channels) * type.size();
+  const size_t row_bytes = pixel_bytes * static_cast<size_t>(w);
+  // Start at the last row and step backwards: the file's first row is the image's top.
+  const auto* last_row = static_cast<const char*>(bottom_up) + row_bytes * static_cast<size_t>(h - 1);
+  const bool ok = out->write_image(type, last_row, static_cast<OIIO::stride_t>(pixel_bytes),
+                                   -static_cast<OIIO::stride_t>(row_bytes));
+  const std::string err = ok ? "" : out->geterror();
+  out->close();
+  if (!ok) {
+    std::remove(tmp.c_str());
+    throw Error("cannot write '" + path + "': " + err);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw Error("cannot write '" + path + "': " + ec.message());
+  }
+}
+
+}  // namespace
+
+void write_color_image(const std::string& path, const ColorImage& img, bool keep_alpha) {
+  const std::string ext = lower_ext(path);
+  const size_t npix = static_cast<size_t>(img.width) * img.height;
+  const int ch = keep_alpha ? 4 : 3;
+  if (ext == ".exr") {
+    std::vector<float> f(npix * ch);
+    for (size_t i = 0; i < npix; ++i)
+      for (int k = 0; k < ch; ++k)
+        f[i * ch + k] = img.format == ColorFormat::RGBA8 ? static_cast<float>(img.rgba8[i * 4 + k]) / 255.0f
+                                                          : img.rgba32f[i * 4 + k];
+    write_file(path, img.width, img.height, ch, OIIO::TypeDesc::FLOAT, f.data());
+  } else {
+    std::vector<uint8_t> b(npix * ch);
+    for (size_t i = 0; i < npix; ++i)
+      for (int k = 0; k < ch; ++k)
+        b[i * ch + k] = img.format == ColorFormat::RGBA8 ? img.rgba8[i * 4 + k] : unorm8(img.rgba32f[i * 4 + k]);
+    write_file(path, img.width, img.height, ch, OIIO::TypeDesc::UINT8, b.data());
+  }
+}
+
+void write_depth_image(const std::string& path, const DepthImage& img) {
+  const size_t n = img.values.size();
+  const uint32_t zmax = quantize_depth(1.0, img.format);
+  uint32_t lo = std::numeric_limits<uint32_t>::max(), hi = 0;
+  for (uint32_t v : img.values)
+    if (v != zmax) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  const double dlo = lo <= hi ? depth_to_unit(lo, img.format) : 0.0;
+  const double dhi = lo <= hi ? depth_to_unit(hi, img.format) : 1.0;
+  std::vector<uint8_t> rgb(n * 3);
+  for (size_t i = 0; i < n; ++i) {
+    uint8_t* p = &rgb[3 * i];
+    if (img.values[i] == zmax) {
+      p[0] = 10, p[1] = 10, p[2] = 40;
+      continue;
+    }
+    const double t = dhi > dlo ? (depth_to_unit(img.values[i], img.format) - dlo) / (dhi - dlo) : 0.0;
+    const auto g = static_cast<uint8_t>(std::clamp(255.0 - 235.0 * t, 0.0, 255.0));
+    p[0] = p[1] = p[2] = g;
+  }
+  write_file(path, img.width, img.height, 3, OIIO::TypeDesc::UINT8, rgb.data());
+}
+
+void write_stencil_image(const std::string& path, const StencilImage& img) {
+  static const uint8_t palette[12][3] = {{230, 25, 75},  {60, 180, 75},  {255, 225, 25}, {0, 130, 200},
+                                         {245, 130, 48}, {145, 30, 180}, {70, 240, 240}, {240, 50, 230},
+                                         {210, 245, 60}, {250, 190, 212}, {0, 128, 128}, {170, 110, 40}};
+  const size_t n = img.values.size();
+  std::vector<uint8_t> rgb(n * 3);
+  for (size_t i = 0; i < n; ++i) {
+    const uint16_t v = img.values[i];
+    uint8_t* p = &rgb[3 * i];
+    if (v == 0) {
+      p[0] = p[1] = p[2] = 0;
+      continue;
+    }
+    const uint8_t* c = palette[(v - 1) % 12];
+    // Values beyond the palette repeat it, darker each round, so neighbours stay distinct.
+    const int round = std::min((v - 1) / 12, 3);
+    for (int k = 0; k < 3; ++k) p[k] = static_cast<uint8_t>(c[k] * (4 - round) / 4);
+  }
+  write_file(path, img.width, img.height, 3, OIIO::TypeDesc::UINT8, rgb.data());
+}
+
+void write_accum_image(const std::string& path, const AccumImage& img) {
+  const size_t npix = static_cast<size_t>(img.width) * img.height;
+  if (lower_ext(path) == ".exr") {
+    write_file(path, img.width, img.height, 4, OIIO::TypeDesc::FLOAT, img.values.data());
+    return;
+  }
+  std::vector<uint8_t> rgb(npix * 3);
+  for (size_t i = 0; i < npix; ++i)
+    for (int k = 0; k < 3; ++k) rgb[i * 3 + k] = unorm8(img.values[i * 4 + k]);
+  write_file(path, img.width, img.height, 3, OIIO::TypeDesc::UINT8, rgb.data());
+}
+
+uint64_t fnv1a64(const void* data, size_t bytes) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  const auto* p = static_cast<const uint8_t*>(data);
+  for (size_t i = 0; i < bytes; ++i) {
+    h ^= p[i];
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+std::string hex64(uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+std::vector<uint8_t> to_rgba8_top_down(const ColorImage& img) {
+  std::vector<uint8_t> out(static_cast<size_t>(img.width) * img.height * 4);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width * 4; ++x) {
+      const size_t src = static_cast<size_t>(img.height - 1 - y) * img.width * 4 + x;
+      out[static_cast<size_t>(y) * img.width * 4 + x] =
+          img.format == ColorFormat::RGBA8 ? img.rgba8[src] : unorm8(img.rgba32f[src]);
+    }
+  return out;
+}
+
+std::unique_ptr<OIIO::ImageInput> open_image_input(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(what + ": no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw Error(what + " is not a regular file");
+  // PNG and TIFF readers premultiply colour by alpha unless asked not to: keep the values as stored.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
+  if (!in) throw Error(what + " cannot be read: " + OIIO::geterror());
+  return in;
+}
+
+}  // namespace onyx

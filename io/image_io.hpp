@@ -1,0 +1,34 @@
+// Images out through OpenImageIO: colour buffers as PNG (8-bit) or EXR (float), and debugging
+// pictures of Z buffers (grey ramp over the written range) and stencil planes (a palette per value).
+// Files are written to a temporary name and renamed, so a failed write leaves no partial file.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "pipeline/api.hpp"
+
+namespace onyx {
+
+// Writes a colour buffer read back from the Context. The format follows the extension:
+// .png (8-bit, values clamped) or .exr (32-bit float). RGB unless keep_alpha: the buffer's alpha
+// is blend state (transmittance, coverage), not something a viewer should composite over white.
+// Throws onyx::Error naming the file.
+void write_color_image(const std::string& path, const ColorImage& img, bool keep_alpha = false);
+// Z buffer as a grey picture: ZMAX (never written) is shown dark blue, the written range is
+// stretched from white (near) to black (far).
+void write_depth_image(const std::string& path, const DepthImage& img);
+// Stencil planes: value 0 black, every other value its own colour from a fixed palette.
+void write_stencil_image(const std::string& path, const StencilImage& img);
+
+// Accumulation buffer: .exr keeps the signed values; .png shows them clamped to [0, 1].
+void write_accum_image(const std::string& path, const AccumImage& img);
+
+// FNV-1a 64 of raw bytes, printed as 16 hex digits.
+uint64_t fnv1a64(const void* data, size_t bytes);
+std::string hex64(uint64_t v);
+
+// Rows top to bottom, RGBA8, for comparisons with other images (no file involved).
+std::vector<uint8_t> to_rgba8_top_down(const ColorImage& img);
+
+}  // namespace onyx

@@ -1,0 +1,82 @@
+#include "io/stats_json.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "pipeline/api.hpp"
+
+namespace onyx {
+
+nlohmann::json counters_json(const UnitCounters& c) {
+  nlohmann::json j = nlohmann::json::object();
+#define ONYX_JSON_COUNTER(unit, name) j[#unit][#name] = c.unit##_##name;
+  ONYX_UNIT_COUNTERS(ONYX_JSON_COUNTER)
+#undef ONYX_JSON_COUNTER
+  return j;
+}
+
+nlohmann::json passes_json(const FrameStats& s) {
+  nlohmann::json j = nlohmann::json::object();
+  j["total"] = s.pass_count();
+  for (int k = 0; k < kPassKindCount; ++k) {
+    const auto kind = static_cast<PassKind>(k);
+    if (kind == PassKind::Unscoped) continue;
+    const int n = s.pass_count(kind);
+    if (n > 0) j[std::string(to_string(kind))] = n;
+  }
+  return j;
+}
+
+nlohmann::json pass_list_json(const FrameStats& s) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : s.passes) {
+    nlohmann::json e;
+    e["kind"] = std::string(to_string(p.kind));
+    e["label"] = p.label;
+    e["depth"] = p.depth;
+    e["commands"] = p.commands;
+    e["units"] = counters_json(p.counters);
+    a.push_back(std::move(e));
+  }
+  return a;
+}
+
+nlohmann::json hardware_json(const HardwareConfig& hw) {
+  nlohmann::json j;
+  j["width"] = hw.width;
+  j["height"] = hw.height;
+  j["color_format"] = std::string(to_string(hw.color_format));
+  j["color_buffers"] = hw.color_buffers;
+  j["depth_buffers"] = hw.depth_buffers;
+  j["depth_format"] = std::string(to_string(hw.depth_format));
+  j["stencil_bits"] = hw.stencil_bits;
+  j["accum_format"] = std::string(to_string(hw.accum_format));
+  j["subpixel_bits"] = hw.subpixel_bits;
+  j["tile_size"] = hw.tile_size;
+  j["threads"] = resolved_thread_count(hw);
+  return j;
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f) throw Error("cannot write '" + path + "': cannot open it for writing");
+    f << text;
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw Error("cannot write '" + path + "': write failed");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw Error("cannot write '" + path + "': " + ec.message());
+  }
+}
+
+void write_json_file(const std::string& path, const nlohmann::json& j) { write_text_file(path, j.dump(2) + "\n"); }
+
+}  // namespace onyx

@@ -1,0 +1,22 @@
+// The built-in demo of `onyx render` until scenes land: an opaque checkered floor and box, and
+// three interpenetrating transparent quads composited back to front with the DZ buffer
+// (section 3.3.2). It exercises the stencil unit, two Z buffers, blending and (one-pass) the
+// accumulation buffer's blending return.
+#pragma once
+
+#include "pipeline/api.hpp"
+#include "techniques/transparency.hpp"
+#include "techniques/frame/settings.hpp"
+
+namespace onyx {
+
+using DemoSettings = RenderSettings;
+
+struct DemoResult {
+  TransparencyResult transparency;
+};
+
+// Renders one frame into ctx (colour buffer 0).
+DemoResult render_demo(Context& ctx, const DemoSettings& s);
+
+}  // namespace onyx

@@ -1,0 +1,922 @@
+#include "techniques/frame/scene_render.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <map>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "pipeline/api.hpp"
+#include "scenes/bundled.hpp"
+#include "scenes/conventions.hpp"
+#include "techniques/accumulated_frames.hpp"
+#include "techniques/clip_surface.hpp"
+#include "techniques/radiosity.hpp"
+#include "techniques/shadow_volumes.hpp"
+
+namespace onyx {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+// The ambient term of the first pass (section 6.1.1), or the indirect term that replaces it
+// (section 6.3): a constant global ambient, or the radiosity solution's indirect part as colours
+// of the vertices of the (subdivided) diffuse meshes. image_space: not in the first pass but added
+// to the finished image where its depth is the diffuse mesh's (the image-space variant, masked at
+// specular faces, whose images the radiosity image does not have).
+struct IndirectLight {
+  float ambient = kConstantAmbient;  // the global ambient level of the lighting unit
+  std::map<const SceneMesh*, std::vector<glm::vec4>> colors;
+  bool image_space = false;
+  const std::vector<glm::vec4>* vertex_colors(const SceneMesh& m) const {
+    const auto it = colors.find(&m);
+    return it == colors.end() ? nullptr : &it->second;
+  }
+};
+
+// One frame of an accumulated image (soft shadows and antialiasing, section 6.1.2): the jitter
+// of every light (world offsets from its position, one per scene light; empty: none) and of the
+// camera (in pixels), and the volume cache the frames share.
+struct FrameSample {
+  std::vector<glm::dvec3> light_jitter;
+  glm::dvec2 pixel_jitter{0.0};
+  int index = -1;                      // the frame's sample, -1: a single frame
+  ShadowVolumeCache* cache = nullptr;  // kept across the frames (the approximations reuse volumes)
+  const IndirectLight* indirect = nullptr;  // null: the constant ambient
+};
+
+const IndirectLight& indirect_of(const FrameSample& fs) {
+  static const IndirectLight constant;
+  return fs.indirect ? *fs.indirect : constant;
+}
+
+glm::vec3 jittered_position(const SceneLight& l, size_t i, const FrameSample& fs) {
+  return i < fs.light_jitter.size() ? glm::vec3(glm::dvec3(l.position) + fs.light_jitter[i]) : l.position;
+}
+
+// glTF lights in GL terms: a point or spot light of intensity I candela falls off as I / d^2,
+// which is GL's attenuation with kc = kl = 0 and kq = 1 / I; a directional light of E lux has
+// colour E (clamped by the lighting unit's clamp of the sum).
+int set_lights(Context& ctx, const Scene& scene, int& ignored, const FrameSample& fs) {
+  int n = 0;
+  for (const SceneLight& l : scene.lights) {
+    if (n == kMaxLights) {
+      ++ignored;
+      continue;
+    }
+    const glm::vec4 color(l.color, 1.0f);
+    ctx.light_enable(n, true);
+    if (l.type == LightType::Directional) {
+      ctx.light_position(n, glm::vec4(-l.direction, 0.0f));
+      ctx.light_color(n, glm::vec4(0, 0, 0, 1), color * std::min(l.intensity, 4.0f), color * std::min(l.intensity, 4.0f));
+      ctx.light_attenuation(n, 1.0f, 0.0f, 0.0f);
+      ctx.light_spot(n, {0, 0, -1}, 0.0f, 180.0f);
+    } else {
+      ctx.light_position(n, glm::vec4(jittered_position(l, static_cast<size_t>(n), fs), 1.0f));
+      ctx.light_color(n, glm::vec4(0, 0, 0, 1), color, color);
+      ctx.light_attenuation(n, 0.0f, 0.0f, 1.0f / std::max(l.intensity, 1e-6f));
+      if (l.type == LightType::Spot) {
+        const float outer = std::clamp(l.outer_cone * 180.0f / kPi, 0.0f, 90.0f);
+        const float inner = std::clamp(l.inner_cone * 180.0f / kPi, 0.0f, outer);
+        // A softer edge for a smaller inner cone: the exponent GL uses for the falloff.
+        const float exponent = outer > 0.0f ? 8.0f * (1.0f - inner / outer) : 0.0f;
+        ctx.light_spot(n, l.direction, exponent, outer);
+      } else {
+        ctx.light_spot(n, {0, 0, -1}, 0.0f, 180.0f);
+      }
+    }
+    ++n;
+  }
+  for (int i = n; i < kMaxLights; ++i) ctx.light_enable(i, false);
+  return n;
+}
+
+}  // namespace
+
+
+namespace {
+
+// A mesh's triangles to draw: all of them, or one planar face of a specular mesh (its triangles
+// drawn alone give the same depths as the whole mesh: the same vertices and matrices).
+struct DrawItem {
+  const SceneMesh* mesh = nullptr;
+  std::vector<uint32_t> indices;  // empty: mesh->indices
+  int face = -1;                  // the specular face (index into the SpecularScene), -1 = none
+  const std::vector<uint32_t>& triangles() const { return indices.empty() ? mesh->indices : indices; }
+};
+
+const SceneMaterial* material_ptr(const Scene& scene, const SceneMesh& mesh) {
+  return mesh.material >= 0 ? &scene.materials[static_cast<size_t>(mesh.material)] : nullptr;
+}
+
+// Refractive meshes are seen from inside (the far faces of a slab through its near face): drawn
+// double-sided like a glTF doubleSided material.
+CullMode cull_of(const SceneMaterial* sm) {
+  return sm && (sm->double_sided || sm->specular == SpecularKind::Refractive) ? CullMode::None : CullMode::Back;
+}
+
+// alpha >= 0 replaces the material's opacity (the geometry a transparency surface reveals).
+// keep_texture: leave the texture unit as it is (a light filter of the shadow technique).
+// colors: per-vertex colours (the indirect term): with lighting, colour material under a global
+// ambient of 1 (the ambient pass: emission + the vertex colour); without, the colours as drawn.
+void draw_mesh(Context& ctx, const Scene& scene, const SceneMesh& mesh, const glm::mat4& view, bool ambient_pass,
+               float alpha = -1.0f, const std::vector<uint32_t>* indices = nullptr, bool keep_texture = false,
+               const std::vector<glm::vec4>* colors = nullptr) {
+  const SceneMaterial* sm = material_ptr(scene, mesh);
+  Material mat = sm ? material_of(*sm, ambient_pass) : Material{};
+  if (alpha >= 0.0f) mat.diffuse.a = mat.ambient.a = alpha;
+  ctx.material(MaterialFace::FrontAndBack, mat);
+  ctx.cull_face(cull_of(sm));
+  const bool textured = sm && sm->base_color_texture >= 0 && !mesh.texcoords.empty();
+  if (!keep_texture) {
+    if (textured) {
+      ctx.texture_image(scene.textures[static_cast<size_t>(sm->base_color_texture)]);
+      ctx.texture_env(TexEnv::Modulate, glm::vec4(0.0f));
+    }
+    ctx.texture_enable(textured);
+  }
+  ctx.load_matrix(view * mesh.world);
+  VertexInput v;
+  v.positions = mesh.positions;
+  v.normals = mesh.normals;
+  v.texcoords = mesh.texcoords;
+  if (colors) v.colors = *colors;
+  ctx.draw_triangles(v, indices ? *indices : mesh.indices);
+}
+
+void draw_item(Context& ctx, const Scene& scene, const DrawItem& d, const glm::mat4& view, bool ambient_pass,
+               float alpha = -1.0f, bool keep_texture = false) {
+  draw_mesh(ctx, scene, *d.mesh, view, ambient_pass, alpha, &d.triangles(), keep_texture);
+}
+
+bool is_blended(const Scene& scene, const SceneMesh& m) {
+  const SceneMaterial* sm = material_ptr(scene, m);
+  return sm && sm->alpha_mode == AlphaMode::Blend;
+}
+
+// The opaque meshes lit with the light accumulation of section 6.1.1 into Z buffer `zbuffer`:
+// ambient only with LESS and writes, then the lights added where the depth is EQUAL (the same Z,
+// bit for bit). The other Z buffers' tests are left as they are (a clip surface's CLIPBUF).
+// The specular face `exclude` (the one a specular image is seen through) is left out.
+// One item of the first pass under the global ambient: emission + the ambient term, or with the
+// indirect term as vertex colours (section 6.3: "the indirect radiosity vertex coloring is
+// rendered using the hardware shading in the first pass of the pipeline process. This replaces
+// the ambient-only rendering stage"): colour material under a global ambient of 1.
+void draw_ambient_item(Context& ctx, const Scene& scene, const DrawItem& d, const glm::mat4& view,
+                       const IndirectLight& ind) {
+  const std::vector<glm::vec4>* colors = ind.image_space ? nullptr : ind.vertex_colors(*d.mesh);
+  if (colors) {
+    ctx.color_material(true);
+    ctx.light_model_ambient({1, 1, 1, 1});
+  }
+  draw_mesh(ctx, scene, *d.mesh, view, true, -1.0f, &d.triangles(), false, colors);
+  if (colors) {
+    ctx.color_material(false);
+    ctx.light_model_ambient({ind.ambient, ind.ambient, ind.ambient, 1.0f});
+  }
+}
+
+void draw_ambient_pass(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
+                       const std::vector<DrawItem>& items, SceneRenderResult& r, int exclude, const IndirectLight& ind) {
+  for (int i = 0; i < lights; ++i) ctx.light_enable(i, false);
+  ctx.lighting_enable(true);
+  const glm::vec4 ambient(ind.ambient, ind.ambient, ind.ambient, 1.0f);
+  ctx.light_model_ambient(ambient);
+  ctx.depth_function(zbuffer, CompareFunc::Less);
+  ctx.depth_write(zbuffer);
+  ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
+  for (const DrawItem& d : items) {
+    if (d.face >= 0 && d.face == exclude) continue;
+    draw_ambient_item(ctx, scene, d, view, ind);
+    ++r.meshes_drawn;
+    r.triangles += d.triangles().size() / 3;
+  }
+}
+
+// The image-space variant of section 6.3: the indirect term drawn unlit and added where the depth
+// is EQUAL to a diffuse mesh's (specular faces are not drawn, so their pixels, the specular
+// images, get none: the masking the dissertation asks for).
+void add_indirect_image(Context& ctx, const Scene& scene, const glm::mat4& view, const std::vector<DrawItem>& items,
+                        const IndirectLight& ind) {
+  PassScope pass(ctx, PassKind::Lighting, "indirect image");
+  ctx.lighting_enable(false);
+  ctx.depth_function(0, CompareFunc::Equal);
+  ctx.depth_write(Context::kNoBuffer);
+  ctx.blend_function(BlendFactor::One, BlendFactor::One);
+  for (const DrawItem& d : items)
+    if (d.face < 0)
+      if (const std::vector<glm::vec4>* colors = ind.vertex_colors(*d.mesh))
+        draw_mesh(ctx, scene, *d.mesh, view, true, -1.0f, &d.triangles(), false, colors);
+  ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
+  ctx.depth_function(0, CompareFunc::Less);
+  ctx.depth_write(0);
+  ctx.lighting_enable(true);
+}
+
+// The lights (only `only` when >= 0) added where the depth is EQUAL.
+// fog: the fog colour of a fogged level (translucency): an additive pass fogs towards black, so
+// that the fog colour is added once, by the ambient pass (f (a + l) + (1 - f) fog), not once per pass.
+void draw_lights_pass(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
+                      const std::vector<DrawItem>& items, int exclude, int only = -1, bool keep_texture = false,
+                      const glm::vec4* fog = nullptr) {
+  if (fog) ctx.fog_color({0.0f, 0.0f, 0.0f, fog->a});
+  for (int i = 0; i < lights; ++i) ctx.light_enable(i, only < 0 || i == only);
+  ctx.lighting_enable(true);
+  ctx.light_model_ambient({0, 0, 0, 1});
+  ctx.depth_function(zbuffer, CompareFunc::Equal);
+  ctx.depth_write(Context::kNoBuffer);
+  ctx.blend_function(BlendFactor::One, BlendFactor::One);
+  for (const DrawItem& d : items)
+    if (d.face < 0 || d.face != exclude) draw_item(ctx, scene, d, view, false, -1.0f, keep_texture);
+  if (fog) ctx.fog_color(*fog);
+}
+
+// Lit in one pass from here on (the transparent surfaces).
+void one_pass_lighting(Context& ctx, int lights, int zbuffer, const IndirectLight& ind) {
+  for (int i = 0; i < lights; ++i) ctx.light_enable(i, true);
+  ctx.light_model_ambient({ind.ambient, ind.ambient, ind.ambient, 1.0f});
+  ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
+  ctx.depth_function(zbuffer, CompareFunc::Less);
+  ctx.depth_write(zbuffer);
+}
+
+void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
+                     const std::vector<DrawItem>& items, SceneRenderResult& r, const IndirectLight& ind,
+                     int exclude = -1, const glm::vec4* fog = nullptr) {
+  {
+    PassScope pass(ctx, PassKind::Opaque, "ambient");
+    draw_ambient_pass(ctx, scene, view, lights, zbuffer, items, r, exclude, ind);
+  }
+  if (lights > 0) {
+    PassScope pass(ctx, PassKind::Lighting, "lights");
+    draw_lights_pass(ctx, scene, view, lights, zbuffer, items, exclude, -1, false, fog);
+  }
+  one_pass_lighting(ctx, lights, zbuffer, ind);
+}
+
+// The opaque meshes as shadow casters (chapter 4), in world space, with their edge adjacency.
+std::vector<ShadowCaster> shadow_casters(const std::vector<DrawItem>& items) {
+  std::vector<ShadowCaster> casters;
+  for (const DrawItem& d : items) {
+    if (d.face >= 0) continue;  // a specular face casts with its mesh (not split here)
+    const SceneMesh& m = *d.mesh;
+    ShadowCaster c;
+    c.name = m.name;
+    for (const glm::vec3& p : m.positions) c.positions.emplace_back(glm::dvec3(m.world * glm::vec4(p, 1.0f)));
+    c.indices = m.indices;
+    for (const MeshEdge& e : m.edges) {
+      c.edges.push_back({m.weld_vertex[e.v0], m.weld_vertex[e.v1]});
+      c.edge_triangles.push_back(e.triangles);
+    }
+    c.closed_manifold = m.closed_manifold;
+    casters.push_back(std::move(c));
+  }
+  return casters;
+}
+
+// The scene's lights as the shadow technique sees them (world positions; the lighting unit's index).
+std::vector<ShadowLight> shadow_lights(const Scene& scene, int lights, const FrameSample& fs) {
+  std::vector<ShadowLight> out;
+  for (int i = 0; i < lights && i < static_cast<int>(scene.lights.size()); ++i) {
+    const SceneLight& l = scene.lights[static_cast<size_t>(i)];
+    ShadowLight s;
+    s.index = i;
+    const size_t k = static_cast<size_t>(i);
+    if (l.type == LightType::Directional) {
+      s.position = glm::dvec4(-glm::dvec3(l.direction), 0.0);
+    } else {
+      // The jittered position as the lighting unit has it (float), and its offset from the centre.
+      s.position = glm::dvec4(glm::dvec3(jittered_position(l, k, fs)), 1.0);
+      if (k < fs.light_jitter.size()) s.jitter = glm::dvec3(s.position) - glm::dvec3(l.position);
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+// Every mesh can receive a shadow: their world bounding boxes.
+std::vector<Bounds> receiver_bounds(const Scene& scene) {
+  std::vector<Bounds> out;
+  for (const SceneMesh& m : scene.meshes)
+    if (m.bounds_min.x <= m.bounds_max.x) out.push_back({glm::dvec3(m.bounds_min), glm::dvec3(m.bounds_max)});
+  return out;
+}
+
+// Past every receiver: the scene's diagonal beyond the caster (z-pass needs no far end; the
+// capped method's second rendering and z-fail need theirs inside the far plane, 100 m in the
+// bundled scenes' cameras, or z-fail's infinite one).
+double shadow_extrusion(const Scene& scene) {
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const SceneMesh& m : scene.meshes) lo = glm::min(lo, m.bounds_min), hi = glm::max(hi, m.bounds_max);
+  return std::max(1.5 * static_cast<double>(glm::length(hi - lo)), 1.0);
+}
+
+// The light accumulation with shadow volumes (chapter 4, section 6.1.1).
+ShadowResult draw_shadowed(Context& ctx, const Scene& scene, const RenderSettings& settings, const glm::mat4& view,
+                           const std::vector<DrawItem>& items, int lights, SceneRenderResult& r, const FrameSample& fs) {
+  ShadowScene ss;
+  ss.casters = shadow_casters(items);
+  ss.lights = shadow_lights(scene, lights, fs);
+  ss.view = view;
+  ss.receivers = receiver_bounds(scene);
+  ss.draw_ambient = [&](Context& c) { draw_ambient_pass(c, scene, view, lights, 0, items, r, -1, indirect_of(fs)); };
+  ss.draw_lit = [&](Context& c, int light, bool keep) { draw_lights_pass(c, scene, view, lights, 0, items, -1, light, keep); };
+  ShadowOptions opt = settings.shadows;
+  opt.extrusion = shadow_extrusion(scene);
+  const ShadowResult res = render_shadowed(ctx, ss, opt, fs.cache);
+  one_pass_lighting(ctx, lights, 0, indirect_of(fs));
+  return res;
+}
+
+// z-fail needs the far end of every volume drawn: the projection's far plane moved to infinity
+// (GL's infinite perspective: the same near plane, P[2][2] = -1, P[3][2] = -2 near).
+void infinite_far_plane(Context& ctx) {
+  glm::mat4 p = ctx.matrix(MatrixMode::Projection);
+  if (p[2][3] != -1.0f || p[3][3] != 0.0f) return;  // not a perspective projection
+  const float near = p[3][2] / (p[2][2] - 1.0f);
+  p[2][2] = -1.0f;
+  p[3][2] = -2.0f * near;
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_matrix(p);
+  ctx.matrix_mode(MatrixMode::ModelView);
+}
+
+}  // namespace
+
+void set_scene_camera(Context& ctx, const Scene& scene, const glm::dvec2& pixel_jitter) {
+  const HardwareConfig& hw = ctx.config();
+  const CameraMatrices cam = scene_camera(scene, hw.width, hw.height, pixel_jitter);
+  ctx.matrix_mode(MatrixMode::Projection);
+  ctx.load_matrix(cam.projection);
+  ctx.matrix_mode(MatrixMode::ModelView);
+  ctx.load_matrix(cam.view);
+}
+
+SpecularFace specular_face_of(const Scene& scene, const SceneMesh& mesh, size_t k) {
+  const SceneMaterial* sm = material_ptr(scene, mesh);
+  if (!sm || !sm->is_specular() || k >= mesh.faces.size())
+    throw Error("specular_face_of: mesh '" + mesh.name + "' has no specular face " + std::to_string(k));
+  const PlanarFace& pf = mesh.faces[k];
+  SpecularFace f;
+  f.kind = sm->specular == SpecularKind::Mirror    ? SpecularFaceKind::Mirror
+           : sm->specular == SpecularKind::Partial ? SpecularFaceKind::Partial
+                                                   : SpecularFaceKind::Refractive;
+  f.plane = glm::dvec4(world_plane(mesh, pf));
+  for (const glm::vec3& p : world_outline(mesh, pf)) f.outline.emplace_back(p);
+  f.weight = f.kind == SpecularFaceKind::Refractive ? (sm->transmittance >= 0.0f ? sm->transmittance : sm->transmission)
+                                                    : sm->reflectance;
+  f.ior = sm->ior;
+  f.fog_distance = sm->translucency_fog;
+  f.shear = sm->shear_jitter;
+  // Fog towards the glass's own colour in the room's light (the ambient level of the lighting).
+  f.fog_color = glm::vec4(glm::vec3(sm->base_color) * 0.8f, 1.0f);
+  f.name = mesh.name + (mesh.faces.size() > 1 ? " face " + std::to_string(k) : "");
+  return f;
+}
+
+std::vector<SpecularFace> scene_specular_faces(const Scene& scene) {
+  std::vector<SpecularFace> faces;
+  for (const SceneMesh& m : scene.meshes) {
+    const SceneMaterial* sm = material_ptr(scene, m);
+    if (m.clip_surface || !sm || !sm->is_specular() || sm->alpha_mode == AlphaMode::Blend) continue;
+    for (size_t k = 0; k < m.faces.size(); ++k) faces.push_back(specular_face_of(scene, m, k));
+  }
+  return faces;
+}
+
+namespace {
+
+// The specular images (chapter 3; techniques/specular.hpp) of the scene's specular meshes: every
+// planar face a SpecularFace, the opaque items (specular faces among them) the scene of every
+// level, lit with the lights placed under that level's view.
+SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSettings& settings,
+                             std::vector<DrawItem>& items, int lights, SceneRenderResult& r, const FrameSample& fs) {
+  SpecularScene ss;
+  std::vector<std::pair<const SceneMesh*, size_t>> face_of;  // ss.faces[i] is face face_of[i].second of its mesh
+  ss.view = ctx.matrix(MatrixMode::ModelView);
+  ss.projection = ctx.matrix(MatrixMode::Projection);
+  ss.background = kBackground;
+  std::vector<DrawItem> split;
+  for (const DrawItem& d : items) {
+    const SceneMaterial* sm = material_ptr(scene, *d.mesh);
+    if (!sm || !sm->is_specular() || d.mesh->faces.empty()) {
+      split.push_back(d);
+      continue;
+    }
+    for (size_t k = 0; k < d.mesh->faces.size(); ++k) {
+      const PlanarFace& pf = d.mesh->faces[k];
+      DrawItem item;
+      item.mesh = d.mesh;
+      for (uint32_t t : pf.triangles)
+        for (int c = 0; c < 3; ++c) item.indices.push_back(d.mesh->indices[3 * size_t{t} + static_cast<size_t>(c)]);
+      item.face = static_cast<int>(ss.faces.size());
+      ss.faces.push_back(specular_face_of(scene, *d.mesh, k));
+      face_of.emplace_back(d.mesh, k);
+      split.push_back(std::move(item));
+    }
+  }
+  items = std::move(split);
+  for (const DrawItem& d : items) {
+    if (d.face < 0) continue;
+    SpecularFace& f = ss.faces[static_cast<size_t>(d.face)];
+    const DrawItem* item = &d;
+    f.draw_face = [&scene, item](Context& c, const glm::mat4& view) {
+      c.cull_face(cull_of(material_ptr(scene, *item->mesh)));
+      c.load_matrix(view * item->mesh->world);
+      VertexInput v;
+      v.positions = item->mesh->positions;
+      c.draw_triangles(v, item->indices);
+    };
+    f.draw_surface = [&scene, item, lights, &fs](Context& c, const glm::mat4& view) {
+      c.lighting_enable(true);
+      c.load_matrix(view);
+      int ignored = 0;
+      set_lights(c, scene, ignored, fs);
+      for (int i = lights; i < kMaxLights; ++i) c.light_enable(i, false);
+      const float a = indirect_of(fs).ambient;
+      c.light_model_ambient({a, a, a, 1.0f});
+      draw_ambient_item(c, scene, *item, view, indirect_of(fs));
+    };
+  }
+  // Shadows in every level (the recursive frame of chapter 5): the casters are the opaque meshes,
+  // the specular ones whole; refractive meshes cast none (light through glass is the light
+  // volumes' part, not built yet).
+  const bool shadowed = settings.shadows.enabled && lights > 0 && ctx.config().stencil_bits > 0;
+  std::vector<ShadowCaster> casters;
+  std::vector<const SceneMesh*> caster_mesh;  // casters[i] is caster_mesh[i]
+  if (shadowed) {
+    std::vector<DrawItem> whole;
+    for (const DrawItem& d : items) {
+      if (std::find(caster_mesh.begin(), caster_mesh.end(), d.mesh) != caster_mesh.end()) continue;
+      // Glass casts its shadow only where its light volume gives the light back.
+      const SceneMaterial* sm = material_ptr(scene, *d.mesh);
+      if (!settings.light_volumes && sm && sm->specular == SpecularKind::Refractive) continue;
+      caster_mesh.push_back(d.mesh);
+      whole.push_back(DrawItem{d.mesh, {}, -1});
+    }
+    casters = shadow_casters(whole);
+  }
+  // Light from the mirrors and partially specular faces (section 4.3): a virtual light per light
+  // and face, with the face's reflectance.
+  const double extrusion = shadow_extrusion(scene);  // the scene's bounds, once
+  std::vector<VirtualLight> virtual_lights;
+  if (shadowed && settings.light_volumes) {
+    const std::vector<ShadowLight> sl = shadow_lights(scene, lights, fs);
+    auto area = [](const SpecularFace& f) {
+      glm::dvec3 a(0.0);
+      for (size_t i = 1; i + 1 < f.outline.size(); ++i) a += glm::cross(f.outline[i] - f.outline[0], f.outline[i + 1] - f.outline[0]);
+      return 0.5 * glm::length(a);
+    };
+    for (size_t l = 0; l < sl.size(); ++l)
+      for (size_t fi = 0; fi < ss.faces.size(); ++fi) {
+        const SpecularFace& f = ss.faces[fi];
+        const std::string name = f.name + " / light " + std::to_string(sl[l].index);
+        if (f.kind != SpecularFaceKind::Refractive) {
+          if (settings.specular_bounces < 1) continue;
+          VirtualLight vl = mirror_light(casters, l, sl[l].position, f.plane, f.outline, f.weight, extrusion, name);
+          if (!vl.active) continue;
+          if (settings.specular_bounces >= 2)
+            for (const SpecularFace& g : ss.faces) {
+              if (&g == &f || g.kind == SpecularFaceKind::Refractive) continue;
+              VirtualLight v2 = second_bounce(casters, vl, g.plane, g.outline, g.weight, settings.clip_levels,
+                                              extrusion, f.name + ", " + g.name + " / light " +
+                                                                           std::to_string(sl[l].index));
+              if (v2.active) virtual_lights.push_back(std::move(v2));
+            }
+          virtual_lights.push_back(std::move(vl));
+          continue;
+        }
+        // Light through glass (figure 4.14): the faces of the mesh that are at least a tenth of its
+        // largest; the glass's texture filters the light (light_volumes.filter).
+        const SceneMesh* mesh = face_of[fi].first;
+        const size_t k = face_of[fi].second;
+        double largest = 0.0;
+        for (size_t g = 0; g < ss.faces.size(); ++g)
+          if (face_of[g].first == mesh) largest = std::max(largest, area(ss.faces[g]));
+        if (area(f) < 0.1 * largest) continue;
+        const PlanarFace& pf = mesh->faces[k];
+        std::vector<glm::dvec2> uv;
+        if (!mesh->texcoords.empty())
+          for (uint32_t vi : pf.outline) uv.emplace_back(mesh->texcoords[vi].x, mesh->texcoords[vi].y);
+        const SceneMaterial* sm = material_ptr(scene, *mesh);
+        const Texture* filter = settings.light_filter && sm && sm->base_color_texture >= 0 && !uv.empty()
+                                    ? &scene.textures[static_cast<size_t>(sm->base_color_texture)]
+                                    : nullptr;
+        const size_t own = static_cast<size_t>(std::find(caster_mesh.begin(), caster_mesh.end(), mesh) - caster_mesh.begin());
+        VirtualLight vl = glass_light(casters.size(), own, l, sl[l].position, f.plane, f.outline, uv, f.weight, filter,
+                                      extrusion, name);
+        if (vl.active) virtual_lights.push_back(std::move(vl));
+      }
+  }
+  const std::vector<Bounds> receivers = receiver_bounds(scene);
+  ShadowVolumeCache frame_cache;  // one build per caster and light, every level reuses it
+  ShadowVolumeCache& cache = fs.cache ? *fs.cache : frame_cache;
+  ss.draw_scene = [&](Context& c, const SpecularView& v) {
+    c.lighting_enable(true);
+    c.load_matrix(v.view);
+    int ignored = 0;
+    set_lights(c, scene, ignored, fs);
+    SceneRenderResult counts;
+    if (shadowed) {
+      ShadowScene sh;
+      sh.casters = casters;
+      sh.lights = shadow_lights(scene, lights, fs);
+      sh.view = v.view;
+      // Light from mirrors in the primary image only: inside a specular image every virtual light
+      // would cost its passes again for light that is a few percent of the image's own.
+      if (v.level == 0) sh.virtual_lights = virtual_lights;
+      sh.receivers = receivers;
+      sh.draw_ambient = [&](Context& cc) {
+        draw_ambient_pass(cc, scene, v.view, lights, 0, items, counts, v.face, indirect_of(fs));
+      };
+      sh.draw_lit = [&](Context& cc, int light, bool keep) {
+        draw_lights_pass(cc, scene, v.view, lights, 0, items, v.face, light, keep, v.fog ? &v.fog_color : nullptr);
+      };
+      ShadowOptions so = settings.shadows;
+      so.extrusion = extrusion;
+      so.level_area = true;
+      if (v.level > 0) so.method = ShadowMethod::ZFail;  // the level's clip plane cuts z-pass's count
+      r.shadows.add(render_shadowed(c, sh, so, &cache));
+      one_pass_lighting(c, lights, 0, indirect_of(fs));
+    } else {
+      draw_opaque_lit(c, scene, v.view, lights, 0, items, counts, indirect_of(fs), v.face, v.fog ? &v.fog_color : nullptr);
+    }
+    if (v.level == 0) {
+      r.meshes_drawn += counts.meshes_drawn;
+      r.triangles += counts.triangles;
+    }
+  };
+  r.specular_faces = ss.faces.size();
+  SpecularOptions so = settings.specular;
+  if (fs.index >= 0 && so.translucency_samples > 1) {
+    // Inside an accumulated frame the accumulation buffer is the frame's: each frame draws one
+    // sheared image (its own sample), and the frames' average is the shear's.
+    so.translucency_samples = 1;
+    so.shear_sample = fs.index;
+  }
+  if (shadowed) {
+    so.stencil_limit = shadow_min(ctx.config().stencil_bits);
+    r.shadows_active = true;
+  }
+  return render_specular(ctx, ss, so);
+}
+
+using TransparencyStep = std::function<TransparencyResult(Context&, const TransparentScene&, const TransparencyOptions&)>;
+
+// render_scene with the sorted-transparency step given (render_transparency, or a capture).
+}  // namespace
+
+
+namespace {
+
+SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const RenderSettings& settings,
+                                    const TransparencyStep& transparency, const FrameSample& fs = {}) {
+  SceneRenderResult r;
+  set_scene_camera(ctx, scene, fs.pixel_jitter);
+  const glm::mat4 view = ctx.matrix(MatrixMode::ModelView);
+  ctx.light_model_two_sided(true);
+  ctx.light_model_local_viewer(true);
+  ctx.specular_model(settings.lighting_model);
+  ctx.per_pixel_lighting(settings.per_pixel_lighting());
+  ctx.lighting_enable(true);
+  r.lights_used = set_lights(ctx, scene, r.lights_ignored, fs);
+  {
+    PassScope pass(ctx, PassKind::Clear, "clear");
+    ctx.clear_color(kBackground);
+    // A frame after the first of an accumulated image starts from a clear stencil too (every
+    // technique gives its values back, but a frame must not depend on that).
+    ctx.clear(kClearColor | kClearDepth | (fs.index > 0 && ctx.config().stencil_bits > 0 ? kClearStencil : 0u));
+  }
+  for (int b = 1; b < ctx.config().depth_buffers; ++b) ctx.depth_function(b, CompareFunc::None);
+  // Roles: the clipping surface (drawn only as a clip), opaque meshes, blended meshes.
+  const SceneMesh* clip = clip_mesh(scene, settings.clip_surface);
+  std::vector<DrawItem> opaque;
+  std::vector<const SceneMesh*> blended;
+  for (const SceneMesh& m : scene.meshes) {
+    if (&m == clip || m.clip_surface) continue;  // a marked clip surface is a tool, not an object
+    if (is_blended(scene, m)) blended.push_back(&m);
+    else opaque.push_back(DrawItem{&m, {}, -1});
+  }
+  TransparentScene t;  // the blended meshes, sorted (section 3.3)
+  t.draw_opaque = [&](Context& c) {  // the opaque depth again (ftb-dz), colour writes off
+    for (const DrawItem& d : opaque) draw_item(c, scene, d, view, true);
+  };
+  for (const SceneMesh* m : blended) {
+    t.surfaces.push_back([&scene, &view, m](Context& c) { draw_mesh(c, scene, *m, view, true); });
+    ++r.meshes_drawn;
+    r.triangles += m->triangle_count();
+  }
+  TransparencyOptions opt = settings.transparency_options();
+  opt.opaque_zbuffer = 0;
+
+  if (!clip) {
+    glm::mat4 level0_projection = ctx.matrix(MatrixMode::Projection);
+    if (settings.specular.enabled && std::any_of(opaque.begin(), opaque.end(), [&](const DrawItem& d) {
+          const SceneMaterial* sm = material_ptr(scene, *d.mesh);
+          return sm && sm->is_specular();
+        })) {
+      if (settings.shadows.enabled && r.lights_used > 0 && ctx.config().stencil_bits > 0) infinite_far_plane(ctx);
+      level0_projection = ctx.matrix(MatrixMode::Projection);
+      r.specular = draw_specular(ctx, scene, settings, opaque, r.lights_used, r, fs);
+      r.specular_active = true;
+    } else if (settings.shadows.enabled && r.lights_used > 0 && ctx.config().stencil_bits > 0) {
+      if (settings.shadows.method == ShadowMethod::ZFail) infinite_far_plane(ctx);
+      level0_projection = ctx.matrix(MatrixMode::Projection);
+      r.shadows = draw_shadowed(ctx, scene, settings, view, opaque, r.lights_used, r, fs);
+      r.shadows_active = true;
+    } else {
+      draw_opaque_lit(ctx, scene, view, r.lights_used, 0, opaque, r, indirect_of(fs));
+    }
+    if (indirect_of(fs).image_space) {
+      // After the frame (level 0's projection again: the specular frame leaves its last level's).
+      ctx.matrix_mode(MatrixMode::Projection);
+      ctx.load_matrix(level0_projection);
+      ctx.matrix_mode(MatrixMode::ModelView);
+      add_indirect_image(ctx, scene, view, opaque, indirect_of(fs));
+    }
+    if (!t.surfaces.empty()) {
+      r.transparency = transparency(ctx, t, opt);
+      r.transparent_meshes = t.surfaces.size();
+    }
+  } else {
+    // Chapter 8: the clipping surface, or the transparency surface.
+    r.clip_surface = clip->name;
+    ClipSurfaceScene cs;
+    cs.draw_clip_surface = [&](Context& c) {
+      c.load_matrix(view * clip->world);
+      VertexInput v;
+      v.positions = clip->positions;
+      c.draw_triangles(v, clip->indices);
+    };
+    bool counted = false;
+    cs.draw_scene = [&](Context& c, int zbuffer) {  // counted once (ftb-dz draws it again each iteration)
+      SceneRenderResult counts;
+      draw_opaque_lit(c, scene, view, r.lights_used, zbuffer, opaque, counts, indirect_of(fs));
+      if (!counted) {
+        r.meshes_drawn += counts.meshes_drawn;
+        r.triangles += counts.triangles;
+        counted = true;
+      }
+    };
+    const bool transparent_mode = settings.clip_mode == "transparent";
+    if (transparent_mode) {
+      // Everything the clip may cut away, as transparent surfaces: the opaque meshes at
+      // clip.alpha (the same triangles, transforms and culling as draw_scene: the same depths),
+      // and the blended meshes with their own opacity.
+      for (const DrawItem& d : opaque)
+        cs.transparent_segments.push_back(
+            [&scene, &view, m = d.mesh, a = settings.clip_alpha](Context& c) { draw_mesh(c, scene, *m, view, true, a); });
+      cs.transparent_segments.insert(cs.transparent_segments.end(), t.surfaces.begin(), t.surfaces.end());
+    }
+    std::vector<uint32_t> edges;  // the clip surface's edges, each once
+    {
+      std::vector<std::pair<uint32_t, uint32_t>> e;
+      for (size_t i = 0; i + 2 < clip->indices.size(); i += 3)
+        for (int k = 0; k < 3; ++k) {
+          uint32_t a = clip->indices[i + static_cast<size_t>(k)], b = clip->indices[i + static_cast<size_t>((k + 1) % 3)];
+          if (a > b) std::swap(a, b);
+          e.emplace_back(a, b);
+        }
+      std::sort(e.begin(), e.end());
+      e.erase(std::unique(e.begin(), e.end()), e.end());
+      for (const auto& [a, b] : e) {
+        edges.push_back(a);
+        edges.push_back(b);
+      }
+    }
+    cs.draw_clip_wireframe = [&](Context& c) {
+      c.lighting_enable(false);
+      c.texture_enable(false);
+      c.color({0.85f, 0.9f, 1.0f, 1.0f});
+      c.load_matrix(view * clip->world);
+      VertexInput v;
+      v.positions = clip->positions;
+      c.draw_lines(v, edges);
+      c.lighting_enable(true);
+    };
+    ClipSurfaceOptions co;
+    co.mode = transparent_mode ? ClipMode::Transparent : ClipMode::Clip;
+    co.wireframe = settings.clip_wireframe;
+    co.transparency = opt;
+    co.transparency_step = transparency;
+    const ClipSurfaceResult cr = render_clip_surface(ctx, cs, co);
+    if (transparent_mode) {
+      r.transparency = cr.transparency;
+      r.transparent_meshes = cs.transparent_segments.size();
+    } else if (!t.surfaces.empty()) {
+      // Blended meshes are composited over the clip rendering, not clipped themselves.
+      r.transparency = transparency(ctx, t, opt);
+      r.transparent_meshes = t.surfaces.size();
+    }
+  }
+  ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
+  for (int b = 0; b < ctx.config().depth_buffers; ++b) ctx.depth_function(b, CompareFunc::None);
+  ctx.depth_write(0);
+  ctx.depth_function(0, CompareFunc::Less);
+  ctx.texture_enable(false);
+  ctx.lighting_enable(false);
+  return r;
+}
+
+// The meshes a radiosity solution covers: the opaque diffuse ones (partially specular ones for
+// their diffuse part); mirrors, glass, blended meshes and clip surfaces are not patches and block
+// no light.
+bool radiosity_mesh(const Scene& scene, const SceneMesh& m) {
+  const SceneMaterial* sm = material_ptr(scene, m);
+  if (m.clip_surface || is_blended(scene, m)) return false;
+  return !sm || (sm->specular != SpecularKind::Mirror && sm->specular != SpecularKind::Refractive);
+}
+
+// The scene with its diffuse meshes subdivided until no world edge is longer than `patch`
+// (partially specular meshes are patches as they are).
+Scene radiosity_scene(const Scene& scene, double patch) {
+  Scene out = scene;
+  for (SceneMesh& m : out.meshes) {
+    if (!radiosity_mesh(out, m)) continue;
+    // A partially specular mesh keeps its triangles: its planar faces (specular images) come from them.
+    const SceneMaterial* sm = material_ptr(out, m);
+    if (sm && sm->is_specular()) continue;
+    double longest = 0.0;
+    for (size_t t = 0; t + 2 < m.indices.size(); t += 3)
+      for (int k = 0; k < 3; ++k) {
+        const glm::dvec3 a(m.world * glm::vec4(m.positions[m.indices[t + static_cast<size_t>(k)]], 1.0f));
+        const glm::dvec3 b(m.world * glm::vec4(m.positions[m.indices[t + static_cast<size_t>((k + 1) % 3)]], 1.0f));
+        longest = std::max(longest, glm::length(a - b));
+      }
+    const int levels = longest > patch ? std::min(5, static_cast<int>(std::ceil(std::log2(longest / patch)))) : 0;
+    if (levels > 0) m = subdivide_mesh(m, levels);
+  }
+  return out;
+}
+
+// Section 6.3's indirect term: the radiosity solution over the diffuse meshes' triangles (the
+// point lights shot first, as intensity colour x candela, the GL attenuation the renderer gives
+// them), its indirect part (total
+// minus the first bounce) per vertex as the area-weighted mean of the triangles around it.
+// Spot lights keep their cone and falloff; directional lights are left out (counted).
+IndirectLight solve_indirect(const Scene& scene, const RenderSettings& settings, int threads, RadiosityReport& report,
+                             const std::function<void(const std::string&, int, int)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<RadiosityPatch> patches;
+  std::vector<std::pair<const SceneMesh*, size_t>> owner;  // patch -> (mesh, first index of its triangle)
+  for (const SceneMesh& m : scene.meshes) {
+    if (!radiosity_mesh(scene, m)) continue;
+    const SceneMaterial* sm = material_ptr(scene, m);
+    const glm::dvec3 rho = glm::clamp(glm::dvec3(sm ? glm::vec3(sm->base_color) : glm::vec3(0.8f)), 0.0, 0.95);
+    const glm::dvec3 emission = sm ? glm::dvec3(sm->emissive) : glm::dvec3(0.0);
+    for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+      RadiosityPatch p;
+      for (int k = 0; k < 3; ++k) p.v[k] = glm::dvec3(m.world * glm::vec4(m.positions[m.indices[t + static_cast<size_t>(k)]], 1.0f));
+      if (!(glm::length(glm::cross(p.v[1] - p.v[0], p.v[2] - p.v[0])) > 0.0)) continue;  // degenerate
+      p.reflectance = rho;
+      p.emission = emission;
+      patches.push_back(p);
+      owner.emplace_back(&m, t);
+    }
+  }
+  std::vector<RadiosityLight> lights;
+  for (const SceneLight& l : scene.lights) {
+    if (l.type == LightType::Directional) {
+      ++report.lights_left_out;
+      continue;
+    }
+    RadiosityLight rl;
+    rl.position = glm::dvec3(l.position);
+    rl.intensity = glm::dvec3(l.color) * static_cast<double>(l.intensity);
+    if (l.type == LightType::Spot) {  // the cone and falloff set_lights gives the lighting unit
+      const float outer = std::clamp(l.outer_cone * 180.0f / kPi, 0.0f, 90.0f);
+      const float inner = std::clamp(l.inner_cone * 180.0f / kPi, 0.0f, outer);
+      rl.spot_direction = glm::dvec3(l.direction);
+      rl.spot_cos_cutoff = std::cos(static_cast<double>(outer) * 3.14159265358979323846 / 180.0);
+      rl.spot_exponent = outer > 0.0f ? 8.0 * (1.0 - inner / outer) : 0.0;
+    }
+    lights.push_back(rl);
+  }
+  RadiosityOptions opt;
+  opt.shots = settings.radiosity_shots;
+  opt.shooter_samples = 8;
+  opt.seed = settings.specular.seed;
+  opt.threads = threads;
+  const int total = settings.radiosity_shots;
+  const RadiositySolution sol = solve_radiosity(patches, lights, opt, [&](int shot, double) {
+    if (progress && total > 0 && (shot % 10 == 0 || shot == total)) progress("radiosity shot", shot, total);
+  });
+  std::vector<glm::dvec3> ind = sol.indirect();
+  // The light not shot yet (a closed room of bright walls needs tens of thousands of shots to
+  // settle): Cohen, Chen, Wallace and Greenberg's ambient term, the unshot power spread over the
+  // area and interreflected at the mean reflectance, rho_j times it added to every patch.
+  if (settings.radiosity_ambient && !patches.empty()) {
+    double area = 0.0;
+    glm::dvec3 rho_area(0.0);
+    for (const RadiosityPatch& p : patches) {
+      const double a = 0.5 * glm::length(glm::cross(p.v[1] - p.v[0], p.v[2] - p.v[0]));
+      area += a;
+      rho_area += p.reflectance * a;
+    }
+    const glm::dvec3 rho_mean = rho_area / area;
+    report.ambient = sol.power_unshot / area / (glm::dvec3(1.0) - rho_mean);
+    for (size_t i = 0; i < patches.size(); ++i) ind[i] += patches[i].reflectance * report.ambient;
+  }
+  IndirectLight out;
+  out.ambient = 0.0f;
+  out.image_space = settings.radiosity_image;
+  std::map<const SceneMesh*, std::vector<glm::dvec4>> sum;  // rgb weighted, weight
+  for (size_t i = 0; i < patches.size(); ++i) {
+    const auto [m, t] = owner[i];
+    std::vector<glm::dvec4>& acc = sum[m];
+    if (acc.empty()) acc.assign(m->positions.size(), glm::dvec4(0.0));
+    const double area = 0.5 * glm::length(glm::cross(patches[i].v[1] - patches[i].v[0], patches[i].v[2] - patches[i].v[0]));
+    for (int k = 0; k < 3; ++k) acc[m->indices[t + static_cast<size_t>(k)]] += glm::dvec4(ind[i] * area, area);
+  }
+  for (const auto& [m, acc] : sum) {
+    std::vector<glm::vec4>& c = out.colors[m];
+    for (const glm::dvec4& a : acc) c.emplace_back(a.w > 0.0 ? glm::vec3(glm::dvec3(a) / a.w) : glm::vec3(0.0f), 1.0f);
+  }
+  report.patches = patches.size();
+  report.shots = sol.shots;
+  report.unshot_fraction = sol.unshot_fraction;
+  report.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace
+
+SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSettings& settings,
+                               const std::function<void(const std::string&, int, int)>& progress) {
+  // The ambient term: constant, none, or the radiosity solution's indirect part on the
+  // subdivided scene (every pass draws the subdivided meshes: the same depths throughout).
+  IndirectLight indirect;
+  RadiosityReport report;
+  Scene exposed, refined;
+  const Scene* use = &input;
+  if (settings.exposure != 1.0f) {
+    // lighting.exposure: the scene with every light and emission scaled (and the constant ambient).
+    exposed = input;
+    for (SceneLight& l : exposed.lights) l.intensity *= settings.exposure;
+    for (SceneMaterial& m : exposed.materials) m.emissive *= settings.exposure;
+    use = &exposed;
+  }
+  indirect.ambient = settings.indirect == "none" ? 0.0f : kConstantAmbient * settings.exposure;
+  if (settings.indirect == "radiosity") {
+    refined = radiosity_scene(*use, settings.radiosity_patch);
+    indirect = solve_indirect(refined, settings, resolved_thread_count(ctx.config()), report, progress);
+    use = &refined;
+  }
+  const Scene& scene = *use;
+  JitterOptions jo;
+  jo.light_samples = settings.soft_samples;
+  jo.light_pattern = settings.soft_pattern;
+  jo.pixel_samples = settings.aa_samples;
+  jo.pixel_pattern = settings.aa_pattern;
+  jo.seed = settings.specular.seed;
+  const int frames = jitter_frame_count(jo);
+  // Section 6.1.2: whole frames with the point lights jittered over their discs (soft shadows)
+  // and the camera over the pixel (antialiasing), accumulated (one frame: drawn as it is). Each
+  // disc faces the scene: it is perpendicular to the light's direction to the centre of the
+  // scene's bounds.
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const SceneMesh& m : scene.meshes) lo = glm::min(lo, glm::dvec3(m.bounds_min)), hi = glm::max(hi, glm::dvec3(m.bounds_max));
+  const glm::dvec3 centre = scene.meshes.empty() ? glm::dvec3(0.0) : 0.5 * (lo + hi);
+  ShadowVolumeCache cache;  // the approximations build each volume once, at the light's centre
+  SceneRenderResult total;
+  render_jittered(ctx, jo, [&](Context& c, const JitterFrame& f) {
+    FrameSample fs;
+    fs.index = frames > 1 ? f.index : -1;
+    fs.cache = &cache;
+    fs.pixel_jitter = f.pixel;
+    fs.indirect = &indirect;
+    if (settings.soft_samples > 1)
+      for (const SceneLight& l : scene.lights)
+        fs.light_jitter.push_back(l.type == LightType::Directional
+                                      ? glm::dvec3(0.0)
+                                      : disc_offset(centre - glm::dvec3(l.position), settings.soft_radius, f.light));
+    SceneRenderResult r = render_scene_with(c, scene, settings, render_transparency, fs);
+    if (f.index == 0) {
+      total = std::move(r);
+    } else {
+      total.shadows.add(r.shadows);
+      total.shadows.complexity = std::max(total.shadows.complexity, r.shadows.complexity);
+    }
+    total.frames = f.count;
+    if (progress && frames > 1) progress("frame", f.index + 1, f.count);
+  });
+  total.radiosity = report;
+  return total;
+}
+
+ReferenceComposite capture_scene_reference(Context& ctx, const Scene& scene, const RenderSettings& settings) {
+  ReferenceComposite rc;
+  render_scene_with(ctx, scene, settings, [&rc](Context& c, const TransparentScene& t, const TransparencyOptions& opt) {
+    rc = capture_reference(c, t, opt);
+    TransparencyResult tr;
+    tr.method = TransparencyMethod::Reference;
+    return tr;
+  });
+  return rc;
+}
+
+}  // namespace onyx
