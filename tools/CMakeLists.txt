@@ -1,5 +1,5 @@
 add_library(onyx_io STATIC image_io.cpp stats_json.cpp settings.cpp demo.cpp texture_io.cpp scene_render.cpp
-            raster_plot.cpp refraction_error_lib.cpp image_compare.cpp)
+            figure.cpp refraction_error_lib.cpp image_compare.cpp)
 target_compile_definitions(onyx_io PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(onyx_io PUBLIC onyx_techniques onyx_radiosity onyx_scenes PkgConfig::OIIO nlohmann_json::nlohmann_json)
 

@@ -52,8 +52,9 @@ commands:
             --hw/--threads/--tile as render]; --reference-spp renders the reference with the ray
             tracer at the base settings first (timed, written as RESULTS_reference.exr/.png);
             writes the CSV (passes by kind, median ms, error against the reference),
-            RESULTS.md (a report), RESULTS_time_error.png (time against RMSE, the Pareto front
-            marked) and, when reflection.depth is swept, RESULTS_passes.png
+            RESULTS.md (a report), the figure descriptions RESULTS_time_error.json (time
+            against RMSE, the Pareto front marked) and, when reflection.depth is swept,
+            RESULTS_passes.json, which bench/studies/plot.py draws as .svg and .png
   reference render a glTF scene with the reference ray tracer (bench/reference, Embree): the same
             camera, lights, materials and settings, exact visibility and optics, as the ground
             truth for compare: onyx reference SCENE --out REF.exr|.png [--spp N] [--width N]

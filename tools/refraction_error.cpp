@@ -17,7 +17,8 @@
 #include "framebuffer/config.hpp"
 #include "framebuffer/error.hpp"
 #include "scenes/gltf_loader.hpp"
-#include "tools/raster_plot.hpp"
+#include "tools/figure.hpp"
+#include "tools/image_io.hpp"
 #include "tools/refraction_error_lib.hpp"
 #include "tools/scene_render.hpp"
 #include "tools/stats_json.hpp"
@@ -63,19 +64,22 @@ options:
                     out of a slab)
   --json FILE       write the results as JSON
   --md FILE         write the tables as markdown
-  --map-dir DIR     write a PNG heat map of the per-pixel error for each scene and combination
-                    (DIR/SCENE_VIEWPOINT_CORRECTION.png; log colour scale 0.1..100 px; dark
-                    grey: no refractive face, dark blue: the exact ray leaves the scene,
-                    magenta: mode mismatch, cyan: no image drawn, tinted green: the
-                    technique shows another path here), created if missing
-  --plot-dir DIR    write DIR/refraction_rms.png (RMS per combination, a panel per scene),
-                    DIR/refraction_sweep.png (RMS against the angle) and
-                    DIR/refraction_sweep_other_path.png (other-path share against the angle),
-                    created if missing
+  --map-dir DIR     write a PNG heat map of the per-pixel error for each scene and combination,
+                    a pixel per pixel (DIR/SCENE_VIEWPOINT_CORRECTION.png; log colour scale
+                    0.1..100 px; dark grey: no refractive face, dark blue: the exact ray
+                    leaves the scene, magenta: mode mismatch, cyan: no image drawn, tinted
+                    green: the technique shows another path here), and per scene the figure
+                    description DIR/SCENE_maps.json (the six maps titled, with the colour
+                    scale and the colours' legend), created if missing
+  --plot-dir DIR    write the figure descriptions DIR/refraction_rms.json (RMS per
+                    combination, a panel per scene), DIR/refraction_sweep.json (RMS against
+                    the angle) and DIR/refraction_sweep_other_path.json (other-path share
+                    against the angle), created if missing
   --sweep-size N    the sweep's image size, N x N pixels (default 256)
   --no-sweep        skip the angle sweep
   -h, --help        print this text
 
+`python3 bench/studies/plot.py FIG.json ...` draws figure descriptions as FIG.svg and FIG.png.
 Without --json and --md the markdown goes to standard output. Every file is written to
 FILE.partial and renamed when complete. Progress goes to stderr.
 
@@ -173,16 +177,19 @@ struct SceneRun {
 
 // ---- pictures ----------------------------------------------------------------------------------
 
-struct Rgb { uint8_t r, g, b; };
+using Rgb = std::array<uint8_t, 3>;
 
-// Error in pixels to colour: log10 from 0.1 px (dark) to 100 px (bright), an inferno-like ramp.
+// The heat map's colour stops: log10 from 0.1 px (dark) to 100 px (bright), an inferno-like ramp.
+const Rgb kHeatStops[] = {{0, 0, 4}, {87, 16, 110}, {188, 55, 84}, {249, 142, 9}, {252, 255, 164}};
+
 Rgb heat(double e) {
-  static const Rgb stops[] = {{0, 0, 4}, {87, 16, 110}, {188, 55, 84}, {249, 142, 9}, {252, 255, 164}};
   const double t = std::clamp((std::log10(std::max(e, 1e-6)) + 1.0) / 3.0, 0.0, 1.0) * 4.0;
   const int i = std::min(3, static_cast<int>(t));
   const double f = t - i;
-  auto mix = [&](uint8_t a, uint8_t b) { return static_cast<uint8_t>(std::lround(a + (b - a) * f)); };
-  return {mix(stops[i].r, stops[i + 1].r), mix(stops[i].g, stops[i + 1].g), mix(stops[i].b, stops[i + 1].b)};
+  Rgb c;
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<uint8_t>(std::lround(kHeatStops[i][k] + (kHeatStops[i + 1][k] - kHeatStops[i][k]) * f));
+  return c;
 }
 
 Rgb class_colour(PixelClass c) {
@@ -197,117 +204,95 @@ Rgb class_colour(PixelClass c) {
   }
 }
 
-void write_map(const std::string& path, const std::string& title, const RefractionError& r, const CombinationError& c) {
-  const int legend = r.width >= 240 ? (r.width >= 420 ? 58 : 44) : 0;
-  RgbRaster img(r.width, r.height + legend);
-  for (int y = 0; y < r.height; ++y)
-    for (int x = 0; x < r.width; ++x) {
-      const size_t p = static_cast<size_t>(y) * static_cast<size_t>(r.width) + static_cast<size_t>(x);
-      Rgb col = class_colour(c.cls[p]);
-      if (c.cls[p] == PixelClass::Measured) col = heat(c.error[p]);
-      if (c.cls[p] == PixelClass::OtherPath) {  // the error's colour, half green
-        const Rgb h = heat(c.error[p]);
-        col = {static_cast<uint8_t>(h.r / 2), static_cast<uint8_t>(h.g / 2 + 90), static_cast<uint8_t>(h.b / 2)};
-      }
-      img.fill_rect(x, r.height - 1 - y, x, r.height - 1 - y, col.r, col.g, col.b);  // rows top down
-    }
-  if (legend) {
-    const int y0 = r.height + 4;
-    img.text(4, y0, title, 0, 0, 0);
-    const int bx = 4, bw = std::min(r.width - 8, 300);
-    for (int i = 0; i < bw; ++i) {
-      const Rgb col = heat(std::pow(10.0, -1.0 + 3.0 * i / std::max(1, bw - 1)));
-      img.fill_rect(bx + i, y0 + 12, bx + i, y0 + 22, col.r, col.g, col.b);
-    }
-    for (int k = 0; k <= 3; ++k) {
-      const std::string t = k == 0 ? "0.1" : k == 1 ? "1" : k == 2 ? "10" : "100 PX";
-      const int x = bx + (bw - 1) * k / 3;
-      img.line(x, y0 + 22, x, y0 + 25, 0, 0, 0);
-      img.text(std::min(x - 3, r.width - RgbRaster::text_width(t) - 2), y0 + 28, t, 0, 0, 0);
-    }
-    if (r.width >= 420) {
-      int x = 4;
-      for (PixelClass k : {PixelClass::None, PixelClass::ToBackground, PixelClass::ModeMismatch, PixelClass::NotDrawn,
-                           PixelClass::OtherPath}) {
-        const Rgb col = class_colour(k);
-        const char* t = k == PixelClass::None           ? "NO GLASS"
-                        : k == PixelClass::ToBackground ? "OUT OF SCENE"
-                        : k == PixelClass::ModeMismatch ? "MODE MISMATCH"
-                        : k == PixelClass::NotDrawn     ? "NOT DRAWN"
-                                                        : "OTHER PATH";
-        img.fill_rect(x, y0 + 41, x + 8, y0 + 49, col.r, col.g, col.b);
-        x += 12 + img.text(x + 12, y0 + 42, t, 0, 0, 0) + 10;
-      }
-    }
+const char* class_label(PixelClass c) {
+  switch (c) {
+    case PixelClass::None: return "no refractive face";
+    case PixelClass::ToBackground: return "out of the scene";
+    case PixelClass::Excluded: return "not on the measured path";
+    case PixelClass::ModeMismatch: return "mode mismatch";
+    case PixelClass::NotDrawn: return "no image drawn";
+    case PixelClass::BehindEye: return "behind the virtual eye";
+    case PixelClass::OtherPath: return "another path (error tinted green)";
+    default: return "measured";
   }
-  write_raster_png(path, img);
 }
 
-double nice_step(double range, int n) {
-  if (!(range > 0)) return 1.0;
-  const double raw = range / n, p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) return m * p;
-  return 10.0 * p;
+Rgb other_path_tint(const Rgb& h) {  // the error's colour, half green
+  return {static_cast<uint8_t>(h[0] / 2), static_cast<uint8_t>(h[1] / 2 + 90), static_cast<uint8_t>(h[2] / 2)};
 }
 
-const Rgb kCorrectionColour[3] = {{214, 39, 40}, {255, 150, 40}, {31, 119, 180}};  // none, 4x4, image
-
-int correction_index(RefractionCorrection c) {
-  return c == RefractionCorrection::None ? 0 : c == RefractionCorrection::Homography4x4 ? 1 : 2;
+// The map: a pixel per pixel, no text (the figure of SCENE_maps.json titles it).
+void write_map(const std::string& path, const RefractionError& r, const CombinationError& c) {
+  ColorImage img;
+  img.width = r.width;
+  img.height = r.height;
+  img.rgba8.assign(static_cast<size_t>(r.width) * static_cast<size_t>(r.height) * 4, 255);
+  for (size_t p = 0; p < c.cls.size(); ++p) {  // both rows bottom to top
+    Rgb col = class_colour(c.cls[p]);
+    if (c.cls[p] == PixelClass::Measured) col = heat(c.error[p]);
+    if (c.cls[p] == PixelClass::OtherPath) col = other_path_tint(heat(c.error[p]));
+    for (int k = 0; k < 3; ++k) img.rgba8[4 * p + static_cast<size_t>(k)] = col[k];
+  }
+  write_color_image(path, img);
 }
 
-// RMS per combination: a panel per scene, bars grouped by viewpoint, coloured by correction.
+// The figure of one scene's maps: a panel per combination (viewpoint rows, correction columns),
+// the colour scale and the flat colours that occur.
+void write_maps_figure(const std::string& path, const std::string& scene, const RefractionError& r,
+                       const std::vector<std::string>& maps) {
+  Figure fig;
+  fig.title = "Refraction error per pixel: " + scene + " " + std::to_string(r.width) + "x" + std::to_string(r.height) +
+              ", reflection.depth " + std::to_string(r.depth) + " (viewpoint+correction)";
+  fig.source = std::string(kName) + " " + scene + " --map-dir";
+  fig.columns = 3;
+  bool seen[8] = {};
+  for (size_t i = 0; i < r.combinations.size(); ++i) {
+    const CombinationError& c = r.combinations[i];
+    PlotPanel p;
+    p.kind = PlotPanel::Kind::Image;
+    p.image = std::filesystem::path(maps[i]).filename().string();
+    p.title = c.combination.label() + "\nRMS " + (c.stats.count ? fmt(c.stats.rms, 3) + " px" : std::string("-"));
+    fig.panels.push_back(p);
+    for (PixelClass k : c.cls) seen[static_cast<size_t>(k)] = true;
+  }
+  fig.colorbar = FigureColorbar{"error (px)", 0.1, 100.0, true, std::vector<Rgb>(std::begin(kHeatStops), std::end(kHeatStops))};
+  for (PixelClass k : {PixelClass::None, PixelClass::ToBackground, PixelClass::Excluded, PixelClass::ModeMismatch,
+                       PixelClass::NotDrawn, PixelClass::BehindEye, PixelClass::OtherPath})
+    if (seen[static_cast<size_t>(k)])
+      fig.swatches.push_back({class_label(k), k == PixelClass::OtherPath ? other_path_tint(heat(1.0)) : class_colour(k)});
+  write_figure_json(path, fig);
+}
+
+// RMS per combination: a panel per scene, bars grouped by viewpoint, a bar per correction.
 void write_rms_bars(const std::string& path, const std::vector<SceneRun>& runs) {
-  const int pw = 420, ph = 330, top = 30, legend = 26;
-  const int W = pw * static_cast<int>(std::max<size_t>(1, runs.size())), H = top + ph + legend;
-  RgbRaster img(W, H);
-  const std::string title = "RMS error of the refraction approximations (px, exact Snell reference)";
-  img.text(W / 2 - RgbRaster::text_width(title) / 2, 8, title, 0, 0, 0);
-  for (size_t s = 0; s < runs.size(); ++s) {
-    const RefractionError& r = runs[s].error;
-    const int x0 = static_cast<int>(s) * pw, ax0 = x0 + 50, ax1 = x0 + pw - 12, ay0 = top + 24, ay1 = top + ph - 40;
-    double ymax = 0.0;
-    for (const CombinationError& c : r.combinations) ymax = std::max(ymax, c.stats.rms);
-    const double step = nice_step(ymax, 5);
-    ymax = std::max(step, std::ceil(ymax / step) * step);
-    auto py = [&](double v) { return ay1 - static_cast<int>(std::lround(v / ymax * (ay1 - ay0))); };
-    const std::string pt = runs[s].arg + " " + std::to_string(r.width) + "x" + std::to_string(r.height);
-    img.text((ax0 + ax1) / 2 - RgbRaster::text_width(pt) / 2, top + 6, pt, 0, 0, 0);
-    for (double v = 0.0; v <= ymax + step * 1e-6; v += step) {
-      img.line(ax0, py(v), ax1, py(v), 225, 225, 225);
-      const std::string t = step >= 1.0 ? fmt(v, 0) : step >= 0.1 ? fmt(v, 1) : fmt(v, 2);
-      img.text(ax0 - 6 - RgbRaster::text_width(t), py(v) - 3, t, 0, 0, 0);
+  const RefractionCorrection corrections[3] = {RefractionCorrection::None, RefractionCorrection::Homography4x4,
+                                               RefractionCorrection::Image};
+  const char* names[3] = {"no correction", "4x4 (zero Z)", "image (3x3)"};
+  std::vector<PlotPanel> panels;
+  for (const SceneRun& run : runs) {
+    const RefractionError& r = run.error;
+    PlotPanel p;
+    p.kind = PlotPanel::Kind::Bars;
+    p.title = run.arg + " " + std::to_string(r.width) + "x" + std::to_string(r.height);
+    p.x_label = "viewpoint (" + fmt(100.0 * static_cast<double>(r.through_refractive) / static_cast<double>(r.pixels), 1) +
+                "% of the pixels through glass)";
+    p.y_label = "RMS error (px)";
+    p.categories = {"tangent law", "Snell"};
+    p.value_labels = true;
+    for (int k = 0; k < 3; ++k) {
+      PlotBarSeries s{names[k], {NAN, NAN}};
+      for (const CombinationError& c : r.combinations)
+        if (c.combination.correction == corrections[k] && c.stats.count > 0)
+          s.values[c.combination.viewpoint == RefractionViewpoint::Tangent ? 0 : 1] = c.stats.rms;
+      p.series.push_back(s);
     }
-    img.line(ax0, ay0, ax0, ay1, 0, 0, 0);
-    img.line(ax0, ay1, ax1, ay1, 0, 0, 0);
-    img.text(x0 + 6, (ay0 + ay1) / 2 + RgbRaster::text_width("RMS PX") / 2, "RMS PX", 0, 0, 0, 1, true);
-    const int group_w = (ax1 - ax0) / 2, bar_w = group_w / 5;
-    for (const CombinationError& c : r.combinations) {
-      const int g = c.combination.viewpoint == RefractionViewpoint::Tangent ? 0 : 1;
-      const int k = correction_index(c.combination.correction);
-      const int bx = ax0 + g * group_w + bar_w + k * bar_w;
-      const Rgb col = kCorrectionColour[k];
-      if (c.stats.count > 0) img.fill_rect(bx + 2, py(c.stats.rms), bx + bar_w - 3, ay1 - 1, col.r, col.g, col.b);
-      const std::string v = c.stats.count > 0 ? fmt(c.stats.rms, c.stats.rms < 10 ? 2 : 1) : "-";
-      img.text(bx + bar_w / 2 - RgbRaster::text_width(v) / 2, py(c.stats.rms) - 10, v, 0, 0, 0);
-    }
-    for (int g = 0; g < 2; ++g) {
-      const std::string t = g == 0 ? "TANGENT LAW" : "SNELL";
-      img.text(ax0 + g * group_w + group_w / 2 - RgbRaster::text_width(t) / 2, ay1 + 8, t, 0, 0, 0);
-    }
-    const std::string glass = fmt(100.0 * static_cast<double>(r.through_refractive) / static_cast<double>(r.pixels), 1) +
-                              "% OF PIXELS THROUGH GLASS";
-    img.text((ax0 + ax1) / 2 - RgbRaster::text_width(glass) / 2, ay1 + 22, glass, 90, 90, 90);
+    std::vector<double> all;
+    for (const PlotBarSeries& s : p.series) all.insert(all.end(), s.values.begin(), s.values.end());
+    p.log_y = spans_decades(all);
+    panels.push_back(p);
   }
-  int x = W / 2 - 150;
-  const char* names[3] = {"NO CORRECTION", "4X4 (ZERO Z)", "IMAGE (3X3)"};
-  for (int k = 0; k < 3; ++k) {
-    const Rgb col = kCorrectionColour[k];
-    img.fill_rect(x, H - 18, x + 12, H - 8, col.r, col.g, col.b);
-    x += 18 + img.text(x + 18, H - 16, names[k], 0, 0, 0) + 18;
-  }
-  write_raster_png(path, img);
+  write_figure_json(path, "RMS error of the refraction approximations (exact Snell reference)", panels,
+                    std::string(kName) + " --plot-dir");
 }
 
 const std::vector<RefractionCombination> kSweepCombinations{
@@ -320,12 +305,14 @@ const std::vector<RefractionCombination> kSweepCombinations{
 // share of measured pixels where the technique shows another path, else the RMS error.
 void write_sweep_plot(const std::string& path, const SlabSweep& sw, const std::vector<SlabSweepPoint>& pts, int size,
                       bool other) {
-  const Rgb col[4] = {{214, 39, 40}, {31, 119, 180}, {255, 150, 40}, {44, 160, 44}};
   std::vector<PlotPanel> panels;
   for (size_t k = 0; k < sw.configs.size(); ++k) {
-    PlotPanel p{sw.configs[k].label, "view axis incidence (degrees)", other ? "% other path" : "RMS error (px)", {}, 0.0};
+    PlotPanel p;
+    p.title = sw.configs[k].label;
+    p.x_label = "view axis incidence (degrees)";
+    p.y_label = other ? "% other path" : "RMS error (px)";
     for (size_t i = 0; i < kSweepCombinations.size(); ++i) {
-      PlotCurve c{kSweepCombinations[i].label(), col[i].r, col[i].g, col[i].b, static_cast<int>(i % 3), {}, {}};
+      PlotCurve c{kSweepCombinations[i].label(), {}, {}, true, "", {}};
       for (const SlabSweepPoint& q : pts) {
         if (q.config != k) continue;
         const CombinationError& e = q.error.combinations[i];
@@ -337,9 +324,13 @@ void write_sweep_plot(const std::string& path, const SlabSweep& sw, const std::v
     }
     panels.push_back(p);
   }
-  const std::string title = std::string(other ? "Other path share" : "Refraction RMS error") + " vs incidence, ior " +
+  for (PlotPanel& p : panels) {  // log where a panel's values span decades
+    p.log_y = spans_decades(p.curves);
+    if (!p.log_y) p.y_min = 0.0;
+  }
+  const std::string title = std::string(other ? "Other-path share" : "Refraction RMS error") + " against incidence, ior " +
                             fmt(sw.ior, 1) + ", " + std::to_string(size) + "x" + std::to_string(size);
-  write_raster_png(path, plot_panels(title, panels, 1080, 420));
+  write_figure_json(path, title, panels, std::string(kName) + " --plot-dir");
 }
 
 // ---- text --------------------------------------------------------------------------------------
@@ -523,23 +514,29 @@ int run(const Options& o) {
   }
   if (!o.map_dir.empty()) {
     std::filesystem::create_directories(o.map_dir);
-    for (size_t s = 0; s < runs.size(); ++s)
+    for (size_t s = 0; s < runs.size(); ++s) {
+      std::vector<std::string> maps;
       for (size_t i = 0; i < runs[s].error.combinations.size(); ++i) {
         const CombinationError& c = runs[s].error.combinations[i];
         const std::string path = jscenes[s]["combinations"][i]["map"];
-        write_map(path, runs[s].arg + " " + c.combination.label() + " RMS " + fmt(c.stats.rms, 2) + " PX", runs[s].error, c);
+        write_map(path, runs[s].error, c);
+        maps.push_back(path);
       }
-    std::cerr << kName << ": wrote the error maps to " << o.map_dir << "\n";
+      write_maps_figure((std::filesystem::path(o.map_dir) / (file_part(runs[s].arg) + "_maps.json")).string(), runs[s].arg,
+                        runs[s].error, maps);
+    }
+    std::cerr << kName << ": wrote the error maps and their figures (SCENE_maps.json) to " << o.map_dir << "\n";
   }
   if (!o.plot_dir.empty()) {
     std::filesystem::create_directories(o.plot_dir);
     const std::filesystem::path d(o.plot_dir);
-    write_rms_bars((d / "refraction_rms.png").string(), runs);
+    write_rms_bars((d / "refraction_rms.json").string(), runs);
     if (o.sweep) {
-      write_sweep_plot((d / "refraction_sweep.png").string(), sweep, points, o.sweep_size, false);
-      write_sweep_plot((d / "refraction_sweep_other_path.png").string(), sweep, points, o.sweep_size, true);
+      write_sweep_plot((d / "refraction_sweep.json").string(), sweep, points, o.sweep_size, false);
+      write_sweep_plot((d / "refraction_sweep_other_path.json").string(), sweep, points, o.sweep_size, true);
     }
-    std::cerr << kName << ": wrote the plots to " << o.plot_dir << "\n";
+    std::cerr << kName << ": wrote the figure descriptions to " << o.plot_dir << " (draw them: python3 bench/studies/plot.py "
+              << (d / "refraction_*.json").string() << ")\n";
   }
   if (!o.json_path.empty()) write_json_file(o.json_path, out);
   if (!o.md_path.empty()) write_text_file(o.md_path, md.str());

@@ -1,6 +1,7 @@
 // onyx_stability: numerical stability at the extremes (issue 9, part 5; docs/stability.md). Runs
-// the sweeps of tools/stability_lib.hpp and writes their CSVs, plots, pictures and a Markdown
-// summary.
+// the sweeps of tools/stability_lib.hpp and writes their CSVs, figure descriptions (tools/figure.hpp,
+// drawn by bench/studies/plot.py), the pixels of their pictures and a Markdown summary.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,8 +16,8 @@
 #include "framebuffer/error.hpp"
 #include "tools/stats_json.hpp"
 #include "techniques/specular.hpp"
+#include "tools/figure.hpp"
 #include "tools/image_io.hpp"
-#include "tools/raster_plot.hpp"
 #include "tools/stability_lib.hpp"
 
 namespace {
@@ -39,8 +40,11 @@ Numerical stability of the pipeline at the extremes (docs/stability.md). SWEEP i
   accum       the mean of 1 .. 1024 images in int16 and float32 accumulation
   equal       depth-EQUAL redraws of long thin quads, aspect 1:10 .. 1:10000
   all         every sweep
-For each sweep DIR/SWEEP.csv, DIR/SWEEP.md and pictures DIR/SWEEP_*.png; DIR/summary.md holds
-the Markdown of the sweeps run, with their run times. Progress goes to stderr.
+For each sweep DIR/SWEEP.csv, DIR/SWEEP.md and its figures as descriptions DIR/SWEEP_*.json
+(pictures: their pixels, unlabelled, in DIR/SWEEP_*_pixels.png beside them); DIR/summary.md
+holds the Markdown of the sweeps run, with their run times. The Markdown shows the figures as
+DIR/SWEEP_*.png: `python3 bench/studies/plot.py DIR/*.json` draws them (.png and .svg).
+Progress goes to stderr.
 
 options:
   --out DIR   output directory (default out/stability), created if missing
@@ -64,19 +68,53 @@ std::string f2(double v) { return fmt("%.2f", v); }
 std::string pct(double v) { return fmt("%.2f%%", 100.0 * v); }
 std::string share(double v) { return v < 0.0 ? "-" : pct(v); }
 
-double lg(double v) { return std::log10(std::max(v, 1e-300)); }
-
 const DepthFormat kFormats[] = {DepthFormat::Fixed16, DepthFormat::Fixed24, DepthFormat::Fixed32, DepthFormat::Float32};
-const uint8_t kColours[][3] = {{200, 40, 40}, {40, 110, 200}, {30, 150, 60}, {150, 60, 170}, {230, 140, 20}, {90, 90, 90}};
 
-PlotCurve curve(const std::string& label, int k, int marker = 0) {
+std::string source(const std::string& sweep) { return std::string(kName) + " " + sweep; }
+
+// group: curves of one group share a colour (a measurement and its bound).
+PlotCurve curve(const std::string& label, const std::string& group = "") {
   PlotCurve c;
   c.label = label;
-  c.r = kColours[k % 6][0];
-  c.g = kColours[k % 6][1];
-  c.b = kColours[k % 6][2];
-  c.marker = marker;
+  c.group = group;
   return c;
+}
+
+PlotPanel curves_panel(const std::string& x_label, const std::string& y_label, std::vector<PlotCurve> curves) {
+  PlotPanel p;
+  p.x_label = x_label;
+  p.y_label = y_label;
+  p.curves = std::move(curves);
+  return p;
+}
+
+std::array<uint8_t, 3> rgb(double r, double g, double b) {
+  auto c = [](double v) { return static_cast<uint8_t>(std::lround(255.0 * v)); };
+  return {c(r), c(g), c(b)};
+}
+
+// A picture figure: the images' pixels in a grid as DIR/NAME_pixels.png (no text), and
+// DIR/NAME.json with a panel per image (its cell cropped, its label the title).
+void write_pictures(const std::string& dir, const std::string& name, const std::string& title,
+                    const std::vector<ColorImage>& images, const std::vector<std::string>& labels, int columns,
+                    const std::vector<FigureSwatch>& swatches, const std::string& sweep) {
+  const Montage m = montage(images, columns);
+  const std::string pixels = name + "_pixels.png";
+  write_color_image(dir + "/" + pixels, m.image);
+  Figure fig;
+  fig.title = title;
+  fig.columns = columns;
+  fig.source = source(sweep);
+  fig.swatches = swatches;
+  for (size_t k = 0; k < images.size(); ++k) {
+    PlotPanel p;
+    p.kind = PlotPanel::Kind::Image;
+    p.image = pixels;
+    p.crop = m.cells[k];
+    p.title = k < labels.size() ? labels[k] : "";
+    fig.panels.push_back(p);
+  }
+  write_figure_json(dir + "/" + name + ".json", fig);
 }
 
 struct Sweep {
@@ -96,8 +134,8 @@ std::string sweep_depth(const std::string& dir) {
   std::vector<PlotCurve> measured, analytic;
   for (size_t k = 0; k < 4; ++k) {
     const DepthFormat f = kFormats[k];
-    const std::string shortname = f == DepthFormat::Float32 ? "float" : std::to_string(depth_bits(f));
-    PlotCurve m = curve(shortname, static_cast<int>(k)), a = curve(shortname + " bound", static_cast<int>(k), 2);
+    const std::string fname(to_string(f));
+    PlotCurve m = curve(fname, fname), a = curve(fname + " bound", fname);
     for (double r : ratios) {
       std::cerr << "  depth " << to_string(f) << " ratio " << r << "\n";
       const DepthResolution d = measure_depth_resolution(f, r, opt);
@@ -107,19 +145,19 @@ std::string sweep_depth(const std::string& dir) {
          << g3(d.clip_bound) << " | " << g3(d.position_bound) << " | " << g3(d.bound()) << " | " << g3(d.resolved)
          << " | " << g3(d.half) << " | " << (std::isinf(d.resolved) || std::isinf(d.bound()) ? "-" : f2(d.resolved / d.bound())) << " |\n";
       if (!std::isinf(d.resolved)) {
-        m.x.push_back(lg(r));
-        m.y.push_back(lg(d.resolved));
+        m.x.push_back(r);
+        m.y.push_back(d.resolved);
       }
       if (!std::isinf(d.bound())) {
-        a.x.push_back(lg(r));
-        a.y.push_back(lg(d.bound()));
+        a.x.push_back(r);
+        a.y.push_back(d.bound());
       }
     }
     measured.push_back(m);
     analytic.push_back(a);
   }
   // Reversed Z: float32 with depth_range(1, 0), where the float's fine steps are at the far end.
-  PlotCurve rev_curve = curve("float rev", 4, 1);
+  PlotCurve rev_curve = curve("float32, reversed Z");
   {
     DepthResolutionOptions rev = opt;
     rev.reversed = true;
@@ -127,8 +165,8 @@ std::string sweep_depth(const std::string& dir) {
       std::cerr << "  depth float32 reversed ratio " << r << "\n";
       const DepthResolution d = measure_depth_resolution(DepthFormat::Float32, r, rev);
       if (!std::isinf(d.resolved)) {
-        rev_curve.x.push_back(lg(r));
-        rev_curve.y.push_back(lg(d.resolved));
+        rev_curve.x.push_back(r);
+        rev_curve.y.push_back(d.resolved);
       }
       csv << "float32-reversed," << r << ',' << d.near << ',' << d.far << ',' << d.distance << ',' << d.spread << ','
           << d.format_bound << ',' << d.clip_bound << ',' << d.position_bound << ',' << d.bound() << ',' << d.resolved << ','
@@ -145,18 +183,25 @@ std::string sweep_depth(const std::string& dir) {
     all.push_back(analytic[k]);
   }
   all.push_back(rev_curve);
-  write_raster_png(dir + "/depth_resolution.png",
-                   plot_panels("smallest separation ordered at 500 of far 1000",
-                               {PlotPanel{"", "log10 near/far", "log10 separation", all, -6.0}}, 900, 440));
+  {
+    PlotPanel p = curves_panel("near/far", "smallest separation ordered (eye-distance units)", all);
+    p.log_x = p.log_y = true;
+    write_figure_json(dir + "/depth_resolution.json", "Smallest separation the Z test orders at 500 of far 1000", {p},
+                      source("depth"));
+  }
   // Z-fighting: a floor and a plane 1 cm above it, eye height 1.
   std::vector<ColorImage> imgs;
   std::vector<std::string> labels;
   for (DepthFormat f : kFormats)
     for (double r : {1e-3, 1e-5, 1e-7}) {
       imgs.push_back(render_zfight(f, r, 1000.0, 0.01, 160, 80));
-      labels.push_back(std::string(to_string(f)) + " " + g3(r));
+      labels.push_back(std::string(to_string(f)) + ", near/far " + g3(r));
     }
-  write_color_image(dir + "/depth_zfight.png", montage(imgs, labels, 3));
+  write_pictures(dir, "depth_zfight", "A plane 1 cm above a floor, eye height 1, far 1000", imgs, labels, 3,
+                 {{"the plane (drawn last, nearer)", rgb(0.1, 0.7, 0.25)},
+                  {"the floor showing through", rgb(0.85, 0.1, 0.1)},
+                  {"the sky (clear colour)", rgb(0.62, 0.75, 0.9)}},
+                 "depth");
   write_text_file(dir + "/depth.csv", csv.str());
   std::ostringstream out;
   out << "## 1. depth: near/far ratio\n\nfar = " << opt.far << ", front planes from eye distance " << opt.distance
@@ -179,8 +224,8 @@ std::string sweep_subpixel(const std::string& dir) {
   md << "\n|";
   for (size_t i = 0; i < 8 + opt.sliver_widths.size(); ++i) md << " --- |";
   md << '\n';
-  PlotCurve shift = curve("largest shift", 0), axis = curve("axis-aligned", 1, 1), bound = curve("bound sqrt2/2", 5, 2),
-            abound = curve("bound 1/2", 4, 2);
+  PlotCurve shift = curve("largest shift", "any"), bound = curve("bound sqrt(2)/2", "any"),
+            axis = curve("axis-aligned shift (Chebyshev)", "axis"), abound = curve("axis-aligned bound 1/2", "axis");
   for (int s = 4; s <= 8; ++s) {
     std::cerr << "  subpixel " << s << "\n";
     const SubpixelResult r = measure_subpixel(s, opt);
@@ -205,11 +250,16 @@ std::string sweep_subpixel(const std::string& dir) {
     abound.x.push_back(s);
     abound.y.push_back(r.vertex_bound / unit);
   }
-  write_raster_png(dir + "/subpixel_shift.png",
-                   plot_panels("edge shift from snapping, in subpixel units",
-                               {PlotPanel{"", "subpixel bits S", "shift / subpixel", {shift, axis, bound, abound}, 0.0}}, 640, 380));
-  write_color_image(dir + "/subpixel_fan.png",
-                    montage({render_subpixel_fan(4, 48, 4), render_subpixel_fan(8, 48, 4)}, {"S=4", "S=8"}, 2));
+  {
+    PlotPanel p = curves_panel("subpixel bits S", "edge shift (subpixels)", {shift, bound, axis, abound});
+    p.y_min = 0.0;
+    write_figure_json(dir + "/subpixel_shift.json", "Edge shift from snapping, in subpixel units", {p}, source("subpixel"));
+  }
+  write_pictures(dir, "subpixel_fan", "Slivers 0.3 px wide in a fan, 48 x 48 px zoomed 4 x",
+                 {render_subpixel_fan(4, 48, 4), render_subpixel_fan(8, 48, 4)}, {"S = 4", "S = 8"}, 2,
+                 {{"covered by both", {255, 255, 255}}, {"only by the snapped slivers", {255, 40, 40}},
+                  {"only by the exact ones", {60, 120, 255}}, {"by neither", {0, 0, 0}}},
+                 "subpixel");
   write_text_file(dir + "/subpixel.csv", csv.str());
   std::ostringstream out;
   out << "## 2. subpixel: snapping bits\n\n" << opt.size << " x " << opt.size << " window, " << opt.triangles
@@ -229,7 +279,7 @@ std::string sweep_offset(const std::string& dir) {
   csv << "offset,ulp,nearest,predicted_px,bound_px,object_pixels,changed,max_edge_shift_px,max_depth,max_depth_distance,broken\n";
   md << "| offset | ulp(offset) | 1 ulp at the nearest depth, px | bound px | pixels changed | largest edge shift px | shift / 1 ulp | depth change (window) | depth change (units) | broken |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  PlotCurve meas = curve("largest edge shift", 0), pred = curve("bound", 5, 2);
+  PlotCurve meas = curve("largest edge shift"), pred = curve("bound");
   for (double off : offsets) {
     std::cerr << "  offset " << off << "\n";
     const OffsetResult r = measure_offset(off, opt);
@@ -240,22 +290,24 @@ std::string sweep_offset(const std::string& dir) {
        << " | " << g3(r.max_edge_shift) << " | " << (r.predicted_px > 0 ? f2(r.max_edge_shift / r.predicted_px) : "-")
        << " | " << g3(r.max_depth) << " | " << g3(r.max_depth_distance) << " | " << (r.broken() ? "yes" : "no") << " |\n";
     if (r.max_edge_shift > 0) {
-      meas.x.push_back(lg(off));
-      meas.y.push_back(lg(r.max_edge_shift));
+      meas.x.push_back(off);
+      meas.y.push_back(r.max_edge_shift);
     }
-    pred.x.push_back(lg(off));
-    pred.y.push_back(lg(r.bound()));
+    pred.x.push_back(off);
+    pred.y.push_back(r.bound());
   }
-  write_raster_png(dir + "/offset_shift.png",
-                   plot_panels("edge jitter against the distance from the origin",
-                               {PlotPanel{"", "log10 offset", "log10 pixels", {meas, pred}, -3.0}}, 640, 380));
+  {
+    PlotPanel p = curves_panel("offset from the origin (units)", "edge shift (px)", {meas, pred});
+    p.log_x = p.log_y = true;
+    write_figure_json(dir + "/offset_shift.json", "Edge jitter against the distance from the origin", {p}, source("offset"));
+  }
   std::vector<ColorImage> imgs;
   std::vector<std::string> labels;
   for (double off : {0.0, 1e5, 1e6, 3e6, 1e7}) {
     imgs.push_back(render_offset(off, opt));
-    labels.push_back(off == 0 ? "origin" : g3(off));
+    labels.push_back(off == 0 ? "at the origin" : "offset " + g3(off));
   }
-  write_color_image(dir + "/offset_images.png", montage(imgs, labels, 5));
+  write_pictures(dir, "offset_images", "A unit cube on a floor, moved away from the origin", imgs, labels, 5, {}, "offset");
   write_text_file(dir + "/offset.csv", csv.str());
   std::ostringstream out;
   out << "## 3. offset: far from the origin\n\nA unit cube on a floor, the camera " << opt.camera_distance
@@ -274,11 +326,11 @@ std::string sweep_grazing(const std::string& dir) {
   md << "| format | angle | pixels | exact pixels | grid hit twice | grid holes | depth slope (window per px) | in steps | diagonals' depth difference | bound | EQUAL same | rotated | other diagonal | 8x8 grid |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::vector<PlotCurve> curves;
-  int k = 0;
   for (DepthFormat f : {DepthFormat::Fixed16, DepthFormat::Fixed24, DepthFormat::Float32}) {
     GrazingOptions opt;
     opt.format = f;
-    PlotCurve diag = curve(std::string(to_string(f)) + " other diagonal", k, 0), grid = curve(std::string(to_string(f)) + " 8x8 grid", k, 2);
+    const std::string fname(to_string(f));
+    PlotCurve diag = curve(fname + " other diagonal", fname), grid = curve(fname + " 8x8 grid", fname);
     for (double a : angles) {
       std::cerr << "  grazing " << to_string(f) << " " << a << "\n";
       const GrazingResult r = measure_grazing(a, opt);
@@ -290,7 +342,7 @@ std::string sweep_grazing(const std::string& dir) {
          << " | " << g3(r.depth_bound) << " | " << share(r.same) << " | "
          << share(r.rotated) << " | " << share(r.other_diagonal) << " | " << share(r.grid) << " |\n";
       if (r.covered == 0) continue;
-      const double x = -lg(90.0 - a);
+      const double x = 90.0 - a;
       diag.x.push_back(x);
       diag.y.push_back(100.0 * r.other_diagonal);
       grid.x.push_back(x);
@@ -300,11 +352,13 @@ std::string sweep_grazing(const std::string& dir) {
       curves.push_back(diag);
       curves.push_back(grid);
     }
-    ++k;
   }
-  write_raster_png(dir + "/grazing_equal.png",
-                   plot_panels("depth EQUAL after another tessellation",
-                               {PlotPanel{"", "-log10 (90 - angle)", "% matched", curves, 0.0}}, 760, 400));
+  {
+    PlotPanel p = curves_panel("90 - angle (degrees from edge-on)", "% of the pixels matched", curves);
+    p.log_x = p.reverse_x = true;
+    p.y_min = 0.0;
+    write_figure_json(dir + "/grazing_equal.json", "Depth EQUAL after another tessellation", {p}, source("grazing"));
+  }
   write_text_file(dir + "/grazing.csv", csv.str());
   std::ostringstream out;
   const GrazingOptions opt;
@@ -332,8 +386,8 @@ std::string sweep_refraction(const std::string& dir) {
   md << '\n';
   std::vector<PlotCurve> rms, mis;
   for (size_t i = 0; i < pts[0].combos.size(); ++i) {
-    rms.push_back(curve(pts[0].combos[i].label, static_cast<int>(i)));
-    mis.push_back(curve(pts[0].combos[i].label, static_cast<int>(i)));
+    rms.push_back(curve(pts[0].combos[i].label));
+    mis.push_back(curve(pts[0].combos[i].label));
   }
   for (const CriticalPoint& p : pts) {
     csv << p.angle << ',' << p.critical << ',' << p.angle - p.critical << ',' << p.through;
@@ -344,7 +398,7 @@ std::string sweep_refraction(const std::string& dir) {
       md << ' ' << g3(c.rms) << " | " << g3(c.max) << " | " << pct(c.mismatch_share) << " |";
       if (c.measured > 0 && p.angle < p.critical) {  // beyond it the image is a mirror's: exact
         rms[i].x.push_back(p.angle - p.critical);
-        rms[i].y.push_back(lg(c.rms));
+        rms[i].y.push_back(c.rms);
       }
       mis[i].x.push_back(p.angle - p.critical);
       mis[i].y.push_back(100.0 * c.mismatch_share);
@@ -352,9 +406,16 @@ std::string sweep_refraction(const std::string& dir) {
     csv << '\n';
     md << '\n';
   }
-  PlotPanel a{"RMS error below the critical angle", "angle - critical angle (deg)", "log10 px", rms, -2.0};
-  PlotPanel b{"mode mismatch", "angle - critical angle (deg)", "% of pixels", mis, 0.0};
-  write_raster_png(dir + "/refraction_critical.png", plot_panels("looking out of glass towards the critical angle", {a, b}, 900, 400));
+  {
+    PlotPanel a = curves_panel("angle - critical angle (degrees)", "RMS error (px)", rms);
+    a.title = "RMS error below the critical angle";
+    a.log_y = true;
+    PlotPanel b = curves_panel("angle - critical angle (degrees)", "% of the pixels", mis);
+    b.title = "mode mismatch";
+    b.y_min = 0.0;
+    write_figure_json(dir + "/refraction_critical.json", "Looking out of glass towards the critical angle", {a, b},
+                      source("refraction"));
+  }
   write_text_file(dir + "/refraction.csv", csv.str());
   std::ostringstream out;
   out << "## 5. refraction: the critical angle\n\nThe camera in glass (ior " << opt.glass_ior
@@ -412,35 +473,48 @@ std::string sweep_accum(const std::string& dir) {
   md << "| format | pattern | N | value error (levels) | bound | returned error (levels) | pixels misrounded | non-zero means lost |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::vector<PlotCurve> curves;
-  int k = 0;
   for (AccumFormat f : {AccumFormat::Int16, AccumFormat::Float32})
     for (AccumPattern p : {AccumPattern::Constant, AccumPattern::Ramp}) {
       const std::string pname = p == AccumPattern::Constant ? "constant" : "ramp";
-      PlotCurve c = curve(std::string(to_string(f)) + " " + pname, k++, p == AccumPattern::Constant ? 0 : 1);
+      const std::string fname(to_string(f));
+      PlotCurve c = curve(fname + " " + pname, fname);
       for (int n : ns) {
         const AccumResult r = measure_accum(f, p, n);
         csv << to_string(f) << ',' << pname << ',' << n << ',' << r.max_value_error << ',' << r.value_bound << ','
             << r.max_return_error << ',' << r.pixels << ',' << r.misrounded << ',' << r.lost << '\n';
         md << "| " << to_string(f) << " | " << pname << " | " << n << " | " << g3(r.max_value_error) << " | "
            << g3(r.value_bound) << " | " << g3(r.max_return_error) << " | " << r.misrounded << " | " << r.lost << " |\n";
-        c.x.push_back(std::log2(n));
-        c.y.push_back(lg(r.max_value_error + 1e-7));
+        c.x.push_back(n);
+        c.y.push_back(r.max_value_error);
       }
       curves.push_back(c);
     }
-  PlotCurve b = curve("int16 bound", 5, 2);
+  PlotCurve b = curve("int16 bound", "int16");
   for (int n : ns) {
-    b.x.push_back(std::log2(n));
-    b.y.push_back(lg(255.0 * n * 0.5 / 32767.0));
+    b.x.push_back(n);
+    b.y.push_back(255.0 * n * 0.5 / 32767.0);
   }
-  curves.push_back(b);
-  write_raster_png(dir + "/accum_error.png",
-                   plot_panels("accumulated mean of N images: error in 8-bit levels",
-                               {PlotPanel{"", "log2 N", "log10 levels", curves, -7.0}}, 760, 400));
-  // A picture: the returned constant ramp's error per level (columns) for each N (rows), int16.
+  curves.insert(curves.begin() + 2, b);  // beside the int16 curves
+  {
+    PlotPanel p = curves_panel("N images", "largest error of the mean (8-bit levels)", curves);
+    p.log_x = p.log_y = true;
+    write_figure_json(dir + "/accum_error.json", "Accumulated mean of N images: the error in 8-bit levels", {p},
+                      source("accum"));
+  }
+  // A picture: the returned constant ramp's error per level (columns) for each N (rows), int16;
+  // a pixel per level and N (the figure's panel stretches it).
   const std::vector<int> rows{1, 16, 64, 128, 129, 256, 512, 1024};
-  const int cell = 12, left = 60;
-  RgbRaster pic(left + 2 * 256 + 4, static_cast<int>(rows.size()) * cell + 16);
+  ColorImage pic;
+  pic.width = 256;
+  pic.height = static_cast<int>(rows.size());
+  pic.rgba8.assign(static_cast<size_t>(pic.width) * static_cast<size_t>(pic.height) * 4, 255);
+  PlotPanel levels;
+  levels.kind = PlotPanel::Kind::Image;
+  levels.image = "accum_levels_pixels.png";
+  levels.aspect_auto = true;
+  levels.x_label = "level of the constant images";
+  levels.y_label = "N images";
+  for (int lv : {0, 64, 128, 192, 255}) levels.x_ticks.emplace_back(lv, std::to_string(lv));
   for (size_t j = 0; j < rows.size(); ++j) {
     HardwareConfig hw = stability_hw(256, 1);
     hw.accum_format = AccumFormat::Int16;
@@ -458,22 +532,30 @@ std::string sweep_accum(const std::string& dir) {
     }
     ctx.accumulate(AccumOp::Return, 1.0f);
     const ColorImage out = ctx.read_color(0);
-    const int y0 = static_cast<int>(j) * cell;
-    pic.text(4, y0 + 3, "N=" + std::to_string(rows[j]), 0, 0, 0);
+    levels.y_ticks.emplace_back(static_cast<double>(j), std::to_string(rows[j]));
+    const size_t row = rows.size() - 1 - j;  // the first N on top (rows bottom to top)
     for (int x = 0; x < 256; ++x) {
       const int got = out.rgba8[4 * static_cast<size_t>(x)], e = got - x;
       uint8_t c[3] = {235, 235, 235};
       if (x > 0 && got == 0) c[0] = 0, c[1] = 0, c[2] = 0;
       else if (e > 0) c[0] = 255, c[1] = static_cast<uint8_t>(std::max(0, 200 - 50 * e)), c[2] = c[1];
       else if (e < 0) c[2] = 255, c[0] = static_cast<uint8_t>(std::max(0, 200 + 50 * e)), c[1] = c[0];
-      pic.fill_rect(left + 2 * x, y0 + 1, left + 2 * x + 1, y0 + cell - 2, c[0], c[1], c[2]);
+      uint8_t* d = &pic.rgba8[4 * (row * 256 + static_cast<size_t>(x))];
+      d[0] = c[0], d[1] = c[1], d[2] = c[2];
     }
   }
-  for (int lv : {0, 64, 128, 192, 255}) {
-    const std::string t = std::to_string(lv);
-    pic.text(left + 2 * lv - RgbRaster::text_width(t) / 2, static_cast<int>(rows.size()) * cell + 5, t, 0, 0, 0);
+  write_color_image(dir + "/accum_levels_pixels.png", pic);
+  {
+    Figure fig;
+    fig.title = "int16 accumulation: the mean of N constant images returned, per level";
+    fig.panels = {levels};
+    fig.source = source("accum");
+    fig.swatches = {{"exact", {235, 235, 235}},
+                    {"too high (1 level; darker: more)", {255, 150, 150}},
+                    {"too low (1 level; darker: more)", {150, 150, 255}},
+                    {"lost (returned 0)", {0, 0, 0}}};
+    write_figure_json(dir + "/accum_levels.json", fig);
   }
-  write_raster_png(dir + "/accum_levels.png", pic);
 
   write_text_file(dir + "/accum.csv", csv.str());
   std::ostringstream out;
@@ -496,11 +578,10 @@ std::string sweep_equal(const std::string& dir) {
   md << "| format | aspect | pixels written | EQUAL same | rotated | other diagonal | depth difference (window) | bound |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::vector<PlotCurve> curves;
-  int k = 0;
   for (DepthFormat f : kFormats) {
     EqualOptions opt;
     opt.format = f;
-    PlotCurve c = curve(std::string(to_string(f)), k++);
+    PlotCurve c = curve(std::string(to_string(f)));
     for (double a : aspects) {
       std::cerr << "  equal " << to_string(f) << " " << a << "\n";
       const EqualResult r = measure_equal(a, opt);
@@ -508,14 +589,17 @@ std::string sweep_equal(const std::string& dir) {
           << r.max_depth_diff << ',' << r.depth_bound << '\n';
       md << "| " << to_string(f) << " | 1:" << std::lround(1.0 / a) << " | " << r.written << " | " << pct(r.same) << " | "
          << pct(r.rotated) << " | " << pct(r.other_diagonal) << " | " << g3(r.max_depth_diff) << " | " << g3(r.depth_bound) << " |\n";
-      c.x.push_back(lg(1.0 / a));
+      c.x.push_back(1.0 / a);
       c.y.push_back(100.0 * r.other_diagonal);
     }
     curves.push_back(c);
   }
-  write_raster_png(dir + "/equal_tessellation.png",
-                   plot_panels("depth EQUAL after the other diagonal",
-                               {PlotPanel{"", "log10 length/width", "% matched", curves, 0.0}}, 640, 380));
+  {
+    PlotPanel p = curves_panel("length / width", "% of the pixels matched", curves);
+    p.log_x = true;
+    p.y_min = 0.0;
+    write_figure_json(dir + "/equal_tessellation.json", "Depth EQUAL after the other diagonal", {p}, source("equal"));
+  }
   write_text_file(dir + "/equal.csv", csv.str());
   const EqualOptions opt;
   std::ostringstream out;

@@ -11,7 +11,6 @@
 #include "framebuffer/units.hpp"
 #include "techniques/shadow_volumes.hpp"
 #include "techniques/specular.hpp"
-#include "tools/raster_plot.hpp"
 #include "tools/refraction_error_lib.hpp"
 
 namespace onyx {
@@ -1013,36 +1012,32 @@ EqualResult measure_equal(double aspect, const EqualOptions& o) {
 
 // ---- pictures --------------------------------------------------------------------------------
 
-ColorImage montage(const std::vector<ColorImage>& images, const std::vector<std::string>& labels, int columns) {
+Montage montage(const std::vector<ColorImage>& images, int columns) {
   if (images.empty()) throw Error("montage: no images");
-  const int cw = images[0].width, ch = images[0].height, gap = 4, label_h = 12;
+  const int cw = images[0].width, ch = images[0].height, gap = 4;
   const int cols = std::max(1, std::min(columns, static_cast<int>(images.size())));
   const int rows = (static_cast<int>(images.size()) + cols - 1) / cols;
-  RgbRaster r(cols * (cw + gap) + gap, rows * (ch + label_h + gap) + gap);
+  Montage m;
+  ColorImage& out = m.image;
+  out.width = cols * (cw + gap) + gap;
+  out.height = rows * (ch + gap) + gap;
+  out.rgba8.assign(static_cast<size_t>(out.width) * static_cast<size_t>(out.height) * 4, 255);  // white gaps
   for (size_t k = 0; k < images.size(); ++k) {
     const ColorImage& img = images[k];
     if (img.width != cw || img.height != ch || img.format != ColorFormat::RGBA8)
       throw Error("montage: the images must be RGBA8 and of one size");
     const int x0 = gap + static_cast<int>(k % static_cast<size_t>(cols)) * (cw + gap);
-    const int y0 = gap + static_cast<int>(k / static_cast<size_t>(cols)) * (ch + label_h + gap);
-    for (int y = 0; y < ch; ++y)
+    const int y0 = gap + static_cast<int>(k / static_cast<size_t>(cols)) * (ch + gap);  // from the top
+    m.cells.push_back({x0, y0, cw, ch});
+    for (int y = 0; y < ch; ++y)  // rows bottom to top in both
       for (int x = 0; x < cw; ++x) {
-        const uint8_t* s = &img.rgba8[4 * (static_cast<size_t>(ch - 1 - y) * cw + x)];  // rows bottom to top
-        r.fill_rect(x0 + x, y0 + y, x0 + x, y0 + y, s[0], s[1], s[2]);
+        const uint8_t* s = &img.rgba8[4 * (static_cast<size_t>(y) * static_cast<size_t>(cw) + static_cast<size_t>(x))];
+        const size_t oy = static_cast<size_t>(out.height - 1 - (y0 + ch - 1 - y));
+        uint8_t* d = &out.rgba8[4 * (oy * static_cast<size_t>(out.width) + static_cast<size_t>(x0 + x))];
+        d[0] = s[0], d[1] = s[1], d[2] = s[2], d[3] = 255;
       }
-    if (k < labels.size()) r.text(x0, y0 + ch + 3, labels[k], 0, 0, 0);
   }
-  ColorImage out;
-  out.width = r.width;
-  out.height = r.height;
-  out.rgba8.resize(static_cast<size_t>(r.width) * r.height * 4);
-  for (int y = 0; y < r.height; ++y)
-    for (int x = 0; x < r.width; ++x) {
-      const uint8_t* s = &r.rgb[(static_cast<size_t>(y) * r.width + x) * 3];
-      uint8_t* d = &out.rgba8[(static_cast<size_t>(r.height - 1 - y) * r.width + x) * 4];
-      d[0] = s[0], d[1] = s[1], d[2] = s[2], d[3] = 255;
-    }
-  return out;
+  return m;
 }
 
 }  // namespace onyx

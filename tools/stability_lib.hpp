@@ -18,6 +18,7 @@
 // run small instances of what the tool runs.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -283,7 +284,12 @@ EqualResult measure_equal(double aspect, const EqualOptions& o = {});
 
 // ---- pictures --------------------------------------------------------------------------------
 
-// Images side by side (equal heights), `columns` per row, each with a label under it.
-ColorImage montage(const std::vector<ColorImage>& images, const std::vector<std::string>& labels, int columns);
+// Images of one size in a grid, `columns` per row, 4 white pixels apart, no text: the pixels of
+// a picture figure (tools/figure.hpp), whose panels crop the cells and title them.
+struct Montage {
+  ColorImage image;
+  std::vector<std::array<int, 4>> cells;  // each image's x, y (from the top), width, height
+};
+Montage montage(const std::vector<ColorImage>& images, int columns);
 
 }  // namespace onyx

@@ -13,8 +13,8 @@
 #include "tools/stats_json.hpp"
 #include "pipeline/context.hpp"
 #include "scenes/gltf_loader.hpp"
+#include "tools/figure.hpp"
 #include "tools/image_io.hpp"
-#include "tools/raster_plot.hpp"
 #include "tools/scene_render.hpp"
 #include "tools/settings.hpp"
 
@@ -226,26 +226,36 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
     written.push_back(reference_png);
   }
 
-  // ---- the plots ----
+  // ---- the figures (bench/studies/plot.py draws them: STEM_time_error.png and .svg, ...) ----
   std::string time_plot, pass_plot;
+  const std::string source = "onyx sweep " + opt.scene;
   if (compared) {
     PlotPanel p;
-    p.title = "time against error";
-    p.x_label = "ms (median)";
-    p.y_label = "rmse";
-    PlotCurve all{"combination", 70, 110, 200, 0, {}, {}, false};
-    PlotCurve front{"pareto front", 220, 60, 40, 1, {}, {}, true};
+    p.x_label = "ms (median of " + std::to_string(opt.repeat) + ")";
+    p.y_label = "RMSE";
+    PlotCurve all{"combination", {}, {}, false, "", {}};
+    PlotCurve front{"Pareto front", {}, {}, true, "", {}};
     std::vector<const SweepRow*> f;
     for (const SweepRow& row : r.rows) {
       all.x.push_back(row.ms_median);
       all.y.push_back(row.error.rmse);
+      std::string values;  // the point's grid values, in the order of the title's keys
+      for (const std::string& v : row.values) values += (values.empty() ? "" : ", ") + v;
+      all.point_labels.push_back(values);
       if (row.pareto) f.push_back(&row);
+    }
+    if (!r.grid.empty()) {
+      p.title = "points:";
+      for (size_t i = 0; i < r.grid.size(); ++i) p.title += (i ? ", " : " ") + r.grid[i].key;
     }
     std::sort(f.begin(), f.end(), [](const SweepRow* a, const SweepRow* b) { return a->ms_median < b->ms_median; });
     for (const SweepRow* row : f) front.x.push_back(row->ms_median), front.y.push_back(row->error.rmse);
     p.curves = {all, front};
-    time_plot = stem + "_time_error.png";
-    write_raster_png(time_plot, plot_panels(opt.scene + ": time against error", {p}, 760, 480));
+    p.log_x = spans_decades(p.curves, false);
+    p.log_y = spans_decades(p.curves, true);
+    if (!p.log_y) p.y_min = 0.0;
+    time_plot = stem + "_time_error.json";
+    write_figure_json(time_plot, opt.scene + ": time against error", {p}, source);
     written.push_back(time_plot);
   }
   const auto depth_axis = std::find_if(r.grid.begin(), r.grid.end(), [](const SweepAxis& a) { return a.key == "reflection.depth"; });
@@ -254,11 +264,15 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
     // row's), with the images predicted without culling (n (n - 1)^(i - 1) summed over the
     // levels, as render_specular counts them).
     const size_t di = static_cast<size_t>(depth_axis - r.grid.begin());
-    PlotPanel passes{"passes", "reflection.depth", "passes", {}, 0.0};
-    PlotPanel images{"specular images", "reflection.depth", "images", {}, 0.0};
-    PlotCurve measured{"passes measured", 70, 110, 200, 0, {}, {}, true};
-    PlotCurve img{"images drawn", 40, 160, 90, 2, {}, {}, true};
-    PlotCurve pred{"images predicted (no culling)", 220, 60, 40, 1, {}, {}, true};
+    PlotPanel passes, images;
+    passes.title = "passes";
+    images.title = "specular images";
+    passes.x_label = images.x_label = "reflection.depth";
+    passes.y_label = "passes";
+    images.y_label = "images";
+    PlotCurve measured{"passes measured", {}, {}, true, "", {}};
+    PlotCurve img{"images drawn", {}, {}, true, "", {}};
+    PlotCurve pred{"images predicted (no culling)", {}, {}, true, "", {}};
     for (const SweepRow& row : r.rows) {
       bool same = true;
       for (size_t i = 0; i < r.grid.size(); ++i)
@@ -271,8 +285,12 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
     }
     passes.curves = {measured};
     images.curves = {img, pred};
-    pass_plot = stem + "_passes.png";
-    write_raster_png(pass_plot, plot_panels(opt.scene + ": passes against recursion depth", {passes, images}, 960, 420));
+    for (PlotPanel* q : {&passes, &images}) {
+      q->log_y = spans_decades(q->curves);
+      if (!q->log_y) q->y_min = 0.0;
+    }
+    pass_plot = stem + "_passes.json";
+    write_figure_json(pass_plot, opt.scene + ": passes against recursion depth", {passes, images}, source);
     written.push_back(pass_plot);
   }
 
@@ -292,9 +310,16 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
        << ": RMSE over the RGB values, the share of pixels off by more than " << number(r.rows.front().error.threshold)
        << ".";
   md << "\n\n";
-  if (!time_plot.empty())
-    md << "![time against error](" << std::filesystem::path(time_plot).filename().string() << ")\n\n";
-  if (!pass_plot.empty()) md << "![passes against depth](" << std::filesystem::path(pass_plot).filename().string() << ")\n\n";
+  // The figures as bench/studies/plot.py draws them from their JSON.
+  auto drawn = [](const std::string& fig) { return std::filesystem::path(fig).replace_extension(".png").filename().string(); };
+  if (!time_plot.empty()) md << "![time against error](" << drawn(time_plot) << ")\n\n";
+  if (!pass_plot.empty()) md << "![passes against depth](" << drawn(pass_plot) << ")\n\n";
+  if (!time_plot.empty() || !pass_plot.empty()) {
+    md << "(Figures drawn from their descriptions by `python3 bench/studies/plot.py";
+    for (const std::string& fig : {time_plot, pass_plot})
+      if (!fig.empty()) md << " " << std::filesystem::path(fig).filename().string();
+    md << "`.)\n\n";
+  }
   md << "|";
   for (const SweepAxis& a : r.grid) md << " " << a.key << " |";
   md << " ms | passes | frames | specular images (culled / predicted) |";

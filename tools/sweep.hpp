@@ -68,9 +68,10 @@ struct SweepResult {
 // throws onyx::Error before anything is rendered. progress(done, total, label) after each run.
 SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int, const std::string&)>& progress = {});
 
-// The outputs: the CSV (one row per combination, RFC 4180 quoting), the plots (PNG) and the
-// report (Markdown) beside it (same stem: STEM.md, STEM_time_error.png, STEM_passes.png, and
-// STEM_reference.exr / .png when the sweep rendered its reference). Each
+// The outputs: the CSV (one row per combination, RFC 4180 quoting), the figure descriptions
+// (tools/figure.hpp; bench/studies/plot.py draws them) and the report (Markdown, showing the
+// figures as plot.py names them) beside it (same stem: STEM.md, STEM_time_error.json,
+// STEM_passes.json, and STEM_reference.exr / .png when the sweep rendered its reference). Each
 // file is written whole (temporary name, then renamed). Returns the paths written.
 std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const SweepResult& r);
 

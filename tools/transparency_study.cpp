@@ -18,8 +18,8 @@
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
 #include "scenes/gltf_loader.hpp"
+#include "tools/figure.hpp"
 #include "tools/image_io.hpp"
-#include "tools/raster_plot.hpp"
 #include "tools/scene_render.hpp"
 #include "tools/stats_json.hpp"
 
@@ -65,7 +65,9 @@ options:
   --study SCENE|none   the scene of the error-versus-iterations study (default glass-stack)
   --json FILE          write every row and the study as JSON
   --markdown FILE      write the table (and the study's numbers) as markdown
-  --plot FILE.png      draw the study as a PNG plot; its numbers also go to FILE.json
+  --plot FIG.json      write the study's figure description, its numbers included (under
+                       "data"); `python3 bench/studies/plot.py FIG.json` draws it as FIG.svg
+                       and FIG.png. FIG.png or FIG.svg name that picture: FIG.json is written.
   -h, --help           print this text
 
 exit status: 0 done (error rows included), 1 a scene or file could not be read or written,
@@ -135,8 +137,11 @@ Options parse(int argc, char** argv) {
     else if (a == "--json") o.json_path = value();
     else if (a == "--markdown") o.markdown_path = value();
     else if (a == "--plot") {
-      o.plot_path = value();
-      if (std::filesystem::path(o.plot_path).extension() != ".png") usage_error("--plot '" + o.plot_path + "': expected a .png file");
+      try {
+        o.plot_path = figure_path_for(a, value());
+      } catch (const Error& e) {
+        usage_error(e.what());
+      }
     } else if (!a.empty() && a[0] != '-') o.scenes.push_back(a);
     else usage_error("unknown option '" + a + "'");
   }
@@ -409,14 +414,16 @@ json study(const Options& o, std::string& markdown) {
   markdown = md.str();
 
   if (!o.plot_path.empty()) {
-    struct Style { uint8_t r, g, b; int marker; const char* label; };
-    const Style styles[3] = {{214, 39, 40, 0, "BTF2 (back to front)"},
-                             {31, 119, 180, 1, "FTB-TZ (front to back)"},
-                             {120, 200, 120, 2, "exact nearest k layers"}};
-    PlotPanel rms{"RMS error (LSB)", "iterations k (transparency.max_iterations)", "RMS LSB", {}, 0.0};
-    PlotPanel frac{"pixels off by more than 1 LSB", "iterations k (transparency.max_iterations)", "% of pixels", {}, 0.0};
-    for (int c : {2, 0, 1}) {  // the exact curve underneath: ftb-tz lies on it
-      PlotCurve a{styles[c].label, styles[c].r, styles[c].g, styles[c].b, styles[c].marker, {}, {}};
+    const char* labels[3] = {"btf2 (back to front)", "ftb-tz (front to back)", "exact nearest k layers"};
+    PlotPanel rms, frac;
+    rms.title = "RMS error";
+    frac.title = "pixels off by more than 1 LSB";
+    rms.x_label = frac.x_label = "iterations k (transparency.max_iterations)";
+    rms.y_label = "RMS error (8-bit LSB)";
+    frac.y_label = "% of pixels";
+    rms.y_min = frac.y_min = 0.0;
+    for (int c : {2, 0, 1}) {  // the exact curve first (underneath): ftb-tz lies on it
+      PlotCurve a{labels[c], {}, {}, true, "", {}};
       PlotCurve b = a;
       for (size_t i = 0; i < errs[static_cast<size_t>(c)].size(); ++i) {
         const ImageError& e = errs[static_cast<size_t>(c)][i];
@@ -428,13 +435,14 @@ json study(const Options& o, std::string& markdown) {
       rms.curves.push_back(a);
       frac.curves.push_back(b);
     }
-    const std::string title = "Error vs iterations: " + o.study + " " + std::to_string(hw.width) + "x" +
-                              std::to_string(hw.height) + " " + short_config(hw);
-    write_raster_png(o.plot_path, plot_panels(title, {rms, frac}, 720, 400));
-    std::filesystem::path jp(o.plot_path);
-    jp.replace_extension(".json");
-    write_json_file(jp.string(), j);
-    std::cerr << "onyx_study: wrote " << o.plot_path << " and " << jp.string() << "\n";
+    Figure fig;
+    fig.title = "Error against iterations: " + o.study + " " + std::to_string(hw.width) + "x" + std::to_string(hw.height) +
+                " " + short_config(hw);
+    fig.panels = {rms, frac};
+    fig.source = "onyx_study --study " + o.study;
+    fig.data = j;
+    write_figure_json(o.plot_path, fig);
+    std::cerr << "onyx_study: wrote " << o.plot_path << " (draw it: python3 bench/studies/plot.py " << o.plot_path << ")\n";
   }
   return j;
 }

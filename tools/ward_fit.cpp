@@ -1,5 +1,6 @@
 // onyx_ward_fit: section 6.2's two-parameter fits of the Phong specular term to Ward's Gaussian,
-// over a sweep of roughness alpha, as a Markdown table; optionally a PNG plot of n and k_s.
+// over a sweep of roughness alpha, as a Markdown table; optionally the figure of n and k_s
+// (tools/figure.hpp; bench/studies/plot.py draws it).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,7 +12,7 @@
 
 #include "framebuffer/error.hpp"
 #include "raster/ward_brdf.hpp"
-#include "tools/raster_plot.hpp"
+#include "tools/figure.hpp"
 
 namespace {
 
@@ -31,7 +32,10 @@ options:
   --steps N          grid points per angle (default 141)
   --azimuths N       relative azimuths over [0, pi] (default 1: the plane of incidence only)
   --bare-phong       rendering-equation: fit the bare hardware lobe (no cos theta_i on Phong)
-  --plot FILE.png    also draw n and k_s against alpha (log scale) as a PNG
+  --plot FIG.json    also write the figure of n and k_s against alpha (log scale) as a
+                     figure description; `python3 bench/studies/plot.py FIG.json` draws it as
+                     FIG.svg and FIG.png. FIG.png or FIG.svg name that picture: FIG.json is
+                     written.
   -h, --help         this text
 )";
 
@@ -77,9 +81,11 @@ int main(int argc, char** argv) {
     else if (a == "--azimuths") grid.azimuth_steps = parse_positive(a, value());
     else if (a == "--bare-phong") grid.phong_carries_cos = false;
     else if (a == "--plot") {
-      plot_path = value();
-      if (plot_path.size() < 4 || plot_path.substr(plot_path.size() - 4) != ".png")
-        usage_error("--plot '" + plot_path + "': expected a .png file");
+      try {
+        plot_path = figure_path_for(a, value());
+      } catch (const Error& e) {
+        usage_error(e.what());
+      }
     } else usage_error("unknown option '" + a + "'");
   }
   if (grid.steps < 2) usage_error("--steps must be at least 2");
@@ -118,36 +124,34 @@ int main(int argc, char** argv) {
   }
 
   if (!plot_path.empty()) {
-    struct Style {
-      uint8_t r, g, b;
-      int marker;
-    };
-    const Style styles[3] = {{214, 39, 40, 0}, {31, 119, 180, 1}, {120, 200, 120, 2}};
-    // x is 100 alpha: raster_plot puts x ticks at integer steps of at least 1.
-    PlotPanel pn{"exponent n", "100 alpha", "log10 n", {}, 0.0};
-    PlotPanel pk{"reflectance k_s", "100 alpha", "log10 k_s", {}, 0.0};
-    double k_min = 0.0;
+    PlotPanel pn, pk;
+    pn.title = "exponent n";
+    pk.title = "reflectance k_s";
+    pn.x_label = pk.x_label = "roughness alpha";
+    pn.y_label = "n";
+    pk.y_label = "k_s";
+    pn.log_y = pk.log_y = true;
     for (size_t v = 0; v < 3; ++v) {
-      PlotCurve cn{to_string(variants[v]), styles[v].r, styles[v].g, styles[v].b, styles[v].marker, {}, {}};
+      PlotCurve cn{std::string(to_string(variants[v])), {}, {}, true, "", {}};
       PlotCurve ck = cn;
       for (size_t i = 0; i < alpha.size(); ++i) {
-        cn.x.push_back(100.0 * alpha[i]);
-        cn.y.push_back(std::log10(fits[v][i].n));
-        ck.x.push_back(100.0 * alpha[i]);
-        ck.y.push_back(std::log10(fits[v][i].k_s));
-        k_min = std::min(k_min, std::floor(ck.y.back()));
+        cn.x.push_back(alpha[i]);
+        cn.y.push_back(fits[v][i].n);
+        ck.x.push_back(alpha[i]);
+        ck.y.push_back(fits[v][i].k_s);
       }
       pn.curves.push_back(cn);
       pk.curves.push_back(ck);
     }
-    pk.y_min = k_min;
     try {
-      write_raster_png(plot_path, plot_panels("Phong fit to Ward's Gaussian (section 6.2)", {pn, pk}, 720, 400));
+      write_figure_json(plot_path, "Phong fit to Ward's Gaussian (section 6.2)", {pn, pk},
+                        "onyx_ward_fit --alphas " + std::to_string(alphas) + " --steps " + std::to_string(grid.steps) +
+                            " --azimuths " + std::to_string(grid.azimuth_steps) + (grid.phong_carries_cos ? "" : " --bare-phong"));
     } catch (const std::exception& e) {
       std::cerr << "onyx_ward_fit: " << e.what() << "\n";
       return 1;
     }
-    std::cerr << "onyx_ward_fit: wrote " << plot_path << "\n";
+    std::cerr << "onyx_ward_fit: wrote " << plot_path << " (draw it: python3 bench/studies/plot.py " << plot_path << ")\n";
   }
   return 0;
 }
