@@ -3,8 +3,9 @@
 # 1..3 (4 with --deep), with visibility culling (specular.cull=on: a face whose mask drew nothing
 # spawns no image) and without, the passes by kind, the specular images measured beside those
 # predicted for n mutually visible faces (n (n - 1)^(i - 1) summed over the levels), and the time
-# (median of --repeat runs). Runs `onyx sweep` per scene (out/pass_tables/SCENE.{csv,md,png}) and
-# gathers one table: out/pass_tables.md.
+# (median of --repeat runs). Runs `onyx sweep` per scene (out/pass_tables/SCENE.{csv,md} and the
+# figure SCENE_passes.{json,svg,png}, drawn by bench/studies/plot.sh, which installs
+# python3-matplotlib if it is missing) and gathers one table: out/pass_tables.md.
 #
 #   bench/pass_tables.sh [--repeat N] [--size WxH] [--deep] [SCENE...]
 #   (default: bathroom mirrors glass-stack shadows frosted, 256x256, 3 runs)
@@ -38,6 +39,9 @@ for scene in "${scenes[@]}"; do
   "$build/bin/onyx" sweep "$scene" --width "$width" --height "$height" --repeat "$repeat" \
     --grid reflection.depth="$depths" --grid specular.cull=on,off --out "out/pass_tables/$scene.csv" >/dev/null
 done
+figures=()
+for scene in "${scenes[@]}"; do figures+=("out/pass_tables/${scene}_passes.json"); done
+bench/studies/plot.sh "${figures[@]}" >/dev/null
 python3 - "$repeat" "${width}x${height}" "${scenes[@]}" <<'PY'
 import csv, os, sys
 repeat, size, scenes = sys.argv[1], sys.argv[2], sys.argv[3:]

@@ -3,9 +3,11 @@
 # exact Snell refraction (tools/refraction_error.cpp): frosted and bathroom at 512x512, every
 # combination of refraction.viewpoint (tangent, snell) and refraction.correction (none, 4x4,
 # image), and the angle sweep of one plate of glass at 256x256.
-# Writes out/refraction_error.json, out/refraction_error.md, out/refraction_rms.png,
-# out/refraction_sweep.png, out/refraction_sweep_other_path.png and the per-pixel error maps
-# out/refraction_maps/SCENE_VIEWPOINT_CORRECTION.png.
+# Writes out/refraction_error.json, out/refraction_error.md, the figures out/refraction_rms.*,
+# out/refraction_sweep.* and out/refraction_sweep_other_path.*, the per-pixel error maps
+# out/refraction_maps/SCENE_VIEWPOINT_CORRECTION.png and per scene their figure
+# out/refraction_maps/SCENE_maps.*; each figure's description (.json) is drawn as .svg and .png by
+# bench/studies/plot.sh (which installs python3-matplotlib if it is missing).
 #   bench/refraction_error.sh [extra onyx_refraction_error arguments, e.g. --depth 3]
 # Environment: BUILD_DIR (default build-refraction), ONYX_JOBS (build jobs, default nproc).
 set -euo pipefail
@@ -25,5 +27,10 @@ mkdir -p out
   --map-dir out/refraction_maps \
   --plot-dir out \
   "$@"
+figures=(out/refraction_rms.json out/refraction_maps/*_maps.json)
+for f in out/refraction_sweep.json out/refraction_sweep_other_path.json; do
+  if [ -f "$f" ]; then figures+=("$f"); fi  # not with --no-sweep
+done
+bench/studies/plot.sh "${figures[@]}" >/dev/null
 echo
 cat out/refraction_error.md

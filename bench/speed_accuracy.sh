@@ -4,7 +4,9 @@
 # combination against the reference ray tracer's image of the base settings (--reference-spp,
 # timed), and one summary table: the reference's time over onyx's for the most accurate
 # combination and for the fastest one within twice its error. Writes out/speed_accuracy/SCENE.*
-# (CSV, report, plots, the reference image) and out/speed_accuracy.md.
+# (CSV, report, the reference image), the figures SCENE_time_error.* and SCENE_passes.* (the
+# sweep's descriptions .json, drawn as .svg and .png by bench/studies/plot.sh, which installs
+# python3-matplotlib if it is missing) and out/speed_accuracy.md.
 #
 #   bench/speed_accuracy.sh [--repeat N] [--size WxH] [--spp N] [SCENE...]
 #   (default: bathroom mirrors glass-stack shadows, 256x256, 3 runs, spp 4)
@@ -48,6 +50,13 @@ for scene in "${scenes[@]}"; do
   "$build/bin/onyx" sweep "$scene" --width "$width" --height "$height" --repeat "$repeat" --reference-spp "$spp" \
     "${grid[@]}" --out "out/speed_accuracy/$scene.csv" >/dev/null
 done
+figures=()
+for scene in "${scenes[@]}"; do
+  for f in "out/speed_accuracy/${scene}_time_error.json" "out/speed_accuracy/${scene}_passes.json"; do
+    if [ -f "$f" ]; then figures+=("$f"); fi
+  done
+done
+if [ ${#figures[@]} -gt 0 ]; then bench/studies/plot.sh "${figures[@]}" >/dev/null; fi
 python3 - "$repeat" "${width}x${height}" "$spp" "${scenes[@]}" <<'PY'
 import csv, os, re, sys
 repeat, size, spp, scenes = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
