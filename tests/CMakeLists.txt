@@ -11,6 +11,11 @@ endforeach()
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:onyx>)
 set_tests_properties(cli PROPERTIES TIMEOUT 120)
 
+# bench/studies/plot.py on a tool's figure and on every figure description in docs/; skipped
+# (exit 77) when matplotlib is missing (tools/run test installs python3-matplotlib).
+add_test(NAME plot_py COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:onyx_ward_fit>)
+set_tests_properties(plot_py PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 add_test(NAME gltf_validator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_scenes.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(gltf_validator PROPERTIES TIMEOUT 300)
 

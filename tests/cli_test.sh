@@ -152,7 +152,10 @@ expect_fail "compare of different sizes" "64x48" compare "$dir/rad.png" "$dir/a.
 "$onyx" render mirrors --width 48 --height 40 --set reflection.depth=4 --out "$dir/sref.png" >/dev/null
 "$onyx" sweep mirrors --width 48 --height 40 --grid reflection.depth=1,2 --grid shadows.two_sided=off,on --repeat 1 \
   --reference "$dir/sref.png" --reference-ms 1000 --out "$dir/sweep.csv" >/dev/null
-check "sweep writes the CSV, plots and report" test -s "$dir/sweep.csv" -a -s "$dir/sweep.md" -a -s "$dir/sweep_time_error.png" -a -s "$dir/sweep_passes.png"
+check "sweep writes the CSV, figure descriptions and report" test -s "$dir/sweep.csv" -a -s "$dir/sweep.md" -a -s "$dir/sweep_time_error.json" -a -s "$dir/sweep_passes.json"
+check "sweep draws no pictures itself (bench/studies/plot.py does)" test ! -e "$dir/sweep_time_error.png" -a ! -e "$dir/sweep_passes.png"
+check "sweep figures are figure descriptions" grep -q '"format": "onyx-figure"' "$dir/sweep_time_error.json" "$dir/sweep_passes.json"
+check "sweep passes figure: two panels" test "$(grep -c '"kind": "curves"' "$dir/sweep_passes.json")" = 2
 check "sweep CSV: a header and four rows" test "$(wc -l < "$dir/sweep.csv")" = 5
 check "sweep CSV has the error columns" bash -c "head -1 '$dir/sweep.csv' | grep -q 'rmse,psnr,max_abs,mean_abs,over_share,pareto'"
 expect_fail "sweep: a bad grid value" "reflection.depth: expected an integer" sweep mirrors --grid reflection.depth=1,99 --out "$dir/bad.csv"

@@ -2,7 +2,7 @@
 // the exact tracer against Snell's law computed from angles, the approximations' error where the
 // paraxial theory says it is small (the centre at normal incidence) and how it behaves with the
 // incidence angle, the 4x4 and image corrections' shared geometry on the frosted scene, and the
-// command line's errors.
+// command line's errors and outputs (the figure descriptions of --plot-dir and --map-dir).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -226,15 +226,59 @@ TEST(RefractionError, CliRejectsAnUnknownSceneAndBadNumbersWritingNothing) {
     EXPECT_FALSE(b.err.empty()) << bad;
     EXPECT_FALSE(std::filesystem::exists(json)) << bad;
   }
-  // A tiny complete run: the JSON holds both tables.
-  const CliRun c = run_cli("frosted --width 24 --height 18 --sweep-size 12 --json '" + json + "'", dir);
+  // A tiny complete run: the JSON holds both tables; the figures are descriptions, the maps pixels.
+  const auto maps = dir / "maps";
+  const CliRun c = run_cli("frosted --width 24 --height 18 --sweep-size 12 --json '" + json + "' --plot-dir '" +
+                               dir.string() + "' --map-dir '" + maps.string() + "'",
+                           dir);
   EXPECT_EQ(c.status, 0) << c.err;
   std::ifstream f(json);
   ASSERT_TRUE(f.good());
   const nlohmann::json j = nlohmann::json::parse(f);
   ASSERT_EQ(j["scenes"].size(), 1u);
   EXPECT_EQ(j["scenes"][0]["combinations"].size(), 6u);
-  EXPECT_EQ(j["angle_sweep"]["points"].size(), SlabSweep{}.configs.size() * SlabSweep{}.angles_degrees.size());
+  const SlabSweep sw;
+  EXPECT_EQ(j["angle_sweep"]["points"].size(), sw.configs.size() * sw.angles_degrees.size());
+  auto figure = [](const std::filesystem::path& p) {
+    std::ifstream g(p);
+    EXPECT_TRUE(g.good()) << p;
+    const nlohmann::json fig = g.good() ? nlohmann::json::parse(g) : nlohmann::json::object();
+    EXPECT_EQ(fig.value("format", ""), "onyx-figure") << p;
+    return fig;
+  };
+  // RMS bars: a panel per scene, the two viewpoints, a bar series per correction, the table's RMS.
+  const nlohmann::json rms = figure(dir / "refraction_rms.json");
+  ASSERT_EQ(rms["panels"].size(), 1u);
+  EXPECT_EQ(rms["panels"][0]["kind"], "bars");
+  EXPECT_EQ(rms["panels"][0]["categories"].size(), 2u);
+  ASSERT_EQ(rms["panels"][0]["series"].size(), 3u);
+  for (const nlohmann::json& s : rms["panels"][0]["series"]) EXPECT_EQ(s["values"].size(), 2u);
+  for (const nlohmann::json& comb : j["scenes"][0]["combinations"]) {
+    if (comb["viewpoint"] != "tangent" || comb["correction"] != "none" || comb["rms_px"].is_null()) continue;
+    EXPECT_DOUBLE_EQ(rms["panels"][0]["series"][0]["values"][0].get<double>(), comb["rms_px"].get<double>());
+  }
+  // The sweep against the angle: a panel per configuration, four combinations, at most an angle each.
+  for (const char* name : {"refraction_sweep.json", "refraction_sweep_other_path.json"}) {
+    const nlohmann::json sf = figure(dir / name);
+    ASSERT_EQ(sf["panels"].size(), sw.configs.size()) << name;
+    for (const nlohmann::json& p : sf["panels"]) {
+      ASSERT_EQ(p["curves"].size(), 4u) << name;
+      for (const nlohmann::json& cv : p["curves"]) {
+        EXPECT_EQ(cv["x"].size(), cv["y"].size());
+        EXPECT_LE(cv["x"].size(), sw.angles_degrees.size());
+      }
+    }
+  }
+  // The maps: a PNG per combination, a pixel per pixel, and the scene's figure of them.
+  const nlohmann::json mf = figure(maps / "frosted_maps.json");
+  ASSERT_EQ(mf["panels"].size(), 6u);
+  for (const nlohmann::json& p : mf["panels"]) {
+    EXPECT_EQ(p["kind"], "image");
+    EXPECT_TRUE(std::filesystem::exists(maps / p["image"].get<std::string>())) << p["image"];
+  }
+  EXPECT_TRUE(mf["colorbar"]["log"].get<bool>());
+  for (const char* png : {"refraction_rms.png", "refraction_sweep.png", "refraction_sweep_other_path.png"})
+    EXPECT_FALSE(std::filesystem::exists(dir / png)) << png << ": the tool writes data; plot.py draws";
   std::filesystem::remove_all(dir);
 }
 

@@ -1,6 +1,7 @@
 // The sweep of `onyx sweep` (tools/sweep.hpp): combinations in grid order, passes by kind, the
-// error against a reference image, the Pareto front, the CSV and the report; bad settings and a
-// reference of another size are refused before anything is rendered or written.
+// error against a reference image, the Pareto front, the CSV, the figure descriptions and the
+// report; bad settings and a reference of another size are refused before anything is rendered
+// or written.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +11,8 @@
 #include <string>
 
 #include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
@@ -105,14 +108,54 @@ TEST(Sweep, RowsPassesErrorsAndOutputs) {
     EXPECT_EQ(a.pareto, !dominated);
   }
   const std::vector<std::string> written = write_sweep_outputs(o, r);
-  EXPECT_EQ(written.size(), 4u);  // csv, time-error plot, passes plot, report
+  EXPECT_EQ(written.size(), 4u);  // csv, time-error figure, passes figure, report
   const std::string csv = slurp(o.out_csv);
   EXPECT_EQ(csv.substr(0, csv.find('\n')).rfind("reflection.depth,shadows.two_sided,ms_median,ms_min,passes", 0), 0u);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);
-  EXPECT_TRUE(std::filesystem::exists(dir / "r_time_error.png"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "r_passes.png"));
+  // The time-error figure: every row a point (its grid values beside it), the front in order of time.
+  const nlohmann::json te = nlohmann::json::parse(slurp((dir / "r_time_error.json").string()));
+  EXPECT_EQ(te["format"], "onyx-figure");
+  EXPECT_EQ(te["version"], 1);
+  ASSERT_EQ(te["panels"].size(), 1u);
+  const nlohmann::json& tp = te["panels"][0];
+  EXPECT_EQ(tp["kind"], "curves");
+  ASSERT_EQ(tp["curves"].size(), 2u);
+  const nlohmann::json& all = tp["curves"][0];
+  EXPECT_EQ(all["style"], "markers");
+  ASSERT_EQ(all["x"].size(), r.rows.size());
+  ASSERT_EQ(all["y"].size(), r.rows.size());
+  ASSERT_EQ(all["point_labels"].size(), r.rows.size());
+  for (size_t i = 0; i < r.rows.size(); ++i) {
+    EXPECT_DOUBLE_EQ(all["x"][i].get<double>(), r.rows[i].ms_median);
+    EXPECT_DOUBLE_EQ(all["y"][i].get<double>(), r.rows[i].error.rmse);
+  }
+  EXPECT_EQ(all["point_labels"][0], "0, off");
+  EXPECT_EQ(all["point_labels"][5], "3, on");
+  const nlohmann::json& front = tp["curves"][1];
+  EXPECT_EQ(front["label"], "Pareto front");
+  EXPECT_EQ(front["style"], "lines");
+  EXPECT_EQ(front["x"].size(), static_cast<size_t>(std::count_if(r.rows.begin(), r.rows.end(), [](const SweepRow& w) { return w.pareto; })));
+  for (size_t i = 1; i < front["x"].size(); ++i) EXPECT_LE(front["x"][i - 1].get<double>(), front["x"][i].get<double>());
+  // The passes figure: against the depth for the rows with the first row's other values
+  // (two_sided off: rows 0, 2, 4), images drawn and predicted beside.
+  const nlohmann::json pf = nlohmann::json::parse(slurp((dir / "r_passes.json").string()));
+  ASSERT_EQ(pf["panels"].size(), 2u);
+  const nlohmann::json& passes = pf["panels"][0]["curves"];
+  const nlohmann::json& images = pf["panels"][1]["curves"];
+  ASSERT_EQ(passes.size(), 1u);
+  ASSERT_EQ(images.size(), 2u);
+  EXPECT_EQ(passes[0]["x"], nlohmann::json({0.0, 1.0, 3.0}));
+  for (size_t i = 0; i < 3; ++i) {
+    const SweepRow& row = r.rows[2 * i];
+    EXPECT_EQ(passes[0]["y"][i].get<double>(), static_cast<double>(row.passes));
+    EXPECT_EQ(images[0]["y"][i].get<double>(), static_cast<double>(row.specular_images));
+    EXPECT_EQ(images[1]["y"][i].get<double>(), static_cast<double>(row.specular_predicted));
+  }
+  EXPECT_EQ(images[1]["label"], "images predicted (no culling)");
+  // The report shows the figures as bench/studies/plot.py names them, and says how to draw them.
   const std::string md = slurp((dir / "r.md").string());
   EXPECT_NE(md.find("![time against error](r_time_error.png)"), std::string::npos);
+  EXPECT_NE(md.find("bench/studies/plot.py r_time_error.json r_passes.json"), std::string::npos);
   EXPECT_NE(md.find("times as long"), std::string::npos);
   for (const auto& e : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();

@@ -1,7 +1,7 @@
 // onyx_study end to end at a tiny size (96x72, one run, glass-stack): the JSON has a row per
 // method with the fields the table needs (or, for a method this version does not build, the
-// error it reported), and the back-to-front methods are as close to the exact reference as
-// their arithmetic allows.
+// error it reported), the back-to-front methods are as close to the exact reference as their
+// arithmetic allows, and --plot writes the study's figure description (tools/figure.hpp).
 //
 // The bound at RGBA8: the back-to-front blend rounds the colour to 8 bits after each of the L
 // layers, and a rounding error of at most 0.5 LSB made under k later layers is scaled by the
@@ -16,7 +16,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <utility>
+
+#include <sys/wait.h>
 
 #include <unistd.h>
 
@@ -35,12 +39,19 @@ namespace {
 
 using nlohmann::json;
 
-json run_study(const std::string& extra, const std::string& tag) {
+std::filesystem::path scratch(const std::string& tag) {
   const auto dir = std::filesystem::temp_directory_path() / ("onyx_study_test_" + tag + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// figure: also --plot DIR/figure.png (the picture's name: the description goes to figure.json).
+json run_study(const std::string& extra, const std::string& tag, json* figure = nullptr) {
+  const auto dir = scratch(tag);
   const std::string out = (dir / "study.json").string();
+  const std::string plot = figure ? " --plot '" + (dir / "figure.png").string() + "'" : std::string();
   const std::string cmd = std::string("'") + ONYX_STUDY_EXE + "' glass-stack --width 96 --height 72 --repeat 1 " + extra +
-                          " --json '" + out + "' --markdown '" + (dir / "study.md").string() + "' 2>'" +
+                          plot + " --json '" + out + "' --markdown '" + (dir / "study.md").string() + "' 2>'" +
                           (dir / "stderr.txt").string() + "'";
   const int rc = std::system(cmd.c_str());
   EXPECT_EQ(rc, 0) << cmd;
@@ -48,8 +59,26 @@ json run_study(const std::string& extra, const std::string& tag) {
   EXPECT_TRUE(f.good()) << out;
   json j = json::parse(f);
   EXPECT_TRUE(std::filesystem::exists(dir / "study.md"));
+  if (figure) {
+    EXPECT_FALSE(std::filesystem::exists(dir / "figure.png")) << "the tool writes data; plot.py draws";
+    std::ifstream g(dir / "figure.json");
+    EXPECT_TRUE(g.good());
+    *figure = g.good() ? json::parse(g) : json();
+  }
   std::filesystem::remove_all(dir);
   return j;
+}
+
+// Runs onyx_study with args; returns its exit status and stderr.
+std::pair<int, std::string> run_failing(const std::string& args, const std::string& tag) {
+  const auto dir = scratch(tag);
+  const std::string err = (dir / "stderr.txt").string();
+  const int rc = std::system((std::string("'") + ONYX_STUDY_EXE + "' " + args + " 2>'" + err + "' >/dev/null").c_str());
+  std::ifstream f(err);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  std::filesystem::remove_all(dir);
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
 }
 
 double min_blend_alpha(const Scene& scene) {
@@ -75,7 +104,8 @@ const json* row_of(const json& j, const std::string& method) {
 }
 
 TEST(TransparencyStudy, RowPerMethodAndBackToFrontWithinTheRoundingBound) {
-  const json j = run_study("", "rgba8");
+  json fig;
+  const json j = run_study("", "rgba8", &fig);
   const double a_min = min_blend_alpha(load_gltf(resolve_scene("glass-stack")));
   ASSERT_GT(a_min, 0.0);
   ASSERT_EQ(j["rows"].size(), all_transparency_methods().size());
@@ -117,6 +147,39 @@ TEST(TransparencyStudy, RowPerMethodAndBackToFrontWithinTheRoundingBound) {
   // Back to front stopped early misses the nearest layers (the holes of figure 3.11): worse
   // than front to back stopped at the same k.
   EXPECT_GT(s["curves"]["btf2"][0]["rms_lsb"].get<double>(), s["curves"]["ftb-tz"][0]["rms_lsb"].get<double>());
+  // The figure: RMS and share-over-1-LSB panels, each the three curves over k = 1..L, their
+  // values the study's, the study's numbers kept with it.
+  ASSERT_TRUE(fig.is_object());
+  EXPECT_EQ(fig["format"], "onyx-figure");
+  EXPECT_EQ(fig["version"], 1);
+  ASSERT_EQ(fig["panels"].size(), 2u);
+  const char* names[3] = {"nearest-k", "btf2", "ftb-tz"};  // the curves' order: the exact one first
+  for (size_t p = 0; p < 2; ++p) {
+    const json& panel = fig["panels"][p];
+    EXPECT_EQ(panel["kind"], "curves");
+    EXPECT_EQ(panel["y_min"], 0.0);
+    ASSERT_EQ(panel["curves"].size(), 3u);
+    for (size_t c = 0; c < 3; ++c) {
+      const json& curve = panel["curves"][c];
+      ASSERT_EQ(curve["x"].size(), static_cast<size_t>(L)) << names[c];
+      ASSERT_EQ(curve["y"].size(), static_cast<size_t>(L)) << names[c];
+      EXPECT_EQ(curve["x"][0], 1.0);
+      EXPECT_EQ(curve["x"][L - 1], static_cast<double>(L));
+      if (p == 0) {
+        EXPECT_DOUBLE_EQ(curve["y"][0].get<double>(), s["curves"][names[c]][0]["rms_lsb"].get<double>()) << names[c];
+      }
+    }
+  }
+  EXPECT_EQ(fig["data"]["L"], L);
+}
+
+TEST(TransparencyStudy, PlotOptionRefusesABadPathBeforeRendering) {
+  const auto [rc1, err1] = run_failing("glass-stack --plot out.txt", "badext");
+  EXPECT_EQ(rc1, 2);
+  EXPECT_NE(err1.find("expected FIG.json"), std::string::npos) << err1;
+  const auto [rc2, err2] = run_failing("glass-stack --plot /no/such/directory/fig.json", "nodir");
+  EXPECT_EQ(rc2, 2);
+  EXPECT_NE(err2.find("the directory '/no/such/directory' does not exist"), std::string::npos) << err2;
 }
 
 TEST(TransparencyStudy, Rgba32fBackToFrontWithinOneLsb) {
