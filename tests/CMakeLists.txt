@@ -9,7 +9,7 @@ foreach(src ${ONYX_TEST_SOURCES})
 endforeach()
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:onyx>)
-set_tests_properties(cli PROPERTIES TIMEOUT 120)
+set_tests_properties(cli PROPERTIES TIMEOUT 300)  # a shared 2-core machine under load takes over 100 s
 
 # bench/studies/plot.py on a tool's figure and on every figure description in docs/; skipped
 # (exit 77) when matplotlib is missing (tools/run test installs python3-matplotlib).
