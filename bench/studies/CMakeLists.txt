@@ -1,6 +1,6 @@
 # The studies of chapter 7 and the numerical-stability study: their measuring code (onyx_studies:
 # the sweep, the stability and refraction-error libraries) and one executable each.
-add_library(onyx_studies STATIC sweep.cpp stability_lib.cpp refraction_error_lib.cpp raster_plot.cpp)
+add_library(onyx_studies STATIC sweep.cpp stability_lib.cpp refraction_error_lib.cpp figure.cpp)
 target_link_libraries(onyx_studies PUBLIC onyx_frame onyx_io onyx_reference)
 
 add_executable(onyx_study transparency_study.cpp)
