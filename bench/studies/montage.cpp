@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "io/cli.hpp"
 #include "pipeline/api.hpp"
 #include "io/image_compare.hpp"
 #include "io/image_io.hpp"
@@ -25,38 +26,16 @@ int main(int argc, char** argv) {
   std::string out;
   int cols = 0;
   std::vector<std::string> in;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
+  for (cli::ArgReader a("onyx_montage", argc, argv); a.next();) {
+    if (a.is_help()) {
       std::cout << kUsage;
       return 0;
-    }
-    if ((a == "--out" || a == "--cols") && i + 1 >= argc) {
-      std::cerr << "onyx_montage: " << a << " needs a value\n" << kUsage;
-      return 2;
-    }
-    if (a == "--out") {
-      out = argv[++i];
-    } else if (a == "--cols") {
-      const std::string v = argv[++i];
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || n < 1 || n > 64) {
-        std::cerr << "onyx_montage: --cols: expected 1..64, got '" << v << "'\n";
-        return 2;
-      }
-      cols = static_cast<int>(n);
-    } else if (!a.empty() && a[0] == '-') {
-      std::cerr << "onyx_montage: unknown option '" << a << "'\n" << kUsage;
-      return 2;
-    } else {
-      in.push_back(a);
-    }
+    } else if (a.is("--out")) out = a.value();
+    else if (a.is("--cols")) cols = a.int_value(1, 64);
+    else if (a.positional()) in.push_back(a.arg());
+    else a.unknown();
   }
-  if (out.empty() || in.empty()) {
-    std::cerr << "onyx_montage: needs --out and at least one image\n" << kUsage;
-    return 2;
-  }
+  if (out.empty() || in.empty()) cli::usage_error("onyx_montage", "needs --out and at least one image");
   try {
     std::vector<RgbImage> images;
     int cw = 0, ch = 0;

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/cli.hpp"
 #include "pipeline/api.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "bench/studies/figure.hpp"
@@ -86,20 +87,6 @@ exit status: 0 done, 1 a scene or file could not be read or written, 2 usage err
 3 internal error.
 )";
 
-[[noreturn]] void usage_error(const std::string& msg) {
-  std::cerr << kName << ": " << msg << "\n(run '" << kName << " --help' for usage)\n";
-  std::exit(2);
-}
-
-int parse_int(const std::string& opt, const std::string& v, int lo, int hi) {
-  try {
-    size_t n = 0;
-    const long x = std::stol(v, &n);
-    if (n == v.size() && x >= lo && x <= hi) return static_cast<int>(x);
-  } catch (const std::exception&) {
-  }
-  usage_error(opt + " expects an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + v + "'");
-}
 
 struct Options {
   std::vector<std::string> scenes;
@@ -111,26 +98,21 @@ struct Options {
 Options parse(int argc, char** argv) {
   Options o;
   const int max_dim = HardwareConfig::kMaxDimension;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(a + " expects a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
+  for (cli::ArgReader a(kName, argc, argv); a.next();) {
+    if (a.is_help()) {
       std::cout << kUsage;
       std::exit(0);
-    } else if (a == "--width") o.width = parse_int(a, value(), 1, max_dim);
-    else if (a == "--height") o.height = parse_int(a, value(), 1, max_dim);
-    else if (a == "--depth") o.depth = parse_int(a, value(), 1, kMaxSpecularDepth);
-    else if (a == "--sweep-size") o.sweep_size = parse_int(a, value(), 1, max_dim);
-    else if (a == "--no-sweep") o.sweep = false;
-    else if (a == "--json") o.json_path = value();
-    else if (a == "--md") o.md_path = value();
-    else if (a == "--map-dir") o.map_dir = value();
-    else if (a == "--plot-dir") o.plot_dir = value();
-    else if (!a.empty() && a[0] != '-') o.scenes.push_back(a);
-    else usage_error("unknown option '" + a + "'");
+    } else if (a.is("--width")) o.width = a.int_value(1, max_dim);
+    else if (a.is("--height")) o.height = a.int_value(1, max_dim);
+    else if (a.is("--depth")) o.depth = a.int_value(1, kMaxSpecularDepth);
+    else if (a.is("--sweep-size")) o.sweep_size = a.int_value(1, max_dim);
+    else if (a.is("--no-sweep")) o.sweep = false;
+    else if (a.is("--json")) o.json_path = a.value();
+    else if (a.is("--md")) o.md_path = a.value();
+    else if (a.is("--map-dir")) o.map_dir = a.value();
+    else if (a.is("--plot-dir")) o.plot_dir = a.value();
+    else if (a.positional()) o.scenes.push_back(a.arg());
+    else a.unknown();
   }
   if (o.scenes.empty()) o.scenes = {"frosted"};
   return o;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "io/cli.hpp"
 #include "pipeline/api.hpp"
 #include "io/stats_json.hpp"
 #include "techniques/specular.hpp"
@@ -53,10 +54,7 @@ options:
 exit status: 0 done, 1 a file could not be written, 2 usage error, 3 internal error.
 )";
 
-[[noreturn]] void usage_error(const std::string& msg) {
-  std::cerr << kName << ": " << msg << "\n(run '" << kName << " --help' for usage)\n";
-  std::exit(2);
-}
+[[noreturn]] void usage_error(const std::string& msg) { cli::usage_error(kName, msg); }
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -615,19 +613,13 @@ std::string sweep_equal(const std::string& dir) {
 
 int main(int argc, char** argv) {
   std::string which, dir = "out/stability";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
+  for (cli::ArgReader a(kName, argc, argv); a.next();) {
+    if (a.is_help()) {
       std::cout << kUsage;
       return 0;
-    } else if (a == "--out") {
-      if (i + 1 >= argc) usage_error("--out expects a directory");
-      dir = argv[++i];
-    } else if (!a.empty() && a[0] != '-' && which.empty()) {
-      which = a;
-    } else {
-      usage_error("unknown argument '" + a + "'");
-    }
+    } else if (a.is("--out")) dir = a.value();
+    else if (a.positional() && which.empty()) which = a.arg();
+    else a.unknown();
   }
   const std::vector<Sweep> sweeps{{"depth", sweep_depth},       {"subpixel", sweep_subpixel}, {"offset", sweep_offset},
                                   {"grazing", sweep_grazing},   {"refraction", sweep_refraction},

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "io/cli.hpp"
 #include "pipeline/api.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "bench/studies/figure.hpp"
@@ -73,26 +74,7 @@ exit status: 0 done (error rows included), 1 a scene or file could not be read o
 2 usage error, 3 internal error. Progress goes to stderr, one line per row.
 )";
 
-[[noreturn]] void usage_error(const std::string& msg) {
-  std::cerr << "onyx_study: " << msg << "\n(run 'onyx_study --help' for usage)\n";
-  std::exit(2);
-}
-
-std::pair<std::string, std::string> split_kv(const std::string& opt, const std::string& s) {
-  const auto eq = s.find('=');
-  if (eq == std::string::npos || eq == 0) usage_error(opt + " expects KEY=VALUE, got '" + s + "'");
-  return {s.substr(0, eq), s.substr(eq + 1)};
-}
-
-int parse_positive(const std::string& opt, const std::string& v) {
-  try {
-    size_t n = 0;
-    const int x = std::stoi(v, &n);
-    if (n == v.size() && x > 0) return x;
-  } catch (const std::exception&) {
-  }
-  usage_error(opt + " expects a positive integer, got '" + v + "'");
-}
+[[noreturn]] void usage_error(const std::string& msg) { cli::usage_error("onyx_study", msg); }
 
 struct Options {
   std::vector<std::string> scenes;
@@ -108,41 +90,37 @@ Options parse(int argc, char** argv) {
   Options o;
   o.hw_sets = {{"depth_buffers", "4"}, {"color_buffers", "4"}, {"color_format", "rgba8"},
                {"accum_format", "float32"}, {"stencil_bits", "8"}};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(a + " expects a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
+  constexpr int kMaxDim = HardwareConfig::kMaxDimension;
+  for (cli::ArgReader a("onyx_study", argc, argv); a.next();) {
+    if (a.is_help()) {
       std::cout << kUsage;
       std::exit(0);
-    } else if (a == "--width") o.hw_sets.emplace_back("width", std::to_string(parse_positive(a, value())));
-    else if (a == "--height") o.hw_sets.emplace_back("height", std::to_string(parse_positive(a, value())));
-    else if (a == "--hw") o.hw_sets.push_back(split_kv(a, value()));
-    else if (a == "--set") {
-      auto [k, v] = split_kv(a, value());
+    } else if (a.is("--width")) o.hw_sets.emplace_back("width", std::to_string(a.int_value(1, kMaxDim)));
+    else if (a.is("--height")) o.hw_sets.emplace_back("height", std::to_string(a.int_value(1, kMaxDim)));
+    else if (a.is("--hw")) o.hw_sets.push_back(a.key_value());
+    else if (a.is("--set")) {
+      auto [k, v] = a.key_value();
       std::string scene;
       if (const auto colon = k.find(':'); colon != std::string::npos) {
         scene = k.substr(0, colon);
         k = k.substr(colon + 1);
-        if (scene.empty() || k.empty()) usage_error("--set expects [SCENE:]KEY=VALUE, got '" + std::string(argv[i]) + "'");
+        if (scene.empty() || k.empty()) usage_error("--set expects [SCENE:]KEY=VALUE, got '" + std::string(argv[a.index()]) + "'");
       }
       if (k == "transparency.method" || k == "transparency.max_iterations")
         usage_error("--set " + k + " is chosen by the study");
       o.settings.push_back({scene, k, v});
-    } else if (a == "--repeat") o.repeat = parse_positive(a, value());
-    else if (a == "--study") o.study = value();
-    else if (a == "--json") o.json_path = value();
-    else if (a == "--markdown") o.markdown_path = value();
-    else if (a == "--plot") {
+    } else if (a.is("--repeat")) o.repeat = a.int_value(1, 1000);
+    else if (a.is("--study")) o.study = a.value();
+    else if (a.is("--json")) o.json_path = a.value();
+    else if (a.is("--markdown")) o.markdown_path = a.value();
+    else if (a.is("--plot")) {
       try {
-        o.plot_path = figure_path_for(a, value());
+        o.plot_path = figure_path_for(a.arg(), a.value());
       } catch (const Error& e) {
         usage_error(e.what());
       }
-    } else if (!a.empty() && a[0] != '-') o.scenes.push_back(a);
-    else usage_error("unknown option '" + a + "'");
+    } else if (a.positional()) o.scenes.push_back(a.arg());
+    else a.unknown();
   }
   if (o.scenes.empty()) o.scenes = {"glass-stack", "clip-probe"};
   return o;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "io/cli.hpp"
 #include "pipeline/api.hpp"
 #include "bench/studies/figure.hpp"
 
@@ -38,20 +39,7 @@ options:
   -h, --help         this text
 )";
 
-[[noreturn]] void usage_error(const std::string& m) {
-  std::cerr << "onyx_ward_fit: " << m << "\n(see onyx_ward_fit --help)\n";
-  std::exit(2);
-}
-
-int parse_positive(const std::string& opt, const std::string& v) {
-  try {
-    size_t n = 0;
-    const int x = std::stoi(v, &n);
-    if (n == v.size() && x > 0) return x;
-  } catch (const std::exception&) {
-  }
-  usage_error(opt + " expects a positive integer, got '" + v + "'");
-}
+[[noreturn]] void usage_error(const std::string& m) { onyx::cli::usage_error("onyx_ward_fit", m); }
 
 std::string fmt(double x, const char* f) {
   char buf[64];
@@ -66,26 +54,21 @@ int main(int argc, char** argv) {
   int alphas = 15;
   FitGrid grid;
   std::string plot_path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(a + " expects a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
+  for (cli::ArgReader a("onyx_ward_fit", argc, argv); a.next();) {
+    if (a.is_help()) {
       std::cout << kUsage;
       return 0;
-    } else if (a == "--alphas") alphas = parse_positive(a, value());
-    else if (a == "--steps") grid.steps = parse_positive(a, value());
-    else if (a == "--azimuths") grid.azimuth_steps = parse_positive(a, value());
-    else if (a == "--bare-phong") grid.phong_carries_cos = false;
-    else if (a == "--plot") {
+    } else if (a.is("--alphas")) alphas = a.int_value(1, 10000);
+    else if (a.is("--steps")) grid.steps = a.int_value(1, 100000);
+    else if (a.is("--azimuths")) grid.azimuth_steps = a.int_value(1, 100000);
+    else if (a.is("--bare-phong")) grid.phong_carries_cos = false;
+    else if (a.is("--plot")) {
       try {
-        plot_path = figure_path_for(a, value());
+        plot_path = figure_path_for(a.arg(), a.value());
       } catch (const Error& e) {
         usage_error(e.what());
       }
-    } else usage_error("unknown option '" + a + "'");
+    } else a.unknown();
   }
   if (grid.steps < 2) usage_error("--steps must be at least 2");
 
