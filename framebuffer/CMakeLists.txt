@@ -1,2 +1,2 @@
-add_library(onyx_framebuffer STATIC enums.cpp config.cpp buffers.cpp fragment_ops.cpp)
+add_library(onyx_framebuffer STATIC config.cpp buffers.cpp fragment_ops.cpp)
 target_link_libraries(onyx_framebuffer PUBLIC onyx_options)

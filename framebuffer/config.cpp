@@ -43,7 +43,7 @@ void HardwareConfig::validate() const {
 }
 
 void HardwareConfig::set(std::string_view key, std::string_view value) {
-  auto bad = [&](const char* expected) {
+  auto bad = [&](const std::string& expected) {
     return Error("hardware configuration: " + std::string(key) + " expects " + expected +
                  ", got '" + std::string(value) + "'");
   };
@@ -62,16 +62,16 @@ void HardwareConfig::set(std::string_view key, std::string_view value) {
     max_shininess = v;
   }
   else if (key == "color_format") {
-    auto f = parse_color_format(value);
-    if (!f) throw bad("rgba8 or rgba32f");
+    auto f = parse_enum<ColorFormat>(value);
+    if (!f) throw bad(enum_alternatives<ColorFormat>());
     color_format = *f;
   } else if (key == "depth_format") {
-    auto f = parse_depth_format(value);
-    if (!f) throw bad("fixed16, fixed24, fixed32 or float32");
+    auto f = parse_enum<DepthFormat>(value);
+    if (!f) throw bad(enum_alternatives<DepthFormat>());
     depth_format = *f;
   } else if (key == "accum_format") {
-    auto f = parse_accum_format(value);
-    if (!f) throw bad("none, int16 or float32");
+    auto f = parse_enum<AccumFormat>(value);
+    if (!f) throw bad(enum_alternatives<AccumFormat>());
     accum_format = *f;
   } else {
     std::string known;

@@ -3,8 +3,8 @@
 #pragma once
 
 #include <cstdint>
-#include <optional>
-#include <string_view>
+
+#include "framebuffer/enum_names.hpp"
 
 namespace onyx {
 
@@ -44,26 +44,116 @@ enum class ColorFormat : uint8_t { RGBA8, RGBA32F };
 enum class DepthFormat : uint8_t { Fixed16, Fixed24, Fixed32, Float32 };
 enum class AccumFormat : uint8_t { None, Int16, Float32 };
 
-std::string_view to_string(CompareFunc f);
-std::string_view to_string(StencilOp op);
-std::string_view to_string(ThesisStencilPass op);
-std::string_view to_string(BlendFactor f);
-std::string_view to_string(BlendEquation e);
-std::string_view to_string(AccumOp op);
-std::string_view to_string(ColorFormat f);
-std::string_view to_string(DepthFormat f);
-std::string_view to_string(AccumFormat f);
-std::string_view to_string(CullMode m);
+// The names: traces and --hw write the first; parse_enum also takes the GL and dissertation
+// spellings ("ZF_LESS", "BF_MSA", "ACC_RETURN"), without case or separators (NameMatch::Loose).
+inline constexpr EnumName<CompareFunc> kCompareFuncNames[]{
+    {CompareFunc::Never, "NEVER", "ZF_NEVER"},
+    {CompareFunc::Less, "LESS", "ZF_LESS"},
+    {CompareFunc::LEqual, "LEQUAL", "ZF_LEQUAL LTEQUAL"},
+    {CompareFunc::Equal, "EQUAL", "ZF_EQUAL"},
+    {CompareFunc::Greater, "GREATER", "ZF_GREATER"},
+    {CompareFunc::GEqual, "GEQUAL", "ZF_GEQUAL GTEQUAL"},
+    {CompareFunc::NotEqual, "NOTEQUAL", "ZF_NOTEQUAL"},
+    {CompareFunc::Always, "ALWAYS", "ZF_ALWAYS"},
+    {CompareFunc::None, "NONE", "ZF_NONE"},
+};
+constexpr EnumNames<CompareFunc> enum_names(CompareFunc) { return {kCompareFuncNames, NameMatch::Loose}; }
 
-// Name lookup (exact, case-insensitive, dissertation spellings accepted: "ZF_LESS", "BF_MSA").
-std::optional<CompareFunc> parse_compare_func(std::string_view s);
-std::optional<StencilOp> parse_stencil_op(std::string_view s);
-std::optional<BlendFactor> parse_blend_factor(std::string_view s);
-std::optional<BlendEquation> parse_blend_equation(std::string_view s);
-std::optional<AccumOp> parse_accum_op(std::string_view s);
-std::optional<ColorFormat> parse_color_format(std::string_view s);
-std::optional<DepthFormat> parse_depth_format(std::string_view s);
-std::optional<AccumFormat> parse_accum_format(std::string_view s);
+inline constexpr EnumName<StencilOp> kStencilOpNames[]{
+    {StencilOp::Keep, "KEEP"},
+    {StencilOp::Zero, "ZERO"},
+    {StencilOp::Replace, "REPLACE"},
+    {StencilOp::Incr, "INCR", "INC"},
+    {StencilOp::Decr, "DECR", "DEC"},
+    {StencilOp::IncrWrap, "INCR_WRAP"},
+    {StencilOp::DecrWrap, "DECR_WRAP"},
+    {StencilOp::Invert, "INVERT"},
+};
+constexpr EnumNames<StencilOp> enum_names(StencilOp) { return {kStencilOpNames, NameMatch::Loose}; }
+
+inline constexpr EnumName<ThesisStencilPass> kThesisStencilPassNames[]{
+    {ThesisStencilPass::Replace, "REPLACE"},
+    {ThesisStencilPass::Clear, "CLEAR"},
+    {ThesisStencilPass::Inc, "INC"},
+    {ThesisStencilPass::Dec, "DEC"},
+    {ThesisStencilPass::Keep, "KEEP"},
+};
+// Exact: the trace's stencil call has always read these as written.
+constexpr EnumNames<ThesisStencilPass> enum_names(ThesisStencilPass) { return {kThesisStencilPassNames}; }
+
+inline constexpr EnumName<BlendFactor> kBlendFactorNames[]{
+    {BlendFactor::Zero, "ZERO", "BF_ZERO"},
+    {BlendFactor::One, "ONE", "BF_ONE"},
+    {BlendFactor::SrcColor, "SC", "BF_SC SRC_COLOR"},
+    {BlendFactor::OneMinusSrcColor, "MSC", "BF_MSC ONE_MINUS_SRC_COLOR"},
+    {BlendFactor::DstColor, "DC", "BF_DC DST_COLOR"},
+    {BlendFactor::OneMinusDstColor, "MDC", "BF_MDC ONE_MINUS_DST_COLOR"},
+    {BlendFactor::SrcAlpha, "SA", "BF_SA SRC_ALPHA"},
+    {BlendFactor::OneMinusSrcAlpha, "MSA", "BF_MSA ONE_MINUS_SRC_ALPHA"},
+    {BlendFactor::DstAlpha, "DA", "BF_DA DST_ALPHA"},
+    {BlendFactor::OneMinusDstAlpha, "MDA", "BF_MDA ONE_MINUS_DST_ALPHA"},
+    {BlendFactor::DstAlphaTimesOneMinusSrcAlpha, "DAxMSA", "BF_DAxBF_MSA BF_DA_x_BF_MSA"},
+    {BlendFactor::SrcAlphaTimesOneMinusDstAlpha, "SAxMDA", "BF_SAxBF_MDA BF_SA_x_BF_MDA"},
+    {BlendFactor::ConstantColor, "CONSTANT_COLOR", "BF_CC"},
+    {BlendFactor::OneMinusConstantColor, "ONE_MINUS_CONSTANT_COLOR", "BF_MCC"},
+    {BlendFactor::ConstantAlpha, "CONSTANT_ALPHA", "BF_CA"},
+    {BlendFactor::OneMinusConstantAlpha, "ONE_MINUS_CONSTANT_ALPHA", "BF_MCA"},
+    {BlendFactor::SrcAlphaSaturate, "SRC_ALPHA_SATURATE", "BF_MIN_SA_MDA"},
+};
+constexpr EnumNames<BlendFactor> enum_names(BlendFactor) { return {kBlendFactorNames, NameMatch::Loose}; }
+
+inline constexpr EnumName<BlendEquation> kBlendEquationNames[]{
+    {BlendEquation::Add, "ADD", "FUNC_ADD"},
+    {BlendEquation::Subtract, "SUBTRACT", "FUNC_SUBTRACT"},
+    {BlendEquation::ReverseSubtract, "REVERSE_SUBTRACT", "FUNC_REVERSE_SUBTRACT"},
+    {BlendEquation::Min, "MIN"},
+    {BlendEquation::Max, "MAX"},
+};
+constexpr EnumNames<BlendEquation> enum_names(BlendEquation) { return {kBlendEquationNames, NameMatch::Loose}; }
+
+inline constexpr EnumName<AccumOp> kAccumOpNames[]{
+    {AccumOp::Clear, "CLEAR", "ACC_CLEAR"},
+    {AccumOp::Accumulate, "ACCUMULATE", "ACC_ACCUMULATE ACCUM"},
+    {AccumOp::Load, "LOAD", "ACC_LOAD"},
+    {AccumOp::Add, "ADD", "ACC_ADD"},
+    {AccumOp::Mult, "MULT", "ACC_MULT"},
+    {AccumOp::Return, "RETURN", "ACC_RETURN"},
+    {AccumOp::ReturnBlend, "RETURN_BLEND", "ACC_RETURN_BLEND"},
+};
+constexpr EnumNames<AccumOp> enum_names(AccumOp) { return {kAccumOpNames, NameMatch::Loose}; }
+
+inline constexpr EnumName<Face> kFaceNames[]{{Face::Front, "front"}, {Face::Back, "back"}};
+constexpr EnumNames<Face> enum_names(Face) { return {kFaceNames}; }
+
+inline constexpr EnumName<CullMode> kCullModeNames[]{
+    {CullMode::None, "none"},
+    {CullMode::Front, "front"},
+    {CullMode::Back, "back"},
+    {CullMode::FrontAndBack, "front_and_back"},
+};
+constexpr EnumNames<CullMode> enum_names(CullMode) { return {kCullModeNames}; }
+
+// --hw color_format, depth_format, accum_format (and the trace header).
+inline constexpr EnumName<ColorFormat> kColorFormatNames[]{
+    {ColorFormat::RGBA8, "rgba8"},
+    {ColorFormat::RGBA32F, "rgba32f", "float"},
+};
+constexpr EnumNames<ColorFormat> enum_names(ColorFormat) { return {kColorFormatNames, NameMatch::Loose}; }
+
+inline constexpr EnumName<DepthFormat> kDepthFormatNames[]{
+    {DepthFormat::Fixed16, "fixed16", "16"},
+    {DepthFormat::Fixed24, "fixed24", "24"},
+    {DepthFormat::Fixed32, "fixed32", "32"},
+    {DepthFormat::Float32, "float32", "float"},
+};
+constexpr EnumNames<DepthFormat> enum_names(DepthFormat) { return {kDepthFormatNames, NameMatch::Loose}; }
+
+inline constexpr EnumName<AccumFormat> kAccumFormatNames[]{
+    {AccumFormat::None, "none"},
+    {AccumFormat::Int16, "int16", "16"},
+    {AccumFormat::Float32, "float32", "float"},
+};
+constexpr EnumNames<AccumFormat> enum_names(AccumFormat) { return {kAccumFormatNames, NameMatch::Loose}; }
 
 // Bits of a depth format (Float32 counts as 32).
 constexpr int depth_bits(DepthFormat f) {

@@ -143,15 +143,13 @@ StencilOp thesis_pass_op(ThesisStencilPass p) {
   return StencilOp::Keep;
 }
 
-bool valid(CompareFunc f) { return static_cast<unsigned>(f) <= static_cast<unsigned>(CompareFunc::None); }
-bool valid(StencilOp o) { return static_cast<unsigned>(o) <= static_cast<unsigned>(StencilOp::Invert); }
-bool valid(BlendFactor f) {
-  return static_cast<unsigned>(f) <= static_cast<unsigned>(BlendFactor::SrcAlphaSaturate);
-}
-bool valid(BlendEquation e) { return static_cast<unsigned>(e) <= static_cast<unsigned>(BlendEquation::Max); }
-
-[[noreturn]] void bad_enum(const char* call, const char* what, unsigned v) {
-  throw Error(std::string(call) + ": unknown " + what + " value " + std::to_string(v));
+// An enum argument of the API (an integer to a caller that casts) must be in its name table.
+template <NamedEnum E>
+void check_enum(const char* call, const char* what, E v) {
+  if (!is_valid(v))
+    throw Error(std::string(call) + ": unknown " + what + " value " +
+                std::to_string(static_cast<std::underlying_type_t<E>>(v)) + " (expected one of " + enum_name_list<E>() +
+                ")");
 }
 
 }  // namespace
@@ -237,7 +235,7 @@ void Context::check_accum(const char* call) const {
 // ---- matrices ----
 void Context::matrix_mode(MatrixMode m) {
   ONYX_TRACE("matrix_mode", m);
-  if (static_cast<unsigned>(m) > 2) bad_enum("matrix_mode", "matrix mode", static_cast<unsigned>(m));
+  check_enum("matrix_mode", "matrix mode", m);
   matrix_mode_ = m;
 }
 void Context::push_matrix() {
@@ -327,7 +325,7 @@ void Context::scissor_enable(bool on) {
 }
 void Context::cull_face(CullMode m) {
   ONYX_TRACE("cull_face", m);
-  if (static_cast<unsigned>(m) > 3) bad_enum("cull_face", "cull mode", static_cast<unsigned>(m));
+  check_enum("cull_face", "cull mode", m);
   raster_.cull = m;
   raster_dirty_ = true;
 }
@@ -451,7 +449,7 @@ void Context::light_attenuation(int i, float constant, float linear, float quadr
 }
 void Context::material(MaterialFace face, const Material& m) {
   ONYX_TRACE("material", face, m);
-  if (static_cast<unsigned>(face) > 2) bad_enum("material", "face", static_cast<unsigned>(face));
+  check_enum("material", "face", face);
   change_lighting("material", [&](LightingState& l) {
     if (face != MaterialFace::Back) l.front = m;
     if (face != MaterialFace::Front) l.back = m;
@@ -471,7 +469,7 @@ void Context::light_model_two_sided(bool on) {
 }
 void Context::specular_model(SpecularModel m) {
   ONYX_TRACE("specular_model", m);
-  if (static_cast<unsigned>(m) > 3) bad_enum("specular_model", "specular model", static_cast<unsigned>(m));
+  check_enum("specular_model", "specular model", m);
   change_lighting("specular_model", [&](LightingState& l) { l.specular_model = m; });
 }
 // ---- texture ----
@@ -492,21 +490,21 @@ void Context::texture_enable(bool on) {
 }
 void Context::texture_filter(TexFilter f) {
   ONYX_TRACE("texture_filter", f);
-  if (static_cast<unsigned>(f) > 1) bad_enum("texture_filter", "filter", static_cast<unsigned>(f));
+  check_enum("texture_filter", "filter", f);
   texture_.filter = f;
   state_dirty_ = true;
 }
 void Context::texture_wrap(TexWrap ws, TexWrap wt) {
   ONYX_TRACE("texture_wrap", ws, wt);
   for (TexWrap w : {ws, wt})
-    if (static_cast<unsigned>(w) > 1) bad_enum("texture_wrap", "wrap mode", static_cast<unsigned>(w));
+    check_enum("texture_wrap", "wrap mode", w);
   texture_.wrap_s = ws;
   texture_.wrap_t = wt;
   state_dirty_ = true;
 }
 void Context::texture_env(TexEnv env, const glm::vec4& color) {
   ONYX_TRACE("texture_env", env, color);
-  if (static_cast<unsigned>(env) > 3) bad_enum("texture_env", "environment", static_cast<unsigned>(env));
+  check_enum("texture_env", "environment", env);
   texture_.env = env;
   texture_.env_color = {color.r, color.g, color.b, color.a};
   state_dirty_ = true;
@@ -514,7 +512,7 @@ void Context::texture_env(TexEnv env, const glm::vec4& color) {
 void Context::texgen(int coord, TexGenMode mode, const glm::vec4& plane) {
   ONYX_TRACE("texgen", coord, mode, plane);
   if (coord < 0 || coord > 3) throw Error("texgen: coordinate " + std::to_string(coord) + " out of range [0, 3] (s, t, r, q)");
-  if (static_cast<unsigned>(mode) > 2) bad_enum("texgen", "mode", static_cast<unsigned>(mode));
+  check_enum("texgen", "mode", mode);
   for (int k = 0; k < 4; ++k)
     if (!std::isfinite(plane[k])) throw Error("texgen: the plane has a non-finite coefficient");
   TexGenCoord& g = texgen_.coord[static_cast<size_t>(coord)];
@@ -531,7 +529,7 @@ void Context::fog_enable(bool on) {
 }
 void Context::fog_mode(FogMode m) {
   ONYX_TRACE("fog_mode", m);
-  if (static_cast<unsigned>(m) > 2) bad_enum("fog_mode", "fog mode", static_cast<unsigned>(m));
+  check_enum("fog_mode", "fog mode", m);
   fog_.mode = m;
   state_dirty_ = true;
 }
@@ -574,7 +572,7 @@ void Context::per_pixel_lighting(bool on) {
 void Context::depth_function(int buffer, CompareFunc f) {
   ONYX_TRACE("depth_function", buffer, f);
   check_depth_buffer("depth_function", buffer);
-  if (!valid(f)) bad_enum("depth_function", "compare function", static_cast<unsigned>(f));
+  check_enum("depth_function", "compare function", f);
   state_.fs.depth.func[buffer] = f;
   state_dirty_ = true;
 }
@@ -635,9 +633,8 @@ void Context::copy_color_to_depth(int color_buffer, int channel, int depth_buffe
 void Context::stencil(CompareFunc comp, uint32_t cval, ThesisStencilPass pass, uint32_t pval) {
   ONYX_TRACE("stencil", comp, cval, pass, pval);
   check_stencil("stencil");
-  if (!valid(comp)) bad_enum("stencil", "compare function", static_cast<unsigned>(comp));
-  if (static_cast<unsigned>(pass) > static_cast<unsigned>(ThesisStencilPass::Keep))
-    bad_enum("stencil", "pass function", static_cast<unsigned>(pass));
+  check_enum("stencil", "compare function", comp);
+  check_enum("stencil", "pass function", pass);
   const uint32_t maxv = stencil_max(hw_.stencil_bits);
   if (cval > maxv || pval > maxv)
     throw Error("stencil: value " + std::to_string(cval > maxv ? cval : pval) + " exceeds the " +
@@ -665,7 +662,8 @@ void Context::stencil_enable(bool on) {
 void Context::stencil_func_face(Face face, CompareFunc f, uint32_t ref, uint32_t mask) {
   ONYX_TRACE("stencil_func_face", face, f, ref, mask);
   check_stencil("stencil_func");
-  if (!valid(f)) bad_enum("stencil_func", "compare function", static_cast<unsigned>(f));
+  check_enum("stencil_func", "face", face);
+  check_enum("stencil_func", "compare function", f);
   const uint32_t maxv = stencil_max(hw_.stencil_bits);
   if (ref > maxv)
     throw Error("stencil_func: reference value " + std::to_string(ref) + " exceeds the " +
@@ -685,8 +683,8 @@ void Context::stencil_func(CompareFunc f, uint32_t ref, uint32_t mask) {
 void Context::stencil_op_face(Face face, StencilOp sfail, StencilOp zfail, StencilOp zpass) {
   ONYX_TRACE("stencil_op_face", face, sfail, zfail, zpass);
   check_stencil("stencil_op");
-  for (StencilOp o : {sfail, zfail, zpass})
-    if (!valid(o)) bad_enum("stencil_op", "stencil operation", static_cast<unsigned>(o));
+  check_enum("stencil_op", "face", face);
+  for (StencilOp o : {sfail, zfail, zpass}) check_enum("stencil_op", "stencil operation", o);
   StencilFaceState& s = face == Face::Front ? state_.fs.stencil.front : state_.fs.stencil.back;
   s.sfail = sfail;
   s.zfail = zfail;
@@ -740,7 +738,7 @@ void Context::blend_function(BlendFactor s, BlendFactor d) {
 }
 void Context::set_blend_factors(const char* call, BlendChannel& channel, BlendFactor s, BlendFactor d) {
   for (BlendFactor f : {s, d})
-    if (!valid(f)) bad_enum(call, "blend factor", static_cast<unsigned>(f));
+    check_enum(call, "blend factor", f);
   channel.src = s;
   channel.dst = d;
   state_dirty_ = true;
@@ -755,8 +753,8 @@ void Context::alpha_blend_function(BlendFactor s, BlendFactor d) {
 }
 void Context::blend_equation(BlendEquation c, BlendEquation a) {
   ONYX_TRACE("blend_equation", c, a);
-  if (!valid(c)) bad_enum("blend_equation", "blend equation", static_cast<unsigned>(c));
-  if (!valid(a)) bad_enum("blend_equation", "blend equation", static_cast<unsigned>(a));
+  check_enum("blend_equation", "blend equation", c);
+  check_enum("blend_equation", "blend equation", a);
   state_.fs.blend.color.equation = c;
   state_.fs.blend.alpha.equation = a;
   state_dirty_ = true;
@@ -878,8 +876,7 @@ void Context::clear(uint32_t bits) {
 void Context::accumulate(AccumOp op, float value) {
   ONYX_TRACE("accumulate", op, value);
   check_accum("accumulate");
-  if (static_cast<unsigned>(op) > static_cast<unsigned>(AccumOp::ReturnBlend))
-    bad_enum("accumulate", "operation", static_cast<unsigned>(op));
+  check_enum("accumulate", "operation", op);
   if (!std::isfinite(value)) throw Error("accumulate: value is not finite");
   fb_->ensure_accum();
   if (op == AccumOp::Clear) {
@@ -949,8 +946,7 @@ int Context::current_pass() {
 
 void Context::begin_pass(PassKind kind, std::string label) {
   ONYX_TRACE("begin_pass", kind, label);
-  if (static_cast<unsigned>(kind) >= static_cast<unsigned>(kPassKindCount))
-    bad_enum("begin_pass", "pass kind", static_cast<unsigned>(kind));
+  check_enum("begin_pass", "pass kind", kind);
   if (kind == PassKind::Unscoped) throw Error("begin_pass: 'unscoped' is not a kind a pass can have");
   Impl& m = *impl_;
   const int depth = static_cast<int>(m.pass_stack.size());

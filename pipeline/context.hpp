@@ -15,6 +15,7 @@
 
 #include "framebuffer/buffers.hpp"
 #include "framebuffer/config.hpp"
+#include "framebuffer/enum_names.hpp"
 #include "framebuffer/fragment_ops.hpp"
 #include "framebuffer/state.hpp"
 #include "pipeline/stats.hpp"
@@ -28,7 +29,14 @@ class ThreadPool;
 class TraceWriter;
 
 enum class MatrixMode : uint8_t { ModelView, Projection, Texture };
+inline constexpr EnumName<MatrixMode> kMatrixModeNames[]{
+    {MatrixMode::ModelView, "modelview"}, {MatrixMode::Projection, "projection"}, {MatrixMode::Texture, "texture"}};
+constexpr EnumNames<MatrixMode> enum_names(MatrixMode) { return {kMatrixModeNames}; }
+
 enum class MaterialFace : uint8_t { Front, Back, FrontAndBack };
+inline constexpr EnumName<MaterialFace> kMaterialFaceNames[]{
+    {MaterialFace::Front, "front"}, {MaterialFace::Back, "back"}, {MaterialFace::FrontAndBack, "front_and_back"}};
+constexpr EnumNames<MaterialFace> enum_names(MaterialFace) { return {kMaterialFaceNames}; }
 
 // Vertex arrays of one draw. positions is required; the others are optional (empty) or have
 // one entry per position.

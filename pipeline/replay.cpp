@@ -70,11 +70,14 @@ class Args {
     for (int c = 0; c < 4; ++c) m[c] = v4();
     return m;
   }
-  template <typename E, typename Parse>
-  E enumeration(Parse parse, const char* what) {
+  // A name of E's table (framebuffer/enum_names.hpp).
+  template <NamedEnum E>
+  E enumeration(const char* what) {
     const std::string& w = word(what);
-    const auto v = parse(w);
-    if (!v) fail("argument " + std::to_string(next_ - 1) + ": unknown " + what + " '" + w + "'");
+    const auto v = parse_enum<E>(w);
+    if (!v)
+      fail("argument " + std::to_string(next_ - 1) + ": unknown " + what + " '" + w + "' (expected one of " +
+           enum_name_list<E>() + ")");
     return *v;
   }
   void done() const {
@@ -89,55 +92,10 @@ class Args {
   size_t next_ = 1;
 };
 
-std::optional<MatrixMode> parse_matrix_mode(std::string_view s) {
-  for (MatrixMode m : {MatrixMode::ModelView, MatrixMode::Projection, MatrixMode::Texture})
-    if (to_string(m) == s) return m;
-  return std::nullopt;
-}
-std::optional<Face> parse_face(std::string_view s) {
-  if (s == "front") return Face::Front;
-  if (s == "back") return Face::Back;
-  return std::nullopt;
-}
-std::optional<CullMode> parse_cull(std::string_view s) {
-  for (CullMode m : {CullMode::None, CullMode::Front, CullMode::Back, CullMode::FrontAndBack})
-    if (to_string(m) == s) return m;
-  return std::nullopt;
-}
-std::optional<ThesisStencilPass> parse_thesis_pass(std::string_view s) {
-  for (ThesisStencilPass p : {ThesisStencilPass::Replace, ThesisStencilPass::Clear, ThesisStencilPass::Inc,
-                              ThesisStencilPass::Dec, ThesisStencilPass::Keep})
-    if (to_string(p) == s) return p;
-  return std::nullopt;
-}
-
-std::optional<MaterialFace> parse_material_face(std::string_view s) {
-  for (MaterialFace f : {MaterialFace::Front, MaterialFace::Back, MaterialFace::FrontAndBack})
-    if (to_string(f) == s) return f;
-  return std::nullopt;
-}
-std::optional<SpecularModel> parse_specular_model(std::string_view s) {
-  for (SpecularModel m : {SpecularModel::Phong, SpecularModel::Blinn, SpecularModel::FitPhong, SpecularModel::Ward})
-    if (to_string(m) == s) return m;
-  return std::nullopt;
-}
-
-template <typename E, size_t N>
-std::optional<E> parse_among(std::string_view s, const E (&values)[N]) {
-  for (E v : values)
-    if (to_string(v) == s) return v;
-  return std::nullopt;
-}
-constexpr TexFilter kFilters[] = {TexFilter::Nearest, TexFilter::Bilinear};
-constexpr TexWrap kWraps[] = {TexWrap::Repeat, TexWrap::Clamp};
-constexpr TexEnv kEnvs[] = {TexEnv::Modulate, TexEnv::Replace, TexEnv::Decal, TexEnv::Blend};
-constexpr TexGenMode kTexGens[] = {TexGenMode::Off, TexGenMode::ObjectLinear, TexGenMode::EyeLinear};
-constexpr FogMode kFogModes[] = {FogMode::Linear, FogMode::Exp, FogMode::Exp2};
-
-CompareFunc cmp(Args& a) { return a.enumeration<CompareFunc>(parse_compare_func, "compare function"); }
-StencilOp sop(Args& a) { return a.enumeration<StencilOp>(parse_stencil_op, "stencil operation"); }
-BlendFactor bf(Args& a) { return a.enumeration<BlendFactor>(parse_blend_factor, "blend factor"); }
-BlendEquation beq(Args& a) { return a.enumeration<BlendEquation>(parse_blend_equation, "blend equation"); }
+CompareFunc cmp(Args& a) { return a.enumeration<CompareFunc>("compare function"); }
+StencilOp sop(Args& a) { return a.enumeration<StencilOp>("stencil operation"); }
+BlendFactor bf(Args& a) { return a.enumeration<BlendFactor>("blend factor"); }
+BlendEquation beq(Args& a) { return a.enumeration<BlendEquation>("blend equation"); }
 
 // Vertex arrays as written by TraceWriter::put(VertexInput) followed by the index list.
 struct Geometry {
@@ -212,7 +170,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     a.done();
                     r.ctx.require(q, technique);
                   }),
-      ONYX_REPLAY("matrix_mode", { const auto m = a.enumeration<MatrixMode>(parse_matrix_mode, "matrix mode"); a.done(); r.ctx.matrix_mode(m); }),
+      ONYX_REPLAY("matrix_mode", { const auto m = a.enumeration<MatrixMode>("matrix mode"); a.done(); r.ctx.matrix_mode(m); }),
       ONYX_REPLAY("push_matrix", { a.done(); r.ctx.push_matrix(); }),
       ONYX_REPLAY("pop_matrix", { a.done(); r.ctx.pop_matrix(); }),
       ONYX_REPLAY("load_identity", { a.done(); r.ctx.load_identity(); }),
@@ -237,7 +195,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
       ONYX_REPLAY("scissor",
                   { const int x = a.i32(), y = a.i32(), w = a.i32(), h = a.i32(); a.done(); r.ctx.scissor(x, y, w, h); }),
       ONYX_REPLAY("scissor_enable", { const bool on = a.boolean(); a.done(); r.ctx.scissor_enable(on); }),
-      ONYX_REPLAY("cull_face", { const auto m = a.enumeration<CullMode>(parse_cull, "cull mode"); a.done(); r.ctx.cull_face(m); }),
+      ONYX_REPLAY("cull_face", { const auto m = a.enumeration<CullMode>("cull mode"); a.done(); r.ctx.cull_face(m); }),
       ONYX_REPLAY("front_face_ccw", { const bool on = a.boolean(); a.done(); r.ctx.front_face_ccw(on); }),
       ONYX_REPLAY("clip_plane", { const int i = a.i32(); const auto p = a.v4(); a.done(); r.ctx.clip_plane(i, p); }),
       ONYX_REPLAY("fog_plane", { const bool on = a.boolean(); const auto p = a.v4(); a.done(); r.ctx.fog_plane(on, p); }),
@@ -279,7 +237,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                   }),
       ONYX_REPLAY("material",
                   {
-                    const auto f = a.enumeration<MaterialFace>(parse_material_face, "material face");
+                    const auto f = a.enumeration<MaterialFace>("material face");
                     Material m;
                     m.emission = a.v4();
                     m.ambient = a.v4();
@@ -294,7 +252,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
       ONYX_REPLAY("light_model_local_viewer", { const bool on = a.boolean(); a.done(); r.ctx.light_model_local_viewer(on); }),
       ONYX_REPLAY("light_model_two_sided", { const bool on = a.boolean(); a.done(); r.ctx.light_model_two_sided(on); }),
       ONYX_REPLAY("specular_model",
-                  { const auto m = a.enumeration<SpecularModel>(parse_specular_model, "specular model"); a.done(); r.ctx.specular_model(m); }),
+                  { const auto m = a.enumeration<SpecularModel>("specular model"); a.done(); r.ctx.specular_model(m); }),
       ONYX_REPLAY("texture_image",
                   {
                     Texture tx;
@@ -314,18 +272,17 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                   }),
       ONYX_REPLAY("texture_enable", { const bool on = a.boolean(); a.done(); r.ctx.texture_enable(on); }),
       ONYX_REPLAY("texture_filter",
-                  { const auto f = a.enumeration<TexFilter>([](std::string_view w) { return parse_among(w, kFilters); }, "filter"); a.done(); r.ctx.texture_filter(f); }),
+                  { const auto f = a.enumeration<TexFilter>("filter"); a.done(); r.ctx.texture_filter(f); }),
       ONYX_REPLAY("texture_wrap",
                   {
-                    auto parse = [](std::string_view w) { return parse_among(w, kWraps); };
-                    const auto ws = a.enumeration<TexWrap>(parse, "wrap mode");
-                    const auto wt = a.enumeration<TexWrap>(parse, "wrap mode");
+                    const auto ws = a.enumeration<TexWrap>("wrap mode");
+                    const auto wt = a.enumeration<TexWrap>("wrap mode");
                     a.done();
                     r.ctx.texture_wrap(ws, wt);
                   }),
       ONYX_REPLAY("texture_env",
                   {
-                    const auto e = a.enumeration<TexEnv>([](std::string_view w) { return parse_among(w, kEnvs); }, "texture environment");
+                    const auto e = a.enumeration<TexEnv>("texture environment");
                     const auto c = a.v4();
                     a.done();
                     r.ctx.texture_env(e, c);
@@ -333,14 +290,14 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
       ONYX_REPLAY("texgen",
                   {
                     const int i = a.i32();
-                    const auto m = a.enumeration<TexGenMode>([](std::string_view w) { return parse_among(w, kTexGens); }, "texgen mode");
+                    const auto m = a.enumeration<TexGenMode>("texgen mode");
                     const auto pl = a.v4();
                     a.done();
                     r.ctx.texgen(i, m, pl);
                   }),
       ONYX_REPLAY("fog_enable", { const bool on = a.boolean(); a.done(); r.ctx.fog_enable(on); }),
       ONYX_REPLAY("fog_mode",
-                  { const auto m = a.enumeration<FogMode>([](std::string_view w) { return parse_among(w, kFogModes); }, "fog mode"); a.done(); r.ctx.fog_mode(m); }),
+                  { const auto m = a.enumeration<FogMode>("fog mode"); a.done(); r.ctx.fog_mode(m); }),
       ONYX_REPLAY("fog_range", { const float s0 = a.f32(), s1 = a.f32(); a.done(); r.ctx.fog_range(s0, s1); }),
       ONYX_REPLAY("fog_density", { const float d = a.f32(); a.done(); r.ctx.fog_density(d); }),
       ONYX_REPLAY("fog_color", { const auto c = a.v4(); a.done(); r.ctx.fog_color(c); }),
@@ -358,7 +315,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     ColorImage img;
                     img.width = a.i32();
                     img.height = a.i32();
-                    img.format = a.enumeration<ColorFormat>(parse_color_format, "colour format");
+                    img.format = a.enumeration<ColorFormat>("colour format");
                     if (img.width <= 0 || img.height <= 0 || img.width > HardwareConfig::kMaxDimension ||
                         img.height > HardwareConfig::kMaxDimension)
                       a.fail("image size " + std::to_string(img.width) + "x" + std::to_string(img.height) +
@@ -385,7 +342,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                   {
                     const auto c = cmp(a);
                     const uint32_t cv = a.u32();
-                    const auto p = a.enumeration<ThesisStencilPass>(parse_thesis_pass, "stencil pass function");
+                    const auto p = a.enumeration<ThesisStencilPass>("stencil pass function");
                     const uint32_t pv = a.u32();
                     a.done();
                     r.ctx.stencil(c, cv, p, pv);
@@ -398,7 +355,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
       ONYX_REPLAY("stencil_write_mask", { const uint32_t m = a.u32(); a.done(); r.ctx.stencil_write_mask(m); }),
       ONYX_REPLAY("stencil_func_face",
                   {
-                    const auto face = a.enumeration<Face>(parse_face, "face");
+                    const auto face = a.enumeration<Face>("face");
                     const auto f = cmp(a);
                     const uint32_t ref = a.u32(), m = a.u32();
                     a.done();
@@ -406,7 +363,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                   }),
       ONYX_REPLAY("stencil_op_face",
                   {
-                    const auto face = a.enumeration<Face>(parse_face, "face");
+                    const auto face = a.enumeration<Face>("face");
                     const auto s = sop(a), z = sop(a), p = sop(a);
                     a.done();
                     r.ctx.stencil_op_face(face, s, z, p);
@@ -433,7 +390,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
       ONYX_REPLAY("clear_accum", { const auto c = a.v4(); a.done(); r.ctx.clear_accum(c); }),
       ONYX_REPLAY("clear", { const uint32_t b = a.u32(); a.done(); r.ctx.clear(b); }),
       ONYX_REPLAY("accumulate",
-                  { const auto op = a.enumeration<AccumOp>(parse_accum_op, "accumulation operation"); const float v = a.f32(); a.done(); r.ctx.accumulate(op, v); }),
+                  { const auto op = a.enumeration<AccumOp>("accumulation operation"); const float v = a.f32(); a.done(); r.ctx.accumulate(op, v); }),
       ONYX_REPLAY("draw_triangles", { const Geometry g = read_geometry(a); a.done(); r.ctx.draw_triangles(g.input(), g.indices); }),
       ONYX_REPLAY("draw_lines", { const Geometry g = read_geometry(a); a.done(); r.ctx.draw_lines(g.input(), g.indices); }),
       ONYX_REPLAY("begin_fragment_capture", { a.done(); r.ctx.begin_fragment_capture(); }),
@@ -452,7 +409,7 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                   }),
       ONYX_REPLAY("begin_pass",
                   {
-                    const auto k = a.enumeration<PassKind>(parse_pass_kind, "pass kind");
+                    const auto k = a.enumeration<PassKind>("pass kind");
                     const std::string label = a.str();
                     a.done();
                     r.ctx.begin_pass(k, label);

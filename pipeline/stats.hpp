@@ -2,12 +2,11 @@
 // and the unit counters of the work done inside it.
 #pragma once
 
-#include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "framebuffer/counters.hpp"
+#include "framebuffer/enum_names.hpp"
 
 namespace onyx {
 
@@ -29,9 +28,27 @@ enum class PassKind : uint8_t {
   Unscoped,       // work issued outside any pass scope
 };
 
-std::string_view to_string(PassKind k);
-std::optional<PassKind> parse_pass_kind(std::string_view s);
-constexpr int kPassKindCount = static_cast<int>(PassKind::Unscoped) + 1;
+// The names of the stats JSON, the trace's begin_pass and the --dump-passes file names.
+inline constexpr EnumName<PassKind> kPassKindNames[]{
+    {PassKind::Scene, "scene"},
+    {PassKind::Opaque, "opaque"},
+    {PassKind::DepthOnly, "depth_only"},
+    {PassKind::Stencil, "stencil"},
+    {PassKind::Transparency, "transparency"},
+    {PassKind::ShadowVolume, "shadow_volume"},
+    {PassKind::LightVolume, "light_volume"},
+    {PassKind::SpecularImage, "specular_image"},
+    {PassKind::Lighting, "lighting"},
+    {PassKind::Accumulation, "accumulation"},
+    {PassKind::Clear, "clear"},
+    {PassKind::Composite, "composite"},
+    {PassKind::Overlay, "overlay"},
+    {PassKind::Other, "other"},
+    {PassKind::Unscoped, "unscoped"},
+};
+constexpr EnumNames<PassKind> enum_names(PassKind) { return {kPassKindNames}; }
+constexpr int kPassKindCount = static_cast<int>(enum_count<PassKind>());
+static_assert(kPassKindCount == static_cast<int>(PassKind::Unscoped) + 1, "the kinds are 0..Unscoped");
 
 struct PassRecord {
   PassKind kind = PassKind::Other;

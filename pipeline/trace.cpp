@@ -5,64 +5,6 @@
 
 namespace onyx {
 
-std::string_view to_string(MatrixMode m) {
-  switch (m) {
-    case MatrixMode::ModelView: return "modelview";
-    case MatrixMode::Projection: return "projection";
-    case MatrixMode::Texture: return "texture";
-  }
-  return "?";
-}
-
-std::string_view to_string(Face f) { return f == Face::Front ? "front" : "back"; }
-
-std::string_view to_string(MaterialFace f) {
-  switch (f) {
-    case MaterialFace::Front: return "front";
-    case MaterialFace::Back: return "back";
-    case MaterialFace::FrontAndBack: return "front_and_back";
-  }
-  return "?";
-}
-
-std::string_view to_string(SpecularModel m) {
-  switch (m) {
-    case SpecularModel::Phong: return "phong";
-    case SpecularModel::Blinn: return "blinn";
-    case SpecularModel::FitPhong: return "fit-phong";
-    case SpecularModel::Ward: return "ward";
-  }
-  return "?";
-}
-
-std::string_view to_string(TexFilter f) { return f == TexFilter::Nearest ? "nearest" : "bilinear"; }
-std::string_view to_string(TexWrap w) { return w == TexWrap::Repeat ? "repeat" : "clamp"; }
-std::string_view to_string(TexEnv e) {
-  switch (e) {
-    case TexEnv::Modulate: return "modulate";
-    case TexEnv::Replace: return "replace";
-    case TexEnv::Decal: return "decal";
-    case TexEnv::Blend: return "blend";
-  }
-  return "?";
-}
-std::string_view to_string(TexGenMode m) {
-  switch (m) {
-    case TexGenMode::Off: return "off";
-    case TexGenMode::ObjectLinear: return "object_linear";
-    case TexGenMode::EyeLinear: return "eye_linear";
-  }
-  return "?";
-}
-std::string_view to_string(FogMode m) {
-  switch (m) {
-    case FogMode::Linear: return "linear";
-    case FogMode::Exp: return "exp";
-    case FogMode::Exp2: return "exp2";
-  }
-  return "?";
-}
-
 // Texels inline, as packed RGBA8 integers: the trace stays one self-contained file.
 void TraceWriter::put(const Texture& t) {
   put(t.width), put(t.height);

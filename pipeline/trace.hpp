@@ -21,25 +21,12 @@
 
 namespace onyx {
 
-enum class MatrixMode : uint8_t;
-enum class MaterialFace : uint8_t;
-enum class SpecularModel : uint8_t;
 struct VertexInput;
 struct Material;
 struct ColorImage;
 
 constexpr std::string_view kTraceMagic = "onyx-trace";
 constexpr int kTraceVersion = 1;
-
-std::string_view to_string(MatrixMode m);
-std::string_view to_string(Face f);
-std::string_view to_string(MaterialFace f);
-std::string_view to_string(SpecularModel m);
-std::string_view to_string(TexFilter f);
-std::string_view to_string(TexWrap w);
-std::string_view to_string(TexEnv e);
-std::string_view to_string(TexGenMode m);
-std::string_view to_string(FogMode m);
 
 class TraceWriter {
  public:
@@ -81,8 +68,7 @@ class TraceWriter {
     for (int c = 0; c < 3; ++c)
       for (int r = 0; r < 3; ++r) put(m[c][r]);
   }
-  template <typename E>
-    requires std::is_enum_v<E>
+  template <NamedEnum E>  // by its name table (framebuffer/enum_names.hpp)
   void put(E e) {
     out_ << ' ' << to_string(e);
   }

@@ -20,9 +20,14 @@
 #include <array>
 #include <cstdint>
 
+#include "framebuffer/enum_names.hpp"
+
 namespace onyx {
 
 enum class FogMode : uint8_t { Linear, Exp, Exp2 };
+inline constexpr EnumName<FogMode> kFogModeNames[]{
+    {FogMode::Linear, "linear"}, {FogMode::Exp, "exp"}, {FogMode::Exp2, "exp2"}};
+constexpr EnumNames<FogMode> enum_names(FogMode) { return {kFogModeNames}; }
 
 // GL defaults.
 struct FogState {

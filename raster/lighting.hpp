@@ -24,6 +24,8 @@
 
 #include <glm/glm.hpp>
 
+#include "framebuffer/enum_names.hpp"
+
 namespace onyx {
 
 inline constexpr int kMaxLights = 8;
@@ -85,6 +87,14 @@ enum class SpecularModel : uint8_t {
   FitPhong,  // Blinn with Ward-fitted k_s and n (section 6.2)
   Ward,      // Ward's BRDF evaluated (per pixel with per_pixel_lighting)
 };
+// The trace's specular_model and --set lighting.model.
+inline constexpr EnumName<SpecularModel> kSpecularModelNames[]{
+    {SpecularModel::Blinn, "blinn"},
+    {SpecularModel::Phong, "phong"},
+    {SpecularModel::FitPhong, "fit-phong"},
+    {SpecularModel::Ward, "ward"},
+};
+constexpr EnumNames<SpecularModel> enum_names(SpecularModel) { return {kSpecularModelNames}; }
 
 // GL's light defaults: every light black except light 0, whose diffuse and specular are white.
 std::array<LightSource, kMaxLights> default_lights();

@@ -36,6 +36,8 @@
 
 #include <glm/glm.hpp>
 
+#include "framebuffer/enum_names.hpp"
+
 namespace onyx {
 
 // Largest width or height accepted (keeps s W 256 below 2^45 and texel counts reasonable).
@@ -57,6 +59,13 @@ void validate(const Texture& tex);
 enum class TexFilter : uint8_t { Nearest, Bilinear };
 enum class TexWrap : uint8_t { Repeat, Clamp };  // Clamp = GL's CLAMP_TO_EDGE
 enum class TexEnv : uint8_t { Modulate, Replace, Decal, Blend };
+inline constexpr EnumName<TexFilter> kTexFilterNames[]{{TexFilter::Nearest, "nearest"}, {TexFilter::Bilinear, "bilinear"}};
+constexpr EnumNames<TexFilter> enum_names(TexFilter) { return {kTexFilterNames}; }
+inline constexpr EnumName<TexWrap> kTexWrapNames[]{{TexWrap::Repeat, "repeat"}, {TexWrap::Clamp, "clamp"}};
+constexpr EnumNames<TexWrap> enum_names(TexWrap) { return {kTexWrapNames}; }
+inline constexpr EnumName<TexEnv> kTexEnvNames[]{
+    {TexEnv::Modulate, "modulate"}, {TexEnv::Replace, "replace"}, {TexEnv::Decal, "decal"}, {TexEnv::Blend, "blend"}};
+constexpr EnumNames<TexEnv> enum_names(TexEnv) { return {kTexEnvNames}; }
 
 // GL defaults, except the filter: GL's minification default needs mipmaps, which onyx lacks.
 struct TextureState {
@@ -111,6 +120,9 @@ std::array<float, 4> apply_env(TexEnv env, const std::array<float, 4>& fragment,
 
 // ---- texgen (geometry stage, per vertex) ----
 enum class TexGenMode : uint8_t { Off, ObjectLinear, EyeLinear };
+inline constexpr EnumName<TexGenMode> kTexGenModeNames[]{
+    {TexGenMode::Off, "off"}, {TexGenMode::ObjectLinear, "object_linear"}, {TexGenMode::EyeLinear, "eye_linear"}};
+constexpr EnumNames<TexGenMode> enum_names(TexGenMode) { return {kTexGenModeNames}; }
 
 // One texture coordinate's generation. GL keeps the object plane and the eye plane as separate
 // state; the mode selects which one is used. eye_plane is stored already transformed (see

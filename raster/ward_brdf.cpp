@@ -118,15 +118,6 @@ double blinn_lobe(const glm::dvec3& n, const glm::dvec3& l, const glm::dvec3& v,
 
 // ---- the fits ------------------------------------------------------------------------------
 
-std::string to_string(WardFitVariant v) {
-  switch (v) {
-    case WardFitVariant::SimplifiedGaussian: return "simplified-gaussian";
-    case WardFitVariant::FullGaussian: return "full-gaussian";
-    case WardFitVariant::RenderingEquation: return "rendering-equation";
-  }
-  return "unknown";
-}
-
 PhongFit fit_phong_lobe(const std::vector<LobeSample>& samples, double n_min, double n_max) {
   if (samples.empty()) throw Error("fit_phong_lobe: no samples");
   if (!(n_min > 0.0 && n_max > n_min && std::isfinite(n_max)))

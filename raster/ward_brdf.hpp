@@ -26,6 +26,8 @@
 
 #include <glm/glm.hpp>
 
+#include "framebuffer/enum_names.hpp"
+
 namespace onyx {
 
 // ---- the BRDFs -----------------------------------------------------------------------------
@@ -86,7 +88,12 @@ double blinn_lobe(const glm::dvec3& n, const glm::dvec3& l, const glm::dvec3& v,
 //                       two the dissertation fitted is lost with its formulas; the words ("the
 //                       Phong model is fit to the rendering equation") suggest the bare one.
 enum class WardFitVariant { SimplifiedGaussian, FullGaussian, RenderingEquation };
-std::string to_string(WardFitVariant v);
+inline constexpr EnumName<WardFitVariant> kWardFitVariantNames[]{
+    {WardFitVariant::SimplifiedGaussian, "simplified-gaussian"},
+    {WardFitVariant::FullGaussian, "full-gaussian"},
+    {WardFitVariant::RenderingEquation, "rendering-equation"},
+};
+constexpr EnumNames<WardFitVariant> enum_names(WardFitVariant) { return {kWardFitVariantNames}; }
 
 // The sample grid: theta_i and theta_o each at `steps` points evenly spaced over
 // [0, theta_max] (both ends included); relative azimuths phi at `azimuth_steps` points evenly

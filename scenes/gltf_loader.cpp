@@ -292,15 +292,8 @@ void Loader::load_materials(Scene& s) const {
     } else if (!gm.emissiveFactor.empty()) {
       fail(mp + ".emissiveFactor", "must have 3 numbers");
     }
-    if (gm.alphaMode == "OPAQUE") {
-      sm.alpha_mode = AlphaMode::Opaque;
-    } else if (gm.alphaMode == "MASK") {
-      sm.alpha_mode = AlphaMode::Mask;
-    } else if (gm.alphaMode == "BLEND") {
-      sm.alpha_mode = AlphaMode::Blend;
-    } else {
-      fail(mp + ".alphaMode", "'" + gm.alphaMode + "' is not OPAQUE, MASK or BLEND");
-    }
+    if (const auto mode = parse_enum<AlphaMode>(gm.alphaMode)) sm.alpha_mode = *mode;
+    else fail(mp + ".alphaMode", "'" + gm.alphaMode + "' is not " + enum_alternatives<AlphaMode>());
     sm.alpha_cutoff = to_float(gm.alphaCutoff, mp + ".alphaCutoff");
     sm.double_sided = gm.doubleSided;
 
@@ -335,12 +328,10 @@ void Loader::load_materials(Scene& s) const {
         const tinygltf::Value& v = o.Get(key);
         const std::string kp = op + "." + key;
         if (key == "specular") {
-          if (!v.IsString()) fail(kp, "must be \"mirror\", \"refractive\" or \"partial\"");
+          if (!v.IsString()) fail(kp, "must be a string: " + enum_alternatives<SpecularKind>());
           const std::string& k = v.Get<std::string>();
-          if (k == "mirror") sm.specular = SpecularKind::Mirror;
-          else if (k == "refractive") sm.specular = SpecularKind::Refractive;
-          else if (k == "partial") sm.specular = SpecularKind::Partial;
-          else fail(kp, "'" + k + "' is not \"mirror\", \"refractive\" or \"partial\"");
+          if (const auto kind = parse_enum<SpecularKind>(k)) sm.specular = *kind;
+          else fail(kp, "'" + k + "' is not " + enum_alternatives<SpecularKind>());
         } else if (key == "reflectance") {
           sm.reflectance = number_in(*this, v, kp, 0, 1);
         } else if (key == "transmittance") {
@@ -681,10 +672,8 @@ Scene Loader::run() {
       const std::string gp = "extensions.KHR_lights_punctual.lights[" + std::to_string(li) + "]";
       SceneLight l;
       l.name = gl.name.empty() ? gp : gl.name;
-      if (gl.type == "point") l.type = LightType::Point;
-      else if (gl.type == "spot") l.type = LightType::Spot;
-      else if (gl.type == "directional") l.type = LightType::Directional;
-      else fail(gp + ".type", "'" + gl.type + "' is not point, spot or directional");
+      if (const auto type = parse_enum<LightType>(gl.type)) l.type = *type;
+      else fail(gp + ".type", "'" + gl.type + "' is not " + enum_alternatives<LightType>());
       if (!gl.color.empty()) {
         if (gl.color.size() != 3) fail(gp + ".color", "must have 3 numbers");
         for (int c = 0; c < 3; ++c) l.color[c] = to_float(gl.color[static_cast<size_t>(c)], gp + ".color");

@@ -37,15 +37,26 @@
 
 #include <glm/glm.hpp>
 
+#include "framebuffer/enum_names.hpp"
 #include "raster/texture.hpp"
 
 namespace onyx {
 
 // ---- materials ----
 enum class AlphaMode : uint8_t { Opaque, Mask, Blend };
+inline constexpr EnumName<AlphaMode> kAlphaModeNames[]{
+    {AlphaMode::Opaque, "OPAQUE"}, {AlphaMode::Mask, "MASK"}, {AlphaMode::Blend, "BLEND"}};
+constexpr EnumNames<AlphaMode> enum_names(AlphaMode) { return {kAlphaModeNames}; }
 
-// onyx's specular kinds (extras.onyx.specular): "mirror", "refractive", "partial".
+// onyx's specular kinds (extras.onyx.specular; none is the default).
 enum class SpecularKind : uint8_t { None, Mirror, Refractive, Partial };
+inline constexpr EnumName<SpecularKind> kSpecularKindNames[]{
+    {SpecularKind::None, "none"},
+    {SpecularKind::Mirror, "mirror"},
+    {SpecularKind::Refractive, "refractive"},
+    {SpecularKind::Partial, "partial"},
+};
+constexpr EnumNames<SpecularKind> enum_names(SpecularKind) { return {kSpecularKindNames}; }
 
 struct SceneMaterial {
   std::string name;
@@ -77,6 +88,9 @@ struct SceneMaterial {
 
 // ---- lights (KHR_lights_punctual) ----
 enum class LightType : uint8_t { Point, Spot, Directional };
+inline constexpr EnumName<LightType> kLightTypeNames[]{
+    {LightType::Point, "point"}, {LightType::Spot, "spot"}, {LightType::Directional, "directional"}};
+constexpr EnumNames<LightType> enum_names(LightType) { return {kLightTypeNames}; }
 
 struct SceneLight {
   std::string name;

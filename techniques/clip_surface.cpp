@@ -10,7 +10,7 @@ namespace {
 
 std::string technique_name(const ClipSurfaceOptions& o) {
   if (o.mode == ClipMode::Clip) return "clipping surface";
-  return "transparency surface (" + to_string(o.transparency.method) + ")";
+  return "transparency surface (" + std::string(to_string(o.transparency.method)) + ")";
 }
 
 }  // namespace

@@ -76,7 +76,9 @@ struct ClipSurfaceScene {
   std::function<void(Context&)> draw_clip_wireframe;
 };
 
-enum class ClipMode : uint8_t { Clip, Transparent };
+enum class ClipMode : uint8_t { Clip, Transparent };  // --set clip.mode
+inline constexpr EnumName<ClipMode> kClipModeNames[]{{ClipMode::Clip, "clip"}, {ClipMode::Transparent, "transparent"}};
+constexpr EnumNames<ClipMode> enum_names(ClipMode) { return {kClipModeNames}; }
 
 struct ClipSurfaceOptions {
   ClipMode mode = ClipMode::Clip;

@@ -33,6 +33,10 @@
 namespace onyx {
 
 enum class FrontToBackVariant : uint8_t { Dz, Tz, DzCopy };
+// The demo's --set transparency.zbuffer (the methods ftb-dz, ftb-tz, ftb-copy).
+inline constexpr EnumName<FrontToBackVariant> kFrontToBackVariantNames[]{
+    {FrontToBackVariant::Tz, "tz"}, {FrontToBackVariant::Dz, "dz"}, {FrontToBackVariant::DzCopy, "dz-copy"}};
+constexpr EnumNames<FrontToBackVariant> enum_names(FrontToBackVariant) { return {kFrontToBackVariantNames}; }
 
 struct FrontToBackOptions {
   FrontToBackVariant variant = FrontToBackVariant::Tz;

@@ -319,30 +319,10 @@ void sin_cos(double t, double& s, double& c) {
 
 }  // namespace
 
-std::string_view to_string(SamplePattern p) {
-  switch (p) {
-    case SamplePattern::Table: return "table";
-    case SamplePattern::Stratified: return "stratified";
-    case SamplePattern::Halton: return "halton";
-  }
-  throw Error("to_string(SamplePattern " + std::to_string(static_cast<int>(p)) + "): not a sample pattern");
-}
-
-bool parse_sample_pattern(const std::string& s, SamplePattern& out) {
-  std::string k;
-  for (char ch : s) k.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(ch))));
-  for (SamplePattern p : {SamplePattern::Table, SamplePattern::Stratified, SamplePattern::Halton})
-    if (k == to_string(p)) {
-      out = p;
-      return true;
-    }
-  return false;
-}
-
 std::vector<glm::dvec2> sample_pattern(SamplePattern p, int n, uint64_t seed) {
-  if (p != SamplePattern::Table && p != SamplePattern::Stratified && p != SamplePattern::Halton)
-    throw Error("sample_pattern: pattern " + std::to_string(static_cast<int>(p)) +
-                " is not a sample pattern (table, stratified, halton)");
+  if (!is_valid(p))
+    throw Error("sample_pattern: pattern " + std::to_string(static_cast<int>(p)) + " is not a sample pattern (" +
+                enum_alternatives<SamplePattern>() + ")");
   if (n < 1 || n > kMaxSamplePatternSize)
     throw Error("sample_pattern(" + std::string(to_string(p)) + ", n = " + std::to_string(n) + "): n must be in 1.." +
                 std::to_string(kMaxSamplePatternSize));

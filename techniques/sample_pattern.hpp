@@ -10,7 +10,7 @@
 //   the same for every compiler and flag set we build with (tests pin a hash of them).
 // - Errors: n out of range, a size the tables lack, an out-of-range enum value, a point outside
 //   the square given to star_discrepancy throw onyx::Error naming the call and the value.
-//   parse_sample_pattern reports an unknown name by returning false.
+//   parse_enum<SamplePattern> reports an unknown name by returning nullopt.
 #pragma once
 
 #include <array>
@@ -20,6 +20,8 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+
+#include "framebuffer/enum_names.hpp"
 
 namespace onyx {
 
@@ -55,10 +57,10 @@ enum class SamplePattern : uint8_t {
   Halton,
 };
 
-// "table", "stratified", "halton".
-std::string_view to_string(SamplePattern p);
-// Case-insensitive; false (and `out` untouched) for an unknown name.
-bool parse_sample_pattern(const std::string& s, SamplePattern& out);
+// --set soft_shadows.pattern and aa.pattern; read without case.
+inline constexpr EnumName<SamplePattern> kSamplePatternNames[]{
+    {SamplePattern::Stratified, "stratified"}, {SamplePattern::Table, "table"}, {SamplePattern::Halton, "halton"}};
+constexpr EnumNames<SamplePattern> enum_names(SamplePattern) { return {kSamplePatternNames, NameMatch::IgnoreCase}; }
 
 // The sizes the jitter tables have. sample_pattern(Table, n) with another n > 1 throws (use
 // Stratified or Halton for other counts).

@@ -10,23 +10,6 @@
 
 namespace onyx {
 
-std::string_view to_string(ShadowMethod m) {
-  switch (m) {
-    case ShadowMethod::Capped: return "capped";
-    case ShadowMethod::ZPass: return "zpass";
-    case ShadowMethod::ZFail: return "zfail";
-  }
-  return "?";
-}
-
-bool parse_shadow_method(const std::string& s, ShadowMethod& out) {
-  if (s == "capped") out = ShadowMethod::Capped;
-  else if (s == "zpass") out = ShadowMethod::ZPass;
-  else if (s == "zfail") out = ShadowMethod::ZFail;
-  else return false;
-  return true;
-}
-
 void ShadowResult::add(const ShadowResult& o) {
   volumes_built += o.volumes_built;
   volumes_reused += o.volumes_reused;
@@ -244,24 +227,6 @@ ShadowVolume transform_shadow_volume(const ShadowVolume& v, const glm::dmat4& m)
       for (size_t i = 0; i + 2 < list->size(); i += 3) std::swap((*list)[i + 1], (*list)[i + 2]);
   }
   return out;
-}
-
-std::string_view to_string(SoftShadowJitter j) {
-  switch (j) {
-    case SoftShadowJitter::Exact: return "exact";
-    case SoftShadowJitter::Approx: return "approx";
-    case SoftShadowJitter::ApproxRatio: return "approx-ratio";
-  }
-  return "?";
-}
-
-bool parse_soft_shadow_jitter(const std::string& s, SoftShadowJitter& out) {
-  for (SoftShadowJitter j : {SoftShadowJitter::Exact, SoftShadowJitter::Approx, SoftShadowJitter::ApproxRatio})
-    if (s == to_string(j)) {
-      out = j;
-      return true;
-    }
-  return false;
 }
 
 double jitter_constant(const ShadowCaster& c, const glm::dvec3& centre, double extrusion) {

@@ -70,8 +70,9 @@
 namespace onyx {
 
 enum class ShadowMethod : uint8_t { Capped, ZPass, ZFail };
-std::string_view to_string(ShadowMethod m);
-bool parse_shadow_method(const std::string& s, ShadowMethod& out);
+inline constexpr EnumName<ShadowMethod> kShadowMethodNames[]{
+    {ShadowMethod::Capped, "capped"}, {ShadowMethod::ZPass, "zpass"}, {ShadowMethod::ZFail, "zfail"}};
+constexpr EnumNames<ShadowMethod> enum_names(ShadowMethod) { return {kShadowMethodNames}; }
 
 // How a jittered light's volumes follow it (soft shadows, section 6.1.2: "Jittered Light Shadow
 // Volumes" and "Jitter Approximation Shadow Volumes"):
@@ -86,8 +87,9 @@ bool parse_shadow_method(const std::string& s, ShadowMethod& out);
 //   length): the far vertex's movement to first order. Both approximations keep the centre's
 //   silhouette and caps; that, and the first order, is their error.
 enum class SoftShadowJitter : uint8_t { Exact, Approx, ApproxRatio };
-std::string_view to_string(SoftShadowJitter j);
-bool parse_soft_shadow_jitter(const std::string& s, SoftShadowJitter& out);
+inline constexpr EnumName<SoftShadowJitter> kSoftShadowJitterNames[]{
+    {SoftShadowJitter::Exact, "exact"}, {SoftShadowJitter::Approx, "approx"}, {SoftShadowJitter::ApproxRatio, "approx-ratio"}};
+constexpr EnumNames<SoftShadowJitter> enum_names(SoftShadowJitter) { return {kSoftShadowJitterNames}; }
 
 struct ShadowCaster {
   std::string name;

@@ -10,32 +10,6 @@
 
 namespace onyx {
 
-std::string_view to_string(RefractionViewpoint v) { return v == RefractionViewpoint::Tangent ? "tangent" : "snell"; }
-
-std::string_view to_string(RefractionCorrection c) {
-  switch (c) {
-    case RefractionCorrection::None: return "none";
-    case RefractionCorrection::Homography4x4: return "4x4";
-    case RefractionCorrection::Image: return "image";
-  }
-  return "?";
-}
-
-bool parse_refraction_viewpoint(const std::string& s, RefractionViewpoint& out) {
-  if (s == "tangent") out = RefractionViewpoint::Tangent;
-  else if (s == "snell") out = RefractionViewpoint::Snell;
-  else return false;
-  return true;
-}
-
-bool parse_refraction_correction(const std::string& s, RefractionCorrection& out) {
-  if (s == "none") out = RefractionCorrection::None;
-  else if (s == "4x4") out = RefractionCorrection::Homography4x4;
-  else if (s == "image") out = RefractionCorrection::Image;
-  else return false;
-  return true;
-}
-
 glm::dvec3 SpecularView::eye() const {
   const glm::dvec4 e = glm::inverse(view_d) * glm::dvec4(0, 0, 0, 1);
   return glm::dvec3(e) / e.w;

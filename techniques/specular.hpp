@@ -71,10 +71,13 @@ enum class SpecularFaceKind : uint8_t { Mirror, Partial, Refractive };
 enum class RefractionViewpoint : uint8_t { Tangent, Snell };
 enum class RefractionCorrection : uint8_t { None, Homography4x4, Image };
 
-std::string_view to_string(RefractionViewpoint v);
-std::string_view to_string(RefractionCorrection c);
-bool parse_refraction_viewpoint(const std::string& s, RefractionViewpoint& out);
-bool parse_refraction_correction(const std::string& s, RefractionCorrection& out);
+// --set refraction.viewpoint and refraction.correction.
+inline constexpr EnumName<RefractionViewpoint> kRefractionViewpointNames[]{
+    {RefractionViewpoint::Tangent, "tangent"}, {RefractionViewpoint::Snell, "snell"}};
+constexpr EnumNames<RefractionViewpoint> enum_names(RefractionViewpoint) { return {kRefractionViewpointNames}; }
+inline constexpr EnumName<RefractionCorrection> kRefractionCorrectionNames[]{
+    {RefractionCorrection::None, "none"}, {RefractionCorrection::Homography4x4, "4x4"}, {RefractionCorrection::Image, "image"}};
+constexpr EnumNames<RefractionCorrection> enum_names(RefractionCorrection) { return {kRefractionCorrectionNames}; }
 
 // What a level draws with: the camera of that level and what its image is warped by.
 struct SpecularView {

@@ -45,35 +45,6 @@
 
 namespace onyx {
 
-std::string to_string(TransparencyMethod m) {
-  switch (m) {
-    case TransparencyMethod::Btf2: return "btf2";
-    case TransparencyMethod::Btf1: return "btf1";
-    case TransparencyMethod::FtbDz: return "ftb-dz";
-    case TransparencyMethod::FtbTz: return "ftb-tz";
-    case TransparencyMethod::FtbCopy: return "ftb-copy";
-    case TransparencyMethod::DualPeel: return "dual-peel";
-    case TransparencyMethod::Wboit: return "wboit";
-    case TransparencyMethod::Reference: return "reference";
-  }
-  return "?";
-}
-
-std::vector<TransparencyMethod> all_transparency_methods() {
-  return {TransparencyMethod::Btf2,  TransparencyMethod::Btf1,     TransparencyMethod::FtbDz,
-          TransparencyMethod::FtbTz, TransparencyMethod::FtbCopy,  TransparencyMethod::DualPeel,
-          TransparencyMethod::Wboit, TransparencyMethod::Reference};
-}
-
-bool parse_transparency_method(const std::string& s, TransparencyMethod& out) {
-  for (TransparencyMethod m : all_transparency_methods())
-    if (to_string(m) == s) {
-      out = m;
-      return true;
-    }
-  return false;
-}
-
 bool is_exact(TransparencyMethod m) { return m != TransparencyMethod::Wboit; }
 
 int stencil_bits_for_ids(size_t n) {

@@ -41,10 +41,14 @@ enum class TransparencyMethod : uint8_t {
   Reference,  // every fragment captured, sorted and composited on the CPU
 };
 
-std::string to_string(TransparencyMethod m);
-// "btf2", "btf1", "ftb-dz", "ftb-tz", "ftb-copy", "dual-peel", "wboit", "reference".
-bool parse_transparency_method(const std::string& s, TransparencyMethod& out);
-std::vector<TransparencyMethod> all_transparency_methods();
+// --set transparency.method, the stats JSON, the study's tables.
+inline constexpr EnumName<TransparencyMethod> kTransparencyMethodNames[]{
+    {TransparencyMethod::Btf2, "btf2"},          {TransparencyMethod::Btf1, "btf1"},
+    {TransparencyMethod::FtbDz, "ftb-dz"},       {TransparencyMethod::FtbTz, "ftb-tz"},
+    {TransparencyMethod::FtbCopy, "ftb-copy"},   {TransparencyMethod::DualPeel, "dual-peel"},
+    {TransparencyMethod::Wboit, "wboit"},        {TransparencyMethod::Reference, "reference"},
+};
+constexpr EnumNames<TransparencyMethod> enum_names(TransparencyMethod) { return {kTransparencyMethodNames}; }
 bool is_exact(TransparencyMethod m);  // every method but wboit
 // Stencil bits needed to tag n surfaces with the ids 1..n (0 = untagged).
 int stencil_bits_for_ids(size_t n);

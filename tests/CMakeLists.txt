@@ -27,3 +27,6 @@ target_link_libraries(reference_test PRIVATE onyx_reference)
 
 # sweep_test runs the sweep (tools/sweep.hpp), which renders references itself.
 target_link_libraries(sweep_test PRIVATE onyx_sweep)
+
+# settings_test compares docs/settings.md with the table it is generated from.
+target_compile_definitions(settings_test PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

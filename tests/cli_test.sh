@@ -22,6 +22,9 @@ hash_of() { sed -n 's/.*"color_hash": "\([0-9a-f]*\)".*/\1/p' "$1"; }
 
 check "help exits 0 and lists render" bash -c "'$onyx' --help | grep -q 'render'"
 check "render --help documents --set keys" bash -c "'$onyx' render --help | grep -q 'transparency.variant'"
+check "settings lists keys with their values" bash -c "'$onyx' settings | grep -q '^  indirect=none|constant|radiosity (default constant)$'"
+check "settings --markdown is the docs table" bash -c "'$onyx' settings --markdown | grep -q '^| \`reflection.depth\` | integer | \`0..8\` | \`2\` |'"
+expect_fail "settings: unknown option" "unknown option '--html' for settings" settings --html
 expect_fail "no command" "usage" 
 expect_fail "unknown command" "unknown command 'rendr'" rendr
 expect_fail "unknown option" "unknown option '--bogus'" render --bogus

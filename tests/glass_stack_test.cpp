@@ -85,7 +85,7 @@ INSTANTIATE_TEST_SUITE_P(Methods, GlassStack,
                                            TransparencyMethod::FtbTz, TransparencyMethod::FtbCopy,
                                            TransparencyMethod::DualPeel),
                          [](const auto& p) {
-                           std::string n = to_string(p.param);
+                           std::string n(to_string(p.param));
                            std::replace(n.begin(), n.end(), '-', '_');
                            return n;
                          });

@@ -330,7 +330,7 @@ TEST(Reference, SameBitsForAnyThreadCountAndSeed) {
   const Scene s = load_gltf(resolve_scene("bathroom"));
   RenderSettings set;
   set.soft_samples = 4;
-  set.reference_indirect = "path";
+  set.reference_indirect = ReferenceIndirect::Path;
   set.reference_glossy = true;
   ReferenceOptions opt;
   opt.width = 40;

@@ -76,23 +76,15 @@ std::vector<Row> strata_rows(int n) {
 // ---- names and errors ----------------------------------------------------------------------
 
 TEST(SamplePatternNames, RoundTripAndUnknown) {
-  for (SamplePattern p : kAll) {
-    SamplePattern q = p == SamplePattern::Table ? SamplePattern::Halton : SamplePattern::Table;
-    ASSERT_TRUE(parse_sample_pattern(std::string(to_string(p)), q));
-    EXPECT_EQ(q, p);
-  }
+  for (SamplePattern p : kAll) EXPECT_EQ(parse_enum<SamplePattern>(to_string(p)), p);
   EXPECT_EQ(to_string(SamplePattern::Table), "table");
   EXPECT_EQ(to_string(SamplePattern::Stratified), "stratified");
   EXPECT_EQ(to_string(SamplePattern::Halton), "halton");
-  SamplePattern q = SamplePattern::Stratified;
-  EXPECT_TRUE(parse_sample_pattern("HALTON", q));
-  EXPECT_EQ(q, SamplePattern::Halton);
-  for (const char* bad : {"", "jitter", "tables", "halton2", " table"}) {
-    q = SamplePattern::Stratified;
-    EXPECT_FALSE(parse_sample_pattern(bad, q)) << bad;
-    EXPECT_EQ(q, SamplePattern::Stratified) << "out changed by a failed parse of " << bad;
-  }
-  EXPECT_THROW((void)to_string(static_cast<SamplePattern>(7)), Error);
+  EXPECT_EQ(parse_enum<SamplePattern>("HALTON"), SamplePattern::Halton);
+  for (const char* bad : {"", "jitter", "tables", "halton2", " table"}) EXPECT_FALSE(parse_enum<SamplePattern>(bad)) << bad;
+  // A value outside the table (a cast) has no name; the trace writes "?" before the API refuses it.
+  EXPECT_FALSE(is_valid(static_cast<SamplePattern>(7)));
+  EXPECT_EQ(to_string(static_cast<SamplePattern>(7)), "?");
 }
 
 void expect_error(SamplePattern p, int n, const std::string& part) {

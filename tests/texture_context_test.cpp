@@ -207,10 +207,10 @@ TEST(TextureContext, BadStateIsAClearErrorAtTheDraw) {
 }
 
 TEST(TextureContext, TexturedFoggedLitDemoTracesReplayBitExactly) {
-  for (const char* lighting : {"gouraud", "per-pixel"}) {
+  for (DemoLighting lighting : {DemoLighting::Gouraud, DemoLighting::PerPixel}) {
     DemoSettings s;
     s.texture = "checker";
-    s.fog = "exp2";
+    s.fog = FogMode::Exp2;
     s.lighting = lighting;
     s.wireframe = true;
     HardwareConfig hw = hw_small();
@@ -229,7 +229,7 @@ TEST(TextureContext, TexturedFoggedLitDemoTracesReplayBitExactly) {
     opt.hw_overrides = {{"threads", "1"}, {"tile_size", "32"}};
     ReplayResult r = replay_trace(in, "demo.trace", opt);
     const ColorImage img = r.context->read_color(0);
-    EXPECT_EQ(hex64(fnv1a64(img.data(), img.bytes())), hash) << lighting;
+    EXPECT_EQ(hex64(fnv1a64(img.data(), img.bytes())), hash) << to_string(lighting);
   }
 }
 

@@ -78,9 +78,9 @@ TEST(TransparencyStudy, RowPerMethodAndBackToFrontWithinTheRoundingBound) {
   const json j = run_study("", "rgba8");
   const double a_min = min_blend_alpha(load_gltf(resolve_scene("glass-stack")));
   ASSERT_GT(a_min, 0.0);
-  ASSERT_EQ(j["rows"].size(), all_transparency_methods().size());
-  for (TransparencyMethod m : all_transparency_methods()) {
-    const json* r = row_of(j, to_string(m));
+  ASSERT_EQ(j["rows"].size(), enum_values<TransparencyMethod>().size());
+  for (TransparencyMethod m : enum_values<TransparencyMethod>()) {
+    const json* r = row_of(j, std::string(to_string(m)));
     ASSERT_NE(r, nullptr) << to_string(m);
     ASSERT_TRUE(r->contains("config") && r->contains("hardware")) << to_string(m);
     if (r->contains("error_message")) {  // only a method this version does not build may fail

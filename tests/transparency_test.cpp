@@ -186,7 +186,7 @@ TEST_P(DzMethods, MaxIterationsStopsEarlyAndSaysSo) {
 INSTANTIATE_TEST_SUITE_P(All, DzMethods,
                          ::testing::Combine(::testing::ValuesIn(kDzMethods), ::testing::Bool()),
                          [](const auto& p) {
-                           std::string n = to_string(std::get<0>(p.param)) + (std::get<1>(p.param) ? "_shrink" : "_noshrink");
+                           std::string n = std::string(to_string(std::get<0>(p.param))) + (std::get<1>(p.param) ? "_shrink" : "_noshrink");
                            std::replace(n.begin(), n.end(), '-', '_');
                            return n;
                          });
@@ -272,13 +272,8 @@ TEST(Transparency, TzWithTwoZBuffersIsRefusedBeforeDrawing) {
 }
 
 TEST(Transparency, MethodNamesRoundTrip) {
-  for (TransparencyMethod m : all_transparency_methods()) {
-    TransparencyMethod back{};
-    ASSERT_TRUE(parse_transparency_method(to_string(m), back));
-    EXPECT_EQ(back, m);
-  }
-  TransparencyMethod out{};
-  EXPECT_FALSE(parse_transparency_method("btf3", out));
+  for (TransparencyMethod m : enum_values<TransparencyMethod>()) EXPECT_EQ(parse_enum<TransparencyMethod>(to_string(m)), m);
+  EXPECT_FALSE(parse_enum<TransparencyMethod>("btf3"));
 }
 
 }  // namespace

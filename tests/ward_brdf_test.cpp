@@ -187,7 +187,7 @@ TEST(WardFit, ResidualsFiniteAndExponentFallsWithAlpha) {
     double last_n = 1e300;
     for (double alpha : sweep()) {
       const PhongFit f = fit_phong_to_ward(alpha, v);
-      std::printf("%-20s alpha %.3f: k_s %10.4f  n %10.3f  chi2 %.4g  rms %.4g  rel %.4f\n", to_string(v).c_str(),
+      std::printf("%-20s alpha %.3f: k_s %10.4f  n %10.3f  chi2 %.4g  rms %.4g  rel %.4f\n", std::string(to_string(v)).c_str(),
                   alpha, f.k_s, f.n, f.chi_square, f.rms, f.relative_rms);
       EXPECT_TRUE(std::isfinite(f.chi_square) && std::isfinite(f.rms) && std::isfinite(f.relative_rms));
       EXPECT_GE(f.relative_rms, 0.0);

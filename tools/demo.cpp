@@ -111,9 +111,9 @@ DemoResult render_demo(Context& ctx, const DemoSettings& s) {
     ctx.clear_color({0.55f, 0.62f, 0.72f, 1.0f});
     ctx.clear(kClearColor);
   }
-  if (s.lighting != "off") {
+  if (s.lighting != DemoLighting::Off) {
     ctx.lighting_enable(true);
-    ctx.per_pixel_lighting(s.lighting == "per-pixel");
+    ctx.per_pixel_lighting(s.lighting == DemoLighting::PerPixel);
     ctx.light_model_two_sided(true);
     ctx.light_enable(0, true);  // a spot above the floor, looking down
     ctx.light_position(0, {0.8f, 3.5f, 1.0f, 1.0f});
@@ -131,11 +131,11 @@ DemoResult render_demo(Context& ctx, const DemoSettings& s) {
     ctx.material(MaterialFace::FrontAndBack, m);
     ctx.color_material(true);  // the vertex colours (and the panels' alpha) stand for the material
   }
-  if (s.fog != "off") {
+  if (s.fog) {
     ctx.fog_enable(true);
-    ctx.fog_mode(s.fog == "linear" ? FogMode::Linear : s.fog == "exp" ? FogMode::Exp : FogMode::Exp2);
+    ctx.fog_mode(*s.fog);
     ctx.fog_range(4.0f, 11.0f);
-    ctx.fog_density(s.fog == "exp" ? 0.15f : 0.12f);
+    ctx.fog_density(*s.fog == FogMode::Exp ? 0.15f : 0.12f);
     ctx.fog_color({0.55f, 0.62f, 0.72f, 1.0f});
   }
   const bool textured = !s.texture.empty();

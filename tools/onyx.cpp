@@ -9,6 +9,7 @@
 #include <sstream>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -38,6 +39,9 @@ commands:
             (opaque floor and box, three interpenetrating transparent quads composited
             back to front with the DZ buffer)
   scenes    list the bundled scenes
+  settings  list the --set settings (as below): onyx settings [--markdown]; --markdown prints
+            them as the tables of docs/settings.md (regenerate it with
+            onyx settings --markdown > docs/settings.md)
   replay    replay a recorded trace: onyx replay FILE.trace [options]
   compare   compare two images: onyx compare A B [--map DIFF.png] [--threshold T] [--scale S]
             [--json FILE] [--signed FILE.png [--gain G]]; prints JSON (rmse, psnr (null when identical), max_abs, mean_abs,
@@ -67,9 +71,9 @@ options of render and replay:
   --alpha               keep the buffer's alpha channel in --out (RGBA)
   --stats FILE          write JSON: time_ms, color_hash, passes by kind, unit counters
   --hw KEY=VALUE        hardware configuration (repeatable): width, height, color_format
-                        (rgba8|rgba32f), color_buffers (1..4), depth_buffers (1..4),
-                        depth_format (fixed16|fixed24|fixed32|float32), stencil_bits (0..16),
-                        accum_format (none|int16|float32), subpixel_bits (4..8), tile_size,
+                        ({color_format}), color_buffers (1..4), depth_buffers (1..4),
+                        depth_format ({depth_format}), stencil_bits (0..16),
+                        accum_format ({accum_format}), subpixel_bits (4..8), tile_size,
                         threads; for replay, overrides the recorded configuration
   --threads N           tile worker threads (default 0 = the hardware's)
   --tile N              tile size in pixels, 8..256 (default 64)
@@ -88,7 +92,7 @@ render only:
                         numbered and labelled: DIR/NNN-kind-label.color.png, .stencil.png
                         (render: the frame is recorded and replayed to take the pictures)
 
-settings (--set):
+settings (--set KEY=VALUE; docs/settings.md):
 )";
 
 struct Options {
@@ -104,9 +108,14 @@ struct Options {
   std::exit(2);
 }
 
+// The usage text with the format names filled in from their enum tables.
 void print_usage(std::ostream& os) {
-  os << kUsage;
-  for (const auto& [k, h] : setting_help()) os << "  " << k << ": " << h << "\n";
+  std::string text = kUsage;
+  const std::pair<std::string, std::string> names[] = {{"{color_format}", enum_name_list<ColorFormat>()},
+                                                       {"{depth_format}", enum_name_list<DepthFormat>()},
+                                                       {"{accum_format}", enum_name_list<AccumFormat>()}};
+  for (const auto& [field, list] : names) text.replace(text.find(field), field.size(), list);
+  os << text << settings_help_text();
 }
 
 std::pair<std::string, std::string> split_kv(const std::string& opt, const std::string& s) {
@@ -305,11 +314,11 @@ int render(int argc, char** argv) {
       il["soft_shadows"] = {{"samples", s.soft_samples}, {"pattern", to_string(s.soft_pattern)},
                             {"jitter", to_string(s.shadows.jitter)}, {"radius", s.soft_radius}};
       il["aa"] = {{"samples", s.aa_samples}, {"pattern", to_string(s.aa_pattern)}};
-      il["indirect"] = s.indirect;
+      il["indirect"] = to_string(s.indirect);
       il["exposure"] = s.exposure;
-      if (s.indirect == "radiosity") {
+      if (s.indirect == IndirectTerm::Radiosity) {
         il["radiosity"] = {{"patches", sr.radiosity.patches}, {"shots", sr.radiosity.shots},
-                           {"unshot_fraction", sr.radiosity.unshot_fraction}, {"apply", s.radiosity_image ? "image" : "vertex"},
+                           {"unshot_fraction", sr.radiosity.unshot_fraction}, {"apply", to_string(s.radiosity_apply)},
                            {"patch_size", s.radiosity_patch}, {"lights_left_out", sr.radiosity.lights_left_out},
                            {"ambient", {sr.radiosity.ambient.r, sr.radiosity.ambient.g, sr.radiosity.ambient.b}},
                            {"ms", sr.radiosity.ms}};
@@ -548,7 +557,7 @@ int reference(int argc, char** argv) {
     j["settings"] = {{"reflection_depth", m.depth},
                      {"lighting_model", to_string(settings.lighting_model)},
                      {"exposure", settings.exposure},
-                     {"indirect", m.indirect},
+                     {"indirect", to_string(m.indirect)},
                      {"ambient", m.ambient},
                      {"bounces", m.bounces},
                      {"glossy", m.glossy},
@@ -568,6 +577,18 @@ int reference(int argc, char** argv) {
   std::cout << "onyx reference: " << input << ", " << opt.width << "x" << opt.height << ", spp " << spp << ", "
             << r.rays.total() << " rays, " << r.threads << " threads, " << r.ms << " ms, color_hash " << hash
             << (out.empty() ? "" : ", wrote " + out) << "\n";
+  return 0;
+}
+
+// onyx settings [--markdown]: the settings table, as the help lists it or as docs/settings.md.
+int settings(int argc, char** argv) {
+  bool markdown = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--markdown") markdown = true;
+    else usage_error("unknown option '" + a + "' for settings (onyx settings [--markdown])");
+  }
+  std::cout << (markdown ? settings_markdown() : settings_help_text());
   return 0;
 }
 
@@ -604,6 +625,7 @@ int main(int argc, char** argv) {
     if (cmd == "compare") return compare(argc, argv);
     if (cmd == "sweep") return sweep(argc, argv);
     if (cmd == "reference") return reference(argc, argv);
+    if (cmd == "settings") return settings(argc, argv);
     if (cmd == "scenes") {
       for (const auto& n : bundled_scene_names()) std::cout << n << "\n";
       return 0;

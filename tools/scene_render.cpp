@@ -725,7 +725,7 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
         counted = true;
       }
     };
-    const bool transparent_mode = settings.clip_mode == "transparent";
+    const bool transparent_mode = settings.clip_mode == ClipMode::Transparent;
     if (transparent_mode) {
       // Everything the clip may cut away, as transparent surfaces: the opaque meshes at
       // clip.alpha (the same triangles, transforms and culling as draw_scene: the same depths),
@@ -886,7 +886,7 @@ IndirectLight solve_indirect(const Scene& scene, const RenderSettings& settings,
   }
   IndirectLight out;
   out.ambient = 0.0f;
-  out.image_space = settings.radiosity_image;
+  out.image_space = settings.radiosity_apply == RadiosityApply::Image;
   std::map<const SceneMesh*, std::vector<glm::dvec4>> sum;  // rgb weighted, weight
   for (size_t i = 0; i < patches.size(); ++i) {
     const auto [m, t] = owner[i];
@@ -923,8 +923,8 @@ SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSet
     for (SceneMaterial& m : exposed.materials) m.emissive *= settings.exposure;
     use = &exposed;
   }
-  indirect.ambient = settings.indirect == "none" ? 0.0f : kConstantAmbient * settings.exposure;
-  if (settings.indirect == "radiosity") {
+  indirect.ambient = settings.indirect == IndirectTerm::None ? 0.0f : kConstantAmbient * settings.exposure;
+  if (settings.indirect == IndirectTerm::Radiosity) {
     refined = radiosity_scene(*use, settings.radiosity_patch);
     indirect = solve_indirect(refined, settings, resolved_thread_count(ctx.config()), report, progress);
     use = &refined;

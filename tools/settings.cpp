@@ -1,54 +1,25 @@
+// The settings table: every --set key once, with its value type, the field it sets and its help.
 #include "tools/settings.hpp"
 
 #include <charconv>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
+#include <type_traits>
 
 #include "framebuffer/error.hpp"
 
 namespace onyx {
-namespace {
-
-bool parse_int(const std::string& v, int& out) {
-  auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
-  return ec == std::errc() && p == v.data() + v.size();
-}
-
-bool parse_on_off(const std::string& key, const std::string& v) {
-  if (v == "on") return true;
-  if (v == "off") return false;
-  throw Error("--set " + key + ": expected on or off, got '" + v + "'");
-}
-
-std::string format_number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-
-double parse_number(const std::string& key, const std::string& v, double lo, double hi) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(x >= lo && x <= hi))
-    throw Error("--set " + key + ": expected a number in " + format_number(lo) + ".." + format_number(hi) + ", got '" + v +
-                "'");
-  return x;
-}
-
-std::string method_list() {
-  std::string s;
-  for (TransparencyMethod m : all_transparency_methods()) {
-    if (!s.empty()) s += '|';
-    s += to_string(m);
-  }
-  return s;
-}
-
-}  // namespace
 
 TransparencyMethod RenderSettings::effective_method() const {
   if (method_set) return method;
-  if (order == "front-to-back") return ftb;
+  if (order == TransparencyOrder::FrontToBack) {
+    switch (ftb) {
+      case FrontToBackVariant::Dz: return TransparencyMethod::FtbDz;
+      case FrontToBackVariant::Tz: return TransparencyMethod::FtbTz;
+      case FrontToBackVariant::DzCopy: return TransparencyMethod::FtbCopy;
+    }
+  }
   return two_pass ? TransparencyMethod::Btf2 : TransparencyMethod::Btf1;
 }
 
@@ -60,273 +31,481 @@ TransparencyOptions RenderSettings::transparency_options() const {
   return o;
 }
 
-const std::map<std::string, std::string>& setting_help() {
-  static const std::map<std::string, std::string> help{
-      {"transparency.method",
-       method_list() + " (default btf2). btf2/btf1: back to front with the DZ buffer, two passes or one "
-       "(one needs 2 colour buffers); ftb-dz/ftb-tz/ftb-copy: front to back, opaque depth redrawn / in the "
-       "TZ buffer's STATIC / copied each iteration (tz and copy need --hw depth_buffers=3); dual-peel: "
-       "min-max peeling (needs --hw color_format=rgba32f); wboit: weighted blended OIT, one pass, "
-       "approximate (rgba32f); reference: every fragment captured and composited on the CPU"},
-      {"transparency.max_iterations", "upper bound on peeling iterations, 1..255 (default 16)"},
-      {"transparency.shrink", "on (default) or off: the shrinking stencil area of section 3.3.2"},
-      {"transparency.variant", "demo: two-pass (default) or one-pass; the same as method btf2 / btf1"},
-      {"transparency.order", "demo: back-to-front (default) or front-to-back (with transparency.zbuffer)"},
-      {"transparency.zbuffer", "demo, front-to-back: tz (default), dz or dz-copy; the same as method ftb-tz / ftb-dz / ftb-copy"},
-      {"clip.surface", "scenes: the mesh used as a clipping surface (chapter 8), or none; default: the mesh the "
-                       "scene marks with extras.onyx.clip_surface, if any"},
-      {"clip.mode", "scenes: clip (default: the geometry in front of the clip surface is removed) or transparent "
-                    "(it is drawn transparent over the clip rendering: the transparency surface)"},
-      {"clip.alpha", "scenes, clip.mode=transparent: opacity of the revealed geometry, 0..1 (default 0.3)"},
-      {"clip.wireframe", "scenes: on (default) or off: draw the clip surface as lines afterwards"},
-      {"specular.enabled", "scenes: on (default) or off: the specular images of mirrors, partially specular and "
-                           "refractive faces (chapter 3); off draws every face with its own look"},
-      {"specular.cull", "scenes: on (default) or off: a face whose mask draws nothing (an occlusion query) spawns no "
-                        "image; off draws every image the recursion predicts, n (n - 1)^(i - 1) at level i"},
-      {"reflection.depth", "scenes: levels of specular images (reflections of reflections, refractions), 0..8 "
-                           "(default 2: a refracting slab needs 2, in and out); needs depth <= 2^stencil_bits - 1"},
-      {"refraction.viewpoint", "scenes: tangent (default: the paraxial tangent law of appendix B) or snell (the camera "
-                               "rotated by Snell's law about its view axis' hit point, the original implementation)"},
-      {"refraction.correction", "scenes: image (default: the image_transform extension, a 3x3 map after projection, "
-                                "depth kept), 4x4 (the map in the projection with zero Z scale: no Z-buffering in the "
-                                "refracted image) or none (appendix A)"},
-      {"translucency.samples", "scenes: stochastically sheared images per translucent face, accumulated, 1..1024 "
-                               "(default 8; 1 = fog only; needs the accumulation buffer)"},
-      {"translucency.shear", "scenes: multiplier m on each translucent material's shear_jitter, >= 0 (default 1)"},
-      {"translucency.fog_max", "scenes: fog range beyond a translucent face in scene units, >= 0, or material "
-                               "(default: each material's translucency_fog)"},
-      {"shadows.enabled", "scenes: on (default) or off: shadow volumes per light (chapter 4), in every specular "
-                          "image too (the recursive frame of chapter 5); not in clipped scenes (chapter 8)"},
-      {"shadows.method", "scenes: capped (default: z-pass with the dissertation's cap where the camera is inside a "
-                         "volume), zpass (no cap: wrong with the camera inside a volume) or zfail (Carmack's reverse, "
-                         "capped volumes, an infinite far plane)"},
-      {"shadows.two_sided", "scenes: off (default) or on: count both facings in one pass (the two_sided_stencil "
-                            "extension)"},
-      {"light_volumes.enabled", "scenes: on (default) or off: light reflected by mirrors and partially specular "
-                                "faces and passed by glass, through their light volumes, with shadows before and after "
-                                "the bounce (section 4.3; needs shadows.enabled); off: glass casts no shadow"},
-      {"light_volumes.filter", "scenes: on (default) or off: a textured glass filters the light through it by its "
-                               "texture projected from the light (figure 4.14)"},
-      {"shadows.specular_bounces", "scenes: 0, 1 (default) or 2: how many mirror or partially specular bounces the "
-                                   "light takes (with its shadows before, between and after them)"},
-      {"light_volumes.clip_levels", "scenes: 2 (default) or 1: a twice-reflected light's volume is the intersection "
-                                    "of both faces' volumes, or the last face's alone (cheaper, too much light)"},
-      {"lighting.model", "scenes: blinn (default: GL's N.H lobe, the exponent from the material's roughness), phong "
-                         "(R.V), fit-phong (the N.H lobe with k_s and n fitted to Ward's Gaussian at the material's "
-                         "alpha = roughness^2, section 6.2) or ward (Ward's 1992 BRDF itself, per pixel by default)"},
-      {"lighting.per_pixel", "scenes: auto (default: per pixel for lighting.model=ward, per vertex (Gouraud) "
-                             "otherwise), on or off: the per_pixel_lighting extension"},
-      {"soft_shadows.samples", "scenes: jittered light positions per point light, 1..1024 (default 1: hard "
-                               "shadows); the frames are accumulated (section 6.1.2; needs the accumulation buffer)"},
-      {"soft_shadows.pattern", "scenes: stratified (default), table (the jitter tables: 2, 3, 4, 5, 6, 8, 9, 12, 16, "
-                               "24, 32 or 66 samples) or halton: where the light's samples lie on its disc"},
-      {"soft_shadows.jitter", "scenes: exact (default: every sample's volumes rebuilt), approx (the centre's volumes "
-                              "with the far vertices moved by the jitter times a constant per caster) or approx-ratio "
-                              "(times each vertex's distance ratio; section 6.1.2)"},
-      {"soft_shadows.radius", "scenes: the radius of each point light's disc, in scene units, >= 0 (default 0.15)"},
-      {"aa.samples", "scenes: jittered camera positions (antialiasing), 1..1024 (default 1); with soft_shadows.samples "
-                     "the frames are lcm(aa.samples, soft_shadows.samples)"},
-      {"aa.pattern", "scenes: stratified (default), table or halton: the sub-pixel camera offsets"},
-      {"indirect", "scenes: constant (default: a global ambient of 0.25 in the first pass), none, or radiosity (the "
-                   "indirect part of a progressive-refinement radiosity solution, total minus first bounce, as the "
-                   "vertex colours of the diffuse meshes in the first pass; section 6.3)"},
-      {"radiosity.shots", "scenes, indirect=radiosity: shooting iterations after the first bounce, 0..100000 (default "
-                          "200; 0: until 0.1% of the power is left unshot)"},
-      {"radiosity.patch", "scenes, indirect=radiosity: the diffuse meshes are subdivided (midpoint splits) until every "
-                          "edge is at most this long, in scene units, > 0 (default 0.35); every pass draws the "
-                          "subdivided meshes"},
-      {"radiosity.apply", "scenes, indirect=radiosity: vertex (default: the first pass's colours, seen in specular "
-                          "images too) or image (added to the finished image where a diffuse mesh is seen; masked at "
-                          "specular faces)"},
-      {"radiosity.ambient", "scenes, indirect=radiosity: on (default) or off: the light not shot yet, spread as "
-                            "Cohen et al.'s ambient term (the unshot power over the area, interreflected at the mean "
-                            "reflectance)"},
-      {"lighting.exposure", "scenes: every light's intensity, every emission and the constant ambient scaled by "
-                            "this, > 0 (default 1): the image's exposure before the clamp to [0, 1]"},
-      {"reference.indirect", "onyx reference: auto (default: as indirect says: none, constant, or path for radiosity), "
-                             "none, constant (the global ambient of 0.25 x lighting.exposure) or path (diffuse "
-                             "interreflection path-traced, reference.bounces bounces, replacing the ambient)"},
-      {"reference.bounces", "onyx reference, reference.indirect=path: diffuse bounces, 1..16 (default 2)"},
-      {"reference.blend_shadows", "onyx reference: off (default: alphaMode BLEND surfaces cast no shadow, as in onyx "
-                                  "render, where they are no shadow casters) or on (each passes 1 - alpha of the light: "
-                                  "its coverage)"},
-      {"reference.glossy", "onyx reference: off (default) or on: the glossy reflection of the surroundings by "
-                           "sampling Ward's BRDF (rho_s the specular colour, the material's alpha) on every surface "
-                           "that is not a specular face, to reflection.depth levels"},
-      {"seed", "scenes: the seed of every stochastic choice (translucency shears, stratified and halton "
-               "patterns), an integer >= 0 (default 1)"},
-      {"demo.wireframe", "on or off (default off): outline the transparent quads with lines"},
-      {"demo.texture", "off (default), checker, or an image file (PNG, EXR, ...): texture the floor"},
-      {"demo.fog", "off (default), linear, exp or exp2: fog on the eye distance"},
-      {"demo.lighting", "off (default), gouraud or per-pixel: a spot light and a sun, Blinn specular"},
+namespace {
+
+// ---- value types: each parses a --set value, writes one back, and says what it takes ----
+// `values` is the short form of the help and docs ("0..8"), `expected` the phrase of the error
+// message ("an integer in 0..8"). A type whose values are a few words lists them (`words`).
+
+// "1e+06" as "1e6": numbers written the way they are typed.
+std::string format_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  std::string s = buf;
+  const size_t e = s.find('e');
+  if (e != std::string::npos) {
+    std::string exp = s.substr(e + 1);
+    const bool negative = exp[0] == '-';
+    if (exp[0] == '+' || exp[0] == '-') exp.erase(0, 1);
+    while (exp.size() > 1 && exp[0] == '0') exp.erase(0, 1);
+    s = s.substr(0, e) + "e" + (negative ? "-" : "") + exp;
+  }
+  return s;
+}
+
+// "a, b or c".
+std::string either(const std::vector<std::string>& words) {
+  const std::vector<std::string_view> v(words.begin(), words.end());
+  return alternatives(v);
+}
+
+struct OnOff {
+  using type = bool;
+  static constexpr SettingType kType = SettingType::Bool;
+  std::optional<bool> parse(std::string_view v) const {
+    if (v == "on") return true;
+    if (v == "off") return false;
+    return std::nullopt;
+  }
+  std::string write(bool b) const { return b ? "on" : "off"; }
+  std::vector<std::string> words() const { return {"on", "off"}; }
+  std::string values() const { return "on|off"; }
+  std::string expected() const { return either(words()); }
+};
+
+// An integer in lo..hi; a range of at most three values is listed ("0, 1 or 2").
+template <typename T = int>
+struct IntRange {
+  using type = T;
+  static constexpr SettingType kType = SettingType::Integer;
+  T lo, hi;
+  std::optional<T> parse(std::string_view v) const {
+    T n{};
+    const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+    if (ec != std::errc() || p != v.data() + v.size() || n < lo || n > hi) return std::nullopt;
+    return n;
+  }
+  std::string write(T n) const { return std::to_string(n); }
+  std::vector<std::string> words() const {
+    std::vector<std::string> w;
+    if (hi - lo < 3)
+      for (T n = lo; n <= hi; ++n) w.push_back(write(n));
+    return w;
+  }
+  std::string values() const {
+    if (hi == std::numeric_limits<T>::max()) return ">= " + write(lo);
+    return write(lo) + ".." + write(hi);
+  }
+  std::string expected() const {
+    if (!words().empty()) return either(words());
+    if (hi == std::numeric_limits<T>::max()) return "an integer >= " + write(lo);
+    return "an integer in " + values();
+  }
+};
+
+// A number in lo..hi, stored as T (float or double).
+template <typename T>
+struct Real {
+  using type = T;
+  static constexpr SettingType kType = SettingType::Number;
+  double lo, hi;
+  std::optional<T> parse(std::string_view v) const {
+    const std::string text(v);
+    char* end = nullptr;
+    const double x = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(x >= lo && x <= hi)) return std::nullopt;
+    return static_cast<T>(x);
+  }
+  std::string write(T x) const { return format_number(static_cast<double>(x)); }
+  std::vector<std::string> words() const { return {}; }
+  std::string values() const { return format_number(lo) + ".." + format_number(hi); }
+  std::string expected() const { return "a number in " + values(); }
+};
+
+// A name of E's table (framebuffer/enum_names.hpp).
+template <NamedEnum E>
+struct Choice {
+  using type = E;
+  static constexpr SettingType kType = SettingType::Choice;
+  std::optional<E> parse(std::string_view v) const { return parse_enum<E>(v); }
+  std::string write(E e) const { return std::string(to_string(e)); }
+  std::vector<std::string> words() const {
+    std::vector<std::string> w;
+    for (E e : enum_values<E>()) w.push_back(write(e));
+    return w;
+  }
+  std::string values() const { return enum_name_list<E>(); }
+  std::string expected() const { return enum_alternatives<E>(); }
+};
+
+// Any non-empty text (a mesh name, a file).
+struct Text {
+  using type = std::string;
+  static constexpr SettingType kType = SettingType::Text;
+  std::string_view shape;     // "MESH|none"
+  std::string_view expects;   // "a mesh name or none"
+  std::optional<std::string> parse(std::string_view v) const {
+    if (v.empty()) return std::nullopt;
+    return std::string(v);
+  }
+  std::string write(const std::string& s) const { return s; }
+  std::vector<std::string> words() const { return {}; }
+  std::string values() const { return std::string(shape); }
+  std::string expected() const { return std::string(expects); }
+};
+
+template <typename T>
+struct is_optional : std::false_type {};
+template <typename T>
+struct is_optional<std::optional<T>> : std::true_type {};
+
+// Inner's values or one word that stands for `sentinel` (demo.fog=off: no fog; T an optional
+// and the sentinel nullopt), as in translucency.fog_max=material (-1: each material's own).
+template <typename Inner, typename T = typename Inner::type>
+struct OrWord {
+  using type = T;
+  static constexpr SettingType kType = Inner::kType;
+  Inner inner;
+  std::string_view word;
+  T sentinel;
+  std::optional<T> parse(std::string_view v) const {
+    if (v == word) return std::optional<T>(std::in_place, sentinel);
+    if (auto x = inner.parse(v)) return std::optional<T>(std::in_place, *x);
+    return std::nullopt;
+  }
+  std::string write(const T& t) const {
+    if (t == sentinel) return std::string(word);
+    if constexpr (is_optional<T>::value) return inner.write(*t);
+    else return inner.write(t);
+  }
+  std::vector<std::string> words() const {
+    std::vector<std::string> w = inner.words();
+    if (!w.empty()) w.insert(w.begin(), std::string(word));
+    return w;
+  }
+  std::string values() const { return std::string(word) + "|" + inner.values(); }
+  std::string expected() const {
+    if (!words().empty()) return either(words());
+    return std::string(word) + " or " + inner.expected();
+  }
+};
+
+// ---- building the table's entries ----
+
+// A setting of any value type, through a getter and a setter.
+template <typename Type, typename Get, typename Set>
+Setting setting(std::string_view key, Type type, Get get, Set set, std::string_view help) {
+  Setting s;
+  s.key = key;
+  s.type = Type::kType;
+  s.values = type.values();
+  s.help = help;
+  s.set = [name = std::string(key), type, set](RenderSettings& r, std::string_view v) {
+    const std::optional<typename Type::type> x = type.parse(v);
+    if (!x) throw Error("--set " + name + ": expected " + type.expected() + ", got '" + std::string(v) + "'");
+    set(r, *x);
   };
-  return help;
+  s.get = [type, get](const RenderSettings& r) { return type.write(get(r)); };
+  s.default_value = s.get(RenderSettings{});
+  return s;
+}
+
+// A setting that is a field of RenderSettings, by its member path:
+// field<&RenderSettings::specular, &SpecularOptions::depth>("reflection.depth", ...).
+template <auto... Path, typename Type>
+Setting field(std::string_view key, Type type, std::string_view help) {
+  return setting(
+      key, type, [](const RenderSettings& r) -> const typename Type::type& { return (r .* ... .* Path); },
+      [](RenderSettings& r, const typename Type::type& v) { (r .* ... .* Path) = v; }, help);
+}
+
+using S = RenderSettings;
+
+std::vector<SettingGroup> make_table() {
+  return {
+      {"Sorted transparency (section 3.3)",
+       "the demo and the scenes",
+       {
+           setting(
+               "transparency.method", Choice<TransparencyMethod>{}, [](const S& s) { return s.method; },
+               [](S& s, TransparencyMethod m) {
+                 s.method = m;
+                 s.method_set = true;
+               },
+               "how the transparent surfaces are composited. btf2, btf1: back to front with the DZ buffer, two passes "
+               "or one (one needs 2 colour buffers); ftb-dz, ftb-tz, ftb-copy: front to back, the opaque depth redrawn, "
+               "in the TZ buffer's STATIC or copied each iteration (tz and copy need --hw depth_buffers=3); dual-peel: "
+               "min-max peeling (needs --hw color_format=rgba32f); wboit: weighted blended OIT, one pass, approximate "
+               "(rgba32f); reference: every fragment captured and composited on the CPU"),
+           field<&S::max_iterations>("transparency.max_iterations", IntRange<>{1, 255},
+                                     "upper bound on peeling iterations"),
+           field<&S::shrink>("transparency.shrink", OnOff{},
+                             "the shrinking stencil area of section 3.3.2: a pixel where an iteration drew nothing is "
+                             "closed for every later iteration"),
+           setting(
+               "transparency.variant", Choice<BackToFrontPasses>{},
+               [](const S& s) { return s.two_pass ? BackToFrontPasses::Two : BackToFrontPasses::One; },
+               [](S& s, BackToFrontPasses p) { s.two_pass = p == BackToFrontPasses::Two; },
+               "the demo's first spelling of transparency.method btf2 (two-pass) and btf1 (one-pass)"),
+           field<&S::order>("transparency.order", Choice<TransparencyOrder>{},
+                            "the demo's first spelling: front-to-back is transparency.method ftb-tz, ftb-dz or "
+                            "ftb-copy, as transparency.zbuffer says"),
+           field<&S::ftb>("transparency.zbuffer", Choice<FrontToBackVariant>{},
+                          "with transparency.order=front-to-back: tz, dz and dz-copy are transparency.method ftb-tz, "
+                          "ftb-dz and ftb-copy"),
+       }},
+      {"Clipping and transparency surfaces (chapter 8)",
+       "the scenes",
+       {
+           field<&S::clip_surface>("clip.surface", Text{"MESH|none", "a mesh name or none"},
+                                   "the mesh used as a clipping surface, or none; unset: the mesh the scene marks with "
+                                   "extras.onyx.clip_surface, if any"),
+           field<&S::clip_mode>("clip.mode", Choice<ClipMode>{},
+                                "clip: the geometry in front of the clip surface is removed; transparent: it is drawn "
+                                "transparent over the clip rendering (the transparency surface)"),
+           field<&S::clip_alpha>("clip.alpha", Real<float>{0.0, 1.0},
+                                 "with clip.mode=transparent: the opacity of the revealed geometry"),
+           field<&S::clip_wireframe>("clip.wireframe", OnOff{}, "draw the clip surface as lines afterwards"),
+       }},
+      {"Specular surfaces (chapter 3)",
+       "the scenes",
+       {
+           field<&S::specular, &SpecularOptions::enabled>(
+               "specular.enabled", OnOff{},
+               "the specular images of mirrors, partially specular and refractive faces; off draws every face with "
+               "its own look"),
+           field<&S::specular, &SpecularOptions::cull>(
+               "specular.cull", OnOff{},
+               "a face whose mask draws nothing (an occlusion query) spawns no image; off draws every image the "
+               "recursion predicts, n (n - 1)^(i - 1) at level i"),
+           field<&S::specular, &SpecularOptions::depth>(
+               "reflection.depth", IntRange<>{0, kMaxSpecularDepth},
+               "levels of specular images (reflections of reflections, refractions; a refracting slab needs 2, in and "
+               "out); needs depth <= 2^stencil_bits - 1"),
+           field<&S::specular, &SpecularOptions::viewpoint>(
+               "refraction.viewpoint", Choice<RefractionViewpoint>{},
+               "tangent: the paraxial tangent law of appendix B; snell: the camera rotated by Snell's law about its "
+               "view axis' hit point (the original implementation)"),
+           field<&S::specular, &SpecularOptions::correction>(
+               "refraction.correction", Choice<RefractionCorrection>{},
+               "appendix A's correction of the refracted image. image: the image_transform extension, a 3x3 map "
+               "after projection, depth kept; 4x4: the map in the projection with zero Z scale (no Z-buffering in "
+               "the refracted image); none"),
+           field<&S::specular, &SpecularOptions::translucency_samples>(
+               "translucency.samples", IntRange<>{1, 1024},
+               "stochastically sheared images per translucent face, accumulated (1 = fog only; needs the "
+               "accumulation buffer)"),
+           field<&S::specular, &SpecularOptions::shear_scale>(
+               "translucency.shear", Real<double>{0.0, 1e6}, "a multiplier on each translucent material's shear_jitter"),
+           field<&S::specular, &SpecularOptions::fog_max>(
+               "translucency.fog_max", OrWord<Real<double>>{{0.0, 1e12}, "material", -1.0},
+               "the fog range beyond a translucent face in scene units; material: each material's translucency_fog"),
+       }},
+      {"Shadows and light from mirrors (chapters 4 and 5)",
+       "the scenes",
+       {
+           field<&S::shadows, &ShadowOptions::enabled>(
+               "shadows.enabled", OnOff{},
+               "shadow volumes per light, in every specular image too (the recursive frame of chapter 5); not in "
+               "clipped scenes (chapter 8)"),
+           field<&S::shadows, &ShadowOptions::method>(
+               "shadows.method", Choice<ShadowMethod>{},
+               "capped: z-pass with the dissertation's cap where the camera is inside a volume; zpass: no cap (wrong "
+               "with the camera inside a volume); zfail: Carmack's reverse, capped volumes, an infinite far plane"),
+           field<&S::shadows, &ShadowOptions::two_sided>(
+               "shadows.two_sided", OnOff{}, "count both facings in one pass (the two_sided_stencil extension)"),
+           field<&S::light_volumes>(
+               "light_volumes.enabled", OnOff{},
+               "light reflected by mirrors and partially specular faces and passed by glass, through their light "
+               "volumes, with shadows before and after the bounce (section 4.3; needs shadows.enabled); off: glass "
+               "casts no shadow"),
+           field<&S::light_filter>("light_volumes.filter", OnOff{},
+                                   "a textured glass filters the light through it by its texture projected from the "
+                                   "light (figure 4.14)"),
+           field<&S::specular_bounces>("shadows.specular_bounces", IntRange<>{0, 2},
+                                       "how many mirror or partially specular bounces the light takes (with its "
+                                       "shadows before, between and after them)"),
+           field<&S::clip_levels>("light_volumes.clip_levels", IntRange<>{1, 2},
+                                  "2: a twice-reflected light's volume is the intersection of both faces' volumes; 1: "
+                                  "the last face's alone (cheaper, too much light)"),
+       }},
+      {"Illumination (chapter 6)",
+       "the scenes",
+       {
+           field<&S::lighting_model>(
+               "lighting.model", Choice<SpecularModel>{},
+               "blinn: GL's N.H lobe, the exponent from the material's roughness; phong: R.V; fit-phong: the N.H lobe "
+               "with k_s and n fitted to Ward's Gaussian at the material's alpha = roughness^2 (section 6.2); ward: "
+               "Ward's 1992 BRDF itself, per pixel by default"),
+           field<&S::per_pixel>("lighting.per_pixel", Choice<PerPixelLighting>{},
+                                "the per_pixel_lighting extension; auto: per pixel for lighting.model=ward, per vertex "
+                                "(Gouraud) otherwise"),
+           field<&S::exposure>("lighting.exposure", Real<float>{1e-6, 1e6},
+                               "every light's intensity, every emission and the constant ambient scaled by this: the "
+                               "image's exposure before the clamp to [0, 1]"),
+           field<&S::soft_samples>("soft_shadows.samples", IntRange<>{1, kMaxSamplePatternSize},
+                                   "jittered light positions per point light (1: hard shadows); the frames are "
+                                   "accumulated (section 6.1.2; needs the accumulation buffer)"),
+           field<&S::soft_pattern>("soft_shadows.pattern", Choice<SamplePattern>{},
+                                   "where the light's samples lie on its disc; table: the jitter tables, of 2, 3, 4, "
+                                   "5, 6, 8, 9, 12, 16, 24, 32 or 66 samples"),
+           field<&S::shadows, &ShadowOptions::jitter>(
+               "soft_shadows.jitter", Choice<SoftShadowJitter>{},
+               "exact: every sample's volumes rebuilt; approx: the centre's volumes with the far vertices moved by the "
+               "jitter times a constant per caster; approx-ratio: times each vertex's distance ratio (section 6.1.2)"),
+           field<&S::soft_radius>("soft_shadows.radius", Real<double>{0.0, 1e6},
+                                  "the radius of each point light's disc, in scene units"),
+           field<&S::aa_samples>("aa.samples", IntRange<>{1, kMaxSamplePatternSize},
+                                 "jittered camera positions (antialiasing); with soft_shadows.samples the frames are "
+                                 "lcm(aa.samples, soft_shadows.samples)"),
+           field<&S::aa_pattern>("aa.pattern", Choice<SamplePattern>{}, "the sub-pixel camera offsets"),
+           field<&S::indirect>("indirect", Choice<IndirectTerm>{},
+                               "constant: a global ambient of 0.25 in the first pass; none; radiosity: the indirect part "
+                               "of a progressive-refinement radiosity solution (total minus first bounce) as the vertex "
+                               "colours of the diffuse meshes in the first pass (section 6.3)"),
+           field<&S::radiosity_shots>("radiosity.shots", IntRange<>{0, 100000},
+                                      "with indirect=radiosity: shooting iterations after the first bounce (0: until "
+                                      "0.1% of the power is left unshot)"),
+           field<&S::radiosity_patch>("radiosity.patch", Real<double>{1e-6, 1e12},
+                                      "with indirect=radiosity: the diffuse meshes are subdivided (midpoint splits) "
+                                      "until every edge is at most this long, in scene units; every pass draws the "
+                                      "subdivided meshes"),
+           field<&S::radiosity_apply>("radiosity.apply", Choice<RadiosityApply>{},
+                                      "with indirect=radiosity. vertex: the first pass's colours, seen in specular "
+                                      "images too; image: added to the finished image where a diffuse mesh is seen "
+                                      "(masked at specular faces)"),
+           field<&S::radiosity_ambient>("radiosity.ambient", OnOff{},
+                                        "with indirect=radiosity: the light not shot yet, spread as Cohen et al.'s "
+                                        "ambient term (the unshot power over the area, interreflected at the mean "
+                                        "reflectance)"),
+           field<&S::specular, &SpecularOptions::seed>(
+               "seed", IntRange<uint64_t>{0, std::numeric_limits<uint64_t>::max()},
+               "the seed of every stochastic choice (translucency shears, stratified and halton patterns, form-factor "
+               "rays)"),
+       }},
+      {"The reference ray tracer (docs/reference.md)",
+       "onyx reference (onyx render ignores them)",
+       {
+           field<&S::reference_indirect>("reference.indirect", Choice<ReferenceIndirect>{},
+                                         "auto: as indirect says (none, constant, or path for radiosity); constant: the "
+                                         "global ambient of 0.25 x lighting.exposure; path: diffuse interreflection "
+                                         "path-traced, reference.bounces bounces, replacing the ambient"),
+           field<&S::reference_bounces>("reference.bounces", IntRange<>{1, 16},
+                                        "with reference.indirect=path: the diffuse bounces"),
+           field<&S::reference_glossy>("reference.glossy", OnOff{},
+                                       "the glossy reflection of the surroundings by sampling Ward's BRDF (rho_s the "
+                                       "specular colour, the material's alpha) on every surface that is not a specular "
+                                       "face, to reflection.depth levels"),
+           field<&S::reference_blend_shadows>("reference.blend_shadows", OnOff{},
+                                              "off: alphaMode BLEND surfaces cast no shadow, as in onyx render, where "
+                                              "they are no shadow casters; on: each passes 1 - alpha of the light (its "
+                                              "coverage)"),
+       }},
+      {"The built-in demo",
+       "the demo (onyx render without a scene)",
+       {
+           field<&S::wireframe>("demo.wireframe", OnOff{}, "outline the transparent quads with lines"),
+           setting(
+               "demo.texture", Text{"off|checker|FILE", "off, checker or an image file"},
+               [](const S& s) { return s.texture.empty() ? std::string("off") : s.texture; },
+               [](S& s, const std::string& v) { s.texture = v == "off" ? "" : v; },
+               "texture the floor (modulate): a checkerboard or an image file (PNG, EXR, ...)"),
+           field<&S::fog>("demo.fog", OrWord<Choice<FogMode>, std::optional<FogMode>>{{}, "off", std::nullopt},
+                          "fog on the eye distance"),
+           field<&S::lighting>("demo.lighting", Choice<DemoLighting>{},
+                               "a spot light and a sun, Blinn specular, lit per vertex (gouraud) or per pixel"),
+       }},
+  };
+}
+
+// Markdown cells: a '|' would end the cell.
+std::string cell(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+// Words wrapped to `width` columns, every line after the first indented by `indent`.
+std::string wrap(std::string_view text, size_t width, size_t indent) {
+  std::string out, line(indent, ' ');
+  size_t start = 0;
+  while (start < text.size()) {
+    size_t end = text.find(' ', start);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view word = text.substr(start, end - start);
+    if (line.size() > indent && line.size() + 1 + word.size() > width) {
+      out += line + "\n";
+      line.assign(indent, ' ');
+    }
+    if (line.size() > indent) line += ' ';
+    line += word;
+    start = end + 1;
+  }
+  return out + line + "\n";
+}
+
+}  // namespace
+
+const std::vector<SettingGroup>& settings_table() {
+  static const std::vector<SettingGroup> table = make_table();
+  return table;
+}
+
+const Setting* find_setting(std::string_view key) {
+  for (const SettingGroup& g : settings_table())
+    for (const Setting& s : g.settings)
+      if (s.key == key) return &s;
+  return nullptr;
 }
 
 void apply_setting(RenderSettings& s, const std::string& key, const std::string& value) {
-  if (key == "transparency.method") {
-    if (!parse_transparency_method(value, s.method))
-      throw Error("--set transparency.method: expected one of " + method_list() + ", got '" + value + "'");
-    s.method_set = true;
-  } else if (key == "transparency.variant") {
-    if (value == "two-pass") s.two_pass = true;
-    else if (value == "one-pass") s.two_pass = false;
-    else throw Error("--set transparency.variant: expected two-pass or one-pass, got '" + value + "'");
-  } else if (key == "transparency.max_iterations") {
-    int n = 0;
-    if (!parse_int(value, n) || n < 1 || n > 255)
-      throw Error("--set transparency.max_iterations: expected an integer in 1..255, got '" + value + "'");
-    s.max_iterations = n;
-  } else if (key == "transparency.shrink") {
-    s.shrink = parse_on_off(key, value);
-  } else if (key == "transparency.order") {
-    if (value != "back-to-front" && value != "front-to-back")
-      throw Error("--set transparency.order: expected back-to-front or front-to-back, got '" + value + "'");
-    s.order = value;
-  } else if (key == "transparency.zbuffer") {
-    if (value == "tz") s.ftb = TransparencyMethod::FtbTz;
-    else if (value == "dz") s.ftb = TransparencyMethod::FtbDz;
-    else if (value == "dz-copy") s.ftb = TransparencyMethod::FtbCopy;
-    else throw Error("--set transparency.zbuffer: expected tz, dz or dz-copy, got '" + value + "'");
-  } else if (key == "clip.surface") {
-    if (value.empty()) throw Error("--set clip.surface: expected a mesh name or none");
-    s.clip_surface = value;
-  } else if (key == "clip.mode") {
-    if (value != "clip" && value != "transparent")
-      throw Error("--set clip.mode: expected clip or transparent, got '" + value + "'");
-    s.clip_mode = value;
-  } else if (key == "clip.alpha") {
-    char* end = nullptr;
-    const double a = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !(a >= 0.0 && a <= 1.0))
-      throw Error("--set clip.alpha: expected a number in 0..1, got '" + value + "'");
-    s.clip_alpha = static_cast<float>(a);
-  } else if (key == "clip.wireframe") {
-    s.clip_wireframe = parse_on_off(key, value);
-  } else if (key == "specular.enabled") {
-    s.specular.enabled = parse_on_off(key, value);
-  } else if (key == "specular.cull") {
-    s.specular.cull = parse_on_off(key, value);
-  } else if (key == "reflection.depth") {
-    int n = 0;
-    if (!parse_int(value, n) || n < 0 || n > kMaxSpecularDepth)
-      throw Error("--set reflection.depth: expected an integer in 0.." + std::to_string(kMaxSpecularDepth) + ", got '" +
-                  value + "'");
-    s.specular.depth = n;
-  } else if (key == "refraction.viewpoint") {
-    if (!parse_refraction_viewpoint(value, s.specular.viewpoint))
-      throw Error("--set refraction.viewpoint: expected tangent or snell, got '" + value + "'");
-  } else if (key == "refraction.correction") {
-    if (!parse_refraction_correction(value, s.specular.correction))
-      throw Error("--set refraction.correction: expected none, 4x4 or image, got '" + value + "'");
-  } else if (key == "translucency.samples") {
-    int n = 0;
-    if (!parse_int(value, n) || n < 1 || n > 1024)
-      throw Error("--set translucency.samples: expected an integer in 1..1024, got '" + value + "'");
-    s.specular.translucency_samples = n;
-  } else if (key == "translucency.shear") {
-    s.specular.shear_scale = parse_number(key, value, 0.0, 1e6);
-  } else if (key == "translucency.fog_max") {
-    s.specular.fog_max = value == "material" ? -1.0 : parse_number(key, value, 0.0, 1e12);
-  } else if (key == "shadows.enabled") {
-    s.shadows.enabled = parse_on_off(key, value);
-  } else if (key == "shadows.method") {
-    if (!parse_shadow_method(value, s.shadows.method))
-      throw Error("--set shadows.method: expected capped, zpass or zfail, got '" + value + "'");
-  } else if (key == "shadows.two_sided") {
-    s.shadows.two_sided = parse_on_off(key, value);
-  } else if (key == "light_volumes.enabled") {
-    s.light_volumes = parse_on_off(key, value);
-  } else if (key == "light_volumes.filter") {
-    s.light_filter = parse_on_off(key, value);
-  } else if (key == "shadows.specular_bounces") {
-    int n = 0;
-    if (!parse_int(value, n) || n < 0 || n > 2)
-      throw Error("--set shadows.specular_bounces: expected 0, 1 or 2, got '" + value + "'");
-    s.specular_bounces = n;
-  } else if (key == "light_volumes.clip_levels") {
-    int n = 0;
-    if (!parse_int(value, n) || n < 1 || n > 2)
-      throw Error("--set light_volumes.clip_levels: expected 1 or 2, got '" + value + "'");
-    s.clip_levels = n;
-  } else if (key == "lighting.model") {
-    if (value == "blinn") s.lighting_model = SpecularModel::Blinn;
-    else if (value == "phong") s.lighting_model = SpecularModel::Phong;
-    else if (value == "fit-phong") s.lighting_model = SpecularModel::FitPhong;
-    else if (value == "ward") s.lighting_model = SpecularModel::Ward;
-    else throw Error("--set lighting.model: expected blinn, phong, fit-phong or ward, got '" + value + "'");
-  } else if (key == "lighting.per_pixel") {
-    s.per_pixel = value == "auto" ? -1 : parse_on_off(key, value) ? 1 : 0;
-  } else if (key == "soft_shadows.samples" || key == "aa.samples") {
-    int n = 0;
-    if (!parse_int(value, n) || n < 1 || n > 1024)
-      throw Error("--set " + key + ": expected an integer in 1..1024, got '" + value + "'");
-    (key == "aa.samples" ? s.aa_samples : s.soft_samples) = n;
-  } else if (key == "soft_shadows.pattern" || key == "aa.pattern") {
-    SamplePattern p{};
-    if (!parse_sample_pattern(value, p))
-      throw Error("--set " + key + ": expected stratified, table or halton, got '" + value + "'");
-    (key == "aa.pattern" ? s.aa_pattern : s.soft_pattern) = p;
-  } else if (key == "soft_shadows.jitter") {
-    if (!parse_soft_shadow_jitter(value, s.shadows.jitter))
-      throw Error("--set soft_shadows.jitter: expected exact, approx or approx-ratio, got '" + value + "'");
-  } else if (key == "soft_shadows.radius") {
-    s.soft_radius = parse_number(key, value, 0.0, 1e6);
-  } else if (key == "indirect") {
-    if (value != "none" && value != "constant" && value != "radiosity")
-      throw Error("--set indirect: expected none, constant or radiosity, got '" + value + "'");
-    s.indirect = value;
-  } else if (key == "radiosity.shots") {
-    int n = 0;
-    if (!parse_int(value, n) || n < 0 || n > 100000)
-      throw Error("--set radiosity.shots: expected an integer in 0..100000, got '" + value + "'");
-    s.radiosity_shots = n;
-  } else if (key == "radiosity.patch") {
-    s.radiosity_patch = parse_number(key, value, 1e-6, 1e12);
-  } else if (key == "radiosity.apply") {
-    if (value != "vertex" && value != "image")
-      throw Error("--set radiosity.apply: expected vertex or image, got '" + value + "'");
-    s.radiosity_image = value == "image";
-  } else if (key == "radiosity.ambient") {
-    s.radiosity_ambient = parse_on_off(key, value);
-  } else if (key == "lighting.exposure") {
-    s.exposure = static_cast<float>(parse_number(key, value, 1e-6, 1e6));
-  } else if (key == "seed") {
-    unsigned long long n = 0;
-    auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), n);
-    if (ec != std::errc() || p != value.data() + value.size())
-      throw Error("--set seed: expected an integer >= 0, got '" + value + "'");
-    s.specular.seed = n;
-  } else if (key == "reference.indirect") {
-    if (value != "auto" && value != "none" && value != "constant" && value != "path")
-      throw Error("--set reference.indirect: expected auto, none, constant or path, got '" + value + "'");
-    s.reference_indirect = value;
-  } else if (key == "reference.bounces") {
-    int n = 0;
-    if (!parse_int(value, n) || n < 1 || n > 16)
-      throw Error("--set reference.bounces: expected an integer in 1..16, got '" + value + "'");
-    s.reference_bounces = n;
-  } else if (key == "reference.glossy") {
-    s.reference_glossy = parse_on_off(key, value);
-  } else if (key == "reference.blend_shadows") {
-    s.reference_blend_shadows = parse_on_off(key, value);
-  } else if (key == "demo.wireframe") {
-    s.wireframe = parse_on_off(key, value);
-  } else if (key == "demo.texture") {
-    s.texture = value == "off" ? "" : value;
-  } else if (key == "demo.fog") {
-    if (value != "off" && value != "linear" && value != "exp" && value != "exp2")
-      throw Error("--set demo.fog: expected off, linear, exp or exp2, got '" + value + "'");
-    s.fog = value;
-  } else if (key == "demo.lighting") {
-    if (value != "off" && value != "gouraud" && value != "per-pixel")
-      throw Error("--set demo.lighting: expected off, gouraud or per-pixel, got '" + value + "'");
-    s.lighting = value;
-  } else {
-    std::string known;
-    for (const auto& [k, h] : setting_help()) known += (known.empty() ? "" : ", ") + k;
-    throw Error("--set: unknown setting '" + key + "' (known: " + known + ")");
+  if (const Setting* setting = find_setting(key)) return setting->set(s, value);
+  std::string known;
+  for (const SettingGroup& g : settings_table())
+    for (const Setting& k : g.settings) known += (known.empty() ? "" : ", ") + k.key;
+  throw Error("--set: unknown setting '" + key + "' (known: " + known + ")");
+}
+
+// (Appended piece by piece: g++ 12 warns, wrongly, of an overlapping copy in "literal" + string.)
+std::string settings_help_text() {
+  std::string out;
+  for (const SettingGroup& g : settings_table()) {
+    out.append(" ").append(g.title).append(", read by ").append(g.scope).append(":\n");
+    for (const Setting& s : g.settings) {
+      out.append("  ").append(s.key).append("=").append(s.values);
+      if (!s.default_value.empty()) out.append(" (default ").append(s.default_value).append(")");
+      out.append("\n").append(wrap(s.help, 100, 6));
+    }
   }
+  return out;
+}
+
+std::string settings_markdown() {
+  std::string md =
+      "# Settings\n"
+      "\n"
+      "The `--set KEY=VALUE` settings of `onyx render`, `onyx sweep` (`--grid KEY=V1,V2`) and `onyx reference`.\n"
+      "This page is generated from the settings table (tools/settings.cpp) by `onyx settings --markdown`; after a\n"
+      "change to the table, regenerate it with\n"
+      "\n"
+      "    build/bin/onyx settings --markdown > docs/settings.md\n"
+      "\n"
+      "(tests/settings_test.cpp fails while it differs from the table).\n";
+  for (const SettingGroup& g : settings_table()) {
+    md.append("\n## ").append(g.title).append("\n\nRead by ").append(g.scope).append(".\n\n");
+    md.append("| key | type | values | default | meaning |\n| --- | --- | --- | --- | --- |\n");
+    for (const Setting& s : g.settings) {
+      md.append("| `").append(s.key).append("` | ").append(to_string(s.type)).append(" | `").append(cell(s.values));
+      md.append("` | ");
+      if (s.default_value.empty()) md.append("(unset)");
+      else md.append("`").append(cell(s.default_value)).append("`");
+      md.append(" | ").append(cell(s.help)).append(" |\n");
+    }
+  }
+  return md;
 }
 
 }  // namespace onyx

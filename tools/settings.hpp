@@ -1,45 +1,108 @@
-// The --set settings of `onyx render`, shared by the built-in demo and the glTF scenes.
+// The --set settings of `onyx render`, shared by the built-in demo, the glTF scenes and the
+// reference ray tracer: RenderSettings holds the values (the defaults are its member
+// initializers), and the settings table (settings.cpp) names each key once, with its type, the
+// values it takes, its help and the field it sets. apply_setting, the `onyx render --help` list
+// and docs/settings.md (`onyx settings --markdown`) are all made from that table.
 #pragma once
 
-#include <map>
+#include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
+#include "framebuffer/enum_names.hpp"
+#include "raster/fog.hpp"
+#include "raster/lighting.hpp"
+#include "techniques/clip_surface.hpp"
+#include "techniques/front_to_back.hpp"
+#include "techniques/sample_pattern.hpp"
 #include "techniques/shadow_volumes.hpp"
 #include "techniques/specular.hpp"
-#include "techniques/sample_pattern.hpp"
 #include "techniques/transparency.hpp"
-#include "raster/lighting.hpp"
 
 namespace onyx {
 
+// ---- the settings that are a choice of words, and have no enum of their own elsewhere ----
+
+// The demo's first spelling of the transparency method: transparency.variant (two passes or one,
+// back to front) and transparency.order (with transparency.zbuffer, a FrontToBackVariant).
+enum class BackToFrontPasses : uint8_t { Two, One };
+inline constexpr EnumName<BackToFrontPasses> kBackToFrontPassesNames[]{
+    {BackToFrontPasses::Two, "two-pass"}, {BackToFrontPasses::One, "one-pass"}};
+constexpr EnumNames<BackToFrontPasses> enum_names(BackToFrontPasses) { return {kBackToFrontPassesNames}; }
+
+enum class TransparencyOrder : uint8_t { BackToFront, FrontToBack };
+inline constexpr EnumName<TransparencyOrder> kTransparencyOrderNames[]{
+    {TransparencyOrder::BackToFront, "back-to-front"}, {TransparencyOrder::FrontToBack, "front-to-back"}};
+constexpr EnumNames<TransparencyOrder> enum_names(TransparencyOrder) { return {kTransparencyOrderNames}; }
+
+// lighting.per_pixel: the per_pixel_lighting extension, or per pixel for Ward's BRDF only.
+enum class PerPixelLighting : uint8_t { Auto, On, Off };
+inline constexpr EnumName<PerPixelLighting> kPerPixelLightingNames[]{
+    {PerPixelLighting::Auto, "auto"}, {PerPixelLighting::On, "on"}, {PerPixelLighting::Off, "off"}};
+constexpr EnumNames<PerPixelLighting> enum_names(PerPixelLighting) { return {kPerPixelLightingNames}; }
+
+// indirect: the ambient term of the first pass (section 6.3).
+enum class IndirectTerm : uint8_t { None, Constant, Radiosity };
+inline constexpr EnumName<IndirectTerm> kIndirectTermNames[]{
+    {IndirectTerm::None, "none"}, {IndirectTerm::Constant, "constant"}, {IndirectTerm::Radiosity, "radiosity"}};
+constexpr EnumNames<IndirectTerm> enum_names(IndirectTerm) { return {kIndirectTermNames}; }
+
+// radiosity.apply: where the radiosity solution's indirect light is added.
+enum class RadiosityApply : uint8_t { Vertex, Image };
+inline constexpr EnumName<RadiosityApply> kRadiosityApplyNames[]{
+    {RadiosityApply::Vertex, "vertex"}, {RadiosityApply::Image, "image"}};
+constexpr EnumNames<RadiosityApply> enum_names(RadiosityApply) { return {kRadiosityApplyNames}; }
+
+// reference.indirect: the reference ray tracer's indirect light. Auto follows `indirect` (none,
+// constant, or path for radiosity); the tracer's model (ReferenceModel) is never Auto.
+enum class ReferenceIndirect : uint8_t { Auto, None, Constant, Path };
+inline constexpr EnumName<ReferenceIndirect> kReferenceIndirectNames[]{
+    {ReferenceIndirect::Auto, "auto"},
+    {ReferenceIndirect::None, "none"},
+    {ReferenceIndirect::Constant, "constant"},
+    {ReferenceIndirect::Path, "path"},
+};
+constexpr EnumNames<ReferenceIndirect> enum_names(ReferenceIndirect) { return {kReferenceIndirectNames}; }
+
+// demo.lighting: a spot light and a sun, lit per vertex or per pixel.
+enum class DemoLighting : uint8_t { Off, Gouraud, PerPixel };
+inline constexpr EnumName<DemoLighting> kDemoLightingNames[]{
+    {DemoLighting::Off, "off"}, {DemoLighting::Gouraud, "gouraud"}, {DemoLighting::PerPixel, "per-pixel"}};
+constexpr EnumNames<DemoLighting> enum_names(DemoLighting) { return {kDemoLightingNames}; }
+
+// The values of every --set key; settings.cpp's table says which key sets which field.
 struct RenderSettings {
   // ---- sorted transparency (section 3.3) ----
   bool method_set = false;                               // transparency.method given
   TransparencyMethod method = TransparencyMethod::Btf2;  // transparency.method
   int max_iterations = 16;                               // transparency.max_iterations
-  bool shrink = true;                                    // transparency.shrink=on|off
+  bool shrink = true;                                    // transparency.shrink
   // The demo's first spelling of the method (kept): transparency.variant / .order / .zbuffer.
   bool two_pass = true;
-  std::string order = "back-to-front";
-  TransparencyMethod ftb = TransparencyMethod::FtbTz;
+  TransparencyOrder order = TransparencyOrder::BackToFront;
+  FrontToBackVariant ftb = FrontToBackVariant::Tz;
   // ---- clipping and transparency surfaces (chapter 8), scenes only ----
-  std::string clip_surface;         // clip.surface=MESH|none; empty: the scene's marked clip surface
-  std::string clip_mode = "clip";   // clip.mode=clip|transparent
-  float clip_alpha = 0.3f;          // clip.alpha: opacity of the geometry a transparency surface reveals
-  bool clip_wireframe = true;       // clip.wireframe=on|off
+  std::string clip_surface;               // clip.surface=MESH|none; empty: the scene's marked clip surface
+  ClipMode clip_mode = ClipMode::Clip;    // clip.mode
+  float clip_alpha = 0.3f;                // clip.alpha: opacity of the geometry a transparency surface reveals
+  bool clip_wireframe = true;             // clip.wireframe
   // ---- specular surfaces (chapter 3), scenes only ----
-  SpecularOptions specular;  // specular.enabled, reflection.depth, refraction.*, translucency.*
+  SpecularOptions specular;  // specular.enabled, reflection.depth, refraction.*, translucency.*, seed
   // ---- shadow volumes (chapter 4), scenes only ----
-  ShadowOptions shadows;  // shadows.enabled, shadows.method, shadows.two_sided
+  ShadowOptions shadows;  // shadows.enabled, shadows.method, shadows.two_sided, soft_shadows.jitter
   bool light_volumes = true;  // light_volumes.enabled: light from mirrors and through glass (section 4.3)
   bool light_filter = true;   // light_volumes.filter: glass's texture filters its light (figure 4.14)
   int specular_bounces = 1;   // shadows.specular_bounces: mirror bounces the light takes, 0..2
   int clip_levels = 2;        // light_volumes.clip_levels: a two-bounce light volume's faces intersected
   // ---- illumination (chapter 6), scenes only ----
-  SpecularModel lighting_model = SpecularModel::Blinn;  // lighting.model
-  // lighting.per_pixel: -1 auto (per pixel for ward only), 0 off, 1 on (the per_pixel_lighting extension)
-  int per_pixel = -1;
-  bool per_pixel_lighting() const { return per_pixel < 0 ? lighting_model == SpecularModel::Ward : per_pixel == 1; }
+  SpecularModel lighting_model = SpecularModel::Blinn;   // lighting.model
+  PerPixelLighting per_pixel = PerPixelLighting::Auto;  // lighting.per_pixel
+  bool per_pixel_lighting() const {
+    return per_pixel == PerPixelLighting::Auto ? lighting_model == SpecularModel::Ward : per_pixel == PerPixelLighting::On;
+  }
   // Soft shadows and antialiasing (section 6.1.2): whole frames with jittered lights and camera,
   // accumulated. soft_shadows.jitter is shadows.jitter.
   int soft_samples = 1;                                  // soft_shadows.samples
@@ -47,32 +110,66 @@ struct RenderSettings {
   double soft_radius = 0.15;                             // soft_shadows.radius: the area light's radius
   int aa_samples = 1;                                    // aa.samples
   SamplePattern aa_pattern = SamplePattern::Stratified;  // aa.pattern
-  // The ambient term (section 6.3): indirect=none|constant|radiosity.
-  std::string indirect = "constant";
+  IndirectTerm indirect = IndirectTerm::Constant;        // indirect: the ambient term (section 6.3)
   int radiosity_shots = 200;            // radiosity.shots: shooting iterations after the first bounce (0: to 0.1% unshot)
   double radiosity_patch = 0.35;        // radiosity.patch: diffuse meshes subdivided to edges of at most this (scene units)
-  bool radiosity_image = false;         // radiosity.apply=image: added in image space instead of the first pass
+  RadiosityApply radiosity_apply = RadiosityApply::Vertex;  // radiosity.apply
   bool radiosity_ambient = true;        // radiosity.ambient: Cohen et al.'s estimate of the unshot light added
   float exposure = 1.0f;                // lighting.exposure: every light, emission and the ambient scaled
   // ---- the reference ray tracer (bench/reference: onyx reference), ignored by onyx render ----
-  std::string reference_indirect = "auto";  // reference.indirect=auto|none|constant|path
+  ReferenceIndirect reference_indirect = ReferenceIndirect::Auto;  // reference.indirect
   int reference_bounces = 2;                // reference.bounces: diffuse bounces of reference.indirect=path, 1..16
-  bool reference_glossy = false;            // reference.glossy=on|off: glossy reflection sampled from Ward's BRDF
-  bool reference_blend_shadows = false;     // reference.blend_shadows=on|off: BLEND surfaces pass 1 - alpha of the light
+  bool reference_glossy = false;            // reference.glossy: glossy reflection sampled from Ward's BRDF
+  bool reference_blend_shadows = false;     // reference.blend_shadows: BLEND surfaces pass 1 - alpha of the light
   // ---- the demo ----
-  bool wireframe = false;         // demo.wireframe=on|off: outline the transparent quads
-  std::string texture;            // demo.texture=off|checker|FILE: texture the floor (modulate)
-  std::string fog = "off";        // demo.fog=off|linear|exp|exp2
-  std::string lighting = "off";   // demo.lighting=off|gouraud|per-pixel: a spot and a sun
+  bool wireframe = false;                     // demo.wireframe: outline the transparent quads
+  std::string texture;                        // demo.texture=off|checker|FILE (empty: off): texture the floor
+  std::optional<FogMode> fog;                 // demo.fog (none: off)
+  DemoLighting lighting = DemoLighting::Off;  // demo.lighting
 
   // The method in effect: transparency.method, else the demo's order/variant/zbuffer.
   TransparencyMethod effective_method() const;
   TransparencyOptions transparency_options() const;
 };
 
-// Known --set keys with their help text.
-const std::map<std::string, std::string>& setting_help();
-// Applies one --set key=value; throws onyx::Error naming the key or value.
+// ---- the settings table ----
+
+// What a key takes (the "type" column of docs/settings.md).
+enum class SettingType : uint8_t { Bool, Integer, Number, Choice, Text };
+inline constexpr EnumName<SettingType> kSettingTypeNames[]{
+    {SettingType::Bool, "bool"},     {SettingType::Integer, "integer"}, {SettingType::Number, "number"},
+    {SettingType::Choice, "choice"}, {SettingType::Text, "text"},
+};
+constexpr EnumNames<SettingType> enum_names(SettingType) { return {kSettingTypeNames}; }
+
+// One --set key. values, default_value, set and get are made from the key's value type and field
+// (settings.cpp); nothing else spells them.
+struct Setting {
+  std::string key;
+  SettingType type = SettingType::Text;
+  std::string values;         // what it takes: "on|off", "0..8", "btf2|btf1|...", "MESH|none"
+  std::string default_value;  // get(RenderSettings{}); empty when the default has no spelling
+  std::string help;
+  // Parses and stores; throws onyx::Error "--set KEY: expected ..., got 'VALUE'".
+  std::function<void(RenderSettings&, std::string_view)> set;
+  std::function<std::string(const RenderSettings&)> get;  // the value as --set would take it
+};
+
+struct SettingGroup {
+  std::string title;  // "Sorted transparency (section 3.3)"
+  std::string scope;  // what reads them: "the demo and the scenes", "scenes", ...
+  std::vector<Setting> settings;
+};
+
+// Every --set key, grouped, in the order of the help and the docs.
+const std::vector<SettingGroup>& settings_table();
+// The key's entry, or null.
+const Setting* find_setting(std::string_view key);
+// Applies one --set key=value; throws onyx::Error naming the key, the value and what it takes.
 void apply_setting(RenderSettings& s, const std::string& key, const std::string& value);
+// The settings list of `onyx render --help`.
+std::string settings_help_text();
+// docs/settings.md: `onyx settings --markdown`.
+std::string settings_markdown();
 
 }  // namespace onyx

@@ -415,7 +415,7 @@ std::string sweep_accum(const std::string& dir) {
   int k = 0;
   for (AccumFormat f : {AccumFormat::Int16, AccumFormat::Float32})
     for (AccumPattern p : {AccumPattern::Constant, AccumPattern::Ramp}) {
-      const std::string pname = p == AccumPattern::Constant ? "constant" : "ramp";
+      const std::string pname(to_string(p));
       PlotCurve c = curve(std::string(to_string(f)) + " " + pname, k++, p == AccumPattern::Constant ? 0 : 1);
       for (int n : ns) {
         const AccumResult r = measure_accum(f, p, n);

@@ -239,6 +239,8 @@ StencilCheck check_stencil_budget(int bits, int max_complexity = 8);
 // ---- 7. accumulated samples ------------------------------------------------------------------
 
 enum class AccumPattern : uint8_t { Constant, Ramp };
+inline constexpr EnumName<AccumPattern> kAccumPatternNames[]{{AccumPattern::Constant, "constant"}, {AccumPattern::Ramp, "ramp"}};
+constexpr EnumNames<AccumPattern> enum_names(AccumPattern) { return {kAccumPatternNames}; }
 struct AccumResult {
   AccumFormat format = AccumFormat::Int16;
   AccumPattern pattern = AccumPattern::Constant;

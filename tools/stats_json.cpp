@@ -19,8 +19,7 @@ nlohmann::json counters_json(const UnitCounters& c) {
 nlohmann::json passes_json(const FrameStats& s) {
   nlohmann::json j = nlohmann::json::object();
   j["total"] = s.pass_count();
-  for (int k = 0; k < kPassKindCount; ++k) {
-    const auto kind = static_cast<PassKind>(k);
+  for (const PassKind kind : enum_values<PassKind>()) {
     if (kind == PassKind::Unscoped) continue;
     const int n = s.pass_count(kind);
     if (n > 0) j[std::string(to_string(kind))] = n;

@@ -285,7 +285,7 @@ json table(const Options& o, std::string& markdown) {
     const Scene scene = load_gltf(resolve_scene(name));
     const RenderSettings settings = make_settings(o, name);
     std::map<std::string, ColorImage> reference;  // by configuration
-    for (TransparencyMethod m : all_transparency_methods()) {
+    for (TransparencyMethod m : enum_values<TransparencyMethod>()) {
       const HardwareConfig hw = make_config(o, float_only(m));
       configs[short_config(hw)] = hw.describe();
       json row{{"scene", name}, {"method", to_string(m)}, {"config", short_config(hw)}, {"hardware", hardware_json(hw)},

@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
 
   std::cout << "| alpha |";
   for (const WardFitVariant v : variants) {
-    const std::string s = to_string(v);
+    const std::string s(to_string(v));
     std::cout << " " << s << " k_s | " << s << " n | " << s << " resid |";
   }
   std::cout << "\n|---:|";
@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
     PlotPanel pk{"reflectance k_s", "100 alpha", "log10 k_s", {}, 0.0};
     double k_min = 0.0;
     for (size_t v = 0; v < 3; ++v) {
-      PlotCurve cn{to_string(variants[v]), styles[v].r, styles[v].g, styles[v].b, styles[v].marker, {}, {}};
+      PlotCurve cn{std::string(to_string(variants[v])), styles[v].r, styles[v].g, styles[v].b, styles[v].marker, {}, {}};
       PlotCurve ck = cn;
       for (size_t i = 0; i < alpha.size(); ++i) {
         cn.x.push_back(100.0 * alpha[i]);

@@ -478,12 +478,15 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& s, i
   for (SceneMaterial& m : scene.materials) m.emissive *= s.exposure;
   lighting_model = s.lighting_model;
 
-  std::string indirect = s.reference_indirect;
-  if (indirect == "auto") indirect = s.indirect == "none" ? "none" : s.indirect == "radiosity" ? "path" : "constant";
+  ReferenceIndirect indirect = s.reference_indirect;
+  if (indirect == ReferenceIndirect::Auto)
+    indirect = s.indirect == IndirectTerm::None        ? ReferenceIndirect::None
+               : s.indirect == IndirectTerm::Radiosity ? ReferenceIndirect::Path
+                                                       : ReferenceIndirect::Constant;
   model.indirect = indirect;
-  ambient = indirect == "constant" ? kConstantAmbient * s.exposure : 0.0f;
+  ambient = indirect == ReferenceIndirect::Constant ? kConstantAmbient * s.exposure : 0.0f;
   model.ambient = ambient;
-  model.bounces = indirect == "path" ? s.reference_bounces : 0;
+  model.bounces = indirect == ReferenceIndirect::Path ? s.reference_bounces : 0;
   model.glossy = s.reference_glossy;
   model.blend_shadows = s.reference_blend_shadows;
   model.depth = s.specular.enabled ? s.specular.depth : 0;

@@ -74,7 +74,7 @@ struct ReferenceRayCounts {
 
 // What the reference made of the settings (for --stats).
 struct ReferenceModel {
-  std::string indirect;       // "none", "constant" or "path"
+  ReferenceIndirect indirect = ReferenceIndirect::None;  // none, constant or path (never auto)
   float ambient = 0.0f;       // the constant ambient level (indirect "constant")
   int bounces = 0;            // diffuse bounces (indirect "path")
   bool glossy = false;
