@@ -17,6 +17,7 @@
 
 #include "framebuffer/config.hpp"
 #include "framebuffer/counters.hpp"
+#include "framebuffer/enum_names.hpp"
 #include "framebuffer/formats.hpp"
 #include "framebuffer/enums.hpp"
 #include "framebuffer/error.hpp"

@@ -25,6 +25,8 @@
 
 #include <glm/glm.hpp>
 
+#include "framebuffer/enum_names.hpp"
+
 namespace onyx {
 
 inline constexpr int kMaxLights = 8;
@@ -86,7 +88,14 @@ enum class SpecularModel : uint8_t {
   FitPhong,  // Blinn with Ward-fitted k_s and n (section 6.2)
   Ward,      // Ward's BRDF evaluated (per pixel with per_pixel_lighting)
 };
-std::string_view to_string(SpecularModel m);  // the trace's and the settings' names (pipeline/trace.cpp)
+// The trace's specular_model and --set lighting.model.
+inline constexpr EnumName<SpecularModel> kSpecularModelNames[]{
+    {SpecularModel::Blinn, "blinn"},
+    {SpecularModel::Phong, "phong"},
+    {SpecularModel::FitPhong, "fit-phong"},
+    {SpecularModel::Ward, "ward"},
+};
+constexpr EnumNames<SpecularModel> enum_names(SpecularModel) { return {kSpecularModelNames}; }
 
 // GL's light defaults: every light black except light 0, whose diffuse and specular are white.
 std::array<LightSource, kMaxLights> default_lights();

@@ -69,3 +69,6 @@ if(NOT ONYX_PYTHON3)
 endif()
 add_test(NAME layering COMMAND ${ONYX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.py ${CMAKE_SOURCE_DIR})
 add_test(NAME layering_checker COMMAND ${ONYX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers_test.py)
+
+# settings_test compares docs/settings.md with the table it is generated from.
+target_compile_definitions(settings_test PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

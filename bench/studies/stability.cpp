@@ -473,7 +473,7 @@ std::string sweep_accum(const std::string& dir) {
   std::vector<PlotCurve> curves;
   for (AccumFormat f : {AccumFormat::Int16, AccumFormat::Float32})
     for (AccumPattern p : {AccumPattern::Constant, AccumPattern::Ramp}) {
-      const std::string pname = p == AccumPattern::Constant ? "constant" : "ramp";
+      const std::string pname(to_string(p));
       const std::string fname(to_string(f));
       PlotCurve c = curve(fname + " " + pname, fname);
       for (int n : ns) {

@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
 
   std::cout << "| alpha |";
   for (const WardFitVariant v : variants) {
-    const std::string s = to_string(v);
+    const std::string s(to_string(v));
     std::cout << " " << s << " k_s | " << s << " n | " << s << " resid |";
   }
   std::cout << "\n|---:|";
