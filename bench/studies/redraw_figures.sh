@@ -10,25 +10,18 @@
 #
 #   bench/studies/redraw_figures.sh [--rerun]
 # Environment (--rerun): BUILD_DIR (default build), ONYX_JOBS (build jobs, default nproc).
-set -euo pipefail
-root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-cd "$root"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 rerun=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --rerun) rerun=1; shift ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    *) echo "redraw_figures.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+    -h|--help) study_help 13; exit 0 ;;
+    *) study_fail "unknown argument '$1' (see --help)" ;;
   esac
 done
 
 if [ "$rerun" = 1 ]; then
-  build=${BUILD_DIR:-build}
-  jobs=${ONYX_JOBS:-$(nproc)}
-  if [ ! -f "$build/CMakeCache.txt" ]; then
-    cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-  fi
-  cmake --build "$build" -j "$jobs" --target onyx onyx_stability onyx_ward_fit >/dev/null
+  study_build onyx onyx_stability onyx_ward_fit
   # The stability figures docs/stability.md shows.
   tmp=$(mktemp -d)
   trap 'rm -rf "$tmp"' EXIT

@@ -10,14 +10,9 @@
 # bench/studies/plot.sh (which installs python3-matplotlib if it is missing).
 #   bench/studies/refraction_error.sh [extra onyx_refraction_error arguments, e.g. --depth 3]
 # Environment: BUILD_DIR (default build-refraction), ONYX_JOBS (build jobs, default nproc).
-set -euo pipefail
-root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-cd "$root"
-
-build=${BUILD_DIR:-build-refraction}
-jobs=${ONYX_JOBS:-$(nproc)}
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j "$jobs" --target onyx_refraction_error
+study_default_build=build-refraction
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+study_build onyx_refraction_error
 
 mkdir -p out
 "$build/bin/onyx_refraction_error" frosted bathroom \

@@ -5,25 +5,23 @@
 #
 #   bench/studies/scene_hashes.sh [--size WxH] [-- extra onyx render options]
 #   (default: 512x512, the renderer's default size)
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-build=${BUILD_DIR:-build}
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 size=
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --size) size=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    *) echo "scene_hashes.sh: unknown option '$1'" >&2; exit 2 ;;
+    -h|--help) study_help 7; exit 0 ;;
+    *) study_fail "unknown option '$1'" ;;
   esac
 done
 dims=()
 if [ -n "$size" ]; then
-  case "$size" in *x*) ;; *) echo "scene_hashes.sh: --size expects WxH, got '$size'" >&2; exit 2 ;; esac
-  dims=(--width "${size%x*}" --height "${size#*x}")
+  study_size "$size"
+  dims=(--width "$width" --height "$height")
 fi
-[ -x "$build/bin/onyx" ] || { cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null && cmake --build "$build" --target onyx -j "${ONYX_JOBS:-$(nproc)}"; }
+study_build onyx
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for scene in $("$build/bin/onyx" scenes); do

@@ -11,10 +11,7 @@
 # primary image) are counted beside them.
 #
 #   bench/studies/shadow_settings.sh [--repeat N] [--size WxH] [SCENE]
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-build=${BUILD_DIR:-build}
-jobs=${ONYX_JOBS:-$(nproc)}
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 repeat=3
 width=512
 height=512
@@ -22,17 +19,14 @@ scene=bathroom
 while [ $# -gt 0 ]; do
   case "$1" in
     --repeat) repeat=$2; shift 2 ;;
-    --size) width=${2%x*}; height=${2#*x}; shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    -*) echo "shadow_settings.sh: unknown option '$1'" >&2; exit 2 ;;
+    --size) study_size "$2"; shift 2 ;;
+    -h|--help) study_help 14; exit 0 ;;
+    -*) study_fail "unknown option '$1'" ;;
     *) scene=$1; shift ;;
   esac
 done
-case "$repeat" in ''|*[!0-9]*|0) echo "shadow_settings.sh: --repeat needs a positive integer" >&2; exit 2 ;; esac
-if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-fi
-cmake --build "$build" -j "$jobs" --target onyx >/dev/null
+study_positive --repeat "$repeat"
+study_build onyx
 mkdir -p out
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

@@ -10,10 +10,7 @@
 #
 #   bench/studies/soft_shadow_error.sh [--repeat N] [--size WxH] [--samples N] [SCENE...]
 #   (default: shadows mirrors bathroom, 256x256, 16 samples, radii 0.05 0.15 0.3)
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-build=${BUILD_DIR:-build}
-jobs=${ONYX_JOBS:-$(nproc)}
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 repeat=3
 width=256
 height=256
@@ -22,20 +19,17 @@ scenes=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --repeat) repeat=$2; shift 2 ;;
-    --size) width=${2%x*}; height=${2#*x}; shift 2 ;;
+    --size) study_size "$2"; shift 2 ;;
     --samples) samples=$2; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    -*) echo "soft_shadow_error.sh: unknown option '$1'" >&2; exit 2 ;;
+    -h|--help) study_help 13; exit 0 ;;
+    -*) study_fail "unknown option '$1'" ;;
     *) scenes+=("$1"); shift ;;
   esac
 done
 [ ${#scenes[@]} -gt 0 ] || scenes=(shadows mirrors bathroom)
-case "$repeat" in ''|*[!0-9]*|0) echo "soft_shadow_error.sh: --repeat needs a positive integer" >&2; exit 2 ;; esac
-case "$samples" in ''|*[!0-9]*|0) echo "soft_shadow_error.sh: --samples needs a positive integer" >&2; exit 2 ;; esac
-if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-fi
-cmake --build "$build" -j "$jobs" --target onyx onyx_montage >/dev/null
+study_positive --repeat "$repeat"
+study_positive --samples "$samples"
+study_build onyx onyx_montage
 dir=out/soft_shadow_error
 mkdir -p "$dir"
 tmp=$(mktemp -d)

@@ -6,10 +6,7 @@
 # and out/specular_counts.json.
 #
 #   bench/studies/specular_counts.sh [--repeat N] [--size WxH] [SCENE...]   (default: mirrors bathroom, 1..4)
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-build=${BUILD_DIR:-build}
-jobs=${ONYX_JOBS:-$(nproc)}
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 repeat=3
 width=512
 height=512
@@ -17,19 +14,15 @@ scenes=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --repeat) repeat=$2; shift 2 ;;
-    --size) width=${2%x*}; height=${2#*x}; shift 2 ;;
-    -h|--help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    -*) echo "specular_counts.sh: unknown option '$1'" >&2; exit 2 ;;
+    --size) study_size "$2"; shift 2 ;;
+    -h|--help) study_help 8; exit 0 ;;
+    -*) study_fail "unknown option '$1'" ;;
     *) scenes+=("$1"); shift ;;
   esac
 done
 [ ${#scenes[@]} -gt 0 ] || scenes=(mirrors bathroom)
-case "$repeat" in ''|*[!0-9]*) echo "specular_counts.sh: --repeat needs a positive integer" >&2; exit 2 ;; esac
-[ "$repeat" -ge 1 ] || { echo "specular_counts.sh: --repeat needs a positive integer" >&2; exit 2; }
-if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-fi
-cmake --build "$build" -j "$jobs" --target onyx >/dev/null
+study_positive --repeat "$repeat"
+study_build onyx
 mkdir -p out
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

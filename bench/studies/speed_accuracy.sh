@@ -10,10 +10,7 @@
 #
 #   bench/studies/speed_accuracy.sh [--repeat N] [--size WxH] [--spp N] [SCENE...]
 #   (default: bathroom mirrors glass-stack shadows, 256x256, 3 runs, spp 4)
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-build=${BUILD_DIR:-build}
-jobs=${ONYX_JOBS:-$(nproc)}
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 repeat=3
 width=256
 height=256
@@ -22,18 +19,15 @@ scenes=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --repeat) repeat=$2; shift 2 ;;
-    --size) width=${2%x*}; height=${2#*x}; shift 2 ;;
+    --size) study_size "$2"; shift 2 ;;
     --spp) spp=$2; shift 2 ;;
-    -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    -*) echo "speed_accuracy.sh: unknown option '$1'" >&2; exit 2 ;;
+    -h|--help) study_help 10; exit 0 ;;
+    -*) study_fail "unknown option '$1'" ;;
     *) scenes+=("$1"); shift ;;
   esac
 done
 [ ${#scenes[@]} -gt 0 ] || scenes=(bathroom mirrors glass-stack shadows)
-if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-fi
-cmake --build "$build" -j "$jobs" --target onyx >/dev/null
+study_build onyx
 mkdir -p out/speed_accuracy
 for scene in "${scenes[@]}"; do
   case "$scene" in

@@ -15,10 +15,7 @@
 # per scene and setting (ward | phong | fit-phong, then phong - ward | fit-phong - ward | the map).
 #
 #   bench/studies/total_illumination.sh [--repeat N] [--size WxH] [SCENE...]   (default: bathroom brdf, 256x256)
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-build=${BUILD_DIR:-build}
-jobs=${ONYX_JOBS:-$(nproc)}
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 repeat=3
 width=256
 height=256
@@ -26,18 +23,15 @@ scenes=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --repeat) repeat=$2; shift 2 ;;
-    --size) width=${2%x*}; height=${2#*x}; shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    -*) echo "total_illumination.sh: unknown option '$1'" >&2; exit 2 ;;
+    --size) study_size "$2"; shift 2 ;;
+    -h|--help) study_help 14; exit 0 ;;
+    -*) study_fail "unknown option '$1'" ;;
     *) scenes+=("$1"); shift ;;
   esac
 done
 [ ${#scenes[@]} -gt 0 ] || scenes=(bathroom brdf)
-case "$repeat" in ''|*[!0-9]*|0) echo "total_illumination.sh: --repeat needs a positive integer" >&2; exit 2 ;; esac
-if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-fi
-cmake --build "$build" -j "$jobs" --target onyx onyx_montage >/dev/null
+study_positive --repeat "$repeat"
+study_build onyx onyx_montage
 dir=out/total_illumination
 mkdir -p "$dir"
 tmp=$(mktemp -d)

@@ -9,14 +9,9 @@
 # Environment: BUILD_DIR (default build-bench), ONYX_JOBS (build jobs, default nproc).
 # The times are wall-clock on whatever else the machine is doing: run it on a quiet machine
 # and compare medians; the load average is printed before the run.
-set -euo pipefail
-root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-cd "$root"
-
-build=${BUILD_DIR:-build-bench}
-jobs=${ONYX_JOBS:-$(nproc)}
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j "$jobs" --target onyx_study
+study_default_build=build-bench
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+study_build onyx_study
 
 mkdir -p out
 echo "load average before the run: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo unknown), $(nproc) cores"
