@@ -52,4 +52,17 @@ inline benchmark::Counter mega_rate(double items_per_iteration, const benchmark:
                             benchmark::Counter::kIsRate);
 }
 
+// The timed loop of a fill benchmark: the quad drawn once untimed (the buffers are allocated and
+// touched before timing), then once per iteration with a finish; the rate in Mpixel/s.
+inline void time_quad_fill(benchmark::State& state, Context& ctx, const FullScreenQuad& quad) {
+  quad.draw(ctx);
+  ctx.finish();
+  for (auto _ : state) {
+    quad.draw(ctx);
+    ctx.finish();
+    benchmark::ClobberMemory();
+  }
+  state.counters["Mpixel"] = mega_rate(kScreenPixels, state);
+}
+
 }  // namespace onyx::bench

@@ -26,14 +26,7 @@ void BM_DepthStencilFill(benchmark::State& state) {
   ctx.depth_function(0, CompareFunc::Always);
   ctx.depth_write(0);
   const FullScreenQuad quad(0.0f);
-  quad.draw(ctx);  // warm-up: the buffers are allocated and touched before timing
-  ctx.finish();
-  for (auto _ : state) {
-    quad.draw(ctx);
-    ctx.finish();
-    benchmark::ClobberMemory();
-  }
-  state.counters["Mpixel"] = mega_rate(kScreenPixels, state);
+  time_quad_fill(state, ctx, quad);
   check_all_passed(state, ctx, static_cast<uint64_t>(state.iterations()) + 1);
 }
 BENCHMARK(BM_DepthStencilFill)->Apply(thread_args)->Unit(benchmark::kMillisecond);
@@ -57,14 +50,7 @@ void BM_DepthEqualAdditiveFill(benchmark::State& state) {
   ctx.depth_write(Context::kNoBuffer);
   ctx.blend_function(BlendFactor::One, BlendFactor::One);
   ctx.color(glm::vec4(1.0f / 255.0f, 2.0f / 255.0f, 3.0f / 255.0f, 1.0f / 255.0f));
-  quad.draw(ctx);  // warm-up
-  ctx.finish();
-  for (auto _ : state) {
-    quad.draw(ctx);
-    ctx.finish();
-    benchmark::ClobberMemory();
-  }
-  state.counters["Mpixel"] = mega_rate(kScreenPixels, state);
+  time_quad_fill(state, ctx, quad);
   check_all_passed(state, ctx, static_cast<uint64_t>(state.iterations()) + 1);
 }
 BENCHMARK(BM_DepthEqualAdditiveFill)->Apply(thread_args)->Unit(benchmark::kMillisecond);
