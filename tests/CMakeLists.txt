@@ -72,3 +72,8 @@ add_test(NAME layering_checker COMMAND ${ONYX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DI
 
 # settings_test compares docs/settings.md with the table it is generated from.
 target_compile_definitions(settings_test PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# The tree is formatted by the committed .clang-format (tests/format_check.sh; skipped, exit 77,
+# where clang-format is missing).
+add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
