@@ -3,14 +3,7 @@
 # file written), and that renders with different tile sizes and thread counts agree.
 set -u
 onyx=$1
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-fails=0
-passes=0
-check() {  # check NAME CONDITION...
-  local name=$1; shift
-  if "$@"; then passes=$((passes + 1)); else echo "FAIL: $name"; fails=$((fails + 1)); fi
-}
+source "$(dirname "$0")/support/check.sh"  # $dir, check, $passes, $fails
 expect_fail() {  # expect_fail NAME PATTERN ARGS...: non-zero exit, stderr matches PATTERN
   local name=$1 pattern=$2; shift 2
   local err rc

@@ -29,6 +29,8 @@
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
 #include "techniques/clip_surface.hpp"
+#include "tests/support/hardware.hpp"
+#include "tests/support/pixels.hpp"
 #include "tests/support/quad.hpp"
 
 namespace onyx {
@@ -61,12 +63,8 @@ struct ClipScene {
 };
 
 HardwareConfig hw_with(int depth_buffers, int tile = 16, int threads = 2) {
-  HardwareConfig hw;
-  hw.width = kW;
-  hw.height = kH;
+  HardwareConfig hw = test::tiled_hw(kW, kH, tile, threads);
   hw.depth_buffers = depth_buffers;
-  hw.tile_size = tile;
-  hw.threads = threads;
   return hw;
 }
 
@@ -125,11 +123,7 @@ void keep_x(std::vector<Quad>& out, const Quad& q, float lo, float hi) {
   if (k.x0 < k.x1) out.push_back(k);
 }
 
-uint32_t pixel(const std::vector<uint8_t>& rgba, int x, int y) {
-  uint32_t p;
-  std::memcpy(&p, &rgba[4 * (static_cast<size_t>(y) * kW + x)], 4);
-  return p;
-}
+uint32_t pixel(const std::vector<uint8_t>& rgba, int x, int y) { return test::rgba8_word(rgba, kW, x, y); }
 
 int differing_pixels(const Image& a, const Image& b) {
   int n = 0;

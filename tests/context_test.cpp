@@ -8,30 +8,15 @@
 
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
+#include "tests/support/hardware.hpp"
+#include "tests/support/errors.hpp"
 
 namespace onyx {
 namespace {
 
-HardwareConfig tiny() {
-  HardwareConfig hw;
-  hw.width = 32;
-  hw.height = 24;
-  hw.threads = 1;
-  hw.tile_size = 16;
-  return hw;
-}
+HardwareConfig tiny() { return test::tiled_hw(32, 24, 16, 1); }
 
-// Expects `fn` to throw onyx::Error whose message contains every one of `parts`.
-template <typename F>
-void expect_error(F&& fn, std::initializer_list<const char*> parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected onyx::Error";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
-  }
-}
+using test::expect_error;
 
 void pixel_projection(Context& ctx) {
   ctx.matrix_mode(MatrixMode::Projection);

@@ -10,6 +10,8 @@
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
+#include "tests/support/hardware.hpp"
+#include "tests/support/pixels.hpp"
 #include "tests/support/quad.hpp"
 #include "techniques/back_to_front.hpp"
 
@@ -20,14 +22,7 @@ constexpr int kW = 48, kH = 40;
 
 using test::Quad;
 
-HardwareConfig small_hw(int threads = 1, int tile = 16) {
-  HardwareConfig hw;
-  hw.width = kW;
-  hw.height = kH;
-  hw.threads = threads;
-  hw.tile_size = tile;
-  return hw;
-}
+HardwareConfig small_hw(int threads = 1, int tile = 16) { return test::tiled_hw(kW, kH, tile, threads); }
 
 
 struct LayerSet {
@@ -96,8 +91,7 @@ TEST_P(DzBackToFront, PeelsExactlyKLayersThenNothing) {
   int mismatches = 0;
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x) {
-      uint32_t got;
-      std::memcpy(&got, &img.rgba8[4 * (static_cast<size_t>(y) * kW + x)], 4);
+      const uint32_t got = test::rgba8_word(img.rgba8, kW, x, y);
       mismatches += got != reference_pixel(s, x, y);
     }
   EXPECT_EQ(mismatches, 0);

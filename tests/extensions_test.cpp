@@ -19,6 +19,8 @@
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
+#include "tests/support/hardware.hpp"
+#include "tests/support/errors.hpp"
 #include "tests/support/quad.hpp"
 
 namespace onyx {
@@ -28,26 +30,10 @@ constexpr int kW = 48, kH = 40;
 
 using test::Quad;
 
-HardwareConfig small(int tile = 16, int threads = 2) {
-  HardwareConfig hw;
-  hw.width = kW;
-  hw.height = kH;
-  hw.tile_size = tile;
-  hw.threads = threads;
-  return hw;
-}
+HardwareConfig small(int tile = 16, int threads = 2) { return test::tiled_hw(kW, kH, tile, threads); }
 
 
-template <typename F>
-void expect_error(F&& fn, std::initializer_list<const char*> parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected onyx::Error";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
-  }
-}
+using test::expect_error;
 
 bool same_bits(const glm::vec4& a, const glm::vec4& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 

@@ -12,6 +12,7 @@
 
 #include "framebuffer/error.hpp"
 #include "raster/fog.hpp"
+#include "tests/support/errors.hpp"
 
 namespace onyx {
 namespace {
@@ -166,14 +167,7 @@ TEST(FogFactor, SweepBitsArePinned) {
   EXPECT_EQ(h, 0x4dc7cf4cc5cf459bull);
 }
 
-std::string error_of(const FogState& f) {
-  try {
-    validate(f);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const FogState& f) { return test::error_message([&] { validate(f); }); }
 
 TEST(FogValidate, NamesTheField) {
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();

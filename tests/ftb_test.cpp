@@ -14,6 +14,7 @@
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
 #include "tests/support/layers.hpp"
+#include "tests/support/pixels.hpp"
 #include "techniques/back_to_front.hpp"
 #include "techniques/front_to_back.hpp"
 
@@ -77,8 +78,7 @@ TEST_P(FrontToBack, PeelsKLayersAndEqualsTheSortedComposite) {
   int mismatches = 0;
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x) {
-      uint32_t got;
-      std::memcpy(&got, &img.rgba8[4 * (static_cast<size_t>(y) * kW + x)], 4);
+      const uint32_t got = test::rgba8_word(img.rgba8, kW, x, y);
       mismatches += (got & 0x00FFFFFFu) != (reference_ftb(s, x, y) & 0x00FFFFFFu);
     }
   EXPECT_EQ(mismatches, 0);

@@ -23,6 +23,8 @@
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
+#include "tests/support/hardware.hpp"
+#include "tests/support/errors.hpp"
 #include "pipeline/replay.hpp"
 #include "pipeline/trace.hpp"
 #include "io/image_io.hpp"
@@ -32,25 +34,9 @@ namespace {
 
 constexpr int kW = 64, kH = 48;
 
-HardwareConfig small(int tile = 16, int threads = 1) {
-  HardwareConfig hw;
-  hw.width = kW;
-  hw.height = kH;
-  hw.tile_size = tile;
-  hw.threads = threads;
-  return hw;
-}
+HardwareConfig small(int tile = 16, int threads = 1) { return test::tiled_hw(kW, kH, tile, threads); }
 
-template <typename F>
-void expect_error(F&& fn, std::initializer_list<const char*> parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected onyx::Error";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
-  }
-}
+using test::expect_error;
 
 // ---- projective maps (Heckbert's square-to-quad, appendix A; column vectors) ----
 

@@ -16,6 +16,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "pipeline/context.hpp"
+#include "tests/support/hardware.hpp"
 #include "io/image_io.hpp"
 
 namespace onyx {
@@ -144,18 +145,20 @@ struct Output {
 
 constexpr int W = 160, H = 120;  // not a multiple of most tile sizes: partial tiles at the edges
 
-Output render(const Stream& s, const Options& o) {
-  HardwareConfig hw;
-  hw.width = W;
-  hw.height = H;
+// The framebuffer the streams are drawn into: one colour buffer, two Z buffers, 8 stencil planes,
+// no accumulation buffer.
+HardwareConfig stream_hw(int width, int height, int subpixel_bits, int tile, int threads) {
+  HardwareConfig hw = test::tiled_hw(width, height, tile, threads);
   hw.color_buffers = 1;
   hw.depth_buffers = 2;
   hw.stencil_bits = 8;
   hw.accum_format = AccumFormat::None;
-  hw.subpixel_bits = o.subpixel_bits;
-  hw.tile_size = o.tile;
-  hw.threads = o.threads;
-  Context ctx(hw);
+  hw.subpixel_bits = subpixel_bits;
+  return hw;
+}
+
+Output render(const Stream& s, const Options& o) {
+  Context ctx(stream_hw(W, H, o.subpixel_bits, o.tile, o.threads));
   std::mt19937 rot(12345);
   Output out;
 
@@ -506,17 +509,7 @@ TEST(Invariance, DepthEqualRedrawPassesEverywhere) {
 // If a deliberate change of the raster rules changes the picture, recompute the value.
 TEST(Invariance, GoldenHash) {
   constexpr int GW = 96, GH = 64;
-  HardwareConfig hw;
-  hw.width = GW;
-  hw.height = GH;
-  hw.color_buffers = 1;
-  hw.depth_buffers = 2;
-  hw.stencil_bits = 8;
-  hw.accum_format = AccumFormat::None;
-  hw.subpixel_bits = 8;
-  hw.tile_size = 32;
-  hw.threads = 2;
-  Context ctx(hw);
+  Context ctx(stream_hw(GW, GH, 8, 32, 2));
   ctx.matrix_mode(MatrixMode::Projection);
   ctx.load_matrix(glm::frustum(-0.75f, 0.75f, -0.5f, 0.5f, 1.0f, 32.0f));
   ctx.matrix_mode(MatrixMode::ModelView);

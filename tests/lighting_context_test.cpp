@@ -10,7 +10,9 @@
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
+#include "tests/support/hardware.hpp"
 #include "pipeline/replay.hpp"
+#include "tests/support/pixels.hpp"
 #include "io/image_io.hpp"
 
 namespace onyx {
@@ -18,14 +20,7 @@ namespace {
 
 constexpr int kW = 64, kH = 48;
 
-HardwareConfig hw_small() {
-  HardwareConfig hw;
-  hw.width = kW;
-  hw.height = kH;
-  hw.threads = 1;
-  hw.tile_size = 16;
-  return hw;
-}
+HardwareConfig hw_small() { return test::tiled_hw(kW, kH, 16, 1); }
 
 void pixel_ortho(Context& ctx) {
   ctx.matrix_mode(MatrixMode::Projection);
@@ -35,11 +30,7 @@ void pixel_ortho(Context& ctx) {
   ctx.load_identity();
 }
 
-uint32_t pixel(const ColorImage& img, int x, int y) {
-  uint32_t v;
-  std::memcpy(&v, &img.rgba8[4 * (static_cast<size_t>(y) * kW + x)], 4);
-  return v;
-}
+uint32_t pixel(const ColorImage& img, int x, int y) { return test::rgba8_word(img.rgba8, kW, x, y); }
 
 uint32_t quantize(const glm::vec4& c) { return pack8({unorm8(c.r), unorm8(c.g), unorm8(c.b), unorm8(c.a)}); }
 

@@ -14,14 +14,7 @@ if ! python3 -c 'import matplotlib' 2>/dev/null && ! /usr/bin/python3 -c 'import
   exit 77
 fi
 export MPLBACKEND=Agg
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-fails=0
-passes=0
-check() {  # check NAME CONDITION...
-  local name=$1; shift
-  if "$@"; then passes=$((passes + 1)); else echo "FAIL: $name"; fails=$((fails + 1)); fi
-}
+source "$(dirname "$0")/support/check.sh"  # $dir, check, $passes, $fails
 is_svg() { test -s "$1" && head -c 400 "$1" | grep -q '<svg'; }
 is_png() { test -s "$1" && [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ]; }
 

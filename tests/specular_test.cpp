@@ -18,6 +18,7 @@
 #include "pipeline/context.hpp"
 #include "techniques/specular.hpp"
 #include "tests/support/objects.hpp"
+#include "tests/support/pixels.hpp"
 
 namespace onyx {
 namespace {
@@ -102,11 +103,7 @@ std::vector<uint8_t> render(const HardwareConfig& h, const SpecularScene& s, con
   return ctx.read_color(0).rgba8;
 }
 
-uint32_t pixel(const std::vector<uint8_t>& img, int x, int y) {
-  uint32_t v;
-  std::memcpy(&v, &img[4 * (static_cast<size_t>(y) * kW + static_cast<size_t>(x))], 4);
-  return v;
-}
+uint32_t pixel(const std::vector<uint8_t>& img, int x, int y) { return test::rgba8_word(img, kW, x, y); }
 
 uint32_t pack(glm::vec4 c) {
   const uint8_t b[4] = {static_cast<uint8_t>(std::lround(c.r * 255)), static_cast<uint8_t>(std::lround(c.g * 255)),

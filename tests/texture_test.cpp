@@ -25,6 +25,7 @@
 #include "framebuffer/error.hpp"
 #include "raster/texture.hpp"
 #include "io/texture_io.hpp"
+#include "tests/support/errors.hpp"
 
 namespace onyx {
 namespace {
@@ -599,14 +600,7 @@ class TextureFile : public ::testing::Test {
   std::filesystem::path dir_;
 };
 
-std::string error_of(const std::string& path) {
-  try {
-    load_texture(path);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& path) { return test::error_message([&] { load_texture(path); }); }
 
 TEST_F(TextureFile, RgbaRoundTripFlipsRowsAndKeepsStraightAlpha) {
   // 3x2, top row first: the file's top row becomes texture row 1.

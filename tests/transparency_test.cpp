@@ -15,6 +15,8 @@
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
 #include "techniques/transparency.hpp"
+#include "tests/support/hardware.hpp"
+#include "tests/support/pixels.hpp"
 #include "tests/support/quad.hpp"
 
 namespace onyx {
@@ -73,11 +75,7 @@ uint32_t expected(const Scene& s, TransparencyMethod m, int x, int y) {
 }
 
 HardwareConfig hw_for(TransparencyMethod m, int tile = 16, int threads = 2) {
-  HardwareConfig hw;
-  hw.width = kW;
-  hw.height = kH;
-  hw.threads = threads;
-  hw.tile_size = tile;
+  HardwareConfig hw = test::tiled_hw(kW, kH, tile, threads);
   hw.depth_buffers = (back_to_front(m) || m == TransparencyMethod::FtbDz) ? 2 : 3;
   return hw;
 }
@@ -115,8 +113,7 @@ int rgb_mismatches(const Scene& s, TransparencyMethod m, const ColorImage& img) 
   int bad = 0;
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x) {
-      uint32_t got;
-      std::memcpy(&got, &img.rgba8[4 * (static_cast<size_t>(y) * kW + x)], 4);
+      const uint32_t got = test::rgba8_word(img.rgba8, kW, x, y);
       bad += (got & 0x00FFFFFFu) != (expected(s, m, x, y) & 0x00FFFFFFu);
     }
   return bad;
