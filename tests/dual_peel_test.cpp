@@ -14,45 +14,26 @@
 
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
+#include "tests/support/errors.hpp"
 #include "tests/support/layers.hpp"
 #include "techniques/dual_peel.hpp"
 
 namespace onyx {
 namespace {
 
+using test::expect_error;
 using test::kLayersH;
 using test::kLayersW;
 using test::Layers;
 using test::Quad;
 
-HardwareConfig dual_hw(int tile = 16, int threads = 2) {
-  HardwareConfig hw;
-  hw.width = kLayersW;
-  hw.height = kLayersH;
-  hw.color_format = ColorFormat::RGBA32F;
-  hw.color_buffers = 3;
-  hw.depth_buffers = 3;
-  hw.tile_size = tile;
-  hw.threads = threads;
-  return hw;
-}
+HardwareConfig dual_hw(int tile = 16, int threads = 2) { return test::layers_hw(3, tile, threads); }
 
-
-struct Outcome {
-  TransparencyResult result;
-  ColorImage image;
-  FrameStats stats;
-};
+using Outcome = test::LayersOutcome;
 
 Outcome run(const Layers& s, const HardwareConfig& hw, TransparencyOptions opt = {}) {
-  Context ctx(hw);
-  test::pixel_projection(ctx, kLayersW, kLayersH);
   opt.method = TransparencyMethod::DualPeel;
-  Outcome r;
-  r.result = render_dual_peel(ctx, test::scene_of(s), opt);
-  r.image = ctx.read_color(0);
-  r.stats = ctx.stats();
-  return r;
+  return test::render_layers(s, hw, render_dual_peel, opt);
 }
 
 // The largest difference, in 8-bit steps, between the image and the exact composite under the
@@ -146,14 +127,8 @@ TEST(DualPeel, StartsFromAGivenOpaqueImageAndKeepsItsZBuffer) {
     HardwareConfig hw = dual_hw();
     hw.depth_buffers = zbuffer + 1;
     Context ctx(hw);
-    test::pixel_projection(ctx, kLayersW, kLayersH);
-    ctx.depth_function(0, CompareFunc::None);
-    ctx.depth_write(zbuffer);
-    ctx.depth_function(zbuffer, CompareFunc::Less);
-    for (const Quad& q : s.opaque) q.draw(ctx);
+    const TransparentScene scene = test::draw_opaque_first(ctx, s, zbuffer);
     const DepthImage before = ctx.read_depth(zbuffer);
-    TransparentScene scene = test::scene_of(s);
-    scene.draw_opaque = [](Context&) { ADD_FAILURE() << "the opaque objects were drawn again"; };
     TransparencyOptions opt;
     opt.opaque_zbuffer = zbuffer;
     const TransparencyResult r = render_dual_peel(ctx, scene, opt);
@@ -209,17 +184,6 @@ TEST(DualPeel, MaxIterationsStopsWithTheMiddleLayersMissing) {
   EXPECT_GT(r.result.drawn.back(), 0u);
   EXPECT_FALSE(r.result.complete);
   EXPECT_GT(compare(r.image, s).over_one, 100);
-}
-
-template <typename F>
-void expect_error(F&& fn, std::initializer_list<const char*> parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected onyx::Error";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
-  }
 }
 
 TEST(DualPeel, RefusesHardwareItCannotRunOn) {

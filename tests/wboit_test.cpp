@@ -29,34 +29,13 @@ using test::Quad;
 // in [0, n], each off by at most 2^-24 relative; 1e-5 covers n <= 8 with room.
 constexpr double kFloatSlack = 1e-5;
 
-HardwareConfig wboit_hw(int tile = 16, int threads = 2) {
-  HardwareConfig hw;
-  hw.width = kLayersW;
-  hw.height = kLayersH;
-  hw.color_format = ColorFormat::RGBA32F;
-  hw.color_buffers = 3;
-  hw.depth_buffers = 1;
-  hw.tile_size = tile;
-  hw.threads = threads;
-  return hw;
-}
+HardwareConfig wboit_hw(int tile = 16, int threads = 2) { return test::layers_hw(1, tile, threads); }
 
-
-struct Outcome {
-  TransparencyResult result;
-  ColorImage image;
-  FrameStats stats;
-};
+using Outcome = test::LayersOutcome;
 
 Outcome run(const Layers& s, const HardwareConfig& hw, TransparencyOptions opt = {}) {
-  Context ctx(hw);
-  test::pixel_projection(ctx, kLayersW, kLayersH);
   opt.method = TransparencyMethod::Wboit;
-  Outcome r;
-  r.result = render_wboit(ctx, test::scene_of(s), opt);
-  r.image = ctx.read_color(0);
-  r.stats = ctx.stats();
-  return r;
+  return test::render_layers(s, hw, render_wboit, opt);
 }
 
 // The header's bound at one pixel, per colour channel: (1 - R) TV(u, v) (max C - min C), with
@@ -191,13 +170,7 @@ TEST(Wboit, StartsFromAGivenOpaqueImage) {
   HardwareConfig hw = wboit_hw();
   hw.depth_buffers = 2;
   Context ctx(hw);
-  test::pixel_projection(ctx, kLayersW, kLayersH);
-  ctx.depth_function(0, CompareFunc::None);
-  ctx.depth_function(1, CompareFunc::Less);
-  ctx.depth_write(1);
-  for (const Quad& q : s.opaque) q.draw(ctx);
-  TransparentScene scene = test::scene_of(s);
-  scene.draw_opaque = [](Context&) { ADD_FAILURE() << "the opaque objects were drawn again"; };
+  const TransparentScene scene = test::draw_opaque_first(ctx, s, 1);
   TransparencyOptions opt;
   opt.opaque_zbuffer = 1;
   render_wboit(ctx, scene, opt);

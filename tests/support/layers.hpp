@@ -1,12 +1,14 @@
 // Transparency test scenes of screen-aligned quads and their exact sorted composite, computed
 // in double from the quads themselves (no pipeline arithmetic): the reference that the
 // comparator methods (dual peeling, WBOIT) are measured against; tests/ftb_test.cpp peels the
-// same scene.
+// same scene. Also the framebuffer and the runs those two methods' tests share.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "tests/support/quad.hpp"
 #include "techniques/transparency.hpp"
@@ -84,6 +86,53 @@ inline std::array<double, 4> exact_composite(const PixelLayers& p) {
   for (int ch = 0; ch < 3; ++ch) c[ch] += t * o[ch];
   c[3] = (1.0 - t) + t * o.a;
   return c;
+}
+
+// As an application that drew the opaque objects itself: under the pixel projection, the opaque
+// quads drawn into colour buffer 0 and Z buffer `zbuffer` (Z buffer 0 not applied). Returns the
+// scene of `s` (which must outlive it) whose opaque objects are not to be drawn again.
+inline TransparentScene draw_opaque_first(Context& ctx, const Layers& s, int zbuffer) {
+  pixel_projection(ctx, kLayersW, kLayersH);
+  ctx.depth_function(0, CompareFunc::None);
+  ctx.depth_write(zbuffer);
+  ctx.depth_function(zbuffer, CompareFunc::Less);
+  for (const Quad& q : s.opaque) q.draw(ctx);
+  TransparentScene scene = scene_of(s);
+  scene.draw_opaque = [](Context&) { ADD_FAILURE() << "the opaque objects were drawn again"; };
+  return scene;
+}
+
+// The framebuffer the comparator methods run the layers on: the layers' size, RGBA32F, three
+// colour buffers and `depth_buffers` Z buffers.
+inline HardwareConfig layers_hw(int depth_buffers, int tile, int threads) {
+  HardwareConfig hw;
+  hw.width = kLayersW;
+  hw.height = kLayersH;
+  hw.color_format = ColorFormat::RGBA32F;
+  hw.color_buffers = 3;
+  hw.depth_buffers = depth_buffers;
+  hw.tile_size = tile;
+  hw.threads = threads;
+  return hw;
+}
+
+// One rendering of the layers by a transparency method (render_dual_peel, render_wboit) under
+// the pixel projection: its result, colour buffer 0 and the frame's statistics.
+struct LayersOutcome {
+  TransparencyResult result;
+  ColorImage image;
+  FrameStats stats;
+};
+using TransparencyRenderer = TransparencyResult (*)(Context&, const TransparentScene&, const TransparencyOptions&);
+inline LayersOutcome render_layers(const Layers& s, const HardwareConfig& hw, TransparencyRenderer render,
+                                   const TransparencyOptions& opt) {
+  Context ctx(hw);
+  pixel_projection(ctx, kLayersW, kLayersH);
+  LayersOutcome r;
+  r.result = render(ctx, scene_of(s), opt);
+  r.image = ctx.read_color(0);
+  r.stats = ctx.stats();
+  return r;
 }
 
 inline int to8(double v) {
