@@ -94,12 +94,46 @@ bool hit(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& a, const gl
   return (s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0);
 }
 
+// The eye ray through window position (x, y) in world space: o on the near plane, o + d on the
+// far plane.
+struct WindowRay {
+  glm::dvec3 o, d;
+};
+WindowRay window_ray(const glm::mat4& projection, const glm::mat4& view, double x, double y) {
+  const glm::dvec4 ndc(2.0 * x / kW - 1.0, 2.0 * y / kH - 1.0, -1.0, 1.0);
+  const glm::dmat4 inv = glm::inverse(glm::dmat4(projection) * glm::dmat4(view));
+  const glm::dvec4 n = inv * ndc, f = inv * glm::dvec4(ndc.x, ndc.y, 1.0, 1.0);
+  const glm::dvec3 o = glm::dvec3(n) / n.w;
+  return {o, glm::dvec3(f) / f.w - o};
+}
+
+// Calls f(st, red) for every pixel whose centre has an exact state st >= 0 (red: the red
+// byte of the pixel in rgba) that the four points 1/16 pixel away diagonally share; the others,
+// on an edge, the rasterized volume decides at its snapped sub-pixel grid. Returns how many
+// pixels were left out as edges.
+template <typename State, typename F>
+int for_each_interior_pixel(const std::vector<uint8_t>& rgba, State&& state, F&& f) {
+  int edges = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const double cx = x + 0.5, cy = y + 0.5;
+      const int st = state(cx, cy);
+      if (st < 0) continue;
+      bool edge = false;
+      for (double dx : {-1.0 / 16, 1.0 / 16})
+        for (double dy : {-1.0 / 16, 1.0 / 16}) edge = edge || state(cx + dx, cy + dy) != st;
+      if (edge) {
+        ++edges;
+        continue;
+      }
+      f(st, rgba[4 * (static_cast<size_t>(y) * kW + static_cast<size_t>(x))]);
+    }
+  return edges;
+}
+
 // The exact state at window position (x, y): -1 not the floor, 0 lit, 1 shadowed.
 int exact(const ShadowTest& t, double x, double y) {
-  const glm::dvec4 ndc(2.0 * x / kW - 1.0, 2.0 * y / kH - 1.0, -1.0, 1.0);
-  const glm::dmat4 inv = glm::inverse(glm::dmat4(t.projection) * glm::dmat4(t.view));
-  glm::dvec4 n = inv * ndc, f = inv * glm::dvec4(ndc.x, ndc.y, 1.0, 1.0);
-  const glm::dvec3 o = glm::dvec3(n) / n.w, d = glm::dvec3(f) / f.w - o;
+  const auto [o, d] = window_ray(t.projection, t.view, x, y);
   if (d.y >= 0.0) return -1;
   const double tf = -o.y / d.y;
   const glm::dvec3 p = o + tf * d;
@@ -122,23 +156,12 @@ struct Compare {
 
 Compare compare(const ShadowTest& t, const std::vector<uint8_t>& img) {
   Compare c;
-  for (int y = 0; y < kH; ++y)
-    for (int x = 0; x < kW; ++x) {
-      const double cx = x + 0.5, cy = y + 0.5;
-      const int s = exact(t, cx, cy);
-      if (s < 0) continue;
-      bool boundary = false;
-      for (double dx : {-1.0 / 16, 1.0 / 16})
-        for (double dy : {-1.0 / 16, 1.0 / 16}) boundary = boundary || exact(t, cx + dx, cy + dy) != s;
-      if (boundary) {
-        ++c.edge;
-        continue;
-      }
-      const uint8_t v = img[4 * (static_cast<size_t>(y) * kW + static_cast<size_t>(x))];
-      const int got = (v == 178 || v == 179) ? 0 : v == 51 ? 1 : 2;  // 0.7 lit, 0.2 shadowed
-      if (got != s) ++c.wrong;
-      (s ? c.shadowed : c.lit) += 1;
-    }
+  c.edge = for_each_interior_pixel(img, [&](double x, double y) { return exact(t, x, y); },
+                                   [&](int s, uint8_t v) {
+                                     const int got = (v == 178 || v == 179) ? 0 : v == 51 ? 1 : 2;  // 0.7 lit, 0.2 shadowed
+                                     if (got != s) ++c.wrong;
+                                     (s ? c.shadowed : c.lit) += 1;
+                                   });
   return c;
 }
 
@@ -347,18 +370,7 @@ TEST(ShadowVolumes, LightFromAMirrorAndItsShadowsMatchTheMirroredGeometry) {
   ASSERT_TRUE(s.virtual_lights[0].active);
   ASSERT_EQ(s.virtual_lights[0].stages.size(), 2u);
   EXPECT_EQ(s.virtual_lights[0].stages[0].casters, std::vector<size_t>{1}) << "the box; the mirror lies on its plane";
-  set_passes(
-      s,
-      [&](Context& c, float level) {
-        c.lighting_enable(false);
-        c.cull_face(CullMode::None);
-        for (const Object* o : {&floor, &mirror, &box}) {
-          Object x = *o;
-          x.color = {level, level, level, 1};
-          test::draw(c, x, view);
-        }
-      },
-      0.4f);
+  set_passes(s, test::draw_grey({&floor, &mirror, &box}, view), 0.4f);
   const Render rendered = render_at(proj, view, s);
   const ShadowResult& res = rendered.result;
   EXPECT_EQ(res.light_volumes, 1);
@@ -373,10 +385,7 @@ TEST(ShadowVolumes, LightFromAMirrorAndItsShadowsMatchTheMirroredGeometry) {
     return false;
   };
   auto state = [&](double x, double y) -> int {  // bit 0 direct, bit 1 reflected; -1 not the floor
-    const glm::dvec4 ndc(2.0 * x / kW - 1.0, 2.0 * y / kH - 1.0, -1.0, 1.0);
-    const glm::dmat4 inv = glm::inverse(glm::dmat4(proj) * glm::dmat4(view));
-    const glm::dvec4 n = inv * ndc, f = inv * glm::dvec4(ndc.x, ndc.y, 1.0, 1.0);
-    const glm::dvec3 o3 = glm::dvec3(n) / n.w, d = glm::dvec3(f) / f.w - o3;
+    const auto [o3, d] = window_ray(proj, view, x, y);
     const double t = -o3.y / d.y;
     const glm::dvec3 p = o3 + t * d;
     if (!(d.y < 0) || p.x < -1.95 || std::abs(p.x) > 6 || std::abs(p.z) > 6) return -1;
@@ -389,20 +398,11 @@ TEST(ShadowVolumes, LightFromAMirrorAndItsShadowsMatchTheMirroredGeometry) {
     return st;
   };
   int counts[4] = {0, 0, 0, 0}, wrong = 0;
-  for (int y = 0; y < kH; ++y)
-    for (int x = 0; x < kW; ++x) {
-      const double cx = x + 0.5, cy = y + 0.5;
-      const int st = state(cx, cy);
-      if (st < 0) continue;
-      bool edge = false;
-      for (double dx : {-1.0 / 16, 1.0 / 16})
-        for (double dy : {-1.0 / 16, 1.0 / 16}) edge = edge || state(cx + dx, cy + dy) != st;
-      if (edge) continue;
-      const int v = img[4 * (static_cast<size_t>(y) * kW + static_cast<size_t>(x))];
-      const int expect = static_cast<int>(std::lround(255.0 * (0.2 + ((st & 1) ? 0.4 : 0.0) + ((st & 2) ? 0.2 : 0.0))));
-      if (std::abs(v - expect) > 1) ++wrong;
-      ++counts[st];
-    }
+  for_each_interior_pixel(img, state, [&](int st, int v) {
+    const int expect = static_cast<int>(std::lround(255.0 * (0.2 + ((st & 1) ? 0.4 : 0.0) + ((st & 2) ? 0.2 : 0.0))));
+    if (std::abs(v - expect) > 1) ++wrong;
+    ++counts[st];
+  });
   EXPECT_EQ(wrong, 0);
   for (int k = 0; k < 4; ++k) EXPECT_GT(counts[k], 60) << "state " << k;
 }
@@ -561,10 +561,7 @@ TEST(ShadowVolumes, AShadowSeenInAMirrorMatchesTheMirroredView) {
   };
   // -1: not a floor point seen in the mirror; else 1 shadowed, 0 lit.
   auto state = [&](double x, double y) -> int {
-    const glm::dvec4 ndc(2.0 * x / kW - 1.0, 2.0 * y / kH - 1.0, -1.0, 1.0);
-    const glm::dmat4 inv = glm::inverse(glm::dmat4(proj) * glm::dmat4(view));
-    const glm::dvec4 n = inv * ndc, fa = inv * glm::dvec4(ndc.x, ndc.y, 1.0, 1.0);
-    const glm::dvec3 o3 = glm::dvec3(n) / n.w, d = glm::dvec3(fa) / fa.w - o3;
+    const auto [o3, d] = window_ray(proj, view, x, y);
     if (!(d.z < 0)) return -1;
     const double tm = (-3.0 - o3.z) / d.z;  // the mirror plane
     const glm::dvec3 m = o3 + tm * d;
@@ -579,19 +576,10 @@ TEST(ShadowVolumes, AShadowSeenInAMirrorMatchesTheMirroredView) {
     return blocked(p, light) ? 1 : 0;
   };
   int lit = 0, shadowed = 0, wrong = 0;
-  for (int y = 0; y < kH; ++y)
-    for (int x = 0; x < kW; ++x) {
-      const double cx = x + 0.5, cy = y + 0.5;
-      const int st = state(cx, cy);
-      if (st < 0) continue;
-      bool edge = false;
-      for (double dx : {-1.0 / 16, 1.0 / 16})
-        for (double dy : {-1.0 / 16, 1.0 / 16}) edge = edge || state(cx + dx, cy + dy) != st;
-      if (edge) continue;
-      const int v = img[4 * (static_cast<size_t>(y) * kW + static_cast<size_t>(x))];
-      if (std::abs(v - (st ? 51 : 179)) > 1) ++wrong;
-      (st ? shadowed : lit) += 1;
-    }
+  for_each_interior_pixel(img, state, [&](int st, int v) {
+    if (std::abs(v - (st ? 51 : 179)) > 1) ++wrong;
+    (st ? shadowed : lit) += 1;
+  });
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(shadowed, 200);
   EXPECT_GT(lit, 1000);
@@ -629,16 +617,7 @@ TEST(ShadowVolumes, LightThroughTexturedGlassIsFilteredByTheProjectedTexture) {
   const std::vector<glm::dvec2> uv{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   s.virtual_lights.push_back(glass_light(1, 0, 0, glm::dvec4(light, 1.0), plane, outline, uv, 0.5, &tex, 60.0, "pane"));
   ASSERT_TRUE(s.virtual_lights[0].active);
-  set_passes(
-      s,
-      [&](Context& c, float level) {
-        c.lighting_enable(false);
-        c.cull_face(CullMode::None);
-        Object x = floor;
-        x.color = {level, level, level, 1};
-        test::draw(c, x, view);
-      },
-      0.8f);
+  set_passes(s, test::draw_grey({&floor}, view), 0.8f);
   const Render rendered = render_at(proj, view, s);
   const ShadowResult& r = rendered.result;
   const std::vector<uint8_t>& img = rendered.rgba;
@@ -692,16 +671,7 @@ TEST(ShadowVolumes, TwoBouncesIntersectTheirLightVolumes) {
   const std::vector<glm::dvec3> of(f.positions.begin(), f.positions.end()), og(g.positions.begin(), g.positions.end());
   const VirtualLight first = mirror_light(s.casters, 0, glm::dvec4(light, 1.0), pf, of, 1.0, 60.0, "f");
   ASSERT_TRUE(first.active);
-  set_passes(
-      s,
-      [&](Context& c, float level) {
-        c.lighting_enable(false);
-        c.cull_face(CullMode::None);
-        Object x = floor;
-        x.color = {level, level, level, 1};
-        test::draw(c, x, view);
-      },
-      0.4f);
+  set_passes(s, test::draw_grey({&floor}, view), 0.4f);
   const glm::dvec3 l2(8.0, 1.0, 0.0);  // M_g M_f L
   auto inside = [](const glm::dvec3& p, const glm::dvec3& q, double x, double y0, double y1, double z) {
     const double t = (x - p.x) / (q.x - p.x);  // where p -> q crosses the plane x
@@ -716,30 +686,18 @@ TEST(ShadowVolumes, TwoBouncesIntersectTheirLightVolumes) {
     EXPECT_EQ(s.virtual_lights[0].light_volumes.size(), static_cast<size_t>(levels));
     EXPECT_EQ(glm::dvec3(s.virtual_lights[0].position), l2);
     const Render rendered = render_at(proj, view, s);
-    for (int y = 0; y < kH; ++y)
-      for (int x = 0; x < kW; ++x) {
-        auto state = [&](double px, double py) {
-          const glm::dvec4 ndc(2.0 * px / kW - 1.0, 2.0 * py / kH - 1.0, -1.0, 1.0);
-          const glm::dmat4 inv = glm::inverse(glm::dmat4(proj) * glm::dmat4(view));
-          const glm::dvec4 n = inv * ndc, fa = inv * glm::dvec4(ndc.x, ndc.y, 1.0, 1.0);
-          const glm::dvec3 o3 = glm::dvec3(n) / n.w, d = glm::dvec3(fa) / fa.w - o3;
-          const glm::dvec3 p = o3 + (-o3.y / d.y) * d;
-          if (p.x < -1.95 || p.x > 1.95 || std::abs(p.z) > 5.5) return -1;
-          // Through g (x = 2) and through f's image in g (x = 6).
-          return inside(p, l2, 2.0, 0.1, 2.5, 2.0) && inside(p, l2, 6.0, 0.3, 0.9, 0.3) ? 1 : 0;
-        };
-        const double cx = x + 0.5, cy = y + 0.5;
-        const int st = state(cx, cy);
-        if (st < 0) continue;
-        bool edge = false;
-        for (double dx : {-1.0 / 16, 1.0 / 16})
-          for (double dy : {-1.0 / 16, 1.0 / 16}) edge = edge || state(cx + dx, cy + dy) != st;
-        if (edge) continue;
-        const int v = rendered.rgba[4 * (static_cast<size_t>(y) * kW + static_cast<size_t>(x))];
-        const int expect = st ? 204 : 153;  // 0.2 + 0.4 direct (+ 0.4 x 0.5 twice reflected)
-        if (std::abs(v - expect) > 1) ++wrong[levels];
-        if (levels == 2) (st ? lit : dark) += 1;
-      }
+    auto state = [&](double px, double py) {
+      const auto [o3, d] = window_ray(proj, view, px, py);
+      const glm::dvec3 p = o3 + (-o3.y / d.y) * d;
+      if (p.x < -1.95 || p.x > 1.95 || std::abs(p.z) > 5.5) return -1;
+      // Through g (x = 2) and through f's image in g (x = 6).
+      return inside(p, l2, 2.0, 0.1, 2.5, 2.0) && inside(p, l2, 6.0, 0.3, 0.9, 0.3) ? 1 : 0;
+    };
+    for_each_interior_pixel(rendered.rgba, state, [&](int st, int v) {
+      const int expect = st ? 204 : 153;  // 0.2 + 0.4 direct (+ 0.4 x 0.5 twice reflected)
+      if (std::abs(v - expect) > 1) ++wrong[levels];
+      if (levels == 2) (st ? lit : dark) += 1;
+    });
   }
   EXPECT_EQ(wrong[2], 0) << "two clip levels: the intersection";
   EXPECT_GT(wrong[1], 200) << "one clip level lights too much";

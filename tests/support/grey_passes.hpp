@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include "pipeline/context.hpp"
@@ -12,9 +13,9 @@
 
 namespace onyx::test {
 
-inline void set_grey_passes(ShadowScene& s, std::vector<const Object*> objects, const glm::mat4& view,
-                            float ambient = 0.2f, float lit = 0.5f) {
-  auto everything = [objects, view](Context& c, float level) {
+// Draws every one of `objects` unlit, both faces, in grey `level` (the objects must outlive it).
+inline std::function<void(Context&, float)> draw_grey(std::vector<const Object*> objects, const glm::mat4& view) {
+  return [objects, view](Context& c, float level) {
     c.lighting_enable(false);
     c.cull_face(CullMode::None);
     for (const Object* o : objects) {
@@ -23,6 +24,11 @@ inline void set_grey_passes(ShadowScene& s, std::vector<const Object*> objects, 
       draw(c, x, view);
     }
   };
+}
+
+inline void set_grey_passes(ShadowScene& s, std::vector<const Object*> objects, const glm::mat4& view,
+                            float ambient = 0.2f, float lit = 0.5f) {
+  const std::function<void(Context&, float)> everything = draw_grey(std::move(objects), view);
   s.draw_ambient = [everything, ambient](Context& c) {
     c.depth_function(0, CompareFunc::Less);
     c.depth_write(0);
