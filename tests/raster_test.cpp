@@ -21,6 +21,7 @@
 
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
+#include "tests/support/hardware.hpp"
 
 namespace onyx {
 namespace {
@@ -32,12 +33,8 @@ using glm::vec4;
 // ---- harness ----
 
 HardwareConfig make_config(int w, int h, int subpixel_bits, int tile = 32, int threads = 1) {
-  HardwareConfig hw;
-  hw.width = w;
-  hw.height = h;
+  HardwareConfig hw = test::tiled_hw(w, h, tile, threads);
   hw.subpixel_bits = subpixel_bits;
-  hw.tile_size = tile;
-  hw.threads = threads;
   hw.color_buffers = 1;
   hw.depth_buffers = 1;
   hw.accum_format = AccumFormat::None;
@@ -886,6 +883,30 @@ void draw_line_strip(Context& ctx, const std::vector<vec3>& pts) {
   ctx.draw_lines(in);
 }
 
+// How many times each pixel is hit by the line strip through pts, drawn under the pixel ortho.
+std::vector<int> line_strip_counts(const HardwareConfig& hw, const std::vector<vec3>& pts) {
+  Context ctx(hw);
+  pixel_ortho(ctx);
+  start_counting(ctx);
+  draw_line_strip(ctx, pts);
+  return read_counts(ctx);
+}
+
+// hits[i] is how many pixels row or column i holds: one where the centre i + 0.5 lies in
+// (in_lo, in_hi), none where it lies outside [out_lo, out_hi] (between, the end decides).
+void expect_one_hit_between(const std::vector<int>& hits, double in_lo, double in_hi, double out_lo, double out_hi,
+                            const char* line) {
+  for (size_t i = 0; i < hits.size(); ++i) {
+    const double c = static_cast<double>(i) + 0.5;
+    if (c > in_lo && c < in_hi) {
+      EXPECT_EQ(hits[i], 1) << line << " " << i;
+    }
+    if (c < out_lo || c > out_hi) {
+      EXPECT_EQ(hits[i], 0) << line << " " << i;
+    }
+  }
+}
+
 // An x-major line covers exactly one pixel in every column from its start up to its end, the
 // pixel whose centre is within half a pixel of the line; nothing else.
 TEST(RasterLines, XMajorOnePixelPerColumn) {
@@ -904,11 +925,7 @@ TEST(RasterLines, XMajorOnePixelPerColumn) {
     for (size_t k = 0; k < lines.size(); ++k) {
       SCOPED_TRACE(::testing::Message() << "S=" << S << " line " << k);
       const Line& l = lines[k];
-      Context ctx(make_config(W, H, S, 16, 2));
-      pixel_ortho(ctx);
-      start_counting(ctx);
-      draw_line_strip(ctx, {{l.x0, l.y0, 0}, {l.x1, l.y1, 0}});
-      const std::vector<int> got = read_counts(ctx);
+      const std::vector<int> got = line_strip_counts(make_config(W, H, S, 16, 2), {{l.x0, l.y0, 0}, {l.x1, l.y1, 0}});
       const double xa = std::min(l.x0, l.x1), xb = std::max(l.x0, l.x1);
       for (int x = 0; x < W; ++x) {
         const double cx = x + 0.5;
@@ -939,41 +956,20 @@ TEST(RasterLines, YMajorAndPolylines) {
   for (int S : {4, 8}) {
     SCOPED_TRACE(::testing::Message() << "S=" << S);
     {
-      Context ctx(make_config(W, H, S));
-      pixel_ortho(ctx);
-      start_counting(ctx);
-      draw_line_strip(ctx, {{10.2f, 3.3f, 0}, {30.9f, 60.6f, 0}});
-      const std::vector<int> got = read_counts(ctx);
-      for (int y = 0; y < H; ++y) {
-        int hits = 0;
-        for (int x = 0; x < W; ++x) hits += at(got, W, x, y);
-        const double cy = y + 0.5;
-        if (cy > 3.4 && cy < 60.5) {
-          EXPECT_EQ(hits, 1) << "row " << y;
-        }
-        if (cy < 3.2 || cy > 60.7) {
-          EXPECT_EQ(hits, 0) << "row " << y;
-        }
-      }
+      const std::vector<int> got = line_strip_counts(make_config(W, H, S), {{10.2f, 3.3f, 0}, {30.9f, 60.6f, 0}});
+      std::vector<int> rows(H, 0);
+      for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) rows[y] += at(got, W, x, y);
+      expect_one_hit_between(rows, 3.4, 60.5, 3.2, 60.7, "row");
     }
     {
-      Context ctx(make_config(W, H, S));
-      pixel_ortho(ctx);
-      start_counting(ctx);
-      draw_line_strip(ctx, {{1.3f, 30.2f, 0}, {9.7f, 35.1f, 0}, {17.5f, 34.2f, 0}, {18.6f, 33.9f, 0},
-                            {30.2f, 24.3f, 0}, {46.6f, 25.4f, 0}});
-      const std::vector<int> got = read_counts(ctx);
-      for (int x = 0; x < W; ++x) {
-        int hits = 0;
-        for (int y = 0; y < H; ++y) hits += at(got, W, x, y);
-        const double cx = x + 0.5;
-        if (cx > 1.4 && cx < 46.5) {
-          EXPECT_EQ(hits, 1) << "column " << x;
-        }
-        if (cx < 1.2 || cx > 46.7) {
-          EXPECT_EQ(hits, 0) << "column " << x;
-        }
-      }
+      const std::vector<int> got =
+          line_strip_counts(make_config(W, H, S), {{1.3f, 30.2f, 0}, {9.7f, 35.1f, 0}, {17.5f, 34.2f, 0},
+                                                   {18.6f, 33.9f, 0}, {30.2f, 24.3f, 0}, {46.6f, 25.4f, 0}});
+      std::vector<int> columns(W, 0);
+      for (int x = 0; x < W; ++x)
+        for (int y = 0; y < H; ++y) columns[x] += at(got, W, x, y);
+      expect_one_hit_between(columns, 1.4, 46.5, 1.2, 46.7, "column");
     }
   }
 }

@@ -11,7 +11,9 @@
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
+#include "tests/support/hardware.hpp"
 #include "pipeline/replay.hpp"
+#include "tests/support/pixels.hpp"
 #include "techniques/frame/demo.hpp"
 #include "io/image_io.hpp"
 
@@ -20,14 +22,7 @@ namespace {
 
 constexpr int kW = 96, kH = 72;
 
-HardwareConfig hw_small() {
-  HardwareConfig hw;
-  hw.width = kW;
-  hw.height = kH;
-  hw.threads = 2;
-  hw.tile_size = 16;
-  return hw;
-}
+HardwareConfig hw_small() { return test::tiled_hw(kW, kH, 16, 2); }
 
 // A 4x4 texture of distinct colours: texel (i, j) = (40 i + 20, 40 j + 20, 200, 255).
 Texture distinct4() {
@@ -39,11 +34,7 @@ Texture distinct4() {
   return t;
 }
 
-uint32_t pixel(const ColorImage& img, int x, int y) {
-  uint32_t v;
-  std::memcpy(&v, &img.rgba8[4 * (static_cast<size_t>(y) * kW + x)], 4);
-  return v;
-}
+uint32_t pixel(const ColorImage& img, int x, int y) { return test::rgba8_word(img.rgba8, kW, x, y); }
 
 const glm::vec3 kEye(0.3f, 2.0f, 3.0f);
 const glm::vec3 kCenter(0.0f, 0.0f, -1.0f);
@@ -90,6 +81,26 @@ int texel_of(float s) {
   return static_cast<int>(u);
 }
 
+// Every floor pixel for which st_of(w, st) gives texture coordinates st (w: the pixel's floor
+// point) shows the texel of distinct4() they select, where st is clear of a texel edge. Returns
+// how many pixels were checked.
+template <typename F>
+int expect_floor_texels(const ColorImage& img, F&& st_of) {
+  int checked = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      glm::vec3 w;
+      if (!floor_point(x, y, w)) continue;
+      glm::vec2 st;
+      if (!st_of(w, st)) continue;
+      const int i = texel_of(st.x), j = texel_of(st.y);
+      if (i < 0 || j < 0) continue;
+      EXPECT_EQ(pixel(img, x, y), distinct4().at(i, j)) << x << "," << y;
+      ++checked;
+    }
+  return checked;
+}
+
 TEST(TextureContext, PerspectiveCorrectMappingMatchesTheAnalyticOne) {
   Context ctx(hw_small());
   camera(ctx);
@@ -98,18 +109,10 @@ TEST(TextureContext, PerspectiveCorrectMappingMatchesTheAnalyticOne) {
   ctx.texture_env(TexEnv::Replace, glm::vec4(0.0f));
   ctx.texture_enable(true);
   draw_floor(ctx, true);
-  const ColorImage img = ctx.read_color(0);
-  int checked = 0;
-  for (int y = 0; y < kH; ++y)
-    for (int x = 0; x < kW; ++x) {
-      glm::vec3 w;
-      if (!floor_point(x, y, w)) continue;
-      const float s = (w.x + 2.0f) / 4.0f, t = (1.0f - w.z) / 5.0f;
-      const int i = texel_of(s), j = texel_of(t);
-      if (i < 0 || j < 0) continue;
-      EXPECT_EQ(pixel(img, x, y), distinct4().at(i, j)) << x << "," << y;
-      ++checked;
-    }
+  const int checked = expect_floor_texels(ctx.read_color(0), [](const glm::vec3& w, glm::vec2& st) {
+    st = {(w.x + 2.0f) / 4.0f, (1.0f - w.z) / 5.0f};
+    return true;
+  });
   EXPECT_GT(checked, 1000);
   EXPECT_GT(ctx.stats().total.texture_samples, 1000u);
 }
@@ -136,20 +139,13 @@ TEST(TextureContext, ProjectiveTextureFollowsTheProjector) {
   ctx.texture_env(TexEnv::Replace, glm::vec4(0.0f));
   ctx.texture_enable(true);
   draw_floor(ctx, false);
-  const ColorImage img = ctx.read_color(0);
-  int checked = 0;
-  for (int y = 0; y < kH; ++y)
-    for (int x = 0; x < kW; ++x) {
-      glm::vec3 w;
-      if (!floor_point(x, y, w)) continue;
-      if (w.x < -2 || w.x > 2 || w.z < -4 || w.z > 1) continue;
-      const glm::vec4 c = bias * pproj * pview * glm::vec4(w, 1.0f);
-      if (c.w <= 0.0f) continue;
-      const int i = texel_of(c.x / c.w), j = texel_of(c.y / c.w);
-      if (i < 0 || j < 0) continue;
-      EXPECT_EQ(pixel(img, x, y), distinct4().at(i, j)) << x << "," << y;
-      ++checked;
-    }
+  const int checked = expect_floor_texels(ctx.read_color(0), [&](const glm::vec3& w, glm::vec2& st) {
+    if (w.x < -2 || w.x > 2 || w.z < -4 || w.z > 1) return false;
+    const glm::vec4 c = bias * pproj * pview * glm::vec4(w, 1.0f);
+    if (c.w <= 0.0f) return false;
+    st = {c.x / c.w, c.y / c.w};
+    return true;
+  });
   EXPECT_GT(checked, 200);
 }
 

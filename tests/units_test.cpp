@@ -180,6 +180,17 @@ struct BlendSetup {
   BlendEquation ce = BlendEquation::Add, ae = BlendEquation::Add;
 };
 
+// The factor pair (i, j) of the blend sweeps: colour factors i and j of kBlendFactors, alpha
+// factors 5 and 11 places further on (so alpha is not always blended like colour).
+BlendSetup factor_pair(size_t i, size_t j) {
+  BlendSetup m;
+  m.cs = kBlendFactors[i];
+  m.cd = kBlendFactors[j];
+  m.as = kBlendFactors[(i + 5) % kBlendFactors.size()];
+  m.ad = kBlendFactors[(j + 11) % kBlendFactors.size()];
+  return m;
+}
+
 Px model_blend(const BlendSetup& b, const Px& s, const Px& d, const Px& k) {
   Px out{};
   for (int ch = 0; ch < 3; ++ch) out[ch] = model_blend_channel(b.cs, b.cd, b.ce, ch, s, d, k);
@@ -283,30 +294,32 @@ void in_scissor(Context& ctx, int x, int y, int w, int h, F&& f) {
   ctx.scissor_enable(false);
 }
 
+// Runs clear(x, y) with the scissor set to pixel (x, y), for every pixel.
+template <typename F>
+void clear_each_pixel(Context& ctx, F&& clear) {
+  const int w = ctx.config().width, h = ctx.config().height;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) in_scissor(ctx, x, y, 1, 1, [&] { clear(x, y); });
+}
+
 // Per-pixel colour fill through scissored clears (full write mask).
 template <typename F>
 void fill_color(Context& ctx, F&& color_of) {
   ctx.color_write_mask(0xFFFFFFFFu);
-  const int w = ctx.config().width, h = ctx.config().height;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      in_scissor(ctx, x, y, 1, 1, [&] {
-        ctx.clear_color(rgba(color_of(x, y)));
-        ctx.clear(kClearColor);
-      });
+  clear_each_pixel(ctx, [&](int x, int y) {
+    ctx.clear_color(rgba(color_of(x, y)));
+    ctx.clear(kClearColor);
+  });
 }
 
 // Per-pixel stencil fill through scissored clears (full stencil write mask).
 template <typename F>
 void fill_stencil(Context& ctx, F&& value_of) {
   ctx.stencil_write_mask(0xFFFFFFFFu);
-  const int w = ctx.config().width, h = ctx.config().height;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      in_scissor(ctx, x, y, 1, 1, [&] {
-        ctx.clear_stencil(value_of(x, y));
-        ctx.clear(kClearStencil);
-      });
+  clear_each_pixel(ctx, [&](int x, int y) {
+    ctx.clear_stencil(value_of(x, y));
+    ctx.clear(kClearStencil);
+  });
 }
 
 void clear_color_to(Context& ctx, const Px& c) {
@@ -1018,11 +1031,7 @@ TEST(BlendUnit, Blend8AgainstModelExhaustive) {
   for (size_t e = 0; e < kBlendEquations.size(); ++e) {
     for (size_t i = 0; i < kBlendFactors.size(); ++i) {
       for (size_t j = 0; j < kBlendFactors.size(); ++j) {
-        BlendSetup m;
-        m.cs = kBlendFactors[i];
-        m.cd = kBlendFactors[j];
-        m.as = kBlendFactors[(i + 5) % kBlendFactors.size()];
-        m.ad = kBlendFactors[(j + 11) % kBlendFactors.size()];
+        BlendSetup m = factor_pair(i, j);
         m.ce = kBlendEquations[e];
         m.ae = kBlendEquations[(e + 2) % kBlendEquations.size()];
         b.color = {m.cs, m.cd, m.ce};
@@ -1060,11 +1069,7 @@ TEST(BlendUnit, EveryFactorThroughContextColourAndAlphaApart) {
   int n = 0;
   for (size_t i = 0; i < kBlendFactors.size(); ++i) {
     for (size_t j = 0; j < kBlendFactors.size(); ++j) {
-      BlendSetup m;
-      m.cs = kBlendFactors[i];
-      m.cd = kBlendFactors[j];
-      m.as = kBlendFactors[(i + 5) % kBlendFactors.size()];
-      m.ad = kBlendFactors[(j + 11) % kBlendFactors.size()];
+      BlendSetup m = factor_pair(i, j);
       const Px s = sources[(i + j) % 3];
       ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
       fill_color(ctx, [](int x, int y) { return blend_dst(y * 8 + x); });
