@@ -11,8 +11,8 @@ namespace {
 
 void check_range(const char* field, int v, int lo, int hi) {
   if (v < lo || v > hi) {
-    throw Error("hardware configuration: " + std::string(field) + " = " + std::to_string(v) +
-                " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw Error("hardware configuration: " + std::string(field) + " = " + std::to_string(v) + " is out of range [" +
+                std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
 }
 
@@ -20,8 +20,7 @@ int parse_int(std::string_view key, std::string_view v) {
   int out = 0;
   auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
   if (ec != std::errc() || p != v.data() + v.size()) {
-    throw Error("hardware configuration: " + std::string(key) + " expects an integer, got '" +
-                std::string(v) + "'");
+    throw Error("hardware configuration: " + std::string(key) + " expects an integer, got '" + std::string(v) + "'");
   }
   return out;
 }
@@ -44,8 +43,8 @@ void HardwareConfig::validate() const {
 
 void HardwareConfig::set(std::string_view key, std::string_view value) {
   auto bad = [&](const std::string& expected) {
-    return Error("hardware configuration: " + std::string(key) + " expects " + expected +
-                 ", got '" + std::string(value) + "'");
+    return Error("hardware configuration: " + std::string(key) + " expects " + expected + ", got '" +
+                 std::string(value) + "'");
   };
   if (key == "width") width = parse_int(key, value);
   else if (key == "height") height = parse_int(key, value);
@@ -60,8 +59,7 @@ void HardwareConfig::set(std::string_view key, std::string_view value) {
     auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
     if (ec != std::errc() || p != value.data() + value.size()) throw bad("a number");
     max_shininess = v;
-  }
-  else if (key == "color_format") {
+  } else if (key == "color_format") {
     auto f = parse_enum<ColorFormat>(value);
     if (!f) throw bad(enum_alternatives<ColorFormat>());
     color_format = *f;
@@ -76,14 +74,13 @@ void HardwareConfig::set(std::string_view key, std::string_view value) {
   } else {
     std::string known;
     for (const auto& k : keys()) known += (known.empty() ? "" : ", ") + k;
-    throw Error("hardware configuration: unknown key '" + std::string(key) + "' (known: " + known +
-                ")");
+    throw Error("hardware configuration: unknown key '" + std::string(key) + "' (known: " + known + ")");
   }
 }
 
 std::vector<std::string> HardwareConfig::keys() {
-  return {"width", "height", "color_format", "color_buffers", "depth_buffers", "depth_format",
-          "stencil_bits", "accum_format", "subpixel_bits", "tile_size", "threads", "max_shininess"};
+  return {"width",        "height",       "color_format",  "color_buffers", "depth_buffers", "depth_format",
+          "stencil_bits", "accum_format", "subpixel_bits", "tile_size",     "threads",       "max_shininess"};
 }
 
 std::string HardwareConfig::describe() const {
@@ -91,8 +88,8 @@ std::string HardwareConfig::describe() const {
   s << "width=" << width << " height=" << height << " color_format=" << to_string(color_format)
     << " color_buffers=" << color_buffers << " depth_buffers=" << depth_buffers
     << " depth_format=" << to_string(depth_format) << " stencil_bits=" << stencil_bits
-    << " accum_format=" << to_string(accum_format) << " subpixel_bits=" << subpixel_bits
-    << " tile_size=" << tile_size << " threads=" << threads;
+    << " accum_format=" << to_string(accum_format) << " subpixel_bits=" << subpixel_bits << " tile_size=" << tile_size
+    << " threads=" << threads;
   char buf[32];  // shortest form that reads back to the same float (the trace header uses it)
   const auto r = std::to_chars(buf, buf + sizeof buf, max_shininess);
   s << " max_shininess=" << std::string_view(buf, static_cast<size_t>(r.ptr - buf));

@@ -13,7 +13,7 @@ namespace onyx {
 struct HardwareConfig {
   static constexpr int kMaxDimension = 16384;  // width and height, pixels
   static constexpr int kMaxColorBuffers = 4;
-  static constexpr int kMaxDepthBuffers = 4;   // 1 classic, 2 DZ, 3 TZ (section 3.3.1)
+  static constexpr int kMaxDepthBuffers = 4;  // 1 classic, 2 DZ, 3 TZ (section 3.3.1)
   static constexpr int kMaxStencilBits = 16;
   static constexpr int kMaxClipPlanes = 8;
   static constexpr int kMaxTileSize = 256;
@@ -21,14 +21,14 @@ struct HardwareConfig {
   int width = 512;
   int height = 512;
   ColorFormat color_format = ColorFormat::RGBA8;
-  int color_buffers = 2;                 // the second image buffer of section 3.3.2
-  int depth_buffers = 2;                 // a DZ buffer; 3 = TZ, 1 = classic Z buffer
+  int color_buffers = 2;  // the second image buffer of section 3.3.2
+  int depth_buffers = 2;  // a DZ buffer; 3 = TZ, 1 = classic Z buffer
   DepthFormat depth_format = DepthFormat::Fixed24;
-  int stencil_bits = 8;                  // 0 = no stencil planes
+  int stencil_bits = 8;  // 0 = no stencil planes
   AccumFormat accum_format = AccumFormat::Int16;
-  int subpixel_bits = 8;                 // 4..8
-  int tile_size = 64;                    // 8..256, pixels per side
-  int threads = 0;                       // 0 = the hardware's thread count
+  int subpixel_bits = 8;  // 4..8
+  int tile_size = 64;     // 8..256, pixels per side
+  int threads = 0;        // 0 = the hardware's thread count
   // The lighting unit's specular exponent cap: the dissertation's hardware (IRIS GL) capped
   // shininess at 128 (section 6.2); a larger material shininess is clamped to it.
   float max_shininess = 128.0f;

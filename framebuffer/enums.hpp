@@ -21,11 +21,22 @@ enum class ThesisStencilPass : uint8_t { Replace, Clear, Inc, Dec, Keep };
 // Blend factors. DstAlphaTimesOneMinusSrcAlpha (BF_DA x BF_MSA) and SrcAlphaTimesOneMinusDstAlpha
 // are the extra factors of section 3.3.1 that front-to-back compositing needs.
 enum class BlendFactor : uint8_t {
-  Zero, One,
-  SrcColor, OneMinusSrcColor, DstColor, OneMinusDstColor,
-  SrcAlpha, OneMinusSrcAlpha, DstAlpha, OneMinusDstAlpha,
-  DstAlphaTimesOneMinusSrcAlpha, SrcAlphaTimesOneMinusDstAlpha,
-  ConstantColor, OneMinusConstantColor, ConstantAlpha, OneMinusConstantAlpha,
+  Zero,
+  One,
+  SrcColor,
+  OneMinusSrcColor,
+  DstColor,
+  OneMinusDstColor,
+  SrcAlpha,
+  OneMinusSrcAlpha,
+  DstAlpha,
+  OneMinusDstAlpha,
+  DstAlphaTimesOneMinusSrcAlpha,
+  SrcAlphaTimesOneMinusDstAlpha,
+  ConstantColor,
+  OneMinusConstantColor,
+  ConstantAlpha,
+  OneMinusConstantAlpha,
   SrcAlphaSaturate,
 };
 
@@ -60,23 +71,15 @@ inline constexpr EnumName<CompareFunc> kCompareFuncNames[]{
 constexpr EnumNames<CompareFunc> enum_names(CompareFunc) { return {kCompareFuncNames, NameMatch::Loose}; }
 
 inline constexpr EnumName<StencilOp> kStencilOpNames[]{
-    {StencilOp::Keep, "KEEP"},
-    {StencilOp::Zero, "ZERO"},
-    {StencilOp::Replace, "REPLACE"},
-    {StencilOp::Incr, "INCR", "INC"},
-    {StencilOp::Decr, "DECR", "DEC"},
-    {StencilOp::IncrWrap, "INCR_WRAP"},
-    {StencilOp::DecrWrap, "DECR_WRAP"},
-    {StencilOp::Invert, "INVERT"},
+    {StencilOp::Keep, "KEEP"},          {StencilOp::Zero, "ZERO"},        {StencilOp::Replace, "REPLACE"},
+    {StencilOp::Incr, "INCR", "INC"},   {StencilOp::Decr, "DECR", "DEC"}, {StencilOp::IncrWrap, "INCR_WRAP"},
+    {StencilOp::DecrWrap, "DECR_WRAP"}, {StencilOp::Invert, "INVERT"},
 };
 constexpr EnumNames<StencilOp> enum_names(StencilOp) { return {kStencilOpNames, NameMatch::Loose}; }
 
 inline constexpr EnumName<ThesisStencilPass> kThesisStencilPassNames[]{
-    {ThesisStencilPass::Replace, "REPLACE"},
-    {ThesisStencilPass::Clear, "CLEAR"},
-    {ThesisStencilPass::Inc, "INC"},
-    {ThesisStencilPass::Dec, "DEC"},
-    {ThesisStencilPass::Keep, "KEEP"},
+    {ThesisStencilPass::Replace, "REPLACE"}, {ThesisStencilPass::Clear, "CLEAR"}, {ThesisStencilPass::Inc, "INC"},
+    {ThesisStencilPass::Dec, "DEC"},         {ThesisStencilPass::Keep, "KEEP"},
 };
 // Exact: the trace's stencil call has always read these as written.
 constexpr EnumNames<ThesisStencilPass> enum_names(ThesisStencilPass) { return {kThesisStencilPassNames}; }

@@ -26,8 +26,7 @@ struct DepthQuantizer {
   bool is_float = false;
   double maxv = 0.0;
   explicit DepthQuantizer(DepthFormat f)
-      : is_float(f == DepthFormat::Float32),
-        maxv(static_cast<double>((uint64_t{1} << depth_bits(f)) - 1)) {}
+      : is_float(f == DepthFormat::Float32), maxv(static_cast<double>((uint64_t{1} << depth_bits(f)) - 1)) {}
   uint32_t operator()(double z) const {
     if (!(z > 0.0)) z = 0.0;  // also maps NaN and -0 to +0
     if (z > 1.0) z = 1.0;

@@ -6,8 +6,8 @@ namespace onyx {
 namespace {
 
 // The stencil update of one pixel: op through the write mask; counts a write if the value changed.
-inline void update_stencil(uint16_t& stored, const StencilFaceState& f, StencilOp op, uint32_t s,
-                           uint32_t smax, uint64_t& writes) {
+inline void update_stencil(uint16_t& stored, const StencilFaceState& f, StencilOp op, uint32_t s, uint32_t smax,
+                           uint64_t& writes) {
   const uint32_t ns = stencil_update(f, op, s, smax);
   if (ns != s) {
     stored = static_cast<uint16_t>(ns);
@@ -17,14 +17,12 @@ inline void update_stencil(uint16_t& stored, const StencilFaceState& f, StencilO
 
 }  // namespace
 
-int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span,
-                                  UnitCounters& c) {
+int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
   const HardwareConfig& hw = fb.config();
   const size_t row = static_cast<size_t>(span.y) * hw.width + span.x0;
   const bool use_stencil = st.stencil.enabled && fb.has_stencil();
   const uint32_t smax = stencil_max(hw.stencil_bits);
-  const StencilFaceState& sf =
-      (st.stencil.two_sided && span.facing == Face::Back) ? st.stencil.back : st.stencil.front;
+  const StencilFaceState& sf = (st.stencil.two_sided && span.facing == Face::Back) ? st.stencil.back : st.stencil.front;
   uint16_t* stencil = use_stencil ? fb.stencil() + row : nullptr;
 
   // The Z buffers this draw tests, and the one it writes.
@@ -106,8 +104,7 @@ int depth_stencil_fast(const FragmentState& st, FrameBuffers& fb, FragmentSpan& 
   const HardwareConfig& hw = fb.config();
   const size_t row = static_cast<size_t>(span.y) * hw.width + span.x0;
   const uint32_t smax = stencil_max(hw.stencil_bits);
-  const StencilFaceState& sf =
-      (st.stencil.two_sided && span.facing == Face::Back) ? st.stencil.back : st.stencil.front;
+  const StencilFaceState& sf = (st.stencil.two_sided && span.facing == Face::Back) ? st.stencil.back : st.stencil.front;
   uint16_t* stencil = kStencil ? fb.stencil() + row : nullptr;
   const uint32_t* zbuf[HardwareConfig::kMaxDepthBuffers];
   uint8_t ztab[HardwareConfig::kMaxDepthBuffers];
@@ -178,8 +175,8 @@ int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan&
   return depth_stencil_fast<false>(st, fb, span, c);
 }
 
-void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span,
-                 const float* rgba, UnitCounters& c) {
+void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const float* rgba,
+                 UnitCounters& c) {
   const HardwareConfig& hw = fb.config();
   const size_t row = static_cast<size_t>(span.y) * hw.width + span.x0;
   const uint32_t wm = st.color_write_mask;
@@ -237,8 +234,8 @@ void clear_rect(const ClearRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
     if (!(req.color_buffers & (1u << b))) continue;
     const uint32_t wm = req.color_write_mask;
     if (hw.color_format == ColorFormat::RGBA8) {
-      const uint32_t v = pack8({unorm8(req.color[0]), unorm8(req.color[1]), unorm8(req.color[2]),
-                                unorm8(req.color[3])});
+      const uint32_t v =
+          pack8({unorm8(req.color[0]), unorm8(req.color[1]), unorm8(req.color[2]), unorm8(req.color[3])});
       for (int y = r.y; y < r.y1(); ++y) {
         uint32_t* p = fb.color8(b) + static_cast<size_t>(y) * hw.width;
         for (int x = r.x; x < r.x1(); ++x) p[x] = (p[x] & ~wm) | (v & wm);
@@ -351,8 +348,7 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
       int16_t* a16 = fixed ? fb.accum16() + idx * 4 : nullptr;
       float* a32 = fixed ? nullptr : fb.accum32f() + idx * 4;
       switch (req.op) {
-        case AccumOp::Clear:
-          break;  // handled by clear_rect
+        case AccumOp::Clear: break;  // handled by clear_rect
         case AccumOp::Accumulate:
         case AccumOp::Load: {
           const bool rgba8_src = rgba8;
@@ -360,8 +356,9 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
             if (fixed) {
               // llround(c v 32767 / 255) for an RGBA8 channel c: one rounding of the exact value.
               const double q = rgba8_src
-                  ? static_cast<double>((fb.color8(req.color_buffer)[idx] >> (8 * ch)) & 0xFFu) * v * 32767.0 / 255.0
-                  : static_cast<double>(fb.color32f(req.color_buffer)[idx * 4 + ch]) * v * 32767.0;
+                                   ? static_cast<double>((fb.color8(req.color_buffer)[idx] >> (8 * ch)) & 0xFFu) * v *
+                                         32767.0 / 255.0
+                                   : static_cast<double>(fb.color32f(req.color_buffer)[idx * 4 + ch]) * v * 32767.0;
               const long long base = req.op == AccumOp::Load ? 0 : a16[ch];
               a16[ch] = saturate16(base + round_half_away(q));
             } else {
@@ -437,8 +434,7 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
       c.blend_fragments += npix;
       c.color_writes += npix;
       break;
-    case AccumOp::Clear:
-      break;
+    case AccumOp::Clear: break;
   }
 }
 

@@ -28,20 +28,18 @@ struct FragmentSpan {
 // Clears alive[i] of fragments that fail; returns how many passed (the occlusion count).
 // This is the fast form; depth_stencil_stage_reference is the readable one it must equal, bit for
 // bit and counter for counter (tests/fast_path_test.cpp).
-int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span,
-                        UnitCounters& c);
-int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span,
-                                  UnitCounters& c);
+int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c);
+int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c);
 
 // Blend and write the alive fragments; rgba holds 4 floats per span slot, clamped to [0, 1].
-void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span,
-                 const float* rgba, UnitCounters& c);
+void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const float* rgba,
+                 UnitCounters& c);
 
 struct ClearRequest {
   uint32_t color_buffers = 0;  // bit i: clear colour buffer i
   std::array<float, 4> color{0, 0, 0, 0};
   uint32_t color_write_mask = 0xFFFFFFFFu;
-  uint32_t depth_buffers = 0;  // bit i: clear Z buffer i
+  uint32_t depth_buffers = 0;       // bit i: clear Z buffer i
   std::array<uint32_t, 4> depth{};  // quantized values per buffer
   bool stencil = false;
   uint32_t stencil_value = 0;
@@ -75,7 +73,7 @@ void copy_color_to_depth_rect(int src, int ch, int dst, FrameBuffers& fb, const 
 // glDrawPixels at the window origin: a full-frame image (rgba8: 4 bytes per pixel, or rgba32f:
 // 4 floats per pixel, matching the colour format) written into colour buffer `buffer` within r,
 // through the write mask only: no blending, no tests.
-void draw_pixels_rect(int buffer, const uint8_t* rgba8, const float* rgba32f, uint32_t write_mask,
-                      FrameBuffers& fb, const Rect& r, UnitCounters& c);
+void draw_pixels_rect(int buffer, const uint8_t* rgba8, const float* rgba32f, uint32_t write_mask, FrameBuffers& fb,
+                      const Rect& r, UnitCounters& c);
 
 }  // namespace onyx

@@ -35,8 +35,7 @@ struct StencilState {
 // The depth unit with N Z buffers (section 3.3.1). A fragment passes iff it passes every buffer
 // whose function is not NONE; it then writes the one designated buffer, if any.
 struct DepthState {
-  std::array<CompareFunc, 4> func{CompareFunc::Less, CompareFunc::None, CompareFunc::None,
-                                  CompareFunc::None};
+  std::array<CompareFunc, 4> func{CompareFunc::Less, CompareFunc::None, CompareFunc::None, CompareFunc::None};
   int write = 0;  // the zwrite designation; -1 = none
 };
 

@@ -17,8 +17,8 @@
 #include <cstdint>
 #include <cstring>
 
-#include "framebuffer/formats.hpp"
 #include "framebuffer/enums.hpp"
+#include "framebuffer/formats.hpp"
 #include "framebuffer/state.hpp"
 
 namespace onyx {
@@ -87,9 +87,7 @@ inline uint32_t div255(uint32_t x) { return (x + 127u) / 255u; }
 
 using Rgba8 = std::array<uint32_t, 4>;  // channels 0..255, widened
 
-inline Rgba8 unpack8(uint32_t p) {
-  return {p & 0xFFu, (p >> 8) & 0xFFu, (p >> 16) & 0xFFu, p >> 24};
-}
+inline Rgba8 unpack8(uint32_t p) { return {p & 0xFFu, (p >> 8) & 0xFFu, (p >> 16) & 0xFFu, p >> 24}; }
 inline uint32_t pack8(const Rgba8& c) { return c[0] | (c[1] << 8) | (c[2] << 16) | (c[3] << 24); }
 
 // Factor for channel ch (0..2 colour, 3 alpha) as an 8-bit value.
@@ -116,8 +114,7 @@ inline uint32_t blend_factor8(BlendFactor f, int ch, const Rgba8& s, const Rgba8
   return 0;
 }
 
-inline uint32_t blend_channel8(const BlendChannel& b, int ch, const Rgba8& s, const Rgba8& d,
-                               const Rgba8& k) {
+inline uint32_t blend_channel8(const BlendChannel& b, int ch, const Rgba8& s, const Rgba8& d, const Rgba8& k) {
   switch (b.equation) {
     case BlendEquation::Min: return std::min(s[ch], d[ch]);
     case BlendEquation::Max: return std::max(s[ch], d[ch]);
@@ -155,9 +152,11 @@ inline bool channel_is(const BlendChannel& c, BlendFactor s, BlendFactor d) {
 }
 
 inline Blend8Mode blend8_mode(const BlendState& b) {
-  if (channel_is(b.color, BlendFactor::One, BlendFactor::Zero) && channel_is(b.alpha, BlendFactor::One, BlendFactor::Zero))
+  if (channel_is(b.color, BlendFactor::One, BlendFactor::Zero) &&
+      channel_is(b.alpha, BlendFactor::One, BlendFactor::Zero))
     return Blend8Mode::Replace;
-  if (channel_is(b.color, BlendFactor::One, BlendFactor::One) && channel_is(b.alpha, BlendFactor::One, BlendFactor::One))
+  if (channel_is(b.color, BlendFactor::One, BlendFactor::One) &&
+      channel_is(b.alpha, BlendFactor::One, BlendFactor::One))
     return Blend8Mode::Additive;
   if (channel_is(b.color, BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha) &&
       channel_is(b.alpha, BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha))
@@ -193,8 +192,7 @@ inline bool blend_is_replace(const BlendState& b) {
 // ---- blend, RGBA32F ----
 using Rgba32f = std::array<float, 4>;
 
-inline float blend_factor32f(BlendFactor f, int ch, const Rgba32f& s, const Rgba32f& d,
-                             const Rgba32f& k) {
+inline float blend_factor32f(BlendFactor f, int ch, const Rgba32f& s, const Rgba32f& d, const Rgba32f& k) {
   switch (f) {
     case BlendFactor::Zero: return 0.0f;
     case BlendFactor::One: return 1.0f;
@@ -217,8 +215,7 @@ inline float blend_factor32f(BlendFactor f, int ch, const Rgba32f& s, const Rgba
   return 0.0f;
 }
 
-inline float blend_channel32f(const BlendChannel& b, int ch, const Rgba32f& s, const Rgba32f& d,
-                              const Rgba32f& k) {
+inline float blend_channel32f(const BlendChannel& b, int ch, const Rgba32f& s, const Rgba32f& d, const Rgba32f& k) {
   switch (b.equation) {
     case BlendEquation::Min: return std::min(s[ch], d[ch]);
     case BlendEquation::Max: return std::max(s[ch], d[ch]);
@@ -246,9 +243,7 @@ inline Rgba32f blend32f(const BlendState& b, const Rgba32f& s, const Rgba32f& d)
 inline bool channel_written(uint32_t mask, int ch) { return ((mask >> (8 * ch)) & 0xFFu) != 0; }
 
 // ---- accumulation, int16 ----
-inline int16_t saturate16(long long v) {
-  return static_cast<int16_t>(std::clamp<long long>(v, -32768, 32767));
-}
+inline int16_t saturate16(long long v) { return static_cast<int16_t>(std::clamp<long long>(v, -32768, 32767)); }
 // llround (half away from zero) without the libm call: t = trunc(x) is exact, and so is
 // x - t for |x| < 2^52, so comparing the fraction with 1/2 rounds exactly as llround does.
 inline long long round_half_away(double x) {

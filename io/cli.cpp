@@ -54,8 +54,8 @@ int parse_int(std::string_view program, const std::string& what, const std::stri
   int v = 0;
   const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (text.empty() || ec != std::errc() || p != text.data() + text.size() || v < lo || v > hi)
-    usage_error(program,
-                what + " expects an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + text + "'");
+    usage_error(program, what + " expects an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" +
+                             text + "'");
   return v;
 }
 

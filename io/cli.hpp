@@ -29,10 +29,10 @@ class ArgReader {
   bool is(std::string_view flag) const { return arg_ == flag; }
   bool is_help() const { return arg_ == "-h" || arg_ == "--help"; }
   bool positional() const { return !arg_.empty() && arg_[0] != '-'; }
-  std::string value();                                    // the option's value: the next argument
-  int int_value(int lo, int hi);                          // an integer in [lo, hi]
-  double double_value(double lo, double hi);              // a finite number in [lo, hi]
-  std::pair<std::string, std::string> key_value();        // KEY=VALUE, KEY not empty
+  std::string value();                                             // the option's value: the next argument
+  int int_value(int lo, int hi);                                   // an integer in [lo, hi]
+  double double_value(double lo, double hi);                       // a finite number in [lo, hi]
+  std::pair<std::string, std::string> key_value();                 // KEY=VALUE, KEY not empty
   [[noreturn]] void unknown(std::string_view context = "") const;  // "unknown option 'X'[ for CONTEXT]"
   [[noreturn]] void error(const std::string& msg) const { usage_error(program_, msg); }
   const std::string& program() const { return program_; }

@@ -8,12 +8,12 @@
 #include <limits>
 #include <memory>
 
-#include <nlohmann/json.hpp>
 #include <OpenImageIO/imageio.h>
+#include <nlohmann/json.hpp>
 
-#include "pipeline/api.hpp"
 #include "io/image_file.hpp"
 #include "io/image_io.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 namespace {
@@ -29,7 +29,8 @@ std::string image_label(const RgbImage& img, const char* which) {
 
 void check_layout(const RgbImage& img, const char* which) {
   if (img.width < 1 || img.height < 1)
-    throw Error("compare_images: " + image_label(img, which) + " is empty (size " + size_text(img.width, img.height) + ")");
+    throw Error("compare_images: " + image_label(img, which) + " is empty (size " + size_text(img.width, img.height) +
+                ")");
   const size_t want = static_cast<size_t>(img.width) * img.height * 3;
   if (img.rgb.size() != want)
     throw Error("compare_images: " + image_label(img, which) + " has " + std::to_string(img.rgb.size()) +
@@ -42,8 +43,11 @@ void check_layout(const RgbImage& img, const char* which) {
   const int y = static_cast<int>(pixel / static_cast<size_t>(img.width));
   const float v = img.rgb[value_index];
   throw Error("compare_images: " + image_label(img, which) + " has a non-finite value (" +
-              (std::isnan(v) ? "nan" : v > 0 ? "+inf" : "-inf") + ") at pixel (" + std::to_string(x) + ", " +
-              std::to_string(y) + ") from the top left, channel " + "RGB"[value_index % 3]);
+              (std::isnan(v) ? "nan"
+               : v > 0       ? "+inf"
+                             : "-inf") +
+              ") at pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") from the top left, channel " +
+              "RGB"[value_index % 3]);
 }
 
 bool is_exr_path(const std::string& path) {
@@ -171,7 +175,7 @@ CompareResult compare_images(const RgbImage& a, const RgbImage& b, const Compare
 std::array<uint8_t, 3> error_ramp(double t) {
   // Control points in 8-bit sRGB, evenly spaced in t; their CIE L* is about 0, 16, 35, 49, 61,
   // 76, 91, 100. Interpolated in sRGB, the luminance rises within each segment too.
-  static constexpr uint8_t kRamp[][3] = {{0, 0, 0},     {20, 20, 120}, {120, 40, 170}, {210, 50, 140},
+  static constexpr uint8_t kRamp[][3] = {{0, 0, 0},      {20, 20, 120},  {120, 40, 170}, {210, 50, 140},
                                          {245, 100, 60}, {250, 170, 30}, {250, 230, 80}, {255, 255, 255}};
   constexpr int kSegments = static_cast<int>(std::size(kRamp)) - 1;
   if (!(t > 0.0)) t = 0.0;  // also NaN
@@ -244,10 +248,8 @@ std::string compare_json(const CompareResult& r) {
   j["height"] = r.height;
   j["pixels"] = r.pixels;
   j["rmse"] = r.rmse;
-  if (std::isfinite(r.psnr))
-    j["psnr"] = r.psnr;
-  else
-    j["psnr"] = nullptr;
+  if (std::isfinite(r.psnr)) j["psnr"] = r.psnr;
+  else j["psnr"] = nullptr;
   j["max_abs"] = r.max_abs;
   j["mean_abs"] = r.mean_abs;
   j["threshold"] = r.threshold;
@@ -259,7 +261,8 @@ std::string compare_json(const CompareResult& r) {
 void write_difference_image(const std::string& path, const RgbImage& a, const RgbImage& b, double gain) {
   const std::string what = "write_difference_image: '" + path + "'";
   if (a.width != b.width || a.height != b.height)
-    throw Error(what + ": image A is " + size_text(a.width, a.height) + " but image B is " + size_text(b.width, b.height));
+    throw Error(what + ": image A is " + size_text(a.width, a.height) + " but image B is " +
+                size_text(b.width, b.height));
   if (!std::isfinite(gain)) throw Error(what + ": the gain " + std::to_string(gain) + " is not finite");
   const size_t npix = static_cast<size_t>(std::max(a.width, 0)) * std::max(a.height, 0);
   if (npix == 0 || a.rgb.size() != 3 * npix || b.rgb.size() != 3 * npix)

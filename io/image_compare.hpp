@@ -42,14 +42,14 @@ struct CompareOptions {
 struct CompareResult {
   int width = 0, height = 0;
   size_t pixels = 0;
-  double rmse = 0;        // over all 3 * pixels channel values
+  double rmse = 0;  // over all 3 * pixels channel values
   // 20 log10(1 / rmse) in dB (peak value 1). +infinity when the images are identical: a JSON
   // writer must write null (compare_json does) or a large number of its choosing, not inf.
   double psnr = 0;
-  double max_abs = 0;     // largest channel error |a - b|
-  double mean_abs = 0;    // mean channel error over all 3 * pixels values
-  double over_share = 0;  // over_pixels / pixels
-  size_t over_pixels = 0; // pixels whose largest channel error > threshold
+  double max_abs = 0;      // largest channel error |a - b|
+  double mean_abs = 0;     // mean channel error over all 3 * pixels values
+  double over_share = 0;   // over_pixels / pixels
+  size_t over_pixels = 0;  // pixels whose largest channel error > threshold
   double threshold = 0;
   std::vector<float> error;  // per pixel: the largest channel |a - b|, rows top to bottom
 };

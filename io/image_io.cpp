@@ -21,11 +21,9 @@ std::string lower_ext(const std::string& path) {
 }
 
 // Writes rows given bottom-to-top as a top-to-bottom image file (temp file + rename).
-void write_file(const std::string& path, int w, int h, int channels, OIIO::TypeDesc type,
-                const void* bottom_up) {
+void write_file(const std::string& path, int w, int h, int channels, OIIO::TypeDesc type, const void* bottom_up) {
   const std::string ext = lower_ext(path);
-  if (ext != ".png" && ext != ".exr")
-    throw Error("cannot write '" + path + "': the extension must be .png or .exr");
+  if (ext != ".png" && ext != ".exr") throw Error("cannot write '" + path + "': the extension must be .png or .exr");
   const std::string tmp = path + ".partial" + ext;
   auto out = OIIO::ImageOutput::create(tmp);
   if (!out) throw Error("cannot write '" + path + "': " + OIIO::geterror());
@@ -65,7 +63,7 @@ void write_color_image(const std::string& path, const ColorImage& img, bool keep
     for (size_t i = 0; i < npix; ++i)
       for (int k = 0; k < ch; ++k)
         f[i * ch + k] = img.format == ColorFormat::RGBA8 ? static_cast<float>(img.rgba8[i * 4 + k]) / 255.0f
-                                                          : img.rgba32f[i * 4 + k];
+                                                         : img.rgba32f[i * 4 + k];
     write_file(path, img.width, img.height, ch, OIIO::TypeDesc::FLOAT, f.data());
   } else {
     std::vector<uint8_t> b(npix * ch);
@@ -102,9 +100,9 @@ void write_depth_image(const std::string& path, const DepthImage& img) {
 }
 
 void write_stencil_image(const std::string& path, const StencilImage& img) {
-  static const uint8_t palette[12][3] = {{230, 25, 75},  {60, 180, 75},  {255, 225, 25}, {0, 130, 200},
-                                         {245, 130, 48}, {145, 30, 180}, {70, 240, 240}, {240, 50, 230},
-                                         {210, 245, 60}, {250, 190, 212}, {0, 128, 128}, {170, 110, 40}};
+  static const uint8_t palette[12][3] = {{230, 25, 75},  {60, 180, 75},   {255, 225, 25}, {0, 130, 200},
+                                         {245, 130, 48}, {145, 30, 180},  {70, 240, 240}, {240, 50, 230},
+                                         {210, 245, 60}, {250, 190, 212}, {0, 128, 128},  {170, 110, 40}};
   const size_t n = img.values.size();
   std::vector<uint8_t> rgb(n * 3);
   for (size_t i = 0; i < n; ++i) {

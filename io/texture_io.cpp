@@ -6,8 +6,8 @@
 
 #include <OpenImageIO/imageio.h>
 
-#include "pipeline/api.hpp"
 #include "io/image_file.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 
@@ -20,8 +20,8 @@ Texture load_texture(const std::string& path) {
     throw Error(what + " is empty (size " + size + ", " + std::to_string(spec.nchannels) + " channels)");
   if (spec.depth > 1) throw Error(what + " is a volume image; textures are 2D");
   if (spec.width > kMaxTextureSize || spec.height > kMaxTextureSize)
-    throw Error(what + ": size " + size + " exceeds the texture limit of " +
-                std::to_string(kMaxTextureSize) + " texels a side");
+    throw Error(what + ": size " + size + " exceeds the texture limit of " + std::to_string(kMaxTextureSize) +
+                " texels a side");
 
   const int nc = spec.nchannels, w = spec.width, h = spec.height;
   const int keep = nc < 4 ? nc : 4;  // channels read
@@ -56,16 +56,15 @@ Texture load_texture(const std::string& path) {
 
 Texture make_checker_texture(int w, int h, int cell, uint32_t a, uint32_t b) {
   if (w < 1 || h < 1 || w > kMaxTextureSize || h > kMaxTextureSize)
-    throw Error("make_checker_texture: size " + std::to_string(w) + "x" + std::to_string(h) +
-                " is outside [1, " + std::to_string(kMaxTextureSize) + "] a side");
+    throw Error("make_checker_texture: size " + std::to_string(w) + "x" + std::to_string(h) + " is outside [1, " +
+                std::to_string(kMaxTextureSize) + "] a side");
   if (cell < 1) throw Error("make_checker_texture: cell size " + std::to_string(cell) + " must be at least 1");
   Texture tex;
   tex.width = w;
   tex.height = h;
   tex.texels.resize(static_cast<size_t>(w) * h);
   for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i)
-      tex.texels[static_cast<size_t>(j) * w + i] = ((i / cell + j / cell) & 1) ? b : a;
+    for (int i = 0; i < w; ++i) tex.texels[static_cast<size_t>(j) * w + i] = ((i / cell + j / cell) & 1) ? b : a;
   return tex;
 }
 

@@ -6,11 +6,11 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "framebuffer/buffers.hpp"
 #include "framebuffer/error.hpp"
+#include "framebuffer/fragment_ops.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/trace.hpp"
-#include "framebuffer/buffers.hpp"
-#include "framebuffer/fragment_ops.hpp"
 #include "raster/rasterize.hpp"
 #include "raster/setup.hpp"
 #include "raster/thread_pool.hpp"
@@ -43,7 +43,7 @@ struct Context::Command {
   int channel = 0;                          // ColorToDepth
   std::shared_ptr<const ColorImage> image;  // DrawPixels
   uint32_t color_write_mask = 0xFFFFFFFFu;  // DrawPixels
-  int capture = -1;  // Draw under fragment_capture: its draw ordinal since begin
+  int capture = -1;                         // Draw under fragment_capture: its draw ordinal since begin
 };
 
 struct Context::DrawState {
@@ -78,12 +78,12 @@ struct Context::Impl {
   std::vector<PassRecord> passes;
   std::vector<int> pass_stack;
   int unscoped = -1;
-  std::vector<int> pass_slot;       // per pass: batch slot or -1
-  std::vector<int> batch_passes;    // batch slot -> pass index
+  std::vector<int> pass_slot;     // per pass: batch slot or -1
+  std::vector<int> batch_passes;  // batch slot -> pass index
 
   std::vector<uint64_t> query_value;
-  std::vector<int> query_slot;      // per query: batch slot or -1
-  std::vector<int> batch_queries;   // batch slot -> query id
+  std::vector<int> query_slot;     // per query: batch slot or -1
+  std::vector<int> batch_queries;  // batch slot -> query id
   int active_query = -1;
 
   std::vector<ClipVertex> vertices;  // scratch for the geometry stage
@@ -106,8 +106,8 @@ struct Context::TraceScope {
   TraceScope(const TraceScope&) = delete;
   TraceScope& operator=(const TraceScope&) = delete;
 };
-#define ONYX_TRACE(...)                        \
-  const TraceScope trace_scope_(*this);        \
+#define ONYX_TRACE(...)                 \
+  const TraceScope trace_scope_(*this); \
   if (trace_scope_.top && trace_) trace_->call(__VA_ARGS__)
 
 void Context::start_trace(std::ostream& out) {
@@ -186,14 +186,14 @@ Context::Context(const HardwareConfig& hw)
 Context::~Context() = default;
 
 std::vector<std::string> Context::extensions() {
-  return {"dz_buffer",          // N Z buffers with their own compare functions (3.3.1)
-          "split_blend",        // cblendfunction / ablendfunction (3.3.1)
-          "blend_da_x_msa",     // the DA x (1 - SA) and SA x (1 - DA) factors (3.3.1)
-          "accum_return_blend", // RETURN through the blend function (3.3.1)
-          "apply_stencil",      // applystencil over the whole screen
-          "two_sided_stencil",  // stencil op chosen by facing (9.3.1)
-          "blend_minmax",       // MIN / MAX blend equations (dual depth peeling)
-          "depth_copy",         // Z buffer to Z buffer copy, counted
+  return {"dz_buffer",           // N Z buffers with their own compare functions (3.3.1)
+          "split_blend",         // cblendfunction / ablendfunction (3.3.1)
+          "blend_da_x_msa",      // the DA x (1 - SA) and SA x (1 - DA) factors (3.3.1)
+          "accum_return_blend",  // RETURN through the blend function (3.3.1)
+          "apply_stencil",       // applystencil over the whole screen
+          "two_sided_stencil",   // stencil op chosen by facing (9.3.1)
+          "blend_minmax",        // MIN / MAX blend equations (dual depth peeling)
+          "depth_copy",          // Z buffer to Z buffer copy, counted
           "per_pixel_lighting",  // the lighting equation per fragment
           "fragment_capture",    // record the fragments that pass (exact references)
           "depth_color",         // the fragment's depth as its colour (min-max depth)
@@ -208,13 +208,11 @@ void Context::require(const Requirements& r, const std::string& technique) const
     throw Error(technique + " needs " + what + "; the hardware configuration is: " + hw_.describe());
   };
   if (hw_.depth_buffers < r.depth_buffers)
-    fail(std::to_string(r.depth_buffers) + " Z buffers (depth_buffers=" +
-         std::to_string(r.depth_buffers) + ")");
+    fail(std::to_string(r.depth_buffers) + " Z buffers (depth_buffers=" + std::to_string(r.depth_buffers) + ")");
   if (hw_.stencil_bits < r.stencil_bits)
     fail(std::to_string(r.stencil_bits) + " stencil bits (stencil_bits=" + std::to_string(r.stencil_bits) + ")");
   if (hw_.color_buffers < r.color_buffers)
-    fail(std::to_string(r.color_buffers) + " colour buffers (color_buffers=" +
-         std::to_string(r.color_buffers) + ")");
+    fail(std::to_string(r.color_buffers) + " colour buffers (color_buffers=" + std::to_string(r.color_buffers) + ")");
   if (r.accumulation && hw_.accum_format == AccumFormat::None)
     fail("an accumulation buffer (accum_format=int16 or float32)");
   if (r.float_color && hw_.color_format != ColorFormat::RGBA32F)
@@ -224,20 +222,18 @@ void Context::require(const Requirements& r, const std::string& technique) const
 // ---- checks ----
 void Context::check_depth_buffer(const char* call, int buffer) const {
   if (buffer < 0 || buffer >= hw_.depth_buffers)
-    throw Error(std::string(call) + ": Z buffer " + std::to_string(buffer) +
-                " is not configured (the hardware has " + std::to_string(hw_.depth_buffers) +
-                " Z buffer" + (hw_.depth_buffers == 1 ? "" : "s") + ", 0.." +
+    throw Error(std::string(call) + ": Z buffer " + std::to_string(buffer) + " is not configured (the hardware has " +
+                std::to_string(hw_.depth_buffers) + " Z buffer" + (hw_.depth_buffers == 1 ? "" : "s") + ", 0.." +
                 std::to_string(hw_.depth_buffers - 1) + ")");
 }
 void Context::check_stencil(const char* call) const {
-  if (hw_.stencil_bits == 0)
-    throw Error(std::string(call) + ": the hardware has no stencil planes (stencil_bits=0)");
+  if (hw_.stencil_bits == 0) throw Error(std::string(call) + ": the hardware has no stencil planes (stencil_bits=0)");
 }
 void Context::check_color_buffer(const char* call, int buffer) const {
   if (buffer < 0 || buffer >= hw_.color_buffers)
     throw Error(std::string(call) + ": colour buffer " + std::to_string(buffer) +
-                " is not configured (the hardware has " + std::to_string(hw_.color_buffers) +
-                ", 0.." + std::to_string(hw_.color_buffers - 1) + ")");
+                " is not configured (the hardware has " + std::to_string(hw_.color_buffers) + ", 0.." +
+                std::to_string(hw_.color_buffers - 1) + ")");
 }
 void Context::check_accum(const char* call) const {
   if (hw_.accum_format == AccumFormat::None)
@@ -290,9 +286,9 @@ void Context::scale(const glm::vec3& s) {
 void Context::perspective(float fovy, float aspect, float zn, float zf) {
   ONYX_TRACE("perspective", fovy, aspect, zn, zf);
   if (!(zn > 0.0f) || !(zf > zn) || !(fovy > 0.0f && fovy < 180.0f) || !(aspect > 0.0f))
-    throw Error("perspective: need 0 < near < far and 0 < fovy < 180 and aspect > 0 (got fovy=" +
-                std::to_string(fovy) + " aspect=" + std::to_string(aspect) + " near=" +
-                std::to_string(zn) + " far=" + std::to_string(zf) + ")");
+    throw Error("perspective: need 0 < near < far and 0 < fovy < 180 and aspect > 0 (got fovy=" + std::to_string(fovy) +
+                " aspect=" + std::to_string(aspect) + " near=" + std::to_string(zn) + " far=" + std::to_string(zf) +
+                ")");
   mult_matrix(glm::perspective(glm::radians(fovy), aspect, zn, zf));
 }
 void Context::ortho(float l, float r, float b, float t, float zn, float zf) {
@@ -310,16 +306,15 @@ const glm::mat4& Context::matrix(MatrixMode m) const { return stacks_[static_cas
 void Context::viewport(int x, int y, int w, int h) {
   ONYX_TRACE("viewport", x, y, w, h);
   if (w <= 0 || h <= 0 || w > HardwareConfig::kMaxDimension || h > HardwareConfig::kMaxDimension)
-    throw Error("viewport: size " + std::to_string(w) + "x" + std::to_string(h) +
-                " is out of range [1, " + std::to_string(HardwareConfig::kMaxDimension) + "]");
+    throw Error("viewport: size " + std::to_string(w) + "x" + std::to_string(h) + " is out of range [1, " +
+                std::to_string(HardwareConfig::kMaxDimension) + "]");
   viewport_ = Rect{x, y, w, h};
   raster_dirty_ = true;
 }
 void Context::depth_range(double zn, double zf) {
   ONYX_TRACE("depth_range", zn, zf);
   if (!(zn >= 0.0 && zn <= 1.0 && zf >= 0.0 && zf <= 1.0))
-    throw Error("depth_range: values must lie in [0, 1] (got " + std::to_string(zn) + ", " +
-                std::to_string(zf) + ")");
+    throw Error("depth_range: values must lie in [0, 1] (got " + std::to_string(zn) + ", " + std::to_string(zf) + ")");
   raster_->depth_near = zn;
   raster_->depth_far = zf;
   raster_dirty_ = true;
@@ -508,8 +503,7 @@ void Context::texture_filter(TexFilter f) {
 }
 void Context::texture_wrap(TexWrap ws, TexWrap wt) {
   ONYX_TRACE("texture_wrap", ws, wt);
-  for (TexWrap w : {ws, wt})
-    check_enum("texture_wrap", "wrap mode", w);
+  for (TexWrap w : {ws, wt}) check_enum("texture_wrap", "wrap mode", w);
   texture_.wrap_s = ws;
   texture_.wrap_t = wt;
   state_dirty_ = true;
@@ -523,7 +517,8 @@ void Context::texture_env(TexEnv env, const glm::vec4& color) {
 }
 void Context::texgen(int coord, TexGenMode mode, const glm::vec4& plane) {
   ONYX_TRACE("texgen", coord, mode, plane);
-  if (coord < 0 || coord > 3) throw Error("texgen: coordinate " + std::to_string(coord) + " out of range [0, 3] (s, t, r, q)");
+  if (coord < 0 || coord > 3)
+    throw Error("texgen: coordinate " + std::to_string(coord) + " out of range [0, 3] (s, t, r, q)");
   check_enum("texgen", "mode", mode);
   for (int k = 0; k < 4; ++k)
     if (!std::isfinite(plane[k])) throw Error("texgen: the plane has a non-finite coefficient");
@@ -749,8 +744,7 @@ void Context::blend_function(BlendFactor s, BlendFactor d) {
   alpha_blend_function(s, d);
 }
 void Context::set_blend_factors(const char* call, BlendChannel& channel, BlendFactor s, BlendFactor d) {
-  for (BlendFactor f : {s, d})
-    check_enum(call, "blend factor", f);
+  for (BlendFactor f : {s, d}) check_enum(call, "blend factor", f);
   channel.src = s;
   channel.dst = d;
   state_dirty_ = true;
@@ -834,8 +828,8 @@ void Context::clear_stencil(uint32_t v) {
   check_stencil("clear_stencil");
   const uint32_t maxv = stencil_max(hw_.stencil_bits);
   if (v > maxv)
-    throw Error("clear_stencil: value " + std::to_string(v) + " exceeds the " +
-                std::to_string(hw_.stencil_bits) + " stencil bits (max " + std::to_string(maxv) + ")");
+    throw Error("clear_stencil: value " + std::to_string(v) + " exceeds the " + std::to_string(hw_.stencil_bits) +
+                " stencil bits (max " + std::to_string(maxv) + ")");
   clear_stencil_ = v;
 }
 void Context::clear_accum(const glm::vec4& c) {
@@ -916,8 +910,9 @@ void Context::accumulate(AccumOp op, float value) {
 void Context::begin_fragment_capture() {
   ONYX_TRACE("begin_fragment_capture");
   if (impl_->capturing)
-    throw Error("begin_fragment_capture: a capture is already active (captures do not nest; call "
-                "end_fragment_capture first)");
+    throw Error(
+        "begin_fragment_capture: a capture is already active (captures do not nest; call "
+        "end_fragment_capture first)");
   impl_->capturing = true;
   impl_->capture_draws = 0;
   impl_->captured.clear();
@@ -1198,9 +1193,7 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   }
   for (size_t i = 0; i < count; i += per) {
     const size_t before = m.store.tris.size();
-    auto at = [&](size_t k) -> const ClipVertex& {
-      return m.vertices[indices.empty() ? k : indices[k]];
-    };
+    auto at = [&](size_t k) -> const ClipVertex& { return m.vertices[indices.empty() ? k : indices[k]]; };
     if (lines) setup_line(at(i), at(i + 1), rs, m.store, c);
     else setup_triangle(at(i), at(i + 1), at(i + 2), rs, m.store, c);
     m.tri_primitive.resize(m.store.tris.size(), static_cast<uint32_t>(i / per));

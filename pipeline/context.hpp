@@ -52,8 +52,8 @@ struct VertexInput {
 
 // Clear targets (bitwise or).
 enum ClearBits : uint32_t {
-  kClearColor = 1u,    // the current draw buffer
-  kClearDepth = 2u,    // every configured Z buffer (depth_clear clears one)
+  kClearColor = 1u,  // the current draw buffer
+  kClearDepth = 2u,  // every configured Z buffer (depth_clear clears one)
   kClearStencil = 4u,
   kClearAccum = 8u,
 };
@@ -70,8 +70,8 @@ struct Requirements {
 struct ColorImage {  // a colour buffer read back: RGBA, rows bottom to top
   int width = 0, height = 0;
   ColorFormat format = ColorFormat::RGBA8;
-  std::vector<uint8_t> rgba8;   // 4 bytes per pixel (RGBA8)
-  std::vector<float> rgba32f;   // 4 floats per pixel (RGBA32F)
+  std::vector<uint8_t> rgba8;  // 4 bytes per pixel (RGBA8)
+  std::vector<float> rgba32f;  // 4 floats per pixel (RGBA32F)
   const void* data() const;
   size_t bytes() const;
 };
@@ -398,9 +398,7 @@ class Context {
 // RAII pass scope.
 class PassScope {
  public:
-  PassScope(Context& ctx, PassKind kind, std::string label) : ctx_(ctx) {
-    ctx_.begin_pass(kind, std::move(label));
-  }
+  PassScope(Context& ctx, PassKind kind, std::string label) : ctx_(ctx) { ctx_.begin_pass(kind, std::move(label)); }
   ~PassScope() { ctx_.end_pass(); }
   PassScope(const PassScope&) = delete;
   PassScope& operator=(const PassScope&) = delete;

@@ -13,8 +13,7 @@ namespace {
 // The arguments of one trace line, read left to right; every failure names the line and call.
 class Args {
  public:
-  Args(const std::vector<std::string>& words, std::string where)
-      : words_(words), where_(std::move(where)) {}
+  Args(const std::vector<std::string>& words, std::string where) : words_(words), where_(std::move(where)) {}
 
   const std::string& call() const { return words_[0]; }
   [[noreturn]] void fail(const std::string& what) const { throw Error(where_ + ": " + call() + ": " + what); }
@@ -118,8 +117,8 @@ Geometry read_geometry(Args& a) {
   const bool has_n = a.boolean(), has_c = a.boolean(), has_t = a.boolean();
   const size_t need = n * (3 + (has_n ? 3 : 0) + (has_c ? 4 : 0) + (has_t ? 4 : 0));
   if (n > a.remaining() || need > a.remaining())
-    a.fail("declares " + std::to_string(n) + " vertices but the line holds only " +
-           std::to_string(a.remaining()) + " more values");
+    a.fail("declares " + std::to_string(n) + " vertices but the line holds only " + std::to_string(a.remaining()) +
+           " more values");
   g.positions.reserve(n);
   for (size_t i = 0; i < n; ++i) g.positions.push_back(a.v3());
   if (has_n)
@@ -154,7 +153,13 @@ struct Replayer {
   }
 };
 
-#define ONYX_REPLAY(name, ...) {name, [](Replayer& r, Args& a) { (void)r; __VA_ARGS__; }}
+#define ONYX_REPLAY(name, ...)       \
+  {                                  \
+    name, [](Replayer& r, Args& a) { \
+      (void)r;                       \
+      __VA_ARGS__;                   \
+    }                                \
+  }
 
 const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
   static const std::unordered_map<std::string, Handler> t{
@@ -170,17 +175,64 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     a.done();
                     r.ctx.require(q, technique);
                   }),
-      ONYX_REPLAY("matrix_mode", { const auto m = a.enumeration<MatrixMode>("matrix mode"); a.done(); r.ctx.matrix_mode(m); }),
-      ONYX_REPLAY("push_matrix", { a.done(); r.ctx.push_matrix(); }),
-      ONYX_REPLAY("pop_matrix", { a.done(); r.ctx.pop_matrix(); }),
-      ONYX_REPLAY("load_identity", { a.done(); r.ctx.load_identity(); }),
-      ONYX_REPLAY("load_matrix", { const auto m = a.m4(); a.done(); r.ctx.load_matrix(m); }),
-      ONYX_REPLAY("mult_matrix", { const auto m = a.m4(); a.done(); r.ctx.mult_matrix(m); }),
-      ONYX_REPLAY("translate", { const auto v = a.v3(); a.done(); r.ctx.translate(v); }),
-      ONYX_REPLAY("rotate", { const float d = a.f32(); const auto v = a.v3(); a.done(); r.ctx.rotate(d, v); }),
-      ONYX_REPLAY("scale", { const auto v = a.v3(); a.done(); r.ctx.scale(v); }),
+      ONYX_REPLAY("matrix_mode",
+                  {
+                    const auto m = a.enumeration<MatrixMode>("matrix mode");
+                    a.done();
+                    r.ctx.matrix_mode(m);
+                  }),
+      ONYX_REPLAY("push_matrix",
+                  {
+                    a.done();
+                    r.ctx.push_matrix();
+                  }),
+      ONYX_REPLAY("pop_matrix",
+                  {
+                    a.done();
+                    r.ctx.pop_matrix();
+                  }),
+      ONYX_REPLAY("load_identity",
+                  {
+                    a.done();
+                    r.ctx.load_identity();
+                  }),
+      ONYX_REPLAY("load_matrix",
+                  {
+                    const auto m = a.m4();
+                    a.done();
+                    r.ctx.load_matrix(m);
+                  }),
+      ONYX_REPLAY("mult_matrix",
+                  {
+                    const auto m = a.m4();
+                    a.done();
+                    r.ctx.mult_matrix(m);
+                  }),
+      ONYX_REPLAY("translate",
+                  {
+                    const auto v = a.v3();
+                    a.done();
+                    r.ctx.translate(v);
+                  }),
+      ONYX_REPLAY("rotate",
+                  {
+                    const float d = a.f32();
+                    const auto v = a.v3();
+                    a.done();
+                    r.ctx.rotate(d, v);
+                  }),
+      ONYX_REPLAY("scale",
+                  {
+                    const auto v = a.v3();
+                    a.done();
+                    r.ctx.scale(v);
+                  }),
       ONYX_REPLAY("perspective",
-                  { const float f = a.f32(), as = a.f32(), n = a.f32(), fa = a.f32(); a.done(); r.ctx.perspective(f, as, n, fa); }),
+                  {
+                    const float f = a.f32(), as = a.f32(), n = a.f32(), fa = a.f32();
+                    a.done();
+                    r.ctx.perspective(f, as, n, fa);
+                  }),
       ONYX_REPLAY("ortho",
                   {
                     float v[6];
@@ -188,18 +240,69 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     a.done();
                     r.ctx.ortho(v[0], v[1], v[2], v[3], v[4], v[5]);
                   }),
-      ONYX_REPLAY("look_at", { const auto e = a.v3(), c = a.v3(), u = a.v3(); a.done(); r.ctx.look_at(e, c, u); }),
+      ONYX_REPLAY("look_at",
+                  {
+                    const auto e = a.v3(), c = a.v3(), u = a.v3();
+                    a.done();
+                    r.ctx.look_at(e, c, u);
+                  }),
       ONYX_REPLAY("viewport",
-                  { const int x = a.i32(), y = a.i32(), w = a.i32(), h = a.i32(); a.done(); r.ctx.viewport(x, y, w, h); }),
-      ONYX_REPLAY("depth_range", { const double n = a.f64(), f = a.f64(); a.done(); r.ctx.depth_range(n, f); }),
+                  {
+                    const int x = a.i32(), y = a.i32(), w = a.i32(), h = a.i32();
+                    a.done();
+                    r.ctx.viewport(x, y, w, h);
+                  }),
+      ONYX_REPLAY("depth_range",
+                  {
+                    const double n = a.f64(), f = a.f64();
+                    a.done();
+                    r.ctx.depth_range(n, f);
+                  }),
       ONYX_REPLAY("scissor",
-                  { const int x = a.i32(), y = a.i32(), w = a.i32(), h = a.i32(); a.done(); r.ctx.scissor(x, y, w, h); }),
-      ONYX_REPLAY("scissor_enable", { const bool on = a.boolean(); a.done(); r.ctx.scissor_enable(on); }),
-      ONYX_REPLAY("cull_face", { const auto m = a.enumeration<CullMode>("cull mode"); a.done(); r.ctx.cull_face(m); }),
-      ONYX_REPLAY("front_face_ccw", { const bool on = a.boolean(); a.done(); r.ctx.front_face_ccw(on); }),
-      ONYX_REPLAY("clip_plane", { const int i = a.i32(); const auto p = a.v4(); a.done(); r.ctx.clip_plane(i, p); }),
-      ONYX_REPLAY("fog_plane", { const bool on = a.boolean(); const auto p = a.v4(); a.done(); r.ctx.fog_plane(on, p); }),
-      ONYX_REPLAY("clip_plane_enable", { const int i = a.i32(); const bool on = a.boolean(); a.done(); r.ctx.clip_plane_enable(i, on); }),
+                  {
+                    const int x = a.i32(), y = a.i32(), w = a.i32(), h = a.i32();
+                    a.done();
+                    r.ctx.scissor(x, y, w, h);
+                  }),
+      ONYX_REPLAY("scissor_enable",
+                  {
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.scissor_enable(on);
+                  }),
+      ONYX_REPLAY("cull_face",
+                  {
+                    const auto m = a.enumeration<CullMode>("cull mode");
+                    a.done();
+                    r.ctx.cull_face(m);
+                  }),
+      ONYX_REPLAY("front_face_ccw",
+                  {
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.front_face_ccw(on);
+                  }),
+      ONYX_REPLAY("clip_plane",
+                  {
+                    const int i = a.i32();
+                    const auto p = a.v4();
+                    a.done();
+                    r.ctx.clip_plane(i, p);
+                  }),
+      ONYX_REPLAY("fog_plane",
+                  {
+                    const bool on = a.boolean();
+                    const auto p = a.v4();
+                    a.done();
+                    r.ctx.fog_plane(on, p);
+                  }),
+      ONYX_REPLAY("clip_plane_enable",
+                  {
+                    const int i = a.i32();
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.clip_plane_enable(i, on);
+                  }),
       ONYX_REPLAY("image_transform",
                   {
                     glm::dmat3 h;
@@ -208,11 +311,38 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     a.done();
                     r.ctx.image_transform(h);
                   }),
-      ONYX_REPLAY("color", { const auto c = a.v4(); a.done(); r.ctx.color(c); }),
-      ONYX_REPLAY("normal", { const auto n = a.v3(); a.done(); r.ctx.normal(n); }),
-      ONYX_REPLAY("lighting_enable", { const bool on = a.boolean(); a.done(); r.ctx.lighting_enable(on); }),
-      ONYX_REPLAY("light_enable", { const int i = a.i32(); const bool on = a.boolean(); a.done(); r.ctx.light_enable(i, on); }),
-      ONYX_REPLAY("light_position", { const int i = a.i32(); const auto p = a.v4(); a.done(); r.ctx.light_position(i, p); }),
+      ONYX_REPLAY("color",
+                  {
+                    const auto c = a.v4();
+                    a.done();
+                    r.ctx.color(c);
+                  }),
+      ONYX_REPLAY("normal",
+                  {
+                    const auto n = a.v3();
+                    a.done();
+                    r.ctx.normal(n);
+                  }),
+      ONYX_REPLAY("lighting_enable",
+                  {
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.lighting_enable(on);
+                  }),
+      ONYX_REPLAY("light_enable",
+                  {
+                    const int i = a.i32();
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.light_enable(i, on);
+                  }),
+      ONYX_REPLAY("light_position",
+                  {
+                    const int i = a.i32();
+                    const auto p = a.v4();
+                    a.done();
+                    r.ctx.light_position(i, p);
+                  }),
       ONYX_REPLAY("light_color",
                   {
                     const int i = a.i32();
@@ -248,11 +378,30 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     a.done();
                     r.ctx.material(f, m);
                   }),
-      ONYX_REPLAY("light_model_ambient", { const auto c = a.v4(); a.done(); r.ctx.light_model_ambient(c); }),
-      ONYX_REPLAY("light_model_local_viewer", { const bool on = a.boolean(); a.done(); r.ctx.light_model_local_viewer(on); }),
-      ONYX_REPLAY("light_model_two_sided", { const bool on = a.boolean(); a.done(); r.ctx.light_model_two_sided(on); }),
+      ONYX_REPLAY("light_model_ambient",
+                  {
+                    const auto c = a.v4();
+                    a.done();
+                    r.ctx.light_model_ambient(c);
+                  }),
+      ONYX_REPLAY("light_model_local_viewer",
+                  {
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.light_model_local_viewer(on);
+                  }),
+      ONYX_REPLAY("light_model_two_sided",
+                  {
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.light_model_two_sided(on);
+                  }),
       ONYX_REPLAY("specular_model",
-                  { const auto m = a.enumeration<SpecularModel>("specular model"); a.done(); r.ctx.specular_model(m); }),
+                  {
+                    const auto m = a.enumeration<SpecularModel>("specular model");
+                    a.done();
+                    r.ctx.specular_model(m);
+                  }),
       ONYX_REPLAY("texture_image",
                   {
                     Texture tx;
@@ -270,9 +419,18 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     a.done();
                     r.ctx.texture_image(tx);
                   }),
-      ONYX_REPLAY("texture_enable", { const bool on = a.boolean(); a.done(); r.ctx.texture_enable(on); }),
+      ONYX_REPLAY("texture_enable",
+                  {
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.texture_enable(on);
+                  }),
       ONYX_REPLAY("texture_filter",
-                  { const auto f = a.enumeration<TexFilter>("filter"); a.done(); r.ctx.texture_filter(f); }),
+                  {
+                    const auto f = a.enumeration<TexFilter>("filter");
+                    a.done();
+                    r.ctx.texture_filter(f);
+                  }),
       ONYX_REPLAY("texture_wrap",
                   {
                     const auto ws = a.enumeration<TexWrap>("wrap mode");
@@ -295,21 +453,86 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     a.done();
                     r.ctx.texgen(i, m, pl);
                   }),
-      ONYX_REPLAY("fog_enable", { const bool on = a.boolean(); a.done(); r.ctx.fog_enable(on); }),
+      ONYX_REPLAY("fog_enable",
+                  {
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.fog_enable(on);
+                  }),
       ONYX_REPLAY("fog_mode",
-                  { const auto m = a.enumeration<FogMode>("fog mode"); a.done(); r.ctx.fog_mode(m); }),
-      ONYX_REPLAY("fog_range", { const float s0 = a.f32(), s1 = a.f32(); a.done(); r.ctx.fog_range(s0, s1); }),
-      ONYX_REPLAY("fog_density", { const float d = a.f32(); a.done(); r.ctx.fog_density(d); }),
-      ONYX_REPLAY("fog_color", { const auto c = a.v4(); a.done(); r.ctx.fog_color(c); }),
-      ONYX_REPLAY("color_material", { const bool on = a.boolean(); a.done(); r.ctx.color_material(on); }),
-      ONYX_REPLAY("per_pixel_lighting", { const bool on = a.boolean(); a.done(); r.ctx.per_pixel_lighting(on); }),
-      ONYX_REPLAY("depth_function", { const int b = a.i32(); const auto f = cmp(a); a.done(); r.ctx.depth_function(b, f); }),
-      ONYX_REPLAY("depth_write", { const int b = a.i32(); a.done(); r.ctx.depth_write(b); }),
-      ONYX_REPLAY("depth_clear", { const int b = a.i32(); const double v = a.f64(); a.done(); r.ctx.depth_clear(b, v); }),
-      ONYX_REPLAY("copy_depth", { const int s = a.i32(), d = a.i32(); a.done(); r.ctx.copy_depth(s, d); }),
+                  {
+                    const auto m = a.enumeration<FogMode>("fog mode");
+                    a.done();
+                    r.ctx.fog_mode(m);
+                  }),
+      ONYX_REPLAY("fog_range",
+                  {
+                    const float s0 = a.f32(), s1 = a.f32();
+                    a.done();
+                    r.ctx.fog_range(s0, s1);
+                  }),
+      ONYX_REPLAY("fog_density",
+                  {
+                    const float d = a.f32();
+                    a.done();
+                    r.ctx.fog_density(d);
+                  }),
+      ONYX_REPLAY("fog_color",
+                  {
+                    const auto c = a.v4();
+                    a.done();
+                    r.ctx.fog_color(c);
+                  }),
+      ONYX_REPLAY("color_material",
+                  {
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.color_material(on);
+                  }),
+      ONYX_REPLAY("per_pixel_lighting",
+                  {
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.per_pixel_lighting(on);
+                  }),
+      ONYX_REPLAY("depth_function",
+                  {
+                    const int b = a.i32();
+                    const auto f = cmp(a);
+                    a.done();
+                    r.ctx.depth_function(b, f);
+                  }),
+      ONYX_REPLAY("depth_write",
+                  {
+                    const int b = a.i32();
+                    a.done();
+                    r.ctx.depth_write(b);
+                  }),
+      ONYX_REPLAY("depth_clear",
+                  {
+                    const int b = a.i32();
+                    const double v = a.f64();
+                    a.done();
+                    r.ctx.depth_clear(b, v);
+                  }),
+      ONYX_REPLAY("copy_depth",
+                  {
+                    const int s = a.i32(), d = a.i32();
+                    a.done();
+                    r.ctx.copy_depth(s, d);
+                  }),
       ONYX_REPLAY("copy_color_to_depth",
-                  { const int c = a.i32(), ch = a.i32(), d = a.i32(); a.done(); r.ctx.copy_color_to_depth(c, ch, d); }),
-      ONYX_REPLAY("fragment_depth_color", { const bool on = a.boolean(); a.done(); r.ctx.fragment_depth_color(on); }),
+                  {
+                    const int c = a.i32(), ch = a.i32(), d = a.i32();
+                    a.done();
+                    r.ctx.copy_color_to_depth(c, ch, d);
+                  }),
+      ONYX_REPLAY("fragment_depth_color",
+                  {
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.fragment_depth_color(on);
+                  }),
       ONYX_REPLAY("draw_pixels",
                   {
                     ColorImage img;
@@ -347,12 +570,31 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     a.done();
                     r.ctx.stencil(c, cv, p, pv);
                   }),
-      ONYX_REPLAY("stencil_enable", { const bool on = a.boolean(); a.done(); r.ctx.stencil_enable(on); }),
+      ONYX_REPLAY("stencil_enable",
+                  {
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.stencil_enable(on);
+                  }),
       ONYX_REPLAY("stencil_func",
-                  { const auto f = cmp(a); const uint32_t ref = a.u32(), m = a.u32(); a.done(); r.ctx.stencil_func(f, ref, m); }),
+                  {
+                    const auto f = cmp(a);
+                    const uint32_t ref = a.u32(), m = a.u32();
+                    a.done();
+                    r.ctx.stencil_func(f, ref, m);
+                  }),
       ONYX_REPLAY("stencil_op",
-                  { const auto s = sop(a), z = sop(a), p = sop(a); a.done(); r.ctx.stencil_op(s, z, p); }),
-      ONYX_REPLAY("stencil_write_mask", { const uint32_t m = a.u32(); a.done(); r.ctx.stencil_write_mask(m); }),
+                  {
+                    const auto s = sop(a), z = sop(a), p = sop(a);
+                    a.done();
+                    r.ctx.stencil_op(s, z, p);
+                  }),
+      ONYX_REPLAY("stencil_write_mask",
+                  {
+                    const uint32_t m = a.u32();
+                    a.done();
+                    r.ctx.stencil_write_mask(m);
+                  }),
       ONYX_REPLAY("stencil_func_face",
                   {
                     const auto face = a.enumeration<Face>("face");
@@ -368,35 +610,140 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     a.done();
                     r.ctx.stencil_op_face(face, s, z, p);
                   }),
-      ONYX_REPLAY("two_sided_stencil", { const bool on = a.boolean(); a.done(); r.ctx.two_sided_stencil(on); }),
-      ONYX_REPLAY("apply_stencil", { a.done(); r.ctx.apply_stencil(); }),
-      ONYX_REPLAY("color_write_mask", { const uint32_t m = a.u32(); a.done(); r.ctx.color_write_mask(m); }),
+      ONYX_REPLAY("two_sided_stencil",
+                  {
+                    const bool on = a.boolean();
+                    a.done();
+                    r.ctx.two_sided_stencil(on);
+                  }),
+      ONYX_REPLAY("apply_stencil",
+                  {
+                    a.done();
+                    r.ctx.apply_stencil();
+                  }),
+      ONYX_REPLAY("color_write_mask",
+                  {
+                    const uint32_t m = a.u32();
+                    a.done();
+                    r.ctx.color_write_mask(m);
+                  }),
       ONYX_REPLAY("color_mask",
                   {
                     const bool cr = a.boolean(), cg = a.boolean(), cb = a.boolean(), ca = a.boolean();
                     a.done();
                     r.ctx.color_mask(cr, cg, cb, ca);
                   }),
-      ONYX_REPLAY("blend_function", { const auto s = bf(a), d = bf(a); a.done(); r.ctx.blend_function(s, d); }),
-      ONYX_REPLAY("color_blend_function", { const auto s = bf(a), d = bf(a); a.done(); r.ctx.color_blend_function(s, d); }),
-      ONYX_REPLAY("alpha_blend_function", { const auto s = bf(a), d = bf(a); a.done(); r.ctx.alpha_blend_function(s, d); }),
-      ONYX_REPLAY("blend_equation", { const auto c = beq(a), al = beq(a); a.done(); r.ctx.blend_equation(c, al); }),
-      ONYX_REPLAY("blend_color", { const auto c = a.v4(); a.done(); r.ctx.blend_color(c); }),
-      ONYX_REPLAY("draw_buffer", { const int i = a.i32(); a.done(); r.ctx.draw_buffer(i); }),
-      ONYX_REPLAY("read_buffer", { const int i = a.i32(); a.done(); r.ctx.read_buffer(i); }),
-      ONYX_REPLAY("clear_color", { const auto c = a.v4(); a.done(); r.ctx.clear_color(c); }),
-      ONYX_REPLAY("clear_depth", { const double v = a.f64(); a.done(); r.ctx.clear_depth(v); }),
-      ONYX_REPLAY("clear_stencil", { const uint32_t v = a.u32(); a.done(); r.ctx.clear_stencil(v); }),
-      ONYX_REPLAY("clear_accum", { const auto c = a.v4(); a.done(); r.ctx.clear_accum(c); }),
-      ONYX_REPLAY("clear", { const uint32_t b = a.u32(); a.done(); r.ctx.clear(b); }),
+      ONYX_REPLAY("blend_function",
+                  {
+                    const auto s = bf(a), d = bf(a);
+                    a.done();
+                    r.ctx.blend_function(s, d);
+                  }),
+      ONYX_REPLAY("color_blend_function",
+                  {
+                    const auto s = bf(a), d = bf(a);
+                    a.done();
+                    r.ctx.color_blend_function(s, d);
+                  }),
+      ONYX_REPLAY("alpha_blend_function",
+                  {
+                    const auto s = bf(a), d = bf(a);
+                    a.done();
+                    r.ctx.alpha_blend_function(s, d);
+                  }),
+      ONYX_REPLAY("blend_equation",
+                  {
+                    const auto c = beq(a), al = beq(a);
+                    a.done();
+                    r.ctx.blend_equation(c, al);
+                  }),
+      ONYX_REPLAY("blend_color",
+                  {
+                    const auto c = a.v4();
+                    a.done();
+                    r.ctx.blend_color(c);
+                  }),
+      ONYX_REPLAY("draw_buffer",
+                  {
+                    const int i = a.i32();
+                    a.done();
+                    r.ctx.draw_buffer(i);
+                  }),
+      ONYX_REPLAY("read_buffer",
+                  {
+                    const int i = a.i32();
+                    a.done();
+                    r.ctx.read_buffer(i);
+                  }),
+      ONYX_REPLAY("clear_color",
+                  {
+                    const auto c = a.v4();
+                    a.done();
+                    r.ctx.clear_color(c);
+                  }),
+      ONYX_REPLAY("clear_depth",
+                  {
+                    const double v = a.f64();
+                    a.done();
+                    r.ctx.clear_depth(v);
+                  }),
+      ONYX_REPLAY("clear_stencil",
+                  {
+                    const uint32_t v = a.u32();
+                    a.done();
+                    r.ctx.clear_stencil(v);
+                  }),
+      ONYX_REPLAY("clear_accum",
+                  {
+                    const auto c = a.v4();
+                    a.done();
+                    r.ctx.clear_accum(c);
+                  }),
+      ONYX_REPLAY("clear",
+                  {
+                    const uint32_t b = a.u32();
+                    a.done();
+                    r.ctx.clear(b);
+                  }),
       ONYX_REPLAY("accumulate",
-                  { const auto op = a.enumeration<AccumOp>("accumulation operation"); const float v = a.f32(); a.done(); r.ctx.accumulate(op, v); }),
-      ONYX_REPLAY("draw_triangles", { const Geometry g = read_geometry(a); a.done(); r.ctx.draw_triangles(g.input(), g.indices); }),
-      ONYX_REPLAY("draw_lines", { const Geometry g = read_geometry(a); a.done(); r.ctx.draw_lines(g.input(), g.indices); }),
-      ONYX_REPLAY("begin_fragment_capture", { a.done(); r.ctx.begin_fragment_capture(); }),
-      ONYX_REPLAY("end_fragment_capture", { a.done(); r.ctx.end_fragment_capture(); }),
-      ONYX_REPLAY("begin_query", { a.done(); r.ctx.begin_query(); }),
-      ONYX_REPLAY("end_query", { a.done(); r.ctx.end_query(); }),
+                  {
+                    const auto op = a.enumeration<AccumOp>("accumulation operation");
+                    const float v = a.f32();
+                    a.done();
+                    r.ctx.accumulate(op, v);
+                  }),
+      ONYX_REPLAY("draw_triangles",
+                  {
+                    const Geometry g = read_geometry(a);
+                    a.done();
+                    r.ctx.draw_triangles(g.input(), g.indices);
+                  }),
+      ONYX_REPLAY("draw_lines",
+                  {
+                    const Geometry g = read_geometry(a);
+                    a.done();
+                    r.ctx.draw_lines(g.input(), g.indices);
+                  }),
+      ONYX_REPLAY("begin_fragment_capture",
+                  {
+                    a.done();
+                    r.ctx.begin_fragment_capture();
+                  }),
+      ONYX_REPLAY("end_fragment_capture",
+                  {
+                    a.done();
+                    r.ctx.end_fragment_capture();
+                  }),
+      ONYX_REPLAY("begin_query",
+                  {
+                    a.done();
+                    r.ctx.begin_query();
+                  }),
+      ONYX_REPLAY("end_query",
+                  {
+                    a.done();
+                    r.ctx.end_query();
+                  }),
       ONYX_REPLAY("query_result",
                   {
                     const int id = a.i32();
@@ -424,12 +771,38 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     if (r.opt.on_pass_end) r.opt.on_pass_end(r.ctx, r.passes_ended, k, label);
                     ++r.passes_ended;
                   }),
-      ONYX_REPLAY("finish", { a.done(); r.ctx.finish(); }),
-      ONYX_REPLAY("reset_stats", { a.done(); r.ctx.reset_stats(); }),
-      ONYX_REPLAY("read_color", { const int i = a.i32(); a.done(); r.ctx.read_color(i); }),
-      ONYX_REPLAY("read_depth", { const int i = a.i32(); a.done(); r.ctx.read_depth(i); }),
-      ONYX_REPLAY("read_stencil", { a.done(); r.ctx.read_stencil(); }),
-      ONYX_REPLAY("read_accum", { a.done(); r.ctx.read_accum(); }),
+      ONYX_REPLAY("finish",
+                  {
+                    a.done();
+                    r.ctx.finish();
+                  }),
+      ONYX_REPLAY("reset_stats",
+                  {
+                    a.done();
+                    r.ctx.reset_stats();
+                  }),
+      ONYX_REPLAY("read_color",
+                  {
+                    const int i = a.i32();
+                    a.done();
+                    r.ctx.read_color(i);
+                  }),
+      ONYX_REPLAY("read_depth",
+                  {
+                    const int i = a.i32();
+                    a.done();
+                    r.ctx.read_depth(i);
+                  }),
+      ONYX_REPLAY("read_stencil",
+                  {
+                    a.done();
+                    r.ctx.read_stencil();
+                  }),
+      ONYX_REPLAY("read_accum",
+                  {
+                    a.done();
+                    r.ctx.read_accum();
+                  }),
   };
   return t;
 }

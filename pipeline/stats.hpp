@@ -11,21 +11,21 @@
 namespace onyx {
 
 enum class PassKind : uint8_t {
-  Scene,          // a full scene rendering with colour
-  Opaque,         // the opaque objects
-  DepthOnly,      // depth (and stencil tagging), colour writes off
-  Stencil,        // stencil-only masks
-  Transparency,   // a transparency layer (section 3.3)
-  ShadowVolume,   // shadow-volume stencil counting (chapter 4)
+  Scene,         // a full scene rendering with colour
+  Opaque,        // the opaque objects
+  DepthOnly,     // depth (and stencil tagging), colour writes off
+  Stencil,       // stencil-only masks
+  Transparency,  // a transparency layer (section 3.3)
+  ShadowVolume,  // shadow-volume stencil counting (chapter 4)
   LightVolume,
   SpecularImage,  // a reflected or refracted image (chapter 3)
   Lighting,       // a light-accumulation pass (section 6.1.1)
   Accumulation,   // accumulation-buffer operations
   Clear,
-  Composite,      // final composites
-  Overlay,        // wireframe and debug overlays
+  Composite,  // final composites
+  Overlay,    // wireframe and debug overlays
   Other,
-  Unscoped,       // work issued outside any pass scope
+  Unscoped,  // work issued outside any pass scope
 };
 
 // The names of the stats JSON, the trace's begin_pass and the --dump-passes file names.
@@ -61,7 +61,7 @@ struct PassRecord {
 struct FrameStats {
   std::vector<PassRecord> passes;  // in the order they began; Unscoped work is one record
   UnitCounters total;
-  int pass_count() const;               // scoped passes (Unscoped excluded)
+  int pass_count() const;  // scoped passes (Unscoped excluded)
   int pass_count(PassKind k) const;
 };
 

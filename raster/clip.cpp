@@ -29,8 +29,8 @@ inline float lerp(float a, float b, double t) {
 
 // in + t * (out - in), t = d_in / (d_in - d_out), in double; `in` is the inside vertex. A cut by
 // a guard-band plane is put exactly on the band, so rounding cannot leave it outside.
-inline ClipVertex intersect(const ClipVertex& in, const ClipVertex& out, double din, double dout,
-                            int plane, const ClipSetup& s) {
+inline ClipVertex intersect(const ClipVertex& in, const ClipVertex& out, double din, double dout, int plane,
+                            const ClipSetup& s) {
   const double t = din / (din - dout);
   ClipVertex r;
   for (int k = 0; k < 4; ++k) r.pos[k] = lerp(in.pos[k], out.pos[k], t);

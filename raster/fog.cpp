@@ -47,11 +47,9 @@ double exp_nonpositive(double x) {
   const double r = (x - kd * ln2_hi) - kd * ln2_lo;
   // Taylor series of e^r to r^13 (truncation error < 5e-18 for |r| <= 0.35), Horner form.
   double p = 1.0 / 6227020800.0;  // 1/13!
-  static const double kInvFact[13] = {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0,
-                                      1.0 / 362880.0,    1.0 / 40320.0,    1.0 / 5040.0,
-                                      1.0 / 720.0,       1.0 / 120.0,      1.0 / 24.0,
-                                      1.0 / 6.0,         1.0 / 2.0,        1.0,
-                                      1.0};  // 1/12! .. 1/0!
+  static const double kInvFact[13] = {
+      1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0, 1.0 / 40320.0, 1.0 / 5040.0, 1.0 / 720.0,
+      1.0 / 120.0,       1.0 / 24.0,       1.0 / 6.0,       1.0 / 2.0,      1.0,           1.0};  // 1/12! .. 1/0!
   for (double c : kInvFact) p = p * r + c;
   // 2^k is a normal double for k >= -160: build it from its exponent bits; the product is exact.
   const uint64_t bits = static_cast<uint64_t>(1023 + static_cast<int64_t>(kd)) << 52;

@@ -49,11 +49,10 @@ void validate(const FogState& fs);
 float fog_factor(const FogState& fs, float eye_distance);
 
 // RGB = f Cf + (1 - f) Cfog, alpha unchanged.
-inline std::array<float, 4> apply_fog(const FogState& fs, const std::array<float, 4>& color,
-                                      float factor) {
+inline std::array<float, 4> apply_fog(const FogState& fs, const std::array<float, 4>& color, float factor) {
   const float g = 1.0f - factor;
-  return {factor * color[0] + g * fs.color[0], factor * color[1] + g * fs.color[1],
-          factor * color[2] + g * fs.color[2], color[3]};
+  return {factor * color[0] + g * fs.color[0], factor * color[1] + g * fs.color[1], factor * color[2] + g * fs.color[2],
+          color[3]};
 }
 
 namespace detail {

@@ -66,9 +66,8 @@ ImageTransform make_image_transform(const glm::dmat3& m) {
       for (double& x : row) x = std::ldexp(x, -e);
   }
   const auto& h = t.h;
-  const bool scaled_identity = h[0][1] == 0.0 && h[0][2] == 0.0 && h[1][0] == 0.0 && h[1][2] == 0.0 &&
-                               h[2][0] == 0.0 && h[2][1] == 0.0 && h[0][0] > 0.0 && h[0][0] == h[1][1] &&
-                               h[1][1] == h[2][2];
+  const bool scaled_identity = h[0][1] == 0.0 && h[0][2] == 0.0 && h[1][0] == 0.0 && h[1][2] == 0.0 && h[2][0] == 0.0 &&
+                               h[2][1] == 0.0 && h[0][0] > 0.0 && h[0][0] == h[1][1] && h[1][1] == h[2][2];
   t.enabled = !scaled_identity;
   t.horizon = std::max(kHorizonMarginPixels * std::hypot(h[2][0], h[2][1]), DBL_MIN);
   return t;

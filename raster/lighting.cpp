@@ -121,15 +121,13 @@ void validate_light(const std::string& name, const LightSource& l) {
   if (!((l.spot_cutoff >= 0.0f && l.spot_cutoff <= 90.0f) || l.spot_cutoff == 180.0f))
     fail(name + ".spot_cutoff", num(l.spot_cutoff), "is outside [0, 90] and not 180");
   if (l.spot_cutoff != 180.0f && l.spot_direction == glm::vec3(0.0f))
-    fail(name + ".spot_direction", "(0, 0, 0)", "is zero on a spot light (spot_cutoff " +
-                                                    num(l.spot_cutoff) + ")");
+    fail(name + ".spot_direction", "(0, 0, 0)", "is zero on a spot light (spot_cutoff " + num(l.spot_cutoff) + ")");
   const float att[3] = {l.constant_attenuation, l.linear_attenuation, l.quadratic_attenuation};
   const char* att_name[3] = {".constant_attenuation", ".linear_attenuation", ".quadratic_attenuation"};
   for (int k = 0; k < 3; ++k)
     if (att[k] < 0.0f) fail(name + att_name[k], num(att[k]), "is negative");
   if (att[0] == 0.0f && att[1] == 0.0f && att[2] == 0.0f)
-    fail(name + ".constant_attenuation", "0",
-         "with linear and quadratic also 0: the attenuation 1 / 0 is infinite");
+    fail(name + ".constant_attenuation", "0", "with linear and quadratic also 0: the attenuation 1 / 0 is infinite");
 }
 
 }  // namespace
@@ -150,14 +148,13 @@ void validate(const LightingState& s) {
   if (s.max_shininess < 0.0f) fail("max_shininess", num(s.max_shininess), "is negative");
 }
 
-glm::vec4 light_vertex(const LightingState& s, const glm::vec3& eye_pos, const glm::vec3& eye_normal,
-                       bool back_face) {
+glm::vec4 light_vertex(const LightingState& s, const glm::vec3& eye_pos, const glm::vec3& eye_normal, bool back_face) {
   const bool back = back_face && s.two_sided;
   return light_vertex(s, back ? s.back : s.front, eye_pos, eye_normal, back_face);
 }
 
-glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec3& eye_pos,
-                       const glm::vec3& eye_normal, bool back_face) {
+glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec3& eye_pos, const glm::vec3& eye_normal,
+                       bool back_face) {
   const bool back = back_face && s.two_sided;
   const glm::vec3 n = direction(back ? -eye_normal : eye_normal).unit;
   const glm::vec3 v = s.local_viewer ? direction(-eye_pos).unit : glm::vec3(0.0f, 0.0f, 1.0f);
@@ -189,8 +186,8 @@ glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec
       const Direction to_light = direction(p - eye_pos);
       l = to_light.unit;
       const float d = to_light.length;
-      att = 1.0f / ((light.constant_attenuation + light.linear_attenuation * d) +
-                    light.quadratic_attenuation * (d * d));
+      att =
+          1.0f / ((light.constant_attenuation + light.linear_attenuation * d) + light.quadratic_attenuation * (d * d));
     }
     const float spot = spot_factor(light, l);
 
@@ -208,7 +205,8 @@ glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec
         spec = std::pow(std::max(sdot, 0.0f), shininess);
       } else {
         const float sdot = dot3(n, direction(l + v).unit);
-        spec = fitted ? fit_scale * std::pow(std::max(sdot, 0.0f), fit_exponent) : std::pow(std::max(sdot, 0.0f), shininess);
+        spec = fitted ? fit_scale * std::pow(std::max(sdot, 0.0f), fit_exponent)
+                      : std::pow(std::max(sdot, 0.0f), shininess);
       }
     }
     const float diff = std::max(ndotl, 0.0f);
@@ -225,17 +223,16 @@ glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec
 glm::vec4 light_position_to_eye(const glm::mat4& modelview, const glm::vec4& object_pos) {
   glm::vec4 r;
   for (int row = 0; row < 4; ++row)
-    r[row] = ((modelview[0][row] * object_pos.x + modelview[1][row] * object_pos.y) +
-              modelview[2][row] * object_pos.z) +
-             modelview[3][row] * object_pos.w;
+    r[row] =
+        ((modelview[0][row] * object_pos.x + modelview[1][row] * object_pos.y) + modelview[2][row] * object_pos.z) +
+        modelview[3][row] * object_pos.w;
   return r;
 }
 
 glm::vec3 spot_direction_to_eye(const glm::mat4& modelview, const glm::vec3& object_dir) {
   glm::vec3 r;
   for (int row = 0; row < 3; ++row)
-    r[row] = (modelview[0][row] * object_dir.x + modelview[1][row] * object_dir.y) +
-             modelview[2][row] * object_dir.z;
+    r[row] = (modelview[0][row] * object_dir.x + modelview[1][row] * object_dir.y) + modelview[2][row] * object_dir.z;
   return r;
 }
 

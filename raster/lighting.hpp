@@ -20,8 +20,8 @@
 #pragma once
 
 #include <array>
-#include <string_view>
 #include <cstdint>
+#include <string_view>
 
 #include <glm/glm.hpp>
 
@@ -104,8 +104,8 @@ struct LightingState {
   bool enabled = false;  // off: the vertex colour is the current colour (the caller's choice)
   std::array<LightSource, kMaxLights> lights = default_lights();
   glm::vec4 global_ambient{0.2f, 0.2f, 0.2f, 1.0f};  // GL_LIGHT_MODEL_AMBIENT
-  bool local_viewer = false;  // false: infinite viewer, V = (0, 0, 1)
-  bool two_sided = false;     // back faces use `back` and the negated normal
+  bool local_viewer = false;                         // false: infinite viewer, V = (0, 0, 1)
+  bool two_sided = false;                            // back faces use `back` and the negated normal
   SpecularModel specular_model = SpecularModel::Blinn;
   Material front;
   Material back;
@@ -128,12 +128,11 @@ void validate(const LightingState& s);
 // back_face with two_sided: the back material and -N; back_face without two_sided: the front
 // material and N, as GL. Evaluates the equation whether or not s.enabled; s is assumed valid
 // (validate), a state that is not gives finite or clamped but unspecified colours.
-glm::vec4 light_vertex(const LightingState& s, const glm::vec3& eye_pos, const glm::vec3& eye_normal,
-                       bool back_face);
+glm::vec4 light_vertex(const LightingState& s, const glm::vec3& eye_pos, const glm::vec3& eye_normal, bool back_face);
 // The same with the material given (colour material: the vertex colour as ambient and diffuse).
 // back_face still selects the negated normal under two-sided lighting.
-glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec3& eye_pos,
-                       const glm::vec3& eye_normal, bool back_face);
+glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec3& eye_pos, const glm::vec3& eye_normal,
+                       bool back_face);
 
 // GL transforms a light position by the modelview current when glLight(GL_POSITION) is called.
 glm::vec4 light_position_to_eye(const glm::mat4& modelview, const glm::vec4& object_pos);

@@ -64,8 +64,8 @@ float interpolate_varying(const SetupTriangle& t, const float* planes, int k, in
 namespace {
 
 // Texture environment then fog for the alive fragments of a span, colours already in rgba.
-void texture_and_fog(const SetupTriangle& t, const float* p, const ShadeState& sh, const FragmentSpan& span,
-                     float dy, float* rgba, UnitCounters& c) {
+void texture_and_fog(const SetupTriangle& t, const float* p, const ShadeState& sh, const FragmentSpan& span, float dy,
+                     float* rgba, UnitCounters& c) {
   const bool tex = sh.texture.enabled && t.nvar >= kVarTexCoord + 4;
   const bool fog = sh.fog.enabled && t.nvar >= kVarFog + 1;
   const uint64_t reads = sh.texture.filter == TexFilter::Bilinear ? 4 : 1;
@@ -102,8 +102,8 @@ void texture_and_fog(const SetupTriangle& t, const float* p, const ShadeState& s
 
 // The capture extension: one record per fragment that passed, with the colour the blend unit
 // is about to receive.
-void record_fragments(const FragmentCaptureSink& sink, const FragmentSpan& span, const float* rgba,
-                      DepthFormat format, UnitCounters& c) {
+void record_fragments(const FragmentCaptureSink& sink, const FragmentSpan& span, const float* rgba, DepthFormat format,
+                      UnitCounters& c) {
   for (int i = 0; i < span.n; ++i) {
     if (!span.alive[i]) continue;
     CapturedFragment f;
@@ -122,9 +122,9 @@ void record_fragments(const FragmentCaptureSink& sink, const FragmentSpan& span,
 
 }  // namespace
 
-void rasterize_triangle(const SetupTriangle& t, const float* planes, const FragmentState& fs,
-                        const ShadeState& sh, int subpixel_bits, const Rect& tile, FrameBuffers& fb,
-                        UnitCounters& c, const FragmentCaptureSink* capture) {
+void rasterize_triangle(const SetupTriangle& t, const float* planes, const FragmentState& fs, const ShadeState& sh,
+                        int subpixel_bits, const Rect& tile, FrameBuffers& fb, UnitCounters& c,
+                        const FragmentCaptureSink* capture) {
   const int x0 = std::max(t.x0, tile.x), x1 = std::min(t.x1, tile.x1());
   const int y0 = std::max(t.y0, tile.y), y1 = std::min(t.y1, tile.y1());
   if (x0 >= x1 || y0 >= y1) return;

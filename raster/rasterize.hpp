@@ -2,16 +2,16 @@
 // the framebuffer units row span by row span. The reference path.
 #pragma once
 
+#include <memory>
 #include "framebuffer/buffers.hpp"
 #include "framebuffer/counters.hpp"
 #include "framebuffer/state.hpp"
-#include <memory>
 
 #include "raster/capture.hpp"
 #include "raster/fog.hpp"
 #include "raster/lighting.hpp"
-#include "raster/texture.hpp"
 #include "raster/setup.hpp"
+#include "raster/texture.hpp"
 
 namespace onyx {
 
@@ -37,9 +37,9 @@ struct ShadeState {
 // With a capture sink, every fragment that passes the depth and stencil stage is recorded with
 // its shaded colour (which is then computed even when colour writes are off), before the
 // colour stage runs as usual.
-void rasterize_triangle(const SetupTriangle& t, const float* planes, const FragmentState& fs,
-                        const ShadeState& sh, int subpixel_bits, const Rect& tile, FrameBuffers& fb,
-                        UnitCounters& c, const FragmentCaptureSink* capture = nullptr);
+void rasterize_triangle(const SetupTriangle& t, const float* planes, const FragmentState& fs, const ShadeState& sh,
+                        int subpixel_bits, const Rect& tile, FrameBuffers& fb, UnitCounters& c,
+                        const FragmentCaptureSink* capture = nullptr);
 
 // The reference coverage rule: pixel (x, y)'s centre lies inside t (every biased E_k >= 0).
 bool covers_pixel(const SetupTriangle& t, int x, int y, int subpixel_bits);

@@ -7,11 +7,11 @@ namespace onyx {
 namespace {
 
 struct WinVertex {
-  int64_t x, y;    // fixed point, subpixel_bits fraction bits
-  double px, py;   // the same in pixels (exact)
-  double z;        // window depth
+  int64_t x, y;   // fixed point, subpixel_bits fraction bits
+  double px, py;  // the same in pixels (exact)
+  double z;       // window depth
   float invw;
-  double q;        // image_transform: 1/w_h (scaled per primitive; setup.hpp)
+  double q;  // image_transform: 1/w_h (scaled per primitive; setup.hpp)
   const float* var;
 };
 
@@ -37,10 +37,10 @@ WinVertex to_window(const ClipVertex& v, const RasterSetup& rs) {
   // Clipping keeps vertices on the guard band; the clamp (a pixel beyond it) only guards the
   // integer conversion against rounding, so products of snapped coordinates stay in 64 bits.
   const double lim = kGuardBandPixels + 1.0;
-  const double xw = std::clamp(rs.viewport.x + (nx + 1.0) * 0.5 * rs.viewport.width,
-                               rs.viewport.x - lim, rs.viewport.x1() + lim);
-  const double yw = std::clamp(rs.viewport.y + (ny + 1.0) * 0.5 * rs.viewport.height,
-                               rs.viewport.y - lim, rs.viewport.y1() + lim);
+  const double xw =
+      std::clamp(rs.viewport.x + (nx + 1.0) * 0.5 * rs.viewport.width, rs.viewport.x - lim, rs.viewport.x1() + lim);
+  const double yw =
+      std::clamp(rs.viewport.y + (ny + 1.0) * 0.5 * rs.viewport.height, rs.viewport.y - lim, rs.viewport.y1() + lim);
   WinVertex r;
   r.x = static_cast<int64_t>(std::floor(xw * scale + 0.5));
   r.y = static_cast<int64_t>(std::floor(yw * scale + 0.5));
@@ -107,8 +107,8 @@ bool set_weights(const TransformedVertex* tv, WinVertex* w, int n) {
 // image_transform for a polygon out of the clip-space clipper: H, the horizon and the guard band
 // of the mapped window, then the window vertices and their weights, into tv and w. Returns the
 // vertex count left (< 3: nothing to draw). `clipped`: the clip-space clipper has counted it.
-int map_polygon(const ClipVertex* poly, int n, bool clipped, const RasterSetup& rs, TransformedVertex* tv,
-                WinVertex* w, UnitCounters& c) {
+int map_polygon(const ClipVertex* poly, int n, bool clipped, const RasterSetup& rs, TransformedVertex* tv, WinVertex* w,
+                UnitCounters& c) {
   ++c.setup_image_transformed;
   const TransformBand band = transform_band(rs.viewport);
   const int nvar = rs.clip.nvar;
@@ -149,8 +149,7 @@ inline int64_t floor_div(int64_t a, int64_t b) {  // b > 0
 }
 
 // Plane of f over the triangle: df/dx, df/dy from three samples (pixel units).
-inline void plane(const WinVertex* v, double f0, double f1, double f2, double det, double& dx,
-                  double& dy) {
+inline void plane(const WinVertex* v, double f0, double f1, double f2, double det, double& dx, double& dy) {
   const double x1 = v[1].px - v[0].px, y1 = v[1].py - v[0].py;
   const double x2 = v[2].px - v[0].px, y2 = v[2].py - v[0].py;
   dx = ((f1 - f0) * y2 - (f2 - f0) * y1) / det;
@@ -158,8 +157,8 @@ inline void plane(const WinVertex* v, double f0, double f1, double f2, double de
 }
 
 // One triangle in window space whose signed area has sign `sign`.
-void emit(const WinVertex* v, int64_t a2, Face facing, int nvar, const RasterSetup& rs,
-          TriangleStore& out, UnitCounters& c) {
+void emit(const WinVertex* v, int64_t a2, Face facing, int nvar, const RasterSetup& rs, TriangleStore& out,
+          UnitCounters& c) {
   const int S = rs.subpixel_bits;
   const int64_t one = int64_t{1} << S;
   const int64_t half = one >> 1;
@@ -220,8 +219,7 @@ void emit(const WinVertex* v, int64_t a2, Face facing, int nvar, const RasterSet
   t.nvar = static_cast<uint16_t>(nvar);
   t.facing = facing;
   t.flat_color = nvar >= 4;
-  for (int k = 0; k < 4 && t.flat_color; ++k)
-    t.flat_color = v[0].var[k] == v[1].var[k] && v[0].var[k] == v[2].var[k];
+  for (int k = 0; k < 4 && t.flat_color; ++k) t.flat_color = v[0].var[k] == v[1].var[k] && v[0].var[k] == v[2].var[k];
   for (int k = -1; k < nvar; ++k) {
     if (t.flat_color && k >= 0 && k < 4) {
       out.planes.push_back(v[0].var[k]);
@@ -250,8 +248,8 @@ ClipSetup guard_band_for(const Rect& viewport) {
   return s;
 }
 
-void setup_triangle(const ClipVertex& in0, const ClipVertex& in1, const ClipVertex& in2,
-                    const RasterSetup& rs, TriangleStore& out, UnitCounters& c) {
+void setup_triangle(const ClipVertex& in0, const ClipVertex& in1, const ClipVertex& in2, const RasterSetup& rs,
+                    TriangleStore& out, UnitCounters& c) {
   ++c.geometry_triangles_in;
   if (!finite_vertex(in0) || !finite_vertex(in1) || !finite_vertex(in2)) {
     ++c.geometry_primitives_nonfinite;
@@ -328,8 +326,8 @@ void setup_triangle(const ClipVertex& in0, const ClipVertex& in1, const ClipVert
   }
 }
 
-void setup_line(const ClipVertex& in_a, const ClipVertex& in_b, const RasterSetup& rs,
-                TriangleStore& out, UnitCounters& c) {
+void setup_line(const ClipVertex& in_a, const ClipVertex& in_b, const RasterSetup& rs, TriangleStore& out,
+                UnitCounters& c) {
   ++c.geometry_lines_in;
   if (!finite_vertex(in_a) || !finite_vertex(in_b)) {
     ++c.geometry_primitives_nonfinite;

@@ -35,9 +35,9 @@
 namespace onyx {
 
 struct RasterSetup {
-  Rect viewport;              // window rectangle of the viewport
-  Rect bounds;                // pixels that may be touched: viewport ∩ framebuffer ∩ scissor
-  double depth_near = 0.0;    // depth range
+  Rect viewport;            // window rectangle of the viewport
+  Rect bounds;              // pixels that may be touched: viewport ∩ framebuffer ∩ scissor
+  double depth_near = 0.0;  // depth range
   double depth_far = 1.0;
   int subpixel_bits = 8;
   CullMode cull = CullMode::None;
@@ -54,13 +54,13 @@ constexpr int kGuardBandPixels = 16384;
 ClipSetup guard_band_for(const Rect& viewport);
 
 struct SetupTriangle {
-  int64_t ea[3], eb[3], ec[3];  // E_i = ea x + eb y + ec at fixed-point sample (x, y); covered
-                                // iff every E_i >= 0 (the top-left bias is folded into ec)
-  int32_t x0, y0, x1, y1;       // pixel bounding box [x0, x1) x [y0, y1) within bounds
+  int64_t ea[3], eb[3], ec[3];    // E_i = ea x + eb y + ec at fixed-point sample (x, y); covered
+                                  // iff every E_i >= 0 (the top-left bias is folded into ec)
+  int32_t x0, y0, x1, y1;         // pixel bounding box [x0, x1) x [y0, y1) within bounds
   double zx, zy, z0, dzdx, dzdy;  // depth plane about (zx, zy) in pixels (projective: of z q)
   double q0, dqdx, dqdy;          // projective depth only: the plane of q = 1/w_h about (zx, zy)
-  float ax, ay;                 // attribute planes about (ax, ay) in pixels
-  uint32_t attr;                // offset in TriangleStore::planes: (1 + nvar) x {a, d/dx, d/dy}
+  float ax, ay;                   // attribute planes about (ax, ay) in pixels
+  uint32_t attr;                  // offset in TriangleStore::planes: (1 + nvar) x {a, d/dx, d/dy}
   uint16_t nvar;
   Face facing;
   // Varyings 0..3 (the colour) are equal at the three vertices: the colour is that value exactly
@@ -83,12 +83,11 @@ struct TriangleStore {
 
 // Clip, snap, cull and set up one triangle; appends 0 or more SetupTriangles (a clipped
 // polygon is fanned from its first vertex). Counts into c.
-void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2,
-                    const RasterSetup& rs, TriangleStore& out, UnitCounters& c);
+void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const RasterSetup& rs,
+                    TriangleStore& out, UnitCounters& c);
 
 // A line as a screen-space quad one pixel wide (offset across its minor axis), two triangles
 // sharing a diagonal; never culled, always front-facing.
-void setup_line(const ClipVertex& a, const ClipVertex& b, const RasterSetup& rs,
-                TriangleStore& out, UnitCounters& c);
+void setup_line(const ClipVertex& a, const ClipVertex& b, const RasterSetup& rs, TriangleStore& out, UnitCounters& c);
 
 }  // namespace onyx

@@ -15,15 +15,14 @@ void validate(const Texture& tex) {
                 " texels a side");
   const size_t n = static_cast<size_t>(tex.width) * static_cast<size_t>(tex.height);
   if (tex.texels.size() != n)
-    throw Error("texture: " + std::to_string(tex.texels.size()) + " texels given for size " + size +
-                " (" + std::to_string(n) + " expected)");
+    throw Error("texture: " + std::to_string(tex.texels.size()) + " texels given for size " + size + " (" +
+                std::to_string(n) + " expected)");
 }
 
 namespace {
 
 bool usable(const Texture& tex) {
-  return tex.width >= 1 && tex.height >= 1 && tex.width <= kMaxTextureSize &&
-         tex.height <= kMaxTextureSize &&
+  return tex.width >= 1 && tex.height >= 1 && tex.width <= kMaxTextureSize && tex.height <= kMaxTextureSize &&
          tex.texels.size() == static_cast<size_t>(tex.width) * static_cast<size_t>(tex.height);
 }
 
@@ -50,9 +49,7 @@ int64_t floor_i64(double x) {
 }
 
 // floor(s * size), exact: the double product of a float and an integer below 2^15 is exact.
-int64_t nearest_index(float s, int size) {
-  return floor_i64(static_cast<double>(s) * static_cast<double>(size));
-}
+int64_t nearest_index(float s, int size) { return floor_i64(static_cast<double>(s) * static_cast<double>(size)); }
 
 // GL's u = s * size - 1/2 in units of 1/256 texel, rounded to nearest, ties up (texture.hpp).
 // x is exact; x + 1/2 may round, but never across an integer (x has at most 46 significant bits,
@@ -86,22 +83,21 @@ std::array<float, 4> sample(const Texture& tex, const TextureState& ts, float s,
   const uint32_t w00 = (256 - a) * (256 - b), w10 = a * (256 - b), w01 = (256 - a) * b, w11 = a * b;
   for (int ch = 0; ch < 4; ++ch) {
     const int sh = 8 * ch;
-    const uint32_t sum = w00 * ((p00 >> sh) & 0xFFu) + w10 * ((p10 >> sh) & 0xFFu) +
-                         w01 * ((p01 >> sh) & 0xFFu) + w11 * ((p11 >> sh) & 0xFFu);
+    const uint32_t sum = w00 * ((p00 >> sh) & 0xFFu) + w10 * ((p10 >> sh) & 0xFFu) + w01 * ((p01 >> sh) & 0xFFu) +
+                         w11 * ((p11 >> sh) & 0xFFu);
     out[ch] = static_cast<float>(sum) / kBilinearScale;  // sum < 2^24: exact as a float
   }
   return out;
 }
 
-std::array<float, 4> apply_env(TexEnv env, const std::array<float, 4>& f,
-                               const std::array<float, 4>& tx, const std::array<float, 4>& cc) {
+std::array<float, 4> apply_env(TexEnv env, const std::array<float, 4>& f, const std::array<float, 4>& tx,
+                               const std::array<float, 4>& cc) {
   std::array<float, 4> out;
   switch (env) {
     case TexEnv::Modulate:
       for (int ch = 0; ch < 4; ++ch) out[ch] = f[ch] * tx[ch];
       return out;
-    case TexEnv::Replace:
-      return tx;
+    case TexEnv::Replace: return tx;
     case TexEnv::Decal:
       for (int ch = 0; ch < 3; ++ch) out[ch] = f[ch] * (1.0f - tx[3]) + tx[ch] * tx[3];
       out[3] = f[3];

@@ -59,7 +59,8 @@ void validate(const Texture& tex);
 enum class TexFilter : uint8_t { Nearest, Bilinear };
 enum class TexWrap : uint8_t { Repeat, Clamp };  // Clamp = GL's CLAMP_TO_EDGE
 enum class TexEnv : uint8_t { Modulate, Replace, Decal, Blend };
-inline constexpr EnumName<TexFilter> kTexFilterNames[]{{TexFilter::Nearest, "nearest"}, {TexFilter::Bilinear, "bilinear"}};
+inline constexpr EnumName<TexFilter> kTexFilterNames[]{{TexFilter::Nearest, "nearest"},
+                                                       {TexFilter::Bilinear, "bilinear"}};
 constexpr EnumNames<TexFilter> enum_names(TexFilter) { return {kTexFilterNames}; }
 inline constexpr EnumName<TexWrap> kTexWrapNames[]{{TexWrap::Repeat, "repeat"}, {TexWrap::Clamp, "clamp"}};
 constexpr EnumNames<TexWrap> enum_names(TexWrap) { return {kTexWrapNames}; }
@@ -114,8 +115,7 @@ std::array<float, 4> sample(const Texture& tex, const TextureState& ts, float s,
 //   DECAL     C = Cf (1 - At) + Ct At,   A = Af
 //   BLEND     C = Cf (1 - Ct) + Cc Ct,   A = Af At
 // (Cc = env_color). Inputs are not clamped; the rasterizer clamps before the blend unit.
-std::array<float, 4> apply_env(TexEnv env, const std::array<float, 4>& fragment,
-                               const std::array<float, 4>& texel,
+std::array<float, 4> apply_env(TexEnv env, const std::array<float, 4>& fragment, const std::array<float, 4>& texel,
                                const std::array<float, 4>& env_color);
 
 // ---- texgen (geometry stage, per vertex) ----

@@ -62,8 +62,7 @@ double ward_brdf(const glm::dvec3& n, const glm::dvec3& l, const glm::dvec3& v, 
   return rho_s * std::exp(-tan2_delta(n, l + v) / a2) / (4.0 * kPi * a2 * std::sqrt(ci * co));
 }
 
-double ward_bounded_brdf(const glm::dvec3& n, const glm::dvec3& l, const glm::dvec3& v, double alpha,
-                         double rho_s) {
+double ward_bounded_brdf(const glm::dvec3& n, const glm::dvec3& l, const glm::dvec3& v, double alpha, double rho_s) {
   check_alpha("ward_bounded_brdf", alpha);
   if (glm::dot(n, l) <= 0.0 || glm::dot(n, v) <= 0.0) return 0.0;
   const glm::dvec3 h = l + v;
@@ -121,8 +120,8 @@ double blinn_lobe(const glm::dvec3& n, const glm::dvec3& l, const glm::dvec3& v,
 PhongFit fit_phong_lobe(const std::vector<LobeSample>& samples, double n_min, double n_max) {
   if (samples.empty()) throw Error("fit_phong_lobe: no samples");
   if (!(n_min > 0.0 && n_max > n_min && std::isfinite(n_max)))
-    throw Error("fit_phong_lobe: need 0 < n_min < n_max, got [" + std::to_string(n_min) + ", " +
-                std::to_string(n_max) + "]");
+    throw Error("fit_phong_lobe: need 0 < n_min < n_max, got [" + std::to_string(n_min) + ", " + std::to_string(n_max) +
+                "]");
   std::vector<double> log_cos(samples.size());
   double sum_w = 0.0, sum_wyy = 0.0, sum_wf = 0.0;
   for (size_t j = 0; j < samples.size(); ++j) {
@@ -206,12 +205,8 @@ std::vector<LobeSample> ward_fit_samples(double alpha, WardFitVariant variant, c
         LobeSample s;
         s.cos_delta = std::clamp(std::cos(delta), 0.0, 1.0);
         switch (variant) {
-          case WardFitVariant::SimplifiedGaussian:
-            s.value = ward_simplified_gaussian(delta, alpha);
-            break;
-          case WardFitVariant::FullGaussian:
-            s.value = ward_full_gaussian(ti, to, delta, alpha);
-            break;
+          case WardFitVariant::SimplifiedGaussian: s.value = ward_simplified_gaussian(delta, alpha); break;
+          case WardFitVariant::FullGaussian: s.value = ward_full_gaussian(ti, to, delta, alpha); break;
           case WardFitVariant::RenderingEquation:
             s.value = ward_full_gaussian(ti, to, delta, alpha) * std::cos(ti);
             s.factor = grid.phong_carries_cos ? std::cos(ti) : 1.0;
@@ -269,8 +264,8 @@ const std::vector<PhongFitEntry>& phong_fit_table(double max_exponent) {
     auto t = std::make_unique<std::vector<PhongFitEntry>>(phong_fit_table());
     for (PhongFitEntry& e : *t)
       if (e.fit.n > cap)
-        e.fit = fit_phong_lobe(ward_fit_samples(e.alpha, WardFitVariant::RenderingEquation, phong_fit_table_grid()), 1.0e-2,
-                               cap);
+        e.fit = fit_phong_lobe(ward_fit_samples(e.alpha, WardFitVariant::RenderingEquation, phong_fit_table_grid()),
+                               1.0e-2, cap);
     found = t.get();
     tables.emplace_back(cap, std::move(t));
   }

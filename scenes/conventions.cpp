@@ -42,8 +42,8 @@ CameraMatrices scene_camera(const Scene& scene, int width, int height, const glm
   auto perspective = [&](const std::string& camera, float fovy_degrees, float zn, float zf) {
     if (!(zn > 0.0f) || !(zf > zn) || !(fovy_degrees > 0.0f && fovy_degrees < 180.0f) || !(aspect > 0.0f))
       throw Error("camera '" + camera + "': need 0 < znear < zfar and 0 < yfov < pi (got yfov=" +
-                  std::to_string(fovy_degrees * kPi / 180.0f) + " znear=" + std::to_string(zn) + " zfar=" +
-                  std::to_string(zf) + ")");
+                  std::to_string(fovy_degrees * kPi / 180.0f) + " znear=" + std::to_string(zn) +
+                  " zfar=" + std::to_string(zf) + ")");
     p = p * glm::perspective(glm::radians(fovy_degrees), aspect, zn, zf);
   };
   if (!scene.cameras.empty()) {

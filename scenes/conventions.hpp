@@ -34,7 +34,8 @@ struct CameraMatrices {
   glm::mat4 projection{1.0f};
   glm::mat4 view{1.0f};
 };
-CameraMatrices scene_camera(const Scene& scene, int width, int height, const glm::dvec2& pixel_jitter = glm::dvec2(0.0));
+CameraMatrices scene_camera(const Scene& scene, int width, int height,
+                            const glm::dvec2& pixel_jitter = glm::dvec2(0.0));
 
 // The clipping surface (chapter 8) named by `name` (the clip.surface setting): a mesh's name,
 // "none" for none, empty for the mesh the scene marks (nullptr when it marks none). Throws

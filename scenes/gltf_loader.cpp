@@ -42,9 +42,8 @@ class Loader {
 
   // Reads accessor `ai` (referenced from `where`) as doubles; checks every bound. allowed:
   // accepted component types for non-float data must be normalized unless `integer`.
-  Decoded read_accessor(int ai, const std::string& where, std::initializer_list<int> types,
-                        bool allow_float, bool allow_normalized_int, bool integer,
-                        size_t cap) const;
+  Decoded read_accessor(int ai, const std::string& where, std::initializer_list<int> types, bool allow_float,
+                        bool allow_normalized_int, bool integer, size_t cap) const;
   void load_materials(Scene& s) const;
   void load_textures(Scene& s) const;
   void load_primitive(Scene& s, size_t node, size_t mesh, size_t prim, const glm::mat4& world);
@@ -102,9 +101,8 @@ const char* type_name(int t) {
   }
 }
 
-Loader::Decoded Loader::read_accessor(int ai, const std::string& where,
-                                      std::initializer_list<int> types, bool allow_float,
-                                      bool allow_normalized_int, bool integer, size_t cap) const {
+Loader::Decoded Loader::read_accessor(int ai, const std::string& where, std::initializer_list<int> types,
+                                      bool allow_float, bool allow_normalized_int, bool integer, size_t cap) const {
   if (ai < 0 || static_cast<size_t>(ai) >= m_.accessors.size()) {
     fail(where, "accessor " + std::to_string(ai) + " does not exist (the file has " +
                     std::to_string(m_.accessors.size()) + ")");
@@ -127,10 +125,9 @@ Loader::Decoded Loader::read_accessor(int ai, const std::string& where,
           a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
         fail(where, an + " must be unsigned byte, short or int");
       }
-    } else if (!allow_normalized_int || !a.normalized ||
-               a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
-      fail(where, an + " must be float" +
-                      std::string(allow_normalized_int ? " or normalized unsigned byte/short" : ""));
+    } else if (!allow_normalized_int || !a.normalized || a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+      fail(where,
+           an + " must be float" + std::string(allow_normalized_int ? " or normalized unsigned byte/short" : ""));
     } else if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
                a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
       fail(where, an + " must be float or normalized unsigned byte/short");
@@ -138,8 +135,7 @@ Loader::Decoded Loader::read_accessor(int ai, const std::string& where,
   }
   if (a.count == 0) fail(where, an + " has count 0");
   if (a.count > cap) {
-    fail(where, an + " has count " + std::to_string(a.count) + ", more than the limit " +
-                    std::to_string(cap));
+    fail(where, an + " has count " + std::to_string(a.count) + ", more than the limit " + std::to_string(cap));
   }
   Decoded d;
   d.count = a.count;
@@ -158,10 +154,9 @@ Loader::Decoded Loader::read_accessor(int ai, const std::string& where,
   const tinygltf::Buffer& buf = m_.buffers[static_cast<size_t>(bv.buffer)];
   const size_t bsize = buf.data.size();
   if (bv.byteOffset > bsize || bv.byteLength > bsize - bv.byteOffset) {
-    fail(where, bn + " covers bytes " + std::to_string(bv.byteOffset) + ".." +
-                    std::to_string(bv.byteOffset) + "+" + std::to_string(bv.byteLength) + " of " +
-                    idx("buffers", static_cast<size_t>(bv.buffer)) + ", which has " +
-                    std::to_string(bsize) + " bytes (missing or short buffer)");
+    fail(where, bn + " covers bytes " + std::to_string(bv.byteOffset) + ".." + std::to_string(bv.byteOffset) + "+" +
+                    std::to_string(bv.byteLength) + " of " + idx("buffers", static_cast<size_t>(bv.buffer)) +
+                    ", which has " + std::to_string(bsize) + " bytes (missing or short buffer)");
   }
   const size_t elem = comps * static_cast<size_t>(csize);
   size_t stride = bv.byteStride == 0 ? elem : bv.byteStride;
@@ -187,8 +182,8 @@ Loader::Decoded Loader::read_accessor(int ai, const std::string& where,
           float f;
           std::memcpy(&f, p, 4);
           if (!std::isfinite(f)) {
-            fail(where, an + " element " + std::to_string(i) + " component " + std::to_string(c) +
-                            " is not a finite number");
+            fail(where,
+                 an + " element " + std::to_string(i) + " component " + std::to_string(c) + " is not a finite number");
           }
           v = f;
           break;
@@ -232,8 +227,7 @@ glm::mat4 Loader::local_matrix(size_t ni) const {
   glm::mat4 t(1.0f), r(1.0f), s(1.0f);
   if (!n.translation.empty()) {
     if (n.translation.size() != 3) fail(np + ".translation", "must have 3 numbers");
-    t[3] = glm::vec4(to_float(n.translation[0], np + ".translation"),
-                     to_float(n.translation[1], np + ".translation"),
+    t[3] = glm::vec4(to_float(n.translation[0], np + ".translation"), to_float(n.translation[1], np + ".translation"),
                      to_float(n.translation[2], np + ".translation"), 1.0f);
   }
   if (!n.rotation.empty()) {
@@ -246,15 +240,13 @@ glm::mat4 Loader::local_matrix(size_t ni) const {
   }
   if (!n.scale.empty()) {
     if (n.scale.size() != 3) fail(np + ".scale", "must have 3 numbers");
-    s = glm::scale(glm::mat4(1.0f), glm::vec3(to_float(n.scale[0], np + ".scale"),
-                                              to_float(n.scale[1], np + ".scale"),
+    s = glm::scale(glm::mat4(1.0f), glm::vec3(to_float(n.scale[0], np + ".scale"), to_float(n.scale[1], np + ".scale"),
                                               to_float(n.scale[2], np + ".scale")));
   }
   return t * r * s;
 }
 
-float number_in(const Loader& L, const tinygltf::Value& v, const std::string& where, double lo,
-                double hi) {
+float number_in(const Loader& L, const tinygltf::Value& v, const std::string& where, double lo, double hi) {
   if (!v.IsNumber()) L.fail(where, "must be a number");
   const double d = v.GetNumberAsDouble();
   if (!std::isfinite(d) || d < lo || d > hi) {
@@ -272,8 +264,8 @@ void Loader::load_materials(Scene& s) const {
     const auto& pbr = gm.pbrMetallicRoughness;
     if (pbr.baseColorFactor.size() != 4) fail(mp + ".pbrMetallicRoughness.baseColorFactor", "must have 4 numbers");
     for (int c = 0; c < 4; ++c) {
-      sm.base_color[c] = to_float(pbr.baseColorFactor[static_cast<size_t>(c)],
-                                  mp + ".pbrMetallicRoughness.baseColorFactor");
+      sm.base_color[c] =
+          to_float(pbr.baseColorFactor[static_cast<size_t>(c)], mp + ".pbrMetallicRoughness.baseColorFactor");
     }
     if (pbr.baseColorTexture.index >= 0) {
       const std::string tp = mp + ".pbrMetallicRoughness.baseColorTexture";
@@ -310,7 +302,8 @@ void Loader::load_materials(Scene& s) const {
     }
     if (const auto* t = ext("KHR_materials_specular")) {
       const std::string ep = mp + ".extensions.KHR_materials_specular";
-      if (t->Has("specularFactor")) sm.specular_factor = number_in(*this, t->Get("specularFactor"), ep + ".specularFactor", 0, 1);
+      if (t->Has("specularFactor"))
+        sm.specular_factor = number_in(*this, t->Get("specularFactor"), ep + ".specularFactor", 0, 1);
       if (t->Has("specularColorFactor")) {
         const auto& c = t->Get("specularColorFactor");
         if (!c.IsArray() || c.ArrayLen() != 3) fail(ep + ".specularColorFactor", "must have 3 numbers");
@@ -347,8 +340,9 @@ void Loader::load_materials(Scene& s) const {
         } else if (key == "clip_surface") {
           fail(kp, "clip_surface is a mesh's key: put it in the mesh's extras.onyx, not the material's");
         } else {
-          fail(kp, "unknown onyx parameter (known: specular, reflectance, transmittance, "
-                   "ward_alpha, translucency_fog, shear_jitter, area_light_radius)");
+          fail(kp,
+               "unknown onyx parameter (known: specular, reflectance, transmittance, "
+               "ward_alpha, translucency_fog, shear_jitter, area_light_radius)");
         }
       }
     }
@@ -436,8 +430,7 @@ void Loader::load_primitive(Scene& s, size_t ni, size_t mi, size_t pi, const glm
   const std::string pp = idx("meshes", mi) + ".primitives[" + std::to_string(pi) + "]";
   const std::string mname = gmesh.name.empty() ? idx("meshes", mi) : gmesh.name;
   const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
-  if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
-      mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+  if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
     static const char* names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
     const std::string mn = mode >= 0 && mode < 4 ? names[mode] : std::to_string(mode);
     fail(pp + ".mode", "mesh '" + mname + "' primitive " + std::to_string(pi) + " has mode " + mn +
@@ -450,8 +443,7 @@ void Loader::load_primitive(Scene& s, size_t ni, size_t mi, size_t pi, const glm
   const int apos = attr("POSITION");
   if (apos < 0) fail(pp + ".attributes", "no POSITION attribute");
   const std::string ap = pp + ".attributes.";
-  const Decoded pos = read_accessor(apos, ap + "POSITION", {TINYGLTF_TYPE_VEC3}, true, false, false,
-                                    kMaxGltfVertices);
+  const Decoded pos = read_accessor(apos, ap + "POSITION", {TINYGLTF_TYPE_VEC3}, true, false, false, kMaxGltfVertices);
   const size_t nv = pos.count;
   total_vertices_ += nv;
   if (total_vertices_ > kMaxGltfVertices) {
@@ -469,7 +461,8 @@ void Loader::load_primitive(Scene& s, size_t ni, size_t mi, size_t pi, const glm
   sm.world = world;
   sm.positions.resize(nv);
   for (size_t v = 0; v < nv; ++v) {
-    for (int c = 0; c < 3; ++c) sm.positions[v][c] = to_float(pos.values[3 * v + static_cast<size_t>(c)], ap + "POSITION");
+    for (int c = 0; c < 3; ++c)
+      sm.positions[v][c] = to_float(pos.values[3 * v + static_cast<size_t>(c)], ap + "POSITION");
   }
   if (const int an = attr("NORMAL"); an >= 0) {
     const Decoded d = read_accessor(an, ap + "NORMAL", {TINYGLTF_TYPE_VEC3}, true, false, false, kMaxGltfVertices);
@@ -484,7 +477,8 @@ void Loader::load_primitive(Scene& s, size_t ni, size_t mi, size_t pi, const glm
     same_count(d, "TEXCOORD_0");
     sm.texcoords.resize(nv);
     for (size_t v = 0; v < nv; ++v) {
-      sm.texcoords[v] = glm::vec4(static_cast<float>(d.values[2 * v]), static_cast<float>(d.values[2 * v + 1]), 0.0f, 1.0f);
+      sm.texcoords[v] =
+          glm::vec4(static_cast<float>(d.values[2 * v]), static_cast<float>(d.values[2 * v + 1]), 0.0f, 1.0f);
     }
   }
   if (const int ac = attr("COLOR_0"); ac >= 0) {
@@ -508,8 +502,8 @@ void Loader::load_primitive(Scene& s, size_t ni, size_t mi, size_t pi, const glm
     elems.resize(d.count);
     for (size_t i = 0; i < d.count; ++i) {
       if (d.values[i] >= static_cast<double>(nv)) {
-        fail(ip, "index " + std::to_string(static_cast<uint64_t>(d.values[i])) + " at element " +
-                     std::to_string(i) + " is out of range (POSITION has " + std::to_string(nv) + " vertices)");
+        fail(ip, "index " + std::to_string(static_cast<uint64_t>(d.values[i])) + " at element " + std::to_string(i) +
+                     " is out of range (POSITION has " + std::to_string(nv) + " vertices)");
       }
       elems[i] = static_cast<uint32_t>(d.values[i]);
     }
@@ -613,7 +607,8 @@ Scene Loader::run() {
     std::string from;
   };
   std::vector<Item> stack;
-  for (size_t i = roots.size(); i-- > 0;) stack.push_back({roots[i], glm::mat4(1.0f), "scenes.nodes[" + std::to_string(i) + "]"});
+  for (size_t i = roots.size(); i-- > 0;)
+    stack.push_back({roots[i], glm::mat4(1.0f), "scenes.nodes[" + std::to_string(i) + "]"});
   while (!stack.empty()) {
     Item it = std::move(stack.back());
     stack.pop_back();
@@ -627,14 +622,16 @@ Scene Loader::run() {
     const std::string np = idx("nodes", ni);
     const glm::mat4 world = it.parent * local_matrix(ni);
     if (n.mesh >= 0) {
-      if (static_cast<size_t>(n.mesh) >= m_.meshes.size()) fail(np + ".mesh", "mesh " + std::to_string(n.mesh) + " does not exist");
+      if (static_cast<size_t>(n.mesh) >= m_.meshes.size())
+        fail(np + ".mesh", "mesh " + std::to_string(n.mesh) + " does not exist");
       const size_t mi = static_cast<size_t>(n.mesh);
       for (size_t pi = 0; pi < m_.meshes[mi].primitives.size(); ++pi) load_primitive(s, ni, mi, pi, world);
     } else if (n.mesh != -1) {
       fail(np + ".mesh", "invalid index " + std::to_string(n.mesh));
     }
     if (n.camera >= 0) {
-      if (static_cast<size_t>(n.camera) >= m_.cameras.size()) fail(np + ".camera", "camera " + std::to_string(n.camera) + " does not exist");
+      if (static_cast<size_t>(n.camera) >= m_.cameras.size())
+        fail(np + ".camera", "camera " + std::to_string(n.camera) + " does not exist");
       const tinygltf::Camera& gc = m_.cameras[static_cast<size_t>(n.camera)];
       const std::string cp = idx("cameras", static_cast<size_t>(n.camera));
       SceneCamera c;
@@ -667,7 +664,8 @@ Scene Loader::run() {
       const std::string lp = np + ".extensions.KHR_lights_punctual.light";
       if (!e->second.IsObject() || !e->second.Get("light").IsInt()) fail(lp, "must be an integer");
       const int li = e->second.Get("light").GetNumberAsInt();
-      if (li < 0 || static_cast<size_t>(li) >= m_.lights.size()) fail(lp, "light " + std::to_string(li) + " does not exist");
+      if (li < 0 || static_cast<size_t>(li) >= m_.lights.size())
+        fail(lp, "light " + std::to_string(li) + " does not exist");
       const tinygltf::Light& gl = m_.lights[static_cast<size_t>(li)];
       const std::string gp = "extensions.KHR_lights_punctual.lights[" + std::to_string(li) + "]";
       SceneLight l;
@@ -712,8 +710,8 @@ Scene Loader::run() {
 // Image callback: decodes URI images at once (tinygltf hands us their bytes); images in buffer
 // views are decoded after the load, once their view is checked against its buffer (tinygltf
 // 2.7.0 passes a pointer into the buffer without checking the view's range).
-bool load_image(tinygltf::Image* image, const int image_idx, std::string* err, std::string* warn,
-                int req_w, int req_h, const unsigned char* bytes, int size, void*) {
+bool load_image(tinygltf::Image* image, const int image_idx, std::string* err, std::string* warn, int req_w, int req_h,
+                const unsigned char* bytes, int size, void*) {
   if (image->bufferView >= 0) return true;
   return tinygltf::LoadImageData(image, image_idx, err, warn, req_w, req_h, bytes, size, nullptr);
 }
@@ -725,7 +723,8 @@ void decode_buffer_view_images(const std::string& path, Model& m) {
     const std::string ip = path + ": " + idx("images", i) + ".bufferView";
     if (static_cast<size_t>(im.bufferView) >= m.bufferViews.size()) throw Error(ip + ": does not exist");
     const tinygltf::BufferView& bv = m.bufferViews[static_cast<size_t>(im.bufferView)];
-    if (bv.buffer < 0 || static_cast<size_t>(bv.buffer) >= m.buffers.size()) throw Error(ip + ": its buffer does not exist");
+    if (bv.buffer < 0 || static_cast<size_t>(bv.buffer) >= m.buffers.size())
+      throw Error(ip + ": its buffer does not exist");
     const auto& data = m.buffers[static_cast<size_t>(bv.buffer)].data;
     if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset || bv.byteLength == 0 ||
         bv.byteLength > static_cast<size_t>(INT32_MAX)) {
@@ -763,8 +762,8 @@ Scene load_gltf(const std::string& path) {
   try {
     tinygltf::TinyGLTF gltf;
     gltf.SetImageLoader(load_image, nullptr);
-    ok = binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path)
-                : gltf.LoadASCIIFromFile(&model, &err, &warn, path);
+    ok =
+        binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path) : gltf.LoadASCIIFromFile(&model, &err, &warn, path);
   } catch (const std::exception& e) {
     throw Error(path + ": glTF parse error: " + e.what());
   }

@@ -35,9 +35,7 @@ uint32_t float_bits(float f) {
   return b;
 }
 
-std::string mesh_label(const SceneMesh& m) {
-  return "mesh '" + m.name + "' (" + m.source + ")";
-}
+std::string mesh_label(const SceneMesh& m) { return "mesh '" + m.name + "' (" + m.source + ")"; }
 
 glm::dvec3 dpos(const SceneMesh& m, uint32_t v) { return glm::dvec3(m.positions[v]); }
 
@@ -170,8 +168,7 @@ void build_planar_faces(SceneMesh& mesh) {
     if (!usable[seed] || face_of[seed] != kNone) continue;
     const uint32_t f = static_cast<uint32_t>(mesh.faces.size());
     if (mesh.faces.size() == kMaxSpecularFaces) {
-      throw Error("specular " + mesh_label(mesh) + " has more than " +
-                  std::to_string(kMaxSpecularFaces) +
+      throw Error("specular " + mesh_label(mesh) + " has more than " + std::to_string(kMaxSpecularFaces) +
                   " planar faces (see scenes/scene.hpp: a specular surface is a few planar faces)");
     }
     const glm::dvec3 ns = n[seed];
@@ -213,10 +210,11 @@ void build_planar_faces(SceneMesh& mesh) {
         const double c = glm::dot(n[a], n[b]);
         if (c > cos_crease) {
           const double deg = std::acos(std::min(1.0, c)) * 180.0 / 3.14159265358979323846;
-          throw Error("specular " + mesh_label(mesh) + " is not made of planar faces: triangles " +
-                      std::to_string(a) + " and " + std::to_string(b) + " meet at " +
-                      std::to_string(deg) + " degrees (a crease between planar faces must be at "
-                      "least " + std::to_string(kMinSpecularCreaseDegrees) +
+          throw Error("specular " + mesh_label(mesh) + " is not made of planar faces: triangles " + std::to_string(a) +
+                      " and " + std::to_string(b) + " meet at " + std::to_string(deg) +
+                      " degrees (a crease between planar faces must be at "
+                      "least " +
+                      std::to_string(kMinSpecularCreaseDegrees) +
                       " degrees; a curved specular surface is not supported)");
         }
       }

@@ -75,12 +75,12 @@ struct SceneMaterial {
   glm::vec3 specular_color{1.0f, 1.0f, 1.0f};
   // extras.onyx (defaults when absent)
   SpecularKind specular = SpecularKind::None;
-  float reflectance = 1.0f;       // [0, 1]: fraction a mirror / partial surface reflects
-  float transmittance = -1.0f;    // [0, 1]; -1 in the file's absence = `transmission`
-  float ward_alpha = -1.0f;       // > 0; -1 in the file's absence = roughness^2 (glTF's alpha)
-  float translucency_fog = 0.0f;  // >= 0: fog range behind translucent glass, 0 = clear
-  float shear_jitter = 0.0f;      // >= 0: stochastic shear jitter (translucency), 0 = none
-  float area_light_radius = 0.0f; // >= 0: radius of an emitter's area for soft shadows
+  float reflectance = 1.0f;        // [0, 1]: fraction a mirror / partial surface reflects
+  float transmittance = -1.0f;     // [0, 1]; -1 in the file's absence = `transmission`
+  float ward_alpha = -1.0f;        // > 0; -1 in the file's absence = roughness^2 (glTF's alpha)
+  float translucency_fog = 0.0f;   // >= 0: fog range behind translucent glass, 0 = clear
+  float shear_jitter = 0.0f;       // >= 0: stochastic shear jitter (translucency), 0 = none
+  float area_light_radius = 0.0f;  // >= 0: radius of an emitter's area for soft shadows
 
   bool is_specular() const { return specular != SpecularKind::None; }
 };
@@ -95,11 +95,11 @@ struct SceneLight {
   std::string name;
   LightType type = LightType::Point;
   glm::vec3 color{1.0f, 1.0f, 1.0f};
-  float intensity = 1.0f;          // candela (point, spot) or lux (directional), as glTF
-  float range = 0.0f;              // 0 = infinite
-  float inner_cone = 0.0f;         // radians, spot only
-  float outer_cone = 0.7853982f;   // radians, spot only (pi / 4, glTF's default)
-  glm::vec3 position{0.0f};        // world; the node's origin
+  float intensity = 1.0f;                  // candela (point, spot) or lux (directional), as glTF
+  float range = 0.0f;                      // 0 = infinite
+  float inner_cone = 0.0f;                 // radians, spot only
+  float outer_cone = 0.7853982f;           // radians, spot only (pi / 4, glTF's default)
+  glm::vec3 position{0.0f};                // world; the node's origin
   glm::vec3 direction{0.0f, 0.0f, -1.0f};  // world, unit; the node's -Z (the light shines along)
 };
 
@@ -112,30 +112,30 @@ struct SceneCamera {
   float xmag = 0.0f;    // orthographic half extents
   float ymag = 0.0f;
   float znear = 0.0f;
-  float zfar = 0.0f;    // 0 = infinite (perspective only)
+  float zfar = 0.0f;      // 0 = infinite (perspective only)
   glm::mat4 world{1.0f};  // camera to world; the camera looks along its -Z, +Y up
 };
 
 // ---- meshes ----
-constexpr float kPlanarNormalTolerance = 1e-5f;     // 1 - dot(n, n_face) at most (~0.26 degree)
-constexpr float kPlanarDistanceTolerance = 1e-5f;   // times the object-space bbox diagonal
+constexpr float kPlanarNormalTolerance = 1e-5f;    // 1 - dot(n, n_face) at most (~0.26 degree)
+constexpr float kPlanarDistanceTolerance = 1e-5f;  // times the object-space bbox diagonal
 constexpr float kMinSpecularCreaseDegrees = 10.0f;
 constexpr size_t kMaxSpecularFaces = 64;
 
 struct MeshEdge {
-  uint32_t v0 = 0, v1 = 0;         // welded ids, v0 < v1
-  std::vector<uint32_t> triangles; // ascending
+  uint32_t v0 = 0, v1 = 0;          // welded ids, v0 < v1
+  std::vector<uint32_t> triangles;  // ascending
 };
 
 struct PlanarFace {
-  glm::vec4 plane{0.0f};           // object space: (n, d), |n| = 1
-  std::vector<uint32_t> triangles; // ascending
-  std::vector<uint32_t> outline;   // vertex indices (into positions), counter-clockwise
+  glm::vec4 plane{0.0f};            // object space: (n, d), |n| = 1
+  std::vector<uint32_t> triangles;  // ascending
+  std::vector<uint32_t> outline;    // vertex indices (into positions), counter-clockwise
 };
 
 struct SceneMesh {
-  std::string name;     // the glTF mesh's name, or "meshes[i]"
-  std::string source;   // "nodes[n] meshes[i].primitives[p]", for messages
+  std::string name;                  // the glTF mesh's name, or "meshes[i]"
+  std::string source;                // "nodes[n] meshes[i].primitives[p]", for messages
   std::vector<glm::vec3> positions;  // object space
   std::vector<glm::vec3> normals;    // object space, one per vertex (or empty)
   std::vector<glm::vec4> colors;     // COLOR_0 as RGBA (or empty)
@@ -149,11 +149,11 @@ struct SceneMesh {
   bool changed = true;  // set by set_world; a technique clears it after rebuilding what it caches
 
   // Topology (build_topology).
-  std::vector<uint32_t> weld;        // vertex -> welded id
-  std::vector<uint32_t> weld_vertex; // welded id -> its first vertex
-  std::vector<MeshEdge> edges;       // sorted by (v0, v1)
+  std::vector<uint32_t> weld;                           // vertex -> welded id
+  std::vector<uint32_t> weld_vertex;                    // welded id -> its first vertex
+  std::vector<MeshEdge> edges;                          // sorted by (v0, v1)
   std::vector<std::array<uint32_t, 3>> triangle_edges;  // edges of triangle t (degenerate: ~0u)
-  std::vector<uint32_t> degenerate;  // triangles with a repeated welded vertex
+  std::vector<uint32_t> degenerate;                     // triangles with a repeated welded vertex
   bool closed_manifold = false;
 
   // World-space bounding box of the positions (update_bounds); empty mesh: min > max.

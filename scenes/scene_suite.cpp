@@ -25,7 +25,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 // ---- encodings ----
 
-
 uint32_t crc32(const unsigned char* p, size_t n) {
   static const std::array<uint32_t, 256> table = [] {
     std::array<uint32_t, 256> tb{};
@@ -376,18 +375,24 @@ class Gltf {
     light_node(name, p, nullptr);
   }
 
-  void spot_light(const std::string& name, const dvec3& p, const dvec3& target, const dvec3& color,
-                  double intensity, double inner, double outer) {
-    lights_.push_back({{"name", name}, {"type", "spot"}, {"color", vec(color)}, {"intensity", intensity},
+  void spot_light(const std::string& name, const dvec3& p, const dvec3& target, const dvec3& color, double intensity,
+                  double inner, double outer) {
+    lights_.push_back({{"name", name},
+                       {"type", "spot"},
+                       {"color", vec(color)},
+                       {"intensity", intensity},
                        {"spot", {{"innerConeAngle", inner}, {"outerConeAngle", outer}}}});
     light_node(name, p, &target);
   }
 
   void camera(const std::string& name, const dvec3& eye, const dvec3& target, double yfov) {
-    cameras_.push_back({{"name", name}, {"type", "perspective"},
-                        {"perspective", {{"aspectRatio", round6(4.0 / 3.0)}, {"yfov", yfov},
-                                         {"znear", 0.05}, {"zfar", 100.0}}}});
-    json node = {{"name", name}, {"camera", cameras_.size() - 1}, {"translation", vec(eye)},
+    cameras_.push_back(
+        {{"name", name},
+         {"type", "perspective"},
+         {"perspective", {{"aspectRatio", round6(4.0 / 3.0)}, {"yfov", yfov}, {"znear", 0.05}, {"zfar", 100.0}}}});
+    json node = {{"name", name},
+                 {"camera", cameras_.size() - 1},
+                 {"translation", vec(eye)},
                  {"rotation", look_rotation(eye, target)}};
     nodes_.push_back(node);
   }
@@ -396,8 +401,8 @@ class Gltf {
     json root;
     root["asset"] = {{"version", "2.0"}, {"generator", "onyx scenes/make_scenes"}};
     std::vector<unsigned char> bin = bin_;
-    root["buffers"] = json::array({{{"byteLength", bin.size()},
-                                    {"uri", "data:application/octet-stream;base64," + base64_encode(bin)}}});
+    root["buffers"] = json::array(
+        {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64_encode(bin)}}});
     root["bufferViews"] = views_;
     root["accessors"] = accessors_;
     root["meshes"] = meshes_;
@@ -447,7 +452,8 @@ class Gltf {
   }
 
   void light_node(const std::string& name, const dvec3& p, const dvec3* target) {
-    json node = {{"name", name}, {"translation", vec(p)},
+    json node = {{"name", name},
+                 {"translation", vec(p)},
                  {"extensions", {{"KHR_lights_punctual", {{"light", lights_.size() - 1}}}}}};
     if (target != nullptr) node["rotation"] = look_rotation(p, *target);
     nodes_.push_back(node);
@@ -463,9 +469,10 @@ class Gltf {
 };
 
 json pbr(const std::string& name, const dvec3& c, double alpha = 1.0, double metallic = 0.0, double roughness = 0.8) {
-  return {{"name", name},
-          {"pbrMetallicRoughness", {{"baseColorFactor", {c.x, c.y, c.z, alpha}},
-                                    {"metallicFactor", metallic}, {"roughnessFactor", roughness}}}};
+  return {
+      {"name", name},
+      {"pbrMetallicRoughness",
+       {{"baseColorFactor", {c.x, c.y, c.z, alpha}}, {"metallicFactor", metallic}, {"roughnessFactor", roughness}}}};
 }
 
 json textured(const std::string& name, int tex) {
@@ -540,8 +547,10 @@ std::string bathroom() {
   // A frosted bath screen standing on the tub's rim (translucency, section 3.4).
   Mesh screen;
   add_box(screen, {-1.47, 1.15, -2.1}, {0.012, 0.55, 0.55});
-  g.mesh("bath screen", screen, g.material(glass("frosted screen", {{"translucency_fog", 0.6}, {"shear_jitter", 0.03},
-                                                                     {"transmittance", 0.85}, {"reflectance", 0.05}})));
+  g.mesh("bath screen", screen,
+         g.material(glass(
+             "frosted screen",
+             {{"translucency_fog", 0.6}, {"shear_jitter", 0.03}, {"transmittance", 0.85}, {"reflectance", 0.05}})));
   // Entrance door on the right wall with a stained glass window.
   Mesh door;
   add_box(door, {2.97, 1.0, 1.5}, {0.03, 1.0, 0.45});
@@ -596,7 +605,7 @@ std::string glass_stack() {
   add_quad(bg, {0, 0, -5}, {0, 0, 1}, up, 4, 3);
   g.mesh("background", bg, g.material(textured("background", g.texture(checker_png({220, 220, 220}, {60, 60, 60})))));
   const dvec3 colors[8] = {{1, 0.2, 0.2}, {0.2, 1, 0.2}, {0.2, 0.3, 1}, {1, 1, 0.2},
-                           {1, 0.2, 1}, {0.2, 1, 1}, {1, 0.6, 0.2}, {0.6, 0.2, 1}};
+                           {1, 0.2, 1},   {0.2, 1, 1},   {1, 0.6, 0.2}, {0.6, 0.2, 1}};
   for (int i = 0; i < 8; ++i) {
     Mesh layer;
     const double x = -1.4 + 0.4 * i, y = (i % 2 == 0 ? -0.3 : 0.3), z = -4.5 + 0.5 * i;
@@ -660,8 +669,10 @@ std::string frosted() {
   g.mesh("floor", floor, g.material(pbr("floor", {0.6, 0.6, 0.6})));
   Mesh pane;
   add_box(pane, {0, 1.1, 0}, {1.6, 1.1, 0.01});
-  g.mesh("frosted pane", pane, g.material(glass("frosted glass", {{"translucency_fog", 2.0}, {"shear_jitter", 0.02},
-                                                                   {"transmittance", 0.85}, {"reflectance", 0.05}})));
+  g.mesh("frosted pane", pane,
+         g.material(glass(
+             "frosted glass",
+             {{"translucency_fog", 2.0}, {"shear_jitter", 0.02}, {"transmittance", 0.85}, {"reflectance", 0.05}})));
   const int t0 = g.texture(checker_png({230, 60, 50}, {240, 240, 230}));
   const int t1 = g.texture(checker_png({40, 90, 220}, {240, 240, 230}));
   const int t2 = g.texture(stained_glass_png());

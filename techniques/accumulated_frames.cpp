@@ -20,7 +20,8 @@ int jitter_frame_count(const JitterOptions& opt) {
   return static_cast<int>(n);
 }
 
-void render_jittered(Context& ctx, const JitterOptions& opt, const std::function<void(Context&, const JitterFrame&)>& draw) {
+void render_jittered(Context& ctx, const JitterOptions& opt,
+                     const std::function<void(Context&, const JitterFrame&)>& draw) {
   const int n = jitter_frame_count(opt);
   if (n == 1) {
     draw(ctx, JitterFrame{});
@@ -31,7 +32,8 @@ void render_jittered(Context& ctx, const JitterOptions& opt, const std::function
   ctx.require(req, "jittered frames (soft shadows, antialiasing)");
   const std::vector<glm::dvec2> light = sample_pattern(opt.light_pattern, opt.light_samples, opt.seed);
   // Another stream for the camera, so that the two patterns are not the same points.
-  const std::vector<glm::dvec2> pixel = sample_pattern(opt.pixel_pattern, opt.pixel_samples, opt.seed + 0x9E3779B97F4A7C15ull);
+  const std::vector<glm::dvec2> pixel =
+      sample_pattern(opt.pixel_pattern, opt.pixel_samples, opt.seed + 0x9E3779B97F4A7C15ull);
   for (int s = 0; s < n; ++s) {
     JitterFrame f;
     f.index = s;

@@ -39,7 +39,8 @@ int jitter_frame_count(const JitterOptions& opt);  // lcm; throws onyx::Error ab
 // 1 / count: LOAD for the first, ACCUMULATE for the rest, RETURN at the end. A single frame is
 // drawn without the accumulation buffer. Throws onyx::Error (before drawing) when more than one
 // frame is needed and there is no accumulation buffer.
-void render_jittered(Context& ctx, const JitterOptions& opt, const std::function<void(Context&, const JitterFrame&)>& draw);
+void render_jittered(Context& ctx, const JitterOptions& opt,
+                     const std::function<void(Context&, const JitterFrame&)>& draw);
 
 // A point on the unit disc to a world offset on the disc of `radius` perpendicular to `axis`
 // (a light's disc facing the scene).

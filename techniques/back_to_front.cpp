@@ -1,8 +1,7 @@
 #include "techniques/back_to_front.hpp"
 
 namespace onyx {
-BackToFrontResult render_back_to_front(Context& ctx, const TransparentScene& scene,
-                                       const BackToFrontOptions& opt) {
+BackToFrontResult render_back_to_front(Context& ctx, const TransparentScene& scene, const BackToFrontOptions& opt) {
   TransparencyOptions o;
   o.method = opt.two_pass ? TransparencyMethod::Btf2 : TransparencyMethod::Btf1;
   o.max_iterations = opt.max_iterations;

@@ -26,13 +26,12 @@ struct BackToFrontOptions {
 };
 
 struct BackToFrontResult {
-  int layers = 0;                         // iterations that drew something
-  std::vector<uint64_t> drawn;            // fragments that passed the depth test, per iteration
+  int layers = 0;               // iterations that drew something
+  std::vector<uint64_t> drawn;  // fragments that passed the depth test, per iteration
 };
 
 // Needs 2 Z buffers and stencil bits for the surface ids (plus 1, plus 1 more with shrink); the
 // one-pass variant also 2 colour buffers and an accumulation buffer. Renders into colour buffer 0.
-BackToFrontResult render_back_to_front(Context& ctx, const TransparentScene& scene,
-                                       const BackToFrontOptions& opt);
+BackToFrontResult render_back_to_front(Context& ctx, const TransparentScene& scene, const BackToFrontOptions& opt);
 
 }  // namespace onyx

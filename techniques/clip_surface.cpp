@@ -36,11 +36,11 @@ ClipSurfaceResult render_clip_surface(Context& ctx, const ClipSurfaceScene& s, c
   ClipSurfaceResult result;
   {
     PassScope pass(ctx, PassKind::DepthOnly, "clip surface: farthest Z into CLIPBUF");
-    depth_tests_off(ctx);                                   // zfunction(DRAWBUF, NONE)
+    depth_tests_off(ctx);                                       // zfunction(DRAWBUF, NONE)
     ctx.depth_clear(kClipClipBuffer, 0.0);                      // zclear(CLIPBUF, ZMIN)
     ctx.depth_function(kClipClipBuffer, CompareFunc::Greater);  // reverse Z sort
     ctx.depth_write(kClipClipBuffer);
-    ctx.color_write_mask(0);                                    // wmpack(0x0)
+    ctx.color_write_mask(0);  // wmpack(0x0)
     ctx.cull_face(CullMode::None);
     const int q = ctx.begin_query();
     s.draw_clip_surface(ctx);

@@ -82,7 +82,7 @@ constexpr EnumNames<ClipMode> enum_names(ClipMode) { return {kClipModeNames}; }
 
 struct ClipSurfaceOptions {
   ClipMode mode = ClipMode::Clip;
-  bool wireframe = true;  // draws draw_clip_wireframe if given
+  bool wireframe = true;             // draws draw_clip_wireframe if given
   TransparencyOptions transparency;  // mode Transparent; opaque_zbuffer is set by the technique
   // Mode Transparent: what composites the segments; empty: render_transparency (a study may
   // put a fragment capture here).

@@ -25,7 +25,8 @@ TransparencyResult render_dual_peel(Context& ctx, const TransparentScene& scene,
   if (ctx.config().depth_format == DepthFormat::Fixed32)
     throw Error(std::string(kName) +
                 " needs a Z format that a float colour channel holds exactly (fixed16, fixed24 or float32: "
-                "--hw depth_format=fixed24); the hardware configuration is: " + ctx.config().describe());
+                "--hw depth_format=fixed24); the hardware configuration is: " +
+                ctx.config().describe());
   if (opt.max_iterations < 1) throw Error(std::string(kName) + ": max_iterations must be >= 1");
 
   int free_buffers[2], nfree = 0;

@@ -2,8 +2,7 @@
 
 namespace onyx {
 
-FrontToBackResult render_front_to_back(Context& ctx, const TransparentScene& scene,
-                                       const FrontToBackOptions& opt) {
+FrontToBackResult render_front_to_back(Context& ctx, const TransparentScene& scene, const FrontToBackOptions& opt) {
   TransparencyOptions o;
   o.method = opt.variant == FrontToBackVariant::Dz   ? TransparencyMethod::FtbDz
              : opt.variant == FrontToBackVariant::Tz ? TransparencyMethod::FtbTz

@@ -49,7 +49,6 @@ struct FrontToBackResult {
   std::vector<uint64_t> drawn;  // fragments that passed the depth test, per iteration
 };
 
-FrontToBackResult render_front_to_back(Context& ctx, const TransparentScene& scene,
-                                       const FrontToBackOptions& opt);
+FrontToBackResult render_front_to_back(Context& ctx, const TransparentScene& scene, const FrontToBackOptions& opt);
 
 }  // namespace onyx

@@ -40,7 +40,8 @@ void check_inputs(const std::vector<RadiosityPatch>& patches, const std::vector<
     const RadiosityPatch& p = patches[i];
     const std::string name = call + "patch " + std::to_string(i) + ": ";
     for (int k = 0; k < 3; ++k)
-      if (!finite(p.v[k])) throw Error(name + "vertex " + std::to_string(k) + " = " + vec_string(p.v[k]) + " is not finite");
+      if (!finite(p.v[k]))
+        throw Error(name + "vertex " + std::to_string(k) + " = " + vec_string(p.v[k]) + " is not finite");
     const glm::dvec3 e1 = p.v[1] - p.v[0], e2 = p.v[2] - p.v[0], e3 = p.v[2] - p.v[1];
     const double longest2 = std::max({glm::dot(e1, e1), glm::dot(e2, e2), glm::dot(e3, e3)});
     // Zero area, or so thin that its normal is rounding noise.
@@ -93,15 +94,14 @@ std::vector<QuadraturePoint> receiver_rule(int points) {
   }
   const double a1 = 0.445948490915965, b1 = 1.0 - 2.0 * a1, w1 = 0.223381589678011;
   const double a2 = 0.091576213509771, b2 = 1.0 - 2.0 * a2, w2 = 0.109951743655322;
-  return {{a1, a1, b1, w1}, {a1, b1, a1, w1}, {b1, a1, a1, w1},
-          {a2, a2, b2, w2}, {a2, b2, a2, w2}, {b2, a2, a2, w2}};
+  return {{a1, a1, b1, w1}, {a1, b1, a1, w1}, {b1, a1, a1, w1}, {a2, a2, b2, w2}, {a2, b2, a2, w2}, {b2, a2, a2, w2}};
 }
 
 struct Patch {
   glm::dvec3 v[3];
   glm::dvec3 normal;  // unit, front side
   double area;
-  double size;  // sqrt(area): the length scale of plane tolerances
+  double size;                     // sqrt(area): the length scale of plane tolerances
   std::vector<glm::dvec3> points;  // receiver quadrature points
 };
 
@@ -245,8 +245,8 @@ class Occluder {
     }
     for (size_t i = 0; i < patches.size(); ++i)
       for (int k = 0; k < 3; ++k) {
-        for (int c = 0; c < 3; ++c) vb[9 * i + 3 * static_cast<size_t>(k) + static_cast<size_t>(c)] =
-            static_cast<float>(patches[i].v[k][c]);
+        for (int c = 0; c < 3; ++c)
+          vb[9 * i + 3 * static_cast<size_t>(k) + static_cast<size_t>(c)] = static_cast<float>(patches[i].v[k][c]);
         ib[3 * i + static_cast<size_t>(k)] = static_cast<unsigned>(3 * i + static_cast<size_t>(k));
       }
     rtcCommitGeometry(geom);
@@ -263,7 +263,8 @@ class Occluder {
     const RTCError err = rtcGetDeviceError(device_);
     rtcReleaseScene(scene_);
     rtcReleaseDevice(device_);
-    throw Error(std::string("solve_radiosity: Embree ") + what + " failed: error " + std::to_string(static_cast<int>(err)));
+    throw Error(std::string("solve_radiosity: Embree ") + what + " failed: error " +
+                std::to_string(static_cast<int>(err)));
   }
   Occluder(const Occluder&) = delete;
   Occluder& operator=(const Occluder&) = delete;
@@ -368,7 +369,11 @@ class Solver {
  public:
   Solver(const std::vector<RadiosityPatch>& patches, const std::vector<RadiosityLight>& lights,
          const RadiosityOptions& opt)
-      : in_(patches), lights_(lights), opt_(opt), rule_(receiver_rule(opt.receiver_points)), occluder_(patches),
+      : in_(patches),
+        lights_(lights),
+        opt_(opt),
+        rule_(receiver_rule(opt.receiver_points)),
+        occluder_(patches),
         workers_(thread_count(opt.threads, static_cast<int>(patches.size()))) {
     for (const RadiosityPatch& p : patches) patch_.push_back(make_patch(p, rule_));
     const size_t n = patches.size();
@@ -453,7 +458,8 @@ class Solver {
         double cone = 1.0;
         if (spot) {
           const double c = -glm::dot(axis, d) / std::sqrt(d2);
-          cone = c >= light.spot_cos_cutoff ? (light.spot_exponent > 0.0 ? std::pow(c, light.spot_exponent) : 1.0) : 0.0;
+          cone =
+              c >= light.spot_cos_cutoff ? (light.spot_exponent > 0.0 ? std::pow(c, light.spot_exponent) : 1.0) : 0.0;
         }
         if (cone > 0.0 && occluder_.visible(p.points[m], light.position, j, j)) seen += w * cone;
       }

@@ -81,8 +81,8 @@ struct RadiosityOptions {
 };
 
 struct RadiositySolution {
-  std::vector<glm::dvec3> total;   // B per patch: emission + all reflected light
-  std::vector<glm::dvec3> direct;  // emission + the first bounce (what a direct-lighting renderer draws)
+  std::vector<glm::dvec3> total;             // B per patch: emission + all reflected light
+  std::vector<glm::dvec3> direct;            // emission + the first bounce (what a direct-lighting renderer draws)
   std::vector<glm::dvec3> indirect() const;  // total - direct: the section 6.3 indirect term
 
   int shots = 0;               // shooting iterations done after the first bounce

@@ -386,8 +386,7 @@ double star_discrepancy(const std::vector<glm::dvec2>& pts) {
       below += cnt[j];
     }
     // Closed boxes [0, a] x [0, b] (limits of boxes just beyond): the share exceeds the area.
-    for (; next < n && q[next].x == a; ++next)
-      ++cnt[std::lower_bound(ys.begin(), ys.end(), q[next].y) - ys.begin()];
+    for (; next < n && q[next].x == a; ++next) ++cnt[std::lower_bound(ys.begin(), ys.end(), q[next].y) - ys.begin()];
     int upto = 0;
     for (size_t j = 0; j < ys.size(); ++j) {
       upto += cnt[j];

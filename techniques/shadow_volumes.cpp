@@ -106,7 +106,8 @@ ShadowCaster make_shadow_caster(std::string name, std::vector<glm::dvec3> positi
   std::map<std::pair<uint32_t, uint32_t>, std::vector<std::pair<uint32_t, bool>>> edges;  // -> (triangle, a<b)
   for (size_t t = 0; t + 2 < c.indices.size(); t += 3)
     for (int k = 0; k < 3; ++k) {
-      const uint32_t a = weld[c.indices[t + static_cast<size_t>(k)]], b = weld[c.indices[t + static_cast<size_t>((k + 1) % 3)]];
+      const uint32_t a = weld[c.indices[t + static_cast<size_t>(k)]],
+                     b = weld[c.indices[t + static_cast<size_t>((k + 1) % 3)]];
       if (a == b) continue;
       edges[{std::min(a, b), std::max(a, b)}].push_back({static_cast<uint32_t>(t / 3), a < b});
     }
@@ -162,9 +163,10 @@ ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light,
   };
   for (size_t t = 0; t < n; ++t) {
     if (facing[t] == 0 && !v.every_face) continue;
-    glm::dvec3 p[3] = {c.positions[c.indices[3 * t]], c.positions[c.indices[3 * t + 1]], c.positions[c.indices[3 * t + 2]]};
+    glm::dvec3 p[3] = {c.positions[c.indices[3 * t]], c.positions[c.indices[3 * t + 1]],
+                       c.positions[c.indices[3 * t + 2]]};
     if (v.every_face) {
-      if (facing[t] == 0) continue;           // edge-on: a prism of no volume
+      if (facing[t] == 0) continue;              // edge-on: a prism of no volume
       if (facing[t] < 0) std::swap(p[1], p[2]);  // an open mesh shadows from both sides
       if (receivers) {
         // Nothing behind the triangle's plane (away from the light): the prism holds nothing.
@@ -182,13 +184,15 @@ ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light,
       }
       for (int k = 0; k < 3; ++k) side(p[k], p[(k + 1) % 3]);
       push(v.light_cap, p[0], p[1], p[2]);
-      push(v.dark_cap, extrude(light, p[0], extrusion), extrude(light, p[2], extrusion), extrude(light, p[1], extrusion));
+      push(v.dark_cap, extrude(light, p[0], extrusion), extrude(light, p[2], extrusion),
+           extrude(light, p[1], extrusion));
       push(v.dark_cap_origin, p[0], p[2], p[1]);
     } else if (facing[t] > 0) {
       push(v.light_cap, p[0], p[1], p[2]);
     } else {
       // The dark side, extruded: it faces away from the light, outward at the far end.
-      push(v.dark_cap, extrude(light, p[0], extrusion), extrude(light, p[1], extrusion), extrude(light, p[2], extrusion));
+      push(v.dark_cap, extrude(light, p[0], extrusion), extrude(light, p[1], extrusion),
+           extrude(light, p[2], extrusion));
       push(v.dark_cap_origin, p[0], p[1], p[2]);
     }
   }
@@ -251,7 +255,7 @@ ShadowVolume jitter_shadow_volume(const ShadowVolume& v, const glm::dvec3& centr
       const glm::dvec3 p(list[i]), o(origin[i]);
       if (list[i] == origin[i]) {
         if (origin[i] == apex) list[i] = glm::vec3(p + jitter);  // the pyramid's apex: the light itself
-        continue;                                               // on the caster: stays
+        continue;                                                // on the caster: stays
       }
       if (mode == SoftShadowJitter::Approx) {
         list[i] = glm::vec3(p - constant * jitter);
@@ -300,7 +304,8 @@ namespace {
 
 // The light's signed distance from the plane (a directional light: the cosine of its direction).
 double light_side(const glm::dvec4& plane, const glm::dvec4& light) {
-  return light.w != 0.0 ? plane_distance(plane, glm::dvec3(light) / light.w) : glm::dot(glm::dvec3(plane), glm::dvec3(light));
+  return light.w != 0.0 ? plane_distance(plane, glm::dvec3(light) / light.w)
+                        : glm::dot(glm::dvec3(plane), glm::dvec3(light));
 }
 
 bool in_front(const ShadowCaster& c, const glm::dvec4& plane) {  // a vertex strictly in front
@@ -531,7 +536,8 @@ void draw_list(Context& ctx, const std::vector<glm::vec3>& tris) {
 
 }  // namespace
 
-ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const ShadowOptions& opt, ShadowVolumeCache* cache) {
+ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const ShadowOptions& opt,
+                             ShadowVolumeCache* cache) {
   ShadowResult r;
   const int bits = ctx.config().stencil_bits;
   const bool shadows = opt.enabled && !scene.casters.empty() && !scene.lights.empty();
@@ -555,10 +561,11 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
         const ShadowLight& sl = scene.lights[l];
         // A jittered point light under an approximation: the centre's volume (built once, kept),
         // moved (section 6.1.2).
-        const bool approx = opt.jitter != SoftShadowJitter::Exact && sl.position.w != 0.0 && sl.jitter != glm::dvec3(0.0);
+        const bool approx =
+            opt.jitter != SoftShadowJitter::Exact && sl.position.w != 0.0 && sl.jitter != glm::dvec3(0.0);
         const glm::dvec3 centre = glm::dvec3(sl.position) / (sl.position.w != 0.0 ? sl.position.w : 1.0) - sl.jitter;
-        const ShadowVolume& v = vc.get(c, scene.casters[c], l, approx ? glm::dvec4(centre, 1.0) : sl.position,
-                                       opt.extrusion, &built, rec);
+        const ShadowVolume& v =
+            vc.get(c, scene.casters[c], l, approx ? glm::dvec4(centre, 1.0) : sl.position, opt.extrusion, &built, rec);
         (built ? r.volumes_built : r.volumes_reused) += 1;
         if (built) r.prisms_skipped += static_cast<int64_t>(v.prisms_skipped);
         if (approx) {
@@ -580,15 +587,16 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
       int complexity = static_cast<int>(vl.light_volumes.size());
       for (const LightStage& st : vl.stages) {
         for (size_t c : st.casters) complexity += volumes[static_cast<size_t>(vl.source)][c]->complexity;
-        for (const ShadowCaster& cc : st.clipped) complexity += build_shadow_volume(cc, st.position, opt.extrusion, rec).complexity;
+        for (const ShadowCaster& cc : st.clipped)
+          complexity += build_shadow_volume(cc, st.position, opt.extrusion, rec).complexity;
       }
       r.complexity = std::max(r.complexity, complexity);
     }
     const int64_t up = static_cast<int64_t>(max - r.shad_zero), down = static_cast<int64_t>(r.shad_zero - r.shad_min);
     if (r.complexity > up || r.complexity > down)
-      throw Error("shadow volumes: a ray can be inside " + std::to_string(r.complexity) +
-                  " volumes at once, but " + std::to_string(bits) + " stencil bits count only " +
-                  std::to_string(std::min(up, down)) + " around SHAD_ZERO = " + std::to_string(r.shad_zero) +
+      throw Error("shadow volumes: a ray can be inside " + std::to_string(r.complexity) + " volumes at once, but " +
+                  std::to_string(bits) + " stencil bits count only " + std::to_string(std::min(up, down)) +
+                  " around SHAD_ZERO = " + std::to_string(r.shad_zero) +
                   " (section 5.2's split); give --hw stencil_bits more bits or fewer casters");
   }
   const glm::dvec3 eye = [&] {
@@ -772,7 +780,8 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     const glm::dvec3 dir_world = glm::dvec3(glm::inverse(view_d) * glm::dvec4(glm::dvec3(saved.spot_direction), 0.0));
     ctx.load_matrix(scene.view);
     ctx.light_position(li, glm::vec4(vl.position));
-    ctx.light_spot(li, glm::vec3(glm::dvec3(vl.transform * glm::dvec4(dir_world, 0.0))), saved.spot_exponent, saved.spot_cutoff);
+    ctx.light_spot(li, glm::vec3(glm::dvec3(vl.transform * glm::dvec4(dir_world, 0.0))), saved.spot_exponent,
+                   saved.spot_cutoff);
     const float w = static_cast<float>(vl.weight);
     ctx.light_color(li, saved.ambient * w, saved.diffuse * w, saved.specular * w);
     if (vl.filter) {

@@ -86,8 +86,9 @@ constexpr EnumNames<ShadowMethod> enum_names(ShadowMethod) { return {kShadowMeth
 //   length): the far vertex's movement to first order. Both approximations keep the centre's
 //   silhouette and caps; that, and the first order, is their error.
 enum class SoftShadowJitter : uint8_t { Exact, Approx, ApproxRatio };
-inline constexpr EnumName<SoftShadowJitter> kSoftShadowJitterNames[]{
-    {SoftShadowJitter::Exact, "exact"}, {SoftShadowJitter::Approx, "approx"}, {SoftShadowJitter::ApproxRatio, "approx-ratio"}};
+inline constexpr EnumName<SoftShadowJitter> kSoftShadowJitterNames[]{{SoftShadowJitter::Exact, "exact"},
+                                                                     {SoftShadowJitter::Approx, "approx"},
+                                                                     {SoftShadowJitter::ApproxRatio, "approx-ratio"}};
 constexpr EnumNames<SoftShadowJitter> enum_names(SoftShadowJitter) { return {kSoftShadowJitterNames}; }
 
 struct ShadowCaster {
@@ -108,14 +109,14 @@ struct ShadowCaster {
 ShadowCaster make_shadow_caster(std::string name, std::vector<glm::dvec3> positions, std::vector<uint32_t> indices);
 
 struct ShadowVolume {
-  std::vector<glm::vec3> sides;      // triangles, three vertices each
+  std::vector<glm::vec3> sides;  // triangles, three vertices each
   std::vector<glm::vec3> light_cap;
   std::vector<glm::vec3> dark_cap;
-  std::vector<glm::vec3> pyramid;    // the sides with their near vertices at the light, and the dark cap
+  std::vector<glm::vec3> pyramid;  // the sides with their near vertices at the light, and the dark cap
   bool every_face = false;
   size_t silhouette_edges = 0;
-  size_t prisms_skipped = 0;         // every-face prisms with no receiver behind their triangle
-  int complexity = 0;                // volumes of this caster a ray can be inside at once (sampled)
+  size_t prisms_skipped = 0;  // every-face prisms with no receiver behind their triangle
+  int complexity = 0;         // volumes of this caster a ray can be inside at once (sampled)
   // Per vertex of sides, dark_cap and pyramid: the caster vertex it was extruded from (the vertex
   // itself when it lies on the caster; the light for the pyramid's apex). The jitter
   // approximations move the extruded vertices by it (jitter_shadow_volume).
@@ -176,12 +177,12 @@ struct LightStage {
 ShadowCaster clip_caster(const ShadowCaster& c, const glm::dvec4& plane);
 
 struct VirtualLight {
-  int source = 0;                  // index into ShadowScene::lights
+  int source = 0;  // index into ShadowScene::lights
   std::string name;
-  glm::dvec4 position{0.0};        // world (the light mirrored along its path)
-  glm::dmat4 transform{1.0};       // the path's transform (M_r; M_g M_f for two bounces)
-  double weight = 1.0;             // the light's colour is scaled by it
-  bool active = false;             // the light reaches the face's front side
+  glm::dvec4 position{0.0};   // world (the light mirrored along its path)
+  glm::dmat4 transform{1.0};  // the path's transform (M_r; M_g M_f for two bounces)
+  double weight = 1.0;        // the light's colour is scaled by it
+  bool active = false;        // the light reaches the face's front side
   // The light volumes whose intersection the light reaches (the clip levels: one per face of the
   // path, or only the last); each counted one down.
   std::vector<std::vector<glm::vec3>> light_volumes;
@@ -221,7 +222,7 @@ VirtualLight glass_light(size_t casters, size_t own_caster, size_t source, const
                          double extrusion, std::string name);
 
 struct ShadowLight {
-  int index = 0;         // the lighting unit's light
+  int index = 0;                    // the lighting unit's light
   glm::dvec4 position{0, 0, 0, 1};  // world; w = 0: directional (towards the light)
   // A jittered light (soft shadows): position is the jittered one, position - jitter the light's
   // centre, from which ShadowOptions::jitter's approximations move the stored volumes.
@@ -246,10 +247,10 @@ struct ShadowScene {
 };
 
 struct ShadowOptions {
-  bool enabled = true;                       // shadows.enabled
+  bool enabled = true;                         // shadows.enabled
   ShadowMethod method = ShadowMethod::Capped;  // shadows.method
-  bool two_sided = false;                    // shadows.two_sided: the two_sided_stencil extension
-  double extrusion = 100.0;                  // scene units beyond the caster
+  bool two_sided = false;                      // shadows.two_sided: the two_sided_stencil extension
+  double extrusion = 100.0;                    // scene units beyond the caster
   // The recursive frame of chapter 5 (section 5.2's stenciling): draw only in the caller's area,
   // the pixels whose stencil is 0 (a specular level's area, with the caller's EQUAL 0 test set).
   // Per light the area becomes SHAD_ZERO, the volumes count only where the stencil is at least
@@ -264,16 +265,16 @@ struct ShadowOptions {
 struct ShadowResult {
   int64_t volumes_built = 0;
   int64_t volumes_reused = 0;
-  int64_t caps = 0;                 // capped method: second renderings (camera inside)
-  int64_t volume_passes = 0;        // stencil-counting passes drawn
-  int64_t two_sided_saved = 0;      // passes the two-sided extension saved
-  int complexity = 0;               // the budget's shadow complexity (largest over the lights)
-  int64_t volumes_reclassified = 0; // stored volumes moved by a specular transform (not rebuilt)
-  int64_t light_volumes = 0;        // virtual lights drawn through their light volumes
-  int64_t filtered = 0;             // of them, filtered by a projected texture
-  int64_t prisms_skipped = 0;       // every-face prisms with no receiver behind them (built volumes)
-  int64_t volumes_jittered = 0;     // stored volumes moved by a jitter approximation (not rebuilt)
-  int64_t generations = 0;          // shadow generations: a real light's volumes counted for one image (section 7.2)
+  int64_t caps = 0;                  // capped method: second renderings (camera inside)
+  int64_t volume_passes = 0;         // stencil-counting passes drawn
+  int64_t two_sided_saved = 0;       // passes the two-sided extension saved
+  int complexity = 0;                // the budget's shadow complexity (largest over the lights)
+  int64_t volumes_reclassified = 0;  // stored volumes moved by a specular transform (not rebuilt)
+  int64_t light_volumes = 0;         // virtual lights drawn through their light volumes
+  int64_t filtered = 0;              // of them, filtered by a projected texture
+  int64_t prisms_skipped = 0;        // every-face prisms with no receiver behind them (built volumes)
+  int64_t volumes_jittered = 0;      // stored volumes moved by a jitter approximation (not rebuilt)
+  int64_t generations = 0;           // shadow generations: a real light's volumes counted for one image (section 7.2)
   // Another frame part's counts added to these (the levels of a specular frame).
   void add(const ShadowResult& o);
   uint32_t shad_zero = 0, shad_min = 0;

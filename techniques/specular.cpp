@@ -141,8 +141,9 @@ struct Frame {
     ctx.stencil(CompareFunc::Equal, 0, ThesisStencilPass::Keep, 0);
     {
       PassScope pass(ctx, v.level == 0 ? PassKind::Scene : PassKind::SpecularImage,
-                     v.level == 0 ? "scene" : "specular image level " + std::to_string(v.level) + " " +
-                                                  scene.faces[static_cast<size_t>(v.face)].name);
+                     v.level == 0 ? "scene"
+                                  : "specular image level " + std::to_string(v.level) + " " +
+                                        scene.faces[static_cast<size_t>(v.face)].name);
       scene.draw_scene(ctx, v);
     }
     if (v.level >= opt.depth) return;

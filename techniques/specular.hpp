@@ -72,11 +72,13 @@ enum class RefractionViewpoint : uint8_t { Tangent, Snell };
 enum class RefractionCorrection : uint8_t { None, Homography4x4, Image };
 
 // --set refraction.viewpoint and refraction.correction.
-inline constexpr EnumName<RefractionViewpoint> kRefractionViewpointNames[]{
-    {RefractionViewpoint::Tangent, "tangent"}, {RefractionViewpoint::Snell, "snell"}};
+inline constexpr EnumName<RefractionViewpoint> kRefractionViewpointNames[]{{RefractionViewpoint::Tangent, "tangent"},
+                                                                           {RefractionViewpoint::Snell, "snell"}};
 constexpr EnumNames<RefractionViewpoint> enum_names(RefractionViewpoint) { return {kRefractionViewpointNames}; }
 inline constexpr EnumName<RefractionCorrection> kRefractionCorrectionNames[]{
-    {RefractionCorrection::None, "none"}, {RefractionCorrection::Homography4x4, "4x4"}, {RefractionCorrection::Image, "image"}};
+    {RefractionCorrection::None, "none"},
+    {RefractionCorrection::Homography4x4, "4x4"},
+    {RefractionCorrection::Image, "image"}};
 constexpr EnumNames<RefractionCorrection> enum_names(RefractionCorrection) { return {kRefractionCorrectionNames}; }
 
 // What a level draws with: the camera of that level and what its image is warped by.
@@ -86,12 +88,12 @@ struct SpecularView {
   glm::dmat4 projection{1.0};  // the level's projection (4x4 correction premultiplied)
   glm::dmat3 image{1.0};       // the level's window-space map (the image correction); identity = none
   int level = 0;
-  int face = -1;               // the face this level is seen through (not drawn in it); -1 at level 0
-  bool flip = false;           // the image is mirrored (odd reflections): front faces wind clockwise
-  bool has_clip = false;       // the clip plane at the face this level is seen through
-  glm::dvec4 clip{0.0};        // world: kept where dot(n, p) + d >= 0
-  bool fog = false;            // translucency fog behind a face on the path
-  glm::dvec4 fog_plane{0.0};   // world: the fog coordinate is the distance from this plane
+  int face = -1;              // the face this level is seen through (not drawn in it); -1 at level 0
+  bool flip = false;          // the image is mirrored (odd reflections): front faces wind clockwise
+  bool has_clip = false;      // the clip plane at the face this level is seen through
+  glm::dvec4 clip{0.0};       // world: kept where dot(n, p) + d >= 0
+  bool fog = false;           // translucency fog behind a face on the path
+  glm::dvec4 fog_plane{0.0};  // world: the fog coordinate is the distance from this plane
   double fog_start = 0.0, fog_end = 0.0;
   glm::vec4 fog_color{0.0f};
   bool in_accumulation = false;  // inside a sheared image (the accumulation buffer is in use)
@@ -103,17 +105,17 @@ struct SpecularView {
   bool has_incidence_eye = false;
   glm::dvec3 incidence_eye{0.0};
   glm::dvec3 critical_eye() const { return has_incidence_eye ? incidence_eye : eye(); }
-  glm::dvec3 eye() const;      // the level's eye in world coordinates
+  glm::dvec3 eye() const;  // the level's eye in world coordinates
 };
 
 struct SpecularFace {
   SpecularFaceKind kind = SpecularFaceKind::Mirror;
-  glm::dvec4 plane{0, 0, 1, 0};   // world, unit normal on the front side: dot(n, p) + d = 0
+  glm::dvec4 plane{0, 0, 1, 0};     // world, unit normal on the front side: dot(n, p) + d = 0
   std::vector<glm::dvec3> outline;  // world, the face's boundary (counter-clockwise from the front)
-  double weight = 1.0;     // the image's share: reflectance (mirror, partial), transmittance (refractive)
-  double ior = 1.5;        // refractive: index behind the front side (the other side is 1)
-  double fog_distance = 0; // translucency: fog range beyond the plane (0 = clear)
-  double shear = 0;        // translucency: the stochastic shear's bound (0 = none)
+  double weight = 1.0;              // the image's share: reflectance (mirror, partial), transmittance (refractive)
+  double ior = 1.5;                 // refractive: index behind the front side (the other side is 1)
+  double fog_distance = 0;          // translucency: fog range beyond the plane (0 = clear)
+  double shear = 0;                 // translucency: the stochastic shear's bound (0 = none)
   glm::vec4 fog_color{0.8f, 0.8f, 0.8f, 1.0f};
   std::string name;
   // The face's triangles alone (positions suffice), with `view` as the camera: the same vertices,
@@ -133,36 +135,36 @@ struct SpecularScene {
   // up (shadows, section 5.2) if it gives them back as 0 and sets EQUAL 0 again.
   std::function<void(Context&, const SpecularView& v)> draw_scene;
   std::vector<SpecularFace> faces;
-  glm::mat4 view{1.0f};          // the camera (level 0)
+  glm::mat4 view{1.0f};  // the camera (level 0)
   glm::mat4 projection{1.0f};
   glm::vec4 background{0, 0, 0, 1};
 };
 
 struct SpecularOptions {
-  bool enabled = true;          // specular.enabled: off = level 0 only (faces show their own look)
-  int depth = 2;                // reflection.depth: levels of specular images, 0..kMaxSpecularDepth
+  bool enabled = true;  // specular.enabled: off = level 0 only (faces show their own look)
+  int depth = 2;        // reflection.depth: levels of specular images, 0..kMaxSpecularDepth
   RefractionViewpoint viewpoint = RefractionViewpoint::Tangent;
   RefractionCorrection correction = RefractionCorrection::Image;
-  int translucency_samples = 8; // sheared images per translucent face (1 = no scattering)
+  int translucency_samples = 8;  // sheared images per translucent face (1 = no scattering)
   // >= 0 with translucency_samples 1: one image sheared by that sample's jitter, not accumulated
   // (the caller accumulates whole frames: soft shadows and antialiasing own the buffer).
   int shear_sample = -1;
-  double shear_scale = 1.0;     // translucency.shear: multiplier m on each face's shear (figure 3.15)
-  double fog_max = -1.0;        // translucency.fog_max: the fog's range beyond the plane for every
-                                // translucent face (0 = no fog); < 0: each face's own fog_distance
+  double shear_scale = 1.0;  // translucency.shear: multiplier m on each face's shear (figure 3.15)
+  double fog_max = -1.0;     // translucency.fog_max: the fog's range beyond the plane for every
+                             // translucent face (0 = no fog); < 0: each face's own fog_distance
   uint64_t seed = 1;
-  bool cull = true;             // a face whose mask draws nothing spawns no image
-  int clip_plane = 0;           // the user clip plane the technique uses
-  uint32_t stencil_limit = 0;   // > 0: the scene's shadows use the stencil values from here up
-                                // (SHAD_MIN); the recursion's values must stay below
+  bool cull = true;            // a face whose mask draws nothing spawns no image
+  int clip_plane = 0;          // the user clip plane the technique uses
+  uint32_t stencil_limit = 0;  // > 0: the scene's shadows use the stencil values from here up
+                               // (SHAD_MIN); the recursion's values must stay below
 };
 constexpr int kMaxSpecularDepth = 8;
 
 struct SpecularLevelCount {
-  int level = 0;              // 1 = images seen directly
-  int64_t images = 0;         // specular images drawn at this level
-  int64_t culled = 0;         // faces whose mask drew nothing
-  int64_t predicted = 0;      // n (n - 1)^(level - 1): every one of n faces mutually visible, no culling
+  int level = 0;          // 1 = images seen directly
+  int64_t images = 0;     // specular images drawn at this level
+  int64_t culled = 0;     // faces whose mask drew nothing
+  int64_t predicted = 0;  // n (n - 1)^(level - 1): every one of n faces mutually visible, no culling
 };
 
 struct SpecularResult {

@@ -61,9 +61,7 @@ glm::dvec4 plane_through(const glm::dvec3& point, const glm::dvec3& normal) {
   return {n, -glm::dot(n, point)};
 }
 
-double plane_distance(const glm::dvec4& plane, const glm::dvec3& p) {
-  return glm::dot(glm::dvec3(plane), p) + plane.w;
-}
+double plane_distance(const glm::dvec4& plane, const glm::dvec3& p) { return glm::dot(glm::dvec3(plane), p) + plane.w; }
 
 // ---- virtual viewpoints (appendix B) -------------------------------------------------------
 
@@ -125,16 +123,16 @@ std::optional<double> critical_angle(double eta) {
   return std::asin(eta);
 }
 
-bool wholly_reflective(const glm::dvec3& eye, const glm::dvec3& face_centre, const glm::dvec4& plane,
-                       double n_eye_side, double n_far_side) {
+bool wholly_reflective(const glm::dvec3& eye, const glm::dvec3& face_centre, const glm::dvec4& plane, double n_eye_side,
+                       double n_far_side) {
   check_eta("wholly_reflective (n_eye_side)", n_eye_side);
   check_eta("wholly_reflective (n_far_side)", n_far_side);
   const glm::dvec3 d = unit("wholly_reflective", "face_centre - eye", face_centre - eye);
   return !refract_direction(d, glm::dvec3(plane), n_far_side / n_eye_side).has_value();
 }
 
-SnellRotation snell_rotation_eye(const glm::dvec3& eye, const glm::dvec3& view_direction,
-                                 const glm::dvec4& plane, double eta) {
+SnellRotation snell_rotation_eye(const glm::dvec3& eye, const glm::dvec3& view_direction, const glm::dvec4& plane,
+                                 double eta) {
   check_eta("snell_rotation_eye", eta);
   const glm::dvec3 v = unit("snell_rotation_eye", "the view direction", view_direction);
   // eye + s v on the plane: L(eye) + s dot(n, v) = 0.
@@ -143,8 +141,7 @@ SnellRotation snell_rotation_eye(const glm::dvec3& eye, const glm::dvec3& view_d
   return snell_rotation_about(eye, eye + s * v, plane, eta);
 }
 
-SnellRotation snell_rotation_about(const glm::dvec3& eye, const glm::dvec3& x, const glm::dvec4& plane,
-                                   double eta) {
+SnellRotation snell_rotation_about(const glm::dvec3& eye, const glm::dvec3& x, const glm::dvec4& plane, double eta) {
   check_eta("snell_rotation_about", eta);
   SnellRotation r;
   r.x = x;
@@ -254,8 +251,8 @@ glm::dmat4 homography_4x4_zero_z(const glm::dmat3& h) {
 namespace {
 void check_viewport(const char* call, double width, double height) {
   if (!(width > 0.0 && height > 0.0 && std::isfinite(width) && std::isfinite(height)))
-    throw Error(std::string(call) + ": the viewport size must be positive (got " + std::to_string(width) +
-                " x " + std::to_string(height) + ")");
+    throw Error(std::string(call) + ": the viewport size must be positive (got " + std::to_string(width) + " x " +
+                std::to_string(height) + ")");
 }
 }  // namespace
 
@@ -273,8 +270,7 @@ glm::dmat3 ndc_to_window(double x, double y, double width, double height) {
                     glm::dvec3(x + 0.5 * width, y + 0.5 * height, 1.0));
 }
 
-glm::dmat3 window_homography_to_ndc(const glm::dmat3& h_window, double x, double y, double width,
-                                    double height) {
+glm::dmat3 window_homography_to_ndc(const glm::dmat3& h_window, double x, double y, double width, double height) {
   return window_to_ndc(x, y, width, height) * h_window * ndc_to_window(x, y, width, height);
 }
 

@@ -79,8 +79,8 @@ std::optional<double> critical_angle(double eta);
 // Section 3.2's first angle: the incident ray from the camera to the face centre. Beyond the
 // critical angle the face is taken to be wholly reflective (no refracted image is drawn).
 // Exactly at the critical angle it is not (the same test as refract_direction's).
-bool wholly_reflective(const glm::dvec3& eye, const glm::dvec3& face_centre, const glm::dvec4& plane,
-                       double n_eye_side, double n_far_side);
+bool wholly_reflective(const glm::dvec3& eye, const glm::dvec3& face_centre, const glm::dvec4& plane, double n_eye_side,
+                       double n_far_side);
 
 // The original implementation's refracted viewpoint (section 3.2, before the Tangent Law):
 // the camera rotated about the point X, by the angle between the incident direction
@@ -89,9 +89,9 @@ bool wholly_reflective(const glm::dvec3& eye, const glm::dvec3& face_centre, con
 // -Z axis) meets the plane.
 enum class SnellStatus : unsigned char {
   Ok,
-  MissesPlane,               // the view axis does not meet the plane in front of the eye (or
-                             // the eye is at X): use snell_rotation_about with the face centre
-  TotalInternalReflection,   // d is beyond the critical angle: no refracted direction
+  MissesPlane,              // the view axis does not meet the plane in front of the eye (or
+                            // the eye is at X): use snell_rotation_about with the face centre
+  TotalInternalReflection,  // d is beyond the critical angle: no refracted direction
 };
 struct SnellRotation {
   SnellStatus status = SnellStatus::MissesPlane;
@@ -109,11 +109,10 @@ struct SnellRotation {
   double angle = 0.0;       // theta_i - theta_t: > 0 when eta > 1 (bent towards the normal)
 };
 // X = the first point of eye + s * view_direction (s > 0) on the plane.
-SnellRotation snell_rotation_eye(const glm::dvec3& eye, const glm::dvec3& view_direction,
-                                 const glm::dvec4& plane, double eta);
+SnellRotation snell_rotation_eye(const glm::dvec3& eye, const glm::dvec3& view_direction, const glm::dvec4& plane,
+                                 double eta);
 // X given (e.g. the face centre when the view axis misses); X should lie on the plane.
-SnellRotation snell_rotation_about(const glm::dvec3& eye, const glm::dvec3& x, const glm::dvec4& plane,
-                                   double eta);
+SnellRotation snell_rotation_about(const glm::dvec3& eye, const glm::dvec3& x, const glm::dvec4& plane, double eta);
 
 // ---- 2D projective maps (appendix A, [Hec89]) ----------------------------------------------
 
@@ -166,7 +165,6 @@ glm::dmat4 homography_4x4_zero_z(const glm::dmat3& h);
 // window_to_ndc * H_w * ndc_to_window (window_homography_to_ndc). width, height > 0.
 glm::dmat3 window_to_ndc(double x, double y, double width, double height);
 glm::dmat3 ndc_to_window(double x, double y, double width, double height);
-glm::dmat3 window_homography_to_ndc(const glm::dmat3& h_window, double x, double y, double width,
-                                    double height);
+glm::dmat3 window_homography_to_ndc(const glm::dmat3& h_window, double x, double y, double width, double height);
 
 }  // namespace onyx

@@ -154,9 +154,9 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
 
   // Surface i's tag and the drawing order (ties resolve to the first drawn).
   auto tag = [&](size_t i) { return static_cast<uint32_t>(btf ? i + 1 : n - i); };
-  auto surface_at = [&](size_t k) { return btf ? k : n - 1 - k; };  // ascending tag
-  const CompareFunc past = btf ? CompareFunc::Less : CompareFunc::Greater;   // PREVIOUS test
-  const CompareFunc keep = btf ? CompareFunc::Greater : CompareFunc::Less;   // CURRENT test
+  auto surface_at = [&](size_t k) { return btf ? k : n - 1 - k; };          // ascending tag
+  const CompareFunc past = btf ? CompareFunc::Less : CompareFunc::Greater;  // PREVIOUS test
+  const CompareFunc keep = btf ? CompareFunc::Greater : CompareFunc::Less;  // CURRENT test
 
   for (int it = 0; it < opt.max_iterations; ++it) {
     if (btf && it > 0) std::swap(previous, current);

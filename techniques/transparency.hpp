@@ -43,10 +43,10 @@ enum class TransparencyMethod : uint8_t {
 
 // --set transparency.method, the stats JSON, the study's tables.
 inline constexpr EnumName<TransparencyMethod> kTransparencyMethodNames[]{
-    {TransparencyMethod::Btf2, "btf2"},          {TransparencyMethod::Btf1, "btf1"},
-    {TransparencyMethod::FtbDz, "ftb-dz"},       {TransparencyMethod::FtbTz, "ftb-tz"},
-    {TransparencyMethod::FtbCopy, "ftb-copy"},   {TransparencyMethod::DualPeel, "dual-peel"},
-    {TransparencyMethod::Wboit, "wboit"},        {TransparencyMethod::Reference, "reference"},
+    {TransparencyMethod::Btf2, "btf2"},        {TransparencyMethod::Btf1, "btf1"},
+    {TransparencyMethod::FtbDz, "ftb-dz"},     {TransparencyMethod::FtbTz, "ftb-tz"},
+    {TransparencyMethod::FtbCopy, "ftb-copy"}, {TransparencyMethod::DualPeel, "dual-peel"},
+    {TransparencyMethod::Wboit, "wboit"},      {TransparencyMethod::Reference, "reference"},
 };
 constexpr EnumNames<TransparencyMethod> enum_names(TransparencyMethod) { return {kTransparencyMethodNames}; }
 bool is_exact(TransparencyMethod m);  // every method but wboit
@@ -70,14 +70,13 @@ struct TransparencyOptions {
 
 struct TransparencyResult {
   TransparencyMethod method = TransparencyMethod::Btf2;
-  int iterations = 0;            // iterations run, the last (empty) one included
-  int layers = 0;                // iterations that drew something
-  bool complete = false;         // the last iteration drew nothing (not stopped by max_iterations)
-  std::vector<uint64_t> drawn;   // fragments that passed the depth test, per iteration
+  int iterations = 0;           // iterations run, the last (empty) one included
+  int layers = 0;               // iterations that drew something
+  bool complete = false;        // the last iteration drew nothing (not stopped by max_iterations)
+  std::vector<uint64_t> drawn;  // fragments that passed the depth test, per iteration
 };
 
 // Renders into colour buffer 0. Checks the hardware (Context::require) before drawing anything.
-TransparencyResult render_transparency(Context& ctx, const TransparentScene& scene,
-                                       const TransparencyOptions& opt);
+TransparencyResult render_transparency(Context& ctx, const TransparentScene& scene, const TransparencyOptions& opt);
 
 }  // namespace onyx

@@ -96,10 +96,12 @@ ColorImage ReferenceComposite::composite(int max_layers) const {
   for (size_t p = 0; p < npix; ++p) {
     double c[4];
     for (int ch = 0; ch < 4; ++ch)
-      c[ch] = rgba8 ? opaque.rgba8[4 * p + static_cast<size_t>(ch)] / 255.0 : opaque.rgba32f[4 * p + static_cast<size_t>(ch)];
+      c[ch] = rgba8 ? opaque.rgba8[4 * p + static_cast<size_t>(ch)] / 255.0
+                    : opaque.rgba32f[4 * p + static_cast<size_t>(ch)];
     uint32_t first = start[p];
     // Only the nearest max_layers fragments (what a front-to-back peel has after that many).
-    if (max_layers >= 0 && start[p + 1] - first > static_cast<uint32_t>(max_layers)) first = start[p + 1] - static_cast<uint32_t>(max_layers);
+    if (max_layers >= 0 && start[p + 1] - first > static_cast<uint32_t>(max_layers))
+      first = start[p + 1] - static_cast<uint32_t>(max_layers);
     for (uint32_t k = first; k < start[p + 1]; ++k) {
       const CapturedFragment& f = fragments[order[k]];
       const double a = quantize(f.color.a, rgba8);

@@ -44,8 +44,8 @@ struct Slant {
   float a, b, c;
   float depth(float x, float y) const { return a + b * x + c * y; }
   void draw(Context& ctx) const {
-    const glm::vec3 p[4] = {{x0, y0, -depth(x0, y0)}, {x1, y0, -depth(x1, y0)},
-                            {x1, y1, -depth(x1, y1)}, {x0, y1, -depth(x0, y1)}};
+    const glm::vec3 p[4] = {
+        {x0, y0, -depth(x0, y0)}, {x1, y0, -depth(x1, y0)}, {x1, y1, -depth(x1, y1)}, {x0, y1, -depth(x0, y1)}};
     const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
     VertexInput v;
     v.positions = p;
@@ -66,7 +66,6 @@ HardwareConfig hw_with(int depth_buffers, int tile = 16, int threads = 2) {
   hw.depth_buffers = depth_buffers;
   return hw;
 }
-
 
 void clear_colour(Context& ctx) {
   ctx.clear_color({0.0f, 0.0f, 0.0f, 0.0f});
@@ -161,7 +160,7 @@ TEST(ClipSurface, RemovesExactlyTheGeometryInFrontOfIt) {
   EXPECT_EQ(by_plane.depth, want.depth);
   // The cut did something: much of the stack, and the background beyond x = 52, is gone.
   EXPECT_GT(differing_pixels(got, plain(s.objects)), kW * kH / 3);
-  EXPECT_EQ(pixel(got.color, 60, 2), 0u);  // everything cut: the cleared colour
+  EXPECT_EQ(pixel(got.color, 60, 2), 0u);                                  // everything cut: the cleared colour
   EXPECT_EQ(pixel(got.color, 2, 2), pixel(plain(s.objects).color, 2, 2));  // in front of all: kept
 }
 
@@ -306,7 +305,8 @@ TEST(ClipSurface, GeneralPositionDiffersOnlyAtTheCut) {
       const double cx = x + 0.5, cy = y + 0.5;
       bool near_line = false;
       for (const Quad& q : objects)
-        near_line = near_line || (q.covers(x, y) && std::abs(-q.z - clip.depth(static_cast<float>(cx), static_cast<float>(cy))) < grad);
+        near_line = near_line || (q.covers(x, y) &&
+                                  std::abs(-q.z - clip.depth(static_cast<float>(cx), static_cast<float>(cy))) < grad);
       near_a_cut_line += near_line;
       cut += pixel(got.color, x, y) != pixel(whole.color, x, y);
       if (pixel(got.color, x, y) != pixel(by_plane.color, x, y)) {
@@ -328,10 +328,10 @@ TEST(ClipSurface, WireframeIsDepthTestedAgainstTheClipRendering) {
   // show where the clip removed the red quad (the line was behind it before the clip), over the
   // grey block and the background, and be hidden behind the green block; and write no depth.
   ClipScene s{{{0, 0, kW, kH, -19.0f, {0.4f, 0.4f, 0.4f, 1.0f}},
-           {10, 20, 30, 28, -5.0f, {0.9f, 0.1f, 0.1f, 1.0f}},
-           {40, 16, 56, 32, -4.0f, {0.1f, 0.8f, 0.2f, 1.0f}},
-           {34, 20, 39, 30, -14.0f, {0.6f, 0.6f, 0.6f, 1.0f}}},
-          {{8, 8, 32, 40, 10.0f, 0.0f, 0.0f}}};
+               {10, 20, 30, 28, -5.0f, {0.9f, 0.1f, 0.1f, 1.0f}},
+               {40, 16, 56, 32, -4.0f, {0.1f, 0.8f, 0.2f, 1.0f}},
+               {34, 20, 39, 30, -14.0f, {0.6f, 0.6f, 0.6f, 1.0f}}},
+              {{8, 8, 32, 40, 10.0f, 0.0f, 0.0f}}};
   const glm::vec4 wire_colour(1.0f, 1.0f, 1.0f, 1.0f);
   const uint32_t wire = 0xFFFFFFFFu;
   auto run = [&](bool wireframe, FrameStats* stats) {
@@ -402,7 +402,8 @@ uint32_t composite(TransparencyMethod m, uint32_t base, const std::vector<const 
   gather.color = {BlendFactor::SrcAlphaTimesOneMinusDstAlpha, BlendFactor::One, BlendEquation::Add};
   gather.alpha = {BlendFactor::OneMinusDstAlpha, BlendFactor::One, BlendEquation::Add};
   uint32_t acc = 0;
-  for (auto it = back_to_front_hits.rbegin(); it != back_to_front_hits.rend(); ++it) acc = blend8(gather, colour_of(*it), acc);
+  for (auto it = back_to_front_hits.rbegin(); it != back_to_front_hits.rend(); ++it)
+    acc = blend8(gather, colour_of(*it), acc);
   BlendState under;
   under.color = under.alpha = {BlendFactor::OneMinusDstAlpha, BlendFactor::One, BlendEquation::Add};
   return blend8(under, base, acc);
@@ -434,8 +435,10 @@ struct Rendered {
 
 void wire_outline(Context& ctx) {  // the clip surface's outline, in white
   const Slant s = slanted(8, 40);
-  const glm::vec3 p[4] = {{s.x0 + 0.25f, s.y0 + 0.25f, -s.depth(s.x0, s.y0)}, {s.x1 - 0.25f, s.y0 + 0.25f, -s.depth(s.x1, s.y0)},
-                          {s.x1 - 0.25f, s.y1 - 0.25f, -s.depth(s.x1, s.y1)}, {s.x0 + 0.25f, s.y1 - 0.25f, -s.depth(s.x0, s.y1)}};
+  const glm::vec3 p[4] = {{s.x0 + 0.25f, s.y0 + 0.25f, -s.depth(s.x0, s.y0)},
+                          {s.x1 - 0.25f, s.y0 + 0.25f, -s.depth(s.x1, s.y0)},
+                          {s.x1 - 0.25f, s.y1 - 0.25f, -s.depth(s.x1, s.y1)},
+                          {s.x0 + 0.25f, s.y1 - 0.25f, -s.depth(s.x0, s.y1)}};
   const glm::vec4 c[4] = {glm::vec4(1.0f), glm::vec4(1.0f), glm::vec4(1.0f), glm::vec4(1.0f)};
   const uint32_t idx[8] = {0, 1, 1, 2, 2, 3, 3, 0};
   VertexInput v;
@@ -470,8 +473,8 @@ TEST(TransparencySurface, IsTheCutAwayGeometryCompositedOverTheClip) {
   const TransparentSetup t = transparent_setup();
   std::vector<uint32_t> depth_of;
   for (const Quad& q : t.objects) depth_of.push_back(stored_depth(q));
-  for (TransparencyMethod m : {TransparencyMethod::Btf2, TransparencyMethod::Btf1, TransparencyMethod::FtbTz,
-                               TransparencyMethod::FtbCopy}) {
+  for (TransparencyMethod m :
+       {TransparencyMethod::Btf2, TransparencyMethod::Btf1, TransparencyMethod::FtbTz, TransparencyMethod::FtbCopy}) {
     SCOPED_TRACE(to_string(m));
     ClipSurfaceOptions o;
     o.transparency.method = m;
@@ -553,8 +556,8 @@ TEST(ClipSurface, TooFewZBuffersAreRefusedBeforeDrawing) {
   o.transparency.method = TransparencyMethod::FtbCopy;
   EXPECT_NE(message(hw_with(2), o, &work).find("3 Z buffers"), std::string::npos);
   // What the table in the header promises is enough.
-  for (TransparencyMethod m : {TransparencyMethod::Btf2, TransparencyMethod::Btf1, TransparencyMethod::FtbTz,
-                               TransparencyMethod::FtbCopy}) {
+  for (TransparencyMethod m :
+       {TransparencyMethod::Btf2, TransparencyMethod::Btf1, TransparencyMethod::FtbTz, TransparencyMethod::FtbCopy}) {
     o.transparency.method = m;
     EXPECT_EQ(message(hw_with(clip_surface_depth_buffers(o)), o, &work), "no error") << to_string(m);
   }
@@ -635,11 +638,13 @@ TEST(ClipSurface, TileAndThreadInvariance) {
   for (int i = 0; i <= kStacks; ++i)
     for (int j = 0; j < kSlices; ++j) {
       const float th = 1.5707963f * static_cast<float>(i) / kStacks, ph = 6.2831853f * static_cast<float>(j) / kSlices;
-      bowl.push_back(centre + 2.2f * glm::vec3(std::cos(th) * std::cos(ph), std::cos(th) * std::sin(ph), -std::sin(th)));
+      bowl.push_back(centre +
+                     2.2f * glm::vec3(std::cos(th) * std::cos(ph), std::cos(th) * std::sin(ph), -std::sin(th)));
     }
   for (int i = 0; i < kStacks; ++i)
     for (int j = 0; j < kSlices; ++j) {
-      const uint32_t a = static_cast<uint32_t>(i * kSlices + j), b = static_cast<uint32_t>(i * kSlices + (j + 1) % kSlices);
+      const uint32_t a = static_cast<uint32_t>(i * kSlices + j),
+                     b = static_cast<uint32_t>(i * kSlices + (j + 1) % kSlices);
       const uint32_t d = a + kSlices, e = b + kSlices;
       bowl_tris.insert(bowl_tris.end(), {a, b, e, a, e, d});
       bowl_lines.insert(bowl_lines.end(), {a, b, a, d});
@@ -652,8 +657,10 @@ TEST(ClipSurface, TileAndThreadInvariance) {
   for (int k = 0; k < 6; ++k) {
     const float fk = static_cast<float>(k);
     const float z = -4.5f - 0.6f * fk, tilt = 0.3f * (fk - 2.5f);
-    objects.push_back({{{-2.5f + 0.3f * fk, -2.0f, z - tilt}, {2.0f + 0.2f * fk, -1.8f, z + tilt},
-                        {2.2f, 2.0f - 0.2f * fk, z + tilt}, {-2.4f, 1.9f, z - tilt}},
+    objects.push_back({{{-2.5f + 0.3f * fk, -2.0f, z - tilt},
+                        {2.0f + 0.2f * fk, -1.8f, z + tilt},
+                        {2.2f, 2.0f - 0.2f * fk, z + tilt},
+                        {-2.4f, 1.9f, z - tilt}},
                        {0.15f * fk, 0.9f - 0.12f * fk, 0.4f + 0.1f * fk, 0.35f + 0.08f * fk}});
   }
   auto draw = [](Context& ctx, const Tilted& t, float alpha) {

@@ -8,8 +8,8 @@
 
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
-#include "tests/support/hardware.hpp"
 #include "tests/support/errors.hpp"
+#include "tests/support/hardware.hpp"
 
 namespace onyx {
 namespace {
@@ -35,10 +35,15 @@ void quad(Context& ctx, float x0, float y0, float x1, float y1) {
 }
 
 TEST(HardwareConfigErrors, NameTheFieldAndValue) {
-  for (auto [key, value] : std::initializer_list<std::pair<const char*, const char*>>{
-           {"width", "0"}, {"height", "16385"}, {"depth_buffers", "5"}, {"depth_buffers", "0"},
-           {"stencil_bits", "17"}, {"subpixel_bits", "3"}, {"subpixel_bits", "9"}, {"tile_size", "4"},
-           {"color_buffers", "0"}}) {
+  for (auto [key, value] : std::initializer_list<std::pair<const char*, const char*>>{{"width", "0"},
+                                                                                      {"height", "16385"},
+                                                                                      {"depth_buffers", "5"},
+                                                                                      {"depth_buffers", "0"},
+                                                                                      {"stencil_bits", "17"},
+                                                                                      {"subpixel_bits", "3"},
+                                                                                      {"subpixel_bits", "9"},
+                                                                                      {"tile_size", "4"},
+                                                                                      {"color_buffers", "0"}}) {
     HardwareConfig hw;
     hw.set(key, value);
     expect_error([&] { hw.validate(); }, {key, value});
@@ -55,10 +60,8 @@ TEST(ContextErrors, UnknownEnumsNameTheCallAndValue) {
   expect_error([&] { ctx.depth_function(0, static_cast<CompareFunc>(42)); }, {"depth_function", "42"});
   expect_error([&] { ctx.stencil_op(StencilOp::Keep, static_cast<StencilOp>(99), StencilOp::Keep); },
                {"stencil_op", "99"});
-  expect_error([&] { ctx.blend_function(static_cast<BlendFactor>(77), BlendFactor::One); },
-               {"blend_function", "77"});
-  expect_error([&] { ctx.blend_equation(BlendEquation::Add, static_cast<BlendEquation>(9)); },
-               {"blend_equation", "9"});
+  expect_error([&] { ctx.blend_function(static_cast<BlendFactor>(77), BlendFactor::One); }, {"blend_function", "77"});
+  expect_error([&] { ctx.blend_equation(BlendEquation::Add, static_cast<BlendEquation>(9)); }, {"blend_equation", "9"});
   expect_error([&] { ctx.accumulate(static_cast<AccumOp>(50)); }, {"accumulate", "50"});
   expect_error([&] { ctx.cull_face(static_cast<CullMode>(8)); }, {"cull_face", "8"});
   expect_error([&] { ctx.clear(0x100); }, {"clear"});

@@ -25,7 +25,8 @@ void camera_by_calls(Context& ctx, const Scene& scene, const glm::dvec2& jitter)
   ctx.matrix_mode(MatrixMode::Projection);
   ctx.load_identity();
   if (jitter != glm::dvec2(0.0))
-    ctx.translate({static_cast<float>(2.0 * jitter.x / hw.width), static_cast<float>(2.0 * jitter.y / hw.height), 0.0f});
+    ctx.translate(
+        {static_cast<float>(2.0 * jitter.x / hw.width), static_cast<float>(2.0 * jitter.y / hw.height), 0.0f});
   glm::mat4 view(1.0f);
   if (!scene.cameras.empty()) {
     const SceneCamera& c = scene.cameras.front();

@@ -14,9 +14,9 @@
 
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
+#include "techniques/dual_peel.hpp"
 #include "tests/support/errors.hpp"
 #include "tests/support/layers.hpp"
-#include "techniques/dual_peel.hpp"
 
 namespace onyx {
 namespace {
@@ -82,7 +82,7 @@ INSTANTIATE_TEST_SUITE_P(Layers, DualPeel, ::testing::Values(1, 2, 3, 4, 7, 8));
 TEST(DualPeel, EqualDepthsFollowTheRule) {
   Layers s = test::make_layers(0);
   s.transparent = {
-      {4, 4, 30, 30, -4.0f, {0.9f, 0.1f, 0.1f, 0.5f}},   // 0 \ one depth
+      {4, 4, 30, 30, -4.0f, {0.9f, 0.1f, 0.1f, 0.5f}},    // 0 \ one depth
       {10, 10, 36, 36, -4.0f, {0.1f, 0.9f, 0.1f, 0.7f}},  // 1 /
       {2, 8, 40, 20, -9.0f, {0.1f, 0.1f, 0.9f, 0.6f}},    // 2 \ one depth, behind
       {6, 2, 26, 38, -9.0f, {0.9f, 0.9f, 0.1f, 0.4f}},    // 3 /

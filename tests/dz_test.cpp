@@ -9,10 +9,10 @@
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
+#include "techniques/back_to_front.hpp"
 #include "tests/support/hardware.hpp"
 #include "tests/support/pixels.hpp"
 #include "tests/support/quad.hpp"
-#include "techniques/back_to_front.hpp"
 
 namespace onyx {
 namespace {
@@ -22,7 +22,6 @@ constexpr int kW = 48, kH = 40;
 using test::Quad;
 
 HardwareConfig small_hw(int threads = 1, int tile = 16) { return test::tiled_hw(kW, kH, tile, threads); }
-
 
 struct LayerSet {
   Quad background{0, 0, kW, kH, -19.0f, {0.2f, 0.3f, 0.4f, 1.0f}};
@@ -49,9 +48,7 @@ TransparentScene scene_of(const LayerSet& s) {
   return scene;
 }
 
-uint32_t pack_color(const glm::vec4& c) {
-  return pack8({unorm8(c.r), unorm8(c.g), unorm8(c.b), unorm8(c.a)});
-}
+uint32_t pack_color(const glm::vec4& c) { return pack8({unorm8(c.r), unorm8(c.g), unorm8(c.b), unorm8(c.a)}); }
 
 // The exact reference: the layers covering a pixel, sorted far to near, blended one by one with
 // the fixed-point SA/MSA rule over the opaque colour.

@@ -19,8 +19,8 @@
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
-#include "tests/support/hardware.hpp"
 #include "tests/support/errors.hpp"
+#include "tests/support/hardware.hpp"
 #include "tests/support/quad.hpp"
 
 namespace onyx {
@@ -31,7 +31,6 @@ constexpr int kW = 48, kH = 40;
 using test::Quad;
 
 HardwareConfig small(int tile = 16, int threads = 2) { return test::tiled_hw(kW, kH, tile, threads); }
-
 
 using test::expect_error;
 
@@ -292,10 +291,10 @@ std::vector<CapturedFragment> capture_mixed_scene(int tile, int threads) {
   ctx.clear_stencil(0);
   ctx.clear(kClearColor | kClearDepth | kClearStencil);
   ctx.begin_fragment_capture();
-  const glm::vec3 p[6] = {{0.3f, 0.7f, -2}, {47.6f, 3.1f, -15}, {23.2f, 39.4f, -7},
+  const glm::vec3 p[6] = {{0.3f, 0.7f, -2},   {47.6f, 3.1f, -15}, {23.2f, 39.4f, -7},
                           {46.1f, 38.2f, -1}, {1.4f, 20.5f, -18}, {30.3f, 0.2f, -9}};
   const glm::vec4 c[6] = {{1, 0, 0, 0.5f}, {0, 1, 0, 0.75f}, {0, 0, 1, 0.25f},
-                          {1, 1, 0, 1}, {0, 1, 1, 0.5f}, {1, 0, 1, 0.6f}};
+                          {1, 1, 0, 1},    {0, 1, 1, 0.5f},  {1, 0, 1, 0.6f}};
   VertexInput v;
   v.positions = p;
   v.colors = c;
@@ -304,7 +303,7 @@ std::vector<CapturedFragment> capture_mixed_scene(int tile, int threads) {
   ctx.stencil(CompareFunc::None, 0, ThesisStencilPass::Inc, 0);
   ctx.depth_function(0, CompareFunc::LEqual);
   const uint32_t lines[6] = {0, 3, 1, 4, 2, 5};
-  ctx.draw_lines(v, lines);  // draw 1
+  ctx.draw_lines(v, lines);                                       // draw 1
   ctx.stencil(CompareFunc::Less, 1, ThesisStencilPass::Keep, 0);  // stored < 1
   ctx.depth_function(0, CompareFunc::Always);
   const Quad q{8, 6, 41, 30, -12, {0.4f, 0.5f, 0.6f, 0.5f}};
@@ -602,7 +601,8 @@ TEST(ColorToDepth, ScissorChannelClampAndCounters) {
     for (int x = 0; x < kW; ++x) {
       const size_t i = static_cast<size_t>(y) * kW + x;
       const bool inside = x >= 5 && x < 25 && y >= 7 && y < 18;
-      EXPECT_EQ(z0.values[i], inside ? quantize_depth(0.25, DepthFormat::Fixed16) : quantize_depth(0.5, DepthFormat::Fixed16));
+      EXPECT_EQ(z0.values[i],
+                inside ? quantize_depth(0.25, DepthFormat::Fixed16) : quantize_depth(0.5, DepthFormat::Fixed16));
       EXPECT_EQ(z1.values[i], inside ? 0u : quantize_depth(0.5, DepthFormat::Fixed16));
     }
   ctx.scissor_enable(false);
@@ -630,7 +630,8 @@ ColorImage pattern_image(ColorFormat fmt) {
   const size_t n = static_cast<size_t>(kW) * kH;
   for (size_t i = 0; i < n; ++i)
     for (int ch = 0; ch < 4; ++ch) {
-      if (fmt == ColorFormat::RGBA8) img.rgba8.push_back(static_cast<uint8_t>((i * 7 + static_cast<size_t>(ch) * 61) & 0xFF));
+      if (fmt == ColorFormat::RGBA8)
+        img.rgba8.push_back(static_cast<uint8_t>((i * 7 + static_cast<size_t>(ch) * 61) & 0xFF));
       else img.rgba32f.push_back(static_cast<float>(i) * 0.01f - 3.0f + static_cast<float>(ch) * 1e-3f);
     }
   return img;

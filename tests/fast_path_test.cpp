@@ -153,8 +153,8 @@ TEST(FastPath, RoundHalfAwayEqualsLlround) {
     const double x = u(rng);
     ASSERT_EQ(round_half_away(x), std::llround(x)) << x;
   }
-  for (double x : {0.5, -0.5, 1.5, -1.5, 2.5, 0.49999999999999994, -0.49999999999999994,
-                   32766.5, -32767.5, 4503599627370495.5, 0.0, -0.0})
+  for (double x : {0.5, -0.5, 1.5, -1.5, 2.5, 0.49999999999999994, -0.49999999999999994, 32766.5, -32767.5,
+                   4503599627370495.5, 0.0, -0.0})
     EXPECT_EQ(round_half_away(x), std::llround(x)) << x;
 }
 

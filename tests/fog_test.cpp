@@ -61,9 +61,9 @@ TEST(FogFactor, Linear) {
 
 TEST(FogFactor, LinearClamps) {
   const FogState f = fog(FogMode::Linear, 2.0f, 10.0f, 1.0f);
-  EXPECT_EQ(fog_factor(f, 0.0f), 1.0f);    // 10/8
+  EXPECT_EQ(fog_factor(f, 0.0f), 1.0f);  // 10/8
   EXPECT_EQ(fog_factor(f, -5.0f), 1.0f);
-  EXPECT_EQ(fog_factor(f, 12.0f), 0.0f);   // -2/8
+  EXPECT_EQ(fog_factor(f, 12.0f), 0.0f);  // -2/8
   EXPECT_EQ(fog_factor(f, 1e30f), 0.0f);
   EXPECT_EQ(fog_factor(f, std::numeric_limits<float>::infinity()), 0.0f);
   EXPECT_EQ(fog_factor(f, -std::numeric_limits<float>::infinity()), 1.0f);
@@ -167,7 +167,9 @@ TEST(FogFactor, SweepBitsArePinned) {
   EXPECT_EQ(h, 0x4dc7cf4cc5cf459bull);
 }
 
-std::string error_of(const FogState& f) { return test::error_message([&] { validate(f); }); }
+std::string error_of(const FogState& f) {
+  return test::error_message([&] { validate(f); });
+}
 
 TEST(FogValidate, NamesTheField) {
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();

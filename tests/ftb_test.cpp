@@ -12,10 +12,10 @@
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/context.hpp"
-#include "tests/support/layers.hpp"
-#include "tests/support/pixels.hpp"
 #include "techniques/back_to_front.hpp"
 #include "techniques/front_to_back.hpp"
+#include "tests/support/layers.hpp"
+#include "tests/support/pixels.hpp"
 
 namespace onyx {
 namespace {
@@ -58,7 +58,6 @@ HardwareConfig hw_for(FrontToBackVariant v) {
   hw.depth_buffers = v == FrontToBackVariant::Dz ? 2 : 3;
   return hw;
 }
-
 
 class FrontToBack : public ::testing::TestWithParam<std::tuple<int, FrontToBackVariant>> {};
 
@@ -109,7 +108,7 @@ TEST(FrontToBack, VariantsAgreeAndDifferInCost) {
   }
   EXPECT_EQ(copies[0], 0u);
   EXPECT_EQ(copies[1], 0u);
-  EXPECT_EQ(copies[2], 6u);                       // one per iteration (5 layers + the empty one)
+  EXPECT_EQ(copies[2], 6u);                         // one per iteration (5 layers + the empty one)
   EXPECT_GT(opaque_redraws[0], opaque_redraws[1]);  // DZ redraws the opaque objects
   EXPECT_EQ(opaque_redraws[1], opaque_redraws[2]);
 }

@@ -12,8 +12,8 @@
 #include <string>
 
 #include "scenes/gltf_loader.hpp"
-#include "techniques/transparency.hpp"
 #include "techniques/frame/scene_render.hpp"
+#include "techniques/transparency.hpp"
 
 namespace onyx {
 namespace {
@@ -81,9 +81,9 @@ TEST_P(GlassStack, ExactMethodEqualsTheReferenceWithin1Lsb) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, GlassStack,
-                         ::testing::Values(TransparencyMethod::Btf2, TransparencyMethod::Btf1, TransparencyMethod::FtbDz,
-                                           TransparencyMethod::FtbTz, TransparencyMethod::FtbCopy,
-                                           TransparencyMethod::DualPeel),
+                         ::testing::Values(TransparencyMethod::Btf2, TransparencyMethod::Btf1,
+                                           TransparencyMethod::FtbDz, TransparencyMethod::FtbTz,
+                                           TransparencyMethod::FtbCopy, TransparencyMethod::DualPeel),
                          [](const auto& p) {
                            std::string n(to_string(p.param));
                            std::replace(n.begin(), n.end(), '-', '_');

@@ -6,9 +6,9 @@
 
 #include <string>
 
+#include "io/image_io.hpp"
 #include "pipeline/context.hpp"
 #include "techniques/frame/demo.hpp"
-#include "io/image_io.hpp"
 
 namespace onyx {
 namespace {
@@ -35,8 +35,8 @@ Hashes render(HardwareConfig hw, bool two_pass) {
     const StencilImage st = ctx.read_stencil();
     h.stencil = hex64(fnv1a64(st.values.data(), st.values.size() * 2));
   }
-  std::printf("color %s depth0 %s depth1 %s stencil %s\n", h.color.c_str(), h.depth0.c_str(),
-              h.depth1.c_str(), h.stencil.c_str());
+  std::printf("color %s depth0 %s depth1 %s stencil %s\n", h.color.c_str(), h.depth0.c_str(), h.depth1.c_str(),
+              h.stencil.c_str());
   return h;
 }
 

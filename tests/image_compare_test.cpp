@@ -184,7 +184,7 @@ TEST(ImageCompare, ToRgbImageFlipsRowsAndDropsAlpha) {
   c.width = 2;
   c.height = 2;
   c.format = ColorFormat::RGBA8;
-  c.rgba8 = {10, 20, 30, 40, 50, 60, 70, 80,        // bottom row
+  c.rgba8 = {10, 20,  30,  40,  50,  60,  70,  80,    // bottom row
              90, 100, 110, 120, 130, 140, 150, 160};  // top row
   const RgbImage img = to_rgb_image(c);
   ASSERT_EQ(img.rgb.size(), 12u);
@@ -263,8 +263,8 @@ TEST(ImageCompare, ExrRoundTripsFloatsExactly) {
   c.width = 3;
   c.height = 2;
   c.format = ColorFormat::RGBA32F;
-  c.rgba32f = {0.1f, 1e-7f, 3.5f,   1.0f, -2.0f, 0.3333333f, 65504.5f, 1.0f, 0.0f, 1e20f, 0.7f, 1.0f,
-               0.2f, 0.4f,  0.6f,   1.0f, 0.8f,  1.25f,      -0.0f,    1.0f, 9.9f, 1e-30f, 5.0f, 1.0f};
+  c.rgba32f = {0.1f, 1e-7f, 3.5f, 1.0f, -2.0f, 0.3333333f, 65504.5f, 1.0f, 0.0f, 1e20f,  0.7f, 1.0f,
+               0.2f, 0.4f,  0.6f, 1.0f, 0.8f,  1.25f,      -0.0f,    1.0f, 9.9f, 1e-30f, 5.0f, 1.0f};
   const std::string path = dir.path("colour.exr");
   write_color_image(path, c);
   const RgbImage back = read_rgb_image(path);

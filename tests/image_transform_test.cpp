@@ -22,12 +22,12 @@
 
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
+#include "io/image_io.hpp"
 #include "pipeline/context.hpp"
-#include "tests/support/hardware.hpp"
-#include "tests/support/errors.hpp"
 #include "pipeline/replay.hpp"
 #include "pipeline/trace.hpp"
-#include "io/image_io.hpp"
+#include "tests/support/errors.hpp"
+#include "tests/support/hardware.hpp"
 
 namespace onyx {
 namespace {
@@ -131,9 +131,9 @@ void perspective_camera(Context& ctx) {
 void draw_scene(Context& ctx, bool rotate) {
   perspective_camera(ctx);
   ctx.translate(glm::vec3(0.3f, 0.05f, -1.4f));  // clear of the border by 8 pixels
-  const glm::vec3 p[6] = {{-1.6f, -1.1f, -4.0f}, {1.5f, -1.2f, -6.5f}, {0.2f, 1.4f, -3.3f},
-                          {-2.1f, 0.6f, -5.2f}, {-0.4f, -1.5f, -2.9f}, {1.2f, 1.1f, -7.3f}};
-  const glm::vec4 col[6] = {{1, 0.1f, 0.1f, 1}, {0.1f, 1, 0.2f, 1}, {0.2f, 0.3f, 1, 1},
+  const glm::vec3 p[6] = {{-1.6f, -1.1f, -4.0f}, {1.5f, -1.2f, -6.5f},  {0.2f, 1.4f, -3.3f},
+                          {-2.1f, 0.6f, -5.2f},  {-0.4f, -1.5f, -2.9f}, {1.2f, 1.1f, -7.3f}};
+  const glm::vec4 col[6] = {{1, 0.1f, 0.1f, 1},    {0.1f, 1, 0.2f, 1},    {0.2f, 0.3f, 1, 1},
                             {0.9f, 0.9f, 0.1f, 1}, {0.1f, 0.8f, 0.9f, 1}, {0.7f, 0.2f, 0.8f, 1}};
   const glm::vec4 tc[6] = {{0, 0, 0, 1}, {2, 0, 0, 1},       {1, 2, 0, 1},
                            {0, 0, 0, 1}, {1.5f, 0.2f, 0, 1}, {0.3f, 1.7f, 0, 1}};
@@ -535,8 +535,8 @@ TEST(ImageTransform, NastyMapsDoNotCrash) {
   glm::dmat3 w_crossing(1.0);  // the horizon through the middle of every triangle of the scene
   w_crossing[0][2] = -1.0 / 32.0;
   w_crossing[1][2] = 1.0 / 1000.0;
-  const glm::dmat3 maps[] = {near_singular, rank2, glm::dmat3(0.0), -glm::dmat3(1.0), no_w, huge_entries,
-                             spread, w_crossing, glm::dmat3(-1e-300)};
+  const glm::dmat3 maps[] = {near_singular, rank2,  glm::dmat3(0.0), -glm::dmat3(1.0),   no_w,
+                             huge_entries,  spread, w_crossing,      glm::dmat3(-1e-300)};
   for (size_t k = 0; k < std::size(maps); ++k) {
     HardwareConfig hw = small();
     hw.color_format = ColorFormat::RGBA32F;

@@ -15,9 +15,9 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "io/image_io.hpp"
 #include "pipeline/context.hpp"
 #include "tests/support/hardware.hpp"
-#include "io/image_io.hpp"
 
 namespace onyx {
 namespace {
@@ -234,7 +234,8 @@ Output render(const Stream& s, const Options& o) {
 }
 
 template <class T>
-::testing::AssertionResult same(const std::vector<T>& a, const std::vector<T>& b, const char* what, size_t per_pixel = 1) {
+::testing::AssertionResult same(const std::vector<T>& a, const std::vector<T>& b, const char* what,
+                                size_t per_pixel = 1) {
   if (a.size() != b.size()) return ::testing::AssertionFailure() << what << ": sizes differ";
   size_t bad = 0, first = 0;
   for (size_t i = 0; i < a.size(); ++i)
@@ -408,7 +409,8 @@ void draw_mesh(Context& ctx, const Mesh& m, const std::vector<vec4>& colours, in
 }
 
 TEST(Invariance, DepthEqualRedrawPassesEverywhere) {
-  const DepthFormat formats[] = {DepthFormat::Fixed16, DepthFormat::Fixed24, DepthFormat::Fixed32, DepthFormat::Float32};
+  const DepthFormat formats[] = {DepthFormat::Fixed16, DepthFormat::Fixed24, DepthFormat::Fixed32,
+                                 DepthFormat::Float32};
   for (DepthFormat fmt : formats) {
     for (int S : {4, 8}) {
       SCOPED_TRACE(::testing::Message() << "depth_format=" << to_string(fmt) << " S=" << S);
@@ -449,10 +451,12 @@ TEST(Invariance, DepthEqualRedrawPassesEverywhere) {
       const auto far_covered = static_cast<uint64_t>(std::count(st.values.begin(), st.values.end(), 1));
       ASSERT_GT(far_covered, static_cast<uint64_t>(W * H / 2));
       ctx.stencil_enable(false);
-      draw_mesh(ctx, near, random_colours(g, near.pos.size(), vec4(1, 0, 0, 1), vec4(1, 0.1f, 0.5f, 1)), 0, false, true);
+      draw_mesh(ctx, near, random_colours(g, near.pos.size(), vec4(1, 0, 0, 1), vec4(1, 0.1f, 0.5f, 1)), 0, false,
+                true);
       const DepthImage z = ctx.read_depth(0);
       const uint32_t zmax = z.values[0];  // a corner: never covered
-      const auto covered = static_cast<uint64_t>(std::count_if(z.values.begin(), z.values.end(), [&](uint32_t v) { return v != zmax; }));
+      const auto covered =
+          static_cast<uint64_t>(std::count_if(z.values.begin(), z.values.end(), [&](uint32_t v) { return v != zmax; }));
       ASSERT_GT(covered, far_covered);
 
       // Pass 2..4: EQUAL with other colours, other vertex rotations, reversed triangle order,
@@ -469,8 +473,8 @@ TEST(Invariance, DepthEqualRedrawPassesEverywhere) {
           {2, false, false, vec4(0.2f, 0.2f, 0.2f, 1), vec4(0.3f, 0.3f, 0.3f, 1)},
       };
       for (const Redraw& r : redraws) {
-        SCOPED_TRACE(::testing::Message() << "rotation=" << r.rotation << " reverse=" << r.reverse
-                                          << " indexed=" << r.indexed);
+        SCOPED_TRACE(::testing::Message()
+                     << "rotation=" << r.rotation << " reverse=" << r.reverse << " indexed=" << r.indexed);
         const int query = ctx.begin_query();
         draw_mesh(ctx, far, random_colours(g, far.pos.size(), r.lo, r.hi), r.rotation, r.reverse, r.indexed);
         draw_mesh(ctx, near, random_colours(g, near.pos.size(), r.lo, r.hi), r.rotation, r.reverse, r.indexed);
@@ -481,15 +485,15 @@ TEST(Invariance, DepthEqualRedrawPassesEverywhere) {
         for (size_t i = 0; i < z.values.size(); ++i) {
           const uint8_t* p = &img.rgba8[4 * i];
           bool ok = true;
-        if (z.values[i] == zmax) {
-          ok = p[0] == 0 && p[1] == 0 && p[2] == 0 && p[3] == 0;
-        } else {
-          for (int ch = 0; ch < 3; ++ch) {
-            const int lo = static_cast<int>(r.lo[ch] * 255.0f) - 1, hi = static_cast<int>(r.hi[ch] * 255.0f) + 1;
-            ok = ok && p[ch] >= lo && p[ch] <= hi;
+          if (z.values[i] == zmax) {
+            ok = p[0] == 0 && p[1] == 0 && p[2] == 0 && p[3] == 0;
+          } else {
+            for (int ch = 0; ch < 3; ++ch) {
+              const int lo = static_cast<int>(r.lo[ch] * 255.0f) - 1, hi = static_cast<int>(r.hi[ch] * 255.0f) + 1;
+              ok = ok && p[ch] >= lo && p[ch] <= hi;
+            }
+            ok = ok && p[3] == 255;
           }
-          ok = ok && p[3] == 255;
-        }
           wrong += !ok;
         }
         EXPECT_EQ(wrong, 0u) << "pixels not repainted by the EQUAL pass";

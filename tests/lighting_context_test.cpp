@@ -8,11 +8,11 @@
 
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
-#include "pipeline/context.hpp"
-#include "tests/support/hardware.hpp"
-#include "pipeline/replay.hpp"
-#include "tests/support/pixels.hpp"
 #include "io/image_io.hpp"
+#include "pipeline/context.hpp"
+#include "pipeline/replay.hpp"
+#include "tests/support/hardware.hpp"
+#include "tests/support/pixels.hpp"
 
 namespace onyx {
 namespace {

@@ -53,7 +53,7 @@ struct Geometry {
 // A few configurations: at the mirror direction, off it, and near grazing.
 std::vector<Geometry> geometries() {
   return {
-      {{0, 0, -4}, {0, 0, 1}, {0, 0, 0}},          // light at the eye: N = H
+      {{0, 0, -4}, {0, 0, 1}, {0, 0, 0}},           // light at the eye: N = H
       {{0, 0, -4}, {0.2f, 0.1f, 1}, {1, 0.5f, 0}},  // off the mirror direction
       {{0.5f, -1, -3}, {0.1f, 0.9f, 0.3f}, {-2, 3, -1}},
       {{2, 0, -2}, {-0.05f, 0, 1}, {-3, 0, -2.1f}},  // towards grazing
@@ -77,7 +77,8 @@ TEST(LightingModels, FitPhongIsBlinnWithTheFittedParameters) {
       }
       const glm::vec4 a = light_vertex(fit, g.pos, g.normal, false);
       const glm::vec4 b = light_vertex(blinn, g.pos, g.normal, false);
-      for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k], b[k], 2e-6f * std::max(1.0f, b[k])) << "alpha " << alpha << " channel " << k;
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(a[k], b[k], 2e-6f * std::max(1.0f, b[k])) << "alpha " << alpha << " channel " << k;
     }
   }
 }

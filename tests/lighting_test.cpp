@@ -144,10 +144,10 @@ RefResult reference(const LightingState& s, const vec3& pos, const vec3& normal,
       spec = std::pow(std::max(sd, LD(0)), shin);
     }
     for (int k = 0; k < 3; ++k)
-      c[k] += att * spot *
-              (LD(m.ambient[k]) * LD(light.ambient[k]) +
-               std::max(ndotl, LD(0)) * LD(m.diffuse[k]) * LD(light.diffuse[k]) +
-               spec * LD(m.specular[k]) * LD(light.specular[k]));
+      c[k] +=
+          att * spot *
+          (LD(m.ambient[k]) * LD(light.ambient[k]) + std::max(ndotl, LD(0)) * LD(m.diffuse[k]) * LD(light.diffuse[k]) +
+           spec * LD(m.specular[k]) * LD(light.specular[k]));
   }
   auto clamp01 = [](LD x) { return x < 0 ? LD(0) : x > 1 ? LD(1) : x; };
   for (int k = 0; k < 3; ++k) out.rgba[k] = clamp01(c[k]);
@@ -545,8 +545,8 @@ TEST(LightingReference, RandomStatesWithinOneLsb) {
         const int diff = std::abs(want - have);
         max_diff = std::max(max_diff, diff);
         if (k < 3 && want > 0 && want < 255) ++interior;
-        ASSERT_LE(diff, 1) << "state " << si << " vertex " << vi << " channel " << k << ": got "
-                           << got[k] << ", reference " << static_cast<double>(ref.rgba[k]);
+        ASSERT_LE(diff, 1) << "state " << si << " vertex " << vi << " channel " << k << ": got " << got[k]
+                           << ", reference " << static_cast<double>(ref.rgba[k]);
       }
       // Did the specular term matter here? Recompute with a black specular material.
       LightingState dull = s;
@@ -589,8 +589,7 @@ TEST(LightingReference, EachFeatureAlone) {
       LightingState s = random_state(g);
       for (LightSource& l : s.lights) {
         // Redraw until the light has the wanted kind.
-        while (!((var.kind == 0 && l.position.w == 0) ||
-                 (var.kind == 1 && l.position.w != 0 && l.spot_cutoff == 180) ||
+        while (!((var.kind == 0 && l.position.w == 0) || (var.kind == 1 && l.position.w != 0 && l.spot_cutoff == 180) ||
                  (var.kind == 2 && l.spot_cutoff != 180)))
           l = random_light(g);
       }

@@ -79,8 +79,8 @@ TEST(Radiosity, PointTriangleFormFactorMatchesHowell) {
     const double a = abc.x, b = abc.y, c = abc.z;
     const dvec3 p00(0, 0, c), p10(a, 0, c), p11(a, b, c), p01(0, b, c);
     const dvec3 t1[3] = {p00, p11, p10}, t2[3] = {p00, p01, p11};  // front side -z
-    const double f = point_triangle_form_factor({0, 0, 0}, {0, 0, 1}, t1) +
-                     point_triangle_form_factor({0, 0, 0}, {0, 0, 1}, t2);
+    const double f =
+        point_triangle_form_factor({0, 0, 0}, {0, 0, 1}, t1) + point_triangle_form_factor({0, 0, 0}, {0, 0, 1}, t2);
     EXPECT_NEAR(f, element_to_corner_rectangle(a, b, c), 1e-12) << a << " " << b << " " << c;
     // Seen from behind, it emits nothing.
     EXPECT_EQ(point_triangle_form_factor({0, 0, 2 * c}, {0, 0, -1}, t1), 0.0);
@@ -90,8 +90,8 @@ TEST(Radiosity, PointTriangleFormFactorMatchesHowell) {
   // midpoint-rule integral of cos_e cos_s / (pi r^2) over its upper half.
   const dvec3 q00(1, -1, -1), q10(1, 1, -1), q11(1, 1, 1), q01(1, -1, 1);
   const dvec3 s1[3] = {q00, q11, q10}, s2[3] = {q00, q01, q11};  // front side -x
-  const double half = point_triangle_form_factor({0, 0, 0}, {0, 0, 1}, s1) +
-                      point_triangle_form_factor({0, 0, 0}, {0, 0, 1}, s2);
+  const double half =
+      point_triangle_form_factor({0, 0, 0}, {0, 0, 1}, s1) + point_triangle_form_factor({0, 0, 0}, {0, 0, 1}, s2);
   double numeric = 0.0;
   const int n = 2000;
   for (int iy = 0; iy < n; ++iy)
@@ -217,8 +217,8 @@ TEST(Radiosity, ShadowedFormFactorConvergesWithShooterSamples) {
 TEST(Radiosity, BlockerCutsTransfer) {
   for (bool blocked : {false, true}) {
     std::vector<RadiosityPatch> p;
-    add_quad(p, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 1, 1, dvec3(0.0), dvec3(1.0));  // emitter, +z
-    add_quad(p, {0, 0, 2}, {0, 1, 0}, {1, 0, 0}, 2, 2, dvec3(0.5));              // receiver, -z
+    add_quad(p, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 1, 1, dvec3(0.0), dvec3(1.0));     // emitter, +z
+    add_quad(p, {0, 0, 2}, {0, 1, 0}, {1, 0, 0}, 2, 2, dvec3(0.5));                 // receiver, -z
     if (blocked) add_quad(p, {-2, -2, 1}, {0, 5, 0}, {5, 0, 0}, 1, 1, dvec3(0.5));  // blocker, -z
     const RadiositySolution s = solve_radiosity(p, {}, {});
     for (size_t j = 2; j < 10; ++j) {
@@ -232,7 +232,7 @@ TEST(Radiosity, BlockerCutsTransfer) {
   // Light at height 2 over a floor [-2,2]^2; a blocker [-0.5,0.5]^2 at height 1 shadows the
   // floor's [-1,1]^2 (cells of 0.5: the 4 x 4 inner cells are fully in shadow).
   std::vector<RadiosityPatch> p;
-  add_quad(p, {-2, -2, 0}, {4, 0, 0}, {0, 4, 0}, 8, 8, dvec3(0.5));  // floor, +z
+  add_quad(p, {-2, -2, 0}, {4, 0, 0}, {0, 4, 0}, 8, 8, dvec3(0.5));      // floor, +z
   add_quad(p, {-0.5, -0.5, 1}, {0, 1, 0}, {1, 0, 0}, 1, 1, dvec3(0.0));  // blocker, -z (rho 0)
   const RadiositySolution s = solve_radiosity(p, {{{0, 0, 2}, dvec3(1.0)}}, {});
   for (int a = 0; a < 8; ++a)
@@ -256,12 +256,12 @@ std::vector<RadiosityPatch> room_with_slab() {
   std::vector<RadiosityPatch> p = closed_box({2.0, 1.5, 1.0}, dvec3(0.6, 0.5, 0.4));
   const dvec3 o(0.5, 0.4, 0.4), u(0.8, 0, 0), v(0, 0.6, 0), t(0, 0, 0.05);
   const dvec3 rho(0.7, 0.2, 0.3);
-  add_quad(p, o + t, u, v, 2, 2, rho);          // top, +z
-  add_quad(p, o, v, u, 2, 2, rho);              // bottom, -z
-  add_quad(p, o, t, v, 1, 1, rho);              // x = 0.5, -x
-  add_quad(p, o + u, v, t, 1, 1, rho);          // x = 1.3, +x
-  add_quad(p, o, u, t, 1, 1, rho);              // y = 0.4, -y
-  add_quad(p, o + v, t, u, 1, 1, rho);          // y = 1.0, +y
+  add_quad(p, o + t, u, v, 2, 2, rho);  // top, +z
+  add_quad(p, o, v, u, 2, 2, rho);      // bottom, -z
+  add_quad(p, o, t, v, 1, 1, rho);      // x = 0.5, -x
+  add_quad(p, o + u, v, t, 1, 1, rho);  // x = 1.3, +x
+  add_quad(p, o, u, t, 1, 1, rho);      // y = 0.4, -y
+  add_quad(p, o + v, t, u, 1, 1, rho);  // y = 1.0, +y
   // A small emitting patch on the ceiling, facing down.
   add_quad(p, {1.0, 0.6, 0.999}, {0, 0.2, 0}, {0.2, 0, 0}, 1, 1, dvec3(0.2), dvec3(5.0, 4.0, 3.0));
   return p;

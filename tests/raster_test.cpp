@@ -147,8 +147,7 @@ void draw_wintris(Context& ctx, const std::vector<WinTri>& tris) {
   std::vector<vec3> pos;
   pos.reserve(tris.size() * 3);
   for (const WinTri& t : tris)
-    for (const dvec2& p : {t.a, t.b, t.c})
-      pos.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y), 0.0f);
+    for (const dvec2& p : {t.a, t.b, t.c}) pos.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y), 0.0f);
   draw_positions(ctx, pos);
 }
 
@@ -176,7 +175,7 @@ double uni(std::mt19937& g) { return static_cast<double>(g() >> 5) / 134217728.0
 double uni(std::mt19937& g, double lo, double hi) { return lo + (hi - lo) * uni(g); }
 int uni_int(std::mt19937& g, int n) { return static_cast<int>(g() % static_cast<uint32_t>(n)); }
 double dyadic(double v) { return std::round(v * 256.0) / 256.0; }  // nearest multiple of 1/256
-double on_centre(double v) { return std::floor(v) + 0.5; }        // nearest pixel centre below
+double on_centre(double v) { return std::floor(v) + 0.5; }         // nearest pixel centre below
 
 // n sorted angles around a full turn with every gap in [min_gap, pi - 0.2]: the fan triangles
 // are then all counter-clockwise and never thin.
@@ -220,8 +219,7 @@ TEST(RasterSharedEdges, FanMatchesReferenceExactlyOnce) {
       }
       const bool clockwise = seed % 2 == 0;
       std::vector<WinTri> tris;
-      for (int i = 0; i < n; ++i)
-        tris.push_back(arranged({c, rim[i], rim[(i + 1) % n]}, uni_int(g, 3), clockwise));
+      for (int i = 0; i < n; ++i) tris.push_back(arranged({c, rim[i], rim[(i + 1) % n]}, uni_int(g, 3), clockwise));
 
       const std::vector<int> want = ref_counts(tris, W, H, S);
       ASSERT_LE(*std::max_element(want.begin(), want.end()), 1) << "reference fan overlaps itself";
@@ -396,25 +394,42 @@ struct TopLeftCase {
 
 std::vector<TopLeftCase> top_left_cases() {
   return {
-      {"left edge owned", {{{10.5, 4.25}, {30.25, 20.25}, {10.5, 40.25}}},
+      {"left edge owned",
+       {{{10.5, 4.25}, {30.25, 20.25}, {10.5, 40.25}}},
        {{10, 20, 1}, {10, 4, 1}, {10, 39, 1}, {9, 20, 0}, {10, 40, 0}}},
-      {"right edge not owned", {{{30.5, 4.25}, {30.5, 40.25}, {10.25, 20.25}}},
+      {"right edge not owned",
+       {{{30.5, 4.25}, {30.5, 40.25}, {10.25, 20.25}}},
        {{30, 20, 0}, {30, 10, 0}, {29, 20, 1}, {29, 10, 1}}},
-      {"top edge owned", {{{5.25, 30.5}, {20.25, 5.25}, {40.25, 30.5}}},
+      {"top edge owned",
+       {{{5.25, 30.5}, {20.25, 5.25}, {40.25, 30.5}}},
        {{20, 30, 1}, {5, 30, 1}, {39, 30, 1}, {20, 31, 0}, {20, 29, 1}}},
-      {"bottom edge not owned", {{{5.25, 10.5}, {40.25, 10.5}, {20.25, 35.25}}},
+      {"bottom edge not owned",
+       {{{5.25, 10.5}, {40.25, 10.5}, {20.25, 35.25}}},
        {{20, 10, 0}, {6, 10, 0}, {20, 11, 1}, {20, 9, 0}}},
       {"rectangle with corners on centres",
        {{{10.5, 5.5}, {20.5, 5.5}, {20.5, 15.5}}, {{10.5, 5.5}, {20.5, 15.5}, {10.5, 15.5}}},
-       {{10, 15, 1}, {19, 15, 1}, {10, 6, 1}, {19, 6, 1}, {10, 5, 0}, {20, 15, 0}, {20, 5, 0}, {10, 16, 0},
-        {15, 10, 1}, {11, 6, 1}, {12, 7, 1}}},
-      {"vertex on a centre, left and top edges", {{{20.5, 20.5}, {20.5, 10.25}, {30.25, 20.5}}},
+       {{10, 15, 1},
+        {19, 15, 1},
+        {10, 6, 1},
+        {19, 6, 1},
+        {10, 5, 0},
+        {20, 15, 0},
+        {20, 5, 0},
+        {10, 16, 0},
+        {15, 10, 1},
+        {11, 6, 1},
+        {12, 7, 1}}},
+      {"vertex on a centre, left and top edges",
+       {{{20.5, 20.5}, {20.5, 10.25}, {30.25, 20.5}}},
        {{20, 20, 1}, {20, 11, 1}, {29, 20, 1}, {20, 21, 0}, {19, 20, 0}}},
-      {"vertex on a centre, right and bottom edges", {{{20.5, 20.5}, {20.5, 30.75}, {10.75, 20.5}}},
+      {"vertex on a centre, right and bottom edges",
+       {{{20.5, 20.5}, {20.5, 30.75}, {10.75, 20.5}}},
        {{20, 20, 0}, {20, 25, 0}, {15, 20, 0}, {19, 21, 1}}},
-      {"vertex on a centre, right and top edges", {{{20.5, 20.5}, {10.75, 20.5}, {20.5, 10.75}}},
+      {"vertex on a centre, right and top edges",
+       {{{20.5, 20.5}, {10.75, 20.5}, {20.5, 10.75}}},
        {{20, 20, 0}, {15, 20, 1}, {20, 15, 0}, {19, 19, 1}}},
-      {"vertex on a centre, left and bottom edges", {{{20.5, 20.5}, {30.25, 20.5}, {20.5, 30.25}}},
+      {"vertex on a centre, left and bottom edges",
+       {{{20.5, 20.5}, {30.25, 20.5}, {20.5, 30.25}}},
        {{20, 20, 0}, {25, 20, 0}, {20, 25, 1}, {21, 21, 1}}},
   };
 }
@@ -427,12 +442,12 @@ TEST(RasterTopLeft, EdgeOwnershipIndependentOfWindingAndRotation) {
     for (int S : {4, 8}) {
       const std::vector<int> want = ref_counts(tc.tris, W, H, S);
       for (const Probe& p : tc.probes)
-        ASSERT_EQ(at(want, W, p.x, p.y), p.covered) << "reference disagrees with probe: " << tc.name << " (" << p.x
-                                                   << ", " << p.y << ")";
+        ASSERT_EQ(at(want, W, p.x, p.y), p.covered)
+            << "reference disagrees with probe: " << tc.name << " (" << p.x << ", " << p.y << ")";
       for (bool reverse : {false, true}) {
         for (int r = 0; r < 3; ++r) {
-          SCOPED_TRACE(::testing::Message() << tc.name << " S=" << S << (reverse ? " clockwise" : " ccw")
-                                            << " rotation=" << r);
+          SCOPED_TRACE(::testing::Message()
+                       << tc.name << " S=" << S << (reverse ? " clockwise" : " ccw") << " rotation=" << r);
           std::vector<WinTri> tris;
           for (const WinTri& t : tc.tris) tris.push_back(arranged(t, r, reverse));
           Context ctx(make_config(W, H, S, 16, 1));
@@ -440,7 +455,8 @@ TEST(RasterTopLeft, EdgeOwnershipIndependentOfWindingAndRotation) {
           start_counting(ctx);
           draw_wintris(ctx, tris);
           const std::vector<int> got = read_counts(ctx);
-          for (const Probe& p : tc.probes) EXPECT_EQ(at(got, W, p.x, p.y), p.covered) << "(" << p.x << ", " << p.y << ")";
+          for (const Probe& p : tc.probes)
+            EXPECT_EQ(at(got, W, p.x, p.y), p.covered) << "(" << p.x << ", " << p.y << ")";
           EXPECT_TRUE(same_counts(got, want, W));
         }
       }
@@ -541,14 +557,14 @@ TEST(RasterSampling, TinyTriangles) {
 TEST(RasterClip, EightUserPlanesKeepExactlyTheirSide) {
   constexpr int W = 64, H = 64;
   const std::vector<vec4> planes = {
-      {1, 0, 0, -10.25f},  // x >= 10.25
-      {-1, 0, 0, 50.75f},  // x <= 50.75
-      {0, 1, 0, -8.25f},   // y >= 8.25
-      {0, -1, 0, 55.75f},  // y <= 55.75
-      {1, 1, 0, -30.5f},   // x + y >= 30.5
-      {-1, 1, 0, 30.5f},   // x - y <= 30.5
-      {1, -1, 0, 35.5f},   // y - x <= 35.5
-      {-1, -1, 0, 100.5f}, // x + y <= 100.5
+      {1, 0, 0, -10.25f},   // x >= 10.25
+      {-1, 0, 0, 50.75f},   // x <= 50.75
+      {0, 1, 0, -8.25f},    // y >= 8.25
+      {0, -1, 0, 55.75f},   // y <= 55.75
+      {1, 1, 0, -30.5f},    // x + y >= 30.5
+      {-1, 1, 0, 30.5f},    // x - y <= 30.5
+      {1, -1, 0, 35.5f},    // y - x <= 35.5
+      {-1, -1, 0, 100.5f},  // x + y <= 100.5
   };
   std::vector<int> want(static_cast<size_t>(W) * H, 0);
   for (int y = 0; y < H; ++y)
@@ -628,12 +644,14 @@ TEST(RasterClip, RandomUserPlanesCutMeshWatertight) {
       std::vector<glm::dvec4> planes;
       for (int k = 0; k < nplanes; ++k) {
         double ang = uni(g, 0.0, 2.0 * std::numbers::pi);
-        const vec3 through = k % 3 == 0 ? v[static_cast<size_t>(uni_int(g, static_cast<int>(v.size())))]
-                                        : vec3(static_cast<float>(uni(g, 8, 56)), static_cast<float>(uni(g, 8, 56)), 0.0f);
+        const vec3 through = k % 3 == 0
+                                 ? v[static_cast<size_t>(uni_int(g, static_cast<int>(v.size())))]
+                                 : vec3(static_cast<float>(uni(g, 8, 56)), static_cast<float>(uni(g, 8, 56)), 0.0f);
         if (k % 3 == 1) {  // nearly parallel to a grid edge
           const uint32_t t = idx[static_cast<size_t>(uni_int(g, static_cast<int>(idx.size())))];
           const vec3 e = v[t + 1 < v.size() ? t + 1 : t - 1] - v[t];
-          ang = std::atan2(static_cast<double>(e.y), static_cast<double>(e.x)) + std::numbers::pi / 2 + uni(g, -1e-3, 1e-3);
+          ang = std::atan2(static_cast<double>(e.y), static_cast<double>(e.x)) + std::numbers::pi / 2 +
+                uni(g, -1e-3, 1e-3);
         }
         const double nx = std::cos(ang), ny = std::sin(ang);
         planes.emplace_back(nx, ny, 0.0, -(nx * through.x + ny * through.y));
@@ -655,7 +673,8 @@ TEST(RasterClip, RandomUserPlanesCutMeshWatertight) {
           double dmin = 1e30;
           for (const glm::dvec4& p : planes) {
             // The plane as the Context stores it: float coefficients.
-            const double d = static_cast<float>(p.x) * (x + 0.5) + static_cast<float>(p.y) * (y + 0.5) + static_cast<float>(p.w);
+            const double d =
+                static_cast<float>(p.x) * (x + 0.5) + static_cast<float>(p.y) * (y + 0.5) + static_cast<float>(p.w);
             dmin = std::min(dmin, d);
           }
           if (dmin > 0.1) {
@@ -742,7 +761,8 @@ TEST(RasterClip, NearPlaneKeepsTheFarSide) {
       ctx.rotate(static_cast<float>(roll), vec3(0, 0, 1));
       start_counting(ctx);
       const float z0 = 5.0f, z1 = static_cast<float>(-kEdge);
-      draw_positions(ctx, {{-100, -1, z0}, {100, -1, z0}, {100, -1, z1}, {-100, -1, z0}, {100, -1, z1}, {-100, -1, z1}});
+      draw_positions(ctx,
+                     {{-100, -1, z0}, {100, -1, z0}, {100, -1, z1}, {-100, -1, z0}, {100, -1, z1}, {-100, -1, z1}});
       const std::vector<int> got = read_counts(ctx);
       EXPECT_GT(ctx.stats().total.clip_primitives_clipped, 0u);
 
@@ -779,11 +799,19 @@ TEST(RasterClip, HugeTrianglesFillViewportOnce) {
   const float M = 1.0e6f;
   const std::vector<std::vector<vec3>> meshes = {
       {{-M, -M, 0}, {M, -M, 0}, {M, M, 0}, {-M, -M, 0}, {M, M, 0}, {-M, M, 0}},  // a quad
-      {{-M, -M, 0}, {3 * M, -M, 0}, {-M, 3 * M, 0}},                           // one triangle
-      {{40.3f, 30.7f, 0}, {-M, -M, 0}, {M, -0.7f * M, 0},                       // a fan around an
-       {40.3f, 30.7f, 0}, {M, -0.7f * M, 0}, {0.9f * M, M, 0},                   // interior point
-       {40.3f, 30.7f, 0}, {0.9f * M, M, 0}, {-0.2f * M, 1.1f * M, 0},
-       {40.3f, 30.7f, 0}, {-0.2f * M, 1.1f * M, 0}, {-M, -M, 0}},
+      {{-M, -M, 0}, {3 * M, -M, 0}, {-M, 3 * M, 0}},                             // one triangle
+      {{40.3f, 30.7f, 0},
+       {-M, -M, 0},
+       {M, -0.7f * M, 0},  // a fan around an
+       {40.3f, 30.7f, 0},
+       {M, -0.7f * M, 0},
+       {0.9f * M, M, 0},  // interior point
+       {40.3f, 30.7f, 0},
+       {0.9f * M, M, 0},
+       {-0.2f * M, 1.1f * M, 0},
+       {40.3f, 30.7f, 0},
+       {-0.2f * M, 1.1f * M, 0},
+       {-M, -M, 0}},
   };
   for (int S : {4, 8}) {
     for (size_t k = 0; k < meshes.size(); ++k) {
@@ -808,8 +836,8 @@ TEST(RasterClip, EnormousFiniteClipCoordinatesFillViewportOnce) {
   constexpr int W = 64, H = 64;
   const float big = 1.0e38f, q = 3.0e10f;  // q NDC units: about 1e12 pixels
   const std::vector<std::vector<vec3>> meshes = {
-      {{-0.999f, -0.999f, 0}, {big, -0.999f, 0}, {-0.999f, big, 0}},      // huge one way
-      {{-3 * big, -3 * big, 0}, {3 * big, -3 * big, 0}, {0, 3 * big, 0}},  // huge both ways
+      {{-0.999f, -0.999f, 0}, {big, -0.999f, 0}, {-0.999f, big, 0}},             // huge one way
+      {{-3 * big, -3 * big, 0}, {3 * big, -3 * big, 0}, {0, 3 * big, 0}},        // huge both ways
       {{-q, -q, 0}, {q, -q, 0}, {q, q, 0}, {-q, -q, 0}, {q, q, 0}, {-q, q, 0}},  // a quad
   };
   for (size_t k = 0; k < meshes.size(); ++k) {
@@ -835,9 +863,9 @@ TEST(RasterFacing, CullingByWinding) {
     bool left, right;
   };
   const std::vector<Case> cases = {
-      {CullMode::None, true, true, true},          {CullMode::Back, true, true, false},
-      {CullMode::Front, true, false, true},        {CullMode::FrontAndBack, true, false, false},
-      {CullMode::Back, false, false, true},        {CullMode::Front, false, true, false},
+      {CullMode::None, true, true, true},   {CullMode::Back, true, true, false},
+      {CullMode::Front, true, false, true}, {CullMode::FrontAndBack, true, false, false},
+      {CullMode::Back, false, false, true}, {CullMode::Front, false, true, false},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(::testing::Message() << "cull=" << static_cast<int>(c.cull) << " front_ccw=" << c.front_ccw);
@@ -915,11 +943,11 @@ TEST(RasterLines, XMajorOnePixelPerColumn) {
     float x0, y0, x1, y1;
   };
   const std::vector<Line> lines = {
-      {5.25f, 20.3f, 50.75f, 20.3f},   // horizontal
-      {4.3f, 7.7f, 58.6f, 40.1f},      // shallow rising
-      {3.1f, 40.2f, 60.2f, 2.9f},      // shallow falling
-      {10.0f, 10.0f, 40.0f, 40.0f},    // 45 degrees (x-major by the tie rule)
-      {59.7f, 30.4f, 6.2f, 12.9f},     // right to left
+      {5.25f, 20.3f, 50.75f, 20.3f},  // horizontal
+      {4.3f, 7.7f, 58.6f, 40.1f},     // shallow rising
+      {3.1f, 40.2f, 60.2f, 2.9f},     // shallow falling
+      {10.0f, 10.0f, 40.0f, 40.0f},   // 45 degrees (x-major by the tie rule)
+      {59.7f, 30.4f, 6.2f, 12.9f},    // right to left
   };
   for (int S : {4, 8}) {
     for (size_t k = 0; k < lines.size(); ++k) {
@@ -963,9 +991,12 @@ TEST(RasterLines, YMajorAndPolylines) {
       expect_one_hit_between(rows, 3.4, 60.5, 3.2, 60.7, "row");
     }
     {
-      const std::vector<int> got =
-          line_strip_counts(make_config(W, H, S), {{1.3f, 30.2f, 0}, {9.7f, 35.1f, 0}, {17.5f, 34.2f, 0},
-                                                   {18.6f, 33.9f, 0}, {30.2f, 24.3f, 0}, {46.6f, 25.4f, 0}});
+      const std::vector<int> got = line_strip_counts(make_config(W, H, S), {{1.3f, 30.2f, 0},
+                                                                            {9.7f, 35.1f, 0},
+                                                                            {17.5f, 34.2f, 0},
+                                                                            {18.6f, 33.9f, 0},
+                                                                            {30.2f, 24.3f, 0},
+                                                                            {46.6f, 25.4f, 0}});
       std::vector<int> columns(W, 0);
       for (int x = 0; x < W; ++x)
         for (int y = 0; y < H; ++y) columns[x] += at(got, W, x, y);
@@ -1131,8 +1162,8 @@ TEST(RasterBadInput, NonFiniteAfterTransformDrawsNothing) {
     // lands at 10 pixels.
     const float e = 1.0e-37f;
     const std::vector<vec3> pos = {
-        {0, 0, 0}, {120, 0, 0}, {0, 1, 0},         // vertex 1 becomes infinite
-        {0, 0, 0}, {e, 0, 0}, {0, e, 0},           // finite: (0, 0), (10, 0), (0, 10) pixels
+        {0, 0, 0}, {120, 0, 0},    {0, 1, 0},      // vertex 1 becomes infinite
+        {0, 0, 0}, {e, 0, 0},      {0, e, 0},      // finite: (0, 0), (10, 0), (0, 10) pixels
         {0, 0, 0}, {-120, 120, 0}, {120, 120, 0},  // two vertices infinite, of both signs
     };
     draw_positions(ctx, pos);

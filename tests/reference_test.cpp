@@ -14,8 +14,8 @@
 #include "bench/reference/reference.hpp"
 #include "framebuffer/error.hpp"
 #include "scenes/gltf_loader.hpp"
-#include "tests/support/objects.hpp"
 #include "techniques/frame/scene_render.hpp"
+#include "tests/support/objects.hpp"
 
 namespace onyx {
 namespace {

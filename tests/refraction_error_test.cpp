@@ -17,11 +17,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/studies/refraction_error_lib.hpp"
 #include "framebuffer/error.hpp"
 #include "scenes/gltf_loader.hpp"
-#include "techniques/specular_math.hpp"
-#include "bench/studies/refraction_error_lib.hpp"
 #include "techniques/frame/scene_render.hpp"
+#include "techniques/specular_math.hpp"
 
 #ifndef ONYX_REFRACTION_ERROR_EXE
 #error "ONYX_REFRACTION_ERROR_EXE: the path of onyx_refraction_error"
@@ -45,7 +45,8 @@ RefractionError sweep_point(const SlabSweep::Config& config, double angle, int s
   MeasureOptions mo;
   mo.only_path = slab_path(config);
   mo.keep_maps = maps;
-  return measure_refraction_error(slab_setup(SlabSweep{}, config, angle, size, size), all_refraction_combinations(), mo);
+  return measure_refraction_error(slab_setup(SlabSweep{}, config, angle, size, size), all_refraction_combinations(),
+                                  mo);
 }
 
 // Snell's law from angles (n1 sin t1 = n2 sin t2), not from refract_direction's vector form.
@@ -134,7 +135,8 @@ TEST(RefractionError, TangentImageErrorGrowsWithTheIncidenceAngle) {
   for (const SlabSweep::Config& config : {slab(0.02), slab(0.5), block(0.5)}) {
     double last = -1.0;
     for (double a : {0.0, 20.0, 40.0, 50.0}) {
-      const CombinationError& c = combo(sweep_point(config, a, 48), RefractionViewpoint::Tangent, RefractionCorrection::Image);
+      const CombinationError& c =
+          combo(sweep_point(config, a, 48), RefractionViewpoint::Tangent, RefractionCorrection::Image);
       ASSERT_GT(c.stats.count, 100u) << config.label << " " << config.thickness << " m at " << a;
       EXPECT_GT(c.stats.rms, last) << config.label << " " << config.thickness << " m at " << a << " degrees";
       last = c.stats.rms;
@@ -212,7 +214,8 @@ CliRun run_cli(const std::string& args, const std::filesystem::path& dir) {
 }
 
 TEST(RefractionError, CliRejectsAnUnknownSceneAndBadNumbersWritingNothing) {
-  const auto dir = std::filesystem::temp_directory_path() / ("onyx_refraction_error_test_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("onyx_refraction_error_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string json = (dir / "out.json").string();
   const CliRun a = run_cli("frosted no-such-scene --width 16 --height 16 --no-sweep --json '" + json + "'", dir);

@@ -81,7 +81,8 @@ TEST(SamplePatternNames, RoundTripAndUnknown) {
   EXPECT_EQ(to_string(SamplePattern::Stratified), "stratified");
   EXPECT_EQ(to_string(SamplePattern::Halton), "halton");
   EXPECT_EQ(parse_enum<SamplePattern>("HALTON"), SamplePattern::Halton);
-  for (const char* bad : {"", "jitter", "tables", "halton2", " table"}) EXPECT_FALSE(parse_enum<SamplePattern>(bad)) << bad;
+  for (const char* bad : {"", "jitter", "tables", "halton2", " table"})
+    EXPECT_FALSE(parse_enum<SamplePattern>(bad)) << bad;
   // A value outside the table (a cast) has no name; the trace writes "?" before the API refuses it.
   EXPECT_FALSE(is_valid(static_cast<SamplePattern>(7)));
   EXPECT_EQ(to_string(static_cast<SamplePattern>(7)), "?");

@@ -2,6 +2,7 @@
 // onyx's loader, has what issue 4 asks of it, and is byte-identical to a fresh generation.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <filesystem>
@@ -10,7 +11,6 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "scenes/gltf_loader.hpp"
 #include "scenes/scene_suite.hpp"
@@ -196,13 +196,15 @@ TEST(SceneSuite, ShadowsCameraInsideTheShadeShadow) {
   const glm::vec3 eye(s.cameras.at(0).world[3]);
   EXPECT_TRUE(segment_hits_box(light, eye, shade->bounds_min, shade->bounds_max));
   // The light is inside the shade, the camera outside its box, and the segment crosses the hull.
-  EXPECT_TRUE(glm::all(glm::greaterThan(light, shade->bounds_min)) && glm::all(glm::lessThan(light, shade->bounds_max)));
+  EXPECT_TRUE(glm::all(glm::greaterThan(light, shade->bounds_min)) &&
+              glm::all(glm::lessThan(light, shade->bounds_max)));
   EXPECT_FALSE(glm::all(glm::greaterThan(eye, shade->bounds_min)) && glm::all(glm::lessThan(eye, shade->bounds_max)));
   size_t hits = 0;
   for (size_t t = 0; t < shade->triangle_count(); ++t) {
     glm::vec3 v[3];
     for (int k = 0; k < 3; ++k) {
-      v[k] = glm::vec3(shade->world * glm::vec4(shade->positions[shade->indices[3 * t + static_cast<size_t>(k)]], 1.0f));
+      v[k] =
+          glm::vec3(shade->world * glm::vec4(shade->positions[shade->indices[3 * t + static_cast<size_t>(k)]], 1.0f));
     }
     hits += segment_hits(light, eye, v[0], v[1], v[2]) ? 1 : 0;
   }
@@ -264,7 +266,7 @@ TEST(SceneSuite, ClipProbeIsDenseAndHasAClipSurface) {
   ASSERT_NE(clip, nullptr);
   EXPECT_TRUE(clip->clip_surface);
   EXPECT_EQ(material_of(s, *clip).alpha_mode, AlphaMode::Blend);  // faint, where drawn as an object
-  EXPECT_GT(clip->bounds_min.y, 0.0f);  // it does not cut the floor
+  EXPECT_GT(clip->bounds_min.y, 0.0f);                            // it does not cut the floor
 
   // The clip cuts into the torus from the camera side: a vertex is cut away when its line of
   // sight meets the clip surface beyond it. Some are, all on the camera's side, and most are not.

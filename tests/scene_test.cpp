@@ -39,11 +39,11 @@ struct Geometry {
     std::string j = "\"buffers\":[{\"byteLength\":" + std::to_string(bytes.size()) +
                     ",\"uri\":\"data:application/octet-stream;base64," + base64(bytes) + "\"}],";
     j += "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":" + std::to_string(pbytes) +
-         "},{\"buffer\":0,\"byteOffset\":" + std::to_string(pbytes) + ",\"byteLength\":" +
-         std::to_string(ibytes) + "}],";
-    j += "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":" +
-         std::to_string(pos.size() / 3) + ",\"type\":\"VEC3\"},{\"bufferView\":1,\"componentType\":5125,\"count\":" +
-         std::to_string(idx.size()) + ",\"type\":\"SCALAR\"}]";
+         "},{\"buffer\":0,\"byteOffset\":" + std::to_string(pbytes) + ",\"byteLength\":" + std::to_string(ibytes) +
+         "}],";
+    j += "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":" + std::to_string(pos.size() / 3) +
+         ",\"type\":\"VEC3\"},{\"bufferView\":1,\"componentType\":5125,\"count\":" + std::to_string(idx.size()) +
+         ",\"type\":\"SCALAR\"}]";
     return j;
   }
 };
@@ -61,8 +61,8 @@ std::string write(const std::string& name, const std::string& text) {
 }
 
 // A file with one mesh (one primitive, material 0 if materials given) on one node.
-std::string one_mesh(const Geometry& g, const std::string& node = "{\"mesh\":0}",
-                     const std::string& materials = "", const std::string& prim_extra = "") {
+std::string one_mesh(const Geometry& g, const std::string& node = "{\"mesh\":0}", const std::string& materials = "",
+                     const std::string& prim_extra = "") {
   std::string j = "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],";
   j += "\"nodes\":[" + node + "],";
   j += "\"meshes\":[{\"name\":\"thing\",\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1" +
@@ -101,8 +101,7 @@ std::string error_of(const std::string& path) {
   return "no error";
 }
 
-#define EXPECT_CONTAINS(hay, needle) \
-  EXPECT_NE(std::string(hay).find(needle), std::string::npos) << "message: " << (hay)
+#define EXPECT_CONTAINS(hay, needle) EXPECT_NE(std::string(hay).find(needle), std::string::npos) << "message: " << (hay)
 
 TEST(Scene, CubeIsClosedManifold) {
   const Scene s = load_gltf(write("cube.gltf", one_mesh(cube())));
@@ -144,7 +143,8 @@ TEST(Scene, NodeHierarchyComposesTransforms) {
   const float h = std::sqrt(0.5f);
   const std::string nodes =
       "{\"translation\":[10,0,0],\"children\":[1]},"
-      "{\"mesh\":0,\"rotation\":[0,0," + std::to_string(h) + "," + std::to_string(h) + "],\"scale\":[2,2,2]}";
+      "{\"mesh\":0,\"rotation\":[0,0," +
+      std::to_string(h) + "," + std::to_string(h) + "],\"scale\":[2,2,2]}";
   const Scene s = load_gltf(write("hierarchy.gltf", one_mesh(quad(), nodes)));
   ASSERT_EQ(s.meshes.size(), 1u);
   const SceneMesh& m = s.meshes[0];
@@ -167,14 +167,16 @@ TEST(Scene, NodeHierarchyComposesTransforms) {
 }
 
 TEST(Scene, NodeMatrix) {
-  const Scene s = load_gltf(write("matrix.gltf", one_mesh(quad(), "{\"mesh\":0,\"matrix\":[1,0,0,0, 0,1,0,0, 0,0,1,0, 3,4,5,1]}")));
+  const Scene s =
+      load_gltf(write("matrix.gltf", one_mesh(quad(), "{\"mesh\":0,\"matrix\":[1,0,0,0, 0,1,0,0, 0,0,1,0, 3,4,5,1]}")));
   EXPECT_EQ(s.meshes[0].bounds_min, glm::vec3(3, 4, 5));
 }
 
 const char* kMirror = "{\"name\":\"glass\",\"extras\":{\"onyx\":{\"specular\":\"mirror\",\"reflectance\":0.8}}}";
 
 TEST(Scene, MirrorQuadHasOnePlanarFace) {
-  const Scene s = load_gltf(write("mirror.gltf", one_mesh(quad(2.0f), "{\"mesh\":0,\"translation\":[0,0,1]}", kMirror)));
+  const Scene s =
+      load_gltf(write("mirror.gltf", one_mesh(quad(2.0f), "{\"mesh\":0,\"translation\":[0,0,1]}", kMirror)));
   const SceneMesh& m = s.meshes[0];
   ASSERT_EQ(s.materials.size(), 1u);
   EXPECT_EQ(s.materials[0].specular, SpecularKind::Mirror);
@@ -225,7 +227,8 @@ TEST(Scene, LightsAndCamera) {
       "{\"name\":\"lamp\",\"type\":\"point\",\"color\":[1,0.5,0.25],\"intensity\":20,\"range\":9},"
       "{\"type\":\"spot\",\"spot\":{\"innerConeAngle\":0.2,\"outerConeAngle\":0.5}},"
       "{\"type\":\"directional\"}]}},"
-      "\"cameras\":[{\"type\":\"perspective\",\"perspective\":{\"yfov\":0.8,\"aspectRatio\":1.5,\"znear\":0.1,\"zfar\":100}},"
+      "\"cameras\":[{\"type\":\"perspective\",\"perspective\":{\"yfov\":0.8,\"aspectRatio\":1.5,\"znear\":0.1,\"zfar\":"
+      "100}},"
       "{\"type\":\"orthographic\",\"orthographic\":{\"xmag\":2,\"ymag\":1,\"znear\":0,\"zfar\":10}}],"
       "\"scene\":0,\"scenes\":[{\"nodes\":[0,1,2,3]}],\"nodes\":["
       "{\"translation\":[1,2,3],\"extensions\":{\"KHR_lights_punctual\":{\"light\":0}}},"
@@ -273,7 +276,7 @@ TEST(Scene, TransmissionIorAndAlpha) {
   EXPECT_FLOAT_EQ(m.transmission, 0.9f);
   EXPECT_FLOAT_EQ(m.transmittance, 0.9f);  // defaults to the transmission factor
   EXPECT_FLOAT_EQ(m.ior, 1.33f);
-  EXPECT_FLOAT_EQ(m.ward_alpha, 0.25f);    // defaults to roughness^2
+  EXPECT_FLOAT_EQ(m.ward_alpha, 0.25f);  // defaults to roughness^2
   EXPECT_EQ(m.specular, SpecularKind::Refractive);
   EXPECT_FLOAT_EQ(m.translucency_fog, 2.0f);
   EXPECT_FLOAT_EQ(m.shear_jitter, 0.01f);
@@ -303,8 +306,10 @@ TEST(Scene, BinaryGlb) {
   std::memcpy(bin.data() + g.pos.size() * 4, g.idx.data(), g.idx.size() * 4);
   const size_t b = j.find("\"buffers\":[{"), e = j.find("}],", b);
   j = j.substr(0, b) + "\"buffers\":[{\"byteLength\":" + std::to_string(bin.size()) + j.substr(e);
-  std::string json = "{\"asset\":{\"version\":\"2.0\"},\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],"
-                     "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1}]}]," + j + "}";
+  std::string json =
+      "{\"asset\":{\"version\":\"2.0\"},\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],"
+      "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1}]}]," +
+      j + "}";
   while (json.size() % 4) json += ' ';
   while (bin.size() % 4) bin.push_back(0);
   std::string out = "glTF";
@@ -425,8 +430,11 @@ std::string with_mesh_extras(const std::string& extras) {
 
 TEST(Scene, ClipSurfaceIsAMeshKey) {
   EXPECT_FALSE(load_gltf(write("plain.gltf", one_mesh(quad()))).meshes.at(0).clip_surface);
-  EXPECT_TRUE(load_gltf(write("clip.gltf", with_mesh_extras("{\"onyx\":{\"clip_surface\":true}}"))).meshes.at(0).clip_surface);
-  EXPECT_FALSE(load_gltf(write("noclip.gltf", with_mesh_extras("{\"onyx\":{\"clip_surface\":false}}"))).meshes.at(0).clip_surface);
+  EXPECT_TRUE(
+      load_gltf(write("clip.gltf", with_mesh_extras("{\"onyx\":{\"clip_surface\":true}}"))).meshes.at(0).clip_surface);
+  EXPECT_FALSE(load_gltf(write("noclip.gltf", with_mesh_extras("{\"onyx\":{\"clip_surface\":false}}")))
+                   .meshes.at(0)
+                   .clip_surface);
   // Other extras (not onyx's) are the file's own business.
   EXPECT_FALSE(load_gltf(write("other.gltf", with_mesh_extras("{\"note\":1}"))).meshes.at(0).clip_surface);
 }
@@ -434,7 +442,8 @@ TEST(Scene, ClipSurfaceIsAMeshKey) {
 TEST(SceneErrors, BadClipSurfaceExtras) {
   // (A JSON null is not among them: tinygltf drops null members, so it reads as absent.)
   for (const char* bad : {"1", "\"true\"", "[true]", "{\"on\":true}"}) {
-    const std::string e = error_of(write("clipbad.gltf", with_mesh_extras(std::string("{\"onyx\":{\"clip_surface\":") + bad + "}}")));
+    const std::string e =
+        error_of(write("clipbad.gltf", with_mesh_extras(std::string("{\"onyx\":{\"clip_surface\":") + bad + "}}")));
     EXPECT_CONTAINS(e, "clipbad.gltf");
     EXPECT_CONTAINS(e, "meshes[0].extras.onyx.clip_surface: must be true or false");
   }

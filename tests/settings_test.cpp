@@ -47,7 +47,8 @@ TEST(Settings, DocsTableIsCurrent) {
   std::ostringstream text;
   text << in.rdbuf();
   EXPECT_TRUE(text.str() == settings_markdown())
-      << path << " differs from the settings table; regenerate it: build/bin/onyx settings --markdown > docs/settings.md";
+      << path
+      << " differs from the settings table; regenerate it: build/bin/onyx settings --markdown > docs/settings.md";
 }
 
 TEST(Settings, KeysAreUniqueAndFound) {
@@ -102,7 +103,8 @@ TEST(Settings, BadValuesNameTheKeyTheValueAndTheChoices) {
     EXPECT_NE(e.find("got 'bogus'"), std::string::npos) << e;
   }
   EXPECT_EQ(error_of("indirect", "photons"), "--set indirect: expected none, constant or radiosity, got 'photons'");
-  EXPECT_EQ(error_of("lighting.model", "cook"), "--set lighting.model: expected blinn, phong, fit-phong or ward, got 'cook'");
+  EXPECT_EQ(error_of("lighting.model", "cook"),
+            "--set lighting.model: expected blinn, phong, fit-phong or ward, got 'cook'");
   EXPECT_EQ(error_of("transparency.method", "btf3"),
             "--set transparency.method: expected btf2, btf1, ftb-dz, ftb-tz, ftb-copy, dual-peel, wboit or reference, "
             "got 'btf3'");
@@ -118,7 +120,8 @@ TEST(Settings, BadValuesNameTheKeyTheValueAndTheChoices) {
   EXPECT_EQ(error_of("reference.glossy", "yes"), "--set reference.glossy: expected on or off, got 'yes'");
   EXPECT_EQ(error_of("clip.surface", ""), "--set clip.surface: expected a mesh name or none, got ''");
   const std::string unknown = error_of("transparency.mode", "x");
-  EXPECT_EQ(unknown.rfind("--set: unknown setting 'transparency.mode' (known: transparency.method, ", 0), 0u) << unknown;
+  EXPECT_EQ(unknown.rfind("--set: unknown setting 'transparency.mode' (known: transparency.method, ", 0), 0u)
+      << unknown;
 }
 
 TEST(Settings, ValuesReachTheirFields) {

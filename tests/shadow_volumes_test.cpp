@@ -140,7 +140,8 @@ int exact(const ShadowTest& t, double x, double y) {
   if (std::abs(p.x) > 8 || std::abs(p.z) > 8) return -1;
   for (const Object& c : t.casters)  // a caster in front of the floor point
     for (size_t i = 0; i < c.indices.size(); i += 3)
-      if (hit(o, d, c.positions[c.indices[i]], c.positions[c.indices[i + 1]], c.positions[c.indices[i + 2]], tf * (1 - 1e-9)))
+      if (hit(o, d, c.positions[c.indices[i]], c.positions[c.indices[i + 1]], c.positions[c.indices[i + 2]],
+              tf * (1 - 1e-9)))
         return -1;
   const glm::dvec3 to = t.light - p;
   for (const Object& c : t.casters)
@@ -156,12 +157,13 @@ struct Compare {
 
 Compare compare(const ShadowTest& t, const std::vector<uint8_t>& img) {
   Compare c;
-  c.edge = for_each_interior_pixel(img, [&](double x, double y) { return exact(t, x, y); },
-                                   [&](int s, uint8_t v) {
-                                     const int got = (v == 178 || v == 179) ? 0 : v == 51 ? 1 : 2;  // 0.7 lit, 0.2 shadowed
-                                     if (got != s) ++c.wrong;
-                                     (s ? c.shadowed : c.lit) += 1;
-                                   });
+  c.edge = for_each_interior_pixel(
+      img, [&](double x, double y) { return exact(t, x, y); },
+      [&](int s, uint8_t v) {
+        const int got = (v == 178 || v == 179) ? 0 : v == 51 ? 1 : 2;  // 0.7 lit, 0.2 shadowed
+        if (got != s) ++c.wrong;
+        (s ? c.shadowed : c.lit) += 1;
+      });
   return c;
 }
 
@@ -380,7 +382,8 @@ TEST(ShadowVolumes, LightFromAMirrorAndItsShadowsMatchTheMirroredGeometry) {
   const glm::dvec3 virt(-4.0, 1.6, 0.0);
   auto blocked = [&](const glm::dvec3& a, const glm::dvec3& b) {
     for (size_t i = 0; i < box.indices.size(); i += 3)
-      if (hit(a, b - a, box.positions[box.indices[i]], box.positions[box.indices[i + 1]], box.positions[box.indices[i + 2]], 1.0))
+      if (hit(a, b - a, box.positions[box.indices[i]], box.positions[box.indices[i + 1]],
+              box.positions[box.indices[i + 2]], 1.0))
         return true;
     return false;
   };
@@ -412,7 +415,8 @@ TEST(ShadowVolumes, AReclassifiedVolumeEqualsARebuiltOne) {
   Object o = test::box({0.3f, 0.5f, -0.2f}, {0.4f, 0.5f, 0.3f}, {1, 1, 1, 1});
   std::vector<glm::dvec3> p(o.positions.begin(), o.positions.end());
   const ShadowCaster c = make_shadow_caster("box", p, o.indices);
-  const VirtualLight vl = mirror_light({c}, 0, {1.0, 3.0, 2.0, 1.0}, plane, {{0, 0, 0}, {0, 1, 0}, {0, 1, 1}}, 1.0, 20.0, "m");
+  const VirtualLight vl =
+      mirror_light({c}, 0, {1.0, 3.0, 2.0, 1.0}, plane, {{0, 0, 0}, {0, 1, 0}, {0, 1, 1}}, 1.0, 20.0, "m");
   // The mirrored caster built directly: mirrored positions, the winding turned round.
   std::vector<glm::dvec3> mp;
   for (const glm::dvec3& q : p) mp.emplace_back(vl.transform * glm::dvec4(q, 1.0));
@@ -555,7 +559,8 @@ TEST(ShadowVolumes, AShadowSeenInAMirrorMatchesTheMirroredView) {
 
   auto blocked = [&](const glm::dvec3& a, const glm::dvec3& b) {
     for (size_t i = 0; i < box.indices.size(); i += 3)
-      if (hit(a, b - a, box.positions[box.indices[i]], box.positions[box.indices[i + 1]], box.positions[box.indices[i + 2]], 1.0))
+      if (hit(a, b - a, box.positions[box.indices[i]], box.positions[box.indices[i + 1]],
+              box.positions[box.indices[i + 2]], 1.0))
         return true;
     return false;
   };
@@ -566,7 +571,7 @@ TEST(ShadowVolumes, AShadowSeenInAMirrorMatchesTheMirroredView) {
     const double tm = (-3.0 - o3.z) / d.z;  // the mirror plane
     const glm::dvec3 m = o3 + tm * d;
     if (std::abs(m.x) > 2.5 || m.y < 0.1 || m.y > 2.3) return -1;
-    if (blocked(o3, m)) return -1;  // the box in front of the mirror
+    if (blocked(o3, m)) return -1;       // the box in front of the mirror
     const glm::dvec3 r(d.x, d.y, -d.z);  // the reflected direction
     if (!(r.y < 0)) return -1;
     const double tf = -m.y / r.y;

@@ -28,9 +28,9 @@ namespace {
 
 using test::Object;
 
-constexpr int kSize = 200;           // pixels; the view spans [-4, 4] m: 0.04 m per pixel
+constexpr int kSize = 200;  // pixels; the view spans [-4, 4] m: 0.04 m per pixel
 constexpr double kPixel = 8.0 / kSize;
-constexpr double kLightX = -2.5;      // the light's centre at (-2.5, 3, 0)
+constexpr double kLightX = -2.5;  // the light's centre at (-2.5, 3, 0)
 constexpr double kLightHeight = 3.0;
 constexpr double kPlateHeight = 1.0;  // the caster's plate
 
@@ -75,7 +75,8 @@ HardwareConfig hardware(AccumFormat accum = AccumFormat::Int16) {
 void set_camera(Context& ctx, const glm::dvec2& pixel_jitter = glm::dvec2(0.0)) {
   ctx.matrix_mode(MatrixMode::Projection);
   ctx.load_identity();
-  ctx.translate({static_cast<float>(2.0 * pixel_jitter.x / kSize), static_cast<float>(2.0 * pixel_jitter.y / kSize), 0.0f});
+  ctx.translate(
+      {static_cast<float>(2.0 * pixel_jitter.x / kSize), static_cast<float>(2.0 * pixel_jitter.y / kSize), 0.0f});
   ctx.ortho(-4, 4, -4, 4, 1, 30);
   ctx.matrix_mode(MatrixMode::ModelView);
 }

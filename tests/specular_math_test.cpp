@@ -100,8 +100,7 @@ TEST(SpecularMath, ReflectionIsAnInvolutionWithDeterminantMinusOne) {
 TEST(SpecularMath, TangentLawMinusOneIsTheReflectionExactly) {
   Rng rng;
   std::vector<glm::dvec4> planes = {{0, 0, 1, -2}, {1, 0, 0, 0}, {0, -1, 0, 3.25}};
-  for (int k = 0; k < 50; ++k)
-    planes.push_back(plane_through({rng(-5, 5), rng(-5, 5), rng(-5, 5)}, rng.unit_vector()));
+  for (int k = 0; k < 50; ++k) planes.push_back(plane_through({rng(-5, 5), rng(-5, 5), rng(-5, 5)}, rng.unit_vector()));
   for (const glm::dvec4& p : planes) {
     const glm::dmat4 t = tangent_law_matrix(p, -1.0);
     const glm::dmat4 r = reflection_matrix(p);
@@ -318,8 +317,8 @@ TEST(SpecularMath, SnellRotationEyeSeesXAlongTheRefractedDirection) {
 TEST(SpecularMath, SnellRotationReportsAMissedPlaneAndTakesAGivenPoint) {
   const glm::dvec4 plane{0, 0, 1, 0};
   const glm::dvec3 eye(0, 0, 4);
-  EXPECT_EQ(snell_rotation_eye(eye, {0, 0.5, 1}, plane, 1.5).status, SnellStatus::MissesPlane);  // away
-  EXPECT_EQ(snell_rotation_eye(eye, {1, 0, 0}, plane, 1.5).status, SnellStatus::MissesPlane);    // parallel
+  EXPECT_EQ(snell_rotation_eye(eye, {0, 0.5, 1}, plane, 1.5).status, SnellStatus::MissesPlane);       // away
+  EXPECT_EQ(snell_rotation_eye(eye, {1, 0, 0}, plane, 1.5).status, SnellStatus::MissesPlane);         // parallel
   EXPECT_EQ(snell_rotation_eye({0, 0, 0}, {0, 0, -1}, plane, 1.5).status, SnellStatus::MissesPlane);  // on it
   EXPECT_EQ(snell_rotation_about(eye, eye, plane, 1.5).status, SnellStatus::MissesPlane);
   // The fallback about the face centre (4, 0, 0): incidence 45 degrees, into glass.
@@ -331,7 +330,8 @@ TEST(SpecularMath, SnellRotationReportsAMissedPlaneAndTakesAGivenPoint) {
   // Rotation about the y axis (d x N_in = (1, 0, -1) x (0, 0, -1) / sqrt(2) / sin 45 = (0, 1, 0)).
   EXPECT_LT(glm::length(sr.axis - glm::dvec3(0, 1, 0)), 1e-15);
   const glm::dvec3 virt = apply(sr.rotation, eye);
-  const glm::dvec3 expected = glm::dvec3(4, 0, 0) + std::sqrt(32.0) * glm::dvec3(-std::sin(theta_t), 0, std::cos(theta_t));
+  const glm::dvec3 expected =
+      glm::dvec3(4, 0, 0) + std::sqrt(32.0) * glm::dvec3(-std::sin(theta_t), 0, std::cos(theta_t));
   EXPECT_LT(glm::length(virt - expected), 1e-13);
   // Normal incidence: no rotation at all.
   const SnellRotation straight = snell_rotation_eye(eye, {0, 0, -1}, plane, 1.5);

@@ -25,9 +25,9 @@ namespace {
 
 constexpr int kW = 320, kH = 240;
 
-using test::Object;
 using test::box;
 using test::draw;
+using test::Object;
 using test::quad;
 
 // An unlit scene of flat-coloured objects; each specular face is one of the objects.
@@ -113,8 +113,8 @@ uint32_t pack(glm::vec4 c) {
   return v;
 }
 
-const glm::vec4 kRed{1, 0, 0, 1}, kGreen{0, 1, 0, 1}, kBlue{0, 0, 1, 1}, kYellow{1, 1, 0, 1}, kGrey{0.5f, 0.5f, 0.5f, 1},
-    kMagenta{1, 0, 1, 1}, kCyan{0, 1, 1, 1}, kWhite{1, 1, 1, 1};
+const glm::vec4 kRed{1, 0, 0, 1}, kGreen{0, 1, 0, 1}, kBlue{0, 0, 1, 1}, kYellow{1, 1, 0, 1},
+    kGrey{0.5f, 0.5f, 0.5f, 1}, kMagenta{1, 0, 1, 1}, kCyan{0, 1, 1, 1}, kWhite{1, 1, 1, 1};
 
 // A wall mirror with objects in front, a wall behind the camera, and a yellow box behind the
 // mirror that only a missing clip plane would show.
@@ -279,9 +279,8 @@ TEST(Specular, CriticalAngleSwitchesToWhollyReflectiveOnceAcrossASweep) {
     EXPECT_EQ(reflective, angle > critical) << "x " << x;
     EXPECT_EQ(reflective, face_wholly_reflective(t.scene.faces[0], glm::dvec3(x, 0, 0)));
     // The face's centre shows what lies beyond (green) or, reflected, what lies behind (red).
-    const glm::dvec3 c = specular_window(SpecularView{t.scene.view, glm::dmat4(t.scene.view),
-                                                      glm::dmat4(t.scene.projection)},
-                                         {0, 0, -2}, kW, kH);
+    const glm::dvec3 c = specular_window(
+        SpecularView{t.scene.view, glm::dmat4(t.scene.view), glm::dmat4(t.scene.projection)}, {0, 0, -2}, kW, kH);
     EXPECT_EQ(pixel(img, static_cast<int>(c.x), static_cast<int>(c.y)), pack(reflective ? kRed : kGreen)) << "x " << x;
     if (i > 0 && reflective != last) ++switches;
     last = reflective;

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <string>
 
-#include "techniques/specular.hpp"
 #include "bench/studies/stability_lib.hpp"
+#include "techniques/specular.hpp"
 
 namespace onyx {
 namespace {

@@ -14,21 +14,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/studies/sweep.hpp"
 #include "framebuffer/error.hpp"
+#include "io/image_io.hpp"
 #include "pipeline/context.hpp"
 #include "scenes/gltf_loader.hpp"
-#include "io/image_io.hpp"
 #include "techniques/frame/scene_render.hpp"
 #include "techniques/frame/settings.hpp"
-#include "bench/studies/sweep.hpp"
 
 namespace onyx {
 namespace {
 
 std::filesystem::path scratch() {
-  const auto d = std::filesystem::path(::testing::TempDir()) /
-                 ("onyx_sweep_" + std::to_string(::getpid()) + "_" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const auto d =
+      std::filesystem::path(::testing::TempDir()) / ("onyx_sweep_" + std::to_string(::getpid()) + "_" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
   std::filesystem::create_directories(d);
   return d;
 }
@@ -134,8 +134,10 @@ TEST(Sweep, RowsPassesErrorsAndOutputs) {
   const nlohmann::json& front = tp["curves"][1];
   EXPECT_EQ(front["label"], "Pareto front");
   EXPECT_EQ(front["style"], "lines");
-  EXPECT_EQ(front["x"].size(), static_cast<size_t>(std::count_if(r.rows.begin(), r.rows.end(), [](const SweepRow& w) { return w.pareto; })));
-  for (size_t i = 1; i < front["x"].size(); ++i) EXPECT_LE(front["x"][i - 1].get<double>(), front["x"][i].get<double>());
+  EXPECT_EQ(front["x"].size(), static_cast<size_t>(std::count_if(r.rows.begin(), r.rows.end(),
+                                                                 [](const SweepRow& w) { return w.pareto; })));
+  for (size_t i = 1; i < front["x"].size(); ++i)
+    EXPECT_LE(front["x"][i - 1].get<double>(), front["x"][i].get<double>());
   // The passes figure: against the depth for the rows with the first row's other values
   // (two_sided off: rows 0, 2, 4), images drawn and predicted beside.
   const nlohmann::json pf = nlohmann::json::parse(slurp((dir / "r_passes.json").string()));

@@ -9,12 +9,12 @@
 
 #include "framebuffer/error.hpp"
 #include "framebuffer/units.hpp"
-#include "pipeline/context.hpp"
-#include "tests/support/hardware.hpp"
-#include "pipeline/replay.hpp"
-#include "tests/support/pixels.hpp"
-#include "techniques/frame/demo.hpp"
 #include "io/image_io.hpp"
+#include "pipeline/context.hpp"
+#include "pipeline/replay.hpp"
+#include "techniques/frame/demo.hpp"
+#include "tests/support/hardware.hpp"
+#include "tests/support/pixels.hpp"
 
 namespace onyx {
 namespace {
@@ -28,8 +28,7 @@ Texture distinct4() {
   Texture t;
   t.width = t.height = 4;
   for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 4; ++i)
-      t.texels.push_back(pack8({40u * i + 20u, 40u * j + 20u, 200u, 255u}));
+    for (int i = 0; i < 4; ++i) t.texels.push_back(pack8({40u * i + 20u, 40u * j + 20u, 200u, 255u}));
   return t;
 }
 
@@ -49,7 +48,8 @@ void camera(Context& ctx) {
 
 // World point on the plane y = 0 seen through pixel (x, y), from the same matrices.
 bool floor_point(int x, int y, glm::vec3& out) {
-  const glm::mat4 proj = glm::perspective(glm::radians(60.0f), static_cast<float>(kW) / static_cast<float>(kH), 0.5f, 20.0f);
+  const glm::mat4 proj =
+      glm::perspective(glm::radians(60.0f), static_cast<float>(kW) / static_cast<float>(kH), 0.5f, 20.0f);
   const glm::mat4 view = glm::lookAt(kEye, kCenter, glm::vec3(0, 1, 0));
   const glm::vec4 vp(0, 0, kW, kH);
   const float px = static_cast<float>(x) + 0.5f, py = static_cast<float>(y) + 0.5f;
@@ -123,7 +123,8 @@ TEST(TextureContext, ProjectiveTextureFollowsTheProjector) {
   camera(ctx);
   const glm::mat4 pview = glm::lookAt(glm::vec3(0.5f, 3.0f, -1.0f), glm::vec3(0.0f, 0.0f, -1.5f), glm::vec3(0, 0, -1));
   const glm::mat4 pproj = glm::perspective(glm::radians(40.0f), 1.0f, 0.5f, 10.0f);
-  const glm::mat4 bias = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
+  const glm::mat4 bias =
+      glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
   // Eye-linear planes given under the camera's modelview are the identity rows in world space.
   const glm::vec4 rows[4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
   for (int k = 0; k < 4; ++k) ctx.texgen(k, TexGenMode::EyeLinear, rows[k]);

@@ -18,13 +18,13 @@
 #include <vector>
 
 #include <OpenImageIO/imageio.h>
+#include <unistd.h>
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
-#include <unistd.h>
 
 #include "framebuffer/error.hpp"
-#include "raster/texture.hpp"
 #include "io/texture_io.hpp"
+#include "raster/texture.hpp"
 #include "tests/support/errors.hpp"
 
 namespace onyx {
@@ -93,13 +93,13 @@ TEST(TextureNearest, TexelSelection4x1) {
 TEST(TextureNearest, RepeatOutsideUnitRange) {
   const Texture tex = row_texture({10, 20, 30, 40});
   const auto r = [&](float s) { return red(tex, TexFilter::Nearest, TexWrap::Repeat, s); };
-  EXPECT_EQ(r(1.0f), c8(10));    // floor(4) = 4 -> 0
-  EXPECT_EQ(r(-0.1f), c8(40));   // floor(-0.4) = -1 -> 3
-  EXPECT_EQ(r(-0.25f), c8(40));  // floor(-1) = -1 -> 3
-  EXPECT_EQ(r(-0.26f), c8(30));  // floor(-1.04) = -2 -> 2
-  EXPECT_EQ(r(1.3f), c8(20));    // floor(5.2) = 5 -> 1
-  EXPECT_EQ(r(-2.9f), c8(10));   // floor(-11.6) = -12 -> 0
-  EXPECT_EQ(r(7.6f), c8(30));    // floor(30.4) = 30 -> 2
+  EXPECT_EQ(r(1.0f), c8(10));     // floor(4) = 4 -> 0
+  EXPECT_EQ(r(-0.1f), c8(40));    // floor(-0.4) = -1 -> 3
+  EXPECT_EQ(r(-0.25f), c8(40));   // floor(-1) = -1 -> 3
+  EXPECT_EQ(r(-0.26f), c8(30));   // floor(-1.04) = -2 -> 2
+  EXPECT_EQ(r(1.3f), c8(20));     // floor(5.2) = 5 -> 1
+  EXPECT_EQ(r(-2.9f), c8(10));    // floor(-11.6) = -12 -> 0
+  EXPECT_EQ(r(7.6f), c8(30));     // floor(30.4) = 30 -> 2
   EXPECT_EQ(r(1.0e10f), c8(10));  // an integer s: s W is a multiple of W
   EXPECT_EQ(r(-3.0e30f), c8(10));
 }
@@ -137,8 +137,8 @@ TEST(TextureNearest, NonFiniteCoordinates) {
 Texture quad_texture() {
   Texture t;
   t.width = t.height = 2;
-  t.texels = {rgba(0, 255, 7, 255), rgba(64, 191, 7, 0),     // j = 0 (bottom)
-              rgba(128, 127, 7, 255), rgba(255, 0, 7, 0)};   // j = 1 (top)
+  t.texels = {rgba(0, 255, 7, 255), rgba(64, 191, 7, 0),    // j = 0 (bottom)
+              rgba(128, 127, 7, 255), rgba(255, 0, 7, 0)};  // j = 1 (top)
   return t;
 }
 
@@ -543,7 +543,8 @@ TEST(TexGen, EyeLinearUnderAGeneralModelviewEqualsObjectLinear) {
 // bias * projection * view, then the projective divide, give the projector's normalized
 // window coordinates of the point.
 TEST(TexGen, ProjectorWithTheDivideGivesProjectedCoordinates) {
-  const glm::mat4 bias = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
+  const glm::mat4 bias =
+      glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
   const glm::mat4 light = glm::perspective(glm::radians(50.0f), 1.0f, 1.0f, 20.0f) *
                           glm::lookAt(glm::vec3(2, 5, 3), glm::vec3(0, 0, 0), glm::vec3(0, 1, 0));
   const glm::mat4 m = bias * light;
@@ -576,9 +577,8 @@ TEST(TexGen, ProjectorWithTheDivideGivesProjectedCoordinates) {
 class TextureFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("onyx_texture_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = std::filesystem::temp_directory_path() / ("onyx_texture_test_" + std::to_string(::getpid()) + "_" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override {
@@ -600,7 +600,9 @@ class TextureFile : public ::testing::Test {
   std::filesystem::path dir_;
 };
 
-std::string error_of(const std::string& path) { return test::error_message([&] { load_texture(path); }); }
+std::string error_of(const std::string& path) {
+  return test::error_message([&] { load_texture(path); });
+}
 
 TEST_F(TextureFile, RgbaRoundTripFlipsRowsAndKeepsStraightAlpha) {
   // 3x2, top row first: the file's top row becomes texture row 1.

@@ -8,12 +8,12 @@
 #include <string>
 
 #include "framebuffer/error.hpp"
+#include "io/image_io.hpp"
 #include "pipeline/context.hpp"
 #include "pipeline/replay.hpp"
 #include "techniques/dual_peel.hpp"
-#include "techniques/wboit.hpp"
 #include "techniques/frame/demo.hpp"
-#include "io/image_io.hpp"
+#include "techniques/wboit.hpp"
 
 namespace onyx {
 namespace {
@@ -267,8 +267,14 @@ TEST(Trace, FloatImagesAndDepthColourRoundTripBitExactly) {
     img.width = hw.width;
     img.height = hw.height;
     img.format = ColorFormat::RGBA32F;
-    const float odd[8] = {1e-30f, -0.0f, 3.4e38f, 0.1f, std::numeric_limits<float>::infinity(),
-                          std::numeric_limits<float>::quiet_NaN(), -7.25f, std::numeric_limits<float>::denorm_min()};
+    const float odd[8] = {1e-30f,
+                          -0.0f,
+                          3.4e38f,
+                          0.1f,
+                          std::numeric_limits<float>::infinity(),
+                          std::numeric_limits<float>::quiet_NaN(),
+                          -7.25f,
+                          std::numeric_limits<float>::denorm_min()};
     for (int i = 0; i < hw.width * hw.height * 4; ++i) img.rgba32f.push_back(odd[i % 8] * (i % 3 == 0 ? 1.0f : 0.5f));
     ctx.draw_pixels(img);
     ctx.draw_buffer(1);
@@ -303,10 +309,11 @@ TEST(Trace, DualPeelAndWboitReplayBitExactly) {
   hw.color_buffers = 3;
   hw.depth_buffers = 3;
   hw.threads = 2;
-  const glm::vec3 p[9] = {{1, 1, -3}, {30, 4, -9}, {12, 22, -5}, {2, 20, -2}, {31, 18, -12}, {20, 1, -7},
-                          {0, 0, -15}, {32, 0, -15}, {16, 24, -15}};
-  const glm::vec4 c[9] = {{1, 0, 0, 0.5f}, {1, 0, 0, 0.5f}, {1, 0, 0, 0.5f}, {0, 1, 0, 0.3f}, {0, 1, 0, 0.3f},
-                          {0, 1, 0, 0.3f}, {0.2f, 0.2f, 0.2f, 1}, {0.2f, 0.2f, 0.2f, 1}, {0.2f, 0.2f, 0.2f, 1}};
+  const glm::vec3 p[9] = {{1, 1, -3},  {30, 4, -9}, {12, 22, -5}, {2, 20, -2},  {31, 18, -12},
+                          {20, 1, -7}, {0, 0, -15}, {32, 0, -15}, {16, 24, -15}};
+  const glm::vec4 c[9] = {{1, 0, 0, 0.5f},       {1, 0, 0, 0.5f},       {1, 0, 0, 0.5f},
+                          {0, 1, 0, 0.3f},       {0, 1, 0, 0.3f},       {0, 1, 0, 0.3f},
+                          {0.2f, 0.2f, 0.2f, 1}, {0.2f, 0.2f, 0.2f, 1}, {0.2f, 0.2f, 0.2f, 1}};
   auto tri = [&](int first) {
     return [&, first](Context& ctx) {
       VertexInput v;
@@ -378,19 +385,22 @@ TEST(Trace, MalformedTracesNameTheLine) {
   expect_replay_error(kHead + "depth_function 0 LESS 7\nend\n", {"t.trace:3", "too many arguments"});
   expect_replay_error(kHead + "viewport 0 0 ten 10\nend\n", {"t.trace:3", "viewport", "'ten'"});
   expect_replay_error(kHead + "color 1 0 0 x1\nend\n", {"t.trace:3", "expected a number"});
-  expect_replay_error(kHead + "depth_function 0 SOMETIMES\nend\n", {"t.trace:3", "unknown compare function 'SOMETIMES'"});
+  expect_replay_error(kHead + "depth_function 0 SOMETIMES\nend\n",
+                      {"t.trace:3", "unknown compare function 'SOMETIMES'"});
   expect_replay_error(kHead + "depth_function 5 LESS\nend\n", {"t.trace:3", "Z buffer 5 is not configured"});
   expect_replay_error(kHead + "depth_clear 0 2\nend\n", {"t.trace:3", "depth_clear", "outside [0, 1]"});
   expect_replay_error(kHead + "stencil EQUAL 300 KEEP 0\nend\n", {"t.trace:3", "stencil", "300"});
   expect_replay_error(kHead + "begin_pass scene \"unterminated\nend\n", {"t.trace:3", "unterminated string"});
-  expect_replay_error(kHead + "draw_triangles 1000000000 0 0 0 1 2 3\nend\n", {"t.trace:3", "declares 1000000000 vertices"});
+  expect_replay_error(kHead + "draw_triangles 1000000000 0 0 0 1 2 3\nend\n",
+                      {"t.trace:3", "declares 1000000000 vertices"});
   expect_replay_error(kHead + "draw_triangles 3 0 0 0 0 0 0 1 0 0 0 1 0 3 0 1 9\nend\n", {"t.trace:3", "index 2 is 9"});
   expect_replay_error(kHead + "draw_triangles 3 0 0 0 0 0 0 1 0 0 0 nan 0 0\nend\n", {"t.trace:3", "non-finite"});
   expect_replay_error(kHead + "clear 1\n", {"without its 'end' line", "truncated"});
   expect_replay_error(kHead + "begin_pass scene \"open\"\nend\n", {"ends inside pass 'open'"});
   expect_replay_error(kHead + "end\nclear 1\n", {"t.trace:4", "after the 'end' line"});
   expect_replay_error(kHead + "end_pass\nend\n", {"t.trace:3", "no pass is open"});
-  expect_replay_error(kHead + "draw_pixels 16 16 rgba8 1 2 3\nend\n", {"t.trace:3", "draw_pixels", "declares 256 values"});
+  expect_replay_error(kHead + "draw_pixels 16 16 rgba8 1 2 3\nend\n",
+                      {"t.trace:3", "draw_pixels", "declares 256 values"});
   expect_replay_error(kHead + "draw_pixels 16 16 rgb5 1\nend\n", {"t.trace:3", "unknown colour format 'rgb5'"});
   expect_replay_error(kHead + "draw_pixels 0 16 rgba8\nend\n", {"t.trace:3", "image size 0x16"});
   expect_replay_error(kHead + "draw_pixels 2 1 rgba8 1 2\nend\n", {"t.trace:3", "draw_pixels: the image is 2x1"});
@@ -423,7 +433,8 @@ TEST(Trace, ReplayUnderTooFewStencilBitsNamesTheCall) {
     replay_text(stripped, opt);
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("clear_stencil: value 4 exceeds the 1 stencil bits"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("clear_stencil: value 4 exceeds the 1 stencil bits"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -27,8 +27,8 @@
 #include <nlohmann/json.hpp>
 
 #include "scenes/gltf_loader.hpp"
-#include "techniques/transparency.hpp"
 #include "techniques/frame/scene_render.hpp"
+#include "techniques/transparency.hpp"
 
 #ifndef ONYX_STUDY_EXE
 #error "ONYX_STUDY_EXE: the path of onyx_study"
@@ -40,7 +40,8 @@ namespace {
 using nlohmann::json;
 
 std::filesystem::path scratch(const std::string& tag) {
-  const auto dir = std::filesystem::temp_directory_path() / ("onyx_study_test_" + tag + "_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("onyx_study_test_" + tag + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }
@@ -50,8 +51,8 @@ json run_study(const std::string& extra, const std::string& tag, json* figure = 
   const auto dir = scratch(tag);
   const std::string out = (dir / "study.json").string();
   const std::string plot = figure ? " --plot '" + (dir / "figure.png").string() + "'" : std::string();
-  const std::string cmd = std::string("'") + ONYX_STUDY_EXE + "' glass-stack --width 96 --height 72 --repeat 1 " + extra +
-                          plot + " --json '" + out + "' --markdown '" + (dir / "study.md").string() + "' 2>'" +
+  const std::string cmd = std::string("'") + ONYX_STUDY_EXE + "' glass-stack --width 96 --height 72 --repeat 1 " +
+                          extra + plot + " --json '" + out + "' --markdown '" + (dir / "study.md").string() + "' 2>'" +
                           (dir / "stderr.txt").string() + "'";
   const int rc = std::system(cmd.c_str());
   EXPECT_EQ(rc, 0) << cmd;
@@ -124,7 +125,8 @@ TEST(TransparencyStudy, RowPerMethodAndBackToFrontWithinTheRoundingBound) {
     EXPECT_GT((*r)["passes"]["total"].get<int>(), 0);
     EXPECT_GT((*r)["memory_bytes_per_pixel"]["total"].get<int>(), 0);
     for (const char* k : {"max_lsb", "rms_lsb", "pixels_over_1_lsb"}) EXPECT_TRUE((*r)["error"].contains(k));
-    EXPECT_EQ((*r)["config"], (m == TransparencyMethod::DualPeel || m == TransparencyMethod::Wboit) ? "rgba32f" : "rgba8");
+    EXPECT_EQ((*r)["config"],
+              (m == TransparencyMethod::DualPeel || m == TransparencyMethod::Wboit) ? "rgba32f" : "rgba8");
   }
   const json* ref = row_of(j, "reference");
   ASSERT_FALSE(ref->contains("error_message"));

@@ -79,7 +79,6 @@ HardwareConfig hw_for(TransparencyMethod m, int tile = 16, int threads = 2) {
   return hw;
 }
 
-
 TransparentScene scene_of(const Scene& s) {
   TransparentScene t;
   t.draw_opaque = [&s](Context& c) {
@@ -157,7 +156,8 @@ TEST_P(DzMethods, ASurfaceCoveringAPixelTwiceBlendsEachFragmentOnce) {
   Scene s;
   s.opaque.push_back({0, 0, kW, kH, -15.0f, {0.1f, 0.6f, 0.3f, 1.0f}});
   // Surface 0 is two quads at two depths (a closed mesh's front and back), surface 1 between.
-  s.surfaces.push_back({{4, 4, 30, 24, -10.0f, {0.9f, 0.2f, 0.1f, 0.5f}}, {8, 6, 34, 28, -5.0f, {0.2f, 0.3f, 0.9f, 0.5f}}});
+  s.surfaces.push_back(
+      {{4, 4, 30, 24, -10.0f, {0.9f, 0.2f, 0.1f, 0.5f}}, {8, 6, 34, 28, -5.0f, {0.2f, 0.3f, 0.9f, 0.5f}}});
   s.surfaces.push_back({{{0, 10, 20, 20, -7.0f, {0.9f, 0.9f, 0.9f, 0.3f}}}});
   TransparencyOptions opt;
   opt.method = m;
@@ -179,10 +179,10 @@ TEST_P(DzMethods, MaxIterationsStopsEarlyAndSaysSo) {
   EXPECT_FALSE(r.result.complete);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, DzMethods,
-                         ::testing::Combine(::testing::ValuesIn(kDzMethods), ::testing::Bool()),
+INSTANTIATE_TEST_SUITE_P(All, DzMethods, ::testing::Combine(::testing::ValuesIn(kDzMethods), ::testing::Bool()),
                          [](const auto& p) {
-                           std::string n = std::string(to_string(std::get<0>(p.param))) + (std::get<1>(p.param) ? "_shrink" : "_noshrink");
+                           std::string n = std::string(to_string(std::get<0>(p.param))) +
+                                           (std::get<1>(p.param) ? "_shrink" : "_noshrink");
                            std::replace(n.begin(), n.end(), '-', '_');
                            return n;
                          });
@@ -216,8 +216,8 @@ TEST(Transparency, SameBitsForAnyTileSizeAndThreadCount) {
 
 TEST(Transparency, AGivenOpaqueImageStartsThePeel) {
   const Scene s = coplanar_scene();
-  for (TransparencyMethod m : {TransparencyMethod::Btf2, TransparencyMethod::Btf1, TransparencyMethod::FtbTz,
-                               TransparencyMethod::FtbCopy}) {
+  for (TransparencyMethod m :
+       {TransparencyMethod::Btf2, TransparencyMethod::Btf1, TransparencyMethod::FtbTz, TransparencyMethod::FtbCopy}) {
     TransparencyOptions opt;
     opt.method = m;
     const Outcome direct = run(s, opt);
@@ -268,7 +268,8 @@ TEST(Transparency, TzWithTwoZBuffersIsRefusedBeforeDrawing) {
 }
 
 TEST(Transparency, MethodNamesRoundTrip) {
-  for (TransparencyMethod m : enum_values<TransparencyMethod>()) EXPECT_EQ(parse_enum<TransparencyMethod>(to_string(m)), m);
+  for (TransparencyMethod m : enum_values<TransparencyMethod>())
+    EXPECT_EQ(parse_enum<TransparencyMethod>(to_string(m)), m);
   EXPECT_FALSE(parse_enum<TransparencyMethod>("btf3"));
 }
 

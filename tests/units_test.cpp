@@ -32,10 +32,9 @@ using namespace onyx;
 // ---------------------------------------------------------------------------------------------
 // Enumerations, listed by hand (so a new enumerator shows up as a missing row).
 
-constexpr std::array<CompareFunc, 9> kCompareFuncs = {
-    CompareFunc::Never,   CompareFunc::Less,     CompareFunc::LEqual,
-    CompareFunc::Equal,   CompareFunc::Greater,  CompareFunc::GEqual,
-    CompareFunc::NotEqual, CompareFunc::Always,  CompareFunc::None};
+constexpr std::array<CompareFunc, 9> kCompareFuncs = {CompareFunc::Never,    CompareFunc::Less,    CompareFunc::LEqual,
+                                                      CompareFunc::Equal,    CompareFunc::Greater, CompareFunc::GEqual,
+                                                      CompareFunc::NotEqual, CompareFunc::Always,  CompareFunc::None};
 
 // Hand-written truth table, rows in kCompareFuncs order, columns: a < b, a == b, a > b.
 constexpr bool kCompareTable[9][3] = {
@@ -50,32 +49,31 @@ constexpr bool kCompareTable[9][3] = {
     {true, true, true},     // NONE (the buffer / test is not applied: passes)
 };
 
-constexpr std::array<StencilOp, 8> kStencilOps = {
-    StencilOp::Keep, StencilOp::Zero,     StencilOp::Replace,  StencilOp::Incr,
-    StencilOp::Decr, StencilOp::IncrWrap, StencilOp::DecrWrap, StencilOp::Invert};
+constexpr std::array<StencilOp, 8> kStencilOps = {StencilOp::Keep,     StencilOp::Zero,  StencilOp::Replace,
+                                                  StencilOp::Incr,     StencilOp::Decr,  StencilOp::IncrWrap,
+                                                  StencilOp::DecrWrap, StencilOp::Invert};
 
-constexpr std::array<BlendFactor, 17> kBlendFactors = {
-    BlendFactor::Zero,
-    BlendFactor::One,
-    BlendFactor::SrcColor,
-    BlendFactor::OneMinusSrcColor,
-    BlendFactor::DstColor,
-    BlendFactor::OneMinusDstColor,
-    BlendFactor::SrcAlpha,
-    BlendFactor::OneMinusSrcAlpha,
-    BlendFactor::DstAlpha,
-    BlendFactor::OneMinusDstAlpha,
-    BlendFactor::DstAlphaTimesOneMinusSrcAlpha,
-    BlendFactor::SrcAlphaTimesOneMinusDstAlpha,
-    BlendFactor::ConstantColor,
-    BlendFactor::OneMinusConstantColor,
-    BlendFactor::ConstantAlpha,
-    BlendFactor::OneMinusConstantAlpha,
-    BlendFactor::SrcAlphaSaturate};
+constexpr std::array<BlendFactor, 17> kBlendFactors = {BlendFactor::Zero,
+                                                       BlendFactor::One,
+                                                       BlendFactor::SrcColor,
+                                                       BlendFactor::OneMinusSrcColor,
+                                                       BlendFactor::DstColor,
+                                                       BlendFactor::OneMinusDstColor,
+                                                       BlendFactor::SrcAlpha,
+                                                       BlendFactor::OneMinusSrcAlpha,
+                                                       BlendFactor::DstAlpha,
+                                                       BlendFactor::OneMinusDstAlpha,
+                                                       BlendFactor::DstAlphaTimesOneMinusSrcAlpha,
+                                                       BlendFactor::SrcAlphaTimesOneMinusDstAlpha,
+                                                       BlendFactor::ConstantColor,
+                                                       BlendFactor::OneMinusConstantColor,
+                                                       BlendFactor::ConstantAlpha,
+                                                       BlendFactor::OneMinusConstantAlpha,
+                                                       BlendFactor::SrcAlphaSaturate};
 
-constexpr std::array<BlendEquation, 5> kBlendEquations = {
-    BlendEquation::Add, BlendEquation::Subtract, BlendEquation::ReverseSubtract,
-    BlendEquation::Min, BlendEquation::Max};
+constexpr std::array<BlendEquation, 5> kBlendEquations = {BlendEquation::Add, BlendEquation::Subtract,
+                                                          BlendEquation::ReverseSubtract, BlendEquation::Min,
+                                                          BlendEquation::Max};
 
 // ---------------------------------------------------------------------------------------------
 // Independent models.
@@ -158,8 +156,8 @@ long long model_factor(BlendFactor f, int ch, const Px& s, const Px& d, const Px
   return 0;
 }
 
-long long model_blend_channel(BlendFactor fs, BlendFactor fd, BlendEquation e, int ch, const Px& s,
-                              const Px& d, const Px& k) {
+long long model_blend_channel(BlendFactor fs, BlendFactor fd, BlendEquation e, int ch, const Px& s, const Px& d,
+                              const Px& k) {
   if (e == BlendEquation::Min) return std::min(s[ch], d[ch]);
   if (e == BlendEquation::Max) return std::max(s[ch], d[ch]);
   const long long ps = s[ch] * model_factor(fs, ch, s, d, k);
@@ -199,14 +197,13 @@ Px model_blend(const BlendSetup& b, const Px& s, const Px& d, const Px& k) {
 }
 
 uint32_t model_pack(const Px& c) {
-  return static_cast<uint32_t>(c[0]) + static_cast<uint32_t>(c[1]) * 256u +
-         static_cast<uint32_t>(c[2]) * 65536u + static_cast<uint32_t>(c[3]) * 16777216u;
+  return static_cast<uint32_t>(c[0]) + static_cast<uint32_t>(c[1]) * 256u + static_cast<uint32_t>(c[2]) * 65536u +
+         static_cast<uint32_t>(c[3]) * 16777216u;
 }
 
 // llround: half away from zero, in long double.
 long long model_llround(long double x) {
-  return x >= 0 ? static_cast<long long>(std::floor(x + 0.5L))
-                : -static_cast<long long>(std::floor(-x + 0.5L));
+  return x >= 0 ? static_cast<long long>(std::floor(x + 0.5L)) : -static_cast<long long>(std::floor(-x + 0.5L));
 }
 long long model_sat16(long long v) { return std::clamp(v, -32768LL, 32767LL); }
 
@@ -268,8 +265,8 @@ void draw_quad(Context& ctx, float x0, float y0, float x1, float y1, float z, bo
 void draw_full(Context& ctx, float z, bool ccw = true) { draw_quad(ctx, -1, -1, 1, 1, z, ccw); }
 
 glm::vec4 rgba(long long r, long long g, long long b, long long a) {
-  return glm::vec4(static_cast<float>(r) / 255.0f, static_cast<float>(g) / 255.0f,
-                   static_cast<float>(b) / 255.0f, static_cast<float>(a) / 255.0f);
+  return glm::vec4(static_cast<float>(r) / 255.0f, static_cast<float>(g) / 255.0f, static_cast<float>(b) / 255.0f,
+                   static_cast<float>(a) / 255.0f);
 }
 glm::vec4 rgba(const Px& c) { return rgba(c[0], c[1], c[2], c[3]); }
 
@@ -329,10 +326,10 @@ void clear_color_to(Context& ctx, const Px& c) {
 }
 
 // Fixed24 quantization of a few depths, by hand: floor(z * (2^24 - 1) + 1/2).
-constexpr uint32_t kQ24_0125 = 2097152u;   // 0.125 * 16777215 = 2097151.875
-constexpr uint32_t kQ24_025 = 4194304u;    // 0.25  * 16777215 = 4194303.75
-constexpr uint32_t kQ24_05 = 8388608u;     // 0.5   * 16777215 = 8388607.5
-constexpr uint32_t kQ24_075 = 12582911u;   // 0.75  * 16777215 = 12582911.25
+constexpr uint32_t kQ24_0125 = 2097152u;  // 0.125 * 16777215 = 2097151.875
+constexpr uint32_t kQ24_025 = 4194304u;   // 0.25  * 16777215 = 4194303.75
+constexpr uint32_t kQ24_05 = 8388608u;    // 0.5   * 16777215 = 8388607.5
+constexpr uint32_t kQ24_075 = 12582911u;  // 0.75  * 16777215 = 12582911.25
 constexpr uint32_t kQ24_1 = 16777215u;
 
 const Px kRed{255, 0, 0, 255};
@@ -346,8 +343,9 @@ TEST(CompareUnit, TruthTableOnTriples) {
     uint32_t a, b;
     int col;  // 0: a < b, 1: a == b, 2: a > b
   };
-  const Triple triples[] = {{3, 7, 0},          {5, 5, 1},          {9, 2, 2},
-                            {0, 0xFFFFFFFFu, 0}, {0, 0, 1},          {0xFFFFFFFFu, 0xFFFFFFFFu, 1},
+  const Triple triples[] = {{3, 7, 0},           {5, 5, 1},
+                            {9, 2, 2},           {0, 0xFFFFFFFFu, 0},
+                            {0, 0, 1},           {0xFFFFFFFFu, 0xFFFFFFFFu, 1},
                             {0xFFFFFFFFu, 0, 2}, {0x7FFFFFFFu, 0x80000000u, 0}};
   for (size_t i = 0; i < kCompareFuncs.size(); ++i)
     for (const Triple& t : triples)
@@ -365,8 +363,8 @@ TEST(DepthUnit, OrthoMapsEyeZToWindowDepth) {
     uint32_t q;  // Fixed24 of (1 - z) / 2
     double unit;
   };
-  const Case cases[] = {{0.5f, kQ24_025, 0.25}, {0.0f, kQ24_05, 0.5}, {-0.5f, kQ24_075, 0.75},
-                        {0.75f, kQ24_0125, 0.125}};
+  const Case cases[] = {
+      {0.5f, kQ24_025, 0.25}, {0.0f, kQ24_05, 0.5}, {-0.5f, kQ24_075, 0.75}, {0.75f, kQ24_0125, 0.125}};
   for (const Case& c : cases) {
     draw_full(ctx, c.z_eye);
     const DepthImage d = ctx.read_depth(0);
@@ -400,8 +398,7 @@ TEST(DepthUnit, EveryCompareFuncThroughContext) {
       const DepthImage d = ctx.read_depth(0);
       for (int y = 0; y < 8; ++y)
         for (int x = 0; x < 8; ++x) {
-          ASSERT_EQ(pixel8(im, x, y), pass ? kRed : kBlack)
-              << to_string(kCompareFuncs[i]) << " stored=" << stored[col];
+          ASSERT_EQ(pixel8(im, x, y), pass ? kRed : kBlack) << to_string(kCompareFuncs[i]) << " stored=" << stored[col];
           ASSERT_EQ(depth_at(d, x, y), pass ? kQ24_05 : stored_q[col])
               << to_string(kCompareFuncs[i]) << " stored=" << stored[col];
         }
@@ -465,8 +462,8 @@ void check_multi_buffer_rule(int nbuf, const std::vector<CompareFunc>& funcs, co
 }
 
 TEST(DepthUnit, MultiBufferRuleTwoBuffersEveryFunc) {
-  check_multi_buffer_rule(2, std::vector<CompareFunc>(kCompareFuncs.begin(), kCompareFuncs.end()),
-                          {0.75, 0.5, 0.25}, {kQ24_075, kQ24_05, kQ24_025});
+  check_multi_buffer_rule(2, std::vector<CompareFunc>(kCompareFuncs.begin(), kCompareFuncs.end()), {0.75, 0.5, 0.25},
+                          {kQ24_075, kQ24_05, kQ24_025});
 }
 
 TEST(DepthUnit, MultiBufferRuleThreeBuffers) {
@@ -623,8 +620,7 @@ TEST(StencilUnit, EveryOpThroughApplyStencilAt1And8And16Bits) {
               const uint32_t s = stencil_init(bits, x, y);
               const uint32_t expect = model_masked_write(s, model_stencil_op(op, s, ref, bits), wm, bits);
               ASSERT_EQ(stencil_at(im, x, y), expect)
-                  << to_string(op) << " bits=" << bits << " mask=" << wm << (path ? " sfail" : " zpass")
-                  << " s=" << s;
+                  << to_string(op) << " bits=" << bits << " mask=" << wm << (path ? " sfail" : " zpass") << " s=" << s;
               ASSERT_LE(stencil_at(im, x, y), maxv);
             }
         }
@@ -864,9 +860,8 @@ TEST(StencilUnit, TwoSidedStencilBackFacesUseBackState) {
 // The dissertation's stencil(COMP, CVAL, PASS, PVAL): "stored COMP CVAL"; PASS with PVAL where
 // stencil and depth pass; kept elsewhere.
 TEST(StencilUnit, DissertationFormThroughDraw) {
-  const ThesisStencilPass passes[5] = {ThesisStencilPass::Replace, ThesisStencilPass::Clear,
-                                       ThesisStencilPass::Inc, ThesisStencilPass::Dec,
-                                       ThesisStencilPass::Keep};
+  const ThesisStencilPass passes[5] = {ThesisStencilPass::Replace, ThesisStencilPass::Clear, ThesisStencilPass::Inc,
+                                       ThesisStencilPass::Dec, ThesisStencilPass::Keep};
   for (int bits : {8, 16}) {
     HardwareConfig hw = small_hw();
     hw.stencil_bits = bits;
@@ -905,8 +900,7 @@ TEST(StencilUnit, DissertationFormThroughDraw) {
               }
             }
             ASSERT_EQ(stencil_at(st, x, y), expect)
-                << to_string(comp) << " " << to_string(pass) << " stored=" << s << " bits=" << bits
-                << " y=" << y;
+                << to_string(comp) << " " << to_string(pass) << " stored=" << s << " bits=" << bits << " y=" << y;
             ASSERT_EQ(pixel8(col, x, y), all ? kRed : kBlack)
                 << to_string(comp) << " " << to_string(pass) << " stored=" << s;
           }
@@ -967,11 +961,11 @@ glm::vec4 constant_vec() { return rgba(kBlendConstant); }
 TEST(BlendUnit, ByteFractionsAreExact) {
   for (int k = 0; k < 256; ++k) EXPECT_EQ(unorm8(static_cast<float>(k) / 255.0f), k);
   EXPECT_EQ(div255(0), 0u);
-  EXPECT_EQ(div255(127), 0u);    // 127/255 = 0.498
-  EXPECT_EQ(div255(128), 1u);    // 0.502
+  EXPECT_EQ(div255(127), 0u);  // 127/255 = 0.498
+  EXPECT_EQ(div255(128), 1u);  // 0.502
   EXPECT_EQ(div255(255 * 255), 255u);
-  EXPECT_EQ(div255(382), 1u);    // 1.498
-  EXPECT_EQ(div255(383), 2u);    // 1.502
+  EXPECT_EQ(div255(382), 1u);  // 1.498
+  EXPECT_EQ(div255(383), 2u);  // 1.502
 }
 
 TEST(BlendUnit, HandComputedCases) {
@@ -1024,8 +1018,8 @@ TEST(BlendUnit, HandComputedCases) {
 TEST(BlendUnit, Blend8AgainstModelExhaustive) {
   const Px k = kBlendConstant;
   BlendState b;
-  b.constant = {static_cast<float>(k[0]) / 255.0f, static_cast<float>(k[1]) / 255.0f,
-                static_cast<float>(k[2]) / 255.0f, static_cast<float>(k[3]) / 255.0f};
+  b.constant = {static_cast<float>(k[0]) / 255.0f, static_cast<float>(k[1]) / 255.0f, static_cast<float>(k[2]) / 255.0f,
+                static_cast<float>(k[3]) / 255.0f};
   auto scrambled = [](long long v) -> Px { return {v, 255 - v, (3 * v + 17) & 255, (5 * v + 101) & 255}; };
   int failures = 0;
   for (size_t e = 0; e < kBlendEquations.size(); ++e) {
@@ -1045,10 +1039,10 @@ TEST(BlendUnit, Blend8AgainstModelExhaustive) {
               const uint32_t got = blend8(b, model_pack(s), model_pack(d));
               const uint32_t want = model_pack(model_blend(m, s, d, k));
               if (got != want && ++failures <= 10)
-                ADD_FAILURE() << "colour " << to_string(m.cs) << "," << to_string(m.cd) << " "
-                              << to_string(m.ce) << " alpha " << to_string(m.as) << "," << to_string(m.ad)
-                              << " " << to_string(m.ae) << " s=" << model_pack(s) << " d=" << model_pack(d)
-                              << " got " << std::hex << got << " want " << want << std::dec;
+                ADD_FAILURE() << "colour " << to_string(m.cs) << "," << to_string(m.cd) << " " << to_string(m.ce)
+                              << " alpha " << to_string(m.as) << "," << to_string(m.ad) << " " << to_string(m.ae)
+                              << " s=" << model_pack(s) << " d=" << model_pack(d) << " got " << std::hex << got
+                              << " want " << want << std::dec;
             }
           }
         }
@@ -1088,9 +1082,8 @@ TEST(BlendUnit, EveryFactorThroughContextColourAndAlphaApart) {
       for (int y = 0; y < 8; ++y)
         for (int x = 0; x < 8; ++x) {
           const Px want = model_blend(m, s, blend_dst(y * 8 + x), kBlendConstant);
-          ASSERT_EQ(pixel8(im, x, y), want)
-              << "colour " << to_string(m.cs) << "," << to_string(m.cd) << " alpha " << to_string(m.as)
-              << "," << to_string(m.ad) << " pixel " << x << "," << y;
+          ASSERT_EQ(pixel8(im, x, y), want) << "colour " << to_string(m.cs) << "," << to_string(m.cd) << " alpha "
+                                            << to_string(m.as) << "," << to_string(m.ad) << " pixel " << x << "," << y;
         }
       ++n;
     }
@@ -1186,8 +1179,8 @@ TEST(BlendUnit, FloatPathHandCases) {
        {0.3125f, 0.4375f, 0.5625f, 0.25f}},
       // DAx(1-SA) = 0.75*0.75 = 0.5625, ONE | SAx(1-DA) = 0.25*0.25 = 0.0625, ONE.
       // 0.5*0.5625 + 0.25, 0.25*0.5625 + 0.5, 0.75*0.5625 + 0.5 | 0.25*0.0625 + 0.75.
-      {{BlendFactor::DstAlphaTimesOneMinusSrcAlpha, BlendFactor::One,
-        BlendFactor::SrcAlphaTimesOneMinusDstAlpha, BlendFactor::One},
+      {{BlendFactor::DstAlphaTimesOneMinusSrcAlpha, BlendFactor::One, BlendFactor::SrcAlphaTimesOneMinusDstAlpha,
+        BlendFactor::One},
        d1,
        {0.53125f, 0.640625f, 0.921875f, 0.765625f}},
       // SRC_ALPHA_SATURATE = min(0.25, 1 - 0.875) = 0.125 for colour, 1 for alpha.
@@ -1233,8 +1226,8 @@ TEST(BlendUnit, FloatPathHandCases) {
     ASSERT_EQ(im.format, ColorFormat::RGBA32F);
     for (int ch = 0; ch < 4; ++ch)
       EXPECT_EQ(im.rgba32f[static_cast<size_t>(4 * 9 + ch)], c.expect[static_cast<size_t>(ch)])
-          << to_string(c.b.cs) << "," << to_string(c.b.cd) << " | " << to_string(c.b.as) << ","
-          << to_string(c.b.ad) << " channel " << ch;
+          << to_string(c.b.cs) << "," << to_string(c.b.cd) << " | " << to_string(c.b.as) << "," << to_string(c.b.ad)
+          << " channel " << ch;
   }
 }
 
@@ -1253,9 +1246,7 @@ long long acc16_at(const ColorImage& im, int p, int ch) {
   return std::llround(static_cast<double>(im.rgba32f[static_cast<size_t>(4 * p + ch)]) * 32767.0);
 }
 
-Px accum_color(int p) {
-  return {p & 255, 255 - (p & 255), (p * 7) & 255, (p * 11 + 3) & 255};
-}
+Px accum_color(int p) { return {p & 255, 255 - (p & 255), (p * 7) & 255, (p * 11 + 3) & 255}; }
 
 TEST(AccumUnit, Int16AccumulateLoadReturnExhaustiveOverChannelValues) {
   // 16x16 pixels: pixel p holds accum_color(p), so every channel sees all 256 values.
@@ -1267,11 +1258,11 @@ TEST(AccumUnit, Int16AccumulateLoadReturnExhaustiveOverChannelValues) {
     float ret;
   };
   const Case cases[] = {
-      {AccumOp::Accumulate, 1.0f, 0.0f, 1.0f},      {AccumOp::Accumulate, 0.5f, 0.25f, 1.0f},
-      {AccumOp::Accumulate, 0.1f, 0.3f, 2.0f},      {AccumOp::Accumulate, 1.0f / 3.0f, 1.0f / 3.0f, 1.0f},
-      {AccumOp::Accumulate, 0.7f, 0.9f, 0.75f},     {AccumOp::Accumulate, -0.5f, 1.0f, 1.0f},
-      {AccumOp::Accumulate, 1.0f, 1.0f, 0.5f},      {AccumOp::Load, 0.25f, 0.0f, 4.0f},
-      {AccumOp::Load, 1.0f, 0.5f, 0.5f},            {AccumOp::Load, 0.125f, 0.0f, 1.0f},
+      {AccumOp::Accumulate, 1.0f, 0.0f, 1.0f},  {AccumOp::Accumulate, 0.5f, 0.25f, 1.0f},
+      {AccumOp::Accumulate, 0.1f, 0.3f, 2.0f},  {AccumOp::Accumulate, 1.0f / 3.0f, 1.0f / 3.0f, 1.0f},
+      {AccumOp::Accumulate, 0.7f, 0.9f, 0.75f}, {AccumOp::Accumulate, -0.5f, 1.0f, 1.0f},
+      {AccumOp::Accumulate, 1.0f, 1.0f, 0.5f},  {AccumOp::Load, 0.25f, 0.0f, 4.0f},
+      {AccumOp::Load, 1.0f, 0.5f, 0.5f},        {AccumOp::Load, 0.125f, 0.0f, 1.0f},
   };
   for (const Case& c : cases) {
     fill_color(ctx, [](int x, int y) { return accum_color(y * 16 + x); });
@@ -1505,8 +1496,7 @@ TEST(AccumUnit, Float32Operations) {
     ctx.blend_function(BlendFactor::One, BlendFactor::One);
     ctx.accumulate(AccumOp::ReturnBlend, 1.0f);
     const ColorImage im2 = ctx.read_color(0);
-    EXPECT_EQ((F4{im2.rgba32f[0], im2.rgba32f[1], im2.rgba32f[2], im2.rgba32f[3]}),
-              (F4{3.25f, 1.75f, 1.0f, 0.25f}));
+    EXPECT_EQ((F4{im2.rgba32f[0], im2.rgba32f[1], im2.rgba32f[2], im2.rgba32f[3]}), (F4{3.25f, 1.75f, 1.0f, 0.25f}));
     // Float write mask: a channel is written iff any bit of its byte is set.
     ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
     ctx.clear_color(glm::vec4(0.25f));
@@ -1580,7 +1570,8 @@ TEST(BlendUnit, Unorm8RoundsExactlyNearHalfway) {
     float v = static_cast<float>(mid);
     while (static_cast<long double>(v) >= mid) v = std::nextafter(v, 0.0f);  // largest float below
     if (unorm8(v) != n) {
-      if (wrong++ == 0) first = "n=" + std::to_string(n) + " v=" + std::to_string(v) + " gives " + std::to_string(unorm8(v));
+      if (wrong++ == 0)
+        first = "n=" + std::to_string(n) + " v=" + std::to_string(v) + " gives " + std::to_string(unorm8(v));
     }
     const float above = std::nextafter(v, 1.0f);  // first float at or above the midpoint
     EXPECT_EQ(unorm8(above), n + 1) << "n=" << n;

@@ -24,7 +24,7 @@ const glm::dvec3 kN{0.0, 0.0, 1.0};
 struct Config {
   double ti, to, phi;
 };
-const Config kConfigs[] = {{deg(0), deg(0), 0.0},    {deg(30), deg(30), kPi},  {deg(30), deg(25), kPi},
+const Config kConfigs[] = {{deg(0), deg(0), 0.0},        {deg(30), deg(30), kPi},     {deg(30), deg(25), kPi},
                            {deg(45), deg(50), deg(170)}, {deg(60), deg(10), deg(90)}, {deg(75), deg(70), deg(200)},
                            {deg(20), deg(80), deg(30)},  {deg(85), deg(84), kPi}};
 
@@ -38,9 +38,7 @@ double cos_gamma(const Config& c) {
   return std::cos(c.ti) * std::cos(c.to) + std::sin(c.ti) * std::sin(c.to) * std::cos(c.phi);
 }
 // |l + v|^2 = 2 + 2 cos gamma; n.(l + v) = cos ti + cos to; cos delta is their ratio.
-double cos_delta(const Config& c) {
-  return (std::cos(c.ti) + std::cos(c.to)) / std::sqrt(2.0 + 2.0 * cos_gamma(c));
-}
+double cos_delta(const Config& c) { return (std::cos(c.ti) + std::cos(c.to)) / std::sqrt(2.0 + 2.0 * cos_gamma(c)); }
 double tan2(double cosd) { return 1.0 / (cosd * cosd) - 1.0; }
 
 double ward_by_angles(const Config& c, double alpha) {
@@ -158,8 +156,8 @@ TEST(WardFit, RecoversSyntheticPhong) {
     double k_s, n;
     bool cos_factor;
   };
-  for (const Case& c : {Case{3.7, 42.0, false}, Case{150.0, 2000.0, false}, Case{0.8, 3.0, true},
-                        Case{25.0, 300.0, true}}) {
+  for (const Case& c :
+       {Case{3.7, 42.0, false}, Case{150.0, 2000.0, false}, Case{0.8, 3.0, true}, Case{25.0, 300.0, true}}) {
     // The fit grid's geometry, with the values replaced by a Phong (half-vector) lobe.
     std::vector<LobeSample> s = ward_fit_samples(0.1, WardFitVariant::RenderingEquation);
     for (LobeSample& x : s) {
@@ -187,8 +185,8 @@ TEST(WardFit, ResidualsFiniteAndExponentFallsWithAlpha) {
     double last_n = 1e300;
     for (double alpha : sweep()) {
       const PhongFit f = fit_phong_to_ward(alpha, v);
-      std::printf("%-20s alpha %.3f: k_s %10.4f  n %10.3f  chi2 %.4g  rms %.4g  rel %.4f\n", std::string(to_string(v)).c_str(),
-                  alpha, f.k_s, f.n, f.chi_square, f.rms, f.relative_rms);
+      std::printf("%-20s alpha %.3f: k_s %10.4f  n %10.3f  chi2 %.4g  rms %.4g  rel %.4f\n",
+                  std::string(to_string(v)).c_str(), alpha, f.k_s, f.n, f.chi_square, f.rms, f.relative_rms);
       EXPECT_TRUE(std::isfinite(f.chi_square) && std::isfinite(f.rms) && std::isfinite(f.relative_rms));
       EXPECT_GE(f.relative_rms, 0.0);
       EXPECT_LT(f.relative_rms, 1.0);

@@ -14,8 +14,8 @@
 
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
-#include "tests/support/layers.hpp"
 #include "techniques/wboit.hpp"
+#include "tests/support/layers.hpp"
 
 namespace onyx {
 namespace {

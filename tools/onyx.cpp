@@ -1,28 +1,27 @@
 // onyx: the command line of the emulated extended pipeline.
-#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <sstream>
 #include <iostream>
+#include <limits>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
-
 #include "bench/reference/reference.hpp"
+#include "bench/studies/sweep.hpp"
 #include "io/cli.hpp"
-#include "pipeline/api.hpp"
-#include "techniques/frame/demo.hpp"
-#include "scenes/gltf_loader.hpp"
 #include "io/image_compare.hpp"
 #include "io/image_io.hpp"
-#include "techniques/frame/scene_render.hpp"
 #include "io/stats_json.hpp"
-#include "bench/studies/sweep.hpp"
+#include "pipeline/api.hpp"
+#include "scenes/gltf_loader.hpp"
+#include "techniques/frame/demo.hpp"
+#include "techniques/frame/scene_render.hpp"
 
 namespace {
 
@@ -174,8 +173,8 @@ void write_outputs(Context& ctx, const Options& o, double ms, nlohmann::json ext
     j["pass_list"] = pass_list_json(stats);
     write_json_file(o.stats, j);
   }
-  std::cout << hw.width << "x" << hw.height << ", " << stats.pass_count() << " passes, " << ms
-            << " ms, color_hash " << hash << (o.out.empty() ? "" : ", wrote " + o.out) << "\n";
+  std::cout << hw.width << "x" << hw.height << ", " << stats.pass_count() << " passes, " << ms << " ms, color_hash "
+            << hash << (o.out.empty() ? "" : ", wrote " + o.out) << "\n";
 }
 
 std::string file_safe(const std::string& s) {
@@ -224,7 +223,8 @@ int render(int argc, char** argv) {
     ReplayOptions ro;
     ro.on_pass_end = pass_dumper(o.dump_passes);
     const ReplayResult rr = replay_trace(in, "render", ro);
-    std::cout << "onyx render: wrote " << rr.context->stats().pass_count() << " pass pictures to " << o.dump_passes << "\n";
+    std::cout << "onyx render: wrote " << rr.context->stats().pass_count() << " pass pictures to " << o.dump_passes
+              << "\n";
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json extra;
@@ -237,8 +237,8 @@ int render(int argc, char** argv) {
     extra["scene"]["lights_used"] = sr.lights_used;
     extra["scene"]["lights_ignored"] = sr.lights_ignored;
     extra["scene"]["transparent_meshes"] = sr.transparent_meshes;
-    std::cout << "onyx render: " << o.input << ", " << sr.meshes_drawn << " meshes, " << sr.triangles
-              << " triangles, " << sr.lights_used << " lights, ";
+    std::cout << "onyx render: " << o.input << ", " << sr.meshes_drawn << " meshes, " << sr.triangles << " triangles, "
+              << sr.lights_used << " lights, ";
     if (sr.shadows_active) {
       const ShadowOptions& so = o.demo.shadows;
       nlohmann::json& sh = extra["shadows"];
@@ -282,15 +282,20 @@ int render(int argc, char** argv) {
       il["lighting_model"] = to_string(s.lighting_model);
       il["per_pixel"] = s.per_pixel_lighting();
       il["frames"] = sr.frames;
-      il["soft_shadows"] = {{"samples", s.soft_samples}, {"pattern", to_string(s.soft_pattern)},
-                            {"jitter", to_string(s.shadows.jitter)}, {"radius", s.soft_radius}};
+      il["soft_shadows"] = {{"samples", s.soft_samples},
+                            {"pattern", to_string(s.soft_pattern)},
+                            {"jitter", to_string(s.shadows.jitter)},
+                            {"radius", s.soft_radius}};
       il["aa"] = {{"samples", s.aa_samples}, {"pattern", to_string(s.aa_pattern)}};
       il["indirect"] = to_string(s.indirect);
       il["exposure"] = s.exposure;
       if (s.indirect == IndirectTerm::Radiosity) {
-        il["radiosity"] = {{"patches", sr.radiosity.patches}, {"shots", sr.radiosity.shots},
-                           {"unshot_fraction", sr.radiosity.unshot_fraction}, {"apply", to_string(s.radiosity_apply)},
-                           {"patch_size", s.radiosity_patch}, {"lights_left_out", sr.radiosity.lights_left_out},
+        il["radiosity"] = {{"patches", sr.radiosity.patches},
+                           {"shots", sr.radiosity.shots},
+                           {"unshot_fraction", sr.radiosity.unshot_fraction},
+                           {"apply", to_string(s.radiosity_apply)},
+                           {"patch_size", s.radiosity_patch},
+                           {"lights_left_out", sr.radiosity.lights_left_out},
                            {"ambient", {sr.radiosity.ambient.r, sr.radiosity.ambient.g, sr.radiosity.ambient.b}},
                            {"ms", sr.radiosity.ms}};
         std::cout << "radiosity " << sr.radiosity.patches << " patches " << sr.radiosity.shots << " shots, ";
@@ -298,7 +303,8 @@ int render(int argc, char** argv) {
       if (sr.frames > 1) std::cout << sr.frames << " frames accumulated, ";
     }
     if (sr.lights_ignored > 0)
-      std::cerr << "onyx render: warning: " << sr.lights_ignored << " lights beyond the lighting unit's 8 are ignored\n";
+      std::cerr << "onyx render: warning: " << sr.lights_ignored
+                << " lights beyond the lighting unit's 8 are ignored\n";
   } else {
     std::cout << "onyx render: ";
   }
@@ -321,7 +327,8 @@ int render(int argc, char** argv) {
     int64_t predicted_images = 0;
     for (const SpecularLevelCount& l : sr.specular.levels) predicted_images += l.predicted;
     extra["shadows"]["generations"] = sr.shadows.generations;
-    extra["shadows"]["generations_predicted"] = static_cast<int64_t>(sr.lights_used) * (1 + predicted_images) * sr.frames;
+    extra["shadows"]["generations_predicted"] =
+        static_cast<int64_t>(sr.lights_used) * (1 + predicted_images) * sr.frames;
   }
   write_outputs(ctx, o, ms, std::move(extra));
   return 0;
@@ -455,7 +462,7 @@ int reference(int argc, char** argv) {
     j["height"] = opt.height;
     j["spp"] = spp;
     j["threads"] = r.threads;
-    j["rays"] = {{"total", r.rays.total()}, {"camera", r.rays.camera}, {"specular", r.rays.specular},
+    j["rays"] = {{"total", r.rays.total()}, {"camera", r.rays.camera},     {"specular", r.rays.specular},
                  {"shadow", r.rays.shadow}, {"indirect", r.rays.indirect}, {"glossy", r.rays.glossy}};
     j["settings"] = {{"reflection_depth", m.depth},
                      {"lighting_model", to_string(settings.lighting_model)},

@@ -26,8 +26,8 @@ void run_accum(benchmark::State& state, AccumOp op, float value) {
   const uint64_t want = static_cast<uint64_t>(state.iterations()) * static_cast<uint64_t>(kScreenPixels);
   const uint64_t got = ctx.stats().total.fullscreen_accum_pixels;
   if (got != want)
-    state.SkipWithError(("expected " + std::to_string(want) + " accumulation pixels, got " +
-                         std::to_string(got)).c_str());
+    state.SkipWithError(
+        ("expected " + std::to_string(want) + " accumulation pixels, got " + std::to_string(got)).c_str());
 }
 
 void BM_AccumAccumulate(benchmark::State& state) { run_accum(state, AccumOp::Accumulate, 1.0f / 64.0f); }

@@ -29,16 +29,14 @@ inline int threads_arg(const benchmark::State& state) { return static_cast<int>(
 
 // Registers the thread counts 1 and 2 and the wall-clock timing every benchmark needs: the
 // tiles run on pool threads, whose CPU time the default (main-thread CPU) timer would miss.
-inline void thread_args(benchmark::internal::Benchmark* b) {
-  b->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
-}
+inline void thread_args(benchmark::internal::Benchmark* b) { b->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime(); }
 
 // A full-screen quad (two triangles) at NDC depth z, with identity matrices.
 struct FullScreenQuad {
   std::array<glm::vec3, 6> positions;
   explicit FullScreenQuad(float z)
       : positions{glm::vec3(-1, -1, z), glm::vec3(1, -1, z), glm::vec3(1, 1, z),
-                  glm::vec3(-1, -1, z), glm::vec3(1, 1, z), glm::vec3(-1, 1, z)} {}
+                  glm::vec3(-1, -1, z), glm::vec3(1, 1, z),  glm::vec3(-1, 1, z)} {}
   void draw(Context& ctx) const {
     VertexInput v;
     v.positions = positions;

@@ -11,8 +11,8 @@ void check_all_passed(benchmark::State& state, Context& ctx, uint64_t draws) {
   const uint64_t want = draws * static_cast<uint64_t>(kScreenPixels);
   const uint64_t got = ctx.stats().total.occlusion_passed;
   if (got != want)
-    state.SkipWithError(("expected " + std::to_string(want) + " fragments to pass, got " +
-                         std::to_string(got)).c_str());
+    state.SkipWithError(
+        ("expected " + std::to_string(want) + " fragments to pass, got " + std::to_string(got)).c_str());
 }
 
 // (1) Colour writes off, stencil INCR_WRAP on zpass, depth ALWAYS with writes to Z buffer 0:

@@ -10,8 +10,7 @@ namespace onyx::bench {
 namespace {
 
 struct TinyTriangle {
-  std::array<glm::vec3, 3> positions{glm::vec3(100, 100, 0), glm::vec3(104, 100, 0),
-                                     glm::vec3(100, 104, 0)};
+  std::array<glm::vec3, 3> positions{glm::vec3(100, 100, 0), glm::vec3(104, 100, 0), glm::vec3(100, 104, 0)};
   void draw(Context& ctx) const {
     VertexInput v;
     v.positions = positions;

@@ -21,10 +21,10 @@
 
 #include "pipeline/api.hpp"
 #include "techniques/accumulated_frames.hpp"
+#include "techniques/frame/scene_render.hpp"
 #include "techniques/sample_pattern.hpp"
 #include "techniques/specular.hpp"
 #include "techniques/specular_math.hpp"
-#include "techniques/frame/scene_render.hpp"
 
 namespace onyx {
 namespace {
@@ -80,31 +80,31 @@ struct MeshData {
   const SceneMesh* mesh = nullptr;
   const SceneMaterial* material = nullptr;
   Material lit;
-  const Texture* texture = nullptr;       // the base colour texture (with texture coordinates)
-  std::vector<glm::dvec3> positions;      // world
-  std::vector<glm::vec3> normals;         // world, unit; empty: the triangles' own
+  const Texture* texture = nullptr;         // the base colour texture (with texture coordinates)
+  std::vector<glm::dvec3> positions;        // world
+  std::vector<glm::vec3> normals;           // world, unit; empty: the triangles' own
   std::vector<glm::dvec3> triangle_normal;  // world, unit, the counter-clockwise front
-  std::vector<int> face_of;               // triangle -> specular face, -1: none
-  bool cull = true;                       // single-sided: back faces are not seen
-  bool blended = false;                   // alphaMode BLEND
-  bool glass = false;                     // refractive (casts a shadow of its transmittance)
+  std::vector<int> face_of;                 // triangle -> specular face, -1: none
+  bool cull = true;                         // single-sided: back faces are not seen
+  bool blended = false;                     // alphaMode BLEND
+  bool glass = false;                       // refractive (casts a shadow of its transmittance)
   double transmittance = 0.0;
 };
 
 struct FaceData {
-  SpecularFace face;        // plane, kind, weight, ior, fog, shear (specular_face_of)
-  int id = 0;               // its index in Impl::faces (MeshData::face_of)
-  int index = 0;            // the scene renderer's face number (its shear jitter's)
+  SpecularFace face;  // plane, kind, weight, ior, fog, shear (specular_face_of)
+  int id = 0;         // its index in Impl::faces (MeshData::face_of)
+  int index = 0;      // the scene renderer's face number (its shear jitter's)
   unsigned mesh = 0;
   std::vector<unsigned> triangles;
-  double fog = 0.0;         // the fog range beyond it (0: none)
-  double shear = 0.0;       // the shear bound (0: none)
+  double fog = 0.0;    // the fog range beyond it (0: none)
+  double shear = 0.0;  // the shear bound (0: none)
 };
 
 struct LightData {
-  LightSource source;       // world space: position (x, y, z, 1) or direction (x, y, z, 0)
+  LightSource source;  // world space: position (x, y, z, 1) or direction (x, y, z, 0)
   bool directional = false;
-  glm::dvec3 position{0.0}; // positional: world; directional: unit direction towards the light
+  glm::dvec3 position{0.0};  // positional: world; directional: unit direction towards the light
 };
 
 // Linear fog towards `color` from the plane a translucent face lies in: f = (end - s) / end on
@@ -150,9 +150,9 @@ struct SurfacePoint {
   unsigned mesh = 0, prim = 0;
   double t = 0.0;
   glm::dvec3 p{0.0};
-  glm::dvec3 ng{0.0};   // the triangle's front normal
-  glm::dvec3 n{0.0};    // the shading normal (interpolated), unflipped
-  bool back = false;    // the ray meets the triangle's back
+  glm::dvec3 ng{0.0};  // the triangle's front normal
+  glm::dvec3 n{0.0};   // the shading normal (interpolated), unflipped
+  bool back = false;   // the ray meets the triangle's back
   glm::vec2 uv{0.0f};
   int face = -1;
   Exclude self() const { return {mesh, prim, face}; }
@@ -771,7 +771,7 @@ glm::dvec3 ReferenceTracer::Impl::local(const SurfacePoint& sp, const glm::dvec3
   // ambient in the first evaluation only.
   LightingState s;
   s.enabled = true;
-  s.two_sided = true;   // the scene renderer's light_model_two_sided(true)
+  s.two_sided = true;  // the scene renderer's light_model_two_sided(true)
   s.local_viewer = true;
   s.specular_model = lighting_model;
   Material m = md.lit;
@@ -1001,9 +1001,9 @@ ReferenceResult ReferenceTracer::render(const ReferenceOptions& opt) const {
             // The pixel's key: the seed and the pixel; its samples' keys follow from it.
             const uint64_t pixel_key =
                 mix(seed ^ mix(static_cast<uint64_t>(y) * static_cast<uint64_t>(opt.width) + static_cast<uint64_t>(x)));
-            const std::vector<glm::dvec2> offsets =
-                opt.spp == 1 ? std::vector<glm::dvec2>{glm::dvec2(0.0)}
-                             : sample_pattern(SamplePattern::Stratified, opt.spp, pixel_key);
+            const std::vector<glm::dvec2> offsets = opt.spp == 1
+                                                        ? std::vector<glm::dvec2>{glm::dvec2(0.0)}
+                                                        : sample_pattern(SamplePattern::Stratified, opt.spp, pixel_key);
             glm::dvec3 sum(0.0);
             for (size_t s = 0; s < offsets.size(); ++s) {
               const ReferenceRay ray = camera_ray(x + 0.5 + offsets[s].x, y + 0.5 + offsets[s].y);

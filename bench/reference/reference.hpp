@@ -50,11 +50,11 @@ namespace onyx {
 inline constexpr int kMaxReferenceSpp = 4096;
 
 struct ReferenceOptions {
-  int width = 512;   // 1..HardwareConfig::kMaxDimension
+  int width = 512;  // 1..HardwareConfig::kMaxDimension
   int height = 512;
-  int spp = 1;       // camera samples per pixel, 1..kMaxReferenceSpp
-  int threads = 0;   // worker threads; 0 = std::thread::hardware_concurrency()
-  int tile = 16;     // tile side in pixels, 1..256 (the image does not depend on it)
+  int spp = 1;      // camera samples per pixel, 1..kMaxReferenceSpp
+  int threads = 0;  // worker threads; 0 = std::thread::hardware_concurrency()
+  int tile = 16;    // tile side in pixels, 1..256 (the image does not depend on it)
   // Called after each finished tile with (tiles done, tiles in all), from the worker threads,
   // one call at a time.
   std::function<void(int done, int total)> progress;
@@ -75,20 +75,20 @@ struct ReferenceRayCounts {
 // What the reference made of the settings (for --stats).
 struct ReferenceModel {
   ReferenceIndirect indirect = ReferenceIndirect::None;  // none, constant or path (never auto)
-  float ambient = 0.0f;       // the constant ambient level (indirect "constant")
-  int bounces = 0;            // diffuse bounces (indirect "path")
+  float ambient = 0.0f;                                  // the constant ambient level (indirect "constant")
+  int bounces = 0;                                       // diffuse bounces (indirect "path")
   bool glossy = false;
-  bool blend_shadows = false; // BLEND surfaces pass 1 - alpha of the light (else: no shadow)
-  int depth = 0;              // specular levels (reflection.depth; 0 with specular.enabled=off)
-  int soft_samples = 1;       // shadow rays per light and shading point
+  bool blend_shadows = false;  // BLEND surfaces pass 1 - alpha of the light (else: no shadow)
+  int depth = 0;               // specular levels (reflection.depth; 0 with specular.enabled=off)
+  int soft_samples = 1;        // shadow rays per light and shading point
   double soft_radius = 0.0;
-  int shear_samples = 1;      // refracted rays at a sheared translucent face
+  int shear_samples = 1;  // refracted rays at a sheared translucent face
   int lights_used = 0;
-  int lights_ignored = 0;     // beyond the lighting unit's 8, as the scene renderer
+  int lights_ignored = 0;  // beyond the lighting unit's 8, as the scene renderer
   size_t meshes = 0;
   size_t triangles = 0;
   size_t specular_faces = 0;
-  std::string clip_surface;   // a clip surface left out (chapter 8's clipping is not modelled)
+  std::string clip_surface;  // a clip surface left out (chapter 8's clipping is not modelled)
 };
 
 struct ReferenceResult {
@@ -96,7 +96,7 @@ struct ReferenceResult {
   ReferenceRayCounts rays;
   ReferenceModel model;
   int threads = 1;
-  double ms = 0.0;   // time taken: render_reference's includes building the tracer, render's not
+  double ms = 0.0;  // time taken: render_reference's includes building the tracer, render's not
 };
 
 // A ray: origin + t direction for t in [tmin, tmax]; direction of unit length.
@@ -109,18 +109,18 @@ struct ReferenceRay {
 
 // One surface on a ray's specular path (ReferenceTracer::specular_path).
 enum class ReferenceEvent : uint8_t {
-  Reflection,                // a mirror or partially specular face's front: the reflected ray goes on
-  Refraction,                // a refractive face: the refracted ray goes on
-  TotalInternalReflection,   // a refractive face beyond the critical angle: reflected
-  Surface,                   // any other surface, or a specular face past reflection.depth: the path ends
-  Miss,                      // nothing hit: the path ends
+  Reflection,               // a mirror or partially specular face's front: the reflected ray goes on
+  Refraction,               // a refractive face: the refracted ray goes on
+  TotalInternalReflection,  // a refractive face beyond the critical angle: reflected
+  Surface,                  // any other surface, or a specular face past reflection.depth: the path ends
+  Miss,                     // nothing hit: the path ends
 };
 
 struct ReferencePathVertex {
   ReferenceEvent event = ReferenceEvent::Miss;
-  glm::dvec3 position{0.0};    // the hit (Miss: none)
-  glm::dvec3 direction{0.0};   // the ray leaving it (Reflection, Refraction, TIR), else the incoming
-  std::string mesh;            // the mesh hit
+  glm::dvec3 position{0.0};   // the hit (Miss: none)
+  glm::dvec3 direction{0.0};  // the ray leaving it (Reflection, Refraction, TIR), else the incoming
+  std::string mesh;           // the mesh hit
 };
 
 // The scene prepared for tracing: the settings applied (exposure, ambient, specular depth, soft

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "pipeline/api.hpp"
 #include "io/stats_json.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 namespace {
@@ -153,7 +153,8 @@ std::string figure_path_for(const std::string& option, const std::string& arg) {
   const std::string ext = p.extension().string();
   if (ext == ".png" || ext == ".svg") p.replace_extension(".json");
   else if (ext != ".json")
-    throw Error(option + " '" + arg + "': expected FIG.json, the figure description (FIG.png or FIG.svg name the "
+    throw Error(option + " '" + arg +
+                "': expected FIG.json, the figure description (FIG.png or FIG.svg name the "
                 "picture bench/studies/plot.py draws from FIG.json, which is then written)");
   const std::filesystem::path dir = p.parent_path();
   std::error_code ec;

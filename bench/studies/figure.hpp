@@ -37,9 +37,9 @@ namespace onyx {
 
 struct PlotCurve {
   std::string label;
-  std::vector<double> x, y;  // of one length; a y that is not finite is no point (null)
-  bool lines = true;         // false: markers only (a scatter)
-  std::string group;         // curves of one group share a colour (a measurement and its bound)
+  std::vector<double> x, y;               // of one length; a y that is not finite is no point (null)
+  bool lines = true;                      // false: markers only (a scatter)
+  std::string group;                      // curves of one group share a colour (a measurement and its bound)
   std::vector<std::string> point_labels;  // empty, or a short text per point, written beside it
 };
 
@@ -63,9 +63,9 @@ struct PlotPanel {
   bool value_labels = false;  // each bar's value written over it
   // Image: a PNG beside the figure's JSON (a file name or a path relative to that directory).
   std::string image;
-  std::optional<std::array<int, 4>> crop;                       // x, y, width, height
+  std::optional<std::array<int, 4>> crop;                        // x, y, width, height
   std::vector<std::pair<double, std::string>> x_ticks, y_ticks;  // at pixel centres; none: no axes
-  bool aspect_auto = false;                                       // false: square pixels
+  bool aspect_auto = false;                                      // false: square pixels
 };
 
 struct FigureColorbar {

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "io/cli.hpp"
-#include "pipeline/api.hpp"
 #include "io/image_compare.hpp"
 #include "io/image_io.hpp"
+#include "pipeline/api.hpp"
 
 namespace {
 

@@ -14,14 +14,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/studies/figure.hpp"
+#include "bench/studies/refraction_error_lib.hpp"
 #include "io/cli.hpp"
+#include "io/image_io.hpp"
+#include "io/stats_json.hpp"
 #include "pipeline/api.hpp"
 #include "scenes/gltf_loader.hpp"
-#include "bench/studies/figure.hpp"
-#include "io/image_io.hpp"
-#include "bench/studies/refraction_error_lib.hpp"
 #include "techniques/frame/scene_render.hpp"
-#include "io/stats_json.hpp"
 
 namespace {
 
@@ -87,7 +87,6 @@ exit status: 0 done, 1 a scene or file could not be read or written, 2 usage err
 3 internal error.
 )";
 
-
 struct Options {
   std::vector<std::string> scenes;
   int width = 512, height = 512, depth = 2, sweep_size = 256;
@@ -132,14 +131,16 @@ std::string file_part(const std::string& s) {
 }
 
 json stats_json(const ErrorStats& s) {
-  if (s.count == 0) return {{"count", 0}, {"mean_px", nullptr}, {"rms_px", nullptr}, {"median_px", nullptr},
-                            {"p95_px", nullptr}, {"max_px", nullptr}};
-  return {{"count", s.count}, {"mean_px", s.mean}, {"rms_px", s.rms}, {"median_px", s.median}, {"p95_px", s.p95},
-          {"max_px", s.max}};
+  if (s.count == 0)
+    return {{"count", 0},           {"mean_px", nullptr}, {"rms_px", nullptr},
+            {"median_px", nullptr}, {"p95_px", nullptr},  {"max_px", nullptr}};
+  return {{"count", s.count},      {"mean_px", s.mean}, {"rms_px", s.rms},
+          {"median_px", s.median}, {"p95_px", s.p95},   {"max_px", s.max}};
 }
 
 json combination_json(const CombinationError& c) {
-  json j{{"viewpoint", to_string(c.combination.viewpoint)}, {"correction", to_string(c.combination.correction)},
+  json j{{"viewpoint", to_string(c.combination.viewpoint)},
+         {"correction", to_string(c.combination.correction)},
          {"label", c.combination.label()}};
   j.update(stats_json(c.stats));
   j["measured"] = c.stats.count;
@@ -236,11 +237,13 @@ void write_maps_figure(const std::string& path, const std::string& scene, const 
     fig.panels.push_back(p);
     for (PixelClass k : c.cls) seen[static_cast<size_t>(k)] = true;
   }
-  fig.colorbar = FigureColorbar{"error (px)", 0.1, 100.0, true, std::vector<Rgb>(std::begin(kHeatStops), std::end(kHeatStops))};
+  fig.colorbar =
+      FigureColorbar{"error (px)", 0.1, 100.0, true, std::vector<Rgb>(std::begin(kHeatStops), std::end(kHeatStops))};
   for (PixelClass k : {PixelClass::None, PixelClass::ToBackground, PixelClass::Excluded, PixelClass::ModeMismatch,
                        PixelClass::NotDrawn, PixelClass::BehindEye, PixelClass::OtherPath})
     if (seen[static_cast<size_t>(k)])
-      fig.swatches.push_back({class_label(k), k == PixelClass::OtherPath ? other_path_tint(heat(1.0)) : class_colour(k)});
+      fig.swatches.push_back(
+          {class_label(k), k == PixelClass::OtherPath ? other_path_tint(heat(1.0)) : class_colour(k)});
   write_figure_json(path, fig);
 }
 
@@ -255,7 +258,8 @@ void write_rms_bars(const std::string& path, const std::vector<SceneRun>& runs) 
     PlotPanel p;
     p.kind = PlotPanel::Kind::Bars;
     p.title = run.arg + " " + std::to_string(r.width) + "x" + std::to_string(r.height);
-    p.x_label = "viewpoint (" + fmt(100.0 * static_cast<double>(r.through_refractive) / static_cast<double>(r.pixels), 1) +
+    p.x_label = "viewpoint (" +
+                fmt(100.0 * static_cast<double>(r.through_refractive) / static_cast<double>(r.pixels), 1) +
                 "% of the pixels through glass)";
     p.y_label = "RMS error (px)";
     p.categories = {"tangent law", "Snell"};
@@ -276,11 +280,10 @@ void write_rms_bars(const std::string& path, const std::vector<SceneRun>& runs) 
                     std::string(kName) + " --plot-dir");
 }
 
-const std::vector<RefractionCombination> kSweepCombinations{
-    {RefractionViewpoint::Tangent, RefractionCorrection::None},
-    {RefractionViewpoint::Tangent, RefractionCorrection::Image},
-    {RefractionViewpoint::Snell, RefractionCorrection::None},
-    {RefractionViewpoint::Snell, RefractionCorrection::Image}};
+const std::vector<RefractionCombination> kSweepCombinations{{RefractionViewpoint::Tangent, RefractionCorrection::None},
+                                                            {RefractionViewpoint::Tangent, RefractionCorrection::Image},
+                                                            {RefractionViewpoint::Snell, RefractionCorrection::None},
+                                                            {RefractionViewpoint::Snell, RefractionCorrection::Image}};
 
 // The sweep against the angle: a panel per configuration, a curve per combination; `other`: the
 // share of measured pixels where the technique shows another path, else the RMS error.
@@ -299,7 +302,8 @@ void write_sweep_plot(const std::string& path, const SlabSweep& sw, const std::v
         const CombinationError& e = q.error.combinations[i];
         if (e.stats.count == 0) continue;  // every pixel a mode mismatch: no point
         c.x.push_back(q.angle_degrees);
-        c.y.push_back(other ? 100.0 * static_cast<double>(e.other_path) / static_cast<double>(e.stats.count) : e.stats.rms);
+        c.y.push_back(other ? 100.0 * static_cast<double>(e.other_path) / static_cast<double>(e.stats.count)
+                            : e.stats.rms);
       }
       p.curves.push_back(c);
     }
@@ -309,8 +313,9 @@ void write_sweep_plot(const std::string& path, const SlabSweep& sw, const std::v
     p.log_y = spans_decades(p.curves);
     if (!p.log_y) p.y_min = 0.0;
   }
-  const std::string title = std::string(other ? "Other-path share" : "Refraction RMS error") + " against incidence, ior " +
-                            fmt(sw.ior, 1) + ", " + std::to_string(size) + "x" + std::to_string(size);
+  const std::string title = std::string(other ? "Other-path share" : "Refraction RMS error") +
+                            " against incidence, ior " + fmt(sw.ior, 1) + ", " + std::to_string(size) + "x" +
+                            std::to_string(size);
   write_figure_json(path, title, panels, std::string(kName) + " --plot-dir");
 }
 
@@ -325,14 +330,16 @@ std::string scene_markdown(const SceneRun& run) {
      << fmt(100.0 * static_cast<double>(r.through_refractive) / static_cast<double>(r.pixels), 2)
      << "%) are seen through a refractive face";
   if (r.to_background) md << "; " << r.to_background << " of them leave the scene (no point to measure)";
-  md << ".\n\n| viewpoint | correction | measured px | mean px | RMS px | median px | p95 px | max px | mode mismatches | "
+  md << ".\n\n| viewpoint | correction | measured px | mean px | RMS px | median px | p95 px | max px | mode "
+        "mismatches | "
         "not drawn | behind eye | other path |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const CombinationError& c : r.combinations) {
     const ErrorStats& s = c.stats;
     auto v = [&](double x) { return s.count ? fmt(x, 3) : std::string("-"); };
     md << "| " << to_string(c.combination.viewpoint) << " | " << to_string(c.combination.correction) << " | " << s.count
        << " | " << v(s.mean) << " | " << v(s.rms) << " | " << v(s.median) << " | " << v(s.p95) << " | " << v(s.max)
-       << " | " << c.mode_mismatches << " | " << c.not_drawn << " | " << c.behind_eye << " | " << c.other_path << " |\n";
+       << " | " << c.mode_mismatches << " | " << c.not_drawn << " | " << c.behind_eye << " | " << c.other_path
+       << " |\n";
   }
   if (r.reflection_only.count)
     md << "\nCheck: " << r.reflection_only.count
@@ -347,7 +354,8 @@ std::string sweep_markdown(const SlabSweep& sw, const std::vector<SlabSweepPoint
      << "Glass of ior " << fmt(sw.ior, 2) << ", " << fmt(2 * sw.half_width, 1) << " x " << fmt(2 * sw.half_height, 1)
      << " m, " << fmt(sw.distance, 1) << " m from the camera (" << fmt(sw.fov_degrees, 0)
      << " degree vertical field of view, " << size << "x" << size
-     << "), its view axis at the angle to the plate's normal. A slab has a front and a back face (no side faces) and an "
+     << "), its view axis at the angle to the plate's normal. A slab has a front and a back face (no side faces) and "
+        "an "
         "opaque plane "
      << fmt(sw.background, 1)
      << " m behind it, parallel; measured over the pixels seen in through the front and out through the back. A block "
@@ -365,8 +373,8 @@ std::string sweep_markdown(const SlabSweep& sw, const std::vector<SlabSweepPoint
     for (const SlabSweepPoint& q : pts) {
       if (q.config != k) continue;
       const CombinationError& c0 = q.error.combinations[0];
-      md << "| " << fmt(q.angle_degrees, 0) << " | " << (c0.stats.count + c0.mode_mismatches + c0.not_drawn + c0.behind_eye)
-         << " |";
+      md << "| " << fmt(q.angle_degrees, 0) << " | "
+         << (c0.stats.count + c0.mode_mismatches + c0.not_drawn + c0.behind_eye) << " |";
       for (const CombinationError& c : q.error.combinations) {
         if (c.stats.count)
           md << " " << fmt(c.stats.rms, 3) << " / "
@@ -384,16 +392,27 @@ std::string sweep_markdown(const SlabSweep& sw, const std::vector<SlabSweepPoint
 json sweep_json(const SlabSweep& sw, const std::vector<SlabSweepPoint>& pts, int size) {
   json configs = json::array();
   for (const SlabSweep::Config& c : sw.configs)
-    configs.push_back({{"label", c.label}, {"thickness_m", c.thickness}, {"kind", c.back_face ? "slab" : "block"},
+    configs.push_back({{"label", c.label},
+                       {"thickness_m", c.thickness},
+                       {"kind", c.back_face ? "slab" : "block"},
                        {"path", slab_path(c)}});
-  json j{{"ior", sw.ior}, {"plate_width_m", 2 * sw.half_width}, {"plate_height_m", 2 * sw.half_height},
-         {"camera_distance_m", sw.distance}, {"slab_background_behind_m", sw.background}, {"fov_degrees", sw.fov_degrees},
-         {"width", size}, {"height", size}, {"configs", configs}, {"angles_degrees", sw.angles_degrees},
-         {"measured_over", "pixels whose exact path is the configuration's path (slab: in through the front face, out "
-                           "through the back; block: through the front face), refracted at each face"}};
+  json j{{"ior", sw.ior},
+         {"plate_width_m", 2 * sw.half_width},
+         {"plate_height_m", 2 * sw.half_height},
+         {"camera_distance_m", sw.distance},
+         {"slab_background_behind_m", sw.background},
+         {"fov_degrees", sw.fov_degrees},
+         {"width", size},
+         {"height", size},
+         {"configs", configs},
+         {"angles_degrees", sw.angles_degrees},
+         {"measured_over",
+          "pixels whose exact path is the configuration's path (slab: in through the front face, out "
+          "through the back; block: through the front face), refracted at each face"}};
   json points = json::array();
   for (const SlabSweepPoint& q : pts) {
-    json p{{"config", sw.configs[q.config].label}, {"angle_degrees", q.angle_degrees},
+    json p{{"config", sw.configs[q.config].label},
+           {"angle_degrees", q.angle_degrees},
            {"pixels_on_path", q.error.through_refractive - q.error.excluded - q.error.to_background}};
     json combos = json::array();
     for (const CombinationError& c : q.error.combinations) combos.push_back(combination_json(c));
@@ -430,7 +449,8 @@ int run(const Options& o) {
   for (size_t i = 0; i < runs.size(); ++i) {
     const RefractionSetup setup = refraction_setup(scenes[i], runs[i].arg, o.width, o.height);
     runs[i].faces = setup.specular.faces.size();
-    for (const SpecularFace& f : setup.specular.faces) runs[i].refractive_faces += f.kind == SpecularFaceKind::Refractive;
+    for (const SpecularFace& f : setup.specular.faces)
+      runs[i].refractive_faces += f.kind == SpecularFaceKind::Refractive;
     if (runs[i].refractive_faces == 0)
       std::cerr << kName << ": warning: " << runs[i].arg << " has no refractive faces: nothing to measure\n";
     runs[i].error = measure_refraction_error(setup, all_refraction_combinations(), mo);
@@ -447,40 +467,55 @@ int run(const Options& o) {
   }
 
   // Output.
-  json out{{"tool", kName}, {"width", o.width}, {"height", o.height}, {"depth", o.depth},
+  json out{{"tool", kName},
+           {"width", o.width},
+           {"height", o.height},
+           {"depth", o.depth},
            {"definitions",
-            {{"error_px", "|specular_window(level through the exact path's faces, P) - pixel centre|, P the point the "
-                          "exact Snell ray through the pixel centre ends on"},
-             {"measured", "pixels whose exact path crosses a refractive face and ends on a surface, minus mode "
-                          "mismatches, not drawn and behind eye"},
+            {{"error_px",
+              "|specular_window(level through the exact path's faces, P) - pixel centre|, P the point the "
+              "exact Snell ray through the pixel centre ends on"},
+             {"measured",
+              "pixels whose exact path crosses a refractive face and ends on a surface, minus mode "
+              "mismatches, not drawn and behind eye"},
              {"median_px", "the middle value (mean of the two middle ones for an even count)"},
              {"p95_px", "nearest rank: the ceil(0.95 n)-th smallest"},
-             {"mode_mismatches", "the technique takes a face of the path as wholly reflective where the exact ray "
-                                 "refracts, or the reverse"},
+             {"mode_mismatches",
+              "the technique takes a face of the path as wholly reflective where the exact ray "
+              "refracts, or the reverse"},
              {"not_drawn", "the technique spawns no image through a face of the path from that level's eye"},
              {"behind_eye", "P maps behind the level's virtual eye"},
-             {"other_path", "of the measured pixels, those where the technique's own ray through the pixel, level by "
-                            "level, does not follow the exact path's faces to a surface (the misfit of figure 3.8); "
-                            "their error is in the statistics"},
+             {"other_path",
+              "of the measured pixels, those where the technique's own ray through the pixel, level by "
+              "level, does not follow the exact path's faces to a surface (the misfit of figure 3.8); "
+              "their error is in the statistics"},
              {"4x4", "the same 2D map as image, with zero depth (no Z-buffering): its failure is not geometric"}}}};
   std::ostringstream md;
   md << "# Refraction error: the technique's approximations against exact Snell refraction\n\n"
      << "Error in pixels between where the technique's refracted image shows a point and where the exact ray through "
-        "the pixel centre sees it (bench/studies/refraction_error_lib.hpp). The 4x4 correction has the image correction's 2D "
+        "the pixel centre sees it (bench/studies/refraction_error_lib.hpp). The 4x4 correction has the image "
+        "correction's 2D "
         "map: the same geometry, with every depth 0, so that its failure (no Z-buffering inside the image, no fog) "
         "is not a geometric error and does not show here.\n";
   json jscenes = json::array();
   for (const SceneRun& r : runs) {
-    json j{{"scene", r.arg}, {"path", r.path}, {"specular_faces", r.faces}, {"refractive_faces", r.refractive_faces},
-           {"pixels", r.error.pixels}, {"through_refractive", r.error.through_refractive},
-           {"through_refractive_share", static_cast<double>(r.error.through_refractive) / static_cast<double>(r.error.pixels)},
-           {"to_background", r.error.to_background}, {"reflection_only", stats_json(r.error.reflection_only)}};
+    json j{{"scene", r.arg},
+           {"path", r.path},
+           {"specular_faces", r.faces},
+           {"refractive_faces", r.refractive_faces},
+           {"pixels", r.error.pixels},
+           {"through_refractive", r.error.through_refractive},
+           {"through_refractive_share",
+            static_cast<double>(r.error.through_refractive) / static_cast<double>(r.error.pixels)},
+           {"to_background", r.error.to_background},
+           {"reflection_only", stats_json(r.error.reflection_only)}};
     json combos = json::array();
     for (const CombinationError& c : r.error.combinations) {
       json cj = combination_json(c);
       if (!o.map_dir.empty())
-        cj["map"] = (std::filesystem::path(o.map_dir) / (file_part(r.arg) + "_" + std::string(to_string(c.combination.viewpoint)) +
-                                                         "_" + std::string(to_string(c.combination.correction)) + ".png"))
+        cj["map"] = (std::filesystem::path(o.map_dir) /
+                     (file_part(r.arg) + "_" + std::string(to_string(c.combination.viewpoint)) + "_" +
+                      std::string(to_string(c.combination.correction)) + ".png"))
                         .string();
       combos.push_back(cj);
     }
@@ -503,8 +538,8 @@ int run(const Options& o) {
         write_map(path, runs[s].error, c);
         maps.push_back(path);
       }
-      write_maps_figure((std::filesystem::path(o.map_dir) / (file_part(runs[s].arg) + "_maps.json")).string(), runs[s].arg,
-                        runs[s].error, maps);
+      write_maps_figure((std::filesystem::path(o.map_dir) / (file_part(runs[s].arg) + "_maps.json")).string(),
+                        runs[s].arg, runs[s].error, maps);
     }
     std::cerr << kName << ": wrote the error maps and their figures (SCENE_maps.json) to " << o.map_dir << "\n";
   }
@@ -516,8 +551,8 @@ int run(const Options& o) {
       write_sweep_plot((d / "refraction_sweep.json").string(), sweep, points, o.sweep_size, false);
       write_sweep_plot((d / "refraction_sweep_other_path.json").string(), sweep, points, o.sweep_size, true);
     }
-    std::cerr << kName << ": wrote the figure descriptions to " << o.plot_dir << " (draw them: python3 bench/studies/plot.py "
-              << (d / "refraction_*.json").string() << ")\n";
+    std::cerr << kName << ": wrote the figure descriptions to " << o.plot_dir
+              << " (draw them: python3 bench/studies/plot.py " << (d / "refraction_*.json").string() << ")\n";
   }
   if (!o.json_path.empty()) write_json_file(o.json_path, out);
   if (!o.md_path.empty()) write_text_file(o.md_path, md.str());

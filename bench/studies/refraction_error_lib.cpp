@@ -8,8 +8,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "pipeline/api.hpp"
-#include "techniques/specular_math.hpp"
 #include "techniques/frame/scene_render.hpp"
+#include "techniques/specular_math.hpp"
 
 namespace onyx {
 namespace {
@@ -75,8 +75,8 @@ std::vector<SpecularView> views_of(const SpecularView& v0, const SpecularScene& 
   return out;
 }
 
-Chain chain_of(const SpecularView& v0, const SpecularScene& ss, const std::vector<int>& faces, const SpecularOptions& opt,
-               int width, int height) {
+Chain chain_of(const SpecularView& v0, const SpecularScene& ss, const std::vector<int>& faces,
+               const SpecularOptions& opt, int width, int height) {
   Chain c;
   c.views = views_of(v0, ss, faces, opt, width, height, &c);
   if (opt.correction == RefractionCorrection::Homography4x4) {
@@ -159,8 +159,9 @@ RefractionSetup refraction_setup(const Scene& scene, const std::string& name, in
     add_trace_group(s, std::move(tris));
   }
   if (next_face != static_cast<int>(s.specular.faces.size()))
-    throw Error("refraction_setup: " + name + ": " + std::to_string(next_face) + " specular faces among the traced meshes, " +
-                std::to_string(s.specular.faces.size()) + " from scene_specular_faces");
+    throw Error("refraction_setup: " + name + ": " + std::to_string(next_face) +
+                " specular faces among the traced meshes, " + std::to_string(s.specular.faces.size()) +
+                " from scene_specular_faces");
   return s;
 }
 
@@ -269,8 +270,8 @@ bool technique_follows(const RefractionSetup& s, const Chain& c, const std::vect
     const std::optional<TraceHit> hit = trace_nearest(s, r.origin, r.dir, v.face, v.has_clip ? &v.clip : nullptr);
     if (!hit) return false;
     const int g = s.triangles[hit->triangle].face;
-    const bool deeper = g >= 0 && static_cast<int>(j) + 1 < depth &&
-                        spawns_image(s.specular.faces[static_cast<size_t>(g)], v.eye());
+    const bool deeper =
+        g >= 0 && static_cast<int>(j) + 1 < depth && spawns_image(s.specular.faces[static_cast<size_t>(g)], v.eye());
     if (j + 1 < faces.size() ? !deeper || g != faces[j + 1] : deeper) return false;
   }
   return true;
@@ -344,7 +345,8 @@ RefractionError measure_refraction_error(const RefractionSetup& s, const std::ve
   std::map<std::vector<int>, Chain> mirror_cache;
   std::vector<std::vector<double>> errors(n_combos);
   std::vector<double> mirror_errors;
-  auto chain = [&](std::map<std::vector<int>, Chain>& c, const std::vector<int>& faces, const SpecularOptions& o) -> const Chain& {
+  auto chain = [&](std::map<std::vector<int>, Chain>& c, const std::vector<int>& faces,
+                   const SpecularOptions& o) -> const Chain& {
     auto it = c.find(faces);
     if (it == c.end()) it = c.emplace(faces, chain_of(v0, s.specular, faces, o, W, H)).first;
     return it->second;
@@ -452,14 +454,15 @@ RefractionSetup slab_setup(const SlabSweep& sw, const SlabSweep::Config& config,
   s.specular.faces.push_back(face("front", {0, 0, 1, 0}, {{-w, -h, 0}, {w, -h, 0}, {w, h, 0}, {-w, h, 0}}));
   if (config.back_face)
     s.specular.faces.push_back(face("back", {0, 0, -1, z1}, {{-w, -h, z1}, {-w, h, z1}, {w, h, z1}, {w, -h, z1}}));
-  for (size_t i = 0; i < s.specular.faces.size(); ++i) add_trace_group(s, fan(s.specular.faces[i].outline, static_cast<int>(i)));
+  for (size_t i = 0; i < s.specular.faces.size(); ++i)
+    add_trace_group(s, fan(s.specular.faces[i].outline, static_cast<int>(i)));
   const double zb = config.back_face ? z1 - sw.background : z1, big = 1e3;
   add_trace_group(s, fan({{-big, -big, zb}, {big, -big, zb}, {big, big, zb}, {-big, big, zb}}, -1));
   const double a = glm::radians(angle_degrees);
   const glm::dvec3 eye(sw.distance * std::sin(a), 0.0, sw.distance * std::cos(a));
   s.specular.view = glm::mat4(glm::lookAt(eye, glm::dvec3(0.0), glm::dvec3(0, 1, 0)));
-  s.specular.projection = glm::mat4(glm::perspective(glm::radians(sw.fov_degrees),
-                                                     static_cast<double>(width) / static_cast<double>(height), 0.05, 1e4));
+  s.specular.projection = glm::mat4(glm::perspective(
+      glm::radians(sw.fov_degrees), static_cast<double>(width) / static_cast<double>(height), 0.05, 1e4));
   return s;
 }
 

@@ -61,7 +61,7 @@ struct RefractionSetup {
   std::string name;
   SpecularScene specular;  // faces (no draw callbacks), view and projection of level 0
   std::vector<TraceTriangle> triangles;
-  struct Group {           // a bounding box over triangles [begin, end): one per mesh
+  struct Group {  // a bounding box over triangles [begin, end): one per mesh
     glm::dvec3 lo{0.0}, hi{0.0};
     size_t begin = 0, end = 0;
   };
@@ -131,23 +131,23 @@ struct ErrorStats {
 ErrorStats error_stats(std::vector<double> errors);
 
 enum class PixelClass : uint8_t {
-  None,            // no refractive face on the exact path
+  None,  // no refractive face on the exact path
   Measured,
   ModeMismatch,
   NotDrawn,
   BehindEye,
-  ToBackground,    // through a refractive face, then out of the scene: no P
-  Excluded,        // through a refractive face, but not along MeasureOptions::only_path
-  OtherPath,       // measured, but the technique's image at this pixel is through other faces
+  ToBackground,  // through a refractive face, then out of the scene: no P
+  Excluded,      // through a refractive face, but not along MeasureOptions::only_path
+  OtherPath,     // measured, but the technique's image at this pixel is through other faces
 };
 
 struct CombinationError {
   RefractionCombination combination;
   ErrorStats stats;
   uint64_t mode_mismatches = 0, not_drawn = 0, behind_eye = 0;
-  uint64_t other_path = 0;        // of the measured pixels (stats.count), those of class OtherPath
-  std::vector<float> error;       // per pixel, row 0 at the bottom (when maps are kept); NaN unless measured
-  std::vector<PixelClass> cls;    // likewise
+  uint64_t other_path = 0;      // of the measured pixels (stats.count), those of class OtherPath
+  std::vector<float> error;     // per pixel, row 0 at the bottom (when maps are kept); NaN unless measured
+  std::vector<PixelClass> cls;  // likewise
 };
 
 struct RefractionError {

@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "io/cli.hpp"
-#include "pipeline/api.hpp"
-#include "io/stats_json.hpp"
-#include "techniques/specular.hpp"
 #include "bench/studies/figure.hpp"
-#include "io/image_io.hpp"
 #include "bench/studies/stability_lib.hpp"
+#include "io/cli.hpp"
+#include "io/image_io.hpp"
+#include "io/stats_json.hpp"
+#include "pipeline/api.hpp"
+#include "techniques/specular.hpp"
 
 namespace {
 
@@ -127,7 +127,8 @@ std::string sweep_depth(const std::string& dir) {
   const std::vector<double> ratios{1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7};
   std::ostringstream csv, md;
   csv << "format,ratio,near,far,distance,spread,format_bound,clip_bound,position_bound,bound,resolved,half\n";
-  md << "| format | near/far | near | one step, exact | one step, float clip | float spacing | bound | resolved | half ordered | resolved / bound |\n"
+  md << "| format | near/far | near | one step, exact | one step, float clip | float spacing | bound | resolved | half "
+        "ordered | resolved / bound |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::vector<PlotCurve> measured, analytic;
   for (size_t k = 0; k < 4; ++k) {
@@ -137,11 +138,13 @@ std::string sweep_depth(const std::string& dir) {
     for (double r : ratios) {
       std::cerr << "  depth " << to_string(f) << " ratio " << r << "\n";
       const DepthResolution d = measure_depth_resolution(f, r, opt);
-      csv << to_string(f) << ',' << r << ',' << d.near << ',' << d.far << ',' << d.distance << ',' << d.spread << ',' << d.format_bound << ','
-          << d.clip_bound << ',' << d.position_bound << ',' << d.bound() << ',' << d.resolved << ',' << d.half << '\n';
+      csv << to_string(f) << ',' << r << ',' << d.near << ',' << d.far << ',' << d.distance << ',' << d.spread << ','
+          << d.format_bound << ',' << d.clip_bound << ',' << d.position_bound << ',' << d.bound() << ',' << d.resolved
+          << ',' << d.half << '\n';
       md << "| " << to_string(f) << " | " << g3(r) << " | " << g3(d.near) << " | " << g3(d.format_bound) << " | "
          << g3(d.clip_bound) << " | " << g3(d.position_bound) << " | " << g3(d.bound()) << " | " << g3(d.resolved)
-         << " | " << g3(d.half) << " | " << (std::isinf(d.resolved) || std::isinf(d.bound()) ? "-" : f2(d.resolved / d.bound())) << " |\n";
+         << " | " << g3(d.half) << " | "
+         << (std::isinf(d.resolved) || std::isinf(d.bound()) ? "-" : f2(d.resolved / d.bound())) << " |\n";
       if (!std::isinf(d.resolved)) {
         m.x.push_back(r);
         m.y.push_back(d.resolved);
@@ -167,12 +170,12 @@ std::string sweep_depth(const std::string& dir) {
         rev_curve.y.push_back(d.resolved);
       }
       csv << "float32-reversed," << r << ',' << d.near << ',' << d.far << ',' << d.distance << ',' << d.spread << ','
-          << d.format_bound << ',' << d.clip_bound << ',' << d.position_bound << ',' << d.bound() << ',' << d.resolved << ','
-          << d.half << '\n';
+          << d.format_bound << ',' << d.clip_bound << ',' << d.position_bound << ',' << d.bound() << ',' << d.resolved
+          << ',' << d.half << '\n';
       md << "| float32, depth_range(1, 0) | " << g3(r) << " | " << g3(d.near) << " | " << g3(d.format_bound) << " | "
          << g3(d.clip_bound) << " | " << g3(d.position_bound) << " | " << g3(d.bound()) << " | " << g3(d.resolved)
-         << " | " << g3(d.half) << " | " << (std::isinf(d.resolved) || std::isinf(d.bound()) ? "-" : f2(d.resolved / d.bound()))
-         << " |\n";
+         << " | " << g3(d.half) << " | "
+         << (std::isinf(d.resolved) || std::isinf(d.bound()) ? "-" : f2(d.resolved / d.bound())) << " |\n";
     }
   }
   std::vector<PlotCurve> all;
@@ -203,8 +206,8 @@ std::string sweep_depth(const std::string& dir) {
   write_text_file(dir + "/depth.csv", csv.str());
   std::ostringstream out;
   out << "## 1. depth: near/far ratio\n\nfar = " << opt.far << ", front planes from eye distance " << opt.distance
-      << " (the probes spread over one step of the format), separations on a grid of 2^(1/"
-      << opt.steps_per_octave << "); every column in eye-distance units.\n\n"
+      << " (the probes spread over one step of the format), separations on a grid of 2^(1/" << opt.steps_per_octave
+      << "); every column in eye-distance units.\n\n"
       << md.str() << "\n![resolution](depth_resolution.png)\n\n![z-fighting](depth_zfight.png)\n";
   return out.str();
 }
@@ -217,7 +220,8 @@ std::string sweep_subpixel(const std::string& dir) {
   csv << "bits,vertex_bound,edge_bound,max_shift,max_shift_axis,changed,covered";
   for (double w : opt.sliver_widths) csv << ",coverage_mean_w" << w << ",coverage_max_w" << w;
   csv << '\n';
-  md << "| S | 2^-S px | vertex bound | edge bound | largest shift | shift / 2^-S | axis-aligned shift (Chebyshev) | pixels changed |";
+  md << "| S | 2^-S px | vertex bound | edge bound | largest shift | shift / 2^-S | axis-aligned shift (Chebyshev) | "
+        "pixels changed |";
   for (double w : opt.sliver_widths) md << " sliver " << w << " px: mean, max error |";
   md << "\n|";
   for (size_t i = 0; i < 8 + opt.sliver_widths.size(); ++i) md << " --- |";
@@ -251,18 +255,22 @@ std::string sweep_subpixel(const std::string& dir) {
   {
     PlotPanel p = curves_panel("subpixel bits S", "edge shift (subpixels)", {shift, bound, axis, abound});
     p.y_min = 0.0;
-    write_figure_json(dir + "/subpixel_shift.json", "Edge shift from snapping, in subpixel units", {p}, source("subpixel"));
+    write_figure_json(dir + "/subpixel_shift.json", "Edge shift from snapping, in subpixel units", {p},
+                      source("subpixel"));
   }
   write_pictures(dir, "subpixel_fan", "Slivers 0.3 px wide in a fan, 48 x 48 px zoomed 4 x",
                  {render_subpixel_fan(4, 48, 4), render_subpixel_fan(8, 48, 4)}, {"S = 4", "S = 8"}, 2,
-                 {{"covered by both", {255, 255, 255}}, {"only by the snapped slivers", {255, 40, 40}},
-                  {"only by the exact ones", {60, 120, 255}}, {"by neither", {0, 0, 0}}},
+                 {{"covered by both", {255, 255, 255}},
+                  {"only by the snapped slivers", {255, 40, 40}},
+                  {"only by the exact ones", {60, 120, 255}},
+                  {"by neither", {0, 0, 0}}},
                  "subpixel");
   write_text_file(dir + "/subpixel.csv", csv.str());
   std::ostringstream out;
-  out << "## 2. subpixel: snapping bits\n\n" << opt.size << " x " << opt.size << " window, " << opt.triangles
-      << " random triangles and " << opt.triangles << " axis-aligned rectangles, " << opt.slivers << " slivers "
-      << opt.sliver_length << " px long per width (vertices on a 2^-16 grid, window = object coordinates).\n\n"
+  out << "## 2. subpixel: snapping bits\n\n"
+      << opt.size << " x " << opt.size << " window, " << opt.triangles << " random triangles and " << opt.triangles
+      << " axis-aligned rectangles, " << opt.slivers << " slivers " << opt.sliver_length
+      << " px long per width (vertices on a 2^-16 grid, window = object coordinates).\n\n"
       << md.str() << "\n![shift](subpixel_shift.png)\n\n![fan](subpixel_fan.png)\n\n"
       << "Fan: white covered by both, red only by the snapped slivers, blue only by the exact ones.\n";
   return out.str();
@@ -274,19 +282,24 @@ std::string sweep_offset(const std::string& dir) {
   const OffsetOptions opt;
   const std::vector<double> offsets{1e3, 3e3, 1e4, 3e4, 1e5, 3e5, 1e6, 3e6, 1e7};
   std::ostringstream csv, md;
-  csv << "offset,ulp,nearest,predicted_px,bound_px,object_pixels,changed,max_edge_shift_px,max_depth,max_depth_distance,broken\n";
-  md << "| offset | ulp(offset) | 1 ulp at the nearest depth, px | bound px | pixels changed | largest edge shift px | shift / 1 ulp | depth change (window) | depth change (units) | broken |\n"
+  csv << "offset,ulp,nearest,predicted_px,bound_px,object_pixels,changed,max_edge_shift_px,max_depth,max_depth_"
+         "distance,broken\n";
+  md << "| offset | ulp(offset) | 1 ulp at the nearest depth, px | bound px | pixels changed | largest edge shift px | "
+        "shift / 1 ulp | depth change (window) | depth change (units) | broken |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   PlotCurve meas = curve("largest edge shift"), pred = curve("bound");
   for (double off : offsets) {
     std::cerr << "  offset " << off << "\n";
     const OffsetResult r = measure_offset(off, opt);
-    const double ulp = r.predicted_px * r.nearest / (0.5 * opt.height / std::tan(opt.fov_degrees * 3.14159265358979 / 360.0));
-    csv << off << ',' << ulp << ',' << r.nearest << ',' << r.predicted_px << ',' << r.bound() << ',' << r.object_pixels << ',' << r.changed << ',' << r.max_edge_shift << ','
-        << r.max_depth << ',' << r.max_depth_distance << ',' << r.broken() << '\n';
-    md << "| " << g3(off) << " | " << g3(ulp) << " | " << g3(r.predicted_px) << " | " << g3(r.bound()) << " | " << pct(static_cast<double>(r.changed) / static_cast<double>(r.object_pixels))
-       << " | " << g3(r.max_edge_shift) << " | " << (r.predicted_px > 0 ? f2(r.max_edge_shift / r.predicted_px) : "-")
-       << " | " << g3(r.max_depth) << " | " << g3(r.max_depth_distance) << " | " << (r.broken() ? "yes" : "no") << " |\n";
+    const double ulp =
+        r.predicted_px * r.nearest / (0.5 * opt.height / std::tan(opt.fov_degrees * 3.14159265358979 / 360.0));
+    csv << off << ',' << ulp << ',' << r.nearest << ',' << r.predicted_px << ',' << r.bound() << ',' << r.object_pixels
+        << ',' << r.changed << ',' << r.max_edge_shift << ',' << r.max_depth << ',' << r.max_depth_distance << ','
+        << r.broken() << '\n';
+    md << "| " << g3(off) << " | " << g3(ulp) << " | " << g3(r.predicted_px) << " | " << g3(r.bound()) << " | "
+       << pct(static_cast<double>(r.changed) / static_cast<double>(r.object_pixels)) << " | " << g3(r.max_edge_shift)
+       << " | " << (r.predicted_px > 0 ? f2(r.max_edge_shift / r.predicted_px) : "-") << " | " << g3(r.max_depth)
+       << " | " << g3(r.max_depth_distance) << " | " << (r.broken() ? "yes" : "no") << " |\n";
     if (r.max_edge_shift > 0) {
       meas.x.push_back(off);
       meas.y.push_back(r.max_edge_shift);
@@ -297,7 +310,8 @@ std::string sweep_offset(const std::string& dir) {
   {
     PlotPanel p = curves_panel("offset from the origin (units)", "edge shift (px)", {meas, pred});
     p.log_x = p.log_y = true;
-    write_figure_json(dir + "/offset_shift.json", "Edge jitter against the distance from the origin", {p}, source("offset"));
+    write_figure_json(dir + "/offset_shift.json", "Edge jitter against the distance from the origin", {p},
+                      source("offset"));
   }
   std::vector<ColorImage> imgs;
   std::vector<std::string> labels;
@@ -305,12 +319,14 @@ std::string sweep_offset(const std::string& dir) {
     imgs.push_back(render_offset(off, opt));
     labels.push_back(off == 0 ? "at the origin" : "offset " + g3(off));
   }
-  write_pictures(dir, "offset_images", "A unit cube on a floor, moved away from the origin", imgs, labels, 5, {}, "offset");
+  write_pictures(dir, "offset_images", "A unit cube on a floor, moved away from the origin", imgs, labels, 5, {},
+                 "offset");
   write_text_file(dir + "/offset.csv", csv.str());
   std::ostringstream out;
   out << "## 3. offset: far from the origin\n\nA unit cube on a floor, the camera " << opt.camera_distance
       << " units away, " << opt.width << " x " << opt.height << ", fov " << opt.fov_degrees
-      << "; everything moved by offset x (1, 1, 1) (float positions, look_at in float), against the same at the origin.\n\n"
+      << "; everything moved by offset x (1, 1, 1) (float positions, look_at in float), against the same at the "
+         "origin.\n\n"
       << md.str() << "\n![shift](offset_shift.png)\n\n![images](offset_images.png)\n";
   return out.str();
 }
@@ -320,8 +336,10 @@ std::string sweep_offset(const std::string& dir) {
 std::string sweep_grazing(const std::string& dir) {
   const std::vector<double> angles{0, 30, 60, 75, 80, 85, 88, 89, 89.5, 89.8, 89.9, 89.95, 89.99};
   std::ostringstream csv, md;
-  csv << "format,angle,covered,exact,grid_twice,grid_holes,slope,slope_steps,max_depth_diff,depth_bound,same,rotated,other_diagonal,grid\n";
-  md << "| format | angle | pixels | exact pixels | grid hit twice | grid holes | depth slope (window per px) | in steps | diagonals' depth difference | bound | EQUAL same | rotated | other diagonal | 8x8 grid |\n"
+  csv << "format,angle,covered,exact,grid_twice,grid_holes,slope,slope_steps,max_depth_diff,depth_bound,same,rotated,"
+         "other_diagonal,grid\n";
+  md << "| format | angle | pixels | exact pixels | grid hit twice | grid holes | depth slope (window per px) | in "
+        "steps | diagonals' depth difference | bound | EQUAL same | rotated | other diagonal | 8x8 grid |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::vector<PlotCurve> curves;
   for (DepthFormat f : {DepthFormat::Fixed16, DepthFormat::Fixed24, DepthFormat::Float32}) {
@@ -332,13 +350,13 @@ std::string sweep_grazing(const std::string& dir) {
     for (double a : angles) {
       std::cerr << "  grazing " << to_string(f) << " " << a << "\n";
       const GrazingResult r = measure_grazing(a, opt);
-      csv << to_string(f) << ',' << a << ',' << r.covered << ',' << r.exact << ',' << r.grid_twice << ',' << r.grid_holes << ','
-          << r.slope << ',' << r.slope_steps << ',' << r.max_depth_diff << ',' << r.depth_bound << ',' << r.same << ',' << r.rotated << ',' << r.other_diagonal << ','
-          << r.grid << '\n';
-      md << "| " << to_string(f) << " | " << a << " | " << r.covered << " | " << r.exact << " | " << r.grid_twice << " | "
-         << r.grid_holes << " | " << g3(r.slope) << " | " << g3(r.slope_steps) << " | " << g3(r.max_depth_diff)
-         << " | " << g3(r.depth_bound) << " | " << share(r.same) << " | "
-         << share(r.rotated) << " | " << share(r.other_diagonal) << " | " << share(r.grid) << " |\n";
+      csv << to_string(f) << ',' << a << ',' << r.covered << ',' << r.exact << ',' << r.grid_twice << ','
+          << r.grid_holes << ',' << r.slope << ',' << r.slope_steps << ',' << r.max_depth_diff << ',' << r.depth_bound
+          << ',' << r.same << ',' << r.rotated << ',' << r.other_diagonal << ',' << r.grid << '\n';
+      md << "| " << to_string(f) << " | " << a << " | " << r.covered << " | " << r.exact << " | " << r.grid_twice
+         << " | " << r.grid_holes << " | " << g3(r.slope) << " | " << g3(r.slope_steps) << " | " << g3(r.max_depth_diff)
+         << " | " << g3(r.depth_bound) << " | " << share(r.same) << " | " << share(r.rotated) << " | "
+         << share(r.other_diagonal) << " | " << share(r.grid) << " |\n";
       if (r.covered == 0) continue;
       const double x = 90.0 - a;
       diag.x.push_back(x);
@@ -361,7 +379,8 @@ std::string sweep_grazing(const std::string& dir) {
   std::ostringstream out;
   const GrazingOptions opt;
   out << "## 4. grazing: a plane seen edge-on\n\nA " << 2 * opt.half_size << " square plane " << opt.distance
-      << " from the camera (fov 30, " << opt.size << " x " << opt.size << "), at an angle to its normal. The first pass "
+      << " from the camera (fov 30, " << opt.size << " x " << opt.size
+      << "), at an angle to its normal. The first pass "
       << "draws it as two triangles with LESS; the EQUAL pass redraws it.\n\n"
       << md.str() << "\n![equal](grazing_equal.png)\n";
   return out.str();
@@ -375,7 +394,9 @@ std::string sweep_refraction(const std::string& dir) {
   const std::vector<CriticalPoint> pts = measure_critical(opt);
   std::ostringstream csv, md;
   csv << "angle,critical,offset,through";
-  for (const auto& c : pts[0].combos) csv << ',' << c.label << "_measured," << c.label << "_rms_px," << c.label << "_max_px," << c.label << "_mismatch_share";
+  for (const auto& c : pts[0].combos)
+    csv << ',' << c.label << "_measured," << c.label << "_rms_px," << c.label << "_max_px," << c.label
+        << "_mismatch_share";
   csv << '\n';
   md << "| angle | from critical | pixels through the face |";
   for (const auto& c : pts[0].combos) md << ' ' << c.label << " RMS px | max px | mode mismatch |";
@@ -428,8 +449,10 @@ std::string sweep_refraction(const std::string& dir) {
 
 std::string sweep_stencil(const std::string& dir) {
   std::ostringstream csv, md;
-  csv << "bits,specular_depth,shad_zero,shad_min,shadowed_depth,shadow_complexity,accepted_specular_depth,accepted_shadowed_depth,accepted_complexity,deepest_level_drawn\n";
-  md << "| stencil bits | depth alone | SHAD_ZERO | SHAD_MIN | depth with shadows | shadow complexity | accepted: depth alone | with shadows | complexity | deepest level drawn |\n"
+  csv << "bits,specular_depth,shad_zero,shad_min,shadowed_depth,shadow_complexity,accepted_specular_depth,accepted_"
+         "shadowed_depth,accepted_complexity,deepest_level_drawn\n";
+  md << "| stencil bits | depth alone | SHAD_ZERO | SHAD_MIN | depth with shadows | shadow complexity | accepted: "
+        "depth alone | with shadows | complexity | deepest level drawn |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (int bits = 1; bits <= 16; ++bits) {
     const StencilBudget b = stencil_budget(bits);
@@ -441,12 +464,13 @@ std::string sweep_stencil(const std::string& dir) {
     }
     csv << bits << ',' << b.specular_depth << ',' << b.shad_zero << ',' << b.shad_min << ',' << b.shadowed_depth << ','
         << b.shadow_complexity;
-    md << "| " << bits << " | " << b.specular_depth << " | " << b.shad_zero << " | " << b.shad_min << " | " << b.shadowed_depth
-       << " | " << b.shadow_complexity << " |";
+    md << "| " << bits << " | " << b.specular_depth << " | " << b.shad_zero << " | " << b.shad_min << " | "
+       << b.shadowed_depth << " | " << b.shadow_complexity << " |";
     if (checked) {
-      csv << ',' << c.specular_depth << ',' << c.shadowed_depth << ',' << c.shadow_complexity << ',' << c.deepest_level_drawn;
-      md << ' ' << c.specular_depth << " | " << c.shadowed_depth << " | " << c.shadow_complexity << (c.shadow_complexity == 8 ? "+" : "")
-         << " | " << (c.deepest_level_drawn ? "yes" : "no") << " |";
+      csv << ',' << c.specular_depth << ',' << c.shadowed_depth << ',' << c.shadow_complexity << ','
+          << c.deepest_level_drawn;
+      md << ' ' << c.specular_depth << " | " << c.shadowed_depth << " | " << c.shadow_complexity
+         << (c.shadow_complexity == 8 ? "+" : "") << " | " << (c.deepest_level_drawn ? "yes" : "no") << " |";
     } else {
       csv << ",,,,";
       md << " | | | |";
@@ -456,9 +480,12 @@ std::string sweep_stencil(const std::string& dir) {
   }
   write_text_file(dir + "/stencil.csv", csv.str());
   std::ostringstream out;
-  out << "## 6. stencil: recursion depth against stencil bits\n\nAnalytic budget (techniques/specular.hpp, shadow_volumes.hpp) "
+  out << "## 6. stencil: recursion depth against stencil bits\n\nAnalytic budget (techniques/specular.hpp, "
+         "shadow_volumes.hpp) "
          "and what render_specular / render_shadowed accept (bits 1..8; complexity tried up to 8, one past the budget)."
-         " Depth is capped at kMaxSpecularDepth = " << kMaxSpecularDepth << ".\n\n" << md.str();
+         " Depth is capped at kMaxSpecularDepth = "
+      << kMaxSpecularDepth << ".\n\n"
+      << md.str();
   return out.str();
 }
 
@@ -468,7 +495,8 @@ std::string sweep_accum(const std::string& dir) {
   const std::vector<int> ns{1, 2, 3, 4, 8, 10, 16, 32, 64, 100, 128, 129, 200, 256, 512, 1000, 1024};
   std::ostringstream csv, md;
   csv << "format,pattern,samples,max_value_error,value_bound,max_return_error,pixels,misrounded,lost\n";
-  md << "| format | pattern | N | value error (levels) | bound | returned error (levels) | pixels misrounded | non-zero means lost |\n"
+  md << "| format | pattern | N | value error (levels) | bound | returned error (levels) | pixels misrounded | "
+        "non-zero means lost |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::vector<PlotCurve> curves;
   for (AccumFormat f : {AccumFormat::Int16, AccumFormat::Float32})
@@ -481,7 +509,8 @@ std::string sweep_accum(const std::string& dir) {
         csv << to_string(f) << ',' << pname << ',' << n << ',' << r.max_value_error << ',' << r.value_bound << ','
             << r.max_return_error << ',' << r.pixels << ',' << r.misrounded << ',' << r.lost << '\n';
         md << "| " << to_string(f) << " | " << pname << " | " << n << " | " << g3(r.max_value_error) << " | "
-           << g3(r.value_bound) << " | " << g3(r.max_return_error) << " | " << r.misrounded << " | " << r.lost << " |\n";
+           << g3(r.value_bound) << " | " << g3(r.max_return_error) << " | " << r.misrounded << " | " << r.lost
+           << " |\n";
         c.x.push_back(n);
         c.y.push_back(r.max_value_error);
       }
@@ -522,7 +551,8 @@ std::string sweep_accum(const std::string& dir) {
     img.height = 1;
     img.rgba8.assign(256 * 4, 255);
     for (int x = 0; x < 256; ++x)
-      for (int ch = 0; ch < 3; ++ch) img.rgba8[4 * static_cast<size_t>(x) + static_cast<size_t>(ch)] = static_cast<uint8_t>(x);
+      for (int ch = 0; ch < 3; ++ch)
+        img.rgba8[4 * static_cast<size_t>(x) + static_cast<size_t>(ch)] = static_cast<uint8_t>(x);
     ctx.clear(kClearAccum);
     for (int i = 0; i < rows[j]; ++i) {
       ctx.draw_pixels(img);
@@ -558,7 +588,8 @@ std::string sweep_accum(const std::string& dir) {
   write_text_file(dir + "/accum.csv", csv.str());
   std::ostringstream out;
   out << "## 7. accum: the mean of N images\n\nRGBA8 images drawn with draw_pixels, ACCUMULATE(1/N) each, read back "
-         "(value) and RETURN(1) (returned). constant: every image the ramp 0..255 (each pixel one level); ramp: image i "
+         "(value) and RETURN(1) (returned). constant: every image the ramp 0..255 (each pixel one level); ramp: image "
+         "i "
          "holds (x + 97 i) mod 256. Errors against the exact mean in 8-bit levels; misrounded: returned more than 1/2 "
          "level from the mean.\n\n"
       << md.str() << "\n![error](accum_error.png)\n\n![levels](accum_levels.png)\n\n"
@@ -573,7 +604,8 @@ std::string sweep_equal(const std::string& dir) {
   const std::vector<double> aspects{1.0, 3e-1, 1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4};
   std::ostringstream csv, md;
   csv << "format,aspect,written,same,rotated,other_diagonal,max_depth_diff,depth_bound\n";
-  md << "| format | aspect | pixels written | EQUAL same | rotated | other diagonal | depth difference (window) | bound |\n"
+  md << "| format | aspect | pixels written | EQUAL same | rotated | other diagonal | depth difference (window) | "
+        "bound |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::vector<PlotCurve> curves;
   for (DepthFormat f : kFormats) {
@@ -583,10 +615,11 @@ std::string sweep_equal(const std::string& dir) {
     for (double a : aspects) {
       std::cerr << "  equal " << to_string(f) << " " << a << "\n";
       const EqualResult r = measure_equal(a, opt);
-      csv << to_string(f) << ',' << a << ',' << r.written << ',' << r.same << ',' << r.rotated << ',' << r.other_diagonal << ','
-          << r.max_depth_diff << ',' << r.depth_bound << '\n';
-      md << "| " << to_string(f) << " | 1:" << std::lround(1.0 / a) << " | " << r.written << " | " << pct(r.same) << " | "
-         << pct(r.rotated) << " | " << pct(r.other_diagonal) << " | " << g3(r.max_depth_diff) << " | " << g3(r.depth_bound) << " |\n";
+      csv << to_string(f) << ',' << a << ',' << r.written << ',' << r.same << ',' << r.rotated << ','
+          << r.other_diagonal << ',' << r.max_depth_diff << ',' << r.depth_bound << '\n';
+      md << "| " << to_string(f) << " | 1:" << std::lround(1.0 / a) << " | " << r.written << " | " << pct(r.same)
+         << " | " << pct(r.rotated) << " | " << pct(r.other_diagonal) << " | " << g3(r.max_depth_diff) << " | "
+         << g3(r.depth_bound) << " |\n";
       c.x.push_back(1.0 / a);
       c.y.push_back(100.0 * r.other_diagonal);
     }
@@ -601,8 +634,9 @@ std::string sweep_equal(const std::string& dir) {
   write_text_file(dir + "/equal.csv", csv.str());
   const EqualOptions opt;
   std::ostringstream out;
-  out << "## 8. equal: depth-EQUAL multipass on long thin quads\n\n" << opt.quads << " rectangles " << opt.length
-      << " px long per aspect in a " << opt.size << " x " << opt.size << " window (window = object coordinates), depth "
+  out << "## 8. equal: depth-EQUAL multipass on long thin quads\n\n"
+      << opt.quads << " rectangles " << opt.length << " px long per aspect in a " << opt.size << " x " << opt.size
+      << " window (window = object coordinates), depth "
       << "gradient " << g3(opt.gradient) << " per pixel in a random direction; first pass diagonal 0-2 with LESS, then "
       << "EQUAL with the same triangles, each rotated (a b c -> b c a), and the other diagonal 1-3.\n\n"
       << md.str() << "\n![tessellation](equal_tessellation.png)\n";
@@ -621,9 +655,10 @@ int main(int argc, char** argv) {
     else if (a.positional() && which.empty()) which = a.arg();
     else a.unknown();
   }
-  const std::vector<Sweep> sweeps{{"depth", sweep_depth},       {"subpixel", sweep_subpixel}, {"offset", sweep_offset},
-                                  {"grazing", sweep_grazing},   {"refraction", sweep_refraction},
-                                  {"stencil", sweep_stencil},   {"accum", sweep_accum},       {"equal", sweep_equal}};
+  const std::vector<Sweep> sweeps{{"depth", sweep_depth},           {"subpixel", sweep_subpixel},
+                                  {"offset", sweep_offset},         {"grazing", sweep_grazing},
+                                  {"refraction", sweep_refraction}, {"stencil", sweep_stencil},
+                                  {"accum", sweep_accum},           {"equal", sweep_equal}};
   if (which.empty()) usage_error("name a sweep (or all)");
   bool known = which == "all";
   for (const Sweep& s : sweeps) known = known || s.name == which;

@@ -7,10 +7,10 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "bench/studies/refraction_error_lib.hpp"
 #include "pipeline/api.hpp"
 #include "techniques/shadow_volumes.hpp"
 #include "techniques/specular.hpp"
-#include "bench/studies/refraction_error_lib.hpp"
 
 namespace onyx {
 namespace {
@@ -138,7 +138,9 @@ DepthResolution measure_depth_resolution(DepthFormat f, double ratio, const Dept
   const double d0 = o.distance;
   r.reversed = o.reversed;
   // Reversed: depth_range(1, 0) stores 1 - z, where a float has its fine steps.
-  auto stored = [&](double d) { return o.reversed ? 1.0 - window_depth(d, r.near, r.far) : window_depth(d, r.near, r.far); };
+  auto stored = [&](double d) {
+    return o.reversed ? 1.0 - window_depth(d, r.near, r.far) : window_depth(d, r.near, r.far);
+  };
   const double step0 = depth_format_step(f, stored(d0));
   r.spread = std::clamp(step0 / window_depth_slope(d0, r.near, r.far), 64.0 * float_ulp(d0), 0.05 * d0);
   const double dmax = d0 + r.spread;
@@ -238,9 +240,7 @@ ColorImage render_zfight(DepthFormat f, double ratio, double far, double lift, i
   ctx.depth_function(0, CompareFunc::Less);
   ctx.depth_write(0);
   const float x = ff, z = -0.99f * ff;
-  auto plane = [&](float y) {
-    return std::vector<glm::vec3>{{-x, y, 0}, {x, y, 0}, {x, y, z}, {-x, y, z}};
-  };
+  auto plane = [&](float y) { return std::vector<glm::vec3>{{-x, y, 0}, {x, y, 0}, {x, y, z}, {-x, y, z}}; };
   const std::vector<uint32_t> idx{0, 1, 2, 0, 2, 3};
   draw(ctx, plane(-1.0f), idx, glm::vec4(0.85f, 0.1f, 0.1f, 1));
   draw(ctx, plane(static_cast<float>(-1.0 + lift)), idx, glm::vec4(0.1f, 0.7f, 0.25f, 1));
@@ -525,8 +525,8 @@ OffsetResult measure_offset(double offset, const OffsetOptions& o) {
   // The exact projection of the scene's edges (double, the camera at the origin).
   const OffsetScene& s = offset_scene();
   const glm::dmat4 view = glm::lookAt(offset_eye(o), glm::dvec3(0.0), glm::dvec3(0, 1, 0));
-  const glm::dmat4 proj = glm::perspective(radians(o.fov_degrees), static_cast<double>(o.width) / o.height,
-                                           kOffsetNear, kOffsetFar);
+  const glm::dmat4 proj =
+      glm::perspective(radians(o.fov_degrees), static_cast<double>(o.width) / o.height, kOffsetNear, kOffsetFar);
   std::vector<glm::dvec2> win;
   for (const glm::dvec3& p : s.v) win.emplace_back(to_window(proj, view * glm::dvec4(p, 1.0), o.width, o.height));
   const uint8_t black[4] = {0, 0, 0, 255};
@@ -592,14 +592,14 @@ GrazingResult measure_grazing(double angle_degrees, const GrazingOptions& o) {
     return glm::vec3(static_cast<float>(u * std::cos(turn) - v * std::sin(turn)),
                      static_cast<float>(u * std::sin(turn) + v * std::cos(turn)), 0.0f);
   };
-  const std::vector<glm::vec3> quad{plane_point(-hs, -hs), plane_point(hs, -hs), plane_point(hs, hs), plane_point(-hs, hs)};
+  const std::vector<glm::vec3> quad{plane_point(-hs, -hs), plane_point(hs, -hs), plane_point(hs, hs),
+                                    plane_point(-hs, hs)};
   const std::vector<uint32_t> diag{0, 1, 2, 0, 2, 3}, rotated{1, 2, 0, 2, 3, 0}, other{0, 1, 3, 1, 2, 3};
   const int g = o.grid;
   std::vector<glm::vec3> grid_pos;
   std::vector<uint32_t> grid_idx;
   for (int j = 0; j <= g; ++j)
-    for (int i = 0; i <= g; ++i)
-      grid_pos.push_back(plane_point(-hs + 2.0 * hs * i / g, -hs + 2.0 * hs * j / g));
+    for (int i = 0; i <= g; ++i) grid_pos.push_back(plane_point(-hs + 2.0 * hs * i / g, -hs + 2.0 * hs * j / g));
   for (int j = 0; j < g; ++j)
     for (int i = 0; i < g; ++i) {
       const uint32_t v0 = static_cast<uint32_t>(j * (g + 1) + i), v1 = v0 + 1, v3 = v0 + static_cast<uint32_t>(g + 1),
@@ -731,7 +731,9 @@ std::vector<CriticalPoint> measure_critical(const CriticalOptions& o) {
       k.mismatched = c.mode_mismatches;
       k.rms = c.stats.rms;
       k.max = c.stats.max;
-      k.mismatch_share = e.through_refractive ? static_cast<double>(c.mode_mismatches) / static_cast<double>(e.through_refractive) : 0.0;
+      k.mismatch_share = e.through_refractive
+                             ? static_cast<double>(c.mode_mismatches) / static_cast<double>(e.through_refractive)
+                             : 0.0;
       p.combos.push_back(k);
     }
     out.push_back(std::move(p));
@@ -747,7 +749,8 @@ StencilBudget stencil_budget(int bits) {
   b.specular_depth = static_cast<int>(std::min<int64_t>((int64_t{1} << bits) - 1, kMaxSpecularDepth));
   b.shad_zero = shadow_zero(bits);
   b.shad_min = shadow_min(bits);
-  b.shadowed_depth = static_cast<int>(std::min<int64_t>(std::max<int64_t>(int64_t{b.shad_min} - 1, 0), b.specular_depth));
+  b.shadowed_depth =
+      static_cast<int>(std::min<int64_t>(std::max<int64_t>(int64_t{b.shad_min} - 1, 0), b.specular_depth));
   const int64_t max = (int64_t{1} << bits) - 1;
   b.shadow_complexity = bits < 2 ? 0 : static_cast<int>(std::min(max - b.shad_zero, int64_t{b.shad_zero} - b.shad_min));
   return b;
@@ -770,8 +773,7 @@ Mesh quad_mesh(glm::vec3 c, glm::vec3 nrm, glm::vec3 up, float hw, float hh, glm
 Mesh cube_mesh(glm::vec3 c, float h, glm::vec4 colour) {
   Mesh m;
   m.colour = colour;
-  for (int i = 0; i < 8; ++i)
-    m.pos.push_back(c + h * glm::vec3((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1));
+  for (int i = 0; i < 8; ++i) m.pos.push_back(c + h * glm::vec3((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1));
   m.idx = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
   return m;
 }
@@ -917,7 +919,8 @@ AccumResult measure_accum(AccumFormat f, AccumPattern pattern, int samples) {
   for (int i = 0; i < samples; ++i) {
     for (int x = 0; x < W; ++x) {
       const int c = pattern == AccumPattern::Constant ? x : (x + 97 * i) % 256;
-      for (int ch = 0; ch < 3; ++ch) img.rgba8[4 * static_cast<size_t>(x) + static_cast<size_t>(ch)] = static_cast<uint8_t>(c);
+      for (int ch = 0; ch < 3; ++ch)
+        img.rgba8[4 * static_cast<size_t>(x) + static_cast<size_t>(ch)] = static_cast<uint8_t>(c);
       sum[static_cast<size_t>(x)] += c;
     }
     ctx.draw_pixels(img);
@@ -969,8 +972,8 @@ EqualResult measure_equal(double aspect, const EqualOptions& o) {
     const glm::dvec2 u(std::cos(angle), std::sin(angle)), v(-u.y, u.x), gd(std::cos(gdir), std::sin(gdir));
     const double width = o.length * aspect;
     std::vector<glm::vec3> pos;
-    for (glm::dvec2 p : {c - half * u - 0.5 * width * v, c + half * u - 0.5 * width * v,
-                         c + half * u + 0.5 * width * v, c - half * u + 0.5 * width * v}) {
+    for (glm::dvec2 p : {c - half * u - 0.5 * width * v, c + half * u - 0.5 * width * v, c + half * u + 0.5 * width * v,
+                         c - half * u + 0.5 * width * v}) {
       p = {on_grid(p.x), on_grid(p.y)};
       const double z = 0.5 + o.gradient * glm::dot(gd, p - c);
       pos.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(z)});

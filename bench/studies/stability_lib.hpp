@@ -52,8 +52,7 @@ double depth_format_step(DepthFormat f, double z);
 // z_c = fl(fl(m22 z_e) + m32) is d plus a constant C (delta d and m32 rounded to the grid,
 // jumping upward every 1 / delta spacings) and window depth 1 + C / (2 d) grows at |C| / |m32|
 // = (1 - d / f) of its exact rate, less half a spacing's rounding of C.
-double depth_separation_for_step(double d, double near, double far, double step, bool float_clip,
-                                 double spacing = 0.0);
+double depth_separation_for_step(double d, double near, double far, double step, bool float_clip, double spacing = 0.0);
 
 struct DepthResolutionOptions {
   double far = 1000.0;        // near = ratio x far
@@ -97,9 +96,9 @@ ColorImage render_zfight(DepthFormat f, double ratio, double far, double lift, i
 // ---- 2. sub-pixel snapping -------------------------------------------------------------------
 
 struct SubpixelOptions {
-  int size = 64;          // viewport, pixels (a power of two: window = object coordinates exactly)
-  int triangles = 1000;   // random triangles (every shape), and as many axis-aligned rectangles
-  int slivers = 400;      // random slivers per width for the coverage error
+  int size = 64;         // viewport, pixels (a power of two: window = object coordinates exactly)
+  int triangles = 1000;  // random triangles (every shape), and as many axis-aligned rectangles
+  int slivers = 400;     // random slivers per width for the coverage error
   double sliver_length = 48.0;
   std::vector<double> sliver_widths{1.0, 0.25, 0.0625};
   uint32_t seed = 1;
@@ -107,8 +106,8 @@ struct SubpixelOptions {
 
 struct SubpixelResult {
   int bits = 8;
-  double vertex_bound = 0;     // 2^-(S+1): round to nearest, per axis
-  double edge_bound = 0;       // sqrt(2) 2^-(S+1): the largest move of a vertex, so of an edge
+  double vertex_bound = 0;  // 2^-(S+1): round to nearest, per axis
+  double edge_bound = 0;    // sqrt(2) 2^-(S+1): the largest move of a vertex, so of an edge
   // Measured: the largest distance of a pixel centre whose coverage snapping changed from the
   // exact triangle's boundary (pixels); the share of pixels changed; over axis-aligned rectangles
   // the largest Chebyshev distance (the larger of x and y) from the rectangle's boundary, which
@@ -141,7 +140,7 @@ constexpr double kOffsetBoundUlps = 4.0;
 constexpr double kOffsetSnap = 0.0056;
 
 struct OffsetResult {
-  double offset = 0;           // the geometry and camera moved by offset x (1, 1, 1)
+  double offset = 0;  // the geometry and camera moved by offset x (1, 1, 1)
   // Predicted: one ulp(offset) (a float position rounds by half of it per coordinate; the
   // modelview's float translation cancels against it with a few more) at the nearest visible eye
   // depth `nearest`, in pixels: ulp focal / nearest.
@@ -153,8 +152,8 @@ struct OffsetResult {
   uint64_t object_pixels = 0, changed = 0;
   double max_edge_shift = 0;
   double max_depth = 0, max_depth_distance = 0;
-  double bound() const;        // kOffsetBoundUlps predicted_px + kOffsetSnap
-  bool broken() const;         // an edge moved by more than one pixel
+  double bound() const;  // kOffsetBoundUlps predicted_px + kOffsetSnap
+  bool broken() const;   // an edge moved by more than one pixel
 };
 
 OffsetResult measure_offset(double offset, const OffsetOptions& o = {});
@@ -164,14 +163,14 @@ ColorImage render_offset(double offset, const OffsetOptions& o = {});
 
 struct GrazingOptions {
   int size = 128;
-  double distance = 4.0;     // camera from the plane's centre
-  double half_size = 0.8;    // the plane is 2 half_size square, turned 27 degrees about its normal
-  int grid = 8;              // the second tessellation: grid x grid quads
+  double distance = 4.0;   // camera from the plane's centre
+  double half_size = 0.8;  // the plane is 2 half_size square, turned 27 degrees about its normal
+  int grid = 8;            // the second tessellation: grid x grid quads
   DepthFormat format = DepthFormat::Fixed24;
 };
 
 struct GrazingResult {
-  double angle = 0;          // between the view axis and the plane's normal, degrees
+  double angle = 0;  // between the view axis and the plane's normal, degrees
   // Coverage: pixels of the two-triangle plane against the pixel centres inside the exact
   // projection; the grid's pixels hit twice (cracks or overlaps at its shared edges) and missed.
   uint64_t covered = 0, exact = 0, grid_twice = 0, grid_holes = 0;
@@ -192,10 +191,11 @@ GrazingResult measure_grazing(double angle_degrees, const GrazingOptions& o = {}
 // ---- 5. refraction near the critical angle ---------------------------------------------------
 
 struct CriticalOptions {
-  double glass_ior = 1.5;    // the camera in glass looking out: the slab's relative index 1 / ior
+  double glass_ior = 1.5;  // the camera in glass looking out: the slab's relative index 1 / ior
   int size = 128;
   double fov_degrees = 10.0;
-  std::vector<double> offsets_degrees{-40, -30, -20, -10, -5, -3, -2, -1, -0.5, -0.2, -0.1, 0.1, 0.5, 1, 3, 5};  // from the critical angle
+  std::vector<double> offsets_degrees{-40,  -30,  -20,  -10, -5,  -3, -2, -1,
+                                      -0.5, -0.2, -0.1, 0.1, 0.5, 1,  3,  5};  // from the critical angle
 };
 
 struct CriticalPoint {
@@ -218,10 +218,10 @@ std::vector<CriticalPoint> measure_critical(const CriticalOptions& o = {});
 
 struct StencilBudget {
   int bits = 0;
-  int specular_depth = 0;         // reflection alone: min(2^bits - 1, kMaxSpecularDepth)
+  int specular_depth = 0;  // reflection alone: min(2^bits - 1, kMaxSpecularDepth)
   uint32_t shad_zero = 0, shad_min = 0;
-  int shadowed_depth = 0;         // with shadows: the levels must stay below SHAD_MIN
-  int shadow_complexity = 0;      // volumes a ray may be inside: min(max - SHAD_ZERO, SHAD_ZERO - SHAD_MIN)
+  int shadowed_depth = 0;     // with shadows: the levels must stay below SHAD_MIN
+  int shadow_complexity = 0;  // volumes a ray may be inside: min(max - SHAD_ZERO, SHAD_ZERO - SHAD_MIN)
 };
 StencilBudget stencil_budget(int bits);  // the analytic table
 
@@ -239,7 +239,8 @@ StencilCheck check_stencil_budget(int bits, int max_complexity = 8);
 // ---- 7. accumulated samples ------------------------------------------------------------------
 
 enum class AccumPattern : uint8_t { Constant, Ramp };
-inline constexpr EnumName<AccumPattern> kAccumPatternNames[]{{AccumPattern::Constant, "constant"}, {AccumPattern::Ramp, "ramp"}};
+inline constexpr EnumName<AccumPattern> kAccumPatternNames[]{{AccumPattern::Constant, "constant"},
+                                                             {AccumPattern::Ramp, "ramp"}};
 constexpr EnumNames<AccumPattern> enum_names(AccumPattern) { return {kAccumPatternNames}; }
 struct AccumResult {
   AccumFormat format = AccumFormat::Int16;
@@ -261,8 +262,8 @@ AccumResult measure_accum(AccumFormat f, AccumPattern p, int samples);
 
 struct EqualOptions {
   int size = 256;
-  int quads = 48;            // random rectangles per aspect
-  double length = 200.0;     // pixels
+  int quads = 48;                 // random rectangles per aspect
+  double length = 200.0;          // pixels
   double gradient = 1.0 / 512.0;  // window depth per pixel, random direction
   DepthFormat format = DepthFormat::Fixed24;
   int subpixel_bits = 8;
@@ -270,8 +271,8 @@ struct EqualOptions {
 };
 
 struct EqualResult {
-  double aspect = 0;         // width / length
-  uint64_t written = 0;      // pixels the first pass (diagonal 0-2) wrote
+  double aspect = 0;     // width / length
+  uint64_t written = 0;  // pixels the first pass (diagonal 0-2) wrote
   // Shares of them the depth-EQUAL pass hits: the same triangles, every triangle rotated
   // (a b c -> b c a), the other diagonal (1-3).
   double same = 0, rotated = 0, other_diagonal = 0;

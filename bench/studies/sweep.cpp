@@ -9,11 +9,11 @@
 #include <sstream>
 
 #include "bench/reference/reference.hpp"
-#include "pipeline/api.hpp"
-#include "io/stats_json.hpp"
-#include "scenes/gltf_loader.hpp"
 #include "bench/studies/figure.hpp"
 #include "io/image_io.hpp"
+#include "io/stats_json.hpp"
+#include "pipeline/api.hpp"
+#include "scenes/gltf_loader.hpp"
 #include "techniques/frame/scene_render.hpp"
 #include "techniques/frame/settings.hpp"
 
@@ -62,7 +62,8 @@ SweepAxis parse_sweep_axis(const std::string& text) {
 }
 
 SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int, const std::string&)>& progress) {
-  if (opt.repeat < 1 || opt.repeat > 100) throw Error("sweep: --repeat " + std::to_string(opt.repeat) + " is outside 1..100");
+  if (opt.repeat < 1 || opt.repeat > 100)
+    throw Error("sweep: --repeat " + std::to_string(opt.repeat) + " is outside 1..100");
   opt.hw.validate();
   if (!opt.out_csv.empty()) {
     // The outputs are written at the end: a path that cannot be written is refused now.
@@ -114,8 +115,8 @@ SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int
     ReferenceResult rr = render_reference(scene, base, ro);
     reference = to_rgb_image(rr.image);
     result.reference_ms = rr.ms;
-    result.reference_label = "onyx reference, spp " + std::to_string(opt.reference_spp) + ", " + std::to_string(rr.rays.total()) +
-                             " rays, " + number(rr.ms, 4) + " ms";
+    result.reference_label = "onyx reference, spp " + std::to_string(opt.reference_spp) + ", " +
+                             std::to_string(rr.rays.total()) + " rays, " + number(rr.ms, 4) + " ms";
     result.reference_image = std::move(rr.image);
   }
   const bool compare = !reference.rgb.empty();
@@ -257,7 +258,8 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
     write_figure_json(time_plot, opt.scene + ": time against error", {p}, source);
     written.push_back(time_plot);
   }
-  const auto depth_axis = std::find_if(r.grid.begin(), r.grid.end(), [](const SweepAxis& a) { return a.key == "reflection.depth"; });
+  const auto depth_axis =
+      std::find_if(r.grid.begin(), r.grid.end(), [](const SweepAxis& a) { return a.key == "reflection.depth"; });
   if (depth_axis != r.grid.end() && !r.rows.empty()) {
     // Passes and specular images against the depth (the rows whose other values are the first
     // row's), with the images predicted without culling (n (n - 1)^(i - 1) summed over the
@@ -303,14 +305,18 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
     for (const auto& [k, v] : opt.sets) md << " `" << k << "=" << v << "`";
     md << ".";
   }
-  const std::string ref_name = !opt.reference.empty() ? opt.reference : std::filesystem::path(reference_png).filename().string();
+  const std::string ref_name =
+      !opt.reference.empty() ? opt.reference : std::filesystem::path(reference_png).filename().string();
   if (compared)
-    md << " Errors are against `" << ref_name << "`" << (r.reference_label.empty() ? "" : " (" + r.reference_label + ")")
+    md << " Errors are against `" << ref_name << "`"
+       << (r.reference_label.empty() ? "" : " (" + r.reference_label + ")")
        << ": RMSE over the RGB values, the share of pixels off by more than " << number(r.rows.front().error.threshold)
        << ".";
   md << "\n\n";
   // The figures as bench/studies/plot.py draws them from their JSON.
-  auto drawn = [](const std::string& fig) { return std::filesystem::path(fig).replace_extension(".png").filename().string(); };
+  auto drawn = [](const std::string& fig) {
+    return std::filesystem::path(fig).replace_extension(".png").filename().string();
+  };
   if (!time_plot.empty()) md << "![time against error](" << drawn(time_plot) << ")\n\n";
   if (!pass_plot.empty()) md << "![passes against depth](" << drawn(pass_plot) << ")\n\n";
   if (!time_plot.empty() || !pass_plot.empty()) {
@@ -332,8 +338,9 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
     md << " " << number(row.ms_median, 4) << " | " << row.passes << " | " << row.frames << " | " << row.specular_images
        << " (" << row.specular_culled << " / " << row.specular_predicted << ") |";
     if (compared)
-      md << " " << number(row.error.rmse, 4) << " | " << (std::isfinite(row.error.psnr) ? number(row.error.psnr, 4) : "inf")
-         << " | " << number(100.0 * row.error.over_share, 3) << "% | " << (row.pareto ? "yes" : "") << " |";
+      md << " " << number(row.error.rmse, 4) << " | "
+         << (std::isfinite(row.error.psnr) ? number(row.error.psnr, 4) : "inf") << " | "
+         << number(100.0 * row.error.over_share, 3) << "% | " << (row.pareto ? "yes" : "") << " |";
     md << "\n";
   }
   if (compared && r.reference_ms > 0.0) {

@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "pipeline/api.hpp"
 #include "io/image_compare.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 
@@ -27,18 +27,18 @@ struct SweepAxis {
 SweepAxis parse_sweep_axis(const std::string& text);
 
 struct SweepOptions {
-  std::string scene;                                        // a bundled name or a .gltf / .glb
-  HardwareConfig hw;                                        // --width, --height, --hw, --threads, --tile
-  std::vector<std::pair<std::string, std::string>> sets;    // --set: the base settings
-  std::vector<SweepAxis> grid;                              // --grid, in order (the last varies fastest)
-  int repeat = 3;                                           // timed runs per combination (the median is kept)
-  std::string reference;                                    // reference image ("": no error columns)
-  double reference_ms = -1.0;                               // the reference's own time (< 0: unknown)
-  std::string reference_label;                              // how the reference was made (for the report)
+  std::string scene;                                      // a bundled name or a .gltf / .glb
+  HardwareConfig hw;                                      // --width, --height, --hw, --threads, --tile
+  std::vector<std::pair<std::string, std::string>> sets;  // --set: the base settings
+  std::vector<SweepAxis> grid;                            // --grid, in order (the last varies fastest)
+  int repeat = 3;                                         // timed runs per combination (the median is kept)
+  std::string reference;                                  // reference image ("": no error columns)
+  double reference_ms = -1.0;                             // the reference's own time (< 0: unknown)
+  std::string reference_label;                            // how the reference was made (for the report)
   // > 0 with no reference image: the reference ray tracer (bench/reference) renders the base
   // settings at this many samples per pixel first, timed; its image is written beside the CSV.
   int reference_spp = 0;
-  std::string out_csv;                                      // results.csv; plots and report beside it
+  std::string out_csv;  // results.csv; plots and report beside it
 };
 
 struct SweepRow {
@@ -58,9 +58,9 @@ struct SweepResult {
   std::vector<SweepAxis> grid;
   std::vector<SweepRow> rows;
   int width = 0, height = 0;
-  double reference_ms = -1.0;     // the reference's time (given, or measured with reference_spp)
-  std::string reference_label;    // how it was made
-  ColorImage reference_image;     // the rendered reference (reference_spp), empty otherwise
+  double reference_ms = -1.0;   // the reference's time (given, or measured with reference_spp)
+  std::string reference_label;  // how it was made
+  ColorImage reference_image;   // the rendered reference (reference_spp), empty otherwise
 };
 
 // Checks every setting and value first (applies each to a copy of the base): a bad key or value

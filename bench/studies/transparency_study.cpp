@@ -15,13 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "bench/studies/figure.hpp"
 #include "io/cli.hpp"
+#include "io/image_io.hpp"
+#include "io/stats_json.hpp"
 #include "pipeline/api.hpp"
 #include "scenes/gltf_loader.hpp"
-#include "bench/studies/figure.hpp"
-#include "io/image_io.hpp"
 #include "techniques/frame/scene_render.hpp"
-#include "io/stats_json.hpp"
 
 namespace {
 
@@ -79,7 +79,9 @@ exit status: 0 done (error rows included), 1 a scene or file could not be read o
 struct Options {
   std::vector<std::string> scenes;
   std::vector<std::pair<std::string, std::string>> hw_sets;
-  struct Setting { std::string scene, key, value; };  // scene empty: every scene
+  struct Setting {
+    std::string scene, key, value;
+  };  // scene empty: every scene
   std::vector<Setting> settings;
   int repeat = 5;
   std::string study = "glass-stack";
@@ -88,8 +90,11 @@ struct Options {
 
 Options parse(int argc, char** argv) {
   Options o;
-  o.hw_sets = {{"depth_buffers", "4"}, {"color_buffers", "4"}, {"color_format", "rgba8"},
-               {"accum_format", "float32"}, {"stencil_bits", "8"}};
+  o.hw_sets = {{"depth_buffers", "4"},
+               {"color_buffers", "4"},
+               {"color_format", "rgba8"},
+               {"accum_format", "float32"},
+               {"stencil_bits", "8"}};
   constexpr int kMaxDim = HardwareConfig::kMaxDimension;
   for (cli::ArgReader a("onyx_study", argc, argv); a.next();) {
     if (a.is_help()) {
@@ -104,7 +109,8 @@ Options parse(int argc, char** argv) {
       if (const auto colon = k.find(':'); colon != std::string::npos) {
         scene = k.substr(0, colon);
         k = k.substr(colon + 1);
-        if (scene.empty() || k.empty()) usage_error("--set expects [SCENE:]KEY=VALUE, got '" + std::string(argv[a.index()]) + "'");
+        if (scene.empty() || k.empty())
+          usage_error("--set expects [SCENE:]KEY=VALUE, got '" + std::string(argv[a.index()]) + "'");
       }
       if (k == "transparency.method" || k == "transparency.max_iterations")
         usage_error("--set " + k + " is chosen by the study");
@@ -142,8 +148,13 @@ json memory_json(const Context& ctx) {
     if (ctx.has_depth_buffer(i)) depth += depth_bytes(hw.depth_format), ++nd;
   if (ctx.has_stencil_buffer()) stencil = (hw.stencil_bits + 7) / 8;
   if (ctx.has_accum_buffer()) accum = accum_bytes(hw.accum_format);
-  return {{"total", color + depth + stencil + accum}, {"color", color}, {"color_buffers", nc}, {"depth", depth},
-          {"depth_buffers", nd}, {"stencil", stencil}, {"accum", accum}};
+  return {{"total", color + depth + stencil + accum},
+          {"color", color},
+          {"color_buffers", nc},
+          {"depth", depth},
+          {"depth_buffers", nd},
+          {"stencil", stencil},
+          {"accum", accum}};
 }
 
 struct ImageError {
@@ -152,7 +163,9 @@ struct ImageError {
   uint64_t pixels_over_1 = 0;
   uint64_t pixels = 0;
   json to_json() const {
-    return {{"max_lsb", max_lsb}, {"rms_lsb", rms_lsb}, {"pixels_over_1_lsb", pixels_over_1},
+    return {{"max_lsb", max_lsb},
+            {"rms_lsb", rms_lsb},
+            {"pixels_over_1_lsb", pixels_over_1},
             {"fraction_over_1_lsb", pixels ? static_cast<double>(pixels_over_1) / static_cast<double>(pixels) : 0.0}};
   }
 };
@@ -270,7 +283,10 @@ json table(const Options& o, std::string& markdown) {
     for (TransparencyMethod m : enum_values<TransparencyMethod>()) {
       const HardwareConfig hw = make_config(o, float_only(m));
       configs[short_config(hw)] = hw.describe();
-      json row{{"scene", name}, {"method", to_string(m)}, {"config", short_config(hw)}, {"hardware", hardware_json(hw)},
+      json row{{"scene", name},
+               {"method", to_string(m)},
+               {"config", short_config(hw)},
+               {"hardware", hardware_json(hw)},
                {"settings", settings_json(o, name)}};
       try {
         const std::string key = hw.describe();
@@ -293,13 +309,13 @@ json table(const Options& o, std::string& markdown) {
         row["depth_copies"] = u.fullscreen_copy_ops;
         row["draw_pixels_ops"] = u.fullscreen_draw_pixels_ops;
         row["error"] = err.to_json();
-        md << "| " << name << " | " << to_string(m) << " | " << short_config(hw) << " | " << r.stats.pass_count() << " | "
-           << kinds_text(row["passes"]) << " | " << row["iterations"] << " | " << row["layers"] << " | "
+        md << "| " << name << " | " << to_string(m) << " | " << short_config(hw) << " | " << r.stats.pass_count()
+           << " | " << kinds_text(row["passes"]) << " | " << row["iterations"] << " | " << row["layers"] << " | "
            << fmt(median(r.ms), 2) << " | " << r.memory["total"] << " | " << u.fullscreen_depth_clears << " | "
            << u.fullscreen_copy_ops << " | " << u.fullscreen_draw_pixels_ops << " | " << err.max_lsb << " | "
            << fmt(err.rms_lsb, 3) << " | " << err.pixels_over_1 << " |\n";
-        std::cerr << "onyx_study: " << name << " " << to_string(m) << " [" << short_config(hw) << "]: "
-                  << r.stats.pass_count() << " passes, " << r.result.transparency.layers << " layers, "
+        std::cerr << "onyx_study: " << name << " " << to_string(m) << " [" << short_config(hw)
+                  << "]: " << r.stats.pass_count() << " passes, " << r.result.transparency.layers << " layers, "
                   << fmt(median(r.ms), 2) << " ms, " << r.memory["total"] << " B/px, error max " << err.max_lsb
                   << " rms " << fmt(err.rms_lsb, 3) << " LSB\n";
         if (r.result.transparent_meshes == 0) no_transparency.insert(name);
@@ -307,10 +323,10 @@ json table(const Options& o, std::string& markdown) {
           std::cerr << "onyx_study: warning: " << name << " has no blended meshes under these settings\n";
       } catch (const Error& e) {
         row["error_message"] = e.what();
-        md << "| " << name << " | " << to_string(m) << " | " << short_config(hw) << " | " << "error: " << e.what()
-           << " |||||||||||\n";
-        std::cerr << "onyx_study: " << name << " " << to_string(m) << " [" << short_config(hw) << "]: error: " << e.what()
-                  << "\n";
+        md << "| " << name << " | " << to_string(m) << " | " << short_config(hw) << " | "
+           << "error: " << e.what() << " |||||||||||\n";
+        std::cerr << "onyx_study: " << name << " " << to_string(m) << " [" << short_config(hw)
+                  << "]: error: " << e.what() << "\n";
       }
       rows.push_back(std::move(row));
     }
@@ -335,15 +351,17 @@ json study(const Options& o, std::string& markdown) {
     rc = capture_scene_reference(ctx, scene, settings);
   }
   const int L = std::min(255, rc.max_depth_complexity + 1);
-  json j{{"scene", o.study}, {"settings", settings_json(o, o.study)}, {"hardware", hardware_json(hw)}, {"config", short_config(hw)},
-         {"max_depth_complexity", rc.max_depth_complexity}, {"L", L}};
+  json j{
+      {"scene", o.study},           {"settings", settings_json(o, o.study)},           {"hardware", hardware_json(hw)},
+      {"config", short_config(hw)}, {"max_depth_complexity", rc.max_depth_complexity}, {"L", L}};
   uint64_t covered = 0;
   for (size_t p = 0; p + 1 < rc.start.size(); ++p) covered += rc.start[p + 1] > rc.start[p];
   j["pixels_with_transparency"] = covered;
   j["pixels"] = static_cast<uint64_t>(hw.width) * static_cast<uint64_t>(hw.height);
   std::ostringstream md;
   md << "\nError against the reference by iterations: " << o.study << ", " << hw.width << "x" << hw.height << " "
-     << short_config(hw) << ", depth complexity " << rc.max_depth_complexity << " (RMS LSB / max LSB / % pixels > 1 LSB)\n\n"
+     << short_config(hw) << ", depth complexity " << rc.max_depth_complexity
+     << " (RMS LSB / max LSB / % pixels > 1 LSB)\n\n"
      << "| k | btf2 | ftb-tz | nearest k layers (exact) |\n|---:|---|---|---|\n";
   json curves = json::object();
   std::vector<std::vector<ImageError>> errs(3);
@@ -361,7 +379,8 @@ json study(const Options& o, std::string& markdown) {
         curves[names[static_cast<size_t>(c)]].push_back(p);
         errs[static_cast<size_t>(c)].push_back(e);
       } catch (const Error& ex) {
-        std::cerr << "onyx_study: study " << names[static_cast<size_t>(c)] << " k=" << k << ": error: " << ex.what() << "\n";
+        std::cerr << "onyx_study: study " << names[static_cast<size_t>(c)] << " k=" << k << ": error: " << ex.what()
+                  << "\n";
         curves[names[static_cast<size_t>(c)] + "_error"] = ex.what();
       }
     }
@@ -413,13 +432,14 @@ json study(const Options& o, std::string& markdown) {
       frac.curves.push_back(b);
     }
     Figure fig;
-    fig.title = "Error against iterations: " + o.study + " " + std::to_string(hw.width) + "x" + std::to_string(hw.height) +
-                " " + short_config(hw);
+    fig.title = "Error against iterations: " + o.study + " " + std::to_string(hw.width) + "x" +
+                std::to_string(hw.height) + " " + short_config(hw);
     fig.panels = {rms, frac};
     fig.source = "onyx_study --study " + o.study;
     fig.data = j;
     write_figure_json(o.plot_path, fig);
-    std::cerr << "onyx_study: wrote " << o.plot_path << " (draw it: python3 bench/studies/plot.py " << o.plot_path << ")\n";
+    std::cerr << "onyx_study: wrote " << o.plot_path << " (draw it: python3 bench/studies/plot.py " << o.plot_path
+              << ")\n";
   }
   return j;
 }

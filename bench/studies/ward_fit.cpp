@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "bench/studies/figure.hpp"
 #include "io/cli.hpp"
 #include "pipeline/api.hpp"
-#include "bench/studies/figure.hpp"
 
 namespace {
 
@@ -128,12 +128,14 @@ int main(int argc, char** argv) {
     try {
       write_figure_json(plot_path, "Phong fit to Ward's Gaussian (section 6.2)", {pn, pk},
                         "onyx_ward_fit --alphas " + std::to_string(alphas) + " --steps " + std::to_string(grid.steps) +
-                            " --azimuths " + std::to_string(grid.azimuth_steps) + (grid.phong_carries_cos ? "" : " --bare-phong"));
+                            " --azimuths " + std::to_string(grid.azimuth_steps) +
+                            (grid.phong_carries_cos ? "" : " --bare-phong"));
     } catch (const std::exception& e) {
       std::cerr << "onyx_ward_fit: " << e.what() << "\n";
       return 1;
     }
-    std::cerr << "onyx_ward_fit: wrote " << plot_path << " (draw it: python3 bench/studies/plot.py " << plot_path << ")\n";
+    std::cerr << "onyx_ward_fit: wrote " << plot_path << " (draw it: python3 bench/studies/plot.py " << plot_path
+              << ")\n";
   }
   return 0;
 }

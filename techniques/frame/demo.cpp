@@ -4,8 +4,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "pipeline/api.hpp"
 #include "io/texture_io.hpp"
+#include "pipeline/api.hpp"
 
 namespace onyx {
 namespace {
@@ -16,8 +16,7 @@ struct Mesh {
   std::vector<glm::vec4> colors;
   std::vector<glm::vec4> texcoords;  // the floor: world x, z / 6
   std::vector<uint32_t> indices;
-  void quad(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& d,
-            const glm::vec4& col) {
+  void quad(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& d, const glm::vec4& col) {
     const auto base = static_cast<uint32_t>(positions.size());
     const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
     for (const auto& p : {a, b, c, d}) {
@@ -69,11 +68,11 @@ Mesh make_box(const glm::vec3& lo, const glm::vec3& hi) {
   const glm::vec3 p[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
                           {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
   const glm::vec4 c(0.9f, 0.55f, 0.15f, 1.0f);
-  m.quad(p[4], p[5], p[6], p[7], c);           // front (+z)
-  m.quad(p[1], p[0], p[3], p[2], c * 0.6f);    // back
-  m.quad(p[0], p[4], p[7], p[3], c * 0.75f);   // left
-  m.quad(p[5], p[1], p[2], p[6], c * 0.85f);   // right
-  m.quad(p[3], p[7], p[6], p[2], c * 1.0f);    // top
+  m.quad(p[4], p[5], p[6], p[7], c);          // front (+z)
+  m.quad(p[1], p[0], p[3], p[2], c * 0.6f);   // back
+  m.quad(p[0], p[4], p[7], p[3], c * 0.75f);  // left
+  m.quad(p[5], p[1], p[2], p[6], c * 0.85f);  // right
+  m.quad(p[3], p[7], p[6], p[2], c * 1.0f);   // top
   for (auto& col : m.colors) col.a = 1.0f;
   return m;
 }

@@ -5,8 +5,8 @@
 #pragma once
 
 #include "pipeline/api.hpp"
-#include "techniques/transparency.hpp"
 #include "techniques/frame/settings.hpp"
+#include "techniques/transparency.hpp"
 
 namespace onyx {
 

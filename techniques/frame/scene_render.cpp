@@ -44,8 +44,8 @@ struct IndirectLight {
 struct FrameSample {
   std::vector<glm::dvec3> light_jitter;
   glm::dvec2 pixel_jitter{0.0};
-  int index = -1;                      // the frame's sample, -1: a single frame
-  ShadowVolumeCache* cache = nullptr;  // kept across the frames (the approximations reuse volumes)
+  int index = -1;                           // the frame's sample, -1: a single frame
+  ShadowVolumeCache* cache = nullptr;       // kept across the frames (the approximations reuse volumes)
   const IndirectLight* indirect = nullptr;  // null: the constant ambient
 };
 
@@ -72,7 +72,8 @@ int set_lights(Context& ctx, const Scene& scene, int& ignored, const FrameSample
     ctx.light_enable(n, true);
     if (l.type == LightType::Directional) {
       ctx.light_position(n, glm::vec4(-l.direction, 0.0f));
-      ctx.light_color(n, glm::vec4(0, 0, 0, 1), color * std::min(l.intensity, 4.0f), color * std::min(l.intensity, 4.0f));
+      ctx.light_color(n, glm::vec4(0, 0, 0, 1), color * std::min(l.intensity, 4.0f),
+                      color * std::min(l.intensity, 4.0f));
       ctx.light_attenuation(n, 1.0f, 0.0f, 0.0f);
       ctx.light_spot(n, {0, 0, -1}, 0.0f, 180.0f);
     } else {
@@ -96,7 +97,6 @@ int set_lights(Context& ctx, const Scene& scene, int& ignored, const FrameSample
 }
 
 }  // namespace
-
 
 namespace {
 
@@ -181,7 +181,8 @@ void draw_ambient_item(Context& ctx, const Scene& scene, const DrawItem& d, cons
 }
 
 void draw_ambient_pass(Context& ctx, const Scene& scene, const glm::mat4& view, int lights, int zbuffer,
-                       const std::vector<DrawItem>& items, SceneRenderResult& r, int exclude, const IndirectLight& ind) {
+                       const std::vector<DrawItem>& items, SceneRenderResult& r, int exclude,
+                       const IndirectLight& ind) {
   for (int i = 0; i < lights; ++i) ctx.light_enable(i, false);
   ctx.lighting_enable(true);
   const glm::vec4 ambient(ind.ambient, ind.ambient, ind.ambient, 1.0f);
@@ -317,14 +318,17 @@ double shadow_extrusion(const Scene& scene) {
 
 // The light accumulation with shadow volumes (chapter 4, section 6.1.1).
 ShadowResult draw_shadowed(Context& ctx, const Scene& scene, const RenderSettings& settings, const glm::mat4& view,
-                           const std::vector<DrawItem>& items, int lights, SceneRenderResult& r, const FrameSample& fs) {
+                           const std::vector<DrawItem>& items, int lights, SceneRenderResult& r,
+                           const FrameSample& fs) {
   ShadowScene ss;
   ss.casters = shadow_casters(items);
   ss.lights = shadow_lights(scene, lights, fs);
   ss.view = view;
   ss.receivers = receiver_bounds(scene);
   ss.draw_ambient = [&](Context& c) { draw_ambient_pass(c, scene, view, lights, 0, items, r, -1, indirect_of(fs)); };
-  ss.draw_lit = [&](Context& c, int light, bool keep) { draw_lights_pass(c, scene, view, lights, 0, items, -1, light, keep); };
+  ss.draw_lit = [&](Context& c, int light, bool keep) {
+    draw_lights_pass(c, scene, view, lights, 0, items, -1, light, keep);
+  };
   ShadowOptions opt = settings.shadows;
   opt.extrusion = shadow_extrusion(scene);
   const ShadowResult res = render_shadowed(ctx, ss, opt, fs.cache);
@@ -468,7 +472,8 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
     const std::vector<ShadowLight> sl = shadow_lights(scene, lights, fs);
     auto area = [](const SpecularFace& f) {
       glm::dvec3 a(0.0);
-      for (size_t i = 1; i + 1 < f.outline.size(); ++i) a += glm::cross(f.outline[i] - f.outline[0], f.outline[i + 1] - f.outline[0]);
+      for (size_t i = 1; i + 1 < f.outline.size(); ++i)
+        a += glm::cross(f.outline[i] - f.outline[0], f.outline[i + 1] - f.outline[0]);
       return 0.5 * glm::length(a);
     };
     for (size_t l = 0; l < sl.size(); ++l)
@@ -482,9 +487,9 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
           if (settings.specular_bounces >= 2)
             for (const SpecularFace& g : ss.faces) {
               if (&g == &f || g.kind == SpecularFaceKind::Refractive) continue;
-              VirtualLight v2 = second_bounce(casters, vl, g.plane, g.outline, g.weight, settings.clip_levels,
-                                              extrusion, f.name + ", " + g.name + " / light " +
-                                                                           std::to_string(sl[l].index));
+              VirtualLight v2 =
+                  second_bounce(casters, vl, g.plane, g.outline, g.weight, settings.clip_levels, extrusion,
+                                f.name + ", " + g.name + " / light " + std::to_string(sl[l].index));
               if (v2.active) virtual_lights.push_back(std::move(v2));
             }
           virtual_lights.push_back(std::move(vl));
@@ -506,7 +511,8 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
         const Texture* filter = settings.light_filter && sm && sm->base_color_texture >= 0 && !uv.empty()
                                     ? &scene.textures[static_cast<size_t>(sm->base_color_texture)]
                                     : nullptr;
-        const size_t own = static_cast<size_t>(std::find(caster_mesh.begin(), caster_mesh.end(), mesh) - caster_mesh.begin());
+        const size_t own =
+            static_cast<size_t>(std::find(caster_mesh.begin(), caster_mesh.end(), mesh) - caster_mesh.begin());
         VirtualLight vl = glass_light(casters.size(), own, l, sl[l].position, f.plane, f.outline, uv, f.weight, filter,
                                       extrusion, name);
         if (vl.active) virtual_lights.push_back(std::move(vl));
@@ -543,7 +549,8 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       r.shadows.add(render_shadowed(c, sh, so, &cache));
       one_pass_lighting(c, lights, 0, indirect_of(fs));
     } else {
-      draw_opaque_lit(c, scene, v.view, lights, 0, items, counts, indirect_of(fs), v.face, v.fog ? &v.fog_color : nullptr);
+      draw_opaque_lit(c, scene, v.view, lights, 0, items, counts, indirect_of(fs), v.face,
+                      v.fog ? &v.fog_color : nullptr);
     }
     if (v.level == 0) {
       r.meshes_drawn += counts.meshes_drawn;
@@ -565,11 +572,11 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
   return render_specular(ctx, ss, so);
 }
 
-using TransparencyStep = std::function<TransparencyResult(Context&, const TransparentScene&, const TransparencyOptions&)>;
+using TransparencyStep =
+    std::function<TransparencyResult(Context&, const TransparentScene&, const TransparencyOptions&)>;
 
 // render_scene with the sorted-transparency step given (render_transparency, or a capture).
 }  // namespace
-
 
 namespace {
 
@@ -601,7 +608,7 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
     if (is_blended(scene, m)) blended.push_back(&m);
     else opaque.push_back(DrawItem{&m, {}, -1});
   }
-  TransparentScene t;  // the blended meshes, sorted (section 3.3)
+  TransparentScene t;                // the blended meshes, sorted (section 3.3)
   t.draw_opaque = [&](Context& c) {  // the opaque depth again (ftb-dz), colour writes off
     for (const DrawItem& d : opaque) draw_item(c, scene, d, view, true);
   };
@@ -668,8 +675,9 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
       // clip.alpha (the same triangles, transforms and culling as draw_scene: the same depths),
       // and the blended meshes with their own opacity.
       for (const DrawItem& d : opaque)
-        cs.transparent_segments.push_back(
-            [&scene, &view, m = d.mesh, a = settings.clip_alpha](Context& c) { draw_mesh(c, scene, *m, view, true, a); });
+        cs.transparent_segments.push_back([&scene, &view, m = d.mesh, a = settings.clip_alpha](Context& c) {
+          draw_mesh(c, scene, *m, view, true, a);
+        });
       cs.transparent_segments.insert(cs.transparent_segments.end(), t.surfaces.begin(), t.surfaces.end());
     }
     std::vector<uint32_t> edges;  // the clip surface's edges, each once
@@ -677,7 +685,8 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
       std::vector<std::pair<uint32_t, uint32_t>> e;
       for (size_t i = 0; i + 2 < clip->indices.size(); i += 3)
         for (int k = 0; k < 3; ++k) {
-          uint32_t a = clip->indices[i + static_cast<size_t>(k)], b = clip->indices[i + static_cast<size_t>((k + 1) % 3)];
+          uint32_t a = clip->indices[i + static_cast<size_t>(k)],
+                   b = clip->indices[i + static_cast<size_t>((k + 1) % 3)];
           if (a > b) std::swap(a, b);
           e.emplace_back(a, b);
         }
@@ -770,7 +779,8 @@ IndirectLight solve_indirect(const Scene& scene, const RenderSettings& settings,
     const glm::dvec3 emission = sm ? glm::dvec3(sm->emissive) : glm::dvec3(0.0);
     for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
       RadiosityPatch p;
-      for (int k = 0; k < 3; ++k) p.v[k] = glm::dvec3(m.world * glm::vec4(m.positions[m.indices[t + static_cast<size_t>(k)]], 1.0f));
+      for (int k = 0; k < 3; ++k)
+        p.v[k] = glm::dvec3(m.world * glm::vec4(m.positions[m.indices[t + static_cast<size_t>(k)]], 1.0f));
       if (!(glm::length(glm::cross(p.v[1] - p.v[0], p.v[2] - p.v[0])) > 0.0)) continue;  // degenerate
       p.reflectance = rho;
       p.emission = emission;
@@ -829,7 +839,8 @@ IndirectLight solve_indirect(const Scene& scene, const RenderSettings& settings,
     const auto [m, t] = owner[i];
     std::vector<glm::dvec4>& acc = sum[m];
     if (acc.empty()) acc.assign(m->positions.size(), glm::dvec4(0.0));
-    const double area = 0.5 * glm::length(glm::cross(patches[i].v[1] - patches[i].v[0], patches[i].v[2] - patches[i].v[0]));
+    const double area =
+        0.5 * glm::length(glm::cross(patches[i].v[1] - patches[i].v[0], patches[i].v[2] - patches[i].v[0]));
     for (int k = 0; k < 3; ++k) acc[m->indices[t + static_cast<size_t>(k)]] += glm::dvec4(ind[i] * area, area);
   }
   for (const auto& [m, acc] : sum) {
@@ -879,7 +890,8 @@ SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSet
   // disc faces the scene: it is perpendicular to the light's direction to the centre of the
   // scene's bounds.
   glm::dvec3 lo(1e300), hi(-1e300);
-  for (const SceneMesh& m : scene.meshes) lo = glm::min(lo, glm::dvec3(m.bounds_min)), hi = glm::max(hi, glm::dvec3(m.bounds_max));
+  for (const SceneMesh& m : scene.meshes)
+    lo = glm::min(lo, glm::dvec3(m.bounds_min)), hi = glm::max(hi, glm::dvec3(m.bounds_max));
   const glm::dvec3 centre = scene.meshes.empty() ? glm::dvec3(0.0) : 0.5 * (lo + hi);
   ShadowVolumeCache cache;  // the approximations build each volume once, at the light's centre
   SceneRenderResult total;

@@ -25,11 +25,11 @@
 #include "scenes/bundled.hpp"
 #include "scenes/conventions.hpp"
 #include "scenes/scene.hpp"
+#include "techniques/frame/settings.hpp"
 #include "techniques/shadow_volumes.hpp"
 #include "techniques/specular.hpp"
 #include "techniques/transparency.hpp"
 #include "techniques/transparency_reference.hpp"
-#include "techniques/frame/settings.hpp"
 
 namespace onyx {
 
@@ -53,10 +53,10 @@ struct SceneRenderResult {
   bool specular_active = false;     // the specular images were drawn (specular meshes, specular.enabled)
   size_t specular_faces = 0;
   SpecularResult specular;
-  bool shadows_active = false;      // shadow volumes were drawn (shadows.enabled, lights, stencil planes)
+  bool shadows_active = false;  // shadow volumes were drawn (shadows.enabled, lights, stencil planes)
   ShadowResult shadows;
-  int frames = 1;                   // accumulated frames (soft shadows, antialiasing)
-  RadiosityReport radiosity;        // indirect=radiosity
+  int frames = 1;             // accumulated frames (soft shadows, antialiasing)
+  RadiosityReport radiosity;  // indirect=radiosity
 };
 
 // With soft_shadows.samples or aa.samples above 1: lcm(both) frames accumulated (section 6.1.2);

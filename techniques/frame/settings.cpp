@@ -142,8 +142,8 @@ struct Choice {
 struct Text {
   using type = std::string;
   static constexpr SettingType kType = SettingType::Text;
-  std::string_view shape;     // "MESH|none"
-  std::string_view expects;   // "a mesh name or none"
+  std::string_view shape;    // "MESH|none"
+  std::string_view expects;  // "a mesh name or none"
   std::optional<std::string> parse(std::string_view v) const {
     if (v.empty()) return std::nullopt;
     return std::string(v);
@@ -215,8 +215,8 @@ Setting setting(std::string_view key, Type type, Get get, Set set, std::string_v
 template <auto... Path, typename Type>
 Setting field(std::string_view key, Type type, std::string_view help) {
   return setting(
-      key, type, [](const RenderSettings& r) -> const typename Type::type& { return (r .* ... .* Path); },
-      [](RenderSettings& r, const typename Type::type& v) { (r .* ... .* Path) = v; }, help);
+      key, type, [](const RenderSettings& r) -> const typename Type::type& { return (r.*....*Path); },
+      [](RenderSettings& r, const typename Type::type& v) { (r.*....*Path) = v; }, help);
 }
 
 using S = RenderSettings;
@@ -233,7 +233,8 @@ std::vector<SettingGroup> make_table() {
                  s.method_set = true;
                },
                "how the transparent surfaces are composited. btf2, btf1: back to front with the DZ buffer, two passes "
-               "or one (one needs 2 colour buffers); ftb-dz, ftb-tz, ftb-copy: front to back, the opaque depth redrawn, "
+               "or one (one needs 2 colour buffers); ftb-dz, ftb-tz, ftb-copy: front to back, the opaque depth "
+               "redrawn, "
                "in the TZ buffer's STATIC or copied each iteration (tz and copy need --hw depth_buffers=3); dual-peel: "
                "min-max peeling (needs --hw color_format=rgba32f); wboit: weighted blended OIT, one pass, approximate "
                "(rgba32f); reference: every fragment captured and composited on the CPU"),
@@ -296,7 +297,8 @@ std::vector<SettingGroup> make_table() {
                "stochastically sheared images per translucent face, accumulated (1 = fog only; needs the "
                "accumulation buffer)"),
            field<&S::specular, &SpecularOptions::shear_scale>(
-               "translucency.shear", Real<double>{0.0, 1e6}, "a multiplier on each translucent material's shear_jitter"),
+               "translucency.shear", Real<double>{0.0, 1e6},
+               "a multiplier on each translucent material's shear_jitter"),
            field<&S::specular, &SpecularOptions::fog_max>(
                "translucency.fog_max", OrWord<Real<double>>{{0.0, 1e12}, "material", -1.0},
                "the fog range beyond a translucent face in scene units; material: each material's translucency_fog"),
@@ -359,10 +361,11 @@ std::vector<SettingGroup> make_table() {
                                  "jittered camera positions (antialiasing); with soft_shadows.samples the frames are "
                                  "lcm(aa.samples, soft_shadows.samples)"),
            field<&S::aa_pattern>("aa.pattern", Choice<SamplePattern>{}, "the sub-pixel camera offsets"),
-           field<&S::indirect>("indirect", Choice<IndirectTerm>{},
-                               "constant: a global ambient of 0.25 in the first pass; none; radiosity: the indirect part "
-                               "of a progressive-refinement radiosity solution (total minus first bounce) as the vertex "
-                               "colours of the diffuse meshes in the first pass (section 6.3)"),
+           field<&S::indirect>(
+               "indirect", Choice<IndirectTerm>{},
+               "constant: a global ambient of 0.25 in the first pass; none; radiosity: the indirect part "
+               "of a progressive-refinement radiosity solution (total minus first bounce) as the vertex "
+               "colours of the diffuse meshes in the first pass (section 6.3)"),
            field<&S::radiosity_shots>("radiosity.shots", IntRange<>{0, 100000},
                                       "with indirect=radiosity: shooting iterations after the first bounce (0: until "
                                       "0.1% of the power is left unshot)"),
@@ -386,10 +389,11 @@ std::vector<SettingGroup> make_table() {
       {"The reference ray tracer (docs/reference.md)",
        "onyx reference (onyx render ignores them)",
        {
-           field<&S::reference_indirect>("reference.indirect", Choice<ReferenceIndirect>{},
-                                         "auto: as indirect says (none, constant, or path for radiosity); constant: the "
-                                         "global ambient of 0.25 x lighting.exposure; path: diffuse interreflection "
-                                         "path-traced, reference.bounces bounces, replacing the ambient"),
+           field<&S::reference_indirect>(
+               "reference.indirect", Choice<ReferenceIndirect>{},
+               "auto: as indirect says (none, constant, or path for radiosity); constant: the "
+               "global ambient of 0.25 x lighting.exposure; path: diffuse interreflection "
+               "path-traced, reference.bounces bounces, replacing the ambient"),
            field<&S::reference_bounces>("reference.bounces", IntRange<>{1, 16},
                                         "with reference.indirect=path: the diffuse bounces"),
            field<&S::reference_glossy>("reference.glossy", OnOff{},
@@ -488,7 +492,8 @@ std::string settings_markdown() {
       "# Settings\n"
       "\n"
       "The `--set KEY=VALUE` settings of `onyx render`, `onyx sweep` (`--grid KEY=V1,V2`) and `onyx reference`.\n"
-      "This page is generated from the settings table (techniques/frame/settings.cpp) by `onyx settings --markdown`; after a\n"
+      "This page is generated from the settings table (techniques/frame/settings.cpp) by `onyx settings --markdown`; "
+      "after a\n"
       "change to the table, regenerate it with\n"
       "\n"
       "    build/bin/onyx settings --markdown > docs/settings.md\n"

@@ -12,13 +12,13 @@
 #include <string_view>
 #include <vector>
 
+#include "pipeline/api.hpp"
 #include "techniques/clip_surface.hpp"
 #include "techniques/front_to_back.hpp"
 #include "techniques/sample_pattern.hpp"
 #include "techniques/shadow_volumes.hpp"
 #include "techniques/specular.hpp"
 #include "techniques/transparency.hpp"
-#include "pipeline/api.hpp"
 
 namespace onyx {
 
@@ -27,8 +27,8 @@ namespace onyx {
 // The demo's first spelling of the transparency method: transparency.variant (two passes or one,
 // back to front) and transparency.order (with transparency.zbuffer, a FrontToBackVariant).
 enum class BackToFrontPasses : uint8_t { Two, One };
-inline constexpr EnumName<BackToFrontPasses> kBackToFrontPassesNames[]{
-    {BackToFrontPasses::Two, "two-pass"}, {BackToFrontPasses::One, "one-pass"}};
+inline constexpr EnumName<BackToFrontPasses> kBackToFrontPassesNames[]{{BackToFrontPasses::Two, "two-pass"},
+                                                                       {BackToFrontPasses::One, "one-pass"}};
 constexpr EnumNames<BackToFrontPasses> enum_names(BackToFrontPasses) { return {kBackToFrontPassesNames}; }
 
 enum class TransparencyOrder : uint8_t { BackToFront, FrontToBack };
@@ -50,8 +50,8 @@ constexpr EnumNames<IndirectTerm> enum_names(IndirectTerm) { return {kIndirectTe
 
 // radiosity.apply: where the radiosity solution's indirect light is added.
 enum class RadiosityApply : uint8_t { Vertex, Image };
-inline constexpr EnumName<RadiosityApply> kRadiosityApplyNames[]{
-    {RadiosityApply::Vertex, "vertex"}, {RadiosityApply::Image, "image"}};
+inline constexpr EnumName<RadiosityApply> kRadiosityApplyNames[]{{RadiosityApply::Vertex, "vertex"},
+                                                                 {RadiosityApply::Image, "image"}};
 constexpr EnumNames<RadiosityApply> enum_names(RadiosityApply) { return {kRadiosityApplyNames}; }
 
 // reference.indirect: the reference ray tracer's indirect light. Auto follows `indirect` (none,
@@ -83,42 +83,43 @@ struct RenderSettings {
   TransparencyOrder order = TransparencyOrder::BackToFront;
   FrontToBackVariant ftb = FrontToBackVariant::Tz;
   // ---- clipping and transparency surfaces (chapter 8), scenes only ----
-  std::string clip_surface;               // clip.surface=MESH|none; empty: the scene's marked clip surface
-  ClipMode clip_mode = ClipMode::Clip;    // clip.mode
-  float clip_alpha = 0.3f;                // clip.alpha: opacity of the geometry a transparency surface reveals
-  bool clip_wireframe = true;             // clip.wireframe
+  std::string clip_surface;             // clip.surface=MESH|none; empty: the scene's marked clip surface
+  ClipMode clip_mode = ClipMode::Clip;  // clip.mode
+  float clip_alpha = 0.3f;              // clip.alpha: opacity of the geometry a transparency surface reveals
+  bool clip_wireframe = true;           // clip.wireframe
   // ---- specular surfaces (chapter 3), scenes only ----
   SpecularOptions specular;  // specular.enabled, reflection.depth, refraction.*, translucency.*, seed
   // ---- shadow volumes (chapter 4), scenes only ----
-  ShadowOptions shadows;  // shadows.enabled, shadows.method, shadows.two_sided, soft_shadows.jitter
+  ShadowOptions shadows;      // shadows.enabled, shadows.method, shadows.two_sided, soft_shadows.jitter
   bool light_volumes = true;  // light_volumes.enabled: light from mirrors and through glass (section 4.3)
   bool light_filter = true;   // light_volumes.filter: glass's texture filters its light (figure 4.14)
   int specular_bounces = 1;   // shadows.specular_bounces: mirror bounces the light takes, 0..2
   int clip_levels = 2;        // light_volumes.clip_levels: a two-bounce light volume's faces intersected
   // ---- illumination (chapter 6), scenes only ----
-  SpecularModel lighting_model = SpecularModel::Blinn;   // lighting.model
+  SpecularModel lighting_model = SpecularModel::Blinn;  // lighting.model
   PerPixelLighting per_pixel = PerPixelLighting::Auto;  // lighting.per_pixel
   bool per_pixel_lighting() const {
-    return per_pixel == PerPixelLighting::Auto ? lighting_model == SpecularModel::Ward : per_pixel == PerPixelLighting::On;
+    return per_pixel == PerPixelLighting::Auto ? lighting_model == SpecularModel::Ward
+                                               : per_pixel == PerPixelLighting::On;
   }
   // Soft shadows and antialiasing (section 6.1.2): whole frames with jittered lights and camera,
   // accumulated. soft_shadows.jitter is shadows.jitter.
-  int soft_samples = 1;                                  // soft_shadows.samples
+  int soft_samples = 1;                                    // soft_shadows.samples
   SamplePattern soft_pattern = SamplePattern::Stratified;  // soft_shadows.pattern
-  double soft_radius = 0.15;                             // soft_shadows.radius: the area light's radius
-  int aa_samples = 1;                                    // aa.samples
-  SamplePattern aa_pattern = SamplePattern::Stratified;  // aa.pattern
-  IndirectTerm indirect = IndirectTerm::Constant;        // indirect: the ambient term (section 6.3)
-  int radiosity_shots = 200;            // radiosity.shots: shooting iterations after the first bounce (0: to 0.1% unshot)
-  double radiosity_patch = 0.35;        // radiosity.patch: diffuse meshes subdivided to edges of at most this (scene units)
+  double soft_radius = 0.15;                               // soft_shadows.radius: the area light's radius
+  int aa_samples = 1;                                      // aa.samples
+  SamplePattern aa_pattern = SamplePattern::Stratified;    // aa.pattern
+  IndirectTerm indirect = IndirectTerm::Constant;          // indirect: the ambient term (section 6.3)
+  int radiosity_shots = 200;      // radiosity.shots: shooting iterations after the first bounce (0: to 0.1% unshot)
+  double radiosity_patch = 0.35;  // radiosity.patch: diffuse meshes subdivided to edges of at most this (scene units)
   RadiosityApply radiosity_apply = RadiosityApply::Vertex;  // radiosity.apply
-  bool radiosity_ambient = true;        // radiosity.ambient: Cohen et al.'s estimate of the unshot light added
-  float exposure = 1.0f;                // lighting.exposure: every light, emission and the ambient scaled
+  bool radiosity_ambient = true;  // radiosity.ambient: Cohen et al.'s estimate of the unshot light added
+  float exposure = 1.0f;          // lighting.exposure: every light, emission and the ambient scaled
   // ---- the reference ray tracer (bench/reference: onyx reference), ignored by onyx render ----
   ReferenceIndirect reference_indirect = ReferenceIndirect::Auto;  // reference.indirect
-  int reference_bounces = 2;                // reference.bounces: diffuse bounces of reference.indirect=path, 1..16
-  bool reference_glossy = false;            // reference.glossy: glossy reflection sampled from Ward's BRDF
-  bool reference_blend_shadows = false;     // reference.blend_shadows: BLEND surfaces pass 1 - alpha of the light
+  int reference_bounces = 2;             // reference.bounces: diffuse bounces of reference.indirect=path, 1..16
+  bool reference_glossy = false;         // reference.glossy: glossy reflection sampled from Ward's BRDF
+  bool reference_blend_shadows = false;  // reference.blend_shadows: BLEND surfaces pass 1 - alpha of the light
   // ---- the demo ----
   bool wireframe = false;                     // demo.wireframe: outline the transparent quads
   std::string texture;                        // demo.texture=off|checker|FILE (empty: off): texture the floor

@@ -22,8 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   try {
     onyx::load_gltf(path);
-  } catch (const onyx::Error&) {
-  }
+  } catch (const onyx::Error&) {}
   std::remove(path.c_str());
   return 0;
 }

@@ -15,7 +15,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   opt.hw_overrides = {{"width", "24"}, {"height", "16"}, {"threads", "1"}, {"tile_size", "8"}};
   try {
     onyx::replay_trace(in, "fuzz", opt);
-  } catch (const onyx::Error&) {
-  }
+  } catch (const onyx::Error&) {}
   return 0;
 }

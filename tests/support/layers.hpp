@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/support/quad.hpp"
 #include "techniques/transparency.hpp"
+#include "tests/support/quad.hpp"
 
 namespace onyx::test {
 
@@ -31,7 +31,10 @@ inline Layers make_layers(int k) {
   for (int i = 0; i < k; ++i) {
     const int order = i % 2 == 0 ? i / 2 : k - 1 - i / 2;
     const float fi = static_cast<float>(i);
-    s.transparent.push_back({4.0f + 2.0f * fi, 4.0f + fi, 40.0f - fi, 34.0f - 2.0f * fi,
+    s.transparent.push_back({4.0f + 2.0f * fi,
+                             4.0f + fi,
+                             40.0f - fi,
+                             34.0f - 2.0f * fi,
                              -2.0f - 1.5f * static_cast<float>(order),
                              {0.1f + 0.1f * static_cast<float>(i % 8), 0.9f - 0.1f * static_cast<float>(i % 7),
                               0.3f + 0.07f * fi, 0.25f + 0.07f * static_cast<float>(i % 5)}});
