@@ -3,7 +3,8 @@
 // partially specular surfaces and translucency (section 3.4), with the stencil buffer as the
 // depth-first recursion counter of section 5.2. Written only against the Context API.
 //
-// The frame (drawwindow of chapter 5, without shadows):
+// The recursion of the frame (drawwindow of chapter 5); each level's lighting and shadows are the
+// caller's draw callbacks (techniques/frame/scene_render.cpp draws them with shadow volumes):
 //   level 0: the scene from the camera, everywhere (stencil 0 is "the render area").
 //   for each specular face f visible at level L (the area of level L holds stencil 0):
 //     push:    applystencil INC everywhere: the area of level L becomes 1;

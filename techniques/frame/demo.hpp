@@ -1,4 +1,4 @@
-// The built-in demo of `onyx render` until scenes land: an opaque checkered floor and box, and
+// The built-in demo of `onyx render` with no scene (and of the golden tests): an opaque checkered floor and box, and
 // three interpenetrating transparent quads composited back to front with the DZ buffer
 // (section 3.3.2). It exercises the stencil unit, two Z buffers, blending and (one-pass) the
 // accumulation buffer's blending return.
