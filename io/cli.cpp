@@ -100,7 +100,8 @@ void Progress::operator()(const std::string& stage, int64_t done, int64_t total)
   const int filled = static_cast<int>(done * kBar / total);
   const std::string bar =
       std::string(static_cast<size_t>(filled), '#') + std::string(static_cast<size_t>(kBar - filled), '.');
-  std::fprintf(stderr, "\r%s: [%s] %lld/%lld %s   ", program_.c_str(), bar.c_str(), static_cast<long long>(done),
+  // \033[K clears what a longer line before left on the terminal.
+  std::fprintf(stderr, "\r%s: [%s] %lld/%lld %s\033[K", program_.c_str(), bar.c_str(), static_cast<long long>(done),
                static_cast<long long>(total), stage.c_str());
   if (done == total) std::fprintf(stderr, "\n");
   std::fflush(stderr);

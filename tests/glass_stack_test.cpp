@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "scenes/bundled.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/scene_render.hpp"
 #include "techniques/transparency.hpp"

@@ -13,6 +13,7 @@
 
 #include "bench/reference/reference.hpp"
 #include "framebuffer/error.hpp"
+#include "scenes/bundled.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/scene_render.hpp"
 #include "tests/support/objects.hpp"

@@ -19,6 +19,7 @@
 
 #include "bench/studies/refraction_error_lib.hpp"
 #include "framebuffer/error.hpp"
+#include "scenes/bundled.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/scene_render.hpp"
 #include "techniques/specular_math.hpp"

@@ -18,6 +18,7 @@
 #include "framebuffer/error.hpp"
 #include "io/image_io.hpp"
 #include "pipeline/context.hpp"
+#include "scenes/bundled.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/scene_render.hpp"
 #include "techniques/frame/settings.hpp"

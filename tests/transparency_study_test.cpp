@@ -26,6 +26,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scenes/bundled.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/scene_render.hpp"
 #include "techniques/transparency.hpp"

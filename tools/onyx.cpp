@@ -19,6 +19,7 @@
 #include "io/image_io.hpp"
 #include "io/stats_json.hpp"
 #include "pipeline/api.hpp"
+#include "scenes/bundled.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/demo.hpp"
 #include "techniques/frame/scene_render.hpp"
@@ -209,9 +210,7 @@ int render(int argc, char** argv) {
   const bool scene = !o.input.empty();
   if (scene) {
     // Progress on stderr for an accumulated image (soft shadows, antialiasing) when it is a terminal.
-    cli::Progress progress("onyx render", "");
-    sr = render_scene(ctx, load_gltf(resolve_scene(o.input)), o.demo,
-                      [&progress](const std::string& stage, int done, int total) { progress(stage, done, total); });
+    sr = render_scene(ctx, load_gltf(resolve_scene(o.input)), o.demo, cli::Progress("onyx render", ""));
   } else {
     r = render_demo(ctx, o.demo);
   }
@@ -439,9 +438,7 @@ int reference(int argc, char** argv) {
   opt.height = hw.height;
   opt.threads = hw.threads;
   opt.spp = spp;
-  opt.progress = [progress = cli::Progress("onyx reference", "tiles")](int done, int total) mutable {
-    progress(done, total);
-  };
+  opt.progress = cli::Progress("onyx reference", "tiles");
   const ReferenceResult r = render_reference(scene, settings, opt);
   const std::string hash = hex64(fnv1a64(r.image.data(), r.image.bytes()));
   if (!out.empty()) write_color_image(out, r.image);

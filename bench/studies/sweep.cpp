@@ -13,6 +13,7 @@
 #include "io/image_io.hpp"
 #include "io/stats_json.hpp"
 #include "pipeline/api.hpp"
+#include "scenes/bundled.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/scene_render.hpp"
 #include "techniques/frame/settings.hpp"

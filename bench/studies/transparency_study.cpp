@@ -20,6 +20,7 @@
 #include "io/image_io.hpp"
 #include "io/stats_json.hpp"
 #include "pipeline/api.hpp"
+#include "scenes/bundled.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/scene_render.hpp"
 

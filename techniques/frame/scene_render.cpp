@@ -11,7 +11,6 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "pipeline/api.hpp"
-#include "scenes/bundled.hpp"
 #include "scenes/conventions.hpp"
 #include "techniques/accumulated_frames.hpp"
 #include "techniques/clip_surface.hpp"

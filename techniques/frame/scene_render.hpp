@@ -22,7 +22,6 @@
 #include <string>
 
 #include "pipeline/api.hpp"
-#include "scenes/bundled.hpp"
 #include "scenes/conventions.hpp"
 #include "scenes/scene.hpp"
 #include "techniques/frame/settings.hpp"
