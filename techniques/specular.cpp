@@ -74,6 +74,21 @@ struct Frame {
   const SpecularOptions& opt;
   int width, height;
   SpecularResult& result;
+  // The screen rectangle the current level can touch: the bounds of the faces it is seen
+  // through, nested. Every pass of a level's subtree is scissored to it, so the stencil pushes
+  // and pops, the masks and the images do their work where the level can show and nowhere else.
+  Rect box{0, 0, 0, 0};
+
+  bool full_screen(const Rect& r) const { return r.x == 0 && r.y == 0 && r.width == width && r.height == height; }
+  void confine(const Rect& r) {
+    box = r;
+    if (full_screen(r)) {
+      ctx.scissor_enable(false);
+    } else {
+      ctx.scissor(r.x, r.y, r.width, r.height);
+      ctx.scissor_enable(true);
+    }
+  }
 
   // The technique-owned state of a level: projection, image map, winding, clip plane, fog.
   void apply(const SpecularView& v) {
@@ -155,6 +170,16 @@ struct Frame {
       // A mirror or a partial surface reflects on its front only; a refractive face both ways.
       if (f.kind != SpecularFaceKind::Refractive ? !(side > 0.0) : side == 0.0) continue;
       SpecularLevelCount& count = result.levels[static_cast<size_t>(v.level)];
+      // The dissertation's more accurate viewpoint culling (section 3.5): a face whose screen
+      // bounds miss the level's rectangle cannot show, and costs no pass and no query.
+      const Rect parent_box = box;
+      const Rect fbox = intersect(face_box(v, f), parent_box);
+      if (opt.cull && fbox.empty()) {
+        ++count.culled;
+        ++count.view_culled;
+        continue;
+      }
+      confine(fbox);
       // Push, and the mask of the face's visible part.
       int query = 0;
       {
@@ -174,6 +199,7 @@ struct Frame {
         PassScope pass(ctx, PassKind::Stencil, "pop " + f.name);
         stencil_all(ThesisStencilPass::Dec);
         ++count.culled;
+        confine(parent_box);
         continue;
       }
       bool reflective = true;
@@ -183,9 +209,6 @@ struct Frame {
       const bool sheared = shear > 0.0 && opt.translucency_samples > 1 && !v.in_accumulation;
       if (sheared) {
         // Section 3.4's listing: stochastically sheared images, accumulated, returned.
-        const Rect box = face_box(v, f);
-        ctx.scissor(box.x, box.y, box.width, box.height);
-        ctx.scissor_enable(true);
         {
           PassScope pass(ctx, PassKind::Accumulation, "clear accumulation " + f.name);
           ctx.accumulate(AccumOp::Clear);
@@ -205,7 +228,6 @@ struct Frame {
           PassScope pass(ctx, PassKind::Accumulation, "return " + f.name);
           ctx.accumulate(AccumOp::Return, 1.0f);
         }
-        ctx.scissor_enable(false);
         result.translucent_samples += n;
       } else if (shear > 0.0 && opt.shear_sample >= 0 && !v.in_accumulation) {
         // One sheared image of the caller's accumulated frame.
@@ -237,6 +259,7 @@ struct Frame {
         PassScope pass(ctx, PassKind::Stencil, "pop " + f.name);
         stencil_all(ThesisStencilPass::Dec);
       }
+      confine(parent_box);
       ctx.stencil(CompareFunc::Equal, 0, ThesisStencilPass::Keep, 0);
     }
   }
@@ -385,6 +408,7 @@ SpecularResult render_specular(Context& ctx, const SpecularScene& scene, const S
   v0.projection = glm::dmat4(scene.projection);
   // levels[i - 1] counts level i: draw_level indexes by the parent's level.
   Frame frame{ctx, scene, o, hw.width, hw.height, result};
+  frame.box = Rect{0, 0, hw.width, hw.height};
   frame.draw_level(v0);
   // The ordinary state back.
   if (depth > 0) ctx.stencil_enable(false);

@@ -162,9 +162,12 @@ struct SpecularOptions {
 constexpr int kMaxSpecularDepth = 8;
 
 struct SpecularLevelCount {
-  int level = 0;          // 1 = images seen directly
-  int64_t images = 0;     // specular images drawn at this level
-  int64_t culled = 0;     // faces whose mask drew nothing
+  int level = 0;       // 1 = images seen directly
+  int64_t images = 0;  // specular images drawn at this level
+  int64_t culled = 0;  // faces whose mask drew nothing
+  // Of those, faces whose screen bounds missed the level's rectangle: culled on the CPU before
+  // any pass (no push, mask, query or pop).
+  int64_t view_culled = 0;
   int64_t predicted = 0;  // n (n - 1)^(level - 1): every one of n faces mutually visible, no culling
 };
 

@@ -231,6 +231,35 @@ TEST(Specular, OccludedFaceSpawnsNoImage) {
   EXPECT_EQ(r.levels[0].culled, 0);
 }
 
+// A mirror in front of the eye but outside the view (section 3.5's viewpoint culling): culled
+// on the CPU from its screen bounds, with no push, mask, query or pop pass, and the same image
+// the occlusion query's culling gives.
+TEST(Specular, FaceOutsideTheViewIsCulledBeforeAnyPass) {
+  TestScene t = mirror_scene();
+  const glm::vec3 eye(0.4f, 0.3f, 2.0f);
+  t.finish(eye, eye + glm::vec3(1.0f, 0.0f, -0.6f), 30.0f);
+  SpecularOptions o;
+  o.depth = 2;
+  Context ctx(hw());
+  begin_frame(ctx, t.scene);
+  const SpecularResult r = render_specular(ctx, t.scene, o);
+  EXPECT_EQ(r.images, 0);
+  EXPECT_EQ(r.levels[0].culled, 1);
+  EXPECT_EQ(r.levels[0].view_culled, 1);
+  for (const PassRecord& p : ctx.stats().passes)
+    EXPECT_EQ(p.label.find("mask"), std::string::npos) << "a mask pass ran: " << p.label;
+  SpecularOptions off = o;
+  off.enabled = false;
+  EXPECT_EQ(ctx.read_color(0).rgba8, render(hw(), t.scene, off));
+
+  // In view, the mirror is masked and drawn as before.
+  TestScene visible = mirror_scene();
+  SpecularResult seen;
+  render(hw(), visible.scene, o, &seen);
+  EXPECT_EQ(seen.levels[0].view_culled, 0);
+  EXPECT_EQ(seen.images, 1);
+}
+
 TEST(Specular, DepthBeyondTheStencilBitsIsRefusedBeforeDrawing) {
   TestScene t = mirror_scene();
   SpecularOptions o;

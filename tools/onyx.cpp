@@ -270,7 +270,11 @@ int render(int argc, char** argv) {
       sp["translucent_samples"] = sr.specular.translucent_samples;
       nlohmann::json levels = nlohmann::json::array();
       for (const SpecularLevelCount& l : sr.specular.levels)
-        levels.push_back({{"level", l.level}, {"images", l.images}, {"culled", l.culled}, {"predicted", l.predicted}});
+        levels.push_back({{"level", l.level},
+                          {"images", l.images},
+                          {"culled", l.culled},
+                          {"view_culled", l.view_culled},
+                          {"predicted", l.predicted}});
       sp["levels"] = levels;
       std::cout << sr.specular.images << " specular images (" << sr.specular_faces << " faces, depth " << so.depth
                 << "), ";
