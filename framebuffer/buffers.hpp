@@ -20,6 +20,10 @@ class FrameBuffers {
   int width() const { return hw_.width; }
   int height() const { return hw_.height; }
   size_t pixel_count() const { return static_cast<size_t>(hw_.width) * hw_.height; }
+  // The element index of pixel (x, y) in every buffer (times 4 for the 4-channel ones). The
+  // pixels of one row of one tile are contiguous: a span or a rectangle row within a tile is
+  // index(x0, y) + i.
+  size_t index(int x, int y) const { return static_cast<size_t>(y) * hw_.width + x; }
 
   // Allocation (single-threaded, while recording). Indices are checked by the caller.
   void ensure_color(int i);

@@ -1,5 +1,9 @@
 #include "framebuffer/fragment_ops.hpp"
 
+#include <algorithm>
+#include <cstring>
+
+#include "framebuffer/simd.hpp"
 #include "framebuffer/units.hpp"
 
 namespace onyx {
@@ -78,152 +82,82 @@ int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, Fra
   return passed;
 }
 
+int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
+  return simd::depth_stencil(st, fb, span, c);
+}
+
 namespace {
 
-// Compare as a 3-bit truth table over (less, equal, greater), indexed without branches.
-constexpr uint8_t kCompareBits[9] = {
-    0b000,  // NEVER
-    0b001,  // LESS
-    0b011,  // LEQUAL
-    0b010,  // EQUAL
-    0b100,  // GREATER
-    0b110,  // GEQUAL
-    0b101,  // NOTEQUAL
-    0b111,  // ALWAYS
-    0b111,  // NONE
-};
-inline uint32_t compare_bits(uint8_t table, uint32_t a, uint32_t b) {
-  const uint32_t k = static_cast<uint32_t>(a > b) * 2u + static_cast<uint32_t>(a == b);
-  return (table >> k) & 1u;
-}
-
-// The same operations as the reference, with the per-draw decisions hoisted out of the loop,
-// branch-free compares and counters kept in locals.
-template <bool kStencil>
-int depth_stencil_fast(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
-  const HardwareConfig& hw = fb.config();
-  const size_t row = static_cast<size_t>(span.y) * hw.width + span.x0;
-  const uint32_t smax = stencil_max(hw.stencil_bits);
-  const StencilFaceState& sf = (st.stencil.two_sided && span.facing == Face::Back) ? st.stencil.back : st.stencil.front;
-  uint16_t* stencil = kStencil ? fb.stencil() + row : nullptr;
-  const uint32_t* zbuf[HardwareConfig::kMaxDepthBuffers];
-  uint8_t ztab[HardwareConfig::kMaxDepthBuffers];
-  int ntested = 0;
-  for (int b = 0; b < hw.depth_buffers; ++b)
-    if (st.depth.func[b] != CompareFunc::None) {
-      zbuf[ntested] = fb.depth(b) + row;
-      ztab[ntested++] = kCompareBits[static_cast<int>(st.depth.func[b])];
+// The RGBA8 blend and write of a span's alive fragments from packed sources (src, or flat at
+// every slot when src is null): the SIMD kernel for the modes with a direct formula.
+void color_stage8(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const uint32_t* src,
+                  uint32_t flat, UnitCounters& c) {
+  const uint32_t wm = st.color_write_mask;
+  uint32_t* dst = fb.color8(st.draw_buffer) + fb.index(span.x0, span.y);
+  const Blend8Mode mode = blend8_mode(st.blend);
+  uint64_t n = 0;
+  if (mode != Blend8Mode::General) {
+    n = simd::blend_span8(mode, src, flat, span.alive, span.n, wm, dst);
+  } else {
+    for (int i = 0; i < span.n; ++i) {
+      if (!span.alive[i]) continue;
+      const uint32_t d = dst[i];
+      dst[i] = (d & ~wm) | (blend8(st.blend, src ? src[i] : flat, d) & wm);
+      ++n;
     }
-  uint32_t* zwrite = st.depth.write >= 0 ? fb.depth(st.depth.write) + row : nullptr;
-  const uint8_t stab = kCompareBits[static_cast<int>(sf.func)];
-  const uint32_t smask = sf.value_mask & smax;
-  const uint32_t sref = sf.ref & smask;
-
-  uint64_t stests = 0, sfails = 0, swrites = 0, ztests = 0, zfails = 0, zwrites = 0;
-  int passed = 0;
-  for (int i = 0; i < span.n; ++i) {
-    if (!span.alive[i]) continue;
-    uint32_t s = 0;
-    if constexpr (kStencil) {
-      s = stencil[i];
-      ++stests;
-      if (!compare_bits(stab, sref, s & smask)) {
-        ++sfails;
-        update_stencil(stencil[i], sf, sf.sfail, s, smax, swrites);
-        span.alive[i] = 0;
-        continue;
-      }
-    }
-    const uint32_t z = span.z[i];
-    uint32_t zpass = 1;
-    int t = 0;
-    for (; t < ntested && zpass; ++t) zpass = compare_bits(ztab[t], z, zbuf[t][i]);
-    ztests += static_cast<uint64_t>(t);
-    if (!zpass) {
-      ++zfails;
-      if constexpr (kStencil) {
-        update_stencil(stencil[i], sf, sf.zfail, s, smax, swrites);
-      }
-      span.alive[i] = 0;
-      continue;
-    }
-    if constexpr (kStencil) {
-      update_stencil(stencil[i], sf, sf.zpass, s, smax, swrites);
-    }
-    if (zwrite) {
-      zwrite[i] = z;
-      ++zwrites;
-    }
-    ++passed;
   }
-  c.stencil_tests += stests;
-  c.stencil_fails += sfails;
-  c.stencil_writes += swrites;
-  c.depth_tests += ztests;
-  c.depth_fails += zfails;
-  c.depth_writes += zwrites;
-  c.memory_bytes_read += 2 * stests + 4 * ztests;
-  c.memory_bytes_written += 2 * swrites + 4 * zwrites;
-  c.occlusion_passed += static_cast<uint64_t>(passed);
-  return passed;
+  c.blend_fragments += n;
+  c.color_writes += n;
+  c.memory_bytes_written += 4 * n;
+  if (!blend_is_replace(st.blend)) c.memory_bytes_read += 4 * n;
 }
+
+uint32_t pack_unorm8(const float* f) { return pack8({unorm8(f[0]), unorm8(f[1]), unorm8(f[2]), unorm8(f[3])}); }
 
 }  // namespace
-
-int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
-  if (st.stencil.enabled && fb.has_stencil()) return depth_stencil_fast<true>(st, fb, span, c);
-  return depth_stencil_fast<false>(st, fb, span, c);
-}
 
 void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const float* rgba,
                  UnitCounters& c) {
   const HardwareConfig& hw = fb.config();
-  const size_t row = static_cast<size_t>(span.y) * hw.width + span.x0;
   const uint32_t wm = st.color_write_mask;
   if (wm == 0) return;  // colour writes disabled: the blend unit does no work
-  const bool replace = blend_is_replace(st.blend);
   if (hw.color_format == ColorFormat::RGBA8) {
-    uint32_t* dst = fb.color8(st.draw_buffer) + row;
-    const Blend8Mode mode = blend8_mode(st.blend);
-    uint64_t n = 0;
-    for (int i = 0; i < span.n; ++i) {
-      if (!span.alive[i]) continue;
-      const float* f = rgba + 4 * i;
-      const uint32_t src = pack8({unorm8(f[0]), unorm8(f[1]), unorm8(f[2]), unorm8(f[3])});
-      const uint32_t d = dst[i];
-      uint32_t out;
-      switch (mode) {
-        case Blend8Mode::Replace: out = src; break;
-        case Blend8Mode::Additive: out = blend8_additive(src, d); break;
-        case Blend8Mode::SrcAlphaOver: out = blend8_over(src, d); break;
-        default: out = blend8(st.blend, src, d); break;
-      }
-      dst[i] = (d & ~wm) | (out & wm);
-      ++n;
-    }
-    c.blend_fragments += n;
-    c.color_writes += n;
-    c.memory_bytes_written += 4 * n;
-    if (!replace) c.memory_bytes_read += 4 * n;
-  } else {
-    float* dst = fb.color32f(st.draw_buffer) + row * 4;
-    for (int i = 0; i < span.n; ++i) {
-      if (!span.alive[i]) continue;
-      const float* f = rgba + 4 * i;
-      float* d = dst + 4 * i;
-      const Rgba32f s{f[0], f[1], f[2], f[3]};
-      Rgba32f out = s;
-      if (!replace) {
-        out = blend32f(st.blend, s, {d[0], d[1], d[2], d[3]});
-        c.memory_bytes_read += 16;
-      }
-      for (int ch = 0; ch < 4; ++ch)
-        if (channel_written(wm, ch)) d[ch] = out[ch];
-      ++c.blend_fragments;
-      ++c.color_writes;
-      c.memory_bytes_written += 16;
-    }
+    alignas(64) uint32_t src[kMaxSpan];
+    for (int i = 0; i < span.n; ++i) src[i] = span.alive[i] ? pack_unorm8(rgba + 4 * i) : 0u;
+    color_stage8(st, fb, span, src, 0, c);
+    return;
   }
+  const bool replace = blend_is_replace(st.blend);
+  float* dst = fb.color32f(st.draw_buffer) + fb.index(span.x0, span.y) * 4;
+  for (int i = 0; i < span.n; ++i) {
+    if (!span.alive[i]) continue;
+    const float* f = rgba + 4 * i;
+    float* d = dst + 4 * i;
+    const Rgba32f s{f[0], f[1], f[2], f[3]};
+    Rgba32f out = s;
+    if (!replace) {
+      out = blend32f(st.blend, s, {d[0], d[1], d[2], d[3]});
+      c.memory_bytes_read += 16;
+    }
+    for (int ch = 0; ch < 4; ++ch)
+      if (channel_written(wm, ch)) d[ch] = out[ch];
+    ++c.blend_fragments;
+    ++c.color_writes;
+    c.memory_bytes_written += 16;
+  }
+}
+
+void color_stage_flat(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const float* rgba4,
+                      UnitCounters& c) {
+  if (st.color_write_mask == 0) return;
+  if (fb.config().color_format == ColorFormat::RGBA8) {
+    color_stage8(st, fb, span, nullptr, pack_unorm8(rgba4), c);
+    return;
+  }
+  alignas(64) float rgba[4 * kMaxSpan];
+  for (int i = 0; i < span.n; ++i)
+    for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = rgba4[ch];
+  color_stage(st, fb, span, rgba, c);
 }
 
 void clear_rect(const ClearRequest& req, FrameBuffers& fb, const Rect& r, UnitCounters& c) {
@@ -296,19 +230,8 @@ void clear_rect(const ClearRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
 void apply_stencil_rect(const StencilState& st, FrameBuffers& fb, const Rect& r, UnitCounters& c) {
   const HardwareConfig& hw = fb.config();
   const uint32_t smax = stencil_max(hw.stencil_bits);
-  const StencilFaceState& f = st.front;
-  for (int y = r.y; y < r.y1(); ++y) {
-    uint16_t* p = fb.stencil() + static_cast<size_t>(y) * hw.width;
-    for (int x = r.x; x < r.x1(); ++x) {
-      const uint32_t s = p[x];
-      const StencilOp op = stencil_test(f, s, smax) ? f.zpass : f.sfail;
-      const uint32_t ns = stencil_update(f, op, s, smax);
-      if (ns != s) {
-        p[x] = static_cast<uint16_t>(ns);
-        ++c.stencil_writes;
-      }
-    }
-  }
+  for (int y = r.y; y < r.y1(); ++y)
+    c.stencil_writes += simd::apply_stencil_span(st.front, smax, fb.stencil() + fb.index(r.x, y), r.width);
   const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
   c.stencil_tests += npix;
   c.fullscreen_applystencil_pixels += npix;
@@ -342,9 +265,24 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
   const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
   const uint32_t accum_bytes = fixed ? 8 : 16;
   const uint32_t color_bytes = rgba8 ? 4 : 16;
-  for (int y = r.y; y < r.y1(); ++y) {
+  // ACCUMULATE, LOAD and RETURN between RGBA8 and the int16 buffer: the SIMD kernels, row by row.
+  const bool simd_accum = fixed && rgba8 && (req.op == AccumOp::Accumulate || req.op == AccumOp::Load);
+  const bool simd_return = fixed && rgba8 && req.op == AccumOp::Return;
+  for (int y = r.y; (simd_accum || simd_return) && y < r.y1(); ++y) {
+    for (int x = r.x; x < r.x1(); x += kMaxSpan) {
+      const int n = std::min(kMaxSpan, r.x1() - x);
+      const size_t idx = fb.index(x, y);
+      if (simd_accum)
+        simd::accumulate_span8_int16(fb.color8(req.color_buffer) + idx, n, v, req.op == AccumOp::Load,
+                                     fb.accum16() + idx * 4);
+      else
+        simd::return_span_int16_8(fb.accum16() + idx * 4, n, v, req.color_write_mask,
+                                  fb.color8(req.color_buffer) + idx);
+    }
+  }
+  for (int y = r.y; !(simd_accum || simd_return) && y < r.y1(); ++y) {
     for (int x = r.x; x < r.x1(); ++x) {
-      const size_t idx = static_cast<size_t>(y) * hw.width + x;
+      const size_t idx = fb.index(x, y);
       int16_t* a16 = fixed ? fb.accum16() + idx * 4 : nullptr;
       float* a32 = fixed ? nullptr : fb.accum32f() + idx * 4;
       switch (req.op) {

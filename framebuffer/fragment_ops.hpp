@@ -1,7 +1,7 @@
 // The per-fragment operations, one function per spec step in GL order (stencil test, depth test
 // over every tested Z buffer, stencil update, blend, write mask, write), working on one row span
 // of a tile; and the full-screen operations (clear, applystencil, accumulation, copy) over a
-// rectangle. This is the reference path: readable, scalar.
+// rectangle. The hot kernels run in SIMD (framebuffer/simd.hpp) with the same bits.
 #pragma once
 
 #include <array>
@@ -34,6 +34,9 @@ int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, Fra
 // Blend and write the alive fragments; rgba holds 4 floats per span slot, clamped to [0, 1].
 void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const float* rgba,
                  UnitCounters& c);
+// The same with one colour (4 floats in [0, 1]) at every slot: a flat-shaded or unlit span.
+void color_stage_flat(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const float* rgba4,
+                      UnitCounters& c);
 
 struct ClearRequest {
   uint32_t color_buffers = 0;  // bit i: clear colour buffer i

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "framebuffer/fragment_ops.hpp"
+#include "framebuffer/simd.hpp"
 #include "framebuffer/units.hpp"
 
 namespace onyx {
@@ -152,7 +153,7 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     const double zrow = t.z0 + t.dzdy * pyc;
     const double px0 = (static_cast<double>(span.x0) + 0.5) - t.zx;
     if (!t.projective_depth) {
-      for (int i = 0; i < span.n; ++i) span.z[i] = quantize(zrow + t.dzdx * (px0 + static_cast<double>(i)));
+      simd::quantize_depth_span(zrow, t.dzdx, px0, span.n, quantize, span.z);
     } else {  // image_transform: the kept depth, (z q) / q per fragment (setup.hpp)
       const double qrow = t.q0 + t.dqdy * pyc;
       for (int i = 0; i < span.n; ++i) {
@@ -194,6 +195,10 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     } else if (t.nvar < 4 || t.flat_color) {
       float flat[4];
       for (int ch = 0; ch < 4; ++ch) flat[ch] = t.nvar < 4 ? 1.0f : std::clamp(p[3 * (ch + 1)], 0.0f, 1.0f);
+      if (!capture && !sh.texture.enabled && !sh.fog.enabled) {  // one colour for the whole span
+        color_stage_flat(fs, fb, span, flat, c);
+        continue;
+      }
       for (int i = 0; i < span.n; ++i)
         for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = flat[ch];
     } else {

@@ -1,5 +1,6 @@
 // Fast paths proven equal to the reference (DESIGN.md rule 3): the row-interval coverage solver
-// against the per-pixel edge test, on random triangles of every size and orientation.
+// against the per-pixel edge test, on random triangles of every size and orientation; the direct
+// blend formulas and the rounding helpers against their definitions.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -63,70 +64,7 @@ TEST(FastPath, CoveredIntervalEqualsPerPixelTest) {
       for (uint32_t seed : {1u, 2u, 3u}) check_coverage(bits, extent, seed);
 }
 
-// Random state, random buffer contents: the fast depth/stencil stage and the reference leave the
-// same buffers, the same survivors and the same counters.
-TEST(FastPath, DepthStencilStageEqualsReference) {
-  std::mt19937 gen(7);
-  auto rng = [&]() { return static_cast<uint32_t>(gen()); };
-  auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<uint32_t>(n)); };
-  for (int bits : {1, 3, 8, 16})
-    for (int nz : {1, 2, 3, 4})
-      for (int trial = 0; trial < 150; ++trial) {
-        HardwareConfig hw;
-        hw.width = 64;
-        hw.height = 2;
-        hw.depth_buffers = nz;
-        hw.stencil_bits = bits;
-        hw.depth_format = DepthFormat::Fixed16;
-        FrameBuffers a(hw), b(hw);
-        a.ensure_stencil();
-        b.ensure_stencil();
-        const uint32_t smax = stencil_max(bits);
-        for (int k = 0; k < nz; ++k) {
-          a.ensure_depth(k);
-          b.ensure_depth(k);
-        }
-        for (size_t p = 0; p < a.pixel_count(); ++p) {
-          a.stencil()[p] = b.stencil()[p] = static_cast<uint16_t>(rng() & smax);
-          for (int k = 0; k < nz; ++k) a.depth(k)[p] = b.depth(k)[p] = rng() % 8u;  // many ties
-        }
-        FragmentState st;
-        st.stencil.enabled = pick(4) != 0;
-        st.stencil.two_sided = pick(2) != 0;
-        for (StencilFaceState* f : {&st.stencil.front, &st.stencil.back}) {
-          f->func = static_cast<CompareFunc>(pick(9));
-          f->ref = rng() & smax;
-          f->value_mask = pick(2) ? 0xFFFFFFFFu : rng();
-          f->write_mask = pick(2) ? 0xFFFFFFFFu : rng();
-          f->replace_value = rng() & smax;
-          f->sfail = static_cast<StencilOp>(pick(8));
-          f->zfail = static_cast<StencilOp>(pick(8));
-          f->zpass = static_cast<StencilOp>(pick(8));
-        }
-        for (int k = 0; k < nz; ++k) st.depth.func[static_cast<size_t>(k)] = static_cast<CompareFunc>(pick(9));
-        st.depth.write = pick(nz + 1) - 1;
-        FragmentSpan sa;
-        sa.x0 = pick(8);
-        sa.y = pick(2);
-        sa.n = 40 + pick(17);
-        sa.facing = pick(2) ? Face::Front : Face::Back;
-        for (int i = 0; i < sa.n; ++i) {
-          sa.alive[i] = pick(5) != 0;
-          sa.z[i] = rng() % 8u;
-        }
-        FragmentSpan sb = sa;
-        UnitCounters ca, cb;
-        const int pa = depth_stencil_stage(st, a, sa, ca);
-        const int pb = depth_stencil_stage_reference(st, b, sb, cb);
-        ASSERT_EQ(pa, pb);
-        ASSERT_TRUE(ca == cb);
-        for (int i = 0; i < sa.n; ++i) ASSERT_EQ(sa.alive[i], sb.alive[i]);
-        for (size_t p = 0; p < a.pixel_count(); ++p) {
-          ASSERT_EQ(a.stencil()[p], b.stencil()[p]);
-          for (int k = 0; k < nz; ++k) ASSERT_EQ(a.depth(k)[p], b.depth(k)[p]);
-        }
-      }
-}
+// The SIMD depth/stencil stage against its reference, on every instruction set: simd_test.cpp.
 
 TEST(FastPath, DirectBlendModesEqualTheGeneralRule) {
   BlendState add, over;

@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "framebuffer/simd.hpp"
 #include "io/image_io.hpp"
 #include "pipeline/context.hpp"
 #include "techniques/frame/demo.hpp"
@@ -46,6 +47,29 @@ TEST(Golden, DemoTwoPassRgba8Fixed24) {
   EXPECT_EQ(h.depth0, "80a69197c1fb9325");  // CURRENT of the last, empty iteration: ZMIN
   EXPECT_EQ(h.depth1, "e35fedc282203553");  // the nearest layer's depth
   EXPECT_EQ(h.stencil, "1bb8591be748fcf0");
+}
+
+// The same bits from every instruction set the SIMD kernels dispatch to (DESIGN.md rule 4).
+TEST(Golden, EverySimdTargetGivesTheSameHashes) {
+  for (const int64_t target : simd::available_targets()) {
+    simd::force_targets(target);
+    const Hashes h = render(HardwareConfig{}, true);
+    const Hashes f = [] {
+      HardwareConfig hw;
+      hw.color_format = ColorFormat::RGBA32F;
+      hw.depth_format = DepthFormat::Float32;
+      hw.accum_format = AccumFormat::Float32;
+      return render(hw, false);
+    }();
+    simd::force_targets(0);
+    const std::string name = simd::target_name_of(target);
+    EXPECT_EQ(h.color, "d19fe2464b16addd") << name;
+    EXPECT_EQ(h.depth0, "80a69197c1fb9325") << name;
+    EXPECT_EQ(h.depth1, "e35fedc282203553") << name;
+    EXPECT_EQ(h.stencil, "1bb8591be748fcf0") << name;
+    EXPECT_EQ(f.color, "19a3f2a8d349051f") << name;
+    EXPECT_EQ(f.depth1, "9a3c534ccf7e8b71") << name;
+  }
 }
 
 TEST(Golden, DemoOnePassMatchesTwoPassColour) {

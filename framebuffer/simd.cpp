@@ -1,0 +1,394 @@
+// The SIMD kernels of framebuffer/simd.hpp, compiled once per instruction set by Highway's
+// foreach_target and dispatched at run time. Every kernel handles whole vectors and finishes a
+// span's remainder with the scalar formula, so the lane code and the tail compute the same bits.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "framebuffer/simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <cstring>
+
+#include "framebuffer/fragment_ops.hpp"
+#include "framebuffer/simd.hpp"
+#include "framebuffer/units.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace onyx {
+namespace simd {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// F(a, b) of a compare function, lane by lane (a = fragment or reference, b = stored).
+template <class D, class V>
+HWY_INLINE hn::Mask<D> compare_v(D d, CompareFunc f, V a, V b) {
+  switch (f) {
+    case CompareFunc::Never: return hn::FirstN(d, 0);
+    case CompareFunc::Less: return hn::Lt(a, b);
+    case CompareFunc::LEqual: return hn::Not(hn::Gt(a, b));
+    case CompareFunc::Equal: return hn::Eq(a, b);
+    case CompareFunc::Greater: return hn::Gt(a, b);
+    case CompareFunc::GEqual: return hn::Not(hn::Lt(a, b));
+    case CompareFunc::NotEqual: return hn::Not(hn::Eq(a, b));
+    case CompareFunc::Always:
+    case CompareFunc::None: break;
+  }
+  return hn::FirstN(d, hn::Lanes(d));
+}
+
+// apply_stencil_op then the write mask (units.hpp stencil_update), lane by lane.
+template <class D, class V>
+HWY_INLINE V stencil_update_v(D d, StencilOp op, V s, V replace, V maxv, V wm) {
+  const V one = hn::Set(d, 1u);
+  V v = s;
+  switch (op) {
+    case StencilOp::Keep: return s;
+    case StencilOp::Zero: v = hn::Zero(d); break;
+    case StencilOp::Replace: v = replace; break;
+    case StencilOp::Incr: v = hn::IfThenElse(hn::Lt(s, maxv), hn::Add(s, one), maxv); break;
+    case StencilOp::Decr: v = hn::IfThenElseZero(hn::Gt(s, hn::Zero(d)), hn::Sub(s, one)); break;
+    case StencilOp::IncrWrap: v = hn::And(hn::Add(s, one), maxv); break;
+    case StencilOp::DecrWrap: v = hn::And(hn::Sub(s, one), maxv); break;
+    case StencilOp::Invert: v = hn::AndNot(s, maxv); break;
+  }
+  return hn::Or(hn::AndNot(wm, s), hn::And(v, wm));
+}
+
+void QuantizeDepthSpan(double zrow, double dzdx, double px0, int n, const DepthQuantizer& q, uint32_t* out) {
+  const hn::ScalableTag<double> df;
+  const hn::Rebind<int32_t, decltype(df)> di;
+  const hn::Rebind<float, decltype(df)> df32;
+  const int N = static_cast<int>(hn::Lanes(df));
+  const bool fits_i32 = q.is_float || q.maxv < 2147483647.0;
+  int i = 0;
+  if (fits_i32) {
+    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0), half = hn::Set(df, 0.5), maxv = hn::Set(df, q.maxv);
+    const auto vrow = hn::Set(df, zrow), vd = hn::Set(df, dzdx);
+    for (; i + N <= n; i += N) {
+      const auto x = hn::Iota(df, px0 + static_cast<double>(i));  // px0 + i, exact
+      auto z = hn::Add(vrow, hn::Mul(vd, x));
+      z = hn::IfThenElse(hn::Gt(z, zero), z, zero);  // NaN and -0 to +0
+      z = hn::IfThenElse(hn::Gt(z, one), one, z);
+      if (q.is_float) {
+        hn::StoreU(hn::BitCast(hn::Rebind<uint32_t, decltype(df)>(), hn::DemoteTo(df32, z)),
+                   hn::Rebind<uint32_t, decltype(df)>(), out + i);
+      } else {
+        // z maxv + 1/2 >= 0 and below 2^31: truncation is floor.
+        const auto t = hn::DemoteTo(di, hn::Add(hn::Mul(z, maxv), half));
+        hn::StoreU(hn::BitCast(hn::Rebind<uint32_t, decltype(df)>(), t), hn::Rebind<uint32_t, decltype(df)>(), out + i);
+      }
+    }
+  }
+  for (; i < n; ++i) out[i] = q(zrow + dzdx * (px0 + static_cast<double>(i)));
+}
+
+int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
+  const hn::ScalableTag<uint32_t> d;
+  const hn::Rebind<uint16_t, decltype(d)> d16;
+  const hn::Rebind<uint8_t, decltype(d)> d8;
+  using V = hn::Vec<decltype(d)>;
+  using M = hn::Mask<decltype(d)>;
+  const int N = static_cast<int>(hn::Lanes(d));
+
+  const HardwareConfig& hw = fb.config();
+  const size_t row = fb.index(span.x0, span.y);
+  const bool use_stencil = st.stencil.enabled && fb.has_stencil();
+  const uint32_t smax = stencil_max(hw.stencil_bits);
+  const StencilFaceState& sf = (st.stencil.two_sided && span.facing == Face::Back) ? st.stencil.back : st.stencil.front;
+  uint16_t* stencil = use_stencil ? fb.stencil() + row : nullptr;
+  const uint32_t* zbuf[HardwareConfig::kMaxDepthBuffers];
+  CompareFunc zfunc[HardwareConfig::kMaxDepthBuffers];
+  int ntested = 0;
+  for (int b = 0; b < hw.depth_buffers; ++b)
+    if (st.depth.func[b] != CompareFunc::None) {
+      zbuf[ntested] = fb.depth(b) + row;
+      zfunc[ntested++] = st.depth.func[b];
+    }
+  uint32_t* zwrite = st.depth.write >= 0 ? fb.depth(st.depth.write) + row : nullptr;
+  const uint32_t smask = sf.value_mask & smax;
+  const uint32_t sref = sf.ref & smask;
+
+  const V vmax = hn::Set(d, smax), vsmask = hn::Set(d, smask), vsref = hn::Set(d, sref);
+  const V vrep = hn::Set(d, sf.replace_value & smax), vwm = hn::Set(d, sf.write_mask & smax);
+  const V vone = hn::Set(d, 1u);
+  uint64_t stests = 0, sfails = 0, swrites = 0, ztests = 0, zfails = 0, zwrites = 0, passed = 0;
+  int i = 0;
+  for (; i + N <= span.n; i += N) {
+    const M alive = hn::Ne(hn::PromoteTo(d, hn::LoadU(d8, span.alive + i)), hn::Zero(d));
+    if (hn::AllFalse(d, alive)) continue;
+    const V z = hn::LoadU(d, span.z + i);
+    M reach = alive;  // fragments that reach the depth test
+    V s = hn::Zero(d);
+    M sfail = hn::FirstN(d, 0);
+    if (use_stencil) {
+      s = hn::PromoteTo(d, hn::LoadU(d16, stencil + i));
+      stests += hn::CountTrue(d, alive);
+      sfail = hn::AndNot(compare_v(d, sf.func, vsref, hn::And(s, vsmask)), alive);
+      reach = hn::AndNot(sfail, alive);
+      sfails += hn::CountTrue(d, sfail);
+    }
+    M zp = reach;
+    for (int t = 0; t < ntested; ++t) {
+      ztests += hn::CountTrue(d, zp);
+      zp = hn::And(zp, compare_v(d, zfunc[t], z, hn::LoadU(d, zbuf[t] + i)));
+    }
+    const M zfail = hn::AndNot(zp, reach);
+    zfails += hn::CountTrue(d, zfail);
+    if (use_stencil) {
+      V ns = s;
+      ns = hn::IfThenElse(sfail, stencil_update_v(d, sf.sfail, s, vrep, vmax, vwm), ns);
+      ns = hn::IfThenElse(zfail, stencil_update_v(d, sf.zfail, s, vrep, vmax, vwm), ns);
+      ns = hn::IfThenElse(zp, stencil_update_v(d, sf.zpass, s, vrep, vmax, vwm), ns);
+      const M changed = hn::Ne(ns, s);
+      if (!hn::AllFalse(d, changed)) {
+        swrites += hn::CountTrue(d, changed);
+        hn::StoreU(hn::TruncateTo(d16, ns), d16, stencil + i);
+      }
+    }
+    if (zwrite) {
+      zwrites += hn::CountTrue(d, zp);
+      hn::BlendedStore(z, zp, d, zwrite + i);
+    }
+    passed += hn::CountTrue(d, zp);
+    hn::StoreU(hn::TruncateTo(d8, hn::IfThenElseZero(zp, vone)), d8, span.alive + i);
+  }
+  // The remainder, fragment by fragment (the reference's loop).
+  for (; i < span.n; ++i) {
+    if (!span.alive[i]) continue;
+    uint32_t s = 0;
+    if (use_stencil) {
+      s = stencil[i];
+      ++stests;
+      if (!compare(sf.func, sref, s & smask)) {
+        ++sfails;
+        const uint32_t ns = stencil_update(sf, sf.sfail, s, smax);
+        if (ns != s) stencil[i] = static_cast<uint16_t>(ns), ++swrites;
+        span.alive[i] = 0;
+        continue;
+      }
+    }
+    bool zpass = true;
+    for (int t = 0; t < ntested && zpass; ++t) {
+      ++ztests;
+      zpass = compare(zfunc[t], span.z[i], zbuf[t][i]);
+    }
+    const uint32_t ns = use_stencil ? stencil_update(sf, zpass ? sf.zpass : sf.zfail, s, smax) : s;
+    if (ns != s) stencil[i] = static_cast<uint16_t>(ns), ++swrites;
+    if (!zpass) {
+      ++zfails;
+      span.alive[i] = 0;
+      continue;
+    }
+    if (zwrite) zwrite[i] = span.z[i], ++zwrites;
+    ++passed;
+  }
+  c.stencil_tests += stests;
+  c.stencil_fails += sfails;
+  c.stencil_writes += swrites;
+  c.depth_tests += ztests;
+  c.depth_fails += zfails;
+  c.depth_writes += zwrites;
+  c.memory_bytes_read += 2 * stests + 4 * ztests;
+  c.memory_bytes_written += 2 * swrites + 4 * zwrites;
+  c.occlusion_passed += passed;
+  return static_cast<int>(passed);
+}
+
+uint64_t BlendSpan8(Blend8Mode mode, const uint32_t* src, uint32_t flat, const uint8_t* alive, int n, uint32_t wm,
+                    uint32_t* dst) {
+  const hn::ScalableTag<uint32_t> d;
+  const hn::Rebind<uint8_t, decltype(d)> d8;
+#if HWY_TARGET != HWY_SCALAR
+  const hn::Repartition<uint8_t, decltype(d)> db;  // the same vector as bytes
+#endif
+  const int N = static_cast<int>(hn::Lanes(d));
+  const auto vwm = hn::Set(d, wm), vflat = hn::Set(d, flat), ff = hn::Set(d, 0xFFu);
+  uint64_t count = 0;
+  int i = 0;
+  for (; i + N <= n; i += N) {
+    const auto live = hn::Ne(hn::PromoteTo(d, hn::LoadU(d8, alive + i)), hn::Zero(d));
+    if (hn::AllFalse(d, live)) continue;
+    const auto s = src ? hn::LoadU(d, src + i) : vflat;
+    const auto dv = hn::LoadU(d, dst + i);
+    hn::Vec<decltype(d)> out = s;
+    if (mode == Blend8Mode::Additive) {
+#if HWY_TARGET == HWY_SCALAR
+      out = hn::Zero(d);  // one lane: no byte view, the channels one by one
+      for (int ch = 0; ch < 4; ++ch) {
+        const int sh = 8 * ch;
+        const auto sum = hn::Add(hn::And(hn::ShiftRightSame(s, sh), ff), hn::And(hn::ShiftRightSame(dv, sh), ff));
+        out = hn::Or(out, hn::ShiftLeftSame(hn::Min(sum, ff), sh));
+      }
+#else
+      out = hn::BitCast(d, hn::SaturatedAdd(hn::BitCast(db, s), hn::BitCast(db, dv)));
+#endif
+    } else if (mode == Blend8Mode::SrcAlphaOver) {
+      // div255(s sa + d (255 - sa)) per channel, div255(x) = floor((x + 127) / 255) computed as
+      // (y + 1 + (y >> 8)) >> 8 of y = x + 127 (exact for y < 65536 + 256).
+      const auto sa = hn::ShiftRight<24>(s), msa = hn::Sub(ff, sa);
+      out = hn::Zero(d);
+      for (int ch = 0; ch < 4; ++ch) {
+        const int sh = 8 * ch;
+        const auto sc = hn::And(hn::ShiftRightSame(s, sh), ff), dc = hn::And(hn::ShiftRightSame(dv, sh), ff);
+        const auto y = hn::Add(hn::Add(hn::Mul(sc, sa), hn::Mul(dc, msa)), hn::Set(d, 127u));
+        const auto q = hn::ShiftRight<8>(hn::Add(hn::Add(y, hn::Set(d, 1u)), hn::ShiftRight<8>(y)));
+        out = hn::Or(out, hn::ShiftLeftSame(q, sh));
+      }
+    }
+    const auto w = hn::Or(hn::AndNot(vwm, dv), hn::And(out, vwm));
+    hn::StoreU(hn::IfThenElse(live, w, dv), d, dst + i);
+    count += hn::CountTrue(d, live);
+  }
+  for (; i < n; ++i) {
+    if (!alive[i]) continue;
+    const uint32_t s = src ? src[i] : flat;
+    const uint32_t dv = dst[i];
+    const uint32_t out = mode == Blend8Mode::Additive       ? blend8_additive(s, dv)
+                         : mode == Blend8Mode::SrcAlphaOver ? blend8_over(s, dv)
+                                                            : s;
+    dst[i] = (dv & ~wm) | (out & wm);
+    ++count;
+  }
+  return count;
+}
+
+uint64_t ApplyStencilSpan(const StencilFaceState& f, uint32_t smax, uint16_t* p, int n) {
+  const hn::ScalableTag<uint32_t> d;
+  const hn::Rebind<uint16_t, decltype(d)> d16;
+  const int N = static_cast<int>(hn::Lanes(d));
+  const uint32_t m = f.value_mask & smax;
+  const auto vmax = hn::Set(d, smax), vm = hn::Set(d, m), vref = hn::Set(d, f.ref & m);
+  const auto vrep = hn::Set(d, f.replace_value & smax), vwm = hn::Set(d, f.write_mask & smax);
+  uint64_t writes = 0;
+  int i = 0;
+  for (; i + N <= n; i += N) {
+    const auto s = hn::PromoteTo(d, hn::LoadU(d16, p + i));
+    const auto pass = compare_v(d, f.func, vref, hn::And(s, vm));
+    const auto ns = hn::IfThenElse(pass, stencil_update_v(d, f.zpass, s, vrep, vmax, vwm),
+                                   stencil_update_v(d, f.sfail, s, vrep, vmax, vwm));
+    const auto changed = hn::Ne(ns, s);
+    if (hn::AllFalse(d, changed)) continue;
+    writes += hn::CountTrue(d, changed);
+    hn::StoreU(hn::TruncateTo(d16, ns), d16, p + i);
+  }
+  for (; i < n; ++i) {
+    const uint32_t s = p[i];
+    const uint32_t ns = stencil_update(f, stencil_test(f, s, smax) ? f.zpass : f.sfail, s, smax);
+    if (ns != s) p[i] = static_cast<uint16_t>(ns), ++writes;
+  }
+  return writes;
+}
+
+void AccumulateSpan8Int16(const uint32_t* color, int n, double v, bool load, int16_t* accum) {
+  const hn::ScalableTag<double> df;
+  const hn::Rebind<int32_t, decltype(df)> di;
+  const hn::Rebind<int16_t, decltype(df)> d16;
+  const hn::Rebind<uint8_t, decltype(df)> d8;
+  const int N = static_cast<int>(hn::Lanes(df));
+  const uint8_t* bytes = reinterpret_cast<const uint8_t*>(color);  // R, G, B, A of each pixel
+  const int total = 4 * n;
+  const auto vv = hn::Set(df, v), k32767 = hn::Set(df, 32767.0), k255 = hn::Set(df, 255.0);
+  const auto half = hn::Set(df, 0.5), mhalf = hn::Set(df, -0.5), one = hn::Set(df, 1.0);
+  const auto big = hn::Set(df, 1.0e6), lo = hn::Set(df, -32768.0), hi = hn::Set(df, 32767.0);
+  int j = 0;
+  for (; j + N <= total; j += N) {
+    const auto c = hn::PromoteTo(df, hn::PromoteTo(di, hn::LoadU(d8, bytes + j)));
+    auto q = hn::Div(hn::Mul(hn::Mul(c, vv), k32767), k255);
+    q = hn::IfThenElseZero(hn::Eq(q, q), q);            // NaN: 0, as round_half_away
+    q = hn::Min(hn::Max(q, hn::Neg(big)), big);         // beyond +-1e6 the sum saturates anyway
+    const auto t = hn::Trunc(q), frac = hn::Sub(q, t);  // exact
+    auto r = hn::IfThenElse(hn::Ge(frac, half), hn::Add(t, one), t);
+    r = hn::IfThenElse(hn::Le(frac, mhalf), hn::Sub(t, one), r);
+    const auto base = load ? hn::Zero(df) : hn::PromoteTo(df, hn::PromoteTo(di, hn::LoadU(d16, accum + j)));
+    const auto sum = hn::Min(hn::Max(hn::Add(base, r), lo), hi);
+    hn::StoreU(hn::DemoteTo(d16, hn::DemoteTo(di, sum)), d16, accum + j);
+  }
+  for (; j < total; ++j) {
+    const double q = static_cast<double>(bytes[j]) * v * 32767.0 / 255.0;
+    const long long base = load ? 0 : accum[j];
+    accum[j] = saturate16(base + round_half_away(q));
+  }
+}
+
+void ReturnSpanInt16To8(const int16_t* accum, int n, double v, uint32_t wm, uint32_t* color) {
+  const hn::ScalableTag<double> df;
+  const hn::Rebind<int32_t, decltype(df)> di;
+  const hn::Rebind<int16_t, decltype(df)> d16;
+  const hn::Rebind<uint8_t, decltype(df)> d8;
+  const int N = static_cast<int>(hn::Lanes(df));
+  alignas(64) uint8_t out[4 * kMaxSpan];
+  const int total = 4 * n;
+  const auto vv = hn::Set(df, v), k255 = hn::Set(df, 255.0), k32767 = hn::Set(df, 32767.0);
+  const auto half = hn::Set(df, 0.5), zero = hn::Zero(df);
+  int j = 0;
+  for (; j + N <= total; j += N) {
+    const auto a = hn::PromoteTo(df, hn::PromoteTo(di, hn::LoadU(d16, accum + j)));
+    const auto x = hn::Div(hn::Mul(hn::Mul(a, vv), k255), k32767);
+    // round_to_byte: 0 unless x > 0, 255 from 255 up, else trunc(x + 1/2).
+    auto b = hn::IfThenElse(hn::Gt(x, zero), hn::Add(x, half), zero);
+    b = hn::IfThenElse(hn::Ge(x, k255), k255, b);
+    hn::StoreU(hn::DemoteTo(d8, hn::DemoteTo(di, b)), d8, out + j);
+  }
+  for (; j < total; ++j) {
+    const double x = static_cast<double>(accum[j]) * v * 255.0 / 32767.0;
+    out[j] = !(x > 0.0) ? 0 : x >= 255.0 ? 255 : static_cast<uint8_t>(x + 0.5);
+  }
+  for (int i = 0; i < n; ++i) {
+    uint32_t o;
+    std::memcpy(&o, out + 4 * i, 4);
+    color[i] = (color[i] & ~wm) | (o & wm);
+  }
+}
+
+// The instruction set of the code the dispatch runs.
+int64_t DispatchedTarget() { return HWY_TARGET; }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace simd
+}  // namespace onyx
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace onyx {
+namespace simd {
+
+HWY_EXPORT(QuantizeDepthSpan);
+HWY_EXPORT(DepthStencil);
+HWY_EXPORT(BlendSpan8);
+HWY_EXPORT(ApplyStencilSpan);
+HWY_EXPORT(AccumulateSpan8Int16);
+HWY_EXPORT(ReturnSpanInt16To8);
+HWY_EXPORT(DispatchedTarget);
+
+void quantize_depth_span(double zrow, double dzdx, double px0, int n, const DepthQuantizer& q, uint32_t* out) {
+  HWY_DYNAMIC_DISPATCH(QuantizeDepthSpan)(zrow, dzdx, px0, n, q, out);
+}
+int depth_stencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
+  return HWY_DYNAMIC_DISPATCH(DepthStencil)(st, fb, span, c);
+}
+uint64_t blend_span8(Blend8Mode mode, const uint32_t* src, uint32_t flat, const uint8_t* alive, int n, uint32_t wm,
+                     uint32_t* dst) {
+  return HWY_DYNAMIC_DISPATCH(BlendSpan8)(mode, src, flat, alive, n, wm, dst);
+}
+uint64_t apply_stencil_span(const StencilFaceState& f, uint32_t smax, uint16_t* p, int n) {
+  return HWY_DYNAMIC_DISPATCH(ApplyStencilSpan)(f, smax, p, n);
+}
+void accumulate_span8_int16(const uint32_t* color, int n, double v, bool load, int16_t* accum) {
+  HWY_DYNAMIC_DISPATCH(AccumulateSpan8Int16)(color, n, v, load, accum);
+}
+void return_span_int16_8(const int16_t* accum, int n, double v, uint32_t wm, uint32_t* color) {
+  HWY_DYNAMIC_DISPATCH(ReturnSpanInt16To8)(accum, n, v, wm, color);
+}
+
+std::string target_name_of(int64_t target) { return hwy::TargetName(target); }
+
+int64_t dispatched_target() { return HWY_DYNAMIC_DISPATCH(DispatchedTarget)(); }
+
+std::string target_name() { return target_name_of(dispatched_target()); }
+
+std::vector<int64_t> available_targets() { return hwy::SupportedAndGeneratedTargets(); }
+
+void force_targets(int64_t targets) { hwy::SetSupportedTargetsForTest(targets); }
+
+}  // namespace simd
+}  // namespace onyx
+#endif  // HWY_ONCE
