@@ -4,27 +4,34 @@
 
 namespace onyx {
 
-FrameBuffers::FrameBuffers(const HardwareConfig& hw) : hw_(hw) { hw_.validate(); }
+FrameBuffers::FrameBuffers(const HardwareConfig& hw) : hw_(hw) {
+  hw_.validate();
+  tile_ = hw_.tile_size;
+  tiles_x_ = (hw_.width + tile_ - 1) / tile_;
+  const int tiles_y = (hw_.height + tile_ - 1) / tile_;
+  tile_area_ = static_cast<size_t>(tile_) * tile_;
+  storage_ = static_cast<size_t>(tiles_x_) * tiles_y * tile_area_;
+}
 
 void FrameBuffers::ensure_color(int i) {
   if (has_color(i)) return;
-  if (hw_.color_format == ColorFormat::RGBA8) color8_[i].assign(pixel_count(), 0u);
-  else color32f_[i].assign(pixel_count() * 4, 0.0f);
+  if (hw_.color_format == ColorFormat::RGBA8) color8_[i].assign(storage_pixels(), 0u);
+  else color32f_[i].assign(storage_pixels() * 4, 0.0f);
 }
 
 void FrameBuffers::ensure_depth(int i) {
   if (has_depth(i)) return;
-  depth_[i].assign(pixel_count(), quantize_depth(1.0, hw_.depth_format));
+  depth_[i].assign(storage_pixels(), quantize_depth(1.0, hw_.depth_format));
 }
 
 void FrameBuffers::ensure_stencil() {
-  if (!has_stencil()) stencil_.assign(pixel_count(), 0);
+  if (!has_stencil()) stencil_.assign(storage_pixels(), 0);
 }
 
 void FrameBuffers::ensure_accum() {
   if (has_accum()) return;
-  if (hw_.accum_format == AccumFormat::Float32) accum32f_.assign(pixel_count() * 4, 0.0f);
-  else accum16_.assign(pixel_count() * 4, 0);
+  if (hw_.accum_format == AccumFormat::Float32) accum32f_.assign(storage_pixels() * 4, 0.0f);
+  else accum16_.assign(storage_pixels() * 4, 0);
 }
 
 size_t FrameBuffers::bytes_allocated() const {

@@ -1,15 +1,37 @@
 // The buffers of the framebuffer: colour buffers, N Z buffers, stencil planes, accumulation
-// buffer. Plain full-frame arrays, row-major, row 0 at the bottom (GL window coordinates).
-// A buffer is allocated on first use (DESIGN.md rule 6); allocation happens while recording,
-// never while tiles run, so tile workers see a fixed set of arrays.
+// buffer. Tile-resident, as a tiler keeps them on chip: the pixels of one tile are one contiguous
+// block, row by row within the tile (row 0 at the bottom, GL window coordinates), and every block
+// starts on a cache line, so two threads working on two tiles never write one cache line. The
+// frame's right and top edge tiles are padded to whole tiles. A buffer is allocated on first use
+// (DESIGN.md rule 6); allocation happens while recording, never while tiles run, so tile workers
+// see a fixed set of arrays.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include "framebuffer/config.hpp"
+#include "framebuffer/state.hpp"
 
 namespace onyx {
+
+// Storage aligned to a cache line (and to the widest SIMD register).
+template <typename T>
+struct CacheLineAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kAlign{64};
+  CacheLineAllocator() = default;
+  template <typename U>
+  explicit CacheLineAllocator(const CacheLineAllocator<U>&) {}
+  T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
+  void deallocate(T* p, size_t) { ::operator delete(p, kAlign); }
+  bool operator==(const CacheLineAllocator&) const { return true; }
+};
+template <typename T>
+using Plane = std::vector<T, CacheLineAllocator<T>>;
 
 // Initial contents of a newly allocated buffer: colour 0, depth ZMAX, stencil 0, accumulation 0.
 class FrameBuffers {
@@ -20,10 +42,36 @@ class FrameBuffers {
   int width() const { return hw_.width; }
   int height() const { return hw_.height; }
   size_t pixel_count() const { return static_cast<size_t>(hw_.width) * hw_.height; }
+  int tile_size() const { return tile_; }
+  // Elements of one plane: whole tiles, the padding included.
+  size_t storage_pixels() const { return storage_; }
+
   // The element index of pixel (x, y) in every buffer (times 4 for the 4-channel ones). The
-  // pixels of one row of one tile are contiguous: a span or a rectangle row within a tile is
-  // index(x0, y) + i.
-  size_t index(int x, int y) const { return static_cast<size_t>(y) * hw_.width + x; }
+  // pixels of one row of one tile are contiguous: a span within a tile is index(x0, y) + i.
+  size_t index(int x, int y) const {
+    const int tx = x / tile_, ty = y / tile_;
+    return (static_cast<size_t>(ty) * tiles_x_ + tx) * tile_area_ + static_cast<size_t>(y - ty * tile_) * tile_ +
+           static_cast<size_t>(x - tx * tile_);
+  }
+  // fn(x, y, n, i) for every run of r: the pixels (x .. x + n - 1, y) of one tile row, contiguous
+  // from element index i. Rows bottom to top, runs left to right.
+  template <typename F>
+  void for_each_run(const Rect& r, F&& fn) const {
+    for (int y = r.y; y < r.y1(); ++y)
+      for (int x = r.x; x < r.x1();) {
+        const int n = std::min(r.x1(), (x / tile_ + 1) * tile_) - x;
+        fn(x, y, n, index(x, y));
+        x += n;
+      }
+  }
+  // A plane (`channels` values per pixel) in row-major order, row 0 at the bottom, and back.
+  template <typename T>
+  void to_row_major(const T* plane, int channels, T* out) const {
+    for_each_run(Rect{0, 0, hw_.width, hw_.height}, [&](int x, int y, int n, size_t i) {
+      std::copy(plane + i * channels, plane + (i + n) * channels,
+                out + (static_cast<size_t>(y) * hw_.width + x) * channels);
+    });
+  }
 
   // Allocation (single-threaded, while recording). Indices are checked by the caller.
   void ensure_color(int i);
@@ -36,7 +84,8 @@ class FrameBuffers {
   bool has_stencil() const { return !stencil_.empty(); }
   bool has_accum() const { return !accum16_.empty() || !accum32f_.empty(); }
 
-  // RGBA8: one uint32 per pixel, bytes R,G,B,A in memory order. RGBA32F: 4 floats per pixel.
+  // Planes in the tile layout (index()). RGBA8: one uint32 per pixel, bytes R,G,B,A in memory
+  // order. RGBA32F: 4 floats per pixel.
   uint32_t* color8(int i) { return color8_[i].data(); }
   const uint32_t* color8(int i) const { return color8_[i].data(); }
   float* color32f(int i) { return color32f_[i].data(); }
@@ -56,12 +105,14 @@ class FrameBuffers {
 
  private:
   HardwareConfig hw_;
-  std::vector<uint32_t> color8_[HardwareConfig::kMaxColorBuffers];
-  std::vector<float> color32f_[HardwareConfig::kMaxColorBuffers];
-  std::vector<uint32_t> depth_[HardwareConfig::kMaxDepthBuffers];
-  std::vector<uint16_t> stencil_;
-  std::vector<int16_t> accum16_;
-  std::vector<float> accum32f_;
+  int tile_ = 64, tiles_x_ = 1;
+  size_t tile_area_ = 0, storage_ = 0;
+  Plane<uint32_t> color8_[HardwareConfig::kMaxColorBuffers];
+  Plane<float> color32f_[HardwareConfig::kMaxColorBuffers];
+  Plane<uint32_t> depth_[HardwareConfig::kMaxDepthBuffers];
+  Plane<uint16_t> stencil_;
+  Plane<int16_t> accum16_;
+  Plane<float> accum32f_;
 };
 
 }  // namespace onyx

@@ -23,7 +23,7 @@ inline void update_stencil(uint16_t& stored, const StencilFaceState& f, StencilO
 
 int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
   const HardwareConfig& hw = fb.config();
-  const size_t row = static_cast<size_t>(span.y) * hw.width + span.x0;
+  const size_t row = fb.index(span.x0, span.y);
   const bool use_stencil = st.stencil.enabled && fb.has_stencil();
   const uint32_t smax = stencil_max(hw.stencil_bits);
   const StencilFaceState& sf = (st.stencil.two_sided && span.facing == Face::Back) ? st.stencil.back : st.stencil.front;
@@ -170,57 +170,54 @@ void clear_rect(const ClearRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
     if (hw.color_format == ColorFormat::RGBA8) {
       const uint32_t v =
           pack8({unorm8(req.color[0]), unorm8(req.color[1]), unorm8(req.color[2]), unorm8(req.color[3])});
-      for (int y = r.y; y < r.y1(); ++y) {
-        uint32_t* p = fb.color8(b) + static_cast<size_t>(y) * hw.width;
-        for (int x = r.x; x < r.x1(); ++x) p[x] = (p[x] & ~wm) | (v & wm);
-      }
+      fb.for_each_run(r, [&](int, int, int n, size_t i) {
+        uint32_t* p = fb.color8(b) + i;
+        for (int k = 0; k < n; ++k) p[k] = (p[k] & ~wm) | (v & wm);
+      });
       c.memory_bytes_written += npix * 4;
     } else {
-      for (int y = r.y; y < r.y1(); ++y) {
-        float* p = fb.color32f(b) + static_cast<size_t>(y) * hw.width * 4;
-        for (int x = r.x; x < r.x1(); ++x)
+      fb.for_each_run(r, [&](int, int, int n, size_t i) {
+        float* p = fb.color32f(b) + i * 4;
+        for (int k = 0; k < n; ++k)
           for (int ch = 0; ch < 4; ++ch)
-            if (channel_written(wm, ch)) p[4 * x + ch] = req.color[ch];
-      }
+            if (channel_written(wm, ch)) p[4 * k + ch] = req.color[ch];
+      });
       c.memory_bytes_written += npix * 16;
     }
     c.fullscreen_clear_pixels += npix;
   }
   for (int b = 0; b < hw.depth_buffers; ++b) {
     if (!(req.depth_buffers & (1u << b))) continue;
-    for (int y = r.y; y < r.y1(); ++y) {
-      uint32_t* p = fb.depth(b) + static_cast<size_t>(y) * hw.width;
-      for (int x = r.x; x < r.x1(); ++x) p[x] = req.depth[b];
-    }
+    fb.for_each_run(r, [&](int, int, int n, size_t i) { std::fill_n(fb.depth(b) + i, n, req.depth[b]); });
     c.fullscreen_clear_pixels += npix;
     c.memory_bytes_written += npix * 4;
   }
   if (req.stencil && fb.has_stencil()) {
     const uint32_t wm = req.stencil_write_mask & stencil_max(hw.stencil_bits);
     const uint32_t v = req.stencil_value & wm;
-    for (int y = r.y; y < r.y1(); ++y) {
-      uint16_t* p = fb.stencil() + static_cast<size_t>(y) * hw.width;
-      for (int x = r.x; x < r.x1(); ++x) p[x] = static_cast<uint16_t>((p[x] & ~wm) | v);
-    }
+    fb.for_each_run(r, [&](int, int, int n, size_t i) {
+      uint16_t* p = fb.stencil() + i;
+      for (int k = 0; k < n; ++k) p[k] = static_cast<uint16_t>((p[k] & ~wm) | v);
+    });
     c.fullscreen_clear_pixels += npix;
     c.memory_bytes_written += npix * 2;
   }
   if (req.accum && fb.has_accum()) {
     if (hw.accum_format == AccumFormat::Float32) {
-      for (int y = r.y; y < r.y1(); ++y) {
-        float* p = fb.accum32f() + static_cast<size_t>(y) * hw.width * 4;
-        for (int x = r.x; x < r.x1(); ++x)
-          for (int ch = 0; ch < 4; ++ch) p[4 * x + ch] = req.accum_value[ch];
-      }
+      fb.for_each_run(r, [&](int, int, int n, size_t i) {
+        float* p = fb.accum32f() + i * 4;
+        for (int k = 0; k < n; ++k)
+          for (int ch = 0; ch < 4; ++ch) p[4 * k + ch] = req.accum_value[ch];
+      });
       c.memory_bytes_written += npix * 16;
     } else {
       int16_t q[4];
       for (int ch = 0; ch < 4; ++ch) q[ch] = saturate16(accum_fixed(req.accum_value[ch]));
-      for (int y = r.y; y < r.y1(); ++y) {
-        int16_t* p = fb.accum16() + static_cast<size_t>(y) * hw.width * 4;
-        for (int x = r.x; x < r.x1(); ++x)
-          for (int ch = 0; ch < 4; ++ch) p[4 * x + ch] = q[ch];
-      }
+      fb.for_each_run(r, [&](int, int, int n, size_t i) {
+        int16_t* p = fb.accum16() + i * 4;
+        for (int k = 0; k < n; ++k)
+          for (int ch = 0; ch < 4; ++ch) p[4 * k + ch] = q[ch];
+      });
       c.memory_bytes_written += npix * 8;
     }
     c.fullscreen_clear_pixels += npix;
@@ -228,10 +225,10 @@ void clear_rect(const ClearRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
 }
 
 void apply_stencil_rect(const StencilState& st, FrameBuffers& fb, const Rect& r, UnitCounters& c) {
-  const HardwareConfig& hw = fb.config();
-  const uint32_t smax = stencil_max(hw.stencil_bits);
-  for (int y = r.y; y < r.y1(); ++y)
-    c.stencil_writes += simd::apply_stencil_span(st.front, smax, fb.stencil() + fb.index(r.x, y), r.width);
+  const uint32_t smax = stencil_max(fb.config().stencil_bits);
+  fb.for_each_run(r, [&](int, int, int n, size_t i) {
+    c.stencil_writes += simd::apply_stencil_span(st.front, smax, fb.stencil() + i, n);
+  });
   const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
   c.stencil_tests += npix;
   c.fullscreen_applystencil_pixels += npix;
@@ -265,24 +262,21 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
   const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
   const uint32_t accum_bytes = fixed ? 8 : 16;
   const uint32_t color_bytes = rgba8 ? 4 : 16;
-  // ACCUMULATE, LOAD and RETURN between RGBA8 and the int16 buffer: the SIMD kernels, row by row.
+  // ACCUMULATE, LOAD and RETURN between RGBA8 and the int16 buffer: the SIMD kernels, run by run.
   const bool simd_accum = fixed && rgba8 && (req.op == AccumOp::Accumulate || req.op == AccumOp::Load);
   const bool simd_return = fixed && rgba8 && req.op == AccumOp::Return;
-  for (int y = r.y; (simd_accum || simd_return) && y < r.y1(); ++y) {
-    for (int x = r.x; x < r.x1(); x += kMaxSpan) {
-      const int n = std::min(kMaxSpan, r.x1() - x);
-      const size_t idx = fb.index(x, y);
-      if (simd_accum)
-        simd::accumulate_span8_int16(fb.color8(req.color_buffer) + idx, n, v, req.op == AccumOp::Load,
-                                     fb.accum16() + idx * 4);
-      else
-        simd::return_span_int16_8(fb.accum16() + idx * 4, n, v, req.color_write_mask,
-                                  fb.color8(req.color_buffer) + idx);
+  fb.for_each_run(r, [&](int, int, int n, size_t run) {
+    if (simd_accum) {
+      simd::accumulate_span8_int16(fb.color8(req.color_buffer) + run, n, v, req.op == AccumOp::Load,
+                                   fb.accum16() + run * 4);
+      return;
     }
-  }
-  for (int y = r.y; !(simd_accum || simd_return) && y < r.y1(); ++y) {
-    for (int x = r.x; x < r.x1(); ++x) {
-      const size_t idx = fb.index(x, y);
+    if (simd_return) {
+      simd::return_span_int16_8(fb.accum16() + run * 4, n, v, req.color_write_mask, fb.color8(req.color_buffer) + run);
+      return;
+    }
+    for (int k = 0; k < n; ++k) {
+      const size_t idx = run + static_cast<size_t>(k);
       int16_t* a16 = fixed ? fb.accum16() + idx * 4 : nullptr;
       float* a32 = fixed ? nullptr : fb.accum32f() + idx * 4;
       switch (req.op) {
@@ -345,7 +339,7 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
         }
       }
     }
-  }
+  });
   c.fullscreen_accum_pixels += npix;
   switch (req.op) {
     case AccumOp::Accumulate:
@@ -377,11 +371,7 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
 }
 
 void copy_depth_rect(int src, int dst, FrameBuffers& fb, const Rect& r, UnitCounters& c) {
-  const HardwareConfig& hw = fb.config();
-  for (int y = r.y; y < r.y1(); ++y) {
-    const size_t row = static_cast<size_t>(y) * hw.width;
-    for (int x = r.x; x < r.x1(); ++x) fb.depth(dst)[row + x] = fb.depth(src)[row + x];
-  }
+  fb.for_each_run(r, [&](int, int, int n, size_t i) { std::copy_n(fb.depth(src) + i, n, fb.depth(dst) + i); });
   const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
   c.fullscreen_copy_pixels += npix;
   c.memory_bytes_read += npix * 4;
@@ -392,15 +382,13 @@ void copy_color_to_depth_rect(int src, int ch, int dst, FrameBuffers& fb, const 
   const HardwareConfig& hw = fb.config();
   const DepthQuantizer quantize(hw.depth_format);
   const bool rgba8 = hw.color_format == ColorFormat::RGBA8;
-  for (int y = r.y; y < r.y1(); ++y) {
-    const size_t row = static_cast<size_t>(y) * hw.width;
-    for (int x = r.x; x < r.x1(); ++x) {
-      const size_t idx = row + x;
+  fb.for_each_run(r, [&](int, int, int n, size_t run) {
+    for (size_t idx = run; idx < run + static_cast<size_t>(n); ++idx) {
       // An RGBA8 channel c means c / 255 (exact in double); a float channel is its value.
       fb.depth(dst)[idx] = rgba8 ? quantize(static_cast<double>((fb.color8(src)[idx] >> (8 * ch)) & 0xFFu) / 255.0)
                                  : color_to_depth(fb.color32f(src)[idx * 4 + ch], quantize);
     }
-  }
+  });
   const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
   c.fullscreen_copy_pixels += npix;
   c.memory_bytes_read += npix * (rgba8 ? 1 : 4);
@@ -411,22 +399,22 @@ void draw_pixels_rect(int buffer, const uint8_t* rgba8, const float* rgba32f, ui
                       const Rect& r, UnitCounters& c) {
   const HardwareConfig& hw = fb.config();
   const bool is8 = hw.color_format == ColorFormat::RGBA8;
-  for (int y = r.y; y < r.y1(); ++y) {
-    const size_t row = static_cast<size_t>(y) * hw.width;
-    for (int x = r.x; x < r.x1(); ++x) {
-      const size_t idx = row + x;
+  fb.for_each_run(r, [&](int x, int y, int n, size_t run) {
+    const size_t from = static_cast<size_t>(y) * hw.width + x;  // the image is row-major
+    for (int k = 0; k < n; ++k) {
+      const size_t idx = run + static_cast<size_t>(k), at = from + static_cast<size_t>(k);
       if (is8) {
-        const uint8_t* s = rgba8 + 4 * idx;
+        const uint8_t* s = rgba8 + 4 * at;
         const uint32_t v = pack8({s[0], s[1], s[2], s[3]});
         uint32_t& d = fb.color8(buffer)[idx];
         d = (d & ~wm) | (v & wm);
       } else {
         float* d = fb.color32f(buffer) + 4 * idx;
         for (int ch = 0; ch < 4; ++ch)
-          if (channel_written(wm, ch)) d[ch] = rgba32f[4 * idx + ch];
+          if (channel_written(wm, ch)) d[ch] = rgba32f[4 * at + ch];
       }
     }
-  }
+  });
   const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
   c.fullscreen_draw_pixels_pixels += npix;
   c.color_writes += npix;

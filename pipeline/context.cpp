@@ -1309,10 +1309,13 @@ ColorImage Context::read_color(int buffer) {
   img.format = hw_.color_format;
   const size_t n = fb_->pixel_count();
   if (hw_.color_format == ColorFormat::RGBA8) {
+    std::vector<uint32_t> packed(n);
+    fb_->to_row_major(fb_->color8(buffer), 1, packed.data());
     img.rgba8.resize(n * 4);
-    std::memcpy(img.rgba8.data(), fb_->color8(buffer), n * 4);
+    std::memcpy(img.rgba8.data(), packed.data(), n * 4);
   } else {
-    img.rgba32f.assign(fb_->color32f(buffer), fb_->color32f(buffer) + n * 4);
+    img.rgba32f.resize(n * 4);
+    fb_->to_row_major(fb_->color32f(buffer), 4, img.rgba32f.data());
   }
   return img;
 }
@@ -1326,7 +1329,8 @@ DepthImage Context::read_depth(int buffer) {
   img.width = hw_.width;
   img.height = hw_.height;
   img.format = hw_.depth_format;
-  img.values.assign(fb_->depth(buffer), fb_->depth(buffer) + fb_->pixel_count());
+  img.values.resize(fb_->pixel_count());
+  fb_->to_row_major(fb_->depth(buffer), 1, img.values.data());
   return img;
 }
 
@@ -1339,7 +1343,8 @@ StencilImage Context::read_stencil() {
   img.width = hw_.width;
   img.height = hw_.height;
   img.bits = hw_.stencil_bits;
-  img.values.assign(fb_->stencil(), fb_->stencil() + fb_->pixel_count());
+  img.values.resize(fb_->pixel_count());
+  fb_->to_row_major(fb_->stencil(), 1, img.values.data());
   return img;
 }
 
@@ -1354,9 +1359,11 @@ AccumImage Context::read_accum() {
   img.format = hw_.accum_format;
   const size_t n = fb_->pixel_count() * 4;
   if (hw_.accum_format == AccumFormat::Float32) {
-    img.values.assign(fb_->accum32f(), fb_->accum32f() + n);
+    img.values.resize(n);
+    fb_->to_row_major(fb_->accum32f(), 4, img.values.data());
   } else {
-    img.raw16.assign(fb_->accum16(), fb_->accum16() + n);
+    img.raw16.resize(n);
+    fb_->to_row_major(fb_->accum16(), 4, img.raw16.data());
     img.values.resize(n);
     for (size_t i = 0; i < n; ++i) img.values[i] = static_cast<float>(img.raw16[i]) / 32767.0f;
   }

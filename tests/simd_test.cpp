@@ -58,8 +58,9 @@ TEST_P(SimdTarget, DepthStencilStageEqualsReference) {
     for (int nz : {1, 2, 3, 4})
       for (int trial = 0; trial < 60; ++trial) {
         HardwareConfig hw;
-        hw.width = kMaxSpan + 8;
+        hw.width = kMaxSpan;  // one tile: a span never leaves its tile
         hw.height = 2;
+        hw.tile_size = kMaxSpan;
         hw.depth_buffers = nz;
         hw.stencil_bits = bits;
         hw.depth_format = DepthFormat::Fixed16;
@@ -71,7 +72,7 @@ TEST_P(SimdTarget, DepthStencilStageEqualsReference) {
           a.ensure_depth(k);
           b.ensure_depth(k);
         }
-        for (size_t p = 0; p < a.pixel_count(); ++p) {
+        for (size_t p = 0; p < a.storage_pixels(); ++p) {
           a.stencil()[p] = b.stencil()[p] = static_cast<uint16_t>(rng() & smax);
           for (int k = 0; k < nz; ++k) a.depth(k)[p] = b.depth(k)[p] = rng() % 8u;  // many ties
         }
@@ -91,9 +92,9 @@ TEST_P(SimdTarget, DepthStencilStageEqualsReference) {
         for (int k = 0; k < nz; ++k) st.depth.func[static_cast<size_t>(k)] = static_cast<CompareFunc>(rng.pick(9));
         st.depth.write = rng.pick(nz + 1) - 1;
         FragmentSpan sa;
-        sa.x0 = rng.pick(8);
-        sa.y = rng.pick(2);
         sa.n = 1 + rng.pick(kMaxSpan);
+        sa.x0 = rng.pick(kMaxSpan - sa.n + 1);
+        sa.y = rng.pick(2);
         sa.facing = rng.pick(2) ? Face::Front : Face::Back;
         const int dead = rng.pick(3);  // some spans all alive, some sparse
         for (int i = 0; i < sa.n; ++i) {
@@ -107,7 +108,7 @@ TEST_P(SimdTarget, DepthStencilStageEqualsReference) {
         ASSERT_EQ(pa, pb);
         ASSERT_TRUE(ca == cb);
         for (int i = 0; i < sa.n; ++i) ASSERT_EQ(sa.alive[i], sb.alive[i]) << i;
-        for (size_t p = 0; p < a.pixel_count(); ++p) {
+        for (size_t p = 0; p < a.storage_pixels(); ++p) {
           ASSERT_EQ(a.stencil()[p], b.stencil()[p]) << p;
           for (int k = 0; k < nz; ++k) ASSERT_EQ(a.depth(k)[p], b.depth(k)[p]) << p;
         }
