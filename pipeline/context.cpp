@@ -1,7 +1,10 @@
 #include "pipeline/context.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -26,6 +29,43 @@ size_t ColorImage::bytes() const {
   return format == ColorFormat::RGBA8 ? rgba8.size() : rgba32f.size() * sizeof(float);
 }
 double DepthImage::unit(size_t i) const { return depth_to_unit(values[i], format); }
+
+// The pass records of a frame, in chunks whose pages are mapped populated in one system call:
+// a frame of 20,000 tiny passes would otherwise take a page fault every few records (the
+// counters make a record about 400 bytes). Records never move; clear() keeps the chunks for the
+// next frame.
+class PassLog {
+ public:
+  PassLog() = default;
+  PassLog(const PassLog&) = delete;
+  PassLog& operator=(const PassLog&) = delete;
+  ~PassLog() {
+    clear();
+    for (PassRecord* c : chunks_) munmap(c, kChunkBytes);
+  }
+  size_t size() const { return size_; }
+  PassRecord& operator[](size_t i) { return chunks_[i / kChunk][i % kChunk]; }
+  const PassRecord& operator[](size_t i) const { return chunks_[i / kChunk][i % kChunk]; }
+  void push_back(PassRecord&& r) {
+    if (size_ == chunks_.size() * kChunk) {
+      void* p = mmap(nullptr, kChunkBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
+      if (p == MAP_FAILED) throw std::bad_alloc();
+      chunks_.push_back(static_cast<PassRecord*>(p));
+    }
+    new (&(*this)[size_]) PassRecord(std::move(r));
+    ++size_;
+  }
+  void clear() {
+    for (size_t i = 0; i < size_; ++i) (*this)[i].~PassRecord();
+    size_ = 0;
+  }
+
+ private:
+  static constexpr size_t kChunk = 2048;
+  static constexpr size_t kChunkBytes = kChunk * sizeof(PassRecord);
+  std::vector<PassRecord*> chunks_;
+  size_t size_ = 0;
+};
 
 // ---- recorded commands ----
 struct Context::Command {
@@ -59,23 +99,24 @@ struct Context::Impl {
   TriangleStore store;
   int tiles_x = 0, tiles_y = 0, tile = 64;
   std::vector<std::vector<uint32_t>> bins;
-  // Tiles some command of this batch touches; only they run at the sync (a tiny pass costs one
-  // tile, not the whole screen).
-  std::vector<uint8_t> tile_active;
+  // Per tile, the commands of this batch that touch it, in order: a tile's worker visits only
+  // those (a tiny pass costs the tiles it touches, not a walk over every command of the batch).
+  std::vector<std::vector<uint32_t>> tile_commands;
+  // Tiles some command of this batch touches; only they run at the sync.
   std::vector<int> active_tiles;
-  void activate(int index) {
-    if (!tile_active[static_cast<size_t>(index)]) {
-      tile_active[static_cast<size_t>(index)] = 1;
-      active_tiles.push_back(index);
-    }
+  // Command `cmd` (its index in `commands`) touches tile `index`.
+  void touch(int index, uint32_t cmd) {
+    std::vector<uint32_t>& list = tile_commands[static_cast<size_t>(index)];
+    if (list.empty()) active_tiles.push_back(index);
+    if (list.empty() || list.back() != cmd) list.push_back(cmd);
   }
-  void activate(const Rect& r) {
+  void touch(const Rect& r, uint32_t cmd) {
     if (r.empty()) return;
     for (int ty = r.y / tile; ty <= (r.y1() - 1) / tile; ++ty)
-      for (int tx = r.x / tile; tx <= (r.x1() - 1) / tile; ++tx) activate(ty * tiles_x + tx);
+      for (int tx = r.x / tile; tx <= (r.x1() - 1) / tile; ++tx) touch(ty * tiles_x + tx, cmd);
   }
 
-  std::vector<PassRecord> passes;
+  PassLog passes;
   std::vector<int> pass_stack;
   int unscoped = -1;
   std::vector<int> pass_slot;     // per pass: batch slot or -1
@@ -175,7 +216,7 @@ Context::Context(const HardwareConfig& hw)
   impl_->tiles_x = (hw_.width + hw_.tile_size - 1) / hw_.tile_size;
   impl_->tiles_y = (hw_.height + hw_.tile_size - 1) / hw_.tile_size;
   impl_->bins.resize(static_cast<size_t>(impl_->tiles_x) * impl_->tiles_y);
-  impl_->tile_active.assign(impl_->bins.size(), 0);
+  impl_->tile_commands.resize(impl_->bins.size());
   for (auto& s : stacks_) s.assign(1, glm::mat4(1.0f));
   viewport_ = Rect{0, 0, hw_.width, hw_.height};
   state_->fs.scissor = viewport_;
@@ -1026,7 +1067,7 @@ void Context::push_command(Command&& cmd) {
     cmd.query = m.query_slot[q];
   }
   m.passes[pass].commands += 1;
-  if (cmd.type != Command::Type::Draw) m.activate(cmd.rect);
+  if (cmd.type != Command::Type::Draw) m.touch(cmd.rect, static_cast<uint32_t>(m.commands.size()));
   m.commands.push_back(std::move(cmd));
 }
 
@@ -1205,7 +1246,7 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
       for (int ty = ty0; ty <= ty1; ++ty)
         for (int tx = tx0; tx <= tx1; ++tx) {
           m.bins[static_cast<size_t>(ty) * m.tiles_x + tx].push_back(static_cast<uint32_t>(t));
-          m.activate(ty * m.tiles_x + tx);
+          m.touch(ty * m.tiles_x + tx, static_cast<uint32_t>(m.commands.size()));
         }
       c.setup_tile_bins += static_cast<uint64_t>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
     }
@@ -1218,14 +1259,22 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
 void Context::flush() {
   Impl& m = *impl_;
   if (m.commands.empty()) return;
-  // Tiles run in any order on any thread; their results are summed in tile order below.
+  // Tiles run in any order on any thread; their results are summed in tile order below (the
+  // counters are integers, so the sums do not depend on the order anyway).
   std::sort(m.active_tiles.begin(), m.active_tiles.end());
   const int nactive = static_cast<int>(m.active_tiles.size());
-  const size_t nb = m.batch_passes.size();
-  const size_t nq = m.batch_queries.size();
-  std::vector<UnitCounters> counters(static_cast<size_t>(nactive) * nb);
-  std::vector<uint64_t> queries(static_cast<size_t>(nactive) * nq, 0);
-  std::vector<std::vector<CapturedFragment>> captures(m.batch_captures ? static_cast<size_t>(nactive) : 0);
+  // Per tile: the counters of each run of consecutive commands of one pass, and the occlusion
+  // counts of the queries it adds to; only what the tile touched, so the cost is its work.
+  struct PassRun {
+    int pass;
+    UnitCounters c;
+  };
+  struct TileResult {
+    std::vector<PassRun> runs;
+    std::vector<std::pair<int, uint64_t>> queries;
+    std::vector<CapturedFragment> captured;
+  };
+  std::vector<TileResult> results(static_cast<size_t>(nactive));
   const int S = hw_.subpixel_bits;
 
   pool_->run(nactive, [&](int slot) {
@@ -1233,25 +1282,29 @@ void Context::flush() {
     const int tx = tile % m.tiles_x, ty = tile / m.tiles_x;
     const Rect tr = intersect(Rect{tx * m.tile, ty * m.tile, m.tile, m.tile}, Rect{0, 0, hw_.width, hw_.height});
     const std::vector<uint32_t>& bin = m.bins[static_cast<size_t>(tile)];
+    TileResult& out = results[static_cast<size_t>(slot)];
     size_t cursor = 0;
-    for (const Command& cmd : m.commands) {
-      UnitCounters& c = counters[static_cast<size_t>(slot) * nb + cmd.pass];
+    for (const uint32_t ci : m.tile_commands[static_cast<size_t>(tile)]) {
+      const Command& cmd = m.commands[ci];
+      if (out.runs.empty() || out.runs.back().pass != cmd.pass) out.runs.push_back(PassRun{cmd.pass, {}});
+      UnitCounters& c = out.runs.back().c;
       switch (cmd.type) {
         case Command::Type::Draw: {
           const DrawState& ds = m.states[cmd.state];
           const uint64_t before = c.occlusion_passed;
           FragmentCaptureSink sink;
           if (cmd.capture >= 0) {
-            sink.out = &captures[static_cast<size_t>(slot)];
+            sink.out = &out.captured;
             sink.draw = static_cast<uint32_t>(cmd.capture);
           }
+          while (cursor < bin.size() && bin[cursor] < cmd.tri_begin) ++cursor;
           while (cursor < bin.size() && bin[cursor] < cmd.tri_end) {
             const uint32_t ti = bin[cursor++];
             sink.primitive = m.tri_primitive[ti];
             rasterize_triangle(m.store.tris[ti], m.store.planes.data(), ds.fs, ds.shade, S, tr, *fb_, c,
                                sink.out ? &sink : nullptr);
           }
-          if (cmd.query >= 0) queries[static_cast<size_t>(slot) * nq + cmd.query] += c.occlusion_passed - before;
+          if (cmd.query >= 0) out.queries.emplace_back(cmd.query, c.occlusion_passed - before);
           break;
         }
         case Command::Type::Clear: clear_rect(cmd.clear, *fb_, intersect(cmd.rect, tr), c); break;
@@ -1270,15 +1323,15 @@ void Context::flush() {
   });
 
   // Sum per-tile results in tile order: deterministic for any thread count.
-  for (int slot = 0; slot < nactive; ++slot) {
-    for (size_t b = 0; b < nb; ++b) m.passes[m.batch_passes[b]].counters += counters[slot * nb + b];
-    for (size_t q = 0; q < nq; ++q) m.query_value[m.batch_queries[q]] += queries[slot * nq + q];
+  for (TileResult& r : results) {
+    for (const PassRun& run : r.runs) m.passes[static_cast<size_t>(m.batch_passes[run.pass])].counters += run.c;
+    for (const auto& [q, n] : r.queries) m.query_value[static_cast<size_t>(m.batch_queries[q])] += n;
+    m.captured.insert(m.captured.end(), r.captured.begin(), r.captured.end());
   }
-  for (auto& tile_records : captures) m.captured.insert(m.captured.end(), tile_records.begin(), tile_records.end());
   m.batch_captures = false;
   for (int tile : m.active_tiles) {
     m.bins[static_cast<size_t>(tile)].clear();
-    m.tile_active[static_cast<size_t>(tile)] = 0;
+    m.tile_commands[static_cast<size_t>(tile)].clear();
   }
   m.active_tiles.clear();
   for (int p : m.batch_passes) m.pass_slot[p] = -1;
@@ -1373,7 +1426,8 @@ AccumImage Context::read_accum() {
 FrameStats Context::stats() {
   flush();
   FrameStats s;
-  s.passes = impl_->passes;
+  s.passes.reserve(impl_->passes.size());
+  for (size_t i = 0; i < impl_->passes.size(); ++i) s.passes.push_back(impl_->passes[i]);
   for (const auto& p : s.passes) s.total += p.counters;
   return s;
 }
