@@ -110,6 +110,10 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
   const V vmax = hn::Set(d, smax), vsmask = hn::Set(d, smask), vsref = hn::Set(d, sref);
   const V vrep = hn::Set(d, sf.replace_value & smax), vwm = hn::Set(d, sf.write_mask & smax);
   const V vone = hn::Set(d, 1u);
+  // KEEP everywhere, or a write mask of 0: the test reads the stencil and nothing writes it.
+  const bool stencil_updates =
+      use_stencil && (sf.write_mask & smax) != 0 &&
+      !(sf.sfail == StencilOp::Keep && sf.zfail == StencilOp::Keep && sf.zpass == StencilOp::Keep);
   uint64_t stests = 0, sfails = 0, swrites = 0, ztests = 0, zfails = 0, zwrites = 0, passed = 0;
   int i = 0;
   for (; i + N <= span.n; i += N) {
@@ -133,11 +137,13 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
     }
     const M zfail = hn::AndNot(zp, reach);
     zfails += hn::CountTrue(d, zfail);
-    if (use_stencil) {
+    if (stencil_updates) {
       V ns = s;
-      ns = hn::IfThenElse(sfail, stencil_update_v(d, sf.sfail, s, vrep, vmax, vwm), ns);
-      ns = hn::IfThenElse(zfail, stencil_update_v(d, sf.zfail, s, vrep, vmax, vwm), ns);
-      ns = hn::IfThenElse(zp, stencil_update_v(d, sf.zpass, s, vrep, vmax, vwm), ns);
+      if (sf.sfail != StencilOp::Keep)
+        ns = hn::IfThenElse(sfail, stencil_update_v(d, sf.sfail, s, vrep, vmax, vwm), ns);
+      if (sf.zfail != StencilOp::Keep)
+        ns = hn::IfThenElse(zfail, stencil_update_v(d, sf.zfail, s, vrep, vmax, vwm), ns);
+      if (sf.zpass != StencilOp::Keep) ns = hn::IfThenElse(zp, stencil_update_v(d, sf.zpass, s, vrep, vmax, vwm), ns);
       const M changed = hn::Ne(ns, s);
       if (!hn::AllFalse(d, changed)) {
         swrites += hn::CountTrue(d, changed);

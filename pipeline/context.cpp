@@ -1168,59 +1168,63 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   const glm::mat3 nm = lit ? normal_matrix(mv) : glm::mat3(1.0f);
   const glm::mat4& tex = matrix(MatrixMode::Texture);
 
-  m.vertices.resize(nv);
-  for (size_t i = 0; i < nv; ++i) {
-    ClipVertex& out = m.vertices[i];
-    for (float& x : out.var) x = 0.0f;  // slots this draw does not use still interpolate as 0
-    const glm::vec4 p(v.positions[i], 1.0f);
-    const glm::vec4 clip = mvp * p;
-    out.pos[0] = clip.x;
-    out.pos[1] = clip.y;
-    out.pos[2] = clip.z;
-    out.pos[3] = clip.w;
-    if (clip_enabled_) {
-      const glm::vec4 eye = mv * p;
-      for (int k = 0; k < kMaxUserClipPlanes; ++k)
-        out.clip[k] = (clip_enabled_ & (1u << k)) ? glm::dot(clip_planes_[k], eye) : 0.0f;
-    } else {
-      for (float& d : out.clip) d = 0.0f;
-    }
-    const glm::vec4 e4 = (lit || texture_.enabled || fog_.enabled) ? mv * p : glm::vec4(0.0f);
-    if (texture_.enabled) {
-      const glm::vec4 given = v.texcoords.empty() ? glm::vec4(0, 0, 0, 1) : v.texcoords[i];
-      const glm::vec4 tc = tex * onyx::texgen(texgen_, p, e4, given);
-      for (int k = 0; k < 4; ++k) out.var[kVarTexCoord + k] = tc[k];
-    }
-    if (fog_.enabled)
-      out.var[kVarFog] = fog_plane_on_ ? glm::dot(fog_plane_, e4) / e4.w : glm::length(glm::vec3(e4) / e4.w);
-    if (!lit) {
-      const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
-      for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = col[k];
-      continue;
-    }
-    const glm::vec3 eye = glm::vec3(e4) / e4.w;
-    const glm::vec3 en = nm * (v.normals.empty() ? current_normal_ : v.normals[i]);
-    if (lighting_.per_pixel) {
-      for (int k = 0; k < 3; ++k) {
-        out.var[kVarEyePos + k] = eye[k];
-        out.var[kVarEyeNormal + k] = en[k];
+  // Vertices first .. first + n - 1 into m.vertices[0 .. n - 1].
+  auto transform = [&](size_t first, size_t n) {
+    m.vertices.resize(n);
+    for (size_t j = 0; j < n; ++j) {
+      const size_t i = first + j;
+      ClipVertex& out = m.vertices[j];
+      for (float& x : out.var) x = 0.0f;  // slots this draw does not use still interpolate as 0
+      const glm::vec4 p(v.positions[i], 1.0f);
+      const glm::vec4 clip = mvp * p;
+      out.pos[0] = clip.x;
+      out.pos[1] = clip.y;
+      out.pos[2] = clip.z;
+      out.pos[3] = clip.w;
+      if (clip_enabled_) {
+        const glm::vec4 eye = mv * p;
+        for (int k = 0; k < kMaxUserClipPlanes; ++k)
+          out.clip[k] = (clip_enabled_ & (1u << k)) ? glm::dot(clip_planes_[k], eye) : 0.0f;
+      } else {
+        for (float& d : out.clip) d = 0.0f;
       }
-      const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
-      for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = color_material_ ? col[k] : 1.0f;
-      continue;
+      const glm::vec4 e4 = (lit || texture_.enabled || fog_.enabled) ? mv * p : glm::vec4(0.0f);
+      if (texture_.enabled) {
+        const glm::vec4 given = v.texcoords.empty() ? glm::vec4(0, 0, 0, 1) : v.texcoords[i];
+        const glm::vec4 tc = tex * onyx::texgen(texgen_, p, e4, given);
+        for (int k = 0; k < 4; ++k) out.var[kVarTexCoord + k] = tc[k];
+      }
+      if (fog_.enabled)
+        out.var[kVarFog] = fog_plane_on_ ? glm::dot(fog_plane_, e4) / e4.w : glm::length(glm::vec3(e4) / e4.w);
+      if (!lit) {
+        const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
+        for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = col[k];
+        continue;
+      }
+      const glm::vec3 eye = glm::vec3(e4) / e4.w;
+      const glm::vec3 en = nm * (v.normals.empty() ? current_normal_ : v.normals[i]);
+      if (lighting_.per_pixel) {
+        for (int k = 0; k < 3; ++k) {
+          out.var[kVarEyePos + k] = eye[k];
+          out.var[kVarEyeNormal + k] = en[k];
+        }
+        const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
+        for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = color_material_ ? col[k] : 1.0f;
+        continue;
+      }
+      Material front_m = lighting_.front, back_m = lighting_.back;
+      if (color_material_) {
+        const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
+        front_m.ambient = front_m.diffuse = back_m.ambient = back_m.diffuse = col;
+      }
+      const glm::vec4 front = light_vertex(lighting_, front_m, eye, en, false);
+      for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = front[k];
+      if (lighting_.two_sided) {
+        const glm::vec4 back = light_vertex(lighting_, back_m, eye, en, true);
+        for (int k = 0; k < 4; ++k) out.var[kVarBackColor + k] = back[k];
+      }
     }
-    Material front_m = lighting_.front, back_m = lighting_.back;
-    if (color_material_) {
-      const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
-      front_m.ambient = front_m.diffuse = back_m.ambient = back_m.diffuse = col;
-    }
-    const glm::vec4 front = light_vertex(lighting_, front_m, eye, en, false);
-    for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = front[k];
-    if (lighting_.two_sided) {
-      const glm::vec4 back = light_vertex(lighting_, back_m, eye, en, true);
-      for (int k = 0; k < 4; ++k) out.var[kVarBackColor + k] = back[k];
-    }
-  }
+  };
   c.geometry_vertices_in += nv;
   if (lit) c.geometry_vertices_lit += nv;
 
@@ -1232,11 +1236,11 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     cmd.capture = static_cast<int>(m.capture_draws++);
     m.batch_captures = true;
   }
-  for (size_t i = 0; i < count; i += per) {
+  // Primitive i / per (a line uses a and b) set up and binned.
+  auto assemble = [&](size_t i, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c2) {
     const size_t before = m.store.tris.size();
-    auto at = [&](size_t k) -> const ClipVertex& { return m.vertices[indices.empty() ? k : indices[k]]; };
-    if (lines) setup_line(at(i), at(i + 1), rs, m.store, c);
-    else setup_triangle(at(i), at(i + 1), at(i + 2), rs, m.store, c);
+    if (lines) setup_line(a, b, rs, m.store, c);
+    else setup_triangle(a, b, c2, rs, m.store, c);
     m.tri_primitive.resize(m.store.tris.size(), static_cast<uint32_t>(i / per));
     // Bin what was set up.
     for (size_t t = before; t < m.store.tris.size(); ++t) {
@@ -1250,6 +1254,21 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
         }
       c.setup_tile_bins += static_cast<uint64_t>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
     }
+  };
+  if (indices.empty()) {
+    // Non-indexed: transform and assemble a chunk at a time, so the transformed vertices are
+    // still in the cache when their primitives are set up (the same operations, vertex by vertex).
+    constexpr size_t kChunk = 3 * 2 * 128;  // whole triangles and whole lines
+    for (size_t first = 0; first < nv; first += kChunk) {
+      const size_t n = std::min(kChunk, nv - first);
+      transform(first, n);
+      for (size_t i = 0; i < n; i += per)
+        assemble(first + i, m.vertices[i], m.vertices[i + 1], m.vertices[i + per - 1]);
+    }
+  } else {
+    transform(0, nv);
+    for (size_t i = 0; i < count; i += per)
+      assemble(i, m.vertices[indices[i]], m.vertices[indices[i + 1]], m.vertices[indices[i + per - 1]]);
   }
   cmd.tri_end = static_cast<uint32_t>(m.store.tris.size());
   push_command(std::move(cmd));
@@ -1277,6 +1296,7 @@ void Context::flush() {
   std::vector<TileResult> results(static_cast<size_t>(nactive));
   const int S = hw_.subpixel_bits;
 
+  constexpr size_t kPrefetch = 4;
   pool_->run(nactive, [&](int slot) {
     const int tile = m.active_tiles[static_cast<size_t>(slot)];
     const int tx = tile % m.tiles_x, ty = tile / m.tiles_x;
@@ -1299,6 +1319,18 @@ void Context::flush() {
           }
           while (cursor < bin.size() && bin[cursor] < cmd.tri_begin) ++cursor;
           while (cursor < bin.size() && bin[cursor] < cmd.tri_end) {
+            // The store is too large for the cache when a draw has many triangles, and a tile
+            // reads its triangles in index order with gaps: fetch the triangles 2k bins ahead, and
+            // the planes of those k ahead (whose triangle, fetched k bins ago, is now in cache).
+            if (cursor + 2 * kPrefetch < bin.size()) {
+              const char* a = reinterpret_cast<const char*>(&m.store.tris[bin[cursor + 2 * kPrefetch]]);
+              for (size_t off = 0; off < sizeof(SetupTriangle); off += 64) __builtin_prefetch(a + off);
+            }
+            if (cursor + kPrefetch < bin.size()) {
+              const float* planes = m.store.planes.data() + m.store.tris[bin[cursor + kPrefetch]].attr;
+              __builtin_prefetch(planes);
+              __builtin_prefetch(planes + 16);
+            }
             const uint32_t ti = bin[cursor++];
             sink.primitive = m.tri_primitive[ti];
             rasterize_triangle(m.store.tris[ti], m.store.planes.data(), ds.fs, ds.shade, S, tr, *fb_, c,

@@ -78,56 +78,74 @@ std::string num(float v) {
   return s.str();
 }
 
+// A field's name ("lights[2].position", "front.ambient", "max_shininess"), built only when its
+// check fails: validation runs on every lighting call and must cost no string work.
+struct Field {
+  const char* base;
+  int index = -1;  // lights[index]
+  const char* member = "";
+  std::string str(int component = -1) const {
+    std::ostringstream s;
+    s << base;
+    if (index >= 0) s << '[' << index << ']';
+    s << member;
+    if (component >= 0) s << '[' << component << ']';
+    return s.str();
+  }
+};
+
 [[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& why) {
   throw Error("lighting: " + field + " = " + value + " " + why);
 }
 
-void check_finite(const std::string& field, float v) {
-  if (!std::isfinite(v)) fail(field, num(v), "is not finite");
+void check_finite(const Field& f, float v) {
+  if (!std::isfinite(v)) fail(f.str(), num(v), "is not finite");
 }
 
-void check_finite(const std::string& field, const glm::vec4& v) {
-  for (int k = 0; k < 4; ++k) check_finite(field + "[" + std::to_string(k) + "]", v[k]);
+template <int N>
+void check_finite(const Field& f, const glm::vec<N, float>& v) {
+  for (int k = 0; k < N; ++k)
+    if (!std::isfinite(v[k])) fail(f.str(k), num(v[k]), "is not finite");
 }
 
-void check_finite(const std::string& field, const glm::vec3& v) {
-  for (int k = 0; k < 3; ++k) check_finite(field + "[" + std::to_string(k) + "]", v[k]);
+void validate_material(const char* name, const Material& m) {
+  check_finite(Field{name, -1, ".emission"}, m.emission);
+  check_finite(Field{name, -1, ".ambient"}, m.ambient);
+  check_finite(Field{name, -1, ".diffuse"}, m.diffuse);
+  check_finite(Field{name, -1, ".specular"}, m.specular);
+  const Field shininess{name, -1, ".shininess"}, roughness{name, -1, ".roughness"};
+  check_finite(shininess, m.shininess);
+  if (m.shininess < 0.0f) fail(shininess.str(), num(m.shininess), "is negative");
+  check_finite(roughness, m.roughness);
+  if (m.roughness < 0.0f) fail(roughness.str(), num(m.roughness), "is negative");
 }
 
-void validate_material(const std::string& name, const Material& m) {
-  check_finite(name + ".emission", m.emission);
-  check_finite(name + ".ambient", m.ambient);
-  check_finite(name + ".diffuse", m.diffuse);
-  check_finite(name + ".specular", m.specular);
-  check_finite(name + ".shininess", m.shininess);
-  if (m.shininess < 0.0f) fail(name + ".shininess", num(m.shininess), "is negative");
-  check_finite(name + ".roughness", m.roughness);
-  if (m.roughness < 0.0f) fail(name + ".roughness", num(m.roughness), "is negative");
-}
-
-void validate_light(const std::string& name, const LightSource& l) {
-  check_finite(name + ".position", l.position);
-  check_finite(name + ".ambient", l.ambient);
-  check_finite(name + ".diffuse", l.diffuse);
-  check_finite(name + ".specular", l.specular);
-  check_finite(name + ".spot_direction", l.spot_direction);
-  check_finite(name + ".spot_exponent", l.spot_exponent);
-  check_finite(name + ".spot_cutoff", l.spot_cutoff);
-  check_finite(name + ".constant_attenuation", l.constant_attenuation);
-  check_finite(name + ".linear_attenuation", l.linear_attenuation);
-  check_finite(name + ".quadratic_attenuation", l.quadratic_attenuation);
+void validate_light(int i, const LightSource& l) {
+  auto field = [i](const char* member) { return Field{"lights", i, member}; };
+  check_finite(field(".position"), l.position);
+  check_finite(field(".ambient"), l.ambient);
+  check_finite(field(".diffuse"), l.diffuse);
+  check_finite(field(".specular"), l.specular);
+  check_finite(field(".spot_direction"), l.spot_direction);
+  check_finite(field(".spot_exponent"), l.spot_exponent);
+  check_finite(field(".spot_cutoff"), l.spot_cutoff);
+  check_finite(field(".constant_attenuation"), l.constant_attenuation);
+  check_finite(field(".linear_attenuation"), l.linear_attenuation);
+  check_finite(field(".quadratic_attenuation"), l.quadratic_attenuation);
   if (!(l.spot_exponent >= 0.0f && l.spot_exponent <= 128.0f))
-    fail(name + ".spot_exponent", num(l.spot_exponent), "is outside [0, 128]");
+    fail(field(".spot_exponent").str(), num(l.spot_exponent), "is outside [0, 128]");
   if (!((l.spot_cutoff >= 0.0f && l.spot_cutoff <= 90.0f) || l.spot_cutoff == 180.0f))
-    fail(name + ".spot_cutoff", num(l.spot_cutoff), "is outside [0, 90] and not 180");
+    fail(field(".spot_cutoff").str(), num(l.spot_cutoff), "is outside [0, 90] and not 180");
   if (l.spot_cutoff != 180.0f && l.spot_direction == glm::vec3(0.0f))
-    fail(name + ".spot_direction", "(0, 0, 0)", "is zero on a spot light (spot_cutoff " + num(l.spot_cutoff) + ")");
+    fail(field(".spot_direction").str(), "(0, 0, 0)",
+         "is zero on a spot light (spot_cutoff " + num(l.spot_cutoff) + ")");
   const float att[3] = {l.constant_attenuation, l.linear_attenuation, l.quadratic_attenuation};
   const char* att_name[3] = {".constant_attenuation", ".linear_attenuation", ".quadratic_attenuation"};
   for (int k = 0; k < 3; ++k)
-    if (att[k] < 0.0f) fail(name + att_name[k], num(att[k]), "is negative");
+    if (att[k] < 0.0f) fail(field(att_name[k]).str(), num(att[k]), "is negative");
   if (att[0] == 0.0f && att[1] == 0.0f && att[2] == 0.0f)
-    fail(name + ".constant_attenuation", "0", "with linear and quadratic also 0: the attenuation 1 / 0 is infinite");
+    fail(field(".constant_attenuation").str(), "0",
+         "with linear and quadratic also 0: the attenuation 1 / 0 is infinite");
 }
 
 }  // namespace
@@ -140,11 +158,11 @@ std::array<LightSource, kMaxLights> default_lights() {
 }
 
 void validate(const LightingState& s) {
-  for (int i = 0; i < kMaxLights; ++i) validate_light("lights[" + std::to_string(i) + "]", s.lights[i]);
-  check_finite("global_ambient", s.global_ambient);
+  for (int i = 0; i < kMaxLights; ++i) validate_light(i, s.lights[i]);
+  check_finite(Field{"global_ambient"}, s.global_ambient);
   validate_material("front", s.front);
   validate_material("back", s.back);
-  check_finite("max_shininess", s.max_shininess);
+  check_finite(Field{"max_shininess"}, s.max_shininess);
   if (s.max_shininess < 0.0f) fail("max_shininess", num(s.max_shininess), "is negative");
 }
 

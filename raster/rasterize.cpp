@@ -29,6 +29,9 @@ bool covered_interval(const SetupTriangle& t, int64_t sx0, int64_t sy, int S, in
   for (int k = 0; k < 3; ++k) {
     const int64_t e = t.ea[k] * sx0 + t.eb[k] * sy + t.ec[k];
     const int64_t step = t.ea[k] << S;
+    // E is affine in i: when it holds at both ends of [lo, hi) it holds on all of it, and the
+    // edge constrains nothing (no division: most rows of a large triangle).
+    if (lo < hi && e + step * lo >= 0 && e + step * (hi - 1) >= 0) continue;
     if (step == 0) {
       if (e < 0) return false;
     } else if (step > 0) {
