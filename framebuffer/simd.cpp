@@ -6,6 +6,8 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "framebuffer/fragment_ops.hpp"
@@ -18,11 +20,12 @@ namespace simd {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// F(a, b) of a compare function, lane by lane (a = fragment or reference, b = stored).
-template <class D, class V>
-HWY_INLINE hn::Mask<D> compare_v(D d, CompareFunc f, V a, V b) {
+// F(a, b) of a compare function, lane by lane (a = fragment or reference, b = stored). `all` is
+// the all-true mask, made once outside the caller's loop.
+template <class D, class V, class M>
+HWY_INLINE M compare_v(CompareFunc f, V a, V b, M all) {
   switch (f) {
-    case CompareFunc::Never: return hn::FirstN(d, 0);
+    case CompareFunc::Never: return hn::AndNot(all, all);
     case CompareFunc::Less: return hn::Lt(a, b);
     case CompareFunc::LEqual: return hn::Not(hn::Gt(a, b));
     case CompareFunc::Equal: return hn::Eq(a, b);
@@ -30,9 +33,9 @@ HWY_INLINE hn::Mask<D> compare_v(D d, CompareFunc f, V a, V b) {
     case CompareFunc::GEqual: return hn::Not(hn::Lt(a, b));
     case CompareFunc::NotEqual: return hn::Not(hn::Eq(a, b));
     case CompareFunc::Always:
-    case CompareFunc::None: break;
+    case CompareFunc::None: return all;
   }
-  return hn::FirstN(d, hn::Lanes(d));
+  return all;
 }
 
 // apply_stencil_op then the write mask (units.hpp stencil_update), lane by lane.
@@ -60,6 +63,12 @@ void QuantizeDepthSpan(double zrow, double dzdx, double px0, int n, const DepthQ
   const int N = static_cast<int>(hn::Lanes(df));
   const bool fits_i32 = q.is_float || q.maxv < 2147483647.0;
   int i = 0;
+  if (dzdx == 0.0 && std::isfinite(px0 + static_cast<double>(n))) {
+    // A depth plane level along the row (screen-aligned faces, full-screen passes): zrow + 0 x
+    // is zrow at every pixel, one quantization for the row.
+    std::fill_n(out, n, q(zrow + dzdx * px0));
+    return;
+  }
   if (fits_i32) {
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0), half = hn::Set(df, 0.5), maxv = hn::Set(df, q.maxv);
     const auto vrow = hn::Set(df, zrow), vd = hn::Set(df, dzdx);
@@ -110,6 +119,7 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
   const V vmax = hn::Set(d, smax), vsmask = hn::Set(d, smask), vsref = hn::Set(d, sref);
   const V vrep = hn::Set(d, sf.replace_value & smax), vwm = hn::Set(d, sf.write_mask & smax);
   const V vone = hn::Set(d, 1u);
+  const M all = hn::FirstN(d, static_cast<size_t>(N));
   // KEEP everywhere, or a write mask of 0: the test reads the stencil and nothing writes it.
   const bool stencil_updates =
       use_stencil && (sf.write_mask & smax) != 0 &&
@@ -126,14 +136,14 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
     if (use_stencil) {
       s = hn::PromoteTo(d, hn::LoadU(d16, stencil + i));
       stests += hn::CountTrue(d, alive);
-      sfail = hn::AndNot(compare_v(d, sf.func, vsref, hn::And(s, vsmask)), alive);
+      sfail = hn::AndNot(compare_v<decltype(d)>(sf.func, vsref, hn::And(s, vsmask), all), alive);
       reach = hn::AndNot(sfail, alive);
       sfails += hn::CountTrue(d, sfail);
     }
     M zp = reach;
     for (int t = 0; t < ntested; ++t) {
       ztests += hn::CountTrue(d, zp);
-      zp = hn::And(zp, compare_v(d, zfunc[t], z, hn::LoadU(d, zbuf[t] + i)));
+      zp = hn::And(zp, compare_v<decltype(d)>(zfunc[t], z, hn::LoadU(d, zbuf[t] + i), all));
     }
     const M zfail = hn::AndNot(zp, reach);
     zfails += hn::CountTrue(d, zfail);
@@ -264,11 +274,12 @@ uint64_t ApplyStencilSpan(const StencilFaceState& f, uint32_t smax, uint16_t* p,
   const uint32_t m = f.value_mask & smax;
   const auto vmax = hn::Set(d, smax), vm = hn::Set(d, m), vref = hn::Set(d, f.ref & m);
   const auto vrep = hn::Set(d, f.replace_value & smax), vwm = hn::Set(d, f.write_mask & smax);
+  const auto all = hn::FirstN(d, static_cast<size_t>(N));
   uint64_t writes = 0;
   int i = 0;
   for (; i + N <= n; i += N) {
     const auto s = hn::PromoteTo(d, hn::LoadU(d16, p + i));
-    const auto pass = compare_v(d, f.func, vref, hn::And(s, vm));
+    const auto pass = compare_v<decltype(d)>(f.func, vref, hn::And(s, vm), all);
     const auto ns = hn::IfThenElse(pass, stencil_update_v(d, f.zpass, s, vrep, vmax, vwm),
                                    stencil_update_v(d, f.sfail, s, vrep, vmax, vwm));
     const auto changed = hn::Ne(ns, s);

@@ -31,7 +31,11 @@ bool covered_interval(const SetupTriangle& t, int64_t sx0, int64_t sy, int S, in
     const int64_t step = t.ea[k] << S;
     // E is affine in i: when it holds at both ends of [lo, hi) it holds on all of it, and the
     // edge constrains nothing (no division: most rows of a large triangle).
-    if (lo < hi && e + step * lo >= 0 && e + step * (hi - 1) >= 0) continue;
+    if (lo < hi) {
+      const int64_t e_lo = e + step * lo, e_hi = e + step * (hi - 1);
+      if (e_lo >= 0 && e_hi >= 0) continue;
+      if (e_lo < 0 && e_hi < 0) return false;  // fails at both ends: everywhere between
+    }
     if (step == 0) {
       if (e < 0) return false;
     } else if (step > 0) {
@@ -139,6 +143,21 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
   const bool want_color = fs.color_write_mask != 0;
   const float* p = planes + t.attr;
 
+  // The edge functions are affine: over the rectangle of sample points their extremes are at its
+  // corners. An edge negative at all four rejects the triangle here; every edge non-negative at
+  // all four covers every pixel, and the rows need no edge solving.
+  bool inside = true;
+  {
+    const int64_t sxa = sx0, sxb = (int64_t{x1 - 1} << S) + half;
+    const int64_t sya = (int64_t{y0} << S) + half, syb = (int64_t{y1 - 1} << S) + half;
+    for (int k = 0; k < 3; ++k) {
+      const int64_t e00 = t.ea[k] * sxa + t.eb[k] * sya + t.ec[k], e10 = t.ea[k] * sxb + t.eb[k] * sya + t.ec[k];
+      const int64_t e01 = t.ea[k] * sxa + t.eb[k] * syb + t.ec[k], e11 = t.ea[k] * sxb + t.eb[k] * syb + t.ec[k];
+      if (e00 < 0 && e10 < 0 && e01 < 0 && e11 < 0) return;
+      inside = inside && e00 >= 0 && e10 >= 0 && e01 >= 0 && e11 >= 0;
+    }
+  }
+
   FragmentSpan span;
   span.facing = t.facing;
   alignas(16) float rgba[4 * kMaxSpan];
@@ -146,7 +165,7 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
   for (int y = y0; y < y1; ++y) {
     const int64_t sy = (int64_t{y} << S) + half;
     int lo = 0, hi = x1 - x0;
-    if (!covered_interval(t, sx0, sy, S, lo, hi)) continue;
+    if (!inside && !covered_interval(t, sx0, sy, S, lo, hi)) continue;
     span.x0 = x0 + lo;
     span.n = hi - lo;
     for (int i = 0; i < span.n; ++i) span.alive[i] = 1;
