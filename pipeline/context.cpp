@@ -46,13 +46,16 @@ class PassLog {
   size_t size() const { return size_; }
   PassRecord& operator[](size_t i) { return chunks_[i / kChunk][i % kChunk]; }
   const PassRecord& operator[](size_t i) const { return chunks_[i / kChunk][i % kChunk]; }
-  void push_back(PassRecord&& r) {
+  void emplace_back(PassKind kind, std::string&& label, int depth) {
     if (size_ == chunks_.size() * kChunk) {
       void* p = mmap(nullptr, kChunkBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
       if (p == MAP_FAILED) throw std::bad_alloc();
       chunks_.push_back(static_cast<PassRecord*>(p));
     }
-    new (&(*this)[size_]) PassRecord(std::move(r));
+    PassRecord* r = new (&(*this)[size_]) PassRecord;  // counters zeroed in place, once
+    r->kind = kind;
+    r->label = std::move(label);
+    r->depth = depth;
     ++size_;
   }
   void clear() {
@@ -986,7 +989,7 @@ int Context::current_pass() {
   if (!m.pass_stack.empty()) return m.pass_stack.back();
   if (m.unscoped < 0) {
     m.unscoped = static_cast<int>(m.passes.size());
-    m.passes.push_back(PassRecord{PassKind::Unscoped, "unscoped", 0, 0, {}});
+    m.passes.emplace_back(PassKind::Unscoped, "unscoped", 0);
     m.pass_slot.push_back(-1);
   }
   return m.unscoped;
@@ -999,7 +1002,7 @@ void Context::begin_pass(PassKind kind, std::string label) {
   Impl& m = *impl_;
   const int depth = static_cast<int>(m.pass_stack.size());
   m.pass_stack.push_back(static_cast<int>(m.passes.size()));
-  m.passes.push_back(PassRecord{kind, std::move(label), depth, 0, {}});
+  m.passes.emplace_back(kind, std::move(label), depth);
   m.pass_slot.push_back(-1);
 }
 
@@ -1168,12 +1171,12 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   const glm::mat3 nm = lit ? normal_matrix(mv) : glm::mat3(1.0f);
   const glm::mat4& tex = matrix(MatrixMode::Texture);
 
-  // Vertices first .. first + n - 1 into m.vertices[0 .. n - 1].
-  auto transform = [&](size_t first, size_t n) {
-    m.vertices.resize(n);
+  // Vertices first .. first + n - 1 into to[0 .. n - 1]. Reads the Context's state only, so
+  // chunks of one draw may run on several threads.
+  auto transform = [&](size_t first, size_t n, ClipVertex* to) {
     for (size_t j = 0; j < n; ++j) {
       const size_t i = first + j;
-      ClipVertex& out = m.vertices[j];
+      ClipVertex& out = to[j];
       for (float& x : out.var) x = 0.0f;  // slots this draw does not use still interpolate as 0
       const glm::vec4 p(v.positions[i], 1.0f);
       const glm::vec4 clip = mvp * p;
@@ -1236,14 +1239,17 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     cmd.capture = static_cast<int>(m.capture_draws++);
     m.batch_captures = true;
   }
-  // Primitive i / per (a line uses a and b) set up and binned.
-  auto assemble = [&](size_t i, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c2) {
-    const size_t before = m.store.tris.size();
-    if (lines) setup_line(a, b, rs, m.store, c);
-    else setup_triangle(a, b, c2, rs, m.store, c);
-    m.tri_primitive.resize(m.store.tris.size(), static_cast<uint32_t>(i / per));
-    // Bin what was set up.
-    for (size_t t = before; t < m.store.tris.size(); ++t) {
+  // Primitive i / per (a line uses a and b) set up into `store`, each triangle's primitive
+  // recorded in `prim`.
+  auto setup = [&](size_t i, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c2, TriangleStore& store,
+                   std::vector<uint32_t>& prim, UnitCounters& cc) {
+    if (lines) setup_line(a, b, rs, store, cc);
+    else setup_triangle(a, b, c2, rs, store, cc);
+    prim.resize(store.tris.size(), static_cast<uint32_t>(i / per));
+  };
+  // The batch's triangles from `from` on, binned to the tiles their rectangles touch.
+  auto bin_from = [&](size_t from) {
+    for (size_t t = from; t < m.store.tris.size(); ++t) {
       const SetupTriangle& st = m.store.tris[t];
       const int tx0 = st.x0 / m.tile, tx1 = (st.x1 - 1) / m.tile;
       const int ty0 = st.y0 / m.tile, ty1 = (st.y1 - 1) / m.tile;
@@ -1255,20 +1261,81 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
       c.setup_tile_bins += static_cast<uint64_t>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
     }
   };
-  if (indices.empty()) {
+  const size_t nprim = count / per;
+  constexpr size_t kPartPrimitives = 2048;
+  if (pool_->size() > 1 && nprim >= 4 * kPartPrimitives) {
+    // A large draw: the geometry stage in parts on every thread (transform and setup of
+    // kPartPrimitives primitives each), the parts' triangles then appended in order, so the
+    // store is the one a single thread builds, bit for bit.
+    if (!indices.empty()) {
+      m.vertices.resize(nv);
+      const size_t nparts = (nv + kPartPrimitives - 1) / kPartPrimitives;
+      pool_->run(static_cast<int>(nparts), [&](int k) {
+        const size_t first = static_cast<size_t>(k) * kPartPrimitives;
+        transform(first, std::min(kPartPrimitives, nv - first), m.vertices.data() + first);
+      });
+    }
+    struct Part {
+      TriangleStore store;
+      std::vector<uint32_t> prim;
+      UnitCounters c;
+      std::vector<ClipVertex> v;
+    };
+    const size_t nparts = (nprim + kPartPrimitives - 1) / kPartPrimitives;
+    std::vector<Part> parts(nparts);
+    pool_->run(static_cast<int>(nparts), [&](int k) {
+      Part& part = parts[static_cast<size_t>(k)];
+      const size_t p0 = static_cast<size_t>(k) * kPartPrimitives, np = std::min(kPartPrimitives, nprim - p0);
+      if (indices.empty()) {
+        part.v.resize(np * per);
+        transform(p0 * per, np * per, part.v.data());
+        for (size_t j = 0; j < np; ++j) {
+          const ClipVertex* q = part.v.data() + j * per;
+          setup((p0 + j) * per, q[0], q[1], q[per - 1], part.store, part.prim, part.c);
+        }
+      } else {
+        for (size_t j = 0; j < np; ++j) {
+          const size_t i = (p0 + j) * per;
+          setup(i, m.vertices[indices[i]], m.vertices[indices[i + 1]], m.vertices[indices[i + per - 1]], part.store,
+                part.prim, part.c);
+        }
+      }
+    });
+    for (Part& part : parts) {
+      const size_t from = m.store.tris.size();
+      const uint32_t plane_base = static_cast<uint32_t>(m.store.planes.size());
+      for (SetupTriangle t : part.store.tris) {
+        t.attr += plane_base;
+        m.store.tris.push_back(t);
+      }
+      m.store.planes.insert(m.store.planes.end(), part.store.planes.begin(), part.store.planes.end());
+      m.tri_primitive.insert(m.tri_primitive.end(), part.prim.begin(), part.prim.end());
+      c += part.c;
+      bin_from(from);
+    }
+  } else if (indices.empty()) {
     // Non-indexed: transform and assemble a chunk at a time, so the transformed vertices are
     // still in the cache when their primitives are set up (the same operations, vertex by vertex).
     constexpr size_t kChunk = 3 * 2 * 128;  // whole triangles and whole lines
+    m.vertices.resize(kChunk);
     for (size_t first = 0; first < nv; first += kChunk) {
       const size_t n = std::min(kChunk, nv - first);
-      transform(first, n);
-      for (size_t i = 0; i < n; i += per)
-        assemble(first + i, m.vertices[i], m.vertices[i + 1], m.vertices[i + per - 1]);
+      transform(first, n, m.vertices.data());
+      for (size_t i = 0; i < n; i += per) {
+        const size_t from = m.store.tris.size();
+        setup(first + i, m.vertices[i], m.vertices[i + 1], m.vertices[i + per - 1], m.store, m.tri_primitive, c);
+        bin_from(from);
+      }
     }
   } else {
-    transform(0, nv);
-    for (size_t i = 0; i < count; i += per)
-      assemble(i, m.vertices[indices[i]], m.vertices[indices[i + 1]], m.vertices[indices[i + per - 1]]);
+    m.vertices.resize(nv);
+    transform(0, nv, m.vertices.data());
+    for (size_t i = 0; i < count; i += per) {
+      const size_t from = m.store.tris.size();
+      setup(i, m.vertices[indices[i]], m.vertices[indices[i + 1]], m.vertices[indices[i + per - 1]], m.store,
+            m.tri_primitive, c);
+      bin_from(from);
+    }
   }
   cmd.tri_end = static_cast<uint32_t>(m.store.tris.size());
   push_command(std::move(cmd));

@@ -306,6 +306,68 @@ TEST(Invariance, TileSizeAndThreadCount) {
   }
 }
 
+// A draw of more than 8,192 primitives runs its geometry stage in parts on every thread
+// (pipeline/context.cpp): the parts' triangles are appended in order, so the bits, the counters
+// and the query are those of one thread, indexed or not, lit or not, triangles and lines.
+TEST(Invariance, LargeDrawsInPartsEqualOneThread) {
+  std::mt19937 g(77);
+  std::vector<Tri> tris;
+  for (int i = 0; i < 12000; ++i) tris.push_back(random_tri(g, 0.3f, 1.0f));
+  std::vector<Seg> segs;
+  for (int i = 0; i < 9000; ++i) {
+    const Tri t = random_tri(g, 0.5f, 0.5f);
+    segs.push_back({{t.p[0], t.p[1]}, {t.c[0], t.c[1]}});
+  }
+  auto run = [&](int threads, bool indexed) {
+    Context ctx(stream_hw(W, H, 8, 32, threads));
+    ctx.matrix_mode(MatrixMode::Projection);
+    ctx.perspective(55.0f, static_cast<float>(W) / H, 1.0f, 40.0f);
+    ctx.matrix_mode(MatrixMode::ModelView);
+    ctx.clear(kClearColor | kClearDepth | kClearStencil);
+    ctx.stencil_enable(true);
+    ctx.stencil_func(CompareFunc::Always, 0, 0xff);
+    ctx.stencil_op(StencilOp::Keep, StencilOp::Incr, StencilOp::Incr);
+    ctx.depth_function(0, CompareFunc::LEqual);
+    ctx.depth_write(0);
+    ctx.cull_face(CullMode::Back);
+    Options o;
+    o.indexed = indexed;
+    o.rotation = kRandomRotation;
+    std::mt19937 rot(5);
+    const int q = ctx.begin_query();
+    draw_tris(ctx, tris, 0, tris.size(), o, rot);
+    ctx.end_query();
+    ctx.cull_face(CullMode::None);
+    ctx.blend_function(BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha);
+    ctx.lighting_enable(true);
+    ctx.light_enable(0, true);
+    ctx.color_material(true);
+    draw_tris(ctx, tris, 0, tris.size(), o, rot);
+    ctx.lighting_enable(false);
+    ctx.blend_function(BlendFactor::One, BlendFactor::One);
+    draw_segs(ctx, segs, o, rot);
+    Output out;
+    out.queries.push_back(ctx.query_result(q));
+    out.color = ctx.read_color(0).rgba8;
+    out.depth0 = ctx.read_depth(0).values;
+    out.depth1 = ctx.read_depth(1).values;
+    out.stencil = ctx.read_stencil().values;
+    out.counters = ctx.stats().total;
+    return out;
+  };
+  for (const bool indexed : {false, true}) {
+    SCOPED_TRACE(::testing::Message() << "indexed=" << indexed);
+    const Output ref = run(1, indexed);
+    EXPECT_GT(ref.counters.clip_primitives_clipped, 100u);
+    EXPECT_GT(ref.counters.setup_triangles_culled, 1000u);
+    EXPECT_GT(ref.queries[0], 10000u);
+    for (const int threads : {2, 3}) {
+      SCOPED_TRACE(::testing::Message() << "threads=" << threads);
+      expect_same(run(threads, indexed), ref, true);
+    }
+  }
+}
+
 // =====================================================================================
 // 2. Vertex rotation (and index lists).
 // =====================================================================================
