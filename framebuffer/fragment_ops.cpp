@@ -160,65 +160,89 @@ void color_stage_flat(const FragmentState& st, FrameBuffers& fb, const FragmentS
   color_stage(st, fb, span, rgba, c);
 }
 
-void clear_rect(const ClearRequest& req, FrameBuffers& fb, const Rect& r, UnitCounters& c) {
+bool clear_overwrites(const ClearRequest& later, const Rect& later_rect, const ClearRequest& earlier,
+                      const Rect& earlier_rect, const HardwareConfig& hw) {
+  if (earlier_rect.empty()) return true;
+  const Rect both = intersect(later_rect, earlier_rect);
+  if (both.x != earlier_rect.x || both.y != earlier_rect.y || both.width != earlier_rect.width ||
+      both.height != earlier_rect.height)
+    return false;
+  if ((earlier.color_buffers & ~later.color_buffers) != 0 || (earlier.depth_buffers & ~later.depth_buffers) != 0)
+    return false;
+  if (earlier.color_buffers != 0 && (earlier.color_write_mask & ~later.color_write_mask) != 0) return false;
+  const uint32_t smax = stencil_max(hw.stencil_bits);
+  if (earlier.stencil && !(later.stencil && (earlier.stencil_write_mask & ~later.stencil_write_mask & smax) == 0))
+    return false;
+  return !earlier.accum || later.accum;
+}
+
+void clear_rect(const ClearRequest& req, FrameBuffers& fb, const Rect& r, UnitCounters& c, bool store) {
   const HardwareConfig& hw = fb.config();
   const uint64_t npix = static_cast<uint64_t>(r.width) * r.height;
   if (npix == 0) return;
+  // Without store the unit is asked for every pixel and counts them, but nothing reaches the
+  // buffers: no memory traffic.
+  const uint64_t stored = store ? npix : 0;
   for (int b = 0; b < hw.color_buffers; ++b) {
     if (!(req.color_buffers & (1u << b))) continue;
     const uint32_t wm = req.color_write_mask;
     if (hw.color_format == ColorFormat::RGBA8) {
       const uint32_t v =
           pack8({unorm8(req.color[0]), unorm8(req.color[1]), unorm8(req.color[2]), unorm8(req.color[3])});
-      fb.for_each_run(r, [&](int, int, int n, size_t i) {
-        uint32_t* p = fb.color8(b) + i;
-        for (int k = 0; k < n; ++k) p[k] = (p[k] & ~wm) | (v & wm);
-      });
-      c.memory_bytes_written += npix * 4;
+      if (store)
+        fb.for_each_run(r, [&](int, int, int n, size_t i) {
+          uint32_t* p = fb.color8(b) + i;
+          for (int k = 0; k < n; ++k) p[k] = (p[k] & ~wm) | (v & wm);
+        });
+      c.memory_bytes_written += stored * 4;
     } else {
-      fb.for_each_run(r, [&](int, int, int n, size_t i) {
-        float* p = fb.color32f(b) + i * 4;
-        for (int k = 0; k < n; ++k)
-          for (int ch = 0; ch < 4; ++ch)
-            if (channel_written(wm, ch)) p[4 * k + ch] = req.color[ch];
-      });
-      c.memory_bytes_written += npix * 16;
+      if (store)
+        fb.for_each_run(r, [&](int, int, int n, size_t i) {
+          float* p = fb.color32f(b) + i * 4;
+          for (int k = 0; k < n; ++k)
+            for (int ch = 0; ch < 4; ++ch)
+              if (channel_written(wm, ch)) p[4 * k + ch] = req.color[ch];
+        });
+      c.memory_bytes_written += stored * 16;
     }
     c.fullscreen_clear_pixels += npix;
   }
   for (int b = 0; b < hw.depth_buffers; ++b) {
     if (!(req.depth_buffers & (1u << b))) continue;
-    fb.for_each_run(r, [&](int, int, int n, size_t i) { std::fill_n(fb.depth(b) + i, n, req.depth[b]); });
+    if (store) fb.for_each_run(r, [&](int, int, int n, size_t i) { std::fill_n(fb.depth(b) + i, n, req.depth[b]); });
     c.fullscreen_clear_pixels += npix;
-    c.memory_bytes_written += npix * 4;
+    c.memory_bytes_written += stored * 4;
   }
   if (req.stencil && fb.has_stencil()) {
     const uint32_t wm = req.stencil_write_mask & stencil_max(hw.stencil_bits);
     const uint32_t v = req.stencil_value & wm;
-    fb.for_each_run(r, [&](int, int, int n, size_t i) {
-      uint16_t* p = fb.stencil() + i;
-      for (int k = 0; k < n; ++k) p[k] = static_cast<uint16_t>((p[k] & ~wm) | v);
-    });
+    if (store)
+      fb.for_each_run(r, [&](int, int, int n, size_t i) {
+        uint16_t* p = fb.stencil() + i;
+        for (int k = 0; k < n; ++k) p[k] = static_cast<uint16_t>((p[k] & ~wm) | v);
+      });
     c.fullscreen_clear_pixels += npix;
-    c.memory_bytes_written += npix * 2;
+    c.memory_bytes_written += stored * 2;
   }
   if (req.accum && fb.has_accum()) {
     if (hw.accum_format == AccumFormat::Float32) {
-      fb.for_each_run(r, [&](int, int, int n, size_t i) {
-        float* p = fb.accum32f() + i * 4;
-        for (int k = 0; k < n; ++k)
-          for (int ch = 0; ch < 4; ++ch) p[4 * k + ch] = req.accum_value[ch];
-      });
-      c.memory_bytes_written += npix * 16;
+      if (store)
+        fb.for_each_run(r, [&](int, int, int n, size_t i) {
+          float* p = fb.accum32f() + i * 4;
+          for (int k = 0; k < n; ++k)
+            for (int ch = 0; ch < 4; ++ch) p[4 * k + ch] = req.accum_value[ch];
+        });
+      c.memory_bytes_written += stored * 16;
     } else {
       int16_t q[4];
       for (int ch = 0; ch < 4; ++ch) q[ch] = saturate16(accum_fixed(req.accum_value[ch]));
-      fb.for_each_run(r, [&](int, int, int n, size_t i) {
-        int16_t* p = fb.accum16() + i * 4;
-        for (int k = 0; k < n; ++k)
-          for (int ch = 0; ch < 4; ++ch) p[4 * k + ch] = q[ch];
-      });
-      c.memory_bytes_written += npix * 8;
+      if (store)
+        fb.for_each_run(r, [&](int, int, int n, size_t i) {
+          int16_t* p = fb.accum16() + i * 4;
+          for (int k = 0; k < n; ++k)
+            for (int ch = 0; ch < 4; ++ch) p[4 * k + ch] = q[ch];
+        });
+      c.memory_bytes_written += stored * 8;
     }
     c.fullscreen_clear_pixels += npix;
   }

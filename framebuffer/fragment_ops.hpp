@@ -50,7 +50,14 @@ struct ClearRequest {
   bool accum = false;
   std::array<float, 4> accum_value{0, 0, 0, 0};
 };
-void clear_rect(const ClearRequest& req, FrameBuffers& fb, const Rect& r, UnitCounters& c);
+// With store = false the clear is counted but writes nothing: a later clear overwrites all of it
+// (clear_overwrites), so its stores are dead.
+void clear_rect(const ClearRequest& req, FrameBuffers& fb, const Rect& r, UnitCounters& c, bool store = true);
+// Whether clearing `later` within later_rect leaves every value `earlier` wrote within
+// earlier_rect overwritten: each buffer earlier writes, later writes too, over a rectangle that
+// contains earlier's, through a write mask that contains earlier's.
+bool clear_overwrites(const ClearRequest& later, const Rect& later_rect, const ClearRequest& earlier,
+                      const Rect& earlier_rect, const HardwareConfig& hw);
 
 // applystencil: the stencil test and update of every pixel at once, no geometry (section 2.3).
 // The depth test counts as passed: fail pixels take sfail, the others zpass (front face state).

@@ -1371,8 +1371,9 @@ void Context::flush() {
     const std::vector<uint32_t>& bin = m.bins[static_cast<size_t>(tile)];
     TileResult& out = results[static_cast<size_t>(slot)];
     size_t cursor = 0;
-    for (const uint32_t ci : m.tile_commands[static_cast<size_t>(tile)]) {
-      const Command& cmd = m.commands[ci];
+    const std::vector<uint32_t>& list = m.tile_commands[static_cast<size_t>(tile)];
+    for (size_t li = 0; li < list.size(); ++li) {
+      const Command& cmd = m.commands[list[li]];
       if (out.runs.empty() || out.runs.back().pass != cmd.pass) out.runs.push_back(PassRun{cmd.pass, {}});
       UnitCounters& c = out.runs.back().c;
       switch (cmd.type) {
@@ -1406,7 +1407,16 @@ void Context::flush() {
           if (cmd.query >= 0) out.queries.emplace_back(cmd.query, c.occlusion_passed - before);
           break;
         }
-        case Command::Type::Clear: clear_rect(cmd.clear, *fb_, intersect(cmd.rect, tr), c); break;
+        case Command::Type::Clear: {
+          // A clear the tile's next command, another clear, wholly overwrites is counted but not
+          // stored (back-to-back clears, as a tiler discards a tile's cleared work).
+          const Rect r = intersect(cmd.rect, tr);
+          const Command* next = li + 1 < list.size() ? &m.commands[list[li + 1]] : nullptr;
+          const bool dead = next && next->type == Command::Type::Clear &&
+                            clear_overwrites(next->clear, intersect(next->rect, tr), cmd.clear, r, hw_);
+          clear_rect(cmd.clear, *fb_, r, c, !dead);
+          break;
+        }
         case Command::Type::ApplyStencil: apply_stencil_rect(cmd.stencil, *fb_, intersect(cmd.rect, tr), c); break;
         case Command::Type::Accum: accum_rect(cmd.accum, *fb_, intersect(cmd.rect, tr), c); break;
         case Command::Type::CopyDepth: copy_depth_rect(cmd.src, cmd.dst, *fb_, intersect(cmd.rect, tr), c); break;

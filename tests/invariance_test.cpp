@@ -368,6 +368,52 @@ TEST(Invariance, LargeDrawsInPartsEqualOneThread) {
   }
 }
 
+// Back-to-back clears within a batch: a clear its tile's next clear wholly overwrites stores
+// nothing (pipeline/context.cpp). Random buffers, values, write masks and scissors, recorded
+// back to back or each in its own batch (a finish after each): the same buffers and the same
+// counts, with less memory written.
+TEST(Invariance, BackToBackClearsEqualClearsOneAtATime) {
+  auto run = [](uint32_t seed, bool batched) {
+    std::mt19937 g(seed);
+    HardwareConfig hw = stream_hw(W, H, 8, 32, 2);
+    hw.accum_format = AccumFormat::Int16;
+    Context ctx(hw);
+    for (int i = 0; i < 40; ++i) {
+      ctx.clear_color(vec4(unit(g), unit(g), unit(g), unit(g)));
+      ctx.clear_depth(unit(g));
+      ctx.clear_stencil(static_cast<uint32_t>(g() & 0xFFu));
+      ctx.clear_accum(vec4(unit(g), -unit(g), unit(g), unit(g)));
+      ctx.color_write_mask(uni_int(g, 3) == 0 ? static_cast<uint32_t>(g()) : 0xFFFFFFFFu);
+      ctx.stencil_write_mask(uni_int(g, 3) == 0 ? static_cast<uint32_t>(g()) : 0xFFFFFFFFu);
+      const bool scissor = uni_int(g, 3) == 0;
+      ctx.scissor(uni_int(g, W), uni_int(g, H), uni_int(g, W), uni_int(g, H));
+      ctx.scissor_enable(scissor);
+      const uint32_t bits[] = {kClearDepth | kClearStencil, kClearColor, kClearDepth, kClearStencil,
+                               kClearColor | kClearDepth | kClearStencil | kClearAccum};
+      ctx.clear(bits[uni_int(g, 5)]);
+      if (!batched) ctx.finish();
+    }
+    Output out;
+    out.color = ctx.read_color(0).rgba8;
+    out.depth0 = ctx.read_depth(0).values;
+    out.stencil = ctx.read_stencil().values;
+    const AccumImage a = ctx.read_accum();
+    for (int16_t v : a.raw16) out.queries.push_back(static_cast<uint64_t>(static_cast<uint16_t>(v)));
+    out.counters = ctx.stats().total;
+    return out;
+  };
+  uint64_t saved = 0;
+  for (uint32_t seed = 1; seed <= 6; ++seed) {
+    SCOPED_TRACE(::testing::Message() << "seed=" << seed);
+    Output batched = run(seed, true), single = run(seed, false);
+    EXPECT_LE(batched.counters.memory_bytes_written, single.counters.memory_bytes_written);
+    saved += single.counters.memory_bytes_written - batched.counters.memory_bytes_written;
+    batched.counters.memory_bytes_written = single.counters.memory_bytes_written = 0;
+    expect_same(batched, single, true);
+  }
+  EXPECT_GT(saved, 0u);  // some clears were wholly overwritten
+}
+
 // =====================================================================================
 // 2. Vertex rotation (and index lists).
 // =====================================================================================
