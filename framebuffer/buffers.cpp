@@ -2,7 +2,43 @@
 
 #include "framebuffer/units.hpp"
 
+#include <cstdlib>
+#include <new>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
 namespace onyx {
+
+namespace {
+constexpr size_t kHugePage = size_t{2} << 20;
+constexpr size_t kLarge = size_t{1} << 20;  // from here on a plane is mapped, not heap memory
+constexpr std::align_val_t kLineAlign{64};
+}  // namespace
+
+// A frame's planes are megabytes that every pass walks: in 4 KB pages the first touch of each
+// takes a page fault (expensive under a hypervisor) and the walks miss the TLB. A large plane is
+// aligned to 2 MB and asks for transparent huge pages, and its pages are populated in one call.
+void* allocate_plane(size_t bytes) {
+  if (bytes < kLarge) return ::operator new(bytes, kLineAlign);
+  const size_t size = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  void* p = std::aligned_alloc(kHugePage, size);
+  if (!p) throw std::bad_alloc();
+#ifdef __linux__
+  madvise(p, size, MADV_HUGEPAGE);  // advice: ignored where THP is off
+#ifndef MADV_POPULATE_WRITE
+#define MADV_POPULATE_WRITE 23  // Linux 5.14
+#endif
+  madvise(p, size, MADV_POPULATE_WRITE);  // an older kernel refuses: the pages fault as usual
+#endif
+  return p;
+}
+
+void free_plane(void* p, size_t bytes) {
+  if (bytes < kLarge) ::operator delete(p, kLineAlign);
+  else std::free(p);
+}
 
 FrameBuffers::FrameBuffers(const HardwareConfig& hw) : hw_(hw) {
   hw_.validate();
@@ -10,6 +46,8 @@ FrameBuffers::FrameBuffers(const HardwareConfig& hw) : hw_(hw) {
   tiles_x_ = (hw_.width + tile_ - 1) / tile_;
   const int tiles_y = (hw_.height + tile_ - 1) / tile_;
   tile_area_ = static_cast<size_t>(tile_) * tile_;
+  for (int k = 0; k < 31; ++k)
+    if ((1 << k) == tile_) shift_ = k;
   storage_ = static_cast<size_t>(tiles_x_) * tiles_y * tile_area_;
 }
 

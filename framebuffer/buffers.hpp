@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <new>
 #include <vector>
 
 #include "framebuffer/config.hpp"
@@ -18,16 +17,19 @@
 
 namespace onyx {
 
-// Storage aligned to a cache line (and to the widest SIMD register).
+// Plane memory: aligned to a cache line (and to the widest SIMD register); a large plane in
+// huge pages where the system offers them, its pages populated at once (buffers.cpp).
+void* allocate_plane(size_t bytes);
+void free_plane(void* p, size_t bytes);
+
 template <typename T>
 struct CacheLineAllocator {
   using value_type = T;
-  static constexpr std::align_val_t kAlign{64};
   CacheLineAllocator() = default;
   template <typename U>
   explicit CacheLineAllocator(const CacheLineAllocator<U>&) {}
-  T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
-  void deallocate(T* p, size_t) { ::operator delete(p, kAlign); }
+  T* allocate(size_t n) { return static_cast<T*>(allocate_plane(n * sizeof(T))); }
+  void deallocate(T* p, size_t n) { free_plane(p, n * sizeof(T)); }
   bool operator==(const CacheLineAllocator&) const { return true; }
 };
 template <typename T>
@@ -49,7 +51,8 @@ class FrameBuffers {
   // The element index of pixel (x, y) in every buffer (times 4 for the 4-channel ones). The
   // pixels of one row of one tile are contiguous: a span within a tile is index(x0, y) + i.
   size_t index(int x, int y) const {
-    const int tx = x / tile_, ty = y / tile_;
+    // Coordinates are non-negative: a power-of-two tile divides by shifting.
+    const int tx = shift_ >= 0 ? x >> shift_ : x / tile_, ty = shift_ >= 0 ? y >> shift_ : y / tile_;
     return (static_cast<size_t>(ty) * tiles_x_ + tx) * tile_area_ + static_cast<size_t>(y - ty * tile_) * tile_ +
            static_cast<size_t>(x - tx * tile_);
   }
@@ -106,6 +109,7 @@ class FrameBuffers {
  private:
   HardwareConfig hw_;
   int tile_ = 64, tiles_x_ = 1;
+  int shift_ = -1;  // log2(tile_) when tile_ is a power of two
   size_t tile_area_ = 0, storage_ = 0;
   Plane<uint32_t> color8_[HardwareConfig::kMaxColorBuffers];
   Plane<float> color32f_[HardwareConfig::kMaxColorBuffers];

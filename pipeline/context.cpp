@@ -1471,10 +1471,12 @@ ColorImage Context::read_color(int buffer) {
   img.format = hw_.color_format;
   const size_t n = fb_->pixel_count();
   if (hw_.color_format == ColorFormat::RGBA8) {
-    std::vector<uint32_t> packed(n);
-    fb_->to_row_major(fb_->color8(buffer), 1, packed.data());
     img.rgba8.resize(n * 4);
-    std::memcpy(img.rgba8.data(), packed.data(), n * 4);
+    const uint32_t* plane = fb_->color8(buffer);
+    fb_->for_each_run(Rect{0, 0, hw_.width, hw_.height}, [&](int x, int y, int len, size_t i) {
+      std::memcpy(img.rgba8.data() + (static_cast<size_t>(y) * hw_.width + x) * 4, plane + i,
+                  static_cast<size_t>(len) * 4);
+    });
   } else {
     img.rgba32f.resize(n * 4);
     fb_->to_row_major(fb_->color32f(buffer), 4, img.rgba32f.data());
