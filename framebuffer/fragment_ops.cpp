@@ -147,6 +147,11 @@ void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& 
   }
 }
 
+void color_stage_packed(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const uint32_t* src8,
+                        UnitCounters& c) {
+  if (st.color_write_mask != 0) color_stage8(st, fb, span, src8, 0, c);
+}
+
 void color_stage_flat(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const float* rgba4,
                       UnitCounters& c) {
   if (st.color_write_mask == 0) return;

@@ -34,6 +34,9 @@ int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, Fra
 // Blend and write the alive fragments; rgba holds 4 floats per span slot, clamped to [0, 1].
 void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const float* rgba,
                  UnitCounters& c);
+// The same from packed RGBA8 sources (one per slot; RGBA8 colour buffers only).
+void color_stage_packed(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const uint32_t* src8,
+                        UnitCounters& c);
 // The same with one colour (4 floats in [0, 1]) at every slot: a flat-shaded or unlit span.
 void color_stage_flat(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const float* rgba4,
                       UnitCounters& c);

@@ -356,6 +356,48 @@ void ReturnSpanInt16To8(const int16_t* accum, int n, double v, uint32_t wm, uint
   }
 }
 
+// Gouraud colour of a span, packed RGBA8: per pixel the rasterizer's float operations in its
+// order (dx = (x + 1/2) - ax; w = 1 / (1/w plane); channel = clamp(plane * w, 0, 1)), then unorm8.
+void GouraudSpan8(const float* p, float ax, float dy, int x0, int n, uint32_t* out) {
+  const hn::ScalableTag<double> dd;
+  const hn::Rebind<float, decltype(dd)> df;
+  const hn::Rebind<int32_t, decltype(dd)> di;
+  const hn::Rebind<uint32_t, decltype(dd)> du;
+  const int N = static_cast<int>(hn::Lanes(dd));
+  const auto half = hn::Set(df, 0.5f), vax = hn::Set(df, ax), one = hn::Set(df, 1.0f), zero = hn::Zero(df);
+  const auto d255 = hn::Set(dd, 255.0), dhalf = hn::Set(dd, 0.5), dzero = hn::Zero(dd), done = hn::Set(dd, 1.0);
+  // q0 + q1 dx + q2 dy of plane k (k = -1: 1/w), evaluated left to right as plane_at does.
+  auto plane = [&](int k, decltype(half) dx) {
+    const float* q = p + 3 * (k + 1);
+    return hn::Add(hn::Add(hn::Set(df, q[0]), hn::Mul(hn::Set(df, q[1]), dx)), hn::Set(df, q[2] * dy));
+  };
+  int i = 0;
+  for (; i + N <= n; i += N) {
+    const auto dx = hn::Sub(hn::Add(hn::Iota(df, static_cast<float>(x0 + i)), half), vax);
+    const auto w = hn::Div(one, plane(-1, dx));
+    auto packed = hn::Zero(du);
+    for (int ch = 0; ch < 4; ++ch) {
+      auto v = hn::Mul(plane(ch, dx), w);  // varyings 0..3 are the colour
+      v = hn::IfThenElse(hn::Lt(v, zero), zero, hn::IfThenElse(hn::Lt(one, v), one, v));  // std::clamp
+      const auto vd = hn::PromoteTo(dd, v);
+      auto b = hn::IfThenElseZero(hn::Gt(vd, dzero), hn::Add(hn::Mul(vd, d255), dhalf));
+      b = hn::IfThenElse(hn::Ge(vd, done), d255, b);
+      packed = hn::Or(packed, hn::ShiftLeftSame(hn::BitCast(du, hn::DemoteTo(di, b)), 8 * ch));
+    }
+    hn::StoreU(packed, du, out + i);
+  }
+  for (; i < n; ++i) {
+    const float dx = (static_cast<float>(x0 + i) + 0.5f) - ax;
+    const float w = 1.0f / ((p[0] + p[1] * dx) + p[2] * dy);
+    uint32_t packed = 0;
+    for (int ch = 0; ch < 4; ++ch) {
+      const float* q = p + 3 * (ch + 1);
+      packed |= static_cast<uint32_t>(unorm8(std::clamp(((q[0] + q[1] * dx) + q[2] * dy) * w, 0.0f, 1.0f))) << (8 * ch);
+    }
+    out[i] = packed;
+  }
+}
+
 // The instruction set of the code the dispatch runs.
 int64_t DispatchedTarget() { return HWY_TARGET; }
 
@@ -375,6 +417,7 @@ HWY_EXPORT(ApplyStencilSpan);
 HWY_EXPORT(AccumulateSpan8Int16);
 HWY_EXPORT(ReturnSpanInt16To8);
 HWY_EXPORT(DispatchedTarget);
+HWY_EXPORT(GouraudSpan8);
 
 void quantize_depth_span(double zrow, double dzdx, double px0, int n, const DepthQuantizer& q, uint32_t* out) {
   HWY_DYNAMIC_DISPATCH(QuantizeDepthSpan)(zrow, dzdx, px0, n, q, out);
@@ -397,6 +440,10 @@ void return_span_int16_8(const int16_t* accum, int n, double v, uint32_t wm, uin
 }
 
 std::string target_name_of(int64_t target) { return hwy::TargetName(target); }
+
+void gouraud_span8(const float* planes, float ax, float dy, int x0, int n, uint32_t* out) {
+  HWY_DYNAMIC_DISPATCH(GouraudSpan8)(planes, ax, dy, x0, n, out);
+}
 
 int64_t dispatched_target() { return HWY_DYNAMIC_DISPATCH(DispatchedTarget)(); }
 

@@ -46,6 +46,12 @@ void accumulate_span8_int16(const uint32_t* color, int n, double v, bool load, i
 // c = round_to_byte(a v 255 / 32767).
 void return_span_int16_8(const int16_t* accum, int n, double v, uint32_t wm, uint32_t* color);
 
+// The Gouraud colour of n pixels from (x0 + 1/2, row) packed as RGBA8: `planes` holds the plane
+// of 1/w then the colour channels' planes over w, each {a, d/dx, d/dy} about the reference x ax;
+// dy is the row's offset from the reference y. Per pixel the scalar rasterizer's float operations
+// in its order, clamped to [0, 1], then unorm8 (raster/rasterize.cpp).
+void gouraud_span8(const float* planes, float ax, float dy, int x0, int n, uint32_t* out);
+
 // The instruction set the dispatch runs now (Highway's bit) and its name ("AVX3" = AVX-512,
 // "AVX2", "SSE4", "SSSE3", "SCALAR", ...).
 int64_t dispatched_target();

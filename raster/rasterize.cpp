@@ -223,6 +223,12 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
       }
       for (int i = 0; i < span.n; ++i)
         for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = flat[ch];
+    } else if (fb.config().color_format == ColorFormat::RGBA8 && !capture && !sh.texture.enabled && !sh.fog.enabled) {
+      // Gouraud colour straight to packed RGBA8 (the same float operations, in SIMD).
+      alignas(64) uint32_t src8[kMaxSpan];
+      simd::gouraud_span8(p, t.ax, dy, span.x0, span.n, src8);
+      color_stage_packed(fs, fb, span, src8, c);
+      continue;
     } else {
       for (int i = 0; i < span.n; ++i) {
         if (!span.alive[i]) continue;

@@ -4,6 +4,7 @@
 // state, random buffer contents and spans of every length up to the longest tile row.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -229,6 +230,30 @@ TEST_P(SimdTarget, AccumulationSpansEqualTheAccumulationUnit) {
       simd::return_span_int16_8(accum, n, v, wm, out);
       for (int i = 0; i < n; ++i) ASSERT_EQ(out[i], expect[i]) << "v " << v << " i " << i;
     }
+}
+
+TEST_P(SimdTarget, GouraudSpanEqualsTheRasterizersFloatOperations) {
+  Rng rng(17);
+  std::uniform_real_distribution<float> u(-2.0f, 2.0f), small(-0.05f, 0.05f), pos(50.0f, 900.0f);
+  for (int trial = 0; trial < 400; ++trial) {
+    float planes[15];  // 1/w, then r, g, b, a over w: {a, d/dx, d/dy}
+    for (int k = 0; k < 15; ++k) planes[k] = k % 3 == 0 ? u(rng.gen) : small(rng.gen);
+    planes[0] = trial % 40 == 0 ? 0.0f : std::abs(planes[0]) + 0.1f;  // 1/w > 0; once 0: w infinite
+    const float ax = pos(rng.gen), dy = small(rng.gen) * 100.0f;
+    const int x0 = rng.pick(800), n = 1 + rng.pick(kMaxSpan);
+    uint32_t out[kMaxSpan];
+    simd::gouraud_span8(planes, ax, dy, x0, n, out);
+    for (int i = 0; i < n; ++i) {
+      const float dx = (static_cast<float>(x0 + i) + 0.5f) - ax;
+      const float w = 1.0f / (planes[0] + planes[1] * dx + planes[2] * dy);
+      uint32_t want = 0;
+      for (int ch = 0; ch < 4; ++ch) {
+        const float* q = planes + 3 * (ch + 1);
+        want |= static_cast<uint32_t>(unorm8(std::clamp((q[0] + q[1] * dx + q[2] * dy) * w, 0.0f, 1.0f))) << (8 * ch);
+      }
+      ASSERT_EQ(out[i], want) << "trial " << trial << " pixel " << i;
+    }
+  }
 }
 
 }  // namespace
