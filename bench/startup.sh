@@ -96,7 +96,7 @@ for bin in "$onyx" "${baselines[@]}"; do measure "$bin"; done
 echo "== libraries (load and initialise, median ms over an empty program; objects in the tree)"
 empty=$(median_ms "$probe")
 echo "empty program:             $empty ms"
-# (Those the probe itself links, the C and C++ runtimes, cost it nothing and are left out.)
+# (Those the probe links itself, the C runtime, cost it nothing and are left out.)
 libs=$(for bin in "$onyx" "${baselines[@]}"; do readelf -d "$bin" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'; done |
   sort -u | grep -vxF -f <(ldd "$probe" | awk '{ print $1 }'))
 module=$(find "$build" -name 'onyx_oiio.so' -print -quit)
