@@ -6,9 +6,7 @@
 #include <filesystem>
 #include <iterator>
 #include <limits>
-#include <memory>
 
-#include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
 #include "io/image_file.hpp"
@@ -67,8 +65,8 @@ void normalise(const std::vector<T>& in, std::vector<float>& out, float max_valu
 
 RgbImage read_rgb_image(const std::string& path) {
   const std::string what = "read_rgb_image: '" + path + "'";
-  auto in = open_image_input(path, what);
-  const OIIO::ImageSpec& spec = in->spec();
+  detail::ImageInputFile in(path, what);
+  const OnyxImageSpec& spec = in.spec();
   const int w = spec.width, h = spec.height, nc = spec.nchannels;
   if (w < 1 || h < 1 || nc < 1)
     throw Error(what + " is empty (size " + size_text(w, h) + ", " + std::to_string(nc) + " channels)");
@@ -79,21 +77,19 @@ RgbImage read_rgb_image(const std::string& path) {
   // becomes exactly v / 255.0f (OpenImageIO's own conversion may differ in the last bit).
   const size_t npix = static_cast<size_t>(w) * h, nvals = npix * nc;
   std::vector<float> pix;
-  bool ok = false;
-  if (spec.channelformats.empty() && spec.format == OIIO::TypeDesc::UINT8) {
+  if (spec.format == ONYX_IMAGE_UINT8) {
     std::vector<uint8_t> raw(nvals);
-    ok = in->read_image(0, 0, 0, nc, OIIO::TypeDesc::UINT8, raw.data());
+    in.read(nc, ONYX_IMAGE_UINT8, raw.data());
     normalise(raw, pix, 255.0f);
-  } else if (spec.channelformats.empty() && spec.format == OIIO::TypeDesc::UINT16) {
+  } else if (spec.format == ONYX_IMAGE_UINT16) {
     std::vector<uint16_t> raw(nvals);
-    ok = in->read_image(0, 0, 0, nc, OIIO::TypeDesc::UINT16, raw.data());
+    in.read(nc, ONYX_IMAGE_UINT16, raw.data());
     normalise(raw, pix, 65535.0f);
   } else {
     pix.resize(nvals);
-    ok = in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, pix.data());
+    in.read(nc, ONYX_IMAGE_FLOAT, pix.data());
   }
-  if (!ok) throw Error(what + " cannot be read: " + in->geterror());
-  in->close();
+  in.close();
 
   RgbImage img;
   img.width = w;

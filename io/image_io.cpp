@@ -1,14 +1,12 @@
 #include "io/image_io.hpp"
-#include "io/image_file.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <memory>
+#include <system_error>
 
-#include <OpenImageIO/imageio.h>
-
+#include "io/image_module.hpp"
 #include "pipeline/api.hpp"
 
 namespace onyx {
@@ -21,28 +19,21 @@ std::string lower_ext(const std::string& path) {
 }
 
 // Writes rows given bottom-to-top as a top-to-bottom image file (temp file + rename).
-void write_file(const std::string& path, int w, int h, int channels, OIIO::TypeDesc type, const void* bottom_up) {
+void write_file(const std::string& path, int w, int h, int channels, OnyxImageType type, const void* bottom_up) {
   const std::string ext = lower_ext(path);
   if (ext != ".png" && ext != ".exr") throw Error("cannot write '" + path + "': the extension must be .png or .exr");
+  const OnyxImageApi& module = detail::image_module("cannot write '" + path + "'");
   const std::string tmp = path + ".partial" + ext;
-  auto out = OIIO::ImageOutput::create(tmp);
-  if (!out) throw Error("cannot write '" + path + "': " + OIIO::geterror());
-  OIIO::ImageSpec spec(w, h, channels, type);
-  // The buffer's alpha is blend state, not a premultiplied coverage: OIIO must not divide the
-  // colour by it when it writes PNG's unassociated alpha.
-  if (channels == 4) spec.attribute("oiio:UnassociatedAlpha", 1);
-  if (!out->open(tmp, spec)) throw Error("cannot write '" + path + "': " + out->geterror());
-  const size_t pixel_bytes = static_cast<size_t>(channels) * type.size();
+  const size_t pixel_bytes =
+      static_cast<size_t>(channels) * (type == ONYX_IMAGE_FLOAT ? sizeof(float) : sizeof(uint8_t));
   const size_t row_bytes = pixel_bytes * static_cast<size_t>(w);
   // Start at the last row and step backwards: the file's first row is the image's top.
   const auto* last_row = static_cast<const char*>(bottom_up) + row_bytes * static_cast<size_t>(h - 1);
-  const bool ok = out->write_image(type, last_row, static_cast<OIIO::stride_t>(pixel_bytes),
-                                   -static_cast<OIIO::stride_t>(row_bytes));
-  const std::string err = ok ? "" : out->geterror();
-  out->close();
-  if (!ok) {
+  if (const char* err = module.write_image(tmp.c_str(), w, h, channels, type, last_row,
+                                           static_cast<ptrdiff_t>(pixel_bytes), -static_cast<ptrdiff_t>(row_bytes))) {
+    const std::string reason = err;
     std::remove(tmp.c_str());
-    throw Error("cannot write '" + path + "': " + err);
+    throw Error("cannot write '" + path + "': " + reason);
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
@@ -64,13 +55,13 @@ void write_color_image(const std::string& path, const ColorImage& img, bool keep
       for (int k = 0; k < ch; ++k)
         f[i * ch + k] = img.format == ColorFormat::RGBA8 ? static_cast<float>(img.rgba8[i * 4 + k]) / 255.0f
                                                          : img.rgba32f[i * 4 + k];
-    write_file(path, img.width, img.height, ch, OIIO::TypeDesc::FLOAT, f.data());
+    write_file(path, img.width, img.height, ch, ONYX_IMAGE_FLOAT, f.data());
   } else {
     std::vector<uint8_t> b(npix * ch);
     for (size_t i = 0; i < npix; ++i)
       for (int k = 0; k < ch; ++k)
         b[i * ch + k] = img.format == ColorFormat::RGBA8 ? img.rgba8[i * 4 + k] : unorm8(img.rgba32f[i * 4 + k]);
-    write_file(path, img.width, img.height, ch, OIIO::TypeDesc::UINT8, b.data());
+    write_file(path, img.width, img.height, ch, ONYX_IMAGE_UINT8, b.data());
   }
 }
 
@@ -96,7 +87,7 @@ void write_depth_image(const std::string& path, const DepthImage& img) {
     const auto g = static_cast<uint8_t>(std::clamp(255.0 - 235.0 * t, 0.0, 255.0));
     p[0] = p[1] = p[2] = g;
   }
-  write_file(path, img.width, img.height, 3, OIIO::TypeDesc::UINT8, rgb.data());
+  write_file(path, img.width, img.height, 3, ONYX_IMAGE_UINT8, rgb.data());
 }
 
 void write_stencil_image(const std::string& path, const StencilImage& img) {
@@ -117,19 +108,19 @@ void write_stencil_image(const std::string& path, const StencilImage& img) {
     const int round = std::min((v - 1) / 12, 3);
     for (int k = 0; k < 3; ++k) p[k] = static_cast<uint8_t>(c[k] * (4 - round) / 4);
   }
-  write_file(path, img.width, img.height, 3, OIIO::TypeDesc::UINT8, rgb.data());
+  write_file(path, img.width, img.height, 3, ONYX_IMAGE_UINT8, rgb.data());
 }
 
 void write_accum_image(const std::string& path, const AccumImage& img) {
   const size_t npix = static_cast<size_t>(img.width) * img.height;
   if (lower_ext(path) == ".exr") {
-    write_file(path, img.width, img.height, 4, OIIO::TypeDesc::FLOAT, img.values.data());
+    write_file(path, img.width, img.height, 4, ONYX_IMAGE_FLOAT, img.values.data());
     return;
   }
   std::vector<uint8_t> rgb(npix * 3);
   for (size_t i = 0; i < npix; ++i)
     for (int k = 0; k < 3; ++k) rgb[i * 3 + k] = unorm8(img.values[i * 4 + k]);
-  write_file(path, img.width, img.height, 3, OIIO::TypeDesc::UINT8, rgb.data());
+  write_file(path, img.width, img.height, 3, ONYX_IMAGE_UINT8, rgb.data());
 }
 
 uint64_t fnv1a64(const void* data, size_t bytes) {
@@ -157,18 +148,6 @@ std::vector<uint8_t> to_rgba8_top_down(const ColorImage& img) {
           img.format == ColorFormat::RGBA8 ? img.rgba8[src] : unorm8(img.rgba32f[src]);
     }
   return out;
-}
-
-std::unique_ptr<OIIO::ImageInput> open_image_input(const std::string& path, const std::string& what) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Error(what + ": no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(what + " is not a regular file");
-  // PNG and TIFF readers premultiply colour by alpha unless asked not to: keep the values as stored.
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) throw Error(what + " cannot be read: " + OIIO::geterror());
-  return in;
 }
 
 }  // namespace onyx

@@ -1,6 +1,6 @@
-// Images out through OpenImageIO: colour buffers as PNG (8-bit) or EXR (float), and debugging
-// pictures of Z buffers (grey ramp over the written range) and stencil planes (a palette per value).
-// Files are written to a temporary name and renamed, so a failed write leaves no partial file.
+// Images out through OpenImageIO (the image file module, loaded on the first write): colour buffers as PNG (8-bit) or
+// EXR (float), and debugging pictures of Z buffers (grey ramp over the written range) and stencil planes (a palette per
+// value). Files are written to a temporary name and renamed, so a failed write leaves no partial file.
 #pragma once
 
 #include <cstdint>

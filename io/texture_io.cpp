@@ -1,10 +1,6 @@
 #include "io/texture_io.hpp"
 
-#include <filesystem>
-#include <memory>
 #include <vector>
-
-#include <OpenImageIO/imageio.h>
 
 #include "io/image_file.hpp"
 #include "pipeline/api.hpp"
@@ -13,8 +9,8 @@ namespace onyx {
 
 Texture load_texture(const std::string& path) {
   const std::string what = "load_texture: '" + path + "'";
-  auto in = open_image_input(path, what);
-  const OIIO::ImageSpec& spec = in->spec();
+  detail::ImageInputFile in(path, what);
+  const OnyxImageSpec& spec = in.spec();
   const std::string size = std::to_string(spec.width) + "x" + std::to_string(spec.height);
   if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
     throw Error(what + " is empty (size " + size + ", " + std::to_string(spec.nchannels) + " channels)");
@@ -26,9 +22,8 @@ Texture load_texture(const std::string& path) {
   const int nc = spec.nchannels, w = spec.width, h = spec.height;
   const int keep = nc < 4 ? nc : 4;  // channels read
   std::vector<uint8_t> pix(static_cast<size_t>(w) * h * keep);
-  if (!in->read_image(0, 0, 0, keep, OIIO::TypeDesc::UINT8, pix.data()))
-    throw Error(what + " cannot be read: " + in->geterror());
-  in->close();
+  in.read(keep, ONYX_IMAGE_UINT8, pix.data());
+  in.close();
 
   Texture tex;
   tex.width = w;

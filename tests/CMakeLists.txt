@@ -39,6 +39,12 @@ foreach(src ${ONYX_TEST_SOURCES})
   add_executable(${name} ${src})
   onyx_included_libraries(${src} libs)
   target_link_libraries(${name} PRIVATE ${libs} GTest::gtest_main)
+  # A test that writes its own image files through OpenImageIO links it (io/ does not: it loads
+  # OpenImageIO through the image file module on first use).
+  file(STRINGS ${src} oiio_includes REGEX "^#include <OpenImageIO/")
+  if(oiio_includes)
+    target_link_libraries(${name} PRIVATE PkgConfig::OIIO)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
 
