@@ -51,6 +51,10 @@ endforeach()
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:onyx>)
 set_tests_properties(cli PROPERTIES TIMEOUT 300)  # a shared 2-core machine under load takes over 100 s
 
+# OpenImageIO is loaded on first use through the image file module, never at start.
+add_test(NAME image_module COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/image_module_test.sh $<TARGET_FILE:onyx>)
+set_tests_properties(image_module PROPERTIES TIMEOUT 300)
+
 # bench/studies/plot.py on a tool's figure and on every figure description in docs/; skipped
 # (exit 77) when matplotlib is missing (tools/run test installs python3-matplotlib).
 add_test(NAME plot_py COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:onyx_ward_fit>)
