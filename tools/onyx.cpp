@@ -17,6 +17,7 @@
 #include "io/cli.hpp"
 #include "io/image_compare.hpp"
 #include "io/image_io.hpp"
+#include "io/image_module.hpp"
 #include "io/stats_json.hpp"
 #include "pipeline/api.hpp"
 #include "scenes/bundled.hpp"
@@ -64,6 +65,12 @@ commands:
             are its own (docs/reference.md)
   help      print this text
 
+environment:
+  ONYX_OIIO_MODULE      the image file module to load (OpenImageIO's readers and writers, loaded
+                        on the first image file read or written, by no other command); unset: the
+                        onyx_oiio.so found relative to this executable; this run's:
+                        {image_module}
+
 options of render and replay:
   --out FILE            write colour buffer 0 as RGB: FILE.png (8-bit) or FILE.exr (float)
   --alpha               keep the buffer's alpha channel in --out (RGBA)
@@ -103,12 +110,22 @@ struct Options {
 
 [[noreturn]] void usage_error(const std::string& msg) { cli::usage_error("onyx", msg); }
 
+// The image file module this run would load, or why none can be found.
+std::string image_module_text() {
+  try {
+    return image_module_path();
+  } catch (const Error& e) {
+    return e.what();
+  }
+}
+
 // The usage text with the format names filled in from their enum tables.
 void print_usage(std::ostream& os) {
   std::string text = kUsage;
   const std::pair<std::string, std::string> names[] = {{"{color_format}", enum_name_list<ColorFormat>()},
                                                        {"{depth_format}", enum_name_list<DepthFormat>()},
-                                                       {"{accum_format}", enum_name_list<AccumFormat>()}};
+                                                       {"{accum_format}", enum_name_list<AccumFormat>()},
+                                                       {"{image_module}", image_module_text()}};
   for (const auto& [field, list] : names) text.replace(text.find(field), field.size(), list);
   os << text << settings_help_text();
 }
