@@ -4,10 +4,10 @@
 #
 # Builds onyx (and with it the OpenImageIO module it loads on first image use) and the start-up
 # probe, then prints
-#   - the median wall time of `onyx scenes`, `onyx --help` and
-#     `onyx render NAME --width 64 --height 64 --out x.png` (NAME: --scene, default brdf), over
-#     --runs runs (default 20) after 3 warm-up runs, timed by hyperfine (installed with apt-get
-#     when missing and this is root; otherwise a timing loop);
+#   - the median wall time of `onyx scenes`, `onyx --help`,
+#     `onyx render NAME --width 64 --height 64` and the same with `--out x.png` (NAME: --scene,
+#     default brdf), over --runs runs (default 20) after 3 warm-up runs, timed by hyperfine
+#     (installed with apt-get when missing and this is root; otherwise a timing loop);
 #   - the dynamic loader's start-up cycles and relocations (LD_DEBUG=statistics, the median of 5
 #     runs of `onyx scenes`; for render the count at exit, which includes what dlopen loaded) and
 #     the objects `ldd` lists;
@@ -43,6 +43,7 @@ fi
 if ! command -v hyperfine >/dev/null && [ "$(id -u)" = 0 ]; then
   apt-get install -y -qq hyperfine >/dev/null 2>&1 || true
 fi
+command -v hyperfine >/dev/null || echo "startup.sh: no hyperfine: timing with a shell loop" >&2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
@@ -87,7 +88,8 @@ measure() {
   echo "relocations at exit:       $(loader_stat 'final number of relocations:' "$bin" render "$scene" --width 64 --height 64 --out "$tmp/x.png") (onyx render: with what dlopen added)"
   echo "median ms, onyx scenes:    $(median_ms "$bin" scenes)"
   echo "median ms, onyx --help:    $(median_ms "$bin" --help)"
-  echo "median ms, onyx render:    $(median_ms "$bin" render "$scene" --width 64 --height 64 --out "$tmp/x.png") ($scene, 64x64, --out x.png)"
+  echo "median ms, onyx render:    $(median_ms "$bin" render "$scene" --width 64 --height 64) ($scene, 64x64, no file)"
+  echo "median ms, render --out:   $(median_ms "$bin" render "$scene" --width 64 --height 64 --out "$tmp/x.png") ($scene, 64x64, --out x.png)"
 }
 
 for bin in "$onyx" "${baselines[@]}"; do measure "$bin"; done
