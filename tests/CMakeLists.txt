@@ -39,11 +39,21 @@ foreach(src ${ONYX_TEST_SOURCES})
   add_executable(${name} ${src})
   onyx_included_libraries(${src} libs)
   target_link_libraries(${name} PRIVATE ${libs} GTest::gtest_main)
+  # A test that writes its own image files through OpenImageIO links it (io/ does not: it loads
+  # OpenImageIO through the image file module on first use).
+  file(STRINGS ${src} oiio_includes REGEX "^#include <OpenImageIO/")
+  if(oiio_includes)
+    target_link_libraries(${name} PRIVATE PkgConfig::OIIO)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:onyx>)
 set_tests_properties(cli PROPERTIES TIMEOUT 300)  # a shared 2-core machine under load takes over 100 s
+
+# OpenImageIO is loaded on first use through the image file module, never at start.
+add_test(NAME image_module COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/image_module_test.sh $<TARGET_FILE:onyx>)
+set_tests_properties(image_module PROPERTIES TIMEOUT 300)
 
 # bench/studies/plot.py on a tool's figure and on every figure description in docs/; skipped
 # (exit 77) when matplotlib is missing (tools/run test installs python3-matplotlib).
