@@ -1262,9 +1262,9 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     }
   };
   const size_t nprim = count / per;
-  constexpr size_t kPartPrimitives = 2048;
-  if (pool_->size() > 1 && nprim >= 4 * kPartPrimitives) {
-    // A large draw: the geometry stage in parts on every thread (transform and setup of
+  constexpr size_t kPartPrimitives = 256;
+  if (pool_->size() > 1 && nprim >= 2 * kPartPrimitives) {
+    // A draw of two parts or more: the geometry stage in parts on every thread (transform and setup of
     // kPartPrimitives primitives each), the parts' triangles then appended in order, so the
     // store is the one a single thread builds, bit for bit.
     if (!indices.empty()) {

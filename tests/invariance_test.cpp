@@ -306,7 +306,7 @@ TEST(Invariance, TileSizeAndThreadCount) {
   }
 }
 
-// A draw of more than 8,192 primitives runs its geometry stage in parts on every thread
+// A draw of 512 primitives or more runs its geometry stage in parts on every thread
 // (pipeline/context.cpp): the parts' triangles are appended in order, so the bits, the counters
 // and the query are those of one thread, indexed or not, lit or not, triangles and lines.
 TEST(Invariance, LargeDrawsInPartsEqualOneThread) {
