@@ -135,35 +135,15 @@ Geometry read_geometry(Args& a) {
   return g;
 }
 
-struct Replayer {
-  Context& ctx;
-  const ReplayOptions& opt;
-  ReplayResult& result;
-  int passes_ended = 0;
-  std::vector<std::pair<PassKind, std::string>> open;
+// The decoder of each call: reads the line's arguments and returns the call bound to them.
+using Decoder = std::function<void(TraceVisitor&)> (*)(Args&);
 
-  using Handler = void (*)(Replayer&, Args&);
-  static const std::unordered_map<std::string, Handler>& table();
+#define ONYX_DECODE(name, ...) \
+  { name, [](Args & a) -> std::function<void(TraceVisitor&)> __VA_ARGS__ }
 
-  void run(Args& a) {
-    const auto& t = table();
-    const auto it = t.find(a.call());
-    if (it == t.end()) a.fail("unknown call");
-    it->second(*this, a);
-  }
-};
-
-#define ONYX_REPLAY(name, ...)       \
-  {                                  \
-    name, [](Replayer& r, Args& a) { \
-      (void)r;                       \
-      __VA_ARGS__;                   \
-    }                                \
-  }
-
-const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
-  static const std::unordered_map<std::string, Handler> t{
-      ONYX_REPLAY("require",
+const std::unordered_map<std::string, Decoder>& decoders() {
+  static const std::unordered_map<std::string, Decoder> t{
+      ONYX_DECODE("require",
                   {
                     Requirements q;
                     const std::string technique = a.str();
@@ -173,199 +153,199 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     q.accumulation = a.boolean();
                     if (a.remaining() > 0) q.float_color = a.boolean();  // absent in older traces
                     a.done();
-                    r.ctx.require(q, technique);
+                    return [=](TraceVisitor& to) { to.require(q, technique); };
                   }),
-      ONYX_REPLAY("matrix_mode",
+      ONYX_DECODE("matrix_mode",
                   {
                     const auto m = a.enumeration<MatrixMode>("matrix mode");
                     a.done();
-                    r.ctx.matrix_mode(m);
+                    return [=](TraceVisitor& to) { to.matrix_mode(m); };
                   }),
-      ONYX_REPLAY("push_matrix",
+      ONYX_DECODE("push_matrix",
                   {
                     a.done();
-                    r.ctx.push_matrix();
+                    return [=](TraceVisitor& to) { to.push_matrix(); };
                   }),
-      ONYX_REPLAY("pop_matrix",
+      ONYX_DECODE("pop_matrix",
                   {
                     a.done();
-                    r.ctx.pop_matrix();
+                    return [=](TraceVisitor& to) { to.pop_matrix(); };
                   }),
-      ONYX_REPLAY("load_identity",
+      ONYX_DECODE("load_identity",
                   {
                     a.done();
-                    r.ctx.load_identity();
+                    return [=](TraceVisitor& to) { to.load_identity(); };
                   }),
-      ONYX_REPLAY("load_matrix",
-                  {
-                    const auto m = a.m4();
-                    a.done();
-                    r.ctx.load_matrix(m);
-                  }),
-      ONYX_REPLAY("mult_matrix",
+      ONYX_DECODE("load_matrix",
                   {
                     const auto m = a.m4();
                     a.done();
-                    r.ctx.mult_matrix(m);
+                    return [=](TraceVisitor& to) { to.load_matrix(m); };
                   }),
-      ONYX_REPLAY("translate",
+      ONYX_DECODE("mult_matrix",
+                  {
+                    const auto m = a.m4();
+                    a.done();
+                    return [=](TraceVisitor& to) { to.mult_matrix(m); };
+                  }),
+      ONYX_DECODE("translate",
                   {
                     const auto v = a.v3();
                     a.done();
-                    r.ctx.translate(v);
+                    return [=](TraceVisitor& to) { to.translate(v); };
                   }),
-      ONYX_REPLAY("rotate",
+      ONYX_DECODE("rotate",
                   {
                     const float d = a.f32();
                     const auto v = a.v3();
                     a.done();
-                    r.ctx.rotate(d, v);
+                    return [=](TraceVisitor& to) { to.rotate(d, v); };
                   }),
-      ONYX_REPLAY("scale",
+      ONYX_DECODE("scale",
                   {
                     const auto v = a.v3();
                     a.done();
-                    r.ctx.scale(v);
+                    return [=](TraceVisitor& to) { to.scale(v); };
                   }),
-      ONYX_REPLAY("perspective",
+      ONYX_DECODE("perspective",
                   {
                     const float f = a.f32(), as = a.f32(), n = a.f32(), fa = a.f32();
                     a.done();
-                    r.ctx.perspective(f, as, n, fa);
+                    return [=](TraceVisitor& to) { to.perspective(f, as, n, fa); };
                   }),
-      ONYX_REPLAY("ortho",
+      ONYX_DECODE("ortho",
                   {
                     float v[6];
                     for (float& x : v) x = a.f32();
                     a.done();
-                    r.ctx.ortho(v[0], v[1], v[2], v[3], v[4], v[5]);
+                    return [=](TraceVisitor& to) { to.ortho(v[0], v[1], v[2], v[3], v[4], v[5]); };
                   }),
-      ONYX_REPLAY("look_at",
+      ONYX_DECODE("look_at",
                   {
                     const auto e = a.v3(), c = a.v3(), u = a.v3();
                     a.done();
-                    r.ctx.look_at(e, c, u);
+                    return [=](TraceVisitor& to) { to.look_at(e, c, u); };
                   }),
-      ONYX_REPLAY("viewport",
+      ONYX_DECODE("viewport",
                   {
                     const int x = a.i32(), y = a.i32(), w = a.i32(), h = a.i32();
                     a.done();
-                    r.ctx.viewport(x, y, w, h);
+                    return [=](TraceVisitor& to) { to.viewport(x, y, w, h); };
                   }),
-      ONYX_REPLAY("depth_range",
+      ONYX_DECODE("depth_range",
                   {
                     const double n = a.f64(), f = a.f64();
                     a.done();
-                    r.ctx.depth_range(n, f);
+                    return [=](TraceVisitor& to) { to.depth_range(n, f); };
                   }),
-      ONYX_REPLAY("scissor",
+      ONYX_DECODE("scissor",
                   {
                     const int x = a.i32(), y = a.i32(), w = a.i32(), h = a.i32();
                     a.done();
-                    r.ctx.scissor(x, y, w, h);
+                    return [=](TraceVisitor& to) { to.scissor(x, y, w, h); };
                   }),
-      ONYX_REPLAY("scissor_enable",
+      ONYX_DECODE("scissor_enable",
                   {
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.scissor_enable(on);
+                    return [=](TraceVisitor& to) { to.scissor_enable(on); };
                   }),
-      ONYX_REPLAY("cull_face",
+      ONYX_DECODE("cull_face",
                   {
                     const auto m = a.enumeration<CullMode>("cull mode");
                     a.done();
-                    r.ctx.cull_face(m);
+                    return [=](TraceVisitor& to) { to.cull_face(m); };
                   }),
-      ONYX_REPLAY("front_face_ccw",
+      ONYX_DECODE("front_face_ccw",
                   {
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.front_face_ccw(on);
+                    return [=](TraceVisitor& to) { to.front_face_ccw(on); };
                   }),
-      ONYX_REPLAY("clip_plane",
+      ONYX_DECODE("clip_plane",
                   {
                     const int i = a.i32();
                     const auto p = a.v4();
                     a.done();
-                    r.ctx.clip_plane(i, p);
+                    return [=](TraceVisitor& to) { to.clip_plane(i, p); };
                   }),
-      ONYX_REPLAY("fog_plane",
+      ONYX_DECODE("fog_plane",
                   {
                     const bool on = a.boolean();
                     const auto p = a.v4();
                     a.done();
-                    r.ctx.fog_plane(on, p);
+                    return [=](TraceVisitor& to) { to.fog_plane(on, p); };
                   }),
-      ONYX_REPLAY("clip_plane_enable",
+      ONYX_DECODE("clip_plane_enable",
                   {
                     const int i = a.i32();
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.clip_plane_enable(i, on);
+                    return [=](TraceVisitor& to) { to.clip_plane_enable(i, on); };
                   }),
-      ONYX_REPLAY("image_transform",
+      ONYX_DECODE("image_transform",
                   {
                     glm::dmat3 h;
                     for (int c = 0; c < 3; ++c)
                       for (int row = 0; row < 3; ++row) h[c][row] = a.f64();
                     a.done();
-                    r.ctx.image_transform(h);
+                    return [=](TraceVisitor& to) { to.image_transform(h); };
                   }),
-      ONYX_REPLAY("color",
+      ONYX_DECODE("color",
                   {
                     const auto c = a.v4();
                     a.done();
-                    r.ctx.color(c);
+                    return [=](TraceVisitor& to) { to.color(c); };
                   }),
-      ONYX_REPLAY("normal",
+      ONYX_DECODE("normal",
                   {
                     const auto n = a.v3();
                     a.done();
-                    r.ctx.normal(n);
+                    return [=](TraceVisitor& to) { to.normal(n); };
                   }),
-      ONYX_REPLAY("lighting_enable",
+      ONYX_DECODE("lighting_enable",
                   {
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.lighting_enable(on);
+                    return [=](TraceVisitor& to) { to.lighting_enable(on); };
                   }),
-      ONYX_REPLAY("light_enable",
+      ONYX_DECODE("light_enable",
                   {
                     const int i = a.i32();
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.light_enable(i, on);
+                    return [=](TraceVisitor& to) { to.light_enable(i, on); };
                   }),
-      ONYX_REPLAY("light_position",
+      ONYX_DECODE("light_position",
                   {
                     const int i = a.i32();
                     const auto p = a.v4();
                     a.done();
-                    r.ctx.light_position(i, p);
+                    return [=](TraceVisitor& to) { to.light_position(i, p); };
                   }),
-      ONYX_REPLAY("light_color",
+      ONYX_DECODE("light_color",
                   {
                     const int i = a.i32();
                     const auto am = a.v4(), di = a.v4(), sp = a.v4();
                     a.done();
-                    r.ctx.light_color(i, am, di, sp);
+                    return [=](TraceVisitor& to) { to.light_color(i, am, di, sp); };
                   }),
-      ONYX_REPLAY("light_spot",
+      ONYX_DECODE("light_spot",
                   {
                     const int i = a.i32();
                     const auto d = a.v3();
                     const float e = a.f32(), cut = a.f32();
                     a.done();
-                    r.ctx.light_spot(i, d, e, cut);
+                    return [=](TraceVisitor& to) { to.light_spot(i, d, e, cut); };
                   }),
-      ONYX_REPLAY("light_attenuation",
+      ONYX_DECODE("light_attenuation",
                   {
                     const int i = a.i32();
                     const float k0 = a.f32(), k1 = a.f32(), k2 = a.f32();
                     a.done();
-                    r.ctx.light_attenuation(i, k0, k1, k2);
+                    return [=](TraceVisitor& to) { to.light_attenuation(i, k0, k1, k2); };
                   }),
-      ONYX_REPLAY("material",
+      ONYX_DECODE("material",
                   {
                     const auto f = a.enumeration<MaterialFace>("material face");
                     Material m;
@@ -376,33 +356,33 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     m.shininess = a.f32();
                     if (a.remaining() > 0) m.roughness = a.f32();  // absent in older traces
                     a.done();
-                    r.ctx.material(f, m);
+                    return [=](TraceVisitor& to) { to.material(f, m); };
                   }),
-      ONYX_REPLAY("light_model_ambient",
+      ONYX_DECODE("light_model_ambient",
                   {
                     const auto c = a.v4();
                     a.done();
-                    r.ctx.light_model_ambient(c);
+                    return [=](TraceVisitor& to) { to.light_model_ambient(c); };
                   }),
-      ONYX_REPLAY("light_model_local_viewer",
+      ONYX_DECODE("light_model_local_viewer",
                   {
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.light_model_local_viewer(on);
+                    return [=](TraceVisitor& to) { to.light_model_local_viewer(on); };
                   }),
-      ONYX_REPLAY("light_model_two_sided",
+      ONYX_DECODE("light_model_two_sided",
                   {
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.light_model_two_sided(on);
+                    return [=](TraceVisitor& to) { to.light_model_two_sided(on); };
                   }),
-      ONYX_REPLAY("specular_model",
+      ONYX_DECODE("specular_model",
                   {
                     const auto m = a.enumeration<SpecularModel>("specular model");
                     a.done();
-                    r.ctx.specular_model(m);
+                    return [=](TraceVisitor& to) { to.specular_model(m); };
                   }),
-      ONYX_REPLAY("texture_image",
+      ONYX_DECODE("texture_image",
                   {
                     Texture tx;
                     tx.width = a.i32();
@@ -417,123 +397,123 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                     tx.texels.reserve(n);
                     for (size_t i = 0; i < n; ++i) tx.texels.push_back(a.u32());
                     a.done();
-                    r.ctx.texture_image(tx);
+                    return [tx = std::move(tx)](TraceVisitor& to) { to.texture_image(tx); };
                   }),
-      ONYX_REPLAY("texture_enable",
+      ONYX_DECODE("texture_enable",
                   {
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.texture_enable(on);
+                    return [=](TraceVisitor& to) { to.texture_enable(on); };
                   }),
-      ONYX_REPLAY("texture_filter",
+      ONYX_DECODE("texture_filter",
                   {
                     const auto f = a.enumeration<TexFilter>("filter");
                     a.done();
-                    r.ctx.texture_filter(f);
+                    return [=](TraceVisitor& to) { to.texture_filter(f); };
                   }),
-      ONYX_REPLAY("texture_wrap",
+      ONYX_DECODE("texture_wrap",
                   {
                     const auto ws = a.enumeration<TexWrap>("wrap mode");
                     const auto wt = a.enumeration<TexWrap>("wrap mode");
                     a.done();
-                    r.ctx.texture_wrap(ws, wt);
+                    return [=](TraceVisitor& to) { to.texture_wrap(ws, wt); };
                   }),
-      ONYX_REPLAY("texture_env",
+      ONYX_DECODE("texture_env",
                   {
                     const auto e = a.enumeration<TexEnv>("texture environment");
                     const auto c = a.v4();
                     a.done();
-                    r.ctx.texture_env(e, c);
+                    return [=](TraceVisitor& to) { to.texture_env(e, c); };
                   }),
-      ONYX_REPLAY("texgen",
+      ONYX_DECODE("texgen",
                   {
                     const int i = a.i32();
                     const auto m = a.enumeration<TexGenMode>("texgen mode");
                     const auto pl = a.v4();
                     a.done();
-                    r.ctx.texgen(i, m, pl);
+                    return [=](TraceVisitor& to) { to.texgen(i, m, pl); };
                   }),
-      ONYX_REPLAY("fog_enable",
+      ONYX_DECODE("fog_enable",
                   {
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.fog_enable(on);
+                    return [=](TraceVisitor& to) { to.fog_enable(on); };
                   }),
-      ONYX_REPLAY("fog_mode",
+      ONYX_DECODE("fog_mode",
                   {
                     const auto m = a.enumeration<FogMode>("fog mode");
                     a.done();
-                    r.ctx.fog_mode(m);
+                    return [=](TraceVisitor& to) { to.fog_mode(m); };
                   }),
-      ONYX_REPLAY("fog_range",
+      ONYX_DECODE("fog_range",
                   {
                     const float s0 = a.f32(), s1 = a.f32();
                     a.done();
-                    r.ctx.fog_range(s0, s1);
+                    return [=](TraceVisitor& to) { to.fog_range(s0, s1); };
                   }),
-      ONYX_REPLAY("fog_density",
+      ONYX_DECODE("fog_density",
                   {
                     const float d = a.f32();
                     a.done();
-                    r.ctx.fog_density(d);
+                    return [=](TraceVisitor& to) { to.fog_density(d); };
                   }),
-      ONYX_REPLAY("fog_color",
+      ONYX_DECODE("fog_color",
                   {
                     const auto c = a.v4();
                     a.done();
-                    r.ctx.fog_color(c);
+                    return [=](TraceVisitor& to) { to.fog_color(c); };
                   }),
-      ONYX_REPLAY("color_material",
+      ONYX_DECODE("color_material",
                   {
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.color_material(on);
+                    return [=](TraceVisitor& to) { to.color_material(on); };
                   }),
-      ONYX_REPLAY("per_pixel_lighting",
+      ONYX_DECODE("per_pixel_lighting",
                   {
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.per_pixel_lighting(on);
+                    return [=](TraceVisitor& to) { to.per_pixel_lighting(on); };
                   }),
-      ONYX_REPLAY("depth_function",
+      ONYX_DECODE("depth_function",
                   {
                     const int b = a.i32();
                     const auto f = cmp(a);
                     a.done();
-                    r.ctx.depth_function(b, f);
+                    return [=](TraceVisitor& to) { to.depth_function(b, f); };
                   }),
-      ONYX_REPLAY("depth_write",
+      ONYX_DECODE("depth_write",
                   {
                     const int b = a.i32();
                     a.done();
-                    r.ctx.depth_write(b);
+                    return [=](TraceVisitor& to) { to.depth_write(b); };
                   }),
-      ONYX_REPLAY("depth_clear",
+      ONYX_DECODE("depth_clear",
                   {
                     const int b = a.i32();
                     const double v = a.f64();
                     a.done();
-                    r.ctx.depth_clear(b, v);
+                    return [=](TraceVisitor& to) { to.depth_clear(b, v); };
                   }),
-      ONYX_REPLAY("copy_depth",
+      ONYX_DECODE("copy_depth",
                   {
                     const int s = a.i32(), d = a.i32();
                     a.done();
-                    r.ctx.copy_depth(s, d);
+                    return [=](TraceVisitor& to) { to.copy_depth(s, d); };
                   }),
-      ONYX_REPLAY("copy_color_to_depth",
+      ONYX_DECODE("copy_color_to_depth",
                   {
                     const int c = a.i32(), ch = a.i32(), d = a.i32();
                     a.done();
-                    r.ctx.copy_color_to_depth(c, ch, d);
+                    return [=](TraceVisitor& to) { to.copy_color_to_depth(c, ch, d); };
                   }),
-      ONYX_REPLAY("fragment_depth_color",
+      ONYX_DECODE("fragment_depth_color",
                   {
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.fragment_depth_color(on);
+                    return [=](TraceVisitor& to) { to.fragment_depth_color(on); };
                   }),
-      ONYX_REPLAY("draw_pixels",
+      ONYX_DECODE("draw_pixels",
                   {
                     ColorImage img;
                     img.width = a.i32();
@@ -559,322 +539,500 @@ const std::unordered_map<std::string, Replayer::Handler>& Replayer::table() {
                       for (size_t i = 0; i < n; ++i) img.rgba32f.push_back(a.f32());
                     }
                     a.done();
-                    r.ctx.draw_pixels(img);
+                    return [img = std::move(img)](TraceVisitor& to) { to.draw_pixels(img); };
                   }),
-      ONYX_REPLAY("stencil",
+      ONYX_DECODE("stencil",
                   {
                     const auto c = cmp(a);
                     const uint32_t cv = a.u32();
                     const auto p = a.enumeration<ThesisStencilPass>("stencil pass function");
                     const uint32_t pv = a.u32();
                     a.done();
-                    r.ctx.stencil(c, cv, p, pv);
+                    return [=](TraceVisitor& to) { to.stencil(c, cv, p, pv); };
                   }),
-      ONYX_REPLAY("stencil_enable",
+      ONYX_DECODE("stencil_enable",
                   {
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.stencil_enable(on);
+                    return [=](TraceVisitor& to) { to.stencil_enable(on); };
                   }),
-      ONYX_REPLAY("stencil_func",
+      ONYX_DECODE("stencil_func",
                   {
                     const auto f = cmp(a);
                     const uint32_t ref = a.u32(), m = a.u32();
                     a.done();
-                    r.ctx.stencil_func(f, ref, m);
+                    return [=](TraceVisitor& to) { to.stencil_func(f, ref, m); };
                   }),
-      ONYX_REPLAY("stencil_op",
+      ONYX_DECODE("stencil_op",
                   {
                     const auto s = sop(a), z = sop(a), p = sop(a);
                     a.done();
-                    r.ctx.stencil_op(s, z, p);
+                    return [=](TraceVisitor& to) { to.stencil_op(s, z, p); };
                   }),
-      ONYX_REPLAY("stencil_write_mask",
+      ONYX_DECODE("stencil_write_mask",
                   {
                     const uint32_t m = a.u32();
                     a.done();
-                    r.ctx.stencil_write_mask(m);
+                    return [=](TraceVisitor& to) { to.stencil_write_mask(m); };
                   }),
-      ONYX_REPLAY("stencil_func_face",
+      ONYX_DECODE("stencil_func_face",
                   {
                     const auto face = a.enumeration<Face>("face");
                     const auto f = cmp(a);
                     const uint32_t ref = a.u32(), m = a.u32();
                     a.done();
-                    r.ctx.stencil_func_face(face, f, ref, m);
+                    return [=](TraceVisitor& to) { to.stencil_func_face(face, f, ref, m); };
                   }),
-      ONYX_REPLAY("stencil_op_face",
+      ONYX_DECODE("stencil_op_face",
                   {
                     const auto face = a.enumeration<Face>("face");
                     const auto s = sop(a), z = sop(a), p = sop(a);
                     a.done();
-                    r.ctx.stencil_op_face(face, s, z, p);
+                    return [=](TraceVisitor& to) { to.stencil_op_face(face, s, z, p); };
                   }),
-      ONYX_REPLAY("two_sided_stencil",
+      ONYX_DECODE("two_sided_stencil",
                   {
                     const bool on = a.boolean();
                     a.done();
-                    r.ctx.two_sided_stencil(on);
+                    return [=](TraceVisitor& to) { to.two_sided_stencil(on); };
                   }),
-      ONYX_REPLAY("apply_stencil",
+      ONYX_DECODE("apply_stencil",
                   {
                     a.done();
-                    r.ctx.apply_stencil();
+                    return [=](TraceVisitor& to) { to.apply_stencil(); };
                   }),
-      ONYX_REPLAY("color_write_mask",
+      ONYX_DECODE("color_write_mask",
                   {
                     const uint32_t m = a.u32();
                     a.done();
-                    r.ctx.color_write_mask(m);
+                    return [=](TraceVisitor& to) { to.color_write_mask(m); };
                   }),
-      ONYX_REPLAY("color_mask",
+      ONYX_DECODE("color_mask",
                   {
                     const bool cr = a.boolean(), cg = a.boolean(), cb = a.boolean(), ca = a.boolean();
                     a.done();
-                    r.ctx.color_mask(cr, cg, cb, ca);
+                    return [=](TraceVisitor& to) { to.color_mask(cr, cg, cb, ca); };
                   }),
-      ONYX_REPLAY("blend_function",
+      ONYX_DECODE("blend_function",
                   {
                     const auto s = bf(a), d = bf(a);
                     a.done();
-                    r.ctx.blend_function(s, d);
+                    return [=](TraceVisitor& to) { to.blend_function(s, d); };
                   }),
-      ONYX_REPLAY("color_blend_function",
+      ONYX_DECODE("color_blend_function",
                   {
                     const auto s = bf(a), d = bf(a);
                     a.done();
-                    r.ctx.color_blend_function(s, d);
+                    return [=](TraceVisitor& to) { to.color_blend_function(s, d); };
                   }),
-      ONYX_REPLAY("alpha_blend_function",
+      ONYX_DECODE("alpha_blend_function",
                   {
                     const auto s = bf(a), d = bf(a);
                     a.done();
-                    r.ctx.alpha_blend_function(s, d);
+                    return [=](TraceVisitor& to) { to.alpha_blend_function(s, d); };
                   }),
-      ONYX_REPLAY("blend_equation",
+      ONYX_DECODE("blend_equation",
                   {
                     const auto c = beq(a), al = beq(a);
                     a.done();
-                    r.ctx.blend_equation(c, al);
+                    return [=](TraceVisitor& to) { to.blend_equation(c, al); };
                   }),
-      ONYX_REPLAY("blend_color",
+      ONYX_DECODE("blend_color",
                   {
                     const auto c = a.v4();
                     a.done();
-                    r.ctx.blend_color(c);
+                    return [=](TraceVisitor& to) { to.blend_color(c); };
                   }),
-      ONYX_REPLAY("draw_buffer",
+      ONYX_DECODE("draw_buffer",
                   {
                     const int i = a.i32();
                     a.done();
-                    r.ctx.draw_buffer(i);
+                    return [=](TraceVisitor& to) { to.draw_buffer(i); };
                   }),
-      ONYX_REPLAY("read_buffer",
+      ONYX_DECODE("read_buffer",
                   {
                     const int i = a.i32();
                     a.done();
-                    r.ctx.read_buffer(i);
+                    return [=](TraceVisitor& to) { to.read_buffer(i); };
                   }),
-      ONYX_REPLAY("clear_color",
+      ONYX_DECODE("clear_color",
                   {
                     const auto c = a.v4();
                     a.done();
-                    r.ctx.clear_color(c);
+                    return [=](TraceVisitor& to) { to.clear_color(c); };
                   }),
-      ONYX_REPLAY("clear_depth",
+      ONYX_DECODE("clear_depth",
                   {
                     const double v = a.f64();
                     a.done();
-                    r.ctx.clear_depth(v);
+                    return [=](TraceVisitor& to) { to.clear_depth(v); };
                   }),
-      ONYX_REPLAY("clear_stencil",
+      ONYX_DECODE("clear_stencil",
                   {
                     const uint32_t v = a.u32();
                     a.done();
-                    r.ctx.clear_stencil(v);
+                    return [=](TraceVisitor& to) { to.clear_stencil(v); };
                   }),
-      ONYX_REPLAY("clear_accum",
+      ONYX_DECODE("clear_accum",
                   {
                     const auto c = a.v4();
                     a.done();
-                    r.ctx.clear_accum(c);
+                    return [=](TraceVisitor& to) { to.clear_accum(c); };
                   }),
-      ONYX_REPLAY("clear",
+      ONYX_DECODE("clear",
                   {
                     const uint32_t b = a.u32();
                     a.done();
-                    r.ctx.clear(b);
+                    return [=](TraceVisitor& to) { to.clear(b); };
                   }),
-      ONYX_REPLAY("accumulate",
+      ONYX_DECODE("accumulate",
                   {
                     const auto op = a.enumeration<AccumOp>("accumulation operation");
                     const float v = a.f32();
                     a.done();
-                    r.ctx.accumulate(op, v);
+                    return [=](TraceVisitor& to) { to.accumulate(op, v); };
                   }),
-      ONYX_REPLAY("draw_triangles",
+      ONYX_DECODE("draw_triangles",
                   {
-                    const Geometry g = read_geometry(a);
+                    Geometry g = read_geometry(a);
                     a.done();
-                    r.ctx.draw_triangles(g.input(), g.indices);
+                    return [g = std::move(g)](TraceVisitor& to) { to.draw_triangles(g.input(), g.indices); };
                   }),
-      ONYX_REPLAY("draw_lines",
+      ONYX_DECODE("draw_lines",
                   {
-                    const Geometry g = read_geometry(a);
+                    Geometry g = read_geometry(a);
                     a.done();
-                    r.ctx.draw_lines(g.input(), g.indices);
+                    return [g = std::move(g)](TraceVisitor& to) { to.draw_lines(g.input(), g.indices); };
                   }),
-      ONYX_REPLAY("begin_fragment_capture",
-                  {
-                    a.done();
-                    r.ctx.begin_fragment_capture();
-                  }),
-      ONYX_REPLAY("end_fragment_capture",
+      ONYX_DECODE("begin_fragment_capture",
                   {
                     a.done();
-                    r.ctx.end_fragment_capture();
+                    return [=](TraceVisitor& to) { to.begin_fragment_capture(); };
                   }),
-      ONYX_REPLAY("begin_query",
+      ONYX_DECODE("end_fragment_capture",
                   {
                     a.done();
-                    r.ctx.begin_query();
+                    return [=](TraceVisitor& to) { to.end_fragment_capture(); };
                   }),
-      ONYX_REPLAY("end_query",
+      ONYX_DECODE("begin_query",
                   {
                     a.done();
-                    r.ctx.end_query();
+                    return [=](TraceVisitor& to) { to.begin_query(); };
                   }),
-      ONYX_REPLAY("query_result",
+      ONYX_DECODE("end_query",
+                  {
+                    a.done();
+                    return [=](TraceVisitor& to) { to.end_query(); };
+                  }),
+      ONYX_DECODE("query_result",
                   {
                     const int id = a.i32();
                     const uint64_t recorded = a.u64();
                     a.done();
-                    const uint64_t got = r.ctx.query_result(id);
-                    if (got != recorded)
-                      r.result.warnings.push_back("query " + std::to_string(id) + " returned " + std::to_string(got) +
-                                                  ", the recording saw " + std::to_string(recorded));
+                    return [=](TraceVisitor& to) { to.query_result(id, recorded); };
                   }),
-      ONYX_REPLAY("begin_pass",
+      ONYX_DECODE("begin_pass",
                   {
                     const auto k = a.enumeration<PassKind>("pass kind");
                     const std::string label = a.str();
                     a.done();
-                    r.ctx.begin_pass(k, label);
-                    r.open.emplace_back(k, label);
+                    return [=](TraceVisitor& to) { to.begin_pass(k, label); };
                   }),
-      ONYX_REPLAY("end_pass",
+      ONYX_DECODE("end_pass",
                   {
                     a.done();
-                    r.ctx.end_pass();
-                    const auto [k, label] = r.open.back();
-                    r.open.pop_back();
-                    if (r.opt.on_pass_end) r.opt.on_pass_end(r.ctx, r.passes_ended, k, label);
-                    ++r.passes_ended;
+                    return [=](TraceVisitor& to) { to.end_pass(); };
                   }),
-      ONYX_REPLAY("finish",
+      ONYX_DECODE("finish",
                   {
                     a.done();
-                    r.ctx.finish();
+                    return [=](TraceVisitor& to) { to.finish(); };
                   }),
-      ONYX_REPLAY("reset_stats",
+      ONYX_DECODE("reset_stats",
                   {
                     a.done();
-                    r.ctx.reset_stats();
+                    return [=](TraceVisitor& to) { to.reset_stats(); };
                   }),
-      ONYX_REPLAY("read_color",
+      ONYX_DECODE("read_color",
                   {
                     const int i = a.i32();
                     a.done();
-                    r.ctx.read_color(i);
+                    return [=](TraceVisitor& to) { to.read_color(i); };
                   }),
-      ONYX_REPLAY("read_depth",
+      ONYX_DECODE("read_depth",
                   {
                     const int i = a.i32();
                     a.done();
-                    r.ctx.read_depth(i);
+                    return [=](TraceVisitor& to) { to.read_depth(i); };
                   }),
-      ONYX_REPLAY("read_stencil",
+      ONYX_DECODE("read_stencil",
                   {
                     a.done();
-                    r.ctx.read_stencil();
+                    return [=](TraceVisitor& to) { to.read_stencil(); };
                   }),
-      ONYX_REPLAY("read_accum",
+      ONYX_DECODE("read_accum",
                   {
                     a.done();
-                    r.ctx.read_accum();
+                    return [=](TraceVisitor& to) { to.read_accum(); };
                   }),
   };
   return t;
 }
 
-}  // namespace
-
-ReplayResult replay_trace(std::istream& in, const std::string& name, const ReplayOptions& opt) {
-  ReplayResult result;
-  std::string line;
-  size_t lineno = 0;
-  auto where = [&] { return name + ":" + std::to_string(lineno); };
-  // Header: magic and version, then the hardware configuration.
-  if (!std::getline(in, line)) throw Error(name + ": empty file, not an onyx trace");
-  ++lineno;
-  {
-    const auto w = split_trace_line(line, where());
-    if (w.size() != 2 || w[0] != kTraceMagic)
-      throw Error(where() + ": not an onyx trace (the first line must be '" + std::string(kTraceMagic) + " " +
-                  std::to_string(kTraceVersion) + "')");
-    if (w[1] != std::to_string(kTraceVersion))
-      throw Error(where() + ": trace version " + w[1] + " is not supported (this onyx reads version " +
-                  std::to_string(kTraceVersion) + ")");
-  }
-  if (!std::getline(in, line)) throw Error(name + ": the trace ends before its 'hw' line (truncated?)");
-  ++lineno;
-  {
-    const auto w = split_trace_line(line, where());
+// The trace's text, a line at a time: the header, then each call decoded.
+class TraceReader {
+ public:
+  TraceReader(std::istream& in, const std::string& name) : in_(in), name_(name) {
+    // Header: magic and version, then the hardware configuration.
+    if (!std::getline(in_, line_)) throw Error(name_ + ": empty file, not an onyx trace");
+    ++lineno_;
+    {
+      const auto w = split_trace_line(line_, where());
+      if (w.size() != 2 || w[0] != kTraceMagic)
+        throw Error(where() + ": not an onyx trace (the first line must be '" + std::string(kTraceMagic) + " " +
+                    std::to_string(kTraceVersion) + "')");
+      if (w[1] != std::to_string(kTraceVersion))
+        throw Error(where() + ": trace version " + w[1] + " is not supported (this onyx reads version " +
+                    std::to_string(kTraceVersion) + ")");
+    }
+    if (!std::getline(in_, line_)) throw Error(name_ + ": the trace ends before its 'hw' line (truncated?)");
+    ++lineno_;
+    const auto w = split_trace_line(line_, where());
     if (w.empty() || w[0] != "hw") throw Error(where() + ": expected the 'hw' line");
     for (size_t i = 1; i < w.size(); ++i) {
       const auto eq = w[i].find('=');
       if (eq == std::string::npos) throw Error(where() + ": hw: expected key=value, got '" + w[i] + "'");
       try {
-        result.recorded.set(w[i].substr(0, eq), w[i].substr(eq + 1));
+        hardware_.set(w[i].substr(0, eq), w[i].substr(eq + 1));
       } catch (const Error& e) {
         throw Error(where() + ": " + e.what());
       }
     }
   }
+
+  const HardwareConfig& hardware() const { return hardware_; }
+
+  // The next call, or false after the 'end' line (and only blank lines after it). Throws on a
+  // malformed line, on text after 'end', and when the text ends without 'end' (truncated).
+  bool next(TraceCall& call) {
+    while (std::getline(in_, line_)) {
+      ++lineno_;
+      const auto words = split_trace_line(line_, where());
+      if (words.empty() || words[0][0] == '#') continue;
+      if (words[0] == "end") {
+        if (words.size() != 1) throw Error(where() + ": end: too many arguments");
+        while (std::getline(in_, line_)) {
+          ++lineno_;
+          if (line_.find_first_not_of(" \t\r") != std::string::npos)
+            throw Error(where() + ": text after the 'end' line");
+        }
+        return false;
+      }
+      Args args(words, where());
+      const auto& table = decoders();
+      const auto it = table.find(args.call());
+      if (it == table.end()) args.fail("unknown call");
+      call.line = lineno_;
+      call.name = words[0];
+      call.apply = it->second(args);
+      return true;
+    }
+    throw Error(name_ + ":" + std::to_string(lineno_) + ": the trace ends without its 'end' line (truncated?)");
+  }
+
+ private:
+  std::string where() const { return name_ + ":" + std::to_string(lineno_); }
+
+  std::istream& in_;
+  const std::string& name_;
+  std::string line_;
+  size_t lineno_ = 0;
+  HardwareConfig hardware_;
+};
+
+// replay's executor: every call on the Context, the passes followed for on_pass_end, the query
+// results compared with the recorded ones.
+class ContextExecutor final : public TraceVisitor {
+ public:
+  ContextExecutor(Context& ctx, const ReplayOptions& opt, std::vector<std::string>& warnings)
+      : ctx_(ctx), opt_(opt), warnings_(warnings) {}
+
+  // The end of the calls: a pass left open means the trace was cut inside it.
+  void check_closed(const std::string& trace_name) const {
+    if (!open_.empty()) throw Error(trace_name + ": the trace ends inside pass '" + open_.back().second + "'");
+  }
+
+  void require(const Requirements& r, const std::string& technique) override { ctx_.require(r, technique); }
+  void matrix_mode(MatrixMode m) override { ctx_.matrix_mode(m); }
+  void push_matrix() override { ctx_.push_matrix(); }
+  void pop_matrix() override { ctx_.pop_matrix(); }
+  void load_identity() override { ctx_.load_identity(); }
+  void load_matrix(const glm::mat4& m) override { ctx_.load_matrix(m); }
+  void mult_matrix(const glm::mat4& m) override { ctx_.mult_matrix(m); }
+  void translate(const glm::vec3& t) override { ctx_.translate(t); }
+  void rotate(float degrees, const glm::vec3& axis) override { ctx_.rotate(degrees, axis); }
+  void scale(const glm::vec3& s) override { ctx_.scale(s); }
+  void perspective(float fovy, float aspect, float zn, float zf) override { ctx_.perspective(fovy, aspect, zn, zf); }
+  void ortho(float l, float r, float b, float t, float zn, float zf) override { ctx_.ortho(l, r, b, t, zn, zf); }
+  void look_at(const glm::vec3& e, const glm::vec3& c, const glm::vec3& u) override { ctx_.look_at(e, c, u); }
+  void viewport(int x, int y, int w, int h) override { ctx_.viewport(x, y, w, h); }
+  void depth_range(double zn, double zf) override { ctx_.depth_range(zn, zf); }
+  void scissor(int x, int y, int w, int h) override { ctx_.scissor(x, y, w, h); }
+  void scissor_enable(bool on) override { ctx_.scissor_enable(on); }
+  void cull_face(CullMode m) override { ctx_.cull_face(m); }
+  void front_face_ccw(bool ccw) override { ctx_.front_face_ccw(ccw); }
+  void clip_plane(int i, const glm::vec4& p) override { ctx_.clip_plane(i, p); }
+  void clip_plane_enable(int i, bool on) override { ctx_.clip_plane_enable(i, on); }
+  void image_transform(const glm::dmat3& h) override { ctx_.image_transform(h); }
+  void color(const glm::vec4& c) override { ctx_.color(c); }
+  void normal(const glm::vec3& n) override { ctx_.normal(n); }
+  void lighting_enable(bool on) override { ctx_.lighting_enable(on); }
+  void light_enable(int i, bool on) override { ctx_.light_enable(i, on); }
+  void light_position(int i, const glm::vec4& p) override { ctx_.light_position(i, p); }
+  void light_color(int i, const glm::vec4& a, const glm::vec4& d, const glm::vec4& s) override {
+    ctx_.light_color(i, a, d, s);
+  }
+  void light_spot(int i, const glm::vec3& d, float e, float cut) override { ctx_.light_spot(i, d, e, cut); }
+  void light_attenuation(int i, float k0, float k1, float k2) override { ctx_.light_attenuation(i, k0, k1, k2); }
+  void material(MaterialFace f, const Material& m) override { ctx_.material(f, m); }
+  void light_model_ambient(const glm::vec4& c) override { ctx_.light_model_ambient(c); }
+  void light_model_local_viewer(bool on) override { ctx_.light_model_local_viewer(on); }
+  void light_model_two_sided(bool on) override { ctx_.light_model_two_sided(on); }
+  void specular_model(SpecularModel m) override { ctx_.specular_model(m); }
+  void color_material(bool on) override { ctx_.color_material(on); }
+  void per_pixel_lighting(bool on) override { ctx_.per_pixel_lighting(on); }
+  void texture_image(const Texture& t) override { ctx_.texture_image(t); }
+  void texture_enable(bool on) override { ctx_.texture_enable(on); }
+  void texture_filter(TexFilter f) override { ctx_.texture_filter(f); }
+  void texture_wrap(TexWrap s, TexWrap t) override { ctx_.texture_wrap(s, t); }
+  void texture_env(TexEnv e, const glm::vec4& c) override { ctx_.texture_env(e, c); }
+  void texgen(int i, TexGenMode m, const glm::vec4& p) override { ctx_.texgen(i, m, p); }
+  void fog_enable(bool on) override { ctx_.fog_enable(on); }
+  void fog_mode(FogMode m) override { ctx_.fog_mode(m); }
+  void fog_range(float s, float e) override { ctx_.fog_range(s, e); }
+  void fog_density(float d) override { ctx_.fog_density(d); }
+  void fog_color(const glm::vec4& c) override { ctx_.fog_color(c); }
+  void fog_plane(bool on, const glm::vec4& p) override { ctx_.fog_plane(on, p); }
+  void depth_function(int b, CompareFunc f) override { ctx_.depth_function(b, f); }
+  void depth_write(int b) override { ctx_.depth_write(b); }
+  void depth_clear(int b, double v) override { ctx_.depth_clear(b, v); }
+  void copy_depth(int s, int d) override { ctx_.copy_depth(s, d); }
+  void copy_color_to_depth(int c, int ch, int d) override { ctx_.copy_color_to_depth(c, ch, d); }
+  void stencil(CompareFunc c, uint32_t cv, ThesisStencilPass p, uint32_t pv) override { ctx_.stencil(c, cv, p, pv); }
+  void stencil_enable(bool on) override { ctx_.stencil_enable(on); }
+  void stencil_func(CompareFunc f, uint32_t ref, uint32_t m) override { ctx_.stencil_func(f, ref, m); }
+  void stencil_op(StencilOp s, StencilOp z, StencilOp p) override { ctx_.stencil_op(s, z, p); }
+  void stencil_write_mask(uint32_t m) override { ctx_.stencil_write_mask(m); }
+  void stencil_func_face(Face face, CompareFunc f, uint32_t ref, uint32_t m) override {
+    ctx_.stencil_func_face(face, f, ref, m);
+  }
+  void stencil_op_face(Face face, StencilOp s, StencilOp z, StencilOp p) override {
+    ctx_.stencil_op_face(face, s, z, p);
+  }
+  void two_sided_stencil(bool on) override { ctx_.two_sided_stencil(on); }
+  void apply_stencil() override { ctx_.apply_stencil(); }
+  void color_write_mask(uint32_t m) override { ctx_.color_write_mask(m); }
+  void color_mask(bool r, bool g, bool b, bool a) override { ctx_.color_mask(r, g, b, a); }
+  void blend_function(BlendFactor s, BlendFactor d) override { ctx_.blend_function(s, d); }
+  void color_blend_function(BlendFactor s, BlendFactor d) override { ctx_.color_blend_function(s, d); }
+  void alpha_blend_function(BlendFactor s, BlendFactor d) override { ctx_.alpha_blend_function(s, d); }
+  void blend_equation(BlendEquation c, BlendEquation a) override { ctx_.blend_equation(c, a); }
+  void blend_color(const glm::vec4& c) override { ctx_.blend_color(c); }
+  void draw_buffer(int i) override { ctx_.draw_buffer(i); }
+  void read_buffer(int i) override { ctx_.read_buffer(i); }
+  void fragment_depth_color(bool on) override { ctx_.fragment_depth_color(on); }
+  void draw_pixels(const ColorImage& img) override { ctx_.draw_pixels(img); }
+  void clear_color(const glm::vec4& c) override { ctx_.clear_color(c); }
+  void clear_depth(double v) override { ctx_.clear_depth(v); }
+  void clear_stencil(uint32_t v) override { ctx_.clear_stencil(v); }
+  void clear_accum(const glm::vec4& c) override { ctx_.clear_accum(c); }
+  void clear(uint32_t bits) override { ctx_.clear(bits); }
+  void accumulate(AccumOp op, float v) override { ctx_.accumulate(op, v); }
+  void draw_triangles(const VertexInput& v, std::span<const uint32_t> i) override { ctx_.draw_triangles(v, i); }
+  void draw_lines(const VertexInput& v, std::span<const uint32_t> i) override { ctx_.draw_lines(v, i); }
+  void begin_fragment_capture() override { ctx_.begin_fragment_capture(); }
+  // The records are discarded; the capture's cost and its sync point are what replay reproduces.
+  void end_fragment_capture() override { ctx_.end_fragment_capture(); }
+  void begin_query() override { ctx_.begin_query(); }
+  void end_query() override { ctx_.end_query(); }
+  void query_result(int id, uint64_t recorded) override {
+    const uint64_t got = ctx_.query_result(id);
+    if (got != recorded)
+      warnings_.push_back("query " + std::to_string(id) + " returned " + std::to_string(got) + ", the recording saw " +
+                          std::to_string(recorded));
+  }
+  void begin_pass(PassKind k, const std::string& label) override {
+    ctx_.begin_pass(k, label);
+    open_.emplace_back(k, label);
+  }
+  void end_pass() override {
+    ctx_.end_pass();
+    const auto [k, label] = open_.back();
+    open_.pop_back();
+    if (opt_.on_pass_end) opt_.on_pass_end(ctx_, passes_ended_, k, label);
+    ++passes_ended_;
+  }
+  void finish() override { ctx_.finish(); }
+  void reset_stats() override { ctx_.reset_stats(); }
+  void read_color(int i) override { ctx_.read_color(i); }
+  void read_depth(int i) override { ctx_.read_depth(i); }
+  void read_stencil() override { ctx_.read_stencil(); }
+  void read_accum() override { ctx_.read_accum(); }
+
+ private:
+  Context& ctx_;
+  const ReplayOptions& opt_;
+  std::vector<std::string>& warnings_;
+  int passes_ended_ = 0;
+  std::vector<std::pair<PassKind, std::string>> open_;
+};
+
+}  // namespace
+
+void apply_trace_call(const std::string& trace_name, const TraceCall& call, TraceVisitor& visitor) {
+  try {
+    call.apply(visitor);
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    // Errors that already carry the line pass as they are; Context errors mostly start with
+    // the call's name.
+    if (msg.rfind(trace_name + ":", 0) == 0) throw;
+    const std::string where = trace_name + ":" + std::to_string(call.line);
+    if (msg.rfind(call.name + ":", 0) == 0) throw Error(where + ": " + msg);
+    throw Error(where + ": " + call.name + ": " + msg);
+  }
+}
+
+DecodedTrace decode_trace(std::istream& in, const std::string& name) {
+  DecodedTrace t;
+  t.name = name;
+  TraceReader reader(in, t.name);
+  t.hardware = reader.hardware();
+  for (TraceCall call; reader.next(call);) t.calls.push_back(std::move(call));
+  return t;
+}
+
+DecodedTrace decode_trace_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read trace '" + path + "'");
+  return decode_trace(in, path);
+}
+
+ReplayResult replay_trace(std::istream& in, const std::string& name, const ReplayOptions& opt) {
+  ReplayResult result;
+  TraceReader reader(in, name);
+  result.recorded = reader.hardware();
   result.used = result.recorded;
   for (const auto& [k, v] : opt.hw_overrides) result.used.set(k, v);
   result.used.validate();
   result.context = std::make_unique<Context>(result.used);
-  Replayer r{*result.context, opt, result, 0, {}};
-
-  bool ended = false;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (ended) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      throw Error(where() + ": text after the 'end' line");
-    }
-    const auto words = split_trace_line(line, where());
-    if (words.empty() || words[0][0] == '#') continue;
-    if (words[0] == "end") {
-      if (words.size() != 1) throw Error(where() + ": end: too many arguments");
-      ended = true;
-      continue;
-    }
-    Args args(words, where());
-    try {
-      r.run(args);
-    } catch (const Error& e) {
-      const std::string msg = e.what();
-      // Parse errors already carry the line; Context errors mostly start with the call's name.
-      if (msg.rfind(name + ":", 0) == 0) throw;
-      if (msg.rfind(words[0] + ":", 0) == 0) throw Error(where() + ": " + msg);
-      throw Error(where() + ": " + words[0] + ": " + msg);
-    }
+  ContextExecutor exec(*result.context, opt, result.warnings);
+  // One line at a time: decoded, then run, so the first error of the trace is the one reported.
+  for (TraceCall call; reader.next(call);) {
+    apply_trace_call(name, call, exec);
     ++result.lines;
   }
-  if (!ended) throw Error(name + ":" + std::to_string(lineno) + ": the trace ends without its 'end' line (truncated?)");
-  if (!r.open.empty()) throw Error(name + ": the trace ends inside pass '" + r.open.back().second + "'");
+  exec.check_closed(name);
   result.context->finish();
   return result;
 }
@@ -883,6 +1041,15 @@ ReplayResult replay_trace_file(const std::string& path, const ReplayOptions& opt
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read trace '" + path + "'");
   return replay_trace(in, path, opt);
+}
+
+std::vector<std::string> replay_calls(const DecodedTrace& trace, Context& ctx, const ReplayOptions& opt) {
+  std::vector<std::string> warnings;
+  ContextExecutor exec(ctx, opt, warnings);
+  for (const TraceCall& call : trace.calls) apply_trace_call(trace.name, call, exec);
+  exec.check_closed(trace.name);
+  ctx.finish();
+  return warnings;
 }
 
 }  // namespace onyx
