@@ -5,6 +5,7 @@ set(ONYX_CXX_REQUESTED "" CACHE STRING "compiler asked for by tools/run (to dete
 option(ONYX_WERROR "treat warnings as errors" ON)
 option(ONYX_BUILD_TESTS "build the GoogleTest suite" ON)
 option(ONYX_BUILD_BENCH "build the Google Benchmark programs" ON)
+option(ONYX_BUILD_PEER "build the peer harness against Mesa's OSMesa (bench/peer; needs libosmesa6-dev)" ON)
 option(ONYX_FUZZ "build the libFuzzer targets with ASan and UBSan (clang only; tools/fuzz.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -51,6 +52,9 @@ add_subdirectory(io)
 add_subdirectory(techniques/frame)
 add_subdirectory(bench/reference)  # the reference ray tracer (onyx reference)
 add_subdirectory(bench/studies)
+if(ONYX_BUILD_PEER)
+  add_subdirectory(bench/peer)  # onyx and Mesa on the same command streams (onyx_peer)
+endif()
 add_subdirectory(tools)
 
 if(ONYX_FUZZ)
