@@ -77,3 +77,12 @@ target_compile_definitions(settings_test PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE
 # where clang-format is missing).
 add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The peer harness's agreement part (bench/peer, built unless ONYX_BUILD_PEER=OFF): every workload
+# at 128x128 through onyx and Mesa's llvmpipe, once, checked against the difference classes of
+# docs/arithmetic.md ("The peer agreement"). No timing is asserted.
+if(TARGET onyx_peer)
+  add_test(NAME peer_agreement COMMAND onyx_peer --size 128 --threads 2 --agreement-only --check
+           --json ${CMAKE_BINARY_DIR}/peer_agreement.json)
+  set_tests_properties(peer_agreement PROPERTIES TIMEOUT 120)
+endif()

@@ -18,3 +18,6 @@ add_library(onyx_peer_lib STATIC gl_executor.cpp workloads.cpp agreement.cpp exp
 target_link_libraries(onyx_peer_lib PUBLIC onyx_frame onyx_io PkgConfig::OSMESA)
 add_executable(onyx_peer peer.cpp)
 target_link_libraries(onyx_peer PRIVATE onyx_peer_lib)
+# The experiments behind docs/arithmetic.md's peer difference classes (onyx_peer_probe --help).
+add_executable(onyx_peer_probe probe.cpp)
+target_link_libraries(onyx_peer_probe PRIVATE onyx_peer_lib)

@@ -232,7 +232,7 @@ StencilImage MesaContext::read_stencil() const {
 }
 
 // ---- the executor ----
-GlExecutor::GlExecutor(const HardwareConfig& hw, const MesaContext& gl) : hw_(hw), gl_(gl) {
+GlExecutor::GlExecutor(const HardwareConfig& hw, const MesaContext& gl) : hw_(hw) {
   auto refuse = [&](const std::string& what) {
     throw Error("the trace's hardware (" + hw.describe() + ") is outside the GL subset: " + what);
   };

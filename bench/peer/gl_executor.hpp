@@ -196,7 +196,6 @@ class GlExecutor final : public TraceVisitor {
   void read_back(unsigned format, unsigned type, size_t bytes_per_pixel);
 
   HardwareConfig hw_;
-  const MesaContext& gl_;
   // The onyx state GL's calls are made from (what GL cannot hold as onyx does).
   StencilState stencil_;
   BlendState blend_;
