@@ -1,4 +1,4 @@
-# The peer harness (bench/peer/README.md): onyx and Mesa's OSMesa on the same command streams.
+# The peer harness (bench/README.md, "The peer harness"): onyx and OSMesa on the same command streams.
 # OSMesa is Debian's libosmesa6-dev (tools/run installs it); its library exports the GL entry
 # points itself, so nothing else is linked for GL (libGL would be glvnd's GLX dispatcher).
 pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)

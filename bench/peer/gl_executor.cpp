@@ -601,12 +601,20 @@ void GlExecutor::stencil_enable(bool on) {
   enable(GL_STENCIL_TEST, on);
 }
 void GlExecutor::stencil_func(CompareFunc f, uint32_t ref, uint32_t mask) {
-  stencil_func_face(Face::Front, f, ref, mask);
-  stencil_func_face(Face::Back, f, ref, mask);
+  for (StencilFaceState* s : {&stencil_.front, &stencil_.back}) {
+    s->func = f;
+    s->ref = s->replace_value = ref;
+    s->value_mask = mask;
+  }
+  apply_stencil_state();
 }
 void GlExecutor::stencil_op(StencilOp sfail, StencilOp zfail, StencilOp zpass) {
-  stencil_op_face(Face::Front, sfail, zfail, zpass);
-  stencil_op_face(Face::Back, sfail, zfail, zpass);
+  for (StencilFaceState* s : {&stencil_.front, &stencil_.back}) {
+    s->sfail = sfail;
+    s->zfail = zfail;
+    s->zpass = zpass;
+  }
+  apply_stencil_state();
 }
 void GlExecutor::stencil_write_mask(uint32_t mask) {
   stencil_.front.write_mask = stencil_.back.write_mask = mask;

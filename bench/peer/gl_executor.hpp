@@ -1,6 +1,7 @@
-// The GL side of the peer harness (bench/peer/README.md): an onyx command trace run through Mesa
-// (OSMesa: llvmpipe, or softpipe), call for call. GlExecutor is a second consumer of the trace's
-// decoded calls (pipeline/replay.hpp's TraceVisitor; the Context executor is the first).
+// The GL side of the peer harness (bench/README.md, "The peer harness"): an onyx command trace
+// run through Mesa (OSMesa: llvmpipe, or softpipe), call for call. GlExecutor is a second consumer
+// of the trace's decoded calls (pipeline/replay.hpp's TraceVisitor; the Context executor is the
+// first).
 //
 // The GL-standard subset it follows, each onyx call mapped to the GL 2.0 call (or calls) of the
 // same meaning: one Z buffer; the stencil test one- and two-sided (glStencil*Separate); the

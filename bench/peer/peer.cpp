@@ -1,6 +1,6 @@
 // onyx_peer: the same command streams through onyx and through Mesa (OSMesa: llvmpipe or
 // softpipe) in one run: the speed of both and the agreement of their pixels
-// (bench/peer/README.md, docs/arithmetic.md "The peer agreement").
+// (bench/README.md, "The peer harness", docs/arithmetic.md "The peer agreement").
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

@@ -1,6 +1,7 @@
-// The peer workloads (bench/peer/README.md): each is onyx command streams recorded from a Context
-// with start_trace and decoded, so that onyx and GL run the very same calls. A workload is a setup
-// stream (not timed) and a body stream (timed), run one after the other on one context.
+// The peer workloads (bench/README.md, "The peer harness"): each is onyx command streams recorded
+// from a Context with start_trace and decoded, so that onyx and GL run the very same calls. A
+// workload is a setup stream (not timed) and a body stream (timed), run one after the other on one
+// context.
 #pragma once
 
 #include <array>
