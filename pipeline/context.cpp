@@ -96,6 +96,15 @@ struct Context::DrawState {
 
 int Context::depth_write_buffer() const { return state_->fs.depth.write; }
 
+namespace {
+// One part of a large draw's geometry stage: its triangles, their primitives, its counters.
+struct GeometryPart {
+  TriangleStore store;
+  std::vector<uint32_t> prim;
+  UnitCounters c;
+};
+}  // namespace
+
 struct Context::Impl {
   std::vector<DrawState> states;
   std::vector<Command> commands;
@@ -131,6 +140,7 @@ struct Context::Impl {
   int active_query = -1;
 
   std::vector<ClipVertex> vertices;  // scratch for the geometry stage
+  std::vector<GeometryPart> parts;   // a large draw's geometry stage, in parts on every thread
 
   // fragment_capture
   bool capturing = false;
@@ -1262,6 +1272,14 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     }
   };
   const size_t nprim = count / per;
+  // Room for the draw's triangles (one per primitive unless clipping splits it): a large draw
+  // into a fresh batch would otherwise grow the store by copying it a dozen times.
+  auto room = [](auto& vec, size_t more) {  // geometric growth: a run of tiny draws stays linear
+    if (vec.capacity() < vec.size() + more) vec.reserve(std::max(2 * vec.capacity(), vec.size() + more));
+  };
+  room(m.store.tris, nprim);
+  room(m.store.planes, nprim * 3 * static_cast<size_t>(1 + rs.clip.nvar));
+  room(m.tri_primitive, nprim);
   constexpr size_t kPartPrimitives = 256;
   if (pool_->size() > 1 && nprim >= 2 * kPartPrimitives) {
     // A draw of two parts or more: the geometry stage in parts on every thread (transform and setup of
@@ -1275,22 +1293,25 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
         transform(first, std::min(kPartPrimitives, nv - first), m.vertices.data() + first);
       });
     }
-    struct Part {
-      TriangleStore store;
-      std::vector<uint32_t> prim;
-      UnitCounters c;
-      std::vector<ClipVertex> v;
-    };
     const size_t nparts = (nprim + kPartPrimitives - 1) / kPartPrimitives;
-    std::vector<Part> parts(nparts);
+    // The parts' stores are kept from draw to draw (their memory is reused, not faulted in anew).
+    if (m.parts.size() < nparts) m.parts.resize(nparts);
+    std::vector<GeometryPart>& parts = m.parts;
     pool_->run(static_cast<int>(nparts), [&](int k) {
-      Part& part = parts[static_cast<size_t>(k)];
+      GeometryPart& part = parts[static_cast<size_t>(k)];
+      part.store.clear();
+      part.prim.clear();
+      part.c = UnitCounters{};
       const size_t p0 = static_cast<size_t>(k) * kPartPrimitives, np = std::min(kPartPrimitives, nprim - p0);
+      part.store.tris.reserve(np);
+      part.store.planes.reserve(np * 3 * static_cast<size_t>(1 + rs.clip.nvar));
+      part.prim.reserve(np);
       if (indices.empty()) {
-        part.v.resize(np * per);
-        transform(p0 * per, np * per, part.v.data());
+        thread_local std::vector<ClipVertex> scratch;  // a worker's transformed vertices, part after part
+        scratch.resize(np * per);
+        transform(p0 * per, np * per, scratch.data());
         for (size_t j = 0; j < np; ++j) {
-          const ClipVertex* q = part.v.data() + j * per;
+          const ClipVertex* q = scratch.data() + j * per;
           setup((p0 + j) * per, q[0], q[1], q[per - 1], part.store, part.prim, part.c);
         }
       } else {
@@ -1301,13 +1322,12 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
         }
       }
     });
-    for (Part& part : parts) {
+    for (size_t k = 0; k < nparts; ++k) {
+      const GeometryPart& part = parts[k];
       const size_t from = m.store.tris.size();
       const uint32_t plane_base = static_cast<uint32_t>(m.store.planes.size());
-      for (SetupTriangle t : part.store.tris) {
-        t.attr += plane_base;
-        m.store.tris.push_back(t);
-      }
+      m.store.tris.insert(m.store.tris.end(), part.store.tris.begin(), part.store.tris.end());
+      for (size_t t = from; t < m.store.tris.size(); ++t) m.store.tris[t].attr += plane_base;
       m.store.planes.insert(m.store.planes.end(), part.store.planes.begin(), part.store.planes.end());
       m.tri_primitive.insert(m.tri_primitive.end(), part.prim.begin(), part.prim.end());
       c += part.c;

@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "framebuffer/buffers.hpp"
 #include "framebuffer/counters.hpp"
 #include "framebuffer/enums.hpp"
 #include "framebuffer/state.hpp"
@@ -72,9 +73,10 @@ struct SetupTriangle {
 };
 
 // Triangles set up for one batch of commands (between two sync points).
+// Plane memory (framebuffer/buffers.hpp): a large batch's store in huge pages, populated at once.
 struct TriangleStore {
-  std::vector<SetupTriangle> tris;
-  std::vector<float> planes;
+  Plane<SetupTriangle> tris;
+  Plane<float> planes;
   void clear() {
     tris.clear();
     planes.clear();
