@@ -125,28 +125,32 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
       use_stencil && (sf.write_mask & smax) != 0 &&
       !(sf.sfail == StencilOp::Keep && sf.zfail == StencilOp::Keep && sf.zpass == StencilOp::Keep);
   uint64_t stests = 0, sfails = 0, swrites = 0, ztests = 0, zfails = 0, zwrites = 0, passed = 0;
+  // The lanes count only the alive fragments, the stencil fails, the survivors of each Z buffer
+  // after the first and the survivors of all: every other counter follows from those (below).
+  uint64_t v_alive = 0, v_sfail = 0, v_zmid = 0, v_pass = 0;
   int i = 0;
   for (; i + N <= span.n; i += N) {
     const M alive = hn::Ne(hn::PromoteTo(d, hn::LoadU(d8, span.alive + i)), hn::Zero(d));
     if (hn::AllFalse(d, alive)) continue;
+    v_alive += hn::CountTrue(d, alive);
     const V z = hn::LoadU(d, span.z + i);
     M reach = alive;  // fragments that reach the depth test
     V s = hn::Zero(d);
     M sfail = hn::FirstN(d, 0);
     if (use_stencil) {
       s = hn::PromoteTo(d, hn::LoadU(d16, stencil + i));
-      stests += hn::CountTrue(d, alive);
       sfail = hn::AndNot(compare_v<decltype(d)>(sf.func, vsref, hn::And(s, vsmask), all), alive);
       reach = hn::AndNot(sfail, alive);
-      sfails += hn::CountTrue(d, sfail);
+      v_sfail += hn::CountTrue(d, sfail);
     }
     M zp = reach;
     for (int t = 0; t < ntested; ++t) {
-      ztests += hn::CountTrue(d, zp);
+      if (t > 0) v_zmid += hn::CountTrue(d, zp);
       zp = hn::And(zp, compare_v<decltype(d)>(zfunc[t], z, hn::LoadU(d, zbuf[t] + i), all));
     }
     const M zfail = hn::AndNot(zp, reach);
-    zfails += hn::CountTrue(d, zfail);
+    const uint64_t n_pass = hn::CountTrue(d, zp);
+    v_pass += n_pass;
     if (stencil_updates) {
       V ns = s;
       if (sf.sfail != StencilOp::Keep)
@@ -160,12 +164,17 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
         hn::StoreU(hn::TruncateTo(d16, ns), d16, stencil + i);
       }
     }
-    if (zwrite) {
-      zwrites += hn::CountTrue(d, zp);
-      hn::BlendedStore(z, zp, d, zwrite + i);
-    }
-    passed += hn::CountTrue(d, zp);
+    if (zwrite && n_pass != 0) hn::BlendedStore(z, zp, d, zwrite + i);
     hn::StoreU(hn::TruncateTo(d8, hn::IfThenElseZero(zp, vone)), d8, span.alive + i);
+  }
+  {
+    const uint64_t reached = v_alive - v_sfail;  // every Z test starts from these
+    if (use_stencil) stests += v_alive;
+    sfails += v_sfail;
+    ztests += (ntested > 0 ? reached : 0) + v_zmid;
+    zfails += reached - v_pass;
+    if (zwrite) zwrites += v_pass;
+    passed += v_pass;
   }
   // The remainder, fragment by fragment (the reference's loop).
   for (; i < span.n; ++i) {

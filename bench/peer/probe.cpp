@@ -323,9 +323,9 @@ void fog() {
     }
     const char* names[] = {"LINEAR", "EXP", "EXP2"};
     std::printf(
-        "  %-6s %.0f values, %.3f%% differ (%.0f of them where the factor clamps); correctly rounded: onyx "
-        "%.3f%%, Mesa %.3f%%\n",
-        names[mode], n, pct(differ, n), clamped_differ, pct(on, n), pct(mn, n));
+        "  %-6s %.0f values (%.0f where the factor clamps), %.3f%% differ (%.0f of them where it clamps); correctly "
+        "rounded: onyx %.3f%%, Mesa %.3f%%\n",
+        names[mode], n, clamped, pct(differ, n), clamped_differ, pct(on, n), pct(mn, n));
   }
 }
 
