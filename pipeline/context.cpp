@@ -97,6 +97,19 @@ struct Context::DrawState {
 int Context::depth_write_buffer() const { return state_->fs.depth.write; }
 
 namespace {
+// A tile's results at a sync: the counters of each run of consecutive commands of one pass, the
+// occlusion counts of the queries it adds to and its captured fragments; only what the tile
+// touched, so the cost is its work.
+struct PassRun {
+  int pass;
+  UnitCounters c;
+};
+struct TileResult {
+  std::vector<PassRun> runs;
+  std::vector<std::pair<int, uint64_t>> queries;
+  std::vector<CapturedFragment> captured;
+};
+
 // One part of a large draw's geometry stage: its triangles, their primitives, its counters.
 struct GeometryPart {
   TriangleStore store;
@@ -139,8 +152,9 @@ struct Context::Impl {
   std::vector<int> batch_queries;  // batch slot -> query id
   int active_query = -1;
 
-  std::vector<ClipVertex> vertices;  // scratch for the geometry stage
-  std::vector<GeometryPart> parts;   // a large draw's geometry stage, in parts on every thread
+  std::vector<ClipVertex> vertices;      // scratch for the geometry stage
+  std::vector<GeometryPart> parts;       // a large draw's geometry stage, in parts on every thread
+  std::vector<TileResult> tile_results;  // per active tile at a sync
 
   // fragment_capture
   bool capturing = false;
@@ -1369,18 +1383,15 @@ void Context::flush() {
   // counters are integers, so the sums do not depend on the order anyway).
   std::sort(m.active_tiles.begin(), m.active_tiles.end());
   const int nactive = static_cast<int>(m.active_tiles.size());
-  // Per tile: the counters of each run of consecutive commands of one pass, and the occlusion
-  // counts of the queries it adds to; only what the tile touched, so the cost is its work.
-  struct PassRun {
-    int pass;
-    UnitCounters c;
-  };
-  struct TileResult {
-    std::vector<PassRun> runs;
-    std::vector<std::pair<int, uint64_t>> queries;
-    std::vector<CapturedFragment> captured;
-  };
-  std::vector<TileResult> results(static_cast<size_t>(nactive));
+  // Per tile: its results (kept from flush to flush, their memory reused).
+  if (m.tile_results.size() < static_cast<size_t>(nactive)) m.tile_results.resize(static_cast<size_t>(nactive));
+  std::vector<TileResult>& results = m.tile_results;
+  for (int k = 0; k < nactive; ++k) {
+    TileResult& r = results[static_cast<size_t>(k)];
+    r.runs.clear();
+    r.queries.clear();
+    r.captured.clear();
+  }
   const int S = hw_.subpixel_bits;
 
   constexpr size_t kPrefetch = 4;
@@ -1452,7 +1463,8 @@ void Context::flush() {
   });
 
   // Sum per-tile results in tile order: deterministic for any thread count.
-  for (TileResult& r : results) {
+  for (int k = 0; k < nactive; ++k) {
+    const TileResult& r = results[static_cast<size_t>(k)];
     for (const PassRun& run : r.runs) m.passes[static_cast<size_t>(m.batch_passes[run.pass])].counters += run.c;
     for (const auto& [q, n] : r.queries) m.query_value[static_cast<size_t>(m.batch_queries[q])] += n;
     m.captured.insert(m.captured.end(), r.captured.begin(), r.captured.end());
