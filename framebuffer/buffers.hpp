@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "framebuffer/config.hpp"
@@ -29,6 +31,16 @@ struct CacheLineAllocator {
   template <typename U>
   explicit CacheLineAllocator(const CacheLineAllocator<U>&) {}
   T* allocate(size_t n) { return static_cast<T*>(allocate_plane(n * sizeof(T))); }
+  // resize() default-initializes (no zeroing of a plane about to be overwritten); a value given
+  // (assign, push_back) is copied as usual.
+  template <typename U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
   void deallocate(T* p, size_t n) { free_plane(p, n * sizeof(T)); }
   bool operator==(const CacheLineAllocator&) const { return true; }
 };

@@ -1336,17 +1336,31 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
         }
       }
     });
+    // Where each part's triangles and planes go, then the copies on every thread (the store's
+    // new elements are not initialized first: Plane's allocator default-initializes).
+    std::vector<size_t> tri_at(nparts + 1), plane_at(nparts + 1);
+    tri_at[0] = m.store.tris.size();
+    plane_at[0] = m.store.planes.size();
     for (size_t k = 0; k < nparts; ++k) {
-      const GeometryPart& part = parts[k];
-      const size_t from = m.store.tris.size();
-      const uint32_t plane_base = static_cast<uint32_t>(m.store.planes.size());
-      m.store.tris.insert(m.store.tris.end(), part.store.tris.begin(), part.store.tris.end());
-      for (size_t t = from; t < m.store.tris.size(); ++t) m.store.tris[t].attr += plane_base;
-      m.store.planes.insert(m.store.planes.end(), part.store.planes.begin(), part.store.planes.end());
-      m.tri_primitive.insert(m.tri_primitive.end(), part.prim.begin(), part.prim.end());
-      c += part.c;
-      bin_from(from);
+      tri_at[k + 1] = tri_at[k] + parts[k].store.tris.size();
+      plane_at[k + 1] = plane_at[k] + parts[k].store.planes.size();
+      c += parts[k].c;
     }
+    const size_t from = tri_at[0];
+    m.store.tris.resize(tri_at[nparts]);
+    m.store.planes.resize(plane_at[nparts]);
+    m.tri_primitive.resize(tri_at[nparts]);
+    pool_->run(static_cast<int>(nparts), [&](int k) {
+      const GeometryPart& part = parts[static_cast<size_t>(k)];
+      const size_t t0 = tri_at[static_cast<size_t>(k)];
+      const uint32_t plane_base = static_cast<uint32_t>(plane_at[static_cast<size_t>(k)]);
+      std::copy(part.store.tris.begin(), part.store.tris.end(), m.store.tris.begin() + static_cast<ptrdiff_t>(t0));
+      for (size_t t = t0; t < tri_at[static_cast<size_t>(k) + 1]; ++t) m.store.tris[t].attr += plane_base;
+      std::copy(part.store.planes.begin(), part.store.planes.end(),
+                m.store.planes.begin() + static_cast<ptrdiff_t>(plane_base));
+      std::copy(part.prim.begin(), part.prim.end(), m.tri_primitive.begin() + static_cast<ptrdiff_t>(t0));
+    });
+    bin_from(from);
   } else if (indices.empty()) {
     // Non-indexed: transform and assemble a chunk at a time, so the transformed vertices are
     // still in the cache when their primitives are set up (the same operations, vertex by vertex).
