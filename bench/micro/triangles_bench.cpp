@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "bench/micro/bench_common.hpp"
+#include "bench/random.hpp"
 
 namespace onyx::bench {
 namespace {
@@ -12,17 +13,7 @@ namespace {
 constexpr size_t kTriangles = 200'000;
 constexpr float kLeg = 4.0f;
 
-// splitmix64: a fixed sequence on every platform (std distributions are not specified).
-struct Random {
-  uint64_t s;
-  uint64_t next() {
-    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  float unit() { return static_cast<float>(next() >> 40) * (1.0f / 16777216.0f); }  // [0, 1)
-};
+using Random = SplitMix64;
 
 struct Scatter {
   std::vector<glm::vec3> positions;

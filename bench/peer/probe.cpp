@@ -21,21 +21,12 @@
 
 #include "bench/peer/gl_executor.hpp"
 #include "bench/peer/workloads.hpp"
+#include "bench/random.hpp"
 
 namespace onyx::peer {
 namespace {
 
-// splitmix64, as the workloads
-struct Random {
-  uint64_t s;
-  uint64_t next() {
-    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  float unit() { return static_cast<float>(next() >> 40) * (1.0f / 16777216.0f); }
-};
+using Random = bench::SplitMix64;
 
 struct Sides {
   ColorImage onyx_color, mesa_color;

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bench/random.hpp"
 #include "scenes/bundled.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/scene_render.hpp"
@@ -20,17 +21,7 @@ constexpr int kTinyPasses = 20'000;          // W4, W4b
 constexpr int kAccumulations = 20;           // W5
 constexpr float kLeg = 4.0f;                 // the small triangles' legs, pixels: area 8
 
-// splitmix64: the same sequence everywhere (std's distributions are not specified).
-struct Random {
-  uint64_t s;
-  uint64_t next() {
-    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  float unit() { return static_cast<float>(next() >> 40) * (1.0f / 16777216.0f); }  // [0, 1)
-};
+using Random = bench::SplitMix64;
 
 // The W7 scenes and the settings that keep each in the GL subset.
 struct SceneChoice {
