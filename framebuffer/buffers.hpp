@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -79,12 +80,15 @@ class FrameBuffers {
         x += n;
       }
   }
-  // A plane (`channels` values per pixel) in row-major order, row 0 at the bottom, and back.
+  // A plane (`channels` values of T per pixel) copied out in row-major order, row 0 at the
+  // bottom, into `out` (width x height x channels values of T, or their bytes: an RGBA8 plane
+  // read out as R, G, B, A bytes).
   template <typename T>
-  void to_row_major(const T* plane, int channels, T* out) const {
+  void to_row_major(const T* plane, int channels, void* out) const {
+    const size_t pixel = sizeof(T) * static_cast<size_t>(channels);
     for_each_run(Rect{0, 0, hw_.width, hw_.height}, [&](int x, int y, int n, size_t i) {
-      std::copy(plane + i * channels, plane + (i + n) * channels,
-                out + (static_cast<size_t>(y) * hw_.width + x) * channels);
+      std::memcpy(static_cast<char*>(out) + (static_cast<size_t>(y) * hw_.width + x) * pixel, plane + i * channels,
+                  static_cast<size_t>(n) * pixel);
     });
   }
 

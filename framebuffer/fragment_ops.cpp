@@ -22,6 +22,11 @@ inline void update_stencil(uint16_t& stored, const StencilFaceState& f, StencilO
 }  // namespace
 
 int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
+  return depth_stencil_stage_from(st, fb, span, 0, c);
+}
+
+int depth_stencil_stage_from(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, int first,
+                             UnitCounters& c) {
   const HardwareConfig& hw = fb.config();
   const size_t row = fb.index(span.x0, span.y);
   const bool use_stencil = st.stencil.enabled && fb.has_stencil();
@@ -38,7 +43,7 @@ int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, Fra
 
   const uint64_t stencil_writes_before = c.stencil_writes;
   int passed = 0;
-  for (int i = 0; i < span.n; ++i) {
+  for (int i = first; i < span.n; ++i) {
     if (!span.alive[i]) continue;
     uint32_t s = 0;
     if (use_stencil) {
@@ -168,10 +173,7 @@ void color_stage_flat(const FragmentState& st, FrameBuffers& fb, const FragmentS
 bool clear_overwrites(const ClearRequest& later, const Rect& later_rect, const ClearRequest& earlier,
                       const Rect& earlier_rect, const HardwareConfig& hw) {
   if (earlier_rect.empty()) return true;
-  const Rect both = intersect(later_rect, earlier_rect);
-  if (both.x != earlier_rect.x || both.y != earlier_rect.y || both.width != earlier_rect.width ||
-      both.height != earlier_rect.height)
-    return false;
+  if (!contains(later_rect, earlier_rect)) return false;
   if ((earlier.color_buffers & ~later.color_buffers) != 0 || (earlier.depth_buffers & ~later.depth_buffers) != 0)
     return false;
   if (earlier.color_buffers != 0 && (earlier.color_write_mask & ~later.color_write_mask) != 0) return false;
@@ -274,13 +276,6 @@ inline double color_fraction(const FrameBuffers& fb, int b, size_t idx, int ch) 
   return fb.color32f(b)[idx * 4 + ch];
 }
 
-// floor(x + 1/2) of x clamped to [0, 255], x = value * 255 computed in double.
-inline uint32_t round_to_byte(double x) {
-  if (!(x > 0.0)) return 0;
-  if (x >= 255.0) return 255;
-  return static_cast<uint32_t>(x + 0.5);
-}
-
 }  // namespace
 
 void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCounters& c) {
@@ -312,14 +307,10 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
         case AccumOp::Clear: break;  // handled by clear_rect
         case AccumOp::Accumulate:
         case AccumOp::Load: {
-          const bool rgba8_src = rgba8;
           for (int ch = 0; ch < 4; ++ch) {
             if (fixed) {
-              // llround(c v 32767 / 255) for an RGBA8 channel c: one rounding of the exact value.
-              const double q = rgba8_src
-                                   ? static_cast<double>((fb.color8(req.color_buffer)[idx] >> (8 * ch)) & 0xFFu) * v *
-                                         32767.0 / 255.0
-                                   : static_cast<double>(fb.color32f(req.color_buffer)[idx * 4 + ch]) * v * 32767.0;
+              // A float colour (RGBA8 goes through the SIMD kernel above): llround(c v 32767).
+              const double q = static_cast<double>(fb.color32f(req.color_buffer)[idx * 4 + ch]) * v * 32767.0;
               const long long base = req.op == AccumOp::Load ? 0 : a16[ch];
               a16[ch] = saturate16(base + round_half_away(q));
             } else {
@@ -348,8 +339,7 @@ void accum_rect(const AccumRequest& req, FrameBuffers& fb, const Rect& r, UnitCo
             // floor(acc / 32767 * v * 255 + 1/2), clamped: computed in double as acc v 255 / 32767.
             Rgba8 q;
             for (int ch = 0; ch < 4; ++ch)
-              q[ch] = round_to_byte(fixed ? static_cast<double>(a16[ch]) * v * 255.0 / 32767.0
-                                          : static_cast<double>(a32[ch]) * v * 255.0);
+              q[ch] = fixed ? return8_from16(a16[ch], v) : round_to_byte(static_cast<double>(a32[ch]) * v * 255.0);
             uint32_t* d = fb.color8(req.color_buffer) + idx;
             const uint32_t s8 = pack8(q);
             const uint32_t out = req.op == AccumOp::ReturnBlend ? blend8(req.blend, s8, *d) : s8;

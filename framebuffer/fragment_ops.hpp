@@ -27,9 +27,11 @@ struct FragmentSpan {
 // Stencil test, depth test against every tested Z buffer, stencil update, depth write.
 // Clears alive[i] of fragments that fail; returns how many passed (the occlusion count).
 // This is the fast form; depth_stencil_stage_reference is the readable one it must equal, bit for
-// bit and counter for counter (tests/fast_path_test.cpp).
+// bit and counter for counter, on every SIMD target (tests/simd_test.cpp).
 int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c);
 int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c);
+// The reference over the fragments first .. n - 1 of the span (the SIMD kernel's remainder).
+int depth_stencil_stage_from(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, int first, UnitCounters& c);
 
 // Blend and write the alive fragments; rgba holds 4 floats per span slot, clamped to [0, 1].
 void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const float* rgba,

@@ -124,10 +124,9 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
   const bool stencil_updates =
       use_stencil && (sf.write_mask & smax) != 0 &&
       !(sf.sfail == StencilOp::Keep && sf.zfail == StencilOp::Keep && sf.zpass == StencilOp::Keep);
-  uint64_t stests = 0, sfails = 0, swrites = 0, ztests = 0, zfails = 0, zwrites = 0, passed = 0;
   // The lanes count only the alive fragments, the stencil fails, the survivors of each Z buffer
-  // after the first and the survivors of all: every other counter follows from those (below).
-  uint64_t v_alive = 0, v_sfail = 0, v_zmid = 0, v_pass = 0;
+  // after the first, the survivors of all and the stencil writes: the other counters follow.
+  uint64_t v_alive = 0, v_sfail = 0, v_zmid = 0, v_pass = 0, swrites = 0;
   int i = 0;
   for (; i + N <= span.n; i += N) {
     const M alive = hn::Ne(hn::PromoteTo(d, hn::LoadU(d8, span.alive + i)), hn::Zero(d));
@@ -167,55 +166,22 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
     if (zwrite && n_pass != 0) hn::BlendedStore(z, zp, d, zwrite + i);
     hn::StoreU(hn::TruncateTo(d8, hn::IfThenElseZero(zp, vone)), d8, span.alive + i);
   }
-  {
-    const uint64_t reached = v_alive - v_sfail;  // every Z test starts from these
-    if (use_stencil) stests += v_alive;
-    sfails += v_sfail;
-    ztests += (ntested > 0 ? reached : 0) + v_zmid;
-    zfails += reached - v_pass;
-    if (zwrite) zwrites += v_pass;
-    passed += v_pass;
-  }
-  // The remainder, fragment by fragment (the reference's loop).
-  for (; i < span.n; ++i) {
-    if (!span.alive[i]) continue;
-    uint32_t s = 0;
-    if (use_stencil) {
-      s = stencil[i];
-      ++stests;
-      if (!compare(sf.func, sref, s & smask)) {
-        ++sfails;
-        const uint32_t ns = stencil_update(sf, sf.sfail, s, smax);
-        if (ns != s) stencil[i] = static_cast<uint16_t>(ns), ++swrites;
-        span.alive[i] = 0;
-        continue;
-      }
-    }
-    bool zpass = true;
-    for (int t = 0; t < ntested && zpass; ++t) {
-      ++ztests;
-      zpass = compare(zfunc[t], span.z[i], zbuf[t][i]);
-    }
-    const uint32_t ns = use_stencil ? stencil_update(sf, zpass ? sf.zpass : sf.zfail, s, smax) : s;
-    if (ns != s) stencil[i] = static_cast<uint16_t>(ns), ++swrites;
-    if (!zpass) {
-      ++zfails;
-      span.alive[i] = 0;
-      continue;
-    }
-    if (zwrite) zwrite[i] = span.z[i], ++zwrites;
-    ++passed;
-  }
+  // The counters from the lanes' counts: every Z test starts from the fragments the stencil
+  // let through, and a Z failure is one of those that did not survive.
+  const uint64_t reached = v_alive - v_sfail;
+  const uint64_t stests = use_stencil ? v_alive : 0, ztests = (ntested > 0 ? reached : 0) + v_zmid;
+  const uint64_t zwrites = zwrite ? v_pass : 0;
   c.stencil_tests += stests;
-  c.stencil_fails += sfails;
+  c.stencil_fails += v_sfail;
   c.stencil_writes += swrites;
   c.depth_tests += ztests;
-  c.depth_fails += zfails;
+  c.depth_fails += reached - v_pass;
   c.depth_writes += zwrites;
   c.memory_bytes_read += 2 * stests + 4 * ztests;
   c.memory_bytes_written += 2 * swrites + 4 * zwrites;
-  c.occlusion_passed += passed;
-  return static_cast<int>(passed);
+  c.occlusion_passed += v_pass;
+  // The remainder, fragment by fragment: the reference itself, from where the lanes stopped.
+  return static_cast<int>(v_pass) + depth_stencil_stage_from(st, fb, span, i, c);
 }
 
 uint64_t BlendSpan8(Blend8Mode mode, const uint32_t* src, uint32_t flat, const uint8_t* alive, int n, uint32_t wm,
@@ -328,11 +294,7 @@ void AccumulateSpan8Int16(const uint32_t* color, int n, double v, bool load, int
     const auto sum = hn::Min(hn::Max(hn::Add(base, r), lo), hi);
     hn::StoreU(hn::DemoteTo(d16, hn::DemoteTo(di, sum)), d16, accum + j);
   }
-  for (; j < total; ++j) {
-    const double q = static_cast<double>(bytes[j]) * v * 32767.0 / 255.0;
-    const long long base = load ? 0 : accum[j];
-    accum[j] = saturate16(base + round_half_away(q));
-  }
+  for (; j < total; ++j) accum[j] = accum16_from8(load ? 0 : accum[j], bytes[j], v);
 }
 
 void ReturnSpanInt16To8(const int16_t* accum, int n, double v, uint32_t wm, uint32_t* color) {
@@ -354,10 +316,7 @@ void ReturnSpanInt16To8(const int16_t* accum, int n, double v, uint32_t wm, uint
     b = hn::IfThenElse(hn::Ge(x, k255), k255, b);
     hn::StoreU(hn::DemoteTo(d8, hn::DemoteTo(di, b)), d8, out + j);
   }
-  for (; j < total; ++j) {
-    const double x = static_cast<double>(accum[j]) * v * 255.0 / 32767.0;
-    out[j] = !(x > 0.0) ? 0 : x >= 255.0 ? 255 : static_cast<uint8_t>(x + 0.5);
-  }
+  for (; j < total; ++j) out[j] = static_cast<uint8_t>(return8_from16(accum[j], v));
   for (int i = 0; i < n; ++i) {
     uint32_t o;
     std::memcpy(&o, out + 4 * i, 4);

@@ -39,11 +39,11 @@ uint64_t blend_span8(Blend8Mode mode, const uint32_t* src, uint32_t flat, const 
 // returns the number of values that changed.
 uint64_t apply_stencil_span(const StencilFaceState& f, uint32_t smax, uint16_t* p, int n);
 
-// ACCUMULATE / LOAD of n RGBA8 pixels into the int16 accumulation buffer:
-// a = sat16(base + round_half_away(c v 32767 / 255)), base = a (ACCUMULATE) or 0 (LOAD).
+// ACCUMULATE / LOAD of n RGBA8 pixels into the int16 accumulation buffer, channel by channel
+// units.hpp accum16_from8 (base = the stored value for ACCUMULATE, 0 for LOAD).
 void accumulate_span8_int16(const uint32_t* color, int n, double v, bool load, int16_t* accum);
-// RETURN of n int16 accumulation pixels into RGBA8 through the write mask:
-// c = round_to_byte(a v 255 / 32767).
+// RETURN of n int16 accumulation pixels into RGBA8 through the write mask, channel by channel
+// units.hpp return8_from16.
 void return_span_int16_8(const int16_t* accum, int n, double v, uint32_t wm, uint32_t* color);
 
 // The Gouraud colour of n pixels from (x0 + 1/2, row) packed as RGBA8: `planes` holds the plane

@@ -10,7 +10,7 @@
 namespace onyx {
 
 // One face of the stencil unit, in the GL form. The dissertation's stencil(COMP, CVAL, PASS,
-// PVAL) is translated into this form by the Context (see Context::stencil).
+// PVAL) is translated into this form by thesis_stencil_face (below).
 struct StencilFaceState {
   CompareFunc func = CompareFunc::Always;  // F(ref & value_mask, stored & value_mask)
   uint32_t ref = 0;
@@ -58,6 +58,7 @@ struct Rect {
   int x1() const { return x + width; }
   int y1() const { return y + height; }
   bool empty() const { return width <= 0 || height <= 0; }
+  bool operator==(const Rect&) const = default;
 };
 
 inline Rect intersect(const Rect& a, const Rect& b) {
@@ -66,6 +67,44 @@ inline Rect intersect(const Rect& a, const Rect& b) {
   const int x1 = a.x1() < b.x1() ? a.x1() : b.x1();
   const int y1 = a.y1() < b.y1() ? a.y1() : b.y1();
   return Rect{x0, y0, x1 - x0 > 0 ? x1 - x0 : 0, y1 - y0 > 0 ? y1 - y0 : 0};
+}
+
+// Whether every pixel of `inner` lies in `outer` (an empty inner always does).
+inline bool contains(const Rect& outer, const Rect& inner) { return inner.empty() || intersect(outer, inner) == inner; }
+
+// The dissertation's stencil(COMP, CVAL, PASS, PVAL) (section 2.3) in GL's form: "stored COMP
+// CVAL" is GL's "ref F stored" with F mirrored, NONE passes; PASS applies where both tests pass,
+// the other ops keep; no compare mask. The write mask is separate state (IRIS GL's swritemask).
+inline CompareFunc thesis_compare_to_gl(CompareFunc f) {
+  switch (f) {
+    case CompareFunc::Less: return CompareFunc::Greater;
+    case CompareFunc::LEqual: return CompareFunc::GEqual;
+    case CompareFunc::Greater: return CompareFunc::Less;
+    case CompareFunc::GEqual: return CompareFunc::LEqual;
+    case CompareFunc::None: return CompareFunc::Always;
+    default: return f;
+  }
+}
+inline StencilOp thesis_pass_op(ThesisStencilPass p) {
+  switch (p) {
+    case ThesisStencilPass::Replace: return StencilOp::Replace;
+    case ThesisStencilPass::Clear: return StencilOp::Zero;
+    case ThesisStencilPass::Inc: return StencilOp::Incr;
+    case ThesisStencilPass::Dec: return StencilOp::Decr;
+    case ThesisStencilPass::Keep: return StencilOp::Keep;
+  }
+  return StencilOp::Keep;
+}
+inline StencilFaceState thesis_stencil_face(CompareFunc comp, uint32_t cval, ThesisStencilPass pass, uint32_t pval,
+                                            uint32_t write_mask) {
+  StencilFaceState f;
+  f.func = thesis_compare_to_gl(comp);
+  f.ref = cval;
+  f.sfail = f.zfail = StencilOp::Keep;
+  f.zpass = thesis_pass_op(pass);
+  f.replace_value = pval;
+  f.write_mask = write_mask;
+  return f;
 }
 
 // Everything the per-fragment units need for one draw.

@@ -1,5 +1,5 @@
 // The reference arithmetic of the fragment units: one small function per rule, readable as the
-// spec. Fast paths elsewhere must give the same bits (tests/fast_path_test.cpp).
+// spec. Fast paths elsewhere must give the same bits (tests/fast_path_test.cpp, tests/simd_test.cpp).
 //
 // Fixed-point rules (docs/arithmetic.md):
 //   RGBA8 channel c in 0..255 means c/255. div255(x) = floor((x + 127) / 255) is exact
@@ -257,6 +257,23 @@ inline long long round_half_away(double x) {
   return t;
 }
 inline long long accum_fixed(double v) { return round_half_away(v * 32767.0); }
+
+// ACCUMULATE (base = the stored value) or LOAD (base = 0) of an RGBA8 channel c with value v:
+// llround(c v 32767 / 255), one rounding of the value computed in double, saturated.
+inline int16_t accum16_from8(long long base, uint32_t c, double v) {
+  return saturate16(base + round_half_away(static_cast<double>(c) * v * 32767.0 / 255.0));
+}
+// floor(x + 1/2) of x clamped to [0, 255], x = value * 255 computed in double.
+inline uint32_t round_to_byte(double x) {
+  if (!(x > 0.0)) return 0;
+  if (x >= 255.0) return 255;
+  return static_cast<uint32_t>(x + 0.5);
+}
+// RETURN of an int16 accumulation value a with value v to an RGBA8 channel: a v 255 / 32767,
+// rounded to a byte.
+inline uint32_t return8_from16(int16_t a, double v) {
+  return round_to_byte(static_cast<double>(a) * v * 255.0 / 32767.0);
+}
 inline float accum_to_float(int16_t q) { return static_cast<float>(q) / 32767.0f; }
 
 }  // namespace onyx

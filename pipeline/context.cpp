@@ -199,29 +199,6 @@ std::string fmt_vec(const glm::vec3& v) {
   return s.str();
 }
 
-CompareFunc thesis_to_gl(CompareFunc f) {
-  // The dissertation compares "stored F CVAL"; GL compares "ref F stored".
-  switch (f) {
-    case CompareFunc::Less: return CompareFunc::Greater;
-    case CompareFunc::LEqual: return CompareFunc::GEqual;
-    case CompareFunc::Greater: return CompareFunc::Less;
-    case CompareFunc::GEqual: return CompareFunc::LEqual;
-    case CompareFunc::None: return CompareFunc::Always;
-    default: return f;
-  }
-}
-
-StencilOp thesis_pass_op(ThesisStencilPass p) {
-  switch (p) {
-    case ThesisStencilPass::Replace: return StencilOp::Replace;
-    case ThesisStencilPass::Clear: return StencilOp::Zero;
-    case ThesisStencilPass::Inc: return StencilOp::Incr;
-    case ThesisStencilPass::Dec: return StencilOp::Decr;
-    case ThesisStencilPass::Keep: return StencilOp::Keep;
-  }
-  return StencilOp::Keep;
-}
-
 // An enum argument of the API (an integer to a caller that casts) must be in its name table.
 template <NamedEnum E>
 void check_enum(const char* call, const char* what, E v) {
@@ -714,18 +691,10 @@ void Context::stencil(CompareFunc comp, uint32_t cval, ThesisStencilPass pass, u
   if (cval > maxv || pval > maxv)
     throw Error("stencil: value " + std::to_string(cval > maxv ? cval : pval) + " exceeds the " +
                 std::to_string(hw_.stencil_bits) + " stencil bits (max " + std::to_string(maxv) + ")");
-  // The write mask is separate state (IRIS GL's swritemask); the thesis form has no compare mask.
-  StencilFaceState f;
-  f.write_mask = state_->fs.stencil.front.write_mask;
-  f.func = thesis_to_gl(comp);
-  f.ref = cval;
-  f.sfail = f.zfail = StencilOp::Keep;
-  f.zpass = thesis_pass_op(pass);
-  f.replace_value = pval;
-  state_->fs.stencil.enabled = true;
-  state_->fs.stencil.front = f;
-  f.write_mask = state_->fs.stencil.back.write_mask;
-  state_->fs.stencil.back = f;
+  StencilState& st = state_->fs.stencil;
+  st.enabled = true;
+  st.front = thesis_stencil_face(comp, cval, pass, pval, st.front.write_mask);
+  st.back = thesis_stencil_face(comp, cval, pass, pval, st.back.write_mask);
   state_dirty_ = true;
 }
 void Context::stencil_enable(bool on) {
@@ -1271,6 +1240,21 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     else setup_triangle(a, b, c2, rs, store, cc);
     prim.resize(store.tris.size(), static_cast<uint32_t>(i / per));
   };
+  // Primitives p0 .. p0 + np - 1 set up into `store`: their vertices at vx[(p - p0) * per] when
+  // the draw is not indexed (vx holds those vertices transformed), through the index list into
+  // m.vertices when it is.
+  auto assemble = [&](size_t p0, size_t np, const ClipVertex* vx, TriangleStore& store, std::vector<uint32_t>& prim,
+                      UnitCounters& cc) {
+    for (size_t j = 0; j < np; ++j) {
+      const size_t i = (p0 + j) * per;
+      if (vx) {
+        const ClipVertex* q = vx + j * per;
+        setup(i, q[0], q[1], q[per - 1], store, prim, cc);
+      } else {
+        setup(i, m.vertices[indices[i]], m.vertices[indices[i + 1]], m.vertices[indices[i + per - 1]], store, prim, cc);
+      }
+    }
+  };
   // The batch's triangles from `from` on, binned to the tiles their rectangles touch.
   auto bin_from = [&](size_t from) {
     for (size_t t = from; t < m.store.tris.size(); ++t) {
@@ -1320,21 +1304,14 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
       part.store.tris.reserve(np);
       part.store.planes.reserve(np * 3 * static_cast<size_t>(1 + rs.clip.nvar));
       part.prim.reserve(np);
+      const ClipVertex* vx = nullptr;
       if (indices.empty()) {
         thread_local std::vector<ClipVertex> scratch;  // a worker's transformed vertices, part after part
         scratch.resize(np * per);
         transform(p0 * per, np * per, scratch.data());
-        for (size_t j = 0; j < np; ++j) {
-          const ClipVertex* q = scratch.data() + j * per;
-          setup((p0 + j) * per, q[0], q[1], q[per - 1], part.store, part.prim, part.c);
-        }
-      } else {
-        for (size_t j = 0; j < np; ++j) {
-          const size_t i = (p0 + j) * per;
-          setup(i, m.vertices[indices[i]], m.vertices[indices[i + 1]], m.vertices[indices[i + per - 1]], part.store,
-                part.prim, part.c);
-        }
+        vx = scratch.data();
       }
+      assemble(p0, np, vx, part.store, part.prim, part.c);
     });
     // Where each part's triangles and planes go, then the copies on every thread (the store's
     // new elements are not initialized first: Plane's allocator default-initializes).
@@ -1367,23 +1344,17 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     constexpr size_t kChunk = 3 * 2 * 128;  // whole triangles and whole lines
     m.vertices.resize(kChunk);
     for (size_t first = 0; first < nv; first += kChunk) {
-      const size_t n = std::min(kChunk, nv - first);
+      const size_t n = std::min(kChunk, nv - first), from = m.store.tris.size();
       transform(first, n, m.vertices.data());
-      for (size_t i = 0; i < n; i += per) {
-        const size_t from = m.store.tris.size();
-        setup(first + i, m.vertices[i], m.vertices[i + 1], m.vertices[i + per - 1], m.store, m.tri_primitive, c);
-        bin_from(from);
-      }
-    }
-  } else {
-    m.vertices.resize(nv);
-    transform(0, nv, m.vertices.data());
-    for (size_t i = 0; i < count; i += per) {
-      const size_t from = m.store.tris.size();
-      setup(i, m.vertices[indices[i]], m.vertices[indices[i + 1]], m.vertices[indices[i + per - 1]], m.store,
-            m.tri_primitive, c);
+      assemble(first / per, n / per, m.vertices.data(), m.store, m.tri_primitive, c);
       bin_from(from);
     }
+  } else {
+    const size_t from = m.store.tris.size();
+    m.vertices.resize(nv);
+    transform(0, nv, m.vertices.data());
+    assemble(0, nprim, nullptr, m.store, m.tri_primitive, c);
+    bin_from(from);
   }
   cmd.tri_end = static_cast<uint32_t>(m.store.tris.size());
   push_command(std::move(cmd));
@@ -1518,11 +1489,7 @@ ColorImage Context::read_color(int buffer) {
   const size_t n = fb_->pixel_count();
   if (hw_.color_format == ColorFormat::RGBA8) {
     img.rgba8.resize(n * 4);
-    const uint32_t* plane = fb_->color8(buffer);
-    fb_->for_each_run(Rect{0, 0, hw_.width, hw_.height}, [&](int x, int y, int len, size_t i) {
-      std::memcpy(img.rgba8.data() + (static_cast<size_t>(y) * hw_.width + x) * 4, plane + i,
-                  static_cast<size_t>(len) * 4);
-    });
+    fb_->to_row_major(fb_->color8(buffer), 1, img.rgba8.data());
   } else {
     img.rgba32f.resize(n * 4);
     fb_->to_row_major(fb_->color32f(buffer), 4, img.rgba32f.data());

@@ -141,6 +141,10 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
   const int64_t sx0 = (int64_t{x0} << S) + half;
   const DepthQuantizer quantize(fb.config().depth_format);
   const bool want_color = fs.color_write_mask != 0;
+  // Nothing after the interpolated colour needs it as floats (no texture, fog or capture): a flat
+  // span goes to the blend unit as one colour, a Gouraud one (RGBA8) packed straight from SIMD.
+  const bool plain_color = !capture && !sh.texture.enabled && !sh.fog.enabled;
+  const bool packed_gouraud = plain_color && fb.config().color_format == ColorFormat::RGBA8;
   const float* p = planes + t.attr;
 
   // The edge functions are affine: over the rectangle of sample points their extremes are at its
@@ -217,14 +221,13 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     } else if (t.nvar < 4 || t.flat_color) {
       float flat[4];
       for (int ch = 0; ch < 4; ++ch) flat[ch] = t.nvar < 4 ? 1.0f : std::clamp(p[3 * (ch + 1)], 0.0f, 1.0f);
-      if (!capture && !sh.texture.enabled && !sh.fog.enabled) {  // one colour for the whole span
+      if (plain_color) {
         color_stage_flat(fs, fb, span, flat, c);
         continue;
       }
       for (int i = 0; i < span.n; ++i)
         for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = flat[ch];
-    } else if (fb.config().color_format == ColorFormat::RGBA8 && !capture && !sh.texture.enabled && !sh.fog.enabled) {
-      // Gouraud colour straight to packed RGBA8 (the same float operations, in SIMD).
+    } else if (packed_gouraud) {
       alignas(64) uint32_t src8[kMaxSpan];
       simd::gouraud_span8(p, t.ax, dy, span.x0, span.n, src8);
       color_stage_packed(fs, fb, span, src8, c);

@@ -1,5 +1,5 @@
 // Coverage, depth and attribute interpolation of one set-up triangle within one tile, feeding
-// the framebuffer units row span by row span. The reference path.
+// the framebuffer units row span by row span.
 #pragma once
 
 #include <memory>

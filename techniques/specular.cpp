@@ -79,10 +79,9 @@ struct Frame {
   // and pops, the masks and the images do their work where the level can show and nowhere else.
   Rect box{0, 0, 0, 0};
 
-  bool full_screen(const Rect& r) const { return r.x == 0 && r.y == 0 && r.width == width && r.height == height; }
   void confine(const Rect& r) {
     box = r;
-    if (full_screen(r)) {
+    if (r == Rect{0, 0, width, height}) {
       ctx.scissor_enable(false);
     } else {
       ctx.scissor(r.x, r.y, r.width, r.height);

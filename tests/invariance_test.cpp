@@ -157,6 +157,15 @@ HardwareConfig stream_hw(int width, int height, int subpixel_bits, int tile, int
   return hw;
 }
 
+// Colour buffer 0, both Z buffers, the stencil planes and the frame's counters into out.
+void read_buffers(Context& ctx, Output& out) {
+  out.color = ctx.read_color(0).rgba8;
+  out.depth0 = ctx.read_depth(0).values;
+  out.depth1 = ctx.read_depth(1).values;
+  out.stencil = ctx.read_stencil().values;
+  out.counters = ctx.stats().total;
+}
+
 Output render(const Stream& s, const Options& o) {
   Context ctx(stream_hw(W, H, o.subpixel_bits, o.tile, o.threads));
   std::mt19937 rot(12345);
@@ -225,11 +234,7 @@ Output render(const Stream& s, const Options& o) {
   draw_segs(ctx, s.lines, o, rot);
   out.queries.push_back(ctx.query_result(q));
 
-  out.color = ctx.read_color(0).rgba8;
-  out.depth0 = ctx.read_depth(0).values;
-  out.depth1 = ctx.read_depth(1).values;
-  out.stencil = ctx.read_stencil().values;
-  out.counters = ctx.stats().total;
+  read_buffers(ctx, out);
   return out;
 }
 
@@ -348,11 +353,7 @@ TEST(Invariance, LargeDrawsInPartsEqualOneThread) {
     draw_segs(ctx, segs, o, rot);
     Output out;
     out.queries.push_back(ctx.query_result(q));
-    out.color = ctx.read_color(0).rgba8;
-    out.depth0 = ctx.read_depth(0).values;
-    out.depth1 = ctx.read_depth(1).values;
-    out.stencil = ctx.read_stencil().values;
-    out.counters = ctx.stats().total;
+    read_buffers(ctx, out);
     return out;
   };
   for (const bool indexed : {false, true}) {

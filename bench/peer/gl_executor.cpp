@@ -53,29 +53,6 @@ GLenum gl_stencil_op(StencilOp o) {
   return GL_KEEP;
 }
 
-// The dissertation's stencil() in GL's form, as Context::stencil translates it: "stored COMP
-// CVAL" is GL's "ref F stored" with F mirrored; NONE passes; the pass functions are GL's ops.
-CompareFunc thesis_compare(CompareFunc f) {
-  switch (f) {
-    case CompareFunc::Less: return CompareFunc::Greater;
-    case CompareFunc::LEqual: return CompareFunc::GEqual;
-    case CompareFunc::Greater: return CompareFunc::Less;
-    case CompareFunc::GEqual: return CompareFunc::LEqual;
-    case CompareFunc::None: return CompareFunc::Always;
-    default: return f;
-  }
-}
-StencilOp thesis_op(ThesisStencilPass p) {
-  switch (p) {
-    case ThesisStencilPass::Replace: return StencilOp::Replace;
-    case ThesisStencilPass::Clear: return StencilOp::Zero;
-    case ThesisStencilPass::Inc: return StencilOp::Incr;
-    case ThesisStencilPass::Dec: return StencilOp::Decr;
-    case ThesisStencilPass::Keep: return StencilOp::Keep;
-  }
-  return StencilOp::Keep;
-}
-
 GLenum gl_blend_factor(BlendFactor f, bool destination) {
   switch (f) {
     case BlendFactor::Zero: return GL_ZERO;
@@ -585,14 +562,8 @@ void GlExecutor::apply_stencil_state() {
   }
 }
 void GlExecutor::stencil(CompareFunc comp, uint32_t cval, ThesisStencilPass pass, uint32_t pval) {
-  for (StencilFaceState* f : {&stencil_.front, &stencil_.back}) {
-    f->func = thesis_compare(comp);
-    f->ref = cval;
-    f->value_mask = 0xFFFFFFFFu;
-    f->sfail = f->zfail = StencilOp::Keep;
-    f->zpass = thesis_op(pass);
-    f->replace_value = pval;
-  }
+  for (StencilFaceState* f : {&stencil_.front, &stencil_.back})
+    *f = thesis_stencil_face(comp, cval, pass, pval, f->write_mask);
   stencil_.enabled = true;
   apply_stencil_state();
 }

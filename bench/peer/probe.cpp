@@ -67,6 +67,18 @@ void pixel_ortho(V& v, int size) {
   v.load_identity();
 }
 
+// One Gouraud triangle (p, c) on both sides, in window coordinates, depth test ALWAYS.
+Sides gouraud_triangle(int size, const std::vector<glm::vec3>& p, const std::vector<glm::vec4>& c) {
+  return both(size, [&](auto& v) {
+    pixel_ortho(v, size);
+    v.depth_function(0, CompareFunc::Always);
+    VertexInput in;
+    in.positions = p;
+    in.colors = c;
+    v.draw_triangles(in, {});
+  });
+}
+
 int unorm8(double v255) { return static_cast<int>(std::floor(v255 + 0.5)); }  // ties up
 double pct(double a, double n) { return n > 0 ? 100.0 * a / n : 0.0; }
 
@@ -110,14 +122,7 @@ void gouraud() {
                                     {250.0f + 3 / 256.f, 20.0f + 201 / 256.f, 0.35f},
                                     {40.0f + 77 / 256.f, 249.0f + 13 / 256.f, 0.8f}};
   const std::vector<glm::vec4> c = {{0.9f, 0.1f, 0.3f, 1}, {0.2f, 0.7f, 0.05f, 0.5f}, {0.05f, 0.3f, 0.95f, 0.25f}};
-  const Sides s = both(S, [&](auto& v) {
-    pixel_ortho(v, S);
-    v.depth_function(0, CompareFunc::Always);
-    VertexInput in;
-    in.positions = p;
-    in.colors = c;
-    v.draw_triangles(in, {});
-  });
+  const Sides s = gouraud_triangle(S, p, c);
   const double x[3] = {p[0].x, p[1].x, p[2].x}, y[3] = {p[0].y, p[1].y, p[2].y};
   double n = 0, on = 0, mn = 0, dn = 0, od = 0, md = 0, omax = 0, mmax = 0;
   for (int j = 0; j < S; ++j)
@@ -155,14 +160,7 @@ void small() {
     const std::vector<glm::vec3> p = {{x, y, z}, {x + 4, y, z}, {x, y + 4, z}};
     std::vector<glm::vec4> c;
     for (int k = 0; k < 3; ++k) c.emplace_back(r.unit(), r.unit(), r.unit(), 1.0f);
-    const Sides s = both(S, [&](auto& v) {
-      pixel_ortho(v, S);
-      v.depth_function(0, CompareFunc::Always);
-      VertexInput in;
-      in.positions = p;
-      in.colors = c;
-      v.draw_triangles(in, {});
-    });
+    const Sides s = gouraud_triangle(S, p, c);
     double sx[3], sy[3], ux[3], uy[3];
     for (int k = 0; k < 3; ++k) {
       ux[k] = p[k].x, uy[k] = p[k].y;

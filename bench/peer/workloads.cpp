@@ -87,6 +87,18 @@ void pixel_ortho(Context& ctx, const HardwareConfig& hw) {
   ctx.load_identity();
 }
 
+// Window coordinates, colour, Z and stencil cleared, depth ALWAYS without writes, the stencil
+// on: the setup of the workloads whose stencil marks what each primitive covers (W4, L1, L2).
+void stencil_marking(Context& ctx, const HardwareConfig& hw) {
+  pixel_ortho(ctx, hw);
+  ctx.clear_color(glm::vec4(0.0f));
+  ctx.clear_stencil(0);
+  ctx.clear(kClearColor | kClearDepth | kClearStencil);
+  ctx.depth_function(0, CompareFunc::Always);
+  ctx.depth_write(Context::kNoBuffer);
+  ctx.stencil_enable(true);
+}
+
 // Right triangles with kLeg-pixel legs at random sub-pixel positions over the viewport, each
 // vertex its own colour (Gouraud) and its own depth on a gentle slope.
 struct SmallTriangles {
@@ -226,13 +238,7 @@ void w4(Workload& w, const HardwareConfig& hw, bool scoped) {
   record(
       w, hw,
       [&](Context& ctx) {
-        pixel_ortho(ctx, hw);
-        ctx.clear_color(glm::vec4(0.0f));
-        ctx.clear_stencil(0);
-        ctx.clear(kClearColor | kClearDepth | kClearStencil);
-        ctx.depth_function(0, CompareFunc::Always);
-        ctx.depth_write(Context::kNoBuffer);
-        ctx.stencil_enable(true);
+        stencil_marking(ctx, hw);
         ctx.stencil_op(StencilOp::Keep, StencilOp::Keep, StencilOp::Replace);
         ctx.finish();
       },
@@ -440,13 +446,7 @@ void record_lines(Workload& w, const HardwareConfig& hw, const std::vector<glm::
   record(
       w, hw,
       [&](Context& ctx) {
-        pixel_ortho(ctx, hw);
-        ctx.clear_color(glm::vec4(0.0f));
-        ctx.clear_stencil(0);
-        ctx.clear(kClearColor | kClearDepth | kClearStencil);
-        ctx.depth_function(0, CompareFunc::Always);
-        ctx.depth_write(Context::kNoBuffer);
-        ctx.stencil_enable(true);
+        stencil_marking(ctx, hw);
         ctx.stencil_func(CompareFunc::Always, 0, 0xFFu);
         ctx.stencil_op(StencilOp::Keep, StencilOp::Keep, StencilOp::Incr);
         ctx.color(glm::vec4(1.0f));
