@@ -1,6 +1,7 @@
 // The SIMD kernels of framebuffer/simd.hpp, compiled once per instruction set by Highway's
-// foreach_target and dispatched at run time. Every kernel handles whole vectors and finishes a
-// span's remainder with the scalar formula, so the lane code and the tail compute the same bits.
+// foreach_target and dispatched at run time. Every kernel handles whole vectors; a span's last,
+// partial vector runs in masked lanes where the target has true masked loads and stores
+// (kMaskedTail) and through the scalar formula elsewhere, with the same bits either way.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "framebuffer/simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -19,6 +20,14 @@ namespace onyx {
 namespace simd {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
+
+// Whether a span's last, partial vector runs in the lanes: where masked loads and stores touch
+// only their lanes for every lane size (AVX-512). Elsewhere the scalar formula finishes the span.
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+constexpr bool kMaskedTail = true;
+#else
+constexpr bool kMaskedTail = false;
+#endif
 
 // F(a, b) of a compare function, lane by lane (a = fragment or reference, b = stored). `all` is
 // the all-true mask, made once outside the caller's loop.
@@ -70,21 +79,25 @@ void QuantizeDepthSpan(double zrow, double dzdx, double px0, int n, const DepthQ
     return;
   }
   if (fits_i32) {
+    const hn::Rebind<uint32_t, decltype(df)> du;
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0), half = hn::Set(df, 0.5), maxv = hn::Set(df, q.maxv);
     const auto vrow = hn::Set(df, zrow), vd = hn::Set(df, dzdx);
-    for (; i + N <= n; i += N) {
-      const auto x = hn::Iota(df, px0 + static_cast<double>(i));  // px0 + i, exact
+    // Lanes i .. i + N - 1 (tail: only the first rem stored).
+    auto lanes = [&](int at, bool tail, size_t rem) {
+      const auto x = hn::Iota(df, px0 + static_cast<double>(at));  // px0 + i, exact
       auto z = hn::Add(vrow, hn::Mul(vd, x));
       z = hn::IfThenElse(hn::Gt(z, zero), z, zero);  // NaN and -0 to +0
       z = hn::IfThenElse(hn::Gt(z, one), one, z);
-      if (q.is_float) {
-        hn::StoreU(hn::BitCast(hn::Rebind<uint32_t, decltype(df)>(), hn::DemoteTo(df32, z)),
-                   hn::Rebind<uint32_t, decltype(df)>(), out + i);
-      } else {
-        // z maxv + 1/2 >= 0 and below 2^31: truncation is floor.
-        const auto t = hn::DemoteTo(di, hn::Add(hn::Mul(z, maxv), half));
-        hn::StoreU(hn::BitCast(hn::Rebind<uint32_t, decltype(df)>(), t), hn::Rebind<uint32_t, decltype(df)>(), out + i);
-      }
+      // Float: the bits of the float; fixed: z maxv + 1/2 >= 0 and below 2^31, so truncation is floor.
+      const auto t = q.is_float ? hn::BitCast(du, hn::DemoteTo(df32, z))
+                                : hn::BitCast(du, hn::DemoteTo(di, hn::Add(hn::Mul(z, maxv), half)));
+      if (tail) hn::BlendedStore(t, hn::FirstN(du, rem), du, out + at);
+      else hn::StoreU(t, du, out + at);
+    };
+    for (; i + N <= n; i += N) lanes(i, false, static_cast<size_t>(N));
+    if (kMaskedTail && i < n) {
+      lanes(i, true, static_cast<size_t>(n - i));
+      i = n;
     }
   }
   for (; i < n; ++i) out[i] = q(zrow + dzdx * (px0 + static_cast<double>(i)));
@@ -127,17 +140,22 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
   // The lanes count only the alive fragments, the stencil fails, the survivors of each Z buffer
   // after the first, the survivors of all and the stencil writes: the other counters follow.
   uint64_t v_alive = 0, v_sfail = 0, v_zmid = 0, v_pass = 0, swrites = 0;
-  int i = 0;
-  for (; i + N <= span.n; i += N) {
-    const M alive = hn::Ne(hn::PromoteTo(d, hn::LoadU(d8, span.alive + i)), hn::Zero(d));
-    if (hn::AllFalse(d, alive)) continue;
+  // The lanes i .. i + N - 1, or (tail) only the first `rem` of them: masked loads read nothing
+  // beyond the span and masked stores write nothing beyond it.
+  auto lanes = [&](int i, bool tail, size_t rem) {
+    const M valid = tail ? hn::FirstN(d, rem) : all;
+    const auto v8 = hn::FirstN(d8, rem);
+    const auto v16 = hn::FirstN(d16, rem);
+    const M alive = hn::Ne(
+        hn::PromoteTo(d, tail ? hn::MaskedLoad(v8, d8, span.alive + i) : hn::LoadU(d8, span.alive + i)), hn::Zero(d));
+    if (hn::AllFalse(d, alive)) return;
     v_alive += hn::CountTrue(d, alive);
-    const V z = hn::LoadU(d, span.z + i);
+    const V z = tail ? hn::MaskedLoad(valid, d, span.z + i) : hn::LoadU(d, span.z + i);
     M reach = alive;  // fragments that reach the depth test
     V s = hn::Zero(d);
     M sfail = hn::FirstN(d, 0);
     if (use_stencil) {
-      s = hn::PromoteTo(d, hn::LoadU(d16, stencil + i));
+      s = hn::PromoteTo(d, tail ? hn::MaskedLoad(v16, d16, stencil + i) : hn::LoadU(d16, stencil + i));
       sfail = hn::AndNot(compare_v<decltype(d)>(sf.func, vsref, hn::And(s, vsmask), all), alive);
       reach = hn::AndNot(sfail, alive);
       v_sfail += hn::CountTrue(d, sfail);
@@ -145,7 +163,8 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
     M zp = reach;
     for (int t = 0; t < ntested; ++t) {
       if (t > 0) v_zmid += hn::CountTrue(d, zp);
-      zp = hn::And(zp, compare_v<decltype(d)>(zfunc[t], z, hn::LoadU(d, zbuf[t] + i), all));
+      const V stored = tail ? hn::MaskedLoad(valid, d, zbuf[t] + i) : hn::LoadU(d, zbuf[t] + i);
+      zp = hn::And(zp, compare_v<decltype(d)>(zfunc[t], z, stored, all));
     }
     const M zfail = hn::AndNot(zp, reach);
     const uint64_t n_pass = hn::CountTrue(d, zp);
@@ -157,14 +176,23 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
       if (sf.zfail != StencilOp::Keep)
         ns = hn::IfThenElse(zfail, stencil_update_v(d, sf.zfail, s, vrep, vmax, vwm), ns);
       if (sf.zpass != StencilOp::Keep) ns = hn::IfThenElse(zp, stencil_update_v(d, sf.zpass, s, vrep, vmax, vwm), ns);
-      const M changed = hn::Ne(ns, s);
+      const M changed = hn::Ne(ns, s);  // only alive lanes change
       if (!hn::AllFalse(d, changed)) {
         swrites += hn::CountTrue(d, changed);
-        hn::StoreU(hn::TruncateTo(d16, ns), d16, stencil + i);
+        if (tail) hn::BlendedStore(hn::TruncateTo(d16, ns), v16, d16, stencil + i);
+        else hn::StoreU(hn::TruncateTo(d16, ns), d16, stencil + i);
       }
     }
     if (zwrite && n_pass != 0) hn::BlendedStore(z, zp, d, zwrite + i);
-    hn::StoreU(hn::TruncateTo(d8, hn::IfThenElseZero(zp, vone)), d8, span.alive + i);
+    const auto out8 = hn::TruncateTo(d8, hn::IfThenElseZero(zp, vone));
+    if (tail) hn::BlendedStore(out8, v8, d8, span.alive + i);
+    else hn::StoreU(out8, d8, span.alive + i);
+  };
+  int i = 0;
+  for (; i + N <= span.n; i += N) lanes(i, false, static_cast<size_t>(N));
+  if (kMaskedTail && i < span.n) {
+    lanes(i, true, static_cast<size_t>(span.n - i));
+    i = span.n;
   }
   // The counters from the lanes' counts: every Z test starts from the fragments the stencil
   // let through, and a Z failure is one of those that did not survive.
@@ -181,6 +209,7 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
   c.memory_bytes_written += 2 * swrites + 4 * zwrites;
   c.occlusion_passed += v_pass;
   // The remainder, fragment by fragment: the reference itself, from where the lanes stopped.
+  if (i == span.n) return static_cast<int>(v_pass);
   return static_cast<int>(v_pass) + depth_stencil_stage_from(st, fb, span, i, c);
 }
 
@@ -194,12 +223,15 @@ uint64_t BlendSpan8(Blend8Mode mode, const uint32_t* src, uint32_t flat, const u
   const int N = static_cast<int>(hn::Lanes(d));
   const auto vwm = hn::Set(d, wm), vflat = hn::Set(d, flat), ff = hn::Set(d, 0xFFu);
   uint64_t count = 0;
-  int i = 0;
-  for (; i + N <= n; i += N) {
-    const auto live = hn::Ne(hn::PromoteTo(d, hn::LoadU(d8, alive + i)), hn::Zero(d));
-    if (hn::AllFalse(d, live)) continue;
-    const auto s = src ? hn::LoadU(d, src + i) : vflat;
-    const auto dv = hn::LoadU(d, dst + i);
+  // Lanes i .. i + N - 1 (tail: only the first rem read and written).
+  auto lanes = [&](int i, bool tail, size_t rem) {
+    const auto valid = hn::FirstN(d, rem);
+    const auto live =
+        hn::Ne(hn::PromoteTo(d, tail ? hn::MaskedLoad(hn::FirstN(d8, rem), d8, alive + i) : hn::LoadU(d8, alive + i)),
+               hn::Zero(d));
+    if (hn::AllFalse(d, live)) return;
+    const auto s = src ? (tail ? hn::MaskedLoad(valid, d, src + i) : hn::LoadU(d, src + i)) : vflat;
+    const auto dv = tail ? hn::MaskedLoad(valid, d, dst + i) : hn::LoadU(d, dst + i);
     hn::Vec<decltype(d)> out = s;
     if (mode == Blend8Mode::Additive) {
 #if HWY_TARGET == HWY_SCALAR
@@ -226,8 +258,15 @@ uint64_t BlendSpan8(Blend8Mode mode, const uint32_t* src, uint32_t flat, const u
       }
     }
     const auto w = hn::Or(hn::AndNot(vwm, dv), hn::And(out, vwm));
-    hn::StoreU(hn::IfThenElse(live, w, dv), d, dst + i);
+    if (tail) hn::BlendedStore(w, live, d, dst + i);  // live lanes are valid ones
+    else hn::StoreU(hn::IfThenElse(live, w, dv), d, dst + i);
     count += hn::CountTrue(d, live);
+  };
+  int i = 0;
+  for (; i + N <= n; i += N) lanes(i, false, static_cast<size_t>(N));
+  if (kMaskedTail && i < n) {
+    lanes(i, true, static_cast<size_t>(n - i));
+    i = n;
   }
   for (; i < n; ++i) {
     if (!alive[i]) continue;
@@ -339,8 +378,8 @@ void GouraudSpan8(const float* p, float ax, float dy, int x0, int n, uint32_t* o
     const float* q = p + 3 * (k + 1);
     return hn::Add(hn::Add(hn::Set(df, q[0]), hn::Mul(hn::Set(df, q[1]), dx)), hn::Set(df, q[2] * dy));
   };
-  int i = 0;
-  for (; i + N <= n; i += N) {
+  // Lanes i .. i + N - 1 (tail: only the first rem stored).
+  auto lanes = [&](int i, bool tail, size_t rem) {
     const auto dx = hn::Sub(hn::Add(hn::Iota(df, static_cast<float>(x0 + i)), half), vax);
     const auto w = hn::Div(one, plane(-1, dx));
     auto packed = hn::Zero(du);
@@ -352,7 +391,14 @@ void GouraudSpan8(const float* p, float ax, float dy, int x0, int n, uint32_t* o
       b = hn::IfThenElse(hn::Ge(vd, done), d255, b);
       packed = hn::Or(packed, hn::ShiftLeftSame(hn::BitCast(du, hn::DemoteTo(di, b)), 8 * ch));
     }
-    hn::StoreU(packed, du, out + i);
+    if (tail) hn::BlendedStore(packed, hn::FirstN(du, rem), du, out + i);
+    else hn::StoreU(packed, du, out + i);
+  };
+  int i = 0;
+  for (; i + N <= n; i += N) lanes(i, false, static_cast<size_t>(N));
+  if (kMaskedTail && i < n) {
+    lanes(i, true, static_cast<size_t>(n - i));
+    i = n;
   }
   for (; i < n; ++i) {
     const float dx = (static_cast<float>(x0 + i) + 0.5f) - ax;

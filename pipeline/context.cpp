@@ -1035,7 +1035,7 @@ int Context::current_state_index() {
     state_->shade.per_pixel_lighting = lighting_.enabled && lighting_.per_pixel;
     state_->shade.color_material = color_material_;
     state_->shade.lighting =
-        state_->shade.per_pixel_lighting ? std::make_shared<const LightingState>(lighting_) : nullptr;
+        state_->shade.per_pixel_lighting ? std::make_shared<const PixelLighting>(lighting_) : nullptr;
     state_->shade.texture = texture_;
     state_->shade.texture_image = texture_.enabled ? texture_image_ : nullptr;
     state_->shade.fog = fog_;
@@ -1163,6 +1163,11 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   const bool lit = lighting_.enabled;
   const glm::mat3 nm = lit ? normal_matrix(mv) : glm::mat3(1.0f);
   const glm::mat4& tex = matrix(MatrixMode::Texture);
+  // The lighting's per-draw part, once (colour material keeps the shininess and roughness).
+  const bool vertex_lit = lit && !lighting_.per_pixel;
+  const PreparedLighting lit_front = vertex_lit ? prepare_lighting(lighting_, lighting_.front) : PreparedLighting{};
+  const PreparedLighting lit_back =
+      vertex_lit && lighting_.two_sided ? prepare_lighting(lighting_, lighting_.back) : PreparedLighting{};
 
   // Vertices first .. first + n - 1 into to[0 .. n - 1]. Reads the Context's state only, so
   // chunks of one draw may run on several threads.
@@ -1213,10 +1218,10 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
         const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
         front_m.ambient = front_m.diffuse = back_m.ambient = back_m.diffuse = col;
       }
-      const glm::vec4 front = light_vertex(lighting_, front_m, eye, en, false);
+      const glm::vec4 front = light_vertex(lighting_, lit_front, front_m, eye, en, false);
       for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = front[k];
       if (lighting_.two_sided) {
-        const glm::vec4 back = light_vertex(lighting_, back_m, eye, en, true);
+        const glm::vec4 back = light_vertex(lighting_, lit_back, back_m, eye, en, true);
         for (int k = 0; k < 4; ++k) out.var[kVarBackColor + k] = back[k];
       }
     }

@@ -61,15 +61,6 @@ float cos_degrees(float degrees) {
   return static_cast<float>(std::cos(static_cast<double>(degrees) * (kPi / 180.0)));
 }
 
-// The spot factor for the unit direction L from the vertex to the light.
-float spot_factor(const LightSource& light, const glm::vec3& l) {
-  if (light.spot_cutoff == 180.0f) return 1.0f;
-  const glm::vec3 sdir = direction(light.spot_direction).unit;
-  const float c = dot3(-l, sdir);
-  if (!(c >= cos_degrees(light.spot_cutoff))) return 0.0f;
-  return std::pow(std::max(c, 0.0f), light.spot_exponent);
-}
-
 // ---- validation messages ----
 std::string num(float v) {
   std::ostringstream s;
@@ -171,60 +162,91 @@ glm::vec4 light_vertex(const LightingState& s, const glm::vec3& eye_pos, const g
   return light_vertex(s, back ? s.back : s.front, eye_pos, eye_normal, back_face);
 }
 
+PreparedLighting prepare_lighting(const LightingState& s, const Material& m) {
+  PreparedLighting p;
+  p.shininess = std::min(std::max(m.shininess, 0.0f), s.max_shininess);
+  // The physically based models (section 6.2): Ward's alpha, and for FitPhong its fitted lobe.
+  p.alpha = std::clamp(m.roughness, kMinWardAlpha, kMaxWardAlpha);
+  if (s.specular_model == SpecularModel::FitPhong) {
+    // The fit under the hardware's exponent cap: past it, k_s fitted again for the capped lobe.
+    const PhongFitParams f = phong_fit_for(p.alpha, static_cast<double>(s.max_shininess));
+    p.fit_scale = static_cast<float>(kPiD * f.k_s);
+    p.fit_exponent = std::min(static_cast<float>(f.n), s.max_shininess);
+  }
+  for (int i = 0; i < kMaxLights; ++i) {
+    const LightSource& light = s.lights[static_cast<size_t>(i)];
+    if (!light.enabled) continue;
+    PreparedLighting::Light& l = p.lights[static_cast<size_t>(p.count++)];
+    l.index = i;
+    l.positional = light.position.w != 0.0f;
+    if (l.positional) {
+      const float w = light.position.w;
+      l.position = {light.position.x / w, light.position.y / w, light.position.z / w};
+    } else {
+      l.to_light = direction(glm::vec3(light.position)).unit;
+    }
+    l.spot = light.spot_cutoff != 180.0f;
+    if (l.spot) {
+      l.spot_unit = direction(light.spot_direction).unit;
+      l.cos_cutoff = cos_degrees(light.spot_cutoff);
+    }
+  }
+  return p;
+}
+
 glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec3& eye_pos, const glm::vec3& eye_normal,
                        bool back_face) {
+  return light_vertex(s, prepare_lighting(s, m), m, eye_pos, eye_normal, back_face);
+}
+
+glm::vec4 light_vertex(const LightingState& s, const PreparedLighting& p, const Material& m, const glm::vec3& eye_pos,
+                       const glm::vec3& eye_normal, bool back_face) {
   const bool back = back_face && s.two_sided;
   const glm::vec3 n = direction(back ? -eye_normal : eye_normal).unit;
   const glm::vec3 v = s.local_viewer ? direction(-eye_pos).unit : glm::vec3(0.0f, 0.0f, 1.0f);
-  const float shininess = std::min(std::max(m.shininess, 0.0f), s.max_shininess);
-  // The physically based models (section 6.2): Ward's alpha, and for FitPhong its fitted lobe.
   const bool ward = s.specular_model == SpecularModel::Ward;
   const bool fitted = s.specular_model == SpecularModel::FitPhong;
-  const float alpha = std::clamp(m.roughness, kMinWardAlpha, kMaxWardAlpha);
-  float fit_scale = 0.0f, fit_exponent = 0.0f;
-  if (fitted) {
-    // The fit under the hardware's exponent cap: past it, k_s fitted again for the capped lobe.
-    const PhongFitParams f = phong_fit_for(alpha, static_cast<double>(s.max_shininess));
-    fit_scale = static_cast<float>(kPiD * f.k_s);
-    fit_exponent = std::min(static_cast<float>(f.n), s.max_shininess);
-  }
 
   float c[3];
   for (int k = 0; k < 3; ++k) c[k] = m.emission[k] + s.global_ambient[k] * m.ambient[k];
 
-  for (const LightSource& light : s.lights) {
-    if (!light.enabled) continue;
+  for (int i = 0; i < p.count; ++i) {
+    const PreparedLighting::Light& pl = p.lights[static_cast<size_t>(i)];
+    const LightSource& light = s.lights[static_cast<size_t>(pl.index)];
     glm::vec3 l;
     float att = 1.0f;
-    if (light.position.w == 0.0f) {
-      l = direction(glm::vec3(light.position)).unit;
+    if (!pl.positional) {
+      l = pl.to_light;
     } else {
-      const float w = light.position.w;
-      const glm::vec3 p{light.position.x / w, light.position.y / w, light.position.z / w};
-      const Direction to_light = direction(p - eye_pos);
+      const Direction to_light = direction(pl.position - eye_pos);
       l = to_light.unit;
       const float d = to_light.length;
       att =
           1.0f / ((light.constant_attenuation + light.linear_attenuation * d) + light.quadratic_attenuation * (d * d));
     }
-    const float spot = spot_factor(light, l);
+    // The spot factor: c = dot(-L, Sdir) against the cutoff's cosine.
+    float spot = 1.0f;
+    if (pl.spot) {
+      const float cs = dot3(-l, pl.spot_unit);
+      spot = !(cs >= pl.cos_cutoff) ? 0.0f : std::pow(std::max(cs, 0.0f), light.spot_exponent);
+    }
 
     const float ndotl = dot3(n, l);
     float spec = 0.0f;
     if (ndotl > 0.0f) {
       if (ward) {
         // pi f_ward (N.L), in double (ward_brdf's precision), rounded once.
-        const double f = ward_brdf(glm::dvec3(n), glm::dvec3(l), glm::dvec3(v), static_cast<double>(alpha));
+        const double f = ward_brdf(glm::dvec3(n), glm::dvec3(l), glm::dvec3(v), static_cast<double>(p.alpha));
         spec = static_cast<float>(kPiD * f * static_cast<double>(ndotl));
       } else if (s.specular_model == SpecularModel::Phong) {
         const float two_ndotl = 2.0f * ndotl;
         const glm::vec3 r{two_ndotl * n.x - l.x, two_ndotl * n.y - l.y, two_ndotl * n.z - l.z};
         const float sdot = dot3(r, v);
-        spec = std::pow(std::max(sdot, 0.0f), shininess);
+        spec = std::pow(std::max(sdot, 0.0f), p.shininess);
       } else {
         const float sdot = dot3(n, direction(l + v).unit);
-        spec = fitted ? fit_scale * std::pow(std::max(sdot, 0.0f), fit_exponent)
-                      : std::pow(std::max(sdot, 0.0f), shininess);
+        spec = fitted ? p.fit_scale * std::pow(std::max(sdot, 0.0f), p.fit_exponent)
+                      : std::pow(std::max(sdot, 0.0f), p.shininess);
       }
     }
     const float diff = std::max(ndotl, 0.0f);

@@ -134,6 +134,32 @@ glm::vec4 light_vertex(const LightingState& s, const glm::vec3& eye_pos, const g
 glm::vec4 light_vertex(const LightingState& s, const Material& m, const glm::vec3& eye_pos, const glm::vec3& eye_normal,
                        bool back_face);
 
+// What light_vertex computes from the state and the material alone, never from the vertex: made
+// once per draw (or per-pixel state) instead of once per vertex or fragment. The same operations
+// on the same values, so light_vertex gives the same bits with or without it.
+struct PreparedLighting {
+  struct Light {
+    int index = 0;  // into LightingState::lights; only the enabled ones are listed
+    bool positional = false;
+    glm::vec3 position{0};  // positional: P / w
+    glm::vec3 to_light{0};  // directional: the unit direction of P.xyz
+    bool spot = false;      // spot_cutoff != 180
+    glm::vec3 spot_unit{0};
+    float cos_cutoff = -1.0f;
+  };
+  std::array<Light, kMaxLights> lights{};
+  int count = 0;
+  float shininess = 0.0f;                       // the material's, clamped to [0, max_shininess]
+  float alpha = 0.0f;                           // Ward's alpha from the material's roughness
+  float fit_scale = 0.0f, fit_exponent = 0.0f;  // FitPhong's lobe
+};
+// For the material's shininess and roughness (colour material changes neither).
+PreparedLighting prepare_lighting(const LightingState& s, const Material& m);
+// light_vertex with the state's constant part prepared (p = prepare_lighting(s, m') for a material
+// m' with m's shininess and roughness).
+glm::vec4 light_vertex(const LightingState& s, const PreparedLighting& p, const Material& m, const glm::vec3& eye_pos,
+                       const glm::vec3& eye_normal, bool back_face);
+
 // GL transforms a light position by the modelview current when glLight(GL_POSITION) is called.
 glm::vec4 light_position_to_eye(const glm::mat4& modelview, const glm::vec4& object_pos);
 // ... and a spot direction by its upper 3x3 (a direction, not a normal).

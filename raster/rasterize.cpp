@@ -199,7 +199,9 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
         for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = z;
       }
     } else if (sh.per_pixel_lighting) {
-      const bool back = t.facing == Face::Back && sh.lighting->two_sided;
+      const LightingState& ls = sh.lighting->state;
+      const bool back = t.facing == Face::Back && ls.two_sided;
+      const PreparedLighting& prepared = back ? sh.lighting->back : sh.lighting->front;
       for (int i = 0; i < span.n; ++i) {
         if (!span.alive[i]) continue;
         const float dx = (static_cast<float>(span.x0 + i) + 0.5f) - t.ax;
@@ -207,14 +209,15 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
         auto at = [&](int k) { return plane_at(p, k, dx, dy) * w; };
         const glm::vec3 eye(at(kVarEyePos), at(kVarEyePos + 1), at(kVarEyePos + 2));
         const glm::vec3 normal(at(kVarEyeNormal), at(kVarEyeNormal + 1), at(kVarEyeNormal + 2));
+        const Material& base = back ? ls.back : ls.front;
         glm::vec4 lit;
         if (sh.color_material) {
-          Material m = back ? sh.lighting->back : sh.lighting->front;
+          Material m = base;
           for (int k = 0; k < 4; ++k)  // flat colour planes hold the colour itself (setup.hpp)
             m.ambient[k] = m.diffuse[k] = t.flat_color ? p[3 * (kVarColor + k + 1)] : at(kVarColor + k);
-          lit = light_vertex(*sh.lighting, m, eye, normal, back);
+          lit = light_vertex(ls, prepared, m, eye, normal, back);
         } else {
-          lit = light_vertex(*sh.lighting, eye, normal, back);
+          lit = light_vertex(ls, prepared, base, eye, normal, back);
         }
         for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = lit[ch];
       }

@@ -20,6 +20,9 @@
 namespace onyx {
 namespace {
 
+// What a span's slots beyond its end hold before a kernel runs, and must hold after.
+constexpr uint32_t kUntouched = 0xA5A5A5A5u;
+
 class SimdTarget : public ::testing::TestWithParam<int64_t> {
  protected:
   void SetUp() override { simd::force_targets(GetParam()); }
@@ -93,6 +96,7 @@ TEST_P(SimdTarget, DepthStencilStageEqualsReference) {
         for (int k = 0; k < nz; ++k) st.depth.func[static_cast<size_t>(k)] = static_cast<CompareFunc>(rng.pick(9));
         st.depth.write = rng.pick(nz + 1) - 1;
         FragmentSpan sa;
+        std::fill_n(sa.alive, kMaxSpan, uint8_t{1});
         sa.n = 1 + rng.pick(kMaxSpan);
         sa.x0 = rng.pick(kMaxSpan - sa.n + 1);
         sa.y = rng.pick(2);
@@ -108,7 +112,7 @@ TEST_P(SimdTarget, DepthStencilStageEqualsReference) {
         const int pb = depth_stencil_stage_reference(st, b, sb, cb);
         ASSERT_EQ(pa, pb);
         ASSERT_TRUE(ca == cb);
-        for (int i = 0; i < sa.n; ++i) ASSERT_EQ(sa.alive[i], sb.alive[i]) << i;
+        for (int i = 0; i < kMaxSpan; ++i) ASSERT_EQ(sa.alive[i], sb.alive[i]) << i;  // beyond n: untouched
         for (size_t p = 0; p < a.storage_pixels(); ++p) {
           ASSERT_EQ(a.stencil()[p], b.stencil()[p]) << p;
           for (int k = 0; k < nz; ++k) ASSERT_EQ(a.depth(k)[p], b.depth(k)[p]) << p;
@@ -131,10 +135,12 @@ TEST_P(SimdTarget, DepthSpanEqualsTheQuantizer) {
       const double px0 = static_cast<double>(rng.pick(4096)) + 0.5;
       const int n = 1 + rng.pick(kMaxSpan);
       uint32_t out[kMaxSpan];
+      std::fill_n(out, kMaxSpan, kUntouched);
       simd::quantize_depth_span(zrow, dzdx, px0, n, q, out);
       for (int i = 0; i < n; ++i)
         ASSERT_EQ(out[i], q(zrow + dzdx * (px0 + static_cast<double>(i))))
             << "format " << static_cast<int>(f) << " zrow " << zrow << " dzdx " << dzdx << " i " << i;
+      for (int i = n; i < kMaxSpan; ++i) ASSERT_EQ(out[i], kUntouched) << "written beyond the span at " << i;
     }
   }
 }
@@ -152,6 +158,8 @@ TEST_P(SimdTarget, BlendSpanEqualsTheBlendUnit) {
       const uint32_t wm = rng.pick(2) ? 0xFFFFFFFFu : rng();
       uint32_t src[kMaxSpan], dst[kMaxSpan], want[kMaxSpan];
       uint8_t alive[kMaxSpan];
+      std::fill_n(dst, kMaxSpan, kUntouched);
+      std::fill_n(alive, kMaxSpan, uint8_t{1});  // beyond the span: alive, but not the kernel's to write
       const uint32_t flat_src = rng();
       uint64_t live = 0;
       for (int i = 0; i < n; ++i) {
@@ -163,6 +171,7 @@ TEST_P(SimdTarget, BlendSpanEqualsTheBlendUnit) {
       const uint64_t got = simd::blend_span8(blend8_mode(*b), flat ? nullptr : src, flat_src, alive, n, wm, dst);
       ASSERT_EQ(got, live);
       for (int i = 0; i < n; ++i) ASSERT_EQ(dst[i], want[i]) << "mode " << static_cast<int>(blend8_mode(*b));
+      for (int i = n; i < kMaxSpan; ++i) ASSERT_EQ(dst[i], kUntouched) << "written beyond the span at " << i;
     }
 }
 
@@ -242,6 +251,7 @@ TEST_P(SimdTarget, GouraudSpanEqualsTheRasterizersFloatOperations) {
     const float ax = pos(rng.gen), dy = small(rng.gen) * 100.0f;
     const int x0 = rng.pick(800), n = 1 + rng.pick(kMaxSpan);
     uint32_t out[kMaxSpan];
+    std::fill_n(out, kMaxSpan, kUntouched);
     simd::gouraud_span8(planes, ax, dy, x0, n, out);
     for (int i = 0; i < n; ++i) {
       const float dx = (static_cast<float>(x0 + i) + 0.5f) - ax;
@@ -253,6 +263,7 @@ TEST_P(SimdTarget, GouraudSpanEqualsTheRasterizersFloatOperations) {
       }
       ASSERT_EQ(out[i], want) << "trial " << trial << " pixel " << i;
     }
+    for (int i = n; i < kMaxSpan; ++i) ASSERT_EQ(out[i], kUntouched) << "written beyond the span at " << i;
   }
 }
 
