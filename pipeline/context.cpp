@@ -14,6 +14,7 @@
 #include "framebuffer/fragment_ops.hpp"
 #include "framebuffer/units.hpp"
 #include "pipeline/trace.hpp"
+#include "raster/clip.hpp"
 #include "raster/rasterize.hpp"
 #include "raster/setup.hpp"
 #include "raster/thread_pool.hpp"
@@ -1237,6 +1238,39 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     cmd.capture = static_cast<int>(m.capture_draws++);
     m.batch_captures = true;
   }
+  const size_t nprim = count / per;
+  // A draw wholly outside one clip plane skips the rest of the geometry stage: every vertex
+  // outside the plane (its clip position and clip distances computed as transform computes them)
+  // makes every primitive one that setup rejects trivially, and counts as setup counts it.
+  auto outside_one_plane = [&] {
+    uint32_t all = ~0u;
+    ClipVertex cv;  // clip_outcode reads pos and clip only
+    for (float& d : cv.clip) d = 0.0f;
+    for (size_t i = 0; i < nv && all != 0; ++i) {
+      const glm::vec4 p(v.positions[i], 1.0f);
+      const glm::vec4 clip = mvp * p;
+      if (!std::isfinite(clip.x) || !std::isfinite(clip.y) || !std::isfinite(clip.z) || !std::isfinite(clip.w))
+        return false;  // setup counts it non-finite
+      cv.pos[0] = clip.x;
+      cv.pos[1] = clip.y;
+      cv.pos[2] = clip.z;
+      cv.pos[3] = clip.w;
+      if (clip_enabled_) {
+        const glm::vec4 eye = mv * p;
+        for (int k = 0; k < kMaxUserClipPlanes; ++k)
+          cv.clip[k] = (clip_enabled_ & (1u << k)) ? glm::dot(clip_planes_[k], eye) : 0.0f;
+      }
+      all &= clip_outcode(cv, rs.clip);
+    }
+    return all != 0;
+  };
+  if (outside_one_plane()) {
+    (lines ? c.geometry_lines_in : c.geometry_triangles_in) += nprim;
+    c.clip_primitives_rejected += nprim;
+    cmd.tri_end = cmd.tri_begin;
+    push_command(std::move(cmd));
+    return;
+  }
   // Primitive i / per (a line uses a and b) set up into `store`, each triangle's primitive
   // recorded in `prim`.
   auto setup = [&](size_t i, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c2, TriangleStore& store,
@@ -1274,7 +1308,6 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
       c.setup_tile_bins += static_cast<uint64_t>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
     }
   };
-  const size_t nprim = count / per;
   // Room for the draw's triangles (one per primitive unless clipping splits it): a large draw
   // into a fresh batch would otherwise grow the store by copying it a dozen times.
   auto room = [](auto& vec, size_t more) {  // geometric growth: a run of tiny draws stays linear

@@ -225,3 +225,59 @@ TEST(Context, ClipPlaneIsGivenInEyeSpace) {
 
 }  // namespace
 }  // namespace onyx
+
+namespace onyx {
+namespace {
+
+// A draw whose every vertex lies outside one clip plane skips the geometry stage after its
+// positions (pipeline/context.cpp): its counters must be those setup gives primitive by
+// primitive. Checked against the same primitives drawn together with one visible primitive,
+// which makes the draw go through setup whole.
+UnitCounters counters_of(bool lines, bool user_plane, const std::vector<glm::vec3>& positions) {
+  Context ctx(tiny());
+  pixel_projection(ctx);
+  ctx.lighting_enable(true);  // the work the shortcut saves
+  if (user_plane) {
+    ctx.clip_plane(0, glm::vec4(-1.0f, 0.0f, 0.0f, 20.0f));  // inside iff x <= 20
+    ctx.clip_plane_enable(0, true);
+  }
+  VertexInput v;
+  v.positions = positions;
+  if (lines) ctx.draw_lines(v);
+  else ctx.draw_triangles(v);
+  return ctx.stats().total;
+}
+
+TEST(GeometryStage, ADrawWhollyOutsideOnePlaneCountsAsSetupWould) {
+  for (const bool lines : {false, true})
+    for (const bool user_plane : {false, true}) {
+      const size_t per = lines ? 2 : 3;
+      // In front of the ortho volume's near plane (eye z 5; x and y are clipped only beyond the
+      // guard band), or right of the user plane (x > 20).
+      const float x0 = user_plane ? 24.0f : 2.0f, z = user_plane ? 0.0f : 5.0f;
+      std::vector<glm::vec3> outside;
+      for (int i = 0; i < 5; ++i)
+        for (size_t k = 0; k < per; ++k)
+          outside.emplace_back(x0 + static_cast<float>(k + i), 2.0f + static_cast<float>(3 * k + i), z);
+      std::vector<glm::vec3> inside;
+      for (size_t k = 0; k < per; ++k)
+        inside.emplace_back(4.0f + 6.0f * static_cast<float>(k), 4.0f + 5.0f * static_cast<float>(k % 2), 0.0f);
+      std::vector<glm::vec3> both = outside;
+      both.insert(both.end(), inside.begin(), inside.end());
+      const UnitCounters a = counters_of(lines, user_plane, outside), b = counters_of(lines, user_plane, both),
+                         c = counters_of(lines, user_plane, inside);
+      SCOPED_TRACE(std::string(lines ? "lines" : "triangles") + (user_plane ? ", user plane" : ", frustum"));
+      EXPECT_EQ(a.clip_primitives_rejected, 5u);
+      EXPECT_EQ(lines ? a.geometry_lines_in : a.geometry_triangles_in, 5u);
+      EXPECT_EQ(a.raster_fragments, 0u);
+      EXPECT_EQ(a.geometry_vertices_lit, 5u * per);
+      UnitCounters sum = a;
+      sum += c;
+      sum.setup_tile_bins = b.setup_tile_bins;
+      EXPECT_TRUE(sum == b) << "rejected " << sum.clip_primitives_rejected << " vs " << b.clip_primitives_rejected
+                            << ", fragments " << sum.raster_fragments << " vs " << b.raster_fragments;
+    }
+}
+
+}  // namespace
+}  // namespace onyx
