@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <new>
 #include <sstream>
 
@@ -117,6 +118,15 @@ struct GeometryPart {
   std::vector<uint32_t> prim;
   UnitCounters c;
 };
+
+// A run of a batch's triangles held in one store: the batch's triangles first .. first + count
+// - 1 are the store's (and prim's) local .. local + count - 1.
+struct Segment {
+  uint32_t first = 0, count = 0;
+  const TriangleStore* store = nullptr;
+  const std::vector<uint32_t>* prim = nullptr;
+  uint32_t local = 0;
+};
 }  // namespace
 
 struct Context::Impl {
@@ -153,8 +163,30 @@ struct Context::Impl {
   std::vector<int> batch_queries;  // batch slot -> query id
   int active_query = -1;
 
-  std::vector<ClipVertex> vertices;      // scratch for the geometry stage
-  std::vector<GeometryPart> parts;       // a large draw's geometry stage, in parts on every thread
+  std::vector<ClipVertex> vertices;  // scratch for the geometry stage
+  // A large draw's geometry stage, in parts on every thread; the parts of a batch's large draws
+  // stay where they are until the sync (a deque: taking more never moves them), and their
+  // memory is reused from batch to batch.
+  std::deque<GeometryPart> parts;
+  size_t parts_used = 0;
+  // The batch's triangles, numbered in order of recording, are segments: runs in `store` (the
+  // small draws) and the parts of large draws, read in place (never copied into one store).
+  std::vector<Segment> segments;
+  uint32_t triangles = 0;  // of the batch so far
+  // Triangles appended to `local_store` (with their primitives in `local_prim`) since `local`
+  // become the batch's next triangles: the last segment grows when it is that store's run.
+  void add_segment(const TriangleStore& local_store, const std::vector<uint32_t>& local_prim, size_t local) {
+    const uint32_t n = static_cast<uint32_t>(local_store.tris.size() - local);
+    if (n == 0) return;
+    if (!segments.empty() && segments.back().store == &local_store &&
+        segments.back().local + segments.back().count == local &&
+        segments.back().first + segments.back().count == triangles) {
+      segments.back().count += n;
+    } else {
+      segments.push_back(Segment{triangles, n, &local_store, &local_prim, static_cast<uint32_t>(local)});
+    }
+    triangles += n;
+  }
   std::vector<TileResult> tile_results;  // per active tile at a sync
 
   // fragment_capture
@@ -1233,7 +1265,7 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   Command cmd;
   cmd.type = Command::Type::Draw;
   cmd.state = static_cast<uint32_t>(current_state_index());
-  cmd.tri_begin = static_cast<uint32_t>(m.store.tris.size());
+  cmd.tri_begin = m.triangles;
   if (m.capturing) {
     cmd.capture = static_cast<int>(m.capture_draws++);
     m.batch_captures = true;
@@ -1294,33 +1326,31 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
       }
     }
   };
-  // The batch's triangles from `from` on, binned to the tiles their rectangles touch.
-  auto bin_from = [&](size_t from) {
-    for (size_t t = from; t < m.store.tris.size(); ++t) {
-      const SetupTriangle& st = m.store.tris[t];
-      const int tx0 = st.x0 / m.tile, tx1 = (st.x1 - 1) / m.tile;
-      const int ty0 = st.y0 / m.tile, ty1 = (st.y1 - 1) / m.tile;
-      for (int ty = ty0; ty <= ty1; ++ty)
-        for (int tx = tx0; tx <= tx1; ++tx) {
-          m.bins[static_cast<size_t>(ty) * m.tiles_x + tx].push_back(static_cast<uint32_t>(t));
-          m.touch(ty * m.tiles_x + tx, static_cast<uint32_t>(m.commands.size()));
-        }
-      c.setup_tile_bins += static_cast<uint64_t>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
+  // The batch's triangles from `from` on (the last segments), binned to the tiles their
+  // rectangles touch.
+  auto bin_from = [&](uint32_t from) {
+    size_t si = m.segments.size();
+    while (si > 0 && m.segments[si - 1].first + m.segments[si - 1].count > from) --si;
+    for (; si < m.segments.size(); ++si) {
+      const Segment& seg = m.segments[si];
+      for (uint32_t t = std::max(from, seg.first); t < seg.first + seg.count; ++t) {
+        const SetupTriangle& st = seg.store->tris[seg.local + (t - seg.first)];
+        const int tx0 = st.x0 / m.tile, tx1 = (st.x1 - 1) / m.tile;
+        const int ty0 = st.y0 / m.tile, ty1 = (st.y1 - 1) / m.tile;
+        for (int ty = ty0; ty <= ty1; ++ty)
+          for (int tx = tx0; tx <= tx1; ++tx) {
+            m.bins[static_cast<size_t>(ty) * m.tiles_x + tx].push_back(t);
+            m.touch(ty * m.tiles_x + tx, static_cast<uint32_t>(m.commands.size()));
+          }
+        c.setup_tile_bins += static_cast<uint64_t>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
+      }
     }
   };
-  // Room for the draw's triangles (one per primitive unless clipping splits it): a large draw
-  // into a fresh batch would otherwise grow the store by copying it a dozen times.
-  auto room = [](auto& vec, size_t more) {  // geometric growth: a run of tiny draws stays linear
-    if (vec.capacity() < vec.size() + more) vec.reserve(std::max(2 * vec.capacity(), vec.size() + more));
-  };
-  room(m.store.tris, nprim);
-  room(m.store.planes, nprim * 3 * static_cast<size_t>(1 + rs.clip.nvar));
-  room(m.tri_primitive, nprim);
   constexpr size_t kPartPrimitives = 256;
   if (pool_->size() > 1 && nprim >= 2 * kPartPrimitives) {
-    // A draw of two parts or more: the geometry stage in parts on every thread (transform and setup of
-    // kPartPrimitives primitives each), the parts' triangles then appended in order, so the
-    // store is the one a single thread builds, bit for bit.
+    // A draw of two parts or more: the geometry stage in parts on every thread (transform and
+    // setup of kPartPrimitives primitives each), each part a segment of the batch's triangles in
+    // order, so the triangles and their numbers are the ones a single thread sets up, bit for bit.
     if (!indices.empty()) {
       m.vertices.resize(nv);
       const size_t nparts = (nv + kPartPrimitives - 1) / kPartPrimitives;
@@ -1330,11 +1360,11 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
       });
     }
     const size_t nparts = (nprim + kPartPrimitives - 1) / kPartPrimitives;
-    // The parts' stores are kept from draw to draw (their memory is reused, not faulted in anew).
-    if (m.parts.size() < nparts) m.parts.resize(nparts);
-    std::vector<GeometryPart>& parts = m.parts;
+    const size_t part0 = m.parts_used;
+    m.parts_used += nparts;
+    while (m.parts.size() < m.parts_used) m.parts.emplace_back();
     pool_->run(static_cast<int>(nparts), [&](int k) {
-      GeometryPart& part = parts[static_cast<size_t>(k)];
+      GeometryPart& part = m.parts[part0 + static_cast<size_t>(k)];
       part.store.clear();
       part.prim.clear();
       part.c = UnitCounters{};
@@ -1351,54 +1381,71 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
       }
       assemble(p0, np, vx, part.store, part.prim, part.c);
     });
-    // Where each part's triangles and planes go, then the copies on every thread (the store's
-    // new elements are not initialized first: Plane's allocator default-initializes).
-    std::vector<size_t> tri_at(nparts + 1), plane_at(nparts + 1);
-    tri_at[0] = m.store.tris.size();
-    plane_at[0] = m.store.planes.size();
-    for (size_t k = 0; k < nparts; ++k) {
-      tri_at[k + 1] = tri_at[k] + parts[k].store.tris.size();
-      plane_at[k + 1] = plane_at[k] + parts[k].store.planes.size();
-      c += parts[k].c;
+    const uint32_t from = m.triangles;
+    for (size_t k = part0; k < m.parts_used; ++k) {
+      c += m.parts[k].c;
+      m.add_segment(m.parts[k].store, m.parts[k].prim, 0);
     }
-    const size_t from = tri_at[0];
-    m.store.tris.resize(tri_at[nparts]);
-    m.store.planes.resize(plane_at[nparts]);
-    m.tri_primitive.resize(tri_at[nparts]);
-    pool_->run(static_cast<int>(nparts), [&](int k) {
-      const GeometryPart& part = parts[static_cast<size_t>(k)];
-      const size_t t0 = tri_at[static_cast<size_t>(k)];
-      const uint32_t plane_base = static_cast<uint32_t>(plane_at[static_cast<size_t>(k)]);
-      std::copy(part.store.tris.begin(), part.store.tris.end(), m.store.tris.begin() + static_cast<ptrdiff_t>(t0));
-      for (size_t t = t0; t < tri_at[static_cast<size_t>(k) + 1]; ++t) m.store.tris[t].attr += plane_base;
-      std::copy(part.store.planes.begin(), part.store.planes.end(),
-                m.store.planes.begin() + static_cast<ptrdiff_t>(plane_base));
-      std::copy(part.prim.begin(), part.prim.end(), m.tri_primitive.begin() + static_cast<ptrdiff_t>(t0));
-    });
     bin_from(from);
-  } else if (indices.empty()) {
-    // Non-indexed: transform and assemble a chunk at a time, so the transformed vertices are
-    // still in the cache when their primitives are set up (the same operations, vertex by vertex).
-    constexpr size_t kChunk = 3 * 2 * 128;  // whole triangles and whole lines
-    m.vertices.resize(kChunk);
-    for (size_t first = 0; first < nv; first += kChunk) {
-      const size_t n = std::min(kChunk, nv - first), from = m.store.tris.size();
-      transform(first, n, m.vertices.data());
-      assemble(first / per, n / per, m.vertices.data(), m.store, m.tri_primitive, c);
-      bin_from(from);
-    }
   } else {
-    const size_t from = m.store.tris.size();
-    m.vertices.resize(nv);
-    transform(0, nv, m.vertices.data());
-    assemble(0, nprim, nullptr, m.store, m.tri_primitive, c);
-    bin_from(from);
+    // Into the batch's own store. Room for the draw's triangles (one per primitive unless
+    // clipping splits it), growing geometrically: a run of tiny draws stays linear.
+    auto room = [](auto& vec, size_t more) {
+      if (vec.capacity() < vec.size() + more) vec.reserve(std::max(2 * vec.capacity(), vec.size() + more));
+    };
+    room(m.store.tris, nprim);
+    room(m.store.planes, nprim * 3 * static_cast<size_t>(1 + rs.clip.nvar));
+    room(m.tri_primitive, nprim);
+    auto added = [&](size_t local) {
+      const uint32_t from = m.triangles;
+      m.add_segment(m.store, m.tri_primitive, local);
+      bin_from(from);
+    };
+    if (indices.empty()) {
+      // Non-indexed: transform and assemble a chunk at a time, so the transformed vertices are
+      // still in the cache when their primitives are set up (the same operations, vertex by vertex).
+      constexpr size_t kChunk = 3 * 2 * 128;  // whole triangles and whole lines
+      m.vertices.resize(kChunk);
+      for (size_t first = 0; first < nv; first += kChunk) {
+        const size_t n = std::min(kChunk, nv - first), local = m.store.tris.size();
+        transform(first, n, m.vertices.data());
+        assemble(first / per, n / per, m.vertices.data(), m.store, m.tri_primitive, c);
+        added(local);
+      }
+    } else {
+      const size_t local = m.store.tris.size();
+      m.vertices.resize(nv);
+      transform(0, nv, m.vertices.data());
+      assemble(0, nprim, nullptr, m.store, m.tri_primitive, c);
+      added(local);
+    }
   }
-  cmd.tri_end = static_cast<uint32_t>(m.store.tris.size());
+  cmd.tri_end = m.triangles;
   push_command(std::move(cmd));
 }
 
 // ---- execution ----
+namespace {
+// The batch's triangle t, its planes and its primitive, for t increasing from call to call.
+struct SegmentReader {
+  const std::vector<Segment>& segments;
+  size_t s = 0;
+  const Segment& of(uint32_t t) {
+    while (t >= segments[s].first + segments[s].count) ++s;
+    return segments[s];
+  }
+  const SetupTriangle& tri(uint32_t t) {
+    const auto& g = of(t);
+    return g.store->tris[g.local + (t - g.first)];
+  }
+  const float* planes(uint32_t t) { return of(t).store->planes.data(); }
+  uint32_t prim(uint32_t t) {
+    const auto& g = of(t);
+    return (*g.prim)[g.local + (t - g.first)];
+  }
+};
+}  // namespace
+
 void Context::flush() {
   Impl& m = *impl_;
   if (m.commands.empty()) return;
@@ -1425,6 +1472,9 @@ void Context::flush() {
     const std::vector<uint32_t>& bin = m.bins[static_cast<size_t>(tile)];
     TileResult& out = results[static_cast<size_t>(slot)];
     size_t cursor = 0;
+    // The tile's triangles are read in increasing number: each reader finds a triangle's
+    // segment by moving forward only.
+    SegmentReader here{m.segments}, ahead1{m.segments}, ahead2{m.segments};
     const std::vector<uint32_t>& list = m.tile_commands[static_cast<size_t>(tile)];
     for (size_t li = 0; li < list.size(); ++li) {
       const Command& cmd = m.commands[list[li]];
@@ -1445,17 +1495,18 @@ void Context::flush() {
             // reads its triangles in index order with gaps: fetch the triangles 2k bins ahead, and
             // the planes of those k ahead (whose triangle, fetched k bins ago, is now in cache).
             if (cursor + 2 * kPrefetch < bin.size()) {
-              const char* a = reinterpret_cast<const char*>(&m.store.tris[bin[cursor + 2 * kPrefetch]]);
+              const char* a = reinterpret_cast<const char*>(&ahead2.tri(bin[cursor + 2 * kPrefetch]));
               for (size_t off = 0; off < sizeof(SetupTriangle); off += 64) __builtin_prefetch(a + off);
             }
             if (cursor + kPrefetch < bin.size()) {
-              const float* planes = m.store.planes.data() + m.store.tris[bin[cursor + kPrefetch]].attr;
+              const uint32_t t = bin[cursor + kPrefetch];
+              const float* planes = ahead1.planes(t) + ahead1.tri(t).attr;
               __builtin_prefetch(planes);
               __builtin_prefetch(planes + 16);
             }
             const uint32_t ti = bin[cursor++];
-            sink.primitive = m.tri_primitive[ti];
-            rasterize_triangle(m.store.tris[ti], m.store.planes.data(), ds.fs, ds.shade, S, tr, *fb_, c,
+            sink.primitive = here.prim(ti);
+            rasterize_triangle(here.tri(ti), here.planes(ti), ds.fs, ds.shade, S, tr, *fb_, c,
                                sink.out ? &sink : nullptr);
           }
           if (cmd.query >= 0) out.queries.emplace_back(cmd.query, c.occlusion_passed - before);
@@ -1505,6 +1556,9 @@ void Context::flush() {
   m.commands.clear();
   m.store.clear();
   m.tri_primitive.clear();
+  m.segments.clear();
+  m.triangles = 0;
+  m.parts_used = 0;
   // Keep the current state as the first snapshot of the next batch.
   m.states.clear();
   state_dirty_ = true;
