@@ -136,8 +136,9 @@ TEST(RefractionError, TangentImageErrorGrowsWithTheIncidenceAngle) {
   for (const SlabSweep::Config& config : {slab(0.02), slab(0.5), block(0.5)}) {
     double last = -1.0;
     for (double a : {0.0, 20.0, 40.0, 50.0}) {
-      const CombinationError& c =
-          combo(sweep_point(config, a, 48), RefractionViewpoint::Tangent, RefractionCorrection::Image);
+      // combo returns a reference into the measurement: keep it alive while the reference is used.
+      const RefractionError r = sweep_point(config, a, 48);
+      const CombinationError& c = combo(r, RefractionViewpoint::Tangent, RefractionCorrection::Image);
       ASSERT_GT(c.stats.count, 100u) << config.label << " " << config.thickness << " m at " << a;
       EXPECT_GT(c.stats.rms, last) << config.label << " " << config.thickness << " m at " << a << " degrees";
       last = c.stats.rms;
