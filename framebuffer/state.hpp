@@ -53,12 +53,16 @@ struct BlendState {
   std::array<float, 4> constant{0.0f, 0.0f, 0.0f, 0.0f};
 };
 
+// The arithmetic is done in 64 bits and saturated to int: an origin near INT_MAX (a scissor from a
+// careless caller) gives a far edge of INT_MAX, never a signed overflow.
 struct Rect {
   int x = 0, y = 0, width = 0, height = 0;
-  int x1() const { return x + width; }
-  int y1() const { return y + height; }
+  int x1() const { return saturate(int64_t{x} + width); }
+  int y1() const { return saturate(int64_t{y} + height); }
   bool empty() const { return width <= 0 || height <= 0; }
   bool operator==(const Rect&) const = default;
+
+  static int saturate(int64_t v) { return v > INT32_MAX ? INT32_MAX : v < INT32_MIN ? INT32_MIN : static_cast<int>(v); }
 };
 
 inline Rect intersect(const Rect& a, const Rect& b) {
@@ -66,7 +70,8 @@ inline Rect intersect(const Rect& a, const Rect& b) {
   const int y0 = a.y > b.y ? a.y : b.y;
   const int x1 = a.x1() < b.x1() ? a.x1() : b.x1();
   const int y1 = a.y1() < b.y1() ? a.y1() : b.y1();
-  return Rect{x0, y0, x1 - x0 > 0 ? x1 - x0 : 0, y1 - y0 > 0 ? y1 - y0 : 0};
+  const int64_t w = int64_t{x1} - x0, h = int64_t{y1} - y0;
+  return Rect{x0, y0, w > 0 ? Rect::saturate(w) : 0, h > 0 ? Rect::saturate(h) : 0};
 }
 
 // Whether every pixel of `inner` lies in `outer` (an empty inner always does).

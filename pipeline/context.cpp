@@ -265,6 +265,13 @@ void Context::require(const Requirements& r, const std::string& technique) const
 }
 
 // ---- checks ----
+void Context::check_origin(const char* call, int x, int y) {
+  for (const int v : {x, y})
+    if (v < -kMaxWindowOrigin || v > kMaxWindowOrigin)
+      throw Error(std::string(call) + ": origin (" + std::to_string(x) + ", " + std::to_string(y) +
+                  ") is out of range [" + std::to_string(-kMaxWindowOrigin) + ", " + std::to_string(kMaxWindowOrigin) +
+                  "] (twice the largest framebuffer, as GL's VIEWPORT_BOUNDS_RANGE)");
+}
 void Context::check_depth_buffer(const char* call, int buffer) const {
   if (buffer < 0 || buffer >= hw_.depth_buffers)
     throw Error(std::string(call) + ": Z buffer " + std::to_string(buffer) + " is not configured (the hardware has " +
@@ -353,6 +360,7 @@ void Context::viewport(int x, int y, int w, int h) {
   if (w <= 0 || h <= 0 || w > HardwareConfig::kMaxDimension || h > HardwareConfig::kMaxDimension)
     throw Error("viewport: size " + std::to_string(w) + "x" + std::to_string(h) + " is out of range [1, " +
                 std::to_string(HardwareConfig::kMaxDimension) + "]");
+  check_origin("viewport", x, y);
   viewport_ = Rect{x, y, w, h};
   raster_dirty_ = true;
 }
@@ -366,7 +374,9 @@ void Context::depth_range(double zn, double zf) {
 }
 void Context::scissor(int x, int y, int w, int h) {
   ONYX_TRACE("scissor", x, y, w, h);
-  if (w < 0 || h < 0) throw Error("scissor: negative size");
+  if (w < 0 || h < 0)
+    throw Error("scissor: size " + std::to_string(w) + "x" + std::to_string(h) + " is negative (the size is >= 0)");
+  check_origin("scissor", x, y);
   state_->fs.scissor = Rect{x, y, w, h};
   state_dirty_ = raster_dirty_ = true;
 }

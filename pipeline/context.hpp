@@ -50,6 +50,10 @@ struct VertexInput {
   std::span<const glm::vec4> texcoords;  // (s, t, r, q)
 };
 
+// The viewport's and the scissor's origin lie in [-kMaxWindowOrigin, kMaxWindowOrigin]: twice the
+// largest framebuffer, as GL's smallest VIEWPORT_BOUNDS_RANGE for its viewport size.
+inline constexpr int kMaxWindowOrigin = 2 * HardwareConfig::kMaxDimension;
+
 // Clear targets (bitwise or).
 enum ClearBits : uint32_t {
   kClearColor = 1u,  // the current draw buffer
@@ -345,6 +349,8 @@ class Context {
   struct Impl;
   struct TraceScope;
 
+  // Viewport and scissor origins lie in [-kMaxWindowOrigin, kMaxWindowOrigin].
+  static void check_origin(const char* call, int x, int y);
   void check_depth_buffer(const char* call, int buffer) const;
   void check_stencil(const char* call) const;
   void check_color_buffer(const char* call, int buffer) const;

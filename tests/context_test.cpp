@@ -55,6 +55,21 @@ TEST(HardwareConfigErrors, NameTheFieldAndValue) {
   expect_error([&] { hw.set("depth_format", "fixed20"); }, {"depth_format", "fixed20"});
 }
 
+TEST(ContextErrors, ViewportAndScissorRangesAreChecked) {
+  Context ctx(tiny());
+  constexpr int kBig = std::numeric_limits<int>::max() - 5;
+  expect_error([&] { ctx.viewport(kBig, 0, 16, 16); }, {"viewport", "origin", "out of range"});
+  expect_error([&] { ctx.viewport(0, -kMaxWindowOrigin - 1, 16, 16); }, {"viewport", "origin"});
+  expect_error([&] { ctx.scissor(kBig, kBig, 100, 100); }, {"scissor", "origin", "out of range"});
+  expect_error([&] { ctx.scissor(0, 0, 4, -1); }, {"scissor", "4x-1 is negative"});
+  // The bounds themselves, and a scissor wider than any framebuffer, are fine.
+  ctx.viewport(-kMaxWindowOrigin, kMaxWindowOrigin, 16, 16);
+  ctx.scissor(-kMaxWindowOrigin, -kMaxWindowOrigin, std::numeric_limits<int>::max(), std::numeric_limits<int>::max());
+  ctx.scissor_enable(true);
+  ctx.clear(kClearColor);
+  ctx.finish();
+}
+
 TEST(ContextErrors, UnknownEnumsNameTheCallAndValue) {
   Context ctx(tiny());
   expect_error([&] { ctx.depth_function(0, static_cast<CompareFunc>(42)); }, {"depth_function", "42"});

@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -337,6 +338,28 @@ const Px kBlack{0, 0, 0, 0};
 
 // =============================================================================================
 // 1. Compare functions.
+
+// A rectangle's far edges and intersections are computed without signed overflow: an origin near
+// INT_MAX (a scissor from a careless caller) is a rectangle that meets no pixel.
+TEST(Rect, FarEdgesSaturateInsteadOfOverflowing) {
+  constexpr int kMax = std::numeric_limits<int>::max(), kMin = std::numeric_limits<int>::min();
+  const Rect far{kMax - 5, kMax - 5, 100, 100};
+  EXPECT_EQ(far.x1(), kMax);
+  EXPECT_EQ(far.y1(), kMax);
+  const Rect screen{0, 0, 64, 48};
+  EXPECT_TRUE(intersect(far, screen).empty());
+  EXPECT_TRUE(intersect(screen, far).empty());
+  // Everything: from INT_MIN, INT_MAX wide.
+  const Rect all{kMin, kMin, kMax, kMax};
+  EXPECT_EQ(all.x1(), -1);
+  const Rect huge{-100, -100, kMax, kMax};
+  EXPECT_EQ(intersect(huge, screen), screen);
+  const Rect wide = intersect(Rect{kMin, 0, kMax, 1}, Rect{-1, 0, kMax, 1});
+  EXPECT_EQ(wide, (Rect{-1, 0, 0, 1}));
+  EXPECT_EQ(intersect(Rect{kMin + 1, 0, kMax, 1}, Rect{kMin, 0, kMax, 1}), (Rect{kMin + 1, 0, kMax - 1, 1}));
+  EXPECT_TRUE(contains(screen, Rect{10, 10, 5, 5}));
+  EXPECT_FALSE(contains(screen, far));
+}
 
 TEST(CompareUnit, TruthTableOnTriples) {
   struct Triple {
