@@ -199,6 +199,45 @@ std::string fmt_vec(const glm::vec3& v) {
   return s.str();
 }
 
+std::string fmt_num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// NaN and infinity are refused in every matrix and vector argument, as in vertex positions: the
+// pipeline has no meaning for them, and a NaN matrix draws nothing without saying why.
+void check_finite(const char* call, const char* what, double v) {
+  if (!std::isfinite(v)) throw Error(std::string(call) + ": " + what + " is not finite (" + fmt_num(v) + ")");
+}
+template <int N>
+void check_finite(const char* call, const char* what, const glm::vec<N, float>& v) {
+  for (int k = 0; k < N; ++k)
+    if (!std::isfinite(v[k]))
+      throw Error(std::string(call) + ": " + what + " component " + std::to_string(k) + " is not finite (" +
+                  fmt_num(v[k]) + ")");
+}
+// The first entry of m that is not finite, as "(row r, column c) is not finite (v)"; "" if none.
+std::string non_finite_entry(const glm::mat4& m) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(m[c][r]))
+        return "(row " + std::to_string(r) + ", column " + std::to_string(c) + ") is not finite (" + fmt_num(m[c][r]) +
+               ")";
+  return "";
+}
+void check_finite(const char* call, const glm::mat4& m) {
+  if (const std::string e = non_finite_entry(m); !e.empty())
+    throw Error(std::string(call) + ": the matrix's entry " + e);
+}
+
+// Bit masks in hexadecimal, as they are read.
+std::string fmt_hex(uint32_t v) {
+  std::ostringstream s;
+  s << "0x" << std::hex << v;
+  return s.str();
+}
+
 // An enum argument of the API (an integer to a caller that casts) must be in its name table.
 template <NamedEnum E>
 void check_enum(const char* call, const char* what, E v) {
@@ -316,41 +355,74 @@ void Context::load_identity() {
 }
 void Context::load_matrix(const glm::mat4& m) {
   ONYX_TRACE("load_matrix", m);
+  check_finite("load_matrix", m);
   stacks_[static_cast<int>(matrix_mode_)].back() = m;
 }
-void Context::mult_matrix(const glm::mat4& m) {
-  ONYX_TRACE("mult_matrix", m);
+void Context::multiply_top(const char* call, const glm::mat4& m) {
+  // The matrix a helper made from finite arguments can still be infinite (perspective with an
+  // aspect that rounds to 0): refused naming the call. A product that overflows is not refused:
+  // finite input that overflows in the transform is the geometry stage's to drop and count
+  // (geometry.primitives_nonfinite), as for vertices.
+  if (const std::string e = non_finite_entry(m); !e.empty())
+    throw Error(std::string(call) + ": the matrix it makes has an entry " + e);
   auto& top = stacks_[static_cast<int>(matrix_mode_)].back();
   top = top * m;
 }
+void Context::mult_matrix(const glm::mat4& m) {
+  ONYX_TRACE("mult_matrix", m);
+  check_finite("mult_matrix", m);
+  multiply_top("mult_matrix", m);
+}
 void Context::translate(const glm::vec3& t) {
   ONYX_TRACE("translate", t);
-  mult_matrix(glm::translate(glm::mat4(1.0f), t));
+  check_finite("translate", "the offset", t);
+  multiply_top("translate", glm::translate(glm::mat4(1.0f), t));
 }
 void Context::rotate(float degrees, const glm::vec3& axis) {
   ONYX_TRACE("rotate", degrees, axis);
-  mult_matrix(glm::rotate(glm::mat4(1.0f), glm::radians(degrees), axis));
+  check_finite("rotate", "the angle", degrees);
+  check_finite("rotate", "the axis", axis);
+  // glm::rotate normalizes the axis: a zero one (or one whose length underflows) would be NaN.
+  if (!(glm::length(axis) > 0.0f)) throw Error("rotate: the axis " + fmt_vec(axis) + " has no direction");
+  multiply_top("rotate", glm::rotate(glm::mat4(1.0f), glm::radians(degrees), axis));
 }
 void Context::scale(const glm::vec3& s) {
   ONYX_TRACE("scale", s);
-  mult_matrix(glm::scale(glm::mat4(1.0f), s));
+  check_finite("scale", "the factor", s);
+  multiply_top("scale", glm::scale(glm::mat4(1.0f), s));
 }
 void Context::perspective(float fovy, float aspect, float zn, float zf) {
   ONYX_TRACE("perspective", fovy, aspect, zn, zf);
+  check_finite("perspective", "fovy", fovy);
+  check_finite("perspective", "aspect", aspect);
+  check_finite("perspective", "near", zn);
+  check_finite("perspective", "far", zf);
   if (!(zn > 0.0f) || !(zf > zn) || !(fovy > 0.0f && fovy < 180.0f) || !(aspect > 0.0f))
     throw Error("perspective: need 0 < near < far and 0 < fovy < 180 and aspect > 0 (got fovy=" + std::to_string(fovy) +
                 " aspect=" + std::to_string(aspect) + " near=" + std::to_string(zn) + " far=" + std::to_string(zf) +
                 ")");
-  mult_matrix(glm::perspective(glm::radians(fovy), aspect, zn, zf));
+  multiply_top("perspective", glm::perspective(glm::radians(fovy), aspect, zn, zf));
 }
 void Context::ortho(float l, float r, float b, float t, float zn, float zf) {
   ONYX_TRACE("ortho", l, r, b, t, zn, zf);
+  const float v[6] = {l, r, b, t, zn, zf};
+  const char* names[6] = {"left", "right", "bottom", "top", "near", "far"};
+  for (int k = 0; k < 6; ++k) check_finite("ortho", names[k], v[k]);
   if (l == r || b == t || zn == zf) throw Error("ortho: the view volume is empty");
-  mult_matrix(glm::ortho(l, r, b, t, zn, zf));
+  multiply_top("ortho", glm::ortho(l, r, b, t, zn, zf));
 }
 void Context::look_at(const glm::vec3& eye, const glm::vec3& center, const glm::vec3& up) {
   ONYX_TRACE("look_at", eye, center, up);
-  mult_matrix(glm::lookAt(eye, center, up));
+  check_finite("look_at", "the eye", eye);
+  check_finite("look_at", "the centre", center);
+  check_finite("look_at", "the up vector", up);
+  // glm::lookAt normalizes the line of sight and its cross product with up: either zero is NaN.
+  const glm::vec3 sight = center - eye;
+  if (!(glm::length(sight) > 0.0f))
+    throw Error("look_at: the eye and the centre are the same point " + fmt_vec(eye) + ": no line of sight");
+  if (!(glm::length(glm::cross(glm::normalize(sight), up)) > 0.0f))
+    throw Error("look_at: the up vector " + fmt_vec(up) + " is zero or along the line of sight " + fmt_vec(sight));
+  multiply_top("look_at", glm::lookAt(eye, center, up));
 }
 const glm::mat4& Context::matrix(MatrixMode m) const { return stacks_[static_cast<int>(m)].back(); }
 
@@ -431,6 +503,7 @@ void Context::image_transform(const glm::dmat3& h) {
 
 void Context::color(const glm::vec4& c) {
   ONYX_TRACE("color", c);
+  check_finite("color", "the colour", c);
   current_color_ = c;
 }
 void Context::normal(const glm::vec3& n) {
@@ -566,6 +639,7 @@ void Context::texture_wrap(TexWrap ws, TexWrap wt) {
 void Context::texture_env(TexEnv env, const glm::vec4& color) {
   ONYX_TRACE("texture_env", env, color);
   check_enum("texture_env", "environment", env);
+  check_finite("texture_env", "the colour", color);
   texture_.env = env;
   texture_.env_color = {color.r, color.g, color.b, color.a};
   state_dirty_ = true;
@@ -597,12 +671,15 @@ void Context::fog_mode(FogMode m) {
 }
 void Context::fog_range(float start, float end) {
   ONYX_TRACE("fog_range", start, end);
+  check_finite("fog_range", "start", start);
+  check_finite("fog_range", "end", end);
   fog_.start = start;
   fog_.end = end;
   state_dirty_ = true;
 }
 void Context::fog_density(float d) {
   ONYX_TRACE("fog_density", d);
+  check_finite("fog_density", "the density", d);
   fog_.density = d;
   state_dirty_ = true;
 }
@@ -615,6 +692,7 @@ void Context::fog_plane(bool on, const glm::vec4& plane) {
 }
 void Context::fog_color(const glm::vec4& c) {
   ONYX_TRACE("fog_color", c);
+  check_finite("fog_color", "the colour", c);
   fog_.color = {c.r, c.g, c.b, c.a};
   state_dirty_ = true;
 }
@@ -814,6 +892,7 @@ void Context::blend_equation(BlendEquation c, BlendEquation a) {
 }
 void Context::blend_color(const glm::vec4& c) {
   ONYX_TRACE("blend_color", c);
+  check_finite("blend_color", "the colour", c);
   state_->fs.blend.constant = {c.r, c.g, c.b, c.a};
   state_dirty_ = true;
 }
@@ -863,6 +942,7 @@ void Context::draw_pixels(const ColorImage& image) {
 // ---- clears ----
 void Context::clear_color(const glm::vec4& c) {
   ONYX_TRACE("clear_color", c);
+  check_finite("clear_color", "the colour", c);
   clear_color_ = c;
 }
 void Context::clear_depth(double v) {
@@ -881,13 +961,17 @@ void Context::clear_stencil(uint32_t v) {
 }
 void Context::clear_accum(const glm::vec4& c) {
   ONYX_TRACE("clear_accum", c);
+  check_finite("clear_accum", "the value", c);
   clear_accum_ = c;
 }
 
 void Context::clear(uint32_t bits) {
   ONYX_TRACE("clear", bits);
   if (bits & ~uint32_t{kClearColor | kClearDepth | kClearStencil | kClearAccum})
-    throw Error("clear: unknown clear bits 0x" + std::to_string(bits));
+    throw Error("clear: unknown clear bits " +
+                fmt_hex(bits & ~uint32_t{kClearColor | kClearDepth | kClearStencil | kClearAccum}) + " in " +
+                fmt_hex(bits) + " (the bits are color " + fmt_hex(kClearColor) + ", depth " + fmt_hex(kClearDepth) +
+                ", stencil " + fmt_hex(kClearStencil) + ", accum " + fmt_hex(kClearAccum) + ")");
   if (bits == 0) return;
   Command cmd;
   cmd.type = Command::Type::Clear;

@@ -356,6 +356,8 @@ class Context {
   void check_color_buffer(const char* call, int buffer) const;
   void check_accum(const char* call) const;
   void set_blend_factors(const char* call, BlendChannel& channel, BlendFactor s, BlendFactor d);
+  // The current matrix times m, the matrix `call` made; a non-finite m is refused naming the call.
+  void multiply_top(const char* call, const glm::mat4& m);
   const RasterSetup& raster_setup();
   Rect screen_region() const;
   int current_state_index();

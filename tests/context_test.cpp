@@ -55,6 +55,39 @@ TEST(HardwareConfigErrors, NameTheFieldAndValue) {
   expect_error([&] { hw.set("depth_format", "fixed20"); }, {"depth_format", "fixed20"});
 }
 
+// NaN and infinity in a matrix or vector argument are refused naming the call and the value, as
+// in vertex positions; a refused call leaves the matrix stack as it was.
+TEST(ContextErrors, NonFiniteMatricesAndVectorsAreRefused) {
+  Context ctx(tiny());
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  glm::mat4 m(1.0f);
+  m[2][1] = nan;
+  expect_error([&] { ctx.load_matrix(m); }, {"load_matrix", "(row 1, column 2) is not finite (nan)"});
+  expect_error([&] { ctx.mult_matrix(m); }, {"mult_matrix", "not finite"});
+  ctx.matrix_mode(MatrixMode::Texture);
+  expect_error([&] { ctx.load_matrix(m); }, {"load_matrix", "not finite"});
+  expect_error([&] { ctx.rotate(45.0f, glm::vec3(0.0f)); }, {"rotate", "(0, 0, 0) has no direction"});
+  expect_error([&] { ctx.rotate(45.0f, glm::vec3(1e-30f, 0.0f, 0.0f)); }, {"rotate", "has no direction"});
+  expect_error([&] { ctx.rotate(inf, glm::vec3(0, 0, 1)); }, {"rotate", "angle"});
+  expect_error([&] { ctx.scale({1.0f, inf, 1.0f}); }, {"scale", "component 1"});
+  expect_error([&] { ctx.translate({nan, 0.0f, 0.0f}); }, {"translate", "component 0"});
+  expect_error([&] { ctx.ortho(0, 1, 0, 1, -1, inf); }, {"ortho", "far is not finite"});
+  expect_error([&] { ctx.perspective(45, inf, 1, 10); }, {"perspective", "aspect is not finite"});
+  expect_error([&] { ctx.look_at({0, 0, 1}, {0, 0, 1}, {0, 1, 0}); }, {"look_at", "same point"});
+  expect_error([&] { ctx.look_at({0, 0, 1}, {0, 0, 0}, {0, 0, 2}); }, {"look_at", "along the line of sight"});
+  expect_error([&] { ctx.look_at({0, 0, 1}, {0, 0, 0}, {0, 0, 0}); }, {"look_at", "zero"});
+  expect_error([&] { ctx.perspective(45, 1e-45f, 1, 10); }, {"perspective", "the matrix it makes", "(inf)"});
+  EXPECT_EQ(ctx.matrix(MatrixMode::Texture), glm::mat4(1.0f));  // every refused call left it
+  expect_error([&] { ctx.color({nan, 0, 0, 1}); }, {"color", "component 0"});
+  expect_error([&] { ctx.clear_color({0, 0, 0, inf}); }, {"clear_color", "component 3"});
+  expect_error([&] { ctx.clear_accum({0, nan, 0, 0}); }, {"clear_accum"});
+  expect_error([&] { ctx.blend_color({0, 0, -inf, 0}); }, {"blend_color"});
+  expect_error([&] { ctx.fog_color({0, 0, nan, 0}); }, {"fog_color"});
+  expect_error([&] { ctx.fog_range(0, nan); }, {"fog_range", "end"});
+  expect_error([&] { ctx.fog_density(inf); }, {"fog_density"});
+  expect_error([&] { ctx.texture_env(TexEnv::Modulate, {nan, 0, 0, 0}); }, {"texture_env"});
+}
+
 TEST(ContextErrors, ViewportAndScissorRangesAreChecked) {
   Context ctx(tiny());
   constexpr int kBig = std::numeric_limits<int>::max() - 5;
