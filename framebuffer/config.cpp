@@ -20,7 +20,7 @@ int parse_int(std::string_view key, std::string_view v) {
   int out = 0;
   auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
   if (ec != std::errc() || p != v.data() + v.size()) {
-    throw Error("hardware configuration: " + std::string(key) + " expects an integer, got '" + std::string(v) + "'");
+    throw Error("hardware configuration: " + std::string(key) + " expects an integer, got '" + excerpt(v) + "'");
   }
   return out;
 }
@@ -43,8 +43,8 @@ void HardwareConfig::validate() const {
 
 void HardwareConfig::set(std::string_view key, std::string_view value) {
   auto bad = [&](const std::string& expected) {
-    return Error("hardware configuration: " + std::string(key) + " expects " + expected + ", got '" +
-                 std::string(value) + "'");
+    return Error("hardware configuration: " + std::string(key) + " expects " + expected + ", got '" + excerpt(value) +
+                 "'");
   };
   if (key == "width") width = parse_int(key, value);
   else if (key == "height") height = parse_int(key, value);
@@ -74,7 +74,7 @@ void HardwareConfig::set(std::string_view key, std::string_view value) {
   } else {
     std::string known;
     for (const auto& k : keys()) known += (known.empty() ? "" : ", ") + k;
-    throw Error("hardware configuration: unknown key '" + std::string(key) + "' (known: " + known + ")");
+    throw Error("hardware configuration: unknown key '" + excerpt(key) + "' (known: " + known + ")");
   }
 }
 

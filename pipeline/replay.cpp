@@ -1,5 +1,6 @@
 #include "pipeline/replay.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 #include <unordered_map>
@@ -16,7 +17,7 @@ class Args {
   Args(const std::vector<std::string>& words, std::string where) : words_(words), where_(std::move(where)) {}
 
   const std::string& call() const { return words_[0]; }
-  [[noreturn]] void fail(const std::string& what) const { throw Error(where_ + ": " + call() + ": " + what); }
+  [[noreturn]] void fail(const std::string& what) const { throw Error(where_ + ": " + excerpt(call()) + ": " + what); }
   size_t remaining() const { return words_.size() - next_; }
 
   const std::string& word(const char* expected) {
@@ -30,13 +31,19 @@ class Args {
     T v{};
     const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
     if (r.ec != std::errc() || r.ptr != w.data() + w.size())
-      fail("argument " + std::to_string(next_ - 1) + ": expected " + what + ", got '" + w + "'");
+      fail("argument " + std::to_string(next_ - 1) + ": expected " + what + ", got '" + excerpt(w) + "'");
     return v;
   }
   int i32() { return integer<int>("an integer"); }
   uint32_t u32() { return integer<uint32_t>("an unsigned integer"); }
   uint64_t u64() { return integer<uint64_t>("an unsigned integer"); }
   size_t count() { return integer<size_t>("a count"); }
+  // A count kept as an int (require's): a negative one is refused, not read as "needs nothing".
+  int count_i32() {
+    const int v = integer<int>("a count");
+    if (v < 0) fail("argument " + std::to_string(next_ - 1) + ": the count " + std::to_string(v) + " is negative");
+    return v;
+  }
   bool boolean() {
     const int v = integer<int>("0 or 1");
     if (v != 0 && v != 1) fail("argument " + std::to_string(next_ - 1) + ": expected 0 or 1");
@@ -48,7 +55,7 @@ class Args {
     T v{};
     const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
     if (r.ec != std::errc() || r.ptr != w.data() + w.size())
-      fail("argument " + std::to_string(next_ - 1) + ": expected a number, got '" + w + "'");
+      fail("argument " + std::to_string(next_ - 1) + ": expected a number, got '" + excerpt(w) + "'");
     return v;
   }
   float f32() { return real<float>(); }
@@ -75,7 +82,7 @@ class Args {
     const std::string& w = word(what);
     const auto v = parse_enum<E>(w);
     if (!v)
-      fail("argument " + std::to_string(next_ - 1) + ": unknown " + what + " '" + w + "' (expected one of " +
+      fail("argument " + std::to_string(next_ - 1) + ": unknown " + what + " '" + excerpt(w) + "' (expected one of " +
            enum_name_list<E>() + ")");
     return *v;
   }
@@ -147,9 +154,9 @@ const std::unordered_map<std::string, Decoder>& decoders() {
                   {
                     Requirements q;
                     const std::string technique = a.str();
-                    q.depth_buffers = a.i32();
-                    q.stencil_bits = a.i32();
-                    q.color_buffers = a.i32();
+                    q.depth_buffers = a.count_i32();
+                    q.stencil_bits = a.count_i32();
+                    q.color_buffers = a.count_i32();
                     q.accumulation = a.boolean();
                     if (a.remaining() > 0) q.float_color = a.boolean();  // absent in older traces
                     a.done();
@@ -792,21 +799,38 @@ class TraceReader {
         throw Error(where() + ": not an onyx trace (the first line must be '" + std::string(kTraceMagic) + " " +
                     std::to_string(kTraceVersion) + "')");
       if (w[1] != std::to_string(kTraceVersion))
-        throw Error(where() + ": trace version " + w[1] + " is not supported (this onyx reads version " +
+        throw Error(where() + ": trace version " + excerpt(w[1]) + " is not supported (this onyx reads version " +
                     std::to_string(kTraceVersion) + ")");
     }
     if (!std::getline(in_, line_)) throw Error(name_ + ": the trace ends before its 'hw' line (truncated?)");
     ++lineno_;
     const auto w = split_trace_line(line_, where());
     if (w.empty() || w[0] != "hw") throw Error(where() + ": expected the 'hw' line");
+    // Every key once: the recording writes them all, so a key twice or one missing is a damaged
+    // header, not a configuration to guess.
+    std::vector<std::string> seen;
     for (size_t i = 1; i < w.size(); ++i) {
       const auto eq = w[i].find('=');
-      if (eq == std::string::npos) throw Error(where() + ": hw: expected key=value, got '" + w[i] + "'");
+      if (eq == std::string::npos) throw Error(where() + ": hw: expected key=value, got '" + excerpt(w[i]) + "'");
+      const std::string key = w[i].substr(0, eq);
       try {
-        hardware_.set(w[i].substr(0, eq), w[i].substr(eq + 1));
+        hardware_.set(key, w[i].substr(eq + 1));
       } catch (const Error& e) {
-        throw Error(where() + ": " + e.what());
+        throw Error(where() + ": hw: " + e.what());
       }
+      if (std::find(seen.begin(), seen.end(), key) != seen.end())
+        throw Error(where() + ": hw: the key '" + key + "' is given twice");
+      seen.push_back(key);
+    }
+    std::string missing;
+    for (const std::string& k : HardwareConfig::keys())
+      if (std::find(seen.begin(), seen.end(), k) == seen.end()) missing += (missing.empty() ? "" : ", ") + k;
+    if (!missing.empty())
+      throw Error(where() + ": hw: the keys " + missing + " are missing (a trace's hw line has every key)");
+    try {
+      hardware_.validate();
+    } catch (const Error& e) {
+      throw Error(where() + ": hw: " + e.what());
     }
   }
 

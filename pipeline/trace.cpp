@@ -80,6 +80,9 @@ std::vector<std::string> split_trace_line(std::string_view line, const std::stri
         }
         if (c == '\\' && i < line.size()) {
           const char e = line[i++];
+          if (e != 'n' && e != '"' && e != '\\')
+            throw Error(where + ": bad escape '\\" + std::string(1, e) +
+                        "' in a string (the escapes are \\\", \\\\ and \\n)");
           w.push_back(e == 'n' ? '\n' : e);
         } else {
           w.push_back(c);

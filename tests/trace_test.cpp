@@ -11,6 +11,7 @@
 #include "io/image_io.hpp"
 #include "pipeline/context.hpp"
 #include "pipeline/replay.hpp"
+#include "pipeline/trace.hpp"
 #include "techniques/dual_peel.hpp"
 #include "techniques/frame/demo.hpp"
 #include "techniques/wboit.hpp"
@@ -42,6 +43,15 @@ std::pair<std::string, std::string> record_demo(const HardwareConfig& hw, const 
   const std::string h = buffers_hash(ctx);
   ctx.stop_trace();
   return {trace.str(), h};
+}
+
+// The first two lines of a trace as the recording writes them: the hw line has every key.
+std::string trace_head(int width, int height) {
+  HardwareConfig hw;
+  hw.width = width;
+  hw.height = height;
+  hw.threads = 1;
+  return std::string(kTraceMagic) + " " + std::to_string(kTraceVersion) + "\nhw " + hw.describe() + "\n";
 }
 
 ReplayResult replay_text(const std::string& text, const ReplayOptions& opt = {}) {
@@ -357,7 +367,7 @@ TEST(Trace, DualPeelAndWboitReplayBitExactly) {
     }
   }
   // A require line of a trace written before float_color existed (four numbers) still reads.
-  EXPECT_NO_THROW(replay_text("onyx-trace 1\nhw width=16 height=16 threads=1\nrequire \"old\" 1 0 1 0\nend\n"));
+  EXPECT_NO_THROW(replay_text(trace_head(16, 16) + "require \"old\" 1 0 1 0\nend\n"));
 }
 
 // Expects replay of `text` to fail with a message containing every part.
@@ -371,14 +381,23 @@ void expect_replay_error(const std::string& text, std::initializer_list<const ch
   }
 }
 
-const std::string kHead = "onyx-trace 1\nhw width=16 height=16 threads=1\n";
+const std::string kHead = trace_head(16, 16);
+
+// kHead with its hw line's `key=value` replaced by `with` (nothing: the key left out).
+std::string head_with(const std::string& key, const std::string& with) {
+  std::string h = kHead;
+  const size_t at = h.find(" " + key + "=");
+  const size_t end = h.find_first_of(" \n", at + 1);
+  h.replace(at, end - at, with.empty() ? "" : " " + with);
+  return h;
+}
 
 TEST(Trace, MalformedTracesNameTheLine) {
   expect_replay_error("", {"empty file"});
   expect_replay_error("not-a-trace 1\n", {"t.trace:1", "not an onyx trace"});
   expect_replay_error("onyx-trace 7\n", {"t.trace:1", "version 7"});
   expect_replay_error("onyx-trace 1\n", {"ends before its 'hw' line"});
-  expect_replay_error("onyx-trace 1\nhw width=0\nend\n", {"width = 0"});
+  expect_replay_error(head_with("width", "width=0") + "end\n", {"t.trace:2", "hw: ", "width = 0"});
   expect_replay_error("onyx-trace 1\nhw colour=3\nend\n", {"t.trace:2", "unknown key 'colour'"});
   expect_replay_error(kHead + "frobnicate 1 2\nend\n", {"t.trace:3", "frobnicate", "unknown call"});
   expect_replay_error(kHead + "depth_function 0\nend\n", {"t.trace:3", "depth_function", "too few arguments"});
@@ -406,6 +425,73 @@ TEST(Trace, MalformedTracesNameTheLine) {
   expect_replay_error(kHead + "draw_pixels 2 1 rgba8 1 2\nend\n", {"t.trace:3", "draw_pixels: the image is 2x1"});
   expect_replay_error(kHead + "copy_color_to_depth 0 5 0\nend\n", {"t.trace:3", "channel 5"});
   expect_replay_error(kHead + "end_fragment_capture\nend\n", {"t.trace:3", "no capture is active"});
+}
+
+// The hw line's ranges, keys given twice or left out, long words, NaN and infinity in matrix and
+// vector calls, bad escapes, negative counts: each refused with FILE:LINE, the call and the value.
+TEST(Trace, HardenedInputIsRefusedNamingTheLineAndTheValue) {
+  expect_replay_error(head_with("height", "height=0") + "end\n", {"t.trace:2: hw: ", "height = 0"});
+  expect_replay_error(head_with("tile_size", "tile_size=3") + "end\n", {"t.trace:2: hw: ", "tile_size = 3"});
+  expect_replay_error(head_with("threads", "threads=999") + "end\n", {"t.trace:2: hw: ", "threads = 999"});
+  expect_replay_error(head_with("width", "width=16 width=32") + "end\n",
+                      {"t.trace:2: hw: ", "the key 'width' is given twice"});
+  expect_replay_error(head_with("max_shininess", "") + "end\n", {"t.trace:2: hw: ", "max_shininess", "missing"});
+  expect_replay_error(head_with("stencil_bits", "") + "end\n", {"t.trace:2: hw: ", "stencil_bits"});
+
+  // A long word is quoted by its first 40 characters and its length, never whole.
+  const std::string word(100000, 'x');
+  const std::string shown = std::string(40, 'x') + "... (100000 characters)";
+  for (const std::string& text :
+       {kHead + word + "\nend\n", kHead + "viewport 0 0 " + word + " 1\nend\n",
+        kHead + "color 1 " + word + " 0 1\nend\n", kHead + "depth_function 0 " + word + "\nend\n",
+        head_with("width", "width=" + word) + "end\n", head_with("width", word + "=1") + "end\n"}) {
+    try {
+      replay_text(text);
+      ADD_FAILURE() << "expected an error";
+    } catch (const Error& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(shown), std::string::npos) << msg.substr(0, 300);
+      EXPECT_LT(msg.size(), 600u) << msg.substr(0, 300);
+    }
+  }
+
+  // NaN and infinity in every matrix and vector call, as in vertex positions.
+  const std::string nan16 = "nan 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1";
+  expect_replay_error(kHead + "load_matrix " + nan16 + "\nend\n",
+                      {"t.trace:3", "load_matrix", "entry (row 0, column 0) is not finite"});
+  expect_replay_error(kHead + "matrix_mode texture\nload_matrix 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 inf\nend\n",
+                      {"t.trace:4", "load_matrix", "(row 3, column 3) is not finite (inf)"});
+  expect_replay_error(kHead + "mult_matrix " + nan16 + "\nend\n", {"t.trace:3", "mult_matrix", "not finite"});
+  expect_replay_error(
+      kHead + "perspective 45 1e-45 1 10\nend\n",
+      {"t.trace:3", "perspective: the matrix it makes has an entry (row 0, column 0) is not finite (inf)"});
+  expect_replay_error(kHead + "ortho nan 1 0 1 -1 1\nend\n", {"t.trace:3", "ortho", "left is not finite"});
+  expect_replay_error(kHead + "perspective 45 1 0.5 inf\nend\n", {"t.trace:3", "perspective", "far is not finite"});
+  expect_replay_error(kHead + "rotate 30 0 0 0\nend\n", {"t.trace:3", "rotate", "has no direction"});
+  expect_replay_error(kHead + "rotate nan 0 0 1\nend\n", {"t.trace:3", "rotate", "the angle is not finite"});
+  expect_replay_error(kHead + "translate 0 nan 0\nend\n", {"t.trace:3", "translate", "component 1 is not finite"});
+  expect_replay_error(kHead + "look_at 1 2 3 1 2 3 0 1 0\nend\n", {"t.trace:3", "look_at", "same point"});
+  expect_replay_error(kHead + "look_at 0 0 5 0 0 0 0 0 1\nend\n", {"t.trace:3", "look_at", "along the line of sight"});
+  for (const char* call : {"color", "clear_color", "clear_accum", "blend_color", "fog_color"})
+    expect_replay_error(kHead + call + " 1 0 -inf 1\nend\n", {"t.trace:3", call, "component 2 is not finite"});
+  expect_replay_error(kHead + "texture_env modulate 0 0 0 nan\nend\n", {"t.trace:3", "texture_env", "not finite"});
+  expect_replay_error(kHead + "fog_range 0 inf\nend\n", {"t.trace:3", "fog_range", "end is not finite"});
+  expect_replay_error(kHead + "fog_density nan\nend\n", {"t.trace:3", "fog_density", "not finite"});
+
+  expect_replay_error(kHead + "begin_pass scene \"a\\qb\"\nend\n", {"t.trace:3", "bad escape '\\q'"});
+  expect_replay_error(kHead + "require \"t\" -1 0 1 0 0\nend\n", {"t.trace:3", "require", "the count -1 is negative"});
+  expect_replay_error(kHead + "require \"t\" 1 -8 1 0 0\nend\n", {"t.trace:3", "argument 3", "-8 is negative"});
+  expect_replay_error(kHead + "clear 16384\nend\n", {"t.trace:3", "clear", "unknown clear bits 0x4000 in 0x4000"});
+  expect_replay_error(kHead + "clear 17\nend\n", {"unknown clear bits 0x10 in 0x11"});
+
+  // Viewport and scissor origins in GL's bounds range; a scissor's size is not negative.
+  expect_replay_error(kHead + "viewport 2147483600 0 16 16\nend\n",
+                      {"t.trace:3", "viewport", "origin (2147483600, 0)"});
+  expect_replay_error(kHead + "scissor 0 -2147483600 16 16\nend\n",
+                      {"t.trace:3", "scissor", "out of range [-32768, 32768]"});
+  expect_replay_error(kHead + "scissor 0 0 -1 16\nend\n", {"t.trace:3", "scissor", "size -1x16 is negative"});
+  EXPECT_NO_THROW(replay_text(kHead + "viewport -32768 32768 16 16\nscissor 32768 -32768 2147483647 2147483647\n"
+                                      "scissor_enable 1\nclear 1\nend\n"));
 }
 
 TEST(Trace, ReplayUnderTooFewStencilBitsNamesTheCall) {

@@ -28,8 +28,10 @@ if [ -x build/bin/onyx ]; then
   build/bin/onyx render --width 24 --height 16 --set transparency.variant=one-pass --set demo.wireframe=on \
     --trace "$corpus/demo-one-pass.trace" >/dev/null
 fi
-printf 'onyx-trace 1\nhw width=8 height=8\nclear 15\nend\n' > "$corpus/tiny.trace"
-printf 'onyx-trace 1\nhw width=8 height=8\nbegin_pass scene "a \\"b\\""\ndraw_triangles 3 0 1 0 0 0 0 1 0 0 0 1 0 1 0 0 1 0 1 0 1 0 0 1 1 0\nend_pass\nend\n' > "$corpus/draw.trace"
+# (a trace's hw line names every key: the one onyx writes, at 8x8)
+hw8='hw width=8 height=8 color_format=rgba8 color_buffers=2 depth_buffers=2 depth_format=fixed24 stencil_bits=8 accum_format=int16 subpixel_bits=8 tile_size=64 threads=1 max_shininess=128'
+printf 'onyx-trace 1\n%s\nclear 15\nend\n' "$hw8" > "$corpus/tiny.trace"
+printf 'onyx-trace 1\n%s\nbegin_pass scene "a \\"b\\""\ndraw_triangles 3 0 1 0 0 0 0 1 0 0 0 1 0 1 0 0 1 0 1 0 1 0 0 1 1 0\nend_pass\nend\n' "$hw8" > "$corpus/draw.trace"
 echo "fuzzing the trace replay for ${seconds}s"
 "$build/bin/trace_fuzz" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -max_len=20000 \
   -artifact_prefix=out/fuzz/crashes/trace- -print_final_stats=1 "$corpus" 2>&1 | tail -n 6
