@@ -17,7 +17,7 @@ set_target_properties(onyx_oiio PROPERTIES PREFIX "" OUTPUT_NAME onyx_oiio
                       LIBRARY_OUTPUT_DIRECTORY ${ONYX_OIIO_MODULE_BUILD_DIR}
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
-add_library(onyx_io STATIC image_io.cpp image_file.cpp image_module.cpp stats_json.cpp texture_io.cpp
+add_library(onyx_io STATIC image_io.cpp image_file.cpp image_module.cpp output_file.cpp stats_json.cpp texture_io.cpp
             image_compare.cpp cli.cpp)
 target_link_libraries(onyx_io PUBLIC onyx_pipeline nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})
 set_source_files_properties(image_module.cpp PROPERTIES

@@ -187,7 +187,7 @@ std::array<uint8_t, 3> error_ramp(double t) {
   return c;
 }
 
-void write_error_map(const std::string& path, const CompareResult& r, double scale, bool legend) {
+void write_error_map(OutputFiles& out, const std::string& path, const CompareResult& r, double scale, bool legend) {
   const std::string what = "write_error_map: '" + path + "'";
   const size_t npix = static_cast<size_t>(std::max(r.width, 0)) * std::max(r.height, 0);
   if (npix == 0) throw Error(what + ": the result is empty (size " + size_text(r.width, r.height) + ")");
@@ -208,7 +208,7 @@ void write_error_map(const std::string& path, const CompareResult& r, double sca
         p[0] = p[1] = p[2] = r.error[static_cast<size_t>(y) * r.width + x];
         p[3] = 1.0f;
       }
-    write_color_image(path, img);
+    write_color_image(out, path, img);
     return;
   }
 
@@ -235,7 +235,7 @@ void write_error_map(const std::string& path, const CompareResult& r, double sca
         const double t = r.width > 1 ? static_cast<double>(x) / (r.width - 1) : 0.0;
         put(x, r.height + row, row < 2 ? std::array<uint8_t, 3>{128, 128, 128} : error_ramp(t));
       }
-  write_color_image(path, img);
+  write_color_image(out, path, img);
 }
 
 std::string compare_json(const CompareResult& r) {
@@ -254,7 +254,8 @@ std::string compare_json(const CompareResult& r) {
   return j.dump(2);
 }
 
-void write_difference_image(const std::string& path, const RgbImage& a, const RgbImage& b, double gain) {
+void write_difference_image(OutputFiles& out, const std::string& path, const RgbImage& a, const RgbImage& b,
+                            double gain) {
   const std::string what = "write_difference_image: '" + path + "'";
   if (a.width != b.width || a.height != b.height)
     throw Error(what + ": image A is " + size_text(a.width, a.height) + " but image B is " +
@@ -278,7 +279,19 @@ void write_difference_image(const std::string& path, const RgbImage& a, const Rg
       }
       img.rgba8[dst + 3] = 255;
     }
-  write_color_image(path, img);
+  write_color_image(out, path, img);
+}
+
+void write_error_map(const std::string& path, const CompareResult& r, double scale, bool legend) {
+  OutputFiles out;
+  write_error_map(out, path, r, scale, legend);
+  out.commit();
+}
+
+void write_difference_image(const std::string& path, const RgbImage& a, const RgbImage& b, double gain) {
+  OutputFiles out;
+  write_difference_image(out, path, a, b, gain);
+  out.commit();
 }
 
 }  // namespace onyx

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "io/output_file.hpp"
 #include "pipeline/api.hpp"
 
 namespace onyx {
@@ -73,9 +74,11 @@ inline constexpr int kErrorLegendRows = 12;
 // largest error (r.max_abs, or 1 when the images are identical); with legend the picture is
 // r.width x (r.height + kErrorLegendRows), the legend bar below the image so that no pixel of
 // the map is hidden. EXR (path ends .exr): the raw error as floats, replicated into R, G and B,
-// r.width x r.height, with neither scale nor legend. Written to a temporary name and renamed.
-// Throws onyx::Error naming the file (or for a non-finite scale, or an error vector that does
-// not match the size).
+// r.width x r.height, with neither scale nor legend. One output of `out` (io/output_file.hpp); the
+// form without a set writes the file at once. Throws onyx::Error naming the file (or for a
+// non-finite scale, or an error vector that does not match the size).
+void write_error_map(OutputFiles& out, const std::string& path, const CompareResult& r, double scale = 0.0,
+                     bool legend = true);
 void write_error_map(const std::string& path, const CompareResult& r, double scale = 0.0, bool legend = true);
 
 // The result as JSON text, keys in this order: {"width", "height", "pixels", "rmse", "psnr" (null
@@ -85,7 +88,9 @@ std::string compare_json(const CompareResult& r);
 
 // The signed difference picture of figure 6.12 ("a gray RGB value of 128 from a range of 256
 // representing the zero value"): per channel 0.5 + gain (a - b), clamped to [0, 1], as PNG. The
-// sizes must agree (throws naming both).
+// sizes must agree (throws naming both). One output of `out`, or, without a set, written at once.
+void write_difference_image(OutputFiles& out, const std::string& path, const RgbImage& a, const RgbImage& b,
+                            double gain = 1.0);
 void write_difference_image(const std::string& path, const RgbImage& a, const RgbImage& b, double gain = 1.0);
 
 }  // namespace onyx

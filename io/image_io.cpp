@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <system_error>
 
 #include "io/image_module.hpp"
 #include "pipeline/api.hpp"
@@ -18,34 +17,32 @@ std::string lower_ext(const std::string& path) {
   return e;
 }
 
-// Writes rows given bottom-to-top as a top-to-bottom image file (temp file + rename).
-void write_file(const std::string& path, int w, int h, int channels, OnyxImageType type, const void* bottom_up) {
+// Rows given bottom-to-top as a top-to-bottom image file, its format from the path's extension:
+// encoded in memory, then one output of `out` (io/output_file.hpp says where the bytes go).
+void write_file(OutputFiles& out, const std::string& path, int w, int h, int channels, OnyxImageType type,
+                const void* bottom_up) {
   const std::string ext = lower_ext(path);
   if (ext != ".png" && ext != ".exr") throw Error("cannot write '" + path + "': the extension must be .png or .exr");
   const OnyxImageApi& module = detail::image_module("cannot write '" + path + "'");
-  const std::string tmp = path + ".partial" + ext;
   const size_t pixel_bytes =
       static_cast<size_t>(channels) * (type == ONYX_IMAGE_FLOAT ? sizeof(float) : sizeof(uint8_t));
   const size_t row_bytes = pixel_bytes * static_cast<size_t>(w);
   // Start at the last row and step backwards: the file's first row is the image's top.
   const auto* last_row = static_cast<const char*>(bottom_up) + row_bytes * static_cast<size_t>(h - 1);
-  if (const char* err = module.write_image(tmp.c_str(), w, h, channels, type, last_row,
-                                           static_cast<ptrdiff_t>(pixel_bytes), -static_cast<ptrdiff_t>(row_bytes))) {
-    const std::string reason = err;
-    std::remove(tmp.c_str());
-    throw Error("cannot write '" + path + "': " + reason);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw Error("cannot write '" + path + "': " + ec.message());
-  }
+  std::string bytes;
+  const OnyxImageSink sink = [](void* user, const void* data, size_t size) {
+    static_cast<std::string*>(user)->assign(static_cast<const char*>(data), size);
+  };
+  if (const char* err =
+          module.encode_image(ext.c_str(), w, h, channels, type, last_row, static_cast<ptrdiff_t>(pixel_bytes),
+                              -static_cast<ptrdiff_t>(row_bytes), sink, &bytes))
+    throw Error("cannot write '" + path + "': " + std::string(err));
+  out.write(path, bytes);
 }
 
 }  // namespace
 
-void write_color_image(const std::string& path, const ColorImage& img, bool keep_alpha) {
+void write_color_image(OutputFiles& out, const std::string& path, const ColorImage& img, bool keep_alpha) {
   const std::string ext = lower_ext(path);
   const size_t npix = static_cast<size_t>(img.width) * img.height;
   const int ch = keep_alpha ? 4 : 3;
@@ -55,17 +52,17 @@ void write_color_image(const std::string& path, const ColorImage& img, bool keep
       for (int k = 0; k < ch; ++k)
         f[i * ch + k] = img.format == ColorFormat::RGBA8 ? static_cast<float>(img.rgba8[i * 4 + k]) / 255.0f
                                                          : img.rgba32f[i * 4 + k];
-    write_file(path, img.width, img.height, ch, ONYX_IMAGE_FLOAT, f.data());
+    write_file(out, path, img.width, img.height, ch, ONYX_IMAGE_FLOAT, f.data());
   } else {
     std::vector<uint8_t> b(npix * ch);
     for (size_t i = 0; i < npix; ++i)
       for (int k = 0; k < ch; ++k)
         b[i * ch + k] = img.format == ColorFormat::RGBA8 ? img.rgba8[i * 4 + k] : unorm8(img.rgba32f[i * 4 + k]);
-    write_file(path, img.width, img.height, ch, ONYX_IMAGE_UINT8, b.data());
+    write_file(out, path, img.width, img.height, ch, ONYX_IMAGE_UINT8, b.data());
   }
 }
 
-void write_depth_image(const std::string& path, const DepthImage& img) {
+void write_depth_image(OutputFiles& out, const std::string& path, const DepthImage& img) {
   const size_t n = img.values.size();
   const uint32_t zmax = quantize_depth(1.0, img.format);
   uint32_t lo = std::numeric_limits<uint32_t>::max(), hi = 0;
@@ -87,10 +84,10 @@ void write_depth_image(const std::string& path, const DepthImage& img) {
     const auto g = static_cast<uint8_t>(std::clamp(255.0 - 235.0 * t, 0.0, 255.0));
     p[0] = p[1] = p[2] = g;
   }
-  write_file(path, img.width, img.height, 3, ONYX_IMAGE_UINT8, rgb.data());
+  write_file(out, path, img.width, img.height, 3, ONYX_IMAGE_UINT8, rgb.data());
 }
 
-void write_stencil_image(const std::string& path, const StencilImage& img) {
+void write_stencil_image(OutputFiles& out, const std::string& path, const StencilImage& img) {
   static const uint8_t palette[12][3] = {{230, 25, 75},  {60, 180, 75},   {255, 225, 25}, {0, 130, 200},
                                          {245, 130, 48}, {145, 30, 180},  {70, 240, 240}, {240, 50, 230},
                                          {210, 245, 60}, {250, 190, 212}, {0, 128, 128},  {170, 110, 40}};
@@ -108,19 +105,40 @@ void write_stencil_image(const std::string& path, const StencilImage& img) {
     const int round = std::min((v - 1) / 12, 3);
     for (int k = 0; k < 3; ++k) p[k] = static_cast<uint8_t>(c[k] * (4 - round) / 4);
   }
-  write_file(path, img.width, img.height, 3, ONYX_IMAGE_UINT8, rgb.data());
+  write_file(out, path, img.width, img.height, 3, ONYX_IMAGE_UINT8, rgb.data());
 }
 
-void write_accum_image(const std::string& path, const AccumImage& img) {
+void write_accum_image(OutputFiles& out, const std::string& path, const AccumImage& img) {
   const size_t npix = static_cast<size_t>(img.width) * img.height;
   if (lower_ext(path) == ".exr") {
-    write_file(path, img.width, img.height, 4, ONYX_IMAGE_FLOAT, img.values.data());
+    write_file(out, path, img.width, img.height, 4, ONYX_IMAGE_FLOAT, img.values.data());
     return;
   }
   std::vector<uint8_t> rgb(npix * 3);
   for (size_t i = 0; i < npix; ++i)
     for (int k = 0; k < 3; ++k) rgb[i * 3 + k] = unorm8(img.values[i * 4 + k]);
-  write_file(path, img.width, img.height, 3, ONYX_IMAGE_UINT8, rgb.data());
+  write_file(out, path, img.width, img.height, 3, ONYX_IMAGE_UINT8, rgb.data());
+}
+
+void write_color_image(const std::string& path, const ColorImage& img, bool keep_alpha) {
+  OutputFiles out;
+  write_color_image(out, path, img, keep_alpha);
+  out.commit();
+}
+void write_depth_image(const std::string& path, const DepthImage& img) {
+  OutputFiles out;
+  write_depth_image(out, path, img);
+  out.commit();
+}
+void write_stencil_image(const std::string& path, const StencilImage& img) {
+  OutputFiles out;
+  write_stencil_image(out, path, img);
+  out.commit();
+}
+void write_accum_image(const std::string& path, const AccumImage& img) {
+  OutputFiles out;
+  write_accum_image(out, path, img);
+  out.commit();
 }
 
 uint64_t fnv1a64(const void* data, size_t bytes) {

@@ -1,11 +1,14 @@
 // Images out through OpenImageIO (the image file module, loaded on the first write): colour buffers as PNG (8-bit) or
 // EXR (float), and debugging pictures of Z buffers (grey ramp over the written range) and stencil planes (a palette per
-// value). Files are written to a temporary name and renamed, so a failed write leaves no partial file.
+// value). Each image is one output of an OutputFiles set (io/output_file.hpp: a regular file replaced
+// whole by a rename, a FIFO or device written directly, every write checked); the forms without a
+// set write and commit the one file at once.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
+#include "io/output_file.hpp"
 #include "pipeline/api.hpp"
 
 namespace onyx {
@@ -14,14 +17,19 @@ namespace onyx {
 // .png (8-bit, values clamped) or .exr (32-bit float). RGB unless keep_alpha: the buffer's alpha
 // is blend state (transmittance, coverage), not something a viewer should composite over white.
 // Throws onyx::Error naming the file.
-void write_color_image(const std::string& path, const ColorImage& img, bool keep_alpha = false);
+void write_color_image(OutputFiles& out, const std::string& path, const ColorImage& img, bool keep_alpha = false);
 // Z buffer as a grey picture: ZMAX (never written) is shown dark blue, the written range is
 // stretched from white (near) to black (far).
-void write_depth_image(const std::string& path, const DepthImage& img);
+void write_depth_image(OutputFiles& out, const std::string& path, const DepthImage& img);
 // Stencil planes: value 0 black, every other value its own colour from a fixed palette.
-void write_stencil_image(const std::string& path, const StencilImage& img);
-
+void write_stencil_image(OutputFiles& out, const std::string& path, const StencilImage& img);
 // Accumulation buffer: .exr keeps the signed values; .png shows them clamped to [0, 1].
+void write_accum_image(OutputFiles& out, const std::string& path, const AccumImage& img);
+
+// The same, each image its own output, complete (or not written at all) when the call returns.
+void write_color_image(const std::string& path, const ColorImage& img, bool keep_alpha = false);
+void write_depth_image(const std::string& path, const DepthImage& img);
+void write_stencil_image(const std::string& path, const StencilImage& img);
 void write_accum_image(const std::string& path, const AccumImage& img);
 
 // FNV-1a 64 of raw bytes, printed as 16 hex digits.

@@ -14,7 +14,7 @@
 extern "C" {
 
 // Raised whenever a field of OnyxImageApi or OnyxImageSpec changes meaning or place.
-#define ONYX_IMAGE_MODULE_ABI 1
+#define ONYX_IMAGE_MODULE_ABI 2
 // The one symbol the module exports: `const OnyxImageApi* onyx_image_module(void)`.
 #define ONYX_IMAGE_MODULE_ENTRY "onyx_image_module"
 
@@ -35,15 +35,21 @@ struct OnyxImageSpec {
 
 struct OnyxImageInput;  // an open file, owned by the module
 
+// Receives an encoded file's bytes (OnyxImageApi::encode_image).
+typedef void (*OnyxImageSink)(void* user, const void* data, size_t size);
+
 struct OnyxImageApi {
   uint32_t abi_version;  // ONYX_IMAGE_MODULE_ABI of the module's build
   uint32_t size;         // sizeof(OnyxImageApi) of the module's build
-  // Writes an image of `channels` samples of `type` a pixel to `file` (the format from its
-  // extension), rows top first; the first row starts at `first_row` and the next pixel and row
-  // are `xstride` and `ystride` bytes on (either may be negative). An alpha fourth channel is
-  // written as it is (unassociated), never divided into the colour.
-  const char* (*write_image)(const char* file, int32_t width, int32_t height, int32_t channels, int32_t type,
-                             const void* first_row, ptrdiff_t xstride, ptrdiff_t ystride);
+  // Encodes an image of `channels` samples of `type` a pixel in the file format `format` names
+  // (".png", ".exr": an extension, or a file name ending in one), rows top first; the first row
+  // starts at `first_row` and the next pixel and row are `xstride` and `ystride` bytes on (either
+  // may be negative). An alpha fourth channel is written as it is (unassociated), never divided
+  // into the colour. The file's bytes, complete (the writer closed without error), are handed to
+  // `sink` once, valid only during that call; the caller writes them where they go (io/output_file).
+  const char* (*encode_image)(const char* format, int32_t width, int32_t height, int32_t channels, int32_t type,
+                              const void* first_row, ptrdiff_t xstride, ptrdiff_t ystride, OnyxImageSink sink,
+                              void* sink_user);
   // Opens `file` for reading with alpha kept unassociated (as stored); *in is set only on success.
   const char* (*open_input)(const char* file, OnyxImageInput** in, OnyxImageSpec* spec);
   // Reads channels [0, channels) of every pixel as `type`, rows top first, packed.

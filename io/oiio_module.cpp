@@ -1,11 +1,13 @@
 // The image file module (MODULE library onyx_oiio): io/image_module_abi.hpp's table over
 // OpenImageIO, the only code of the project that includes or links it. Loaded by
 // io/image_module.cpp on the first image file read or written.
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <exception>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "io/image_module_abi.hpp"
 
@@ -39,22 +41,36 @@ int32_t image_type(const OIIO::ImageSpec& spec) {
   return ONYX_IMAGE_OTHER;
 }
 
-const char* write_image(const char* file, int32_t width, int32_t height, int32_t channels, int32_t type,
-                        const void* first_row, ptrdiff_t xstride, ptrdiff_t ystride) {
+const char* encode_image(const char* format, int32_t width, int32_t height, int32_t channels, int32_t type,
+                         const void* first_row, ptrdiff_t xstride, ptrdiff_t ystride, OnyxImageSink sink,
+                         void* sink_user) {
   try {
     const OIIO::TypeDesc desc = type_desc(type);
     if (desc == OIIO::TypeDesc::UNKNOWN) return fail("unknown sample type " + std::to_string(type));
-    auto out = OIIO::ImageOutput::create(file);
+    // Into memory: where the bytes go (a temporary renamed at the end, a FIFO, standard output)
+    // and checking every write of them is io/output_file's.
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput proxy(bytes);
+    // The writer is chosen by a file name's extension; the name goes nowhere (the proxy is the file).
+    const std::string name = format[0] == '.' ? std::string("image") + format : std::string(format);
+    auto out = OIIO::ImageOutput::create(name, &proxy);
     if (!out) return fail(OIIO::geterror());
+    if (!out->supports("ioproxy"))
+      return fail(std::string("the ") + out->format_name() + " writer cannot write to memory");
     OIIO::ImageSpec spec(width, height, channels, desc);
     // The buffer's alpha is blend state, not a premultiplied coverage: OIIO must not divide the
     // colour by it when it writes PNG's unassociated alpha.
     if (channels == 4) spec.attribute("oiio:UnassociatedAlpha", 1);
-    if (!out->open(file, spec)) return fail(out->geterror());
-    const bool ok = out->write_image(desc, first_row, xstride, ystride);
-    const std::string err = ok ? "" : out->geterror();
-    out->close();
-    return ok ? nullptr : fail(err);
+    if (!out->open(name, spec)) return fail(out->geterror());
+    if (!out->write_image(desc, first_row, xstride, ystride)) {
+      const std::string err = out->geterror();
+      out->close();
+      return fail(err);
+    }
+    // PNG writes its last chunks, EXR its offset table, at close: a failure there is a broken file.
+    if (!out->close()) return fail(out->geterror());
+    sink(sink_user, bytes.data(), bytes.size());
+    return nullptr;
   } catch (const std::exception& e) {
     return fail(e.what());
   }
@@ -98,7 +114,7 @@ void close_input(OnyxImageInput* in) {
 }
 
 constexpr OnyxImageApi kApi = {
-    ONYX_IMAGE_MODULE_ABI, sizeof(OnyxImageApi), write_image, open_input, read_input, close_input};
+    ONYX_IMAGE_MODULE_ABI, sizeof(OnyxImageApi), encode_image, open_input, read_input, close_input};
 
 }  // namespace
 

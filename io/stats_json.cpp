@@ -1,9 +1,5 @@
 #include "io/stats_json.hpp"
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-
 #include "pipeline/api.hpp"
 
 namespace onyx {
@@ -57,25 +53,11 @@ nlohmann::json hardware_json(const HardwareConfig& hw) {
   return j;
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw Error("cannot write '" + path + "': cannot open it for writing");
-    f << text;
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw Error("cannot write '" + path + "': write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw Error("cannot write '" + path + "': " + ec.message());
-  }
+void write_text_file(OutputFiles& out, const std::string& path, const std::string& text) { out.write(path, text); }
+void write_json_file(OutputFiles& out, const std::string& path, const nlohmann::json& j) {
+  out.write(path, j.dump(2) + "\n");
 }
-
-void write_json_file(const std::string& path, const nlohmann::json& j) { write_text_file(path, j.dump(2) + "\n"); }
+void write_text_file(const std::string& path, const std::string& text) { write_output_file(path, text); }
+void write_json_file(const std::string& path, const nlohmann::json& j) { write_output_file(path, j.dump(2) + "\n"); }
 
 }  // namespace onyx

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/output_file.hpp"
 #include "pipeline/api.hpp"
 
 namespace onyx {
@@ -12,10 +13,12 @@ nlohmann::json passes_json(const FrameStats& s);      // {"total": n, "<kind>": 
 nlohmann::json pass_list_json(const FrameStats& s);   // [{"kind", "label", "units"}, ...]
 nlohmann::json hardware_json(const HardwareConfig& hw);
 
-// Writes JSON to path (temporary file + rename). Throws onyx::Error naming the file.
+// JSON (indented, a newline at the end) or any text as one output of a set (io/output_file.hpp).
+void write_json_file(OutputFiles& out, const std::string& path, const nlohmann::json& j);
+void write_text_file(OutputFiles& out, const std::string& path, const std::string& text);
+// The same, as its own output, complete when the call returns (a regular file through a temporary
+// renamed over it: never half a file). Throws onyx::Error naming the file and the reason.
 void write_json_file(const std::string& path, const nlohmann::json& j);
-// Any text written whole: a temporary name, then renamed (no half-finished file). Throws
-// onyx::Error naming the file.
 void write_text_file(const std::string& path, const std::string& text);
 
 }  // namespace onyx

@@ -51,6 +51,10 @@ endforeach()
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:onyx>)
 set_tests_properties(cli PROPERTIES TIMEOUT 300)  # a shared 2-core machine under load takes over 100 s
 
+# The outputs: streamed to stdout, FIFOs and links kept, failures named, all or none.
+add_test(NAME outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outputs_test.sh $<TARGET_FILE:onyx>)
+set_tests_properties(outputs PROPERTIES TIMEOUT 300)
+
 # OpenImageIO is loaded on first use through the image file module, never at start.
 add_test(NAME image_module COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/image_module_test.sh $<TARGET_FILE:onyx>)
 set_tests_properties(image_module PROPERTIES TIMEOUT 300)

@@ -18,6 +18,7 @@
 #include "io/image_compare.hpp"
 #include "io/image_io.hpp"
 #include "io/image_module.hpp"
+#include "io/output_file.hpp"
 #include "io/stats_json.hpp"
 #include "pipeline/api.hpp"
 #include "scenes/bundled.hpp"
@@ -75,6 +76,7 @@ options of render and replay:
   --out FILE            write colour buffer 0 as RGB: FILE.png (8-bit) or FILE.exr (float)
   --alpha               keep the buffer's alpha channel in --out (RGBA)
   --stats FILE          write JSON: time_ms, color_hash, passes by kind, unit counters
+                        (- for standard output)
   --hw KEY=VALUE        hardware configuration (repeatable): width, height, color_format
                         ({color_format}), color_buffers (1..4), depth_buffers (1..4),
                         depth_format ({depth_format}), stencil_bits (0..16),
@@ -91,11 +93,18 @@ render only:
   --width N             image width in pixels (default 512, max 16384)
   --height N            image height in pixels (default 512, max 16384)
   --set KEY=VALUE       technique and quality setting (repeatable; see below)
-  --trace FILE          record the frame's command stream (docs/trace.md)
+  --trace FILE          record the frame's command stream (docs/trace.md; - for standard output)
 
   --dump-passes DIR     after each pass, write the colour buffer and the stencil picture,
                         numbered and labelled: DIR/NNN-kind-label.color.png, .stencil.png
                         (render: the frame is recorded and replayed to take the pictures)
+
+outputs (--out, --stats, --trace, --dump-*; compare's, sweep's and reference's):
+  written all or none when the command ends: a regular file is replaced whole (written beside it,
+  then renamed), a symbolic link's target is replaced and the link kept, a FIFO or a character
+  device is written directly, - (or /dev/stdout, /dev/fd/N) is standard output (the command's
+  own messages then go to stderr); a failed write fails the command naming the file and the
+  reason, and two outputs that are one file are refused before any work
 
 settings (--set KEY=VALUE; docs/settings.md):
 )";
@@ -161,24 +170,41 @@ Options parse(int argc, char** argv, bool replay) {
   return o;
 }
 
-// Everything both commands write once the frame is done.
-void write_outputs(Context& ctx, const Options& o, double ms, nlohmann::json extra) {
+// The outputs of render and replay, declared before the frame is drawn: a path that cannot be
+// written, or two outputs that are one file, stop the command before any work.
+void declare_outputs(OutputFiles& out, const Options& o) {
+  if (!o.out.empty()) out.declare(o.out, "--out");
+  if (!o.stats.empty()) out.declare(o.stats, "--stats");
+  if (!o.trace.empty()) out.declare(o.trace, "--trace");
+  if (!o.dump.empty()) out.make_directory(o.dump, "--dump-buffers");
+  if (!o.dump_passes.empty()) out.make_directory(o.dump_passes, "--dump-passes");
+}
+
+// Everything both commands write once the frame is done, then committed together. Returns the
+// summary's end (size, passes, time, hash, what was written), for after the outputs exist.
+std::string write_outputs(OutputFiles& out, Context& ctx, const Options& o, double ms, nlohmann::json extra) {
   const ColorImage img = ctx.read_color(0);
   const FrameStats stats = ctx.stats();
   const std::string hash = hex64(fnv1a64(img.data(), img.bytes()));
   const HardwareConfig& hw = ctx.config();
-  if (!o.out.empty()) write_color_image(o.out, img, o.alpha);
+  if (!o.out.empty()) write_color_image(out, o.out, img, o.alpha);
   if (!o.dump.empty()) {
-    std::filesystem::create_directories(o.dump);
+    auto dump = [&](const std::string& name) {
+      const std::string path = o.dump + "/" + name;
+      out.declare(path, "--dump-buffers");
+      return path;
+    };
     for (int i = 0; i < hw.color_buffers; ++i)
-      if (ctx.has_color_buffer(i)) write_color_image(o.dump + "/color" + std::to_string(i) + ".png", ctx.read_color(i));
+      if (ctx.has_color_buffer(i))
+        write_color_image(out, dump("color" + std::to_string(i) + ".png"), ctx.read_color(i));
     for (int i = 0; i < hw.depth_buffers; ++i)
-      if (ctx.has_depth_buffer(i)) write_depth_image(o.dump + "/depth" + std::to_string(i) + ".png", ctx.read_depth(i));
-    if (ctx.has_stencil_buffer()) write_stencil_image(o.dump + "/stencil.png", ctx.read_stencil());
+      if (ctx.has_depth_buffer(i))
+        write_depth_image(out, dump("depth" + std::to_string(i) + ".png"), ctx.read_depth(i));
+    if (ctx.has_stencil_buffer()) write_stencil_image(out, dump("stencil.png"), ctx.read_stencil());
     if (ctx.has_accum_buffer()) {
       const AccumImage acc = ctx.read_accum();
-      write_accum_image(o.dump + "/accum.png", acc);
-      write_accum_image(o.dump + "/accum.exr", acc);
+      write_accum_image(out, dump("accum.png"), acc);
+      write_accum_image(out, dump("accum.exr"), acc);
     }
   }
   if (!o.stats.empty()) {
@@ -189,10 +215,13 @@ void write_outputs(Context& ctx, const Options& o, double ms, nlohmann::json ext
     j["passes"] = passes_json(stats);
     j["units"] = counters_json(stats.total);
     j["pass_list"] = pass_list_json(stats);
-    write_json_file(o.stats, j);
+    write_json_file(out, o.stats, j);
   }
-  std::cout << hw.width << "x" << hw.height << ", " << stats.pass_count() << " passes, " << ms << " ms, color_hash "
-            << hash << (o.out.empty() ? "" : ", wrote " + o.out) << "\n";
+  out.commit();
+  std::ostringstream summary;
+  summary << hw.width << "x" << hw.height << ", " << stats.pass_count() << " passes, " << ms << " ms, color_hash "
+          << hash << (o.out.empty() ? "" : ", wrote " + o.out) << "\n";
+  return summary.str();
 }
 
 std::string file_safe(const std::string& s) {
@@ -201,20 +230,29 @@ std::string file_safe(const std::string& s) {
   return out;
 }
 
-// The --dump-passes pictures, taken after each pass of a replay.
-std::function<void(Context&, int, PassKind, const std::string&)> pass_dumper(const std::string& dir) {
-  std::filesystem::create_directories(dir);
-  return [dir](Context& ctx, int ordinal, PassKind kind, const std::string& label) {
+// The --dump-passes pictures, taken after each pass of a replay: outputs of `out`, in the
+// directory declare_outputs made.
+std::function<void(Context&, int, PassKind, const std::string&)> pass_dumper(OutputFiles& out, const std::string& dir) {
+  return [&out, dir](Context& ctx, int ordinal, PassKind kind, const std::string& label) {
     char num[16];
     std::snprintf(num, sizeof num, "%03d", ordinal);
     const std::string base = dir + "/" + num + "-" + std::string(to_string(kind)) + "-" + file_safe(label);
-    write_color_image(base + ".color.png", ctx.read_color(0));
-    if (ctx.has_stencil_buffer()) write_stencil_image(base + ".stencil.png", ctx.read_stencil());
+    out.declare(base + ".color.png", "--dump-passes");
+    write_color_image(out, base + ".color.png", ctx.read_color(0));
+    if (ctx.has_stencil_buffer()) {
+      out.declare(base + ".stencil.png", "--dump-passes");
+      write_stencil_image(out, base + ".stencil.png", ctx.read_stencil());
+    }
   };
 }
 
 int render(int argc, char** argv) {
   const Options o = parse(argc, argv, false);
+  OutputFiles out;
+  declare_outputs(out, o);
+  // The summary line, printed once the outputs exist: on stderr when an output is standard output.
+  std::ostream& say = out.writes_stdout() ? std::cerr : std::cout;
+  std::ostringstream line;
   // --trace and --dump-passes record the frame's command stream in memory; the file is written
   // whole at the end (never a half-finished trace), the pass pictures come from its replay.
   const bool recording = !o.trace.empty() || !o.dump_passes.empty();
@@ -233,14 +271,13 @@ int render(int argc, char** argv) {
   }
   ctx.read_color(0);
   if (recording) ctx.stop_trace();
-  if (!o.trace.empty()) write_text_file(o.trace, trace_text.str());
+  if (!o.trace.empty()) write_text_file(out, o.trace, trace_text.str());
+  int pass_pictures = 0;
   if (!o.dump_passes.empty()) {
     std::istringstream in(trace_text.str());
     ReplayOptions ro;
-    ro.on_pass_end = pass_dumper(o.dump_passes);
-    const ReplayResult rr = replay_trace(in, "render", ro);
-    std::cout << "onyx render: wrote " << rr.context->stats().pass_count() << " pass pictures to " << o.dump_passes
-              << "\n";
+    ro.on_pass_end = pass_dumper(out, o.dump_passes);
+    pass_pictures = replay_trace(in, "render", ro).context->stats().pass_count();
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json extra;
@@ -253,8 +290,8 @@ int render(int argc, char** argv) {
     extra["scene"]["lights_used"] = sr.lights_used;
     extra["scene"]["lights_ignored"] = sr.lights_ignored;
     extra["scene"]["transparent_meshes"] = sr.transparent_meshes;
-    std::cout << "onyx render: " << o.input << ", " << sr.meshes_drawn << " meshes, " << sr.triangles << " triangles, "
-              << sr.lights_used << " lights, ";
+    line << "onyx render: " << o.input << ", " << sr.meshes_drawn << " meshes, " << sr.triangles << " triangles, "
+         << sr.lights_used << " lights, ";
     if (sr.shadows_active) {
       const ShadowOptions& so = o.demo.shadows;
       nlohmann::json& sh = extra["shadows"];
@@ -272,8 +309,8 @@ int render(int argc, char** argv) {
       sh["shad_zero"] = sr.shadows.shad_zero;
       sh["shad_min"] = sr.shadows.shad_min;
       sh["volumes_jittered"] = sr.shadows.volumes_jittered;
-      std::cout << "shadows " << to_string(so.method) << " (" << sr.shadows.volumes_built << " volumes built, "
-                << sr.shadows.volumes_reused << " reused), ";
+      line << "shadows " << to_string(so.method) << " (" << sr.shadows.volumes_built << " volumes built, "
+           << sr.shadows.volumes_reused << " reused), ";
     }
     if (sr.specular_active) {
       const SpecularOptions& so = o.demo.specular;
@@ -293,8 +330,7 @@ int render(int argc, char** argv) {
                           {"view_culled", l.view_culled},
                           {"predicted", l.predicted}});
       sp["levels"] = levels;
-      std::cout << sr.specular.images << " specular images (" << sr.specular_faces << " faces, depth " << so.depth
-                << "), ";
+      line << sr.specular.images << " specular images (" << sr.specular_faces << " faces, depth " << so.depth << "), ";
     }
     {
       const RenderSettings& s = o.demo;
@@ -318,15 +354,15 @@ int render(int argc, char** argv) {
                            {"lights_left_out", sr.radiosity.lights_left_out},
                            {"ambient", {sr.radiosity.ambient.r, sr.radiosity.ambient.g, sr.radiosity.ambient.b}},
                            {"ms", sr.radiosity.ms}};
-        std::cout << "radiosity " << sr.radiosity.patches << " patches " << sr.radiosity.shots << " shots, ";
+        line << "radiosity " << sr.radiosity.patches << " patches " << sr.radiosity.shots << " shots, ";
       }
-      if (sr.frames > 1) std::cout << sr.frames << " frames accumulated, ";
+      if (sr.frames > 1) line << sr.frames << " frames accumulated, ";
     }
     if (sr.lights_ignored > 0)
       std::cerr << "onyx render: warning: " << sr.lights_ignored
                 << " lights beyond the lighting unit's 8 are ignored\n";
   } else {
-    std::cout << "onyx render: ";
+    line << "onyx render: ";
   }
   if (transparent) {
     nlohmann::json& t = extra["transparency"];
@@ -335,8 +371,8 @@ int render(int argc, char** argv) {
     t["layers"] = tr.layers;
     t["complete"] = tr.complete;
     t["drawn_per_iteration"] = tr.drawn;
-    std::cout << to_string(tr.method) << " " << tr.layers << " transparency layers"
-              << (tr.complete ? "" : " (stopped at transparency.max_iterations)") << ", ";
+    line << to_string(tr.method) << " " << tr.layers << " transparency layers"
+         << (tr.complete ? "" : " (stopped at transparency.max_iterations)") << ", ";
   }
   if (scene && sr.shadows_active) {
     // Section 7.2's count beside the measured one: one shadow generation per light and image,
@@ -350,7 +386,10 @@ int render(int argc, char** argv) {
     extra["shadows"]["generations_predicted"] =
         static_cast<int64_t>(sr.lights_used) * (1 + predicted_images) * sr.frames;
   }
-  write_outputs(ctx, o, ms, std::move(extra));
+  line << write_outputs(out, ctx, o, ms, std::move(extra));
+  say << line.str();
+  if (!o.dump_passes.empty())
+    say << "onyx render: wrote " << pass_pictures << " pass pictures to " << o.dump_passes << "\n";
   return 0;
 }
 
@@ -374,13 +413,19 @@ int compare(int argc, char** argv) {
     else a.unknown("compare");
   }
   if (files.size() != 2) usage_error("compare needs two images, got " + std::to_string(files.size()));
+  OutputFiles out;
+  if (!map.empty()) out.declare(map, "--map");
+  if (!signed_map.empty()) out.declare(signed_map, "--signed");
+  if (!json.empty()) out.declare(json, "--json");
   const RgbImage a = read_rgb_image(files[0]), b = read_rgb_image(files[1]);
   const CompareResult r = compare_images(a, b, opt);
   const std::string text = compare_json(r);
-  if (!map.empty()) write_error_map(map, r, scale);
-  if (!signed_map.empty()) write_difference_image(signed_map, a, b, gain);
-  if (!json.empty()) write_text_file(json, text + "\n");
-  std::cout << text << "\n";
+  if (!map.empty()) write_error_map(out, map, r, scale);
+  if (!signed_map.empty()) write_difference_image(out, signed_map, a, b, gain);
+  if (!json.empty()) write_text_file(out, json, text + "\n");
+  const bool json_is_stdout = out.writes_stdout();
+  out.commit();
+  if (!json_is_stdout) std::cout << text << "\n";  // printed once: --json - is standard output already
   if (!map.empty())
     std::cerr << "onyx compare: wrote " << map << " (black 0 .. white "
               << (scale > 0.0 ? scale : (r.max_abs > 0.0 ? r.max_abs : 1.0)) << ")\n";
@@ -415,10 +460,13 @@ int sweep(int argc, char** argv) {
   if (so.reference_spp > 0 && !so.reference.empty()) usage_error("give --reference or --reference-spp, not both");
   so.scene = o.input;
   so.hw = o.hw;
+  OutputFiles out;
+  out.declare(so.out_csv, "--out");
   cli::Progress progress("onyx sweep", "");
   const SweepResult r =
       run_sweep(so, [&progress](int done, int total, const std::string& label) { progress(label, done, total); });
-  const std::vector<std::string> written = write_sweep_outputs(so, r);
+  const std::vector<std::string> written = write_sweep_outputs(out, so, r);
+  out.commit();
   std::cout << "onyx sweep: " << so.scene << ", " << r.rows.size() << " combinations x " << so.repeat << " runs, wrote";
   for (const std::string& w : written) std::cout << " " << w;
   std::cout << "\n";
@@ -453,6 +501,10 @@ int reference(int argc, char** argv) {
   hw.validate();
   if (!out.empty() && !cli::has_extension(out, {".png", ".exr"}))
     usage_error("--out '" + out + "': the extension must be .png or .exr");
+  OutputFiles outputs;
+  if (!out.empty()) outputs.declare(out, "--out");
+  if (!stats.empty()) outputs.declare(stats, "--stats");
+  std::ostream& say = outputs.writes_stdout() ? std::cerr : std::cout;
   const Scene scene = load_gltf(resolve_scene(input));
   ReferenceOptions opt;
   opt.width = hw.width;
@@ -462,7 +514,7 @@ int reference(int argc, char** argv) {
   opt.progress = cli::Progress("onyx reference", "tiles");
   const ReferenceResult r = render_reference(scene, settings, opt);
   const std::string hash = hex64(fnv1a64(r.image.data(), r.image.bytes()));
-  if (!out.empty()) write_color_image(out, r.image);
+  if (!out.empty()) write_color_image(outputs, out, r.image);
   if (!stats.empty()) {
     const ReferenceModel& m = r.model;
     nlohmann::json j;
@@ -494,17 +546,18 @@ int reference(int argc, char** argv) {
                      {"soft_shadow_radius", m.soft_radius},
                      {"translucency_samples", m.shear_samples},
                      {"seed", settings.specular.seed}};
-    write_json_file(stats, j);
+    write_json_file(outputs, stats, j);
   }
+  outputs.commit();
   if (r.model.lights_ignored > 0)
     std::cerr << "onyx reference: warning: " << r.model.lights_ignored
               << " lights beyond the lighting unit's 8 are ignored\n";
   if (!r.model.clip_surface.empty())
     std::cerr << "onyx reference: note: the clip surface '" << r.model.clip_surface
               << "' is left out; clipping (chapter 8) is not modelled\n";
-  std::cout << "onyx reference: " << input << ", " << opt.width << "x" << opt.height << ", spp " << spp << ", "
-            << r.rays.total() << " rays, " << r.threads << " threads, " << r.ms << " ms, color_hash " << hash
-            << (out.empty() ? "" : ", wrote " + out) << "\n";
+  say << "onyx reference: " << input << ", " << opt.width << "x" << opt.height << ", spp " << spp << ", "
+      << r.rays.total() << " rays, " << r.threads << " threads, " << r.ms << " ms, color_hash " << hash
+      << (out.empty() ? "" : ", wrote " + out) << "\n";
   return 0;
 }
 
@@ -522,9 +575,12 @@ int settings(int argc, char** argv) {
 
 int replay(int argc, char** argv) {
   const Options o = parse(argc, argv, true);
+  OutputFiles out;
+  declare_outputs(out, o);
+  std::ostream& say = out.writes_stdout() ? std::cerr : std::cout;
   ReplayOptions ro;
   ro.hw_overrides = o.hw_sets;
-  if (!o.dump_passes.empty()) ro.on_pass_end = pass_dumper(o.dump_passes);
+  if (!o.dump_passes.empty()) ro.on_pass_end = pass_dumper(out, o.dump_passes);
   const auto t0 = std::chrono::steady_clock::now();
   ReplayResult res = replay_trace_file(o.input, ro);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -534,8 +590,8 @@ int replay(int argc, char** argv) {
   extra["trace"]["calls"] = res.lines;
   extra["trace"]["recorded_hardware"] = hardware_json(res.recorded);
   extra["trace"]["warnings"] = res.warnings;
-  std::cout << "onyx replay: " << res.lines << " calls, ";
-  write_outputs(*res.context, o, ms, std::move(extra));
+  const std::string summary = write_outputs(out, *res.context, o, ms, std::move(extra));
+  say << "onyx replay: " << res.lines << " calls, " << summary;
   return 0;
 }
 

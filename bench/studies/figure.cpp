@@ -120,15 +120,25 @@ json figure_json(const Figure& f) {
   return j;
 }
 
+void write_figure_json(OutputFiles& out, const std::string& path, const Figure& figure) {
+  write_json_file(out, path, figure_json(figure));
+}
 void write_figure_json(const std::string& path, const Figure& figure) { write_json_file(path, figure_json(figure)); }
 
-void write_figure_json(const std::string& path, const std::string& title, const std::vector<PlotPanel>& panels,
-                       const std::string& source) {
+void write_figure_json(OutputFiles& out, const std::string& path, const std::string& title,
+                       const std::vector<PlotPanel>& panels, const std::string& source) {
   Figure f;
   f.title = title;
   f.panels = panels;
   f.source = source;
-  write_figure_json(path, f);
+  write_figure_json(out, path, f);
+}
+
+void write_figure_json(const std::string& path, const std::string& title, const std::vector<PlotPanel>& panels,
+                       const std::string& source) {
+  OutputFiles out;
+  write_figure_json(out, path, title, panels, source);
+  out.commit();
 }
 
 bool spans_decades(const std::vector<double>& values) {

@@ -33,6 +33,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/output_file.hpp"
+
 namespace onyx {
 
 struct PlotCurve {
@@ -94,8 +96,12 @@ struct Figure {
 // x and y differ in length, a bar series without a value per category, an image panel without
 // its image.
 nlohmann::json figure_json(const Figure& figure);
-// Writes it to path (a temporary name, then renamed). Throws onyx::Error naming the file.
+// Writes it to path, as one output of `out` (io/output_file.hpp) or, without a set, at once (a
+// regular file through a temporary renamed over it). Throws onyx::Error naming the file.
+void write_figure_json(OutputFiles& out, const std::string& path, const Figure& figure);
 void write_figure_json(const std::string& path, const Figure& figure);
+void write_figure_json(OutputFiles& out, const std::string& path, const std::string& title,
+                       const std::vector<PlotPanel>& panels, const std::string& source = "");
 void write_figure_json(const std::string& path, const std::string& title, const std::vector<PlotPanel>& panels,
                        const std::string& source = "");
 

@@ -81,8 +81,8 @@ options:
   -h, --help        print this text
 
 `python3 bench/studies/plot.py FIG.json ...` draws figure descriptions as FIG.svg and FIG.png.
-Without --json and --md the markdown goes to standard output. Every file is written to
-FILE.partial and renamed when complete. Progress goes to stderr.
+Without --json and --md the markdown goes to standard output. Every file is written whole (a
+regular file beside it, then renamed over it; a FIFO or device directly). Progress goes to stderr.
 
 exit status: 0 done, 1 a scene or file could not be read or written, 2 usage error,
 3 internal error.

@@ -183,7 +183,7 @@ SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int
   return result;
 }
 
-std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const SweepResult& r) {
+std::vector<std::string> write_sweep_outputs(OutputFiles& out, const SweepOptions& opt, const SweepResult& r) {
   std::vector<std::string> written;
   const std::filesystem::path csv(opt.out_csv);
   if (csv.extension() != ".csv") throw Error("sweep: --out '" + opt.out_csv + "' must end in .csv");
@@ -216,13 +216,13 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
         << number(row.error.mean_abs) << "," << number(row.error.over_share) << "," << (row.pareto ? 1 : 0);
     c << "," << row.color_hash << "\n";
   }
-  write_text_file(opt.out_csv, c.str());
+  write_text_file(out, opt.out_csv, c.str());
   written.push_back(opt.out_csv);
   std::string reference_png;
   if (r.reference_image.width > 0) {
-    write_color_image(stem + "_reference.exr", r.reference_image);
+    write_color_image(out, stem + "_reference.exr", r.reference_image);
     reference_png = stem + "_reference.png";
-    write_color_image(reference_png, r.reference_image);
+    write_color_image(out, reference_png, r.reference_image);
     written.push_back(stem + "_reference.exr");
     written.push_back(reference_png);
   }
@@ -256,7 +256,7 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
     p.log_y = spans_decades(p.curves, true);
     if (!p.log_y) p.y_min = 0.0;
     time_plot = stem + "_time_error.json";
-    write_figure_json(time_plot, opt.scene + ": time against error", {p}, source);
+    write_figure_json(out, time_plot, opt.scene + ": time against error", {p}, source);
     written.push_back(time_plot);
   }
   const auto depth_axis =
@@ -292,7 +292,7 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
       if (!q->log_y) q->y_min = 0.0;
     }
     pass_plot = stem + "_passes.json";
-    write_figure_json(pass_plot, opt.scene + ": passes against recursion depth", {passes, images}, source);
+    write_figure_json(out, pass_plot, opt.scene + ": passes against recursion depth", {passes, images}, source);
     written.push_back(pass_plot);
   }
 
@@ -356,8 +356,15 @@ std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const Swee
        << " times as long.\n";
   }
   const std::string report = stem + ".md";
-  write_text_file(report, md.str());
+  write_text_file(out, report, md.str());
   written.push_back(report);
+  return written;
+}
+
+std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const SweepResult& r) {
+  OutputFiles out;
+  std::vector<std::string> written = write_sweep_outputs(out, opt, r);
+  out.commit();
   return written;
 }
 

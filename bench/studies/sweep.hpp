@@ -70,8 +70,10 @@ SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int
 // The outputs: the CSV (one row per combination, RFC 4180 quoting), the figure descriptions
 // (bench/studies/figure.hpp; bench/studies/plot.py draws them) and the report (Markdown, showing the
 // figures as plot.py names them) beside it (same stem: STEM.md, STEM_time_error.json,
-// STEM_passes.json, and STEM_reference.exr / .png when the sweep rendered its reference). Each
-// file is written whole (temporary name, then renamed). Returns the paths written.
+// STEM_passes.json, and STEM_reference.exr / .png when the sweep rendered its reference), as
+// outputs of `out` (io/output_file.hpp: all of them appear at its commit, or none); the form
+// without a set commits them itself. Returns the paths written.
+std::vector<std::string> write_sweep_outputs(OutputFiles& out, const SweepOptions& opt, const SweepResult& r);
 std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const SweepResult& r);
 
 }  // namespace onyx
