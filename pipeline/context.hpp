@@ -50,6 +50,10 @@ struct VertexInput {
   std::span<const glm::vec4> texcoords;  // (s, t, r, q)
 };
 
+// The viewport's and the scissor's origin lie in [-kMaxWindowOrigin, kMaxWindowOrigin]: twice the
+// largest framebuffer, as GL's smallest VIEWPORT_BOUNDS_RANGE for its viewport size.
+inline constexpr int kMaxWindowOrigin = 2 * HardwareConfig::kMaxDimension;
+
 // Clear targets (bitwise or).
 enum ClearBits : uint32_t {
   kClearColor = 1u,  // the current draw buffer
@@ -345,11 +349,15 @@ class Context {
   struct Impl;
   struct TraceScope;
 
+  // Viewport and scissor origins lie in [-kMaxWindowOrigin, kMaxWindowOrigin].
+  static void check_origin(const char* call, int x, int y);
   void check_depth_buffer(const char* call, int buffer) const;
   void check_stencil(const char* call) const;
   void check_color_buffer(const char* call, int buffer) const;
   void check_accum(const char* call) const;
   void set_blend_factors(const char* call, BlendChannel& channel, BlendFactor s, BlendFactor d);
+  // The current matrix times m, the matrix `call` made; a non-finite m is refused naming the call.
+  void multiply_top(const char* call, const glm::mat4& m);
   const RasterSetup& raster_setup();
   Rect screen_region() const;
   int current_state_index();
