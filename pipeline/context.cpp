@@ -130,8 +130,10 @@ struct Segment {
 }  // namespace
 
 struct Context::Impl {
-  std::vector<DrawState> states;
-  std::vector<Command> commands;
+  // Plane storage: a batch of many tiny passes grows these to megabytes, in huge pages populated
+  // at once rather than faulted in page by page.
+  Plane<DrawState> states;
+  Plane<Command> commands;
   TriangleStore store;
   int tiles_x = 0, tiles_y = 0, tile = 64;
   std::vector<std::vector<uint32_t>> bins;
