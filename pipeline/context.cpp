@@ -1,11 +1,15 @@
 #include "pipeline/context.hpp"
 
 #include <sys/mman.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
 #include <deque>
 #include <new>
+#include <optional>
 #include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -117,6 +121,15 @@ struct GeometryPart {
   TriangleStore store;
   std::vector<uint32_t> prim;
   UnitCounters c;
+  std::vector<PassRun> runs;        // recorded draws: the counters per pass, run by run
+  std::vector<uint32_t> draw_tris;  // recorded draws: each one's triangles
+  void clear() {                    // for reuse, its memory kept
+    store.clear();
+    prim.clear();
+    c = UnitCounters{};
+    runs.clear();
+    draw_tris.clear();
+  }
 };
 
 // A run of a batch's triangles held in one store: the batch's triangles first .. first + count
@@ -126,6 +139,142 @@ struct Segment {
   const TriangleStore* store = nullptr;
   const std::vector<uint32_t>* prim = nullptr;
   uint32_t local = 0;
+};
+
+// What the geometry stage reads besides the vertices: a draw's snapshot of the Context's
+// transform, lighting, texgen, fog, clip and raster state.
+struct GeometryState {
+  glm::mat4 mv{1.0f}, mvp{1.0f}, tex{1.0f};
+  glm::mat3 nm{1.0f};
+  bool lit = false, per_pixel = false, two_sided = false, color_material = false;
+  bool texture = false, fog = false, fog_plane_on = false;
+  glm::vec4 fog_plane{0.0f}, color{1.0f};
+  glm::vec3 normal{0.0f, 0.0f, 1.0f};
+  uint32_t clip_enabled = 0;
+  glm::vec4 clip_planes[kMaxUserClipPlanes];
+  TexGenState texgen;
+  int lighting = -1;  // a recorded draw lit per vertex: its Impl::rec_lightings entry
+  RasterSetup rs;
+};
+
+// A draw's vertices: the caller's arrays, or a recorded draw's copies.
+struct VertexSource {
+  const glm::vec3* positions = nullptr;
+  const glm::vec3* normals = nullptr;  // nullptr: the current normal
+  const glm::vec4* colors = nullptr;   // nullptr: the current colour
+  const glm::vec4* texcoords = nullptr;
+  const uint32_t* indices = nullptr;  // nullptr: not indexed
+};
+
+// The clip position and the user clip distances of object position p (w = 1) into out.
+void clip_position(const GeometryState& g, const glm::vec4& p, ClipVertex& out) {
+  const glm::vec4 clip = g.mvp * p;
+  out.pos[0] = clip.x;
+  out.pos[1] = clip.y;
+  out.pos[2] = clip.z;
+  out.pos[3] = clip.w;
+  if (g.clip_enabled) {
+    const glm::vec4 eye = g.mv * p;
+    for (int k = 0; k < kMaxUserClipPlanes; ++k)
+      out.clip[k] = (g.clip_enabled & (1u << k)) ? glm::dot(g.clip_planes[k], eye) : 0.0f;
+  } else {
+    for (float& d : out.clip) d = 0.0f;
+  }
+}
+
+// Vertices first .. first + n - 1 of v into to[0 .. n - 1]: transform, clip distances, texgen,
+// fog coordinate and lighting (lit: the lighting when g lights per vertex). Reads its arguments
+// only, so any thread may run any part of any draw.
+void transform_vertices(const GeometryState& g, const LightingSnapshot* lit, const VertexSource& v, size_t first,
+                        size_t n, ClipVertex* to) {
+  for (size_t j = 0; j < n; ++j) {
+    const size_t i = first + j;
+    ClipVertex& out = to[j];
+    for (float& x : out.var) x = 0.0f;  // slots this draw does not use still interpolate as 0
+    const glm::vec4 p(v.positions[i], 1.0f);
+    clip_position(g, p, out);
+    const glm::vec4 e4 = (g.lit || g.texture || g.fog) ? g.mv * p : glm::vec4(0.0f);
+    if (g.texture) {
+      const glm::vec4 given = v.texcoords ? v.texcoords[i] : glm::vec4(0, 0, 0, 1);
+      const glm::vec4 tc = g.tex * onyx::texgen(g.texgen, p, e4, given);
+      for (int k = 0; k < 4; ++k) out.var[kVarTexCoord + k] = tc[k];
+    }
+    if (g.fog) out.var[kVarFog] = g.fog_plane_on ? glm::dot(g.fog_plane, e4) / e4.w : glm::length(glm::vec3(e4) / e4.w);
+    const glm::vec4 col = v.colors ? v.colors[i] : g.color;
+    if (!g.lit) {
+      for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = col[k];
+      continue;
+    }
+    const glm::vec3 eye = glm::vec3(e4) / e4.w;
+    const glm::vec3 en = g.nm * (v.normals ? v.normals[i] : g.normal);
+    if (g.per_pixel) {
+      for (int k = 0; k < 3; ++k) {
+        out.var[kVarEyePos + k] = eye[k];
+        out.var[kVarEyeNormal + k] = en[k];
+      }
+      for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = g.color_material ? col[k] : 1.0f;
+      continue;
+    }
+    const LightingState& ls = lit->state;
+    Material front_m = ls.front, back_m = ls.back;
+    if (g.color_material) front_m.ambient = front_m.diffuse = back_m.ambient = back_m.diffuse = col;
+    const glm::vec4 front = light_vertex(ls, lit->front, front_m, eye, en, false);
+    for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = front[k];
+    if (g.two_sided) {
+      const glm::vec4 back = light_vertex(ls, lit->back, back_m, eye, en, true);
+      for (int k = 0; k < 4; ++k) out.var[kVarBackColor + k] = back[k];
+    }
+  }
+}
+
+// Primitives p0 .. p0 + np - 1 of a draw set up into `store`, each triangle's primitive (its
+// number in the draw) in `prim`: their vertices at vx[(p - p0) * per] when the draw is not
+// indexed (vx holds those vertices transformed), through `indices` into vx when it is (vx holds
+// every vertex).
+void assemble(const RasterSetup& rs, bool lines, const uint32_t* indices, size_t p0, size_t np, const ClipVertex* vx,
+              TriangleStore& store, std::vector<uint32_t>& prim, UnitCounters& c) {
+  const size_t per = lines ? 2 : 3;
+  for (size_t j = 0; j < np; ++j) {
+    const size_t i = (p0 + j) * per;
+    const ClipVertex* q = vx + j * per;
+    const ClipVertex& a = indices ? vx[indices[i]] : q[0];
+    const ClipVertex& b = indices ? vx[indices[i + 1]] : q[1];
+    const ClipVertex& c2 = indices ? vx[indices[i + per - 1]] : q[per - 1];
+    if (lines) setup_line(a, b, rs, store, c);
+    else setup_triangle(a, b, c2, rs, store, c);
+    prim.resize(store.tris.size(), static_cast<uint32_t>(p0 + j));
+  }
+}
+
+// A draw recorded for the geometry stage at the sync: its command, its state, its pass, and
+// where its vertices are among the batch's copies.
+struct RecordedDraw {
+  uint32_t cmd = 0;
+  uint32_t geometry = 0;
+  int pass = 0;
+  bool lines = false;
+  bool normals = false, colors = false, texcoords = false;
+  size_t v0 = 0, nv = 0;  // vertices
+  size_t i0 = 0, ni = 0;  // indices (ni = 0: not indexed)
+  size_t nprim = 0;
+};
+// The batch's triangle t, its planes and its primitive, for t increasing from call to call.
+struct SegmentReader {
+  const std::vector<Segment>& segments;
+  size_t s = 0;
+  const Segment& of(uint32_t t) {
+    while (t >= segments[s].first + segments[s].count) ++s;
+    return segments[s];
+  }
+  const SetupTriangle& tri(uint32_t t) {
+    const auto& g = of(t);
+    return g.store->tris[g.local + (t - g.first)];
+  }
+  const float* planes(uint32_t t) { return of(t).store->planes.data(); }
+  uint32_t prim(uint32_t t) {
+    const auto& g = of(t);
+    return (*g.prim)[g.local + (t - g.first)];
+  }
 };
 }  // namespace
 
@@ -171,10 +320,27 @@ struct Context::Impl {
   // memory is reused from batch to batch.
   std::deque<GeometryPart> parts;
   size_t parts_used = 0;
+  // n more parts for this batch: the first one's index.
+  size_t take_parts(size_t n) {
+    const size_t first = parts_used;
+    parts_used += n;
+    while (parts.size() < parts_used) parts.emplace_back();
+    return first;
+  }
   // The batch's triangles, numbered in order of recording, are segments: runs in `store` (the
   // small draws) and the parts of large draws, read in place (never copied into one store).
   std::vector<Segment> segments;
   uint32_t triangles = 0;  // of the batch so far
+  // Draws recorded but not yet through the geometry stage (with several threads it runs at the
+  // sync, over the batch's draws in parts on every thread), their states and vertex copies.
+  std::vector<RecordedDraw> recorded;
+  Plane<GeometryState> geometry_states;
+  Plane<LightingSnapshot> rec_lightings;
+  uint64_t rec_lighting_version = 0;  // Context::lighting_version_ of rec_lightings.back()
+  Plane<glm::vec3> rec_positions, rec_normals;
+  Plane<glm::vec4> rec_colors, rec_texcoords;
+  Plane<uint32_t> rec_indices;
+  std::vector<size_t> part_first;  // run_geometry's parts
   // Triangles appended to `local_store` (with their primitives in `local_prim`) since `local`
   // become the batch's next triangles: the last segment grows when it is that store's run.
   void add_segment(const TriangleStore& local_store, const std::vector<uint32_t>& local_prim, size_t local) {
@@ -560,6 +726,7 @@ void Context::change_lighting(const char* call, F&& change) {
     throw Error(std::string(call) + ": " + e.what());
   }
   lighting_ = next;
+  ++lighting_version_;
   state_dirty_ = raster_dirty_ = true;
 }
 
@@ -1192,8 +1359,7 @@ void Context::push_command(Command&& cmd) {
     cmd.query = m.query_slot[q];
   }
   m.passes[pass].commands += 1;
-  if (cmd.type != Command::Type::Draw) m.touch(cmd.rect, static_cast<uint32_t>(m.commands.size()));
-  m.commands.push_back(std::move(cmd));
+  m.commands.push_back(std::move(cmd));  // binned at the sync (bin_commands)
 }
 
 // What a full-screen operation covers: the screen, cut by the scissor when it is enabled.
@@ -1286,77 +1452,28 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   Impl& m = *impl_;
   UnitCounters& c = m.passes[current_pass()].counters;
 
-  // Geometry stage: transform every vertex once.
-  const glm::mat4& mv = matrix(MatrixMode::ModelView);
-  const glm::mat4 mvp = matrix(MatrixMode::Projection) * mv;
-  const bool lit = lighting_.enabled;
-  const glm::mat3 nm = lit ? normal_matrix(mv) : glm::mat3(1.0f);
-  const glm::mat4& tex = matrix(MatrixMode::Texture);
-  // The lighting's per-draw part, once (colour material keeps the shininess and roughness).
-  const bool vertex_lit = lit && !lighting_.per_pixel;
-  const PreparedLighting lit_front = vertex_lit ? prepare_lighting(lighting_, lighting_.front) : PreparedLighting{};
-  const PreparedLighting lit_back =
-      vertex_lit && lighting_.two_sided ? prepare_lighting(lighting_, lighting_.back) : PreparedLighting{};
-
-  // Vertices first .. first + n - 1 into to[0 .. n - 1]. Reads the Context's state only, so
-  // chunks of one draw may run on several threads.
-  auto transform = [&](size_t first, size_t n, ClipVertex* to) {
-    for (size_t j = 0; j < n; ++j) {
-      const size_t i = first + j;
-      ClipVertex& out = to[j];
-      for (float& x : out.var) x = 0.0f;  // slots this draw does not use still interpolate as 0
-      const glm::vec4 p(v.positions[i], 1.0f);
-      const glm::vec4 clip = mvp * p;
-      out.pos[0] = clip.x;
-      out.pos[1] = clip.y;
-      out.pos[2] = clip.z;
-      out.pos[3] = clip.w;
-      if (clip_enabled_) {
-        const glm::vec4 eye = mv * p;
-        for (int k = 0; k < kMaxUserClipPlanes; ++k)
-          out.clip[k] = (clip_enabled_ & (1u << k)) ? glm::dot(clip_planes_[k], eye) : 0.0f;
-      } else {
-        for (float& d : out.clip) d = 0.0f;
-      }
-      const glm::vec4 e4 = (lit || texture_.enabled || fog_.enabled) ? mv * p : glm::vec4(0.0f);
-      if (texture_.enabled) {
-        const glm::vec4 given = v.texcoords.empty() ? glm::vec4(0, 0, 0, 1) : v.texcoords[i];
-        const glm::vec4 tc = tex * onyx::texgen(texgen_, p, e4, given);
-        for (int k = 0; k < 4; ++k) out.var[kVarTexCoord + k] = tc[k];
-      }
-      if (fog_.enabled)
-        out.var[kVarFog] = fog_plane_on_ ? glm::dot(fog_plane_, e4) / e4.w : glm::length(glm::vec3(e4) / e4.w);
-      if (!lit) {
-        const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
-        for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = col[k];
-        continue;
-      }
-      const glm::vec3 eye = glm::vec3(e4) / e4.w;
-      const glm::vec3 en = nm * (v.normals.empty() ? current_normal_ : v.normals[i]);
-      if (lighting_.per_pixel) {
-        for (int k = 0; k < 3; ++k) {
-          out.var[kVarEyePos + k] = eye[k];
-          out.var[kVarEyeNormal + k] = en[k];
-        }
-        const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
-        for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = color_material_ ? col[k] : 1.0f;
-        continue;
-      }
-      Material front_m = lighting_.front, back_m = lighting_.back;
-      if (color_material_) {
-        const glm::vec4 col = v.colors.empty() ? current_color_ : v.colors[i];
-        front_m.ambient = front_m.diffuse = back_m.ambient = back_m.diffuse = col;
-      }
-      const glm::vec4 front = light_vertex(lighting_, lit_front, front_m, eye, en, false);
-      for (int k = 0; k < 4; ++k) out.var[kVarColor + k] = front[k];
-      if (lighting_.two_sided) {
-        const glm::vec4 back = light_vertex(lighting_, lit_back, back_m, eye, en, true);
-        for (int k = 0; k < 4; ++k) out.var[kVarBackColor + k] = back[k];
-      }
-    }
-  };
+  // The geometry stage's state for this draw.
+  GeometryState g;
+  g.mv = matrix(MatrixMode::ModelView);
+  g.mvp = matrix(MatrixMode::Projection) * g.mv;
+  g.tex = matrix(MatrixMode::Texture);
+  g.lit = lighting_.enabled;
+  g.nm = g.lit ? normal_matrix(g.mv) : glm::mat3(1.0f);
+  g.per_pixel = lighting_.per_pixel;
+  g.two_sided = lighting_.two_sided;
+  g.color_material = color_material_;
+  g.texture = texture_.enabled;
+  g.fog = fog_.enabled;
+  g.fog_plane_on = fog_plane_on_;
+  g.fog_plane = fog_plane_;
+  g.color = current_color_;
+  g.normal = current_normal_;
+  g.clip_enabled = clip_enabled_;
+  for (int k = 0; k < kMaxUserClipPlanes; ++k) g.clip_planes[k] = clip_planes_[k];
+  g.texgen = texgen_;
+  const bool vertex_lit = g.lit && !g.per_pixel;
   c.geometry_vertices_in += nv;
-  if (lit) c.geometry_vertices_lit += nv;
+  if (g.lit) c.geometry_vertices_lit += nv;
 
   Command cmd;
   cmd.type = Command::Type::Draw;
@@ -1368,26 +1485,16 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
   }
   const size_t nprim = count / per;
   // A draw wholly outside one clip plane skips the rest of the geometry stage: every vertex
-  // outside the plane (its clip position and clip distances computed as transform computes them)
-  // makes every primitive one that setup rejects trivially, and counts as setup counts it.
+  // outside the plane (its clip position and clip distances from clip_position, as
+  // transform_vertices has them) makes every primitive one that setup rejects trivially, and
+  // counts as setup counts it.
   auto outside_one_plane = [&] {
     uint32_t all = ~0u;
     ClipVertex cv;  // clip_outcode reads pos and clip only
-    for (float& d : cv.clip) d = 0.0f;
     for (size_t i = 0; i < nv && all != 0; ++i) {
-      const glm::vec4 p(v.positions[i], 1.0f);
-      const glm::vec4 clip = mvp * p;
-      if (!std::isfinite(clip.x) || !std::isfinite(clip.y) || !std::isfinite(clip.z) || !std::isfinite(clip.w))
-        return false;  // setup counts it non-finite
-      cv.pos[0] = clip.x;
-      cv.pos[1] = clip.y;
-      cv.pos[2] = clip.z;
-      cv.pos[3] = clip.w;
-      if (clip_enabled_) {
-        const glm::vec4 eye = mv * p;
-        for (int k = 0; k < kMaxUserClipPlanes; ++k)
-          cv.clip[k] = (clip_enabled_ & (1u << k)) ? glm::dot(clip_planes_[k], eye) : 0.0f;
-      }
+      clip_position(g, glm::vec4(v.positions[i], 1.0f), cv);
+      for (const float x : cv.pos)
+        if (!std::isfinite(x)) return false;  // setup counts it non-finite
       all &= clip_outcode(cv, rs.clip);
     }
     return all != 0;
@@ -1399,51 +1506,60 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     push_command(std::move(cmd));
     return;
   }
-  // Primitive i / per (a line uses a and b) set up into `store`, each triangle's primitive
-  // recorded in `prim`.
-  auto setup = [&](size_t i, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c2, TriangleStore& store,
-                   std::vector<uint32_t>& prim, UnitCounters& cc) {
-    if (lines) setup_line(a, b, rs, store, cc);
-    else setup_triangle(a, b, c2, rs, store, cc);
-    prim.resize(store.tris.size(), static_cast<uint32_t>(i / per));
-  };
-  // Primitives p0 .. p0 + np - 1 set up into `store`: their vertices at vx[(p - p0) * per] when
-  // the draw is not indexed (vx holds those vertices transformed), through the index list into
-  // m.vertices when it is.
-  auto assemble = [&](size_t p0, size_t np, const ClipVertex* vx, TriangleStore& store, std::vector<uint32_t>& prim,
-                      UnitCounters& cc) {
-    for (size_t j = 0; j < np; ++j) {
-      const size_t i = (p0 + j) * per;
-      if (vx) {
-        const ClipVertex* q = vx + j * per;
-        setup(i, q[0], q[1], q[per - 1], store, prim, cc);
-      } else {
-        setup(i, m.vertices[indices[i]], m.vertices[indices[i + 1]], m.vertices[indices[i + per - 1]], store, prim, cc);
-      }
-    }
-  };
-  // The batch's triangles from `from` on (the last segments), binned to the tiles their
-  // rectangles touch.
-  auto bin_from = [&](uint32_t from) {
-    size_t si = m.segments.size();
-    while (si > 0 && m.segments[si - 1].first + m.segments[si - 1].count > from) --si;
-    for (; si < m.segments.size(); ++si) {
-      const Segment& seg = m.segments[si];
-      for (uint32_t t = std::max(from, seg.first); t < seg.first + seg.count; ++t) {
-        const SetupTriangle& st = seg.store->tris[seg.local + (t - seg.first)];
-        const int tx0 = st.x0 / m.tile, tx1 = (st.x1 - 1) / m.tile;
-        const int ty0 = st.y0 / m.tile, ty1 = (st.y1 - 1) / m.tile;
-        for (int ty = ty0; ty <= ty1; ++ty)
-          for (int tx = tx0; tx <= tx1; ++tx) {
-            m.bins[static_cast<size_t>(ty) * m.tiles_x + tx].push_back(t);
-            m.touch(ty * m.tiles_x + tx, static_cast<uint32_t>(m.commands.size()));
-          }
-        c.setup_tile_bins += static_cast<uint64_t>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
-      }
-    }
-  };
+
   constexpr size_t kPartPrimitives = 256;
-  if (pool_->size() > 1 && nprim >= 2 * kPartPrimitives) {
+  const bool threads = pool_->size() > 1;
+  if (threads && nprim < 2 * kPartPrimitives) {
+    // Recorded: its state and vertices kept, its geometry stage at the sync with the batch's
+    // other recorded draws, in parts on every thread (run_geometry).
+    RecordedDraw r;
+    r.cmd = static_cast<uint32_t>(m.commands.size());
+    r.geometry = static_cast<uint32_t>(m.geometry_states.size());
+    r.pass = current_pass();
+    r.lines = lines;
+    r.nv = nv;
+    r.nprim = nprim;
+    r.v0 = m.rec_positions.size();
+    m.rec_positions.insert(m.rec_positions.end(), v.positions.begin(), v.positions.end());
+    // An attribute array is indexed by r.v0 like the positions: padded where draws before gave
+    // none (the padding is never read).
+    auto keep = [&](auto& to, const auto& from, bool& has) {
+      has = !from.empty();
+      if (!has) return;
+      to.resize(r.v0);
+      to.insert(to.end(), from.begin(), from.end());
+    };
+    keep(m.rec_normals, v.normals, r.normals);
+    keep(m.rec_colors, v.colors, r.colors);
+    keep(m.rec_texcoords, v.texcoords, r.texcoords);
+    r.i0 = m.rec_indices.size();
+    r.ni = indices.size();
+    m.rec_indices.insert(m.rec_indices.end(), indices.begin(), indices.end());
+    if (vertex_lit) {
+      if (m.rec_lightings.empty() || m.rec_lighting_version != lighting_version_) {
+        m.rec_lightings.emplace_back(lighting_);
+        m.rec_lighting_version = lighting_version_;
+      }
+      g.lighting = static_cast<int>(m.rec_lightings.size()) - 1;
+    }
+    g.rs = rs;
+    m.geometry_states.push_back(g);
+    m.recorded.push_back(r);
+    push_command(std::move(cmd));
+    return;
+  }
+
+  // The geometry stage now (draws recorded before this one go first, so the batch's triangles
+  // stay in the order of their draws).
+  run_geometry();
+  cmd.tri_begin = m.triangles;
+  std::optional<LightingSnapshot> snapshot;
+  if (vertex_lit) snapshot.emplace(lighting_);
+  const LightingSnapshot* lit = snapshot ? &*snapshot : nullptr;
+  const VertexSource src{
+      v.positions.data(), v.normals.empty() ? nullptr : v.normals.data(), v.colors.empty() ? nullptr : v.colors.data(),
+      v.texcoords.empty() ? nullptr : v.texcoords.data(), indices.empty() ? nullptr : indices.data()};
+  if (threads) {
     // A draw of two parts or more: the geometry stage in parts on every thread (transform and
     // setup of kPartPrimitives primitives each), each part a segment of the batch's triangles in
     // order, so the triangles and their numbers are the ones a single thread sets up, bit for bit.
@@ -1452,99 +1568,161 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
       const size_t nparts = (nv + kPartPrimitives - 1) / kPartPrimitives;
       pool_->run(static_cast<int>(nparts), [&](int k) {
         const size_t first = static_cast<size_t>(k) * kPartPrimitives;
-        transform(first, std::min(kPartPrimitives, nv - first), m.vertices.data() + first);
+        transform_vertices(g, lit, src, first, std::min(kPartPrimitives, nv - first), m.vertices.data() + first);
       });
     }
     const size_t nparts = (nprim + kPartPrimitives - 1) / kPartPrimitives;
-    const size_t part0 = m.parts_used;
-    m.parts_used += nparts;
-    while (m.parts.size() < m.parts_used) m.parts.emplace_back();
+    const size_t part0 = m.take_parts(nparts);
     pool_->run(static_cast<int>(nparts), [&](int k) {
       GeometryPart& part = m.parts[part0 + static_cast<size_t>(k)];
-      part.store.clear();
-      part.prim.clear();
-      part.c = UnitCounters{};
+      part.clear();
       const size_t p0 = static_cast<size_t>(k) * kPartPrimitives, np = std::min(kPartPrimitives, nprim - p0);
       part.store.tris.reserve(np);
       part.store.planes.reserve(np * 3 * static_cast<size_t>(1 + rs.clip.nvar));
       part.prim.reserve(np);
-      const ClipVertex* vx = nullptr;
+      const ClipVertex* vx = m.vertices.data();
       if (indices.empty()) {
         thread_local std::vector<ClipVertex> scratch;  // a worker's transformed vertices, part after part
         scratch.resize(np * per);
-        transform(p0 * per, np * per, scratch.data());
+        transform_vertices(g, lit, src, p0 * per, np * per, scratch.data());
         vx = scratch.data();
       }
-      assemble(p0, np, vx, part.store, part.prim, part.c);
+      assemble(rs, lines, src.indices, p0, np, vx, part.store, part.prim, part.c);
     });
-    const uint32_t from = m.triangles;
-    for (size_t k = part0; k < m.parts_used; ++k) {
+    for (size_t k = part0; k < part0 + nparts; ++k) {
       c += m.parts[k].c;
       m.add_segment(m.parts[k].store, m.parts[k].prim, 0);
     }
-    bin_from(from);
   } else {
-    // Into the batch's own store. Room for the draw's triangles (one per primitive unless
-    // clipping splits it), growing geometrically: a run of tiny draws stays linear.
+    // One thread: into the batch's own store. Room for the draw's triangles (one per primitive
+    // unless clipping splits it), growing geometrically: a run of tiny draws stays linear.
     auto room = [](auto& vec, size_t more) {
       if (vec.capacity() < vec.size() + more) vec.reserve(std::max(2 * vec.capacity(), vec.size() + more));
     };
     room(m.store.tris, nprim);
     room(m.store.planes, nprim * 3 * static_cast<size_t>(1 + rs.clip.nvar));
     room(m.tri_primitive, nprim);
-    auto added = [&](size_t local) {
-      const uint32_t from = m.triangles;
-      m.add_segment(m.store, m.tri_primitive, local);
-      bin_from(from);
-    };
+    const size_t local = m.store.tris.size();
     if (indices.empty()) {
       // Non-indexed: transform and assemble a chunk at a time, so the transformed vertices are
       // still in the cache when their primitives are set up (the same operations, vertex by vertex).
       constexpr size_t kChunk = 3 * 2 * 128;  // whole triangles and whole lines
       m.vertices.resize(kChunk);
       for (size_t first = 0; first < nv; first += kChunk) {
-        const size_t n = std::min(kChunk, nv - first), local = m.store.tris.size();
-        transform(first, n, m.vertices.data());
-        assemble(first / per, n / per, m.vertices.data(), m.store, m.tri_primitive, c);
-        added(local);
+        const size_t n = std::min(kChunk, nv - first);
+        transform_vertices(g, lit, src, first, n, m.vertices.data());
+        assemble(rs, lines, nullptr, first / per, n / per, m.vertices.data(), m.store, m.tri_primitive, c);
       }
     } else {
-      const size_t local = m.store.tris.size();
       m.vertices.resize(nv);
-      transform(0, nv, m.vertices.data());
-      assemble(0, nprim, nullptr, m.store, m.tri_primitive, c);
-      added(local);
+      transform_vertices(g, lit, src, 0, nv, m.vertices.data());
+      assemble(rs, lines, src.indices, 0, nprim, m.vertices.data(), m.store, m.tri_primitive, c);
     }
+    m.add_segment(m.store, m.tri_primitive, local);
   }
   cmd.tri_end = m.triangles;
   push_command(std::move(cmd));
 }
 
+// The geometry stage of the draws recorded since the last: parts of consecutive draws of about
+// kPart primitives each on every thread, each part a segment of the batch's triangles in order
+// (so the triangles and their numbers are the ones a single thread sets up draw by draw).
+void Context::run_geometry() {
+  Impl& m = *impl_;
+  if (m.recorded.empty()) return;
+  constexpr size_t kPart = 256;
+  // Part k holds the recorded draws first[k] .. first[k + 1] - 1.
+  std::vector<size_t>& first = m.part_first;
+  first.assign(1, 0);
+  size_t prims = 0;
+  for (size_t d = 0; d < m.recorded.size(); ++d) {
+    prims += m.recorded[d].nprim;
+    if (prims >= kPart && d + 1 < m.recorded.size()) {
+      first.push_back(d + 1);
+      prims = 0;
+    }
+  }
+  first.push_back(m.recorded.size());
+  const size_t nparts = first.size() - 1;
+  const size_t part0 = m.take_parts(nparts);
+  pool_->run(static_cast<int>(nparts), [&](int k) {
+    GeometryPart& part = m.parts[part0 + static_cast<size_t>(k)];
+    part.clear();
+    thread_local std::vector<ClipVertex> scratch;  // a worker's transformed vertices, draw after draw
+    for (size_t d = first[static_cast<size_t>(k)]; d < first[static_cast<size_t>(k) + 1]; ++d) {
+      const RecordedDraw& r = m.recorded[d];
+      const GeometryState& g = m.geometry_states[r.geometry];
+      const VertexSource src{m.rec_positions.data() + r.v0, r.normals ? m.rec_normals.data() + r.v0 : nullptr,
+                             r.colors ? m.rec_colors.data() + r.v0 : nullptr,
+                             r.texcoords ? m.rec_texcoords.data() + r.v0 : nullptr,
+                             r.ni ? m.rec_indices.data() + r.i0 : nullptr};
+      if (part.runs.empty() || part.runs.back().pass != r.pass) part.runs.push_back(PassRun{r.pass, {}});
+      scratch.resize(r.nv);
+      const LightingSnapshot* lit = g.lighting >= 0 ? &m.rec_lightings[static_cast<size_t>(g.lighting)] : nullptr;
+      transform_vertices(g, lit, src, 0, r.nv, scratch.data());
+      const size_t before = part.store.tris.size();
+      assemble(g.rs, r.lines, src.indices, 0, r.nprim, scratch.data(), part.store, part.prim, part.runs.back().c);
+      part.draw_tris.push_back(static_cast<uint32_t>(part.store.tris.size() - before));
+    }
+  });
+  // Each draw's triangles among the batch's, each part a segment, the counters to their passes.
+  for (size_t k = 0; k < nparts; ++k) {
+    const GeometryPart& part = m.parts[part0 + k];
+    uint32_t at = m.triangles;
+    for (size_t d = first[k]; d < first[k + 1]; ++d) {
+      Command& cmd = m.commands[m.recorded[d].cmd];
+      cmd.tri_begin = at;
+      at += part.draw_tris[d - first[k]];
+      cmd.tri_end = at;
+    }
+    m.add_segment(part.store, part.prim, 0);
+    for (const PassRun& run : part.runs) m.passes[static_cast<size_t>(run.pass)].counters += run.c;
+  }
+  m.recorded.clear();
+  m.geometry_states.clear();
+  m.rec_lightings.clear();
+  m.rec_positions.clear();
+  m.rec_normals.clear();
+  m.rec_colors.clear();
+  m.rec_texcoords.clear();
+  m.rec_indices.clear();
+}
+
+// Every command of the batch binned, in order: a draw's triangles to the tiles their rectangles
+// touch, another command to the tiles of its rectangle.
+void Context::bin_commands() {
+  Impl& m = *impl_;
+  SegmentReader reader{m.segments};
+  for (size_t ci = 0; ci < m.commands.size(); ++ci) {
+    const Command& cmd = m.commands[ci];
+    const uint32_t id = static_cast<uint32_t>(ci);
+    if (cmd.type != Command::Type::Draw) {
+      m.touch(cmd.rect, id);
+      continue;
+    }
+    uint64_t bins = 0;
+    for (uint32_t t = cmd.tri_begin; t < cmd.tri_end; ++t) {
+      const SetupTriangle& st = reader.tri(t);
+      const int tx0 = st.x0 / m.tile, tx1 = (st.x1 - 1) / m.tile;
+      const int ty0 = st.y0 / m.tile, ty1 = (st.y1 - 1) / m.tile;
+      for (int ty = ty0; ty <= ty1; ++ty)
+        for (int tx = tx0; tx <= tx1; ++tx) {
+          m.bins[static_cast<size_t>(ty) * m.tiles_x + tx].push_back(t);
+          m.touch(ty * m.tiles_x + tx, id);
+        }
+      bins += static_cast<uint64_t>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
+    }
+    m.passes[static_cast<size_t>(m.batch_passes[static_cast<size_t>(cmd.pass)])].counters.setup_tile_bins += bins;
+  }
+}
+
 // ---- execution ----
-namespace {
-// The batch's triangle t, its planes and its primitive, for t increasing from call to call.
-struct SegmentReader {
-  const std::vector<Segment>& segments;
-  size_t s = 0;
-  const Segment& of(uint32_t t) {
-    while (t >= segments[s].first + segments[s].count) ++s;
-    return segments[s];
-  }
-  const SetupTriangle& tri(uint32_t t) {
-    const auto& g = of(t);
-    return g.store->tris[g.local + (t - g.first)];
-  }
-  const float* planes(uint32_t t) { return of(t).store->planes.data(); }
-  uint32_t prim(uint32_t t) {
-    const auto& g = of(t);
-    return (*g.prim)[g.local + (t - g.first)];
-  }
-};
-}  // namespace
 
 void Context::flush() {
   Impl& m = *impl_;
   if (m.commands.empty()) return;
+  run_geometry();
+  bin_commands();
   // Tiles run in any order on any thread; their results are summed in tile order below (the
   // counters are integers, so the sums do not depend on the order anyway).
   std::sort(m.active_tiles.begin(), m.active_tiles.end());
@@ -1751,6 +1929,14 @@ void Context::reset_stats() {
   impl_->passes.clear();
   impl_->pass_slot.clear();
   impl_->unscoped = -1;
+}
+
+void keep_freed_memory_mapped() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);  // blocks below 256 MB from the heap, not their own mapping
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);    // the heap's free top is kept up to 1 GB
+  mallopt(M_TOP_PAD, 64 << 20);          // and grows 64 MB at a time (address space, not pages)
+#endif
 }
 
 bool Context::has_color_buffer(int i) const { return i >= 0 && i < hw_.color_buffers && fb_->has_color(i); }

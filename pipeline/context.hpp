@@ -364,6 +364,8 @@ class Context {
   int current_pass();
   void push_command(Command&& cmd);
   void draw(const char* call, const VertexInput& v, std::span<const uint32_t> indices, bool lines);
+  void run_geometry();
+  void bin_commands();
   void flush();
 
   HardwareConfig hw_;
@@ -378,6 +380,7 @@ class Context {
   glm::vec4 current_color_{1, 1, 1, 1};
   glm::vec3 current_normal_{0, 0, 1};
   LightingState lighting_;
+  uint64_t lighting_version_ = 0;  // counts the changes of lighting_ (a recorded draw's snapshot is reused until one)
   bool color_material_ = false;
   bool depth_color_ = false;
   TextureState texture_;
@@ -402,6 +405,13 @@ class Context {
   std::unique_ptr<TraceWriter> trace_;
   mutable int trace_depth_ = 0;
 };
+
+// Process-wide allocator settings for a program whose frames allocate and free large command
+// lists and buffers (glibc's malloc): freed memory stays mapped and is reused instead of going
+// back to the kernel and being faulted in again page by page, which in a virtual machine costs
+// microseconds a page (docs/decisions.md, "Speed"). A program calls it once, first thing; the
+// library never calls it itself. Without glibc it does nothing.
+void keep_freed_memory_mapped();
 
 // RAII pass scope.
 class PassScope {

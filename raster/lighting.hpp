@@ -160,6 +160,15 @@ PreparedLighting prepare_lighting(const LightingState& s, const Material& m);
 glm::vec4 light_vertex(const LightingState& s, const PreparedLighting& p, const Material& m, const glm::vec3& eye_pos,
                        const glm::vec3& eye_normal, bool back_face);
 
+// A lighting state with its constant part prepared for the front and the back material: what a
+// draw recorded for a later geometry stage keeps.
+struct LightingSnapshot {
+  LightingState state;
+  PreparedLighting front, back;
+  explicit LightingSnapshot(const LightingState& s)
+      : state(s), front(prepare_lighting(s, s.front)), back(prepare_lighting(s, s.back)) {}
+};
+
 // GL transforms a light position by the modelview current when glLight(GL_POSITION) is called.
 glm::vec4 light_position_to_eye(const glm::mat4& modelview, const glm::vec4& object_pos);
 // ... and a spot direction by its upper 3x3 (a direction, not a normal).

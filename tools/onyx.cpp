@@ -598,6 +598,7 @@ int replay(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  onyx::keep_freed_memory_mapped();
   if (argc < 2) {
     print_usage(std::cerr);
     return 2;

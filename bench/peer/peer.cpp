@@ -369,6 +369,7 @@ int run(const Options& o) {
 }  // namespace onyx::peer
 
 int main(int argc, char** argv) {
+  onyx::keep_freed_memory_mapped();
   const onyx::peer::Options o = onyx::peer::parse(argc, argv);
   try {
     return onyx::peer::run(o);
