@@ -1,6 +1,5 @@
 #include "pipeline/context.hpp"
 
-#include <sys/mman.h>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -36,7 +35,7 @@ size_t ColorImage::bytes() const {
 }
 double DepthImage::unit(size_t i) const { return depth_to_unit(values[i], format); }
 
-// The pass records of a frame, in chunks whose pages are mapped populated in one system call:
+// The pass records of a frame, in chunks of plane memory (a huge page, populated at once):
 // a frame of 20,000 tiny passes would otherwise take a page fault every few records (the
 // counters make a record about 400 bytes). Records never move; clear() keeps the chunks for the
 // next frame.
@@ -47,16 +46,14 @@ class PassLog {
   PassLog& operator=(const PassLog&) = delete;
   ~PassLog() {
     clear();
-    for (PassRecord* c : chunks_) munmap(c, kChunkBytes);
+    for (PassRecord* c : chunks_) free_plane(c, kChunkBytes);
   }
   size_t size() const { return size_; }
   PassRecord& operator[](size_t i) { return chunks_[i / kChunk][i % kChunk]; }
   const PassRecord& operator[](size_t i) const { return chunks_[i / kChunk][i % kChunk]; }
   void emplace_back(PassKind kind, std::string&& label, int depth) {
     if (size_ == chunks_.size() * kChunk) {
-      void* p = mmap(nullptr, kChunkBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
-      if (p == MAP_FAILED) throw std::bad_alloc();
-      chunks_.push_back(static_cast<PassRecord*>(p));
+      chunks_.push_back(static_cast<PassRecord*>(allocate_plane(kChunkBytes)));
     }
     PassRecord* r = new (&(*this)[size_]) PassRecord;  // counters zeroed in place, once
     r->kind = kind;
@@ -70,7 +67,7 @@ class PassLog {
   }
 
  private:
-  static constexpr size_t kChunk = 2048;
+  static constexpr size_t kChunk = (size_t{2} << 20) / sizeof(PassRecord);  // a huge page's worth
   static constexpr size_t kChunkBytes = kChunk * sizeof(PassRecord);
   std::vector<PassRecord*> chunks_;
   size_t size_ = 0;
