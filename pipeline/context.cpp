@@ -317,6 +317,40 @@ struct Context::Impl {
   // memory is reused from batch to batch.
   std::deque<GeometryPart> parts;
   size_t parts_used = 0;
+  // Parts first .. first + n - 1 appended to `store` in order, copied on every thread at offsets
+  // from their sizes (the store's new elements are not initialized first: Plane's allocator
+  // default-initializes), each triangle's plane offset rebased; their primitives to tri_primitive.
+  void append(const std::deque<GeometryPart>& from, size_t first, size_t n, ThreadPool& pool) {
+    tri_at.resize(n + 1);
+    plane_at.resize(n + 1);
+    tri_at[0] = store.tris.size();
+    plane_at[0] = store.planes.size();
+    for (size_t k = 0; k < n; ++k) {
+      tri_at[k + 1] = tri_at[k] + from[first + k].store.tris.size();
+      plane_at[k + 1] = plane_at[k] + from[first + k].store.planes.size();
+    }
+    auto room = [](auto& vec, size_t size) {  // geometric growth
+      if (vec.capacity() < size) vec.reserve(std::max(2 * vec.capacity(), size));
+    };
+    room(store.tris, tri_at[n]);
+    room(store.planes, plane_at[n]);
+    room(tri_primitive, tri_at[n]);
+    store.tris.resize(tri_at[n]);
+    store.planes.resize(plane_at[n]);
+    tri_primitive.resize(tri_at[n]);
+    pool.run(static_cast<int>(n), [&](int k) {
+      const GeometryPart& part = from[first + static_cast<size_t>(k)];
+      const size_t t0 = tri_at[static_cast<size_t>(k)];
+      const uint32_t plane_base = static_cast<uint32_t>(plane_at[static_cast<size_t>(k)]);
+      std::copy(part.store.tris.begin(), part.store.tris.end(), store.tris.begin() + static_cast<ptrdiff_t>(t0));
+      for (size_t t = t0; t < tri_at[static_cast<size_t>(k) + 1]; ++t) store.tris[t].attr += plane_base;
+      std::copy(part.store.planes.begin(), part.store.planes.end(),
+                store.planes.begin() + static_cast<ptrdiff_t>(plane_base));
+      std::copy(part.prim.begin(), part.prim.end(), tri_primitive.begin() + static_cast<ptrdiff_t>(t0));
+    });
+  }
+  std::vector<size_t> tri_at, plane_at;  // append's offsets
+
   // n more parts for this batch: the first one's index.
   size_t take_parts(size_t n) {
     const size_t first = parts_used;
@@ -1586,10 +1620,14 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
       }
       assemble(rs, lines, src.indices, p0, np, vx, part.store, part.prim, part.c);
     });
-    for (size_t k = part0; k < part0 + nparts; ++k) {
-      c += m.parts[k].c;
-      m.add_segment(m.parts[k].store, m.parts[k].prim, 0);
-    }
+    for (size_t k = part0; k < part0 + nparts; ++k) c += m.parts[k].c;
+    // The parts copied into the batch's store, one run there: the tiles read a large draw's
+    // triangles scattered over megabytes, which the store keeps in huge pages (a part's own store
+    // is too small for them, and a tile walking hundreds of 4 KB-paged parts misses the TLB at
+    // every triangle: 200,000 small triangles 43 -> 54 ms on two threads).
+    const size_t local = m.store.tris.size();
+    m.append(m.parts, part0, nparts, *pool_);
+    m.add_segment(m.store, m.tri_primitive, local);
   } else {
     // One thread: into the batch's own store. Room for the draw's triangles (one per primitive
     // unless clipping splits it), growing geometrically: a run of tiny draws stays linear.

@@ -311,13 +311,14 @@ TEST(Invariance, TileSizeAndThreadCount) {
   }
 }
 
-// A draw of 512 primitives or more runs its geometry stage in parts on every thread
-// (pipeline/context.cpp): the parts' triangles are appended in order, so the bits, the counters
-// and the query are those of one thread, indexed or not, lit or not, triangles and lines.
+// A draw of 512 primitives or more runs its geometry stage in parts on every thread, and one of
+// 16,384 triangles or more is binned in chunks on every thread (pipeline/context.cpp): the
+// triangles keep their order, so the bits, the counters and the query are those of one thread,
+// indexed or not, lit or not, triangles and lines (20,000 triangles; 9,000 lines, 18,000 triangles).
 TEST(Invariance, LargeDrawsInPartsEqualOneThread) {
   std::mt19937 g(77);
   std::vector<Tri> tris;
-  for (int i = 0; i < 12000; ++i) tris.push_back(random_tri(g, 0.3f, 1.0f));
+  for (int i = 0; i < 20000; ++i) tris.push_back(random_tri(g, 0.3f, 1.0f));
   std::vector<Seg> segs;
   for (int i = 0; i < 9000; ++i) {
     const Tri t = random_tri(g, 0.5f, 0.5f);
