@@ -81,10 +81,12 @@ void QuantizeDepthSpan(double zrow, double dzdx, double px0, int n, const DepthQ
   if (fits_i32) {
     const hn::Rebind<uint32_t, decltype(df)> du;
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0), half = hn::Set(df, 0.5), maxv = hn::Set(df, q.maxv);
-    const auto vrow = hn::Set(df, zrow), vd = hn::Set(df, dzdx);
+    const auto vrow = hn::Set(df, zrow), vd = hn::Set(df, dzdx), vpx0 = hn::Set(df, px0);
+    const auto lane = hn::Iota(df, 0.0);  // once: Highway's Iota stores and reloads its lanes
     // Lanes i .. i + N - 1 (tail: only the first rem stored).
     auto lanes = [&](int at, bool tail, size_t rem) {
-      const auto x = hn::Iota(df, px0 + static_cast<double>(at));  // px0 + i, exact
+      // px0 + i in one rounding, as the scalar formula: i = at + lane is an exact integer.
+      const auto x = hn::Add(vpx0, hn::Add(hn::Set(df, static_cast<double>(at)), lane));
       auto z = hn::Add(vrow, hn::Mul(vd, x));
       z = hn::IfThenElse(hn::Gt(z, zero), z, zero);  // NaN and -0 to +0
       z = hn::IfThenElse(hn::Gt(z, one), one, z);
@@ -372,6 +374,7 @@ void GouraudSpan8(const float* p, float ax, float dy, int x0, int n, uint32_t* o
   const hn::Rebind<uint32_t, decltype(dd)> du;
   const int N = static_cast<int>(hn::Lanes(dd));
   const auto half = hn::Set(df, 0.5f), vax = hn::Set(df, ax), one = hn::Set(df, 1.0f), zero = hn::Zero(df);
+  const auto lane = hn::Iota(df, 0.0f);  // once: Highway's Iota stores and reloads its lanes
   const auto d255 = hn::Set(dd, 255.0), dhalf = hn::Set(dd, 0.5), dzero = hn::Zero(dd), done = hn::Set(dd, 1.0);
   // q0 + q1 dx + q2 dy of plane k (k = -1: 1/w), evaluated left to right as plane_at does.
   auto plane = [&](int k, decltype(half) dx) {
@@ -380,7 +383,8 @@ void GouraudSpan8(const float* p, float ax, float dy, int x0, int n, uint32_t* o
   };
   // Lanes i .. i + N - 1 (tail: only the first rem stored).
   auto lanes = [&](int i, bool tail, size_t rem) {
-    const auto dx = hn::Sub(hn::Add(hn::Iota(df, static_cast<float>(x0 + i)), half), vax);
+    // float(x0 + i) + lane is exact (pixel coordinates are below 2^24).
+    const auto dx = hn::Sub(hn::Add(hn::Add(hn::Set(df, static_cast<float>(x0 + i)), lane), half), vax);
     const auto w = hn::Div(one, plane(-1, dx));
     auto packed = hn::Zero(du);
     for (int ch = 0; ch < 4; ++ch) {

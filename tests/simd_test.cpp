@@ -126,13 +126,16 @@ TEST_P(SimdTarget, DepthSpanEqualsTheQuantizer) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   for (DepthFormat f : {DepthFormat::Fixed16, DepthFormat::Fixed24, DepthFormat::Fixed32, DepthFormat::Float32}) {
     const DepthQuantizer q(f);
-    for (int trial = 0; trial < 400; ++trial) {
+    for (int trial = 0; trial < 2000; ++trial) {
       double zrow = u(rng.gen), dzdx = slope(rng.gen);
       if (trial % 50 == 1) zrow = nan;
       if (trial % 50 == 2) dzdx = inf;
       if (trial % 50 == 3) zrow = -0.0, dzdx = 0.0;
       if (trial % 50 == 4) dzdx = 1.0 / 3.0;  // crosses 0 and 1 within the span
-      const double px0 = static_cast<double>(rng.pick(4096)) + 0.5;
+      // The rasterizer's px0 is (x0 + 1/2) - zx for the triangle's reference point zx: any double,
+      // so px0 + i must be one rounding (not (px0 + i0) + lane, which can round twice).
+      const double px0 = trial % 2 == 0 ? static_cast<double>(rng.pick(4096)) + 0.5
+                                        : static_cast<double>(rng.pick(4096)) + 0.5 - u(rng.gen) * 977.123456789;
       const int n = 1 + rng.pick(kMaxSpan);
       uint32_t out[kMaxSpan];
       std::fill_n(out, kMaxSpan, kUntouched);
