@@ -29,6 +29,19 @@ constexpr bool kMaskedTail = true;
 constexpr bool kMaskedTail = false;
 #endif
 
+// lanes(i, false, N) over the whole vectors of a span of n, then lanes(i, true, rem) over its
+// last, partial one where kMaskedTail; returns where the scalar remainder starts (n: none).
+template <class F>
+HWY_INLINE int over_span(int n, int N, F&& lanes) {
+  int i = 0;
+  for (; i + N <= n; i += N) lanes(i, false, static_cast<size_t>(N));
+  if (kMaskedTail && i < n) {
+    lanes(i, true, static_cast<size_t>(n - i));
+    i = n;
+  }
+  return i;
+}
+
 // F(a, b) of a compare function, lane by lane (a = fragment or reference, b = stored). `all` is
 // the all-true mask, made once outside the caller's loop.
 template <class D, class V, class M>
@@ -96,11 +109,7 @@ void QuantizeDepthSpan(double zrow, double dzdx, double px0, int n, const DepthQ
       if (tail) hn::BlendedStore(t, hn::FirstN(du, rem), du, out + at);
       else hn::StoreU(t, du, out + at);
     };
-    for (; i + N <= n; i += N) lanes(i, false, static_cast<size_t>(N));
-    if (kMaskedTail && i < n) {
-      lanes(i, true, static_cast<size_t>(n - i));
-      i = n;
-    }
+    i = over_span(n, N, lanes);
   }
   for (; i < n; ++i) out[i] = q(zrow + dzdx * (px0 + static_cast<double>(i)));
 }
@@ -190,12 +199,7 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
     if (tail) hn::BlendedStore(out8, v8, d8, span.alive + i);
     else hn::StoreU(out8, d8, span.alive + i);
   };
-  int i = 0;
-  for (; i + N <= span.n; i += N) lanes(i, false, static_cast<size_t>(N));
-  if (kMaskedTail && i < span.n) {
-    lanes(i, true, static_cast<size_t>(span.n - i));
-    i = span.n;
-  }
+  const int i = over_span(span.n, N, lanes);
   // The counters from the lanes' counts: every Z test starts from the fragments the stencil
   // let through, and a Z failure is one of those that did not survive.
   const uint64_t reached = v_alive - v_sfail;
@@ -264,12 +268,7 @@ uint64_t BlendSpan8(Blend8Mode mode, const uint32_t* src, uint32_t flat, const u
     else hn::StoreU(hn::IfThenElse(live, w, dv), d, dst + i);
     count += hn::CountTrue(d, live);
   };
-  int i = 0;
-  for (; i + N <= n; i += N) lanes(i, false, static_cast<size_t>(N));
-  if (kMaskedTail && i < n) {
-    lanes(i, true, static_cast<size_t>(n - i));
-    i = n;
-  }
+  int i = over_span(n, N, lanes);
   for (; i < n; ++i) {
     if (!alive[i]) continue;
     const uint32_t s = src ? src[i] : flat;
@@ -398,12 +397,7 @@ void GouraudSpan8(const float* p, float ax, float dy, int x0, int n, uint32_t* o
     if (tail) hn::BlendedStore(packed, hn::FirstN(du, rem), du, out + i);
     else hn::StoreU(packed, du, out + i);
   };
-  int i = 0;
-  for (; i + N <= n; i += N) lanes(i, false, static_cast<size_t>(N));
-  if (kMaskedTail && i < n) {
-    lanes(i, true, static_cast<size_t>(n - i));
-    i = n;
-  }
+  int i = over_span(n, N, lanes);
   for (; i < n; ++i) {
     const float dx = (static_cast<float>(x0 + i) + 0.5f) - ax;
     const float w = 1.0f / ((p[0] + p[1] * dx) + p[2] * dy);

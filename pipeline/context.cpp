@@ -129,6 +129,13 @@ struct GeometryPart {
   }
 };
 
+// Room for `size` elements in vec, growing geometrically: a run of tiny draws stays linear, and
+// a large draw into a fresh batch does not grow the store by copying it a dozen times.
+template <typename Vec>
+void reserve_geometric(Vec& vec, size_t size) {
+  if (vec.capacity() < size) vec.reserve(std::max(2 * vec.capacity(), size));
+}
+
 // A run of a batch's triangles held in one store: the batch's triangles first .. first + count
 // - 1 are the store's (and prim's) local .. local + count - 1.
 struct Segment {
@@ -312,9 +319,9 @@ struct Context::Impl {
   int active_query = -1;
 
   std::vector<ClipVertex> vertices;  // scratch for the geometry stage
-  // A large draw's geometry stage, in parts on every thread; the parts of a batch's large draws
-  // stay where they are until the sync (a deque: taking more never moves them), and their
-  // memory is reused from batch to batch.
+  // The geometry stage's parts on every thread: a large draw's (copied into `store`, then free
+  // again) and the recorded draws' (read in place until the sync: a deque, so taking more never
+  // moves them); their memory is reused from batch to batch.
   std::deque<GeometryPart> parts;
   size_t parts_used = 0;
   // Parts first .. first + n - 1 appended to `store` in order, copied on every thread at offsets
@@ -329,12 +336,9 @@ struct Context::Impl {
       tri_at[k + 1] = tri_at[k] + from[first + k].store.tris.size();
       plane_at[k + 1] = plane_at[k] + from[first + k].store.planes.size();
     }
-    auto room = [](auto& vec, size_t size) {  // geometric growth
-      if (vec.capacity() < size) vec.reserve(std::max(2 * vec.capacity(), size));
-    };
-    room(store.tris, tri_at[n]);
-    room(store.planes, plane_at[n]);
-    room(tri_primitive, tri_at[n]);
+    reserve_geometric(store.tris, tri_at[n]);
+    reserve_geometric(store.planes, plane_at[n]);
+    reserve_geometric(tri_primitive, tri_at[n]);
     store.tris.resize(tri_at[n]);
     store.planes.resize(plane_at[n]);
     tri_primitive.resize(tri_at[n]);
@@ -359,7 +363,8 @@ struct Context::Impl {
     return first;
   }
   // The batch's triangles, numbered in order of recording, are segments: runs in `store` (the
-  // small draws) and the parts of large draws, read in place (never copied into one store).
+  // draws set up as they are recorded, large draws' parts copied in) and the parts of the
+  // recorded draws' geometry stage, read in place.
   std::vector<Segment> segments;
   uint32_t triangles = 0;  // of the batch so far
   // Draws recorded but not yet through the geometry stage (with several threads it runs at the
@@ -1362,7 +1367,7 @@ int Context::current_state_index() {
     state_->shade.per_pixel_lighting = lighting_.enabled && lighting_.per_pixel;
     state_->shade.color_material = color_material_;
     state_->shade.lighting =
-        state_->shade.per_pixel_lighting ? std::make_shared<const PixelLighting>(lighting_) : nullptr;
+        state_->shade.per_pixel_lighting ? std::make_shared<const LightingSnapshot>(lighting_) : nullptr;
     state_->shade.texture = texture_;
     state_->shade.texture_image = texture_.enabled ? texture_image_ : nullptr;
     state_->shade.fog = fog_;
@@ -1592,8 +1597,8 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
       v.texcoords.empty() ? nullptr : v.texcoords.data(), indices.empty() ? nullptr : indices.data()};
   if (threads) {
     // A draw of two parts or more: the geometry stage in parts on every thread (transform and
-    // setup of kPartPrimitives primitives each), each part a segment of the batch's triangles in
-    // order, so the triangles and their numbers are the ones a single thread sets up, bit for bit.
+    // setup of kPartPrimitives primitives each), the parts then appended to the store in order, so
+    // the triangles and their numbers are the ones a single thread sets up, bit for bit.
     if (!indices.empty()) {
       m.vertices.resize(nv);
       const size_t nparts = (nv + kPartPrimitives - 1) / kPartPrimitives;
@@ -1628,15 +1633,13 @@ void Context::draw(const char* call, const VertexInput& v, std::span<const uint3
     const size_t local = m.store.tris.size();
     m.append(m.parts, part0, nparts, *pool_);
     m.add_segment(m.store, m.tri_primitive, local);
+    m.parts_used = part0;  // copied: the parts are free for the batch's next large draw
   } else {
-    // One thread: into the batch's own store. Room for the draw's triangles (one per primitive
-    // unless clipping splits it), growing geometrically: a run of tiny draws stays linear.
-    auto room = [](auto& vec, size_t more) {
-      if (vec.capacity() < vec.size() + more) vec.reserve(std::max(2 * vec.capacity(), vec.size() + more));
-    };
-    room(m.store.tris, nprim);
-    room(m.store.planes, nprim * 3 * static_cast<size_t>(1 + rs.clip.nvar));
-    room(m.tri_primitive, nprim);
+    // One thread: into the batch's own store, with room for the draw's triangles (one per
+    // primitive unless clipping splits it).
+    reserve_geometric(m.store.tris, m.store.tris.size() + nprim);
+    reserve_geometric(m.store.planes, m.store.planes.size() + nprim * 3 * static_cast<size_t>(1 + rs.clip.nvar));
+    reserve_geometric(m.tri_primitive, m.tri_primitive.size() + nprim);
     const size_t local = m.store.tris.size();
     if (indices.empty()) {
       // Non-indexed: transform and assemble a chunk at a time, so the transformed vertices are

@@ -161,7 +161,7 @@ glm::vec4 light_vertex(const LightingState& s, const PreparedLighting& p, const 
                        const glm::vec3& eye_normal, bool back_face);
 
 // A lighting state with its constant part prepared for the front and the back material: what a
-// draw recorded for a later geometry stage keeps.
+// draw recorded for a later geometry stage keeps, and a per-pixel lit draw's shading state.
 struct LightingSnapshot {
   LightingState state;
   PreparedLighting front, back;

@@ -20,19 +20,10 @@ namespace onyx {
 // extension, the lighting equation evaluated at the interpolated eye position and normal.
 // Then, as in GL: the texture environment (a sample at the projected (s/q, t/q) of varyings
 // kVarTexCoord..), then fog on the interpolated eye distance (kVarFog), then a clamp to [0, 1].
-// The lighting state of a per-pixel lit draw with its constant part prepared for the front and the
-// back material.
-struct PixelLighting {
-  LightingState state;
-  PreparedLighting front, back;
-  explicit PixelLighting(const LightingState& s)
-      : state(s), front(prepare_lighting(s, s.front)), back(prepare_lighting(s, s.back)) {}
-};
-
 struct ShadeState {
   bool per_pixel_lighting = false;
   // Set iff per_pixel_lighting: shared, so a state snapshot does not copy eight lights.
-  std::shared_ptr<const PixelLighting> lighting;
+  std::shared_ptr<const LightingSnapshot> lighting;
   bool color_material = false;  // per-pixel: the interpolated colour is the ambient and diffuse
   TextureState texture;
   std::shared_ptr<const Texture> texture_image;  // set iff texture.enabled
