@@ -96,6 +96,13 @@ std::string HardwareConfig::describe() const {
   return s.str();
 }
 
+size_t HardwareConfig::bytes_per_pixel() const {
+  const size_t color = color_format == ColorFormat::RGBA32F ? 16 : 4;
+  const size_t accum = accum_format == AccumFormat::None ? 0 : accum_format == AccumFormat::Int16 ? 8 : 16;
+  return color * static_cast<size_t>(color_buffers) + 4 * static_cast<size_t>(depth_buffers) +
+         (stencil_bits > 0 ? 2 : 0) + accum;
+}
+
 int resolved_thread_count(const HardwareConfig& hw) {
   if (hw.threads > 0) return hw.threads;
   const unsigned n = std::thread::hardware_concurrency();

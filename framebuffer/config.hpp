@@ -40,6 +40,10 @@ struct HardwareConfig {
   void set(std::string_view key, std::string_view value);
   static std::vector<std::string> keys();
   std::string describe() const;  // one line, key=value pairs
+  // The bytes a pixel takes when every configured buffer is allocated, as onyx stores them
+  // (framebuffer/buffers.hpp): colour 4 (RGBA8) or 16 (RGBA32F) each, Z 4 each, stencil 2 (when
+  // there are planes), accumulation 8 (int16) or 16 (float32).
+  size_t bytes_per_pixel() const;
 };
 
 // Threads a configuration with threads = 0 actually uses.

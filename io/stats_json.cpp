@@ -50,6 +50,7 @@ nlohmann::json hardware_json(const HardwareConfig& hw) {
   j["subpixel_bits"] = hw.subpixel_bits;
   j["tile_size"] = hw.tile_size;
   j["threads"] = resolved_thread_count(hw);
+  j["bytes_per_pixel"] = hw.bytes_per_pixel();
   return j;
 }
 

@@ -8,6 +8,6 @@ target_link_libraries(make_scenes PRIVATE onyx_scene_suite onyx_options)
 
 # The scene model, the glTF loader, the conventions the frame and the reference share, and the
 # bundled scenes (found in the source tree).
-add_library(onyx_scenes STATIC scene.cpp gltf_loader.cpp conventions.cpp bundled.cpp)
+add_library(onyx_scenes STATIC scene.cpp gltf_loader.cpp standard_materials.cpp conventions.cpp bundled.cpp)
 target_link_libraries(onyx_scenes PUBLIC onyx_pipeline glm::glm onyx_scene_suite PRIVATE TinyGLTF::TinyGLTF)
 set_source_files_properties(bundled.cpp PROPERTIES COMPILE_DEFINITIONS ONYX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -46,31 +46,54 @@ CameraMatrices scene_camera(const Scene& scene, int width, int height, const glm
                   " zfar=" + std::to_string(zf) + ")");
     p = p * glm::perspective(glm::radians(fovy_degrees), aspect, zn, zf);
   };
-  if (!scene.cameras.empty()) {
-    const SceneCamera& c = scene.cameras.front();
-    if (c.perspective) {
-      const float zfar = c.zfar > c.znear ? c.zfar : c.znear * 1.0e4f;
-      perspective(c.name, c.yfov * 180.0f / kPi, c.znear, zfar);
-    } else {
-      if (c.xmag == 0.0f || c.ymag == 0.0f || c.znear == c.zfar)
-        throw Error("camera '" + c.name + "': the orthographic view volume is empty (xmag, ymag or znear = zfar)");
-      p = p * glm::ortho(-c.xmag, c.xmag, -c.ymag, c.ymag, c.znear, c.zfar);
-    }
-    m.view = glm::inverse(c.world);
+  const SceneCamera c = scene.cameras.empty() ? framing_camera(scene, width, height) : scene.cameras.front();
+  if (c.perspective) {
+    const float zfar = c.zfar > c.znear ? c.zfar : c.znear * 1.0e4f;
+    perspective(c.name, c.yfov * 180.0f / kPi, c.znear, zfar);
   } else {
-    // No camera: look at the scene's bounds from the front, above.
-    glm::vec3 lo(1e30f), hi(-1e30f);
-    for (const SceneMesh& mesh : scene.meshes) {
-      lo = glm::min(lo, mesh.bounds_min);
-      hi = glm::max(hi, mesh.bounds_max);
-    }
-    if (scene.meshes.empty()) lo = hi = glm::vec3(0.0f);
-    const glm::vec3 center = 0.5f * (lo + hi);
-    const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
-    perspective("(none: the scene's bounds)", 45.0f, radius * 0.05f, radius * 10.0f);
-    m.view = glm::lookAt(center + glm::vec3(0.0f, 0.5f, 2.5f) * radius, center, glm::vec3(0, 1, 0));
+    if (c.xmag == 0.0f || c.ymag == 0.0f || c.znear == c.zfar)
+      throw Error("camera '" + c.name + "': the orthographic view volume is empty (xmag, ymag or znear = zfar)");
+    p = p * glm::ortho(-c.xmag, c.xmag, -c.ymag, c.ymag, c.znear, c.zfar);
   }
+  m.view = glm::inverse(c.world);
   return m;
+}
+
+void scene_bounds(const Scene& scene, glm::vec3& lo, glm::vec3& hi) {
+  lo = glm::vec3(1e30f);
+  hi = glm::vec3(-1e30f);
+  for (const SceneMesh& mesh : scene.meshes) {
+    if (!(mesh.bounds_min.x <= mesh.bounds_max.x)) continue;
+    lo = glm::min(lo, mesh.bounds_min);
+    hi = glm::max(hi, mesh.bounds_max);
+  }
+  for (const SceneLineSet& l : scene.lines)
+    for (uint32_t i : l.indices) {
+      const glm::vec3 p(l.world * glm::vec4(l.positions[i], 1.0f));
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+}
+
+SceneCamera framing_camera(const Scene& scene, int width, int height) {
+  constexpr double kHalfFov = 22.5 * 3.14159265358979323846 / 180.0;
+  glm::vec3 lo, hi;
+  scene_bounds(scene, lo, hi);
+  if (!(lo.x <= hi.x)) lo = hi = glm::vec3(0.0f);
+  const glm::dvec3 center = 0.5 * (glm::dvec3(lo) + glm::dvec3(hi));
+  const double radius = std::max(0.5 * glm::length(glm::dvec3(hi) - glm::dvec3(lo)), 1e-3);
+  const double aspect = static_cast<double>(width) / static_cast<double>(height);
+  const double half = std::min(kHalfFov, std::atan(std::tan(kHalfFov) * aspect));  // the narrower half-angle
+  const double distance = 1.05 * radius / std::sin(half);
+  const glm::dvec3 eye = center + glm::normalize(glm::dvec3(0.0, 0.5, 2.5)) * distance;
+  SceneCamera c;
+  c.name = "(none: the scene's bounds framed)";
+  c.perspective = true;
+  c.yfov = static_cast<float>(2.0 * kHalfFov);
+  c.znear = static_cast<float>(std::max(distance - 1.5 * radius, 1e-3 * distance));
+  c.zfar = static_cast<float>(distance + 1.5 * radius);
+  c.world = glm::mat4(glm::inverse(glm::lookAt(eye, center, glm::dvec3(0.0, 1.0, 0.0))));
+  return c;
 }
 
 // The clipping surface the settings choose: clip.surface names a mesh, "none" turns it off,

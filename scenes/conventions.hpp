@@ -25,7 +25,7 @@ inline constexpr float kConstantAmbient = 0.25f;
 Material material_of(const SceneMaterial& m, bool ambient_pass);
 
 // The projection and the view (modelview) of a scene's first camera for a width x height image,
-// or of a view of the scene's bounds when it has none, in the float arithmetic the Context's own
+// or of framing_camera when it has none, in the float arithmetic the Context's own
 // matrix calls use (identity, translate, perspective or ortho), so loading them gives the bits
 // the calls would. pixel_jitter: the image moved by that many pixels (antialiasing's camera
 // jitter, a translation in NDC before the projection). Throws onyx::Error naming the camera when
@@ -36,6 +36,16 @@ struct CameraMatrices {
 };
 CameraMatrices scene_camera(const Scene& scene, int width, int height,
                             const glm::dvec2& pixel_jitter = glm::dvec2(0.0));
+
+// The camera of a scene without one: the bounding sphere of every mesh and line set (world
+// space) seen whole, looking at its centre from the front and above (the direction (0, 0.5, 2.5),
+// 11 degrees above the horizon, +Y up), a vertical field of view of 45 degrees, at the distance
+// where the sphere fits the narrower of the two fields of view (with a 5% margin); znear and zfar
+// bracket the sphere. An empty scene is framed at the origin.
+SceneCamera framing_camera(const Scene& scene, int width, int height);
+
+// The world bounding box of every mesh and line set; empty scene: min > max.
+void scene_bounds(const Scene& scene, glm::vec3& lo, glm::vec3& hi);
 
 // The clipping surface (chapter 8) named by `name` (the clip.surface setting): a mesh's name,
 // "none" for none, empty for the mesh the scene marks (nullptr when it marks none). Throws

@@ -47,6 +47,9 @@ class Loader {
   void load_materials(Scene& s) const;
   void load_textures(Scene& s) const;
   void load_primitive(Scene& s, size_t node, size_t mesh, size_t prim, const glm::mat4& world);
+  void load_line_set(Scene& s, const SceneMesh& sm, std::vector<uint32_t> elems, int mode, const std::string& ip,
+                     int material, const std::string& pp);
+  int material_index(Scene& s, int material, const std::string& pp);
   bool mesh_is_clip_surface(size_t mesh) const;
   glm::mat4 local_matrix(size_t node) const;
   double finite(double v, const std::string& where) const {
@@ -64,6 +67,7 @@ class Loader {
   size_t total_vertices_ = 0;
   size_t total_indices_ = 0;
   int default_material_ = -1;
+  bool warned_morph_ = false;
 };
 
 int component_size(int ct) {
@@ -300,6 +304,10 @@ void Loader::load_materials(Scene& s) const {
     if (const auto* t = ext("KHR_materials_ior"); t && t->Has("ior")) {
       sm.ior = number_in(*this, t->Get("ior"), mp + ".extensions.KHR_materials_ior.ior", 1, 10);
     }
+    if (const auto* t = ext("KHR_materials_volume"); t && t->Has("thicknessFactor")) {
+      sm.thickness =
+          number_in(*this, t->Get("thicknessFactor"), mp + ".extensions.KHR_materials_volume.thicknessFactor", 0, 3e38);
+    }
     if (const auto* t = ext("KHR_materials_specular")) {
       const std::string ep = mp + ".extensions.KHR_materials_specular";
       if (t->Has("specularFactor"))
@@ -323,6 +331,7 @@ void Loader::load_materials(Scene& s) const {
         if (key == "specular") {
           if (!v.IsString()) fail(kp, "must be a string: " + enum_alternatives<SpecularKind>());
           const std::string& k = v.Get<std::string>();
+          sm.specular_given = true;
           if (const auto kind = parse_enum<SpecularKind>(k)) sm.specular = *kind;
           else fail(kp, "'" + k + "' is not " + enum_alternatives<SpecularKind>());
         } else if (key == "reflectance") {
@@ -430,11 +439,16 @@ void Loader::load_primitive(Scene& s, size_t ni, size_t mi, size_t pi, const glm
   const std::string pp = idx("meshes", mi) + ".primitives[" + std::to_string(pi) + "]";
   const std::string mname = gmesh.name.empty() ? idx("meshes", mi) : gmesh.name;
   const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
-  if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-    static const char* names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
-    const std::string mn = mode >= 0 && mode < 4 ? names[mode] : std::to_string(mode);
-    fail(pp + ".mode", "mesh '" + mname + "' primitive " + std::to_string(pi) + " has mode " + mn +
-                           "; only triangles (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN) are supported");
+  if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_TRIANGLE_FAN) {
+    fail(pp + ".mode", "mesh '" + mname + "' primitive " + std::to_string(pi) + " has mode " + std::to_string(mode) +
+                           ", which is not a glTF mode (0..6)");
+  }
+  const bool line_mode = mode == TINYGLTF_MODE_POINTS || mode == TINYGLTF_MODE_LINE ||
+                         mode == TINYGLTF_MODE_LINE_LOOP || mode == TINYGLTF_MODE_LINE_STRIP;
+  if (!p.targets.empty() && !warned_morph_) {
+    s.warnings.push_back(pp + ": morph targets are not applied: mesh '" + mname +
+                         "' (and any other) is drawn in its base shape");
+    warned_morph_ = true;
   }
   auto attr = [&](const char* name) {
     auto it = p.attributes.find(name);
@@ -513,6 +527,10 @@ void Loader::load_primitive(Scene& s, size_t ni, size_t mi, size_t pi, const glm
     for (size_t i = 0; i < nv; ++i) elems[i] = static_cast<uint32_t>(i);
   }
   const size_t n = elems.size();
+  if (line_mode) {
+    load_line_set(s, sm, std::move(elems), mode, ip, p.material, pp);
+    return;
+  }
   if (mode == TINYGLTF_MODE_TRIANGLES) {
     if (n % 3 != 0) fail(ip, std::to_string(n) + " elements is not a multiple of 3 (TRIANGLES)");
     sm.indices = std::move(elems);
@@ -558,23 +576,57 @@ void Loader::load_primitive(Scene& s, size_t ni, size_t mi, size_t pi, const glm
     sm = std::move(flat);
   }
 
-  if (p.material >= 0) {
-    if (static_cast<size_t>(p.material) >= m_.materials.size()) {
-      fail(pp + ".material", "material " + std::to_string(p.material) + " does not exist");
-    }
-    sm.material = p.material;
-  } else {
-    if (default_material_ < 0) {
-      default_material_ = static_cast<int>(s.materials.size());
-      SceneMaterial dm;
-      dm.name = "default";
-      dm.ward_alpha = 1.0f;
-      dm.transmittance = 0.0f;
-      s.materials.push_back(dm);
-    }
-    sm.material = default_material_;
-  }
+  sm.material = material_index(s, p.material, pp);
   s.meshes.push_back(std::move(sm));
+}
+
+int Loader::material_index(Scene& s, int material, const std::string& pp) {
+  if (material >= 0) {
+    if (static_cast<size_t>(material) >= m_.materials.size()) {
+      fail(pp + ".material", "material " + std::to_string(material) + " does not exist");
+    }
+    return material;
+  }
+  if (default_material_ < 0) {
+    default_material_ = static_cast<int>(s.materials.size());
+    SceneMaterial dm;
+    dm.name = "default";
+    dm.ward_alpha = 1.0f;
+    dm.transmittance = 0.0f;
+    s.materials.push_back(dm);
+  }
+  return default_material_;
+}
+
+// A POINTS, LINES, LINE_LOOP or LINE_STRIP primitive: its element list as points or segments
+// (glTF 3.7.2.1: a strip joins p_i to p_i+1, a loop also the last to the first).
+void Loader::load_line_set(Scene& s, const SceneMesh& sm, std::vector<uint32_t> elems, int mode, const std::string& ip,
+                           int material, const std::string& pp) {
+  SceneLineSet ls;
+  ls.name = sm.name;
+  ls.source = sm.source;
+  ls.points = mode == TINYGLTF_MODE_POINTS;
+  ls.positions = sm.positions;
+  ls.normals = sm.normals;
+  ls.colors = sm.colors;
+  ls.world = sm.world;
+  const size_t n = elems.size();
+  if (mode == TINYGLTF_MODE_POINTS || mode == TINYGLTF_MODE_LINE) {
+    if (mode == TINYGLTF_MODE_LINE && n % 2 != 0)
+      fail(ip, std::to_string(n) + " elements is not a multiple of 2 (LINES)");
+    ls.indices = std::move(elems);
+  } else {
+    if (n < 2) fail(ip, std::to_string(n) + " elements make no line");
+    const size_t segments = mode == TINYGLTF_MODE_LINE_LOOP ? n : n - 1;
+    ls.indices.reserve(2 * segments);
+    for (size_t i = 0; i < segments; ++i) ls.indices.insert(ls.indices.end(), {elems[i], elems[(i + 1) % n]});
+  }
+  total_indices_ += ls.indices.size();
+  if (total_indices_ > kMaxGltfIndices) {
+    fail(ip, "the scene has more than " + std::to_string(kMaxGltfIndices) + " indices");
+  }
+  ls.material = material_index(s, material, pp);
+  s.lines.push_back(std::move(ls));
 }
 
 Scene Loader::run() {
@@ -699,6 +751,22 @@ Scene Loader::run() {
     }
   }
 
+  size_t skinned = 0;
+  for (size_t ni = 0; ni < m_.nodes.size(); ++ni) skinned += visited[ni] && m_.nodes[ni].skin >= 0 ? 1 : 0;
+  if (skinned > 0) {
+    s.warnings.push_back(std::to_string(skinned) + " skinned node" + (skinned > 1 ? "s are" : " is") +
+                         " drawn in the bind pose (skins are not applied)");
+  }
+  if (!m_.animations.empty()) {
+    s.warnings.push_back(std::to_string(m_.animations.size()) + " animation" +
+                         (m_.animations.size() > 1 ? "s are" : " is") +
+                         " not played: the nodes are drawn with the transforms the file gives them");
+  }
+  if (s.meshes.empty() && s.lines.empty()) {
+    s.warnings.push_back(
+        "the scene has nothing to draw (no mesh primitive in its nodes): the picture is the "
+        "background alone");
+  }
   try {
     finalize(s);
   } catch (const Error& e) {

@@ -2,14 +2,17 @@
 //
 // What is read: the default scene's node hierarchy (scene 0 if none is named default; every root
 // node if the file has no scenes), each node's TRS or matrix composed down the hierarchy; mesh
-// primitives in mode TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN (converted to triangles), indexed
-// (u8/u16/u32) or not; POSITION and NORMAL (float vec3), TEXCOORD_0 (float or normalized
+// primitives in mode TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN (converted to triangles), LINES,
+// LINE_STRIP, LINE_LOOP (converted to segments) or POINTS (Scene::lines), indexed (u8/u16/u32) or
+// not; POSITION and NORMAL (float vec3), TEXCOORD_0 (float or normalized
 // u8/u16 vec2, padded to (s, t, 0, 1)), COLOR_0 (vec3 or vec4, float or normalized u8/u16; vec3
 // gets alpha 1). A primitive without NORMAL gets flat normals (as glTF requires): it is
 // de-indexed, three vertices per triangle, each with its face normal. Materials, textures
 // (decoded PNG/JPEG to RGBA8, row 0 at the bottom), KHR_lights_punctual, cameras, and the onyx
-// extras (scenes/scene.hpp, SceneMaterial). Not read: skins, morph targets, animations,
-// sparse accessors (refused), texture coordinate sets other than 0 (refused when a material
+// extras (scenes/scene.hpp, SceneMaterial), KHR_materials_volume's thicknessFactor. Not applied,
+// with a sentence in Scene::warnings: skins (the bind pose), morph targets (the base shape),
+// animations (the file's transforms); a scene with nothing to draw is a warning too. Refused:
+// sparse accessors, texture coordinate sets other than 0 (refused when a material
 // asks for one), samplers (onyx's texture unit state is the technique's choice).
 //
 // Every failure is an onyx::Error "FILE: JSON_PATH: reason", for example

@@ -73,14 +73,21 @@ struct SceneMaterial {
   float ior = 1.5f;
   float specular_factor = 1.0f;
   glm::vec3 specular_color{1.0f, 1.0f, 1.0f};
+  // KHR_materials_volume: a thickness > 0 makes a transmissive surface the boundary of a volume
+  // (refractive); without it the surface is thin-walled (glTF's rule).
+  float thickness = 0.0f;
   // extras.onyx (defaults when absent)
   SpecularKind specular = SpecularKind::None;
+  bool specular_given = false;     // extras.onyx.specular was in the file (the standard rules leave it)
   float reflectance = 1.0f;        // [0, 1]: fraction a mirror / partial surface reflects
   float transmittance = -1.0f;     // [0, 1]; -1 in the file's absence = `transmission`
   float ward_alpha = -1.0f;        // > 0; -1 in the file's absence = roughness^2 (glTF's alpha)
   float translucency_fog = 0.0f;   // >= 0: fog range behind translucent glass, 0 = clear
   float shear_jitter = 0.0f;       // >= 0: stochastic shear jitter (translucency), 0 = none
   float area_light_radius = 0.0f;  // >= 0: radius of an emitter's area for soft shadows
+  // The specular image's colour filter (scenes/standard_materials.hpp sets it from the glTF
+  // material: a metal's base colour, a glass's transmission colour); 1 = none.
+  glm::vec3 specular_tint{1.0f, 1.0f, 1.0f};
 
   bool is_specular() const { return specular != SpecularKind::None; }
 };
@@ -189,12 +196,30 @@ SceneMesh subdivide_mesh(const SceneMesh& mesh, int levels);
 glm::vec4 world_plane(const SceneMesh& mesh, const PlanarFace& face);
 std::vector<glm::vec3> world_outline(const SceneMesh& mesh, const PlanarFace& face);
 
+// A LINES, LINE_STRIP, LINE_LOOP or POINTS primitive at one node, drawn with the pipeline's lines
+// or as screen-aligned squares. Strips and loops are converted to segments.
+struct SceneLineSet {
+  std::string name;    // the glTF mesh's name, or "meshes[i]"
+  std::string source;  // "nodes[n] meshes[i].primitives[p]"
+  bool points = false;
+  std::vector<glm::vec3> positions;  // object space
+  std::vector<glm::vec3> normals;    // empty: drawn unlit (glTF: points and lines without normals)
+  std::vector<glm::vec4> colors;     // COLOR_0 (or empty)
+  std::vector<uint32_t> indices;     // segments: 2 per line; points: 1 per point
+  int material = -1;
+  glm::mat4 world{1.0f};
+};
+
 struct Scene {
   std::vector<SceneMesh> meshes;
+  std::vector<SceneLineSet> lines;       // lines and points
   std::vector<SceneMaterial> materials;  // a primitive without a material uses a default one
   std::vector<SceneLight> lights;
   std::vector<SceneCamera> cameras;
   std::vector<Texture> textures;  // RGBA8, row 0 at the bottom; indexed like glTF's textures
+  // What the file has that is not drawn as the file means it (skins, morph targets, animations,
+  // nothing to draw), one sentence each, for the terminal and --stats.
+  std::vector<std::string> warnings;
 };
 
 // build_topology, update_bounds, and build_planar_faces for every specular mesh.

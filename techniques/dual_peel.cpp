@@ -14,13 +14,19 @@ constexpr int kImage = 0, kMinMax = 1, kFront = 2;  // colour buffers
 
 }  // namespace
 
-TransparencyResult render_dual_peel(Context& ctx, const TransparentScene& scene, const TransparencyOptions& opt) {
+Requirements dual_peel_requirements(const TransparencyOptions& opt) {
   const int opaque = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer : 0;
   Requirements req;
   req.depth_buffers = std::max(3, opaque + 1);
   req.color_buffers = 3;
   req.accumulation = true;
   req.float_color = true;
+  return req;
+}
+
+TransparencyResult render_dual_peel(Context& ctx, const TransparentScene& scene, const TransparencyOptions& opt) {
+  const int opaque = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer : 0;
+  const Requirements req = dual_peel_requirements(opt);
   ctx.require(req, kName);
   if (ctx.config().depth_format == DepthFormat::Fixed32)
     throw Error(std::string(kName) +

@@ -57,6 +57,8 @@
 
 namespace onyx {
 
+// What it needs of the hardware (render_dual_peel checks it first).
+Requirements dual_peel_requirements(const TransparencyOptions& opt);
 TransparencyResult render_dual_peel(Context& ctx, const TransparentScene& scene, const TransparencyOptions& opt);
 
 }  // namespace onyx

@@ -249,8 +249,18 @@ struct Frame {
         ctx.stencil(CompareFunc::Equal, 0, ThesisStencilPass::Keep, 0);
         ctx.depth_function(0, CompareFunc::Always);
         ctx.depth_write(0);
-        ctx.blend_color({0.0f, 0.0f, 0.0f, static_cast<float>(1.0 - std::clamp(f.weight, 0.0, 1.0))});
-        ctx.blend_function(BlendFactor::ConstantAlpha, BlendFactor::OneMinusConstantAlpha);
+        const double w = std::clamp(f.weight, 0.0, 1.0);
+        if (f.tint == glm::dvec3(1.0)) {
+          ctx.blend_color({0.0f, 0.0f, 0.0f, static_cast<float>(1.0 - w)});
+          ctx.blend_function(BlendFactor::ConstantAlpha, BlendFactor::OneMinusConstantAlpha);
+        } else {
+          // A tinted image (a metal's F0, a glass's transmission colour): image x (w tint), the
+          // surface x (1 - w), through the constant colour's RGB and its alpha.
+          const glm::dvec3 keep = 1.0 - w * glm::clamp(f.tint, 0.0, 1.0);
+          ctx.blend_color({static_cast<float>(keep.r), static_cast<float>(keep.g), static_cast<float>(keep.b),
+                           static_cast<float>(1.0 - w)});
+          ctx.blend_function(BlendFactor::ConstantAlpha, BlendFactor::OneMinusConstantColor);
+        }
         f.draw_surface(ctx, v.view);
         ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
       }

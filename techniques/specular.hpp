@@ -15,7 +15,8 @@
 //     image:   level L+1 drawn inside the mask (stencil EQUAL 0) from f's virtual viewpoint,
 //              clipped by f's plane (geometry on the wrong side of the face removed);
 //     blend:   f's own lit rendering blended over its image by its weight w (figure 3.12:
-//              result = w x image + (1 - w) x surface), with Z ALWAYS writing f's true depth back;
+//              result = w x image + (1 - w) x surface; a tint t filters the image:
+//              w x t x image + (1 - w) x surface), with Z ALWAYS writing f's true depth back;
 //     pop:     applystencil DEC with zero capped: the mask and the area of level L are 0 again.
 //   A level L+1 image holds every deeper image before it is blended (depth first).
 //
@@ -115,8 +116,11 @@ struct SpecularFace {
   std::vector<glm::dvec3> outline;  // world, the face's boundary (counter-clockwise from the front)
   double weight = 1.0;              // the image's share: reflectance (mirror, partial), transmittance (refractive)
   double ior = 1.5;                 // refractive: index behind the front side (the other side is 1)
-  double fog_distance = 0;          // translucency: fog range beyond the plane (0 = clear)
-  double shear = 0;                 // translucency: the stochastic shear's bound (0 = none)
+  // The image's colour filter: image x weight x tint (a metal's F0, a glass's transmission colour);
+  // 1 = none (the dissertation's grey weight of figure 3.12).
+  glm::dvec3 tint{1.0};
+  double fog_distance = 0;  // translucency: fog range beyond the plane (0 = clear)
+  double shear = 0;         // translucency: the stochastic shear's bound (0 = none)
   glm::vec4 fog_color{0.8f, 0.8f, 0.8f, 1.0f};
   std::string name;
   // The face's triangles alone (positions suffice), with `view` as the camera: the same vertices,

@@ -57,6 +57,8 @@ namespace {
 
 bool back_to_front(TransparencyMethod m) { return m == TransparencyMethod::Btf2 || m == TransparencyMethod::Btf1; }
 
+}  // namespace
+
 const char* technique_name(TransparencyMethod m) {
   switch (m) {
     case TransparencyMethod::Btf2: return "back-to-front transparency (btf2: DZ buffer, two passes)";
@@ -64,9 +66,14 @@ const char* technique_name(TransparencyMethod m) {
     case TransparencyMethod::FtbDz: return "front-to-back transparency (ftb-dz: DZ buffer, opaque redrawn)";
     case TransparencyMethod::FtbTz: return "front-to-back transparency (ftb-tz: TZ buffer, STATIC)";
     case TransparencyMethod::FtbCopy: return "front-to-back transparency (ftb-copy: DZ buffer + a depth copy)";
-    default: return "transparency";
+    case TransparencyMethod::DualPeel: return "dual depth peeling";
+    case TransparencyMethod::Wboit: return "weighted blended OIT";
+    case TransparencyMethod::Reference: return "transparency reference (fragment capture)";
   }
+  return "transparency";
 }
+
+namespace {
 
 // The stencil layout of the file comment.
 struct StencilLayout {
@@ -86,16 +93,13 @@ StencilLayout stencil_layout(size_t surfaces, bool shrink) {
   return l;
 }
 
-TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const TransparencyOptions& opt) {
+Requirements dz_requirements(const TransparencyOptions& opt, size_t surfaces) {
   const TransparencyMethod m = opt.method;
   const bool btf = back_to_front(m);
   const bool one_pass = m == TransparencyMethod::Btf1;
-  const size_t n = scene.surfaces.size();
-  const StencilLayout st = stencil_layout(n, opt.shrink);
-  const bool given = opt.opaque_zbuffer >= 0;  // the opaque image is already there
-
+  const bool given = opt.opaque_zbuffer >= 0;
   Requirements req;
-  req.stencil_bits = st.bits;
+  req.stencil_bits = stencil_layout(surfaces, opt.shrink).bits;
   req.depth_buffers = (btf || m == TransparencyMethod::FtbDz) ? 2 : 3;
   if (given && req.depth_buffers < opt.opaque_zbuffer + 1) req.depth_buffers = opt.opaque_zbuffer + 1;
   if (opt.reserved_zbuffer >= 0) {
@@ -107,7 +111,18 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
   // opaque_zbuffer 1 they are 0 and, for the 3-buffer methods, 2.)
   req.accumulation = one_pass || !btf;
   req.color_buffers = one_pass ? 2 : 1;
-  ctx.require(req, technique_name(m));
+  return req;
+}
+
+TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const TransparencyOptions& opt) {
+  const TransparencyMethod m = opt.method;
+  const bool btf = back_to_front(m);
+  const bool one_pass = m == TransparencyMethod::Btf1;
+  const size_t n = scene.surfaces.size();
+  const StencilLayout st = stencil_layout(n, opt.shrink);
+  const bool given = opt.opaque_zbuffer >= 0;  // the opaque image is already there
+
+  ctx.require(dz_requirements(opt, n), technique_name(m));
   if (opt.max_iterations < 1) throw Error(std::string(technique_name(m)) + ": max_iterations must be >= 1");
   if (m == TransparencyMethod::FtbDz && !scene.draw_opaque)
     throw Error(std::string(technique_name(m)) +
@@ -285,6 +300,19 @@ TransparencyResult render_transparency(Context& ctx, const TransparentScene& sce
     case TransparencyMethod::Reference: return render_reference(ctx, scene, opt);
   }
   throw Error("transparency: unknown method " + std::to_string(static_cast<int>(opt.method)));
+}
+
+Requirements transparency_requirements(const TransparencyOptions& opt, size_t surfaces) {
+  switch (opt.method) {
+    case TransparencyMethod::DualPeel: return dual_peel_requirements(opt);
+    case TransparencyMethod::Wboit: return wboit_requirements(opt);
+    case TransparencyMethod::Reference: {
+      Requirements req;
+      req.depth_buffers = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer + 1 : 1;
+      return req;
+    }
+    default: return dz_requirements(opt, surfaces);
+  }
 }
 
 }  // namespace onyx

@@ -76,6 +76,13 @@ struct TransparencyResult {
   std::vector<uint64_t> drawn;  // fragments that passed the depth test, per iteration
 };
 
+// What the method of `opt` needs of the hardware to composite `surfaces` surfaces (the check
+// render_transparency makes, for choosing a configuration before a Context exists). Throws
+// onyx::Error for options no configuration satisfies.
+Requirements transparency_requirements(const TransparencyOptions& opt, size_t surfaces);
+// The method's name in requirement messages ("back-to-front transparency (btf2: ...)").
+const char* technique_name(TransparencyMethod m);
+
 // Renders into colour buffer 0. Checks the hardware (Context::require) before drawing anything.
 TransparencyResult render_transparency(Context& ctx, const TransparentScene& scene, const TransparencyOptions& opt);
 

@@ -14,12 +14,18 @@ constexpr int kImage = 0, kAccum = 1, kReveal = 2;  // colour buffers
 
 }  // namespace
 
-TransparencyResult render_wboit(Context& ctx, const TransparentScene& scene, const TransparencyOptions& opt) {
+Requirements wboit_requirements(const TransparencyOptions& opt) {
   const int opaque = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer : 0;
   Requirements req;
   req.depth_buffers = opaque + 1;
   req.color_buffers = 3;
   req.float_color = true;
+  return req;
+}
+
+TransparencyResult render_wboit(Context& ctx, const TransparentScene& scene, const TransparencyOptions& opt) {
+  const int opaque = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer : 0;
+  const Requirements req = wboit_requirements(opt);
   ctx.require(req, kName);
 
   TransparencyResult result;

@@ -50,6 +50,8 @@
 
 namespace onyx {
 
+// What it needs of the hardware (render_wboit checks it first).
+Requirements wboit_requirements(const TransparencyOptions& opt);
 TransparencyResult render_wboit(Context& ctx, const TransparentScene& scene, const TransparencyOptions& opt);
 
 }  // namespace onyx

@@ -59,7 +59,9 @@ expect_fail "missing texture file" "cannot|no such|not" render --set demo.textur
 expect_fail "bad lighting setting" "demo.lighting" render --set demo.lighting=phong
 
 # Front-to-back transparency: the TZ buffer needs a third Z buffer; TZ and DZ agree.
-expect_fail "TZ without a third Z buffer" "needs 3 Z buffers" render --set transparency.order=front-to-back
+expect_fail "TZ with a pinned second Z buffer" "needs 3 Z buffers" render --set transparency.order=front-to-back --hw depth_buffers=2
+"$onyx" render --width 96 --height 64 --set transparency.method=ftb-tz --stats "$dir/tz-fit.json" >/dev/null
+check "the method's Z buffers without --hw" grep -q '"depth_buffers": 3' "$dir/tz-fit.json"
 "$onyx" render --width 96 --height 64 --set transparency.order=front-to-back --hw depth_buffers=3 --stats "$dir/tz.json" >/dev/null
 "$onyx" render --width 96 --height 64 --set transparency.order=front-to-back --set transparency.zbuffer=dz --stats "$dir/dz.json" >/dev/null
 check "front-to-back TZ and DZ give the same image" test "$(hash_of "$dir/tz.json")" = "$(hash_of "$dir/dz.json")"

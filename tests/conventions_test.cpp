@@ -28,26 +28,15 @@ void camera_by_calls(Context& ctx, const Scene& scene, const glm::dvec2& jitter)
     ctx.translate(
         {static_cast<float>(2.0 * jitter.x / hw.width), static_cast<float>(2.0 * jitter.y / hw.height), 0.0f});
   glm::mat4 view(1.0f);
-  if (!scene.cameras.empty()) {
-    const SceneCamera& c = scene.cameras.front();
-    if (c.perspective) {
-      const float zfar = c.zfar > c.znear ? c.zfar : c.znear * 1.0e4f;
-      ctx.perspective(c.yfov * 180.0f / kPi, aspect, c.znear, zfar);
-    } else {
-      ctx.ortho(-c.xmag, c.xmag, -c.ymag, c.ymag, c.znear, c.zfar);
-    }
-    view = glm::inverse(c.world);
+  // A scene without a camera is seen through framing_camera (its own test below).
+  const SceneCamera c = scene.cameras.empty() ? framing_camera(scene, hw.width, hw.height) : scene.cameras.front();
+  if (c.perspective) {
+    const float zfar = c.zfar > c.znear ? c.zfar : c.znear * 1.0e4f;
+    ctx.perspective(c.yfov * 180.0f / kPi, aspect, c.znear, zfar);
   } else {
-    glm::vec3 lo(1e30f), hi(-1e30f);
-    for (const SceneMesh& m : scene.meshes) {
-      lo = glm::min(lo, m.bounds_min);
-      hi = glm::max(hi, m.bounds_max);
-    }
-    const glm::vec3 center = 0.5f * (lo + hi);
-    const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
-    ctx.perspective(45.0f, aspect, radius * 0.05f, radius * 10.0f);
-    view = glm::lookAt(center + glm::vec3(0.0f, 0.5f, 2.5f) * radius, center, glm::vec3(0, 1, 0));
+    ctx.ortho(-c.xmag, c.xmag, -c.ymag, c.ymag, c.znear, c.zfar);
   }
+  view = glm::inverse(c.world);
   ctx.matrix_mode(MatrixMode::ModelView);
   ctx.load_matrix(view);
 }
@@ -103,6 +92,32 @@ TEST(Conventions, ClipMeshByName) {
   EXPECT_EQ(clip_mesh(s, "none"), nullptr);
   EXPECT_EQ(clip_mesh(s, marked->name), marked);
   EXPECT_THROW(clip_mesh(s, "no such mesh"), Error);
+}
+
+// framing_camera sees a scene without a camera whole: every vertex of every mesh projects inside
+// the image, for wide, square and tall images, and the nearest of them is not far from an edge
+// (the scene fills the view rather than sitting small in its middle).
+TEST(Conventions, FramingSeesEveryVertexAndFillsTheView) {
+  Scene s = load_gltf(resolve_scene("mirrors"));
+  s.cameras.clear();
+  for (SceneMesh& m : s.meshes) set_world(m, glm::translate(glm::mat4(1.0f), glm::vec3(40.0f, -3.0f, 7.0f)) * m.world);
+  for (const auto& [w, h] : {std::pair{640, 360}, std::pair{400, 400}, std::pair{300, 600}}) {
+    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+    const CameraMatrices cm = scene_camera(s, w, h);
+    double extent = 0.0;  // the largest |x| or |y| in NDC
+    for (const SceneMesh& m : s.meshes)
+      for (const glm::vec3& p : m.positions) {
+        const glm::vec4 c = cm.projection * cm.view * m.world * glm::vec4(p, 1.0f);
+        ASSERT_GT(c.w, 0.0f);
+        const glm::vec3 n = glm::vec3(c) / c.w;
+        EXPECT_LE(std::abs(n.x), 1.0f);
+        EXPECT_LE(std::abs(n.y), 1.0f);
+        EXPECT_GT(n.z, -1.0f);
+        EXPECT_LT(n.z, 1.0f);
+        extent = std::max({extent, double(std::abs(n.x)), double(std::abs(n.y))});
+      }
+    EXPECT_GT(extent, 0.4) << "the scene is framed too small";
+  }
 }
 
 }  // namespace

@@ -388,11 +388,28 @@ TEST(SceneErrors, NanPosition) {
   EXPECT_CONTAINS(e, "not a finite number");
 }
 
-TEST(SceneErrors, LinesMode) {
-  const std::string e = error_of(write("lines.gltf", one_mesh(quad(), "{\"mesh\":0}", "", ",\"mode\":1")));
-  EXPECT_CONTAINS(e, "lines.gltf");
+// LINES, LINE_STRIP, LINE_LOOP and POINTS load as line sets (segments or points); a mode that is
+// not glTF's is refused naming it.
+TEST(SceneLoad, LineModesBecomeLineSets) {
+  const Geometry g = quad();  // 4 vertices, 6 indices
+  const struct {
+    int mode;
+    size_t indices;  // after conversion
+    bool points;
+  } cases[] = {{0, 6, true}, {1, 6, false}, {2, 12, false}, {3, 10, false}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE("mode " + std::to_string(c.mode));
+    const Scene s =
+        load_gltf(write("lines.gltf", one_mesh(g, "{\"mesh\":0}", "", ",\"mode\":" + std::to_string(c.mode))));
+    EXPECT_TRUE(s.meshes.empty());
+    ASSERT_EQ(s.lines.size(), 1u);
+    EXPECT_EQ(s.lines[0].points, c.points);
+    EXPECT_EQ(s.lines[0].indices.size(), c.indices);
+    EXPECT_TRUE(s.warnings.empty());
+  }
+  const std::string e = error_of(write("lines.gltf", one_mesh(g, "{\"mesh\":0}", "", ",\"mode\":7")));
   EXPECT_CONTAINS(e, "meshes[0].primitives[0].mode");
-  EXPECT_CONTAINS(e, "mesh 'thing' primitive 0 has mode LINES");
+  EXPECT_CONTAINS(e, "not a glTF mode");
 }
 
 TEST(SceneErrors, MissingTexture) {

@@ -94,6 +94,7 @@ render only:
   --height N            image height in pixels (default 512, max 16384)
   --set KEY=VALUE       technique and quality setting (repeatable; see below)
   --trace FILE          record the frame's command stream (docs/trace.md; - for standard output)
+  --camera N            look through the scene's camera N (from 0; --set camera.index=N)
 
   --dump-passes DIR     after each pass, write the colour buffer and the stencil picture,
                         numbered and labelled: DIR/NNN-kind-label.color.png, .stencil.png
@@ -155,6 +156,7 @@ Options parse(int argc, char** argv, bool replay) {
     else if (!replay && a.is("--width")) o.hw_sets.emplace_back("width", a.value());
     else if (!replay && a.is("--height")) o.hw_sets.emplace_back("height", a.value());
     else if (!replay && a.is("--trace")) o.trace = a.value();
+    else if (!replay && a.is("--camera")) apply_setting(o.demo, "camera.index", a.value());
     else if (!replay && a.is("--set")) {
       const auto [k, v] = a.key_value();
       apply_setting(o.demo, k, v);
@@ -258,14 +260,44 @@ int render(int argc, char** argv) {
   const bool recording = !o.trace.empty() || !o.dump_passes.empty();
   std::ostringstream trace_text;
   const auto t0 = std::chrono::steady_clock::now();
-  Context ctx(o.hw);
-  if (recording) ctx.start_trace(trace_text);
   DemoResult r;
   SceneRenderResult sr;
   const bool scene = !o.input.empty();
+  Scene loaded;
+  std::vector<TechniqueRequirement> reqs;
+  HardwareConfig hw = o.hw;
+  std::vector<std::string> pinned;
+  for (const auto& kv : o.hw_sets) pinned.push_back(kv.first);
+  if (scene) {
+    loaded = load_gltf(resolve_scene(o.input));
+    for (const std::string& w : loaded.warnings) std::cerr << "onyx render: warning: " << o.input << ": " << w << "\n";
+    // The hardware the frame needs, unless --hw pins it (docs/scenes.md).
+    reqs = frame_requirements(loaded, o.demo, hw.width, hw.height);
+    hw = fit_hardware(hw, reqs, pinned);
+  } else {
+    // The demo keeps its configuration, raised to what the transparency method needs.
+    reqs.push_back({technique_name(o.demo.effective_method()),
+                    transparency_requirements(o.demo.transparency_options(), kDemoSurfaces)});
+    const HardwareConfig fitted = fit_hardware(hw, reqs, pinned);
+    hw.depth_buffers = std::max(hw.depth_buffers, fitted.depth_buffers);
+    hw.stencil_bits = std::max(hw.stencil_bits, fitted.stencil_bits);
+    hw.color_buffers = std::max(hw.color_buffers, fitted.color_buffers);
+    if (fitted.color_format == ColorFormat::RGBA32F) hw.color_format = fitted.color_format;
+  }
+  hw.validate();
+  Context ctx(hw);
+  if (recording) ctx.start_trace(trace_text);
   if (scene) {
     // Progress on stderr for an accumulated image (soft shadows, antialiasing) when it is a terminal.
-    sr = render_scene(ctx, load_gltf(resolve_scene(o.input)), o.demo, cli::Progress("onyx render", ""));
+    sr = render_scene(ctx, loaded, o.demo, cli::Progress("onyx render", ""));
+    if (sr.prepared.default_lights)
+      std::cerr << "onyx render: note: " << o.input
+                << " has no lights: lit by the default rig (a key light over the camera's shoulder and a fill; "
+                   "--set lighting.default_lights=off for ambient only)\n";
+    for (const MaterialDecision& d : sr.prepared.materials)
+      if (!d.refused.empty())
+        std::cerr << "onyx render: note: mesh '" << d.mesh << "' (" << d.source << ") keeps its own look: " << d.rule
+                  << ", but " << d.refused << "\n";
   } else {
     r = render_demo(ctx, o.demo);
   }
@@ -281,6 +313,19 @@ int render(int argc, char** argv) {
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json extra;
+  {
+    // The hardware: each technique's requirement (--stats "hardware" is the configuration used).
+    nlohmann::json rj = nlohmann::json::array();
+    for (const TechniqueRequirement& t : reqs)
+      rj.push_back({{"technique", t.technique},
+                    {"depth_buffers", t.req.depth_buffers},
+                    {"stencil_bits", t.req.stencil_bits},
+                    {"color_buffers", t.req.color_buffers},
+                    {"accumulation", t.req.accumulation},
+                    {"float_color", t.req.float_color}});
+    extra["hardware_requirements"] = rj;
+    extra["hardware_pinned"] = pinned;
+  }
   const TransparencyResult& tr = scene ? sr.transparency : r.transparency;
   const bool transparent = !scene || sr.transparent_meshes > 0;
   if (scene) {
@@ -290,6 +335,20 @@ int render(int argc, char** argv) {
     extra["scene"]["lights_used"] = sr.lights_used;
     extra["scene"]["lights_ignored"] = sr.lights_ignored;
     extra["scene"]["transparent_meshes"] = sr.transparent_meshes;
+    extra["scene"]["line_segments"] = sr.line_segments;
+    extra["scene"]["points"] = sr.points;
+    extra["scene"]["camera"] = sr.prepared.camera;
+    extra["scene"]["default_lights"] = sr.prepared.default_lights;
+    extra["scene"]["warnings"] = loaded.warnings;
+    nlohmann::json decisions = nlohmann::json::array();
+    for (const MaterialDecision& d : sr.prepared.materials)
+      decisions.push_back({{"mesh", d.mesh},
+                           {"source", d.source},
+                           {"material", d.material},
+                           {"drawn_as", to_string(d.kind)},
+                           {"rule", d.rule},
+                           {"refused", d.refused}});
+    extra["scene"]["standard_materials"] = decisions;
     line << "onyx render: " << o.input << ", " << sr.meshes_drawn << " meshes, " << sr.triangles << " triangles, "
          << sr.lights_used << " lights, ";
     if (sr.shadows_active) {

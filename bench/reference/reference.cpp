@@ -469,7 +469,9 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& s, i
   height = h;
   // lighting.exposure as render_scene applies it: every light and emission scaled, and the
   // constant ambient.
-  scene = input;
+  // The scene as render_scene prepares it (camera.*, specular.auto, the default lights).
+  ScenePreparation preparation;
+  if (!prepare_scene(input, s, w, h, scene, preparation)) scene = input;
   for (SceneLight& l : scene.lights) l.intensity *= s.exposure;
   for (SceneMaterial& m : scene.materials) m.emissive *= s.exposure;
   lighting_model = s.lighting_model;
@@ -867,12 +869,12 @@ glm::dvec3 ReferenceTracer::Impl::shade(const SurfacePoint& sp, const ReferenceR
         image += trace(r, sp.self(), child, rng, counts);
       }
       image /= static_cast<double>(model.shear_samples);
-      return w * image + (1.0 - w) * lc;
+      return w * f.face.tint * image + (1.0 - w) * lc;
     }
   }
   ++counts.specular;
   image = trace(r, sp.self(), child, rng, counts);
-  return w * image + (1.0 - w) * lc;
+  return w * f.face.tint * image + (1.0 - w) * lc;  // the multipass's tinted blend (figure 3.12)
 }
 
 // ---- the public face ---------------------------------------------------------------------------

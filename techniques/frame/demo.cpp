@@ -93,6 +93,7 @@ DemoResult render_demo(Context& ctx, const DemoSettings& s) {
   static const Mesh floor = make_floor();
   static const Mesh box = make_box({-1.6f, 0.0f, -2.2f}, {-0.4f, 1.1f, -1.0f});
   static const std::vector<Mesh> panels = {
+      // kDemoSurfaces
       make_panel(30.0f, 1.3f, 0.15f, 1.75f, {0.95f, 0.15f, 0.15f, 0.5f}),
       make_panel(-35.0f, 1.3f, 0.05f, 1.55f, {0.15f, 0.85f, 0.25f, 0.5f}),
       make_panel(90.0f, 1.1f, 0.4f, 1.3f, {0.2f, 0.35f, 0.95f, 0.45f}),

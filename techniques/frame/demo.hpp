@@ -16,6 +16,9 @@ struct DemoResult {
   TransparencyResult transparency;
 };
 
+// The transparent quads the demo composites (for its hardware requirement).
+inline constexpr size_t kDemoSurfaces = 3;
+
 // Renders one frame into ctx (colour buffer 0).
 DemoResult render_demo(Context& ctx, const DemoSettings& s);
 

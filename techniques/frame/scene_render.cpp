@@ -258,6 +258,70 @@ void draw_opaque_lit(Context& ctx, const Scene& scene, const glm::mat4& view, in
   one_pass_lighting(ctx, lights, zbuffer, ind);
 }
 
+// glTF's lines and points (after the opaque meshes, depth-tested and written in Z buffer 0):
+// lines lit in one pass where they have normals, unlit where they have none (base colour x
+// COLOR_0); points as squares of `size` pixels in window space, unlit.
+void draw_line_sets(Context& ctx, const Scene& scene, const glm::mat4& view, double size, SceneRenderResult& r) {
+  if (scene.lines.empty()) return;
+  PassScope pass(ctx, PassKind::Opaque, "lines and points");
+  ctx.texture_enable(false);
+  ctx.cull_face(CullMode::None);
+  const HardwareConfig& hw = ctx.config();
+  const glm::mat4 projection = ctx.matrix(MatrixMode::Projection);
+  for (const SceneLineSet& l : scene.lines) {
+    const SceneMaterial* sm = l.material >= 0 ? &scene.materials[static_cast<size_t>(l.material)] : nullptr;
+    const glm::vec4 base = sm ? sm->base_color : glm::vec4(1.0f);
+    std::vector<glm::vec4> colors(l.positions.size(), base);
+    for (size_t i = 0; i < l.colors.size() && i < colors.size(); ++i) colors[i] = base * l.colors[i];
+    VertexInput v;
+    if (!l.points) {
+      ctx.load_matrix(view * l.world);
+      const bool lit = !l.normals.empty();
+      ctx.lighting_enable(lit);
+      v.positions = l.positions;
+      if (lit) {
+        ctx.material(MaterialFace::FrontAndBack, material_of(*sm, true));
+        v.normals = l.normals;
+      } else {
+        v.colors = colors;
+      }
+      ctx.draw_lines(v, l.indices);
+      r.line_segments += l.indices.size() / 2;
+      continue;
+    }
+    // Points: each a square about its projected centre, drawn with identity matrices in NDC.
+    const glm::mat4 to_clip = projection * view * l.world;
+    const float hx = static_cast<float>(size / hw.width), hy = static_cast<float>(size / hw.height);
+    std::vector<glm::vec3> corners;
+    std::vector<glm::vec4> corner_colors;
+    for (uint32_t i : l.indices) {
+      const glm::vec4 c = to_clip * glm::vec4(l.positions[i], 1.0f);
+      if (!(c.w > 0.0f) || std::abs(c.z) > c.w) continue;  // behind the eye or outside near..far
+      const glm::vec3 n = glm::vec3(c) / c.w;
+      for (const glm::vec2 o : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
+        corners.emplace_back(n.x + o.x * hx, n.y + o.y * hy, n.z);
+        corner_colors.push_back(colors[i]);
+      }
+    }
+    std::vector<uint32_t> quads;
+    for (uint32_t q = 0; q < corners.size(); q += 4) quads.insert(quads.end(), {q, q + 1, q + 2, q, q + 2, q + 3});
+    ctx.lighting_enable(false);
+    ctx.matrix_mode(MatrixMode::Projection);
+    ctx.load_matrix(glm::mat4(1.0f));
+    ctx.matrix_mode(MatrixMode::ModelView);
+    ctx.load_matrix(glm::mat4(1.0f));
+    v.positions = corners;
+    v.colors = corner_colors;
+    ctx.draw_triangles(v, quads);
+    ctx.matrix_mode(MatrixMode::Projection);
+    ctx.load_matrix(projection);
+    ctx.matrix_mode(MatrixMode::ModelView);
+    r.points += corners.size() / 4;
+  }
+  ctx.load_matrix(view);
+  ctx.lighting_enable(true);
+}
+
 // The opaque meshes as shadow casters (chapter 4), in world space, with their edge adjacency.
 std::vector<ShadowCaster> shadow_casters(const std::vector<DrawItem>& items) {
   std::vector<ShadowCaster> casters;
@@ -359,6 +423,183 @@ void set_scene_camera(Context& ctx, const Scene& scene, const glm::dvec2& pixel_
   ctx.load_matrix(cam.view);
 }
 
+namespace {
+
+// Would apply_standard_materials change anything? (A cheap test before copying the scene.)
+bool has_material_candidates(const Scene& scene, const StandardMaterialRules& rules) {
+  if (!rules.enabled) return false;
+  for (const SceneMesh& m : scene.meshes) {
+    if (m.material < 0 || m.clip_surface) continue;
+    const SceneMaterial& sm = scene.materials[static_cast<size_t>(m.material)];
+    if (sm.specular_given || sm.is_specular() || sm.alpha_mode == AlphaMode::Blend) continue;
+    if (sm.transmission > 0.0f || sm.roughness <= rules.max_roughness) return true;
+  }
+  return false;
+}
+
+// The camera render_scene looks through, with camera.* applied.
+SceneCamera chosen_camera(const Scene& scene, const RenderSettings& s, int width, int height) {
+  const size_t k = static_cast<size_t>(s.camera_index);
+  if (k > 0 && k >= scene.cameras.size())
+    throw Error(
+        "--camera " + std::to_string(k) + ": the scene has " + std::to_string(scene.cameras.size()) + " camera" +
+        (scene.cameras.size() == 1 ? "" : "s") +
+        (scene.cameras.empty() ? " (it is framed whole)" : " (0.." + std::to_string(scene.cameras.size() - 1) + ")"));
+  SceneCamera c = scene.cameras.empty() ? framing_camera(scene, width, height) : scene.cameras[k];
+  if (!s.camera_position && !s.camera_target && s.camera_fov < 0.0) return c;
+  const glm::dvec3 eye = s.camera_position ? *s.camera_position : glm::dvec3(c.world[3]);
+  const glm::dvec3 forward = -glm::dvec3(glm::normalize(glm::vec3(c.world[2])));
+  const glm::dvec3 target = s.camera_target ? *s.camera_target : eye + forward;
+  const glm::dvec3 dir = target - eye;
+  if (!(glm::length(dir) > 1e-9)) throw Error("--set camera.target: the target is the camera's position");
+  const glm::dvec3 up = std::abs(glm::dot(glm::normalize(dir), glm::dvec3(0, 1, 0))) > 0.9999 ? glm::dvec3(0, 0, -1)
+                                                                                              : glm::dvec3(0, 1, 0);
+  if (s.camera_position || s.camera_target) c.world = glm::mat4(glm::inverse(glm::lookAt(eye, target, up)));
+  if (s.camera_fov >= 0.0) {
+    if (!c.perspective) throw Error("--set camera.fov: camera '" + c.name + "' is orthographic");
+    c.yfov = static_cast<float>(glm::radians(s.camera_fov));
+  }
+  if (s.camera_position) {
+    // A moved eye: near and far bracket the scene's bounds from there.
+    glm::vec3 lo, hi;
+    scene_bounds(scene, lo, hi);
+    if (lo.x <= hi.x) {
+      const double r = 0.5 * glm::length(glm::dvec3(hi) - glm::dvec3(lo));
+      const double d = glm::length(0.5 * (glm::dvec3(lo) + glm::dvec3(hi)) - eye);
+      c.znear = static_cast<float>(std::max(d - 1.5 * r, 1e-3 * std::max(d + r, 1e-3)));
+      c.zfar = static_cast<float>(d + 1.5 * r);
+    }
+  }
+  c.name += " (camera.* set)";
+  return c;
+}
+
+// The default rig of prepare_scene, placed from the camera.
+void add_default_lights(Scene& scene, const SceneCamera& cam) {
+  glm::vec3 lo, hi;
+  scene_bounds(scene, lo, hi);
+  const glm::dvec3 centre = lo.x <= hi.x ? 0.5 * (glm::dvec3(lo) + glm::dvec3(hi)) : glm::dvec3(0.0);
+  const glm::dvec3 eye(cam.world[3]);
+  const glm::dvec3 right = glm::normalize(glm::dvec3(cam.world[0]));
+  const glm::dvec3 up = glm::normalize(glm::dvec3(cam.world[1]));
+  const double d = std::max(glm::length(centre - eye), 1e-3);
+  SceneLight key;
+  key.name = "default key";
+  key.type = LightType::Point;
+  const glm::dvec3 kp = eye + 0.5 * d * right + 0.5 * d * up;
+  key.position = glm::vec3(kp);
+  key.intensity = static_cast<float>(0.8 * glm::dot(kp - centre, kp - centre));
+  key.direction = glm::vec3(glm::normalize(centre - kp));
+  SceneLight fill;
+  fill.name = "default fill";
+  fill.type = LightType::Directional;
+  fill.intensity = 0.25f;
+  fill.direction = glm::vec3(glm::normalize(centre - (eye - d * right + 0.2 * d * up)));
+  fill.position = glm::vec3(eye - d * right + 0.2 * d * up);
+  scene.lights.push_back(key);
+  scene.lights.push_back(fill);
+}
+
+}  // namespace
+
+bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, int height, Scene& out,
+                   ScenePreparation& report) {
+  const bool camera =
+      settings.camera_index != 0 || settings.camera_position || settings.camera_target || settings.camera_fov >= 0.0;
+  const bool lights = in.lights.empty() && settings.default_lights && (!in.meshes.empty() || !in.lines.empty());
+  const bool materials = has_material_candidates(in, settings.materials);
+  const SceneCamera cam = chosen_camera(in, settings, width, height);
+  report.camera = cam.name;
+  if (!camera && !lights && !materials) return false;
+  out = in;
+  if (camera) {
+    out.cameras.clear();
+    out.cameras.push_back(cam);
+  }
+  if (materials) report.materials = apply_standard_materials(out, settings.materials);
+  if (lights) {
+    add_default_lights(out, cam);
+    report.default_lights = true;
+  }
+  return true;
+}
+
+std::vector<TechniqueRequirement> frame_requirements(const Scene& input, const RenderSettings& settings, int width,
+                                                     int height) {
+  Scene prepared;
+  ScenePreparation report;
+  const Scene& scene = prepare_scene(input, settings, width, height, prepared, report) ? prepared : input;
+  std::vector<TechniqueRequirement> out;
+  out.push_back({"the frame (colour buffer 0, Z buffer 0)", Requirements{}});
+  const SceneMesh* clip = clip_mesh(scene, settings.clip_surface);
+  size_t blended = 0;
+  bool drawn = false;
+  for (const SceneMesh& m : scene.meshes) {
+    if (&m == clip || m.clip_surface) continue;
+    if (is_blended(scene, m)) ++blended;
+    else drawn = true;
+  }
+  const bool lit = !scene.lights.empty();
+  if (settings.shadows.enabled && lit && (drawn || blended > 0)) {
+    Requirements r;
+    r.stencil_bits = 8;
+    out.push_back({"shadow volumes (shadows.enabled): 8 stencil bits, counted around SHAD_ZERO", r});
+  }
+  const std::vector<SpecularFace> faces = scene_specular_faces(scene);
+  if (!clip && settings.specular.enabled && !faces.empty() && settings.specular.depth > 0) {
+    Requirements r;
+    r.stencil_bits = specular_stencil_bits(settings.specular.depth);
+    for (const SpecularFace& f : faces)
+      if (f.shear * settings.specular.shear_scale > 0.0 && settings.specular.translucency_samples > 1)
+        r.accumulation = true;
+    out.push_back({"specular images (reflection.depth=" + std::to_string(settings.specular.depth) + ")", r});
+  }
+  TransparencyOptions topt = settings.transparency_options();
+  topt.opaque_zbuffer = 0;
+  if (clip) {
+    ClipSurfaceOptions co;
+    co.mode = settings.clip_mode;
+    co.transparency = topt;
+    Requirements r;
+    r.depth_buffers = clip_surface_depth_buffers(co);
+    out.push_back({"clipping surface (chapter 8, clip.mode=" + std::string(to_string(settings.clip_mode)) + ")", r});
+    if (settings.clip_mode == ClipMode::Transparent) {
+      topt.opaque_zbuffer = 0;  // kClipDrawBuffer
+      topt.reserved_zbuffer = 1;
+      blended += drawn ? 1 : 0;
+    }
+  }
+  if (blended > 0) out.push_back({technique_name(topt.method), transparency_requirements(topt, blended)});
+  if (settings.soft_samples > 1 || settings.aa_samples > 1) {
+    Requirements r;
+    r.accumulation = true;
+    out.push_back({"jittered frames (soft_shadows.samples, aa.samples)", r});
+  }
+  return out;
+}
+
+HardwareConfig fit_hardware(HardwareConfig hw, const std::vector<TechniqueRequirement>& reqs,
+                            const std::vector<std::string>& pinned) {
+  Requirements u;
+  for (const TechniqueRequirement& t : reqs) {
+    u.depth_buffers = std::max(u.depth_buffers, t.req.depth_buffers);
+    u.stencil_bits = std::max(u.stencil_bits, t.req.stencil_bits);
+    u.color_buffers = std::max(u.color_buffers, t.req.color_buffers);
+    u.accumulation = u.accumulation || t.req.accumulation;
+    u.float_color = u.float_color || t.req.float_color;
+  }
+  auto free = [&](const char* key) { return std::find(pinned.begin(), pinned.end(), key) == pinned.end(); };
+  if (free("depth_buffers")) hw.depth_buffers = u.depth_buffers;
+  if (free("stencil_bits")) hw.stencil_bits = u.stencil_bits;
+  if (free("color_buffers")) hw.color_buffers = u.color_buffers;
+  if (free("color_format")) hw.color_format = u.float_color ? ColorFormat::RGBA32F : ColorFormat::RGBA8;
+  if (free("accum_format"))
+    hw.accum_format = !u.accumulation                        ? AccumFormat::None
+                      : hw.accum_format == AccumFormat::None ? AccumFormat::Int16
+                                                             : hw.accum_format;
+  return hw;
+}
+
 SpecularFace specular_face_of(const Scene& scene, const SceneMesh& mesh, size_t k) {
   const SceneMaterial* sm = material_ptr(scene, mesh);
   if (!sm || !sm->is_specular() || k >= mesh.faces.size())
@@ -373,6 +614,7 @@ SpecularFace specular_face_of(const Scene& scene, const SceneMesh& mesh, size_t 
   f.weight = f.kind == SpecularFaceKind::Refractive ? (sm->transmittance >= 0.0f ? sm->transmittance : sm->transmission)
                                                     : sm->reflectance;
   f.ior = sm->ior;
+  f.tint = glm::dvec3(sm->specular_tint);
   f.fog_distance = sm->translucency_fog;
   f.shear = sm->shear_jitter;
   // Fog towards the glass's own colour in the room's light (the ambient level of the lighting).
@@ -637,6 +879,13 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
     } else {
       draw_opaque_lit(ctx, scene, view, r.lights_used, 0, opaque, r, indirect_of(fs));
     }
+    if (!scene.lines.empty()) {
+      // Level 0's projection again (the specular frame leaves its last level's).
+      ctx.matrix_mode(MatrixMode::Projection);
+      ctx.load_matrix(level0_projection);
+      ctx.matrix_mode(MatrixMode::ModelView);
+      draw_line_sets(ctx, scene, view, settings.point_size, r);
+    }
     if (indirect_of(fs).image_space) {
       // After the frame (level 0's projection again: the specular frame leaves its last level's).
       ctx.matrix_mode(MatrixMode::Projection);
@@ -861,11 +1110,13 @@ SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSet
   // subdivided scene (every pass draws the subdivided meshes: the same depths throughout).
   IndirectLight indirect;
   RadiosityReport report;
-  Scene exposed, refined;
+  Scene prepared, exposed, refined;
   const Scene* use = &input;
+  ScenePreparation preparation;
+  if (prepare_scene(input, settings, ctx.config().width, ctx.config().height, prepared, preparation)) use = &prepared;
   if (settings.exposure != 1.0f) {
     // lighting.exposure: the scene with every light and emission scaled (and the constant ambient).
-    exposed = input;
+    exposed = *use;
     for (SceneLight& l : exposed.lights) l.intensity *= settings.exposure;
     for (SceneMaterial& m : exposed.materials) m.emissive *= settings.exposure;
     use = &exposed;
@@ -916,6 +1167,7 @@ SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSet
     if (progress && frames > 1) progress("frame", f.index + 1, f.count);
   });
   total.radiosity = report;
+  total.prepared = std::move(preparation);
   return total;
 }
 

@@ -14,8 +14,12 @@
 //   marks one or clip.surface names one;
 // - with soft_shadows.samples or aa.samples above 1, whole frames jittered and accumulated
 //   (section 6.1.2, techniques/accumulated_frames.hpp).
+// - lines and points (glTF's LINES, LINE_STRIP, LINE_LOOP and POINTS) after the opaque meshes:
+//   lines with the pipeline's lines, lit in one pass where they have normals and unlit (base
+//   colour x COLOR_0) where they have none, as glTF says; points as screen-aligned squares of
+//   points.size pixels, unlit.
 // Not drawn: blended meshes inside specular images and inside a clipped frame; specular faces in a
-// clipped frame show their own look.
+// clipped frame show their own look; lines and points inside specular images and clipped frames.
 #pragma once
 
 #include <functional>
@@ -41,6 +45,52 @@ struct RadiosityReport {  // the radiosity solution of indirect=radiosity (secti
   double ms = 0.0;
 };
 
+// What render_scene made of the file before drawing it (prepare_scene).
+struct ScenePreparation {
+  std::vector<MaterialDecision> materials;  // specular.auto's candidates (scenes/standard_materials.hpp)
+  bool default_lights = false;              // the scene had no lights: the default rig was added
+  std::string camera;                       // the view: the camera's name, or the framing, or the override
+};
+
+// The scene as the frame draws it, for a width x height image (render_scene and the reference ray
+// tracer call it, so both see one scene):
+// - the camera: camera.index picks the scene camera (moved to the front; an index past the last
+//   is an error naming how many there are); camera.position, camera.target and camera.fov
+//   replace its placement (a scene without cameras starts from framing_camera);
+// - specular.auto: apply_standard_materials;
+// - a scene with something to draw and no lights, with lighting.default_lights on: the default
+//   rig. From the camera (its eye E, looking at the scene's centre C from distance d, right
+//   vector R, up U): a key point light at E + 0.5 d R + 0.5 d U, of intensity 0.8 |key - C|^2
+//   (an illuminance of 0.8 at the centre in onyx's units, section 6.1.1's GL attenuation), and a
+//   fill, a directional light of 0.25 shining from E - d R + 0.2 d U towards C. Both cast
+//   shadows (every light does with shadows.enabled).
+// Returns false (out untouched) when nothing applies: the scene is drawn as it is.
+bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, int height, Scene& out,
+                   ScenePreparation& report);
+
+// One technique's needs of the hardware, as the frame will check them (Context::require).
+struct TechniqueRequirement {
+  std::string technique;
+  Requirements req;
+};
+
+// What render_scene will need for `input` (prepared as prepare_scene does) under `settings` at
+// width x height: the frame itself (one Z buffer, colour buffer 0), shadow volumes (8 stencil
+// bits: the frame counts around SHAD_ZERO and keeps the specular recursion below SHAD_MIN),
+// specular images (specular_stencil_bits of reflection.depth; the accumulation buffer for sheared
+// translucent faces), the transparency method for the blended meshes, a clipping surface, and
+// the jittered frames of soft shadows and antialiasing (the accumulation buffer). Only what the
+// scene has: a scene without lights needs no stencil planes for shadows.
+std::vector<TechniqueRequirement> frame_requirements(const Scene& input, const RenderSettings& settings, int width,
+                                                     int height);
+
+// `hw` with every field a requirement names set to the least that meets them all (colour buffers,
+// Z buffers, stencil bits, RGBA32F colour or RGBA8, the accumulation buffer or none), except the
+// keys in `pinned` (HardwareConfig::set's names, given with --hw), which are kept as they are (a
+// shortfall is then refused by Context::require as before).
+HardwareConfig fit_hardware(HardwareConfig hw, const std::vector<TechniqueRequirement>& reqs,
+                            const std::vector<std::string>& pinned);
+
 struct SceneRenderResult {
   int lights_used = 0;
   int lights_ignored = 0;  // beyond the 8 the lighting unit has
@@ -56,6 +106,9 @@ struct SceneRenderResult {
   ShadowResult shadows;
   int frames = 1;             // accumulated frames (soft shadows, antialiasing)
   RadiosityReport radiosity;  // indirect=radiosity
+  ScenePreparation prepared;  // prepare_scene's report
+  size_t line_segments = 0;   // LINES, LINE_STRIP and LINE_LOOP primitives' segments drawn
+  size_t points = 0;          // POINTS drawn (screen-aligned squares of points.size pixels)
 };
 
 // With soft_shadows.samples or aa.samples above 1: lcm(both) frames accumulated (section 6.1.2);

@@ -2,6 +2,7 @@
 #include "techniques/frame/settings.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -154,6 +155,33 @@ struct Text {
   std::string expected() const { return std::string(expects); }
 };
 
+// Three finite numbers separated by commas: a world position ("1.5,2,-3").
+struct Point {
+  using type = glm::dvec3;
+  static constexpr SettingType kType = SettingType::Point;
+  std::optional<glm::dvec3> parse(std::string_view v) const {
+    glm::dvec3 p(0.0);
+    size_t start = 0;
+    for (int i = 0; i < 3; ++i) {
+      const size_t comma = i < 2 ? v.find(',', start) : v.size();
+      if (comma == std::string_view::npos) return std::nullopt;
+      const std::string text(v.substr(start, comma - start));
+      char* end = nullptr;
+      const double x = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0' || !std::isfinite(x) || std::abs(x) > 1e30) return std::nullopt;
+      p[i] = x;
+      start = comma + 1;
+    }
+    return p;
+  }
+  std::string write(const glm::dvec3& p) const {
+    return format_number(p.x) + "," + format_number(p.y) + "," + format_number(p.z);
+  }
+  std::vector<std::string> words() const { return {}; }
+  std::string values() const { return "X,Y,Z"; }
+  std::string expected() const { return "three finite numbers X,Y,Z"; }
+};
+
 template <typename T>
 struct is_optional : std::false_type {};
 template <typename T>
@@ -275,6 +303,17 @@ std::vector<SettingGroup> make_table() {
                "specular.enabled", OnOff{},
                "the specular images of mirrors, partially specular and refractive faces; off draws every face with "
                "its own look"),
+           field<&S::materials, &StandardMaterialRules::enabled>(
+               "specular.auto", OnOff{},
+               "glTF's standard materials as specular surfaces where extras.onyx names none (docs/scenes.md): a "
+               "planar metal of low roughness is a mirror, a planar low-roughness dielectric partially specular, a "
+               "KHR_materials_transmission surface refractive (with KHR_materials_volume) or thin-walled glass"),
+           field<&S::materials, &StandardMaterialRules::min_metallic>(
+               "specular.auto_metallic", Real<float>{0.0, 1.0},
+               "with specular.auto: the metallic factor from which a smooth planar surface is a mirror"),
+           field<&S::materials, &StandardMaterialRules::max_roughness>(
+               "specular.auto_roughness", Real<float>{0.0, 1.0},
+               "with specular.auto: the roughness up to which a planar surface is a mirror or partially specular"),
            field<&S::specular, &SpecularOptions::cull>(
                "specular.cull", OnOff{},
                "a face whose mask draws nothing (an occlusion query) spawns no image; off draws every image the "
@@ -345,6 +384,10 @@ std::vector<SettingGroup> make_table() {
            field<&S::exposure>("lighting.exposure", Real<float>{1e-6, 1e6},
                                "every light's intensity, every emission and the constant ambient scaled by this: the "
                                "image's exposure before the clamp to [0, 1]"),
+           field<&S::default_lights>(
+               "lighting.default_lights", OnOff{},
+               "a scene without lights gets onyx's default rig (docs/scenes.md): a key light over the camera's "
+               "shoulder, casting shadows, and a dimmer fill from the other side; off: ambient light only"),
            field<&S::soft_samples>("soft_shadows.samples", IntRange<>{1, kMaxSamplePatternSize},
                                    "jittered light positions per point light (1: hard shadows); the frames are "
                                    "accumulated (section 6.1.2; needs the accumulation buffer)"),
@@ -385,6 +428,23 @@ std::vector<SettingGroup> make_table() {
                "seed", IntRange<uint64_t>{0, std::numeric_limits<uint64_t>::max()},
                "the seed of every stochastic choice (translucency shears, stratified and halton patterns, form-factor "
                "rays)"),
+       }},
+      {"The camera, lines and points (docs/scenes.md)",
+       "the scenes",
+       {
+           field<&S::camera_index>("camera.index", IntRange<>{0, 1 << 20},
+                                   "the scene camera looked through, in the order the nodes are walked (--camera N); "
+                                   "a scene without cameras is framed whole"),
+           field<&S::camera_position>("camera.position", OrWord<Point, std::optional<glm::dvec3>>{{}, "scene", {}},
+                                      "the eye's world position; scene: the camera's own (or the framing's)"),
+           field<&S::camera_target>("camera.target", OrWord<Point, std::optional<glm::dvec3>>{{}, "scene", {}},
+                                    "the world point looked at (up is +Y); scene: along the camera's own view"),
+           field<&S::camera_fov>("camera.fov", OrWord<Real<double>>{{1.0, 179.0}, "scene", -1.0},
+                                 "the vertical field of view in degrees (a perspective camera); scene: the camera's "
+                                 "own"),
+           field<&S::point_size>("points.size", Real<double>{0.5, 64.0},
+                                 "the side in pixels of the screen-aligned square a glTF POINTS primitive draws per "
+                                 "point"),
        }},
       {"The reference ray tracer (docs/reference.md)",
        "onyx reference (onyx render ignores them)",

@@ -12,7 +12,10 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/glm.hpp>
+
 #include "pipeline/api.hpp"
+#include "scenes/standard_materials.hpp"
 #include "techniques/clip_surface.hpp"
 #include "techniques/front_to_back.hpp"
 #include "techniques/sample_pattern.hpp"
@@ -88,7 +91,8 @@ struct RenderSettings {
   float clip_alpha = 0.3f;              // clip.alpha: opacity of the geometry a transparency surface reveals
   bool clip_wireframe = true;           // clip.wireframe
   // ---- specular surfaces (chapter 3), scenes only ----
-  SpecularOptions specular;  // specular.enabled, reflection.depth, refraction.*, translucency.*, seed
+  SpecularOptions specular;         // specular.enabled, reflection.depth, refraction.*, translucency.*, seed
+  StandardMaterialRules materials;  // specular.auto, specular.auto_metallic, specular.auto_roughness
   // ---- shadow volumes (chapter 4), scenes only ----
   ShadowOptions shadows;      // shadows.enabled, shadows.method, shadows.two_sided, soft_shadows.jitter
   bool light_volumes = true;  // light_volumes.enabled: light from mirrors and through glass (section 4.3)
@@ -115,6 +119,13 @@ struct RenderSettings {
   RadiosityApply radiosity_apply = RadiosityApply::Vertex;  // radiosity.apply
   bool radiosity_ambient = true;  // radiosity.ambient: Cohen et al.'s estimate of the unshot light added
   float exposure = 1.0f;          // lighting.exposure: every light, emission and the ambient scaled
+  bool default_lights = true;     // lighting.default_lights: a scene without lights gets the default rig
+  // ---- the camera, scenes only (scenes/conventions.hpp) ----
+  int camera_index = 0;                       // camera.index (--camera N): the scene camera looked through
+  std::optional<glm::dvec3> camera_position;  // camera.position=X,Y,Z (world); none: the camera's own
+  std::optional<glm::dvec3> camera_target;    // camera.target=X,Y,Z (world); none: along the camera's view
+  double camera_fov = -1.0;                   // camera.fov: vertical, degrees; -1: the camera's own
+  double point_size = 3.0;                    // points.size: a POINTS primitive's squares, pixels
   // ---- the reference ray tracer (bench/reference: onyx reference), ignored by onyx render ----
   ReferenceIndirect reference_indirect = ReferenceIndirect::Auto;  // reference.indirect
   int reference_bounces = 2;             // reference.bounces: diffuse bounces of reference.indirect=path, 1..16
@@ -134,10 +145,10 @@ struct RenderSettings {
 // ---- the settings table ----
 
 // What a key takes (the "type" column of docs/settings.md).
-enum class SettingType : uint8_t { Bool, Integer, Number, Choice, Text };
+enum class SettingType : uint8_t { Bool, Integer, Number, Choice, Text, Point };
 inline constexpr EnumName<SettingType> kSettingTypeNames[]{
     {SettingType::Bool, "bool"},     {SettingType::Integer, "integer"}, {SettingType::Number, "number"},
-    {SettingType::Choice, "choice"}, {SettingType::Text, "text"},
+    {SettingType::Choice, "choice"}, {SettingType::Text, "text"},       {SettingType::Point, "point"},
 };
 constexpr EnumNames<SettingType> enum_names(SettingType) { return {kSettingTypeNames}; }
 
