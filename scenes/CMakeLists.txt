@@ -1,7 +1,8 @@
-# The scene suite generator: glm and nlohmann_json only (no pipeline), so make_scenes builds on
-# its own; onyx_scenes carries it too (PUBLIC), so whatever links onyx_scenes can regenerate.
-add_library(onyx_scene_suite STATIC scene_suite.cpp)
-target_link_libraries(onyx_scene_suite PUBLIC glm::glm PRIVATE onyx_options nlohmann_json::nlohmann_json)
+# The scene generators (the bundled suite and the plain-glTF corpus, on their shared writer): glm
+# and nlohmann_json only (no pipeline), so make_scenes builds on its own; onyx_scenes carries them
+# too (PUBLIC), so whatever links onyx_scenes can regenerate.
+add_library(onyx_scene_suite STATIC gltf_writer.cpp scene_suite.cpp plain_suite.cpp)
+target_link_libraries(onyx_scene_suite PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE onyx_options)
 target_include_directories(onyx_scene_suite PUBLIC ${CMAKE_SOURCE_DIR})
 add_executable(make_scenes make_scenes.cpp)
 target_link_libraries(make_scenes PRIVATE onyx_scene_suite onyx_options)

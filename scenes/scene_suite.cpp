@@ -4,95 +4,15 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <set>
-#include <stdexcept>
 
-#include <glm/glm.hpp>
-#include <glm/gtc/quaternion.hpp>
-#include <nlohmann/json.hpp>
+#include "scenes/gltf_writer.hpp"
 
 namespace onyx {
 namespace {
 
-using json = nlohmann::json;
 using glm::dvec2;
 using glm::dvec3;
-
-constexpr double kPi = 3.14159265358979323846;
-
-// ---- encodings ----
-
-uint32_t crc32(const unsigned char* p, size_t n) {
-  static const std::array<uint32_t, 256> table = [] {
-    std::array<uint32_t, 256> tb{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      tb[i] = c;
-    }
-    return tb;
-  }();
-  uint32_t c = 0xFFFFFFFFu;
-  for (size_t i = 0; i < n; ++i) c = table[(c ^ p[i]) & 0xFFu] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
-}
-
-void put_be32(std::vector<unsigned char>& out, uint32_t v) {
-  for (int s = 24; s >= 0; s -= 8) out.push_back(static_cast<unsigned char>((v >> s) & 0xFFu));
-}
-
-void png_chunk(std::vector<unsigned char>& out, const char* type, const std::vector<unsigned char>& data) {
-  put_be32(out, static_cast<uint32_t>(data.size()));
-  std::vector<unsigned char> body(type, type + 4);
-  body.insert(body.end(), data.begin(), data.end());
-  out.insert(out.end(), body.begin(), body.end());
-  put_be32(out, crc32(body.data(), body.size()));
-}
-
-// An RGB8 image (row 0 at the top, as PNG stores it) as a PNG: zlib with stored (uncompressed)
-// deflate blocks.
-std::vector<unsigned char> png_rgb(uint32_t w, uint32_t h, const std::vector<unsigned char>& rgb) {
-  std::vector<unsigned char> raw;
-  for (uint32_t y = 0; y < h; ++y) {
-    raw.push_back(0);  // filter: none
-    raw.insert(raw.end(), rgb.begin() + static_cast<std::ptrdiff_t>(y * w * 3),
-               rgb.begin() + static_cast<std::ptrdiff_t>((y + 1) * w * 3));
-  }
-  std::vector<unsigned char> z = {0x78, 0x01};
-  for (size_t off = 0; off < raw.size() || off == 0; off += 65535) {
-    const size_t n = std::min<size_t>(65535, raw.size() - off);
-    const bool last = off + n >= raw.size();
-    z.push_back(last ? 1 : 0);
-    const auto len = static_cast<uint16_t>(n);
-    const auto nlen = static_cast<uint16_t>(~len);
-    z.push_back(static_cast<unsigned char>(len & 0xFFu));
-    z.push_back(static_cast<unsigned char>(len >> 8));
-    z.push_back(static_cast<unsigned char>(nlen & 0xFFu));
-    z.push_back(static_cast<unsigned char>(nlen >> 8));
-    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(off),
-             raw.begin() + static_cast<std::ptrdiff_t>(off + n));
-    if (last) break;
-  }
-  uint32_t a = 1, b = 0;
-  for (unsigned char c : raw) {
-    a = (a + c) % 65521u;
-    b = (b + a) % 65521u;
-  }
-  put_be32(z, (b << 16) | a);
-
-  std::vector<unsigned char> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  std::vector<unsigned char> ihdr;
-  put_be32(ihdr, w);
-  put_be32(ihdr, h);
-  ihdr.insert(ihdr.end(), {8, 2, 0, 0, 0});  // 8 bits, RGB, deflate, adaptive filters, no interlace
-  png_chunk(out, "IHDR", ihdr);
-  png_chunk(out, "IDAT", z);
-  png_chunk(out, "IEND", {});
-  return out;
-}
+using namespace gltf_writer;  // the generators' shared writer (scenes/gltf_writer.hpp)
 
 // 16x16 stained glass: coloured panes separated by dark lead lines.
 std::vector<unsigned char> stained_glass_png() {
@@ -120,78 +40,6 @@ std::vector<unsigned char> checker_png(const std::array<unsigned char, 3>& c0, c
 }
 
 // ---- geometry (world space, double until written) ----
-
-struct Mesh {
-  std::vector<dvec3> pos, nrm;
-  std::vector<dvec2> uv;
-  std::vector<uint32_t> idx;
-
-  uint32_t vertex(const dvec3& p, const dvec3& n, const dvec2& t) {
-    pos.push_back(p);
-    nrm.push_back(glm::normalize(n));
-    uv.push_back(t);
-    return static_cast<uint32_t>(pos.size() - 1);
-  }
-  // Counter-clockwise seen from the side the vertex normals point to (flips it otherwise).
-  void triangle(uint32_t a, uint32_t b, uint32_t c) {
-    const dvec3 fn = glm::cross(pos[b] - pos[a], pos[c] - pos[a]);
-    if (glm::dot(fn, nrm[a] + nrm[b] + nrm[c]) < 0.0) std::swap(b, c);
-    idx.insert(idx.end(), {a, b, c});
-  }
-};
-
-// A rectangle: centre c, unit normal n (its front), half width hw along u = cross(up, n) and
-// half height hh along v = cross(n, u); texture coordinates 0..1.
-void add_quad(Mesh& m, const dvec3& c, const dvec3& n_in, const dvec3& up, double hw, double hh) {
-  const dvec3 n = glm::normalize(n_in);
-  const dvec3 u = glm::normalize(glm::cross(up, n));
-  const dvec3 v = glm::normalize(glm::cross(n, u));
-  const uint32_t a = m.vertex(c - u * hw - v * hh, n, {0, 0});
-  const uint32_t b = m.vertex(c + u * hw - v * hh, n, {1, 0});
-  const uint32_t d = m.vertex(c + u * hw + v * hh, n, {1, 1});
-  const uint32_t e = m.vertex(c - u * hw + v * hh, n, {0, 1});
-  m.triangle(a, b, d);
-  m.triangle(a, d, e);
-}
-
-// add_quad cut into nx x ny cells: a receiver the per-vertex (Gouraud) lighting can shade, and
-// whose shadows (chapter 4) the light passes can show.
-void add_grid(Mesh& m, const dvec3& c, const dvec3& n_in, const dvec3& up, double hw, double hh, int nx, int ny) {
-  const dvec3 n = glm::normalize(n_in);
-  const dvec3 u = glm::normalize(glm::cross(up, n));
-  const dvec3 v = glm::normalize(glm::cross(n, u));
-  std::vector<uint32_t> id;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) {
-      const double s = static_cast<double>(i) / nx, t = static_cast<double>(j) / ny;
-      id.push_back(m.vertex(c + u * (hw * (2 * s - 1)) + v * (hh * (2 * t - 1)), n, {s, t}));
-    }
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const uint32_t a = id[static_cast<size_t>(j * (nx + 1) + i)], b = a + 1;
-      const uint32_t e = id[static_cast<size_t>((j + 1) * (nx + 1) + i)], d = e + 1;
-      m.triangle(a, b, d);
-      m.triangle(a, d, e);
-    }
-}
-
-dvec3 up_for(const dvec3& n) { return std::abs(n.y) > 0.9 ? dvec3(0, 0, -1) : dvec3(0, 1, 0); }
-
-// An axis-aligned box (outward faces); open_top leaves out the +Y face (not manifold).
-void add_box(Mesh& m, const dvec3& c, const dvec3& h, bool open_top = false) {
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int s = -1; s <= 1; s += 2) {
-      if (open_top && axis == 1 && s == 1) continue;
-      dvec3 n(0.0);
-      n[axis] = s;
-      const dvec3 up = up_for(n);
-      const dvec3 u = glm::normalize(glm::cross(up, n));
-      const dvec3 v = glm::cross(n, u);
-      const double hw = std::abs(glm::dot(u, h)), hh = std::abs(glm::dot(v, h));
-      add_quad(m, c + n * h[axis], n, up, hw, hh);
-    }
-  }
-}
 
 // A UV sphere: triangle fans at the poles, so no triangle is degenerate.
 void add_sphere(Mesh& m, const dvec3& c, double r, uint32_t slices, uint32_t stacks) {
@@ -295,179 +143,73 @@ void add_shade(Mesh& m, const dvec3& c, double r0, double y0, double r1, double 
   }
 }
 
-// ---- the glTF writer ----
-
-double round6(double x) {
-  const double r = std::round(x * 1e6) / 1e6;
-  return r == 0.0 ? 0.0 : r;  // no -0
-}
-
-json vec(const dvec3& v) { return json::array({round6(v.x), round6(v.y), round6(v.z)}); }
+// ---- the glTF writer: world-space meshes on nodes without transforms, onyx's extras ----
 
 class Gltf {
  public:
-  int material(json m) {
-    if (m.contains("extensions")) {
-      for (auto& [k, v] : m["extensions"].items()) extensions_.insert(k);
-    }
-    textured_.push_back(m["pbrMetallicRoughness"].contains("baseColorTexture"));
-    materials_.push_back(std::move(m));
-    return static_cast<int>(materials_.size() - 1);
-  }
+  int material(json m) { return doc_.material(std::move(m)); }
 
   int texture(const std::vector<unsigned char>& png) {
-    if (samplers_.empty()) {
-      samplers_.push_back({{"magFilter", 9729}, {"minFilter", 9729}, {"wrapS", 10497}, {"wrapT", 10497}});
-    }
-    images_.push_back({{"mimeType", "image/png"}, {"uri", "data:image/png;base64," + base64_encode(png)}});
-    textures_.push_back({{"sampler", 0}, {"source", images_.size() - 1}});
-    return static_cast<int>(textures_.size() - 1);
+    return doc_.texture(png, {{"magFilter", 9729}, {"minFilter", 9729}, {"wrapS", 10497}, {"wrapT", 10497}});
   }
 
   // `extras`: the glTF mesh's extras (null: none).
   void mesh(const std::string& name, const Mesh& m, int mat, const json& extras = nullptr) {
     std::vector<float> p, n, t;
-    json lo = json::array(), hi = json::array();
-    std::array<float, 3> mn{}, mx{};
     for (size_t i = 0; i < m.pos.size(); ++i) {
       for (int k = 0; k < 3; ++k) {
-        const float pf = static_cast<float>(m.pos[i][k]) + 0.0f;  // + 0.0f: no -0
-        p.push_back(pf);
+        p.push_back(static_cast<float>(m.pos[i][k]) + 0.0f);  // + 0.0f: no -0
         n.push_back(static_cast<float>(m.nrm[i][k]) + 0.0f);
-        mn[static_cast<size_t>(k)] = i == 0 ? pf : std::min(mn[static_cast<size_t>(k)], pf);
-        mx[static_cast<size_t>(k)] = i == 0 ? pf : std::max(mx[static_cast<size_t>(k)], pf);
       }
       t.push_back(static_cast<float>(m.uv[i].x));
       t.push_back(static_cast<float>(m.uv[i].y));
     }
-    for (int k = 0; k < 3; ++k) {
-      lo.push_back(double{mn[static_cast<size_t>(k)]});
-      hi.push_back(double{mx[static_cast<size_t>(k)]});
-    }
-    const size_t count = m.pos.size();
-    json pa = accessor(view(p.data(), p.size() * 4, 34962), 5126, count, "VEC3");
-    pa["min"] = lo;
-    pa["max"] = hi;
-    accessors_.push_back(pa);
-    const size_t ip = accessors_.size() - 1;
-    accessors_.push_back(accessor(view(n.data(), n.size() * 4, 34962), 5126, count, "VEC3"));
-    const size_t in = accessors_.size() - 1;
+    json attributes = {{"POSITION", doc_.floats(p, "VEC3", 34962, true)},
+                       {"NORMAL", doc_.floats(n, "VEC3", 34962, false)}};
     // TEXCOORD_0 only where a texture reads it.
-    const bool with_uv = textured_[static_cast<size_t>(mat)];
-    size_t it = 0;
-    if (with_uv) {
-      accessors_.push_back(accessor(view(t.data(), t.size() * 4, 34962), 5126, count, "VEC2"));
-      it = accessors_.size() - 1;
-    }
-    accessors_.push_back(accessor(view(m.idx.data(), m.idx.size() * 4, 34963), 5125, m.idx.size(), "SCALAR"));
-    const size_t ii = accessors_.size() - 1;
-    json attributes = {{"POSITION", ip}, {"NORMAL", in}};
-    if (with_uv) attributes["TEXCOORD_0"] = it;
-    json prim = {{"attributes", attributes}, {"indices", ii}, {"material", mat}, {"mode", 4}};
+    if (doc_.textured(mat)) attributes["TEXCOORD_0"] = doc_.floats(t, "VEC2", 34962, false);
+    json prim = {{"attributes", attributes}, {"indices", doc_.indices(m.idx, 5125)}, {"material", mat}, {"mode", 4}};
     json mesh = {{"name", name}, {"primitives", json::array({prim})}};
     if (!extras.is_null()) mesh["extras"] = extras;
-    meshes_.push_back(mesh);
-    nodes_.push_back({{"name", name}, {"mesh", meshes_.size() - 1}});
+    doc_.node({{"name", name}, {"mesh", doc_.mesh(mesh)}});
   }
 
   void point_light(const std::string& name, const dvec3& p, const dvec3& color, double intensity) {
-    lights_.push_back({{"name", name}, {"type", "point"}, {"color", vec(color)}, {"intensity", intensity}});
-    light_node(name, p, nullptr);
+    light_node(name, p, nullptr,
+               doc_.light({{"name", name}, {"type", "point"}, {"color", vec(color)}, {"intensity", intensity}}));
   }
 
   void spot_light(const std::string& name, const dvec3& p, const dvec3& target, const dvec3& color, double intensity,
                   double inner, double outer) {
-    lights_.push_back({{"name", name},
-                       {"type", "spot"},
-                       {"color", vec(color)},
-                       {"intensity", intensity},
-                       {"spot", {{"innerConeAngle", inner}, {"outerConeAngle", outer}}}});
-    light_node(name, p, &target);
+    light_node(name, p, &target,
+               doc_.light({{"name", name},
+                           {"type", "spot"},
+                           {"color", vec(color)},
+                           {"intensity", intensity},
+                           {"spot", {{"innerConeAngle", inner}, {"outerConeAngle", outer}}}}));
   }
 
   void camera(const std::string& name, const dvec3& eye, const dvec3& target, double yfov) {
-    cameras_.push_back(
+    const size_t c = doc_.camera(
         {{"name", name},
          {"type", "perspective"},
          {"perspective", {{"aspectRatio", round6(4.0 / 3.0)}, {"yfov", yfov}, {"znear", 0.05}, {"zfar", 100.0}}}});
-    json node = {{"name", name},
-                 {"camera", cameras_.size() - 1},
-                 {"translation", vec(eye)},
-                 {"rotation", look_rotation(eye, target)}};
-    nodes_.push_back(node);
+    doc_.node(
+        {{"name", name}, {"camera", c}, {"translation", vec(eye)}, {"rotation", quat(look_rotation(eye, target))}});
   }
 
-  std::string finish(const std::string& scene_name) const {
-    json root;
-    root["asset"] = {{"version", "2.0"}, {"generator", "onyx scenes/make_scenes"}};
-    std::vector<unsigned char> bin = bin_;
-    root["buffers"] = json::array(
-        {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64_encode(bin)}}});
-    root["bufferViews"] = views_;
-    root["accessors"] = accessors_;
-    root["meshes"] = meshes_;
-    root["materials"] = materials_;
-    root["nodes"] = nodes_;
-    if (!cameras_.empty()) root["cameras"] = cameras_;
-    if (!images_.empty()) {
-      root["images"] = images_;
-      root["textures"] = textures_;
-      root["samplers"] = samplers_;
-    }
-    std::set<std::string> ext = extensions_;
-    if (!lights_.empty()) {
-      root["extensions"] = {{"KHR_lights_punctual", {{"lights", lights_}}}};
-      ext.insert("KHR_lights_punctual");
-    }
-    if (!ext.empty()) root["extensionsUsed"] = json(std::vector<std::string>(ext.begin(), ext.end()));
-    json all = json::array();
-    for (size_t i = 0; i < nodes_.size(); ++i) all.push_back(i);
-    root["scene"] = 0;
-    root["scenes"] = json::array({{{"name", scene_name}, {"nodes", all}}});
-    return root.dump(1) + "\n";
-  }
+  std::string finish(const std::string& scene_name) const { return doc_.finish("onyx scenes/make_scenes", scene_name); }
 
  private:
-  size_t view(const void* data, size_t bytes, int target) {
-    while (bin_.size() % 4 != 0) bin_.push_back(0);
-    const size_t off = bin_.size();
-    bin_.resize(off + bytes);
-    std::memcpy(bin_.data() + off, data, bytes);
-    views_.push_back({{"buffer", 0}, {"byteOffset", off}, {"byteLength", bytes}, {"target", target}});
-    return views_.size() - 1;
+  void light_node(const std::string& name, const dvec3& p, const dvec3* target, size_t light) {
+    json node = {
+        {"name", name}, {"translation", vec(p)}, {"extensions", {{"KHR_lights_punctual", {{"light", light}}}}}};
+    if (target != nullptr) node["rotation"] = quat(look_rotation(p, *target));
+    doc_.node(node);
   }
 
-  static json accessor(size_t v, int component, size_t count, const char* type) {
-    return {{"bufferView", v}, {"componentType", component}, {"count", count}, {"type", type}};
-  }
-
-  // The rotation taking the node's -Z to (target - eye), +Y kept as up as possible.
-  static json look_rotation(const dvec3& eye, const dvec3& target) {
-    const dvec3 f = glm::normalize(target - eye);
-    const dvec3 up = std::abs(f.y) > 0.99 ? dvec3(0, 0, -1) : dvec3(0, 1, 0);
-    const dvec3 r = glm::normalize(glm::cross(f, up));
-    const dvec3 u = glm::cross(r, f);
-    const glm::dquat q = glm::normalize(glm::quat_cast(glm::dmat3(r, u, -f)));
-    return json::array({round6(q.x), round6(q.y), round6(q.z), round6(q.w)});
-  }
-
-  void light_node(const std::string& name, const dvec3& p, const dvec3* target) {
-    json node = {{"name", name},
-                 {"translation", vec(p)},
-                 {"extensions", {{"KHR_lights_punctual", {{"light", lights_.size() - 1}}}}}};
-    if (target != nullptr) node["rotation"] = look_rotation(p, *target);
-    nodes_.push_back(node);
-  }
-
-  std::vector<unsigned char> bin_;
-  json views_ = json::array(), accessors_ = json::array(), meshes_ = json::array();
-  json materials_ = json::array(), nodes_ = json::array(), cameras_ = json::array();
-  json images_ = json::array(), textures_ = json::array(), samplers_ = json::array();
-  json lights_ = json::array();
-  std::set<std::string> extensions_;
-  std::vector<bool> textured_;  // per material: has a baseColorTexture
+  Document doc_;
 };
-
 json pbr(const std::string& name, const dvec3& c, double alpha = 1.0, double metallic = 0.0, double roughness = 0.8) {
   return {
       {"name", name},
@@ -738,60 +480,16 @@ std::string brdf() {
   return g.finish("brdf");
 }
 
+const std::vector<NamedScene> kScenes = {{"bathroom", bathroom}, {"mirrors", mirrors}, {"glass-stack", glass_stack},
+                                         {"shadows", shadows},   {"frosted", frosted}, {"clip-probe", clip_probe},
+                                         {"brdf", brdf}};
+
 }  // namespace
 
-std::string base64_encode(const std::vector<unsigned char>& in) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((in.size() + 2) / 3 * 4);
-  size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {
-    const unsigned v = (unsigned{in[i]} << 16) | (unsigned{in[i + 1]} << 8) | in[i + 2];
-    out += t[(v >> 18) & 63];
-    out += t[(v >> 12) & 63];
-    out += t[(v >> 6) & 63];
-    out += t[v & 63];
-  }
-  if (i + 1 == in.size()) {
-    const unsigned v = unsigned{in[i]} << 16;
-    out += t[(v >> 18) & 63];
-    out += t[(v >> 12) & 63];
-    out += "==";
-  } else if (i + 2 == in.size()) {
-    const unsigned v = (unsigned{in[i]} << 16) | (unsigned{in[i + 1]} << 8);
-    out += t[(v >> 18) & 63];
-    out += t[(v >> 12) & 63];
-    out += t[(v >> 6) & 63];
-    out += '=';
-  }
-  return out;
-}
+std::vector<std::string> scene_suite_names() { return scene_names(kScenes); }
 
-std::vector<std::string> scene_suite_names() {
-  return {"bathroom", "mirrors", "glass-stack", "shadows", "frosted", "clip-probe", "brdf"};
-}
+std::string scene_suite_gltf(const std::string& name) { return scene_gltf(kScenes, name, "suite scene"); }
 
-std::string scene_suite_gltf(const std::string& name) {
-  if (name == "bathroom") return bathroom();
-  if (name == "mirrors") return mirrors();
-  if (name == "glass-stack") return glass_stack();
-  if (name == "shadows") return shadows();
-  if (name == "frosted") return frosted();
-  if (name == "clip-probe") return clip_probe();
-  if (name == "brdf") return brdf();
-  throw std::invalid_argument("unknown suite scene '" + name + "'");
-}
-
-void write_scene_suite(const std::string& dir) {
-  std::filesystem::create_directories(dir);
-  for (const std::string& name : scene_suite_names()) {
-    const std::string text = scene_suite_gltf(name);
-    const std::string path = (std::filesystem::path(dir) / (name + ".gltf")).string();
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) throw std::runtime_error(path + ": cannot write");
-  }
-}
+void write_scene_suite(const std::string& dir) { write_scenes(dir, kScenes); }
 
 }  // namespace onyx

@@ -6,7 +6,8 @@
 // geometry is computed in double and rounded to float once, the JSON is nlohmann's sorted-key
 // dump with shortest round-trip number formatting, nothing depends on time or the environment).
 //
-// This code depends on glm and nlohmann_json only (not on the pipeline or the loader).
+// This code depends on glm and nlohmann_json only (not on the pipeline or the loader); what it
+// shares with the plain-glTF corpus (scenes/plain_suite.hpp) is in scenes/gltf_writer.hpp.
 #pragma once
 
 #include <string>
@@ -23,8 +24,5 @@ std::string scene_suite_gltf(const std::string& name);
 
 // Writes every scene as DIR/<name>.gltf (creating DIR). Throws std::runtime_error on an I/O error.
 void write_scene_suite(const std::string& dir);
-
-// Standard base64 (RFC 4648, with padding), as glTF data: URIs use it.
-std::string base64_encode(const std::vector<unsigned char>& in);
 
 }  // namespace onyx

@@ -12,7 +12,7 @@
 
 #include "framebuffer/error.hpp"
 #include "scenes/gltf_loader.hpp"
-#include "scenes/scene_suite.hpp"
+#include "scenes/gltf_writer.hpp"
 
 namespace onyx {
 namespace {

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Validates every scenes/data/*.gltf with the Khronos glTF validator (npm package gltf-validator).
+# Validates every scenes/data/*.gltf (the bundled suite) and scenes/data/plain/*.gltf (the
+# plain-glTF corpus) with the Khronos glTF validator (npm package gltf-validator).
 # usage: validate_scenes.sh [SOURCE_DIR] [BUILD_DIR]
-# The package is installed once into BUILD_DIR/npm. One line per file; non-zero exit if any file
-# has an error (warnings and infos are printed but do not fail).
+# The package is installed once into BUILD_DIR/npm. One line per file, then each warning; non-zero
+# exit if any file has an error (warnings, infos and hints are counted but do not fail; VERBOSE=1
+# lists them all).
 set -euo pipefail
 SRC="${1:-$(cd "$(dirname "$0")/.." && pwd)}"
 BUILD_DIR="${2:-${BUILD_DIR:-$SRC/build}}"
@@ -19,11 +21,13 @@ if [ ! -f "$NPM_DIR/node_modules/gltf-validator/package.json" ]; then
   npm install --silent --no-audit --no-fund --prefix "$NPM_DIR" gltf-validator >&2
 fi
 shopt -s nullglob
-files=("$SRC"/scenes/data/*.gltf)
-if [ ${#files[@]} -eq 0 ]; then
-  echo "no scenes/data/*.gltf under $SRC" >&2
+suite=("$SRC"/scenes/data/*.gltf)
+plain=("$SRC"/scenes/data/plain/*.gltf)
+if [ ${#suite[@]} -eq 0 ] || [ ${#plain[@]} -eq 0 ]; then
+  echo "no scenes/data/*.gltf or no scenes/data/plain/*.gltf under $SRC" >&2
   exit 1
 fi
+files=("${suite[@]}" "${plain[@]}")
 NODE_PATH="$NPM_DIR/node_modules" node - "${files[@]}" <<'JS'
 const fs = require('fs');
 const path = require('path');
@@ -42,13 +46,13 @@ const validator = require('gltf-validator');
         }),
       });
       const is = report.issues;
-      console.log(`${path.basename(file)}: ${is.numErrors} errors, ${is.numWarnings} warnings, ${is.numInfos} infos, ${is.numHints} hints`);
+      console.log(`${path.relative(path.join(dir, path.basename(dir) === 'plain' ? '..' : ''), file)}: ${is.numErrors} errors, ${is.numWarnings} warnings, ${is.numInfos} infos, ${is.numHints} hints`);
       for (const m of is.messages) {
         if (m.severity <= (process.env.VERBOSE ? 3 : 1)) console.log(`  ${['error', 'warning', 'info', 'hint'][m.severity]} ${m.code} ${m.pointer || ''}: ${m.message}`);
       }
       if (is.numErrors > 0) failed++;
     } catch (e) {
-      console.log(`${path.basename(file)}: validator failed: ${e}`);
+      console.log(`${file}: validator failed: ${e}`);
       failed++;
     }
   }
