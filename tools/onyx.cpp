@@ -403,7 +403,8 @@ int render(int argc, char** argv) {
                             {"radius", s.soft_radius}};
       il["aa"] = {{"samples", s.aa_samples}, {"pattern", to_string(s.aa_pattern)}};
       il["indirect"] = to_string(s.indirect);
-      il["exposure"] = s.exposure;
+      il["exposure"] = sr.prepared.exposure;
+      il["exposure_auto"] = s.exposure < 0.0f;
       if (s.indirect == IndirectTerm::Radiosity) {
         il["radiosity"] = {{"patches", sr.radiosity.patches},
                            {"shots", sr.radiosity.shots},
@@ -595,7 +596,7 @@ int reference(int argc, char** argv) {
                  {"shadow", r.rays.shadow}, {"indirect", r.rays.indirect}, {"glossy", r.rays.glossy}};
     j["settings"] = {{"reflection_depth", m.depth},
                      {"lighting_model", to_string(settings.lighting_model)},
-                     {"exposure", settings.exposure},
+                     {"exposure", m.exposure},
                      {"indirect", to_string(m.indirect)},
                      {"ambient", m.ambient},
                      {"bounces", m.bounces},

@@ -234,7 +234,8 @@ void ReferenceRayCounts::add(const ReferenceRayCounts& o) {
 }
 
 struct ReferenceTracer::Impl {
-  Scene scene;  // lighting.exposure applied
+  Scene scene;            // lighting.exposure applied
+  float exposure = 1.0f;  // lighting.exposure as used (auto resolved)
   RenderSettings settings;
   int width = 0, height = 0;
   ReferenceModel model;
@@ -472,8 +473,9 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& s, i
   // The scene as render_scene prepares it (camera.*, specular.auto, the default lights).
   ScenePreparation preparation;
   if (!prepare_scene(input, s, w, h, scene, preparation)) scene = input;
-  for (SceneLight& l : scene.lights) l.intensity *= s.exposure;
-  for (SceneMaterial& m : scene.materials) m.emissive *= s.exposure;
+  exposure = preparation.exposure;
+  for (SceneLight& l : scene.lights) l.intensity *= exposure;
+  for (SceneMaterial& m : scene.materials) m.emissive *= exposure;
   lighting_model = s.lighting_model;
 
   ReferenceIndirect indirect = s.reference_indirect;
@@ -482,12 +484,13 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& s, i
                : s.indirect == IndirectTerm::Radiosity ? ReferenceIndirect::Path
                                                        : ReferenceIndirect::Constant;
   model.indirect = indirect;
-  ambient = indirect == ReferenceIndirect::Constant ? kConstantAmbient * s.exposure : 0.0f;
+  ambient = indirect == ReferenceIndirect::Constant ? kConstantAmbient * exposure : 0.0f;
   model.ambient = ambient;
   model.bounces = indirect == ReferenceIndirect::Path ? s.reference_bounces : 0;
   model.glossy = s.reference_glossy;
   model.blend_shadows = s.reference_blend_shadows;
   model.depth = s.specular.enabled ? s.specular.depth : 0;
+  model.exposure = exposure;
   model.soft_samples = s.soft_samples;
   model.soft_radius = s.soft_samples > 1 ? s.soft_radius : 0.0;
   model.shear_samples = s.specular.translucency_samples;

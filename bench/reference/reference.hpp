@@ -76,6 +76,7 @@ struct ReferenceRayCounts {
 struct ReferenceModel {
   ReferenceIndirect indirect = ReferenceIndirect::None;  // none, constant or path (never auto)
   float ambient = 0.0f;                                  // the constant ambient level (indirect "constant")
+  float exposure = 1.0f;                                 // lighting.exposure as used (auto resolved)
   int bounces = 0;                                       // diffuse bounces (indirect "path")
   bool glossy = false;
   bool blend_shadows = false;  // BLEND surfaces pass 1 - alpha of the light (else: no shadow)

@@ -488,12 +488,12 @@ void add_default_lights(Scene& scene, const SceneCamera& cam) {
   key.type = LightType::Point;
   const glm::dvec3 kp = eye + 0.5 * d * right + 0.5 * d * up;
   key.position = glm::vec3(kp);
-  key.intensity = static_cast<float>(0.8 * glm::dot(kp - centre, kp - centre));
+  key.intensity = static_cast<float>(0.6 * glm::dot(kp - centre, kp - centre));
   key.direction = glm::vec3(glm::normalize(centre - kp));
   SceneLight fill;
   fill.name = "default fill";
   fill.type = LightType::Directional;
-  fill.intensity = 0.25f;
+  fill.intensity = 0.2f;
   fill.direction = glm::vec3(glm::normalize(centre - (eye - d * right + 0.2 * d * up)));
   fill.position = glm::vec3(eye - d * right + 0.2 * d * up);
   scene.lights.push_back(key);
@@ -501,6 +501,93 @@ void add_default_lights(Scene& scene, const SceneCamera& cam) {
 }
 
 }  // namespace
+
+float auto_exposure(const Scene& scene) {
+  constexpr double kTarget = 0.95;   // the value the exposure brings the quantile to, at most
+  constexpr double kQuantile = 0.9;  // of the lit area (a tenth may clip)
+  const double ambient = kConstantAmbient;
+  // The light a surface point reflects (before any clamp).
+  auto reflected = [&](double rho, const glm::dvec3& x, glm::dvec3 nn) {
+    nn = glm::normalize(nn);
+    double e = ambient;
+    for (size_t li = 0; li < scene.lights.size() && li < static_cast<size_t>(kMaxLights); ++li) {
+      const SceneLight& l = scene.lights[li];
+      if (l.type == LightType::Directional) {
+        e += std::min<double>(l.intensity, 4.0) * std::abs(glm::dot(nn, -glm::dvec3(l.direction)));
+        continue;
+      }
+      const glm::dvec3 d = glm::dvec3(l.position) - x;
+      const double d2 = glm::dot(d, d);
+      if (!(d2 > 0.0)) continue;
+      const glm::dvec3 dir = d / std::sqrt(d2);
+      if (l.type == LightType::Spot && glm::dot(-dir, glm::dvec3(l.direction)) < std::cos(double{l.outer_cone}))
+        continue;
+      e += static_cast<double>(l.intensity) * std::abs(glm::dot(nn, dir)) / d2;
+    }
+    return rho * e;
+  };
+  size_t triangles = 0;
+  for (const SceneMesh& m : scene.meshes) triangles += m.triangle_count();
+  const size_t stride = std::max<size_t>(1, (triangles + 19999) / 20000);
+  struct Sample {  // a lattice point: the light it reflects and its share of the area
+    double own, area;
+  };
+  std::vector<Sample> samples;
+  size_t t_global = 0;
+  for (const SceneMesh& m : scene.meshes) {
+    if (m.clip_surface) continue;
+    const SceneMaterial* sm = material_ptr(scene, m);
+    const double rho = sm ? std::max({sm->base_color.r, sm->base_color.g, sm->base_color.b}) : 1.0;
+    const glm::dmat4 world(m.world);
+    const glm::dmat3 nworld(world);
+    for (size_t t = 0; t < m.triangle_count(); ++t, ++t_global) {
+      if (t_global % stride != 0) continue;
+      glm::dvec3 p[3], n[3];
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = m.indices[3 * t + static_cast<size_t>(k)];
+        p[k] = glm::dvec3(world * glm::dvec4(glm::dvec3(m.positions[v]), 1.0));
+        n[k] = m.normals.empty() ? glm::dvec3(0.0) : nworld * glm::dvec3(m.normals[v]);
+      }
+      const glm::dvec3 face = glm::cross(p[1] - p[0], p[2] - p[0]);
+      const double area = 0.5 * glm::length(face);
+      if (!(area > 0.0)) continue;
+      for (int i = 0; i <= 3; ++i)
+        for (int j = 0; i + j <= 3; ++j) {
+          const glm::dvec3 bary(i / 3.0, j / 3.0, 1.0 - i / 3.0 - j / 3.0);
+          const glm::dvec3 nn = bary.x * n[0] + bary.y * n[1] + bary.z * n[2];
+          const double own =
+              reflected(rho, bary.x * p[0] + bary.y * p[1] + bary.z * p[2], glm::length(nn) > 0.0 ? nn : face);
+          samples.push_back({own, area / 10.0});
+        }
+    }
+  }
+  if (samples.empty()) return 1.0f;
+  // The area quantile of what the pixels show at exposure e (clamped as the lighting unit clamps).
+  std::vector<std::pair<double, double>> shown(samples.size());
+  auto quantile_at = [&](double e) {
+    double total = 0.0;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const Sample& s = samples[i];
+      const double v = std::min(1.0, e * s.own);
+      shown[i] = {v, s.area};
+      total += s.area;
+    }
+    std::sort(shown.begin(), shown.end());
+    double acc = 0.0;
+    for (const auto& [v, a] : shown) {
+      acc += a;
+      if (acc >= kQuantile * total) return v;
+    }
+    return shown.back().first;
+  };
+  if (quantile_at(1.0) <= kTarget) return 1.0f;
+  double lo = 0.0, hi = 1.0;  // the largest e with quantile_at(e) <= kTarget (monotone in e)
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (quantile_at(mid) <= kTarget ? lo : hi) = mid;
+  }
+  return static_cast<float>(std::max(lo, 1e-6));
+}
 
 bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, int height, Scene& out,
                    ScenePreparation& report) {
@@ -510,7 +597,10 @@ bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, i
   const bool materials = has_material_candidates(in, settings.materials);
   const SceneCamera cam = chosen_camera(in, settings, width, height);
   report.camera = cam.name;
-  if (!camera && !lights && !materials) return false;
+  if (!camera && !lights && !materials) {
+    report.exposure = settings.exposure >= 0.0f ? settings.exposure : auto_exposure(in);
+    return false;
+  }
   out = in;
   if (camera) {
     out.cameras.clear();
@@ -521,6 +611,7 @@ bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, i
     add_default_lights(out, cam);
     report.default_lights = true;
   }
+  report.exposure = settings.exposure >= 0.0f ? settings.exposure : auto_exposure(out);
   return true;
 }
 
@@ -1114,14 +1205,15 @@ SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSet
   const Scene* use = &input;
   ScenePreparation preparation;
   if (prepare_scene(input, settings, ctx.config().width, ctx.config().height, prepared, preparation)) use = &prepared;
-  if (settings.exposure != 1.0f) {
+  const float exposure = preparation.exposure;
+  if (exposure != 1.0f) {
     // lighting.exposure: the scene with every light and emission scaled (and the constant ambient).
     exposed = *use;
-    for (SceneLight& l : exposed.lights) l.intensity *= settings.exposure;
-    for (SceneMaterial& m : exposed.materials) m.emissive *= settings.exposure;
+    for (SceneLight& l : exposed.lights) l.intensity *= exposure;
+    for (SceneMaterial& m : exposed.materials) m.emissive *= exposure;
     use = &exposed;
   }
-  indirect.ambient = settings.indirect == IndirectTerm::None ? 0.0f : kConstantAmbient * settings.exposure;
+  indirect.ambient = settings.indirect == IndirectTerm::None ? 0.0f : kConstantAmbient * exposure;
   if (settings.indirect == IndirectTerm::Radiosity) {
     refined = radiosity_scene(*use, settings.radiosity_patch);
     indirect = solve_indirect(refined, settings, resolved_thread_count(ctx.config()), report, progress);

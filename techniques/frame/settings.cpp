@@ -381,9 +381,10 @@ std::vector<SettingGroup> make_table() {
            field<&S::per_pixel>("lighting.per_pixel", Choice<PerPixelLighting>{},
                                 "the per_pixel_lighting extension; auto: per pixel for lighting.model=ward, per vertex "
                                 "(Gouraud) otherwise"),
-           field<&S::exposure>("lighting.exposure", Real<float>{1e-6, 1e6},
+           field<&S::exposure>("lighting.exposure", OrWord<Real<float>>{{1e-6, 1e6}, "auto", -1.0f},
                                "every light's intensity, every emission and the constant ambient scaled by this: the "
-                               "image's exposure before the clamp to [0, 1]"),
+                               "image's exposure before the clamp to [0, 1]; auto: 1, or less where more than half "
+                               "the surface would be lit above 0.8 (docs/scenes.md), reported in --stats"),
            field<&S::default_lights>(
                "lighting.default_lights", OnOff{},
                "a scene without lights gets onyx's default rig (docs/scenes.md): a key light over the camera's "

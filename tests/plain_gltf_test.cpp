@@ -1,0 +1,270 @@
+// Plain glTF as users bring it (issue 23), on the plain-glTF corpus (scenes/data/plain, written
+// the way Blender's exporter writes files: no extras): standard materials become the
+// dissertation's techniques and agree with the reference ray tracer, which follows the same rules;
+// a thin pane does not bend what is behind it and a glass slab does; a scene without lights or
+// camera is framed whole and neither black nor saturated; lines and points are drawn; the
+// hardware is what the frame needs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "bench/reference/reference.hpp"
+#include "framebuffer/error.hpp"
+#include "scenes/conventions.hpp"
+#include "scenes/gltf_loader.hpp"
+#include "scenes/standard_materials.hpp"
+#include "techniques/frame/scene_render.hpp"
+#include "tests/support/scene_data.hpp"
+
+namespace onyx {
+namespace {
+
+constexpr int kW = 128, kH = 96;
+
+Scene plain(const std::string& name) {
+  return load_gltf((test::scene_data_dir() / "plain" / (name + ".gltf")).string());
+}
+
+HardwareConfig small_hw(const Scene& scene, const RenderSettings& s) {
+  HardwareConfig hw;
+  hw.width = kW;
+  hw.height = kH;
+  hw.threads = 1;
+  return fit_hardware(hw, frame_requirements(scene, s, kW, kH), {"width", "height", "threads"});
+}
+
+struct Frame {
+  std::vector<glm::vec3> rgb;  // [0, 1]
+  SceneRenderResult result;
+};
+
+Frame render(const Scene& scene, const RenderSettings& s = {}) {
+  Context ctx(small_hw(scene, s));
+  Frame f;
+  f.result = render_scene(ctx, scene, s);
+  const ColorImage img = ctx.read_color(0);
+  for (size_t i = 0; i < static_cast<size_t>(kW) * kH; ++i) {
+    if (img.format == ColorFormat::RGBA8)
+      f.rgb.emplace_back(img.rgba8[4 * i] / 255.0f, img.rgba8[4 * i + 1] / 255.0f, img.rgba8[4 * i + 2] / 255.0f);
+    else
+      f.rgb.push_back(glm::clamp(glm::vec3(img.rgba32f[4 * i], img.rgba32f[4 * i + 1], img.rgba32f[4 * i + 2]),
+                                 glm::vec3(0.0f), glm::vec3(1.0f)));
+  }
+  return f;
+}
+
+std::vector<glm::vec3> reference(const Scene& scene, const RenderSettings& s = {}) {
+  ReferenceOptions o;
+  o.width = kW;
+  o.height = kH;
+  o.spp = 4;
+  o.threads = 1;
+  const ReferenceResult r = render_reference(scene, s, o);
+  std::vector<glm::vec3> out;
+  for (size_t i = 0; i < static_cast<size_t>(kW) * kH; ++i) {
+    const float* p = &r.image.rgba32f[4 * i];
+    out.emplace_back(std::clamp(p[0], 0.0f, 1.0f), std::clamp(p[1], 0.0f, 1.0f), std::clamp(p[2], 0.0f, 1.0f));
+  }
+  return out;
+}
+
+double mean_abs(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+  double sum = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) sum += glm::dot(glm::abs(a[i] - b[i]), glm::vec3(1.0f / 3.0f));
+  return sum / static_cast<double>(a.size());
+}
+
+// Pixels whose largest channel differs by more than 0.1.
+double share_differing(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+  size_t n = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const glm::vec3 d = glm::abs(a[i] - b[i]);
+    n += std::max({d.r, d.g, d.b}) > 0.1f ? 1 : 0;
+  }
+  return static_cast<double>(n) / static_cast<double>(a.size());
+}
+
+const MaterialDecision* decision(const SceneRenderResult& r, const std::string& mesh_part) {
+  for (const MaterialDecision& d : r.prepared.materials)
+    if (d.mesh.find(mesh_part) != std::string::npos) return &d;
+  return nullptr;
+}
+
+TEST(PlainGltf, StandardMaterialsBecomeTechniques) {
+  const Frame f = render(plain("mirror-room"));
+  EXPECT_TRUE(f.result.specular_active);
+  EXPECT_EQ(f.result.specular_faces, 2u);  // the mirror and the thin pane
+  int mirrors = 0, refractive = 0;
+  for (const MaterialDecision& d : f.result.prepared.materials) {
+    EXPECT_TRUE(d.refused.empty()) << d.mesh << ": " << d.refused;
+    mirrors += d.kind == SpecularKind::Mirror;
+    refractive += d.kind == SpecularKind::Refractive;
+  }
+  EXPECT_EQ(mirrors, 1);
+  EXPECT_EQ(refractive, 1);
+  // specular.auto=off: the file's look only.
+  RenderSettings off;
+  off.materials.enabled = false;
+  EXPECT_FALSE(render(plain("mirror-room"), off).result.specular_active);
+}
+
+TEST(PlainGltf, ACurvedMirrorCandidateKeepsItsLookWithTheReason) {
+  const Frame f = render(plain("no-lights-no-camera"));
+  const MaterialDecision* d = decision(f.result, "Icosphere");
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->kind, SpecularKind::None);
+  EXPECT_NE(d->refused.find("planar faces"), std::string::npos) << d->refused;
+  EXPECT_FALSE(f.result.specular_active);
+}
+
+// The mirror shows what the mirrored camera sees: onyx agrees with the ray tracer (which reflects
+// rays, following the same rules) far better than the same scene without its specular images.
+TEST(PlainGltf, TheMirrorAgreesWithTheReference) {
+  const Scene scene = plain("mirror-room");
+  const std::vector<glm::vec3> ref = reference(scene);
+  RenderSettings off;
+  off.materials.enabled = false;
+  const double with = mean_abs(render(scene).rgb, ref), without = mean_abs(render(scene, off).rgb, ref);
+  EXPECT_LT(with, 0.04);
+  EXPECT_LT(with, 0.6 * without) << "with " << with << " without " << without;
+}
+
+// A thin pane (no KHR_materials_volume) is seen through without bending: the image equals the
+// scene without the pane but where its tint and edges are; a slab (a volume) shifts the stripes
+// behind it, as the reference does.
+TEST(PlainGltf, AThinPaneDoesNotBendAndASlabDoes) {
+  auto without_glass = [](Scene s) {
+    std::vector<SceneMesh> kept;
+    for (SceneMesh& m : s.meshes)
+      if (s.materials[static_cast<size_t>(m.material)].transmission == 0.0f) kept.push_back(std::move(m));
+    s.meshes = std::move(kept);
+    return s;
+  };
+  RenderSettings unshadowed;  // the glass's light volume is the shadow technique's, not this test's
+  unshadowed.shadows.enabled = false;
+  const Scene thin = plain("thin-pane"), slab = plain("glass-slab");
+  const double thin_change = share_differing(render(thin, unshadowed).rgb, render(without_glass(thin), unshadowed).rgb);
+  const double slab_change = share_differing(render(slab, unshadowed).rgb, render(without_glass(slab), unshadowed).rgb);
+  EXPECT_LT(thin_change, 0.03) << "the thin pane bends or hides what is behind it";
+  EXPECT_GT(slab_change, 0.08) << "the slab does not shift the stripes";
+  EXPECT_GT(slab_change, 3.0 * thin_change);
+  const std::vector<glm::vec3> ref = reference(slab, unshadowed);
+  EXPECT_LT(mean_abs(render(slab, unshadowed).rgb, ref), mean_abs(render(without_glass(slab), unshadowed).rgb, ref));
+}
+
+// No lights, no camera: the default rig and the framing; neither black nor saturated.
+TEST(PlainGltf, ASceneWithoutLightsOrCameraIsFramedAndLit) {
+  const Scene scene = plain("no-lights-no-camera");
+  ASSERT_TRUE(scene.lights.empty());
+  ASSERT_TRUE(scene.cameras.empty());
+  const Frame f = render(scene);
+  EXPECT_TRUE(f.result.prepared.default_lights);
+  EXPECT_EQ(f.result.lights_used, 2);
+  std::vector<float> lum;
+  for (const glm::vec3& c : f.rgb)
+    if (glm::length(c - glm::vec3(kBackground)) > 0.02f) lum.push_back(0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b);
+  ASSERT_GT(lum.size(), f.rgb.size() / 10) << "the scene covers less than a tenth of the image";
+  std::sort(lum.begin(), lum.end());
+  double mean = 0.0;
+  for (float l : lum) mean += l;
+  mean /= static_cast<double>(lum.size());
+  EXPECT_GT(mean, 0.2);
+  EXPECT_LT(mean, 0.8);
+  // The 99th percentile may touch white (the metal sphere's highlight), the 95th may not.
+  EXPECT_GT(lum[lum.size() * 99 / 100], 0.5f);
+  EXPECT_LT(lum[lum.size() * 95 / 100], 0.97f) << "the 95th percentile is saturated";
+  // Every vertex inside the view.
+  const CameraMatrices cm = scene_camera(scene, kW, kH);
+  for (const SceneMesh& m : scene.meshes)
+    for (const glm::vec3& p : m.positions) {
+      const glm::vec4 c = cm.projection * cm.view * m.world * glm::vec4(p, 1.0f);
+      EXPECT_LE(std::abs(c.x), c.w);
+      EXPECT_LE(std::abs(c.y), c.w);
+    }
+}
+
+// A scene lit in candela for a photometric renderer is brought out of saturation by the auto
+// exposure (at exposure 1, a fifth of this scene clips to white; auto leaves under 8%).
+TEST(PlainGltf, AutoExposureKeepsAPlainSceneOutOfSaturation) {
+  auto clipped = [](const Frame& f) {
+    size_t n = 0;
+    for (const glm::vec3& c : f.rgb) n += std::min({c.r, c.g, c.b}) >= 1.0f ? 1 : 0;
+    return static_cast<double>(n) / static_cast<double>(f.rgb.size());
+  };
+  const Scene scene = plain("mirror-room");
+  RenderSettings one;
+  one.exposure = 1.0f;
+  const Frame f = render(scene);
+  EXPECT_LT(f.result.prepared.exposure, 1.0f);
+  EXPECT_LT(clipped(f), 0.08);
+  EXPECT_GT(clipped(render(scene, one)), 0.15);
+}
+
+TEST(PlainGltf, LinesAndPointsAreDrawn) {
+  Scene scene = plain("lines-points");
+  ASSERT_EQ(scene.lines.size(), 4u);
+  const Frame f = render(scene);
+  EXPECT_GT(f.result.line_segments, 0u);
+  EXPECT_GT(f.result.points, 0u);
+  scene.lines.clear();
+  const double drawn = share_differing(f.rgb, render(scene).rgb);
+  EXPECT_GT(drawn, 0.01);
+}
+
+TEST(PlainGltf, TheCameraIsChosenAndOverridden) {
+  const Scene scene = plain("two-cameras");
+  RenderSettings second;
+  second.camera_index = 1;
+  EXPECT_GT(share_differing(render(scene).rgb, render(scene, second).rgb), 0.1);
+  RenderSettings third;
+  third.camera_index = 2;
+  try {
+    render(scene, third);
+    ADD_FAILURE() << "camera 2 of 2 accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("2 cameras"), std::string::npos) << e.what();
+  }
+  RenderSettings moved;
+  moved.camera_position = glm::dvec3(0.0, 6.0, 0.01);
+  moved.camera_target = glm::dvec3(0.0);
+  EXPECT_GT(share_differing(render(scene).rgb, render(scene, moved).rgb), 0.1);
+}
+
+TEST(PlainGltf, WhatIsNotAppliedIsSaid) {
+  const Scene scene = plain("animated");
+  ASSERT_EQ(scene.warnings.size(), 2u);
+  EXPECT_NE(scene.warnings[0].find("morph targets"), std::string::npos);
+  EXPECT_NE(scene.warnings[1].find("animation"), std::string::npos);
+}
+
+// The hardware is what the frame needs: no blended meshes, no second Z buffer; wboit gets its
+// float colour buffers without --hw; a pinned shortfall is refused.
+TEST(PlainGltf, TheHardwareFitsTheFrame) {
+  const Scene room = plain("mirror-room"), cams = plain("two-cameras");
+  const HardwareConfig lean = small_hw(cams, {});
+  EXPECT_EQ(lean.depth_buffers, 1);
+  EXPECT_EQ(lean.color_buffers, 1);
+  EXPECT_EQ(lean.stencil_bits, 8);  // shadows
+  EXPECT_EQ(lean.accum_format, AccumFormat::None);
+  RenderSettings wboit;
+  wboit.method = TransparencyMethod::Wboit;
+  wboit.method_set = true;
+  const HardwareConfig w = small_hw(room, wboit);
+  EXPECT_EQ(w.color_format, ColorFormat::RGBA32F);
+  EXPECT_EQ(w.color_buffers, 3);
+  EXPECT_TRUE(render(room, wboit).result.transparent_meshes > 0);
+  HardwareConfig pinned;
+  pinned.width = kW;
+  pinned.height = kH;
+  pinned.threads = 1;
+  pinned.depth_buffers = 1;
+  pinned = fit_hardware(pinned, frame_requirements(room, {}, kW, kH), {"width", "height", "threads", "depth_buffers"});
+  Context ctx(pinned);
+  EXPECT_THROW(render_scene(ctx, room, {}), Error);
+}
+
+}  // namespace
+}  // namespace onyx
