@@ -491,8 +491,10 @@ void Loader::load_primitive(Scene& s, size_t ni, size_t mi, size_t pi, const glm
     same_count(d, "TEXCOORD_0");
     sm.texcoords.resize(nv);
     for (size_t v = 0; v < nv; ++v) {
-      sm.texcoords[v] =
-          glm::vec4(static_cast<float>(d.values[2 * v]), static_cast<float>(d.values[2 * v + 1]), 0.0f, 1.0f);
+      // glTF's V = 0 is the image's top row; onyx's t = 0 its bottom row (textures are stored
+      // bottom-up, as GL's): t = 1 - V.
+      sm.texcoords[v] = glm::vec4(static_cast<float>(d.values[2 * v]),
+                                  static_cast<float>(1.0 - d.values[2 * v + 1]) + 0.0f, 0.0f, 1.0f);
     }
   }
   if (const int ac = attr("COLOR_0"); ac >= 0) {

@@ -161,8 +161,9 @@ class Gltf {
         p.push_back(static_cast<float>(m.pos[i][k]) + 0.0f);  // + 0.0f: no -0
         n.push_back(static_cast<float>(m.nrm[i][k]) + 0.0f);
       }
+      // glTF's V runs down the image (V = 0 is its top row); the suite's uv are (u, up).
       t.push_back(static_cast<float>(m.uv[i].x));
-      t.push_back(static_cast<float>(m.uv[i].y));
+      t.push_back(static_cast<float>(1.0 - m.uv[i].y) + 0.0f);
     }
     json attributes = {{"POSITION", doc_.floats(p, "VEC3", 34962, true)},
                        {"NORMAL", doc_.floats(n, "VEC3", 34962, false)}};
