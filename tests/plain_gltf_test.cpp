@@ -132,6 +132,19 @@ TEST(PlainGltf, TheMirrorAgreesWithTheReference) {
   EXPECT_LT(with, 0.6 * without) << "with " << with << " without " << without;
 }
 
+// The blue tint pane is seen in the mirror (blended meshes inside specular images).
+TEST(PlainGltf, BlendedMeshesAppearInsideSpecularImages) {
+  const Scene scene = plain("mirror-room");
+  const std::vector<glm::vec3> ref = reference(scene);
+  RenderSettings none;
+  none.blended_in_images = false;
+  const Frame with = render(scene), without = render(scene, none);
+  const double changed = share_differing(with.rgb, without.rgb);
+  EXPECT_GT(changed, 0.002) << "the pane is not in the mirror";
+  EXPECT_LT(changed, 0.1);
+  EXPECT_LT(mean_abs(with.rgb, ref), mean_abs(without.rgb, ref));
+}
+
 // A thin pane (no KHR_materials_volume) is seen through without bending: the image equals the
 // scene without the pane but where its tint and edges are; a slab (a volume) shifts the stripes
 // behind it, as the reference does.

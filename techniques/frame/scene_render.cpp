@@ -729,8 +729,31 @@ namespace {
 // The specular images (chapter 3; techniques/specular.hpp) of the scene's specular meshes: every
 // planar face a SpecularFace, the opaque items (specular faces among them) the scene of every
 // level, lit with the lights placed under that level's view.
+// The blended meshes inside a specular image (level > 0): sorted back to front by the distance of
+// their bounds' centres from the level's eye and blended over the level's opaque image (SRC_ALPHA,
+// ONE_MINUS_SRC_ALPHA, depth tested, not written), lit in one pass. A mesh-level sort, not the
+// transparency method of the primary image: the method's stencil layout and Z buffers are the
+// recursion's inside an image. Interpenetrating or self-overlapping blended meshes are composited
+// in mesh order there.
+void draw_blended_in_image(Context& c, const Scene& scene, const std::vector<const SceneMesh*>& blended,
+                           const SpecularView& v) {
+  if (blended.empty()) return;
+  const glm::dvec3 eye = v.eye();
+  std::vector<std::pair<double, const SceneMesh*>> order;
+  for (const SceneMesh* m : blended)
+    order.emplace_back(glm::length(0.5 * (glm::dvec3(m->bounds_min) + glm::dvec3(m->bounds_max)) - eye), m);
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  PassScope pass(c, PassKind::Composite, "blended meshes in the image");
+  c.blend_function(BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha);
+  c.depth_write(Context::kNoBuffer);
+  for (const auto& [d, m] : order) draw_mesh(c, scene, *m, v.view, true);
+  c.blend_function(BlendFactor::One, BlendFactor::Zero);
+  c.depth_write(0);
+}
+
 SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSettings& settings,
-                             std::vector<DrawItem>& items, int lights, SceneRenderResult& r, const FrameSample& fs) {
+                             std::vector<DrawItem>& items, const std::vector<const SceneMesh*>& blended, int lights,
+                             SceneRenderResult& r, const FrameSample& fs) {
   SpecularScene ss;
   std::vector<std::pair<const SceneMesh*, size_t>> face_of;  // ss.faces[i] is face face_of[i].second of its mesh
   ss.view = ctx.matrix(MatrixMode::ModelView);
@@ -884,6 +907,7 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       draw_opaque_lit(c, scene, v.view, lights, 0, items, counts, indirect_of(fs), v.face,
                       v.fog ? &v.fog_color : nullptr);
     }
+    if (v.level > 0 && settings.blended_in_images) draw_blended_in_image(c, scene, blended, v);
     if (v.level == 0) {
       r.meshes_drawn += counts.meshes_drawn;
       r.triangles += counts.triangles;
@@ -960,7 +984,7 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
         })) {
       if (settings.shadows.enabled && r.lights_used > 0 && ctx.config().stencil_bits > 0) infinite_far_plane(ctx);
       level0_projection = ctx.matrix(MatrixMode::Projection);
-      r.specular = draw_specular(ctx, scene, settings, opaque, r.lights_used, r, fs);
+      r.specular = draw_specular(ctx, scene, settings, opaque, blended, r.lights_used, r, fs);
       r.specular_active = true;
     } else if (settings.shadows.enabled && r.lights_used > 0 && ctx.config().stencil_bits > 0) {
       if (settings.shadows.method == ShadowMethod::ZFail) infinite_far_plane(ctx);

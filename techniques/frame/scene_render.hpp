@@ -18,8 +18,10 @@
 //   lines with the pipeline's lines, lit in one pass where they have normals and unlit (base
 //   colour x COLOR_0) where they have none, as glTF says; points as screen-aligned squares of
 //   points.size pixels, unlit.
-// Not drawn: blended meshes inside specular images and inside a clipped frame; specular faces in a
-// clipped frame show their own look; lines and points inside specular images and clipped frames.
+// - inside specular images, the blended meshes sorted back to front per mesh and blended
+//   (transparency.in_images; the primary image uses transparency.method).
+// Not drawn: blended meshes inside a clipped frame; specular faces in a clipped frame show their
+// own look; lines and points inside specular images and clipped frames.
 #pragma once
 
 #include <functional>

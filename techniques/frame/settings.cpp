@@ -268,6 +268,10 @@ std::vector<SettingGroup> make_table() {
                "(rgba32f); reference: every fragment captured and composited on the CPU"),
            field<&S::max_iterations>("transparency.max_iterations", IntRange<>{1, 255},
                                      "upper bound on peeling iterations"),
+           field<&S::blended_in_images>("transparency.in_images", OnOff{},
+                                        "the blended meshes inside specular images too (mirrors, glass), sorted back "
+                                        "to front per mesh and blended (scenes only; the primary image uses "
+                                        "transparency.method)"),
            field<&S::shrink>("transparency.shrink", OnOff{},
                              "the shrinking stencil area of section 3.3.2: a pixel where an iteration drew nothing is "
                              "closed for every later iteration"),

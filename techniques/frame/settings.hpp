@@ -80,6 +80,7 @@ struct RenderSettings {
   bool method_set = false;                               // transparency.method given
   TransparencyMethod method = TransparencyMethod::Btf2;  // transparency.method
   int max_iterations = 16;                               // transparency.max_iterations
+  bool blended_in_images = true;                         // transparency.in_images: blended meshes in specular images
   bool shrink = true;                                    // transparency.shrink
   // The demo's first spelling of the method (kept): transparency.variant / .order / .zbuffer.
   bool two_pass = true;
