@@ -14,6 +14,7 @@
 #include <tiny_gltf.h>  // a system header (/usr/include): its warnings are not ours
 
 #include "pipeline/api.hpp"
+#include "scenes/gltf_validate.hpp"
 
 namespace onyx {
 
@@ -748,22 +749,20 @@ std::string trim(std::string s) {
 
 }  // namespace
 
-Scene load_gltf(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(path + ": cannot open the file");
-  char magic[4] = {0, 0, 0, 0};
-  f.read(magic, 4);
-  const bool binary = f.gcount() == 4 && std::memcmp(magic, "glTF", 4) == 0;
-  f.close();
-
+Scene load_gltf(const std::string& path, const GltfLimits& limits) {
+  // tinygltf parses what was validated, from memory, with every external URI already an
+  // absolute path and no base directory (scenes/gltf_validate.hpp: ValidatedGltf).
+  const ValidatedGltf v = validate_gltf(path, limits);
   Model model;
   std::string err, warn;
   bool ok = false;
   try {
     tinygltf::TinyGLTF gltf;
     gltf.SetImageLoader(load_image, nullptr);
-    ok =
-        binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path) : gltf.LoadASCIIFromFile(&model, &err, &warn, path);
+    const auto size = static_cast<unsigned int>(v.bytes.size());
+    ok = v.binary
+             ? gltf.LoadBinaryFromMemory(&model, &err, &warn, v.bytes.data(), size, "")
+             : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(v.bytes.data()), size, "");
   } catch (const std::exception& e) {
     throw Error(path + ": glTF parse error: " + e.what());
   }

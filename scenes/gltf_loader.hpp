@@ -12,6 +12,10 @@
 // sparse accessors (refused), texture coordinate sets other than 0 (refused when a material
 // asks for one), samplers (onyx's texture unit state is the technique's choice).
 //
+// Before tinygltf runs, scenes/gltf_validate.hpp checks the file by the Khronos validator's
+// rules (nesting depth, schema types and ranges, references, sizes, transforms, URIs, image
+// headers, the memory budget).
+//
 // Every failure is an onyx::Error "FILE: JSON_PATH: reason", for example
 //   scene.gltf: meshes[2].primitives[0].attributes.POSITION: accessors[3] reads bytes 0..96 of
 //   bufferViews[1], which has 48
@@ -20,6 +24,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "scenes/scene.hpp"
@@ -29,7 +34,12 @@ namespace onyx {
 constexpr size_t kMaxGltfVertices = 50'000'000;  // per accessor and per scene
 constexpr size_t kMaxGltfIndices = 150'000'000;  // per accessor and per scene
 
-// Loads and finalizes (scenes/scene.hpp: finalize) a scene. Throws onyx::Error.
-Scene load_gltf(const std::string& path);
+struct GltfLimits {
+  uint64_t max_bytes = 0;  // 0: no limit; the budget for the scene's buffers, decoded images and vertex data
+};
+
+// Validates (scenes/gltf_validate.hpp), loads and finalizes (scenes/scene.hpp: finalize) a scene.
+// Throws onyx::Error.
+Scene load_gltf(const std::string& path, const GltfLimits& limits = {});
 
 }  // namespace onyx

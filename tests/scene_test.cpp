@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -41,8 +42,15 @@ struct Geometry {
     j += "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":" + std::to_string(pbytes) +
          "},{\"buffer\":0,\"byteOffset\":" + std::to_string(pbytes) + ",\"byteLength\":" + std::to_string(ibytes) +
          "}],";
+    // POSITION's min and max are required (glTF 3.7.2.1), written exactly (float32 as %.9g).
+    auto vec3 = [](const float* v) {
+      char b[80];
+      std::snprintf(b, sizeof b, "[%.9g,%.9g,%.9g]", v[0], v[1], v[2]);
+      return std::string(b);
+    };
     j += "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":" + std::to_string(pos.size() / 3) +
-         ",\"type\":\"VEC3\"},{\"bufferView\":1,\"componentType\":5125,\"count\":" + std::to_string(idx.size()) +
+         ",\"type\":\"VEC3\",\"min\":" + vec3(lo) + ",\"max\":" + vec3(hi) +
+         "},{\"bufferView\":1,\"componentType\":5125,\"count\":" + std::to_string(idx.size()) +
          ",\"type\":\"SCALAR\"}]";
     return j;
   }
@@ -268,7 +276,9 @@ TEST(Scene, TransmissionIorAndAlpha) {
       "\"roughnessFactor\":0.5},\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":0.9},"
       "\"KHR_materials_ior\":{\"ior\":1.33}},\"extras\":{\"onyx\":{\"specular\":\"refractive\","
       "\"translucency_fog\":2,\"shear_jitter\":0.01,\"area_light_radius\":0.5}}}";
-  const Scene s = load_gltf(write("glass.gltf", one_mesh(quad(), "{\"mesh\":0}", mat)));
+  std::string j = one_mesh(quad(), "{\"mesh\":0}", mat);
+  j.insert(1, "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_ior\"],");
+  const Scene s = load_gltf(write("glass.gltf", j));
   const SceneMaterial& m = s.materials[0];
   EXPECT_EQ(m.name, "door");
   EXPECT_EQ(m.alpha_mode, AlphaMode::Blend);
