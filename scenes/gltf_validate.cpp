@@ -45,11 +45,17 @@ std::string dot(const std::string& jp, const std::string& key) { return jp.empty
 std::string quote(const std::string& s, size_t n = 60) {
   return "'" + (s.size() > n ? s.substr(0, n) + "..." : s) + "'";
 }
+// A size for a message: bytes, KiB or MiB, rounded to the nearest.
 std::string mib(uint64_t bytes) {
-  const uint64_t m = uint64_t{1} << 20;
-  return std::to_string((bytes + m - 1) / m) + " MiB";
+  if (bytes < 10 * 1024) return std::to_string(bytes) + " bytes";
+  if (bytes < 10 * 1024 * 1024) return std::to_string((bytes + 512) >> 10) + " KiB";
+  return std::to_string((bytes + (uint64_t{1} << 19)) >> 20) + " MiB";
 }
-std::string num(double v) { return json(v).dump(); }
+// A number for a message: integral values without a fraction part, others as JSON writes them.
+std::string num(double v) {
+  if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<int64_t>(v));
+  return json(v).dump();
+}
 uint64_t sat_add(uint64_t a, uint64_t b) {
   uint64_t r;
   return __builtin_add_overflow(a, b, &r) ? std::numeric_limits<uint64_t>::max() : r;
