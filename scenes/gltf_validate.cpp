@@ -663,17 +663,17 @@ class Validator {
   }
   // An index into `array` (of `n` elements).
   size_t index(json& v, const std::string& jp, const std::string& array_name, size_t n) const {
-    const int64_t i = [&] {
-      if (!v.is_number() || (v.is_number_integer() && !v.is_number_unsigned() && v.get<int64_t>() < 0)) {
-        fail(jp, "must be an index into " + array_name + " (an integer >= 0), got " + describe(v));
-      }
-      return integer(v, jp, 0);
-    }();
-    if (static_cast<uint64_t>(i) >= n) {
-      fail(jp, n == 0 ? "refers to " + idx(array_name, static_cast<size_t>(i)) + ", but the file has no " + array_name
-                      : "refers to " + idx(array_name, static_cast<size_t>(i)) + ", but " + array_name + " has " +
-                            std::to_string(n) + (n == 1 ? " element" : " elements"));
+    const bool integral =
+        (v.is_number_unsigned()) || (v.is_number_integer() && v.get<int64_t>() >= 0) ||
+        (v.is_number_float() && v.get<double>() >= 0 && v.get<double>() == std::floor(v.get<double>()));
+    if (!integral) fail(jp, "must be an index into " + array_name + " (an integer >= 0), got " + describe(v));
+    const double i = v.get<double>();
+    if (!(i < static_cast<double>(n))) {
+      fail(jp, (n == 0 ? "refers to " + array_name + "[" + v.dump() + "], but the file has no " + array_name
+                       : "refers to " + array_name + "[" + v.dump() + "], but " + array_name + " has " +
+                             std::to_string(n) + (n == 1 ? " element" : " elements")));
     }
+    v = static_cast<int64_t>(i);  // an integer for tinygltf (3.0 is one too)
     return static_cast<size_t>(i);
   }
   size_t index(json& v, const std::string& jp, const char* root_array) const {
@@ -693,16 +693,21 @@ class Validator {
     return out;
   }
   void enumerated(json& v, const std::string& jp, std::initializer_list<int64_t> values, const char* names) const {
-    if (!v.is_number() || (v.is_number_float() && v.get<double>() != std::floor(v.get<double>()))) {
-      fail(jp, std::string("must be one of ") + names + ", got " + describe(v));
+    bool integral = false;
+    int64_t x = 0;
+    if (v.is_number_integer() && !(v.is_number_unsigned() && v.get<uint64_t>() > uint64_t{1} << 62)) {
+      integral = true;
+      x = v.get<int64_t>();
+    } else if (v.is_number_float() && v.get<double>() == std::floor(v.get<double>()) &&
+               std::abs(v.get<double>()) < 9.007199254740992e15) {
+      integral = true;
+      x = static_cast<int64_t>(v.get<double>());
+      v = x;  // tinygltf reads integers only
     }
-    const int64_t x = v.is_number_unsigned() && v.get<uint64_t>() > uint64_t{1} << 62
-                          ? std::numeric_limits<int64_t>::max()
-                          : integer(v, jp, std::numeric_limits<int64_t>::min());
     for (int64_t a : values) {
-      if (a == x) return;
+      if (integral && a == x) return;
     }
-    fail(jp, std::string("must be one of ") + names + ", got " + v.dump());
+    fail(jp, std::string("must be one of ") + names + ", got " + describe(v));
   }
   const std::string& one_of(json& v, const std::string& jp, std::initializer_list<const char*> values) const {
     const std::string& s = string(v, jp);
@@ -748,6 +753,7 @@ class Validator {
       const std::string kp = dot(jp, "extensions." + k);
       if (!used_.count(k)) fail(kp, "the extension " + k + " is not declared in extensionsUsed");
       object(v, kp);
+      extensions(v, kp, "extension");  // an extension object may carry extensions too
       const char* belongs = nullptr;
       if (k == "KHR_lights_punctual") belongs = std::strcmp(where, "node") == 0 ? "node" : "root";
       else if (k.rfind("KHR_materials_", 0) == 0 && k != "KHR_materials_variants") belongs = "material";
@@ -1500,6 +1506,8 @@ class Validator {
             fail(ip, idx("accessors", a) + " is " + (ai.normalized ? "normalized " : "") + ai.type + " " +
                          component_name(ai.ct) + "; indices are SCALAR UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
           }
+          // Legal (all zeros), but tinygltf 2.7.0 refuses it with "invalid bufferView".
+          if (!ai.has_view) fail(ip, idx("accessors", a) + " has no bufferView; onyx reads indices from a buffer view");
           use_accessor(a, Usage::Index, ip);
         }
         if (json* x = opt(p, "material")) {

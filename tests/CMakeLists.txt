@@ -64,8 +64,11 @@ set_tests_properties(image_module PROPERTIES TIMEOUT 300)
 add_test(NAME plot_py COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:onyx_ward_fit>)
 set_tests_properties(plot_py PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 
+# The Khronos glTF validator (Node.js and npm's gltf-validator, installed by the scripts into
+# BUILD_DIR/npm; label "validator": ctest -LE validator skips both): the bundled scenes are valid,
+# and every mutant of them that the validator refuses onyx refuses too (tests/gltf-mutants).
 add_test(NAME gltf_validator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_scenes.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-set_tests_properties(gltf_validator PROPERTIES TIMEOUT 300)
+set_tests_properties(gltf_validator PROPERTIES TIMEOUT 300 LABELS validator)
 
 # transparency_study_test runs the onyx_study executable.
 target_compile_definitions(transparency_study_test PRIVATE ONYX_STUDY_EXE="$<TARGET_FILE:onyx_study>")
@@ -81,6 +84,9 @@ find_program(ONYX_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT ONYX_PYTHON3)
   find_program(ONYX_PYTHON3 NAMES python3 REQUIRED)
 endif()
+add_test(NAME gltf_mutants COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gltf_mutants_test.sh ${CMAKE_SOURCE_DIR}
+         ${CMAKE_BINARY_DIR} $<TARGET_FILE:onyx> ${ONYX_PYTHON3})
+set_tests_properties(gltf_mutants PROPERTIES TIMEOUT 300 LABELS validator)
 add_test(NAME layering COMMAND ${ONYX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.py ${CMAKE_SOURCE_DIR})
 add_test(NAME layering_checker COMMAND ${ONYX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers_test.py)
 

@@ -7,17 +7,9 @@ set -euo pipefail
 SRC="${1:-$(cd "$(dirname "$0")/.." && pwd)}"
 BUILD_DIR="${2:-${BUILD_DIR:-$SRC/build}}"
 NPM_DIR="$BUILD_DIR/npm"
-# Node.js comes with this kind of machine; where it does not, Debian's packages bring it.
-if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
-  sudo_cmd=()
-  [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
-  "${sudo_cmd[@]}" apt-get update -qq >&2
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends nodejs npm >&2
-fi
-if [ ! -f "$NPM_DIR/node_modules/gltf-validator/package.json" ]; then
-  mkdir -p "$NPM_DIR"
-  npm install --silent --no-audit --no-fund --prefix "$NPM_DIR" gltf-validator >&2
-fi
+# shellcheck source=support/gltf_validator.sh
+source "$(dirname "$0")/support/gltf_validator.sh"
+ensure_gltf_validator "$NPM_DIR"
 shopt -s nullglob
 files=("$SRC"/scenes/data/*.gltf)
 if [ ${#files[@]} -eq 0 ]; then
