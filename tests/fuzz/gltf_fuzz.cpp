@@ -1,5 +1,6 @@
-// libFuzzer target over the glTF loader (tools/fuzz.sh). Any input must load or stop with
-// onyx::Error; a crash, a sanitizer report, another exception or a hang is a bug. The loader
+// libFuzzer target over the glTF loader (tools/fuzz.sh): load_gltf, so the validation layer
+// (scenes/gltf_validate.hpp) first, then tinygltf and the loader. Any input must load or stop
+// with onyx::Error; a crash, a sanitizer report, another exception or a hang is a bug. The loader
 // reads files, so each input is written to a scratch file first (.glb if it starts with the
 // binary magic, else .gltf).
 #include <cstddef>
