@@ -534,8 +534,8 @@ class Validator {
 
   void run() {
     root();
+    extension_lists();  // first: every object's extensions are checked against extensionsUsed
     asset();
-    extension_lists();
     buffers();
     buffer_views();
     accessors();
@@ -1302,13 +1302,13 @@ class Validator {
         }
         trs_matrix(tv, q, sv, info.local);
       }
+      extensions(n, np, "node");
       if (json* x = extension(n, "KHR_lights_punctual")) {
         info.light = static_cast<int64_t>(index(req(*x, "light", dot(np, "extensions.KHR_lights_punctual")),
                                                 dot(np, "extensions.KHR_lights_punctual.light"),
                                                 "extensions.KHR_lights_punctual.lights", light_count_));
       }
       name(n, np);
-      extensions(n, np, "node");
     }
   }
 
@@ -2026,7 +2026,8 @@ class Validator {
         json& p = ps[k];
         const std::string pp = idx(idx("meshes", i) + ".primitives", k);
         uint64_t vertices = std::numeric_limits<uint64_t>::max();
-        for (auto& [n, v] : p["attributes"].items()) {
+        for (auto& [key, v] : p["attributes"].items()) {
+          const std::string n = key;  // a variable the lambdas below can capture (clang 14)
           const size_t a = v.get<size_t>();
           const std::string ap = dot(pp, "attributes." + n);
           const AccessorInfo& ai = accessors_[a];
