@@ -497,7 +497,7 @@ size_t type_components(const std::string& t) {
   return 0;
 }
 
-enum class Usage { None, Vertex, Index, Image, Skin, Animation };
+enum class Usage { None, Vertex, Index, Image, Skin, Animation, Sparse };
 
 const char* usage_name(Usage u) {
   switch (u) {
@@ -506,6 +506,7 @@ const char* usage_name(Usage u) {
     case Usage::Image: return "image data";
     case Usage::Skin: return "inverse bind matrices";
     case Usage::Animation: return "animation data";
+    case Usage::Sparse: return "sparse accessor data";
     default: return "nothing";
   }
 }
@@ -966,14 +967,28 @@ class Validator {
     if (static_cast<uint64_t>(n) > info.count) {
       fail(dot(sp, "count"), std::to_string(n) + " is more than the accessor's count " + std::to_string(info.count));
     }
-    json& ind = object(req(s, "indices", sp), dot(sp, "indices"));
-    index(req(ind, "bufferView", dot(sp, "indices")), dot(sp, "indices.bufferView"), "bufferViews");
-    if (json* o = opt(ind, "byteOffset")) integer(*o, dot(sp, "indices.byteOffset"), 0);
-    enumerated(req(ind, "componentType", dot(sp, "indices")), dot(sp, "indices.componentType"), {5121, 5123, 5125},
-               "5121 (UNSIGNED_BYTE), 5123 (UNSIGNED_SHORT), 5125 (UNSIGNED_INT)");
-    json& val = object(req(s, "values", sp), dot(sp, "values"));
-    index(req(val, "bufferView", dot(sp, "values")), dot(sp, "values.bufferView"), "bufferViews");
-    if (json* o = opt(val, "byteOffset")) integer(*o, dot(sp, "values.byteOffset"), 0);
+    // Indices and values inside their buffer views (overflow-safe: count <= the accessor's).
+    auto part = [&](const char* key, uint64_t elem_size) {
+      const std::string kp = dot(sp, key);
+      json& o = object(req(s, key, sp), kp);
+      const size_t v = index(req(o, "bufferView", kp), dot(kp, "bufferView"), "bufferViews");
+      uint64_t off = 0, bytes = 0, end = 0;
+      if (json* x = opt(o, "byteOffset")) off = static_cast<uint64_t>(integer(*x, dot(kp, "byteOffset"), 0));
+      if (elem_size == 0) {  // the indices: their component type gives the size
+        json& ct = req(o, "componentType", kp);
+        enumerated(ct, dot(kp, "componentType"), {5121, 5123, 5125},
+                   "5121 (UNSIGNED_BYTE), 5123 (UNSIGNED_SHORT), 5125 (UNSIGNED_INT)");
+        elem_size = component_size(ct.get<int64_t>());
+      }
+      use_view(v, Usage::Sparse, kp);
+      if (__builtin_mul_overflow(static_cast<uint64_t>(n), elem_size, &bytes) ||
+          __builtin_add_overflow(bytes, off, &end) || end > views_[v].length) {
+        fail(kp, "reads bytes " + std::to_string(off) + ".." + std::to_string(end) + " of " + idx("bufferViews", v) +
+                     ", which has " + std::to_string(views_[v].length));
+      }
+    };
+    part("indices", 0);
+    part("values", info.elem);
   }
 
   void images() {

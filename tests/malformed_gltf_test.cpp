@@ -389,5 +389,24 @@ TEST(MalformedGltf, NodeTransformsAreRefusedNamingTheNodeAndWhatItCarries) {
       "nodes[2]: its world transform (its ancestors' and its own) is singular");
 }
 
+TEST(MalformedGltf, SparseAccessorsFitTheirViewsAndHaveViewsOfTheirOwn) {
+  const auto dir = temp_dir();
+  auto with_sparse = [](const std::string& sparse) {
+    std::string j = triangle();
+    const std::string acc = "\"type\":\"SCALAR\"}";
+    j.replace(j.find(acc), acc.size(),
+              acc + ",{\"componentType\":5126,\"count\":3,\"type\":\"VEC3\",\"sparse\":" + sparse + "}");
+    return j;
+  };
+  EXPECT_CONTAINS(
+      error_of(write(dir / "sparse.gltf", with_sparse("{\"count\":2,\"indices\":{\"bufferView\":1,\"byteOffset\":8,"
+                                                      "\"componentType\":5125},\"values\":{\"bufferView\":0}}"))),
+      "accessors[2].sparse.indices: reads bytes 8..16 of bufferViews[1], which has 12");
+  EXPECT_CONTAINS(
+      error_of(write(dir / "sparse2.gltf", with_sparse("{\"count\":1,\"indices\":{\"bufferView\":1,"
+                                                       "\"componentType\":5125},\"values\":{\"bufferView\":0}}"))),
+      "bufferViews[0] holds vertex attribute data here and sparse accessor data at accessors[2].sparse.values");
+}
+
 }  // namespace
 }  // namespace onyx
