@@ -82,7 +82,7 @@ while IFS=$'\t' read -r file errors codes; do
 done < "$out/validator.tsv"
 
 for line in "${report[@]}"; do echo "$line"; done
-echo "glTF mutants: $files files ($COUNT mutants and $((files - COUNT)) seeds)"
+echo "glTF mutants: $files files ($COUNT random mutants; the seeds and the cases of issue 17 besides)"
 echo "  validator errors: $invalid (files with an ERROR, or that the validator could not read)"
 echo "  onyx refusals: $refused ($refused_invalid of them with validator errors, $stricter legal by the validator)"
 echo "  accepted with validator errors: $accepted_invalid"

@@ -11,7 +11,8 @@ number out of its range, a deleted member, an unknown enum, an array of the wron
 duplicated index, deep nesting (70 or 20,000 levels), a huge count, another asset version, an
 extension required or undeclared, a projective, singular, sheared or non-unit transform, a URI
 naming a missing file, a directory, a device or another scheme, a shifted byte offset, JSON
-cut short, a broken GLB header or chunk. Written: OUT_DIR/seed-*.gltf|glb (the seeds),
+cut short, a broken GLB header or chunk. Before them, the cases issue 17 lists, on the lit seed.
+Written: OUT_DIR/seed-*.gltf|glb (the seeds), OUT_DIR/issue-*.gltf (the listed cases),
 OUT_DIR/mNNN-*.gltf|glb (the mutants) and OUT_DIR/manifest.tsv (file, seed, mutation).
 """
 import base64
@@ -267,8 +268,12 @@ def m_duplicate(rng, doc):
 
 def m_deep(rng, doc):
     depth = 20000 if rng.random() < 0.3 else rng.choice([65, 70, 200])
-    path, v = pick(rng, doc, lambda p, v: not (isinstance(v, str) and v.startswith("data:")))
     token = "@@DEEP@@"
+    if rng.random() < 0.5:  # in extras, which tinygltf copies by recursion
+        path, v = pick(rng, doc, lambda p, v: isinstance(v, dict) and p[-1] not in ("extensions", "extras"))
+        v["extras"] = token
+        return ("%s.extras: %d nested arrays" % (jp(path), depth), ("[" * depth + "]" * depth, token))
+    path, v = pick(rng, doc, lambda p, v: not (isinstance(v, str) and v.startswith("data:")))
     put(doc, path, token)
     return ("%s wrapped in %d arrays" % (jp(path), depth), ("[" * depth + json.dumps(v) + "]" * depth, token))
 
@@ -442,11 +447,45 @@ def main():
         write(fname, doc, glb_bin)
         manifest.append((fname, name, "none (a seed)"))
 
+    # The cases issue 17 lists, on the lit seed, before the random ones.
+    def issue(name, edit, text_edit=None):
+        doc = copy.deepcopy(seeds["lit"][0])
+        what = edit(doc)
+        text = json.dumps(doc, separators=(",", ":"))
+        if text_edit:
+            text = text_edit(text)
+        fname = "issue-%s.gltf" % name
+        write(fname, doc, None, text)
+        manifest.append((fname, "lit", what))
+
+    def put_(path, value, what):
+        return lambda d: (put(d, path, value), what)[1]
+
+    issue("deep-extras", put_(("nodes", 0, "extras"), "@@DEEP@@", "nodes[0].extras: 20,000 nested arrays"),
+          lambda t: t.replace('"@@DEEP@@"', "[" * 20000 + "]" * 20000))
+    issue("draco", lambda d: (d["extensionsUsed"].append("KHR_draco_mesh_compression"),
+                              d.setdefault("extensionsRequired", []).append("KHR_draco_mesh_compression"),
+                              "extensionsRequired Draco")[2])
+    issue("version-7", put_(("asset", "version"), "7.0", "asset.version 7.0"))
+    issue("negative-buffer-view", put_(("accessors", 0, "bufferView"), -1, "accessors[0].bufferView -1"))
+    issue("negative-byte-offset", put_(("accessors", 1, "byteOffset"), -12, "accessors[1].byteOffset -12"))
+    issue("position-string", put_(("meshes", 0, "primitives", 0, "attributes", "POSITION"), "0", "POSITION \"0\""))
+    issue("intensity-bright", put_(("extensions", "KHR_lights_punctual", "lights", 0, "intensity"), "bright",
+                                   "light intensity \"bright\""))
+    issue("negative-colour", put_(("extensions", "KHR_lights_punctual", "lights", 0, "color"), [-1, 0.5, 0.5],
+                                  "light colour [-1, 0.5, 0.5]"))
+    issue("aspect-ratio-0", put_(("cameras", 0, "perspective", "aspectRatio"), 0, "aspectRatio 0"))
+    issue("projective", put_(("nodes", 2, "matrix"), MATRICES["projective"], "a projective node matrix"))
+    issue("singular-camera", put_(("nodes", 1, "scale"), [0, 0, 0], "the camera node's scale 0"))
+    issue("factor", put_(("materials", 0, "pbrMetallicRoughness", "metallicFactor"), 1.5, "metallicFactor 1.5"))
+    issue("primitives-object", lambda d: (put(d, ("meshes", 0, "primitives"), d["meshes"][0]["primitives"][0]),
+                                          "meshes[0].primitives an object")[1])
+
     rng = random.Random(seed)
     kinds = [("type", 14, m_type_swap), ("negative-index", 10, m_negative_index),
              ("dangling-index", 8, m_dangling_index), ("number", 15, m_number), ("delete", 12, m_delete),
              ("enum", 6, m_enum), ("array-length", 5, m_array_length), ("duplicate", 3, m_duplicate),
-             ("deep", 2, m_deep), ("huge-count", 5, m_huge_count), ("version", 2, m_version),
+             ("deep", 3, m_deep), ("huge-count", 5, m_huge_count), ("version", 2, m_version),
              ("extension", 4, m_extension), ("transform", 7, m_transform), ("uri", 5, None),
              ("offset", 4, m_offset), ("truncate", 2, None), ("glb", 2, None)]
     weights = [w for _, w, _ in kinds]
