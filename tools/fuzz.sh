@@ -23,10 +23,11 @@ for f in scenes/data/*.gltf; do
   [ -f "$f" ] && [ "$(stat -c %s "$f")" -lt 300000 ] && cp "$f" out/fuzz/gltf-corpus/
 done
 cp tests/data/gltf-malformed/*.gltf out/fuzz/gltf-corpus/
-# The mutant generator's seeds (a .glb among them) and a few of its mutants (tests/gltf-mutants).
+# The mutant generator's seeds (a .glb among them), the cases of issue 17 and 40 of its mutants.
 rm -rf out/fuzz/gltf-mutants
 python3 tests/gltf-mutants/generate.py out/fuzz/gltf-mutants 40 17 scenes/data/{frosted,glass-stack}.gltf
-cp out/fuzz/gltf-mutants/seed-lit.gltf out/fuzz/gltf-mutants/seed-glb.glb out/fuzz/gltf-mutants/m0[0-3]?-*.gl* \
+cp out/fuzz/gltf-mutants/seed-lit.gltf out/fuzz/gltf-mutants/seed-glb.glb out/fuzz/gltf-mutants/issue-*.gltf \
+  out/fuzz/gltf-mutants/m0[0-3]?-*.gl* \
   out/fuzz/gltf-corpus/
 printf '{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],"bufferViews":[{"buffer":0,"byteLength":36}],"buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]}' > out/fuzz/gltf-corpus/triangle.gltf
 if [ -x build/bin/onyx ]; then
