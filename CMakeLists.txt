@@ -7,6 +7,7 @@ option(ONYX_BUILD_TESTS "build the GoogleTest suite" ON)
 option(ONYX_BUILD_BENCH "build the Google Benchmark programs" ON)
 option(ONYX_BUILD_PEER "build the peer harness against Mesa's OSMesa (bench/peer; needs libosmesa6-dev)" ON)
 option(ONYX_FUZZ "build the libFuzzer targets with ASan and UBSan (clang only; tools/fuzz.sh)" OFF)
+option(ONYX_SANITIZE "build everything with AddressSanitizer and UndefinedBehaviorSanitizer (UB fails; tools/run with SANITIZE=1)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -33,6 +34,21 @@ if(ONYX_FUZZ)
   target_compile_options(onyx_options INTERFACE -fsanitize=address,undefined,fuzzer-no-link
     -fno-sanitize-recover=undefined -g)
   target_link_options(onyx_options INTERFACE -fsanitize=address,undefined)
+endif()
+# The whole suite under ASan and UBSan (.ci/run's clang++ build; tools/run with SANITIZE=1): every
+# target, tests and modules included, and every undefined behaviour stops the program (no
+# recovery), so a test that meets one fails. Line tables only, for the reports' stacks. Tests'
+# time limits are multiplied by ONYX_TEST_TIMEOUT_SCALE (tests/CMakeLists.txt).
+if(ONYX_SANITIZE)
+  if(ONYX_FUZZ)
+    message(FATAL_ERROR "ONYX_SANITIZE and ONYX_FUZZ: choose one (the fuzz build is sanitized already)")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+    $<IF:$<CXX_COMPILER_ID:Clang>,-gline-tables-only,-g1>)
+  add_link_options(-fsanitize=address,undefined)
+  set(ONYX_TEST_TIMEOUT_SCALE 3)
+else()
+  set(ONYX_TEST_TIMEOUT_SCALE 1)
 endif()
 
 find_package(glm REQUIRED)
