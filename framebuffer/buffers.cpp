@@ -44,11 +44,10 @@ FrameBuffers::FrameBuffers(const HardwareConfig& hw) : hw_(hw) {
   hw_.validate();
   tile_ = hw_.tile_size;
   tiles_x_ = (hw_.width + tile_ - 1) / tile_;
-  const int tiles_y = (hw_.height + tile_ - 1) / tile_;
   tile_area_ = static_cast<size_t>(tile_) * tile_;
   for (int k = 0; k < 31; ++k)
     if ((1 << k) == tile_) shift_ = k;
-  storage_ = static_cast<size_t>(tiles_x_) * tiles_y * tile_area_;
+  storage_ = tiled_pixel_count(hw_);  // framebuffer_memory (memory.hpp) estimates from the same count
 }
 
 void FrameBuffers::ensure_color(int i) {

@@ -102,4 +102,11 @@ int resolved_thread_count(const HardwareConfig& hw) {
   return n == 0 ? 1 : static_cast<int>(n);
 }
 
+uint64_t tiled_pixel_count(const HardwareConfig& hw) {
+  const uint64_t t = static_cast<uint64_t>(hw.tile_size);
+  const uint64_t tiles_x = (static_cast<uint64_t>(hw.width) + t - 1) / t;
+  const uint64_t tiles_y = (static_cast<uint64_t>(hw.height) + t - 1) / t;
+  return tiles_x * tiles_y * t * t;
+}
+
 }  // namespace onyx

@@ -2,6 +2,7 @@
 // (and are allocated on first use); too few bits or a missing unit is an error before drawing.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,5 +45,9 @@ struct HardwareConfig {
 
 // Threads a configuration with threads = 0 actually uses.
 int resolved_thread_count(const HardwareConfig& hw);
+
+// Pixels of one buffer plane as the framebuffer stores it: whole tiles, the right and top edge
+// tiles padded (framebuffer/buffers.hpp).
+uint64_t tiled_pixel_count(const HardwareConfig& hw);
 
 }  // namespace onyx

@@ -2,7 +2,8 @@
 // (techniques, scenes, the frame, bench, tools; DESIGN.md "Layers"). tests/layering_test checks it.
 //
 // It holds the vocabulary a technique talks in and nothing of how the units work:
-// - errors (Error), the units' enumerations and their names, the hardware configuration;
+// - errors (Error), the units' enumerations and their names, the hardware configuration and
+//   the memory its framebuffer takes (framebuffer/memory.hpp: estimates and the memory budget);
 // - the plain state values of the units (rectangles, stencil, depth and blend state, lighting,
 //   texture and fog state) with the spec formulas that are functions of them alone (the lighting
 //   equation, texture sampling, fog factors, the depth formats' numbers, Ward's BRDF and its
@@ -21,6 +22,7 @@
 #include "framebuffer/enums.hpp"
 #include "framebuffer/error.hpp"
 #include "framebuffer/formats.hpp"
+#include "framebuffer/memory.hpp"
 #include "framebuffer/state.hpp"
 #include "pipeline/context.hpp"
 #include "pipeline/replay.hpp"
