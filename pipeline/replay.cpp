@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <unordered_map>
 
 #include "framebuffer/error.hpp"
@@ -11,23 +13,52 @@
 namespace onyx {
 namespace {
 
-// The arguments of one trace line, read left to right; every failure names the line and call.
+// What a line's arrays may take: the budget's share left beside the framebuffer (and what else
+// the caller reserved), and how messages say so.
+struct LineBudget {
+  uint64_t left = std::numeric_limits<uint64_t>::max();
+  std::string name;       // the budget's name ("--max-memory")
+  std::string text;       // "--max-memory (4 GiB) leaves 1.2 GiB beside the framebuffer (2.8 GiB)"
+  std::string line_text;  // "what --max-memory (4 GiB) leaves beside the framebuffer (2.8 GiB): 1.2 GiB"
+};
+
+// The arguments of one trace line, read left to right without copying them out of the line;
+// every failure names the line and call.
 class Args {
  public:
-  Args(const std::vector<std::string>& words, std::string where) : words_(words), where_(std::move(where)) {}
+  Args(std::string_view line, std::string where, const LineBudget& budget)
+      : line_bytes_(line.size()), words_(line, where), where_(std::move(where)), budget_(budget) {
+    total_ = words_.count();
+    std::string_view first;
+    if (words_.next(first)) call_ = first;
+  }
 
-  const std::string& call() const { return words_[0]; }
+  bool empty() const { return total_ == 0; }
+  const std::string& call() const { return call_; }
   [[noreturn]] void fail(const std::string& what) const { throw Error(where_ + ": " + excerpt(call()) + ": " + what); }
-  size_t remaining() const { return words_.size() - next_; }
+  size_t remaining() const { return total_ - next_; }
 
-  const std::string& word(const char* expected) {
-    if (next_ >= words_.size())
+  // The call's arrays (`bytes` decoded, described as `what`) checked against the budget before
+  // they are allocated: the line, and the arrays three times (the call's, the Context's copy of
+  // them, and what its geometry stage makes of them).
+  void reserve(uint64_t bytes, const std::string& what) const {
+    const uint64_t need = line_bytes_ + 3 * bytes;
+    if (need > budget_.left)
+      fail("the call needs " + format_bytes(need) + " (the line, " + format_bytes(line_bytes_) +
+           ", and three copies of its arrays: " + what + ") but " + budget_.text + "; raise " + budget_.name +
+           " or split the call");
+  }
+
+  std::string_view word(const char* expected) {
+    std::string_view w;
+    if (!words_.next(w))
       fail("too few arguments (argument " + std::to_string(next_) + ", " + expected + ", is missing)");
-    return words_[next_++];
+    ++next_;
+    return w;
   }
   template <typename T>
   T integer(const char* what) {
-    const std::string& w = word(what);
+    const std::string_view w = word(what);
     T v{};
     const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
     if (r.ec != std::errc() || r.ptr != w.data() + w.size())
@@ -51,7 +82,7 @@ class Args {
   }
   template <typename T>
   T real() {
-    const std::string& w = word("a number");
+    const std::string_view w = word("a number");
     T v{};
     const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
     if (r.ec != std::errc() || r.ptr != w.data() + w.size())
@@ -60,7 +91,7 @@ class Args {
   }
   float f32() { return real<float>(); }
   double f64() { return real<double>(); }
-  std::string str() { return word("a string"); }
+  std::string str() { return std::string(word("a string")); }
   glm::vec3 v3() {
     glm::vec3 v;
     for (int k = 0; k < 3; ++k) v[k] = f32();
@@ -79,7 +110,7 @@ class Args {
   // A name of E's table (framebuffer/enum_names.hpp).
   template <NamedEnum E>
   E enumeration(const char* what) {
-    const std::string& w = word(what);
+    const std::string_view w = word(what);
     const auto v = parse_enum<E>(w);
     if (!v)
       fail("argument " + std::to_string(next_ - 1) + ": unknown " + what + " '" + excerpt(w) + "' (expected one of " +
@@ -87,15 +118,17 @@ class Args {
     return *v;
   }
   void done() const {
-    if (next_ != words_.size())
-      fail("too many arguments (" + std::to_string(words_.size() - 1) + " given, " + std::to_string(next_ - 1) +
-           " expected)");
+    if (next_ != total_)
+      fail("too many arguments (" + std::to_string(total_ - 1) + " given, " + std::to_string(next_ - 1) + " expected)");
   }
 
  private:
-  const std::vector<std::string>& words_;
+  size_t line_bytes_;
+  TraceWords words_;
   std::string where_;
-  size_t next_ = 1;
+  const LineBudget& budget_;
+  std::string call_;
+  size_t total_ = 0, next_ = 1;
 };
 
 CompareFunc cmp(Args& a) { return a.enumeration<CompareFunc>("compare function"); }
@@ -122,10 +155,12 @@ Geometry read_geometry(Args& a) {
   Geometry g;
   const size_t n = a.count();
   const bool has_n = a.boolean(), has_c = a.boolean(), has_t = a.boolean();
-  const size_t need = n * (3 + (has_n ? 3 : 0) + (has_c ? 4 : 0) + (has_t ? 4 : 0));
-  if (n > a.remaining() || need > a.remaining())
+  const size_t per_vertex = 3 + (has_n ? 3 : 0) + (has_c ? 4 : 0) + (has_t ? 4 : 0);
+  if (n > a.remaining() || n * per_vertex > a.remaining())
     a.fail("declares " + std::to_string(n) + " vertices but the line holds only " + std::to_string(a.remaining()) +
            " more values");
+  std::string what = std::to_string(n) + " vertices of " + std::to_string(per_vertex) + " floats";
+  a.reserve(n * per_vertex * sizeof(float), what);
   g.positions.reserve(n);
   for (size_t i = 0; i < n; ++i) g.positions.push_back(a.v3());
   if (has_n)
@@ -137,6 +172,7 @@ Geometry read_geometry(Args& a) {
   const size_t ni = a.count();
   if (ni > a.remaining())
     a.fail("declares " + std::to_string(ni) + " indices but the line holds only " + std::to_string(a.remaining()));
+  a.reserve((n * per_vertex + ni) * sizeof(float), what + ", " + std::to_string(ni) + " indices");
   g.indices.reserve(ni);
   for (size_t i = 0; i < ni; ++i) g.indices.push_back(a.u32());
   return g;
@@ -401,6 +437,7 @@ const std::unordered_map<std::string, Decoder>& decoders() {
                     if (n > a.remaining())
                       a.fail("declares " + std::to_string(n) + " texels but the line holds only " +
                              std::to_string(a.remaining()));
+                    a.reserve(n * sizeof(uint32_t), std::to_string(n) + " texels");
                     tx.texels.reserve(n);
                     for (size_t i = 0; i < n; ++i) tx.texels.push_back(a.u32());
                     a.done();
@@ -535,6 +572,7 @@ const std::unordered_map<std::string, Decoder>& decoders() {
                     if (n > a.remaining())
                       a.fail("declares " + std::to_string(n) + " values but the line holds only " +
                              std::to_string(a.remaining()));
+                    a.reserve(n * 4, std::to_string(n) + " values");  // 4 bytes per packed pixel or float
                     if (img.format == ColorFormat::RGBA8) {
                       img.rgba8.reserve(n * 4);
                       for (size_t i = 0; i < n; ++i) {
@@ -786,13 +824,28 @@ const std::unordered_map<std::string, Decoder>& decoders() {
   return t;
 }
 
+// Where a trace's text comes from, for the reader's limits: a regular file's size is known and
+// it is read a line at a time, so its lines are what is held; a pipe or a device may not end
+// (`onyx replay /dev/zero`), so it is read up to the budget in all.
+struct TraceSource {
+  MemoryBudget budget;
+  bool regular = true;
+};
+
+TraceSource trace_source(const std::string& path, const MemoryBudget& budget) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  return {budget, ec || st.type() == std::filesystem::file_type::regular};
+}
+
 // The trace's text, a line at a time: the header, then each call decoded.
 class TraceReader {
  public:
-  TraceReader(std::istream& in, const std::string& name) : in_(in), name_(name) {
+  TraceReader(std::istream& in, const std::string& name, const TraceSource& source)
+      : in_(in), name_(name), source_(source) {
+    reserve(0);
     // Header: magic and version, then the hardware configuration.
-    if (!std::getline(in_, line_)) throw Error(name_ + ": empty file, not an onyx trace");
-    ++lineno_;
+    if (!read_line(kMaxTraceHeaderLineBytes, "the header line")) throw Error(name_ + ": empty file, not an onyx trace");
     {
       const auto w = split_trace_line(line_, where());
       if (w.size() != 2 || w[0] != kTraceMagic)
@@ -802,8 +855,8 @@ class TraceReader {
         throw Error(where() + ": trace version " + excerpt(w[1]) + " is not supported (this onyx reads version " +
                     std::to_string(kTraceVersion) + ")");
     }
-    if (!std::getline(in_, line_)) throw Error(name_ + ": the trace ends before its 'hw' line (truncated?)");
-    ++lineno_;
+    if (!read_line(kMaxTraceHeaderLineBytes, "the header line"))
+      throw Error(name_ + ": the trace ends before its 'hw' line (truncated?)");
     const auto w = split_trace_line(line_, where());
     if (w.empty() || w[0] != "hw") throw Error(where() + ": expected the 'hw' line");
     // Every key once: the recording writes them all, so a key twice or one missing is a damaged
@@ -836,28 +889,38 @@ class TraceReader {
 
   const HardwareConfig& hardware() const { return hardware_; }
 
+  // `bytes` of the budget taken by the caller (the framebuffer, the outputs): each line and its
+  // arrays get what is left.
+  void reserve(uint64_t bytes) {
+    const MemoryBudget& b = source_.budget;
+    line_budget_.left = b.left_after(bytes);
+    line_budget_.name = b.name;
+    line_budget_.text = bytes == 0 ? b.name + " is " + format_bytes(b.max_bytes)
+                                   : b.describe() + " leaves " + format_bytes(line_budget_.left) +
+                                         " beside the framebuffer (" + format_bytes(bytes) + ")";
+    line_budget_.line_text = bytes == 0 ? b.describe()
+                                        : "what " + b.describe() + " leaves beside the framebuffer (" +
+                                              format_bytes(bytes) + "): " + format_bytes(line_budget_.left);
+  }
+
   // The next call, or false after the 'end' line (and only blank lines after it). Throws on a
   // malformed line, on text after 'end', and when the text ends without 'end' (truncated).
   bool next(TraceCall& call) {
-    while (std::getline(in_, line_)) {
-      ++lineno_;
-      const auto words = split_trace_line(line_, where());
-      if (words.empty() || words[0][0] == '#') continue;
-      if (words[0] == "end") {
-        if (words.size() != 1) throw Error(where() + ": end: too many arguments");
-        while (std::getline(in_, line_)) {
-          ++lineno_;
+    while (read_line(kMaxTraceLineBytes, "a trace line")) {
+      Args args(line_, where(), line_budget_);
+      if (args.empty() || args.call()[0] == '#') continue;
+      if (args.call() == "end") {
+        if (args.remaining() != 0) throw Error(where() + ": end: too many arguments");
+        while (read_line(kMaxTraceLineBytes, "a trace line"))
           if (line_.find_first_not_of(" \t\r") != std::string::npos)
             throw Error(where() + ": text after the 'end' line");
-        }
         return false;
       }
-      Args args(words, where());
       const auto& table = decoders();
       const auto it = table.find(args.call());
       if (it == table.end()) args.fail("unknown call");
       call.line = lineno_;
-      call.name = words[0];
+      call.name = args.call();
       call.apply = it->second(args);
       return true;
     }
@@ -867,9 +930,48 @@ class TraceReader {
  private:
   std::string where() const { return name_ + ":" + std::to_string(lineno_); }
 
+  // The next line into line_ (without its newline), or false at the end of the text. A line is
+  // refused once it is longer than `limit` or than what the budget leaves (it is never read
+  // further into memory), and a pipe or device once it has given the whole budget.
+  bool read_line(size_t limit, const char* what) {
+    ++lineno_;
+    line_.clear();
+    const bool budget_first = line_budget_.left < limit;
+    const uint64_t max_line = budget_first ? line_budget_.left : limit;
+    bool any = false;
+    for (;;) {
+      in_.getline(chunk_.data(), static_cast<std::streamsize>(chunk_.size()));
+      const size_t got = static_cast<size_t>(in_.gcount());
+      if (in_.bad()) throw Error(where() + ": the trace cannot be read");
+      const bool newline = !in_.fail() && !in_.eof();  // getline stopped at (and took) the newline
+      const size_t text = newline ? got - 1 : got;
+      read_ += got;
+      if (!source_.regular && source_.budget.limited() && read_ > source_.budget.max_bytes)
+        throw Error(where() + ": the trace is longer than " + source_.budget.describe() +
+                    " (it is not a regular file: a pipe or a device is read up to that budget in all)");
+      line_.append(chunk_.data(), text);
+      any = any || got > 0;
+      if (line_.size() > max_line) {
+        if (budget_first)
+          throw Error(where() + ": the line is longer than " + line_budget_.line_text + "; raise " + line_budget_.name);
+        throw Error(where() + ": the line is longer than " + format_bytes(limit) + ", the most " + what + " may have");
+      }
+      if (newline) return true;
+      if (in_.eof()) {  // the last line without a newline, or the end of the text
+        if (!any) --lineno_;
+        return any;
+      }
+      in_.clear();  // the chunk was full: the line goes on
+    }
+  }
+
   std::istream& in_;
   const std::string& name_;
+  TraceSource source_;
+  LineBudget line_budget_;
   std::string line_;
+  std::vector<char> chunk_ = std::vector<char>(size_t{1} << 16);
+  uint64_t read_ = 0;
   size_t lineno_ = 0;
   HardwareConfig hardware_;
 };
@@ -1027,28 +1129,39 @@ void apply_trace_call(const std::string& trace_name, const TraceCall& call, Trac
   }
 }
 
-DecodedTrace decode_trace(std::istream& in, const std::string& name) {
+DecodedTrace decode_trace(std::istream& in, const std::string& name, const MemoryBudget& budget) {
   DecodedTrace t;
   t.name = name;
-  TraceReader reader(in, t.name);
+  TraceReader reader(in, t.name, TraceSource{budget, true});
   t.hardware = reader.hardware();
   for (TraceCall call; reader.next(call);) t.calls.push_back(std::move(call));
   return t;
 }
 
-DecodedTrace decode_trace_file(const std::string& path) {
+DecodedTrace decode_trace_file(const std::string& path, const MemoryBudget& budget) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read trace '" + path + "'");
-  return decode_trace(in, path);
+  DecodedTrace t;
+  t.name = path;
+  TraceReader reader(in, t.name, trace_source(path, budget));
+  t.hardware = reader.hardware();
+  for (TraceCall call; reader.next(call);) t.calls.push_back(std::move(call));
+  return t;
 }
 
-ReplayResult replay_trace(std::istream& in, const std::string& name, const ReplayOptions& opt) {
+namespace {
+
+ReplayResult replay_from(std::istream& in, const std::string& name, const ReplayOptions& opt,
+                         const TraceSource& source) {
   ReplayResult result;
-  TraceReader reader(in, name);
+  TraceReader reader(in, name, source);
   result.recorded = reader.hardware();
   result.used = result.recorded;
   for (const auto& [k, v] : opt.hw_overrides) result.used.set(k, v);
   result.used.validate();
+  // The framebuffer (and what else the caller counts) before the Context exists; each line gets
+  // the rest of the budget.
+  reader.reserve(opt.before_context ? opt.before_context(result.used) : framebuffer_memory(result.used).bytes);
   result.context = std::make_unique<Context>(result.used);
   ContextExecutor exec(*result.context, opt, result.warnings);
   // One line at a time: decoded, then run, so the first error of the trace is the one reported.
@@ -1061,10 +1174,16 @@ ReplayResult replay_trace(std::istream& in, const std::string& name, const Repla
   return result;
 }
 
+}  // namespace
+
+ReplayResult replay_trace(std::istream& in, const std::string& name, const ReplayOptions& opt) {
+  return replay_from(in, name, opt, TraceSource{opt.budget, true});
+}
+
 ReplayResult replay_trace_file(const std::string& path, const ReplayOptions& opt) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read trace '" + path + "'");
-  return replay_trace(in, path, opt);
+  return replay_from(in, path, opt, trace_source(path, opt.budget));
 }
 
 std::vector<std::string> replay_calls(const DecodedTrace& trace, Context& ctx, const ReplayOptions& opt) {

@@ -21,6 +21,7 @@
 
 #include <glm/glm.hpp>
 
+#include "framebuffer/memory.hpp"
 #include "pipeline/context.hpp"
 
 namespace onyx {
@@ -159,8 +160,10 @@ struct DecodedTrace {
 // Decodes a whole trace. Throws onyx::Error as replay_trace does for a malformed or truncated
 // one (the header, an unknown call or argument, no 'end' line, text after it); a call the
 // hardware cannot do is found only when the calls run.
-DecodedTrace decode_trace(std::istream& in, const std::string& name);
-DecodedTrace decode_trace_file(const std::string& path);
+// Within `budget` (unlimited by default): each line and its arrays, and a non-regular file (a
+// pipe, a device) in all, as ReplayOptions::budget says.
+DecodedTrace decode_trace(std::istream& in, const std::string& name, const MemoryBudget& budget = {});
+DecodedTrace decode_trace_file(const std::string& path, const MemoryBudget& budget = {});
 
 // Applies one call to a visitor. An onyx::Error the visitor throws comes back naming the trace,
 // the line and the call ("FILE:LINE: call: what"), as replay_trace reports the Context's errors.
@@ -172,6 +175,18 @@ struct ReplayOptions {
   // Called after each end_pass line has run: the pass's ordinal (0-based, in the order the
   // passes ended), its kind and label.
   std::function<void(Context&, int ordinal, PassKind, const std::string& label)> on_pass_end;
+  // The memory budget (unlimited by default; docs/trace.md "Limits"). Every line is also within
+  // kMaxTraceLineBytes and its words within kMaxTraceWordBytes (pipeline/trace.hpp), whatever the
+  // budget. Within it: a line no longer than what the budget leaves beside the framebuffer, a
+  // call whose arrays (three copies: the call's, the Context's, its geometry stage's) fit beside
+  // it too, and, from a file that is not a regular one (a pipe, a device), at most max_bytes of
+  // text in all. Each is refused naming the line and the budget.
+  MemoryBudget budget;
+  // Called with the configuration replay is about to make its Context with, before it exists:
+  // checks the framebuffer against a budget (an onyx::Error stops the replay) and returns the
+  // bytes of the budget it takes (the framebuffer, the caller's outputs); the lines get the
+  // rest. Unset: framebuffer_memory(config) is taken, unchecked.
+  std::function<uint64_t(const HardwareConfig&)> before_context;
 };
 
 struct ReplayResult {

@@ -1,5 +1,7 @@
 #include "pipeline/trace.hpp"
 
+#include <algorithm>
+
 #include "framebuffer/error.hpp"
 #include "pipeline/context.hpp"
 
@@ -62,38 +64,83 @@ void TraceWriter::put(std::span<const uint32_t> indices) {
   for (uint32_t i : indices) put(i);
 }
 
+namespace {
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+// The word that starts at line[i] (not a space): returns the index after it. A quoted string is
+// unescaped into *text when text is given; a bare word is line[i, returned index). A word is
+// refused as soon as it is longer than the limit (an unterminated string is not read to the end
+// of a long line first).
+size_t scan_word(std::string_view line, size_t i, std::string* text, const std::string& where) {
+  const size_t begin = i, end = std::min(line.size(), begin + kMaxTraceWordBytes + 1);
+  auto too_long = [&] {
+    size_t j = begin;  // the whole word's length, for the message
+    while (j < line.size() && (line[begin] == '"' || !is_space(line[j]))) ++j;
+    throw Error(where + ": the word '" + excerpt(line.substr(begin, j - begin)) + "' is longer than " +
+                std::to_string(kMaxTraceWordBytes) + " bytes, the most a trace word may have");
+  };
+  if (line[i] == '"') {
+    ++i;
+    bool closed = false;
+    while (i < end) {
+      const char c = line[i++];
+      if (c == '"') {
+        closed = true;
+        break;
+      }
+      if (c == '\\' && i < line.size()) {
+        const char e = line[i++];
+        if (e != 'n' && e != '"' && e != '\\')
+          throw Error(where + ": bad escape '\\" + std::string(1, e) +
+                      "' in a string (the escapes are \\\", \\\\ and \\n)");
+        if (text) text->push_back(e == 'n' ? '\n' : e);
+      } else if (text) {
+        text->push_back(c);
+      }
+    }
+    if (!closed) {
+      if (i >= end && end < line.size()) too_long();
+      throw Error(where + ": unterminated string");
+    }
+  } else {
+    while (i < end && !is_space(line[i])) ++i;
+  }
+  if (i - begin > kMaxTraceWordBytes) too_long();
+  return i;
+}
+
+}  // namespace
+
+bool TraceWords::next(std::string_view& word) {
+  while (pos_ < line_.size() && is_space(line_[pos_])) ++pos_;
+  if (pos_ >= line_.size()) return false;
+  const size_t begin = pos_;
+  if (line_[pos_] == '"') {
+    text_.clear();
+    pos_ = scan_word(line_, pos_, &text_, where_);
+    word = text_;
+  } else {
+    pos_ = scan_word(line_, pos_, nullptr, where_);
+    word = line_.substr(begin, pos_ - begin);
+  }
+  return true;
+}
+
+size_t TraceWords::count() const {
+  size_t n = 0;
+  for (size_t i = pos_;;) {
+    while (i < line_.size() && is_space(line_[i])) ++i;
+    if (i >= line_.size()) return n;
+    i = scan_word(line_, i, nullptr, where_);
+    ++n;
+  }
+}
+
 std::vector<std::string> split_trace_line(std::string_view line, const std::string& where) {
   std::vector<std::string> words;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    if (i >= line.size()) break;
-    std::string w;
-    if (line[i] == '"') {
-      ++i;
-      bool closed = false;
-      while (i < line.size()) {
-        const char c = line[i++];
-        if (c == '"') {
-          closed = true;
-          break;
-        }
-        if (c == '\\' && i < line.size()) {
-          const char e = line[i++];
-          if (e != 'n' && e != '"' && e != '\\')
-            throw Error(where + ": bad escape '\\" + std::string(1, e) +
-                        "' in a string (the escapes are \\\", \\\\ and \\n)");
-          w.push_back(e == 'n' ? '\n' : e);
-        } else {
-          w.push_back(c);
-        }
-      }
-      if (!closed) throw Error(where + ": unterminated string");
-    } else {
-      while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') w.push_back(line[i++]);
-    }
-    words.push_back(std::move(w));
-  }
+  TraceWords reader(line, where);
+  for (std::string_view w; reader.next(w);) words.emplace_back(w);
   return words;
 }
 

@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -81,8 +82,33 @@ class TraceWriter {
   std::ostream& out_;
 };
 
-// One line split into words: bare words, or "quoted strings" with \" and \\ escapes.
-// Throws onyx::Error with `where` ("file:line") on an unterminated string.
+// The limits of a trace's text (docs/trace.md "Limits"). A line holds a whole draw's geometry
+// inline, so it may be long; a word is a number, a name or a quoted string; the two header lines
+// are a few hundred bytes. Each is refused as soon as it is longer (a replay reads no further),
+// naming the line and the limit.
+inline constexpr size_t kMaxTraceLineBytes = size_t{1} << 30;
+inline constexpr size_t kMaxTraceWordBytes = size_t{64} << 10;
+inline constexpr size_t kMaxTraceHeaderLineBytes = size_t{64} << 10;
+
+// The words of one line, one at a time, without copying the line: bare words, or "quoted
+// strings" with \", \\ and \n escapes. Throws onyx::Error with `where` ("file:line") on an
+// unterminated string, a bad escape, or a word longer than kMaxTraceWordBytes.
+class TraceWords {
+ public:
+  TraceWords(std::string_view line, std::string where) : line_(line), where_(std::move(where)) {}
+  // The next word (a quoted string unescaped: valid until the next call), or false at the end.
+  bool next(std::string_view& word);
+  // The words from here to the end of the line, counted (each checked as next() checks it).
+  size_t count() const;
+
+ private:
+  std::string_view line_;
+  size_t pos_ = 0;
+  std::string where_;
+  std::string text_;  // the last quoted string, unescaped
+};
+
+// One line split into words, as TraceWords reads them.
 std::vector<std::string> split_trace_line(std::string_view line, const std::string& where);
 
 }  // namespace onyx

@@ -438,9 +438,10 @@ TEST(Trace, HardenedInputIsRefusedNamingTheLineAndTheValue) {
   expect_replay_error(head_with("max_shininess", "") + "end\n", {"t.trace:2: hw: ", "max_shininess", "missing"});
   expect_replay_error(head_with("stencil_bits", "") + "end\n", {"t.trace:2: hw: ", "stencil_bits"});
 
-  // A long word is quoted by its first 40 characters and its length, never whole.
-  const std::string word(100000, 'x');
-  const std::string shown = std::string(40, 'x') + "... (100000 characters)";
+  // A long word is quoted by its first 40 characters and its length, never whole (a word within
+  // the limits: kMaxTraceWordBytes, and kMaxTraceHeaderLineBytes for the hw line).
+  const std::string word(60000, 'x');
+  const std::string shown = std::string(40, 'x') + "... (60000 characters)";
   for (const std::string& text :
        {kHead + word + "\nend\n", kHead + "viewport 0 0 " + word + " 1\nend\n",
         kHead + "color 1 " + word + " 0 1\nend\n", kHead + "depth_function 0 " + word + "\nend\n",
@@ -522,6 +523,73 @@ TEST(Trace, ReplayUnderTooFewStencilBitsNamesTheCall) {
     EXPECT_NE(std::string(e.what()).find("clear_stencil: value 4 exceeds the 1 stencil bits"), std::string::npos)
         << e.what();
   }
+}
+
+// Expects replay of `text` under `opt` to fail with a message containing every part, short.
+void expect_replay_error_with(const std::string& text, const ReplayOptions& opt,
+                              std::initializer_list<const char*> parts) {
+  try {
+    replay_text(text, opt);
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+    EXPECT_LT(msg.size(), 600u) << msg.substr(0, 300);
+  }
+}
+
+// The limits of docs/trace.md "Limits": a word, a header line, a line and a call's arrays against
+// the memory budget, each refused naming the line and the limit before anything is allocated.
+TEST(Trace, WordsLinesAndArraysBeyondTheirLimitsAreRefused) {
+  const std::string long_word(kMaxTraceWordBytes + 1, '7');
+  expect_replay_error(
+      kHead + "viewport 0 0 " + long_word + " 1\nend\n",
+      {"t.trace:3", "is longer than 65536 bytes, the most a trace word may have", "(65537 characters)"});
+  expect_replay_error(kHead + "begin_pass scene \"" + long_word + "\"\nend_pass\nend\n",
+                      {"t.trace:3", "the most a trace word may have"});
+  // An unterminated string is refused at the word limit, not read to the end of the line.
+  expect_replay_error(kHead + "begin_pass scene \"" + long_word + long_word + "\nend\n",
+                      {"t.trace:3", "the most a trace word may have"});
+  // A word just within the limit is a word (here: a label).
+  EXPECT_NO_THROW(
+      replay_text(kHead + "begin_pass scene \"" + std::string(kMaxTraceWordBytes - 2, 'a') + "\"\nend_pass\nend\n"));
+  // The header lines: the first line of /dev/zero is refused after 64 KiB.
+  expect_replay_error(std::string(kMaxTraceHeaderLineBytes + 10, '\0'),
+                      {"t.trace:1", "the line is longer than 64 KiB, the most the header line may have"});
+  expect_replay_error(std::string(kTraceMagic) + " 1\nhw " + std::string(kMaxTraceHeaderLineBytes, 'w'),
+                      {"t.trace:2", "the most the header line may have"});
+
+  // Under a budget: the framebuffer (16x16, one tile of 64x64: 2 colour buffers, 2 Z buffers,
+  // 8 stencil bits, int16 accumulation: 104 KiB) is taken first; a line gets the rest.
+  HardwareConfig hw;
+  hw.width = hw.height = 16;
+  ASSERT_EQ(framebuffer_memory(hw).bytes, uint64_t{64 * 64 * (4 + 4 + 4 + 4 + 2 + 8)});
+  ReplayOptions opt;
+  opt.budget.max_bytes = 200000;
+  opt.budget.name = "the test's budget";
+  std::string draw = "draw_triangles 30000 0 0 0";  // 90,000 values: a 180 KB line
+  for (int i = 0; i < 90000; ++i) draw += " 0";
+  expect_replay_error_with(kHead + draw + " 0\nend\n", opt,
+                           {"t.trace:3: the line is longer than what the test's budget (195.3 KiB) leaves beside "
+                            "the framebuffer (104 KiB): 91.3 KiB; raise the test's budget"});
+  opt.budget.max_bytes = 800000;  // the line fits; its arrays three times (360 KB x 3) do not
+  expect_replay_error_with(kHead + draw + " 0\nend\n", opt,
+                           {"t.trace:3: draw_triangles: the call needs", "30000 vertices of 3 floats",
+                            "but the test's budget (781.2 KiB) leaves 677.2 KiB beside the framebuffer (104 KiB)"});
+  opt.budget.max_bytes = 4000000;
+  EXPECT_NO_THROW(replay_text(kHead + draw + " 0\nend\n", opt));
+
+  // The caller's hook sees the configuration before the Context exists; its error stops replay,
+  // and the bytes it returns are what the lines do not get.
+  opt.before_context = [](const HardwareConfig& used) -> uint64_t {
+    if (used.width > 8) throw Error("the hook refuses " + std::to_string(used.width));
+    return 3900000;
+  };
+  expect_replay_error_with(kHead + "end\n", opt, {"the hook refuses 16"});
+  opt.hw_overrides = {{"width", "8"}};
+  expect_replay_error_with(kHead + draw + " 0\nend\n", opt,
+                           {"t.trace:3: the line is longer than what the test's budget (3.8 MiB) leaves beside the "
+                            "framebuffer (3.7 MiB)"});
 }
 
 TEST(Trace, ReplayUnderAnotherBudgetRendersAndWarnsWhereQueriesDiffer) {

@@ -13,6 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
   onyx::ReplayOptions opt;
   opt.hw_overrides = {{"width", "24"}, {"height", "16"}, {"threads", "1"}, {"tile_size", "8"}};
+  opt.budget.max_bytes = uint64_t{256} << 20;  // the lines' limits against a budget too (docs/trace.md "Limits")
   try {
     onyx::replay_trace(in, "fuzz", opt);
   } catch (const onyx::Error&) {}
