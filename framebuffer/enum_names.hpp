@@ -159,11 +159,14 @@ std::string enum_name_list(std::string_view sep = "|") {
   return s;
 }
 
-// "a, b or c" (error messages: "expected a, b or c, got 'x'").
-inline std::string alternatives(std::span<const std::string_view> names) {
+// "a, b or c" (error messages: "expected a, b or c, got 'x'"); "a, b and c" with "and".
+inline std::string alternatives(std::span<const std::string_view> names, std::string_view conjunction = "or") {
   std::string s;
   for (size_t i = 0; i < names.size(); ++i) {
-    if (i > 0) s += i + 1 == names.size() ? " or " : ", ";
+    if (i > 0) {
+      if (i + 1 == names.size()) s.append(" ").append(conjunction).append(" ");
+      else s += ", ";
+    }
     s += names[i];
   }
   return s;

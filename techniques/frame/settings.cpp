@@ -221,10 +221,16 @@ Setting field(std::string_view key, Type type, std::string_view help) {
 
 using S = RenderSettings;
 
+// A setting of the scenes that the reference ray tracer reads too (bench/reference/reference.cpp).
+Setting also_reference(Setting s) {
+  s.readers |= kReadByReference;
+  return s;
+}
+
 std::vector<SettingGroup> make_table() {
   return {
       {"Sorted transparency (section 3.3)",
-       "the demo and the scenes",
+       kReadByDemo | kReadByScenes,
        {
            setting(
                "transparency.method", Choice<TransparencyMethod>{}, [](const S& s) { return s.method; },
@@ -256,11 +262,12 @@ std::vector<SettingGroup> make_table() {
                           "ftb-dz and ftb-copy"),
        }},
       {"Clipping and transparency surfaces (chapter 8)",
-       "the scenes",
+       kReadByScenes,
        {
-           field<&S::clip_surface>("clip.surface", Text{"MESH|none", "a mesh name or none"},
-                                   "the mesh used as a clipping surface, or none; unset: the mesh the scene marks with "
-                                   "extras.onyx.clip_surface, if any"),
+           also_reference(field<&S::clip_surface>(
+               "clip.surface", Text{"MESH|none", "a mesh name or none"},
+               "the mesh used as a clipping surface, or none; unset: the mesh the scene marks with "
+               "extras.onyx.clip_surface, if any")),
            field<&S::clip_mode>("clip.mode", Choice<ClipMode>{},
                                 "clip: the geometry in front of the clip surface is removed; transparent: it is drawn "
                                 "transparent over the clip rendering (the transparency surface)"),
@@ -269,20 +276,20 @@ std::vector<SettingGroup> make_table() {
            field<&S::clip_wireframe>("clip.wireframe", OnOff{}, "draw the clip surface as lines afterwards"),
        }},
       {"Specular surfaces (chapter 3)",
-       "the scenes",
+       kReadByScenes,
        {
-           field<&S::specular, &SpecularOptions::enabled>(
+           also_reference(field<&S::specular, &SpecularOptions::enabled>(
                "specular.enabled", OnOff{},
                "the specular images of mirrors, partially specular and refractive faces; off draws every face with "
-               "its own look"),
+               "its own look")),
            field<&S::specular, &SpecularOptions::cull>(
                "specular.cull", OnOff{},
                "a face whose mask draws nothing (an occlusion query) spawns no image; off draws every image the "
                "recursion predicts, n (n - 1)^(i - 1) at level i"),
-           field<&S::specular, &SpecularOptions::depth>(
+           also_reference(field<&S::specular, &SpecularOptions::depth>(
                "reflection.depth", IntRange<>{0, kMaxSpecularDepth},
                "levels of specular images (reflections of reflections, refractions; a refracting slab needs 2, in and "
-               "out); needs depth <= 2^stencil_bits - 1"),
+               "out); needs depth <= 2^stencil_bits - 1")),
            field<&S::specular, &SpecularOptions::viewpoint>(
                "refraction.viewpoint", Choice<RefractionViewpoint>{},
                "tangent: the paraxial tangent law of appendix B; snell: the camera rotated by Snell's law about its "
@@ -292,19 +299,19 @@ std::vector<SettingGroup> make_table() {
                "appendix A's correction of the refracted image. image: the image_transform extension, a 3x3 map "
                "after projection, depth kept; 4x4: the map in the projection with zero Z scale (no Z-buffering in "
                "the refracted image); none"),
-           field<&S::specular, &SpecularOptions::translucency_samples>(
+           also_reference(field<&S::specular, &SpecularOptions::translucency_samples>(
                "translucency.samples", IntRange<>{1, 1024},
                "stochastically sheared images per translucent face, accumulated (1 = fog only; needs the "
-               "accumulation buffer)"),
-           field<&S::specular, &SpecularOptions::shear_scale>(
+               "accumulation buffer)")),
+           also_reference(field<&S::specular, &SpecularOptions::shear_scale>(
                "translucency.shear", Real<double>{0.0, 1e6},
-               "a multiplier on each translucent material's shear_jitter"),
-           field<&S::specular, &SpecularOptions::fog_max>(
+               "a multiplier on each translucent material's shear_jitter")),
+           also_reference(field<&S::specular, &SpecularOptions::fog_max>(
                "translucency.fog_max", OrWord<Real<double>>{{0.0, 1e12}, "material", -1.0},
-               "the fog range beyond a translucent face in scene units; material: each material's translucency_fog"),
+               "the fog range beyond a translucent face in scene units; material: each material's translucency_fog")),
        }},
       {"Shadows and light from mirrors (chapters 4 and 5)",
-       "the scenes",
+       kReadByScenes,
        {
            field<&S::shadows, &ShadowOptions::enabled>(
                "shadows.enabled", OnOff{},
@@ -332,22 +339,24 @@ std::vector<SettingGroup> make_table() {
                                   "the last face's alone (cheaper, too much light)"),
        }},
       {"Illumination (chapter 6)",
-       "the scenes",
+       kReadByScenes,
        {
-           field<&S::lighting_model>(
+           also_reference(field<&S::lighting_model>(
                "lighting.model", Choice<SpecularModel>{},
                "blinn: GL's N.H lobe, the exponent from the material's roughness; phong: R.V; fit-phong: the N.H lobe "
                "with k_s and n fitted to Ward's Gaussian at the material's alpha = roughness^2 (section 6.2); ward: "
-               "Ward's 1992 BRDF itself, per pixel by default"),
+               "Ward's 1992 BRDF itself, per pixel by default")),
            field<&S::per_pixel>("lighting.per_pixel", Choice<PerPixelLighting>{},
                                 "the per_pixel_lighting extension; auto: per pixel for lighting.model=ward, per vertex "
                                 "(Gouraud) otherwise"),
-           field<&S::exposure>("lighting.exposure", Real<float>{1e-6, 1e6},
-                               "every light's intensity, every emission and the constant ambient scaled by this: the "
-                               "image's exposure before the clamp to [0, 1]"),
-           field<&S::soft_samples>("soft_shadows.samples", IntRange<>{1, kMaxSamplePatternSize},
-                                   "jittered light positions per point light (1: hard shadows); the frames are "
-                                   "accumulated (section 6.1.2; needs the accumulation buffer)"),
+           also_reference(field<&S::exposure>(
+               "lighting.exposure", Real<float>{1e-6, 1e6},
+               "every light's intensity, every emission and the constant ambient scaled by this: the "
+               "image's exposure before the clamp to [0, 1]")),
+           also_reference(
+               field<&S::soft_samples>("soft_shadows.samples", IntRange<>{1, kMaxSamplePatternSize},
+                                       "jittered light positions per point light (1: hard shadows); the frames are "
+                                       "accumulated (section 6.1.2; needs the accumulation buffer)")),
            field<&S::soft_pattern>("soft_shadows.pattern", Choice<SamplePattern>{},
                                    "where the light's samples lie on its disc; table: the jitter tables, of 2, 3, 4, "
                                    "5, 6, 8, 9, 12, 16, 24, 32 or 66 samples"),
@@ -355,17 +364,17 @@ std::vector<SettingGroup> make_table() {
                "soft_shadows.jitter", Choice<SoftShadowJitter>{},
                "exact: every sample's volumes rebuilt; approx: the centre's volumes with the far vertices moved by the "
                "jitter times a constant per caster; approx-ratio: times each vertex's distance ratio (section 6.1.2)"),
-           field<&S::soft_radius>("soft_shadows.radius", Real<double>{0.0, 1e6},
-                                  "the radius of each point light's disc, in scene units"),
+           also_reference(field<&S::soft_radius>("soft_shadows.radius", Real<double>{0.0, 1e6},
+                                                 "the radius of each point light's disc, in scene units")),
            field<&S::aa_samples>("aa.samples", IntRange<>{1, kMaxSamplePatternSize},
                                  "jittered camera positions (antialiasing); with soft_shadows.samples the frames are "
                                  "lcm(aa.samples, soft_shadows.samples)"),
            field<&S::aa_pattern>("aa.pattern", Choice<SamplePattern>{}, "the sub-pixel camera offsets"),
-           field<&S::indirect>(
+           also_reference(field<&S::indirect>(
                "indirect", Choice<IndirectTerm>{},
                "constant: a global ambient of 0.25 in the first pass; none; radiosity: the indirect part "
                "of a progressive-refinement radiosity solution (total minus first bounce) as the vertex "
-               "colours of the diffuse meshes in the first pass (section 6.3)"),
+               "colours of the diffuse meshes in the first pass (section 6.3)")),
            field<&S::radiosity_shots>("radiosity.shots", IntRange<>{0, 100000},
                                       "with indirect=radiosity: shooting iterations after the first bounce (0: until "
                                       "0.1% of the power is left unshot)"),
@@ -381,13 +390,13 @@ std::vector<SettingGroup> make_table() {
                                         "with indirect=radiosity: the light not shot yet, spread as Cohen et al.'s "
                                         "ambient term (the unshot power over the area, interreflected at the mean "
                                         "reflectance)"),
-           field<&S::specular, &SpecularOptions::seed>(
+           also_reference(field<&S::specular, &SpecularOptions::seed>(
                "seed", IntRange<uint64_t>{0, std::numeric_limits<uint64_t>::max()},
                "the seed of every stochastic choice (translucency shears, stratified and halton patterns, form-factor "
-               "rays)"),
+               "rays)")),
        }},
       {"The reference ray tracer (docs/reference.md)",
-       "onyx reference (onyx render ignores them)",
+       kReadByReference,
        {
            field<&S::reference_indirect>(
                "reference.indirect", Choice<ReferenceIndirect>{},
@@ -406,7 +415,7 @@ std::vector<SettingGroup> make_table() {
                                               "coverage)"),
        }},
       {"The built-in demo",
-       "the demo (onyx render without a scene)",
+       kReadByDemo,
        {
            field<&S::wireframe>("demo.wireframe", OnOff{}, "outline the transparent quads with lines"),
            setting(
@@ -451,10 +460,48 @@ std::string wrap(std::string_view text, size_t width, size_t indent) {
   return out + line + "\n";
 }
 
+// "the scenes (...); onyx reference reads clip.surface too": the group's readers, and the keys
+// that more read.
+std::string group_readers_text(const SettingGroup& g) {
+  std::string text = g.scope();
+  for (uint8_t bit : {kReadByDemo, kReadByScenes, kReadByReference}) {
+    std::vector<std::string_view> keys;
+    for (const Setting& k : g.settings)
+      if ((k.readers & bit) && !(g.readers & bit)) keys.push_back(k.key);
+    if (!keys.empty())
+      text.append("; ")
+          .append(setting_readers_text(bit))
+          .append(" reads ")
+          .append(alternatives(keys, "and"))
+          .append(" too");
+  }
+  return text;
+}
+
 }  // namespace
 
+std::string setting_readers_text(uint8_t readers) {
+  std::vector<std::string_view> names;
+  if (readers & kReadByDemo) names.push_back("the demo (onyx render without a scene)");
+  if (readers & kReadByScenes) names.push_back("the scenes (onyx render SCENE, onyx sweep)");
+  if (readers & kReadByReference) names.push_back("onyx reference");
+  return names.empty() ? std::string("nothing") : alternatives(names, "and");
+}
+
+std::string setting_not_read(const std::string& key, SettingReader reader) {
+  const Setting* s = find_setting(key);
+  if (!s || (s->readers & reader)) return "";
+  return "--set " + key + " is read by " + setting_readers_text(s->readers) + ", not by " +
+         setting_readers_text(reader) + ": it has no effect here";
+}
+
 const std::vector<SettingGroup>& settings_table() {
-  static const std::vector<SettingGroup> table = make_table();
+  static const std::vector<SettingGroup> table = [] {
+    std::vector<SettingGroup> t = make_table();
+    for (SettingGroup& g : t)
+      for (Setting& k : g.settings) k.readers |= g.readers;  // the group's readers, and a key's own
+    return t;
+  }();
   return table;
 }
 
@@ -477,7 +524,7 @@ void apply_setting(RenderSettings& s, const std::string& key, const std::string&
 std::string settings_help_text() {
   std::string out;
   for (const SettingGroup& g : settings_table()) {
-    out.append(" ").append(g.title).append(", read by ").append(g.scope).append(":\n");
+    out.append(" ").append(g.title).append(", read by ").append(group_readers_text(g)).append(":\n");
     for (const Setting& s : g.settings) {
       out.append("  ").append(s.key).append("=").append(s.values);
       if (!s.default_value.empty()) out.append(" (default ").append(s.default_value).append(")");
@@ -498,9 +545,14 @@ std::string settings_markdown() {
       "\n"
       "    build/bin/onyx settings --markdown > docs/settings.md\n"
       "\n"
-      "(tests/settings_test.cpp fails while it differs from the table).\n";
+      "(tests/settings_test.cpp fails while it differs from the table).\n"
+      "\n"
+      "Each group says what reads its keys. A key given to a command whose renderer does not read it (a `demo.*` key\n"
+      "on a scene, a scene's key on the demo, `reference.*` on `onyx render`) is a warning naming the key and what "
+      "reads\n"
+      "it; under `--strict` it is an error. Each key is given once: the same key twice is an error.\n";
   for (const SettingGroup& g : settings_table()) {
-    md.append("\n## ").append(g.title).append("\n\nRead by ").append(g.scope).append(".\n\n");
+    md.append("\n## ").append(g.title).append("\n\nRead by ").append(group_readers_text(g)).append(".\n\n");
     md.append("| key | type | values | default | meaning |\n| --- | --- | --- | --- | --- |\n");
     for (const Setting& s : g.settings) {
       md.append("| `").append(s.key).append("` | ").append(to_string(s.type)).append(" | `").append(cell(s.values));

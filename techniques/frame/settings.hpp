@@ -141,10 +141,23 @@ inline constexpr EnumName<SettingType> kSettingTypeNames[]{
 };
 constexpr EnumNames<SettingType> enum_names(SettingType) { return {kSettingTypeNames}; }
 
+// What reads the settings: the built-in demo (onyx render without a scene), the scenes' frame
+// (onyx render SCENE, onyx sweep) and the reference ray tracer (onyx reference). A set of these
+// bits; a key given to a command whose renderer does not read it is a warning (--strict: an
+// error).
+enum SettingReader : uint8_t {
+  kReadByDemo = 1u,
+  kReadByScenes = 2u,
+  kReadByReference = 4u,
+};
+// "the demo (onyx render without a scene) and the scenes (onyx render SCENE, onyx sweep)".
+std::string setting_readers_text(uint8_t readers);
+
 // One --set key. values, default_value, set and get are made from the key's value type and field
 // (settings.cpp); nothing else spells them.
 struct Setting {
   std::string key;
+  uint8_t readers = 0;  // SettingReader bits: its group's, and more for some (onyx reference's)
   SettingType type = SettingType::Text;
   std::string values;         // what it takes: "on|off", "0..8", "btf2|btf1|...", "MESH|none"
   std::string default_value;  // get(RenderSettings{}); empty when the default has no spelling
@@ -155,9 +168,10 @@ struct Setting {
 };
 
 struct SettingGroup {
-  std::string title;  // "Sorted transparency (section 3.3)"
-  std::string scope;  // what reads them: "the demo and the scenes", "scenes", ...
+  std::string title;    // "Sorted transparency (section 3.3)"
+  uint8_t readers = 0;  // SettingReader bits: what reads every key of the group
   std::vector<Setting> settings;
+  std::string scope() const { return setting_readers_text(readers); }  // "the demo and the scenes ..."
 };
 
 // Every --set key, grouped, in the order of the help and the docs.
@@ -166,6 +180,10 @@ const std::vector<SettingGroup>& settings_table();
 const Setting* find_setting(std::string_view key);
 // Applies one --set key=value; throws onyx::Error naming the key, the value and what it takes.
 void apply_setting(RenderSettings& s, const std::string& key, const std::string& value);
+// Why `reader` (one SettingReader bit) does not read the key: "--set demo.fog is read by the demo
+// (onyx render without a scene) only, not by the scenes (...): it has no effect here"; empty when
+// it reads it (or the key is unknown: apply_setting refuses those).
+std::string setting_not_read(const std::string& key, SettingReader reader);
 // The settings list of `onyx render --help`.
 std::string settings_help_text();
 // docs/settings.md: `onyx settings --markdown`.
