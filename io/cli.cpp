@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -17,8 +18,21 @@ void usage_error(std::string_view program, const std::string& msg) {
   std::exit(2);
 }
 
-ArgReader::ArgReader(std::string program, int argc, char** argv, int first)
-    : program_(std::move(program)), argc_(argc), argv_(argv), i_(first - 1) {}
+ArgReader::ArgReader(std::string program, int argc, char** argv, int first,
+                     std::initializer_list<std::string_view> repeatable)
+    : program_(std::move(program)), argc_(argc), argv_(argv), i_(first - 1), repeatable_(repeatable) {}
+
+bool ArgReader::is(std::string_view flag) {
+  if (arg_ != flag) return false;
+  if (std::find(repeatable_.begin(), repeatable_.end(), flag) != repeatable_.end()) return true;
+  for (const auto& [seen, at] : seen_)
+    if (seen == flag) {
+      if (at != i_) error(std::string(flag) + " is given twice; give it once");
+      return true;
+    }
+  seen_.emplace_back(flag, i_);
+  return true;
+}
 
 bool ArgReader::next() {
   if (++i_ >= argc_) return false;

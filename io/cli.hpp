@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace onyx::cli {
 
@@ -20,13 +21,18 @@ namespace onyx::cli {
 //     else if (a.is("--width")) w = a.int_value(1, 16384);
 //     else if (a.positional()) input = a.arg();
 //     else a.unknown();
-// Every failure is a usage error naming the option and the value.
+// Every failure is a usage error naming the option and the value. An option is given once: a
+// second --out (or --width, --alpha, ...) is a usage error naming it, unless the reader was made
+// with the option among its `repeatable` ones (--set KEY=VALUE, --hw KEY=VALUE, ...).
 class ArgReader {
  public:
-  ArgReader(std::string program, int argc, char** argv, int first = 1);
+  ArgReader(std::string program, int argc, char** argv, int first = 1,
+            std::initializer_list<std::string_view> repeatable = {});
   bool next();
   const std::string& arg() const { return arg_; }
-  bool is(std::string_view flag) const { return arg_ == flag; }
+  // arg() is `flag`; the second time a flag that is not repeatable matches (at another
+  // argument), a usage error.
+  bool is(std::string_view flag);
   bool is_help() const { return arg_ == "-h" || arg_ == "--help"; }
   bool positional() const { return !arg_.empty() && arg_[0] != '-'; }
   std::string value();                                             // the option's value: the next argument
@@ -44,6 +50,8 @@ class ArgReader {
   char** argv_;
   int i_;
   std::string arg_;
+  std::vector<std::string_view> repeatable_;
+  std::vector<std::pair<std::string, int>> seen_;  // each option matched, and at which argument
 };
 
 // The integer or number in `text` (whole text, finite, in range); usage error naming `what`.

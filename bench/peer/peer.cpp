@@ -75,7 +75,7 @@ std::vector<std::string> split_commas(const std::string& s) {
 Options parse(int argc, char** argv) {
   Options o;
   bool named = false;
-  for (cli::ArgReader a(kProgram, argc, argv); a.next();) {
+  for (cli::ArgReader a(kProgram, argc, argv, 1, {"--trace"}); a.next();) {
     if (a.is_help()) {
       std::cout << kUsage;
       std::exit(0);

@@ -97,7 +97,7 @@ Options parse(int argc, char** argv) {
                {"accum_format", "float32"},
                {"stencil_bits", "8"}};
   constexpr int kMaxDim = HardwareConfig::kMaxDimension;
-  for (cli::ArgReader a("onyx_study", argc, argv); a.next();) {
+  for (cli::ArgReader a("onyx_study", argc, argv, 1, {"--hw", "--set"}); a.next();) {
     if (a.is_help()) {
       std::cout << kUsage;
       std::exit(0);
