@@ -33,6 +33,10 @@ function(onyx_included_libraries file out)
   set(${out} ${libs} PARENT_SCOPE)
 endfunction()
 
+# Time limits: the plain build's, times ONYX_TEST_TIMEOUT_SCALE under the sanitizers (CMakeLists.txt).
+math(EXPR ONYX_TIMEOUT "300 * ${ONYX_TEST_TIMEOUT_SCALE}")
+math(EXPR ONYX_PEER_TIMEOUT "120 * ${ONYX_TEST_TIMEOUT_SCALE}")
+
 file(GLOB ONYX_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${ONYX_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -45,27 +49,38 @@ foreach(src ${ONYX_TEST_SOURCES})
   if(oiio_includes)
     target_link_libraries(${name} PRIVATE PkgConfig::OIIO)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ONYX_TIMEOUT})
 endforeach()
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:onyx>)
-set_tests_properties(cli PROPERTIES TIMEOUT 300)  # a shared 2-core machine under load takes over 100 s
+set_tests_properties(cli PROPERTIES TIMEOUT ${ONYX_TIMEOUT})  # a shared 2-core machine under load takes over 100 s
+
+# The command line's limits: the memory budget, trace lines and inputs, settings that do not
+# apply, repeated options.
+add_test(NAME cli_limits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/limits_test.sh $<TARGET_FILE:onyx>)
+set_tests_properties(cli_limits PROPERTIES TIMEOUT ${ONYX_TIMEOUT})
+
+# Every bundled scene through the command line (render, and replay of its trace to the same hash):
+# under the sanitizer build, the whole CLI path of each scene.
+add_test(NAME bundled_scenes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bundled_scenes_test.sh $<TARGET_FILE:onyx>
+         ${CMAKE_SOURCE_DIR}/scenes/data)
+set_tests_properties(bundled_scenes PROPERTIES TIMEOUT ${ONYX_TIMEOUT})
 
 # The outputs: streamed to stdout, FIFOs and links kept, failures named, all or none.
 add_test(NAME outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outputs_test.sh $<TARGET_FILE:onyx>)
-set_tests_properties(outputs PROPERTIES TIMEOUT 300)
+set_tests_properties(outputs PROPERTIES TIMEOUT ${ONYX_TIMEOUT})
 
 # OpenImageIO is loaded on first use through the image file module, never at start.
 add_test(NAME image_module COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/image_module_test.sh $<TARGET_FILE:onyx>)
-set_tests_properties(image_module PROPERTIES TIMEOUT 300)
+set_tests_properties(image_module PROPERTIES TIMEOUT ${ONYX_TIMEOUT})
 
 # bench/studies/plot.py on a tool's figure and on every figure description in docs/; skipped
 # (exit 77) when matplotlib is missing (tools/run test installs python3-matplotlib).
 add_test(NAME plot_py COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:onyx_ward_fit>)
-set_tests_properties(plot_py PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+set_tests_properties(plot_py PROPERTIES TIMEOUT ${ONYX_TIMEOUT} SKIP_RETURN_CODE 77)
 
 add_test(NAME gltf_validator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_scenes.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-set_tests_properties(gltf_validator PROPERTIES TIMEOUT 300)
+set_tests_properties(gltf_validator PROPERTIES TIMEOUT ${ONYX_TIMEOUT})
 
 # transparency_study_test runs the onyx_study executable.
 target_compile_definitions(transparency_study_test PRIVATE ONYX_STUDY_EXE="$<TARGET_FILE:onyx_study>")
@@ -90,7 +105,7 @@ target_compile_definitions(settings_test PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE
 # The tree is formatted by the committed .clang-format (tests/format_check.sh; skipped, exit 77,
 # where clang-format is missing).
 add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${CMAKE_SOURCE_DIR})
-set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${ONYX_TIMEOUT})
 
 # The peer harness's agreement part (bench/peer, built unless ONYX_BUILD_PEER=OFF): every workload
 # at 128x128 through onyx and Mesa's llvmpipe, once, checked against the difference classes of
@@ -98,5 +113,5 @@ set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 if(TARGET onyx_peer)
   add_test(NAME peer_agreement COMMAND onyx_peer --size 128 --threads 2 --agreement-only --check
            --json ${CMAKE_BINARY_DIR}/peer_agreement.json)
-  set_tests_properties(peer_agreement PROPERTIES TIMEOUT 120)
+  set_tests_properties(peer_agreement PROPERTIES TIMEOUT ${ONYX_PEER_TIMEOUT})
 endif()

@@ -7,6 +7,7 @@
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -61,7 +62,8 @@ commands:
   reference render a glTF scene with the reference ray tracer (bench/reference, Embree): the same
             camera, lights, materials and settings, exact visibility and optics, as the ground
             truth for compare: onyx reference SCENE --out REF.exr|.png [--spp N] [--width N]
-            [--height N] [--set KEY=VALUE]... [--stats FILE.json] [--threads N]; --spp: camera
+            [--height N] [--set KEY=VALUE]... [--stats FILE.json] [--threads N] [--max-memory SIZE]
+            [--strict]; --spp: camera
             samples per pixel, stratified, 1..4096 (default 1); the reference.* settings below
             are its own (docs/reference.md)
   help      print this text
@@ -88,16 +90,28 @@ options of render and replay:
                         depth<i>.png (grey: near white, far black; never written: dark blue),
                         stencil.png (a colour per stencil value), and accum.png (clamped)
                         with accum.exr (signed values)
+  --max-memory SIZE     the memory budget (also of sweep and reference): bytes, or a number with
+                        K, M, G or T (512M, 8G, 1.5G; powers of 1024); default {default_budget}.
+                        Before anything is allocated, the framebuffer (every configured buffer,
+                        in its format) and the images read back are estimated, and for replay each
+                        trace line and its arrays; beyond the budget the command is refused with
+                        the estimate and what to change (docs/trace.md "Limits")
 
 render only:
   --width N             image width in pixels (default 512, max 16384)
   --height N            image height in pixels (default 512, max 16384)
-  --set KEY=VALUE       technique and quality setting (repeatable; see below)
+  --set KEY=VALUE       technique and quality setting (repeatable, each key once; see below); a
+                        key that what is rendered does not read (demo.* on a scene, a scene's key
+                        on the demo, reference.* on render) is a warning naming it and why
+  --strict              make that warning an error (also for sweep and reference)
   --trace FILE          record the frame's command stream (docs/trace.md; - for standard output)
 
   --dump-passes DIR     after each pass, write the colour buffer and the stencil picture,
                         numbered and labelled: DIR/NNN-kind-label.color.png, .stencil.png
                         (render: the frame is recorded and replayed to take the pictures)
+
+every option is given once, but --set (each key once), --hw (each key once, and not also as
+--width, --height, --threads or --tile) and sweep's --grid (each key once)
 
 outputs (--out, --stats, --trace, --dump-*; compare's, sweep's and reference's):
   written all or none when the command ends: a regular file is replaced whole (written beside it,
@@ -109,15 +123,94 @@ outputs (--out, --stats, --trace, --dump-*; compare's, sweep's and reference's):
 settings (--set KEY=VALUE; docs/settings.md):
 )";
 
+using KeyValues = std::vector<std::pair<std::string, std::string>>;
+
 struct Options {
   std::string out, stats, dump, trace, dump_passes, input;
   bool alpha = false;
+  bool strict = false;  // a --set key the renderer does not read is an error, not a warning
   HardwareConfig hw;
-  std::vector<std::pair<std::string, std::string>> hw_sets;
+  KeyValues hw_sets;                 // --hw, --width, --height, --threads, --tile: key=value
+  std::vector<std::string> hw_from;  // the option that gave each (for a key given twice)
+  KeyValues sets;                    // --set, applied to `demo` (checked) as they come
   DemoSettings demo;
+  MemoryBudget budget;
 };
 
 [[noreturn]] void usage_error(const std::string& msg) { cli::usage_error("onyx", msg); }
+
+// ---- the memory budget (--max-memory) ----
+
+// The default: kDefaultBudgetPercent of the machine's memory.
+MemoryBudget default_budget() {
+  MemoryBudget b;
+  b.max_bytes = default_memory_budget();
+  b.name = "--max-memory";
+  return b;
+}
+
+std::string default_budget_text() {
+  return std::to_string(kDefaultBudgetPercent) + "% of the " + format_bytes(physical_memory_bytes()) +
+         " of memory here: " + format_bytes(default_memory_budget());
+}
+
+MemoryBudget parse_max_memory(cli::ArgReader& a) {
+  const std::string v = a.value();
+  const std::optional<uint64_t> bytes = parse_bytes(v);
+  if (!bytes)
+    a.error("--max-memory expects a size: bytes, or a number with K, M, G or T (512M, 8G, 1.5G), got '" + v + "'");
+  MemoryBudget b;
+  b.max_bytes = *bytes;
+  b.name = "--max-memory";
+  return b;
+}
+
+// What a refusal adds about the limit: how to raise it, and the default's share.
+std::string raise_budget_text() { return "raise --max-memory (default " + default_budget_text() + ")"; }
+
+// The framebuffer of `hw` and the images a command reads back for its outputs: the colour image
+// (for the hash, --out and --stats), its conversion for --out, and with --dump-buffers the largest
+// buffer read back and converted (the accumulation buffer: 24 bytes a pixel, 16 for its EXR).
+MemoryEstimate frame_memory(const HardwareConfig& hw, const Options& o) {
+  MemoryEstimate e = framebuffer_memory(hw);
+  const uint64_t px = static_cast<uint64_t>(hw.width) * static_cast<uint64_t>(hw.height);
+  uint64_t readback = px * (hw.color_format == ColorFormat::RGBA8 ? 4 : 16);
+  if (!o.out.empty()) readback += px * (o.alpha ? 4 : 3) * (cli::has_extension(o.out, {".exr"}) ? 4 : 1);
+  if (!o.dump.empty()) readback += px * 40;
+  e.add(readback, "the images read back for the outputs (" + format_bytes(readback) + ")");
+  return e;
+}
+
+// The tool's one glTF call site: the scene gets what the budget leaves beside the framebuffer.
+// MERGE POINT (issue 17, part 2, the glTF validation branch): scenes/gltf_loader.hpp gains
+// `struct GltfLimits { uint64_t max_bytes = 0; };` and `load_gltf(path, const GltfLimits& = {})`;
+// pass GltfLimits{max_bytes} here. (onyx sweep loads its scene in bench/studies/sweep.cpp.)
+Scene load_scene(const std::string& input, uint64_t max_bytes) {
+  static_cast<void>(max_bytes);  // until GltfLimits exists
+  return load_gltf(resolve_scene(input));
+}
+
+// ---- settings and repeated options ----
+
+// Sets `key` once per command: the same --set key twice is a usage error naming it.
+void add_setting(KeyValues& sets, const std::string& key, const std::string& value) {
+  for (const auto& [k, v] : sets)
+    if (k == key)
+      usage_error("--set " + key + " is given twice ('" + excerpt(v) + "', then '" + excerpt(value) +
+                  "'); give each key once");
+  sets.emplace_back(key, value);
+}
+
+// A --set key that the renderer of this command does not read: a warning on stderr, an error
+// under --strict (exit 2, before any work).
+void check_settings_read(const KeyValues& sets, SettingReader reader, bool strict, const std::string& command) {
+  for (const auto& [k, v] : sets) {
+    const std::string why = setting_not_read(k, reader);
+    if (why.empty()) continue;
+    if (strict) usage_error(why + " (--strict)");
+    std::cerr << command << ": warning: " << why << " (--strict makes this an error)\n";
+  }
+}
 
 // The image file module this run would load, or why none can be found.
 std::string image_module_text() {
@@ -134,14 +227,26 @@ void print_usage(std::ostream& os) {
   const std::pair<std::string, std::string> names[] = {{"{color_format}", enum_name_list<ColorFormat>()},
                                                        {"{depth_format}", enum_name_list<DepthFormat>()},
                                                        {"{accum_format}", enum_name_list<AccumFormat>()},
-                                                       {"{image_module}", image_module_text()}};
+                                                       {"{image_module}", image_module_text()},
+                                                       {"{default_budget}", default_budget_text()}};
   for (const auto& [field, list] : names) text.replace(text.find(field), field.size(), list);
   os << text << settings_help_text();
 }
 
+// One hardware key from an option (--width, --hw width=..., ...): a key set twice, by one
+// option or by two, is a usage error naming both.
+void add_hw(Options& o, const std::string& key, const std::string& value, const std::string& option) {
+  for (size_t i = 0; i < o.hw_sets.size(); ++i)
+    if (o.hw_sets[i].first == key)
+      usage_error(o.hw_from[i] + " and " + option + " both set the hardware's " + excerpt(key) + "; give it once");
+  o.hw_sets.emplace_back(key, value);
+  o.hw_from.push_back(option);
+}
+
 Options parse(int argc, char** argv, bool replay) {
   Options o;
-  for (cli::ArgReader a("onyx", argc, argv, 2); a.next();) {
+  o.budget = default_budget();
+  for (cli::ArgReader a("onyx", argc, argv, 2, {"--hw", "--set"}); a.next();) {
     if (a.is_help()) {
       print_usage(std::cout);
       std::exit(0);
@@ -149,15 +254,19 @@ Options parse(int argc, char** argv, bool replay) {
     else if (a.is("--alpha")) o.alpha = true;
     else if (a.is("--stats")) o.stats = a.value();
     else if (a.is("--dump-buffers")) o.dump = a.value();
-    else if (a.is("--threads")) o.hw_sets.emplace_back("threads", a.value());
-    else if (a.is("--tile")) o.hw_sets.emplace_back("tile_size", a.value());
-    else if (a.is("--hw")) o.hw_sets.push_back(a.key_value());
-    else if (!replay && a.is("--width")) o.hw_sets.emplace_back("width", a.value());
-    else if (!replay && a.is("--height")) o.hw_sets.emplace_back("height", a.value());
+    else if (a.is("--threads") || a.is("--tile") || (!replay && (a.is("--width") || a.is("--height")))) {
+      const std::string flag = a.arg(), v = a.value();
+      add_hw(o, flag == "--tile" ? "tile_size" : flag.substr(2), v, flag + " " + excerpt(v));
+    } else if (a.is("--hw")) {
+      const auto [k, v] = a.key_value();
+      add_hw(o, k, v, "--hw " + excerpt(k) + "=" + excerpt(v));
+    } else if (a.is("--max-memory")) o.budget = parse_max_memory(a);
     else if (!replay && a.is("--trace")) o.trace = a.value();
+    else if (!replay && a.is("--strict")) o.strict = true;
     else if (!replay && a.is("--set")) {
       const auto [k, v] = a.key_value();
       apply_setting(o.demo, k, v);
+      add_setting(o.sets, k, v);
     } else if (a.is("--dump-passes")) o.dump_passes = a.value();
     else if (a.positional() && o.input.empty()) o.input = a.arg();
     else a.unknown(replay ? "replay" : "render");
@@ -248,6 +357,17 @@ std::function<void(Context&, int, PassKind, const std::string&)> pass_dumper(Out
 
 int render(int argc, char** argv) {
   const Options o = parse(argc, argv, false);
+  const bool scene = !o.input.empty();
+  check_settings_read(o.sets, scene ? kReadByScenes : kReadByDemo, o.strict, "onyx render");
+  // The framebuffer before it exists (and a second one for --dump-passes' replay).
+  MemoryEstimate memory = frame_memory(o.hw, o);
+  if (!o.dump_passes.empty())
+    memory.add(framebuffer_memory(o.hw).bytes,
+               "a second framebuffer for --dump-passes' replay (" + format_bytes(framebuffer_memory(o.hw).bytes) + ")");
+  o.budget.check("the framebuffer", memory,
+                 "lower --width/--height, configure fewer or smaller buffers (--hw color_buffers=N, "
+                 "color_format=rgba8, depth_buffers=N, stencil_bits=0, accum_format=none) or " +
+                     raise_budget_text());
   OutputFiles out;
   declare_outputs(out, o);
   // The summary line, printed once the outputs exist: on stderr when an output is standard output.
@@ -262,10 +382,10 @@ int render(int argc, char** argv) {
   if (recording) ctx.start_trace(trace_text);
   DemoResult r;
   SceneRenderResult sr;
-  const bool scene = !o.input.empty();
   if (scene) {
     // Progress on stderr for an accumulated image (soft shadows, antialiasing) when it is a terminal.
-    sr = render_scene(ctx, load_gltf(resolve_scene(o.input)), o.demo, cli::Progress("onyx render", ""));
+    sr = render_scene(ctx, load_scene(o.input, o.budget.left_after(memory.bytes)), o.demo,
+                      cli::Progress("onyx render", ""));
   } else {
     r = render_demo(ctx, o.demo);
   }
@@ -435,13 +555,16 @@ int compare(int argc, char** argv) {
 int sweep(int argc, char** argv) {
   SweepOptions so;
   std::vector<char*> rest{argv[0], argv[1]};
-  for (cli::ArgReader a("onyx", argc, argv, 2); a.next();) {
+  for (cli::ArgReader a("onyx", argc, argv, 2, {"--grid", "--set"}); a.next();) {
     if (a.is("--grid")) {
       try {
         so.grid.push_back(parse_sweep_axis(a.value()));
       } catch (const Error& e) {
         usage_error(e.what());
       }
+      for (size_t i = 0; i + 1 < so.grid.size(); ++i)
+        if (so.grid[i].key == so.grid.back().key)
+          usage_error("--grid " + so.grid.back().key + " is given twice; give each key once");
     } else if (a.is("--repeat")) so.repeat = a.int_value(1, 100);
     else if (a.is("--reference")) so.reference = a.value();
     else if (a.is("--reference-spp")) so.reference_spp = a.int_value(1, kMaxReferenceSpp);
@@ -449,10 +572,15 @@ int sweep(int argc, char** argv) {
       so.reference_ms = a.double_value(0.0, std::numeric_limits<double>::infinity());
       if (!(so.reference_ms > 0.0)) usage_error("--reference-ms: expected a time > 0");
     } else if (a.is("--out")) so.out_csv = a.value();
-    else if (a.is("--set")) so.sets.push_back(a.key_value());
-    else rest.push_back(argv[a.index()]);  // render's options, parsed below
+    else if (a.is("--set")) {
+      const auto [k, v] = a.key_value();
+      add_setting(so.sets, k, v);
+    } else rest.push_back(argv[a.index()]);  // render's options, parsed below
   }
   const Options o = parse(static_cast<int>(rest.size()), rest.data(), false);
+  KeyValues keys = so.sets;  // the base settings and the grid's keys, as the scenes read them
+  for (const SweepAxis& g : so.grid) keys.emplace_back(g.key, "");
+  check_settings_read(keys, kReadByScenes, o.strict, "onyx sweep");
   if (o.input.empty()) usage_error("sweep needs a scene: onyx sweep SCENE --grid KEY=V1,V2 --out RESULTS.csv");
   if (so.grid.empty()) usage_error("sweep needs at least one --grid KEY=V1,V2,...");
   if (so.out_csv.empty() || !cli::has_extension(so.out_csv, {".csv"})) usage_error("sweep needs --out FILE.csv");
@@ -460,6 +588,12 @@ int sweep(int argc, char** argv) {
   if (so.reference_spp > 0 && !so.reference.empty()) usage_error("give --reference or --reference-spp, not both");
   so.scene = o.input;
   so.hw = o.hw;
+  // One combination's framebuffer at a time, and the reference image (RGBA32F) beside it.
+  MemoryEstimate memory = frame_memory(o.hw, o);
+  const uint64_t reference_image = static_cast<uint64_t>(o.hw.width) * static_cast<uint64_t>(o.hw.height) * 16;
+  memory.add(reference_image, "the reference image (" + format_bytes(reference_image) + ")");
+  o.budget.check("the sweep's framebuffer", memory,
+                 "lower --width/--height, configure fewer or smaller buffers (--hw ...) or " + raise_budget_text());
   OutputFiles out;
   out.declare(so.out_csv, "--out");
   cli::Progress progress("onyx sweep", "");
@@ -480,7 +614,10 @@ int reference(int argc, char** argv) {
   HardwareConfig hw;  // width, height and threads, checked as render checks them
   RenderSettings settings;
   int spp = 1;
-  for (cli::ArgReader a("onyx", argc, argv, 2); a.next();) {
+  KeyValues sets;
+  bool strict = false;
+  MemoryBudget budget = default_budget();
+  for (cli::ArgReader a("onyx", argc, argv, 2, {"--set"}); a.next();) {
     if (a.is_help()) {
       print_usage(std::cout);
       return 0;
@@ -489,9 +626,12 @@ int reference(int argc, char** argv) {
     else if (a.is("--width")) hw.set("width", a.value());
     else if (a.is("--height")) hw.set("height", a.value());
     else if (a.is("--threads")) hw.set("threads", a.value());
+    else if (a.is("--max-memory")) budget = parse_max_memory(a);
+    else if (a.is("--strict")) strict = true;
     else if (a.is("--set")) {
       const auto [k, v] = a.key_value();
       apply_setting(settings, k, v);
+      add_setting(sets, k, v);
     } else if (a.is("--spp")) spp = a.int_value(1, kMaxReferenceSpp);
     else if (a.positional() && input.empty()) input = a.arg();
     else a.unknown("reference");
@@ -501,11 +641,18 @@ int reference(int argc, char** argv) {
   hw.validate();
   if (!out.empty() && !cli::has_extension(out, {".png", ".exr"}))
     usage_error("--out '" + out + "': the extension must be .png or .exr");
+  check_settings_read(sets, kReadByReference, strict, "onyx reference");
+  // The traced image (RGBA32F) and its conversion for --out; the scene gets the rest.
+  MemoryEstimate memory;
+  const uint64_t px = static_cast<uint64_t>(hw.width) * static_cast<uint64_t>(hw.height);
+  memory.add(px * 32, std::to_string(hw.width) + "x" + std::to_string(hw.height) + ": the image and its conversion (" +
+                          format_bytes(px * 32) + ")");
+  budget.check("the reference image", memory, "lower --width/--height or " + raise_budget_text());
   OutputFiles outputs;
   if (!out.empty()) outputs.declare(out, "--out");
   if (!stats.empty()) outputs.declare(stats, "--stats");
   std::ostream& say = outputs.writes_stdout() ? std::cerr : std::cout;
-  const Scene scene = load_gltf(resolve_scene(input));
+  const Scene scene = load_scene(input, budget.left_after(memory.bytes));
   ReferenceOptions opt;
   opt.width = hw.width;
   opt.height = hw.height;
@@ -581,6 +728,16 @@ int replay(int argc, char** argv) {
   ReplayOptions ro;
   ro.hw_overrides = o.hw_sets;
   if (!o.dump_passes.empty()) ro.on_pass_end = pass_dumper(out, o.dump_passes);
+  // The trace's framebuffer (under the overrides) before it exists; its lines get the rest.
+  ro.budget = o.budget;
+  ro.before_context = [&o](const HardwareConfig& hw) {
+    const MemoryEstimate memory = frame_memory(hw, o);
+    o.budget.check("the trace's framebuffer", memory,
+                   "replay it at a smaller size or with fewer or smaller buffers (--hw width=N, height=N, "
+                   "color_buffers=N, color_format=rgba8, depth_buffers=N, accum_format=none) or " +
+                       raise_budget_text());
+    return memory.bytes;
+  };
   const auto t0 = std::chrono::steady_clock::now();
   ReplayResult res = replay_trace_file(o.input, ro);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
