@@ -114,4 +114,8 @@ if(TARGET onyx_peer)
   add_test(NAME peer_agreement COMMAND onyx_peer --size 128 --threads 2 --agreement-only --check
            --json ${CMAKE_BINARY_DIR}/peer_agreement.json)
   set_tests_properties(peer_agreement PROPERTIES TIMEOUT ${ONYX_PEER_TIMEOUT})
+  if(ONYX_SANITIZE)  # Mesa's own leaks (tests/sanitizer/lsan.supp)
+    set_tests_properties(peer_agreement PROPERTIES
+      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/lsan.supp:print_suppressions=0")
+  endif()
 endif()
