@@ -590,8 +590,10 @@ int sweep(int argc, char** argv) {
   so.hw = o.hw;
   // One combination's framebuffer at a time, and the reference image (RGBA32F) beside it.
   MemoryEstimate memory = frame_memory(o.hw, o);
-  const uint64_t reference_image = static_cast<uint64_t>(o.hw.width) * static_cast<uint64_t>(o.hw.height) * 16;
-  memory.add(reference_image, "the reference image (" + format_bytes(reference_image) + ")");
+  if (!so.reference.empty() || so.reference_spp > 0) {
+    const uint64_t reference_image = static_cast<uint64_t>(o.hw.width) * static_cast<uint64_t>(o.hw.height) * 16;
+    memory.add(reference_image, "the reference image (" + format_bytes(reference_image) + ")");
+  }
   o.budget.check("the sweep's framebuffer", memory,
                  "lower --width/--height, configure fewer or smaller buffers (--hw ...) or " + raise_budget_text());
   OutputFiles out;
