@@ -41,7 +41,7 @@ class Args {
   // The call's arrays (`bytes` decoded, described as `what`) checked against the budget before
   // they are allocated: the line, and the arrays three times (the call's, the Context's copy of
   // them, and what its geometry stage makes of them).
-  void reserve(uint64_t bytes, const std::string& what) const {
+  void check_arrays(uint64_t bytes, const std::string& what) const {
     const uint64_t need = line_bytes_ + 3 * bytes;
     if (need > budget_.left)
       fail("the call needs " + format_bytes(need) + " (the line, " + format_bytes(line_bytes_) +
@@ -160,7 +160,7 @@ Geometry read_geometry(Args& a) {
     a.fail("declares " + std::to_string(n) + " vertices but the line holds only " + std::to_string(a.remaining()) +
            " more values");
   std::string what = std::to_string(n) + " vertices of " + std::to_string(per_vertex) + " floats";
-  a.reserve(n * per_vertex * sizeof(float), what);
+  a.check_arrays(n * per_vertex * sizeof(float), what);
   g.positions.reserve(n);
   for (size_t i = 0; i < n; ++i) g.positions.push_back(a.v3());
   if (has_n)
@@ -172,7 +172,7 @@ Geometry read_geometry(Args& a) {
   const size_t ni = a.count();
   if (ni > a.remaining())
     a.fail("declares " + std::to_string(ni) + " indices but the line holds only " + std::to_string(a.remaining()));
-  a.reserve((n * per_vertex + ni) * sizeof(float), what + ", " + std::to_string(ni) + " indices");
+  a.check_arrays((n * per_vertex + ni) * sizeof(float), what + ", " + std::to_string(ni) + " indices");
   g.indices.reserve(ni);
   for (size_t i = 0; i < ni; ++i) g.indices.push_back(a.u32());
   return g;
@@ -437,7 +437,7 @@ const std::unordered_map<std::string, Decoder>& decoders() {
                     if (n > a.remaining())
                       a.fail("declares " + std::to_string(n) + " texels but the line holds only " +
                              std::to_string(a.remaining()));
-                    a.reserve(n * sizeof(uint32_t), std::to_string(n) + " texels");
+                    a.check_arrays(n * sizeof(uint32_t), std::to_string(n) + " texels");
                     tx.texels.reserve(n);
                     for (size_t i = 0; i < n; ++i) tx.texels.push_back(a.u32());
                     a.done();
@@ -572,7 +572,7 @@ const std::unordered_map<std::string, Decoder>& decoders() {
                     if (n > a.remaining())
                       a.fail("declares " + std::to_string(n) + " values but the line holds only " +
                              std::to_string(a.remaining()));
-                    a.reserve(n * 4, std::to_string(n) + " values");  // 4 bytes per packed pixel or float
+                    a.check_arrays(n * 4, std::to_string(n) + " values");  // 4 bytes per packed pixel or float
                     if (img.format == ColorFormat::RGBA8) {
                       img.rgba8.reserve(n * 4);
                       for (size_t i = 0; i < n; ++i) {
