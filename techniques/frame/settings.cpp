@@ -524,7 +524,10 @@ void apply_setting(RenderSettings& s, const std::string& key, const std::string&
 std::string settings_help_text() {
   std::string out;
   for (const SettingGroup& g : settings_table()) {
-    out.append(" ").append(g.title).append(", read by ").append(group_readers_text(g)).append(":\n");
+    // " Title, read by ...:" wrapped, its continuation lines indented under the title.
+    std::string head = g.title;
+    head.append(", read by ").append(group_readers_text(g)).append(":");
+    out.append(" ").append(wrap(head, 100, 3), 3, std::string::npos);
     for (const Setting& s : g.settings) {
       out.append("  ").append(s.key).append("=").append(s.values);
       if (!s.default_value.empty()) out.append(" (default ").append(s.default_value).append(")");
