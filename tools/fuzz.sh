@@ -13,10 +13,10 @@
 #                                       out/fuzz/long-TARGET.log. Exit 1 when anything was found.
 # Both: per input a 10 s timeout and a 2 GB RSS limit (the trace target replays at 24x16 with a
 # 256 MB memory budget, docs/trace.md "Limits"); FUZZ_BUILD_DIR (default build-fuzz).
-# Seeds: traces recorded from the demo by build/bin/onyx (built by `tools/run test`) and small
-# hand-written ones; the bundled scenes (scenes/data, the smaller ones) and the malformed glTF
-# files of tests/data. Crashes are written to out/fuzz/crashes/ (replay one with
-# build-fuzz/bin/trace_fuzz FILE).
+# Seeds: traces recorded from the demo and from every bundled scene by build/bin/onyx (built by
+# `tools/run test`) and small hand-written ones; the bundled scenes (scenes/data, the smaller
+# ones) and the malformed glTF files of tests/data. Crashes are written to out/fuzz/crashes/
+# (replay one with build-fuzz/bin/trace_fuzz FILE).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -55,6 +55,12 @@ if [ -x build/bin/onyx ]; then
   build/bin/onyx render --width 24 --height 16 --trace "$corpus/demo-two-pass.trace" >/dev/null
   build/bin/onyx render --width 24 --height 16 --set transparency.variant=one-pass --set demo.wireframe=on \
     --trace "$corpus/demo-one-pass.trace" >/dev/null
+  # Each bundled scene's frame (the calls of every technique; libFuzzer reads the first -max_len
+  # bytes of a longer seed).
+  for f in scenes/data/*.gltf; do
+    name=$(basename "$f" .gltf)
+    build/bin/onyx render "$name" --width 24 --height 16 --trace "$corpus/scene-$name.trace" >/dev/null
+  done
 fi
 # (a trace's hw line names every key: the one onyx writes, at 8x8)
 hw8='hw width=8 height=8 color_format=rgba8 color_buffers=2 depth_buffers=2 depth_format=fixed24 stencil_bits=8 accum_format=int16 subpixel_bits=8 tile_size=64 threads=1 max_shininess=128'
