@@ -96,17 +96,17 @@ std::string HardwareConfig::describe() const {
   return s.str();
 }
 
-size_t HardwareConfig::bytes_per_pixel() const {
-  const size_t color = color_format == ColorFormat::RGBA32F ? 16 : 4;
-  const size_t accum = accum_format == AccumFormat::None ? 0 : accum_format == AccumFormat::Int16 ? 8 : 16;
-  return color * static_cast<size_t>(color_buffers) + 4 * static_cast<size_t>(depth_buffers) +
-         (stencil_bits > 0 ? 2 : 0) + accum;
-}
-
 int resolved_thread_count(const HardwareConfig& hw) {
   if (hw.threads > 0) return hw.threads;
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);
+}
+
+uint64_t tiled_pixel_count(const HardwareConfig& hw) {
+  const uint64_t t = static_cast<uint64_t>(hw.tile_size);
+  const uint64_t tiles_x = (static_cast<uint64_t>(hw.width) + t - 1) / t;
+  const uint64_t tiles_y = (static_cast<uint64_t>(hw.height) + t - 1) / t;
+  return tiles_x * tiles_y * t * t;
 }
 
 }  // namespace onyx

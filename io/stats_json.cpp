@@ -50,7 +50,9 @@ nlohmann::json hardware_json(const HardwareConfig& hw) {
   j["subpixel_bits"] = hw.subpixel_bits;
   j["tile_size"] = hw.tile_size;
   j["threads"] = resolved_thread_count(hw);
-  j["bytes_per_pixel"] = hw.bytes_per_pixel();
+  // Every configured buffer allocated, over the pixels (framebuffer/memory.hpp's estimate).
+  j["bytes_per_pixel"] = static_cast<double>(framebuffer_memory(hw).bytes) /
+                         (static_cast<double>(hw.width) * static_cast<double>(hw.height));
   return j;
 }
 

@@ -214,6 +214,7 @@ TEST(MalformedGltf, LegalValuesAtTheEdgeOfTheirRangesAreAccepted) {
 
 TEST(MalformedGltf, ImageUrisResolveRelativeAbsoluteAndFileUris) {
   const auto dir = temp_dir() / "images";
+  std::filesystem::remove_all(dir);  // a directory left by an earlier process of the same pid (its FIFO)
   std::filesystem::create_directories(dir / "sub");
   write(dir / "sub" / "tex+1 %.png", png_bytes());
   // Relative to the .gltf's folder, percent-decoded ('+' is itself, %20 a space, %25 a '%').
