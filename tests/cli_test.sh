@@ -192,5 +192,11 @@ expect_fail "truncated trace" "cut.trace:[0-9]+" replay "$dir/cut.trace"
 expect_fail "replay without a file" "needs a trace file" replay
 expect_fail "render-only option refused by replay" "unknown option '--set' for replay" replay "$dir/demo.trace" --set a=b
 
+# Legal files that draw nothing are said to (issue 17): an empty scene, a camera that sees nothing.
+printf '{"asset":{"version":"2.0"}}' > "$dir/empty.gltf"
+check "an empty scene warns" bash -c "'$onyx' render '$dir/empty.gltf' --width 16 --height 16 2>&1 >/dev/null | grep -q 'nothing to draw'"
+check "a camera that sees nothing warns" bash -c "'$onyx' render plain/two-cameras --set camera.position=0,10,0 --set camera.target=0,20,0 --width 32 --height 24 --stats '$dir/blind.json' 2>&1 >/dev/null | grep -q 'the camera sees nothing' && grep -q 'the camera sees nothing' '$dir/blind.json'"
+check "a plain scene's warnings in --stats" bash -c "'$onyx' render plain/animated --width 32 --height 24 --stats '$dir/anim.json' >/dev/null 2>&1 && grep -q 'morph targets are not applied' '$dir/anim.json'"
+
 echo "$passes passed, $fails failed"
 [ $fails -eq 0 ]

@@ -422,6 +422,15 @@ int render(int argc, char** argv) {
   } else {
     r = render_demo(ctx, o.demo);
   }
+  std::vector<std::string> warnings = loaded.warnings;
+  if (scene && (!loaded.meshes.empty() || !loaded.lines.empty()) && ctx.stats().total.raster_fragments == 0) {
+    // Legal, but the picture is the background alone: say so (a camera facing away, a scene
+    // outside its near and far planes).
+    warnings.push_back(
+        "the camera sees nothing of the scene (no fragment was drawn): the picture is the "
+        "background alone");
+    std::cerr << "onyx render: warning: " << o.input << ": " << warnings.back() << "\n";
+  }
   ctx.read_color(0);
   if (recording) ctx.stop_trace();
   if (!o.trace.empty()) write_text_file(out, o.trace, trace_text.str());
@@ -460,7 +469,7 @@ int render(int argc, char** argv) {
     extra["scene"]["points"] = sr.points;
     extra["scene"]["camera"] = sr.prepared.camera;
     extra["scene"]["default_lights"] = sr.prepared.default_lights;
-    extra["scene"]["warnings"] = loaded.warnings;
+    extra["scene"]["warnings"] = warnings;
     nlohmann::json decisions = nlohmann::json::array();
     for (const MaterialDecision& d : sr.prepared.materials)
       decisions.push_back({{"mesh", d.mesh},
