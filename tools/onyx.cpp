@@ -182,13 +182,13 @@ MemoryEstimate frame_memory(const HardwareConfig& hw, const Options& o) {
   return e;
 }
 
-// The tool's one glTF call site: the scene gets what the budget leaves beside the framebuffer.
-// MERGE POINT (issue 17, part 2, the glTF validation branch): scenes/gltf_loader.hpp gains
-// `struct GltfLimits { uint64_t max_bytes = 0; };` and `load_gltf(path, const GltfLimits& = {})`;
-// pass GltfLimits{max_bytes} here. (onyx sweep loads its scene in bench/studies/sweep.cpp.)
+// The tool's one glTF call site: the scene gets what the budget leaves beside the framebuffer
+// (its buffers, images and decoded vertices, estimated by the validation layer before loading).
+// (onyx sweep loads its scene in bench/studies/sweep.cpp, without a budget.)
 Scene load_scene(const std::string& input, uint64_t max_bytes) {
-  static_cast<void>(max_bytes);  // until GltfLimits exists
-  return load_gltf(resolve_scene(input));
+  GltfLimits limits;
+  limits.max_bytes = max_bytes;
+  return load_gltf(resolve_scene(input), limits);
 }
 
 // ---- settings and repeated options ----
