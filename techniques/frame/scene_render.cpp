@@ -885,6 +885,18 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
     if (shadowed) {
       ShadowScene sh;
       sh.casters = casters;
+      // A level seen through glass: the glass it is seen through casts no shadow in it (its light
+      // volume, which gives the light back behind it, is the primary image's only, so without this
+      // everything behind a pane would lie in the pane's shadow). An empty caster in its place
+      // keeps the others' indices (the volume cache's keys); its version marks it apart.
+      if (v.face >= 0 && ss.faces[static_cast<size_t>(v.face)].kind == SpecularFaceKind::Refractive) {
+        const SceneMesh* glass = face_of[static_cast<size_t>(v.face)].first;
+        const auto it = std::find(caster_mesh.begin(), caster_mesh.end(), glass);
+        if (it != caster_mesh.end()) {
+          ShadowCaster& gc = sh.casters[static_cast<size_t>(it - caster_mesh.begin())];
+          gc = ShadowCaster{gc.name, {}, {}, {}, {}, false, ~uint64_t{0}};
+        }
+      }
       sh.lights = shadow_lights(scene, lights, fs);
       sh.view = v.view;
       // Light from mirrors in the primary image only: inside a specular image every virtual light
