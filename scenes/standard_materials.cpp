@@ -18,6 +18,16 @@ std::string num(float v) {
 // What a material would be on a given mesh (before the planar test).
 enum class Variant : uint8_t { None, Mirror, Partial, Volume, Thin };
 
+// The rules apply to the mesh at all: a material of its own, no specular kind from the file, not
+// blended, not a clip surface, and smooth or transmissive.
+const SceneMaterial* candidate(const std::vector<SceneMaterial>& materials, const SceneMesh& mesh,
+                               const StandardMaterialRules& r) {
+  if (mesh.material < 0 || mesh.clip_surface) return nullptr;
+  const SceneMaterial& m = materials[static_cast<size_t>(mesh.material)];
+  if (m.specular_given || m.is_specular() || m.alpha_mode == AlphaMode::Blend) return nullptr;
+  return m.transmission > 0.0f || m.roughness <= r.max_roughness ? &m : nullptr;
+}
+
 Variant variant_of(const SceneMaterial& m, const SceneMesh& mesh, const StandardMaterialRules& r, std::string& rule) {
   if (m.transmission > 0.0f) {
     const bool volume = m.thickness > 0.0f && mesh.closed_manifold;
@@ -29,7 +39,6 @@ Variant variant_of(const SceneMaterial& m, const SceneMesh& mesh, const Standard
                                  : ", no KHR_materials_volume: thin-walled (ior 1, no bending)");
     return volume ? Variant::Volume : Variant::Thin;
   }
-  if (!(m.roughness <= r.max_roughness)) return Variant::None;
   if (m.metallic >= r.min_metallic) {
     rule = "metallic " + num(m.metallic) + " >= " + num(r.min_metallic) + ", roughness " + num(m.roughness) +
            " <= " + num(r.max_roughness) + ": a mirror tinted by the base colour";
@@ -71,16 +80,15 @@ SceneMaterial specular_material(SceneMaterial m, Variant v) {
 std::vector<MaterialDecision> apply_standard_materials(Scene& scene, const StandardMaterialRules& rules) {
   std::vector<MaterialDecision> out;
   if (!rules.enabled) return out;
-  const std::vector<SceneMaterial> original = scene.materials;
-  std::map<std::pair<int, Variant>, int> index;  // (material, variant) -> the material drawn
-  std::map<int, bool> in_place;                  // material i already stands for one variant
+  const std::vector<SceneMaterial> original = scene.materials;  // before any change
+  std::map<std::pair<int, Variant>, int> index;                 // (material, variant) -> the material drawn
+  std::map<int, bool> in_place;                                 // material i already stands for one variant
   for (SceneMesh& mesh : scene.meshes) {
-    if (mesh.material < 0 || mesh.clip_surface) continue;
-    const SceneMaterial& m = original[static_cast<size_t>(mesh.material)];
-    if (m.specular_given || m.is_specular() || m.alpha_mode == AlphaMode::Blend) continue;
+    const SceneMaterial* cm = candidate(original, mesh, rules);
+    if (!cm) continue;
+    const SceneMaterial& m = *cm;
     MaterialDecision d;
     Variant v = variant_of(m, mesh, rules, d.rule);
-    if (v == Variant::None) continue;
     d.mesh = mesh.name;
     d.source = mesh.source;
     d.material = m.name;
@@ -108,6 +116,13 @@ std::vector<MaterialDecision> apply_standard_materials(Scene& scene, const Stand
     out.push_back(std::move(d));
   }
   return out;
+}
+
+bool has_standard_material_candidates(const Scene& scene, const StandardMaterialRules& rules) {
+  if (!rules.enabled) return false;
+  for (const SceneMesh& mesh : scene.meshes)
+    if (candidate(scene.materials, mesh, rules)) return true;
+  return false;
 }
 
 }  // namespace onyx

@@ -50,5 +50,7 @@ struct MaterialDecision {
 // specular kind, weight, ior and tint; candidate meshes gain their planar faces. Returns every
 // candidate mesh, in mesh order.
 std::vector<MaterialDecision> apply_standard_materials(Scene& scene, const StandardMaterialRules& rules);
+// Whether apply_standard_materials has a candidate mesh in the scene (a cheap test before a copy).
+bool has_standard_material_candidates(const Scene& scene, const StandardMaterialRules& rules);
 
 }  // namespace onyx

@@ -376,6 +376,16 @@ SpecularView specular_child_view(const SpecularView& parent, const SpecularScene
   return c;
 }
 
+Requirements specular_requirements(const std::vector<SpecularFace>& faces, const SpecularOptions& opt) {
+  const int depth = opt.enabled && !faces.empty() ? opt.depth : 0;
+  Requirements req;
+  req.depth_buffers = 1;
+  req.stencil_bits = depth > 0 ? specular_stencil_bits(depth) : 0;
+  for (const SpecularFace& f : faces)
+    if (depth > 0 && f.shear * opt.shear_scale > 0.0 && opt.translucency_samples > 1) req.accumulation = true;
+  return req;
+}
+
 SpecularResult render_specular(Context& ctx, const SpecularScene& scene, const SpecularOptions& opt) {
   if (opt.depth < 0 || opt.depth > kMaxSpecularDepth)
     throw Error("specular: reflection.depth " + std::to_string(opt.depth) + " is outside 0.." +
@@ -383,13 +393,9 @@ SpecularResult render_specular(Context& ctx, const SpecularScene& scene, const S
   if (opt.translucency_samples < 1 || opt.translucency_samples > 1024)
     throw Error("specular: translucency.samples " + std::to_string(opt.translucency_samples) + " is outside 1..1024");
   const int depth = opt.enabled && !scene.faces.empty() ? opt.depth : 0;
-  Requirements req;
-  req.depth_buffers = 1;
-  req.stencil_bits = depth > 0 ? specular_stencil_bits(depth) : 0;
-  for (const SpecularFace& f : scene.faces)
-    if (depth > 0 && f.shear * opt.shear_scale > 0.0 && opt.translucency_samples > 1) req.accumulation = true;
-  ctx.require(req, "specular images (reflection.depth=" + std::to_string(depth) + ": the stencil counts " +
-                       std::to_string(depth) + " levels of recursion, section 5.2)");
+  ctx.require(specular_requirements(scene.faces, opt), "specular images (reflection.depth=" + std::to_string(depth) +
+                                                           ": the stencil counts " + std::to_string(depth) +
+                                                           " levels of recursion, section 5.2)");
   if (opt.stencil_limit > 0 && depth > 0 && static_cast<uint32_t>(depth) >= opt.stencil_limit)
     throw Error("specular: reflection.depth=" + std::to_string(depth) + " needs stencil values up to " +
                 std::to_string(depth) + ", but the shadows use the values from " + std::to_string(opt.stencil_limit) +

@@ -184,6 +184,10 @@ struct SpecularResult {
 
 // The stencil bits the recursion needs for `depth` levels.
 int specular_stencil_bits(int depth);
+// What render_specular needs of the hardware for these faces and options (the check it makes,
+// for choosing a configuration before a Context exists): one Z buffer, the recursion's stencil
+// bits, the accumulation buffer for sheared translucent faces.
+Requirements specular_requirements(const std::vector<SpecularFace>& faces, const SpecularOptions& opt);
 
 // The frame from level 0 down; the caller has cleared colour and Z buffer 0 and set the
 // projection and the viewport. The stencil buffer is cleared here. Throws onyx::Error before any

@@ -21,6 +21,7 @@
 #include "framebuffer/error.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "scenes/gltf_validate.hpp"
+#include "tests/support/gltf_errors.hpp"
 
 namespace onyx {
 namespace {
@@ -112,18 +113,7 @@ std::string write(const std::filesystem::path& p, const std::string& bytes) {
   return p.string();
 }
 
-std::string error_of(const std::string& path, const GltfLimits& limits = {}) {
-  try {
-    load_gltf(path, limits);
-  } catch (const Error& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("NOT AN onyx::Error: ") + e.what();
-  }
-  return "no error";
-}
-
-#define EXPECT_CONTAINS(hay, needle) EXPECT_NE(std::string(hay).find(needle), std::string::npos) << "message: " << (hay)
+using test::error_of;
 
 // One triangle (float positions, u32 indices) in a data: URI, POSITION with its min and max;
 // `extra` is spliced into the root object, `node` is nodes[0], `prim` extends the primitive.

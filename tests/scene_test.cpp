@@ -14,6 +14,7 @@
 #include "framebuffer/error.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "scenes/gltf_writer.hpp"
+#include "tests/support/gltf_errors.hpp"
 
 namespace onyx {
 namespace {
@@ -98,18 +99,7 @@ Geometry quad(float z = 0.0f) {
   return g;
 }
 
-std::string error_of(const std::string& path) {
-  try {
-    load_gltf(path);
-  } catch (const Error& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("NOT AN onyx::Error: ") + e.what();
-  }
-  return "no error";
-}
-
-#define EXPECT_CONTAINS(hay, needle) EXPECT_NE(std::string(hay).find(needle), std::string::npos) << "message: " << (hay)
+using test::error_of;
 
 TEST(Scene, CubeIsClosedManifold) {
   const Scene s = load_gltf(write("cube.gltf", one_mesh(cube())));

@@ -425,18 +425,6 @@ void set_scene_camera(Context& ctx, const Scene& scene, const glm::dvec2& pixel_
 
 namespace {
 
-// Would apply_standard_materials change anything? (A cheap test before copying the scene.)
-bool has_material_candidates(const Scene& scene, const StandardMaterialRules& rules) {
-  if (!rules.enabled) return false;
-  for (const SceneMesh& m : scene.meshes) {
-    if (m.material < 0 || m.clip_surface) continue;
-    const SceneMaterial& sm = scene.materials[static_cast<size_t>(m.material)];
-    if (sm.specular_given || sm.is_specular() || sm.alpha_mode == AlphaMode::Blend) continue;
-    if (sm.transmission > 0.0f || sm.roughness <= rules.max_roughness) return true;
-  }
-  return false;
-}
-
 // The camera render_scene looks through, with camera.* applied.
 SceneCamera chosen_camera(const Scene& scene, const RenderSettings& s, int width, int height) {
   const size_t k = static_cast<size_t>(s.camera_index);
@@ -594,7 +582,7 @@ bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, i
   const bool camera =
       settings.camera_index != 0 || settings.camera_position || settings.camera_target || settings.camera_fov >= 0.0;
   const bool lights = in.lights.empty() && settings.default_lights && (!in.meshes.empty() || !in.lines.empty());
-  const bool materials = has_material_candidates(in, settings.materials);
+  const bool materials = has_standard_material_candidates(in, settings.materials);
   const SceneCamera cam = chosen_camera(in, settings, width, height);
   report.camera = cam.name;
   if (!camera && !lights && !materials) {
@@ -637,14 +625,9 @@ std::vector<TechniqueRequirement> frame_requirements(const Scene& input, const R
     out.push_back({"shadow volumes (shadows.enabled): 8 stencil bits, counted around SHAD_ZERO", r});
   }
   const std::vector<SpecularFace> faces = scene_specular_faces(scene);
-  if (!clip && settings.specular.enabled && !faces.empty() && settings.specular.depth > 0) {
-    Requirements r;
-    r.stencil_bits = specular_stencil_bits(settings.specular.depth);
-    for (const SpecularFace& f : faces)
-      if (f.shear * settings.specular.shear_scale > 0.0 && settings.specular.translucency_samples > 1)
-        r.accumulation = true;
-    out.push_back({"specular images (reflection.depth=" + std::to_string(settings.specular.depth) + ")", r});
-  }
+  if (!clip && settings.specular.enabled && !faces.empty() && settings.specular.depth > 0)
+    out.push_back({"specular images (reflection.depth=" + std::to_string(settings.specular.depth) + ")",
+                   specular_requirements(faces, settings.specular)});
   TransparencyOptions topt = settings.transparency_options();
   topt.opaque_zbuffer = 0;
   if (clip) {
