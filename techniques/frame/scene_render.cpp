@@ -550,24 +550,25 @@ float auto_exposure(const Scene& scene) {
     }
   }
   if (samples.empty()) return 1.0f;
-  // The area quantile of what the pixels show at exposure e (clamped as the lighting unit clamps).
-  std::vector<std::pair<double, double>> shown(samples.size());
-  auto quantile_at = [&](double e) {
-    double total = 0.0;
-    for (size_t i = 0; i < samples.size(); ++i) {
-      const Sample& s = samples[i];
-      const double v = std::min(1.0, e * s.own);
-      shown[i] = {v, s.area};
-      total += s.area;
+  // The area quantile of the reflected light, once: what the pixels show at exposure e is
+  // min(1, e x own), which keeps the order of own, so its quantile is min(1, e x that quantile).
+  std::vector<std::pair<double, double>> by_light;
+  by_light.reserve(samples.size());
+  double total = 0.0;
+  for (const Sample& s : samples) {
+    by_light.emplace_back(s.own, s.area);
+    total += s.area;
+  }
+  std::sort(by_light.begin(), by_light.end());
+  double quantile = by_light.back().first, acc = 0.0;
+  for (const auto& [v, a] : by_light) {
+    acc += a;
+    if (acc >= kQuantile * total) {
+      quantile = v;
+      break;
     }
-    std::sort(shown.begin(), shown.end());
-    double acc = 0.0;
-    for (const auto& [v, a] : shown) {
-      acc += a;
-      if (acc >= kQuantile * total) return v;
-    }
-    return shown.back().first;
-  };
+  }
+  auto quantile_at = [quantile](double e) { return std::min(1.0, e * quantile); };
   if (quantile_at(1.0) <= kTarget) return 1.0f;
   double lo = 0.0, hi = 1.0;  // the largest e with quantile_at(e) <= kTarget (monotone in e)
   for (int it = 0; it < 40; ++it) {
