@@ -54,15 +54,18 @@ void write_color_image(OutputFiles& out, const std::string& path, const ColorIma
                                                          : img.rgba32f[i * 4 + k];
     write_file(out, path, img.width, img.height, ch, ONYX_IMAGE_FLOAT, f.data());
   } else {
-    std::vector<uint8_t> b(npix * ch);
-    for (size_t i = 0; i < npix; ++i)
-      for (int k = 0; k < ch; ++k)
-        b[i * ch + k] = img.format == ColorFormat::RGBA8 ? img.rgba8[i * 4 + k] : unorm8(img.rgba32f[i * 4 + k]);
-    write_file(out, path, img.width, img.height, ch, ONYX_IMAGE_UINT8, b.data());
+    if (!keep_alpha) {
+      write_picture(out, path, color_picture(img));
+      return;
+    }
+    std::vector<uint8_t> b(npix * 4);
+    for (size_t i = 0; i < npix * 4; ++i)
+      b[i] = img.format == ColorFormat::RGBA8 ? img.rgba8[i] : unorm8(img.rgba32f[i]);
+    write_file(out, path, img.width, img.height, 4, ONYX_IMAGE_UINT8, b.data());
   }
 }
 
-void write_depth_image(OutputFiles& out, const std::string& path, const DepthImage& img) {
+Picture depth_picture(const DepthImage& img) {
   const size_t n = img.values.size();
   const uint32_t zmax = quantize_depth(1.0, img.format);
   uint32_t lo = std::numeric_limits<uint32_t>::max(), hi = 0;
@@ -73,9 +76,9 @@ void write_depth_image(OutputFiles& out, const std::string& path, const DepthIma
     }
   const double dlo = lo <= hi ? depth_to_unit(lo, img.format) : 0.0;
   const double dhi = lo <= hi ? depth_to_unit(hi, img.format) : 1.0;
-  std::vector<uint8_t> rgb(n * 3);
+  Picture pic{img.width, img.height, std::vector<uint8_t>(n * 3)};
   for (size_t i = 0; i < n; ++i) {
-    uint8_t* p = &rgb[3 * i];
+    uint8_t* p = &pic.rgb[3 * i];
     if (img.values[i] == zmax) {
       p[0] = 10, p[1] = 10, p[2] = 40;
       continue;
@@ -84,40 +87,65 @@ void write_depth_image(OutputFiles& out, const std::string& path, const DepthIma
     const auto g = static_cast<uint8_t>(std::clamp(255.0 - 235.0 * t, 0.0, 255.0));
     p[0] = p[1] = p[2] = g;
   }
-  write_file(out, path, img.width, img.height, 3, ONYX_IMAGE_UINT8, rgb.data());
+  return pic;
 }
 
-void write_stencil_image(OutputFiles& out, const std::string& path, const StencilImage& img) {
+void stencil_colour(uint16_t v, uint8_t rgb[3]) {
   static const uint8_t palette[12][3] = {{230, 25, 75},  {60, 180, 75},   {255, 225, 25}, {0, 130, 200},
                                          {245, 130, 48}, {145, 30, 180},  {70, 240, 240}, {240, 50, 230},
                                          {210, 245, 60}, {250, 190, 212}, {0, 128, 128},  {170, 110, 40}};
-  const size_t n = img.values.size();
-  std::vector<uint8_t> rgb(n * 3);
-  for (size_t i = 0; i < n; ++i) {
-    const uint16_t v = img.values[i];
-    uint8_t* p = &rgb[3 * i];
-    if (v == 0) {
-      p[0] = p[1] = p[2] = 0;
-      continue;
-    }
-    const uint8_t* c = palette[(v - 1) % 12];
-    // Values beyond the palette repeat it, darker each round, so neighbours stay distinct.
-    const int round = std::min((v - 1) / 12, 3);
-    for (int k = 0; k < 3; ++k) p[k] = static_cast<uint8_t>(c[k] * (4 - round) / 4);
+  if (v == 0) {
+    rgb[0] = rgb[1] = rgb[2] = 0;
+    return;
   }
-  write_file(out, path, img.width, img.height, 3, ONYX_IMAGE_UINT8, rgb.data());
+  const uint8_t* c = palette[(v - 1) % 12];
+  // Values beyond the palette repeat it, darker each round, so neighbours stay distinct.
+  const int round = std::min((v - 1) / 12, 3);
+  for (int k = 0; k < 3; ++k) rgb[k] = static_cast<uint8_t>(c[k] * (4 - round) / 4);
+}
+
+Picture stencil_picture(const StencilImage& img) {
+  const size_t n = img.values.size();
+  Picture pic{img.width, img.height, std::vector<uint8_t>(n * 3)};
+  for (size_t i = 0; i < n; ++i) stencil_colour(img.values[i], &pic.rgb[3 * i]);
+  return pic;
+}
+
+Picture color_picture(const ColorImage& img) {
+  const size_t npix = static_cast<size_t>(img.width) * img.height;
+  Picture pic{img.width, img.height, std::vector<uint8_t>(npix * 3)};
+  for (size_t i = 0; i < npix; ++i)
+    for (int k = 0; k < 3; ++k)
+      pic.rgb[i * 3 + k] = img.format == ColorFormat::RGBA8 ? img.rgba8[i * 4 + k] : unorm8(img.rgba32f[i * 4 + k]);
+  return pic;
+}
+
+Picture accum_picture(const AccumImage& img) {
+  const size_t npix = static_cast<size_t>(img.width) * img.height;
+  Picture pic{img.width, img.height, std::vector<uint8_t>(npix * 3)};
+  for (size_t i = 0; i < npix; ++i)
+    for (int k = 0; k < 3; ++k) pic.rgb[i * 3 + k] = unorm8(img.values[i * 4 + k]);
+  return pic;
+}
+
+void write_picture(OutputFiles& out, const std::string& path, const Picture& pic) {
+  write_file(out, path, pic.width, pic.height, 3, ONYX_IMAGE_UINT8, pic.rgb.data());
+}
+
+void write_depth_image(OutputFiles& out, const std::string& path, const DepthImage& img) {
+  write_picture(out, path, depth_picture(img));
+}
+
+void write_stencil_image(OutputFiles& out, const std::string& path, const StencilImage& img) {
+  write_picture(out, path, stencil_picture(img));
 }
 
 void write_accum_image(OutputFiles& out, const std::string& path, const AccumImage& img) {
-  const size_t npix = static_cast<size_t>(img.width) * img.height;
   if (lower_ext(path) == ".exr") {
     write_file(out, path, img.width, img.height, 4, ONYX_IMAGE_FLOAT, img.values.data());
     return;
   }
-  std::vector<uint8_t> rgb(npix * 3);
-  for (size_t i = 0; i < npix; ++i)
-    for (int k = 0; k < 3; ++k) rgb[i * 3 + k] = unorm8(img.values[i * 4 + k]);
-  write_file(out, path, img.width, img.height, 3, ONYX_IMAGE_UINT8, rgb.data());
+  write_picture(out, path, accum_picture(img));
 }
 
 void write_color_image(const std::string& path, const ColorImage& img, bool keep_alpha) {

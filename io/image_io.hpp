@@ -7,11 +7,27 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "io/output_file.hpp"
 #include "pipeline/api.hpp"
 
 namespace onyx {
+
+// The pictures the files show, 8-bit RGB, rows bottom to top (as the buffers are read back): the
+// colour buffer clamped, a Z buffer's grey ramp, the stencil palette, the accumulation buffer
+// clamped. The writers below write these; the viewer shows the same (onyx view's pass browser).
+struct Picture {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgb;
+};
+Picture color_picture(const ColorImage& img);
+Picture depth_picture(const DepthImage& img);
+Picture stencil_picture(const StencilImage& img);
+Picture accum_picture(const AccumImage& img);
+// The stencil palette's colour of one value (black for 0).
+void stencil_colour(uint16_t value, uint8_t rgb[3]);
+void write_picture(OutputFiles& out, const std::string& path, const Picture& pic);
 
 // Writes a colour buffer read back from the Context. The format follows the extension:
 // .png (8-bit, values clamped) or .exr (32-bit float). RGB unless keep_alpha: the buffer's alpha

@@ -1951,6 +1951,42 @@ AccumImage Context::read_accum() {
   return img;
 }
 
+PixelValues Context::read_pixel(int x, int y) {
+  if (x < 0 || y < 0 || x >= hw_.width || y >= hw_.height)
+    throw Error("read_pixel: (" + std::to_string(x) + ", " + std::to_string(y) + ") is outside the " +
+                std::to_string(hw_.width) + "x" + std::to_string(hw_.height) + " frame");
+  flush();
+  PixelValues p;
+  const size_t i = fb_->index(x, y);
+  for (int b = 0; b < std::min(hw_.color_buffers, PixelValues::kMaxBuffers); ++b) {
+    if (!fb_->has_color(b)) continue;
+    p.has_color[b] = true;
+    if (hw_.color_format == ColorFormat::RGBA8) {
+      const auto* c = reinterpret_cast<const uint8_t*>(fb_->color8(b) + i);
+      for (int k = 0; k < 4; ++k) p.color[b][k] = static_cast<float>(c[k]) / 255.0f;
+    } else {
+      for (int k = 0; k < 4; ++k) p.color[b][k] = fb_->color32f(b)[i * 4 + k];
+    }
+  }
+  for (int b = 0; b < std::min(hw_.depth_buffers, PixelValues::kMaxBuffers); ++b) {
+    if (!fb_->has_depth(b)) continue;
+    p.has_depth[b] = true;
+    p.depth_raw[b] = fb_->depth(b)[i];
+    p.depth[b] = depth_to_unit(p.depth_raw[b], hw_.depth_format);
+  }
+  if (fb_->has_stencil()) {
+    p.has_stencil = true;
+    p.stencil = fb_->stencil()[i];
+  }
+  if (fb_->has_accum()) {
+    p.has_accum = true;
+    for (int k = 0; k < 4; ++k)
+      p.accum[k] = hw_.accum_format == AccumFormat::Float32 ? fb_->accum32f()[i * 4 + k]
+                                                            : static_cast<float>(fb_->accum16()[i * 4 + k]) / 32767.0f;
+  }
+  return p;
+}
+
 FrameStats Context::stats() {
   flush();
   FrameStats s;

@@ -100,6 +100,21 @@ struct AccumImage {  // the accumulation buffer read back: 4 values per pixel
   std::vector<float> values;   // every format: the values as numbers (raw / 32767 for Int16)
 };
 
+// One pixel of every allocated buffer (Context::read_pixel): what a frame debugger's pixel
+// inspector shows. Unallocated buffers are absent (has_* false, values 0).
+struct PixelValues {
+  static constexpr int kMaxBuffers = 4;
+  bool has_color[kMaxBuffers] = {};
+  float color[kMaxBuffers][4] = {};  // RGBA8 as v / 255
+  bool has_depth[kMaxBuffers] = {};
+  uint32_t depth_raw[kMaxBuffers] = {};  // stored value
+  double depth[kMaxBuffers] = {};        // in [0, 1]
+  bool has_stencil = false;
+  uint16_t stencil = 0;
+  bool has_accum = false;
+  float accum[4] = {};
+};
+
 class Context {
  public:
   static constexpr int kNoBuffer = -1;
@@ -336,6 +351,9 @@ class Context {
   DepthImage read_depth(int buffer);
   StencilImage read_stencil();
   AccumImage read_accum();
+  // Pixel (x, y) (window coordinates, row 0 at the bottom) of every allocated buffer, synced; not
+  // recorded in a trace (an inspection, not a command). Throws onyx::Error outside the frame.
+  PixelValues read_pixel(int x, int y);
   FrameStats stats();
   void reset_stats();
   bool has_color_buffer(int i) const;

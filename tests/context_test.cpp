@@ -327,5 +327,55 @@ TEST(GeometryStage, ADrawWhollyOutsideOnePlaneCountsAsSetupWould) {
     }
 }
 
+// read_pixel (the viewer's pixel inspector) gives what the whole-buffer reads give at that pixel,
+// for every allocated buffer, across tile boundaries and in both colour formats; outside the
+// frame it is an error.
+TEST(ContextReadPixel, EqualsTheWholeBufferReads) {
+  for (ColorFormat format : {ColorFormat::RGBA8, ColorFormat::RGBA32F}) {
+    HardwareConfig hw = tiny();
+    hw.color_format = format;
+    hw.depth_buffers = 2;
+    hw.stencil_bits = 8;
+    hw.accum_format = AccumFormat::Int16;
+    Context ctx(hw);
+    pixel_projection(ctx);
+    ctx.clear_color({0.1f, 0.2f, 0.3f, 0.4f});
+    ctx.clear(kClearColor | kClearDepth | kClearStencil);
+    ctx.stencil_enable(true);
+    ctx.stencil_func(CompareFunc::Always, 0, 0xff);
+    ctx.stencil_op(StencilOp::Keep, StencilOp::Incr, StencilOp::Incr);  // depth pass or fail: counted
+    ctx.depth_clear(1, 0.0);
+    ctx.color(glm::vec4(0.9f, 0.5f, 0.25f, 1.0f));
+    quad(ctx, 3, 2, 21, 19);
+    quad(ctx, 10, 5, 30, 23);
+    ctx.accumulate(AccumOp::Load, 0.5f);
+    const ColorImage c = ctx.read_color(0);
+    const DepthImage d0 = ctx.read_depth(0), d1 = ctx.read_depth(1);
+    const StencilImage st = ctx.read_stencil();
+    const AccumImage acc = ctx.read_accum();
+    for (auto [x, y] : std::initializer_list<std::pair<int, int>>{{0, 0}, {15, 15}, {16, 16}, {12, 6}, {31, 23}}) {
+      const PixelValues p = ctx.read_pixel(x, y);
+      const size_t i = static_cast<size_t>(y) * hw.width + x;
+      ASSERT_TRUE(p.has_color[0]);
+      EXPECT_FALSE(p.has_color[1]);
+      for (int k = 0; k < 4; ++k) {
+        const float want =
+            format == ColorFormat::RGBA8 ? static_cast<float>(c.rgba8[i * 4 + k]) / 255.0f : c.rgba32f[i * 4 + k];
+        EXPECT_EQ(p.color[0][k], want) << x << "," << y << " channel " << k;
+        EXPECT_EQ(p.accum[k], acc.values[i * 4 + k]);
+      }
+      ASSERT_TRUE(p.has_depth[0] && p.has_depth[1]);
+      EXPECT_EQ(p.depth_raw[0], d0.values[i]);
+      EXPECT_EQ(p.depth_raw[1], d1.values[i]);
+      EXPECT_EQ(p.depth[1], d1.unit(i));
+      ASSERT_TRUE(p.has_stencil && p.has_accum);
+      EXPECT_EQ(p.stencil, st.values[i]);
+    }
+    EXPECT_EQ(ctx.read_pixel(12, 6).stencil, 2);  // inside both quads
+    expect_error([&] { ctx.read_pixel(32, 0); }, {"read_pixel", "32", "outside"});
+    expect_error([&] { ctx.read_pixel(0, -1); }, {"read_pixel", "-1"});
+  }
+}
+
 }  // namespace
 }  // namespace onyx

@@ -584,9 +584,10 @@ bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, i
       settings.camera_index != 0 || settings.camera_position || settings.camera_target || settings.camera_fov >= 0.0;
   const bool lights = in.lights.empty() && settings.default_lights && (!in.meshes.empty() || !in.lines.empty());
   const bool materials = has_standard_material_candidates(in, settings.materials);
+  const SceneMesh* clip = settings.clip_offset != glm::dvec3(0.0) ? clip_mesh(in, settings.clip_surface) : nullptr;
   const SceneCamera cam = chosen_camera(in, settings, width, height);
   report.camera = cam.name;
-  if (!camera && !lights && !materials) {
+  if (!camera && !lights && !materials && !clip) {
     report.exposure = settings.exposure >= 0.0f ? settings.exposure : auto_exposure(in);
     return false;
   }
@@ -595,6 +596,12 @@ bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, i
     out.cameras.clear();
     out.cameras.push_back(cam);
   }
+  if (clip) {
+    // clip.offset: the clipping surface translated in world space (chapter 8's surface moved
+    // through the scene: onyx view drags it).
+    SceneMesh& m = out.meshes[static_cast<size_t>(clip - in.meshes.data())];
+    set_world(m, glm::translate(glm::mat4(1.0f), glm::vec3(settings.clip_offset)) * m.world);
+  }
   if (materials) report.materials = apply_standard_materials(out, settings.materials);
   if (lights) {
     add_default_lights(out, cam);
@@ -602,6 +609,10 @@ bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, i
   }
   report.exposure = settings.exposure >= 0.0f ? settings.exposure : auto_exposure(out);
   return true;
+}
+
+SceneCamera view_camera(const Scene& scene, const RenderSettings& settings, int width, int height) {
+  return chosen_camera(scene, settings, width, height);
 }
 
 std::vector<TechniqueRequirement> frame_requirements(const Scene& input, const RenderSettings& settings, int width,

@@ -82,6 +82,10 @@ float auto_exposure(const Scene& scene);
 bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, int height, Scene& out,
                    ScenePreparation& report);
 
+// The camera the frame looks through for `settings` at width x height (camera.* applied; the
+// framing camera for a scene without cameras): onyx view starts its navigation from it.
+SceneCamera view_camera(const Scene& scene, const RenderSettings& settings, int width, int height);
+
 // One technique's needs of the hardware, as the frame will check them (Context::require).
 struct TechniqueRequirement {
   std::string technique;

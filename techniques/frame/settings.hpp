@@ -91,6 +91,7 @@ struct RenderSettings {
   ClipMode clip_mode = ClipMode::Clip;  // clip.mode
   float clip_alpha = 0.3f;              // clip.alpha: opacity of the geometry a transparency surface reveals
   bool clip_wireframe = true;           // clip.wireframe
+  glm::dvec3 clip_offset{0.0};          // clip.offset=X,Y,Z: the clip surface moved by this (world units)
   // ---- specular surfaces (chapter 3), scenes only ----
   SpecularOptions specular;         // specular.enabled, reflection.depth, refraction.*, translucency.*, seed
   StandardMaterialRules materials;  // specular.auto, specular.auto_metallic, specular.auto_roughness
