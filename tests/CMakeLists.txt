@@ -4,9 +4,9 @@ include(GoogleTest)
 # A test links the library of each folder it includes (and its tests/support headers include),
 # and nothing else: one target per folder, so a framebuffer truth-table test builds without the
 # frame, Embree or OpenImageIO. The first prefix that matches names the target.
-set(ONYX_INCLUDE_PREFIXES bench/studies/ bench/reference/ techniques/frame/ techniques/radiosity
+set(ONYX_INCLUDE_PREFIXES tools/view/ bench/studies/ bench/reference/ techniques/frame/ techniques/radiosity
     techniques/ io/ scenes/ pipeline/ raster/ framebuffer/)
-set(ONYX_PREFIX_TARGETS onyx_studies onyx_reference onyx_frame onyx_radiosity
+set(ONYX_PREFIX_TARGETS onyx_view_core onyx_studies onyx_reference onyx_frame onyx_radiosity
     onyx_techniques onyx_io onyx_scenes onyx_pipeline onyx_raster onyx_framebuffer)
 function(onyx_included_libraries file out)
   file(STRINGS ${file} lines REGEX "^#include \"")
@@ -124,4 +124,11 @@ if(TARGET onyx_peer)
     set_tests_properties(peer_agreement PROPERTIES
       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/lsan.supp:print_suppressions=0")
   endif()
+endif()
+
+# onyx view's window under Xvfb (the test starts it with xvfb-run): scripted sessions against
+# onyx render and --dump-passes.
+if(ONYX_BUILD_VIEWER)
+  add_test(NAME view_window COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:onyx>)
+  set_tests_properties(view_window PROPERTIES TIMEOUT ${ONYX_TIMEOUT})
 endif()

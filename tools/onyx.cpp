@@ -1,7 +1,11 @@
 // onyx: the command line of the emulated extended pipeline.
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -66,6 +70,8 @@ commands:
             [--strict]; --spp: camera
             samples per pixel, stratified, 1..4096 (default 1); the reference.* settings below
             are its own (docs/reference.md)
+  view      a window onto the pipeline: onyx view [SCENE] [options] (onyx view --help; the
+            onyx-view program beside this one, built unless ONYX_BUILD_VIEWER=OFF)
   help      print this text
 
 environment:
@@ -824,6 +830,24 @@ int replay(int argc, char** argv) {
   return 0;
 }
 
+// onyx view: the onyx-view program beside this executable, run in its place with the same
+// arguments (the window's libraries stay out of this program: docs/decisions.md, "The viewer").
+int view(int argc, char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path program = (ec ? std::filesystem::path(argv[0]) : self).parent_path() / "onyx-view";
+  if (!std::filesystem::exists(program))
+    throw Error("onyx view: " + program.string() +
+                " is not there (it is built with the viewer: cmake -DONYX_BUILD_VIEWER=ON, which needs "
+                "libsdl2-dev, libimgui-dev and libgl-dev)");
+  std::vector<char*> args(argv, argv + argc);
+  args.push_back(nullptr);
+  const std::string path = program.string();
+  args[0] = const_cast<char*>(path.c_str());
+  execv(path.c_str(), args.data());
+  throw Error("onyx view: cannot run " + path + ": " + std::strerror(errno));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -840,6 +864,7 @@ int main(int argc, char** argv) {
     if (cmd == "sweep") return sweep(argc, argv);
     if (cmd == "reference") return reference(argc, argv);
     if (cmd == "settings") return settings(argc, argv);
+    if (cmd == "view") return view(argc, argv);
     if (cmd == "scenes") {
       for (const auto& n : bundled_scene_names()) std::cout << n << "\n";
       return 0;
