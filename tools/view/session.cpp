@@ -351,14 +351,14 @@ void Session::run_frame(uint64_t job, RenderSettings s, HardwareConfig hw) {
   FrameResult r;
   r.job = job;
   const double t0 = now_ms();
-  double sample_start = t0, last_sample_ms = 0.0;
+  double sample_start = t0;
   try {
     Context ctx(hw);
     const SceneRenderResult sr = render_scene(ctx, scene_, s, [&](const std::string& stage, int done, int total) {
       check();
       if (stage != "frame") return;
       const double t = now_ms();
-      last_sample_ms = t - sample_start;
+      const double last_sample_ms = t - sample_start;
       sample_start = t;
       FrameResult partial;
       partial.job = job;
@@ -378,7 +378,7 @@ void Session::run_frame(uint64_t job, RenderSettings s, HardwareConfig hw) {
     r.samples_done = r.samples_total = sr.frames;
     const double t = now_ms();
     r.figures.total_ms = t - t0;
-    r.figures.ms = sr.frames > 1 ? t - sample_start : t - t0;
+    r.figures.ms = r.figures.total_ms / sr.frames;  // the mean sample
     r.complete = true;
   } catch (const Error& e) {
     r.error = e.what();
