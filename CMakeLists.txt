@@ -27,6 +27,15 @@ if(ONYX_WERROR)
   target_compile_options(onyx_options INTERFACE -Werror)
 endif()
 target_include_directories(onyx_options INTERFACE ${CMAKE_SOURCE_DIR})
+# What a program built against the installed libraries needs of the above (cmake/install.cmake):
+# the headers' root and the determinism flags (the API headers' inline formulas must round as the
+# libraries do), none of the warnings. Built in the tree, every library links it through
+# onyx_options' users as well.
+add_library(onyx_determinism INTERFACE)
+target_compile_options(onyx_determinism INTERFACE -ffp-contract=off -fno-fast-math)
+target_include_directories(onyx_determinism INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                                                      $<INSTALL_INTERFACE:include/onyx>)
+target_compile_features(onyx_determinism INTERFACE cxx_std_20)
 if(ONYX_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "ONYX_FUZZ needs clang++ (libFuzzer)")
@@ -81,6 +90,8 @@ if(ONYX_FUZZ)
   target_link_libraries(gltf_fuzz PRIVATE onyx_scenes)
   target_link_options(gltf_fuzz PRIVATE -fsanitize=fuzzer)
 endif()
+
+include(cmake/install.cmake)  # cmake --install: the libraries, headers, onyx and onyxConfig.cmake
 
 if(ONYX_BUILD_TESTS)
   enable_testing()

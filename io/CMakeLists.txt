@@ -20,7 +20,7 @@ set_target_properties(onyx_oiio PROPERTIES PREFIX "" OUTPUT_NAME onyx_oiio
 add_library(onyx_io STATIC image_io.cpp image_file.cpp image_module.cpp output_file.cpp stats_json.cpp texture_io.cpp
             image_compare.cpp cli.cpp)
 target_link_libraries(onyx_io PUBLIC onyx_pipeline nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})
-set_source_files_properties(image_module.cpp PROPERTIES
-                            COMPILE_DEFINITIONS ONYX_OIIO_MODULE_FROM_EXE="${ONYX_OIIO_MODULE_FROM_EXE}")
+set_source_files_properties(image_module.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ONYX_OIIO_MODULE_FROM_EXE=\"${ONYX_OIIO_MODULE_FROM_EXE}\";ONYX_OIIO_MODULE_BUILD=\"${ONYX_OIIO_MODULE_BUILD_PATH}\";ONYX_OIIO_MODULE_INSTALL=\"${CMAKE_INSTALL_FULL_LIBDIR}/onyx/onyx_oiio.so\"")
 # Whatever links onyx_io can read and write images from the build tree: the module is built first.
 add_dependencies(onyx_io onyx_oiio)

@@ -75,7 +75,12 @@ std::string image_module_path() {
     throw Error(
         "the image file module cannot be found: the running executable's path (/proc/self/exe) cannot be read (" +
         ec.message() + "); set ONYX_OIIO_MODULE to the module's path");
-  return (exe.parent_path() / ONYX_OIIO_MODULE_FROM_EXE).lexically_normal().string();
+  const std::filesystem::path beside = (exe.parent_path() / ONYX_OIIO_MODULE_FROM_EXE).lexically_normal();
+  // A program of its own linked against the libraries (examples/, the Python module) is not in
+  // onyx's bin/: the module of the build tree, or of the configured install, when there is one.
+  for (const char* other : {ONYX_OIIO_MODULE_BUILD, ONYX_OIIO_MODULE_INSTALL})
+    if (!std::filesystem::exists(beside, ec) && std::filesystem::exists(other, ec)) return other;
+  return beside.string();
 }
 
 const OnyxImageApi& detail::image_module(const std::string& context) {

@@ -2,8 +2,8 @@
 # and nlohmann_json only (no pipeline), so make_scenes builds on its own; onyx_scenes carries them
 # too (PUBLIC), so whatever links onyx_scenes can regenerate.
 add_library(onyx_scene_suite STATIC gltf_writer.cpp scene_suite.cpp plain_suite.cpp)
-target_link_libraries(onyx_scene_suite PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE onyx_options)
-target_include_directories(onyx_scene_suite PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(onyx_scene_suite PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE $<BUILD_INTERFACE:onyx_options>)
+target_link_libraries(onyx_scene_suite PUBLIC onyx_determinism)
 add_executable(make_scenes make_scenes.cpp)
 target_link_libraries(make_scenes PRIVATE onyx_scene_suite onyx_options)
 
@@ -13,4 +13,6 @@ add_library(onyx_scenes STATIC scene.cpp gltf_validate.cpp gltf_loader.cpp stand
             bundled.cpp)
 target_link_libraries(onyx_scenes PUBLIC onyx_pipeline glm::glm onyx_scene_suite PRIVATE TinyGLTF::TinyGLTF
                       nlohmann_json::nlohmann_json)
-set_source_files_properties(bundled.cpp PROPERTIES COMPILE_DEFINITIONS ONYX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+include(GNUInstallDirs)
+set_source_files_properties(bundled.cpp PROPERTIES COMPILE_DEFINITIONS
+                            "ONYX_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\";ONYX_INSTALL_DATADIR=\"${CMAKE_INSTALL_FULL_DATADIR}\"")

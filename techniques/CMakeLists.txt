@@ -6,4 +6,4 @@ target_link_libraries(onyx_techniques PUBLIC onyx_pipeline)
 # The radiosity preprocess (section 6.3): a pure CPU library, no Context; Embree casts its rays.
 find_package(embree 3 REQUIRED)
 add_library(onyx_radiosity STATIC radiosity.cpp)
-target_link_libraries(onyx_radiosity PUBLIC onyx_options glm::glm PRIVATE embree Threads::Threads)
+target_link_libraries(onyx_radiosity PUBLIC onyx_determinism $<BUILD_INTERFACE:onyx_options> glm::glm PRIVATE embree Threads::Threads)

@@ -132,3 +132,8 @@ if(ONYX_BUILD_VIEWER)
   add_test(NAME view_window COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:onyx>)
   set_tests_properties(view_window PROPERTIES TIMEOUT ${ONYX_TIMEOUT})
 endif()
+
+# onyx as a library: installed into a temporary prefix, examples/ built against it and run.
+add_test(NAME examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+         ${CMAKE_CXX_COMPILER})
+set_tests_properties(examples PROPERTIES TIMEOUT ${ONYX_TIMEOUT})
