@@ -179,7 +179,10 @@ TEST(ViewSession, TheCompleteFrameIsTheRendersAndRefinesInSamples) {
   ASSERT_EQ(r.error, "");
   ASSERT_FALSE(seen.empty());
   EXPECT_EQ(seen.back(), 3);
-  for (size_t i = 1; i < seen.size(); ++i) EXPECT_GT(seen[i], seen[i - 1]);
+  // Each picture at least as far as the last (the last sample's picture, before the return, and
+  // the complete frame both say 3 of 3; the window may skip pictures, never go back).
+  EXPECT_GE(seen.front(), 1);
+  for (size_t i = 1; i < seen.size(); ++i) EXPECT_GE(seen[i], seen[i - 1]);
 
   // The same frame as onyx render draws it from the command line's settings.
   const std::vector<std::string> args = s.command_line();

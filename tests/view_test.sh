@@ -12,8 +12,15 @@ trap 'rm -rf "$dir"' EXIT
 fail() { echo "view_test: FAIL: $*" >&2; exit 1; }
 command -v xvfb-run >/dev/null || fail "xvfb-run is missing (tools/run installs xvfb and xauth)"
 
-# The window's display: its own Xvfb server, large enough for the window (image + panel).
-view() { xvfb-run -a -s "-screen 0 1600x1200x24" "$onyx" view "$@"; }
+# The window's display: its own Xvfb server, large enough for the window (image + panel). Under
+# the sanitizer build the window's process runs without LeakSanitizer: SDL2's D-Bus connection
+# and Mesa's GL driver (unloaded at SDL_Quit, so its frames have no module to suppress by) leave
+# allocations at exit. AddressSanitizer's other checks stay on, and view_test (the Session, all
+# of the viewer but the window) runs with leak checking.
+view() {
+  ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
+    xvfb-run -a -s "-screen 0 1600x1200x24" "$onyx" view "$@"
+}
 
 # Two images are identical, pixel for pixel.
 same() {  # same A B WHAT
