@@ -50,10 +50,13 @@ nlohmann::json hardware_json(const HardwareConfig& hw) {
   j["subpixel_bits"] = hw.subpixel_bits;
   j["tile_size"] = hw.tile_size;
   j["threads"] = resolved_thread_count(hw);
-  // Every configured buffer allocated, over the pixels (framebuffer/memory.hpp's estimate).
-  j["bytes_per_pixel"] = static_cast<double>(framebuffer_memory(hw).bytes) /
-                         (static_cast<double>(hw.width) * static_cast<double>(hw.height));
+  j["bytes_per_pixel"] = bytes_per_pixel(hw);
   return j;
+}
+
+double bytes_per_pixel(const HardwareConfig& hw) {
+  return static_cast<double>(framebuffer_memory(hw).bytes) /
+         (static_cast<double>(hw.width) * static_cast<double>(hw.height));
 }
 
 void write_text_file(OutputFiles& out, const std::string& path, const std::string& text) { out.write(path, text); }

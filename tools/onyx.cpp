@@ -25,6 +25,7 @@
 #include "scenes/bundled.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/demo.hpp"
+#include "techniques/frame/frame_figures.hpp"
 #include "techniques/frame/scene_render.hpp"
 
 namespace {
@@ -565,16 +566,10 @@ int render(int argc, char** argv) {
          << (tr.complete ? "" : " (stopped at transparency.max_iterations)") << ", ";
   }
   if (scene && sr.shadows_active) {
-    // Section 7.2's count beside the measured one: one shadow generation per light and image,
-    // L (1 + I) with I the specular images predicted for mutually visible faces without culling
-    // (the dissertation's exponents were lost in the text: this is the count the frame would
-    // make), and the generations measured (the lights lit with shadow volumes, light volumes
-    // apart).
-    int64_t predicted_images = 0;
-    for (const SpecularLevelCount& l : sr.specular.levels) predicted_images += l.predicted;
+    // The generations measured (the lights lit with shadow volumes, light volumes apart) beside
+    // section 7.2's count (techniques/frame/frame_figures.hpp).
     extra["shadows"]["generations"] = sr.shadows.generations;
-    extra["shadows"]["generations_predicted"] =
-        static_cast<int64_t>(sr.lights_used) * (1 + predicted_images) * sr.frames;
+    extra["shadows"]["generations_predicted"] = shadow_generations_predicted(sr);
   }
   line << write_outputs(out, ctx, o, ms, std::move(extra));
   say << line.str();

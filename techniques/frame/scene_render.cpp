@@ -604,6 +604,33 @@ bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, i
   return true;
 }
 
+namespace {
+
+// The meshes of a prepared scene as the frame draws them: the clipping surface (clip_mesh) and
+// marked ones apart, the blended and the opaque.
+SceneContents count_contents(const Scene& scene, const SceneMesh* clip) {
+  SceneContents c;
+  c.clip_surface = clip != nullptr;
+  for (const SceneMesh& m : scene.meshes) {
+    if (&m == clip || m.clip_surface) continue;
+    if (is_blended(scene, m)) ++c.blended_meshes;
+    else ++c.opaque_meshes;
+  }
+  c.lights = scene.lights.size();
+  return c;
+}
+
+}  // namespace
+
+SceneContents scene_contents(const Scene& input, const RenderSettings& settings, int width, int height) {
+  Scene prepared;
+  ScenePreparation report;
+  const Scene& scene = prepare_scene(input, settings, width, height, prepared, report) ? prepared : input;
+  SceneContents c = count_contents(scene, clip_mesh(scene, settings.clip_surface));
+  c.specular_faces = scene_specular_faces(scene).size();
+  return c;
+}
+
 std::vector<TechniqueRequirement> frame_requirements(const Scene& input, const RenderSettings& settings, int width,
                                                      int height) {
   Scene prepared;
@@ -612,14 +639,10 @@ std::vector<TechniqueRequirement> frame_requirements(const Scene& input, const R
   std::vector<TechniqueRequirement> out;
   out.push_back({"the frame (colour buffer 0, Z buffer 0)", Requirements{}});
   const SceneMesh* clip = clip_mesh(scene, settings.clip_surface);
-  size_t blended = 0;
-  bool drawn = false;
-  for (const SceneMesh& m : scene.meshes) {
-    if (&m == clip || m.clip_surface) continue;
-    if (is_blended(scene, m)) ++blended;
-    else drawn = true;
-  }
-  const bool lit = !scene.lights.empty();
+  const SceneContents contents = count_contents(scene, clip);
+  size_t blended = contents.blended_meshes;
+  const bool drawn = contents.opaque_meshes > 0;
+  const bool lit = contents.lights > 0;
   if (settings.shadows.enabled && lit && (drawn || blended > 0)) {
     Requirements r;
     r.stencil_bits = 8;

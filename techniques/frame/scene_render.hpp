@@ -98,6 +98,19 @@ struct TechniqueRequirement {
 std::vector<TechniqueRequirement> frame_requirements(const Scene& input, const RenderSettings& settings, int width,
                                                      int height);
 
+// What the frame's techniques find in `input`, prepared as prepare_scene does under `settings` at
+// width x height (frame_requirements counts the same): the meshes drawn opaque and the blended
+// (alphaMode BLEND) ones, the clipping surface apart; the specular faces; the lights, the default
+// rig included.
+struct SceneContents {
+  size_t opaque_meshes = 0;
+  size_t blended_meshes = 0;
+  size_t specular_faces = 0;
+  size_t lights = 0;
+  bool clip_surface = false;  // the mesh marked as one, or clip.surface's
+};
+SceneContents scene_contents(const Scene& input, const RenderSettings& settings, int width, int height);
+
 // `hw` with every field a requirement names set to the least that meets them all (colour buffers,
 // Z buffers, stencil bits, RGBA32F colour or RGBA8, the accumulation buffer or none), except the
 // keys in `pinned` (HardwareConfig::set's names, given with --hw), which are kept as they are (a
