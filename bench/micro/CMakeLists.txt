@@ -5,5 +5,6 @@ add_executable(onyx_bench
   fill_bench.cpp
   triangles_bench.cpp
   state_change_bench.cpp
-  accum_bench.cpp)
-target_link_libraries(onyx_bench PRIVATE onyx_pipeline benchmark::benchmark)
+  accum_bench.cpp
+  scene_bench.cpp)
+target_link_libraries(onyx_bench PRIVATE onyx_frame benchmark::benchmark)
