@@ -113,6 +113,15 @@ target_compile_definitions(settings_test PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE
 add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${ONYX_TIMEOUT})
 
+# The scene benchmarks (onyx_bench's BM_Scene, bench/micro/scene_bench.hpp) count what onyx render
+# --stats reports: each runs once at 48x32 and its counters are checked against the --stats of the
+# command line in its label; and bench/compare.py on two results (tests/scene_bench_test.py).
+if(ONYX_BUILD_BENCH)
+  add_test(NAME scene_bench COMMAND ${ONYX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scene_bench_test.py
+           $<TARGET_FILE:onyx_bench> $<TARGET_FILE:onyx> ${CMAKE_SOURCE_DIR}/bench/compare.py)
+  set_tests_properties(scene_bench PROPERTIES TIMEOUT ${ONYX_TIMEOUT})
+endif()
+
 # The peer harness's agreement part (bench/peer, built unless ONYX_BUILD_PEER=OFF): every workload
 # at 128x128 through onyx and Mesa's llvmpipe, once, checked against the difference classes of
 # docs/arithmetic.md ("The peer agreement"). No timing is asserted.
