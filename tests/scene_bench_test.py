@@ -51,11 +51,40 @@ def render_stats(onyx, label, tmp, i):
     args = shlex.split(label)
     assert args[:2] == ["onyx", "render"], label
     path = os.path.join(tmp, f"stats{i}.json")
-    p = run([onyx] + args[1:] + ["--stats", path, "--threads", "1"])
+    p = run([onyx] + args[1:] + ["--stats", path])
     if p.returncode != 0:
         return None, p.stderr
     with open(path) as f:
         return json.load(f), p.stderr
+
+
+def check_against_stats(onyx, benchmarks, tmp, size):
+    """Each benchmark's counters against the --stats of its label's command line (run in parallel);
+    a failed benchmark's message against that command's error. Returns the counters compared."""
+    def one(ib):
+        i, b = ib
+        return b, render_stats(onyx, b["label"], tmp, i)
+
+    compared = 0
+    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+        for b, (stats, err) in pool.map(one, enumerate(benchmarks)):
+            name = b["name"]
+            if b.get("error_occurred"):
+                msg = b.get("error_message", "")
+                check(stats is None and msg and msg in err, f"{name} failed ('{msg}'); so must {b['label']} ({err.strip()})")
+                continue
+            if stats is None:
+                check(False, f"{name}: {b['label']} failed: {err.strip()}")
+                continue
+            counters = {k: v for k, v in b.items()
+                        if k.split(".")[0] in ("passes", "specular", "shadows", "transparency", "units", "hardware")}
+            check(counters.get("passes.total", 0) > 0, f"{name}: counts passes")
+            check(f"{stats['hardware']['width']}x{stats['hardware']['height']}" == size, f"{name}: rendered at {size}")
+            for k, v in sorted(counters.items()):
+                want = stats_value(stats, k)
+                check(v == want, f"{name}: counter {k} = {v}, --stats of '{b['label']}' has {want}")
+                compared += 1
+    return compared
 
 
 def main():
@@ -79,32 +108,23 @@ def main():
             check(b["name"].count("/") == 2 and b["name"].startswith("BM_Scene/"),
                   f"{b['name']}: named BM_Scene/SCENE/VARIANT")
             check(b.get("iterations", 1) == 1 or b.get("error_occurred"), f"{b['name']}: ran once")
+        keysets = {tuple(sorted(k for k in b if "." in k)) for b in benchmarks if not b.get("error_occurred")}
+        check(len(keysets) == 1, f"every scene benchmark has the same counters: {len(keysets)} sets")
 
-        def one(ib):
-            i, b = ib
-            return b, render_stats(onyx, b["label"], tmp, i)
-
-        compared = 0
-        with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
-            for b, (stats, err) in pool.map(one, enumerate(benchmarks)):
-                name = b["name"]
-                if b.get("error_occurred"):
-                    msg = b.get("error_message", "")
-                    check(stats is None and msg in err, f"{name} failed ('{msg}'); so must {b['label']} ({err.strip()})")
-                    continue
-                if stats is None:
-                    check(False, f"{name}: {b['label']} failed: {err.strip()}")
-                    continue
-                counters = {k: v for k, v in b.items()
-                            if k.split(".")[0] in ("passes", "specular", "shadows", "transparency", "units", "hardware")}
-                check(counters.get("passes.total", 0) > 0, f"{name}: counts passes")
-                check(f"{stats['hardware']['width']}x{stats['hardware']['height']}" == size, f"{name}: rendered at {size}")
-                for k, v in sorted(counters.items()):
-                    want = stats_value(stats, k)
-                    check(v == want, f"{name}: counter {k} = {v}, --stats of '{b['label']}' has {want}")
-                    compared += 1
+        compared = check_against_stats(onyx, benchmarks, tmp, size)
         check(compared > 0, "counters compared")
         print(f"scene_bench_test: {len(benchmarks)} scene benchmarks, {compared} counters compared with --stats")
+
+        # A budget the frame refuses: the benchmark fails with onyx render's message.
+        refused = os.path.join(tmp, "refused.json")
+        p = run([bench, "--benchmark_filter=^BM_Scene/(glass-stack|shadows)/defaults$", "--benchmark_min_time=0",
+                 "--scene-size=" + size, "--hw", "stencil_bits=0", "--benchmark_out=" + refused,
+                 "--benchmark_out_format=json", "--benchmark_format=json"])
+        with open(refused) as f:
+            pinned = json.load(f)["benchmarks"]
+        check([b["name"] for b in pinned if b.get("error_occurred")] == ["BM_Scene/glass-stack/defaults"],
+              "--hw stencil_bits=0 fails glass-stack's transparency and not shadows' frame")
+        check_against_stats(onyx, pinned, tmp, size)
 
         # Refusals: clear errors, non-zero exits.
         p = run([bench, "--scene", "no-such-scene", "--benchmark_list_tests"])

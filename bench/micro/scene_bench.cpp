@@ -141,43 +141,51 @@ SceneCase make_case(const Scene& scene, const std::string& scene_arg, const Scen
   return c;
 }
 
-// The timed loop: a new Context per iteration (made and destroyed untimed), render_scene and
-// read_color timed. The figures are the first iteration's; every later one must count the same
-// (the frame is deterministic), or the benchmark fails.
+// One frame of the case in a new Context, made and destroyed untimed: with `state`, the timer
+// (paused on entry) runs over render_scene and read_color only. Returns the frame's figures.
+std::vector<FrameFigure> render_frame(const SceneCase& c, benchmark::State* state) {
+  auto ctx = std::make_unique<Context>(c.hw);
+  if (state) state->ResumeTiming();
+  const SceneRenderResult r = render_scene(*ctx, *c.scene, c.settings);
+  ctx->read_color(0);
+  if (state) state->PauseTiming();
+  return frame_figures(r, ctx->stats(), ctx->config());
+}
+
+// The first figure of `now` that differs from `want`, as a message; empty when none does.
+std::string first_change(const std::vector<FrameFigure>& want, const std::vector<FrameFigure>& now) {
+  for (size_t i = 0; i < want.size(); ++i)
+    if (now[i].value != want[i].value)
+      return "the frame's " + want[i].name + " changed between iterations: " + std::to_string(want[i].value) +
+             ", then " + std::to_string(now[i].value);
+  return "";
+}
+
+// One frame untimed first (the buffers and the workers warmed up, as the micro benchmarks do):
+// its figures are the counters, and every timed frame must count the same (the frame is
+// deterministic), or the benchmark fails. A frame the hardware refuses fails it with the message.
 void run_scene(benchmark::State& state, const SceneCase& c) {
+  state.SetLabel(c.command);
   std::vector<FrameFigure> figures;
-  bool first = true;
-  for (auto _ : state) {
-    state.PauseTiming();
-    auto ctx = std::make_unique<Context>(c.hw);
-    state.ResumeTiming();
-    SceneRenderResult r;
-    try {
-      r = render_scene(*ctx, *c.scene, c.settings);
-      ctx->read_color(0);
-    } catch (const Error& e) {
-      state.SkipWithError(e.what());
-      break;
-    }
-    state.PauseTiming();
-    std::vector<FrameFigure> now = frame_figures(r, ctx->stats(), ctx->config());
-    ctx.reset();
-    if (first) {
-      figures = std::move(now);
-      first = false;
-    } else {
-      for (size_t i = 0; i < figures.size(); ++i)
-        if (now[i].value != figures[i].value) {
-          state.SkipWithError(("the frame's " + figures[i].name + " changed between iterations: " +
-                               std::to_string(figures[i].value) + ", then " + std::to_string(now[i].value))
-                                  .c_str());
-          break;
-        }
-    }
-    state.ResumeTiming();
+  try {
+    figures = render_frame(c, nullptr);
+  } catch (const Error& e) {
+    state.SkipWithError(e.what());
+    return;
   }
   for (const FrameFigure& f : figures) state.counters[f.name] = f.value;
-  state.SetLabel(c.command);
+  std::string error;
+  for (auto _ : state) {
+    state.PauseTiming();
+    try {
+      error = first_change(figures, render_frame(c, &state));
+    } catch (const Error& e) {
+      error = e.what();
+    }
+    if (!error.empty()) break;
+    state.ResumeTiming();
+  }
+  if (!error.empty()) state.SkipWithError(error.c_str());
 }
 
 bool is_gltf_path(const std::string& s) {
