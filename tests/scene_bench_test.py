@@ -5,8 +5,9 @@ command line in its label runs through onyx with --stats, and each counter must 
 field it is named by ("passes.specular_image" is stats["passes"]["specular_image"], a field
 absent from --stats is 0, and a path through a list is the sum over its elements:
 "specular.levels.predicted"). A benchmark that failed must fail as onyx render with the same
-message. Also: every bundled scene has its defaults benchmark; the refusals of an unknown scene
-and a bad option; bench/compare.py lines two runs up (a run against itself changes nothing, a
+message (checked under --hw stencil_bits=0). Also: every bundled scene has its defaults
+benchmark; the refusals of an unknown scene and of bad options (an unknown --set key, a --hw key
+twice, a size of 0); bench/compare.py lines two runs up (a run against itself changes nothing, a
 changed pass count is marked as a behaviour change) and refuses a file that is not a result.
 
     scene_bench_test.py ONYX_BENCH ONYX COMPARE_PY [SIZE]
@@ -135,6 +136,8 @@ def main():
         check(p.returncode != 0 and "--hw" in p.stderr, f"--hw without = refused: {p.stderr}")
         p = run([bench, "--set", "no.such.key=1", "--benchmark_list_tests"])
         check(p.returncode != 0 and "no.such.key" in p.stderr, f"unknown --set key refused: {p.stderr}")
+        p = run([bench, "--hw", "depth_buffers=2", "--hw=depth_buffers=3", "--benchmark_list_tests"])
+        check(p.returncode != 0 and "depth_buffers is given twice" in p.stderr, f"a --hw key twice refused: {p.stderr}")
         p = run([bench, "--scene-size=0", "--benchmark_list_tests"])
         check(p.returncode != 0 and "--scene-size" in p.stderr, f"--scene-size=0 refused: {p.stderr}")
 

@@ -22,8 +22,9 @@ const char* const kSceneOptionsHelp = R"(scene benchmarks (BM_Scene/SCENE/VARIAN
   --scene FILE.gltf|FILE.glb   benchmark this scene too, named by its file's stem (repeatable)
   --scene-size N|WxH           the image size (default: ONYX_SCENE_SIZE, else 256)
   --hw KEY=VALUE               the hardware budget of every scene benchmark, pinned as onyx
-                               render --hw pins it (repeatable; a variant's own key wins)
-  --set KEY=VALUE              a base setting of every scene benchmark (repeatable; as above)
+                               render --hw pins it (repeatable, each key once; a variant's own
+                               key wins)
+  --set KEY=VALUE              a base setting of every scene benchmark (as --hw)
 )";
 
 namespace {
@@ -62,6 +63,14 @@ int positive_int(const std::string& option, const std::string& text) {
   if (used == 0 || used != text.size() || v < 1 || v > HardwareConfig::kMaxDimension)
     option_error(option + " expects a positive integer, got '" + text + "'");
   return static_cast<int>(v);
+}
+
+// `kv` added to `list`; a key given twice is refused (each option once, as onyx's commands).
+void add_once(const std::string& option, KeyValues& list, const std::pair<std::string, std::string>& kv) {
+  for (const auto& [k, v] : list)
+    if (k == kv.first)
+      option_error(option + " " + k + " is given twice ('" + v + "', then '" + kv.second + "'); give each key once");
+  list.push_back(kv);
 }
 
 // "N" (N x N) or "WxH".
@@ -200,6 +209,7 @@ SceneBenchOptions parse_scene_options(int& argc, char** argv) {
   if (const char* env = std::getenv("ONYX_SCENE_SIZE"); env && *env)
     parse_size("ONYX_SCENE_SIZE", env, opt.width, opt.height);
   int out = 1;
+  bool size_given = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     // --name=VALUE or --name VALUE; null when `a` is another option.
@@ -211,13 +221,16 @@ SceneBenchOptions parse_scene_options(int& argc, char** argv) {
     };
     const char* v = nullptr;
     if ((v = value("--scene"))) opt.scenes.emplace_back(v);
-    else if ((v = value("--scene-size"))) parse_size("--scene-size", v, opt.width, opt.height);
-    else if ((v = value("--hw"))) {
+    else if ((v = value("--scene-size"))) {
+      if (size_given) option_error("--scene-size is given twice; give it once");
+      size_given = true;
+      parse_size("--scene-size", v, opt.width, opt.height);
+    } else if ((v = value("--hw"))) {
       const auto kv = key_value("--hw", v);
       if (kv.first == "width" || kv.first == "height")
         option_error("--hw " + kv.first + ": give the size with --scene-size");
-      opt.hw = merged(opt.hw, {kv});
-    } else if ((v = value("--set"))) opt.sets = merged(opt.sets, {key_value("--set", v)});
+      add_once("--hw", opt.hw, kv);
+    } else if ((v = value("--set"))) add_once("--set", opt.sets, key_value("--set", v));
     else argv[out++] = argv[i];
   }
   argc = out;
