@@ -2,7 +2,8 @@
 """Line up two Google Benchmark JSON results by name and print, per benchmark, the change of its
 time and every user counter that changed, in the manner of Google Benchmark's own compare tool
 (tools/compare.py benchmarks A B): the Time and CPU columns are the relative change (new - old) /
-old, then the old and new values in the results' time unit. Beside them, the ratio new / old of
+old, then the old and new values in the results' time unit (that tool's U test of the
+repetitions needs scipy and is left out). Beside them, the ratio new / old of
 the time with its spread: ratio x sqrt(cv_old^2 + cv_new^2), the cv (stddev / mean of the
 repetitions) from the results' cv aggregate or from the repetitions themselves; "?" with a single
 run. The time compared is the median where the results have repetitions.
@@ -166,8 +167,12 @@ def main(argv):
         out.append(f"note: {len(relabelled)} of {len(names)} benchmarks ran another command line, e.g. {n}:")
         out.append(f"  old: {old[n].label()}")
         out.append(f"  new: {new[n].label()}")
+    units = {r.time_unit() for n in names for r in (old[n], new[n]) if not r.error}
+    if len(units) == 1:
+        out.append(f"times in {units.pop()}; ratio = new / old time, ± its spread from the repetitions' cv")
+        units = None  # one unit for all: said once
     header = (f"{'Benchmark':<{width}}{'Time':>10}{'CPU':>12}{'Time Old':>14}{'Time New':>14}"
-              f"{'CPU Old':>14}{'CPU New':>14}   {'Ratio ± spread':<18}")
+              f"{'CPU Old':>14}{'CPU New':>14}   Ratio ± spread")
     out += [header, "-" * len(header)]
     behaviour, changed, failed = [], [], []
     for n in names:
@@ -188,7 +193,7 @@ def main(argv):
         spread = "?" if cva is None or cvb is None else f"{ratio * math.hypot(cva, cvb):.3f}"
         out.append(f"{n:<{width}}{relative(ta, tb):>+10.4f}{relative(ca, cb):>+12.4f}"
                    f"{time_text(ta):>14}{time_text(tb):>14}{time_text(ca):>14}{time_text(cb):>14}"
-                   f"   {ratio:.3f} ± {spread} ({unit})")
+                   f"   {ratio:.3f} ± {spread}" + ("" if units is None else f" ({unit})"))
         ka, kb = a.counters(), b.counters()
         moved = False
         for k in sorted(set(ka) | set(kb)):
@@ -214,7 +219,7 @@ def main(argv):
                f"{len(behaviour)} with a pass count changed (behaviour changes)"
                + (": " + ", ".join(behaviour) if behaviour else "")
                + (f"; {len(failed)} failed" if failed else ""))
-    print("\n".join(out))
+    print("\n".join(line.rstrip() for line in out))
     return 1 if behaviour and args.fail_on_behaviour else 0
 
 
