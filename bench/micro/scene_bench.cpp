@@ -52,17 +52,16 @@ std::pair<std::string, std::string> key_value(const std::string& option, const s
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
-int positive_int(const std::string& option, const std::string& text) {
+// One side of a size, 1..kMaxDimension, or 0.
+int size_side(const std::string& text) {
   size_t used = 0;
   long v = 0;
   try {
     v = std::stol(text, &used);
   } catch (const std::exception&) {
-    used = 0;
+    return 0;
   }
-  if (used == 0 || used != text.size() || v < 1 || v > HardwareConfig::kMaxDimension)
-    option_error(option + " expects a positive integer, got '" + text + "'");
-  return static_cast<int>(v);
+  return used == text.size() && v >= 1 && v <= HardwareConfig::kMaxDimension ? static_cast<int>(v) : 0;
 }
 
 // `kv` added to `list`; a key given twice is refused (each option once, as onyx's commands).
@@ -76,8 +75,11 @@ void add_once(const std::string& option, KeyValues& list, const std::pair<std::s
 // "N" (N x N) or "WxH".
 void parse_size(const std::string& option, const std::string& text, int& width, int& height) {
   const size_t x = text.find('x');
-  width = positive_int(option, x == std::string::npos ? text : text.substr(0, x));
-  height = x == std::string::npos ? width : positive_int(option, text.substr(x + 1));
+  width = size_side(x == std::string::npos ? text : text.substr(0, x));
+  height = x == std::string::npos ? width : size_side(text.substr(x + 1));
+  if (width == 0 || height == 0)
+    option_error(option + " expects N or WxH, each 1.." + std::to_string(HardwareConfig::kMaxDimension) + ", got '" +
+                 text + "'");
 }
 
 // `over` set on top of `base`: a key of both takes over's value, in base's place.
