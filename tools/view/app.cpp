@@ -547,6 +547,17 @@ void App::draw_frame_tab() {
     }
     if (i + 1 < cameras) ImGui::SameLine();
   }
+  {
+    // Decluttering (chapter 8) and sorted transparency (section 3.3) at hand: the method of the
+    // blended meshes and of a transparency surface.
+    const Setting* method = find_setting("transparency.method");
+    const std::string cur = method->get(s_.settings());
+    if (ImGui::BeginCombo("transparency.method", cur.c_str())) {
+      for (const std::string& w : split_bar(method->values))
+        if (ImGui::Selectable(w.c_str(), w == cur)) hw_error_ = s_.set("transparency.method", w), changed();
+      ImGui::EndCombo();
+    }
+  }
   if (s_.has_clip_surface()) {
     ImGui::Checkbox("drag the clipping surface (C)", &clip_drag_);
     const std::string mode = s_.value_of("clip.mode").empty() ? "clip" : s_.value_of("clip.mode");
@@ -554,6 +565,7 @@ void App::draw_frame_tab() {
     ImGui::SameLine();
     if (ImGui::RadioButton("transparent", mode == "transparent")) s_.set("clip.mode", "transparent"), changed();
   }
+  if (!hw_error_.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", hw_error_.c_str());
   ImGui::Separator();
   std::string cmd = "onyx render";
   for (const std::string& a : s_.command_line()) cmd += " " + a;

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "io/stats_json.hpp"
 #include "scenes/bundled.hpp"
 #include "scenes/conventions.hpp"
 #include "scenes/gltf_loader.hpp"
+#include "techniques/frame/frame_figures.hpp"
 #include "tools/view/pass_order.hpp"
 
 namespace onyx::view {
@@ -49,15 +51,14 @@ Figures figures_of(const SceneRenderResult& sr, Context& ctx) {
   for (const SpecularLevelCount& l : sr.specular.levels) f.specular_predicted += l.predicted;
   f.shadows = sr.shadows_active;
   f.shadow_generations = sr.shadows.generations;
-  // Section 7.2's count, as onyx render --stats gives it: L (1 + I) per frame.
-  f.shadow_generations_predicted = static_cast<int64_t>(sr.lights_used) * (1 + f.specular_predicted) * sr.frames;
+  f.shadow_generations_predicted = shadow_generations_predicted(sr);  // section 7.2's L (1 + I), as --stats
   f.shad_zero = static_cast<int>(sr.shadows.shad_zero);
   f.shad_min = static_cast<int>(sr.shadows.shad_min);
   f.transparent = sr.transparent_meshes > 0;
   f.transparency_iterations = sr.transparency.iterations;
   f.transparency_layers = sr.transparency.layers;
   const HardwareConfig& hw = ctx.config();
-  f.bytes_per_pixel = static_cast<double>(framebuffer_memory(hw).bytes) / (static_cast<double>(hw.width) * hw.height);
+  f.bytes_per_pixel = bytes_per_pixel(hw);
   f.exposure = sr.prepared.exposure;
   f.camera = sr.prepared.camera;
   return f;
