@@ -104,7 +104,12 @@ expect_fail "settings: a scene's key the reference does not read, --strict" 2 "-
 expect_warning "settings: a sweep's grid key the scenes do not read" "onyx sweep: warning: --set demo.wireframe" \
   sweep mirrors --width 16 --height 16 --repeat 1 --grid demo.wireframe=off,on --out "$dir/sw2.csv"
 expect_quiet "settings: a key what is rendered reads: no warning" render --width 16 --height 16 --set transparency.method=btf1
-expect_quiet "settings: a scene key the reference reads: no warning" reference mirrors --width 8 --height 8 --set reflection.depth=1 --out "$dir/r3.exr"
+expect_quiet "settings: a scene key the reference reads: no warning" reference mirrors --width 8 --height 8 --set lighting.model=phong --out "$dir/r3.exr"
+expect_warning "settings: the frame's recursion depth is not the reference's" \
+  "onyx reference: warning: --set reflection.depth is read by the scenes .*not by onyx reference" \
+  reference mirrors --width 8 --height 8 --set reflection.depth=1 --out "$dir/r4.exr"
+expect_fail "settings: reference.depth out of range" 1 "reference.depth: expected auto or an integer in 0..128, got '129'" \
+  reference mirrors --width 8 --height 8 --set reference.depth=129 --out "$dir/r5.exr"
 
 # ---- repeated options ----
 expect_fail "repeated --width" 2 "--width is given twice; give it once" render --width 8 --width 9

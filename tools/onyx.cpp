@@ -753,7 +753,9 @@ int reference(int argc, char** argv) {
     j["threads"] = r.threads;
     j["rays"] = {{"total", r.rays.total()}, {"camera", r.rays.camera},     {"specular", r.rays.specular},
                  {"shadow", r.rays.shadow}, {"indirect", r.rays.indirect}, {"glossy", r.rays.glossy}};
-    j["settings"] = {{"reflection_depth", m.depth},
+    j["settings"] = {{"reference_depth", m.depth >= 0 ? nlohmann::json(m.depth) : nlohmann::json("auto")},
+                     {"deepest_level", r.rays.deepest},
+                     {"capped_paths", r.rays.capped},
                      {"lighting_model", to_string(settings.lighting_model)},
                      {"exposure", m.exposure},
                      {"indirect", to_string(m.indirect)},
@@ -763,7 +765,7 @@ int reference(int argc, char** argv) {
                      {"blend_shadows", m.blend_shadows},
                      {"soft_shadow_samples", m.soft_samples},
                      {"soft_shadow_radius", m.soft_radius},
-                     {"translucency_samples", m.shear_samples},
+                     {"shear_samples", m.shear_samples},
                      {"seed", settings.specular.seed}};
     write_json_file(outputs, stats, j);
   }
@@ -771,6 +773,9 @@ int reference(int argc, char** argv) {
   if (r.model.lights_ignored > 0)
     std::cerr << "onyx reference: warning: " << r.model.lights_ignored
               << " lights beyond the lighting unit's 8 are ignored\n";
+  if (r.rays.capped > 0)
+    std::cerr << "onyx reference: warning: " << r.rays.capped << " paths stopped at reference.depth's cap of "
+              << kMaxReferenceDepth << " specular events with their weight still above the threshold\n";
   if (!r.model.clip_surface.empty())
     std::cerr << "onyx reference: note: the clip surface '" << r.model.clip_surface
               << "' is left out; clipping (chapter 8) is not modelled\n";

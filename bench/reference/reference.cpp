@@ -55,17 +55,33 @@ struct Rng {
   double next() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }  // [0, 1)
 };
 
-// The multipass's shear jitter of translucent face `face`, sample `sample` (techniques/specular.cpp
-// shear_jitter: the same generator, the same basis), so that the reference shears its refracted
-// rays as the multipass shears its images.
-double unit_signed(uint64_t x) { return static_cast<double>(x >> 11) * (2.0 / 9007199254740992.0) - 1.0; }
-glm::dvec3 shear_jitter(const glm::dvec4& plane, double bound, uint64_t seed, int face, int sample) {
+// n points of [-0.5, 0.5)^2, stratified (techniques/sample_pattern.hpp), seeded by `rng`; one
+// point is uniform over the square (sample_pattern's single point is the centre).
+std::vector<glm::dvec2> stratified_square(int n, Rng& rng) {
+  if (n == 1) {
+    const double x = rng.next() - 0.5;
+    return {glm::dvec2(x, rng.next() - 0.5)};
+  }
+  return sample_pattern(SamplePattern::Stratified, n, rng.next_u64());
+}
+
+// A shear jitter in the plane of a translucent face: bound (u t + v b) for (u, v) in [-1, 1)^2, in
+// the basis of techniques/specular.cpp's shear_jitter.
+glm::dvec3 shear_offset(const glm::dvec4& plane, double bound, double u, double v) {
   const glm::dvec3 n(plane);
   const glm::dvec3 a = std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
   const glm::dvec3 t = glm::normalize(glm::cross(n, a));
   const glm::dvec3 b = glm::cross(n, t);
+  return bound * (u * t + v * b);
+}
+
+// The multipass's shear jitter of translucent face `face`, sample `sample` (techniques/specular.cpp
+// shear_jitter: the same generator, the same basis), for reference.shear_samples=N: the reference
+// shears its refracted rays as the multipass shears its images.
+double unit_signed(uint64_t x) { return static_cast<double>(x >> 11) * (2.0 / 9007199254740992.0) - 1.0; }
+glm::dvec3 shear_jitter(const glm::dvec4& plane, double bound, uint64_t seed, int face, int sample) {
   const uint64_t k = mix(seed ^ mix(static_cast<uint64_t>(face) * 0x100000001B3ull + static_cast<uint64_t>(sample)));
-  return bound * (unit_signed(k) * t + unit_signed(mix(k)) * b);
+  return shear_offset(plane, bound, unit_signed(k), unit_signed(mix(k)));
 }
 
 // ---- the scene as the renderer sees it -------------------------------------------------------
@@ -122,7 +138,8 @@ struct Fog {
 };
 
 struct PathState {
-  int level = 0;         // specular levels used (reflection.depth bounds them; glossy rays count)
+  int level = 0;         // specular levels used (reference.depth bounds them; glossy rays count)
+  double weight = 1.0;   // the product of the specular (and glossy, diffuse) weights along the path
   int bounces = 0;       // diffuse bounces left (reference.indirect=path)
   bool gather = false;   // a ray whose light is gathered (indirect, glossy): not clamped
   bool sheared = false;  // inside a sheared translucent branch: no second shear (as the multipass)
@@ -199,6 +216,7 @@ void basis(const glm::dvec3& n, glm::dvec3& t, glm::dvec3& b) {
 }
 
 glm::dvec3 clamp01(const glm::dvec3& c) { return glm::clamp(c, glm::dvec3(0.0), glm::dvec3(1.0)); }
+double largest(const glm::dvec3& c) { return std::max({c.x, c.y, c.z}); }
 
 // One step of a specular path: the ray leaving face f for direction d, or none (the face's back
 // for a mirror).
@@ -231,12 +249,65 @@ void ReferenceRayCounts::add(const ReferenceRayCounts& o) {
   shadow += o.shadow;
   indirect += o.indirect;
   glossy += o.glossy;
+  deepest = std::max(deepest, o.deepest);
+  capped += o.capped;
+}
+
+ReferenceSettings reference_settings(const RenderSettings& s) {
+  ReferenceSettings r;
+  r.camera_index = s.camera_index;
+  r.camera_position = s.camera_position;
+  r.camera_target = s.camera_target;
+  r.camera_fov = s.camera_fov;
+  r.auto_materials = s.materials.enabled;
+  r.auto_metallic = s.materials.min_metallic;
+  r.auto_roughness = s.materials.max_roughness;
+  r.clip_surface = s.clip_surface;
+  r.exposure = s.exposure;
+  r.default_lights = s.default_lights;
+  r.lighting_model = s.lighting_model;
+  r.indirect = s.reference_indirect;
+  if (r.indirect == ReferenceIndirect::Auto)
+    r.indirect = s.indirect == IndirectTerm::None        ? ReferenceIndirect::None
+                 : s.indirect == IndirectTerm::Radiosity ? ReferenceIndirect::Path
+                                                         : ReferenceIndirect::Constant;
+  r.bounces = r.indirect == ReferenceIndirect::Path ? s.reference_bounces : 0;
+  r.glossy = s.reference_glossy;
+  r.blend_shadows = s.reference_blend_shadows;
+  // soft_shadows.samples > 1 says the lights are discs (what the scene is); how many samples the
+  // frame takes of them is its approximation, and the reference takes its own.
+  const bool discs = s.soft_samples > 1 && s.soft_radius > 0.0;
+  r.light_radius = discs ? s.soft_radius : 0.0;
+  r.soft_samples = discs ? s.reference_soft_samples : 1;
+  r.shear_scale = s.specular.shear_scale;
+  r.fog_max = s.specular.fog_max;
+  r.seed = s.specular.seed;
+  r.depth = s.reference_depth;
+  r.shear_samples = s.reference_shear_samples;
+  return r;
+}
+
+RenderSettings ReferenceSettings::scene_settings() const {
+  RenderSettings s;
+  s.camera_index = camera_index;
+  s.camera_position = camera_position;
+  s.camera_target = camera_target;
+  s.camera_fov = camera_fov;
+  s.materials.enabled = auto_materials;
+  s.materials.min_metallic = auto_metallic;
+  s.materials.max_roughness = auto_roughness;
+  s.clip_surface = clip_surface;
+  s.exposure = exposure;
+  s.default_lights = default_lights;
+  s.lighting_model = lighting_model;
+  s.specular.seed = seed;
+  return s;
 }
 
 struct ReferenceTracer::Impl {
   Scene scene;            // lighting.exposure applied
   float exposure = 1.0f;  // lighting.exposure as used (auto resolved)
-  RenderSettings settings;
+  ReferenceSettings settings;
   int width = 0, height = 0;
   ReferenceModel model;
   std::vector<MeshData> meshes;
@@ -254,6 +325,23 @@ struct ReferenceTracer::Impl {
   ~Impl() {
     if (rtc) rtcReleaseScene(rtc);
     if (device) rtcReleaseDevice(device);
+  }
+
+  // Whether a path at `st` goes on through a specular event of weight w (its weight times its
+  // tint, largest channel): reference.depth=N, N levels; auto, while the path's weight stays at
+  // least kReferenceWeightThreshold, for at most kMaxReferenceDepth events (a path stopped there
+  // above the threshold is counted as capped).
+  bool follows(const PathState& st, double w, ReferenceRayCounts* counts) const {
+    if (model.depth >= 0) return st.level < model.depth;
+    if (!(st.weight * w >= kReferenceWeightThreshold)) return false;
+    if (st.level < kMaxReferenceDepth) return true;
+    if (counts) ++counts->capped;
+    return false;
+  }
+  // Whether any specular event could still be followed at `st` (before a glossy direction is drawn).
+  bool may_follow(const PathState& st) const {
+    return model.depth >= 0 ? st.level < model.depth
+                            : st.level < kMaxReferenceDepth && st.weight >= kReferenceWeightThreshold;
   }
 
   [[noreturn]] void embree_failed(const char* what) const {
@@ -394,13 +482,11 @@ struct ReferenceTracer::Impl {
   // direction to the scene's centre, as render_scene jitters it).
   void light_samples(const LightData& l, Rng& rng, std::vector<glm::dvec3>& out) const {
     out.clear();
-    const int n = model.soft_samples;
-    if (l.directional || n <= 1 || !(model.soft_radius > 0.0)) {
+    if (l.directional || !(model.soft_radius > 0.0)) {
       out.push_back(l.position);
       return;
     }
-    const std::vector<glm::dvec2> pattern = sample_pattern(SamplePattern::Stratified, n, rng.next_u64());
-    for (const glm::dvec2& s : pattern)
+    for (const glm::dvec2& s : stratified_square(model.soft_samples, rng))
       out.push_back(l.position + disc_offset(centre - l.position, model.soft_radius, square_to_disc(s)));
   }
 
@@ -461,39 +547,36 @@ struct ReferenceTracer::Impl {
                    ReferenceRayCounts& counts) const;
 };
 
-void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& s, int w, int h) {
+void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& frame_settings, int w, int h) {
   if (w < 1 || w > HardwareConfig::kMaxDimension || h < 1 || h > HardwareConfig::kMaxDimension)
     throw Error("reference: the image size " + std::to_string(w) + "x" + std::to_string(h) + " is outside 1.." +
                 std::to_string(HardwareConfig::kMaxDimension));
-  settings = s;
+  // Only what the settings say the scene is; the frame's approximations are not read.
+  settings = reference_settings(frame_settings);
+  const ReferenceSettings& s = settings;
   width = w;
   height = h;
-  // lighting.exposure as render_scene applies it: every light and emission scaled, and the
-  // constant ambient.
-  // The scene as render_scene prepares it (camera.*, specular.auto, the default lights).
+  // The scene as render_scene prepares it (camera.*, specular.auto, the default lights), and
+  // lighting.exposure as it applies it: every light and emission scaled, and the constant ambient.
   ScenePreparation preparation;
-  if (!prepare_scene(input, s, w, h, scene, preparation)) scene = input;
+  if (!prepare_scene(input, s.scene_settings(), w, h, scene, preparation)) scene = input;
   exposure = preparation.exposure;
   for (SceneLight& l : scene.lights) l.intensity *= exposure;
   for (SceneMaterial& m : scene.materials) m.emissive *= exposure;
   lighting_model = s.lighting_model;
 
-  ReferenceIndirect indirect = s.reference_indirect;
-  if (indirect == ReferenceIndirect::Auto)
-    indirect = s.indirect == IndirectTerm::None        ? ReferenceIndirect::None
-               : s.indirect == IndirectTerm::Radiosity ? ReferenceIndirect::Path
-                                                       : ReferenceIndirect::Constant;
-  model.indirect = indirect;
-  ambient = indirect == ReferenceIndirect::Constant ? kConstantAmbient * exposure : 0.0f;
+  model.indirect = s.indirect;
+  ambient = s.indirect == ReferenceIndirect::Constant ? kConstantAmbient * exposure : 0.0f;
   model.ambient = ambient;
-  model.bounces = indirect == ReferenceIndirect::Path ? s.reference_bounces : 0;
-  model.glossy = s.reference_glossy;
-  model.blend_shadows = s.reference_blend_shadows;
-  model.depth = s.specular.enabled ? s.specular.depth : 0;
+  model.bounces = s.bounces;
+  model.glossy = s.glossy;
+  model.blend_shadows = s.blend_shadows;
+  model.depth = s.depth;
   model.exposure = exposure;
   model.soft_samples = s.soft_samples;
-  model.soft_radius = s.soft_samples > 1 ? s.soft_radius : 0.0;
-  model.shear_samples = s.specular.translucency_samples;
+  model.soft_radius = s.light_radius;
+  model.own_shears = s.shear_samples == 0;
+  model.shear_samples = model.own_shears ? kReferenceAutoShearSamples : s.shear_samples;
 
   // The clipping surface the scene renderer would use: left out, as every mesh marked as one (a
   // tool, not an object). What it clips is not modelled.
@@ -559,8 +642,8 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& s, i
           md.face_of[t] = f.id;
         }
         const bool translucent = f.face.fog_distance > 0.0 || f.face.shear > 0.0;
-        f.fog = !translucent ? 0.0 : s.specular.fog_max >= 0.0 ? s.specular.fog_max : f.face.fog_distance;
-        f.shear = f.face.shear * s.specular.shear_scale;
+        f.fog = !translucent ? 0.0 : s.fog_max >= 0.0 ? s.fog_max : f.face.fog_distance;
+        f.shear = f.face.shear * s.shear_scale;
         if (f.face.kind != SpecularFaceKind::Refractive) mirror_faces.push_back(static_cast<unsigned>(f.id));
         faces.push_back(std::move(f));
       }
@@ -679,6 +762,7 @@ glm::dvec3 ReferenceTracer::Impl::local(const SurfacePoint& sp, const glm::dvec3
       const glm::dvec3 d = glm::normalize(r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(1.0 - u1) * w);
       PathState child = gathered;
       --child.bounces;
+      child.weight *= largest(glm::dvec3(md.lit.ambient));  // the ambient term's rho
       ++counts.indirect;
       ambient_light = trace({sp.p, d, eps, 1e30}, sp.self(), child, rng, counts);
     }
@@ -690,7 +774,7 @@ glm::dvec3 ReferenceTracer::Impl::local(const SurfacePoint& sp, const glm::dvec3
   // f_ward (n.l) / pdf; rho_s is the material's specular colour, as the Ward model reads it.
   glm::dvec3 glossy(0.0);
   const glm::dvec3 rho_s(md.lit.specular);
-  if (model.glossy && sp.face < 0 && st.level < model.depth && (rho_s.x > 0.0 || rho_s.y > 0.0 || rho_s.z > 0.0)) {
+  if (model.glossy && sp.face < 0 && may_follow(st) && (rho_s.x > 0.0 || rho_s.y > 0.0 || rho_s.z > 0.0)) {
     const double a = std::clamp(static_cast<double>(md.lit.roughness), static_cast<double>(kMinWardAlpha),
                                 static_cast<double>(kMaxWardAlpha));
     const glm::dvec3 v = -dir;
@@ -708,9 +792,11 @@ glm::dvec3 ReferenceTracer::Impl::local(const SurfacePoint& sp, const glm::dvec3
         const double pdf_h = std::exp(-tan2 / (a * a)) / (kPi * a * a * cos_h * cos_h * cos_h);
         const double pdf_l = pdf_h / (4.0 * vh);
         const double weight = ward_brdf(nf, l, v, a) * nl / pdf_l;
-        if (weight > 0.0 && std::isfinite(weight)) {
+        if (weight > 0.0 && std::isfinite(weight) && follows(st, weight * largest(rho_s), &counts)) {
           PathState child = gathered;
           ++child.level;
+          child.weight *= weight * largest(rho_s);
+          counts.deepest = std::max(counts.deepest, child.level);
           ++counts.glossy;
           glossy = weight * rho_s * trace({sp.p, l, eps, 1e30}, sp.self(), child, rng, counts);
         }
@@ -841,14 +927,17 @@ glm::dvec3 ReferenceTracer::Impl::trace(ReferenceRay ray, Exclude ex, const Path
 glm::dvec3 ReferenceTracer::Impl::shade(const SurfacePoint& sp, const ReferenceRay& ray, const PathState& st, Rng& rng,
                                         ReferenceRayCounts& counts) const {
   const glm::dvec3 lc = st.fog.apply(local(sp, ray.origin, ray.direction, st, rng, counts, nullptr), sp.t);
-  // Past reflection.depth a specular face shows its own look, as the deepest level draws it.
-  if (sp.face < 0 || st.level >= model.depth) return lc;
+  if (sp.face < 0) return lc;
   const FaceData& f = faces[static_cast<size_t>(sp.face)];
   const SpecularStep step = specular_step(f.face, ray.direction);
   if (step.event == ReferenceEvent::Surface) return lc;  // a mirror's back
   const double w = std::clamp(f.face.weight, 0.0, 1.0);
+  // Past the reference's limits a specular face shows its own look, as the deepest level draws it.
+  if (!follows(st, largest(w * glm::dvec3(f.face.tint)), &counts)) return lc;
   PathState child = st;
   ++child.level;
+  child.weight *= largest(w * glm::dvec3(f.face.tint));
+  counts.deepest = std::max(counts.deepest, child.level);
   if (child.fog.on) child.fog.travel += sp.t;
   ReferenceRay r{sp.p, step.direction, eps, 1e30};
   glm::dvec3 image(0.0);
@@ -863,10 +952,17 @@ glm::dvec3 ReferenceTracer::Impl::shade(const SurfacePoint& sp, const ReferenceR
       child.fog.travel = 0.0;
     }
     if (f.shear > 0.0 && model.shear_samples > 1 && !st.sheared) {
+      // reference.shear_samples=auto: jitters uniform over the multipass's square, stratified and
+      // drawn afresh per camera sample (their average converges with the samples per pixel); N:
+      // the multipass's own N jitters.
       child.sheared = true;
       const glm::dvec3 n(f.face.plane);
+      const std::vector<glm::dvec2> own =
+          model.own_shears ? stratified_square(model.shear_samples, rng) : std::vector<glm::dvec2>{};
       for (int k = 0; k < model.shear_samples; ++k) {
-        const glm::dvec3 j = shear_jitter(f.face.plane, f.shear, settings.specular.seed, f.index, k);
+        const glm::dvec3 j = model.own_shears ? shear_offset(f.face.plane, f.shear, 2.0 * own[static_cast<size_t>(k)].x,
+                                                             2.0 * own[static_cast<size_t>(k)].y)
+                                              : shear_jitter(f.face.plane, f.shear, settings.seed, f.index, k);
         r.direction = glm::normalize(step.direction - j * glm::dot(n, step.direction));
         ++counts.specular;
         image += trace(r, sp.self(), child, rng, counts);
@@ -920,8 +1016,8 @@ std::vector<ReferencePathVertex> ReferenceTracer::specular_path(const ReferenceR
   std::vector<ReferencePathVertex> out;
   ReferenceRay r = ray;
   Exclude ex;
-  int level = 0;
-  for (int guard = 0; guard < 4 * kMaxLayers; ++guard) {
+  PathState st;  // its level and weight
+  for (int guard = 0; guard < kMaxReferenceDepth + 4 * kMaxLayers + 1; ++guard) {
     const Hit h = im.intersect(r, ex, true);
     ReferencePathVertex v;
     if (!h.hit) {
@@ -939,18 +1035,21 @@ std::vector<ReferencePathVertex> ReferenceTracer::specular_path(const ReferenceR
     v.mesh = sp.md->mesh->name;
     v.event = ReferenceEvent::Surface;
     v.direction = r.direction;
-    if (sp.face >= 0 && level < im.model.depth) {
-      const SpecularStep step = specular_step(im.faces[static_cast<size_t>(sp.face)].face, r.direction);
-      if (step.event != ReferenceEvent::Surface) {
+    if (sp.face >= 0) {
+      const SpecularFace& f = im.faces[static_cast<size_t>(sp.face)].face;
+      const SpecularStep step = specular_step(f, r.direction);
+      const double w = largest(std::clamp(f.weight, 0.0, 1.0) * glm::dvec3(f.tint));
+      if (step.event != ReferenceEvent::Surface && im.follows(st, w, nullptr)) {
         v.event = step.event;
         v.direction = step.direction;
+        ++st.level;
+        st.weight *= w;
       }
     }
     out.push_back(v);
     if (v.event == ReferenceEvent::Surface) break;
     r = ReferenceRay{sp.p, v.direction, im.eps, 1e30};
     ex = sp.self();
-    ++level;
   }
   return out;
 }
@@ -992,7 +1091,7 @@ ReferenceResult ReferenceTracer::render(const ReferenceOptions& opt) const {
   int done = 0;
   std::exception_ptr error;
   std::vector<ReferenceRayCounts> counts(static_cast<size_t>(threads));
-  const uint64_t seed = im.settings.specular.seed;
+  const uint64_t seed = im.settings.seed;
   auto work = [&](int worker) {
     ReferenceRayCounts& c = counts[static_cast<size_t>(worker)];
     try {
@@ -1004,8 +1103,9 @@ ReferenceResult ReferenceTracer::render(const ReferenceOptions& opt) const {
         for (int y = y0; y < y1; ++y)
           for (int x = x0; x < x1; ++x) {
             // The pixel's key: the seed and the pixel; its samples' keys follow from it.
-            const uint64_t pixel_key =
-                mix(seed ^ mix(static_cast<uint64_t>(y) * static_cast<uint64_t>(opt.width) + static_cast<uint64_t>(x)));
+            const uint64_t pixel_key = mix(seed ^ mix(static_cast<uint64_t>(y) * static_cast<uint64_t>(opt.width) +
+                                                      static_cast<uint64_t>(x))) ^
+                                       (opt.stream ? mix(opt.stream ^ 0x5851F42D4C957F2Dull) : 0);
             const std::vector<glm::dvec2> offsets = opt.spp == 1
                                                         ? std::vector<glm::dvec2>{glm::dvec2(0.0)}
                                                         : sample_pattern(SamplePattern::Stratified, opt.spp, pixel_key);

@@ -18,16 +18,23 @@
 //   one bounce of each light off every mirror and partially specular face (the exact virtual
 //   light, clipped by the face's outline);
 // - mirrors and partially specular faces (front side): Whitted reflection, w x reflected +
-//   (1 - w) x local, to reflection.depth levels; refractive faces: Snell's law with the
-//   material's ior, total internal reflection as a reflection, w = the transmittance; the
-//   translucency fog over the distance travelled beyond the first translucent face, and its
-//   shear as translucency.samples refracted rays jittered as the multipass shears its images;
+//   (1 - w) x local; refractive faces: Snell's law with the material's ior, total internal
+//   reflection as a reflection, w = the transmittance; the translucency fog over the distance
+//   travelled beyond the first translucent face, and its shear as refracted rays with jittered
+//   directions. Paths are followed to the reference's own limits (reference.depth: by default
+//   until their weight falls below kReferenceWeightThreshold, at most kMaxReferenceDepth events),
+//   never to the frame's reflection.depth;
 // - alphaMode BLEND surfaces composited along every ray, sorted by distance;
 // - optionally (reference.indirect=path, reference.glossy=on) path-traced diffuse
 //   interreflection and glossy reflection sampled from Ward's BRDF.
 // The colour of every surface is clamped to [0, 1] per channel as the lighting unit clamps it
 // (the range of the pipeline's 8-bit buffers), so every composite stays in [0, 1]; the final
 // colour is clamped too. Light gathered by the indirect and glossy rays is not clamped.
+//
+// The reference reads the frame's settings for what the scene is (camera, lights, materials, the
+// local model and the ambient term: ReferenceSettings), never for the frame's approximations
+// (reflection.depth, translucency.samples, the number of soft-shadow samples, Gouraud shading,
+// ...): a sweep of those is measured against one reference.
 //
 // Determinism: every random choice comes from a counter-based generator keyed by the seed, the
 // pixel and the sample, so the image has the same bits for any thread count and tile order.
@@ -36,6 +43,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +63,9 @@ struct ReferenceOptions {
   int spp = 1;      // camera samples per pixel, 1..kMaxReferenceSpp
   int threads = 0;  // worker threads; 0 = std::thread::hardware_concurrency()
   int tile = 16;    // tile side in pixels, 1..256 (the image does not depend on it)
+  // Another stream of random numbers (mixed into every pixel's key): images of different streams
+  // are independent estimates of the same image (onyx sweep measures the reference's noise so).
+  uint64_t stream = 0;
   // Called after each finished tile with (tiles done, tiles in all), from the worker threads,
   // one call at a time.
   std::function<void(int done, int total)> progress;
@@ -69,10 +80,48 @@ struct ReferenceRayCounts {
   uint64_t indirect = 0;  // reference.indirect=path
   uint64_t glossy = 0;    // reference.glossy=on
   uint64_t total() const { return camera + specular + shadow + indirect + glossy; }
+  // Not rays: the deepest specular level a path reached, and the paths stopped at
+  // kMaxReferenceDepth with their weight still above the threshold (reference.depth=auto).
+  int deepest = 0;
+  uint64_t capped = 0;
   void add(const ReferenceRayCounts& o);
 };
 
 // What the reference made of the settings (for --stats).
+// The settings as the reference reads them: everything its image depends on, resolved (auto
+// words decided, settings that do not apply at their defaults). Two RenderSettings with equal
+// ReferenceSettings give the same reference image; onyx sweep names a swept key that changes it.
+struct ReferenceSettings {
+  // ---- what the scene is, shared with the frame ----
+  int camera_index = 0;  // camera.*
+  std::optional<glm::dvec3> camera_position, camera_target;
+  double camera_fov = -1.0;
+  bool auto_materials = true;  // specular.auto, specular.auto_metallic, specular.auto_roughness
+  float auto_metallic = 0.9f;
+  float auto_roughness = 0.1f;
+  std::string clip_surface;    // clip.surface (left out of the scene)
+  float exposure = -1.0f;      // lighting.exposure (-1: auto)
+  bool default_lights = true;  // lighting.default_lights
+  SpecularModel lighting_model = SpecularModel::Blinn;
+  ReferenceIndirect indirect = ReferenceIndirect::Constant;  // reference.indirect resolved (never Auto)
+  int bounces = 0;                                           // diffuse bounces (indirect Path; else 0)
+  bool glossy = false;                                       // reference.glossy
+  bool blend_shadows = false;                                // reference.blend_shadows
+  double light_radius = 0.0;  // > 0: each point light is a disc of this radius (soft_shadows.samples > 1)
+  double shear_scale = 1.0;   // translucency.shear
+  double fog_max = -1.0;      // translucency.fog_max
+  uint64_t seed = 1;
+  // ---- the reference's own limits ----
+  int depth = -1;         // reference.depth: specular events; -1: auto (the weight threshold, the cap)
+  int soft_samples = 1;   // reference.soft_samples on a disc light (1 with point lights)
+  int shear_samples = 0;  // reference.shear_samples: N the multipass's shears; 0: auto
+  bool operator==(const ReferenceSettings&) const = default;
+  // The frame's settings that say what the scene is (camera, standard materials, default lights,
+  // exposure): prepare_scene's input, the frame's approximations at their defaults.
+  RenderSettings scene_settings() const;
+};
+ReferenceSettings reference_settings(const RenderSettings& s);
+
 struct ReferenceModel {
   ReferenceIndirect indirect = ReferenceIndirect::None;  // none, constant or path (never auto)
   float ambient = 0.0f;                                  // the constant ambient level (indirect "constant")
@@ -80,10 +129,11 @@ struct ReferenceModel {
   int bounces = 0;                                       // diffuse bounces (indirect "path")
   bool glossy = false;
   bool blend_shadows = false;  // BLEND surfaces pass 1 - alpha of the light (else: no shadow)
-  int depth = 0;               // specular levels (reflection.depth; 0 with specular.enabled=off)
+  int depth = -1;              // reference.depth: specular events; -1: auto (weight threshold and cap)
   int soft_samples = 1;        // shadow rays per light and shading point
   double soft_radius = 0.0;
-  int shear_samples = 1;  // refracted rays at a sheared translucent face
+  int shear_samples = 1;   // refracted rays at a sheared translucent face (1: no shear)
+  bool own_shears = true;  // the shears drawn per camera sample (auto), else the multipass's
   int lights_used = 0;
   int lights_ignored = 0;  // beyond the lighting unit's 8, as the scene renderer
   size_t meshes = 0;
@@ -113,7 +163,7 @@ enum class ReferenceEvent : uint8_t {
   Reflection,               // a mirror or partially specular face's front: the reflected ray goes on
   Refraction,               // a refractive face: the refracted ray goes on
   TotalInternalReflection,  // a refractive face beyond the critical angle: reflected
-  Surface,                  // any other surface, or a specular face past reflection.depth: the path ends
+  Surface,                  // any other surface, or a specular face past reference.depth: the path ends
   Miss,                     // nothing hit: the path ends
 };
 
@@ -143,7 +193,7 @@ class ReferenceTracer {
   // choices (soft-shadow samples, indirect and glossy directions).
   glm::dvec3 radiance(const ReferenceRay& ray, uint64_t key, ReferenceRayCounts* counts = nullptr) const;
   // The path of `ray` through the specular faces: each surface met, following the reflected or
-  // refracted ray, up to reflection.depth specular events (blended surfaces are passed).
+  // refracted ray, to reference.depth's limits (blended surfaces are passed).
   std::vector<ReferencePathVertex> specular_path(const ReferenceRay& ray) const;
   // Every pixel, on opt.threads threads (opt.width and opt.height must be the tracer's).
   ReferenceResult render(const ReferenceOptions& opt) const;

@@ -310,10 +310,10 @@ std::vector<SettingGroup> make_table() {
       {"Specular surfaces (chapter 3)",
        kReadByScenes,
        {
-           also_reference(field<&S::specular, &SpecularOptions::enabled>(
+           field<&S::specular, &SpecularOptions::enabled>(
                "specular.enabled", OnOff{},
                "the specular images of mirrors, partially specular and refractive faces; off draws every face with "
-               "its own look")),
+               "its own look (onyx reference: reference.depth=0)"),
            also_reference(field<&S::materials, &StandardMaterialRules::enabled>(
                "specular.auto", OnOff{},
                "glTF's standard materials as specular surfaces where extras.onyx names none (docs/scenes.md): a "
@@ -329,10 +329,10 @@ std::vector<SettingGroup> make_table() {
                "specular.cull", OnOff{},
                "a face whose mask draws nothing (an occlusion query) spawns no image; off draws every image the "
                "recursion predicts, n (n - 1)^(i - 1) at level i"),
-           also_reference(field<&S::specular, &SpecularOptions::depth>(
+           field<&S::specular, &SpecularOptions::depth>(
                "reflection.depth", IntRange<>{0, kMaxSpecularDepth},
                "levels of specular images (reflections of reflections, refractions; a refracting slab needs 2, in and "
-               "out); needs depth <= 2^stencil_bits - 1")),
+               "out); needs depth <= 2^stencil_bits - 1 (onyx reference: reference.depth)"),
            field<&S::specular, &SpecularOptions::viewpoint>(
                "refraction.viewpoint", Choice<RefractionViewpoint>{},
                "tangent: the paraxial tangent law of appendix B; snell: the camera rotated by Snell's law about its "
@@ -342,10 +342,10 @@ std::vector<SettingGroup> make_table() {
                "appendix A's correction of the refracted image. image: the image_transform extension, a 3x3 map "
                "after projection, depth kept; 4x4: the map in the projection with zero Z scale (no Z-buffering in "
                "the refracted image); none"),
-           also_reference(field<&S::specular, &SpecularOptions::translucency_samples>(
+           field<&S::specular, &SpecularOptions::translucency_samples>(
                "translucency.samples", IntRange<>{1, 1024},
                "stochastically sheared images per translucent face, accumulated (1 = fog only; needs the "
-               "accumulation buffer)")),
+               "accumulation buffer; onyx reference: reference.shear_samples)"),
            also_reference(field<&S::specular, &SpecularOptions::shear_scale>(
                "translucency.shear", Real<double>{0.0, 1e6},
                "a multiplier on each translucent material's shear_jitter")),
@@ -404,7 +404,9 @@ std::vector<SettingGroup> make_table() {
            also_reference(
                field<&S::soft_samples>("soft_shadows.samples", IntRange<>{1, kMaxSamplePatternSize},
                                        "jittered light positions per point light (1: hard shadows); the frames are "
-                                       "accumulated (section 6.1.2; needs the accumulation buffer)")),
+                                       "accumulated (section 6.1.2; needs the accumulation buffer). onyx reference "
+                                       "reads only whether it is above 1 (each point light a disc of "
+                                       "soft_shadows.radius), and samples the disc with reference.soft_samples")),
            field<&S::soft_pattern>("soft_shadows.pattern", Choice<SamplePattern>{},
                                    "where the light's samples lie on its disc; table: the jitter tables, of 2, 3, 4, "
                                    "5, 6, 8, 9, 12, 16, 24, 32 or 66 samples"),
@@ -477,11 +479,30 @@ std::vector<SettingGroup> make_table() {
            field<&S::reference_glossy>("reference.glossy", OnOff{},
                                        "the glossy reflection of the surroundings by sampling Ward's BRDF (rho_s the "
                                        "specular colour, the material's alpha) on every surface that is not a specular "
-                                       "face, to reflection.depth levels"),
+                                       "face, to reference.depth levels"),
            field<&S::reference_blend_shadows>("reference.blend_shadows", OnOff{},
                                               "off: alphaMode BLEND surfaces cast no shadow, as in onyx render, where "
                                               "they are no shadow casters; on: each passes 1 - alpha of the light (its "
                                               "coverage)"),
+           field<&S::reference_depth>(
+               "reference.depth", OrWord<IntRange<>>{{0, kMaxReferenceDepth}, "auto", -1},
+               "the specular events (mirror, glass and glossy bounces) a path follows, whatever reflection.depth "
+               "says; auto: until the path's weight (the product of the specular weights and tints along it) falls "
+               "below 1/" +
+                   std::to_string(static_cast<int>(std::lround(1.0 / kReferenceWeightThreshold))) + ", at most " +
+                   std::to_string(kMaxReferenceDepth) +
+                   "; N: N levels, to match a raster reflection.depth=N on purpose"),
+           field<&S::reference_soft_samples>(
+               "reference.soft_samples", IntRange<>{1, kMaxSamplePatternSize},
+               "with soft_shadows.samples > 1: the shadow rays to each disc light per shading point, stratified "
+               "and drawn afresh for every camera sample (whatever soft_shadows.samples says)"),
+           field<&S::reference_shear_samples>(
+               "reference.shear_samples", OrWord<IntRange<>>{{1, 1024}, "auto", 0},
+               "the refracted rays at a translucent face, whatever translucency.samples says; auto: " +
+                   std::to_string(kReferenceAutoShearSamples) +
+                   ", each sheared "
+                   "by a jitter drawn afresh for every camera sample (the shear's average as the samples per pixel "
+                   "grow); N: the multipass's own first N shears, to match translucency.samples=N (1: no shear)"),
        }},
       {"The built-in demo",
        kReadByDemo,

@@ -68,6 +68,17 @@ inline constexpr EnumName<ReferenceIndirect> kReferenceIndirectNames[]{
 };
 constexpr EnumNames<ReferenceIndirect> enum_names(ReferenceIndirect) { return {kReferenceIndirectNames}; }
 
+// The reference ray tracer's own limits (docs/reference.md), stated here because the settings'
+// help states them. reference.depth=auto follows a specular path (mirrors, glass, glossy rays)
+// while its weight, the product of the specular weights and tints along it (largest channel), is
+// at least kReferenceWeightThreshold, and for at most kMaxReferenceDepth specular events: past
+// the threshold the rest of the path changes a pixel by less than half an 8-bit step.
+inline constexpr int kMaxReferenceDepth = 128;
+inline constexpr double kReferenceWeightThreshold = 1.0 / 512.0;
+// reference.shear_samples=auto: refracted rays per translucent face, each sheared by a jitter of
+// the camera sample's own (so that the shear converges with the samples per pixel).
+inline constexpr int kReferenceAutoShearSamples = 16;
+
 // demo.lighting: a spot light and a sun, lit per vertex or per pixel.
 enum class DemoLighting : uint8_t { Off, Gouraud, PerPixel };
 inline constexpr EnumName<DemoLighting> kDemoLightingNames[]{
@@ -132,6 +143,9 @@ struct RenderSettings {
   int reference_bounces = 2;             // reference.bounces: diffuse bounces of reference.indirect=path, 1..16
   bool reference_glossy = false;         // reference.glossy: glossy reflection sampled from Ward's BRDF
   bool reference_blend_shadows = false;  // reference.blend_shadows: BLEND surfaces pass 1 - alpha of the light
+  int reference_depth = -1;              // reference.depth: specular levels, 0..kMaxReferenceDepth; -1: auto
+  int reference_soft_samples = 4;        // reference.soft_samples: shadow rays per light on a disc light
+  int reference_shear_samples = 0;       // reference.shear_samples: the multipass's first N shears; 0: auto
   // ---- the demo ----
   bool wireframe = false;                     // demo.wireframe: outline the transparent quads
   std::string texture;                        // demo.texture=off|checker|FILE (empty: off): texture the floor
