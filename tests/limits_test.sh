@@ -110,6 +110,11 @@ expect_warning "settings: the frame's recursion depth is not the reference's" \
   reference mirrors --width 8 --height 8 --set reflection.depth=1 --out "$dir/r4.exr"
 expect_fail "settings: reference.depth out of range" 1 "reference.depth: expected auto or an integer in 0..128, got '129'" \
   reference mirrors --width 8 --height 8 --set reference.depth=129 --out "$dir/r5.exr"
+expect_warning "sweep: a swept key the reference reads is named" \
+  "onyx sweep: warning: --grid lighting.model changes the reference too.*\(lighting.model=blinn\)" \
+  sweep shadows --width 16 --height 16 --repeat 1 --grid lighting.model=blinn,phong --reference-spp 1 --out "$dir/sw3.csv"
+expect_quiet "sweep: a swept key of the frame's alone: no warning" \
+  sweep mirrors --width 16 --height 16 --repeat 1 --grid reflection.depth=1,3 --reference-spp 1 --out "$dir/sw4.csv"
 
 # ---- repeated options ----
 expect_fail "repeated --width" 2 "--width is given twice; give it once" render --width 8 --width 9

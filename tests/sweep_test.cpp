@@ -180,12 +180,76 @@ TEST(Sweep, RendersItsOwnReferenceWithTheRayTracer) {
   ASSERT_TRUE(r.rows[0].compared && r.rows[1].compared);
   // The reference shades per pixel: per-pixel lighting is nearer it than Gouraud.
   EXPECT_LT(r.rows[1].error.rmse, r.rows[0].error.rmse);
+  // Its noise, against 4 times the samples: above 0 (spp 1 aliases every edge the spp 4 one
+  // smooths), and smaller at spp 4 against 16 (it converges as the samples grow).
+  EXPECT_EQ(r.reference_noise_spp, 4);
+  EXPECT_GT(r.reference_noise, 0.0);
+  {
+    SweepOptions more = o;
+    more.reference_spp = 4;
+    more.out_csv.clear();
+    const SweepResult m = run_sweep(more);
+    EXPECT_EQ(m.reference_noise_spp, 16);
+    EXPECT_GT(m.reference_noise, 0.0);
+    EXPECT_LT(m.reference_noise, r.reference_noise);
+  }
+  EXPECT_TRUE(r.reference_keys.empty());  // lighting.per_pixel is the frame's: the reference ignores it
   const std::vector<std::string> written = write_sweep_outputs(o, r);
   EXPECT_TRUE(std::filesystem::exists(dir / "s_reference.exr"));
   EXPECT_TRUE(std::filesystem::exists(dir / "s_reference.png"));
-  EXPECT_NE(slurp((dir / "s.md").string()).find("times as long"), std::string::npos);
+  const std::string md = slurp((dir / "s.md").string());
+  EXPECT_NE(md.find("times as long"), std::string::npos);
+  EXPECT_NE(md.find("its own noise: RMSE"), std::string::npos);
+  EXPECT_EQ(md.find("Warning"), std::string::npos);
   o.reference = (dir / "s_reference.png").string();
   EXPECT_THROW(run_sweep(o), Error);  // both a reference image and --reference-spp
+}
+
+// The issue 21 study, small: reflection.depth swept against the sweep's own reference. The
+// reference follows the mirrors' paths to its own limits, whatever the grid says, so the error
+// cannot rise with the depth: each level the frame adds is a level of the reference's image.
+// (Against a reference that stopped at the base's reflection.depth=2, depth 3 was farther than 2.)
+TEST(Sweep, DepthIsMeasuredAgainstAReferenceThatDoesNotMoveWithIt) {
+  const auto dir = scratch();
+  SweepOptions o;
+  o.scene = "mirrors";
+  o.hw = small();
+  o.repeat = 1;
+  o.grid = {parse_sweep_axis("reflection.depth=0,1,2,3,4"), parse_sweep_axis("lighting.per_pixel=on,off")};
+  o.reference_spp = 1;
+  o.out_csv = (dir / "d.csv").string();
+  const SweepResult r = run_sweep(o);
+  ASSERT_EQ(r.rows.size(), 10u);
+  EXPECT_TRUE(r.reference_keys.empty());
+  for (size_t lighting = 0; lighting < 2; ++lighting)
+    for (size_t d = 1; d < 5; ++d)
+      EXPECT_LT(r.rows[2 * d + lighting].error.rmse, r.rows[2 * (d - 1) + lighting].error.rmse)
+          << "depth " << d << " " << r.rows[2 * d + lighting].values[1];
+}
+
+// A swept key that the reference reads (it says what the scene is, here the light model) changes
+// the reference too: named in the result, the report and the terminal's warnings; the frame's
+// keys beside it are not.
+TEST(Sweep, ASweptKeyTheReferenceReadsIsNamed) {
+  const auto dir = scratch();
+  SweepOptions o;
+  o.scene = "shadows";
+  o.hw = small();
+  o.repeat = 1;
+  o.sets = {{"lighting.model", "phong"}};
+  o.grid = {parse_sweep_axis("shadows.method=capped,zfail"), parse_sweep_axis("lighting.model=blinn,phong"),
+            parse_sweep_axis("translucency.samples=1,4")};
+  o.reference_spp = 1;
+  o.out_csv = (dir / "k.csv").string();
+  const SweepResult r = run_sweep(o);
+  EXPECT_EQ(r.reference_keys, std::vector<std::string>{"lighting.model"});
+  const std::vector<std::string> warnings = sweep_warnings(o, r);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("--grid lighting.model changes the reference too"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("(lighting.model=phong)"), std::string::npos) << warnings[0];  // the base's value
+  write_sweep_outputs(o, r);
+  EXPECT_NE(slurp((dir / "k.md").string()).find("**Warning:** --grid lighting.model changes the reference too"),
+            std::string::npos);
 }
 
 TEST(Sweep, BadInputIsRefusedBeforeRendering) {

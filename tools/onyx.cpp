@@ -673,6 +673,7 @@ int sweep(int argc, char** argv) {
       run_sweep(so, [&progress](int done, int total, const std::string& label) { progress(label, done, total); });
   const std::vector<std::string> written = write_sweep_outputs(out, so, r);
   out.commit();
+  for (const std::string& w : sweep_warnings(so, r)) std::cerr << "onyx sweep: warning: " << w << "\n";
   std::cout << "onyx sweep: " << so.scene << ", " << r.rows.size() << " combinations x " << so.repeat << " runs, wrote";
   for (const std::string& w : written) std::cout << " " << w;
   std::cout << "\n";

@@ -35,6 +35,31 @@ std::string number(double x, int digits = 6) {
   return buf;
 }
 
+// The swept keys whose values change what the reference ray tracer renders (it reads them), in
+// grid order: a value whose ReferenceSettings differ from the base's.
+std::vector<std::string> keys_changing_reference(const RenderSettings& base, const std::vector<SweepAxis>& grid) {
+  const ReferenceSettings ref = reference_settings(base);
+  std::vector<std::string> keys;
+  for (const SweepAxis& a : grid)
+    for (const std::string& v : a.values) {
+      RenderSettings probe = base;
+      apply_setting(probe, a.key, v);
+      if (reference_settings(probe) != ref) {
+        keys.push_back(a.key);
+        break;
+      }
+    }
+  return keys;
+}
+
+// "lighting.model=blinn": the base's value of a key, as --set takes it.
+std::string base_value(const SweepOptions& opt, const std::string& key) {
+  RenderSettings base;
+  for (const auto& [k, v] : opt.sets) apply_setting(base, k, v);
+  const Setting* s = find_setting(key);
+  return key + "=" + (s ? s->get(base) : std::string("?"));
+}
+
 std::string label_of(const std::vector<SweepAxis>& grid, const std::vector<std::string>& values) {
   std::string s;
   for (size_t i = 0; i < grid.size(); ++i) s += (i ? " " : "") + grid[i].key + "=" + values[i];
@@ -106,19 +131,29 @@ SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int
   result.reference_ms = opt.reference_ms;
   result.reference_label = opt.reference_label;
   if (opt.reference_spp > 0) {
-    // The ray tracer on the base settings, timed (its own clock: the tracing, not the loading).
+    // The ray tracer on the base settings as it reads them (a swept key never reaches it), timed
+    // (its own clock: the tracing, not the loading); then its noise, against 4 times the samples.
+    result.reference_keys = keys_changing_reference(base, opt.grid);
     if (progress) progress(0, 1, "reference");
     ReferenceOptions ro;
     ro.width = opt.hw.width;
     ro.height = opt.hw.height;
     ro.spp = opt.reference_spp;
     ro.threads = opt.hw.threads;
-    ReferenceResult rr = render_reference(scene, base, ro);
+    const ReferenceTracer tracer(scene, base, ro.width, ro.height);
+    ReferenceResult rr = tracer.render(ro);
     reference = to_rgb_image(rr.image);
     result.reference_ms = rr.ms;
     result.reference_label = "onyx reference, spp " + std::to_string(opt.reference_spp) + ", " +
                              std::to_string(rr.rays.total()) + " rays, " + number(rr.ms, 4) + " ms";
     result.reference_image = std::move(rr.image);
+    ro.spp = std::min(4 * opt.reference_spp, kMaxReferenceSpp);
+    if (ro.spp > opt.reference_spp) {
+      if (progress) progress(0, 1, "reference at spp " + std::to_string(ro.spp));
+      result.reference_noise_spp = ro.spp;
+      ro.stream = 1;  // independent of the first: the difference is both images' noise
+      result.reference_noise = compare_images(reference, to_rgb_image(tracer.render(ro).image)).rmse;
+    }
   }
   const bool compare = !reference.rgb.empty();
   size_t combos = 1;
@@ -313,7 +348,14 @@ std::vector<std::string> write_sweep_outputs(OutputFiles& out, const SweepOption
        << (r.reference_label.empty() ? "" : " (" + r.reference_label + ")")
        << ": RMSE over the RGB values, the share of pixels off by more than " << number(r.rows.front().error.threshold)
        << ".";
+  if (compared && r.reference_noise >= 0.0)
+    md << " The reference renders the base settings as it reads them, with its own limits (docs/reference.md), "
+          "whatever the grid sets; its own noise: RMSE "
+       << number(r.reference_noise, 4) << " against the same reference at spp " << r.reference_noise_spp
+       << ", independent samples (if the noise falls as 1 / sqrt(spp), the reference's own error is about 0.9 times "
+          "that: a row's error near it is within the reference's noise).";
   md << "\n\n";
+  for (const std::string& w : sweep_warnings(opt, r)) md << "**Warning:** " << w << "\n\n";
   // The figures as bench/studies/plot.py draws them from their JSON.
   auto drawn = [](const std::string& fig) {
     return std::filesystem::path(fig).replace_extension(".png").filename().string();
@@ -359,6 +401,16 @@ std::vector<std::string> write_sweep_outputs(OutputFiles& out, const SweepOption
   write_text_file(out, report, md.str());
   written.push_back(report);
   return written;
+}
+
+std::vector<std::string> sweep_warnings(const SweepOptions& opt, const SweepResult& r) {
+  std::vector<std::string> out;
+  for (const std::string& k : r.reference_keys)
+    out.push_back("--grid " + k +
+                  " changes the reference too: onyx reference reads it (it says what the scene is), and every row is "
+                  "measured against the reference of the base settings (" +
+                  base_value(opt, k) + "); sweep it with a reference of its own per value (--reference)");
+  return out;
 }
 
 std::vector<std::string> write_sweep_outputs(const SweepOptions& opt, const SweepResult& r) {

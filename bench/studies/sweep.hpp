@@ -36,7 +36,9 @@ struct SweepOptions {
   double reference_ms = -1.0;                             // the reference's own time (< 0: unknown)
   std::string reference_label;                            // how the reference was made (for the report)
   // > 0 with no reference image: the reference ray tracer (bench/reference) renders the base
-  // settings at this many samples per pixel first, timed; its image is written beside the CSV.
+  // settings at this many samples per pixel first, timed, as it reads them (its own limits, never
+  // a swept key: bench/reference/reference.hpp's ReferenceSettings); its image is written beside
+  // the CSV. A second one at 4 times the samples measures its noise.
   int reference_spp = 0;
   std::string out_csv;  // results.csv; plots and report beside it
 };
@@ -61,7 +63,17 @@ struct SweepResult {
   double reference_ms = -1.0;   // the reference's time (given, or measured with reference_spp)
   std::string reference_label;  // how it was made
   ColorImage reference_image;   // the rendered reference (reference_spp), empty otherwise
+  // With reference_spp: the reference's RMSE against one with reference_noise_spp samples per
+  // pixel (4 times as many, at most kMaxReferenceSpp; 0 and -1: not measured), and the swept keys
+  // that change the reference (it reads them: they say what the scene is), in grid order.
+  int reference_noise_spp = 0;
+  double reference_noise = -1.0;
+  std::vector<std::string> reference_keys;
 };
+
+// What the terminal says besides the files: a warning per swept key that changes the reference
+// ("--grid lighting.model changes the reference too: ..."), without the program's name.
+std::vector<std::string> sweep_warnings(const SweepOptions& opt, const SweepResult& r);
 
 // Checks every setting and value first (applies each to a copy of the base): a bad key or value
 // throws onyx::Error before anything is rendered. progress(done, total, label) after each run.
