@@ -54,13 +54,16 @@ commands:
             onyx sweep SCENE --grid KEY=V1,V2,... [--grid ...] --out RESULTS.csv [--repeat N]
             [--reference REF.exr [--reference-ms MS] | --reference-spp N] [--width/--height/--set/
             --hw/--threads/--tile as render]; --reference-spp renders the reference with the ray
-            tracer at the base settings first (timed, written as RESULTS_reference.exr/.png);
+            tracer at the base settings first, converged to its own limits whatever the grid
+            sets (timed, written as RESULTS_reference.exr/.png; its noise against 4x the samples
+            in the report; a swept key it reads is named as changing it);
             writes the CSV (passes by kind, median ms, error against the reference),
             RESULTS.md (a report), the figure descriptions RESULTS_time_error.json (time
             against RMSE, the Pareto front marked) and, when reflection.depth is swept,
             RESULTS_passes.json, which bench/studies/plot.py draws as .svg and .png
   reference render a glTF scene with the reference ray tracer (bench/reference, Embree): the same
-            camera, lights, materials and settings, exact visibility and optics, as the ground
+            camera, lights, materials and local model, exact visibility and optics, none of the
+            frame's approximations (reflection.depth: reference.depth=auto), as the ground
             truth for compare: onyx reference SCENE --out REF.exr|.png [--spp N] [--width N]
             [--height N] [--set KEY=VALUE]... [--stats FILE.json] [--threads N] [--max-memory SIZE]
             [--strict]; --spp: camera
