@@ -1,9 +1,8 @@
 // The reference ray tracer (bench/reference): its answers against closed forms (Lambert under a
 // point light at every pixel, the mirrored camera, the nested images of two parallel mirrors,
-// Snell's lateral shift through a slab, total internal reflection, a sorted BLEND stack, the exact
-// shadow and the penumbra of a disc, the 1 / sqrt(spp) noise of a jittered area light), the
-// settings it reads (what the scene is, never the frame's approximations), determinism, and
-// refused input.
+// Snell's lateral shift through a slab (its path and its image), total internal reflection, a sorted BLEND stack, the
+// exact shadow and the penumbra of a disc, the 1 / sqrt(spp) noise of a jittered area light), the settings it reads
+// (what the scene is, never the frame's approximations), determinism, and refused input.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -334,6 +333,48 @@ TEST(Reference, GlassSlabShiftsARayBySnellsLateralOffset) {
   }
 }
 
+// The same shift seen in the image: a slab before a wall that is red for x < 0 and blue for
+// x > 0 (both emissive, nothing else lit). A ray at incidence i from (x0, 0.1, 1) would meet the
+// wall z = -3 at x0 + 4 tan i; through the slab of thickness t it meets it t (tan i - tan r)
+// nearer, and shows the colour of that half. Rays between the two points show the colour the
+// straight line would not.
+TEST(Reference, GlassSlabShowsTheWallShiftedBySnellsLaw) {
+  const double t = 0.2, ior = 1.5;
+  Scene s;
+  SceneMaterial g = diffuse(0.0f, true);
+  g.name = "glass";
+  g.specular = SpecularKind::Refractive;
+  g.ior = static_cast<float>(ior);
+  g.transmittance = 1.0f;
+  add_object(s, "slab", test::box({0, 0, 0}, {6.0f, 6.0f, static_cast<float>(t / 2)}, {}), add_material(s, g));
+  const glm::vec3 red(0.8f, 0.1f, 0.1f), blue(0.1f, 0.2f, 0.9f);
+  add_object(s, "red", test::quad({-5, 0, -3}, {0, 0, 1}, {0, 1, 0}, 5, 5, {}), add_material(s, emitter(red)));
+  add_object(s, "blue", test::quad({5, 0, -3}, {0, 0, 1}, {0, 1, 0}, 5, 5, {}), add_material(s, emitter(blue)));
+  set_camera(s, {0, 0, 3}, {0, 0, 0});
+  finalize(s);
+  const ReferenceTracer tracer(s, emission_only(), 16, 16);
+  int checked = 0, decided_by_the_shift = 0;
+  for (double deg : {20.0, 45.0}) {
+    const double i = deg * kPi / 180.0, r = std::asin(std::sin(i) / ior);
+    for (double x0 = -4.0 * std::tan(i) - 0.2; x0 <= -4.0 * std::tan(i) + 0.2; x0 += 0.0002) {
+      const double straight = x0 + 4.0 * std::tan(i), shifted = straight - t * (std::tan(i) - std::tan(r));
+      if (std::abs(shifted) < 1e-4) continue;  // the seam: Embree's float hit decides
+      ReferenceRay ray;
+      ray.origin = {x0, 0.1, 1.0};
+      ray.direction = {std::sin(i), 0.0, -std::cos(i)};
+      const glm::dvec3 want(shifted < 0.0 ? red : blue), got = tracer.radiance(ray, 0);
+      // 1e-6: the emission passes the slab with weight 1 (transmittance 1, no fog); only float
+      // rounding of the emission remains.
+      for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], want[c], 1e-6) << deg << " deg, x0 " << x0;
+      ++checked;
+      decided_by_the_shift += (straight < 0.0) != (shifted < 0.0);
+    }
+  }
+  EXPECT_GT(checked, 2000);
+  // t (tan i - tan r) is 0.023 at 20 degrees and 0.077 at 45: about 100 rays in all.
+  EXPECT_GT(decided_by_the_shift, 80);
+}
+
 TEST(Reference, TotalInternalReflectionBeyondTheCriticalAngle) {
   const double ior = 1.5, critical = std::asin(1.0 / ior);  // 41.8 degrees
   const Scene s = glass_slab(0.2, 10.0f);
@@ -412,7 +453,8 @@ TEST(Reference, PointLightShadowIsExactAndTheDiscsPenumbraWidensWithItsRadius) {
   }
   auto penumbra = [&](double radius) {
     RenderSettings soft;
-    soft.soft_samples = 256;
+    soft.soft_samples = 2;              // the lights are discs
+    soft.reference_soft_samples = 256;  // sampled finely at each point
     soft.soft_radius = radius;
     ReferenceTracer tracer(s, soft, 16, 16);
     const std::vector<double> f = visible_fraction(tracer, xs);
