@@ -113,6 +113,12 @@ expect_fail "settings: reference.depth out of range" 1 "reference.depth: expecte
 expect_warning "sweep: a swept key the reference reads is named" \
   "onyx sweep: warning: --grid lighting.model changes the reference too.*\(lighting.model=blinn\)" \
   sweep shadows --width 16 --height 16 --repeat 1 --grid lighting.model=blinn,phong --reference-spp 1 --out "$dir/sw3.csv"
+expect_quiet "sweep: a reference key in the base settings of a sweep with --reference-spp: no warning" \
+  sweep mirrors --width 16 --height 16 --repeat 1 --set reference.depth=2 --grid reflection.depth=1,3 --reference-spp 1 --out "$dir/sw5.csv"
+expect_warning "sweep: a reference key in the base without --reference-spp" "onyx sweep: warning: --set reference.depth is read by onyx reference, not by the scenes" \
+  sweep mirrors --width 16 --height 16 --repeat 1 --set reference.depth=2 --grid reflection.depth=1,3 --out "$dir/sw6.csv"
+expect_warning "sweep: a reference key swept (it never reaches the reference)" "onyx sweep: warning: --set reference.depth is read by onyx reference, not by the scenes" \
+  sweep mirrors --width 16 --height 16 --repeat 1 --grid reference.depth=2,auto --reference-spp 1 --out "$dir/sw7.csv"
 expect_quiet "sweep: a swept key of the frame's alone: no warning" \
   sweep mirrors --width 16 --height 16 --repeat 1 --grid reflection.depth=1,3 --reference-spp 1 --out "$dir/sw4.csv"
 

@@ -651,9 +651,14 @@ int sweep(int argc, char** argv) {
     } else rest.push_back(argv[a.index()]);  // render's options, parsed below
   }
   const Options o = parse(static_cast<int>(rest.size()), rest.data(), false);
-  KeyValues keys = so.sets;  // the base settings and the grid's keys, as the scenes read them
-  for (const SweepAxis& g : so.grid) keys.emplace_back(g.key, "");
-  check_settings_read(keys, kReadByScenes, o.strict, "onyx sweep");
+  // The base settings as the scenes read them, and with --reference-spp as the reference does
+  // too; the grid's keys as the scenes alone (a swept key never reaches the reference).
+  const auto base_readers =
+      so.reference_spp > 0 ? static_cast<SettingReader>(kReadByScenes | kReadByReference) : kReadByScenes;
+  check_settings_read(so.sets, base_readers, o.strict, "onyx sweep");
+  KeyValues grid_keys;
+  for (const SweepAxis& g : so.grid) grid_keys.emplace_back(g.key, "");
+  check_settings_read(grid_keys, kReadByScenes, o.strict, "onyx sweep");
   if (o.input.empty()) usage_error("sweep needs a scene: onyx sweep SCENE --grid KEY=V1,V2 --out RESULTS.csv");
   if (so.grid.empty()) usage_error("sweep needs at least one --grid KEY=V1,V2,...");
   if (so.out_csv.empty() || !cli::has_extension(so.out_csv, {".csv"})) usage_error("sweep needs --out FILE.csv");
