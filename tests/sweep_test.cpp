@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <unistd.h>
 
@@ -42,6 +44,18 @@ HardwareConfig small() {
   return hw;
 }
 
+// A sweep of `scene` at the small size, one run per combination, writing `csv` in `dir`.
+SweepOptions small_sweep(const std::string& scene, const std::filesystem::path& dir, const std::string& csv,
+                         std::vector<SweepAxis> grid = {}) {
+  SweepOptions o;
+  o.scene = scene;
+  o.hw = small();
+  o.repeat = 1;
+  o.grid = std::move(grid);
+  o.out_csv = (dir / csv).string();
+  return o;
+}
+
 // mirrors at reflection.depth 4 as the reference (a deeper recursion than any row).
 std::string reference_image(const std::filesystem::path& dir) {
   Context ctx(small());
@@ -71,14 +85,11 @@ TEST(Sweep, GridAxesParse) {
 
 TEST(Sweep, RowsPassesErrorsAndOutputs) {
   const auto dir = scratch();
-  SweepOptions o;
-  o.scene = "mirrors";
-  o.hw = small();
-  o.repeat = 1;
-  o.grid = {parse_sweep_axis("reflection.depth=0,1,3"), parse_sweep_axis("shadows.two_sided=off,on")};
+  SweepOptions o =
+      small_sweep("mirrors", dir, "r.csv",
+                  {parse_sweep_axis("reflection.depth=0,1,3"), parse_sweep_axis("shadows.two_sided=off,on")});
   o.reference = reference_image(dir);
   o.reference_ms = 1000.0;
-  o.out_csv = (dir / "r.csv").string();
   int calls = 0;
   const SweepResult r = run_sweep(o, [&](int done, int total, const std::string&) {
     ++calls;
@@ -166,13 +177,8 @@ TEST(Sweep, RowsPassesErrorsAndOutputs) {
 
 TEST(Sweep, RendersItsOwnReferenceWithTheRayTracer) {
   const auto dir = scratch();
-  SweepOptions o;
-  o.scene = "shadows";
-  o.hw = small();
-  o.repeat = 1;
-  o.grid = {parse_sweep_axis("lighting.per_pixel=off,on")};
+  SweepOptions o = small_sweep("shadows", dir, "s.csv", {parse_sweep_axis("lighting.per_pixel=off,on")});
   o.reference_spp = 1;
-  o.out_csv = (dir / "s.csv").string();
   const SweepResult r = run_sweep(o);
   ASSERT_EQ(r.rows.size(), 2u);
   EXPECT_GT(r.reference_ms, 0.0);
@@ -211,13 +217,10 @@ TEST(Sweep, RendersItsOwnReferenceWithTheRayTracer) {
 // (Against a reference that stopped at the base's reflection.depth=2, depth 3 was farther than 2.)
 TEST(Sweep, DepthIsMeasuredAgainstAReferenceThatDoesNotMoveWithIt) {
   const auto dir = scratch();
-  SweepOptions o;
-  o.scene = "mirrors";
-  o.hw = small();
-  o.repeat = 1;
-  o.grid = {parse_sweep_axis("reflection.depth=0,1,2,3,4"), parse_sweep_axis("lighting.per_pixel=on,off")};
+  SweepOptions o =
+      small_sweep("mirrors", dir, "d.csv",
+                  {parse_sweep_axis("reflection.depth=0,1,2,3,4"), parse_sweep_axis("lighting.per_pixel=on,off")});
   o.reference_spp = 1;
-  o.out_csv = (dir / "d.csv").string();
   const SweepResult r = run_sweep(o);
   ASSERT_EQ(r.rows.size(), 10u);
   EXPECT_TRUE(r.reference_keys.empty());
@@ -232,15 +235,12 @@ TEST(Sweep, DepthIsMeasuredAgainstAReferenceThatDoesNotMoveWithIt) {
 // keys beside it are not.
 TEST(Sweep, ASweptKeyTheReferenceReadsIsNamed) {
   const auto dir = scratch();
-  SweepOptions o;
-  o.scene = "shadows";
-  o.hw = small();
-  o.repeat = 1;
+  SweepOptions o =
+      small_sweep("shadows", dir, "k.csv",
+                  {parse_sweep_axis("shadows.method=capped,zfail"), parse_sweep_axis("lighting.model=blinn,phong"),
+                   parse_sweep_axis("translucency.samples=1,4")});
   o.sets = {{"lighting.model", "phong"}};
-  o.grid = {parse_sweep_axis("shadows.method=capped,zfail"), parse_sweep_axis("lighting.model=blinn,phong"),
-            parse_sweep_axis("translucency.samples=1,4")};
   o.reference_spp = 1;
-  o.out_csv = (dir / "k.csv").string();
   const SweepResult r = run_sweep(o);
   EXPECT_EQ(r.reference_keys, std::vector<std::string>{"lighting.model"});
   const std::vector<std::string> warnings = sweep_warnings(o, r);
@@ -254,11 +254,7 @@ TEST(Sweep, ASweptKeyTheReferenceReadsIsNamed) {
 
 TEST(Sweep, BadInputIsRefusedBeforeRendering) {
   const auto dir = scratch();
-  SweepOptions o;
-  o.scene = "mirrors";
-  o.hw = small();
-  o.repeat = 1;
-  o.out_csv = (dir / "r.csv").string();
+  SweepOptions o = small_sweep("mirrors", dir, "r.csv");
   int rendered = 0;
   auto count = [&](int, int, const std::string&) { ++rendered; };
   o.grid = {parse_sweep_axis("reflection.depth=1,99")};
