@@ -59,13 +59,16 @@ commands:
             onyx sweep SCENE --grid KEY=V1,V2,... [--grid ...] --out RESULTS.csv [--repeat N]
             [--reference REF.exr [--reference-ms MS] | --reference-spp N] [--width/--height/--set/
             --hw/--threads/--tile as render]; --reference-spp renders the reference with the ray
-            tracer at the base settings first (timed, written as RESULTS_reference.exr/.png);
+            tracer at the base settings first, converged to its own limits whatever the grid
+            sets (timed, written as RESULTS_reference.exr/.png; its noise against 4x the samples
+            in the report; a swept key it reads is named as changing it);
             writes the CSV (passes by kind, median ms, error against the reference),
             RESULTS.md (a report), the figure descriptions RESULTS_time_error.json (time
             against RMSE, the Pareto front marked) and, when reflection.depth is swept,
             RESULTS_passes.json, which bench/studies/plot.py draws as .svg and .png
   reference render a glTF scene with the reference ray tracer (bench/reference, Embree): the same
-            camera, lights, materials and settings, exact visibility and optics, as the ground
+            camera, lights, materials and local model, exact visibility and optics, none of the
+            frame's approximations (reflection.depth: reference.depth=auto), as the ground
             truth for compare: onyx reference SCENE --out REF.exr|.png [--spp N] [--width N]
             [--height N] [--set KEY=VALUE]... [--stats FILE.json] [--threads N] [--max-memory SIZE]
             [--strict]; --spp: camera
@@ -649,9 +652,14 @@ int sweep(int argc, char** argv) {
     } else rest.push_back(argv[a.index()]);  // render's options, parsed below
   }
   const Options o = parse(static_cast<int>(rest.size()), rest.data(), false);
-  KeyValues keys = so.sets;  // the base settings and the grid's keys, as the scenes read them
-  for (const SweepAxis& g : so.grid) keys.emplace_back(g.key, "");
-  check_settings_read(keys, kReadByScenes, o.strict, "onyx sweep");
+  // The base settings as the scenes read them, and with --reference-spp as the reference does
+  // too; the grid's keys as the scenes alone (a swept key never reaches the reference).
+  const auto base_readers =
+      so.reference_spp > 0 ? static_cast<SettingReader>(kReadByScenes | kReadByReference) : kReadByScenes;
+  check_settings_read(so.sets, base_readers, o.strict, "onyx sweep");
+  KeyValues grid_keys;
+  for (const SweepAxis& g : so.grid) grid_keys.emplace_back(g.key, "");
+  check_settings_read(grid_keys, kReadByScenes, o.strict, "onyx sweep");
   if (o.input.empty()) usage_error("sweep needs a scene: onyx sweep SCENE --grid KEY=V1,V2 --out RESULTS.csv");
   if (so.grid.empty()) usage_error("sweep needs at least one --grid KEY=V1,V2,...");
   if (so.out_csv.empty() || !cli::has_extension(so.out_csv, {".csv"})) usage_error("sweep needs --out FILE.csv");
@@ -674,6 +682,7 @@ int sweep(int argc, char** argv) {
       run_sweep(so, [&progress](int done, int total, const std::string& label) { progress(label, done, total); });
   const std::vector<std::string> written = write_sweep_outputs(out, so, r);
   out.commit();
+  for (const std::string& w : sweep_warnings(so, r)) std::cerr << "onyx sweep: warning: " << w << "\n";
   std::cout << "onyx sweep: " << so.scene << ", " << r.rows.size() << " combinations x " << so.repeat << " runs, wrote";
   for (const std::string& w : written) std::cout << " " << w;
   std::cout << "\n";
@@ -754,7 +763,9 @@ int reference(int argc, char** argv) {
     j["threads"] = r.threads;
     j["rays"] = {{"total", r.rays.total()}, {"camera", r.rays.camera},     {"specular", r.rays.specular},
                  {"shadow", r.rays.shadow}, {"indirect", r.rays.indirect}, {"glossy", r.rays.glossy}};
-    j["settings"] = {{"reflection_depth", m.depth},
+    j["settings"] = {{"reference_depth", m.depth >= 0 ? nlohmann::json(m.depth) : nlohmann::json("auto")},
+                     {"deepest_level", r.rays.deepest},
+                     {"capped_paths", r.rays.capped},
                      {"lighting_model", to_string(settings.lighting_model)},
                      {"exposure", m.exposure},
                      {"indirect", to_string(m.indirect)},
@@ -764,7 +775,7 @@ int reference(int argc, char** argv) {
                      {"blend_shadows", m.blend_shadows},
                      {"soft_shadow_samples", m.soft_samples},
                      {"soft_shadow_radius", m.soft_radius},
-                     {"translucency_samples", m.shear_samples},
+                     {"shear_samples", m.shear_samples},
                      {"seed", settings.specular.seed}};
     write_json_file(outputs, stats, j);
   }
@@ -772,6 +783,9 @@ int reference(int argc, char** argv) {
   if (r.model.lights_ignored > 0)
     std::cerr << "onyx reference: warning: " << r.model.lights_ignored
               << " lights beyond the lighting unit's 8 are ignored\n";
+  if (r.rays.capped > 0)
+    std::cerr << "onyx reference: warning: " << r.rays.capped << " paths stopped at reference.depth's cap of "
+              << kMaxReferenceDepth << " specular events with their weight still above the threshold\n";
   if (!r.model.clip_surface.empty())
     std::cerr << "onyx reference: note: the clip surface '" << r.model.clip_surface
               << "' is left out; clipping (chapter 8) is not modelled\n";
