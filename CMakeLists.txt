@@ -17,6 +17,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# Position-independent code everywhere: the Python module (a shared object) links the static
+# libraries (Debian's compilers make position-independent executables already).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Determinism: no fused multiply-add contraction, no fast-math, plain x86-64 code generation
 # (DESIGN.md rule 4: the same bits for g++ and clang++, with and without wide SIMD units).
@@ -81,6 +84,10 @@ if(ONYX_BUILD_PEER)
   add_subdirectory(bench/peer)  # onyx and Mesa on the same command streams (onyx_peer)
 endif()
 add_subdirectory(tools)
+option(ONYX_BUILD_PYTHON "build the onyx Python module (python/; needs pybind11-dev, python3-dev, python3-numpy)" ON)
+if(ONYX_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(ONYX_FUZZ)
   add_executable(trace_fuzz tests/fuzz/trace_fuzz.cpp)

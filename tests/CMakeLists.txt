@@ -146,3 +146,10 @@ endif()
 add_test(NAME examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
          ${CMAKE_CXX_COMPILER})
 set_tests_properties(examples PROPERTIES TIMEOUT ${ONYX_TIMEOUT})
+
+# The Python module (python/): pytest against the command line's frames and buffers.
+if(ONYX_BUILD_PYTHON)
+  add_test(NAME python_module COMMAND ${ONYX_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_module PROPERTIES TIMEOUT ${ONYX_TIMEOUT}
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ONYX=$<TARGET_FILE:onyx>")
+endif()

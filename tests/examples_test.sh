@@ -30,4 +30,13 @@ demo=$("$dir/examples/peel_demo" 3 5)
 grep -q '"tz_roles": true' <<<"$demo" || fail "peel_demo with 3 Z buffers did not take the TZ roles: $demo"
 if "$dir/examples/scene_passes" mirrors reflection.depth=99 2>"$dir/err"; then fail "a bad setting was accepted"; fi
 grep -q "reflection.depth" "$dir/err" || fail "the bad setting is not named: $(cat "$dir/err")"
+# The Python module as installed (lib/python3/dist-packages), when this build has it.
+if [ -n "$(ls "$dir/prefix/lib/python3/dist-packages/"onyx*.so 2>/dev/null)" ]; then
+  hash=$(PYTHONPATH="$dir/prefix/lib/python3/dist-packages" /usr/bin/python3 -c \
+    "import onyx; print(onyx.render('mirrors', width=32, height=24)['stats']['color_hash'])") ||
+    fail "the installed Python module does not render"
+  want=$("$dir/prefix/bin/onyx" render mirrors --width 32 --height 24 --stats - 2>/dev/null |
+         sed -n 's/.*"color_hash": "\([0-9a-f]*\)".*/\1/p')
+  [ "$hash" = "$want" ] || fail "the installed Python module's frame ($hash) is not onyx render's ($want)"
+fi
 echo "examples_test: all passed"

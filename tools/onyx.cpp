@@ -30,6 +30,7 @@
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/demo.hpp"
 #include "techniques/frame/frame_figures.hpp"
+#include "techniques/frame/render_stats.hpp"
 #include "techniques/frame/scene_render.hpp"
 
 namespace {
@@ -330,12 +331,7 @@ std::string write_outputs(OutputFiles& out, Context& ctx, const Options& o, doub
   }
   if (!o.stats.empty()) {
     nlohmann::json j = std::move(extra);
-    j["time_ms"] = ms;
-    j["color_hash"] = hash;
-    j["hardware"] = hardware_json(hw);
-    j["passes"] = passes_json(stats);
-    j["units"] = counters_json(stats.total);
-    j["pass_list"] = pass_list_json(stats);
+    j.update(frame_stats_json(stats, hw, hash, ms));
     write_json_file(out, o.stats, j);
   }
   out.commit();
@@ -433,13 +429,12 @@ int render(int argc, char** argv) {
     r = render_demo(ctx, o.demo);
   }
   std::vector<std::string> warnings = loaded.warnings;
-  if (scene && (!loaded.meshes.empty() || !loaded.lines.empty()) && ctx.stats().total.raster_fragments == 0) {
-    // Legal, but the picture is the background alone: say so (a camera facing away, a scene
-    // outside its near and far planes).
-    warnings.push_back(
-        "the camera sees nothing of the scene (no fragment was drawn): the picture is the "
-        "background alone");
-    std::cerr << "onyx render: warning: " << o.input << ": " << warnings.back() << "\n";
+  if (scene) {
+    const std::string blind = frame_sees_nothing(loaded, ctx.stats());
+    if (!blind.empty()) {
+      warnings.push_back(blind);
+      std::cerr << "onyx render: warning: " << o.input << ": " << blind << "\n";
+    }
   }
   ctx.read_color(0);
   if (recording) ctx.stop_trace();
@@ -452,134 +447,22 @@ int render(int argc, char** argv) {
     pass_pictures = replay_trace(in, "render", ro).context->stats().pass_count();
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json extra;
-  {
-    // The hardware: each technique's requirement (--stats "hardware" is the configuration used).
-    nlohmann::json rj = nlohmann::json::array();
-    for (const TechniqueRequirement& t : reqs)
-      rj.push_back({{"technique", t.technique},
-                    {"depth_buffers", t.req.depth_buffers},
-                    {"stencil_bits", t.req.stencil_bits},
-                    {"color_buffers", t.req.color_buffers},
-                    {"accumulation", t.req.accumulation},
-                    {"float_color", t.req.float_color}});
-    extra["hardware_requirements"] = rj;
-    extra["hardware_pinned"] = pinned;
-  }
+  // --stats (techniques/frame/render_stats.hpp, as the Python module's onyx.render has it).
+  nlohmann::json extra = requirements_json(reqs, pinned);
   const TransparencyResult& tr = scene ? sr.transparency : r.transparency;
-  const bool transparent = !scene || sr.transparent_meshes > 0;
   if (scene) {
-    extra["scene"]["name"] = o.input;
-    extra["scene"]["meshes_drawn"] = sr.meshes_drawn;
-    extra["scene"]["triangles"] = sr.triangles;
-    extra["scene"]["lights_used"] = sr.lights_used;
-    extra["scene"]["lights_ignored"] = sr.lights_ignored;
-    extra["scene"]["transparent_meshes"] = sr.transparent_meshes;
-    extra["scene"]["line_segments"] = sr.line_segments;
-    extra["scene"]["points"] = sr.points;
-    extra["scene"]["camera"] = sr.prepared.camera;
-    extra["scene"]["default_lights"] = sr.prepared.default_lights;
-    extra["scene"]["warnings"] = warnings;
-    nlohmann::json decisions = nlohmann::json::array();
-    for (const MaterialDecision& d : sr.prepared.materials)
-      decisions.push_back({{"mesh", d.mesh},
-                           {"source", d.source},
-                           {"material", d.material},
-                           {"drawn_as", to_string(d.kind)},
-                           {"rule", d.rule},
-                           {"refused", d.refused}});
-    extra["scene"]["standard_materials"] = decisions;
-    line << "onyx render: " << o.input << ", " << sr.meshes_drawn << " meshes, " << sr.triangles << " triangles, "
-         << sr.lights_used << " lights, ";
-    if (sr.shadows_active) {
-      const ShadowOptions& so = o.demo.shadows;
-      nlohmann::json& sh = extra["shadows"];
-      sh["method"] = to_string(so.method);
-      sh["two_sided"] = so.two_sided;
-      sh["volumes_built"] = sr.shadows.volumes_built;
-      sh["volumes_reused"] = sr.shadows.volumes_reused;
-      sh["caps"] = sr.shadows.caps;
-      sh["volume_passes"] = sr.shadows.volume_passes;
-      sh["two_sided_passes_saved"] = sr.shadows.two_sided_saved;
-      sh["complexity"] = sr.shadows.complexity;
-      sh["volumes_reclassified"] = sr.shadows.volumes_reclassified;
-      sh["light_volumes"] = sr.shadows.light_volumes;
-      sh["prisms_skipped"] = sr.shadows.prisms_skipped;
-      sh["shad_zero"] = sr.shadows.shad_zero;
-      sh["shad_min"] = sr.shadows.shad_min;
-      sh["volumes_jittered"] = sr.shadows.volumes_jittered;
-      line << "shadows " << to_string(so.method) << " (" << sr.shadows.volumes_built << " volumes built, "
-           << sr.shadows.volumes_reused << " reused), ";
-    }
-    if (sr.specular_active) {
-      const SpecularOptions& so = o.demo.specular;
-      nlohmann::json& sp = extra["specular"];
-      sp["faces"] = sr.specular_faces;
-      sp["depth"] = so.depth;
-      sp["viewpoint"] = to_string(so.viewpoint);
-      sp["correction"] = to_string(so.correction);
-      sp["images"] = sr.specular.images;
-      sp["wholly_reflective"] = sr.specular.wholly_reflective;
-      sp["translucent_samples"] = sr.specular.translucent_samples;
-      nlohmann::json levels = nlohmann::json::array();
-      for (const SpecularLevelCount& l : sr.specular.levels)
-        levels.push_back({{"level", l.level},
-                          {"images", l.images},
-                          {"culled", l.culled},
-                          {"view_culled", l.view_culled},
-                          {"predicted", l.predicted}});
-      sp["levels"] = levels;
-      line << sr.specular.images << " specular images (" << sr.specular_faces << " faces, depth " << so.depth << "), ";
-    }
-    {
-      const RenderSettings& s = o.demo;
-      nlohmann::json& il = extra["illumination"];
-      il["lighting_model"] = to_string(s.lighting_model);
-      il["per_pixel"] = s.per_pixel_lighting();
-      il["frames"] = sr.frames;
-      il["soft_shadows"] = {{"samples", s.soft_samples},
-                            {"pattern", to_string(s.soft_pattern)},
-                            {"jitter", to_string(s.shadows.jitter)},
-                            {"radius", s.soft_radius}};
-      il["aa"] = {{"samples", s.aa_samples}, {"pattern", to_string(s.aa_pattern)}};
-      il["indirect"] = to_string(s.indirect);
-      il["exposure"] = sr.prepared.exposure;
-      il["exposure_auto"] = s.exposure < 0.0f;
-      if (s.indirect == IndirectTerm::Radiosity) {
-        il["radiosity"] = {{"patches", sr.radiosity.patches},
-                           {"shots", sr.radiosity.shots},
-                           {"unshot_fraction", sr.radiosity.unshot_fraction},
-                           {"apply", to_string(s.radiosity_apply)},
-                           {"patch_size", s.radiosity_patch},
-                           {"lights_left_out", sr.radiosity.lights_left_out},
-                           {"ambient", {sr.radiosity.ambient.r, sr.radiosity.ambient.g, sr.radiosity.ambient.b}},
-                           {"ms", sr.radiosity.ms}};
-        line << "radiosity " << sr.radiosity.patches << " patches " << sr.radiosity.shots << " shots, ";
-      }
-      if (sr.frames > 1) line << sr.frames << " frames accumulated, ";
-    }
+    extra.update(scene_stats_json(o.input, sr, o.demo, warnings));
+    line << "onyx render: " << o.input << ", " << scene_summary(sr, o.demo);
     if (sr.lights_ignored > 0)
       std::cerr << "onyx render: warning: " << sr.lights_ignored
                 << " lights beyond the lighting unit's 8 are ignored\n";
   } else {
+    extra["transparency"] = transparency_json(tr);
     line << "onyx render: ";
   }
-  if (transparent) {
-    nlohmann::json& t = extra["transparency"];
-    t["method"] = to_string(tr.method);
-    t["iterations"] = tr.iterations;
-    t["layers"] = tr.layers;
-    t["complete"] = tr.complete;
-    t["drawn_per_iteration"] = tr.drawn;
+  if (!scene || sr.transparent_meshes > 0)
     line << to_string(tr.method) << " " << tr.layers << " transparency layers"
          << (tr.complete ? "" : " (stopped at transparency.max_iterations)") << ", ";
-  }
-  if (scene && sr.shadows_active) {
-    // The generations measured (the lights lit with shadow volumes, light volumes apart) beside
-    // section 7.2's count (techniques/frame/frame_figures.hpp).
-    extra["shadows"]["generations"] = sr.shadows.generations;
-    extra["shadows"]["generations_predicted"] = shadow_generations_predicted(sr);
-  }
   line << write_outputs(out, ctx, o, ms, std::move(extra));
   say << line.str();
   if (!o.dump_passes.empty())

@@ -3,7 +3,7 @@
 down the layers, and code above pipeline/ must reach the pipeline only through its public API
 header, pipeline/api.hpp.
 
-    framebuffer <- raster <- pipeline <- {techniques, scenes, io} <- frame <- bench <- tools
+    framebuffer <- raster <- pipeline <- {techniques, scenes, io} <- frame <- bench <- {tools, python}
 
 (frame is techniques/frame/; tests/ and examples/ may include anything.) An include is checked
 against the layer of the file that contains it:
@@ -34,6 +34,7 @@ ALLOWED = {
     "frame": {"api", "techniques", "scenes", "io"},
     "bench": {"api", "techniques", "scenes", "io", "frame"},
     "tools": {"api", "techniques", "scenes", "io", "frame", "bench"},
+    "python": {"api", "techniques", "scenes", "io", "frame", "bench"},  # a face, as tools/
 }
 LOW = {"framebuffer", "raster", "pipeline"}
 FREE = ("tests/", "examples/")  # may include anything
@@ -62,7 +63,7 @@ def check_include(src_layer, inc):
             return None
         return f'"{inc}" skips the API: {src_layer}/ includes only {API} of the pipeline'
     if dst not in ALLOWED[src_layer]:
-        order = ["framebuffer", "raster", "pipeline", "techniques", "scenes", "io", "frame", "bench", "tools"]
+        order = ["framebuffer", "raster", "pipeline", "techniques", "scenes", "io", "frame", "bench", "tools", "python"]
         up = order.index(dst) > order.index(src_layer)
         how = "points up" if up else "goes sideways"
         return f'"{inc}" {how}: {src_layer} may include {", ".join(sorted(ALLOWED[src_layer]))} and itself'
