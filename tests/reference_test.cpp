@@ -667,7 +667,8 @@ std::vector<std::string> probe_values(const Setting& k) {
     }
     start = end + 1;
   }
-  for (const char* extra : {"1,2,3", "0", "3"}) out.push_back(extra);  // a point; small integers (seed: ">= 0")
+  for (const char* extra : {"1,2,3", "0,0,-1", "0", "3"})
+    out.push_back(extra);  // points; small integers (seed: ">= 0")
   return out;
 }
 
