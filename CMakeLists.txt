@@ -84,7 +84,15 @@ if(ONYX_BUILD_PEER)
   add_subdirectory(bench/peer)  # onyx and Mesa on the same command streams (onyx_peer)
 endif()
 add_subdirectory(tools)
-option(ONYX_BUILD_PYTHON "build the onyx Python module (python/; needs pybind11-dev, python3-dev, python3-numpy)" ON)
+# Not under the sanitizers: an ASan module cannot be loaded into Debian's Python (the ASan runtime
+# must come first in the process); the g++ suite tests the module.
+if(ONYX_SANITIZE OR ONYX_FUZZ)
+  set(ONYX_PYTHON_DEFAULT OFF)
+else()
+  set(ONYX_PYTHON_DEFAULT ON)
+endif()
+option(ONYX_BUILD_PYTHON "build the onyx Python module (python/; needs pybind11-dev, python3-dev, python3-numpy)"
+       ${ONYX_PYTHON_DEFAULT})
 if(ONYX_BUILD_PYTHON)
   add_subdirectory(python)
 endif()

@@ -143,8 +143,14 @@ if(ONYX_BUILD_VIEWER)
 endif()
 
 # onyx as a library: installed into a temporary prefix, examples/ built against it and run.
+# Under the sanitizers the examples are built with them too (the installed libraries need their runtime).
+if(ONYX_SANITIZE)
+  set(ONYX_EXAMPLES_FLAGS "-fsanitize=address,undefined -fno-sanitize-recover=undefined")
+else()
+  set(ONYX_EXAMPLES_FLAGS "")
+endif()
 add_test(NAME examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
-         ${CMAKE_CXX_COMPILER})
+         ${CMAKE_CXX_COMPILER} "${ONYX_EXAMPLES_FLAGS}")
 set_tests_properties(examples PROPERTIES TIMEOUT ${ONYX_TIMEOUT})
 
 # The Python module (python/): pytest against the command line's frames and buffers.

@@ -3,11 +3,12 @@
 # examples/ folder configured as an outside project against it (find_package(onyx)), built with
 # the compiler of this build, and run: their own tests (the peel technique's pixel-exact test, the
 # demo, a scene's passes), the installed onyx command and its bundled scenes.
-#   tests/examples_test.sh SOURCE_DIR BUILD_DIR CXX
+#   tests/examples_test.sh SOURCE_DIR BUILD_DIR CXX [CXXFLAGS]   (CXXFLAGS: the sanitizer build's)
 set -euo pipefail
 src=$1
 build=$2
 cxx=$3
+flags=${4:-}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "examples_test: FAIL: $*" >&2; exit 1; }
@@ -21,7 +22,7 @@ done
 "$dir/prefix/bin/onyx" scenes | grep -qx bathroom || fail "the installed onyx lists no bundled scenes"
 
 cmake -S "$src/examples" -B "$dir/examples" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" \
-      -DCMAKE_PREFIX_PATH="$dir/prefix" >"$dir/configure.log" 2>&1 || { cat "$dir/configure.log"; fail "configuring examples/"; }
+      -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_PREFIX_PATH="$dir/prefix" >"$dir/configure.log" 2>&1 || { cat "$dir/configure.log"; fail "configuring examples/"; }
 cmake --build "$dir/examples" -j 2 >"$dir/build.log" 2>&1 || { tail -40 "$dir/build.log"; fail "building examples/"; }
 (cd "$dir/examples" && ctest --output-on-failure) || fail "the examples' tests"
 json=$("$dir/examples/scene_passes" mirrors reflection.depth=2)
