@@ -12,6 +12,9 @@
 #include <cctype>
 #include <chrono>
 #include <cstring>
+#include <map>
+#include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -161,6 +164,13 @@ RenderSettings settings_of(const py::dict& d) {
 
 py::object json_to_py(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
+// The text a Python-started trace is written into, per Context (the stream must outlive the
+// recording; stop_trace hands the text back and forgets it).
+std::map<const Context*, std::unique_ptr<std::ostringstream>>& traces() {
+  static std::map<const Context*, std::unique_ptr<std::ostringstream>> t;
+  return t;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(onyx, m) {
@@ -304,6 +314,13 @@ PYBIND11_MODULE(onyx, m) {
       .def("front_face_ccw", &Context::front_face_ccw)
       .def("clip_plane", [](Context& c, int i, const Vec& p) { c.clip_plane(i, vec4(p, "clip_plane")); })
       .def("clip_plane_enable", &Context::clip_plane_enable)
+      .def("image_transform", [](Context& c, const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+        if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) throw Error("image_transform: expected a 3x3 matrix");
+        glm::dmat3 h;
+        for (int r = 0; r < 3; ++r)
+          for (int col = 0; col < 3; ++col) h[col][r] = a.at(r, col);
+        c.image_transform(h);
+      }, "the named extension image_transform (section 3.2): a 3x3 projective map of window coordinates")
       // colour, normals, lighting
       .def("color", [](Context& c, const Vec& v) { c.color(vec4(v, "color")); })
       .def("normal", [](Context& c, const Vec& v) { c.normal(vec3(v, "normal")); })
@@ -373,6 +390,40 @@ PYBIND11_MODULE(onyx, m) {
       .def("draw_buffer", &Context::draw_buffer)
       .def("read_buffer", &Context::read_buffer)
       .def("fragment_depth_color", &Context::fragment_depth_color)
+      .def("draw_pixels", [](Context& c, const py::array& a) {
+        // An H x W x 4 array, rows top to bottom: uint8 for RGBA8 buffers, float32 for RGBA32F.
+        if (a.ndim() != 3 || a.shape(2) != 4) throw Error("draw_pixels: expected an H x W x 4 array");
+        ColorImage img;
+        img.width = static_cast<int>(a.shape(1));
+        img.height = static_cast<int>(a.shape(0));
+        img.format = c.config().color_format;
+        const size_t row = static_cast<size_t>(img.width) * 4;
+        if (img.format == ColorFormat::RGBA8) {
+          const auto u = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>::ensure(a);
+          img.rgba8.resize(row * img.height);
+          for (int y = 0; y < img.height; ++y)
+            std::memcpy(&img.rgba8[static_cast<size_t>(y) * row], u.data(img.height - 1 - y, 0, 0), row);
+        } else {
+          const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+          img.rgba32f.resize(row * img.height);
+          for (int y = 0; y < img.height; ++y)
+            std::memcpy(&img.rgba32f[static_cast<size_t>(y) * row], f.data(img.height - 1 - y, 0, 0), row * sizeof(float));
+        }
+        c.draw_pixels(img);
+      })
+      // the named extension fragment_capture: every fragment that passes, as a list of dicts
+      .def("begin_fragment_capture", &Context::begin_fragment_capture)
+      .def("end_fragment_capture", [](Context& c) {
+        py::list out;
+        for (const CapturedFragment& f : c.end_fragment_capture())
+          out.append(py::dict(py::arg("x") = f.x, py::arg("y") = f.y, py::arg("depth") = f.depth,
+                              py::arg("depth_raw") = f.depth_raw,
+                              py::arg("color") = std::array<float, 4>{f.color.r, f.color.g, f.color.b, f.color.a},
+                              py::arg("draw") = f.draw, py::arg("primitive") = f.primitive,
+                              py::arg("front_facing") = f.front_facing));
+        return out;
+      })
+      .def("capturing_fragments", &Context::capturing_fragments)
       // clears and the accumulation buffer
       .def("clear_color", [](Context& c, const Vec& v) { c.clear_color(vec4(v, "clear_color")); })
       .def("clear_depth", &Context::clear_depth)
@@ -416,6 +467,21 @@ PYBIND11_MODULE(onyx, m) {
         return d;
       })
       .def("reset_stats", &Context::reset_stats)
+      // the trace (docs/trace.md): the calls from here on, as text, until stop_trace returns it
+      .def("start_trace", [](Context& c) {
+        auto* text = new std::ostringstream;
+        traces()[&c].reset(text);
+        c.start_trace(*text);
+      })
+      .def("stop_trace", [](Context& c) {
+        auto it = traces().find(&c);
+        if (it == traces().end()) throw Error("stop_trace: no trace was started on this Context");
+        c.stop_trace();
+        const std::string text = it->second->str();
+        traces().erase(it);
+        return text;
+      })
+      .def("tracing", &Context::tracing)
       // readback: rows top to bottom
       .def("read_color", [](Context& c, int i) { return color_array(c.read_color(i)); }, py::arg("buffer") = 0)
       .def("read_depth", [](Context& c, int i) {

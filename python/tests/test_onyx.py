@@ -102,6 +102,28 @@ def test_draws_from_numpy_arrays_and_the_z_and_stencil_units():
     assert ctx.color_hash() == ctx.color_hash(0)
 
 
+def test_fragment_capture_trace_and_draw_pixels():
+    ctx = onyx.Context(width=16, height=16, tile_size=8, threads=1)
+    ctx.matrix_mode(onyx.MatrixMode.projection)
+    ctx.ortho(0, 16, 0, 16, -1, 1)
+    ctx.matrix_mode(onyx.MatrixMode.modelview)
+    ctx.start_trace()
+    ctx.begin_fragment_capture()
+    ctx.color([0, 1, 0, 1])
+    ctx.draw_triangles(np.array([[0, 0, 0], [4, 0, 0], [4, 4, 0], [0, 4, 0]], dtype=np.float32), indices=[0, 1, 2, 0, 2, 3])
+    frags = ctx.end_fragment_capture()
+    text = ctx.stop_trace()
+    assert len(frags) == 16 and {(f["x"], f["y"]) for f in frags} == {(x, y) for x in range(4) for y in range(4)}
+    assert "draw_triangles" in text and "begin_fragment_capture" in text
+    with pytest.raises(onyx.Error, match="stop_trace"):
+        ctx.stop_trace()
+    # draw_pixels writes an image (rows top to bottom) that read_color gives back.
+    img = np.zeros((16, 16, 4), dtype=np.uint8)
+    img[0, 0] = (10, 20, 30, 255)  # the top left
+    ctx.draw_pixels(img)
+    assert tuple(ctx.read_color(0)[0, 0]) == (10, 20, 30, 255)
+
+
 def test_errors_are_onyx_errors_naming_the_call():
     ctx = onyx.Context(width=16, height=16, depth_buffers=2, stencil_bits=0)
     with pytest.raises(onyx.Error, match="depth_function"):
