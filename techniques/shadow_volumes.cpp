@@ -183,17 +183,21 @@ ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light,
         }
       }
       for (int k = 0; k < 3; ++k) side(p[k], p[(k + 1) % 3]);
-      push(v.light_cap, p[0], p[1], p[2]);
+      push(v.near_cap, p[0], p[1], p[2]);
       push(v.dark_cap, extrude(light, p[0], extrusion), extrude(light, p[2], extrusion),
            extrude(light, p[1], extrusion));
       push(v.dark_cap_origin, p[0], p[2], p[1]);
-    } else if (facing[t] > 0) {
-      push(v.light_cap, p[0], p[1], p[2]);
-    } else {
-      // The dark side, extruded: it faces away from the light, outward at the far end.
+    } else if (facing[t] < 0) {
+      // The dark side, extruded: it faces away from the light, outward at the far end. At its own
+      // place, turned towards the light, it is the near cap: the volume is what lies behind the
+      // dark side (bounded by the silhouette's sides like the light-facing side would be), so a
+      // lit face of the caster never ties in depth with a cap (a tie shadows it or not by the
+      // rounding of two transforms: stripes, where z-fail counts a specular image's shadows). The
+      // dark faces it ties with get no light from it anyway.
       push(v.dark_cap, extrude(light, p[0], extrusion), extrude(light, p[1], extrusion),
            extrude(light, p[2], extrusion));
       push(v.dark_cap_origin, p[0], p[1], p[2]);
+      push(v.near_cap, p[0], p[2], p[1]);
     }
   }
   if (!v.every_face) {
@@ -225,7 +229,7 @@ ShadowVolume build_shadow_volume(const ShadowCaster& c, const glm::dvec4& light,
 ShadowVolume transform_shadow_volume(const ShadowVolume& v, const glm::dmat4& m) {
   ShadowVolume out = v;
   const bool flip = glm::determinant(glm::dmat3(m)) < 0.0;
-  for (std::vector<glm::vec3>* list : {&out.sides, &out.light_cap, &out.dark_cap, &out.pyramid, &out.sides_origin,
+  for (std::vector<glm::vec3>* list : {&out.sides, &out.near_cap, &out.dark_cap, &out.pyramid, &out.sides_origin,
                                        &out.dark_cap_origin, &out.pyramid_origin}) {
     for (glm::vec3& p : *list) p = glm::vec3(glm::dvec3(m * glm::dvec4(glm::dvec3(p), 1.0)));
     if (flip)  // a mirror turns the winding round: keep the faces outward
@@ -698,7 +702,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     for (const ShadowVolume* v : volumes[l]) {
       lists.push_back(&v->sides);
       if (zfail) {
-        lists.push_back(&v->light_cap);
+        lists.push_back(&v->near_cap);
         lists.push_back(&v->dark_cap);
       }
     }
@@ -769,7 +773,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     for (const ShadowVolume& v : moved) all.push_back(&v);
     for (const ShadowVolume* v : all) {
       lists.push_back(&v->sides);
-      lists.push_back(&v->light_cap);
+      lists.push_back(&v->near_cap);
       lists.push_back(&v->dark_cap);
     }
     count(lists, true, false, CompareFunc::Less, "zfail " + name);

@@ -110,7 +110,9 @@ ShadowCaster make_shadow_caster(std::string name, std::vector<glm::dvec3> positi
 
 struct ShadowVolume {
   std::vector<glm::vec3> sides;  // triangles, three vertices each
-  std::vector<glm::vec3> light_cap;
+  // The near cap: a closed caster's dark-side triangles turned towards the light (the volume is
+  // what lies behind the dark side), an every-face prism's triangle itself. z-fail draws it.
+  std::vector<glm::vec3> near_cap;
   std::vector<glm::vec3> dark_cap;
   std::vector<glm::vec3> pyramid;  // the sides with their near vertices at the light, and the dark cap
   bool every_face = false;

@@ -8,6 +8,9 @@
 // two-sided extension saves, and tile/thread invariance.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <map>
+
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -463,7 +466,7 @@ TEST(ShadowVolumes, AReclassifiedVolumeEqualsARebuiltOne) {
     return out;
   };
   EXPECT_EQ(quads(moved.sides), quads(rebuilt.sides));
-  EXPECT_EQ(canon(moved.light_cap), canon(rebuilt.light_cap));
+  EXPECT_EQ(canon(moved.near_cap), canon(rebuilt.near_cap));
   EXPECT_EQ(canon(moved.dark_cap), canon(rebuilt.dark_cap));
   EXPECT_EQ(moved.silhouette_edges, rebuilt.silhouette_edges);
   EXPECT_FALSE(rebuilt.sides.empty());
@@ -754,6 +757,52 @@ TEST(ShadowVolumes, AMirrorsWallIsCutToTheFrontOfTheFace) {
   }
   // Nothing in front: nothing left.
   EXPECT_TRUE(clip_caster(casters[0], glm::dvec4(0, 0, 1, -10)).indices.empty());
+}
+
+// A closed caster's volume is what lies behind its dark side: the near cap is made of the dark
+// triangles turned towards the light, never a light-facing one (a lit face tying in depth with a
+// cap is shadowed or not by rounding: stripes under z-fail), and sides, near and far caps close
+// the volume (every edge used twice, once each way).
+TEST(ShadowVolumes, AClosedCastersNearCapIsItsDarkSideAndTheVolumeIsClosed) {
+  const Object box = test::box({0.3f, 0.5f, -0.2f}, {0.4f, 0.5f, 0.3f}, {1, 1, 1, 1});
+  std::vector<glm::dvec3> p(box.positions.begin(), box.positions.end());
+  const ShadowCaster c = make_shadow_caster("box", p, box.indices);
+  ASSERT_TRUE(c.closed_manifold);
+  for (const glm::dvec4& light : {glm::dvec4(2.0, 3.0, 1.5, 1.0), glm::dvec4(-0.3, 1.0, 0.2, 0.0)}) {
+    const ShadowVolume v = build_shadow_volume(c, light, 50.0);
+    ASSERT_FALSE(v.every_face);
+    ASSERT_FALSE(v.near_cap.empty());
+    for (size_t i = 0; i + 2 < v.near_cap.size(); i += 3) {
+      const glm::dvec3 a(v.near_cap[i]), b(v.near_cap[i + 1]), cc(v.near_cap[i + 2]);
+      const glm::dvec3 centre = (a + b + cc) / 3.0;
+      const glm::dvec3 to_light = light.w != 0.0 ? glm::dvec3(light) / light.w - centre : glm::dvec3(light);
+      // Turned towards the light (the volume's outside)...
+      EXPECT_GT(glm::dot(glm::cross(b - a, cc - a), to_light), 0.0) << "near cap triangle " << i / 3;
+      // ... and a caster triangle facing away from it: the dark side, never a lit face.
+      bool dark = false, found = false;
+      for (size_t t = 0; t + 2 < c.indices.size(); t += 3) {
+        const glm::dvec3 q0 = c.positions[c.indices[t]], q1 = c.positions[c.indices[t + 1]],
+                         q2 = c.positions[c.indices[t + 2]];
+        auto has = [&](const glm::dvec3& x) { return x == a || x == b || x == cc; };
+        if (!has(q0) || !has(q1) || !has(q2)) continue;
+        found = true;
+        dark = glm::dot(glm::cross(q1 - q0, q2 - q0), to_light) < 0.0;
+      }
+      EXPECT_TRUE(found && dark) << "near cap triangle " << i / 3 << " is not a dark-side triangle of the caster";
+    }
+    std::map<std::pair<std::array<float, 3>, std::array<float, 3>>, int> directed;
+    auto key = [](const glm::vec3& q) { return std::array<float, 3>{q.x, q.y, q.z}; };
+    for (const std::vector<glm::vec3>* list : {&v.sides, &v.near_cap, &v.dark_cap})
+      for (size_t i = 0; i + 2 < list->size(); i += 3)
+        for (int k = 0; k < 3; ++k) {
+          const glm::vec3 &from = (*list)[i + k], &to = (*list)[i + (k + 1) % 3];
+          if (key(from) != key(to)) ++directed[{key(from), key(to)}];
+        }
+    for (const auto& [edge, n] : directed) {
+      EXPECT_EQ(n, 1) << "an edge used twice the same way";
+      EXPECT_EQ(directed.count({edge.second, edge.first}), 1u) << "an edge without its reverse: the volume is open";
+    }
+  }
 }
 
 }  // namespace
