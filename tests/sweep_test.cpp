@@ -17,8 +17,10 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/studies/sweep.hpp"
+#include "bench/studies/sweep_shard.hpp"
 #include "framebuffer/error.hpp"
 #include "io/image_io.hpp"
+#include "io/output_file.hpp"
 #include "pipeline/context.hpp"
 #include "scenes/bundled.hpp"
 #include "scenes/gltf_loader.hpp"
@@ -281,6 +283,182 @@ TEST(Sweep, BadInputIsRefusedBeforeRendering) {
   EXPECT_THROW(run_sweep(o, count), Error);
   EXPECT_EQ(rendered, 0);
   EXPECT_FALSE(std::filesystem::exists((dir / "r.csv")));
+}
+
+// ---- sharded sweeps (bench/studies/sweep_shard.hpp) ----
+
+// The message of the onyx::Error that f throws ("" when it throws none).
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The CSV's cells without the timing columns (ms_median, ms_min and the Pareto front, which
+// follows the timings).
+std::vector<std::vector<std::string>> untimed_cells(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(slurp(path));
+  std::vector<bool> keep;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream l(line);
+    for (std::string cell; std::getline(l, cell, ',');) cells.push_back(cell);
+    if (keep.empty())
+      for (const std::string& c : cells) keep.push_back(c != "ms_median" && c != "ms_min" && c != "pareto");
+    std::vector<std::string> kept;
+    for (size_t i = 0; i < cells.size(); ++i)
+      if (i < keep.size() && keep[i]) kept.push_back(cells[i]);
+    rows.push_back(kept);
+  }
+  return rows;
+}
+
+// mirrors over 6 combinations against the depth-4 image.
+SweepOptions shardable_sweep(const std::filesystem::path& dir, const std::string& csv) {
+  SweepOptions o = small_sweep(
+      "mirrors", dir, csv, {parse_sweep_axis("reflection.depth=0,1,2"), parse_sweep_axis("shadows.two_sided=off,on")});
+  o.reference = reference_image(dir);
+  o.reference_ms = 1000.0;
+  return o;
+}
+
+// Shard k of n of `o` rendered and written as dir/part-k.json.
+std::string write_part(SweepOptions o, const std::filesystem::path& dir, int k, int n) {
+  o.shard = k;
+  o.shards = n;
+  o.out_csv.clear();
+  const SweepResult r = run_sweep(o);
+  const std::string path = (dir / ("part-" + std::to_string(k) + ".json")).string();
+  OutputFiles out;
+  write_sweep_part(out, path, o, r, 1.0);
+  out.commit();
+  return path;
+}
+
+TEST(SweepShard, KOfNParses) {
+  const SweepShard s = parse_sweep_shard("2/3");
+  EXPECT_EQ(s.index, 2);
+  EXPECT_EQ(s.count, 3);
+  EXPECT_EQ(parse_sweep_shard("1/1").count, 1);
+  EXPECT_NE(error_of([] { parse_sweep_shard("0/3"); }).find("K must be 1..3"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_sweep_shard("4/3"); }).find("K must be 1..3"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_sweep_shard("1/0"); }).find("N must be"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_sweep_shard("3"); }).find("expected K/N"), std::string::npos);
+  for (const char* bad : {"a/3", "1/", "/3", "-1/3", "1/3x", "1.5/3", "1/99999999"})
+    EXPECT_NE(error_of([&] { parse_sweep_shard(bad); }).find(std::string("--shard '") + bad + "'"), std::string::npos)
+        << bad;
+}
+
+TEST(SweepShard, ShardsSplitTheCombinationsByIndex) {
+  EXPECT_EQ(shard_combinations(7, 1, 3), (std::vector<size_t>{0, 3, 6}));
+  EXPECT_EQ(shard_combinations(7, 3, 3), (std::vector<size_t>{2, 5}));
+  EXPECT_EQ(shard_combinations(3, 0, 0), (std::vector<size_t>{0, 1, 2}));
+  // Every combination in exactly one shard.
+  for (int n = 1; n <= 5; ++n) {
+    std::vector<int> seen(11, 0);
+    for (int k = 1; k <= n; ++k)
+      for (const size_t c : shard_combinations(11, k, n)) ++seen[c];
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), 11) << n;
+  }
+}
+
+TEST(SweepShard, BadShardsAreRefusedBeforeRendering) {
+  const auto dir = scratch();
+  SweepOptions o = shardable_sweep(dir, "r.csv");
+  int rendered = 0;
+  auto count = [&](int, int, const std::string&) { ++rendered; };
+  o.shard = 4, o.shards = 3;
+  EXPECT_NE(error_of([&] { run_sweep(o, count); }).find("--shard 4/3"), std::string::npos);
+  o.shard = 0, o.shards = 3;
+  EXPECT_NE(error_of([&] { run_sweep(o, count); }).find("1 <= K <= N"), std::string::npos);
+  o.shard = 1, o.shards = 7;  // 6 combinations
+  EXPECT_NE(error_of([&] { run_sweep(o, count); }).find("would leave a shard empty"), std::string::npos);
+  o.shards = 3;
+  o.reference.clear();
+  o.reference_spp = 1;
+  EXPECT_NE(error_of([&] { run_sweep(o, count); }).find("once per shard"), std::string::npos);
+  EXPECT_EQ(rendered, 0);
+}
+
+// Three shards merged: the outputs of the unsharded sweep but for the timings.
+TEST(SweepShard, MergedShardsAreTheUnshardedSweep) {
+  const auto dir = scratch();
+  SweepOptions whole = shardable_sweep(dir, "whole.csv");
+  write_sweep_outputs(whole, run_sweep(whole));
+  std::vector<std::string> parts;
+  for (int k : {3, 1, 2}) parts.push_back(write_part(whole, dir, k, 3));  // any order
+  const nlohmann::json part = nlohmann::json::parse(slurp(parts[1]));
+  EXPECT_EQ(part["format"], "onyx-sweep-part");
+  EXPECT_EQ(part["rows"].size(), 2u);  // combinations 0 and 3
+  EXPECT_EQ(part["rows"][1]["combination"], 3);
+  MergedSweep m = merge_sweep_parts(parts);
+  EXPECT_EQ(m.shards, 3);
+  ASSERT_EQ(m.result.rows.size(), 6u);
+  m.options.out_csv = (dir / "merged.csv").string();
+  EXPECT_EQ(write_sweep_outputs(m.options, m.result).size(), 4u);
+  const auto a = untimed_cells((dir / "whole.csv").string()), b = untimed_cells((dir / "merged.csv").string());
+  EXPECT_EQ(a.size(), 7u);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(slurp((dir / "whole_passes.json").string()), slurp((dir / "merged_passes.json").string()));
+  // The report: the same settings, reference and table (times aside) in the same order.
+  const std::string md = slurp((dir / "merged.md").string());
+  EXPECT_NE(md.find("6 combinations"), std::string::npos);
+  EXPECT_NE(md.find("Errors are against `" + whole.reference + "`"), std::string::npos);
+  EXPECT_NE(md.find("![time against error](merged_time_error.png)"), std::string::npos);
+}
+
+TEST(SweepShard, MergeRefusesMixedDuplicatedAndMissingParts) {
+  const auto dir = scratch();
+  const SweepOptions o = shardable_sweep(dir, "r.csv");
+  const std::string p1 = write_part(o, dir, 1, 3), p2 = write_part(o, dir, 2, 3), p3 = write_part(o, dir, 3, 3);
+  EXPECT_EQ(merge_sweep_parts({p1, p2, p3}).result.rows.size(), 6u);
+  // A missing shard and two missing shards, named.
+  EXPECT_NE(error_of([&] { merge_sweep_parts({p1, p3}); }).find("shard 2/3 is missing"), std::string::npos);
+  EXPECT_NE(error_of([&] { merge_sweep_parts({p2}); }).find("shards 1/3, 3/3 are missing"), std::string::npos);
+  // A duplicate names both files.
+  const std::string copy = (dir / "copy.json").string();
+  std::filesystem::copy_file(p2, copy);
+  const std::string dup = error_of([&] { merge_sweep_parts({p1, p2, copy, p3}); });
+  EXPECT_NE(dup.find("shard 2/3 is given twice"), std::string::npos) << dup;
+  EXPECT_NE(dup.find(copy), std::string::npos) << dup;
+  // A part of another sweep (other base settings), named with the field that differs.
+  std::filesystem::create_directories(dir / "other");
+  SweepOptions other = o;
+  other.sets = {{"lighting.per_pixel", "on"}};
+  const std::string q2 = write_part(other, dir / "other", 2, 3);
+  const std::string mixed = error_of([&] { merge_sweep_parts({p1, q2, p3}); });
+  EXPECT_NE(mixed.find("parts of different sweeps"), std::string::npos) << mixed;
+  EXPECT_NE(mixed.find("settings"), std::string::npos) << mixed;
+  EXPECT_NE(mixed.find(q2), std::string::npos) << mixed;
+  // Another reference image: its hash differs.
+  SweepOptions other_ref = o;
+  other_ref.reference = (dir / "other" / "ref.png").string();
+  {
+    Context ctx(small());
+    ctx.clear(kClearColor);
+    write_color_image(other_ref.reference, ctx.read_color(0));
+  }
+  EXPECT_NE(error_of([&] {
+              merge_sweep_parts({p1, write_part(other_ref, dir / "other", 2, 3), p3});
+            }).find("reference differ"),
+            std::string::npos);
+  // The same sweep cut into another number of shards.
+  const std::string n2 = write_part(o, dir / "other", 1, 2);
+  EXPECT_NE(error_of([&] { merge_sweep_parts({p1, n2}); }).find("one number of shards"), std::string::npos);
+  // Not a part at all, and no part.
+  EXPECT_NE(error_of([&] { merge_sweep_parts({p1, o.reference}); }).find("is not a sweep part"), std::string::npos);
+  EXPECT_NE(error_of([&] { merge_sweep_parts({}); }).find("no parts"), std::string::npos);
+  // A part whose rows were edited into another shard's.
+  nlohmann::json j = nlohmann::json::parse(slurp(p3));
+  j["rows"][0]["combination"] = 0;
+  const std::string edited = (dir / "edited.json").string();
+  std::ofstream(edited) << j.dump();
+  EXPECT_NE(error_of([&] { merge_sweep_parts({p1, p2, edited}); }).find("not shard 3/3's"), std::string::npos);
 }
 
 }  // namespace

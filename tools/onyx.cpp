@@ -19,6 +19,7 @@
 
 #include "bench/reference/reference.hpp"
 #include "bench/studies/sweep.hpp"
+#include "bench/studies/sweep_shard.hpp"
 #include "io/cli.hpp"
 #include "io/image_compare.hpp"
 #include "io/image_io.hpp"
@@ -65,7 +66,13 @@ commands:
             writes the CSV (passes by kind, median ms, error against the reference),
             RESULTS.md (a report), the figure descriptions RESULTS_time_error.json (time
             against RMSE, the Pareto front marked) and, when reflection.depth is swept,
-            RESULTS_passes.json, which bench/studies/plot.py draws as .svg and .png
+            RESULTS_passes.json, which bench/studies/plot.py draws as .svg and .png;
+            --shard K/N (1 <= K <= N, with --reference) renders every N-th combination from the
+            K-th and writes a part, --out PART.json, stamped with the sweep's identity (scene and
+            reference file hashes, grid, settings, hardware, version); onyx sweep merge PART...
+            --out RESULTS.csv checks that the parts are every shard of one sweep once (naming a
+            mixed, duplicated or missing part) and writes what the unsharded sweep writes
+            (bench/cluster/: over Slurm job arrays or GNU parallel)
   reference render a glTF scene with the reference ray tracer (bench/reference, Embree): the same
             camera, lights, materials and local model, exact visibility and optics, none of the
             frame's approximations (reflection.depth: reference.depth=auto), as the ground
@@ -626,7 +633,37 @@ int compare(int argc, char** argv) {
   return 0;
 }
 
+// onyx sweep merge PART... --out RESULTS.csv: the parts of a sharded sweep, checked, as one.
+int sweep_merge(int argc, char** argv) {
+  std::vector<std::string> parts;
+  std::string out_csv;
+  for (cli::ArgReader a("onyx", argc, argv, 3); a.next();) {
+    if (a.is("--out")) out_csv = a.value();
+    else if (a.is_help()) {
+      print_usage(std::cout);
+      return 0;
+    } else if (a.positional()) parts.push_back(a.arg());
+    else a.unknown("sweep merge");
+  }
+  if (parts.empty()) usage_error("sweep merge needs the parts: onyx sweep merge PART.json... --out RESULTS.csv");
+  if (out_csv.empty() || !cli::has_extension(out_csv, {".csv"})) usage_error("sweep merge needs --out FILE.csv");
+  OutputFiles out;
+  out.declare(out_csv, "--out");
+  MergedSweep m = merge_sweep_parts(parts);
+  m.options.out_csv = out_csv;
+  const std::vector<std::string> written = write_sweep_outputs(out, m.options, m.result);
+  out.commit();
+  for (const std::string& w : sweep_warnings(m.options, m.result))
+    std::cerr << "onyx sweep merge: warning: " << w << "\n";
+  std::cout << "onyx sweep merge: " << m.options.scene << ", " << m.result.rows.size() << " combinations from "
+            << m.shards << " shards, wrote";
+  for (const std::string& w : written) std::cout << " " << w;
+  std::cout << "\n";
+  return 0;
+}
+
 int sweep(int argc, char** argv) {
+  if (argc > 2 && std::string(argv[2]) == "merge") return sweep_merge(argc, argv);
   SweepOptions so;
   std::vector<char*> rest{argv[0], argv[1]};
   for (cli::ArgReader a("onyx", argc, argv, 2, {"--grid", "--set"}); a.next();) {
@@ -646,7 +683,15 @@ int sweep(int argc, char** argv) {
       so.reference_ms = a.double_value(0.0, std::numeric_limits<double>::infinity());
       if (!(so.reference_ms > 0.0)) usage_error("--reference-ms: expected a time > 0");
     } else if (a.is("--out")) so.out_csv = a.value();
-    else if (a.is("--set")) {
+    else if (a.is("--shard")) {
+      try {
+        const SweepShard shard = parse_sweep_shard(a.value());
+        so.shard = shard.index;
+        so.shards = shard.count;
+      } catch (const Error& e) {
+        usage_error(e.what());
+      }
+    } else if (a.is("--set")) {
       const auto [k, v] = a.key_value();
       add_setting(so.sets, k, v);
     } else rest.push_back(argv[a.index()]);  // render's options, parsed below
@@ -662,7 +707,17 @@ int sweep(int argc, char** argv) {
   check_settings_read(grid_keys, kReadByScenes, o.strict, "onyx sweep");
   if (o.input.empty()) usage_error("sweep needs a scene: onyx sweep SCENE --grid KEY=V1,V2 --out RESULTS.csv");
   if (so.grid.empty()) usage_error("sweep needs at least one --grid KEY=V1,V2,...");
-  if (so.out_csv.empty() || !cli::has_extension(so.out_csv, {".csv"})) usage_error("sweep needs --out FILE.csv");
+  const bool part = so.shards > 0;
+  if (part) {
+    if (so.out_csv.empty() || !cli::has_extension(so.out_csv, {".json"}))
+      usage_error("sweep --shard K/N writes a part: --out PART.json (onyx sweep merge makes the CSV)");
+    if (so.reference.empty())
+      usage_error(
+          "sweep --shard needs --reference REF.exr: render the reference once (onyx reference SCENE --out "
+          "REF.exr), not once per shard");
+  } else if (so.out_csv.empty() || !cli::has_extension(so.out_csv, {".csv"})) {
+    usage_error("sweep needs --out FILE.csv");
+  }
   if (so.reference_ms > 0.0 && so.reference.empty()) usage_error("--reference-ms needs --reference");
   if (so.reference_spp > 0 && !so.reference.empty()) usage_error("give --reference or --reference-spp, not both");
   so.scene = o.input;
@@ -678,8 +733,19 @@ int sweep(int argc, char** argv) {
   OutputFiles out;
   out.declare(so.out_csv, "--out");
   cli::Progress progress("onyx sweep", "");
+  const std::string part_path = part ? so.out_csv : "";
+  if (part) so.out_csv.clear();  // run_sweep checks a CSV's path; the part is declared above
+  const auto t0 = std::chrono::steady_clock::now();
   const SweepResult r =
       run_sweep(so, [&progress](int done, int total, const std::string& label) { progress(label, done, total); });
+  if (part) {
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    write_sweep_part(out, part_path, so, r, ms);
+    out.commit();
+    std::cout << "onyx sweep: " << so.scene << ", shard " << so.shard << "/" << so.shards << ": " << r.rows.size()
+              << " combinations x " << so.repeat << " runs, wrote " << part_path << "\n";
+    return 0;
+  }
   const std::vector<std::string> written = write_sweep_outputs(out, so, r);
   out.commit();
   for (const std::string& w : sweep_warnings(so, r)) std::cerr << "onyx sweep: warning: " << w << "\n";

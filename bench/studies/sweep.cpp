@@ -87,6 +87,40 @@ SweepAxis parse_sweep_axis(const std::string& text) {
   return a;
 }
 
+size_t sweep_combinations(const std::vector<SweepAxis>& grid) {
+  size_t combos = 1;
+  for (const SweepAxis& a : grid) combos *= a.values.size();
+  return combos;
+}
+
+std::vector<size_t> shard_combinations(size_t combos, int shard, int shards) {
+  const size_t first = shards > 0 ? static_cast<size_t>(shard - 1) : 0;
+  const size_t step = shards > 0 ? static_cast<size_t>(shards) : 1;
+  std::vector<size_t> cs;
+  for (size_t c = first; c < combos; c += step) cs.push_back(c);
+  return cs;
+}
+
+std::vector<std::string> combination_values(const std::vector<SweepAxis>& grid, size_t c) {
+  std::vector<std::string> values(grid.size());
+  for (size_t i = grid.size(); i-- > 0;) {  // the last axis varies fastest
+    values[i] = grid[i].values[c % grid[i].values.size()];
+    c /= grid[i].values.size();
+  }
+  return values;
+}
+
+void mark_pareto(std::vector<SweepRow>& rows) {
+  // No other row is at least as fast and as accurate, and better in one.
+  for (SweepRow& a : rows) {
+    if (!a.compared) continue;
+    a.pareto = std::none_of(rows.begin(), rows.end(), [&](const SweepRow& b) {
+      return &a != &b && b.ms_median <= a.ms_median && b.error.rmse <= a.error.rmse &&
+             (b.ms_median < a.ms_median || b.error.rmse < a.error.rmse);
+    });
+  }
+}
+
 SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int, const std::string&)>& progress) {
   if (opt.repeat < 1 || opt.repeat > 100)
     throw Error("sweep: --repeat " + std::to_string(opt.repeat) + " is outside 1..100");
@@ -115,6 +149,21 @@ SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int
                 std::to_string(kMaxReferenceSpp));
   if (opt.reference_spp > 0 && !opt.reference.empty())
     throw Error("sweep: give --reference or --reference-spp, not both");
+  const size_t combos = sweep_combinations(opt.grid);
+  if (combos > 10000) throw Error("sweep: " + std::to_string(combos) + " combinations; at most 10000");
+  if (opt.shards != 0 || opt.shard != 0) {
+    if (opt.shards < 1 || opt.shard < 1 || opt.shard > opt.shards)
+      throw Error("sweep: --shard " + std::to_string(opt.shard) + "/" + std::to_string(opt.shards) +
+                  ": expected K/N with 1 <= K <= N");
+    if (static_cast<size_t>(opt.shards) > combos)
+      throw Error("sweep: --shard " + std::to_string(opt.shard) + "/" + std::to_string(opt.shards) + ": " +
+                  std::to_string(opt.shards) + " shards of " + std::to_string(combos) +
+                  " combinations would leave a shard empty (give N <= " + std::to_string(combos) + ")");
+    if (opt.reference_spp > 0)
+      throw Error(
+          "sweep: --shard with --reference-spp would render the reference once per shard; render it once "
+          "(onyx reference SCENE --out REF.exr --spp N) and give --reference REF.exr");
+  }
   RgbImage reference;
   if (!opt.reference.empty()) {
     reference = read_rgb_image(opt.reference);
@@ -156,21 +205,14 @@ SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int
     }
   }
   const bool compare = !reference.rgb.empty();
-  size_t combos = 1;
-  for (const SweepAxis& a : opt.grid) combos *= a.values.size();
-  if (combos > 10000) throw Error("sweep: " + std::to_string(combos) + " combinations; at most 10000");
-  const int total = static_cast<int>(combos) * opt.repeat;
+  const std::vector<size_t> mine = shard_combinations(combos, opt.shard, opt.shards);
+  const int total = static_cast<int>(mine.size()) * opt.repeat;
   int done = 0;
-  for (size_t c = 0; c < combos; ++c) {
+  for (const size_t c : mine) {
     SweepRow row;
+    row.combination = c;
     RenderSettings s = base;
-    size_t rest = c;
-    row.values.resize(opt.grid.size());
-    for (size_t i = opt.grid.size(); i-- > 0;) {  // the last axis varies fastest
-      const SweepAxis& a = opt.grid[i];
-      row.values[i] = a.values[rest % a.values.size()];
-      rest /= a.values.size();
-    }
+    row.values = combination_values(opt.grid, c);
     for (size_t i = 0; i < opt.grid.size(); ++i) apply_setting(s, opt.grid[i].key, row.values[i]);
     const std::string label = label_of(opt.grid, row.values);
     std::vector<double> ms;
@@ -206,15 +248,7 @@ SweepResult run_sweep(const SweepOptions& opt, const std::function<void(int, int
     row.ms_median = ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
     result.rows.push_back(std::move(row));
   }
-  // The Pareto front of time against error: no other row is at least as fast and as accurate,
-  // and better in one.
-  for (SweepRow& a : result.rows) {
-    if (!a.compared) continue;
-    a.pareto = std::none_of(result.rows.begin(), result.rows.end(), [&](const SweepRow& b) {
-      return &a != &b && b.ms_median <= a.ms_median && b.error.rmse <= a.error.rmse &&
-             (b.ms_median < a.ms_median || b.error.rmse < a.error.rmse);
-    });
-  }
+  mark_pareto(result.rows);
   return result;
 }
 

@@ -40,10 +40,15 @@ struct SweepOptions {
   // a swept key: bench/reference/reference.hpp's ReferenceSettings); its image is written beside
   // the CSV. A second one at 4 times the samples measures its noise.
   int reference_spp = 0;
+  // --shard K/N (bench/studies/sweep_shard.hpp): only the combinations c with c % N == K - 1 are
+  // rendered (K from 1; 0/0: all of them). A shard needs a reference image (--reference): the
+  // reference is rendered once, not once per shard.
+  int shard = 0, shards = 0;
   std::string out_csv;  // results.csv; plots and report beside it
 };
 
 struct SweepRow {
+  size_t combination = 0;           // its index in the grid (the last axis varies fastest)
   std::vector<std::string> values;  // one per axis
   double ms_median = 0.0, ms_min = 0.0;
   int64_t passes = 0;
@@ -70,6 +75,17 @@ struct SweepResult {
   double reference_noise = -1.0;
   std::vector<std::string> reference_keys;
 };
+
+// The number of combinations of a grid (the product of its axes' sizes).
+size_t sweep_combinations(const std::vector<SweepAxis>& grid);
+// The combinations of shard K of N (K from 1), in order: every N-th from K - 1, strided so that
+// each shard gets its share of every axis's values, the costly ones too. shards 0: all of them.
+std::vector<size_t> shard_combinations(size_t combos, int shard, int shards);
+// The values of combination c, one per axis.
+std::vector<std::string> combination_values(const std::vector<SweepAxis>& grid, size_t c);
+
+// Marks each compared row that is on the time-error front (SweepRow::pareto).
+void mark_pareto(std::vector<SweepRow>& rows);
 
 // What the terminal says besides the files: a warning per swept key that changes the reference
 // ("--grid lighting.model changes the reference too: ..."), without the program's name.
