@@ -108,6 +108,13 @@ add_test(NAME layering_checker COMMAND ${ONYX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DI
 # settings_test compares docs/settings.md with the table it is generated from.
 target_compile_definitions(settings_test PRIVATE ONYX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# A sharded sweep on a real single-node Slurm (bench/cluster/submit_sweep.sh) and with GNU
+# parallel, merged and compared with the unsharded sweep: it starts root daemons, so it runs only
+# when asked (ONYX_SLURM_TEST=1, as .ci/run asks) and is skipped (exit 77) otherwise.
+add_test(NAME slurm_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep_test.sh $<TARGET_FILE:onyx>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(slurm_sweep PROPERTIES TIMEOUT ${ONYX_TIMEOUT} SKIP_RETURN_CODE 77)
+
 # The tree is formatted by the committed .clang-format (tests/format_check.sh; skipped, exit 77,
 # where clang-format is missing).
 add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${CMAKE_SOURCE_DIR})
