@@ -161,6 +161,25 @@ expect_fail "sweep: a grid without values" "expected KEY=V1,V2" sweep mirrors --
 expect_fail "sweep needs --out" "needs --out FILE.csv" sweep mirrors --grid reflection.depth=1,2
 expect_fail "sweep: a reference of another size" "48x40" sweep mirrors --width 64 --height 40 --grid reflection.depth=1 --reference "$dir/sref.png" --out "$dir/bad.csv"
 check "no CSV after a refused sweep" test ! -e "$dir/bad.csv"
+# Sharded (issue 20): three parts merged into the unsharded CSV but for the timing columns.
+sweep_args=(mirrors --width 48 --height 40 --grid reflection.depth=1,2 --grid shadows.two_sided=off,on --repeat 1
+  --reference "$dir/sref.png" --reference-ms 1000)
+for k in 1 2 3; do "$onyx" sweep "${sweep_args[@]}" --shard $k/3 --out "$dir/part-$k.json" >/dev/null; done
+"$onyx" sweep merge "$dir/part-3.json" "$dir/part-1.json" "$dir/part-2.json" --out "$dir/merged.csv" >/dev/null
+source "$(dirname "$0")/support/untimed_csv.sh"
+check "sweep merge: the unsharded CSV but for the timings" diff <(untimed_csv "$dir/sweep.csv") <(untimed_csv "$dir/merged.csv")
+check "sweep merge: the report and figures" test -s "$dir/merged.md" -a -s "$dir/merged_passes.json"
+expect_fail "sweep --shard: K beyond N" "--shard '4/3': K must be 1..3" sweep "${sweep_args[@]}" --shard 4/3 --out "$dir/bad.json"
+expect_fail "sweep --shard: not K/N" "expected K/N" sweep "${sweep_args[@]}" --shard 2 --out "$dir/bad.json"
+expect_fail "sweep --shard: more shards than combinations" "would leave a shard empty" sweep "${sweep_args[@]}" --shard 1/5 --out "$dir/bad.json"
+expect_fail "sweep --shard writes a part" "--out PART.json" sweep "${sweep_args[@]}" --shard 1/3 --out "$dir/bad.csv"
+expect_fail "sweep --shard needs a reference image" "needs --reference" sweep mirrors --grid reflection.depth=1,2 --shard 1/2 --out "$dir/bad.json"
+expect_fail "sweep merge: a missing shard" "shard 2/3 is missing" sweep merge "$dir/part-1.json" "$dir/part-3.json" --out "$dir/bad.csv"
+expect_fail "sweep merge: a duplicated shard" "shard 1/3 is given twice" sweep merge "$dir/part-1.json" "$dir/part-1.json" "$dir/part-2.json" "$dir/part-3.json" --out "$dir/bad.csv"
+"$onyx" sweep "${sweep_args[@]}" --set lighting.per_pixel=on --shard 2/3 --out "$dir/other-2.json" >/dev/null
+expect_fail "sweep merge: parts of different sweeps" "different sweeps: their settings differ" sweep merge "$dir/part-1.json" "$dir/other-2.json" "$dir/part-3.json" --out "$dir/bad.csv"
+expect_fail "sweep merge needs parts" "needs the parts" sweep merge --out "$dir/bad.csv"
+check "no CSV or part after a refused shard or merge" test ! -e "$dir/bad.csv" -a ! -e "$dir/bad.json" -a ! -e "$dir/bad.md"
 
 # onyx reference, compare and sweep on the four scenes of issue 9.
 for sc in bathroom mirrors glass-stack shadows; do

@@ -150,13 +150,10 @@ t_one=$(seconds "$t0" "$(now)")
 # The reference is deterministic: the same pixels (the EXR headers may differ).
 "$onyx" compare "$tmp/one/reference.exr" "$tmp/slurm/reference.exr" | grep -q '"rmse": 0.0,' ||
   { echo "slurm_sweep_test: the reference rendered by Slurm differs from the one process's" >&2; exit 1; }
-untimed() {  # the CSV without ms_median, ms_min and pareto
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) keep[i] = $i != "ms_median" && $i != "ms_min" && $i != "pareto" }
-           { line = ""; for (i = 1; i <= NF; ++i) if (keep[i]) line = line $i ","; print line }' "$1"
-}
+source "$src/tests/support/untimed_csv.sh"
 [ "$(wc -l <"$tmp/one/results.csv")" -eq 13 ] || { echo "slurm_sweep_test: the sweep has not 12 rows" >&2; exit 1; }
 for run in slurm parallel; do
-  if ! diff <(untimed "$tmp/one/results.csv") <(untimed "$tmp/$run/results.csv"); then
+  if ! diff <(untimed_csv "$tmp/one/results.csv") <(untimed_csv "$tmp/$run/results.csv"); then
     echo "slurm_sweep_test: $run's merged CSV differs from the one process's" >&2
     exit 1
   fi

@@ -26,6 +26,7 @@
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/scene_render.hpp"
 #include "techniques/frame/settings.hpp"
+#include "tests/support/errors.hpp"
 
 namespace onyx {
 namespace {
@@ -287,17 +288,6 @@ TEST(Sweep, BadInputIsRefusedBeforeRendering) {
 
 // ---- sharded sweeps (bench/studies/sweep_shard.hpp) ----
 
-// The message of the onyx::Error that f throws ("" when it throws none).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 // The CSV's cells without the timing columns (ms_median, ms_min and the Pareto front, which
 // follows the timings).
 std::vector<std::vector<std::string>> untimed_cells(const std::string& path) {
@@ -345,12 +335,13 @@ TEST(SweepShard, KOfNParses) {
   EXPECT_EQ(s.index, 2);
   EXPECT_EQ(s.count, 3);
   EXPECT_EQ(parse_sweep_shard("1/1").count, 1);
-  EXPECT_NE(error_of([] { parse_sweep_shard("0/3"); }).find("K must be 1..3"), std::string::npos);
-  EXPECT_NE(error_of([] { parse_sweep_shard("4/3"); }).find("K must be 1..3"), std::string::npos);
-  EXPECT_NE(error_of([] { parse_sweep_shard("1/0"); }).find("N must be"), std::string::npos);
-  EXPECT_NE(error_of([] { parse_sweep_shard("3"); }).find("expected K/N"), std::string::npos);
+  EXPECT_NE(test::error_message([] { parse_sweep_shard("0/3"); }).find("K must be 1..3"), std::string::npos);
+  EXPECT_NE(test::error_message([] { parse_sweep_shard("4/3"); }).find("K must be 1..3"), std::string::npos);
+  EXPECT_NE(test::error_message([] { parse_sweep_shard("1/0"); }).find("N must be"), std::string::npos);
+  EXPECT_NE(test::error_message([] { parse_sweep_shard("3"); }).find("expected K/N"), std::string::npos);
   for (const char* bad : {"a/3", "1/", "/3", "-1/3", "1/3x", "1.5/3", "1/99999999"})
-    EXPECT_NE(error_of([&] { parse_sweep_shard(bad); }).find(std::string("--shard '") + bad + "'"), std::string::npos)
+    EXPECT_NE(test::error_message([&] { parse_sweep_shard(bad); }).find(std::string("--shard '") + bad + "'"),
+              std::string::npos)
         << bad;
 }
 
@@ -373,15 +364,15 @@ TEST(SweepShard, BadShardsAreRefusedBeforeRendering) {
   int rendered = 0;
   auto count = [&](int, int, const std::string&) { ++rendered; };
   o.shard = 4, o.shards = 3;
-  EXPECT_NE(error_of([&] { run_sweep(o, count); }).find("--shard 4/3"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { run_sweep(o, count); }).find("--shard 4/3"), std::string::npos);
   o.shard = 0, o.shards = 3;
-  EXPECT_NE(error_of([&] { run_sweep(o, count); }).find("1 <= K <= N"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { run_sweep(o, count); }).find("1 <= K <= N"), std::string::npos);
   o.shard = 1, o.shards = 7;  // 6 combinations
-  EXPECT_NE(error_of([&] { run_sweep(o, count); }).find("would leave a shard empty"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { run_sweep(o, count); }).find("would leave a shard empty"), std::string::npos);
   o.shards = 3;
   o.reference.clear();
   o.reference_spp = 1;
-  EXPECT_NE(error_of([&] { run_sweep(o, count); }).find("once per shard"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { run_sweep(o, count); }).find("once per shard"), std::string::npos);
   EXPECT_EQ(rendered, 0);
 }
 
@@ -412,18 +403,23 @@ TEST(SweepShard, MergedShardsAreTheUnshardedSweep) {
   EXPECT_NE(md.find("![time against error](merged_time_error.png)"), std::string::npos);
 }
 
+// merge_sweep_parts's refusal of `parts` ("" when it merges them).
+std::string merge_error(const std::vector<std::string>& parts) {
+  return test::error_message([&] { merge_sweep_parts(parts); });
+}
+
 TEST(SweepShard, MergeRefusesMixedDuplicatedAndMissingParts) {
   const auto dir = scratch();
   const SweepOptions o = shardable_sweep(dir, "r.csv");
   const std::string p1 = write_part(o, dir, 1, 3), p2 = write_part(o, dir, 2, 3), p3 = write_part(o, dir, 3, 3);
-  EXPECT_EQ(merge_sweep_parts({p1, p2, p3}).result.rows.size(), 6u);
+  EXPECT_EQ(merge_error({p1, p2, p3}), "");
   // A missing shard and two missing shards, named.
-  EXPECT_NE(error_of([&] { merge_sweep_parts({p1, p3}); }).find("shard 2/3 is missing"), std::string::npos);
-  EXPECT_NE(error_of([&] { merge_sweep_parts({p2}); }).find("shards 1/3, 3/3 are missing"), std::string::npos);
+  EXPECT_NE(merge_error({p1, p3}).find("shard 2/3 is missing"), std::string::npos);
+  EXPECT_NE(merge_error({p2}).find("shards 1/3, 3/3 are missing"), std::string::npos);
   // A duplicate names both files.
   const std::string copy = (dir / "copy.json").string();
   std::filesystem::copy_file(p2, copy);
-  const std::string dup = error_of([&] { merge_sweep_parts({p1, p2, copy, p3}); });
+  const std::string dup = merge_error({p1, p2, copy, p3});
   EXPECT_NE(dup.find("shard 2/3 is given twice"), std::string::npos) << dup;
   EXPECT_NE(dup.find(copy), std::string::npos) << dup;
   // A part of another sweep (other base settings), named with the field that differs.
@@ -431,9 +427,8 @@ TEST(SweepShard, MergeRefusesMixedDuplicatedAndMissingParts) {
   SweepOptions other = o;
   other.sets = {{"lighting.per_pixel", "on"}};
   const std::string q2 = write_part(other, dir / "other", 2, 3);
-  const std::string mixed = error_of([&] { merge_sweep_parts({p1, q2, p3}); });
-  EXPECT_NE(mixed.find("parts of different sweeps"), std::string::npos) << mixed;
-  EXPECT_NE(mixed.find("settings"), std::string::npos) << mixed;
+  const std::string mixed = merge_error({p1, q2, p3});
+  EXPECT_NE(mixed.find("parts of different sweeps: their settings differ"), std::string::npos) << mixed;
   EXPECT_NE(mixed.find(q2), std::string::npos) << mixed;
   // Another reference image: its hash differs.
   SweepOptions other_ref = o;
@@ -443,22 +438,32 @@ TEST(SweepShard, MergeRefusesMixedDuplicatedAndMissingParts) {
     ctx.clear(kClearColor);
     write_color_image(other_ref.reference, ctx.read_color(0));
   }
-  EXPECT_NE(error_of([&] {
-              merge_sweep_parts({p1, write_part(other_ref, dir / "other", 2, 3), p3});
-            }).find("reference differ"),
-            std::string::npos);
+  const std::string r2 = write_part(other_ref, dir / "other", 2, 3);
+  EXPECT_NE(merge_error({p1, r2, p3}).find("their reference differ"), std::string::npos);
   // The same sweep cut into another number of shards.
-  const std::string n2 = write_part(o, dir / "other", 1, 2);
-  EXPECT_NE(error_of([&] { merge_sweep_parts({p1, n2}); }).find("one number of shards"), std::string::npos);
+  EXPECT_NE(merge_error({p1, write_part(o, dir / "other", 1, 2)}).find("one number of shards"), std::string::npos);
   // Not a part at all, and no part.
-  EXPECT_NE(error_of([&] { merge_sweep_parts({p1, o.reference}); }).find("is not a sweep part"), std::string::npos);
-  EXPECT_NE(error_of([&] { merge_sweep_parts({}); }).find("no parts"), std::string::npos);
-  // A part whose rows were edited into another shard's.
+  EXPECT_NE(merge_error({p1, o.reference}).find("is not a sweep part"), std::string::npos);
+  EXPECT_NE(merge_error({}).find("no parts"), std::string::npos);
+  // A part whose rows were edited into another shard's, and one with a row cut short.
   nlohmann::json j = nlohmann::json::parse(slurp(p3));
   j["rows"][0]["combination"] = 0;
   const std::string edited = (dir / "edited.json").string();
   std::ofstream(edited) << j.dump();
-  EXPECT_NE(error_of([&] { merge_sweep_parts({p1, p2, edited}); }).find("not shard 3/3's"), std::string::npos);
+  EXPECT_NE(merge_error({p1, p2, edited}).find("not shard 3/3's"), std::string::npos);
+  j = nlohmann::json::parse(slurp(p3));
+  j["rows"][1].erase("passes");
+  std::ofstream(edited) << j.dump();
+  EXPECT_NE(merge_error({p1, p2, edited}).find("row 1 is not complete"), std::string::npos);
+  // The identity cut short in every part: refused, not a crash.
+  std::vector<std::string> cut;
+  for (const std::string& p : {p1, p2, p3}) {
+    j = nlohmann::json::parse(slurp(p));
+    j["sweep"].erase("repeat");
+    cut.push_back((dir / ("cut-" + std::to_string(cut.size()) + ".json")).string());
+    std::ofstream(cut.back()) << j.dump();
+  }
+  EXPECT_NE(merge_error(cut).find("not as onyx sweep --shard writes it"), std::string::npos) << merge_error(cut);
 }
 
 }  // namespace

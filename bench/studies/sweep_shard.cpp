@@ -3,13 +3,13 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
 
+#include "io/image_compare.hpp"
 #include "io/image_io.hpp"
 #include "io/stats_json.hpp"
 #include "pipeline/api.hpp"
@@ -57,19 +57,6 @@ std::string scene_hash(const std::string& scene) {
   return hash_of(bytes);
 }
 
-// JSON has no infinity (a PSNR of identical images): non-finite numbers travel as text.
-nlohmann::json number_json(double x) {
-  if (std::isfinite(x)) return x;
-  return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
-}
-double number_of(const nlohmann::json& j) {
-  if (j.is_number()) return j.get<double>();
-  const std::string s = j.get<std::string>();
-  if (s == "inf") return std::numeric_limits<double>::infinity();
-  if (s == "-inf") return -std::numeric_limits<double>::infinity();
-  return std::numeric_limits<double>::quiet_NaN();
-}
-
 nlohmann::json row_json(const SweepRow& row) {
   nlohmann::json j;
   j["combination"] = row.combination;
@@ -84,19 +71,7 @@ nlohmann::json row_json(const SweepRow& row) {
   j["specular_predicted"] = row.specular_predicted;
   j["color_hash"] = row.color_hash;
   j["compared"] = row.compared;
-  if (row.compared) {
-    const CompareResult& e = row.error;
-    j["error"] = {{"width", e.width},
-                  {"height", e.height},
-                  {"pixels", e.pixels},
-                  {"rmse", number_json(e.rmse)},
-                  {"psnr", number_json(e.psnr)},
-                  {"max_abs", number_json(e.max_abs)},
-                  {"mean_abs", number_json(e.mean_abs)},
-                  {"over_share", number_json(e.over_share)},
-                  {"over_pixels", e.over_pixels},
-                  {"threshold", number_json(e.threshold)}};
-  }
+  if (row.compared) j["error"] = nlohmann::json::parse(compare_json(row.error));  // onyx compare's JSON
   return j;
 }
 
@@ -119,13 +94,14 @@ SweepRow row_of(const nlohmann::json& j) {
     row.error.width = e.at("width").get<int>();
     row.error.height = e.at("height").get<int>();
     row.error.pixels = e.at("pixels").get<size_t>();
-    row.error.rmse = number_of(e.at("rmse"));
-    row.error.psnr = number_of(e.at("psnr"));
-    row.error.max_abs = number_of(e.at("max_abs"));
-    row.error.mean_abs = number_of(e.at("mean_abs"));
-    row.error.over_share = number_of(e.at("over_share"));
+    row.error.rmse = e.at("rmse").get<double>();
+    // null: identical images (JSON has no infinity).
+    row.error.psnr = e.at("psnr").is_null() ? std::numeric_limits<double>::infinity() : e.at("psnr").get<double>();
+    row.error.max_abs = e.at("max_abs").get<double>();
+    row.error.mean_abs = e.at("mean_abs").get<double>();
+    row.error.over_share = e.at("over_share").get<double>();
     row.error.over_pixels = e.at("over_pixels").get<size_t>();
-    row.error.threshold = number_of(e.at("threshold"));
+    row.error.threshold = e.at("threshold").get<double>();
   }
   return row;
 }
@@ -198,7 +174,9 @@ void write_sweep_part(OutputFiles& out, const std::string& path, const SweepOpti
   write_json_file(out, path, j);
 }
 
-MergedSweep merge_sweep_parts(const std::vector<std::string>& parts) {
+namespace {
+
+MergedSweep merge_checked(const std::vector<std::string>& parts) {
   if (parts.empty()) throw Error("sweep merge: no parts given");
   struct Part {
     std::string path;
@@ -328,6 +306,17 @@ MergedSweep merge_sweep_parts(const std::vector<std::string>& parts) {
   }
   mark_pareto(r.rows);
   return m;
+}
+
+}  // namespace
+
+MergedSweep merge_sweep_parts(const std::vector<std::string>& parts) {
+  try {
+    return merge_checked(parts);
+  } catch (const nlohmann::json::exception& e) {
+    // A part edited or cut short: a field missing or of another type.
+    throw Error(std::string("sweep merge: a part is not as onyx sweep --shard writes it: ") + e.what());
+  }
 }
 
 }  // namespace onyx
