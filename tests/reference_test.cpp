@@ -667,7 +667,8 @@ std::vector<std::string> probe_values(const Setting& k) {
     }
     start = end + 1;
   }
-  for (const char* extra : {"1,2,3", "0", "3"}) out.push_back(extra);  // a point; small integers (seed: ">= 0")
+  // Two points (clip.offset's values are points alone); small integers (seed: ">= 0").
+  for (const char* extra : {"1,2,3", "0,0,0", "0", "3"}) out.push_back(extra);
   return out;
 }
 

@@ -306,9 +306,9 @@ std::vector<SettingGroup> make_table() {
            field<&S::clip_alpha>("clip.alpha", Real<float>{0.0, 1.0},
                                  "with clip.mode=transparent: the opacity of the revealed geometry"),
            field<&S::clip_wireframe>("clip.wireframe", OnOff{}, "draw the clip surface as lines afterwards"),
-           also_reference(field<&S::clip_offset>(
+           field<&S::clip_offset>(
                "clip.offset", Point{},
-               "the clip surface moved by this world vector (onyx view drags it; 0,0,0: where the file puts it)")),
+               "the clip surface moved by this world vector (onyx view drags it; 0,0,0: where the file puts it)"),
        }},
       {"Specular surfaces (chapter 3)",
        kReadByScenes,
