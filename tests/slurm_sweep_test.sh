@@ -51,7 +51,7 @@ cleanup() {
   done
   if [ $status -ne 0 ]; then
     echo "slurm_sweep_test: FAILED (status $status); the logs:" >&2
-    for f in "$tmp"/log/* "$tmp"/slurm/*/slurm-*.out; do
+    for f in "$tmp"/log/* "$tmp"/slurm/slurm-*.out; do
       [ -f "$f" ] && { echo "---- $f" >&2; tail -n 25 "$f" >&2; }
     done
   fi

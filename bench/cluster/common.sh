@@ -6,7 +6,7 @@
 #   --height, --set, --threads, --max-memory), into the array ref.
 cluster_usage_error() {
   echo "$(basename "$0"): $1" >&2
-  sed -n '2,/^$/p' "$0" | sed 's/^# \{0,1\}//' >&2
+  awk 'NR > 1 { if (!/^#/) exit; sub(/^# ?/, ""); print }' "$0" >&2  # the script's opening comment
   exit 2
 }
 
