@@ -78,8 +78,9 @@ std::string image_module_path() {
   const std::filesystem::path beside = (exe.parent_path() / ONYX_OIIO_MODULE_FROM_EXE).lexically_normal();
   // A program of its own linked against the libraries (examples/, the Python module) is not in
   // onyx's bin/: the module of the build tree, or of the configured install, when there is one.
-  for (const char* other : {ONYX_OIIO_MODULE_BUILD, ONYX_OIIO_MODULE_INSTALL})
-    if (!std::filesystem::exists(beside, ec) && std::filesystem::exists(other, ec)) return other;
+  if (!std::filesystem::exists(beside, ec))
+    for (const char* other : {ONYX_OIIO_MODULE_BUILD, ONYX_OIIO_MODULE_INSTALL})
+      if (std::filesystem::exists(other, ec)) return other;
   return beside.string();
 }
 

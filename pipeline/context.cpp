@@ -523,21 +523,25 @@ std::vector<std::string> Context::extensions() {
           "image_transform"};    // a 2D projective map after projection, depth kept (3.2)
 }
 
+void check_requirements(const HardwareConfig& hw, const Requirements& r, const std::string& technique) {
+  auto fail = [&](const std::string& what) {
+    throw Error(technique + " needs " + what + "; the hardware configuration is: " + hw.describe());
+  };
+  if (hw.depth_buffers < r.depth_buffers)
+    fail(std::to_string(r.depth_buffers) + " Z buffers (depth_buffers=" + std::to_string(r.depth_buffers) + ")");
+  if (hw.stencil_bits < r.stencil_bits)
+    fail(std::to_string(r.stencil_bits) + " stencil bits (stencil_bits=" + std::to_string(r.stencil_bits) + ")");
+  if (hw.color_buffers < r.color_buffers)
+    fail(std::to_string(r.color_buffers) + " colour buffers (color_buffers=" + std::to_string(r.color_buffers) + ")");
+  if (r.accumulation && hw.accum_format == AccumFormat::None)
+    fail("an accumulation buffer (accum_format=int16 or float32)");
+  if (r.float_color && hw.color_format != ColorFormat::RGBA32F)
+    fail("RGBA32F colour buffers (--hw color_format=rgba32f)");
+}
+
 void Context::require(const Requirements& r, const std::string& technique) const {
   ONYX_TRACE("require", technique, r.depth_buffers, r.stencil_bits, r.color_buffers, r.accumulation, r.float_color);
-  auto fail = [&](const std::string& what) {
-    throw Error(technique + " needs " + what + "; the hardware configuration is: " + hw_.describe());
-  };
-  if (hw_.depth_buffers < r.depth_buffers)
-    fail(std::to_string(r.depth_buffers) + " Z buffers (depth_buffers=" + std::to_string(r.depth_buffers) + ")");
-  if (hw_.stencil_bits < r.stencil_bits)
-    fail(std::to_string(r.stencil_bits) + " stencil bits (stencil_bits=" + std::to_string(r.stencil_bits) + ")");
-  if (hw_.color_buffers < r.color_buffers)
-    fail(std::to_string(r.color_buffers) + " colour buffers (color_buffers=" + std::to_string(r.color_buffers) + ")");
-  if (r.accumulation && hw_.accum_format == AccumFormat::None)
-    fail("an accumulation buffer (accum_format=int16 or float32)");
-  if (r.float_color && hw_.color_format != ColorFormat::RGBA32F)
-    fail("RGBA32F colour buffers (--hw color_format=rgba32f)");
+  check_requirements(hw_, r, technique);
 }
 
 // ---- checks ----

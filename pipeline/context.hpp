@@ -71,6 +71,10 @@ struct Requirements {
   bool float_color = false;  // RGBA32F colour buffers (sums above 1, depths as colours)
 };
 
+// Throws onyx::Error "TECHNIQUE needs WHAT; the hardware configuration is: ..." when `hw` falls
+// short of `r` (Context::require's check, for a configuration before its Context exists).
+void check_requirements(const HardwareConfig& hw, const Requirements& r, const std::string& technique);
+
 struct ColorImage {  // a colour buffer read back: RGBA, rows bottom to top
   int width = 0, height = 0;
   ColorFormat format = ColorFormat::RGBA8;

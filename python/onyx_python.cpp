@@ -153,12 +153,15 @@ HardwareConfig hardware_of(const py::dict& d, HardwareConfig hw = {}) {
   return hw;
 }
 
+// A setting's value as --set spells it: True and False as on and off, anything else as str() writes it.
+std::string setting_text(const py::handle& v) {
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "on" : "off";
+  return py::str(v).cast<std::string>();
+}
+
 RenderSettings settings_of(const py::dict& d) {
   RenderSettings s;
-  for (const auto& [k, v] : d) {
-    std::string value = py::isinstance<py::bool_>(v) ? (v.cast<bool>() ? "on" : "off") : py::str(v).cast<std::string>();
-    apply_setting(s, py::str(k).cast<std::string>(), value);
-  }
+  for (const auto& [k, v] : d) apply_setting(s, py::str(k).cast<std::string>(), setting_text(v));
   return s;
 }
 
@@ -624,10 +627,7 @@ PYBIND11_MODULE(onyx, m) {
         o.hw.width = width;
         o.hw.height = height;
         o.hw = hardware_of(hw, o.hw);
-        for (const auto& [k, v] : settings)
-          o.sets.emplace_back(py::str(k).cast<std::string>(), py::isinstance<py::bool_>(v)
-                                                                  ? (v.cast<bool>() ? "on" : "off")
-                                                                  : py::str(v).cast<std::string>());
+        for (const auto& [k, v] : settings) o.sets.emplace_back(py::str(k).cast<std::string>(), setting_text(v));
         for (const auto& [k, values] : grid) {
           SweepAxis a;
           a.key = py::str(k).cast<std::string>();

@@ -4,15 +4,11 @@
 
 namespace onyx {
 
-namespace {
-
 int64_t specular_images_predicted(const SpecularResult& s) {
   int64_t n = 0;
   for (const SpecularLevelCount& l : s.levels) n += l.predicted;
   return n;
 }
-
-}  // namespace
 
 int64_t shadow_generations_predicted(const SceneRenderResult& r) {
   return static_cast<int64_t>(r.lights_used) * (1 + specular_images_predicted(r.specular)) * r.frames;

@@ -21,6 +21,10 @@ struct FrameFigure {
   double value = 0.0;
 };
 
+// The specular images predicted for mutually visible faces without culling, summed over the
+// levels (--stats specular.levels.predicted).
+int64_t specular_images_predicted(const SpecularResult& s);
+
 // Section 7.2's count of shadow generations beside the measured one: one per light and image,
 // L (1 + I) per accumulated frame, with I the specular images predicted for mutually visible
 // faces without culling (the dissertation's exponents were lost in the text: this is the count

@@ -423,10 +423,8 @@ void set_scene_camera(Context& ctx, const Scene& scene, const glm::dvec2& pixel_
   ctx.load_matrix(cam.view);
 }
 
-namespace {
-
-// The camera render_scene looks through, with camera.* applied.
-SceneCamera chosen_camera(const Scene& scene, const RenderSettings& s, int width, int height) {
+// The camera render_scene looks through, with camera.* applied (scene_render.hpp).
+SceneCamera view_camera(const Scene& scene, const RenderSettings& s, int width, int height) {
   const size_t k = static_cast<size_t>(s.camera_index);
   if (k > 0 && k >= scene.cameras.size())
     throw Error(
@@ -461,6 +459,8 @@ SceneCamera chosen_camera(const Scene& scene, const RenderSettings& s, int width
   c.name += " (camera.* set)";
   return c;
 }
+
+namespace {
 
 // The default rig of prepare_scene, placed from the camera.
 void add_default_lights(Scene& scene, const SceneCamera& cam) {
@@ -585,7 +585,7 @@ bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, i
   const bool lights = in.lights.empty() && settings.default_lights && (!in.meshes.empty() || !in.lines.empty());
   const bool materials = has_standard_material_candidates(in, settings.materials);
   const SceneMesh* clip = settings.clip_offset != glm::dvec3(0.0) ? clip_mesh(in, settings.clip_surface) : nullptr;
-  const SceneCamera cam = chosen_camera(in, settings, width, height);
+  const SceneCamera cam = view_camera(in, settings, width, height);
   report.camera = cam.name;
   if (!camera && !lights && !materials && !clip) {
     report.exposure = settings.exposure >= 0.0f ? settings.exposure : auto_exposure(in);
@@ -609,10 +609,6 @@ bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, i
   }
   report.exposure = settings.exposure >= 0.0f ? settings.exposure : auto_exposure(out);
   return true;
-}
-
-SceneCamera view_camera(const Scene& scene, const RenderSettings& settings, int width, int height) {
-  return chosen_camera(scene, settings, width, height);
 }
 
 namespace {

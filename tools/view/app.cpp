@@ -84,6 +84,8 @@ class App {
   void draw_passes_tab();
   void select_pass(int ordinal);
   void show_pass_buffer();
+  const Picture* shown_picture() const;  // the paused pass's picture of `shown_`, or null (no such buffer)
+  void resume();                         // back to the live frame from the pass browser
   bool in_image(int x, int y) const { return x >= 0 && y >= 0 && x < s_.width() && y < s_.height(); }
   void screenshot(const std::string& path, bool whole);
   [[noreturn]] void script_error(const Action& a, const std::string& msg);
@@ -268,7 +270,7 @@ void App::handle_event(const SDL_Event& e) {
       else if (k == SDLK_c) clip_drag_ = !clip_drag_;
       else if (k == SDLK_h) overlay_ = !overlay_;
       else if (k == SDLK_p) {
-        if (s_.paused()) s_.resume(), paused_.reset(), pictures_.reset(), pass_ = -1;
+        if (s_.paused()) resume();
         else s_.pause();
       } else if (k == SDLK_RIGHT && paused_)
         select_pass(std::min(pass_ + 1, static_cast<int>(paused_->passes.size()) - 1));
@@ -296,16 +298,28 @@ void App::select_pass(int ordinal) {
   s_.request_pass(ordinal);
 }
 
+const Picture* App::shown_picture() const {
+  if (!pictures_) return nullptr;
+  const int z = static_cast<int>(shown_) - static_cast<int>(Shown::Depth0);
+  if (shown_ == Shown::Color) return &pictures_->color;
+  if (shown_ == Shown::Stencil) return pictures_->stencil ? &*pictures_->stencil : nullptr;
+  if (shown_ == Shown::Accum) return pictures_->accum ? &*pictures_->accum : nullptr;
+  for (const auto& [i, p] : pictures_->depth)
+    if (i == z) return &p;
+  return nullptr;
+}
+
 void App::show_pass_buffer() {
   if (!pictures_) return;
-  const Picture* pic = &pictures_->color;
-  const int z = static_cast<int>(shown_) - static_cast<int>(Shown::Depth0);
-  if (shown_ == Shown::Stencil && pictures_->stencil) pic = &*pictures_->stencil;
-  else if (shown_ == Shown::Accum && pictures_->accum) pic = &*pictures_->accum;
-  else if (z >= 0 && z < 4)
-    for (const auto& [i, p] : pictures_->depth)
-      if (i == z) pic = &p;
-  upload(*pic);
+  const Picture* pic = shown_picture();
+  upload(pic ? *pic : pictures_->color);  // a buffer the frame does not have: its colour
+}
+
+void App::resume() {
+  s_.resume();
+  paused_.reset();
+  pictures_.reset();
+  pass_ = -1;
 }
 
 void App::take_results() {
@@ -432,7 +446,7 @@ void App::run_action(const Action& a) {
     if (!s_.paused()) s_.pause();
     wait();
   } else if (a.verb == "resume") {
-    if (s_.paused()) s_.resume(), paused_.reset(), pictures_.reset(), pass_ = -1;
+    if (s_.paused()) resume();
     changed();
   } else if (a.verb == "pass") {
     if (!s_.paused()) {
@@ -456,13 +470,7 @@ void App::run_action(const Action& a) {
   } else if (a.verb == "buffer") {
     shown_ = shown_of(a.args[0]);
     if (s_.paused()) show_pass_buffer();
-    if (pictures_) {
-      const int z = static_cast<int>(shown_) - static_cast<int>(Shown::Depth0);
-      bool have = shown_ == Shown::Color || (shown_ == Shown::Stencil && pictures_->stencil) ||
-                  (shown_ == Shown::Accum && pictures_->accum);
-      for (const auto& [i, p] : pictures_->depth) have = have || i == z;
-      if (!have) script_error(a, "the frame has no " + a.args[0] + " buffer");
-    }
+    if (pictures_ && !shown_picture()) script_error(a, "the frame has no " + a.args[0] + " buffer");
   } else if (a.verb == "pixel") {
     if (!s_.paused()) script_error(a, "pixel: pause first (the inspector reads a paused frame)");
     const int x = static_cast<int>(a.numbers[0]), y = static_cast<int>(a.numbers[1]);
@@ -657,7 +665,7 @@ void App::draw_passes_tab() {
     return;
   }
   if (ImGui::Button("resume (P)")) {
-    s_.resume(), paused_.reset(), pictures_.reset(), pass_ = -1;
+    resume();
     return;
   }
   if (!paused_) {

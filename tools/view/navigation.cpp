@@ -54,26 +54,31 @@ void Navigator::look(double dx, double dy) {
   target_ = eye_ + dist * direction(yaw, pitch);
 }
 
+void Navigator::basis(glm::dvec3& forward, glm::dvec3& right, glm::dvec3& up) const {
+  forward = glm::normalize(target_ - eye_);
+  right = glm::cross(forward, glm::dvec3(0.0, 1.0, 0.0));
+  right = glm::length(right) < 1e-9 ? glm::dvec3(1.0, 0.0, 0.0) : glm::normalize(right);
+  up = glm::cross(right, forward);
+}
+
+glm::dvec3 Navigator::view_plane_offset(double dx, double dy, double distance, double fov_degrees,
+                                        int image_height) const {
+  glm::dvec3 f, right, up;
+  basis(f, right, up);
+  const double per_pixel = 2.0 * distance * std::tan(radians(fov_degrees) / 2.0) / std::max(image_height, 1);
+  return (dx * right - dy * up) * per_pixel;
+}
+
 void Navigator::pan(double dx, double dy, double fov_degrees, int image_height) {
-  const glm::dvec3 view = target_ - eye_;
-  const double dist = glm::length(view);
-  const glm::dvec3 f = view / dist;
-  glm::dvec3 right = glm::cross(f, glm::dvec3(0.0, 1.0, 0.0));
-  if (glm::length(right) < 1e-9) right = glm::dvec3(1.0, 0.0, 0.0);
-  right = glm::normalize(right);
-  const glm::dvec3 up = glm::cross(right, f);
-  const double per_pixel = 2.0 * dist * std::tan(radians(fov_degrees) / 2.0) / std::max(image_height, 1);
-  const glm::dvec3 move = (-dx * right + dy * up) * per_pixel;
+  // The image follows the cursor: the camera moves the other way.
+  const glm::dvec3 move = -view_plane_offset(dx, dy, glm::length(target_ - eye_), fov_degrees, image_height);
   eye_ += move;
   target_ += move;
 }
 
 void Navigator::walk(double forward, double right_steps, double up_steps) {
-  const glm::dvec3 view = target_ - eye_;
-  glm::dvec3 f = glm::normalize(view);
-  glm::dvec3 right = glm::cross(f, glm::dvec3(0.0, 1.0, 0.0));
-  if (glm::length(right) < 1e-9) right = glm::dvec3(1.0, 0.0, 0.0);
-  right = glm::normalize(right);
+  glm::dvec3 f, right, up;
+  basis(f, right, up);
   const double step = kWalkStep * scale_;
   const glm::dvec3 move = step * (forward * f + right_steps * right + up_steps * glm::dvec3(0.0, 1.0, 0.0));
   eye_ += move;

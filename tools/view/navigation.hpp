@@ -29,6 +29,10 @@ class Navigator {
   // The wheel: the eye moves towards the target, 0.9^clicks of the distance.
   void zoom(double clicks);
 
+  // The world vector that moves a point `distance` ahead of the eye by (dx, dy) pixels (dy down)
+  // in an image of image_height pixels and vertical field of view fov_degrees: in the view plane.
+  glm::dvec3 view_plane_offset(double dx, double dy, double distance, double fov_degrees, int image_height) const;
+
   const glm::dvec3& eye() const { return eye_; }
   const glm::dvec3& target() const { return target_; }
   double scale() const { return scale_; }
@@ -38,6 +42,9 @@ class Navigator {
   static constexpr double kWalkStep = 0.05;
 
  private:
+  // The view's unit vectors: forward, right (horizontal) and up (+Y looking down -Z).
+  void basis(glm::dvec3& forward, glm::dvec3& right, glm::dvec3& up) const;
+
   glm::dvec3 eye_{0.0, 0.0, 1.0}, target_{0.0};
   double scale_ = 1.0;
 };

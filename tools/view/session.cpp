@@ -48,7 +48,7 @@ Figures figures_of(const SceneRenderResult& sr, Context& ctx) {
   f.fragments = st.total.raster_fragments;
   f.specular = sr.specular_active;
   f.specular_images = sr.specular.images;
-  for (const SpecularLevelCount& l : sr.specular.levels) f.specular_predicted += l.predicted;
+  f.specular_predicted = specular_images_predicted(sr.specular);
   f.shadows = sr.shadows_active;
   f.shadow_generations = sr.shadows.generations;
   f.shadow_generations_predicted = shadow_generations_predicted(sr);  // section 7.2's L (1 + I), as --stats
@@ -75,20 +75,13 @@ Session::Session(const ViewOptions& options) : options_(options) {
       std::any_of(sets_.begin(), sets_.end(), [](const auto& kv) { return kv.first == "aa.samples"; });
   if (!aa_given && options.samples > 1) sets_.emplace_back("aa.samples", std::to_string(options.samples));
   hw_sets_ = options.hw_sets;
-  for (const auto& [k, v] : sets_) apply_setting(settings_, k, v);  // checked by the caller's parse
-  apply();
+  apply();  // the keys were checked by the caller's parse
   if (!hw_error_.empty()) throw Error(hw_error_);
-  const SceneCamera cam = view_camera(scene_, settings_, width(), height());
-  const glm::dvec3 eye(cam.world[3]);
-  const glm::dvec3 forward = -glm::normalize(glm::dvec3(cam.world[2]));
   glm::vec3 lo, hi;
   scene_bounds(scene_, lo, hi);
-  const glm::dvec3 centre = lo.x <= hi.x ? 0.5 * (glm::dvec3(lo) + glm::dvec3(hi)) : eye + forward;
-  const double radius = lo.x <= hi.x ? 0.5 * glm::length(glm::dvec3(hi) - glm::dvec3(lo)) : 1.0;
-  // The orbit's centre: the point of the view ray nearest the scene's centre (at least a tenth
-  // of the scene's size ahead).
-  const double along = std::max(glm::dot(centre - eye, forward), 0.1 * radius);
-  nav_.reset(eye, eye + along * forward, radius);
+  const bool bounded = lo.x <= hi.x;
+  start_at_camera(bounded ? 0.5 * (glm::dvec3(lo) + glm::dvec3(hi)) : std::optional<glm::dvec3>(),
+                  bounded ? 0.5 * glm::length(glm::dvec3(hi) - glm::dvec3(lo)) : 1.0);
   worker_ = std::thread([this] { worker_loop(); });
 }
 
@@ -103,6 +96,22 @@ Session::~Session() {
 }
 
 // ---- settings ----
+
+namespace {
+
+// Sets key to value in place (or appends it); an empty value removes the key.
+void assign(KeyValues& kv, const std::string& key, const std::string& value) {
+  auto it = std::find_if(kv.begin(), kv.end(), [&](const auto& e) { return e.first == key; });
+  if (value.empty()) {
+    if (it != kv.end()) kv.erase(it);
+  } else if (it != kv.end()) {
+    it->second = value;
+  } else {
+    kv.emplace_back(key, value);
+  }
+}
+
+}  // namespace
 
 std::string Session::value_of(const std::string& key) const {
   for (const auto& [k, v] : sets_)
@@ -127,25 +136,8 @@ void Session::apply() {
     const std::vector<TechniqueRequirement> reqs = frame_requirements(scene_, settings_, width(), height());
     hw_ = fit_hardware(base, reqs, pinned);
     hw_.validate();
-    // A pinned key below a technique's need: said here, as Context::require would say it.
-    for (const TechniqueRequirement& t : reqs) {
-      const Requirements& r = t.req;
-      std::string short_of;
-      if (hw_.depth_buffers < r.depth_buffers)
-        short_of = std::to_string(r.depth_buffers) +
-                   " Z buffers (--hw depth_buffers=" + std::to_string(hw_.depth_buffers) + ")";
-      else if (hw_.stencil_bits < r.stencil_bits)
-        short_of = std::to_string(r.stencil_bits) +
-                   " stencil bits (--hw stencil_bits=" + std::to_string(hw_.stencil_bits) + ")";
-      else if (hw_.color_buffers < r.color_buffers)
-        short_of = std::to_string(r.color_buffers) +
-                   " colour buffers (--hw color_buffers=" + std::to_string(hw_.color_buffers) + ")";
-      else if (r.accumulation && hw_.accum_format == AccumFormat::None)
-        short_of = "the accumulation buffer (--hw accum_format=none)";
-      else if (r.float_color && hw_.color_format != ColorFormat::RGBA32F)
-        short_of = "float colour buffers (--hw color_format=rgba8)";
-      if (!short_of.empty()) throw Error(t.technique + " needs " + short_of + "; unpin the key or raise it");
-    }
+    // A pinned key below a technique's need: said here, as Context::require will say it.
+    for (const TechniqueRequirement& t : reqs) check_requirements(hw_, t.req, t.technique);
   } catch (const Error& e) {
     hw_error_ = e.what();
   }
@@ -156,14 +148,7 @@ std::string Session::set(const std::string& key, const std::string& value) {
   if (!s) return "unknown key '" + key + "' (onyx settings lists them)";
   if (!(s->readers & kReadByScenes)) return setting_not_read(key, kReadByScenes);
   KeyValues next = sets_;
-  auto it = std::find_if(next.begin(), next.end(), [&](const auto& kv) { return kv.first == key; });
-  if (value.empty()) {
-    if (it != next.end()) next.erase(it);
-  } else if (it != next.end()) {
-    it->second = value;
-  } else {
-    next.emplace_back(key, value);
-  }
+  assign(next, key, value);
   try {
     RenderSettings trial;
     for (const auto& [k, v] : next) apply_setting(trial, k, v);
@@ -180,20 +165,16 @@ std::string Session::set(const std::string& key, const std::string& value) {
 
 std::string Session::set_hw(const std::string& key, const std::string& value) {
   if (key == "width" || key == "height") return "the image size is the window's (onyx view --width/--height)";
-  KeyValues next = hw_sets_;
-  auto it = std::find_if(next.begin(), next.end(), [&](const auto& kv) { return kv.first == key; });
-  if (value.empty()) {
-    if (it != next.end()) next.erase(it);
-  } else {
+  if (!value.empty()) {
     try {
       HardwareConfig trial;
       trial.set(key, value);
     } catch (const Error& e) {
       return e.what();
     }
-    if (it != next.end()) it->second = value;
-    else next.emplace_back(key, value);
   }
+  KeyValues next = hw_sets_;
+  assign(next, key, value);
   const KeyValues before = hw_sets_;
   hw_sets_ = std::move(next);
   apply();
@@ -230,37 +211,34 @@ double Session::fov_degrees() const {
 }
 
 void Session::camera_moved() {
-  for (const char* key : {"camera.position", "camera.target"}) {
-    auto it = std::find_if(sets_.begin(), sets_.end(), [&](const auto& kv) { return kv.first == key; });
-    const std::string v = point_text(key[7] == 'p' ? nav_.eye() : nav_.target());
-    if (it != sets_.end()) it->second = v;
-    else sets_.emplace_back(key, v);
-  }
-  camera_moved_ = true;
+  assign(sets_, "camera.position", point_text(nav_.eye()));
+  assign(sets_, "camera.target", point_text(nav_.target()));
   apply();
   restart();
 }
 
 std::string Session::select_camera(int index) {
-  KeyValues keep;
-  for (const auto& kv : sets_)
-    if (kv.first != "camera.position" && kv.first != "camera.target") keep.push_back(kv);
   const KeyValues before = sets_;
-  sets_ = keep;
+  assign(sets_, "camera.position", "");
+  assign(sets_, "camera.target", "");
   const std::string err = set("camera.index", std::to_string(index));
   if (!err.empty()) {
     sets_ = before;
     apply();
     return err;
   }
+  start_at_camera(nav_.target(), nav_.scale());
+  return {};
+}
+
+void Session::start_at_camera(const std::optional<glm::dvec3>& centre, double scale) {
   const SceneCamera cam = view_camera(scene_, settings_, width(), height());
   const glm::dvec3 eye(cam.world[3]);
   const glm::dvec3 forward = -glm::normalize(glm::dvec3(cam.world[2]));
-  const glm::dvec3 target = nav_.target();
-  const double along = std::max(glm::dot(target - eye, forward), 0.1 * nav_.scale());
-  nav_.reset(eye, eye + along * forward, nav_.scale());
-  camera_moved_ = false;
-  return {};
+  // The orbit's centre: the point of the view ray nearest `centre` (at least a tenth of the
+  // scene's size ahead).
+  const double along = std::max(glm::dot(centre.value_or(eye + forward) - eye, forward), 0.1 * scale);
+  nav_.reset(eye, eye + along * forward, scale);
 }
 
 bool Session::has_clip_surface() const {
@@ -276,15 +254,9 @@ void Session::move_clip_surface(double dx, double dy) {
   if (!clip) return;
   // The surface follows the cursor in the view plane at its own distance from the eye.
   const glm::dvec3 centre = 0.5 * (glm::dvec3(clip->bounds_min) + glm::dvec3(clip->bounds_max)) + settings_.clip_offset;
-  const glm::dvec3 eye = nav_.eye();
-  const glm::dvec3 f = glm::normalize(nav_.target() - eye);
-  glm::dvec3 right = glm::cross(f, glm::dvec3(0.0, 1.0, 0.0));
-  if (glm::length(right) < 1e-9) right = glm::dvec3(1.0, 0.0, 0.0);
-  right = glm::normalize(right);
-  const glm::dvec3 up = glm::cross(right, f);
-  const double dist = std::max(glm::dot(centre - eye, f), 1e-3 * nav_.scale());
-  const double per_pixel = 2.0 * dist * std::tan(fov_degrees() * 3.14159265358979323846 / 360.0) / height();
-  set("clip.offset", point_text(settings_.clip_offset + (dx * right - dy * up) * per_pixel));
+  const glm::dvec3 f = glm::normalize(nav_.target() - nav_.eye());
+  const double dist = std::max(glm::dot(centre - nav_.eye(), f), 1e-3 * nav_.scale());
+  set("clip.offset", point_text(settings_.clip_offset + nav_.view_plane_offset(dx, dy, dist, fov_degrees(), height())));
 }
 
 // ---- the worker ----

@@ -161,6 +161,8 @@ class Session {
 
  private:
   void apply();
+  // The navigator at the frame's camera, orbiting the point of its view nearest `centre`.
+  void start_at_camera(const std::optional<glm::dvec3>& centre, double scale);
   void submit(std::function<void(uint64_t)> job);
   void worker_loop();
   void run_frame(uint64_t job, RenderSettings s, HardwareConfig hw);
@@ -175,7 +177,6 @@ class Session {
   HardwareConfig hw_;
   std::string hw_error_;
   Navigator nav_;
-  bool camera_moved_ = false;
   bool paused_ = false;
   std::shared_ptr<const std::string> paused_trace_;
 
