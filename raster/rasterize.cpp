@@ -5,6 +5,7 @@
 #include "framebuffer/fragment_ops.hpp"
 #include "framebuffer/simd.hpp"
 #include "framebuffer/units.hpp"
+#include "raster/shade_span.hpp"
 
 namespace onyx {
 
@@ -71,43 +72,6 @@ float interpolate_varying(const SetupTriangle& t, const float* planes, int k, in
 
 namespace {
 
-// Texture environment then fog for the alive fragments of a span, colours already in rgba.
-void texture_and_fog(const SetupTriangle& t, const float* p, const ShadeState& sh, const FragmentSpan& span, float dy,
-                     float* rgba, UnitCounters& c) {
-  const bool tex = sh.texture.enabled && t.nvar >= kVarTexCoord + 4;
-  const bool fog = sh.fog.enabled && t.nvar >= kVarFog + 1;
-  const uint64_t reads = sh.texture.filter == TexFilter::Bilinear ? 4 : 1;
-  uint64_t n = 0;
-  for (int i = 0; i < span.n; ++i) {
-    if (!span.alive[i]) continue;
-    ++n;
-    float* out = rgba + 4 * i;
-    const float dx = (static_cast<float>(span.x0 + i) + 0.5f) - t.ax;
-    auto plane = [&](int k) { return plane_at(p, k, dx, dy); };
-    std::array<float, 4> col{out[0], out[1], out[2], out[3]};
-    if (tex) {
-      // (s/w, t/w, r/w, q/w) are affine in screen space; w cancels in the divide by q.
-      const float stq[4] = {plane(kVarTexCoord), plane(kVarTexCoord + 1), plane(kVarTexCoord + 2),
-                            plane(kVarTexCoord + 3)};
-      float s = 0, tt = 0;
-      // At or behind the projector's plane (q <= 0) nothing is projected: a transparent black texel.
-      const std::array<float, 4> texel =
-          project(stq, s, tt) ? sample(*sh.texture_image, sh.texture, s, tt) : std::array<float, 4>{0, 0, 0, 0};
-      col = apply_env(sh.texture.env, col, texel, sh.texture.env_color);
-    }
-    if (fog) {
-      const float w = 1.0f / plane(-1);
-      col = apply_fog(sh.fog, col, fog_factor(sh.fog, plane(kVarFog) * w));
-    }
-    for (int ch = 0; ch < 4; ++ch) out[ch] = std::clamp(col[ch], 0.0f, 1.0f);
-  }
-  if (tex) {
-    c.texture_samples += n;
-    c.texture_texel_reads += n * reads;
-  }
-  if (fog) c.fog_fragments += n;
-}
-
 // The capture extension: one record per fragment that passed, with the colour the blend unit
 // is about to receive.
 void record_fragments(const FragmentCaptureSink& sink, const FragmentSpan& span, const float* rgba, DepthFormat format,
@@ -162,9 +126,32 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     }
   }
 
+  // Texture or fog: the shading kernel (shade_span.hpp) takes the colour from its source and
+  // applies both, then the clamp, to every slot of the span at once.
+  const bool shading = !sh.depth_color && (sh.texture.enabled || sh.fog.enabled);
+  ShadeSpanState shade;
+  shade.planes = p;
+  shade.ax = t.ax;
+  if (sh.texture.enabled && sh.texture_image && t.nvar >= kVarTexCoord + 4) {
+    shade.texture = sh.texture_image.get();
+    shade.tex = sh.texture;
+  }
+  if (sh.fog.enabled && t.nvar >= kVarFog + 1) shade.fog = &sh.fog;
+  if (sh.per_pixel_lighting) {
+    shade.source = ColorSource::Given;
+  } else if (t.nvar < 4 || t.flat_color) {
+    shade.source = ColorSource::Flat;
+    for (int ch = 0; ch < 4; ++ch) shade.flat[ch] = t.nvar < 4 ? 1.0f : std::clamp(p[3 * (ch + 1)], 0.0f, 1.0f);
+  } else {
+    shade.source = ColorSource::Gouraud;
+  }
+  const uint64_t texel_reads = sh.texture.filter == TexFilter::Bilinear ? 4 : 1;
+
   FragmentSpan span;
   span.facing = t.facing;
-  alignas(16) float rgba[4 * kMaxSpan];
+  alignas(64) float rgba[4 * (kMaxSpan + kShadeSpanPad)];
+  // The kernel reads every slot of a given colour: the lighting loop fills the alive ones only.
+  if (shading && shade.source == ColorSource::Given) std::fill(std::begin(rgba), std::end(rgba), 0.0f);
 
   for (int y = y0; y < y1; ++y) {
     const int64_t sy = (int64_t{y} << S) + half;
@@ -221,15 +208,15 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
         }
         for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = lit[ch];
       }
+    } else if (shading) {
+      // the colour comes from shade.source in the kernel below
     } else if (t.nvar < 4 || t.flat_color) {
-      float flat[4];
-      for (int ch = 0; ch < 4; ++ch) flat[ch] = t.nvar < 4 ? 1.0f : std::clamp(p[3 * (ch + 1)], 0.0f, 1.0f);
       if (plain_color) {
-        color_stage_flat(fs, fb, span, flat, c);
+        color_stage_flat(fs, fb, span, shade.flat.data(), c);
         continue;
       }
       for (int i = 0; i < span.n; ++i)
-        for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = flat[ch];
+        for (int ch = 0; ch < 4; ++ch) rgba[4 * i + ch] = shade.flat[ch];
     } else if (packed_gouraud) {
       alignas(64) uint32_t src8[kMaxSpan];
       simd::gouraud_span8(p, t.ax, dy, span.x0, span.n, src8);
@@ -244,7 +231,15 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
         for (int ch = 0; ch < 4; ++ch) out[ch] = std::clamp(plane_at(p, kVarColor + ch, dx, dy) * w, 0.0f, 1.0f);
       }
     }
-    if (!sh.depth_color && (sh.texture.enabled || sh.fog.enabled)) texture_and_fog(t, p, sh, span, dy, rgba, c);
+    if (shading) {
+      shade_span(shade, dy, span.x0, span.n, rgba);
+      const auto n = static_cast<uint64_t>(passed);
+      if (shade.texture) {
+        c.texture_samples += n;
+        c.texture_texel_reads += n * texel_reads;
+      }
+      if (shade.fog) c.fog_fragments += n;
+    }
     if (capture) record_fragments(*capture, span, rgba, fb.config().depth_format, c);
     color_stage(fs, fb, span, rgba, c);
   }

@@ -16,6 +16,8 @@
 #include "framebuffer/fragment_ops.hpp"
 #include "framebuffer/simd.hpp"
 #include "framebuffer/units.hpp"
+#include "raster/shade_span.hpp"
+#include "raster/vertex.hpp"
 
 namespace onyx {
 namespace {
@@ -268,6 +270,84 @@ TEST_P(SimdTarget, GouraudSpanEqualsTheRasterizersFloatOperations) {
     }
     for (int i = n; i < kMaxSpan; ++i) ASSERT_EQ(out[i], kUntouched) << "written beyond the span at " << i;
   }
+}
+
+// The shading kernel (raster/shade_span.hpp) against its one-fragment-at-a-time reference: random
+// textures of every small size (non-powers of two, 1 x N), both filters and wraps, every texture
+// environment, every fog mode (with LINEAR's degenerate end == start), every colour source, and
+// planes that reach q <= 0, coordinates beyond REPEAT's 2^23 and fog exponents below -110.
+TEST_P(SimdTarget, ShadeSpanEqualsTheReference) {
+  Rng rng(23);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f), sym(-1.0f, 1.0f);
+  constexpr int kPlanes = 3 * (1 + kVarFog + 1);
+  uint64_t compared = 0, behind = 0, fogged_out = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    Texture tex;
+    tex.width = 1 + rng.pick(40);
+    tex.height = 1 + rng.pick(40);
+    tex.texels.resize(static_cast<size_t>(tex.width) * static_cast<size_t>(tex.height));
+    for (uint32_t& t : tex.texels) t = rng();
+    if (trial % 29 == 0) tex.texels.pop_back();  // fails validate: samples as opaque white
+    FogState fog;
+    fog.enabled = true;
+    fog.mode = static_cast<FogMode>(rng.pick(3));
+    fog.density = 0.6f * unit(rng.gen);
+    fog.start = 4.0f * sym(rng.gen);
+    fog.end = trial % 17 == 0 ? fog.start : fog.start + 10.0f * sym(rng.gen);
+    for (float& c : fog.color) c = unit(rng.gen);
+    ShadeSpanState st;
+    if (rng.pick(5) != 0) {
+      st.texture = &tex;
+      st.tex.enabled = true;
+      st.tex.filter = static_cast<TexFilter>(rng.pick(2));
+      st.tex.wrap_s = static_cast<TexWrap>(rng.pick(2));
+      st.tex.wrap_t = static_cast<TexWrap>(rng.pick(2));
+      st.tex.env = static_cast<TexEnv>(rng.pick(4));
+      for (float& c : st.tex.env_color) c = unit(rng.gen);
+    }
+    if (rng.pick(4) != 0) st.fog = &fog;
+    st.source = static_cast<ColorSource>(rng.pick(3));
+    for (float& c : st.flat) c = unit(rng.gen);
+    float planes[kPlanes];
+    for (int k = 0; k < kPlanes; ++k) planes[k] = k % 3 == 0 ? 2.0f * sym(rng.gen) : 0.01f * sym(rng.gen);
+    planes[0] = std::abs(planes[0]) + 0.05f;  // 1/w > 0
+    const float coord_scale = trial % 7 == 0 ? 3e7f : (trial % 3 == 0 ? 40.0f : 2.0f);
+    for (int k = kVarTexCoord; k < kVarTexCoord + 2; ++k)
+      for (int j = 0; j < 3; ++j) planes[3 * (k + 1) + j] *= coord_scale;
+    float* q = planes + 3 * (kVarTexCoord + 3 + 1);
+    q[0] = trial % 5 == 0 ? 0.2f * sym(rng.gen) : 1.0f + unit(rng.gen);  // q crosses 0 within some spans
+    float* z = planes + 3 * (kVarFog + 1);
+    z[0] = 30.0f * unit(rng.gen);
+    z[1] = 0.2f * sym(rng.gen);
+    st.planes = planes;
+    st.ax = 300.0f * unit(rng.gen);
+    const float dy = 40.0f * sym(rng.gen);
+    FragmentSpan span;
+    span.x0 = rng.pick(600);
+    span.n = 1 + rng.pick(kMaxSpan);
+    const bool all_alive = rng.pick(3) == 0;
+    for (int i = 0; i < span.n; ++i) span.alive[i] = all_alive || rng.pick(4) != 0;
+    static float fast[4 * (kMaxSpan + kShadeSpanPad)], ref[4 * (kMaxSpan + kShadeSpanPad)];
+    for (float& v : fast) v = 2.0f * unit(rng.gen) - 0.5f;  // given colours are not clamped yet
+    std::copy(std::begin(fast), std::end(fast), ref);
+    shade_span(st, dy, span.x0, span.n, fast);
+    shade_span_reference(st, dy, span, ref);
+    for (int i = 0; i < span.n; ++i) {
+      if (!span.alive[i]) continue;
+      ++compared;
+      ASSERT_EQ(std::memcmp(fast + 4 * i, ref + 4 * i, 4 * sizeof(float)), 0)
+          << "trial " << trial << " slot " << i << ": " << fast[4 * i] << " " << fast[4 * i + 1] << " "
+          << fast[4 * i + 2] << " " << fast[4 * i + 3] << " against " << ref[4 * i] << " " << ref[4 * i + 1] << " "
+          << ref[4 * i + 2] << " " << ref[4 * i + 3];
+      const float dx = (static_cast<float>(span.x0 + i) + 0.5f) - st.ax;
+      behind += st.texture && !(q[0] + q[1] * dx + q[2] * dy >= kMinTexQ);
+      fogged_out += st.fog && ref[4 * i] == fog.color[0] && ref[4 * i + 1] == fog.color[1];
+    }
+  }
+  // The random state reaches the rules' corners: fragments behind the projector, fully fogged.
+  EXPECT_GT(compared, 20000u);
+  EXPECT_GT(behind, 100u);
+  EXPECT_GT(fogged_out, 100u);
 }
 
 }  // namespace
