@@ -309,6 +309,14 @@ void Loader::load_materials(Scene& s) const {
       sm.thickness =
           number_in(*this, t->Get("thicknessFactor"), mp + ".extensions.KHR_materials_volume.thicknessFactor", 0, 3e38);
     }
+    if (const auto* t = ext("KHR_materials_clearcoat")) {
+      const std::string ep = mp + ".extensions.KHR_materials_clearcoat";
+      if (t->Has("clearcoatFactor"))
+        sm.clearcoat = number_in(*this, t->Get("clearcoatFactor"), ep + ".clearcoatFactor", 0, 1);
+      if (t->Has("clearcoatRoughnessFactor"))
+        sm.clearcoat_roughness =
+            number_in(*this, t->Get("clearcoatRoughnessFactor"), ep + ".clearcoatRoughnessFactor", 0, 1);
+    }
     if (const auto* t = ext("KHR_materials_specular")) {
       const std::string ep = mp + ".extensions.KHR_materials_specular";
       if (t->Has("specularFactor"))

@@ -1123,6 +1123,15 @@ class Validator {
           if (json* t = opt(*x, k)) texture_info(*t, dot(xp, k), tc);
         }
       }
+      if (json* x = extension(m, "KHR_materials_clearcoat")) {
+        const std::string xp = ep + "KHR_materials_clearcoat";
+        for (const char* k : {"clearcoatFactor", "clearcoatRoughnessFactor"})
+          if (json* f = opt(*x, k)) number(*f, dot(xp, k), kUnit);
+        for (const char* k : {"clearcoatTexture", "clearcoatRoughnessTexture"})
+          if (json* t = opt(*x, k)) texture_info(*t, dot(xp, k), tc);
+        if (json* t = opt(*x, "clearcoatNormalTexture"))
+          texture_info(*t, dot(xp, "clearcoatNormalTexture"), tc, "scale");
+      }
       if (json* x = extension(m, "KHR_materials_volume")) {
         const std::string xp = ep + "KHR_materials_volume";
         if (json* f = opt(*x, "thicknessFactor")) number(*f, dot(xp, "thicknessFactor"), kNonNegative);

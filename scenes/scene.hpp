@@ -76,6 +76,9 @@ struct SceneMaterial {
   // KHR_materials_volume: a thickness > 0 makes a transmissive surface the boundary of a volume
   // (refractive); without it the surface is thin-walled (glTF's rule).
   float thickness = 0.0f;
+  // KHR_materials_clearcoat: a clear dielectric coat (its ior fixed at 1.5) over the material.
+  float clearcoat = 0.0f;
+  float clearcoat_roughness = 0.0f;
   // extras.onyx (defaults when absent)
   SpecularKind specular = SpecularKind::None;
   bool specular_given = false;     // extras.onyx.specular was in the file (the standard rules leave it)

@@ -18,6 +18,13 @@ std::string num(float v) {
 // What a material would be on a given mesh (before the planar test).
 enum class Variant : uint8_t { None, Mirror, Partial, Volume, Thin };
 
+// KHR_materials_clearcoat's layer: a dielectric of ior 1.5 (the extension fixes it), so its
+// normal-incidence reflectance is ((1.5 - 1) / (1.5 + 1))^2 = 0.04, times the coat factor.
+bool smooth_coat(const SceneMaterial& m, const StandardMaterialRules& r) {
+  return m.clearcoat > 0.0f && m.clearcoat_roughness <= r.max_roughness;
+}
+constexpr float kCoatF0 = 0.04f;
+
 // The rules apply to the mesh at all: a material of its own, no specular kind from the file, not
 // blended, not a clip surface, and smooth or transmissive.
 const SceneMaterial* candidate(const std::vector<SceneMaterial>& materials, const SceneMesh& mesh,
@@ -25,7 +32,7 @@ const SceneMaterial* candidate(const std::vector<SceneMaterial>& materials, cons
   if (mesh.material < 0 || mesh.clip_surface) return nullptr;
   const SceneMaterial& m = materials[static_cast<size_t>(mesh.material)];
   if (m.specular_given || m.is_specular() || m.alpha_mode == AlphaMode::Blend) return nullptr;
-  return m.transmission > 0.0f || m.roughness <= r.max_roughness ? &m : nullptr;
+  return m.transmission > 0.0f || m.roughness <= r.max_roughness || smooth_coat(m, r) ? &m : nullptr;
 }
 
 Variant variant_of(const SceneMaterial& m, const SceneMesh& mesh, const StandardMaterialRules& r, std::string& rule) {
@@ -39,17 +46,25 @@ Variant variant_of(const SceneMaterial& m, const SceneMesh& mesh, const Standard
                                  : ", no KHR_materials_volume: thin-walled (ior 1, no bending)");
     return volume ? Variant::Volume : Variant::Thin;
   }
+  const std::string coat =
+      smooth_coat(m, r) ? ", clear coat " + num(m.clearcoat) + " (roughness " + num(m.clearcoat_roughness) + ")" : "";
+  if (m.roughness > r.max_roughness) {  // only the coat is smooth
+    rule = "roughness " + num(m.roughness) + " > " + num(r.max_roughness) + coat +
+           ": partially specular, the coat's weight 0.04 x " + num(m.clearcoat) + ", untinted";
+    return Variant::Partial;
+  }
   if (m.metallic >= r.min_metallic) {
     rule = "metallic " + num(m.metallic) + " >= " + num(r.min_metallic) + ", roughness " + num(m.roughness) +
            " <= " + num(r.max_roughness) + ": a mirror tinted by the base colour";
     return Variant::Mirror;
   }
   rule = "metallic " + num(m.metallic) + " < " + num(r.min_metallic) + ", roughness " + num(m.roughness) +
-         " <= " + num(r.max_roughness) + ": partially specular, weight F0 at ior " + num(m.ior);
+         " <= " + num(r.max_roughness) + coat + ": partially specular, weight F0 at ior " + num(m.ior) +
+         (coat.empty() ? "" : " under the coat's");
   return Variant::Partial;
 }
 
-SceneMaterial specular_material(SceneMaterial m, Variant v) {
+SceneMaterial specular_material(SceneMaterial m, Variant v, const StandardMaterialRules& r) {
   switch (v) {
     case Variant::Mirror:
       m.specular = SpecularKind::Mirror;
@@ -58,9 +73,17 @@ SceneMaterial specular_material(SceneMaterial m, Variant v) {
       break;
     case Variant::Partial: {
       m.specular = SpecularKind::Partial;
+      // The base's own smooth reflection (none when only the coat is smooth), then the coat over
+      // it: the coat reflects wc, the base wb of the 1 - wc the coat lets through, and the
+      // image's tint is the two's colours weighted by their shares.
       const float f = (m.ior - 1.0f) / (m.ior + 1.0f);
-      m.reflectance = std::min(f * f * m.specular_factor, 1.0f);
-      m.specular_tint = glm::min(m.specular_color, glm::vec3(1.0f));
+      const float wb = m.roughness <= r.max_roughness ? std::min(f * f * m.specular_factor, 1.0f) : 0.0f;
+      const glm::vec3 tb = glm::min(m.specular_color, glm::vec3(1.0f));
+      const float wc = smooth_coat(m, r) ? kCoatF0 * m.clearcoat : 0.0f;
+      m.reflectance = wc + (1.0f - wc) * wb;
+      m.specular_tint =
+          m.reflectance > 0.0f ? (glm::vec3(wc) + (1.0f - wc) * wb * tb) / m.reflectance : glm::vec3(1.0f);
+      if (wc == 0.0f) m.specular_tint = tb;  // no coat: the base's tint exactly
       break;
     }
     case Variant::Volume:
@@ -108,7 +131,8 @@ std::vector<MaterialDecision> apply_standard_materials(Scene& scene, const Stand
         scene.materials.push_back(original[static_cast<size_t>(mesh.material)]);
       }
       in_place[mesh.material] = true;
-      scene.materials[static_cast<size_t>(target)] = specular_material(original[static_cast<size_t>(mesh.material)], v);
+      scene.materials[static_cast<size_t>(target)] =
+          specular_material(original[static_cast<size_t>(mesh.material)], v, rules);
       it = index.emplace(key, target).first;
     }
     mesh.material = it->second;

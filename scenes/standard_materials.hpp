@@ -17,6 +17,11 @@
 //     specular, a constant weight F0 = ((ior - 1) / (ior + 1))^2 x specularFactor (0.04 at ior
 //     1.5), tinted by specularColorFactor: a constant, the normal-incidence Fresnel, not a
 //     weight at the view angle (the multipass blends one weight per face).
+//   a clear coat (KHR_materials_clearcoat, factor c > 0, coat roughness <= specular.auto_roughness)
+//     on an opaque dielectric or a rough metal: partially specular; the coat's weight is
+//     wc = 0.04 c (its fixed ior 1.5), untinted; under a coat a smooth dielectric's own weight wb
+//     adds as wc + (1 - wc) wb with the tint weighted by the shares. A smooth metal stays a mirror
+//     and a transmitter stays what its transmission makes it (the coat is not drawn on either).
 // A candidate mesh must meet build_planar_faces's rule (scenes/scene.hpp); one that does not (a
 // curved mirror, a finely tessellated sphere of glass) keeps its own look, with the reason in
 // the report. A candidate on a material shared with a planar mesh gets its own copy of the

@@ -117,7 +117,43 @@ TEST(PlainGltf, ACurvedMirrorCandidateKeepsItsLookWithTheReason) {
   ASSERT_NE(d, nullptr);
   EXPECT_EQ(d->kind, SpecularKind::None);
   EXPECT_NE(d->refused.find("planar faces"), std::string::npos) << d->refused;
-  EXPECT_FALSE(f.result.specular_active);
+  EXPECT_EQ(f.result.specular_faces, 1u);  // the clear-coated sheet's face alone
+}
+
+// KHR_materials_clearcoat: a smooth coat over a rough dielectric is a partially specular face of
+// the coat's weight 0.04 x clearcoatFactor, untinted; over a smooth dielectric the two weights
+// combine; a rough metal under it is not a mirror; a smooth metal stays one.
+TEST(PlainGltf, AClearCoatIsAPartiallySpecularFace) {
+  const Frame f = render(plain("no-lights-no-camera"));
+  const MaterialDecision* d = decision(f.result, "Sheet");
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->kind, SpecularKind::Partial);
+  EXPECT_NE(d->rule.find("clear coat 1"), std::string::npos) << d->rule;
+  auto applied = [](float metallic, float roughness, float coat, float coat_roughness) {
+    Scene scene = plain("no-lights-no-camera");
+    int sheet = -1;
+    for (const SceneMesh& m : scene.meshes)
+      if (m.name.find("Sheet") != std::string::npos) sheet = m.material;
+    EXPECT_GE(sheet, 0);
+    SceneMaterial& m = scene.materials[static_cast<size_t>(sheet)];
+    m.metallic = metallic;
+    m.roughness = roughness;
+    m.clearcoat = coat;
+    m.clearcoat_roughness = coat_roughness;
+    apply_standard_materials(scene, StandardMaterialRules{});
+    for (const SceneMesh& mesh : scene.meshes)
+      if (mesh.name.find("Sheet") != std::string::npos) return scene.materials[static_cast<size_t>(mesh.material)];
+    return SceneMaterial{};
+  };
+  const SceneMaterial coat_only = applied(0.0f, 0.6f, 0.5f, 0.03f);
+  EXPECT_EQ(coat_only.specular, SpecularKind::Partial);
+  EXPECT_FLOAT_EQ(coat_only.reflectance, 0.02f);
+  EXPECT_EQ(coat_only.specular_tint, glm::vec3(1.0f));
+  const SceneMaterial both = applied(0.0f, 0.05f, 1.0f, 0.0f);
+  EXPECT_FLOAT_EQ(both.reflectance, 0.04f + 0.96f * 0.04f);
+  EXPECT_EQ(applied(1.0f, 0.6f, 1.0f, 0.0f).specular, SpecularKind::Partial);  // rough metal, smooth coat
+  EXPECT_EQ(applied(1.0f, 0.0f, 1.0f, 0.0f).specular, SpecularKind::Mirror);
+  EXPECT_EQ(applied(0.0f, 0.6f, 1.0f, 0.5f).specular, SpecularKind::None);  // a rough coat is not specular
 }
 
 // The mirror shows what the mirrored camera sees: onyx agrees with the ray tracer (which reflects
