@@ -146,6 +146,8 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     shade.source = ColorSource::Gouraud;
   }
   const uint64_t texel_reads = sh.texture.filter == TexFilter::Bilinear ? 4 : 1;
+  const bool shade_packed =
+      shading && !capture && shade.source != ColorSource::Given && fb.config().color_format == ColorFormat::RGBA8;
 
   FragmentSpan span;
   span.facing = t.facing;
@@ -232,13 +234,19 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
       }
     }
     if (shading) {
-      shade_span(shade, dy, span.x0, span.n, rgba);
       const auto n = static_cast<uint64_t>(passed);
       if (shade.texture) {
         c.texture_samples += n;
         c.texture_texel_reads += n * texel_reads;
       }
       if (shade.fog) c.fog_fragments += n;
+      if (shade_packed) {  // nothing needs the floats: RGBA8 straight from the kernel
+        alignas(64) uint32_t src8[kMaxSpan + kShadeSpanPad];
+        shade_span8(shade, dy, span.x0, span.n, src8);
+        color_stage_packed(fs, fb, span, src8, c);
+        continue;
+      }
+      shade_span(shade, dy, span.x0, span.n, rgba);
     }
     if (capture) record_fragments(*capture, span, rgba, fb.config().depth_format, c);
     color_stage(fs, fb, span, rgba, c);

@@ -51,9 +51,14 @@ HWY_INLINE VF reduce_v(DF df, VF s, TexWrap w) {
 // texture.cpp's wrap of an integer texel index i (a double holding an integer, |i| < 2^38):
 // REPEAT i mod W in [0, W) (the quotient i / W rounds to the same floor: its distance from an
 // integer, at least 1/W >= 2^-14, is far above half its ulp, at most 2^-15), CLAMP into [0, W - 1].
+// A power-of-two W divides exactly as a multiply by 1 / W (the same quotient, bit for bit).
 HWY_INLINE VD wrap_v(DD dd, VD i, double size, TexWrap w) {
   const VD vsize = hn::Set(dd, size);
-  if (w == TexWrap::Repeat) return hn::Sub(i, hn::Mul(vsize, hn::Floor(hn::Div(i, vsize))));
+  if (w == TexWrap::Repeat) {
+    const bool pow2 = (static_cast<uint32_t>(size) & (static_cast<uint32_t>(size) - 1u)) == 0;
+    const VD q = pow2 ? hn::Mul(i, hn::Set(dd, 1.0 / size)) : hn::Div(i, vsize);
+    return hn::Sub(i, hn::Mul(vsize, hn::Floor(q)));
+  }
   return hn::Min(hn::Max(i, hn::Zero(dd)), hn::Set(dd, size - 1.0));
 }
 
@@ -176,72 +181,139 @@ HWY_INLINE VF fog_factor_v(const FogState& fs, VF z) {
   return hn::DemoteTo(df, hn::Min(f, hn::Set(dd, 1.0)));
 }
 
+// The shaded colours of the N pixels from dx's lanes on (see ShadeSpan): `given` supplies the
+// colours of ColorSource::Given.
+struct Shaded {
+  VF c[4];
+};
+
+// q0 + q1 dx + q2 dy of plane k (k = -1: 1/w), left to right as the reference's plane().
+HWY_INLINE VF plane_v(DF df, const float* p, int k, float dy, VF dx) {
+  const float* q = p + 3 * (k + 1);
+  return hn::Add(hn::Add(hn::Set(df, q[0]), hn::Mul(hn::Set(df, q[1]), dx)), hn::Set(df, q[2] * dy));
+}
+
+// The lanes' dx: float(x0 + i) + lane is exact (pixel coordinates are below 2^24).
+HWY_INLINE VF lane_dx(DF df, VF lane, int x, float ax) {
+  return hn::Sub(hn::Add(hn::Add(hn::Set(df, static_cast<float>(x)), lane), hn::Set(df, 0.5f)), hn::Set(df, ax));
+}
+
+// The fog factors of a span's slots, before the rest of the shading: a loop of nothing but the
+// polynomial lets the processor overlap the vectors' long dependency chains (Horner's 26 steps).
+void fog_factors(const ShadeSpanState& st, float dy, int x0, int n, float* out) {
+  const DD dd;
+  const DF df;
+  const int N = static_cast<int>(hn::Lanes(dd));
+  const VF lane = hn::Iota(df, 0.0f), one = hn::Set(df, 1.0f);
+  for (int i = 0; i < n; i += N) {
+    const VF dx = lane_dx(df, lane, x0 + i, st.ax);
+    const VF w = hn::Div(one, plane_v(df, st.planes, -1, dy, dx));
+    hn::Store(fog_factor_v(*st.fog, hn::Mul(plane_v(df, st.planes, kVarFog, dy, dx), w)), df, out + i);
+  }
+}
+
+// The colours of the N slots from i on; fog: their factors (fog_factors), or null.
+template <class Given>
+HWY_INLINE Shaded shade_lanes(const ShadeSpanState& st, bool usable, float dy, VF dx, const float* fog, Given&& given) {
+  const DF df;
+  const VF one = hn::Set(df, 1.0f), zero = hn::Zero(df);
+  auto plane = [&](int k) { return plane_v(df, st.planes, k, dy, dx); };
+  Shaded out;
+  VF* col = out.c;
+  if (st.source == ColorSource::Given) {
+    given(col);
+  } else if (st.source == ColorSource::Flat) {
+    for (int ch = 0; ch < 4; ++ch) col[ch] = hn::Set(df, st.flat[ch]);
+  } else {
+    const VF w = hn::Div(one, plane(-1));
+    for (int ch = 0; ch < 4; ++ch) col[ch] = clamp_v(hn::Mul(plane(kVarColor + ch), w), zero, one);
+  }
+  if (st.texture) {
+    const VF q = plane(kVarTexCoord + 3);
+    // texture.hpp's project: q >= the smallest normal float divides; otherwise s = t = 0 and a
+    // transparent black texel.
+    const auto projected = hn::Ge(q, hn::Set(df, kMinTexQ));
+    const VF s = hn::IfThenElseZero(projected, sanitize_v(df, hn::Div(plane(kVarTexCoord), q)));
+    const VF t = hn::IfThenElseZero(projected, sanitize_v(df, hn::Div(plane(kVarTexCoord + 1), q)));
+    Texel tx = sample_v(st, usable, s, t);
+    for (VF& c : tx.c) c = hn::IfThenElseZero(projected, c);
+    const std::array<float, 4>& cc = st.tex.env_color;
+    switch (st.tex.env) {
+      case TexEnv::Modulate:
+        for (int ch = 0; ch < 4; ++ch) col[ch] = hn::Mul(col[ch], tx.c[ch]);
+        break;
+      case TexEnv::Replace:
+        for (int ch = 0; ch < 4; ++ch) col[ch] = tx.c[ch];
+        break;
+      case TexEnv::Decal: {
+        const VF na = hn::Sub(one, tx.c[3]);
+        for (int ch = 0; ch < 3; ++ch) col[ch] = hn::Add(hn::Mul(col[ch], na), hn::Mul(tx.c[ch], tx.c[3]));
+        break;
+      }
+      case TexEnv::Blend:
+        for (int ch = 0; ch < 3; ++ch)
+          col[ch] = hn::Add(hn::Mul(col[ch], hn::Sub(one, tx.c[ch])), hn::Mul(hn::Set(df, cc[ch]), tx.c[ch]));
+        col[3] = hn::Mul(col[3], tx.c[3]);
+        break;
+    }
+  }
+  if (fog) {
+    const VF f = hn::Load(df, fog);
+    const VF g = hn::Sub(one, f);
+    for (int ch = 0; ch < 3; ++ch) col[ch] = hn::Add(hn::Mul(f, col[ch]), hn::Mul(g, hn::Set(df, st.fog->color[ch])));
+  }
+  for (int ch = 0; ch < 4; ++ch) col[ch] = clamp_v(col[ch], zero, one);
+  return out;
+}
+
+bool usable_image(const ShadeSpanState& st) {
+  const Texture* t = st.texture;
+  return t && t->width >= 1 && t->height >= 1 && t->width <= kMaxTextureSize && t->height <= kMaxTextureSize &&
+         t->texels.size() == static_cast<size_t>(t->width) * static_cast<size_t>(t->height);
+}
+
 void ShadeSpan(const ShadeSpanState& st, float dy, int x0, int n, float* rgba) {
   const DD dd;
   const DF df;
   const int N = static_cast<int>(hn::Lanes(dd));
-  const float* p = st.planes;
-  const VF half = hn::Set(df, 0.5f), vax = hn::Set(df, st.ax), one = hn::Set(df, 1.0f), zero = hn::Zero(df);
+  const bool usable = usable_image(st);
   const VF lane = hn::Iota(df, 0.0f);
-  const bool usable =
-      st.texture && st.texture->width >= 1 && st.texture->height >= 1 && st.texture->width <= kMaxTextureSize &&
-      st.texture->height <= kMaxTextureSize &&
-      st.texture->texels.size() == static_cast<size_t>(st.texture->width) * static_cast<size_t>(st.texture->height);
-  // q0 + q1 dx + q2 dy of plane k (k = -1: 1/w), left to right as the reference's plane().
-  auto plane = [&](int k, VF dx) {
-    const float* q = p + 3 * (k + 1);
-    return hn::Add(hn::Add(hn::Set(df, q[0]), hn::Mul(hn::Set(df, q[1]), dx)), hn::Set(df, q[2] * dy));
-  };
+  HWY_ALIGN float fog[kMaxSpan + kShadeSpanPad];
+  if (st.fog) fog_factors(st, dy, x0, n, fog);
   for (int i = 0; i < n; i += N) {
     float* out = rgba + 4 * i;
-    // float(x0 + i) + lane is exact (pixel coordinates are below 2^24).
-    const VF dx = hn::Sub(hn::Add(hn::Add(hn::Set(df, static_cast<float>(x0 + i)), lane), half), vax);
-    VF col[4];
-    if (st.source == ColorSource::Given) {
-      hn::LoadInterleaved4(df, out, col[0], col[1], col[2], col[3]);
-    } else if (st.source == ColorSource::Flat) {
-      for (int ch = 0; ch < 4; ++ch) col[ch] = hn::Set(df, st.flat[ch]);
-    } else {
-      const VF w = hn::Div(one, plane(-1, dx));
-      for (int ch = 0; ch < 4; ++ch) col[ch] = clamp_v(hn::Mul(plane(kVarColor + ch, dx), w), zero, one);
+    const Shaded sh = shade_lanes(st, usable, dy, lane_dx(df, lane, x0 + i, st.ax), st.fog ? fog + i : nullptr,
+                                  [&](VF* col) { hn::LoadInterleaved4(df, out, col[0], col[1], col[2], col[3]); });
+    hn::StoreInterleaved4(sh.c[0], sh.c[1], sh.c[2], sh.c[3], df, out);
+  }
+}
+
+// The same colours as unorm8 (formats.hpp), packed as RGBA8: the value is already in [0, 1] or NaN,
+// which unorm8 maps to 0.
+void ShadeSpan8(const ShadeSpanState& st, float dy, int x0, int n, uint32_t* out) {
+  const DD dd;
+  const DF df;
+  const DI di;
+  const DU du;
+  const int N = static_cast<int>(hn::Lanes(dd));
+  const bool usable = usable_image(st);
+  const VF lane = hn::Iota(df, 0.0f);
+  const VD d255 = hn::Set(dd, 255.0), dhalf = hn::Set(dd, 0.5), dzero = hn::Zero(dd), done = hn::Set(dd, 1.0);
+  HWY_ALIGN float fog[kMaxSpan + kShadeSpanPad];
+  if (st.fog) fog_factors(st, dy, x0, n, fog);
+  for (int i = 0; i < n; i += N) {
+    const Shaded sh =
+        shade_lanes(st, usable, dy, lane_dx(df, lane, x0 + i, st.ax), st.fog ? fog + i : nullptr, [&](VF* col) {
+          for (int ch = 0; ch < 4; ++ch) col[ch] = hn::Zero(df);
+        });
+    VU packed = hn::Zero(du);
+    for (int ch = 0; ch < 4; ++ch) {
+      const VD v = hn::PromoteTo(dd, sh.c[ch]);
+      VD b = hn::IfThenElseZero(hn::Gt(v, dzero), hn::Add(hn::Mul(v, d255), dhalf));
+      b = hn::IfThenElse(hn::Ge(v, done), d255, b);
+      packed = hn::Or(packed, hn::ShiftLeftSame(hn::BitCast(du, hn::DemoteTo(di, b)), 8 * ch));
     }
-    if (st.texture) {
-      const VF q = plane(kVarTexCoord + 3, dx);
-      // texture.hpp's project: q >= the smallest normal float divides; otherwise s = t = 0 and a
-      // transparent black texel.
-      const auto projected = hn::Ge(q, hn::Set(df, kMinTexQ));
-      const VF s = hn::IfThenElseZero(projected, sanitize_v(df, hn::Div(plane(kVarTexCoord, dx), q)));
-      const VF t = hn::IfThenElseZero(projected, sanitize_v(df, hn::Div(plane(kVarTexCoord + 1, dx), q)));
-      Texel tx = sample_v(st, usable, s, t);
-      for (VF& c : tx.c) c = hn::IfThenElseZero(projected, c);
-      const std::array<float, 4>& cc = st.tex.env_color;
-      switch (st.tex.env) {
-        case TexEnv::Modulate:
-          for (int ch = 0; ch < 4; ++ch) col[ch] = hn::Mul(col[ch], tx.c[ch]);
-          break;
-        case TexEnv::Replace:
-          for (int ch = 0; ch < 4; ++ch) col[ch] = tx.c[ch];
-          break;
-        case TexEnv::Decal: {
-          const VF na = hn::Sub(one, tx.c[3]);
-          for (int ch = 0; ch < 3; ++ch) col[ch] = hn::Add(hn::Mul(col[ch], na), hn::Mul(tx.c[ch], tx.c[3]));
-          break;
-        }
-        case TexEnv::Blend:
-          for (int ch = 0; ch < 3; ++ch)
-            col[ch] = hn::Add(hn::Mul(col[ch], hn::Sub(one, tx.c[ch])), hn::Mul(hn::Set(df, cc[ch]), tx.c[ch]));
-          col[3] = hn::Mul(col[3], tx.c[3]);
-          break;
-      }
-    }
-    if (st.fog) {
-      const VF w = hn::Div(one, plane(-1, dx));
-      const VF f = fog_factor_v(*st.fog, hn::Mul(plane(kVarFog, dx), w));
-      const VF g = hn::Sub(one, f);
-      for (int ch = 0; ch < 3; ++ch) col[ch] = hn::Add(hn::Mul(f, col[ch]), hn::Mul(g, hn::Set(df, st.fog->color[ch])));
-    }
-    for (VF& c : col) c = clamp_v(c, zero, one);
-    hn::StoreInterleaved4(col[0], col[1], col[2], col[3], df, out);
+    hn::StoreU(packed, du, out + i);
   }
 }
 
@@ -254,10 +326,15 @@ HWY_AFTER_NAMESPACE();
 namespace onyx {
 namespace shade_simd {
 HWY_EXPORT(ShadeSpan);
+HWY_EXPORT(ShadeSpan8);
 }  // namespace shade_simd
 
 void shade_span(const ShadeSpanState& st, float dy, int x0, int n, float* rgba) {
   HWY_DYNAMIC_DISPATCH(shade_simd::ShadeSpan)(st, dy, x0, n, rgba);
+}
+
+void shade_span8(const ShadeSpanState& st, float dy, int x0, int n, uint32_t* out) {
+  HWY_DYNAMIC_DISPATCH(shade_simd::ShadeSpan8)(st, dy, x0, n, out);
 }
 
 }  // namespace onyx

@@ -47,6 +47,10 @@ constexpr int kShadeSpanPad = 16;
 // colour already there), then texture, then fog, then the clamp.
 void shade_span(const ShadeSpanState& st, float dy, int x0, int n, float* rgba);
 
+// The same colours as RGBA8 (formats.hpp unorm8 of each channel, packed as the colour buffer
+// holds them), for a source other than Given; out must hold n + kShadeSpanPad slots.
+void shade_span8(const ShadeSpanState& st, float dy, int x0, int n, uint32_t* out);
+
 // The same for the alive fragments of `span` only, one fragment at a time through texture.hpp's
 // sample and apply_env and fog.hpp's fog_factor and apply_fog (the readable form).
 void shade_span_reference(const ShadeSpanState& st, float dy, const FragmentSpan& span, float* rgba);

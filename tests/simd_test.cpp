@@ -331,6 +331,8 @@ TEST_P(SimdTarget, ShadeSpanEqualsTheReference) {
     for (float& v : fast) v = 2.0f * unit(rng.gen) - 0.5f;  // given colours are not clamped yet
     std::copy(std::begin(fast), std::end(fast), ref);
     shade_span(st, dy, span.x0, span.n, fast);
+    static uint32_t packed[kMaxSpan + kShadeSpanPad];
+    if (st.source != ColorSource::Given) shade_span8(st, dy, span.x0, span.n, packed);
     shade_span_reference(st, dy, span, ref);
     for (int i = 0; i < span.n; ++i) {
       if (!span.alive[i]) continue;
@@ -339,6 +341,11 @@ TEST_P(SimdTarget, ShadeSpanEqualsTheReference) {
           << "trial " << trial << " slot " << i << ": " << fast[4 * i] << " " << fast[4 * i + 1] << " "
           << fast[4 * i + 2] << " " << fast[4 * i + 3] << " against " << ref[4 * i] << " " << ref[4 * i + 1] << " "
           << ref[4 * i + 2] << " " << ref[4 * i + 3];
+      if (st.source != ColorSource::Given) {
+        uint32_t want = 0;
+        for (int ch = 0; ch < 4; ++ch) want |= static_cast<uint32_t>(unorm8(ref[4 * i + ch])) << (8 * ch);
+        ASSERT_EQ(packed[i], want) << "trial " << trial << " slot " << i << " (RGBA8)";
+      }
       const float dx = (static_cast<float>(span.x0 + i) + 0.5f) - st.ax;
       behind += st.texture && !(q[0] + q[1] * dx + q[2] * dy >= kMinTexQ);
       fogged_out += st.fog && ref[4 * i] == fog.color[0] && ref[4 * i + 1] == fog.color[1];
