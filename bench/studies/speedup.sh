@@ -3,9 +3,12 @@
 # render the scene in turn (alternating, so load on the machine falls on both alike), and the
 # medians of --stats time_ms (the frame: scene load, render and readback, no start-up, no file
 # written) and of the wall time per process are printed with their ratios. The colour hashes
-# must agree, or the script says so and exits 1.
+# must agree, or the script says so and exits 1; with --image-changed the hashes are printed
+# and the figures stand (a base from before a change of the picture itself, such as issue 23's
+# exposure: the same scene and settings, not the same command stream).
 #
 #   bench/studies/speedup.sh [--base COMMIT] [--scene NAME] [--size WxH] [--runs N] [--threads N]
+#                            [--image-changed]
 #   (defaults: the commit issue 16 started from, 974d081; bathroom; 512x512; 7 runs; the
 #   renderer's default threads)
 #
@@ -17,6 +20,7 @@ scene=bathroom
 size=512x512
 runs=7
 threads=
+image_changed=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --base) base=$2; shift 2 ;;
@@ -24,7 +28,8 @@ while [ $# -gt 0 ]; do
     --size) size=$2; shift 2 ;;
     --runs) runs=$2; study_positive --runs "$runs"; shift 2 ;;
     --threads) threads=$2; study_positive --threads "$threads"; shift 2 ;;
-    -h|--help) study_help 12; exit 0 ;;
+    --image-changed) image_changed=1; shift ;;
+    -h|--help) study_help 16; exit 0 ;;
     *) study_fail "unknown option '$1'" ;;
   esac
 done
@@ -69,6 +74,10 @@ echo "| --- | ---: | ---: | ---: |"
 awk -v b="$fb" -v n="$fn" 'BEGIN {printf "| frame (time_ms) | %.1f ms | %.1f ms | %.2fx |\n", b, n, b / n}'
 awk -v b="$wb" -v n="$wn" 'BEGIN {printf "| process (wall) | %.1f ms | %.1f ms | %.2fx |\n", b, n, b / n}'
 if ! cmp -s "$tmp/base.hash" "$tmp/now.hash"; then
+  if [ "$image_changed" = 1 ]; then
+    echo "colour hash: base $(cat "$tmp/base.hash"), now $(cat "$tmp/now.hash") (--image-changed)"
+    exit 0
+  fi
   echo "$study_script: the colour hashes differ: base $(cat "$tmp/base.hash"), now $(cat "$tmp/now.hash")" >&2
   exit 1
 fi
