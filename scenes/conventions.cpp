@@ -7,6 +7,11 @@
 
 namespace onyx {
 
+glm::dvec3 blend_filter(const SceneMaterial& m) {
+  const glm::dvec4 c = glm::clamp(glm::dvec4(m.base_color), glm::dvec4(0.0), glm::dvec4(1.0));
+  return (1.0 - c.a) + c.a * glm::dvec3(c);
+}
+
 Material material_of(const SceneMaterial& m, bool ambient_pass) {
   Material out;
   const glm::vec4 base = m.base_color;

@@ -24,6 +24,12 @@ inline constexpr float kConstantAmbient = 0.25f;
 // Beckmann-matched shininess, Ward's alpha; the emission only in the ambient pass).
 Material material_of(const SceneMaterial& m, bool ambient_pass);
 
+// The light an alphaMode BLEND surface passes (shadows.filtered, docs/shadows.md): alpha is its
+// coverage, so 1 - alpha of the light passes untouched and the covered fraction alpha meets the
+// pane and is filtered by its base colour (the material's factors, clamped to [0, 1]):
+// (1 - alpha) + alpha x base colour, per channel. Over a white ground a pane shows this colour.
+glm::dvec3 blend_filter(const SceneMaterial& m);
+
 // The projection and the view (modelview) of a scene's first camera for a width x height image,
 // or of framing_camera when it has none, in the float arithmetic the Context's own
 // matrix calls use (identity, translate, perspective or ortho), so loading them gives the bits

@@ -294,9 +294,20 @@ void finalize(Scene& scene) {
     build_topology(m);
     update_bounds(m);
     m.faces.clear();
-    const bool specular = m.material >= 0 && static_cast<size_t>(m.material) < scene.materials.size() &&
-                          scene.materials[static_cast<size_t>(m.material)].is_specular();
-    if (specular) build_planar_faces(m);
+    const SceneMaterial* sm = m.material >= 0 && static_cast<size_t>(m.material) < scene.materials.size()
+                                  ? &scene.materials[static_cast<size_t>(m.material)]
+                                  : nullptr;
+    if (sm && sm->is_specular()) {
+      build_planar_faces(m);
+    } else if (sm && sm->alpha_mode == AlphaMode::Blend) {
+      // A blended mesh's faces carry its filtered shadow's light volumes (docs/shadows.md); one
+      // that breaks the rule (a curved pane) keeps none and casts no shadow.
+      try {
+        build_planar_faces(m);
+      } catch (const Error&) {
+        m.faces.clear();
+      }
+    }
   }
 }
 

@@ -167,7 +167,7 @@ struct SceneMesh {
   glm::vec3 bounds_min{1.0f};
   glm::vec3 bounds_max{-1.0f};
 
-  // Specular meshes only (build_planar_faces).
+  // Specular meshes, and blended ones made of planar faces (build_planar_faces; finalize).
   std::vector<PlanarFace> faces;
 
   size_t triangle_count() const { return indices.size() / 3; }
@@ -222,7 +222,9 @@ struct Scene {
   std::vector<std::string> warnings;
 };
 
-// build_topology, update_bounds, and build_planar_faces for every specular mesh.
+// build_topology, update_bounds, and build_planar_faces for every specular mesh and every blended
+// one that meets the rule (the faces of a blended mesh's filtered shadow; one that does not keeps
+// none).
 void finalize(Scene& scene);
 
 }  // namespace onyx

@@ -353,12 +353,13 @@ std::vector<glm::vec3> light_volume(const glm::dvec4& light, const std::vector<g
 
 VirtualLight glass_light(size_t casters, size_t own_caster, size_t source, const glm::dvec4& light,
                          const glm::dvec4& plane, const std::vector<glm::dvec3>& outline,
-                         const std::vector<glm::dvec2>& uv, double transmittance, const Texture* filter,
-                         double extrusion, std::string name) {
+                         const std::vector<glm::dvec2>& uv, double transmittance, const glm::dvec3& color,
+                         const Texture* filter, double extrusion, std::string name) {
   VirtualLight vl;
   vl.source = static_cast<int>(source);
   vl.name = std::move(name);
   vl.weight = transmittance;
+  vl.color = color;
   vl.position = light;
   vl.through = true;
   const glm::dvec3 n(plane);
@@ -777,7 +778,8 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
       lists.push_back(&v->dark_cap);
     }
     count(lists, true, false, CompareFunc::Less, "zfail " + name);
-    // The source light moved to the virtual position, its colour times the face's weight.
+    // The source light moved to the virtual position, its colour times the face's weight (and the
+    // filter colour, per channel: the light is filtered before the lighting clamp, as light is).
     const LightSource saved = ctx.lighting().lights[static_cast<size_t>(scene.lights[src].index)];
     const int li = scene.lights[src].index;
     const glm::dmat4 view_d(scene.view);
@@ -786,7 +788,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     ctx.light_position(li, glm::vec4(vl.position));
     ctx.light_spot(li, glm::vec3(glm::dvec3(vl.transform * glm::dvec4(dir_world, 0.0))), saved.spot_exponent,
                    saved.spot_cutoff);
-    const float w = static_cast<float>(vl.weight);
+    const glm::vec4 w(glm::vec3(vl.weight * vl.color), static_cast<float>(vl.weight));
     ctx.light_color(li, saved.ambient * w, saved.diffuse * w, saved.specular * w);
     if (vl.filter) {
       // Figure 4.14: the face's texture projected from the light filters its light.

@@ -184,7 +184,9 @@ struct VirtualLight {
   glm::dvec4 position{0.0};   // world (the light mirrored along its path)
   glm::dmat4 transform{1.0};  // the path's transform (M_r; M_g M_f for two bounces)
   double weight = 1.0;        // the light's colour is scaled by it
-  bool active = false;        // the light reaches the face's front side
+  // And by this per channel: a light through a coloured transmitter (glass_light's filter colour).
+  glm::dvec3 color{1.0};
+  bool active = false;  // the light reaches the face's front side
   // The light volumes whose intersection the light reaches (the clip levels: one per face of the
   // path, or only the last); each counted one down.
   std::vector<std::vector<glm::vec3>> light_volumes;
@@ -215,13 +217,14 @@ VirtualLight second_bounce(const std::vector<ShadowCaster>& casters, const Virtu
 // Light through a transparent face (section 4.3's light volumes for refraction, figure 4.14's
 // filtering): the light volume behind the face from the light itself (a thin slab displaces the
 // light by its thickness times 1 - 1/n, millimetres: the light is taken unrefracted), the light's
-// colour times the face's transmittance, shadowed by every caster but the face's own
+// colour times the face's transmittance and its filter colour (per channel: a tinted glass's tint,
+// a blended pane's (1 - alpha) + alpha x base colour), shadowed by every caster but the face's own
 // (`own_caster`), and filtered by `filter` (the face's texture, or nullptr) projected from the
 // light through the face, whose outline corners 0, 1 and 3 carry the texture coordinates uv.
 VirtualLight glass_light(size_t casters, size_t own_caster, size_t source, const glm::dvec4& light,
                          const glm::dvec4& plane, const std::vector<glm::dvec3>& outline,
-                         const std::vector<glm::dvec2>& uv, double transmittance, const Texture* filter,
-                         double extrusion, std::string name);
+                         const std::vector<glm::dvec2>& uv, double transmittance, const glm::dvec3& color,
+                         const Texture* filter, double extrusion, std::string name);
 
 struct ShadowLight {
   int index = 0;                    // the lighting unit's light

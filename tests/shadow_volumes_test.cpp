@@ -623,7 +623,8 @@ TEST(ShadowVolumes, LightThroughTexturedGlassIsFilteredByTheProjectedTexture) {
   const glm::dvec4 plane(0, 1, 0, -2);
   const std::vector<glm::dvec3> outline(pane.positions.begin(), pane.positions.end());
   const std::vector<glm::dvec2> uv{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  s.virtual_lights.push_back(glass_light(1, 0, 0, glm::dvec4(light, 1.0), plane, outline, uv, 0.5, &tex, 60.0, "pane"));
+  s.virtual_lights.push_back(
+      glass_light(1, 0, 0, glm::dvec4(light, 1.0), plane, outline, uv, 0.5, glm::dvec3(1.0), &tex, 60.0, "pane"));
   ASSERT_TRUE(s.virtual_lights[0].active);
   set_passes(s, test::draw_grey({&floor}, view), 0.8f);
   const Render rendered = render_at(proj, view, s);

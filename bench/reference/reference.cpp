@@ -105,6 +105,10 @@ struct MeshData {
   bool blended = false;                     // alphaMode BLEND
   bool glass = false;                       // refractive (casts a shadow of its transmittance)
   double transmittance = 0.0;
+  // The light's filter colour (reference.blend_shadows): glass's tint; a blended mesh's
+  // blend_filter, where it has planar faces (the frame's light volumes need them).
+  glm::dvec3 filter{1.0};
+  bool filter_faces = false;
 };
 
 struct FaceData {
@@ -273,7 +277,9 @@ ReferenceSettings reference_settings(const RenderSettings& s) {
                                                          : ReferenceIndirect::Constant;
   r.bounces = r.indirect == ReferenceIndirect::Path ? s.reference_bounces : 0;
   r.glossy = s.reference_glossy;
-  r.blend_shadows = s.reference_blend_shadows;
+  r.blend_shadows = s.reference_blend_shadows == ReferenceBlendShadows::Auto
+                        ? s.filtered_shadows
+                        : s.reference_blend_shadows == ReferenceBlendShadows::On;
   // soft_shadows.samples > 1 says the lights are discs (what the scene is); how many samples the
   // frame takes of them is its approximation, and the reference takes its own.
   const bool discs = s.soft_samples > 1 && s.soft_radius > 0.0;
@@ -424,9 +430,10 @@ struct ReferenceTracer::Impl {
 
   // What passes from `from` to the light sample (a point, or a direction for a directional
   // light): 1 where nothing is in the way, 0 behind an opaque surface; a glass mesh passes its
-  // transmittance (times its texture, as light_volumes.filter) once, where the ray enters it;
-  // a blended surface casts none (the scene renderer's convention) or, with
-  // reference.blend_shadows, passes 1 - alpha (its coverage).
+  // transmittance (times its texture, as light_volumes.filter, and with reference.blend_shadows
+  // its tint) once, where the ray enters it; a blended mesh passes all (shadows.filtered=off) or,
+  // with reference.blend_shadows, (1 - alpha) + alpha x base colour (the material's factors, its
+  // texture left out, as the frame's light volumes do) once, where the ray first meets it.
   glm::dvec3 transmission(const glm::dvec3& from, const Exclude& start, const glm::dvec3& target, bool directional,
                           ReferenceRayCounts& counts) const {
     ReferenceRay ray;
@@ -455,19 +462,15 @@ struct ReferenceTracer::Impl {
       if (!md.glass && !md.blended) return glm::dvec3(0.0);
       const SurfacePoint sp = surface(h, ray);
       if (md.blended) {
-        if (!model.blend_shadows) {  // no shadow caster, as in the scene renderer
-          ray.tmin = h.t + eps;
-          ex = sp.self();
-          if (!(ray.tmax > ray.tmin)) return pass;
-          continue;
+        if (model.blend_shadows && md.filter_faces && !has_entered(h.mesh)) {
+          if (n_entered < entered.size()) entered[n_entered++] = h.mesh;
+          pass *= md.filter;
         }
-        const std::array<float, 4> tx = texel(sp);
-        const double a = std::clamp(static_cast<double>(md.lit.diffuse.a), 0.0, 1.0) * static_cast<double>(tx[3]);
-        pass *= 1.0 - a;
       } else if (!sp.back && !has_entered(h.mesh)) {  // entering a glass mesh the ray has not yet
         if (n_entered < entered.size()) entered[n_entered++] = h.mesh;
         const std::array<float, 4> tx = texel(sp);
-        pass *= md.transmittance * glm::dvec3(tx[0], tx[1], tx[2]);
+        pass *=
+            md.transmittance * (model.blend_shadows ? md.filter : glm::dvec3(1.0)) * glm::dvec3(tx[0], tx[1], tx[2]);
       }
       if (pass == glm::dvec3(0.0)) return pass;
       ray.tmin = h.t + eps;
@@ -626,9 +629,15 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& fram
     md.cull = !(sm && (sm->double_sided || sm->specular == SpecularKind::Refractive));
     md.blended = sm && sm->alpha_mode == AlphaMode::Blend;
     md.glass = !md.blended && sm && sm->specular == SpecularKind::Refractive;
-    if (md.glass)
+    if (md.glass) {
       md.transmittance =
           std::clamp(static_cast<double>(sm->transmittance >= 0.0f ? sm->transmittance : sm->transmission), 0.0, 1.0);
+      md.filter = glm::dvec3(sm->specular_tint);
+    }
+    if (md.blended) {
+      md.filter = blend_filter(*sm);
+      md.filter_faces = !m.faces.empty();
+    }
     const unsigned mesh_id = static_cast<unsigned>(meshes.size());
     if (sm && sm->is_specular() && !md.blended) {
       for (size_t k = 0; k < m.faces.size(); ++k) {

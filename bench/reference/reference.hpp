@@ -14,7 +14,9 @@
 //   the interpolated normal, the texture's bilinear base colour (MODULATE), emission and the
 //   constant ambient; every light times its visible fraction (shadow rays; a disc of
 //   soft_shadows.radius sampled with soft_shadows.samples > 1), glass passing its transmittance
-//   (times its texture), an alphaMode BLEND surface none (reference.blend_shadows: 1 - alpha);
+//   (times its texture and, with reference.blend_shadows, its tint), an alphaMode BLEND mesh none
+//   or, with reference.blend_shadows (the frame's shadows.filtered), (1 - alpha) + alpha x base
+//   colour;
 //   one bounce of each light off every mirror and partially specular face (the exact virtual
 //   light, clipped by the face's outline);
 // - mirrors and partially specular faces (front side): Whitted reflection, w x reflected +
@@ -106,7 +108,7 @@ struct ReferenceSettings {
   ReferenceIndirect indirect = ReferenceIndirect::Constant;  // reference.indirect resolved (never Auto)
   int bounces = 0;                                           // diffuse bounces (indirect Path; else 0)
   bool glossy = false;                                       // reference.glossy
-  bool blend_shadows = false;                                // reference.blend_shadows
+  bool blend_shadows = true;                                 // reference.blend_shadows resolved (never auto)
   double light_radius = 0.0;  // > 0: each point light is a disc of this radius (soft_shadows.samples > 1)
   double shear_scale = 1.0;   // translucency.shear
   double fog_max = -1.0;      // translucency.fog_max
@@ -128,9 +130,11 @@ struct ReferenceModel {
   float exposure = 1.0f;                                 // lighting.exposure as used (auto resolved)
   int bounces = 0;                                       // diffuse bounces (indirect "path")
   bool glossy = false;
-  bool blend_shadows = false;  // BLEND surfaces pass 1 - alpha of the light (else: no shadow)
-  int depth = -1;              // reference.depth: specular events; -1: auto (weight threshold and cap)
-  int soft_samples = 1;        // shadow rays per light and shading point
+  // The filtered shadows' rule (docs/shadows.md): a BLEND mesh passes (1 - alpha) + alpha x base
+  // colour, glass its transmittance times its tint; else BLEND meshes pass all, glass untinted.
+  bool blend_shadows = true;
+  int depth = -1;        // reference.depth: specular events; -1: auto (weight threshold and cap)
+  int soft_samples = 1;  // shadow rays per light and shading point
   double soft_radius = 0.0;
   int shear_samples = 1;   // refracted rays at a sheared translucent face (1: no shear)
   bool own_shears = true;  // the shears drawn per camera sample (auto), else the multipass's

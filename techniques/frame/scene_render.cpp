@@ -379,21 +379,100 @@ double shadow_extrusion(const Scene& scene) {
   return std::max(1.5 * static_cast<double>(glm::length(hi - lo)), 1.0);
 }
 
-// The light accumulation with shadow volumes (chapter 4, section 6.1.1).
+// A refractive material's transmittance (its weight in the image and in its light volumes).
+double transmittance_of(const SceneMaterial& sm) {
+  return sm.transmittance >= 0.0f ? sm.transmittance : sm.transmission;
+}
+
+// The blended meshes that cast filtered shadows (shadows.filtered, with light_volumes.enabled):
+// those made of planar faces (finalize gives them theirs); a curved pane casts none.
+std::vector<const SceneMesh*> filtering_meshes(const RenderSettings& settings,
+                                               const std::vector<const SceneMesh*>& blended) {
+  std::vector<const SceneMesh*> out;
+  if (!settings.filtered_shadows || !settings.light_volumes) return out;
+  for (const SceneMesh* m : blended)
+    if (!m->faces.empty()) out.push_back(m);
+  return out;
+}
+
+// Light through face k of a transmitting mesh (figure 4.14, docs/shadows.md): glass_light from
+// `light`, or an inactive light for a face under a tenth of the mesh's largest (a slab's thin
+// edges are not worth their passes). Glass passes its transmittance, tinted by its base colour
+// with shadows.filtered, filtered by its texture (light_volumes.filter); a blended mesh passes
+// blend_filter. With shadows.filtered an open mesh (a thin pane) passes the light from either
+// side: its face is taken from the light's side.
+VirtualLight through_light(const Scene& scene, const RenderSettings& settings, const SceneMesh& mesh, size_t k,
+                           size_t casters, size_t own, size_t source, const glm::dvec4& light, double extrusion,
+                           const std::string& name) {
+  auto area = [&](const PlanarFace& pf) {
+    const std::vector<glm::vec3> o = world_outline(mesh, pf);
+    glm::dvec3 a(0.0);
+    for (size_t i = 1; i + 1 < o.size(); ++i)
+      a += glm::cross(glm::dvec3(o[i]) - glm::dvec3(o[0]), glm::dvec3(o[i + 1]) - glm::dvec3(o[0]));
+    return 0.5 * glm::length(a);
+  };
+  double largest = 0.0;
+  for (const PlanarFace& g : mesh.faces) largest = std::max(largest, area(g));
+  const PlanarFace& pf = mesh.faces[k];
+  if (area(pf) < 0.1 * largest) return VirtualLight{};
+  glm::dvec4 plane(world_plane(mesh, pf));
+  if (settings.filtered_shadows && !mesh.closed_manifold && glm::dot(plane, light) < 0.0) plane = -plane;
+  std::vector<glm::dvec3> outline;
+  for (const glm::vec3& p : world_outline(mesh, pf)) outline.emplace_back(p);
+  const SceneMaterial& sm = *material_ptr(scene, mesh);
+  if (sm.alpha_mode == AlphaMode::Blend)
+    return glass_light(casters, own, source, light, plane, outline, {}, 1.0, blend_filter(sm), nullptr, extrusion,
+                       name);
+  std::vector<glm::dvec2> uv;
+  if (!mesh.texcoords.empty())
+    for (uint32_t vi : pf.outline) uv.emplace_back(mesh.texcoords[vi].x, mesh.texcoords[vi].y);
+  const Texture* filter = settings.light_filter && sm.base_color_texture >= 0 && !uv.empty()
+                              ? &scene.textures[static_cast<size_t>(sm.base_color_texture)]
+                              : nullptr;
+  const glm::dvec3 tint = settings.filtered_shadows ? glm::dvec3(sm.specular_tint) : glm::dvec3(1.0);
+  return glass_light(casters, own, source, light, plane, outline, uv, transmittance_of(sm), tint, filter, extrusion,
+                     name);
+}
+
+// The blended meshes' filtered shadows from every light: each mesh a caster (appended to
+// `casters` after the others, `first` the index of the first) and each of its faces the light
+// reaches a light through it (through_light).
+void add_filtering(const Scene& scene, const RenderSettings& settings, const std::vector<const SceneMesh*>& meshes,
+                   const ShadowLight& light, size_t source, size_t casters, size_t first, double extrusion,
+                   std::vector<VirtualLight>& out) {
+  for (size_t i = 0; i < meshes.size(); ++i)
+    for (size_t k = 0; k < meshes[i]->faces.size(); ++k) {
+      const std::string name = meshes[i]->name + (meshes[i]->faces.size() > 1 ? " face " + std::to_string(k) : "") +
+                               " / light " + std::to_string(light.index);
+      VirtualLight vl =
+          through_light(scene, settings, *meshes[i], k, casters, first + i, source, light.position, extrusion, name);
+      if (vl.active) out.push_back(std::move(vl));
+    }
+}
+
+// The light accumulation with shadow volumes (chapter 4, section 6.1.1); the blended meshes cast
+// filtered shadows (add_filtering).
 ShadowResult draw_shadowed(Context& ctx, const Scene& scene, const RenderSettings& settings, const glm::mat4& view,
-                           const std::vector<DrawItem>& items, int lights, SceneRenderResult& r,
-                           const FrameSample& fs) {
+                           const std::vector<DrawItem>& items, const std::vector<const SceneMesh*>& blended, int lights,
+                           SceneRenderResult& r, const FrameSample& fs) {
   ShadowScene ss;
-  ss.casters = shadow_casters(items);
+  const std::vector<const SceneMesh*> filtering = filtering_meshes(settings, blended);
+  std::vector<DrawItem> casting = items;
+  for (const SceneMesh* m : filtering) casting.push_back(DrawItem{m, {}, -1});
+  ss.casters = shadow_casters(casting);
   ss.lights = shadow_lights(scene, lights, fs);
   ss.view = view;
   ss.receivers = receiver_bounds(scene);
+  const double extrusion = shadow_extrusion(scene);
+  for (size_t l = 0; l < ss.lights.size(); ++l)
+    add_filtering(scene, settings, filtering, ss.lights[l], l, ss.casters.size(), ss.casters.size() - filtering.size(),
+                  extrusion, ss.virtual_lights);
   ss.draw_ambient = [&](Context& c) { draw_ambient_pass(c, scene, view, lights, 0, items, r, -1, indirect_of(fs)); };
   ss.draw_lit = [&](Context& c, int light, bool keep) {
     draw_lights_pass(c, scene, view, lights, 0, items, -1, light, keep);
   };
   ShadowOptions opt = settings.shadows;
-  opt.extrusion = shadow_extrusion(scene);
+  opt.extrusion = extrusion;
   const ShadowResult res = render_shadowed(ctx, ss, opt, fs.cache);
   one_pass_lighting(ctx, lights, 0, indirect_of(fs));
   return res;
@@ -716,8 +795,7 @@ SpecularFace specular_face_of(const Scene& scene, const SceneMesh& mesh, size_t 
                                                    : SpecularFaceKind::Refractive;
   f.plane = glm::dvec4(world_plane(mesh, pf));
   for (const glm::vec3& p : world_outline(mesh, pf)) f.outline.emplace_back(p);
-  f.weight = f.kind == SpecularFaceKind::Refractive ? (sm->transmittance >= 0.0f ? sm->transmittance : sm->transmission)
-                                                    : sm->reflectance;
+  f.weight = f.kind == SpecularFaceKind::Refractive ? transmittance_of(*sm) : sm->reflectance;
   f.ior = sm->ior;
   f.tint = glm::dvec3(sm->specular_tint);
   f.fog_distance = sm->translucency_fog;
@@ -816,11 +894,13 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
     };
   }
   // Shadows in every level (the recursive frame of chapter 5): the casters are the opaque meshes,
-  // the specular ones whole; refractive meshes cast none (light through glass is the light
-  // volumes' part, not built yet).
+  // the specular ones whole, then the blended meshes that cast filtered shadows; refractive
+  // meshes cast theirs only with their light volumes, which give the light back.
   const bool shadowed = settings.shadows.enabled && lights > 0 && ctx.config().stencil_bits > 0;
   std::vector<ShadowCaster> casters;
   std::vector<const SceneMesh*> caster_mesh;  // casters[i] is caster_mesh[i]
+  const std::vector<const SceneMesh*> filtering =
+      shadowed ? filtering_meshes(settings, blended) : std::vector<const SceneMesh*>{};
   if (shadowed) {
     std::vector<DrawItem> whole;
     for (const DrawItem& d : items) {
@@ -831,21 +911,19 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       caster_mesh.push_back(d.mesh);
       whole.push_back(DrawItem{d.mesh, {}, -1});
     }
+    for (const SceneMesh* m : filtering) {
+      caster_mesh.push_back(m);
+      whole.push_back(DrawItem{m, {}, -1});
+    }
     casters = shadow_casters(whole);
   }
   // Light from the mirrors and partially specular faces (section 4.3): a virtual light per light
-  // and face, with the face's reflectance.
+  // and face, with the face's reflectance; through glass and blended meshes (figure 4.14).
   const double extrusion = shadow_extrusion(scene);  // the scene's bounds, once
   std::vector<VirtualLight> virtual_lights;
   if (shadowed && settings.light_volumes) {
     const std::vector<ShadowLight> sl = shadow_lights(scene, lights, fs);
-    auto area = [](const SpecularFace& f) {
-      glm::dvec3 a(0.0);
-      for (size_t i = 1; i + 1 < f.outline.size(); ++i)
-        a += glm::cross(f.outline[i] - f.outline[0], f.outline[i + 1] - f.outline[0]);
-      return 0.5 * glm::length(a);
-    };
-    for (size_t l = 0; l < sl.size(); ++l)
+    for (size_t l = 0; l < sl.size(); ++l) {
       for (size_t fi = 0; fi < ss.faces.size(); ++fi) {
         const SpecularFace& f = ss.faces[fi];
         const std::string name = f.name + " / light " + std::to_string(sl[l].index);
@@ -864,28 +942,17 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
           virtual_lights.push_back(std::move(vl));
           continue;
         }
-        // Light through glass (figure 4.14): the faces of the mesh that are at least a tenth of its
-        // largest; the glass's texture filters the light (light_volumes.filter).
+        // Light through glass (figure 4.14).
         const SceneMesh* mesh = face_of[fi].first;
-        const size_t k = face_of[fi].second;
-        double largest = 0.0;
-        for (size_t g = 0; g < ss.faces.size(); ++g)
-          if (face_of[g].first == mesh) largest = std::max(largest, area(ss.faces[g]));
-        if (area(f) < 0.1 * largest) continue;
-        const PlanarFace& pf = mesh->faces[k];
-        std::vector<glm::dvec2> uv;
-        if (!mesh->texcoords.empty())
-          for (uint32_t vi : pf.outline) uv.emplace_back(mesh->texcoords[vi].x, mesh->texcoords[vi].y);
-        const SceneMaterial* sm = material_ptr(scene, *mesh);
-        const Texture* filter = settings.light_filter && sm && sm->base_color_texture >= 0 && !uv.empty()
-                                    ? &scene.textures[static_cast<size_t>(sm->base_color_texture)]
-                                    : nullptr;
         const size_t own =
             static_cast<size_t>(std::find(caster_mesh.begin(), caster_mesh.end(), mesh) - caster_mesh.begin());
-        VirtualLight vl = glass_light(casters.size(), own, l, sl[l].position, f.plane, f.outline, uv, f.weight, filter,
-                                      extrusion, name);
+        VirtualLight vl = through_light(scene, settings, *mesh, face_of[fi].second, casters.size(), own, l,
+                                        sl[l].position, extrusion, name);
         if (vl.active) virtual_lights.push_back(std::move(vl));
       }
+      add_filtering(scene, settings, filtering, sl[l], l, casters.size(), casters.size() - filtering.size(), extrusion,
+                    virtual_lights);
+    }
   }
   const std::vector<Bounds> receivers = receiver_bounds(scene);
   ShadowVolumeCache frame_cache;  // one build per caster and light, every level reuses it
@@ -903,14 +970,18 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       // volume, which gives the light back behind it, is the primary image's only, so without this
       // everything behind a pane would lie in the pane's shadow). An empty caster in its place
       // keeps the others' indices (the volume cache's keys); its version marks it apart.
-      if (v.face >= 0 && ss.faces[static_cast<size_t>(v.face)].kind == SpecularFaceKind::Refractive) {
-        const SceneMesh* glass = face_of[static_cast<size_t>(v.face)].first;
-        const auto it = std::find(caster_mesh.begin(), caster_mesh.end(), glass);
-        if (it != caster_mesh.end()) {
-          ShadowCaster& gc = sh.casters[static_cast<size_t>(it - caster_mesh.begin())];
-          gc = ShadowCaster{gc.name, {}, {}, {}, {}, false, ~uint64_t{0}};
-        }
-      }
+      auto uncast = [&](const SceneMesh* m) {
+        const auto it = std::find(caster_mesh.begin(), caster_mesh.end(), m);
+        if (it == caster_mesh.end()) return;
+        ShadowCaster& gc = sh.casters[static_cast<size_t>(it - caster_mesh.begin())];
+        gc = ShadowCaster{gc.name, {}, {}, {}, {}, false, ~uint64_t{0}};
+      };
+      if (v.face >= 0 && ss.faces[static_cast<size_t>(v.face)].kind == SpecularFaceKind::Refractive)
+        uncast(face_of[static_cast<size_t>(v.face)].first);
+      // The same for the blended meshes' filtered shadows inside every specular image: without
+      // their light volumes they would be black there.
+      if (v.level > 0)
+        for (const SceneMesh* m : filtering) uncast(m);
       sh.lights = shadow_lights(scene, lights, fs);
       sh.view = v.view;
       // Light from mirrors in the primary image only: inside a specular image every virtual light
@@ -1015,7 +1086,7 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
     } else if (settings.shadows.enabled && r.lights_used > 0 && ctx.config().stencil_bits > 0) {
       if (settings.shadows.method == ShadowMethod::ZFail) infinite_far_plane(ctx);
       level0_projection = ctx.matrix(MatrixMode::Projection);
-      r.shadows = draw_shadowed(ctx, scene, settings, view, opaque, r.lights_used, r, fs);
+      r.shadows = draw_shadowed(ctx, scene, settings, view, opaque, blended, r.lights_used, r, fs);
       r.shadows_active = true;
     } else {
       draw_opaque_lit(ctx, scene, view, r.lights_used, 0, opaque, r, indirect_of(fs));

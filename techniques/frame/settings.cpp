@@ -377,6 +377,11 @@ std::vector<SettingGroup> make_table() {
            field<&S::light_filter>("light_volumes.filter", OnOff{},
                                    "a textured glass filters the light through it by its texture projected from the "
                                    "light (figure 4.14)"),
+           also_reference(field<&S::filtered_shadows>(
+               "shadows.filtered", OnOff{},
+               "alphaMode BLEND meshes made of planar faces cast shadows that their light volumes fill with the "
+               "light times (1 - alpha) + alpha x base colour, and glass's light is tinted by its base colour "
+               "(needs light_volumes.enabled); off: BLEND meshes cast no shadow, glass's light is untinted")),
            field<&S::specular_bounces>("shadows.specular_bounces", IntRange<>{0, 2},
                                        "how many mirror or partially specular bounces the light takes (with its "
                                        "shadows before, between and after them)"),
@@ -483,10 +488,11 @@ std::vector<SettingGroup> make_table() {
                                        "the glossy reflection of the surroundings by sampling Ward's BRDF (rho_s the "
                                        "specular colour, the material's alpha) on every surface that is not a specular "
                                        "face, to reference.depth levels"),
-           field<&S::reference_blend_shadows>("reference.blend_shadows", OnOff{},
-                                              "off: alphaMode BLEND surfaces cast no shadow, as in onyx render, where "
-                                              "they are no shadow casters; on: each passes 1 - alpha of the light (its "
-                                              "coverage)"),
+           field<&S::reference_blend_shadows>(
+               "reference.blend_shadows", Choice<ReferenceBlendShadows>{},
+               "auto: as shadows.filtered; on: each alphaMode BLEND mesh a shadow ray enters passes (1 - alpha) + "
+               "alpha x base colour of the light, and glass its transmittance times its tint; off: BLEND meshes pass "
+               "the light untouched, glass its transmittance untinted"),
            field<&S::reference_depth>(
                "reference.depth", OrWord<IntRange<>>{{0, kMaxReferenceDepth}, "auto", -1},
                "the specular events (mirror, glass and glossy bounces) a path follows, whatever reflection.depth "

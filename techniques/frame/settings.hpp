@@ -68,6 +68,15 @@ inline constexpr EnumName<ReferenceIndirect> kReferenceIndirectNames[]{
 };
 constexpr EnumNames<ReferenceIndirect> enum_names(ReferenceIndirect) { return {kReferenceIndirectNames}; }
 
+// reference.blend_shadows: how alphaMode BLEND surfaces (and glass's tint) filter the reference's
+// shadow rays. Auto follows shadows.filtered; On: the frame's filtered shadows' rule; Off: BLEND
+// surfaces pass the light untouched, glass its transmittance untinted (the frame's
+// shadows.filtered=off).
+enum class ReferenceBlendShadows : uint8_t { Auto, On, Off };
+inline constexpr EnumName<ReferenceBlendShadows> kReferenceBlendShadowsNames[]{
+    {ReferenceBlendShadows::Auto, "auto"}, {ReferenceBlendShadows::On, "on"}, {ReferenceBlendShadows::Off, "off"}};
+constexpr EnumNames<ReferenceBlendShadows> enum_names(ReferenceBlendShadows) { return {kReferenceBlendShadowsNames}; }
+
 // The reference ray tracer's own limits (docs/reference.md), stated here because the settings'
 // help states them. reference.depth=auto follows a specular path (mirrors, glass, glossy rays)
 // while its weight, the product of the specular weights and tints along it (largest channel), is
@@ -110,8 +119,11 @@ struct RenderSettings {
   ShadowOptions shadows;      // shadows.enabled, shadows.method, shadows.two_sided, soft_shadows.jitter
   bool light_volumes = true;  // light_volumes.enabled: light from mirrors and through glass (section 4.3)
   bool light_filter = true;   // light_volumes.filter: glass's texture filters its light (figure 4.14)
-  int specular_bounces = 1;   // shadows.specular_bounces: mirror bounces the light takes, 0..2
-  int clip_levels = 2;        // light_volumes.clip_levels: a two-bounce light volume's faces intersected
+  // shadows.filtered: blended meshes cast shadows their light volumes fill with the light times
+  // (1 - alpha) + alpha x base colour, and glass's light is tinted by its base colour
+  bool filtered_shadows = true;
+  int specular_bounces = 1;  // shadows.specular_bounces: mirror bounces the light takes, 0..2
+  int clip_levels = 2;       // light_volumes.clip_levels: a two-bounce light volume's faces intersected
   // ---- illumination (chapter 6), scenes only ----
   SpecularModel lighting_model = SpecularModel::Blinn;  // lighting.model
   PerPixelLighting per_pixel = PerPixelLighting::Auto;  // lighting.per_pixel
@@ -141,12 +153,13 @@ struct RenderSettings {
   double point_size = 3.0;                    // points.size: a POINTS primitive's squares, pixels
   // ---- the reference ray tracer (bench/reference: onyx reference), ignored by onyx render ----
   ReferenceIndirect reference_indirect = ReferenceIndirect::Auto;  // reference.indirect
-  int reference_bounces = 2;             // reference.bounces: diffuse bounces of reference.indirect=path, 1..16
-  bool reference_glossy = false;         // reference.glossy: glossy reflection sampled from Ward's BRDF
-  bool reference_blend_shadows = false;  // reference.blend_shadows: BLEND surfaces pass 1 - alpha of the light
-  int reference_depth = -1;              // reference.depth: specular levels, 0..kMaxReferenceDepth; -1: auto
-  int reference_soft_samples = 4;        // reference.soft_samples: shadow rays per light on a disc light
-  int reference_shear_samples = 0;       // reference.shear_samples: the multipass's first N shears; 0: auto
+  int reference_bounces = 2;      // reference.bounces: diffuse bounces of reference.indirect=path, 1..16
+  bool reference_glossy = false;  // reference.glossy: glossy reflection sampled from Ward's BRDF
+  // reference.blend_shadows: the filtered shadows' rule in the reference (auto: as shadows.filtered)
+  ReferenceBlendShadows reference_blend_shadows = ReferenceBlendShadows::Auto;
+  int reference_depth = -1;         // reference.depth: specular levels, 0..kMaxReferenceDepth; -1: auto
+  int reference_soft_samples = 4;   // reference.soft_samples: shadow rays per light on a disc light
+  int reference_shear_samples = 0;  // reference.shear_samples: the multipass's first N shears; 0: auto
   // ---- the demo ----
   bool wireframe = false;                     // demo.wireframe: outline the transparent quads
   std::string texture;                        // demo.texture=off|checker|FILE (empty: off): texture the floor
