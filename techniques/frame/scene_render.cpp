@@ -399,8 +399,9 @@ std::vector<const SceneMesh*> filtering_meshes(const RenderSettings& settings,
 // `light`, or an inactive light for a face under a tenth of the mesh's largest (a slab's thin
 // edges are not worth their passes). Glass passes its transmittance, tinted by its base colour
 // with shadows.filtered, filtered by its texture (light_volumes.filter); a blended mesh passes
-// blend_filter. With shadows.filtered an open mesh (a thin pane) passes the light from either
-// side: its face is taken from the light's side.
+// blend_filter. An open mesh (a thin pane) passes the light from either side: its face is taken
+// from the light's side (a closed one's faces turned away from the light pass none: the light
+// left through the faces that it entered by).
 VirtualLight through_light(const Scene& scene, const RenderSettings& settings, const SceneMesh& mesh, size_t k,
                            size_t casters, size_t own, size_t source, const glm::dvec4& light, double extrusion,
                            const std::string& name) {
@@ -416,7 +417,7 @@ VirtualLight through_light(const Scene& scene, const RenderSettings& settings, c
   const PlanarFace& pf = mesh.faces[k];
   if (area(pf) < 0.1 * largest) return VirtualLight{};
   glm::dvec4 plane(world_plane(mesh, pf));
-  if (settings.filtered_shadows && !mesh.closed_manifold && glm::dot(plane, light) < 0.0) plane = -plane;
+  if (!mesh.closed_manifold && glm::dot(plane, light) < 0.0) plane = -plane;
   std::vector<glm::dvec3> outline;
   for (const glm::vec3& p : world_outline(mesh, pf)) outline.emplace_back(p);
   const SceneMaterial& sm = *material_ptr(scene, mesh);

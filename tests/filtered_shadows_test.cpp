@@ -1,0 +1,201 @@
+// Filtered shadows (shadows.filtered, docs/shadows.md "Filtered shadows"): a white floor under a
+// point light with a pane between. A red alphaMode BLEND pane (alpha 0.5) passes (1 - alpha) +
+// alpha x base colour = (1, 0.5, 0.5) of the light, a thin transmissive pane (no volume) its
+// transmittance times its base colour; with shadows.filtered=off a BLEND pane casts nothing; the
+// reference ray tracer follows the same rule. The floor point looked at lies in the pane's shadow
+// but the camera does not see it through the pane, so its colour is the light that reached it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "bench/reference/reference.hpp"
+#include "scenes/conventions.hpp"
+#include "techniques/frame/scene_render.hpp"
+
+namespace onyx {
+namespace {
+
+constexpr int kW = 96, kH = 96;
+const glm::vec3 kLight(-2.0f, 4.0f, 0.0f);
+// From kLight over the pane's centre (0, 1.5, 0): the shadow's centre is at x = 1.2 on the floor,
+// its half width 1.28. The camera above (0, 7, 0) sees the pane over |x| < 1.02: x = 1.9 is in
+// the shadow and seen directly.
+const glm::vec3 kShadowed(1.9f, 0.0f, 0.0f);
+
+SceneMesh quad(const std::string& name, glm::vec3 centre, float half, bool facing_down, int material) {
+  SceneMesh m;
+  m.name = name;
+  m.source = name;
+  m.positions = {centre + glm::vec3(-half, 0, half), centre + glm::vec3(half, 0, half),
+                 centre + glm::vec3(half, 0, -half), centre + glm::vec3(-half, 0, -half)};
+  const glm::vec3 n(0.0f, facing_down ? -1.0f : 1.0f, 0.0f);
+  m.normals.assign(4, n);
+  m.indices = facing_down ? std::vector<uint32_t>{0, 2, 1, 0, 3, 2} : std::vector<uint32_t>{0, 1, 2, 0, 2, 3};
+  m.material = material;
+  return m;
+}
+
+// The floor, and (unless `pane` is null) the pane at height 1.5 facing down, away from the light:
+// an open mesh shadows and passes light from either side.
+Scene floor_scene(const SceneMaterial* pane) {
+  Scene s;
+  SceneMaterial white;
+  white.name = "white";
+  white.metallic = 0.0f;
+  white.roughness = 1.0f;
+  s.materials.push_back(white);
+  s.meshes.push_back(quad("floor", glm::vec3(0.0f), 4.0f, false, 0));
+  if (pane) {
+    s.materials.push_back(*pane);
+    s.meshes.push_back(quad("pane", glm::vec3(0.0f, 1.5f, 0.0f), 0.8f, true, 1));
+  }
+  SceneLight l;
+  l.name = "light";
+  l.position = kLight;
+  l.intensity = 25.0f;
+  s.lights.push_back(l);
+  SceneCamera c;
+  c.name = "camera";
+  c.yfov = glm::radians(60.0f);
+  c.znear = 0.1f;
+  c.zfar = 100.0f;
+  c.world = glm::inverse(glm::lookAt(glm::vec3(0.0f, 7.0f, 0.01f), glm::vec3(0.0f), glm::vec3(0, 0, -1)));
+  s.cameras.push_back(c);
+  finalize(s);
+  return s;
+}
+
+SceneMaterial red_blend() {
+  SceneMaterial m;
+  m.name = "red tint";
+  m.base_color = {1.0f, 0.0f, 0.0f, 0.5f};
+  m.metallic = 0.0f;
+  m.roughness = 1.0f;
+  m.alpha_mode = AlphaMode::Blend;
+  return m;
+}
+
+// Per pixel lighting (the reference lights per pixel), no ambient (the floor's colour is the
+// light alone), a fixed exposure.
+RenderSettings settings(bool filtered) {
+  RenderSettings s;
+  s.per_pixel = PerPixelLighting::On;
+  s.indirect = IndirectTerm::None;
+  s.exposure = 1.0f;
+  s.filtered_shadows = filtered;
+  return s;
+}
+
+// The colour of the pixel over world point p, the mean of its 3 x 3 neighbourhood.
+glm::dvec3 at(const Scene& scene, const std::vector<glm::vec3>& img, glm::vec3 p) {
+  const CameraMatrices cm = scene_camera(scene, kW, kH);
+  const glm::vec4 c = cm.projection * cm.view * glm::vec4(p, 1.0f);
+  const int x = static_cast<int>((c.x / c.w + 1.0f) * 0.5f * kW), y = static_cast<int>((c.y / c.w + 1.0f) * 0.5f * kH);
+  glm::dvec3 sum(0.0);
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) sum += glm::dvec3(img[static_cast<size_t>((y + dy) * kW + x + dx)]);
+  return sum / 9.0;
+}
+
+std::vector<glm::vec3> frame(const Scene& scene, const RenderSettings& s) {
+  HardwareConfig hw;
+  hw.width = kW;
+  hw.height = kH;
+  hw.threads = 1;
+  Context ctx(fit_hardware(hw, frame_requirements(scene, s, kW, kH), {"width", "height", "threads"}));
+  render_scene(ctx, scene, s);
+  const ColorImage img = ctx.read_color(0);
+  EXPECT_EQ(img.format, ColorFormat::RGBA8);
+  std::vector<glm::vec3> out;
+  for (size_t i = 0; i < static_cast<size_t>(kW) * kH; ++i)
+    out.emplace_back(img.rgba8[4 * i] / 255.0f, img.rgba8[4 * i + 1] / 255.0f, img.rgba8[4 * i + 2] / 255.0f);
+  return out;
+}
+
+std::vector<glm::vec3> reference(const Scene& scene, const RenderSettings& s) {
+  ReferenceOptions o;
+  o.width = kW;
+  o.height = kH;
+  o.spp = 1;
+  o.threads = 1;
+  const ReferenceResult r = render_reference(scene, s, o);
+  std::vector<glm::vec3> out;
+  for (size_t i = 0; i < static_cast<size_t>(kW) * kH; ++i) {
+    const float* p = &r.image.rgba32f[4 * i];
+    out.emplace_back(std::clamp(p[0], 0.0f, 1.0f), std::clamp(p[1], 0.0f, 1.0f), std::clamp(p[2], 0.0f, 1.0f));
+  }
+  return out;
+}
+
+// Two 8-bit steps: the frame's rounding of the light pass and of the floor's colour.
+constexpr double kLsb2 = 2.0 / 255.0;
+
+TEST(FilteredShadows, ABlendPaneCastsARedShadowOfItsFilter) {
+  const SceneMaterial pane = red_blend();
+  const Scene bare = floor_scene(nullptr), with = floor_scene(&pane);
+  const glm::dvec3 lit = at(bare, frame(bare, settings(true)), kShadowed);
+  // Unsaturated and well above black, so the factor can be measured.
+  ASSERT_GT(lit.g, 0.1);
+  ASSERT_LT(lit.r, 0.95);
+  const glm::dvec3 shadowed = at(with, frame(with, settings(true)), kShadowed);
+  const glm::dvec3 filter = blend_filter(pane);
+  ASSERT_EQ(filter, glm::dvec3(1.0, 0.5, 0.5));
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(shadowed[c], filter[c] * lit[c], kLsb2) << "channel " << c;
+  // Red-tinted: R exceeds G and B by (1 - 0.5) of the light, less the rounding.
+  EXPECT_GT(shadowed.r - shadowed.g, 0.5 * lit.g - kLsb2);
+  EXPECT_GT(shadowed.r - shadowed.b, 0.5 * lit.b - kLsb2);
+  // Outside the shadow (mirrored across the light's foot, x = -5.9 is off the floor: take z).
+  const glm::vec3 outside(1.9f, 0.0f, 2.0f);
+  EXPECT_EQ(at(with, frame(with, settings(true)), outside), at(bare, frame(bare, settings(true)), outside));
+}
+
+TEST(FilteredShadows, OffABlendPaneCastsNoShadow) {
+  const SceneMaterial pane = red_blend();
+  const Scene bare = floor_scene(nullptr), with = floor_scene(&pane);
+  EXPECT_EQ(at(with, frame(with, settings(false)), kShadowed), at(bare, frame(bare, settings(false)), kShadowed));
+}
+
+// A thin transmissive pane (KHR_materials_transmission, no volume: refractive with ior 1 by the
+// standard materials) passes its transmittance times its base colour.
+TEST(FilteredShadows, AThinTransmissivePaneFiltersByItsBaseColour) {
+  SceneMaterial pane;
+  pane.name = "thin glass";
+  pane.base_color = {1.0f, 0.5f, 0.25f, 1.0f};
+  pane.metallic = 0.0f;
+  pane.roughness = 0.0f;
+  pane.transmission = 0.8f;
+  const Scene bare = floor_scene(nullptr), with = floor_scene(&pane);
+  const glm::dvec3 lit = at(bare, frame(bare, settings(true)), kShadowed);
+  const std::vector<glm::vec3> img = frame(with, settings(true));
+  const glm::dvec3 shadowed = at(with, img, kShadowed);
+  const glm::dvec3 filter = 0.8 * glm::dvec3(1.0, 0.5, 0.25);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(shadowed[c], filter[c] * lit[c], kLsb2) << "channel " << c;
+  // Off: the previous, untinted transmittance.
+  const glm::dvec3 untinted = at(with, frame(with, settings(false)), kShadowed);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(untinted[c], 0.8 * lit[c], kLsb2) << "channel " << c;
+}
+
+// The reference follows shadows.filtered (reference.blend_shadows=auto) with the same rule: in
+// the shadow region the two agree within 3 8-bit steps (the reference does not round), and off
+// both leave the floor unshadowed.
+TEST(FilteredShadows, TheReferenceAgreesInTheShadow) {
+  const SceneMaterial pane = red_blend();
+  const Scene with = floor_scene(&pane);
+  for (bool filtered : {true, false}) {
+    const RenderSettings s = settings(filtered);
+    const std::vector<glm::vec3> f = frame(with, s), r = reference(with, s);
+    for (const glm::vec3 p : {kShadowed, glm::vec3(1.6f, 0.0f, 0.5f), glm::vec3(2.2f, 0.0f, -0.6f)}) {
+      const glm::dvec3 a = at(with, f, p), b = at(with, r, p);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(a[c], b[c], 3.0 / 255.0) << "filtered " << filtered << " at x " << p.x << " channel " << c;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace onyx
