@@ -700,12 +700,11 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
     begin_counting(name);
     ++r.generations;
     std::vector<const std::vector<glm::vec3>*> lists;
-    for (const ShadowVolume* v : volumes[l]) {
+    for (size_t c = 0; c < volumes[l].size(); ++c) {
+      const ShadowVolume* v = volumes[l][c];
       lists.push_back(&v->sides);
-      if (zfail) {
-        lists.push_back(&v->near_cap);
-        lists.push_back(&v->dark_cap);
-      }
+      if (zfail || !scene.casters[c].in_depth) lists.push_back(&v->near_cap);
+      if (zfail) lists.push_back(&v->dark_cap);
     }
     count(lists, zfail, false, CompareFunc::Less, (zfail ? "zfail " : "zpass ") + name);
     if (opt.method == ShadowMethod::Capped) {

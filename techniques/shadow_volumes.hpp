@@ -101,6 +101,10 @@ struct ShadowCaster {
   std::vector<std::vector<uint32_t>> edge_triangles;
   bool closed_manifold = false;
   uint64_t version = 0;  // bumped by the owner when the caster moves (the cache's update flag)
+  // Drawn into the depth buffer (an opaque mesh). A caster that is not (a blended pane casting a
+  // filtered shadow) does not hide what lies behind it, so a view ray can leave its volume through
+  // the near cap: z-pass counts its near cap too.
+  bool in_depth = true;
 };
 
 // A caster from a world-space triangle list: vertices at bit-identical positions welded, the

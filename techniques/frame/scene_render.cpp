@@ -322,8 +322,8 @@ void draw_line_sets(Context& ctx, const Scene& scene, const glm::mat4& view, dou
   ctx.lighting_enable(true);
 }
 
-// The opaque meshes as shadow casters (chapter 4), in world space, with their edge adjacency.
-std::vector<ShadowCaster> shadow_casters(const std::vector<DrawItem>& items) {
+// Meshes as shadow casters (chapter 4), in world space, with their edge adjacency.
+std::vector<ShadowCaster> shadow_casters(const Scene& scene, const std::vector<DrawItem>& items) {
   std::vector<ShadowCaster> casters;
   for (const DrawItem& d : items) {
     if (d.face >= 0) continue;  // a specular face casts with its mesh (not split here)
@@ -337,6 +337,7 @@ std::vector<ShadowCaster> shadow_casters(const std::vector<DrawItem>& items) {
       c.edge_triangles.push_back(e.triangles);
     }
     c.closed_manifold = m.closed_manifold;
+    c.in_depth = !is_blended(scene, m);
     casters.push_back(std::move(c));
   }
   return casters;
@@ -460,7 +461,7 @@ ShadowResult draw_shadowed(Context& ctx, const Scene& scene, const RenderSetting
   const std::vector<const SceneMesh*> filtering = filtering_meshes(settings, blended);
   std::vector<DrawItem> casting = items;
   for (const SceneMesh* m : filtering) casting.push_back(DrawItem{m, {}, -1});
-  ss.casters = shadow_casters(casting);
+  ss.casters = shadow_casters(scene, casting);
   ss.lights = shadow_lights(scene, lights, fs);
   ss.view = view;
   ss.receivers = receiver_bounds(scene);
@@ -916,12 +917,25 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       caster_mesh.push_back(m);
       whole.push_back(DrawItem{m, {}, -1});
     }
-    casters = shadow_casters(whole);
+    casters = shadow_casters(scene, whole);
   }
   // Light from the mirrors and partially specular faces (section 4.3): a virtual light per light
   // and face, with the face's reflectance; through glass and blended meshes (figure 4.14).
   const double extrusion = shadow_extrusion(scene);  // the scene's bounds, once
   std::vector<VirtualLight> virtual_lights;
+  // The light from mirrors passes the blended meshes untouched, as before filtered shadows: as
+  // casters of its stages they shadowed it wholly, where the reference filters it, and darker
+  // than no filter at all (mirror-room's back wall; docs/shadows.md).
+  const size_t first_filtering = casters.size() - filtering.size();
+  auto unfiltered = [&](VirtualLight vl) {
+    for (LightStage& st : vl.stages) {
+      std::erase_if(st.casters, [&](size_t c) { return c >= first_filtering; });
+      std::erase_if(st.clipped, [&](const ShadowCaster& c) {
+        return std::any_of(filtering.begin(), filtering.end(), [&](const SceneMesh* m) { return m->name == c.name; });
+      });
+    }
+    return vl;
+  };
   if (shadowed && settings.light_volumes) {
     const std::vector<ShadowLight> sl = shadow_lights(scene, lights, fs);
     for (size_t l = 0; l < sl.size(); ++l) {
@@ -930,14 +944,15 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
         const std::string name = f.name + " / light " + std::to_string(sl[l].index);
         if (f.kind != SpecularFaceKind::Refractive) {
           if (settings.specular_bounces < 1) continue;
-          VirtualLight vl = mirror_light(casters, l, sl[l].position, f.plane, f.outline, f.weight, extrusion, name);
+          VirtualLight vl =
+              unfiltered(mirror_light(casters, l, sl[l].position, f.plane, f.outline, f.weight, extrusion, name));
           if (!vl.active) continue;
           if (settings.specular_bounces >= 2)
             for (const SpecularFace& g : ss.faces) {
               if (&g == &f || g.kind == SpecularFaceKind::Refractive) continue;
               VirtualLight v2 =
-                  second_bounce(casters, vl, g.plane, g.outline, g.weight, settings.clip_levels, extrusion,
-                                f.name + ", " + g.name + " / light " + std::to_string(sl[l].index));
+                  unfiltered(second_bounce(casters, vl, g.plane, g.outline, g.weight, settings.clip_levels, extrusion,
+                                           f.name + ", " + g.name + " / light " + std::to_string(sl[l].index)));
               if (v2.active) virtual_lights.push_back(std::move(v2));
             }
           virtual_lights.push_back(std::move(vl));
