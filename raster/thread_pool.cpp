@@ -39,6 +39,10 @@ void ThreadPool::drain() {
     const int task = next_.fetch_add(1, std::memory_order_relaxed);
     if (task >= count_) return;
     (*fn_)(task);
+    if (finished_.fetch_add(1, std::memory_order_acq_rel) + 1 == count_) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_.notify_all();
+    }
   }
 }
 
@@ -49,20 +53,23 @@ void ThreadPool::run(int count, const std::function<void(int)>& fn) {
     return;
   }
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    // A worker still inside the last batch's drain() (it found no task, or is about to) reads
+    // count_: the new batch's state is written only when none is.
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return draining_ == 0; });
     fn_ = &fn;
     count_ = count;
     next_.store(0, std::memory_order_relaxed);
-    remaining_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
+    finished_.store(0, std::memory_order_relaxed);
     generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
   drain();
-  if (!spin_until([this] { return remaining_.load(std::memory_order_acquire) == 0; })) {
+  auto all_done = [this, count] { return finished_.load(std::memory_order_acquire) == count; };
+  if (!spin_until(all_done)) {
     std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [this] { return remaining_.load(std::memory_order_acquire) == 0; });
+    done_.wait(lock, all_done);
   }
-  fn_ = nullptr;
 }
 
 void ThreadPool::worker_loop() {
@@ -76,12 +83,14 @@ void ThreadPool::worker_loop() {
       std::lock_guard<std::mutex> lock(mutex_);
       if (stop_) return;
       seen = generation_.load(std::memory_order_relaxed);
+      ++draining_;
     }
     drain();
-    if (remaining_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+    {
       std::lock_guard<std::mutex> lock(mutex_);
-      done_.notify_one();
+      --draining_;
     }
+    done_.notify_all();
   }
 }
 

@@ -2,6 +2,9 @@
 // runs which tile does not matter: a tile's work touches only that tile's pixels and counters.
 // Multipass rendering syncs often with little work per batch, so idle workers spin briefly
 // (yielding) before they sleep, and the caller spins briefly before it sleeps on completion.
+// A batch is done when its tasks are, not when every worker has seen it: on a loaded machine a
+// worker the scheduler has not run yet would otherwise hold up every sync (the bathroom's
+// thousand occlusion queries) for a time slice each, and two threads ran slower than one.
 #pragma once
 
 #include <atomic>
@@ -36,7 +39,8 @@ class ThreadPool {
   int count_ = 0;
   std::atomic<int> next_{0};
   std::atomic<uint64_t> generation_{0};
-  std::atomic<int> remaining_{0};  // workers still draining the current batch
+  std::atomic<int> finished_{0};  // tasks of the current batch done
+  int draining_ = 0;              // workers inside drain() (guarded by mutex_)
   bool stop_ = false;
 };
 
