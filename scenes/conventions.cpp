@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -23,6 +24,39 @@ Material material_of(const SceneMaterial& m, bool ambient_pass) {
   // default roughness^2), whose specular colour is then Ward's rho_s.
   out.roughness = std::max(m.ward_alpha, kMinWardAlpha);
   return out;
+}
+
+void expose_scene(Scene& scene, float exposure) {
+  const float light_scale = static_cast<float>(static_cast<double>(exposure) * kLuminancePerRadiance);
+  for (SceneLight& l : scene.lights) l.intensity *= light_scale;
+  for (SceneMaterial& m : scene.materials) m.emissive *= exposure;
+}
+
+LightSource light_source_of(const SceneLight& l) {
+  constexpr float kPi = 3.14159265358979f;
+  LightSource src;
+  src.enabled = true;
+  const glm::vec4 color(l.color, 1.0f);
+  if (l.type == LightType::Directional) {
+    src.position = glm::vec4(-l.direction, 0.0f);
+    src.diffuse = src.specular = color * std::min(l.intensity, 4.0f);
+    src.constant_attenuation = 1.0f;
+    src.linear_attenuation = src.quadratic_attenuation = 0.0f;
+    return src;
+  }
+  src.position = glm::vec4(l.position, 1.0f);
+  src.diffuse = src.specular = color;
+  src.constant_attenuation = src.linear_attenuation = 0.0f;
+  src.quadratic_attenuation = 1.0f / std::max(l.intensity, 1e-6f);
+  if (l.type == LightType::Spot) {
+    const float outer = std::clamp(l.outer_cone * 180.0f / kPi, 0.0f, 90.0f);
+    const float inner = std::clamp(l.inner_cone * 180.0f / kPi, 0.0f, outer);
+    // A softer edge for a smaller inner cone: the exponent GL uses for the falloff.
+    src.spot_exponent = outer > 0.0f ? 8.0f * (1.0f - inner / outer) : 0.0f;
+    src.spot_cutoff = outer;
+    src.spot_direction = l.direction;
+  }
+  return src;
 }
 
 CameraMatrices scene_camera(const Scene& scene, int width, int height, const glm::dvec2& pixel_jitter) {
@@ -57,6 +91,31 @@ CameraMatrices scene_camera(const Scene& scene, int width, int height, const glm
   }
   m.view = glm::inverse(c.world);
   return m;
+}
+
+ImageSize camera_image_size(const Scene& scene, int camera_index, int width, int height, bool width_given,
+                            bool height_given) {
+  ImageSize out{width, height, {}};
+  const size_t k = static_cast<size_t>(std::max(camera_index, 0));
+  if (k >= scene.cameras.size()) return out;
+  const SceneCamera& c = scene.cameras[k];
+  if (!c.perspective || !(c.aspect > 0.0f)) return out;
+  const double aspect = c.aspect;
+  auto dimension = [](double v) {
+    return static_cast<int>(std::clamp<double>(std::round(v), 1.0, HardwareConfig::kMaxDimension));
+  };
+  if (width_given && height_given) {
+    if (dimension(width / aspect) != height) {
+      char ratio[32];
+      std::snprintf(ratio, sizeof ratio, "%.4g", aspect);
+      out.note = "camera '" + c.name + "' has aspectRatio " + ratio + "; the image's " + std::to_string(width) + "x" +
+                 std::to_string(height) + " is used, with the camera's vertical field of view";
+    }
+    return out;
+  }
+  if (height_given) out.width = dimension(height * aspect);
+  else out.height = dimension(width / aspect);
+  return out;
 }
 
 void scene_bounds(const Scene& scene, glm::vec3& lo, glm::vec3& hi) {

@@ -556,17 +556,18 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& fram
   const ReferenceSettings& s = settings;
   width = w;
   height = h;
-  // The scene as render_scene prepares it (camera.*, specular.auto, the default lights), and
-  // lighting.exposure as it applies it: every light and emission scaled, and the constant ambient.
+  // The scene as render_scene prepares it (camera.*, specular.auto, the default lights), the
+  // frame's exposure (its meter, techniques/frame/exposure.hpp, on the same prepared scene and
+  // size), applied as the frame applies it: glTF's photometric units (expose_scene); the constant
+  // ambient is a display level.
   ScenePreparation preparation;
   if (!prepare_scene(input, s.scene_settings(), w, h, scene, preparation)) scene = input;
-  exposure = preparation.exposure;
-  for (SceneLight& l : scene.lights) l.intensity *= exposure;
-  for (SceneMaterial& m : scene.materials) m.emissive *= exposure;
+  exposure = frame_exposure(scene, s.scene_settings(), w, h);
+  expose_scene(scene, exposure);
   lighting_model = s.lighting_model;
 
   model.indirect = s.indirect;
-  ambient = s.indirect == ReferenceIndirect::Constant ? kConstantAmbient * exposure : 0.0f;
+  ambient = s.indirect == ReferenceIndirect::Constant ? kConstantAmbient : 0.0f;
   model.ambient = ambient;
   model.bounces = s.bounces;
   model.glossy = s.glossy;
@@ -654,44 +655,18 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& fram
   model.meshes = meshes.size();
   model.specular_faces = faces.size();
 
-  // techniques/frame/scene_render.cpp's set_lights: I candela falls off as I / d^2 (GL's kq = 1 / I), a
-  // spot's outer cone is the cutoff and the cones' ratio the exponent, a directional light of
-  // E lux has colour min(E, 4). The first 8 lights; the rest are ignored, as the lighting unit's.
+  // techniques/frame/scene_render.cpp's set_lights: light_source_of (scenes/conventions.hpp), in
+  // world space. The first 8 lights; the rest are ignored, as the lighting unit's.
   for (const SceneLight& l : scene.lights) {
     if (static_cast<int>(lights.size()) == kMaxLights) {
       ++model.lights_ignored;
       continue;
     }
     LightData d;
-    LightSource& src = d.source;
-    src.enabled = true;
-    const glm::vec4 color(l.color, 1.0f);
-    if (l.type == LightType::Directional) {
-      d.directional = true;
-      d.position = glm::normalize(-glm::dvec3(l.direction));
-      src.position = glm::vec4(-l.direction, 0.0f);
-      src.diffuse = src.specular = color * std::min(l.intensity, 4.0f);
-      src.constant_attenuation = 1.0f;
-      src.linear_attenuation = src.quadratic_attenuation = 0.0f;
-      src.spot_cutoff = 180.0f;
-    } else {
-      d.position = glm::dvec3(l.position);
-      src.position = glm::vec4(l.position, 1.0f);
-      src.diffuse = src.specular = color;
-      src.constant_attenuation = src.linear_attenuation = 0.0f;
-      src.quadratic_attenuation = 1.0f / std::max(l.intensity, 1e-6f);
-      if (l.type == LightType::Spot) {
-        constexpr float kPiF = 3.14159265358979f;
-        const float outer = std::clamp(l.outer_cone * 180.0f / kPiF, 0.0f, 90.0f);
-        const float inner = std::clamp(l.inner_cone * 180.0f / kPiF, 0.0f, outer);
-        src.spot_exponent = outer > 0.0f ? 8.0f * (1.0f - inner / outer) : 0.0f;
-        src.spot_cutoff = outer;
-        src.spot_direction = l.direction;
-      } else {
-        src.spot_cutoff = 180.0f;
-      }
-    }
-    src.diffuse.a = src.specular.a = 1.0f;
+    d.source = light_source_of(l);
+    d.directional = l.type == LightType::Directional;
+    d.position = d.directional ? glm::normalize(-glm::dvec3(l.direction)) : glm::dvec3(l.position);
+    d.source.diffuse.a = d.source.specular.a = 1.0f;
     lights.push_back(d);
   }
   model.lights_used = static_cast<int>(lights.size());

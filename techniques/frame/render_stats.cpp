@@ -120,6 +120,16 @@ nlohmann::json scene_stats_json(const std::string& name, const SceneRenderResult
   il["indirect"] = to_string(s.indirect);
   il["exposure"] = sr.prepared.exposure;
   il["exposure_auto"] = s.exposure < 0.0f;
+  if (const ExposureMeter& m = sr.prepared.meter; m.metered)
+    il["exposure_meter"] = {{"preview", {m.width, m.height}},
+                            {"covered_pixels", m.covered},
+                            {"lit_pixels", m.lit},
+                            {"luminance_mean", m.luminance_mean},
+                            {"luminance_p99", m.luminance_p99},
+                            {"percentile", kMeterPercentile},
+                            {"target", kMeterTarget},
+                            {"value_p99", m.value_p99},
+                            {"ms", m.ms}};
   if (s.indirect == IndirectTerm::Radiosity)
     il["radiosity"] = {{"patches", sr.radiosity.patches},
                        {"shots", sr.radiosity.shots},

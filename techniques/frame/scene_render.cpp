@@ -14,13 +14,12 @@
 #include "scenes/conventions.hpp"
 #include "techniques/accumulated_frames.hpp"
 #include "techniques/clip_surface.hpp"
+#include "techniques/frame/exposure.hpp"
 #include "techniques/radiosity.hpp"
 #include "techniques/shadow_volumes.hpp"
 
 namespace onyx {
 namespace {
-
-constexpr float kPi = 3.14159265358979f;
 
 // The ambient term of the first pass (section 6.1.1), or the indirect term that replaces it
 // (section 6.3): a constant global ambient, or the radiosity solution's indirect part as colours
@@ -57,9 +56,8 @@ glm::vec3 jittered_position(const SceneLight& l, size_t i, const FrameSample& fs
   return i < fs.light_jitter.size() ? glm::vec3(glm::dvec3(l.position) + fs.light_jitter[i]) : l.position;
 }
 
-// glTF lights in GL terms: a point or spot light of intensity I candela falls off as I / d^2,
-// which is GL's attenuation with kc = kl = 0 and kq = 1 / I; a directional light of E lux has
-// colour E (clamped by the lighting unit's clamp of the sum).
+// The scene's lights (exposed: expose_scene) in the lighting unit, as light_source_of maps them
+// (scenes/conventions.hpp: glTF's photometric units), a point light at its jittered position.
 int set_lights(Context& ctx, const Scene& scene, int& ignored, const FrameSample& fs) {
   int n = 0;
   for (const SceneLight& l : scene.lights) {
@@ -67,28 +65,14 @@ int set_lights(Context& ctx, const Scene& scene, int& ignored, const FrameSample
       ++ignored;
       continue;
     }
-    const glm::vec4 color(l.color, 1.0f);
+    const LightSource src = light_source_of(l);
     ctx.light_enable(n, true);
-    if (l.type == LightType::Directional) {
-      ctx.light_position(n, glm::vec4(-l.direction, 0.0f));
-      ctx.light_color(n, glm::vec4(0, 0, 0, 1), color * std::min(l.intensity, 4.0f),
-                      color * std::min(l.intensity, 4.0f));
-      ctx.light_attenuation(n, 1.0f, 0.0f, 0.0f);
-      ctx.light_spot(n, {0, 0, -1}, 0.0f, 180.0f);
-    } else {
-      ctx.light_position(n, glm::vec4(jittered_position(l, static_cast<size_t>(n), fs), 1.0f));
-      ctx.light_color(n, glm::vec4(0, 0, 0, 1), color, color);
-      ctx.light_attenuation(n, 0.0f, 0.0f, 1.0f / std::max(l.intensity, 1e-6f));
-      if (l.type == LightType::Spot) {
-        const float outer = std::clamp(l.outer_cone * 180.0f / kPi, 0.0f, 90.0f);
-        const float inner = std::clamp(l.inner_cone * 180.0f / kPi, 0.0f, outer);
-        // A softer edge for a smaller inner cone: the exponent GL uses for the falloff.
-        const float exponent = outer > 0.0f ? 8.0f * (1.0f - inner / outer) : 0.0f;
-        ctx.light_spot(n, l.direction, exponent, outer);
-      } else {
-        ctx.light_spot(n, {0, 0, -1}, 0.0f, 180.0f);
-      }
-    }
+    ctx.light_position(n, l.type == LightType::Directional
+                              ? src.position
+                              : glm::vec4(jittered_position(l, static_cast<size_t>(n), fs), 1.0f));
+    ctx.light_color(n, src.ambient, src.diffuse, src.specular);
+    ctx.light_attenuation(n, src.constant_attenuation, src.linear_attenuation, src.quadratic_attenuation);
+    ctx.light_spot(n, src.spot_direction, src.spot_exponent, src.spot_cutoff);
     ++n;
   }
   for (int i = n; i < kMaxLights; ++i) ctx.light_enable(i, false);
@@ -462,6 +446,11 @@ SceneCamera view_camera(const Scene& scene, const RenderSettings& s, int width, 
 
 namespace {
 
+// The default rig's illuminances in lux (key at the scene's centre, fill): 0.6 and 0.2 of the
+// albedo shown at exposure 1 (0.6 pi and 0.2 pi lux, glTF's photometric units).
+constexpr double kRigKeyIlluminance = 0.6 * 3.14159265358979323846;
+constexpr double kRigFillIlluminance = 0.2 * 3.14159265358979323846;
+
 // The default rig of prepare_scene, placed from the camera.
 void add_default_lights(Scene& scene, const SceneCamera& cam) {
   glm::vec3 lo, hi;
@@ -476,12 +465,14 @@ void add_default_lights(Scene& scene, const SceneCamera& cam) {
   key.type = LightType::Point;
   const glm::dvec3 kp = eye + 0.5 * d * right + 0.5 * d * up;
   key.position = glm::vec3(kp);
-  key.intensity = static_cast<float>(0.6 * glm::dot(kp - centre, kp - centre));
+  // An illuminance of 0.6 pi lux at the centre: at exposure 1 a diffuse surface there shows
+  // 0.6 x its albedo (rho / pi x 0.6 pi), the rig's look before glTF's units were modelled.
+  key.intensity = static_cast<float>(kRigKeyIlluminance * glm::dot(kp - centre, kp - centre));
   key.direction = glm::vec3(glm::normalize(centre - kp));
   SceneLight fill;
   fill.name = "default fill";
   fill.type = LightType::Directional;
-  fill.intensity = 0.2f;
+  fill.intensity = static_cast<float>(kRigFillIlluminance);
   fill.direction = glm::vec3(glm::normalize(centre - (eye - d * right + 0.2 * d * up)));
   fill.position = glm::vec3(eye - d * right + 0.2 * d * up);
   scene.lights.push_back(key);
@@ -489,94 +480,6 @@ void add_default_lights(Scene& scene, const SceneCamera& cam) {
 }
 
 }  // namespace
-
-float auto_exposure(const Scene& scene) {
-  constexpr double kTarget = 0.95;   // the value the exposure brings the quantile to, at most
-  constexpr double kQuantile = 0.9;  // of the lit area (a tenth may clip)
-  const double ambient = kConstantAmbient;
-  // The light a surface point reflects (before any clamp).
-  auto reflected = [&](double rho, const glm::dvec3& x, glm::dvec3 nn) {
-    nn = glm::normalize(nn);
-    double e = ambient;
-    for (size_t li = 0; li < scene.lights.size() && li < static_cast<size_t>(kMaxLights); ++li) {
-      const SceneLight& l = scene.lights[li];
-      if (l.type == LightType::Directional) {
-        e += std::min<double>(l.intensity, 4.0) * std::abs(glm::dot(nn, -glm::dvec3(l.direction)));
-        continue;
-      }
-      const glm::dvec3 d = glm::dvec3(l.position) - x;
-      const double d2 = glm::dot(d, d);
-      if (!(d2 > 0.0)) continue;
-      const glm::dvec3 dir = d / std::sqrt(d2);
-      if (l.type == LightType::Spot && glm::dot(-dir, glm::dvec3(l.direction)) < std::cos(double{l.outer_cone}))
-        continue;
-      e += static_cast<double>(l.intensity) * std::abs(glm::dot(nn, dir)) / d2;
-    }
-    return rho * e;
-  };
-  size_t triangles = 0;
-  for (const SceneMesh& m : scene.meshes) triangles += m.triangle_count();
-  const size_t stride = std::max<size_t>(1, (triangles + 19999) / 20000);
-  struct Sample {  // a lattice point: the light it reflects and its share of the area
-    double own, area;
-  };
-  std::vector<Sample> samples;
-  size_t t_global = 0;
-  for (const SceneMesh& m : scene.meshes) {
-    if (m.clip_surface) continue;
-    const SceneMaterial* sm = material_ptr(scene, m);
-    const double rho = sm ? std::max({sm->base_color.r, sm->base_color.g, sm->base_color.b}) : 1.0;
-    const glm::dmat4 world(m.world);
-    const glm::dmat3 nworld(world);
-    for (size_t t = 0; t < m.triangle_count(); ++t, ++t_global) {
-      if (t_global % stride != 0) continue;
-      glm::dvec3 p[3], n[3];
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t v = m.indices[3 * t + static_cast<size_t>(k)];
-        p[k] = glm::dvec3(world * glm::dvec4(glm::dvec3(m.positions[v]), 1.0));
-        n[k] = m.normals.empty() ? glm::dvec3(0.0) : nworld * glm::dvec3(m.normals[v]);
-      }
-      const glm::dvec3 face = glm::cross(p[1] - p[0], p[2] - p[0]);
-      const double area = 0.5 * glm::length(face);
-      if (!(area > 0.0)) continue;
-      for (int i = 0; i <= 3; ++i)
-        for (int j = 0; i + j <= 3; ++j) {
-          const glm::dvec3 bary(i / 3.0, j / 3.0, 1.0 - i / 3.0 - j / 3.0);
-          const glm::dvec3 nn = bary.x * n[0] + bary.y * n[1] + bary.z * n[2];
-          const double own =
-              reflected(rho, bary.x * p[0] + bary.y * p[1] + bary.z * p[2], glm::length(nn) > 0.0 ? nn : face);
-          samples.push_back({own, area / 10.0});
-        }
-    }
-  }
-  if (samples.empty()) return 1.0f;
-  // The area quantile of the reflected light, once: what the pixels show at exposure e is
-  // min(1, e x own), which keeps the order of own, so its quantile is min(1, e x that quantile).
-  std::vector<std::pair<double, double>> by_light;
-  by_light.reserve(samples.size());
-  double total = 0.0;
-  for (const Sample& s : samples) {
-    by_light.emplace_back(s.own, s.area);
-    total += s.area;
-  }
-  std::sort(by_light.begin(), by_light.end());
-  double quantile = by_light.back().first, acc = 0.0;
-  for (const auto& [v, a] : by_light) {
-    acc += a;
-    if (acc >= kQuantile * total) {
-      quantile = v;
-      break;
-    }
-  }
-  auto quantile_at = [quantile](double e) { return std::min(1.0, e * quantile); };
-  if (quantile_at(1.0) <= kTarget) return 1.0f;
-  double lo = 0.0, hi = 1.0;  // the largest e with quantile_at(e) <= kTarget (monotone in e)
-  for (int it = 0; it < 40; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (quantile_at(mid) <= kTarget ? lo : hi) = mid;
-  }
-  return static_cast<float>(std::max(lo, 1e-6));
-}
 
 bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, int height, Scene& out,
                    ScenePreparation& report) {
@@ -587,10 +490,7 @@ bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, i
   const SceneMesh* clip = settings.clip_offset != glm::dvec3(0.0) ? clip_mesh(in, settings.clip_surface) : nullptr;
   const SceneCamera cam = view_camera(in, settings, width, height);
   report.camera = cam.name;
-  if (!camera && !lights && !materials && !clip) {
-    report.exposure = settings.exposure >= 0.0f ? settings.exposure : auto_exposure(in);
-    return false;
-  }
+  if (!camera && !lights && !materials && !clip) return false;
   out = in;
   if (camera) {
     out.cameras.clear();
@@ -607,7 +507,6 @@ bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, i
     add_default_lights(out, cam);
     report.default_lights = true;
   }
-  report.exposure = settings.exposure >= 0.0f ? settings.exposure : auto_exposure(out);
   return true;
 }
 
@@ -1187,11 +1086,10 @@ IndirectLight solve_indirect(const Scene& scene, const RenderSettings& settings,
     rl.position = glm::dvec3(l.position);
     rl.intensity = glm::dvec3(l.color) * static_cast<double>(l.intensity);
     if (l.type == LightType::Spot) {  // the cone and falloff set_lights gives the lighting unit
-      const float outer = std::clamp(l.outer_cone * 180.0f / kPi, 0.0f, 90.0f);
-      const float inner = std::clamp(l.inner_cone * 180.0f / kPi, 0.0f, outer);
-      rl.spot_direction = glm::dvec3(l.direction);
-      rl.spot_cos_cutoff = std::cos(static_cast<double>(outer) * 3.14159265358979323846 / 180.0);
-      rl.spot_exponent = outer > 0.0f ? 8.0 * (1.0 - inner / outer) : 0.0;
+      const LightSource src = light_source_of(l);
+      rl.spot_direction = glm::dvec3(src.spot_direction);
+      rl.spot_cos_cutoff = std::cos(static_cast<double>(src.spot_cutoff) * 3.14159265358979323846 / 180.0);
+      rl.spot_exponent = src.spot_exponent;
     }
     lights.push_back(rl);
   }
@@ -1255,15 +1153,15 @@ SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSet
   const Scene* use = &input;
   ScenePreparation preparation;
   if (prepare_scene(input, settings, ctx.config().width, ctx.config().height, prepared, preparation)) use = &prepared;
-  const float exposure = preparation.exposure;
-  if (exposure != 1.0f) {
-    // lighting.exposure: the scene with every light and emission scaled (and the constant ambient).
+  preparation.exposure = frame_exposure(*use, settings, ctx.config().width, ctx.config().height, &preparation.meter);
+  // glTF's photometric units at lighting.exposure: every light's intensity times exposure / pi,
+  // every emission times exposure (scenes/conventions.hpp); the constant ambient is a display level.
+  if (use != &prepared) {  // prepared is this call's copy: exposed in place
     exposed = *use;
-    for (SceneLight& l : exposed.lights) l.intensity *= exposure;
-    for (SceneMaterial& m : exposed.materials) m.emissive *= exposure;
     use = &exposed;
   }
-  indirect.ambient = settings.indirect == IndirectTerm::None ? 0.0f : kConstantAmbient * exposure;
+  expose_scene(use == &prepared ? prepared : exposed, preparation.exposure);
+  indirect.ambient = settings.indirect == IndirectTerm::None ? 0.0f : kConstantAmbient;
   if (settings.indirect == IndirectTerm::Radiosity) {
     refined = radiosity_scene(*use, settings.radiosity_patch);
     indirect = solve_indirect(refined, settings, resolved_thread_count(ctx.config()), report, progress);

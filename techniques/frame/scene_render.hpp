@@ -30,6 +30,7 @@
 #include "pipeline/api.hpp"
 #include "scenes/conventions.hpp"
 #include "scenes/scene.hpp"
+#include "techniques/frame/exposure.hpp"
 #include "techniques/frame/settings.hpp"
 #include "techniques/shadow_volumes.hpp"
 #include "techniques/specular.hpp"
@@ -52,19 +53,9 @@ struct ScenePreparation {
   std::vector<MaterialDecision> materials;  // specular.auto's candidates (scenes/standard_materials.hpp)
   bool default_lights = false;              // the scene had no lights: the default rig was added
   std::string camera;                       // the view: the camera's name, or the framing, or the override
-  float exposure = 1.0f;                    // lighting.exposure as used (auto resolved: auto_exposure)
+  float exposure = 1.0f;                    // lighting.exposure as used (auto: frame_exposure's meter)
+  ExposureMeter meter;                      // what the meter measured (lighting.exposure=auto)
 };
-
-// lighting.exposure=auto for a scene (its lights as drawn, prepared): 1 when at most a tenth of
-// the surface area would be shown above 0.95 at exposure 1, else the largest exposure that brings
-// the area's 90th percentile to 0.95 (bisection: it grows with the exposure). What a point shows
-// is predicted from the light it reflects without shadows: max base colour channel x (the
-// constant ambient + the sum over lights of I |n.l| / d^2, GL's attenuation as the frame sets it;
-// spots within their cone), clamped to 1. It is the scene's, not the technique's: no setting but
-// the scene's lights changes it, so every technique and the reference see one exposure. Sampled
-// at 10 points of every triangle (a cubic barycentric lattice), every triangle of scenes up to
-// 20,000 and an even stride beyond: deterministic.
-float auto_exposure(const Scene& scene);
 
 // The scene as the frame draws it, for a width x height image (render_scene and the reference ray
 // tracer call it, so both see one scene):
@@ -74,10 +65,12 @@ float auto_exposure(const Scene& scene);
 // - specular.auto: apply_standard_materials;
 // - a scene with something to draw and no lights, with lighting.default_lights on: the default
 //   rig. From the camera (its eye E, looking at the scene's centre C from distance d, right
-//   vector R, up U): a key point light at E + 0.5 d R + 0.5 d U, of intensity 0.6 |key - C|^2
-//   (an illuminance of 0.6 at the centre in onyx's units, section 6.1.1's GL attenuation), and a
-//   fill, a directional light of 0.2 shining from E - d R + 0.2 d U towards C. Both cast
-//   shadows (every light does with shadows.enabled).
+//   vector R, up U): a key point light at E + 0.5 d R + 0.5 d U, of 0.6 pi |key - C|^2 cd (an
+//   illuminance of 0.6 pi lux at the centre, where a diffuse albedo rho shows 0.6 rho at exposure
+//   1), and a fill, a directional light of 0.2 pi lux shining from E - d R + 0.2 d U towards C.
+//   Both cast shadows (every light does with shadows.enabled).
+// The exposure is not chosen here: frame_exposure (techniques/frame/exposure.hpp) meters the
+// prepared scene.
 // Returns false (out untouched) when nothing applies: the scene is drawn as it is.
 bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, int height, Scene& out,
                    ScenePreparation& report);

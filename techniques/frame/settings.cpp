@@ -397,9 +397,11 @@ std::vector<SettingGroup> make_table() {
                                 "(Gouraud) otherwise"),
            also_reference(field<&S::exposure>(
                "lighting.exposure", OrWord<Real<float>>{{1e-6, 1e6}, "auto", -1.0f},
-               "every light's intensity, every emission and the constant ambient scaled by this: the image's exposure "
-               "before the clamp to [0, 1]; auto: 1, or less where more than a tenth of the surface would show above "
-               "0.95 (docs/scenes.md), reported in --stats")),
+               "the image's value of a luminance of 1 cd/m^2 (glTF's photometric units: a light of I cd lights a "
+               "diffuse albedo rho as rho / pi I cos / d^2), every emission scaled by it too, before the clamp to "
+               "[0, 1]; the constant ambient is not scaled; auto: metered from a 64-pixel preview of the camera's "
+               "view, the 99th percentile of the lit pixels' brightest channel shown at 0.9 "
+               "(techniques/frame/exposure.hpp, docs/scenes.md), reported in --stats")),
            also_reference(field<&S::default_lights>(
                "lighting.default_lights", OnOff{},
                "a scene without lights gets onyx's default rig (docs/scenes.md): a key light over the camera's "
@@ -475,7 +477,8 @@ std::vector<SettingGroup> make_table() {
            field<&S::reference_indirect>(
                "reference.indirect", Choice<ReferenceIndirect>{},
                "auto: as indirect says (none, constant, or path for radiosity); constant: the "
-               "global ambient of 0.25 x lighting.exposure; path: diffuse interreflection "
+               "global ambient of 0.25 (a display level, not scaled by lighting.exposure); path: diffuse "
+               "interreflection "
                "path-traced, reference.bounces bounces, replacing the ambient"),
            field<&S::reference_bounces>("reference.bounces", IntRange<>{1, 16},
                                         "with reference.indirect=path: the diffuse bounces"),

@@ -131,7 +131,7 @@ struct RenderSettings {
   double radiosity_patch = 0.35;  // radiosity.patch: diffuse meshes subdivided to edges of at most this (scene units)
   RadiosityApply radiosity_apply = RadiosityApply::Vertex;  // radiosity.apply
   bool radiosity_ambient = true;  // radiosity.ambient: Cohen et al.'s estimate of the unshot light added
-  float exposure = -1.0f;         // lighting.exposure: every light, emission and the ambient scaled; -1: auto
+  float exposure = -1.0f;         // lighting.exposure: the value of 1 cd/m^2 (lights, emission); -1: auto (metered)
   bool default_lights = true;     // lighting.default_lights: a scene without lights gets the default rig
   // ---- the camera, scenes only (scenes/conventions.hpp) ----
   int camera_index = 0;                       // camera.index (--camera N): the scene camera looked through
