@@ -370,6 +370,19 @@ std::function<void(Context&, int, PassKind, const std::string&)> pass_dumper(Out
   };
 }
 
+// The image size of a scene's camera (camera_image_size, docs/scenes.md): the height (or width)
+// the file camera's aspectRatio gives where the size is not given whole; a note where it is given
+// in another shape.
+void follow_camera_aspect(HardwareConfig& hw, const Scene& scene, int camera_index,
+                          const std::vector<std::string>& given, const char* command) {
+  auto is_given = [&](const char* key) { return std::find(given.begin(), given.end(), key) != given.end(); };
+  const ImageSize size =
+      camera_image_size(scene, camera_index, hw.width, hw.height, is_given("width"), is_given("height"));
+  hw.width = size.width;
+  hw.height = size.height;
+  if (!size.note.empty()) std::cerr << command << ": note: " << size.note << "\n";
+}
+
 int render(int argc, char** argv) {
   const Options o = parse(argc, argv, false);
   const bool scene = !o.input.empty();
@@ -384,6 +397,7 @@ int render(int argc, char** argv) {
   if (scene) {
     loaded = load_scene(o.input, o.budget.left_after(frame_memory(o.hw, o).bytes));
     for (const std::string& w : loaded.warnings) std::cerr << "onyx render: warning: " << o.input << ": " << w << "\n";
+    follow_camera_aspect(hw, loaded, o.demo.camera_index, pinned, "onyx render");
     // The hardware the frame needs, unless --hw pins it (docs/scenes.md).
     reqs = frame_requirements(loaded, o.demo, hw.width, hw.height);
     hw = fit_hardware(hw, reqs, pinned);
@@ -605,10 +619,16 @@ int sweep(int argc, char** argv) {
   if (so.reference_spp > 0 && !so.reference.empty()) usage_error("give --reference or --reference-spp, not both");
   so.scene = o.input;
   so.hw = o.hw;
+  {  // the size of the scene's camera, as render and reference take it
+    std::vector<std::string> given;
+    for (const auto& kv : o.hw_sets) given.push_back(kv.first);
+    follow_camera_aspect(so.hw, load_scene(o.input, o.budget.left_after(frame_memory(o.hw, o).bytes)),
+                         o.demo.camera_index, given, "onyx sweep");
+  }
   // One combination's framebuffer at a time, and the reference image (RGBA32F) beside it.
-  MemoryEstimate memory = frame_memory(o.hw, o);
+  MemoryEstimate memory = frame_memory(so.hw, o);
   if (!so.reference.empty() || so.reference_spp > 0) {
-    const uint64_t reference_image = static_cast<uint64_t>(o.hw.width) * static_cast<uint64_t>(o.hw.height) * 16;
+    const uint64_t reference_image = static_cast<uint64_t>(so.hw.width) * static_cast<uint64_t>(so.hw.height) * 16;
     memory.add(reference_image, "the reference image (" + format_bytes(reference_image) + ")");
   }
   o.budget.check("the sweep's framebuffer", memory,
@@ -642,7 +662,8 @@ int sweep(int argc, char** argv) {
 // --stats and --threads (the same checks and messages), and its own --spp.
 int reference(int argc, char** argv) {
   std::string input, out, stats;
-  HardwareConfig hw;  // width, height and threads, checked as render checks them
+  HardwareConfig hw;               // width, height and threads, checked as render checks them
+  std::vector<std::string> given;  // --width, --height
   RenderSettings settings;
   int spp = 1;
   KeyValues sets;
@@ -654,9 +675,11 @@ int reference(int argc, char** argv) {
       return 0;
     } else if (a.is("--out")) out = a.value();
     else if (a.is("--stats")) stats = a.value();
-    else if (a.is("--width")) hw.set("width", a.value());
-    else if (a.is("--height")) hw.set("height", a.value());
-    else if (a.is("--threads")) hw.set("threads", a.value());
+    else if (a.is("--width") || a.is("--height")) {
+      const std::string key = std::string(a.arg()).substr(2);
+      hw.set(key, a.value());
+      given.push_back(key);
+    } else if (a.is("--threads")) hw.set("threads", a.value());
     else if (a.is("--max-memory")) budget = parse_max_memory(a);
     else if (a.is("--strict")) strict = true;
     else if (a.is("--set")) {
@@ -674,16 +697,22 @@ int reference(int argc, char** argv) {
     usage_error("--out '" + out + "': the extension must be .png or .exr");
   check_settings_read(sets, kReadByReference, strict, "onyx reference");
   // The traced image (RGBA32F) and its conversion for --out; the scene gets the rest.
-  MemoryEstimate memory;
-  const uint64_t px = static_cast<uint64_t>(hw.width) * static_cast<uint64_t>(hw.height);
-  memory.add(px * 32, std::to_string(hw.width) + "x" + std::to_string(hw.height) + ": the image and its conversion (" +
-                          format_bytes(px * 32) + ")");
-  budget.check("the reference image", memory, "lower --width/--height or " + raise_budget_text());
+  auto image_memory = [&budget](const HardwareConfig& h) {
+    MemoryEstimate m;
+    const uint64_t px = static_cast<uint64_t>(h.width) * static_cast<uint64_t>(h.height);
+    m.add(px * 32, std::to_string(h.width) + "x" + std::to_string(h.height) + ": the image and its conversion (" +
+                       format_bytes(px * 32) + ")");
+    budget.check("the reference image", m, "lower --width/--height or " + raise_budget_text());
+    return m;
+  };
+  const MemoryEstimate memory = image_memory(hw);
   OutputFiles outputs;
   if (!out.empty()) outputs.declare(out, "--out");
   if (!stats.empty()) outputs.declare(stats, "--stats");
   std::ostream& say = outputs.writes_stdout() ? std::cerr : std::cout;
   const Scene scene = load_scene(input, budget.left_after(memory.bytes));
+  follow_camera_aspect(hw, scene, settings.camera_index, given, "onyx reference");
+  image_memory(hw);  // the camera's shape may have widened it
   ReferenceOptions opt;
   opt.width = hw.width;
   opt.height = hw.height;
