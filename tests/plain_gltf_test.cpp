@@ -199,8 +199,9 @@ TEST(PlainGltf, ASceneWithoutLightsOrCameraIsFramedAndLit) {
     }
 }
 
-// A scene lit in candela for a photometric renderer is brought out of saturation by the auto
-// exposure (at exposure 1, a fifth of this scene clips to white; auto leaves under 8%).
+// A scene lit in candela for a photometric renderer is kept out of saturation by the auto
+// exposure (the meter, techniques/frame/exposure.hpp): under 3% of its pixels clip to white, and
+// at four times that exposure more than a tenth do.
 TEST(PlainGltf, AutoExposureKeepsAPlainSceneOutOfSaturation) {
   auto clipped = [](const Frame& f) {
     size_t n = 0;
@@ -208,12 +209,12 @@ TEST(PlainGltf, AutoExposureKeepsAPlainSceneOutOfSaturation) {
     return static_cast<double>(n) / static_cast<double>(f.rgb.size());
   };
   const Scene scene = plain("mirror-room");
-  RenderSettings one;
-  one.exposure = 1.0f;
   const Frame f = render(scene);
-  EXPECT_LT(f.result.prepared.exposure, 1.0f);
-  EXPECT_LT(clipped(f), 0.08);
-  EXPECT_GT(clipped(render(scene, one)), 0.15);
+  EXPECT_TRUE(f.result.prepared.meter.metered);
+  EXPECT_LT(clipped(f), 0.03);
+  RenderSettings over;
+  over.exposure = 4.0f * f.result.prepared.exposure;
+  EXPECT_GT(clipped(render(scene, over)), 0.1);
 }
 
 TEST(PlainGltf, LinesAndPointsAreDrawn) {

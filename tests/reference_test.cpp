@@ -80,11 +80,13 @@ void add_point_light(Scene& s, glm::vec3 p, float intensity) {
   s.lights.push_back(l);
 }
 
-glm::dvec3 lambert(double rho, glm::dvec3 p, glm::dvec3 n, glm::dvec3 light, double intensity) {
+// A diffuse albedo rho lit by I cd at exposure e (glTF's photometric units, scenes/conventions.hpp:
+// e rho / pi I cos / d^2) and the constant ambient (a display level, not exposed).
+glm::dvec3 lambert(double rho, glm::dvec3 p, glm::dvec3 n, glm::dvec3 light, double intensity, double exposure) {
   const glm::dvec3 to = light - p;
   const double d2 = glm::dot(to, to);
   const double cosine = std::max(glm::dot(n, to) / std::sqrt(d2), 0.0);
-  return glm::dvec3(rho * (kAmbient + intensity * cosine / d2));
+  return glm::dvec3(rho * (kAmbient + exposure / kPi * intensity * cosine / d2));
 }
 
 // The floor y = 0 under a point light 2 above it, seen from above at an angle.
@@ -100,7 +102,7 @@ Scene lit_floor(double rho, float intensity) {
 
 // ---- Lambert under a point light ------------------------------------------------------------
 
-TEST(Reference, DiffusePlaneUnderPointLightIsRhoICosOverD2PlusAmbient) {
+TEST(Reference, DiffusePlaneUnderPointLightIsExposedRhoOverPiICosOverD2PlusAmbient) {
   const double rho = 0.5;
   const float intensity = 1.5f;
   const Scene s = lit_floor(rho, intensity);
@@ -112,29 +114,31 @@ TEST(Reference, DiffusePlaneUnderPointLightIsRhoICosOverD2PlusAmbient) {
   opt.threads = 2;
   const ReferenceResult img = tracer.render(opt);
   // Every pixel whose centre ray meets the floor (the quad spans |x|, |z| <= 10): rho (ambient +
-  // I cos / d^2) at the hit. 2e-5: the image is float and Embree's hit is a float t; the
-  // colour's gradient is far below 1 per scene unit, so the error is the float rounding's.
-  int checked = 0;
+  // e / pi I cos / d^2) at the hit, e the metered exposure.
+  const double e = tracer.model().exposure;
+  2e-5 : the image is float and Embree's hit is a float t; the
+         // colour's gradient is far below 1 per scene unit, so the error is the float rounding's.
+         int checked = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const ReferenceRay ray = tracer.camera_ray(x + 0.5, y + 0.5);
       if (!(ray.direction.y < 0.0)) continue;
       const glm::dvec3 p = ray.origin + (-ray.origin.y / ray.direction.y) * ray.direction;
       if (std::abs(p.x) > 9.99 || std::abs(p.z) > 9.99) continue;
-      const glm::dvec3 want = lambert(rho, p, {0, 1, 0}, {0.3, 2.0, -0.2}, intensity);
+      const glm::dvec3 want = lambert(rho, p, {0, 1, 0}, {0.3, 2.0, -0.2}, intensity, e);
       ASSERT_LT(want.x, 1.0);  // below the clamp
       const float* px = &img.image.rgba32f[(static_cast<size_t>(y) * w + static_cast<size_t>(x)) * 4];
       for (int c = 0; c < 3; ++c) EXPECT_NEAR(px[c], want[c], 2e-5) << "pixel " << x << "," << y << " channel " << c;
       ++checked;
     }
   EXPECT_GT(checked, w * h * 9 / 10);  // the floor fills the view but for a strip above the horizon
-  // lighting.exposure scales the light and the ambient alike.
+  // lighting.exposure scales the light, not the constant ambient.
   RenderSettings twice;
   twice.exposure = 1.5f;
   ReferenceTracer bright(s, twice, w, h);
   const ReferenceRay ray = bright.camera_ray(32.5, 10.5);
   const glm::dvec3 p = ray.origin + (-ray.origin.y / ray.direction.y) * ray.direction;
-  EXPECT_NEAR(bright.radiance(ray, 0).x, 1.5 * lambert(rho, p, {0, 1, 0}, {0.3, 2.0, -0.2}, intensity).x, 3e-5);
+  EXPECT_NEAR(bright.radiance(ray, 0).x, lambert(rho, p, {0, 1, 0}, {0.3, 2.0, -0.2}, intensity, 1.5).x, 3e-5);
 }
 
 // ---- a mirror shows the scene from the mirrored camera --------------------------------------
@@ -430,7 +434,8 @@ std::vector<double> visible_fraction(const ReferenceTracer& tracer, const std::v
     ray.origin = {xs[k], 0.5, 0.0};  // below the card
     ray.direction = {0, -1, 0};
     const double c = tracer.radiance(ray, 1000 + k).x;
-    const double lit = lambert(0.5, {xs[k], 0, 0}, {0, 1, 0}, {0, 3, 0}, 2.0).x, dark = 0.5 * kAmbient;
+    const double lit = lambert(0.5, {xs[k], 0, 0}, {0, 1, 0}, {0, 3, 0}, 2.0, tracer.model().exposure).x;
+    const double dark = 0.5 * kAmbient;
     out.push_back((c - dark) / (lit - dark));
   }
   return out;
