@@ -131,7 +131,7 @@ RenderSettings closed_form_settings(float exposure) {
 }
 
 TEST(Photometric, APointLightOfICandelaShowsExposureTimesRhoOverPiICosOverD2) {
-  const double rho = 0.6, candela = 40.0, exposure = 0.7;
+  const double rho = 0.6, candela = 40.0, exposure = 0.5;
   const glm::dvec3 light(0.3, 2.0, -0.2);
   const Scene s = lit_floor(static_cast<float>(rho), point_light(glm::vec3(light), static_cast<float>(candela)));
   expect_floor(s, closed_form_settings(static_cast<float>(exposure)), [&](const glm::dvec3& p) {

@@ -114,11 +114,11 @@ TEST(Reference, DiffusePlaneUnderPointLightIsExposedRhoOverPiICosOverD2PlusAmbie
   opt.threads = 2;
   const ReferenceResult img = tracer.render(opt);
   // Every pixel whose centre ray meets the floor (the quad spans |x|, |z| <= 10): rho (ambient +
-  // e / pi I cos / d^2) at the hit, e the metered exposure.
+  // e / pi I cos / d^2) at the hit, e the metered exposure. 2e-5: the image is float and
+  // Embree's hit is a float t; the colour's gradient is far below 1 per scene unit, so the error
+  // is the float rounding's.
   const double e = tracer.model().exposure;
-  2e-5 : the image is float and Embree's hit is a float t; the
-         // colour's gradient is far below 1 per scene unit, so the error is the float rounding's.
-         int checked = 0;
+  int checked = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const ReferenceRay ray = tracer.camera_ray(x + 0.5, y + 0.5);
@@ -569,7 +569,7 @@ TEST(Reference, AJitteredAreaLightsErrorFallsAsOneOverSqrtSpp) {
   set_camera(s, {1.2f, 0.8f, 1.2f}, {0, 0, 0});
   finalize(s);
   RenderSettings set;
-  set.exposure = 1.0f;
+  set.exposure = static_cast<float>(kPi);  // pi: the light shows rho I cos / d^2 (glTF's 1 / pi undone)
   set.soft_samples = 2;  // the lights are discs (the frame would take 2 samples; the reference its own)
   set.soft_radius = kDiscR;
   set.reference_soft_samples = 1;  // one light sample per camera sample: plain Monte Carlo over spp

@@ -37,8 +37,10 @@ mkdir -p "$dir"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # The closed, white bathroom interreflects several times its direct light: a lower exposure keeps
-# it inside the clamp (lighting.exposure scales every light and the ambient alike).
-exposure_of() { case "$1" in bathroom) echo 0.15 ;; *) echo 1 ;; esac; }
+# it inside the clamp (lighting.exposure scales every light and emission). Fixed exposures, not
+# auto, so that the lobes are compared at one light level: pi and 0.15 pi, the study's light
+# before glTF's photometric 1 / pi was modelled (issue 23).
+exposure_of() { case "$1" in bathroom) echo 0.471 ;; *) echo 3.1416 ;; esac; }
 models=(ward phong blinn fit-phong)
 for scene in "${scenes[@]}"; do
   e=$(exposure_of "$scene")

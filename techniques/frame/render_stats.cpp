@@ -128,8 +128,7 @@ nlohmann::json scene_stats_json(const std::string& name, const SceneRenderResult
                             {"luminance_p99", m.luminance_p99},
                             {"percentile", kMeterPercentile},
                             {"target", kMeterTarget},
-                            {"value_p99", m.value_p99},
-                            {"ms", m.ms}};
+                            {"value_p99", m.value_p99}};  // no time: the block is the frame's, deterministic
   if (s.indirect == IndirectTerm::Radiosity)
     il["radiosity"] = {{"patches", sr.radiosity.patches},
                        {"shots", sr.radiosity.shots},
