@@ -31,13 +31,22 @@ float material_code(const Scene& scene, const SceneMesh& m) {
   return static_cast<float>(static_cast<double>(k + 1) / static_cast<double>(scene.materials.size() + 2));
 }
 
+const SceneMaterial* material_ptr(const Scene& scene, const SceneMesh& m) {
+  return m.material >= 0 ? &scene.materials[static_cast<size_t>(m.material)] : nullptr;
+}
+
+// The frame's culling (scene_render.cpp's cull_of): double-sided and refractive meshes both sides.
+CullMode cull_of(const SceneMaterial* sm) {
+  return sm && (sm->double_sided || sm->specular == SpecularKind::Refractive) ? CullMode::None : CullMode::Back;
+}
+
 // The meshes the meter draws: the opaque ones (blended meshes and clipping surfaces left out).
 std::vector<const SceneMesh*> metered_meshes(const Scene& scene, const RenderSettings& settings) {
   const SceneMesh* clip = clip_mesh(scene, settings.clip_surface);
   std::vector<const SceneMesh*> out;
   for (const SceneMesh& m : scene.meshes) {
     if (&m == clip || m.clip_surface) continue;
-    const SceneMaterial* sm = m.material >= 0 ? &scene.materials[static_cast<size_t>(m.material)] : nullptr;
+    const SceneMaterial* sm = material_ptr(scene, m);
     if (sm && sm->alpha_mode == AlphaMode::Blend) continue;
     out.push_back(&m);
   }
@@ -58,9 +67,8 @@ bool draw_preview(Context& ctx, const Scene& scene, const std::vector<const Scen
   std::vector<glm::vec3> corners;
   bool textured_any = false;
   for (const SceneMesh* m : meshes) {
-    const SceneMaterial* sm = m->material >= 0 ? &scene.materials[static_cast<size_t>(m->material)] : nullptr;
-    ctx.cull_face(sm && (sm->double_sided || sm->specular == SpecularKind::Refractive) ? CullMode::None
-                                                                                       : CullMode::Back);
+    const SceneMaterial* sm = material_ptr(scene, *m);
+    ctx.cull_face(cull_of(sm));
     const float code = material_code(scene, *m);
     const glm::dmat4 world(m->world);
     const glm::dmat3 nworld = glm::transpose(glm::inverse(glm::dmat3(world)));
@@ -102,10 +110,9 @@ bool draw_preview(Context& ctx, const Scene& scene, const std::vector<const Scen
   ctx.depth_write(Context::kNoBuffer);
   ctx.texture_env(TexEnv::Modulate, glm::vec4(0.0f));
   for (const SceneMesh* m : meshes) {
-    const SceneMaterial* sm = m->material >= 0 ? &scene.materials[static_cast<size_t>(m->material)] : nullptr;
+    const SceneMaterial* sm = material_ptr(scene, *m);
     const bool textured = sm && sm->base_color_texture >= 0 && !m->texcoords.empty();
-    ctx.cull_face(sm && (sm->double_sided || sm->specular == SpecularKind::Refractive) ? CullMode::None
-                                                                                       : CullMode::Back);
+    ctx.cull_face(cull_of(sm));
     if (textured) ctx.texture_image(scene.textures[static_cast<size_t>(sm->base_color_texture)]);
     ctx.texture_enable(textured);
     colors.assign(m->positions.size(), glm::vec4(1.0f));

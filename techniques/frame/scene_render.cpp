@@ -1141,6 +1141,19 @@ IndirectLight solve_indirect(const Scene& scene, const RenderSettings& settings,
   return out;
 }
 
+// The scene as the frame draws it (render_scene, capture_scene_reference): prepared
+// (prepare_scene), metered (frame_exposure) and exposed: glTF's photometric units at
+// lighting.exposure, every light's intensity times exposure / pi and every emission times
+// exposure (scenes/conventions.hpp); the constant ambient is a display level, not exposed.
+Scene exposed_scene(const Scene& input, const RenderSettings& settings, int width, int height,
+                    ScenePreparation& report) {
+  Scene out;
+  if (!prepare_scene(input, settings, width, height, out, report)) out = input;
+  report.exposure = frame_exposure(out, settings, width, height, &report.meter);
+  expose_scene(out, report.exposure);
+  return out;
+}
+
 }  // namespace
 
 SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSettings& settings,
@@ -1149,18 +1162,10 @@ SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSet
   // subdivided scene (every pass draws the subdivided meshes: the same depths throughout).
   IndirectLight indirect;
   RadiosityReport report;
-  Scene prepared, exposed, refined;
-  const Scene* use = &input;
   ScenePreparation preparation;
-  if (prepare_scene(input, settings, ctx.config().width, ctx.config().height, prepared, preparation)) use = &prepared;
-  preparation.exposure = frame_exposure(*use, settings, ctx.config().width, ctx.config().height, &preparation.meter);
-  // glTF's photometric units at lighting.exposure: every light's intensity times exposure / pi,
-  // every emission times exposure (scenes/conventions.hpp); the constant ambient is a display level.
-  if (use != &prepared) {  // prepared is this call's copy: exposed in place
-    exposed = *use;
-    use = &exposed;
-  }
-  expose_scene(use == &prepared ? prepared : exposed, preparation.exposure);
+  const Scene exposed = exposed_scene(input, settings, ctx.config().width, ctx.config().height, preparation);
+  Scene refined;
+  const Scene* use = &exposed;
   indirect.ambient = settings.indirect == IndirectTerm::None ? 0.0f : kConstantAmbient;
   if (settings.indirect == IndirectTerm::Radiosity) {
     refined = radiosity_scene(*use, settings.radiosity_patch);
@@ -1211,14 +1216,23 @@ SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSet
   return total;
 }
 
-ReferenceComposite capture_scene_reference(Context& ctx, const Scene& scene, const RenderSettings& settings) {
+ReferenceComposite capture_scene_reference(Context& ctx, const Scene& input, const RenderSettings& settings) {
   ReferenceComposite rc;
-  render_scene_with(ctx, scene, settings, [&rc](Context& c, const TransparentScene& t, const TransparencyOptions& opt) {
-    rc = capture_reference(c, t, opt);
-    TransparencyResult tr;
-    tr.method = TransparencyMethod::Reference;
-    return tr;
-  });
+  ScenePreparation preparation;
+  const Scene scene = exposed_scene(input, settings, ctx.config().width, ctx.config().height, preparation);
+  IndirectLight ambient;  // render_scene's constant ambient or none (radiosity is not solved here)
+  ambient.ambient = settings.indirect == IndirectTerm::None ? 0.0f : kConstantAmbient;
+  FrameSample fs;
+  fs.indirect = &ambient;
+  render_scene_with(
+      ctx, scene, settings,
+      [&rc](Context& c, const TransparentScene& t, const TransparencyOptions& opt) {
+        rc = capture_reference(c, t, opt);
+        TransparencyResult tr;
+        tr.method = TransparencyMethod::Reference;
+        return tr;
+      },
+      fs);
   return rc;
 }
 
