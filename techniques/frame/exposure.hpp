@@ -58,7 +58,7 @@ struct ExposureMeter {
   double luminance_p99 = 0.0;   // light and emission, cd/m^2 for a file in candela): mean, 99th pct.
   double value_p99 = 0.0;       // the quantile of v at the exposure chosen (kMeterTarget, or less
                                 // where the range or the directional lights' limit stop it)
-  double ms = 0.0;  // the meter's time (not in --stats, whose blocks are deterministic)
+  double ms = 0.0;              // the meter's time (not in --stats, whose blocks are deterministic)
 };
 
 // lighting.exposure for the prepared scene (prepare_scene's) at width x height: the setting's
