@@ -117,7 +117,8 @@ options of render and replay:
 
 render only:
   --width N             image width in pixels (default 512, max 16384)
-  --height N            image height in pixels (default 512, max 16384)
+  --height N            image height in pixels (default 512, max 16384); a file camera's
+                        aspectRatio sets the one not given (512 x 384 for 4:3; docs/scenes.md)
   --set KEY=VALUE       technique and quality setting (repeatable, each key once; see below); a
                         key that what is rendered does not read (demo.* on a scene, a scene's key
                         on the demo, reference.* on render) is a warning naming it and why
