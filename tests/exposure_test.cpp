@@ -15,6 +15,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "bench/reference/reference.hpp"
+#include "framebuffer/simd.hpp"
 #include "scenes/conventions.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/exposure.hpp"
@@ -238,6 +239,26 @@ TEST(ExposureMeter, OneExposureForEveryTechniqueSettingTheHardwareAndTheReferenc
   fixed.exposure = 0.5f;
   EXPECT_EQ(ReferenceTracer(scene, fixed, w, h).model().exposure, 0.5f);
   EXPECT_FALSE(render(scene, fixed, w, h).result.prepared.meter.metered);
+}
+
+// The meter's bits on every instruction set this machine offers (the pipeline's dispatch forced):
+// the same exposure and the same measurement.
+TEST(ExposureMeter, SameBitsOnEverySimdTarget) {
+  const Scene scene = plain("no-lights-no-camera");  // textured: both preview passes
+  Scene prepared;
+  ScenePreparation prep;
+  ASSERT_TRUE(prepare_scene(scene, {}, 160, 90, prepared, prep));  // the default rig
+  ExposureMeter first;
+  const float e = frame_exposure(prepared, {}, 160, 90, &first);
+  ASSERT_GT(first.lit, 0u);
+  for (int64_t target : simd::available_targets()) {
+    simd::force_targets(target);
+    ExposureMeter m;
+    EXPECT_EQ(frame_exposure(prepared, {}, 160, 90, &m), e) << simd::target_name_of(target);
+    EXPECT_EQ(m.lit, first.lit);
+    EXPECT_EQ(m.luminance_p99, first.luminance_p99);
+  }
+  simd::force_targets(0);
 }
 
 // A scene lit in candela (or by the default rig) at its auto exposure: over the pixels that show
