@@ -87,6 +87,25 @@ int depth_stencil_stage_from(const FragmentState& st, FrameBuffers& fb, Fragment
   return passed;
 }
 
+SpanPrefetch::SpanPrefetch(const FragmentState& st, const FrameBuffers& fb) {
+  const HardwareConfig& hw = fb.config();
+  if (st.stencil.enabled && fb.has_stencil())
+    write_[nwrite_++] = {reinterpret_cast<const char*>(fb.stencil()), sizeof(uint16_t)};
+  // ALWAYS and NEVER read no stored value (simd.cpp DepthStencil); the written buffer is touched
+  // for writing instead.
+  for (int b = 0; b < hw.depth_buffers; ++b)
+    if (st.depth.func[b] != CompareFunc::None && st.depth.func[b] != CompareFunc::Always &&
+        st.depth.func[b] != CompareFunc::Never && b != st.depth.write && fb.has_depth(b))
+      read_[nread_++] = {reinterpret_cast<const char*>(fb.depth(b)), sizeof(uint32_t)};
+  if (st.depth.write >= 0 && fb.has_depth(st.depth.write))
+    write_[nwrite_++] = {reinterpret_cast<const char*>(fb.depth(st.depth.write)), sizeof(uint32_t)};
+  if (st.color_write_mask != 0 && fb.has_color(st.draw_buffer)) {
+    if (hw.color_format == ColorFormat::RGBA8)
+      write_[nwrite_++] = {reinterpret_cast<const char*>(fb.color8(st.draw_buffer)), sizeof(uint32_t)};
+    else write_[nwrite_++] = {reinterpret_cast<const char*>(fb.color32f(st.draw_buffer)), 4 * sizeof(float)};
+  }
+}
+
 int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
   return simd::depth_stencil(st, fb, span, c);
 }

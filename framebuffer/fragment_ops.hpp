@@ -33,6 +33,44 @@ int depth_stencil_stage_reference(const FragmentState& st, FrameBuffers& fb, Fra
 // The reference over the fragments first .. n - 1 of the span (the SIMD kernel's remainder).
 int depth_stencil_stage_from(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, int first, UnitCounters& c);
 
+// The memory the depth and stencil stage and the colour stage will touch for a span, fetched
+// ahead into the cache (no effect on any value or counter). A thin primitive's rows (a line, a
+// sliver) each land on their own cache lines, which the hardware prefetcher cannot predict: the
+// rasterizer finds a triangle's row spans in a tile first, touches their memory here, then
+// processes the rows while the fetches are in flight.
+class SpanPrefetch {
+ public:
+  SpanPrefetch(const FragmentState& st, const FrameBuffers& fb);
+  void operator()(size_t index, int n) const {
+    for (int b = 0; b < nread_; ++b) touch(read_[b], index, n, false);
+    for (int b = 0; b < nwrite_; ++b) touch(write_[b], index, n, true);
+  }
+
+ private:
+  struct Target {
+    const char* base;
+    size_t bytes;  // per pixel
+  };
+  static void touch(const Target& t, size_t index, int n, bool write) {
+    const char* first = t.base + index * t.bytes;
+    const char* last = first + (static_cast<size_t>(n) * t.bytes - 1);
+    if (write) {
+      __builtin_prefetch(first, 1);
+      if ((reinterpret_cast<uintptr_t>(first) >> 6) != (reinterpret_cast<uintptr_t>(last) >> 6))
+        __builtin_prefetch(last, 1);
+    } else {
+      __builtin_prefetch(first, 0);
+      if ((reinterpret_cast<uintptr_t>(first) >> 6) != (reinterpret_cast<uintptr_t>(last) >> 6))
+        __builtin_prefetch(last, 0);
+    }
+  }
+  // Read only: the tested Z buffers; read and written: the stencil, the written Z buffer, the
+  // colour draw buffer.
+  Target read_[HardwareConfig::kMaxDepthBuffers];
+  Target write_[3];
+  int nread_ = 0, nwrite_ = 0;
+};
+
 // Blend and write the alive fragments; rgba holds 4 floats per span slot, clamped to [0, 1].
 void color_stage(const FragmentState& st, FrameBuffers& fb, const FragmentSpan& span, const float* rgba,
                  UnitCounters& c);

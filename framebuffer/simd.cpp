@@ -174,6 +174,13 @@ int DepthStencil(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, 
     M zp = reach;
     for (int t = 0; t < ntested; ++t) {
       if (t > 0) v_zmid += hn::CountTrue(d, zp);
+      // ALWAYS and NEVER do not look at the stored value: it is counted as read (the unit's
+      // model) but not loaded, a cache miss per fragment saved where a pass ignores depth.
+      if (zfunc[t] == CompareFunc::Always) continue;
+      if (zfunc[t] == CompareFunc::Never) {
+        zp = hn::AndNot(all, all);
+        continue;
+      }
       const V stored = tail ? hn::MaskedLoad(valid, d, zbuf[t] + i) : hn::LoadU(d, zbuf[t] + i);
       zp = hn::And(zp, compare_v<decltype(d)>(zfunc[t], z, stored, all));
     }

@@ -1747,12 +1747,20 @@ void Context::bin_commands() {
       const SetupTriangle& st = reader.tri(t);
       const int tx0 = st.x0 / m.tile, tx1 = (st.x1 - 1) / m.tile;
       const int ty0 = st.y0 / m.tile, ty1 = (st.y1 - 1) / m.tile;
+      const bool several = tx0 != tx1 || ty0 != ty1;
       for (int ty = ty0; ty <= ty1; ++ty)
         for (int tx = tx0; tx <= tx1; ++tx) {
+          // A triangle over several tiles skips those its edges reject (a line's or a sliver's
+          // bounding box is mostly tiles it misses): the rasterizer's own first test, on the same
+          // rectangle, so a skipped tile is one where it would have returned at once.
+          if (several && rect_coverage(st, std::max(st.x0, tx * m.tile), std::max(st.y0, ty * m.tile),
+                                       std::min(st.x1, (tx + 1) * m.tile), std::min(st.y1, (ty + 1) * m.tile),
+                                       hw_.subpixel_bits) == RectCoverage::Outside)
+            continue;
           m.bins[static_cast<size_t>(ty) * m.tiles_x + tx].push_back(t);
           m.touch(ty * m.tiles_x + tx, id);
+          ++bins;
         }
-      bins += static_cast<uint64_t>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
     }
     m.passes[static_cast<size_t>(m.batch_passes[static_cast<size_t>(cmd.pass)])].counters.setup_tile_bins += bins;
   }

@@ -51,6 +51,114 @@ bool covered_interval(const SetupTriangle& t, int64_t sx0, int64_t sy, int S, in
   return lo < hi;
 }
 
+namespace {
+
+// The rows r >= 0 where a + r b >= 0, as [r0, r1) (clamped to [0, rows)).
+inline void rows_nonnegative(int64_t a, int64_t b, int rows, int& r0, int& r1) {
+  r0 = 0;
+  r1 = rows;
+  if (b == 0) {
+    if (a < 0) r1 = 0;
+  } else if (b > 0) {  // r >= ceil(-a / b)
+    const int64_t first = -floor_div(a, b);
+    if (first > 0) r0 = first > rows ? rows : static_cast<int>(first);
+  } else {  // r <= floor(a / -b)
+    const int64_t last = floor_div(a, -b) + 1;
+    if (last < rows) r1 = last < 0 ? 0 : static_cast<int>(last);
+  }
+  if (r1 < r0) r1 = r0;
+}
+
+}  // namespace
+
+bool covered_rows(const SetupTriangle& t, int x0, int width, int y0, int rows, int S, int16_t* lo, int16_t* hi, int& r0,
+                  int& r1) {
+  const int64_t half = (int64_t{1} << S) >> 1;
+  const int64_t sx0 = (int64_t{x0} << S) + half, sy0 = (int64_t{y0} << S) + half;
+  const int64_t last_i = width - 1;
+  int64_t e[3], step[3], rstep[3];
+  // Per edge, over a row's pixels E is largest at one end and smallest at the other: the rows
+  // where the largest is negative are empty (the alive rows are the intersection of the three
+  // half-lines), and in those where the smallest is non-negative the edge constrains nothing.
+  int a0 = 0, a1 = rows;
+  int free0[3], free1[3];
+  for (int k = 0; k < 3; ++k) {
+    e[k] = t.ea[k] * sx0 + t.eb[k] * sy0 + t.ec[k];
+    step[k] = t.ea[k] << S;
+    rstep[k] = t.eb[k] << S;
+    const int64_t emax = e[k] + (step[k] > 0 ? last_i * step[k] : 0);
+    const int64_t emin = e[k] + (step[k] < 0 ? last_i * step[k] : 0);
+    int b0 = 0, b1 = 0;
+    rows_nonnegative(emax, rstep[k], rows, b0, b1);
+    a0 = std::max(a0, b0);
+    a1 = std::min(a1, b1);
+    rows_nonnegative(emin, rstep[k], rows, free0[k], free1[k]);
+  }
+  r0 = a0;
+  r1 = a1 > a0 ? a1 : a0;
+  if (r0 >= r1) return false;
+  int32_t l[HardwareConfig::kMaxTileSize], h[HardwareConfig::kMaxTileSize];
+  for (int r = r0; r < r1; ++r) {
+    l[r] = 0;
+    h[r] = width;
+  }
+  for (int k = 0; k < 3; ++k) {
+    // The rows where edge k constrains: the alive rows outside its free half-line [free0, free1)
+    // (which reaches row 0 or the last row, so what is left is one interval).
+    int c0 = r0, c1 = r1;
+    if (free0[k] < free1[k]) {
+      if (free0[k] <= r0) c0 = std::max(c0, free1[k]);
+      else c1 = std::min(c1, free0[k]);
+    }
+    if (c0 >= c1) continue;
+    // e + i step >= 0 solved for i, step != 0 here (a constant row is all in or all out): with
+    // d = |step|, f = floor(e / d) and the remainder of e, both carried to the next row by the
+    // quotient and remainder of rstep / d.
+    const int64_t d = step[k] > 0 ? step[k] : -step[k];
+    const int64_t ec = e[k] + c0 * rstep[k];
+    int64_t f = floor_div(ec, d), rem = ec - f * d;
+    const int64_t qs = floor_div(rstep[k], d), rs = rstep[k] - qs * d;
+    for (int r = c0; r < c1; ++r) {
+      if (step[k] > 0) {  // i >= ceil(-e / d) = -f
+        const int64_t first = -f;
+        if (first > l[r]) l[r] = first > width ? width : static_cast<int32_t>(first);
+      } else {  // i <= floor(e / d) = f
+        const int64_t last = f + 1;
+        if (last < h[r]) h[r] = last < 0 ? 0 : static_cast<int32_t>(last);
+      }
+      f += qs;
+      rem += rs;
+      if (rem >= d) {
+        rem -= d;
+        ++f;
+      }
+    }
+  }
+  bool any = false;
+  for (int r = r0; r < r1; ++r) {
+    const bool covered = l[r] < h[r];
+    lo[r] = static_cast<int16_t>(covered ? l[r] : 0);
+    hi[r] = static_cast<int16_t>(covered ? h[r] : 0);
+    any = any || covered;
+  }
+  return any;
+}
+
+RectCoverage rect_coverage(const SetupTriangle& t, int x0, int y0, int x1, int y1, int S) {
+  const int64_t half = (int64_t{1} << S) >> 1;
+  const int64_t sxa = (int64_t{x0} << S) + half, sxb = (int64_t{x1 - 1} << S) + half;
+  const int64_t sya = (int64_t{y0} << S) + half, syb = (int64_t{y1 - 1} << S) + half;
+  bool inside = true;
+  for (int k = 0; k < 3; ++k) {
+    // The corner where E_k is largest, and the one where it is smallest.
+    const int64_t hi = t.ea[k] * (t.ea[k] > 0 ? sxb : sxa) + t.eb[k] * (t.eb[k] > 0 ? syb : sya) + t.ec[k];
+    if (hi < 0) return RectCoverage::Outside;
+    const int64_t lo = t.ea[k] * (t.ea[k] > 0 ? sxa : sxb) + t.eb[k] * (t.eb[k] > 0 ? sya : syb) + t.ec[k];
+    inside = inside && lo >= 0;
+  }
+  return inside ? RectCoverage::Inside : RectCoverage::Partial;
+}
+
 bool covers_pixel(const SetupTriangle& t, int x, int y, int S) {
   const int64_t half = (int64_t{1} << S) >> 1;
   const int64_t sx = (int64_t{x} << S) + half, sy = (int64_t{y} << S) + half;
@@ -137,8 +245,6 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
   const int y0 = std::max(t.y0, tile.y), y1 = std::min(t.y1, tile.y1());
   if (x0 >= x1 || y0 >= y1) return;
   const int S = subpixel_bits;
-  const int64_t half = (int64_t{1} << S) >> 1;
-  const int64_t sx0 = (int64_t{x0} << S) + half;
   const DepthQuantizer quantize(fb.config().depth_format);
   const bool want_color = fs.color_write_mask != 0;
   // Nothing after the interpolated colour needs it as floats (no texture, fog or capture): a flat
@@ -147,29 +253,37 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
   const bool packed_gouraud = plain_color && fb.config().color_format == ColorFormat::RGBA8;
   const float* p = planes + t.attr;
 
-  // The edge functions are affine: over the rectangle of sample points their extremes are at its
-  // corners. An edge negative at all four rejects the triangle here; every edge non-negative at
-  // all four covers every pixel, and the rows need no edge solving.
-  bool inside = true;
-  {
-    const int64_t sxa = sx0, sxb = (int64_t{x1 - 1} << S) + half;
-    const int64_t sya = (int64_t{y0} << S) + half, syb = (int64_t{y1 - 1} << S) + half;
-    for (int k = 0; k < 3; ++k) {
-      const int64_t e00 = t.ea[k] * sxa + t.eb[k] * sya + t.ec[k], e10 = t.ea[k] * sxb + t.eb[k] * sya + t.ec[k];
-      const int64_t e01 = t.ea[k] * sxa + t.eb[k] * syb + t.ec[k], e11 = t.ea[k] * sxb + t.eb[k] * syb + t.ec[k];
-      if (e00 < 0 && e10 < 0 && e01 < 0 && e11 < 0) return;
-      inside = inside && e00 >= 0 && e10 >= 0 && e01 >= 0 && e11 >= 0;
-    }
+  // Outside: no pixel here; Inside: every pixel, and the rows need no edge solving.
+  const RectCoverage cover = rect_coverage(t, x0, y0, x1, y1, S);
+  if (cover == RectCoverage::Outside) return;
+  const bool inside = cover == RectCoverage::Inside;
+
+  // A triangle that does not cover the whole rectangle: its rows' covered intervals first, each
+  // span's memory fetched ahead (SpanPrefetch), so that the rows of a thin primitive, each on
+  // cache lines of its own, wait for memory together rather than one after the other.
+  int16_t row_lo[kMaxSpan], row_hi[kMaxSpan];
+  int ya = y0, yb = y1;  // the rows that may be covered
+  if (!inside) {
+    int r0 = 0, r1 = 0;
+    if (!covered_rows(t, x0, x1 - x0, y0, y1 - y0, S, row_lo, row_hi, r0, r1)) return;
+    ya = y0 + r0;
+    yb = y0 + r1;
+    const SpanPrefetch prefetch(fs, fb);
+    for (int y = ya; y < yb; ++y)
+      if (row_lo[y - y0] < row_hi[y - y0]) prefetch(fb.index(x0 + row_lo[y - y0], y), row_hi[y - y0] - row_lo[y - y0]);
   }
 
   FragmentSpan span;
   span.facing = t.facing;
   alignas(16) float rgba[4 * kMaxSpan];
 
-  for (int y = y0; y < y1; ++y) {
-    const int64_t sy = (int64_t{y} << S) + half;
+  for (int y = ya; y < yb; ++y) {
     int lo = 0, hi = x1 - x0;
-    if (!inside && !covered_interval(t, sx0, sy, S, lo, hi)) continue;
+    if (!inside) {
+      lo = row_lo[y - y0];
+      hi = row_hi[y - y0];
+      if (lo >= hi) continue;
+    }
     span.x0 = x0 + lo;
     span.n = hi - lo;
     for (int i = 0; i < span.n; ++i) span.alive[i] = 1;

@@ -49,6 +49,24 @@ bool covers_pixel(const SetupTriangle& t, int x, int y, int subpixel_bits);
 // covers_pixel on every pixel (tests/fast_path_test.cpp).
 bool covered_interval(const SetupTriangle& t, int64_t sx0, int64_t sy, int subpixel_bits, int& lo, int& hi);
 
+// The covered intervals of `rows` rows from y0 over the `width` pixels from x0: every row outside
+// [r0, r1) covers nothing, and row r within covers the pixels x0 + lo[r] .. x0 + hi[r] - 1
+// (lo[r] == hi[r] == 0: none). Returns false if no row is covered. Per edge, the rows where it
+// rejects the whole row or constrains nothing are found by one division each, and its bound on
+// the rows between is stepped in exact integers (quotient and remainder carried), so no row
+// divides; the intervals are covered_interval's (tests/fast_path_test.cpp). rows, width <=
+// kMaxTileSize.
+bool covered_rows(const SetupTriangle& t, int x0, int width, int y0, int rows, int subpixel_bits, int16_t* lo,
+                  int16_t* hi, int& r0, int& r1);
+
+// How a triangle meets the pixels [x0, x1) x [y0, y1): Outside when some edge is negative at every
+// pixel centre there (it covers none of them), Inside when every edge is non-negative at every one
+// (it covers them all), Partial otherwise. An edge function is affine, so its extremes over the
+// rectangle of centres are at the corners: one corner per edge decides. The binner skips the tiles
+// a triangle is Outside of, the rasterizer returns on them: the same test.
+enum class RectCoverage : uint8_t { Outside, Partial, Inside };
+RectCoverage rect_coverage(const SetupTriangle& t, int x0, int y0, int x1, int y1, int subpixel_bits);
+
 // Perspective-correct varying k (k = -1: 1/w) of triangle t at the centre of pixel (x, y).
 float interpolate_varying(const SetupTriangle& t, const float* planes, int k, int x, int y);
 

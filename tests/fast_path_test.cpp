@@ -64,6 +64,120 @@ TEST(FastPath, CoveredIntervalEqualsPerPixelTest) {
       for (uint32_t seed : {1u, 2u, 3u}) check_coverage(bits, extent, seed);
 }
 
+// Triangles of every size and shape, and one-pixel lines (two slivers each), set up in a
+// viewport of w x h.
+TriangleStore random_primitives(int subpixel_bits, float extent, uint32_t seed, int w, int h) {
+  RasterSetup rs;
+  rs.viewport = Rect{0, 0, w, h};
+  rs.bounds = rs.viewport;
+  rs.subpixel_bits = subpixel_bits;
+  rs.clip = guard_band_for(rs.viewport);
+  rs.clip.nvar = 4;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> pos(-extent, extent), wv(0.5f, 3.0f);
+  TriangleStore store;
+  UnitCounters c;
+  for (int i = 0; i < 300; ++i) {
+    setup_triangle(vertex(pos(rng), pos(rng), 0.1f, wv(rng)), vertex(pos(rng), pos(rng), 0.2f, wv(rng)),
+                   vertex(pos(rng), pos(rng), 0.3f, wv(rng)), rs, store, c);
+    setup_line(vertex(pos(rng), pos(rng), 0.1f, 1.0f), vertex(pos(rng), pos(rng), 0.2f, 1.0f), rs, store, c);
+  }
+  return store;
+}
+
+// The stepped row intervals against the per-row solver, over windows of every placement (inside
+// the triangle's box, across its edges, beyond it) and every tile width.
+TEST(FastPath, CoveredRowsEqualCoveredInterval) {
+  std::mt19937 rng(11);
+  uint64_t rows_covered = 0, rows_checked = 0;
+  for (int bits : {4, 6, 8})
+    for (float extent : {0.05f, 0.4f, 1.5f, 40.0f})
+      for (uint32_t seed : {1u, 2u}) {
+        const TriangleStore store = random_primitives(bits, extent, seed, 300, 260);
+        ASSERT_GT(store.tris.size(), 200u);
+        const int64_t half = (int64_t{1} << bits) >> 1;
+        for (const SetupTriangle& t : store.tris) {
+          const int width = std::uniform_int_distribution<int>(1, HardwareConfig::kMaxTileSize)(rng);
+          const int rows = std::uniform_int_distribution<int>(1, HardwareConfig::kMaxTileSize)(rng);
+          const int x0 = std::uniform_int_distribution<int>(t.x0 - width, t.x1)(rng);
+          const int y0 = std::uniform_int_distribution<int>(t.y0 - rows, t.y1)(rng);
+          int16_t lo[HardwareConfig::kMaxTileSize], hi[HardwareConfig::kMaxTileSize];
+          int r0 = -1, r1 = -1;
+          const bool some = covered_rows(t, x0, width, y0, rows, bits, lo, hi, r0, r1);
+          ASSERT_LE(0, r0);
+          ASSERT_LE(r1, rows);
+          const int64_t sx0 = (int64_t{x0} << bits) + half;
+          bool any_row = false;
+          for (int r = 0; r < rows; ++r) {
+            int l = 0, h = width;
+            const bool any = covered_interval(t, sx0, (int64_t{y0 + r} << bits) + half, bits, l, h);
+            any_row = any_row || any;
+            ++rows_checked;
+            if (r < r0 || r >= r1) {
+              ASSERT_FALSE(any) << "row " << r << " outside [" << r0 << ", " << r1 << ")";
+              continue;
+            }
+            if (!any) {
+              ASSERT_EQ(lo[r], 0) << "row " << r;
+              ASSERT_EQ(hi[r], 0) << "row " << r;
+              continue;
+            }
+            ++rows_covered;
+            ASSERT_EQ(lo[r], l) << "row " << r;
+            ASSERT_EQ(hi[r], h) << "row " << r;
+          }
+          ASSERT_EQ(some, any_row);
+        }
+      }
+  EXPECT_GT(rows_covered, rows_checked / 50);
+}
+
+// The binner's and rasterizer's rectangle test against every pixel of the rectangle: Outside
+// covers none, Inside all; and Outside exactly when some edge is negative at all four corners.
+TEST(FastPath, RectCoverageAgreesWithThePixels) {
+  std::mt19937 rng(12);
+  int outside = 0, inside = 0, partial = 0;
+  for (int bits : {4, 8})
+    for (float extent : {0.05f, 0.4f, 1.5f})
+      for (uint32_t seed : {3u, 4u}) {
+        const TriangleStore store = random_primitives(bits, extent, seed, 120, 100);
+        const int64_t half = (int64_t{1} << bits) >> 1;
+        for (const SetupTriangle& t : store.tris) {
+          const int x0 = std::uniform_int_distribution<int>(t.x0, t.x1 - 1)(rng);
+          const int y0 = std::uniform_int_distribution<int>(t.y0, t.y1 - 1)(rng);
+          const int x1 = std::uniform_int_distribution<int>(x0 + 1, t.x1)(rng);
+          const int y1 = std::uniform_int_distribution<int>(y0 + 1, t.y1)(rng);
+          const RectCoverage cover = rect_coverage(t, x0, y0, x1, y1, bits);
+          bool corners_reject = false;
+          for (int k = 0; k < 3; ++k) {
+            bool all_negative = true;
+            for (int cx : {x0, x1 - 1})
+              for (int cy : {y0, y1 - 1})
+                all_negative =
+                    all_negative &&
+                    t.ea[k] * ((int64_t{cx} << bits) + half) + t.eb[k] * ((int64_t{cy} << bits) + half) + t.ec[k] < 0;
+            corners_reject = corners_reject || all_negative;
+          }
+          ASSERT_EQ(cover == RectCoverage::Outside, corners_reject);
+          int covered = 0;
+          for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) covered += covers_pixel(t, x, y, bits);
+          if (cover == RectCoverage::Outside) {
+            ASSERT_EQ(covered, 0);
+          }
+          if (cover == RectCoverage::Inside) {
+            ASSERT_EQ(covered, (x1 - x0) * (y1 - y0));
+          }
+          outside += cover == RectCoverage::Outside;
+          inside += cover == RectCoverage::Inside;
+          partial += cover == RectCoverage::Partial;
+        }
+      }
+  EXPECT_GT(outside, 0);
+  EXPECT_GT(inside, 0);
+  EXPECT_GT(partial, 0);
+}
+
 // The SIMD depth/stencil stage against its reference, on every instruction set: simd_test.cpp.
 
 TEST(FastPath, DirectBlendModesEqualTheGeneralRule) {
