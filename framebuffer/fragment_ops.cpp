@@ -62,7 +62,9 @@ int depth_stencil_stage_from(const FragmentState& st, FrameBuffers& fb, Fragment
       const int b = tested[t];
       ++c.depth_tests;
       c.memory_bytes_read += 4;
-      zpass = compare(st.depth.func[b], span.z[i], fb.depth(b)[row + i]);
+      // ALWAYS and NEVER need no stored value: it is counted as read (the unit's model), not loaded.
+      const CompareFunc f = st.depth.func[b];
+      zpass = f == CompareFunc::Always || (f != CompareFunc::Never && compare(f, span.z[i], fb.depth(b)[row + i]));
     }
     if (!zpass) {
       ++c.depth_fails;
@@ -107,6 +109,7 @@ SpanPrefetch::SpanPrefetch(const FragmentState& st, const FrameBuffers& fb) {
 }
 
 int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
+  if (span.n <= kScalarSpan) return depth_stencil_stage_from(st, fb, span, 0, c);
   return simd::depth_stencil(st, fb, span, c);
 }
 
@@ -120,8 +123,18 @@ void color_stage8(const FragmentState& st, FrameBuffers& fb, const FragmentSpan&
   uint32_t* dst = fb.color8(st.draw_buffer) + fb.index(span.x0, span.y);
   const Blend8Mode mode = blend8_mode(st.blend);
   uint64_t n = 0;
-  if (mode != Blend8Mode::General) {
+  if (mode != Blend8Mode::General && span.n > kScalarSpan) {
     n = simd::blend_span8(mode, src, flat, span.alive, span.n, wm, dst);
+  } else if (mode != Blend8Mode::General) {  // the direct formulas (units.hpp), fragment by fragment
+    for (int i = 0; i < span.n; ++i) {
+      if (!span.alive[i]) continue;
+      const uint32_t s = src ? src[i] : flat, d = dst[i];
+      const uint32_t v = mode == Blend8Mode::Replace    ? s
+                         : mode == Blend8Mode::Additive ? blend8_additive(s, d)
+                                                        : blend8_over(s, d);
+      dst[i] = (d & ~wm) | (v & wm);
+      ++n;
+    }
   } else {
     for (int i = 0; i < span.n; ++i) {
       if (!span.alive[i]) continue;

@@ -24,6 +24,12 @@ struct FragmentSpan {
   uint32_t z[kMaxSpan];     // quantized depth in the configured format
 };
 
+// Spans of at most this many fragments run the scalar formulas, every other the SIMD kernels: for
+// a fragment or two (the rows of a line, of a small triangle) the kernels' fixed cost, their state
+// set into vectors and one masked vector, is larger than the scalar loop's. The same bits either
+// way (the kernels are proven equal to the scalar reference, tests/simd_test.cpp).
+constexpr int kScalarSpan = 2;
+
 // Stencil test, depth test against every tested Z buffer, stencil update, depth write.
 // Clears alive[i] of fragments that fail; returns how many passed (the occlusion count).
 // This is the fast form; depth_stencil_stage_reference is the readable one it must equal, bit for

@@ -292,8 +292,10 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     const double pyc = (static_cast<double>(y) + 0.5) - t.zy;
     const double zrow = t.z0 + t.dzdy * pyc;
     const double px0 = (static_cast<double>(span.x0) + 0.5) - t.zx;
-    if (!t.projective_depth) {
+    if (!t.projective_depth && span.n > kScalarSpan) {
       simd::quantize_depth_span(zrow, t.dzdx, px0, span.n, quantize, span.z);
+    } else if (!t.projective_depth) {  // the kernel's formula (simd.hpp), fragment by fragment
+      for (int i = 0; i < span.n; ++i) span.z[i] = quantize(zrow + t.dzdx * (px0 + static_cast<double>(i)));
     } else {  // image_transform: the kept depth, (z q) / q per fragment (setup.hpp)
       const double qrow = t.q0 + t.dqdy * pyc;
       for (int i = 0; i < span.n; ++i) {

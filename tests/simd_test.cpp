@@ -108,7 +108,8 @@ TEST_P(SimdTarget, DepthStencilStageEqualsReference) {
         }
         FragmentSpan sb = sa;
         UnitCounters ca, cb;
-        const int pa = depth_stencil_stage(st, a, sa, ca);
+        // The kernel itself: depth_stencil_stage sends the shortest spans to the reference.
+        const int pa = simd::depth_stencil(st, a, sa, ca);
         const int pb = depth_stencil_stage_reference(st, b, sb, cb);
         ASSERT_EQ(pa, pb);
         ASSERT_TRUE(ca == cb);
