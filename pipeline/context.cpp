@@ -1829,7 +1829,9 @@ void Context::flush() {
               __builtin_prefetch(planes + 16);
             }
             const uint32_t ti = bin[cursor++];
-            sink.primitive = here.prim(ti);
+            // The primitive numbers are another array read at the triangles' scattered indices:
+            // only a capture needs them.
+            if (sink.out) sink.primitive = here.prim(ti);
             rasterize_triangle(here.tri(ti), here.planes(ti), ds.fs, ds.shade, S, tr, *fb_, c,
                                sink.out ? &sink : nullptr);
           }

@@ -118,20 +118,21 @@ bool covered_rows(const SetupTriangle& t, int x0, int width, int y0, int rows, i
     const int64_t ec = e[k] + c0 * rstep[k];
     int64_t f = floor_div(ec, d), rem = ec - f * d;
     const int64_t qs = floor_div(rstep[k], d), rs = rstep[k] - qs * d;
-    for (int r = c0; r < c1; ++r) {
-      if (step[k] > 0) {  // i >= ceil(-e / d) = -f
-        const int64_t first = -f;
-        if (first > l[r]) l[r] = first > width ? width : static_cast<int32_t>(first);
-      } else {  // i <= floor(e / d) = f
-        const int64_t last = f + 1;
-        if (last < h[r]) h[r] = last < 0 ? 0 : static_cast<int32_t>(last);
-      }
-      f += qs;
+    // Without branches in the rows (the carry follows the slope, which no predictor learns): the
+    // bound clamped to [0, width] meets the row's interval, which lies within it.
+    auto next_row = [&] {
       rem += rs;
-      if (rem >= d) {
-        rem -= d;
-        ++f;
-      }
+      const int64_t carry = -static_cast<int64_t>(rem >= d);  // all ones or zero
+      f += qs - carry;
+      rem -= d & carry;
+    };
+    const int64_t w = width;
+    if (step[k] > 0) {  // i >= ceil(-e / d) = -f
+      for (int r = c0; r < c1; ++r, next_row())
+        l[r] = std::max(l[r], static_cast<int32_t>(std::clamp(-f, int64_t{0}, w)));
+    } else {  // i <= floor(e / d) = f
+      for (int r = c0; r < c1; ++r, next_row())
+        h[r] = std::min(h[r], static_cast<int32_t>(std::clamp(f + 1, int64_t{0}, w)));
     }
   }
   bool any = false;
