@@ -1829,11 +1829,19 @@ void Context::flush() {
               __builtin_prefetch(planes + 16);
             }
             const uint32_t ti = bin[cursor++];
+            const SetupTriangle& tri = here.tri(ti);
+            // A line whose two slivers both reach this tile (its second is the next triangle, so
+            // the next bin entry): rasterized together, half the spans.
+            if (tri.line_first && !sink.out && cursor < bin.size() && bin[cursor] == ti + 1) {
+              ++cursor;
+              const SetupTriangle& second = here.tri(ti + 1);
+              rasterize_line(tri, here.planes(ti), second, here.planes(ti + 1), ds.fs, ds.shade, S, tr, *fb_, c);
+              continue;
+            }
             // The primitive numbers are another array read at the triangles' scattered indices:
             // only a capture needs them.
             if (sink.out) sink.primitive = here.prim(ti);
-            rasterize_triangle(here.tri(ti), here.planes(ti), ds.fs, ds.shade, S, tr, *fb_, c,
-                               sink.out ? &sink : nullptr);
+            rasterize_triangle(tri, here.planes(ti), ds.fs, ds.shade, S, tr, *fb_, c, sink.out ? &sink : nullptr);
           }
           if (cmd.query >= 0) out.queries.emplace_back(cmd.query, c.occlusion_passed - before);
           break;

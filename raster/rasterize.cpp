@@ -180,6 +180,24 @@ float interpolate_varying(const SetupTriangle& t, const float* planes, int k, in
 
 namespace {
 
+// The quantized depths of t at the pixels x .. x + n - 1 of row y.
+void span_depths(const SetupTriangle& t, const DepthQuantizer& quantize, int x, int y, int n, uint32_t* out) {
+  const double pyc = (static_cast<double>(y) + 0.5) - t.zy;
+  const double zrow = t.z0 + t.dzdy * pyc;
+  const double px0 = (static_cast<double>(x) + 0.5) - t.zx;
+  if (!t.projective_depth && n > kScalarSpan) {
+    simd::quantize_depth_span(zrow, t.dzdx, px0, n, quantize, out);
+  } else if (!t.projective_depth) {  // the kernel's formula (simd.hpp), fragment by fragment
+    for (int i = 0; i < n; ++i) out[i] = quantize(zrow + t.dzdx * (px0 + static_cast<double>(i)));
+  } else {  // image_transform: the kept depth, (z q) / q per fragment (setup.hpp)
+    const double qrow = t.q0 + t.dqdy * pyc;
+    for (int i = 0; i < n; ++i) {
+      const double d = px0 + static_cast<double>(i);
+      out[i] = quantize((zrow + t.dzdx * d) / (qrow + t.dqdx * d));
+    }
+  }
+}
+
 // Texture environment then fog for the alive fragments of a span, colours already in rgba.
 void texture_and_fog(const SetupTriangle& t, const float* p, const ShadeState& sh, const FragmentSpan& span, float dy,
                      float* rgba, UnitCounters& c) {
@@ -290,20 +308,7 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     for (int i = 0; i < span.n; ++i) span.alive[i] = 1;
     c.raster_fragments += static_cast<uint64_t>(span.n);
     span.y = y;
-    const double pyc = (static_cast<double>(y) + 0.5) - t.zy;
-    const double zrow = t.z0 + t.dzdy * pyc;
-    const double px0 = (static_cast<double>(span.x0) + 0.5) - t.zx;
-    if (!t.projective_depth && span.n > kScalarSpan) {
-      simd::quantize_depth_span(zrow, t.dzdx, px0, span.n, quantize, span.z);
-    } else if (!t.projective_depth) {  // the kernel's formula (simd.hpp), fragment by fragment
-      for (int i = 0; i < span.n; ++i) span.z[i] = quantize(zrow + t.dzdx * (px0 + static_cast<double>(i)));
-    } else {  // image_transform: the kept depth, (z q) / q per fragment (setup.hpp)
-      const double qrow = t.q0 + t.dqdy * pyc;
-      for (int i = 0; i < span.n; ++i) {
-        const double d = px0 + static_cast<double>(i);
-        span.z[i] = quantize((zrow + t.dzdx * d) / (qrow + t.dqdx * d));
-      }
-    }
+    span_depths(t, quantize, span.x0, y, span.n, span.z);
     const int passed = depth_stencil_stage(fs, fb, span, c);
     if (passed == 0 || !(want_color || capture)) continue;
 
@@ -364,6 +369,123 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
     if (!sh.depth_color && (sh.texture.enabled || sh.fog.enabled)) texture_and_fog(t, p, sh, span, dy, rgba, c);
     if (capture) record_fragments(*capture, span, rgba, fb.config().depth_format, c);
     color_stage(fs, fb, span, rgba, c);
+  }
+}
+
+namespace {
+
+// A sliver's one colour when rasterize_triangle would send its spans to color_stage_flat as is
+// (the flat branch with plain colour); false otherwise.
+bool plain_flat(const SetupTriangle& t, const float* planes, const ShadeState& sh, float* flat) {
+  if (sh.texture.enabled || sh.fog.enabled || sh.depth_color || sh.per_pixel_lighting || t.projective_depth)
+    return false;
+  if (!(t.nvar < 4 || t.flat_color)) return false;
+  const float* p = planes + t.attr;
+  for (int ch = 0; ch < 4; ++ch) flat[ch] = t.nvar < 4 ? 1.0f : std::clamp(p[3 * (ch + 1)], 0.0f, 1.0f);
+  return true;
+}
+
+// A sliver's covered run of every row of the tile, in pixels: [x0 + lo[r], x0 + hi[r]) for the
+// rows y0 + r of [r0, r1), nothing elsewhere; false if it covers nothing here. As
+// rasterize_triangle finds them: its box within the tile, then the rectangle test and the rows.
+bool sliver_rows(const SetupTriangle& t, const Rect& tile, int S, int& x0, int& y0, int& r0, int& r1, int16_t* lo,
+                 int16_t* hi) {
+  x0 = std::max(t.x0, tile.x);
+  y0 = std::max(t.y0, tile.y);
+  const int x1 = std::min(t.x1, tile.x1()), y1 = std::min(t.y1, tile.y1());
+  if (x0 >= x1 || y0 >= y1) return false;
+  const RectCoverage cover = rect_coverage(t, x0, y0, x1, y1, S);
+  if (cover == RectCoverage::Outside) return false;
+  if (cover == RectCoverage::Partial) return covered_rows(t, x0, x1 - x0, y0, y1 - y0, S, lo, hi, r0, r1);
+  r0 = 0;
+  r1 = y1 - y0;
+  for (int r = r0; r < r1; ++r) {
+    lo[r] = 0;
+    hi[r] = static_cast<int16_t>(x1 - x0);
+  }
+  return true;
+}
+
+}  // namespace
+
+void rasterize_line(const SetupTriangle& a, const float* planes_a, const SetupTriangle& b, const float* planes_b,
+                    const FragmentState& fs, const ShadeState& sh, int subpixel_bits, const Rect& tile,
+                    FrameBuffers& fb, UnitCounters& c) {
+  float flat[4], flat_b[4];
+  if (!plain_flat(a, planes_a, sh, flat) || !plain_flat(b, planes_b, sh, flat_b) ||
+      !std::equal(flat, flat + 4, flat_b) || a.facing != b.facing) {
+    rasterize_triangle(a, planes_a, fs, sh, subpixel_bits, tile, fb, c);
+    rasterize_triangle(b, planes_b, fs, sh, subpixel_bits, tile, fb, c);
+    return;
+  }
+  const SetupTriangle* tri[2] = {&a, &b};
+  int x0[2], y0[2], r0[2] = {0, 0}, r1[2] = {0, 0};
+  int16_t lo[2][kMaxSpan], hi[2][kMaxSpan];
+  bool any = false;
+  for (int k = 0; k < 2; ++k) {
+    if (sliver_rows(*tri[k], tile, subpixel_bits, x0[k], y0[k], r0[k], r1[k], lo[k], hi[k])) {
+      any = true;
+    } else {
+      r0[k] = r1[k] = 0;
+      y0[k] = tile.y;
+    }
+  }
+  if (!any) return;
+  // Sliver k's run of row y: [s, e) in pixels, empty when s >= e.
+  auto run = [&](int k, int y, int& s, int& e) {
+    const int r = y - y0[k];
+    s = e = 0;
+    if (r < r0[k] || r >= r1[k] || lo[k][r] >= hi[k][r]) return;
+    s = x0[k] + lo[k][r];
+    e = x0[k] + hi[k][r];
+  };
+  const int ya = std::min(r0[0] < r1[0] ? y0[0] + r0[0] : tile.y1(), r0[1] < r1[1] ? y0[1] + r0[1] : tile.y1());
+  const int yb = std::max(r0[0] < r1[0] ? y0[0] + r1[0] : tile.y, r0[1] < r1[1] ? y0[1] + r1[1] : tile.y);
+  {
+    const SpanPrefetch prefetch(fs, fb);
+    for (int y = ya; y < yb; ++y)
+      for (int k = 0; k < 2; ++k) {
+        int s = 0, e = 0;
+        run(k, y, s, e);
+        if (s < e) prefetch(fb.index(s, y), e - s);
+      }
+  }
+  const DepthQuantizer quantize(fb.config().depth_format);
+  const bool want_color = fs.color_write_mask != 0;
+  FragmentSpan span;
+  span.facing = a.facing;
+  // The fragments of [s, e) of row y, their depths from sliver k's plane at offset `at` of the span.
+  auto add = [&](int k, int y, int s, int e, int at) {
+    span_depths(*tri[k], quantize, s, y, e - s, span.z + at);
+    for (int i = at; i < at + (e - s); ++i) span.alive[i] = 1;
+  };
+  auto finish_span = [&]() {
+    c.raster_fragments += static_cast<uint64_t>(span.n);
+    const int passed = depth_stencil_stage(fs, fb, span, c);
+    if (passed != 0 && want_color) color_stage_flat(fs, fb, span, flat, c);
+  };
+  for (int y = ya; y < yb; ++y) {
+    int s[2], e[2];
+    run(0, y, s[0], e[0]);
+    run(1, y, s[1], e[1]);
+    const bool has0 = s[0] < e[0], has1 = s[1] < e[1];
+    span.y = y;
+    if (has0 && has1 && (e[0] == s[1] || e[1] == s[0])) {  // one run: the two meet
+      const int first = e[0] == s[1] ? 0 : 1;
+      span.x0 = s[first];
+      span.n = e[1 - first] - s[first];
+      add(first, y, s[first], e[first], 0);
+      add(1 - first, y, s[1 - first], e[1 - first], e[first] - s[first]);
+      finish_span();
+      continue;
+    }
+    for (int k = 0; k < 2; ++k) {  // apart (or one of them alone): a span each, a's first
+      if (s[k] >= e[k]) continue;
+      span.x0 = s[k];
+      span.n = e[k] - s[k];
+      add(k, y, s[k], e[k], 0);
+      finish_span();
+    }
   }
 }
 

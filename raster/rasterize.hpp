@@ -41,6 +41,16 @@ void rasterize_triangle(const SetupTriangle& t, const float* planes, const Fragm
                         int subpixel_bits, const Rect& tile, FrameBuffers& fb, UnitCounters& c,
                         const FragmentCaptureSink* capture = nullptr);
 
+// A line's two slivers (setup_line: a.line_first, b the next triangle) within one tile, without
+// capture. Their pixels are disjoint and each row's are one run, so where both are one colour
+// and nothing follows the colour (no texture, fog, lighting per pixel, depth_color, image
+// transform) the two runs of a row go through the fragment stages as one span, each fragment's
+// depth from its own sliver's plane: the values and counters of rasterize_triangle on a then b
+// (tests/fast_path_test.cpp), with half the spans. Otherwise it is rasterize_triangle on each.
+void rasterize_line(const SetupTriangle& a, const float* planes_a, const SetupTriangle& b, const float* planes_b,
+                    const FragmentState& fs, const ShadeState& sh, int subpixel_bits, const Rect& tile,
+                    FrameBuffers& fb, UnitCounters& c);
+
 // The reference coverage rule: pixel (x, y)'s centre lies inside t (every biased E_k >= 0).
 bool covers_pixel(const SetupTriangle& t, int x, int y, int subpixel_bits);
 // The fast form used by rasterize_triangle: narrows [lo, hi) (pixel offsets from the pixel whose

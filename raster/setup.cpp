@@ -199,6 +199,7 @@ void emit(const WinVertex* v, int64_t a2, Face facing, int nvar, const RasterSet
   t.zx = v[0].px;
   t.zy = v[0].py;
   t.projective_depth = rs.image.enabled;
+  t.line_first = false;
   if (t.projective_depth) {
     // z q and q are affine in the transformed screen; their ratio is the kept depth.
     const double f0 = v[0].z * v[0].q, f1 = v[1].z * v[1].q, f2 = v[2].z * v[2].q;
@@ -393,10 +394,12 @@ void setup_line(const ClipVertex& in_a, const ClipVertex& in_b, const RasterSetu
   const WinVertex q[4] = {offset(wa, -1), offset(wb, -1), offset(wb, 1), offset(wa, 1)};
   const WinVertex t0[3] = {q[0], q[1], q[2]};
   const WinVertex t1[3] = {q[0], q[2], q[3]};
+  const size_t before = out.tris.size();
   for (const WinVertex* t : {t0, t1}) {
     const int64_t a2 = area2(t[0], t[1], t[2]);
     if (a2 != 0) emit(t, a2, Face::Front, cs.nvar, rs, out, c);
   }
+  if (out.tris.size() == before + 2) out.tris[before].line_first = true;
 }
 
 }  // namespace onyx

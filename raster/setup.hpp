@@ -70,6 +70,9 @@ struct SetupTriangle {
   // image_transform: depth is (z0 + dzdx dx + dzdy dy) / (q0 + dqdx dx + dqdy dy). Off, the affine
   // plane alone (q0 = 1, dqdx = dqdy = 0 unused).
   bool projective_depth;
+  // A line's first sliver; its second is the next triangle of the store (raster/rasterize.hpp
+  // rasterize_line takes both at once).
+  bool line_first;
 };
 
 // Triangles set up for one batch of commands (between two sync points).

@@ -25,20 +25,29 @@ ClipVertex vertex(float x, float y, float z, float w) {
   return v;
 }
 
-void check_coverage(int subpixel_bits, float extent, uint32_t seed) {
+// Triangles of every size and shape, and one-pixel lines (two slivers each), set up in a
+// viewport of w x h.
+TriangleStore random_primitives(int subpixel_bits, float extent, uint32_t seed, int w, int h) {
   RasterSetup rs;
-  rs.viewport = Rect{0, 0, 96, 80};
+  rs.viewport = Rect{0, 0, w, h};
   rs.bounds = rs.viewport;
   rs.subpixel_bits = subpixel_bits;
   rs.clip = guard_band_for(rs.viewport);
   rs.clip.nvar = 4;
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> pos(-extent, extent), w(0.5f, 3.0f);
+  std::uniform_real_distribution<float> pos(-extent, extent), wv(0.5f, 3.0f);
   TriangleStore store;
   UnitCounters c;
-  for (int i = 0; i < 400; ++i)
-    setup_triangle(vertex(pos(rng), pos(rng), 0.1f, w(rng)), vertex(pos(rng), pos(rng), 0.2f, w(rng)),
-                   vertex(pos(rng), pos(rng), 0.3f, w(rng)), rs, store, c);
+  for (int i = 0; i < 300; ++i) {
+    setup_triangle(vertex(pos(rng), pos(rng), 0.1f, wv(rng)), vertex(pos(rng), pos(rng), 0.2f, wv(rng)),
+                   vertex(pos(rng), pos(rng), 0.3f, wv(rng)), rs, store, c);
+    setup_line(vertex(pos(rng), pos(rng), 0.1f, 1.0f), vertex(pos(rng), pos(rng), 0.2f, 1.0f), rs, store, c);
+  }
+  return store;
+}
+
+void check_coverage(int subpixel_bits, float extent, uint32_t seed) {
+  const TriangleStore store = random_primitives(subpixel_bits, extent, seed, 96, 80);
   ASSERT_GT(store.tris.size(), 100u);
   const int64_t half = (int64_t{1} << subpixel_bits) >> 1;
   uint64_t pixels = 0;
@@ -62,27 +71,6 @@ TEST(FastPath, CoveredIntervalEqualsPerPixelTest) {
   for (int bits : {4, 6, 8})
     for (float extent : {0.05f, 0.3f, 1.5f, 300.0f})
       for (uint32_t seed : {1u, 2u, 3u}) check_coverage(bits, extent, seed);
-}
-
-// Triangles of every size and shape, and one-pixel lines (two slivers each), set up in a
-// viewport of w x h.
-TriangleStore random_primitives(int subpixel_bits, float extent, uint32_t seed, int w, int h) {
-  RasterSetup rs;
-  rs.viewport = Rect{0, 0, w, h};
-  rs.bounds = rs.viewport;
-  rs.subpixel_bits = subpixel_bits;
-  rs.clip = guard_band_for(rs.viewport);
-  rs.clip.nvar = 4;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> pos(-extent, extent), wv(0.5f, 3.0f);
-  TriangleStore store;
-  UnitCounters c;
-  for (int i = 0; i < 300; ++i) {
-    setup_triangle(vertex(pos(rng), pos(rng), 0.1f, wv(rng)), vertex(pos(rng), pos(rng), 0.2f, wv(rng)),
-                   vertex(pos(rng), pos(rng), 0.3f, wv(rng)), rs, store, c);
-    setup_line(vertex(pos(rng), pos(rng), 0.1f, 1.0f), vertex(pos(rng), pos(rng), 0.2f, 1.0f), rs, store, c);
-  }
-  return store;
 }
 
 // The stepped row intervals against the per-row solver, over windows of every placement (inside
@@ -176,6 +164,91 @@ TEST(FastPath, RectCoverageAgreesWithThePixels) {
   EXPECT_GT(outside, 0);
   EXPECT_GT(inside, 0);
   EXPECT_GT(partial, 0);
+}
+
+// A line's two slivers at once (rasterize_line, the one span per row) against rasterize_triangle
+// on each: every buffer and counter, over random lines (one colour, or two: the fallback),
+// random depth, stencil and blend state, a scissor or none, every tile of the frame.
+TEST(FastPath, LinePairsEqualTheirSliversOneByOne) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<float> ux(-30.0f, 230.0f), uy(-30.0f, 180.0f), uz(-0.9f, 0.9f), u01(0.0f, 1.0f);
+  uint64_t merged_fragments = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    HardwareConfig hw;
+    hw.width = 200;
+    hw.height = 150;
+    hw.tile_size = trial % 3 == 0 ? 32 : 64;
+    hw.depth_buffers = 1;
+    hw.stencil_bits = 8;
+    hw.depth_format = DepthFormat::Fixed24;
+    FrameBuffers a(hw), b(hw);
+    for (FrameBuffers* f : {&a, &b}) {
+      f->ensure_color(0);
+      f->ensure_depth(0);
+      f->ensure_stencil();
+    }
+    for (size_t p = 0; p < a.storage_pixels(); ++p) {
+      a.color8(0)[p] = b.color8(0)[p] = static_cast<uint32_t>(rng());
+      a.depth(0)[p] = b.depth(0)[p] = static_cast<uint32_t>(rng()) & 0xFFFFFFu;
+      a.stencil()[p] = b.stencil()[p] = static_cast<uint16_t>(rng() & 3u);
+    }
+    RasterSetup rs;
+    rs.viewport = Rect{0, 0, hw.width, hw.height};
+    rs.bounds = trial % 2 ? Rect{13, 9, 150, 120} : rs.viewport;
+    rs.subpixel_bits = trial % 4 == 1 ? 4 : 8;
+    rs.clip = guard_band_for(rs.viewport);
+    rs.clip.nvar = 4;
+    FragmentState fs;
+    fs.stencil.enabled = trial % 4 != 3;
+    fs.stencil.front.func = trial % 3 == 0 ? CompareFunc::Always : CompareFunc::LEqual;
+    fs.stencil.front.ref = 1;
+    fs.stencil.front.zpass = StencilOp::Incr;
+    fs.stencil.front.zfail = trial % 2 ? StencilOp::Keep : StencilOp::Invert;
+    fs.stencil.front.sfail = StencilOp::Zero;
+    const CompareFunc zf[] = {CompareFunc::Always, CompareFunc::Less, CompareFunc::GEqual, CompareFunc::Never};
+    fs.depth.func[0] = zf[trial % 4];
+    fs.depth.write = trial % 5 == 0 ? -1 : 0;
+    if (trial % 3 == 1) fs.blend.color = fs.blend.alpha = {BlendFactor::One, BlendFactor::One, BlendEquation::Add};
+    fs.color_write_mask = trial % 7 == 6 ? 0x00FF00FFu : 0xFFFFFFFFu;
+    const ShadeState sh;
+    TriangleStore store;
+    UnitCounters setup_counters;
+    for (int i = 0; i < 60; ++i) {
+      ClipVertex p = vertex(ux(rng) / 100.0f - 1.0f, uy(rng) / 75.0f - 1.0f, uz(rng), 1.0f);
+      ClipVertex q = vertex(ux(rng) / 100.0f - 1.0f, uy(rng) / 75.0f - 1.0f, uz(rng), 1.0f);
+      const bool one_colour = i % 4 != 3;
+      for (int k = 0; k < 4; ++k) {
+        p.var[k] = u01(rng);
+        q.var[k] = one_colour ? p.var[k] : u01(rng);
+      }
+      setup_line(p, q, rs, store, setup_counters);
+    }
+    UnitCounters ca, cb;
+    int pairs = 0;
+    for (size_t i = 0; i + 1 < store.tris.size(); ++i) {
+      if (!store.tris[i].line_first) continue;
+      ++pairs;
+      const SetupTriangle& t0 = store.tris[i];
+      const SetupTriangle& t1 = store.tris[i + 1];
+      for (int ty = 0; ty < hw.height; ty += hw.tile_size)
+        for (int tx = 0; tx < hw.width; tx += hw.tile_size) {
+          const Rect tile = intersect(Rect{tx, ty, hw.tile_size, hw.tile_size}, rs.viewport);
+          const uint64_t before = ca.raster_fragments;
+          rasterize_line(t0, store.planes.data(), t1, store.planes.data(), fs, sh, rs.subpixel_bits, tile, a, ca);
+          merged_fragments += ca.raster_fragments - before;
+          rasterize_triangle(t0, store.planes.data(), fs, sh, rs.subpixel_bits, tile, b, cb);
+          rasterize_triangle(t1, store.planes.data(), fs, sh, rs.subpixel_bits, tile, b, cb);
+        }
+    }
+    ASSERT_GT(pairs, 20);
+    ASSERT_TRUE(ca == cb) << "trial " << trial;
+    for (size_t p = 0; p < a.storage_pixels(); ++p) {
+      ASSERT_EQ(a.color8(0)[p], b.color8(0)[p]) << "trial " << trial << " pixel " << p;
+      ASSERT_EQ(a.depth(0)[p], b.depth(0)[p]) << "trial " << trial << " pixel " << p;
+      ASSERT_EQ(a.stencil()[p], b.stencil()[p]) << "trial " << trial << " pixel " << p;
+    }
+  }
+  EXPECT_GT(merged_fragments, 10000u);
 }
 
 // The SIMD depth/stencil stage against its reference, on every instruction set: simd_test.cpp.
