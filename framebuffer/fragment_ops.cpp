@@ -62,7 +62,9 @@ int depth_stencil_stage_from(const FragmentState& st, FrameBuffers& fb, Fragment
       const int b = tested[t];
       ++c.depth_tests;
       c.memory_bytes_read += 4;
-      zpass = compare(st.depth.func[b], span.z[i], fb.depth(b)[row + i]);
+      // ALWAYS and NEVER need no stored value: it is counted as read (the unit's model), not loaded.
+      const CompareFunc f = st.depth.func[b];
+      zpass = f == CompareFunc::Always || (f != CompareFunc::Never && compare(f, span.z[i], fb.depth(b)[row + i]));
     }
     if (!zpass) {
       ++c.depth_fails;
@@ -87,7 +89,27 @@ int depth_stencil_stage_from(const FragmentState& st, FrameBuffers& fb, Fragment
   return passed;
 }
 
+SpanPrefetch::SpanPrefetch(const FragmentState& st, const FrameBuffers& fb) {
+  const HardwareConfig& hw = fb.config();
+  if (st.stencil.enabled && fb.has_stencil())
+    write_[nwrite_++] = {reinterpret_cast<const char*>(fb.stencil()), sizeof(uint16_t)};
+  // ALWAYS and NEVER read no stored value (simd.cpp DepthStencil); the written buffer is touched
+  // for writing instead.
+  for (int b = 0; b < hw.depth_buffers; ++b)
+    if (st.depth.func[b] != CompareFunc::None && st.depth.func[b] != CompareFunc::Always &&
+        st.depth.func[b] != CompareFunc::Never && b != st.depth.write && fb.has_depth(b))
+      read_[nread_++] = {reinterpret_cast<const char*>(fb.depth(b)), sizeof(uint32_t)};
+  if (st.depth.write >= 0 && fb.has_depth(st.depth.write))
+    write_[nwrite_++] = {reinterpret_cast<const char*>(fb.depth(st.depth.write)), sizeof(uint32_t)};
+  if (st.color_write_mask != 0 && fb.has_color(st.draw_buffer)) {
+    if (hw.color_format == ColorFormat::RGBA8)
+      write_[nwrite_++] = {reinterpret_cast<const char*>(fb.color8(st.draw_buffer)), sizeof(uint32_t)};
+    else write_[nwrite_++] = {reinterpret_cast<const char*>(fb.color32f(st.draw_buffer)), 4 * sizeof(float)};
+  }
+}
+
 int depth_stencil_stage(const FragmentState& st, FrameBuffers& fb, FragmentSpan& span, UnitCounters& c) {
+  if (span.n <= kScalarSpan) return depth_stencil_stage_from(st, fb, span, 0, c);
   return simd::depth_stencil(st, fb, span, c);
 }
 
@@ -101,8 +123,18 @@ void color_stage8(const FragmentState& st, FrameBuffers& fb, const FragmentSpan&
   uint32_t* dst = fb.color8(st.draw_buffer) + fb.index(span.x0, span.y);
   const Blend8Mode mode = blend8_mode(st.blend);
   uint64_t n = 0;
-  if (mode != Blend8Mode::General) {
+  if (mode != Blend8Mode::General && span.n > kScalarSpan) {
     n = simd::blend_span8(mode, src, flat, span.alive, span.n, wm, dst);
+  } else if (mode != Blend8Mode::General) {  // the direct formulas (units.hpp), fragment by fragment
+    for (int i = 0; i < span.n; ++i) {
+      if (!span.alive[i]) continue;
+      const uint32_t s = src ? src[i] : flat, d = dst[i];
+      const uint32_t v = mode == Blend8Mode::Replace    ? s
+                         : mode == Blend8Mode::Additive ? blend8_additive(s, d)
+                                                        : blend8_over(s, d);
+      dst[i] = (d & ~wm) | (v & wm);
+      ++n;
+    }
   } else {
     for (int i = 0; i < span.n; ++i) {
       if (!span.alive[i]) continue;

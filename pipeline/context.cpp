@@ -1747,12 +1747,20 @@ void Context::bin_commands() {
       const SetupTriangle& st = reader.tri(t);
       const int tx0 = st.x0 / m.tile, tx1 = (st.x1 - 1) / m.tile;
       const int ty0 = st.y0 / m.tile, ty1 = (st.y1 - 1) / m.tile;
+      const bool several = tx0 != tx1 || ty0 != ty1;
       for (int ty = ty0; ty <= ty1; ++ty)
         for (int tx = tx0; tx <= tx1; ++tx) {
+          // A triangle over several tiles skips those its edges reject (a line's or a sliver's
+          // bounding box is mostly tiles it misses): the rasterizer's own first test, on the same
+          // rectangle, so a skipped tile is one where it would have returned at once.
+          if (several && rect_coverage(st, std::max(st.x0, tx * m.tile), std::max(st.y0, ty * m.tile),
+                                       std::min(st.x1, (tx + 1) * m.tile), std::min(st.y1, (ty + 1) * m.tile),
+                                       hw_.subpixel_bits) == RectCoverage::Outside)
+            continue;
           m.bins[static_cast<size_t>(ty) * m.tiles_x + tx].push_back(t);
           m.touch(ty * m.tiles_x + tx, id);
+          ++bins;
         }
-      bins += static_cast<uint64_t>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
     }
     m.passes[static_cast<size_t>(m.batch_passes[static_cast<size_t>(cmd.pass)])].counters.setup_tile_bins += bins;
   }
@@ -1821,9 +1829,19 @@ void Context::flush() {
               __builtin_prefetch(planes + 16);
             }
             const uint32_t ti = bin[cursor++];
-            sink.primitive = here.prim(ti);
-            rasterize_triangle(here.tri(ti), here.planes(ti), ds.fs, ds.shade, S, tr, *fb_, c,
-                               sink.out ? &sink : nullptr);
+            const SetupTriangle& tri = here.tri(ti);
+            // A line whose two slivers both reach this tile (its second is the next triangle, so
+            // the next bin entry): rasterized together, half the spans.
+            if (tri.line_first && !sink.out && cursor < bin.size() && bin[cursor] == ti + 1) {
+              ++cursor;
+              const SetupTriangle& second = here.tri(ti + 1);
+              rasterize_line(tri, here.planes(ti), second, here.planes(ti + 1), ds.fs, ds.shade, S, tr, *fb_, c);
+              continue;
+            }
+            // The primitive numbers are another array read at the triangles' scattered indices:
+            // only a capture needs them.
+            if (sink.out) sink.primitive = here.prim(ti);
+            rasterize_triangle(tri, here.planes(ti), ds.fs, ds.shade, S, tr, *fb_, c, sink.out ? &sink : nullptr);
           }
           if (cmd.query >= 0) out.queries.emplace_back(cmd.query, c.occlusion_passed - before);
           break;
