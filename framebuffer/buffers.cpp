@@ -3,6 +3,7 @@
 #include "framebuffer/units.hpp"
 
 #include <cstdlib>
+#include <mutex>
 #include <new>
 
 #ifdef __linux__
@@ -15,7 +16,27 @@ namespace {
 constexpr size_t kHugePage = size_t{2} << 20;
 constexpr size_t kLarge = size_t{1} << 20;  // from here on a plane is mapped, not heap memory
 constexpr std::align_val_t kLineAlign{64};
+constexpr size_t kKeptLimit = size_t{1} << 30;
+
+// keep_freed_planes's store: freed large planes by their mapped size.
+struct KeptPlanes {
+  std::mutex mutex;
+  bool enabled = false;
+  size_t bytes = 0;
+  std::vector<std::pair<void*, size_t>> planes;
+};
+KeptPlanes& kept() {
+  // Never destroyed: the planes it holds stay reachable until the process ends (a leak checker
+  // run at exit sees them held, not lost).
+  static KeptPlanes* k = new KeptPlanes;
+  return *k;
+}
 }  // namespace
+
+void keep_freed_planes() {
+  std::lock_guard<std::mutex> lock(kept().mutex);
+  kept().enabled = true;
+}
 
 // A frame's planes are megabytes that every pass walks: in 4 KB pages the first touch of each
 // takes a page fault (expensive under a hypervisor) and the walks miss the TLB. A large plane is
@@ -23,6 +44,17 @@ constexpr std::align_val_t kLineAlign{64};
 void* allocate_plane(size_t bytes) {
   if (bytes < kLarge) return ::operator new(bytes, kLineAlign);
   const size_t size = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  {
+    KeptPlanes& k = kept();
+    std::lock_guard<std::mutex> lock(k.mutex);
+    for (size_t i = 0; i < k.planes.size(); ++i)
+      if (k.planes[i].second == size) {
+        void* p = k.planes[i].first;
+        k.planes.erase(k.planes.begin() + static_cast<std::ptrdiff_t>(i));
+        k.bytes -= size;
+        return p;  // populated already
+      }
+  }
   void* p = std::aligned_alloc(kHugePage, size);
   if (!p) throw std::bad_alloc();
 #ifdef __linux__
@@ -36,8 +68,21 @@ void* allocate_plane(size_t bytes) {
 }
 
 void free_plane(void* p, size_t bytes) {
-  if (bytes < kLarge) ::operator delete(p, kLineAlign);
-  else std::free(p);
+  if (bytes < kLarge) {
+    ::operator delete(p, kLineAlign);
+    return;
+  }
+  const size_t size = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  {
+    KeptPlanes& k = kept();
+    std::lock_guard<std::mutex> lock(k.mutex);
+    if (k.enabled && k.bytes + size <= kKeptLimit) {
+      k.planes.emplace_back(p, size);
+      k.bytes += size;
+      return;
+    }
+  }
+  std::free(p);
 }
 
 FrameBuffers::FrameBuffers(const HardwareConfig& hw) : hw_(hw) {

@@ -24,6 +24,11 @@ namespace onyx {
 // huge pages where the system offers them, its pages populated at once (buffers.cpp).
 void* allocate_plane(size_t bytes);
 void free_plane(void* p, size_t bytes);
+// From now on a freed large plane is kept (up to 1 GB in all, populated and mapped) for the next
+// plane of its size: a process that makes Context after Context (the peer harness's timed runs,
+// the viewer's jobs, a sweep) then pays neither the page faults nor the population walk again.
+// keep_freed_memory_mapped (pipeline/context.hpp) turns it on; the library alone never does.
+void keep_freed_planes();
 
 template <typename T>
 struct CacheLineAllocator {

@@ -2033,6 +2033,7 @@ void keep_freed_memory_mapped() {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);    // the heap's free top is kept up to 1 GB
   mallopt(M_TOP_PAD, 64 << 20);          // and grows 64 MB at a time (address space, not pages)
 #endif
+  keep_freed_planes();
 }
 
 bool Context::has_color_buffer(int i) const { return i >= 0 && i < hw_.color_buffers && fb_->has_color(i); }

@@ -432,7 +432,8 @@ class Context {
 // lists and buffers (glibc's malloc): freed memory stays mapped and is reused instead of going
 // back to the kernel and being faulted in again page by page, which in a virtual machine costs
 // microseconds a page (docs/decisions.md, "Speed"). A program calls it once, first thing; the
-// library never calls it itself. Without glibc it does nothing.
+// library never calls it itself. Without glibc it changes only the plane store: freed large planes
+// are kept for reuse (framebuffer/buffers.hpp keep_freed_planes).
 void keep_freed_memory_mapped();
 
 // RAII pass scope.
