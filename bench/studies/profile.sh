@@ -40,8 +40,8 @@ echo "$scene ${width}x${height}, threads=$threads: frame $ms ms (--stats time_ms
 echo
 echo "inclusive (children), onyx's own code:"
 perf report -i "$tmp/perf.data" --children --stdio --dsos onyx 2>/dev/null |
-  grep -E '^ +[0-9]' | head -n "$top" | cut -c1-150
+  grep -E '^ +[0-9]' | sed -n "1,${top}p" | cut -c1-150
 echo
 echo "self:"
-perf report -i "$tmp/perf.data" --no-children --stdio --sort dso,sym 2>/dev/null |
-  grep -E '^ +[0-9]' | head -n "$top" | cut -c1-150
+perf report -i "$tmp/perf.data" --no-children --stdio -g none --sort dso,sym 2>/dev/null |
+  grep -E '^ +[0-9]' | sed -n "1,${top}p" | cut -c1-150
