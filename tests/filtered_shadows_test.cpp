@@ -16,6 +16,7 @@
 #include "bench/reference/reference.hpp"
 #include "scenes/conventions.hpp"
 #include "techniques/frame/scene_render.hpp"
+#include "tests/support/reference_rgb.hpp"
 
 namespace onyx {
 namespace {
@@ -118,18 +119,7 @@ std::vector<glm::vec3> frame(const Scene& scene, const RenderSettings& s) {
 }
 
 std::vector<glm::vec3> reference(const Scene& scene, const RenderSettings& s) {
-  ReferenceOptions o;
-  o.width = kW;
-  o.height = kH;
-  o.spp = 1;
-  o.threads = 1;
-  const ReferenceResult r = render_reference(scene, s, o);
-  std::vector<glm::vec3> out;
-  for (size_t i = 0; i < static_cast<size_t>(kW) * kH; ++i) {
-    const float* p = &r.image.rgba32f[4 * i];
-    out.emplace_back(std::clamp(p[0], 0.0f, 1.0f), std::clamp(p[1], 0.0f, 1.0f), std::clamp(p[2], 0.0f, 1.0f));
-  }
-  return out;
+  return test::reference_rgb(scene, s, kW, kH, 1);
 }
 
 // Two 8-bit steps: the frame's rounding of the light pass and of the floor's colour.

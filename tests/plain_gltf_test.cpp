@@ -17,6 +17,7 @@
 #include "scenes/gltf_loader.hpp"
 #include "scenes/standard_materials.hpp"
 #include "techniques/frame/scene_render.hpp"
+#include "tests/support/reference_rgb.hpp"
 #include "tests/support/scene_data.hpp"
 
 namespace onyx {
@@ -57,18 +58,7 @@ Frame render(const Scene& scene, const RenderSettings& s = {}) {
 }
 
 std::vector<glm::vec3> reference(const Scene& scene, const RenderSettings& s = {}) {
-  ReferenceOptions o;
-  o.width = kW;
-  o.height = kH;
-  o.spp = 4;
-  o.threads = 1;
-  const ReferenceResult r = render_reference(scene, s, o);
-  std::vector<glm::vec3> out;
-  for (size_t i = 0; i < static_cast<size_t>(kW) * kH; ++i) {
-    const float* p = &r.image.rgba32f[4 * i];
-    out.emplace_back(std::clamp(p[0], 0.0f, 1.0f), std::clamp(p[1], 0.0f, 1.0f), std::clamp(p[2], 0.0f, 1.0f));
-  }
-  return out;
+  return test::reference_rgb(scene, s, kW, kH, 4);
 }
 
 double mean_abs(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
