@@ -1800,10 +1800,21 @@ void Context::flush() {
     // segment by moving forward only.
     SegmentReader here{m.segments}, ahead1{m.segments}, ahead2{m.segments};
     const std::vector<uint32_t>& list = m.tile_commands[static_cast<size_t>(tile)];
+    // The run's counters live on this worker's stack and are stored at each change of pass and
+    // at the end: written per span, they would otherwise share cache lines with a neighbouring
+    // tile's (small heap blocks side by side) that the other worker is writing (two threads ran
+    // the fill passes 18% slower each).
+    PassRun run{-1, {}};
+    auto store_run = [&] {
+      if (run.pass >= 0) out.runs.push_back(run);
+    };
     for (size_t li = 0; li < list.size(); ++li) {
       const Command& cmd = m.commands[list[li]];
-      if (out.runs.empty() || out.runs.back().pass != cmd.pass) out.runs.push_back(PassRun{cmd.pass, {}});
-      UnitCounters& c = out.runs.back().c;
+      if (run.pass != cmd.pass) {
+        store_run();
+        run = PassRun{cmd.pass, {}};
+      }
+      UnitCounters& c = run.c;
       switch (cmd.type) {
         case Command::Type::Draw: {
           const DrawState& ds = m.states[cmd.state];
@@ -1868,6 +1879,7 @@ void Context::flush() {
           break;
       }
     }
+    store_run();
   });
 
   // Sum per-tile results in tile order: deterministic for any thread count.
