@@ -28,7 +28,7 @@ struct HardwareConfig {
   int stencil_bits = 8;  // 0 = no stencil planes
   AccumFormat accum_format = AccumFormat::Int16;
   int subpixel_bits = 8;  // 4..8
-  int tile_size = 64;     // 8..256, pixels per side
+  int tile_size = 128;    // 8..256, pixels per side (docs/decisions.md, "Speed": why 128)
   int threads = 0;        // 0 = the hardware's thread count
   // The lighting unit's specular exponent cap: the dissertation's hardware (IRIS GL) capped
   // shininess at 128 (section 6.2); a larger material shininess is clamped to it.

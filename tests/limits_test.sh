@@ -47,7 +47,7 @@ expect_fail "budget: --dump-passes counts its second framebuffer" 1 "a second fr
   render --width 2048 --height 2048 --max-memory 160M --dump-passes "$dir/passes"
 expect_fail "budget: a bad size" 2 "--max-memory expects a size.*got '12x'" render --max-memory 12x
 expect_fail "budget: a glTF scene beyond what the framebuffer leaves" 1 \
-  "the scene needs about .* more than the memory budget" render plain/glass-slab --width 16 --height 16 --max-memory 120K
+  "the scene needs about .* more than the memory budget" render plain/glass-slab --width 16 --height 16 --tile 64 --max-memory 120K
 expect_fail "budget: zero" 2 "--max-memory expects a size" render --max-memory 0
 check "help states the default budget" bash -c "'$onyx' --help | grep -A2 -- '--max-memory SIZE' | grep -q 'default 50% of the'"
 "$onyx" render --width 64 --height 48 --max-memory 64M --stats "$dir/small.json" >/dev/null

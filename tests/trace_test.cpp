@@ -563,21 +563,23 @@ TEST(Trace, WordsLinesAndArraysBeyondTheirLimitsAreRefused) {
   // 8 stencil bits, int16 accumulation: 104 KiB) is taken first; a line gets the rest.
   HardwareConfig hw;
   hw.width = hw.height = 16;
+  hw.tile_size = 64;
   ASSERT_EQ(framebuffer_memory(hw).bytes, uint64_t{64 * 64 * (4 + 4 + 4 + 4 + 2 + 8)});
+  const std::string head = head_with("tile_size", "tile_size=64");
   ReplayOptions opt;
   opt.budget.max_bytes = 200000;
   opt.budget.name = "the test's budget";
   std::string draw = "draw_triangles 30000 0 0 0";  // 90,000 values: a 180 KB line
   for (int i = 0; i < 90000; ++i) draw += " 0";
-  expect_replay_error_with(kHead + draw + " 0\nend\n", opt,
+  expect_replay_error_with(head + draw + " 0\nend\n", opt,
                            {"t.trace:3: the line is longer than what the test's budget (195.3 KiB) leaves beside "
                             "the framebuffer (104 KiB): 91.3 KiB; raise the test's budget"});
   opt.budget.max_bytes = 800000;  // the line fits; its arrays three times (360 KB x 3) do not
-  expect_replay_error_with(kHead + draw + " 0\nend\n", opt,
+  expect_replay_error_with(head + draw + " 0\nend\n", opt,
                            {"t.trace:3: draw_triangles: the call needs", "30000 vertices of 3 floats",
                             "but the test's budget (781.2 KiB) leaves 677.2 KiB beside the framebuffer (104 KiB)"});
   opt.budget.max_bytes = 4000000;
-  EXPECT_NO_THROW(replay_text(kHead + draw + " 0\nend\n", opt));
+  EXPECT_NO_THROW(replay_text(head + draw + " 0\nend\n", opt));
 
   // The caller's hook sees the configuration before the Context exists; its error stops replay,
   // and the bytes it returns are what the lines do not get.
@@ -585,9 +587,9 @@ TEST(Trace, WordsLinesAndArraysBeyondTheirLimitsAreRefused) {
     if (used.width > 8) throw Error("the hook refuses " + std::to_string(used.width));
     return 3900000;
   };
-  expect_replay_error_with(kHead + "end\n", opt, {"the hook refuses 16"});
+  expect_replay_error_with(head + "end\n", opt, {"the hook refuses 16"});
   opt.hw_overrides = {{"width", "8"}};
-  expect_replay_error_with(kHead + draw + " 0\nend\n", opt,
+  expect_replay_error_with(head + draw + " 0\nend\n", opt,
                            {"t.trace:3: the line is longer than what the test's budget (3.8 MiB) leaves beside the "
                             "framebuffer (3.7 MiB)"});
 }

@@ -103,7 +103,7 @@ options of render and replay:
                         accum_format ({accum_format}), subpixel_bits (4..8), tile_size,
                         threads; for replay, overrides the recorded configuration
   --threads N           tile worker threads (default 0 = the hardware's)
-  --tile N              tile size in pixels, 8..256 (default 64)
+  --tile N              tile size in pixels, 8..256 (default 128)
   --dump-buffers DIR    also write every allocated buffer as a picture at the end: color<i>.png,
                         depth<i>.png (grey: near white, far black; never written: dark blue),
                         stencil.png (a colour per stencil value), and accum.png (clamped)
