@@ -47,13 +47,20 @@ void* allocate_plane(size_t bytes) {
   {
     KeptPlanes& k = kept();
     std::lock_guard<std::mutex> lock(k.mutex);
+    // The smallest kept plane that holds it, up to twice its size: the rest of the block stays
+    // mapped and unused until it is freed again, when it is kept as the size it was asked for
+    // (never more than it has).
+    size_t best = k.planes.size();
     for (size_t i = 0; i < k.planes.size(); ++i)
-      if (k.planes[i].second == size) {
-        void* p = k.planes[i].first;
-        k.planes.erase(k.planes.begin() + static_cast<std::ptrdiff_t>(i));
-        k.bytes -= size;
-        return p;  // populated already
-      }
+      if (k.planes[i].second >= size && k.planes[i].second <= 2 * size &&
+          (best == k.planes.size() || k.planes[i].second < k.planes[best].second))
+        best = i;
+    if (best < k.planes.size()) {
+      const auto [p, mapped] = k.planes[best];
+      k.planes.erase(k.planes.begin() + static_cast<std::ptrdiff_t>(best));
+      k.bytes -= mapped;
+      return p;  // populated already
+    }
   }
   void* p = std::aligned_alloc(kHugePage, size);
   if (!p) throw std::bad_alloc();
