@@ -266,17 +266,11 @@ HWY_INLINE Shaded shade_lanes(const ShadeSpanState& st, bool usable, float dy, V
   return out;
 }
 
-bool usable_image(const ShadeSpanState& st) {
-  const Texture* t = st.texture;
-  return t && t->width >= 1 && t->height >= 1 && t->width <= kMaxTextureSize && t->height <= kMaxTextureSize &&
-         t->texels.size() == static_cast<size_t>(t->width) * static_cast<size_t>(t->height);
-}
-
 void ShadeSpan(const ShadeSpanState& st, float dy, int x0, int n, float* rgba) {
   const DD dd;
   const DF df;
   const int N = static_cast<int>(hn::Lanes(dd));
-  const bool usable = usable_image(st);
+  const bool usable = st.texture && onyx::usable(*st.texture);
   const VF lane = hn::Iota(df, 0.0f);
   HWY_ALIGN float fog[kMaxSpan + kShadeSpanPad];
   if (st.fog) fog_factors(st, dy, x0, n, fog);
@@ -296,7 +290,7 @@ void ShadeSpan8(const ShadeSpanState& st, float dy, int x0, int n, uint32_t* out
   const DI di;
   const DU du;
   const int N = static_cast<int>(hn::Lanes(dd));
-  const bool usable = usable_image(st);
+  const bool usable = st.texture && onyx::usable(*st.texture);
   const VF lane = hn::Iota(df, 0.0f);
   const VD d255 = hn::Set(dd, 255.0), dhalf = hn::Set(dd, 0.5), dzero = hn::Zero(dd), done = hn::Set(dd, 1.0);
   HWY_ALIGN float fog[kMaxSpan + kShadeSpanPad];

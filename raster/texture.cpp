@@ -19,12 +19,12 @@ void validate(const Texture& tex) {
                 std::to_string(n) + " expected)");
 }
 
-namespace {
-
 bool usable(const Texture& tex) {
   return tex.width >= 1 && tex.height >= 1 && tex.width <= kMaxTextureSize && tex.height <= kMaxTextureSize &&
          tex.texels.size() == static_cast<size_t>(tex.width) * static_cast<size_t>(tex.height);
 }
+
+namespace {
 
 // The range rule of texture.hpp: afterwards |s| < 2^23, so s * size * 256 < 2^45.
 float reduce(float s, TexWrap w) {

@@ -55,6 +55,9 @@ struct Texture {
 // Throws onyx::Error unless 1 <= width, height <= kMaxTextureSize and texels.size() matches.
 // The Context calls it when a texture is specified; sample() assumes it held.
 void validate(const Texture& tex);
+// Whether validate would accept it, without the error: sample() treats a texture that fails as
+// opaque white, and so does the shading kernel.
+bool usable(const Texture& tex);
 
 enum class TexFilter : uint8_t { Nearest, Bilinear };
 enum class TexWrap : uint8_t { Repeat, Clamp };  // Clamp = GL's CLAMP_TO_EDGE
