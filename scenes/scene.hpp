@@ -91,6 +91,12 @@ struct SceneMaterial {
   // The specular image's colour filter (scenes/standard_materials.hpp sets it from the glTF
   // material: a metal's base colour, a glass's transmission colour); 1 = none.
   glm::vec3 specular_tint{1.0f, 1.0f, 1.0f};
+  // A refractive surface's own Fresnel reflection, a second image on the same face (section 3.4's
+  // partial specularity over a transmitter): its weight and colour. The standard rules set it for
+  // thin-walled transmitters (glTF: F0 = ((ior - 1) / (ior + 1))^2 x specularFactor, tinted by
+  // specularColorFactor); 0 = none (every refractive surface of extras.onyx).
+  float surface_reflectance = 0.0f;
+  glm::vec3 surface_reflection_tint{1.0f, 1.0f, 1.0f};
 
   bool is_specular() const { return specular != SpecularKind::None; }
 };

@@ -1,5 +1,6 @@
 #include "scenes/standard_materials.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <utility>
@@ -43,7 +44,8 @@ Variant variant_of(const SceneMaterial& m, const SceneMesh& mesh, const Standard
                          num(m.ior)
             : m.thickness > 0.0f ? ", thickness " + num(m.thickness) +
                                        " but the mesh encloses no volume: thin-walled (ior 1, no bending)"
-                                 : ", no KHR_materials_volume: thin-walled (ior 1, no bending)");
+                                 : ", no KHR_materials_volume: thin-walled (ior 1, no bending)") +
+           (volume ? "" : ", its Fresnel reflection F0 at ior " + num(m.ior) + " a second image");
     return volume ? Variant::Volume : Variant::Thin;
   }
   const std::string coat =
@@ -91,7 +93,15 @@ SceneMaterial specular_material(SceneMaterial m, Variant v, const StandardMateri
       m.specular = SpecularKind::Refractive;
       m.transmittance = m.transmission;
       m.specular_tint = glm::vec3(m.base_color);
-      if (v == Variant::Thin) m.ior = 1.0f;
+      if (v == Variant::Thin) {
+        // The thin wall's Fresnel reflection at normal incidence, from the file's ior, before the
+        // wall's ior becomes 1 (seen through without bending). glTF's thin-walled BTDF reflects
+        // the same F0 on either side.
+        const float f = (m.ior - 1.0f) / (m.ior + 1.0f);
+        m.surface_reflectance = std::min(f * f * m.specular_factor, 1.0f);
+        m.surface_reflection_tint = glm::min(m.specular_color, glm::vec3(1.0f));
+        m.ior = 1.0f;
+      }
       break;
     case Variant::None: break;
   }

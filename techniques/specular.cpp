@@ -150,6 +150,49 @@ struct Frame {
     return Rect{ix0, iy0, ix1 - ix0, iy1 - iy0};
   }
 
+  // A refractive face's own reflection over its refraction (a thin wall's Fresnel reflection):
+  // the face's pixels hold one image at a time, so the refraction's composite C is saved in the
+  // accumulation buffer (LOAD), the reflection R drawn in the same mask like a mirror's image,
+  // and C returned through the blend function (section 3.3.1's modified ACC RETURN):
+  // r x rt x R + (1 - r x rt) x C. LOAD and RETURN cover the face's screen box, not only its mask;
+  // a pixel of the box outside the mask comes back as it was: an RGBA8 value returns from the
+  // 16-bit buffer exactly, and blending it over itself with complementary 8-bit factors gives it
+  // back (div255(255 c) = c). In a float colour buffer it may move by the 16-bit buffer's step
+  // times r. The face's depth is written back afterwards, as after its blend.
+  void draw_reflection(const SpecularView& v, const SpecularFace& f, int face, SpecularLevelCount& count) {
+    {
+      PassScope pass(ctx, PassKind::Accumulation, "save " + f.name);
+      ctx.accumulate(AccumOp::Load, 1.0f);
+    }
+    SpecularView child = specular_reflection_view(v, scene, face, opt, width, height);
+    child.in_accumulation = true;  // the buffer holds C until the return
+    reset_mask(v, f, child);
+    draw_level(child);
+    apply(v);
+    {
+      PassScope pass(ctx, PassKind::Accumulation, "return " + f.name + " under its reflection");
+      const double r = std::clamp(f.reflectance, 0.0, 1.0);
+      const glm::dvec3 k = r * glm::clamp(f.reflection_tint, 0.0, 1.0);
+      ctx.blend_color(
+          {static_cast<float>(k.r), static_cast<float>(k.g), static_cast<float>(k.b), static_cast<float>(r)});
+      ctx.color_blend_function(BlendFactor::OneMinusConstantColor, BlendFactor::ConstantColor);
+      ctx.alpha_blend_function(BlendFactor::OneMinusConstantAlpha, BlendFactor::ConstantAlpha);
+      ctx.accumulate(AccumOp::ReturnBlend, 1.0f);
+      ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
+    }
+    {
+      PassScope pass(ctx, PassKind::Composite, "depth " + f.name);
+      ctx.stencil(CompareFunc::Equal, 0, ThesisStencilPass::Keep, 0);
+      ctx.color_mask(false, false, false, false);
+      ctx.depth_function(0, CompareFunc::Always);
+      ctx.depth_write(0);
+      f.draw_face(ctx, v.view);
+      ctx.color_mask(true, true, true, true);
+    }
+    ++count.reflections;
+    ++result.reflections;
+  }
+
   void draw_level(const SpecularView& v) {
     apply(v);
     ctx.stencil(CompareFunc::Equal, 0, ThesisStencilPass::Keep, 0);
@@ -264,6 +307,10 @@ struct Frame {
         f.draw_surface(ctx, v.view);
         ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
       }
+      if (f.kind == SpecularFaceKind::Refractive && !reflective && f.reflectance > 0.0 && opt.fresnel) {
+        if (opt.accumulation_owned || v.in_accumulation) ++result.reflections_skipped;
+        else draw_reflection(v, f, face, count);
+      }
       {
         PassScope pass(ctx, PassKind::Stencil, "pop " + f.name);
         stencil_all(ThesisStencilPass::Dec);
@@ -290,13 +337,17 @@ bool face_wholly_reflective(const SpecularFace& f, const glm::dvec3& eye) {
   return wholly_reflective(eye, face_centre(f), f.plane, n_eye, n_far);
 }
 
-SpecularView specular_child_view(const SpecularView& parent, const SpecularScene& scene, int face,
-                                 const SpecularOptions& opt, int width, int height, bool* reflective) {
+namespace {
+
+// specular_child_view, or with `mirror` the face's reflection whatever its kind (a refractive
+// face's own reflection: specular_reflection_view).
+SpecularView child_view(const SpecularView& parent, const SpecularScene& scene, int face, const SpecularOptions& opt,
+                        int width, int height, bool* reflective, bool mirror) {
   const SpecularFace& f = scene.faces.at(static_cast<size_t>(face));
   const glm::dvec3 e = parent.eye();
   const double side = plane_distance(f.plane, e);
   const glm::dvec3 ie = parent.critical_eye();
-  const bool reflect = face_wholly_reflective(f, ie);
+  const bool reflect = mirror || face_wholly_reflective(f, ie);
   if (reflective) *reflective = reflect;
   SpecularView c = parent;
   c.has_incidence_eye = true;
@@ -360,7 +411,7 @@ SpecularView specular_child_view(const SpecularView& parent, const SpecularScene
     }
   }
   c.view = glm::mat4(c.view_d);
-  const bool translucent = f.fog_distance > 0.0 || f.shear > 0.0;
+  const bool translucent = !mirror && (f.fog_distance > 0.0 || f.shear > 0.0);
   const double fog = !translucent ? 0.0 : opt.fog_max >= 0.0 ? opt.fog_max : f.fog_distance;
   if (fog > 0.0 && !parent.fog) {
     // Section 3.4: fog from the refracting plane to the material's distance beyond it, on the
@@ -373,7 +424,20 @@ SpecularView specular_child_view(const SpecularView& parent, const SpecularScene
     c.fog_end = fog;
     c.fog_color = f.fog_color;
   }
+  c.surface_reflection = mirror && f.kind == SpecularFaceKind::Refractive;
   return c;
+}
+
+}  // namespace
+
+SpecularView specular_child_view(const SpecularView& parent, const SpecularScene& scene, int face,
+                                 const SpecularOptions& opt, int width, int height, bool* reflective) {
+  return child_view(parent, scene, face, opt, width, height, reflective, false);
+}
+
+SpecularView specular_reflection_view(const SpecularView& parent, const SpecularScene& scene, int face,
+                                      const SpecularOptions& opt, int width, int height) {
+  return child_view(parent, scene, face, opt, width, height, nullptr, true);
 }
 
 Requirements specular_requirements(const std::vector<SpecularFace>& faces, const SpecularOptions& opt) {
@@ -381,8 +445,14 @@ Requirements specular_requirements(const std::vector<SpecularFace>& faces, const
   Requirements req;
   req.depth_buffers = 1;
   req.stencil_bits = depth > 0 ? specular_stencil_bits(depth) : 0;
-  for (const SpecularFace& f : faces)
+  for (const SpecularFace& f : faces) {
     if (depth > 0 && f.shear * opt.shear_scale > 0.0 && opt.translucency_samples > 1) req.accumulation = true;
+    // A refractive face's own reflection waits in the accumulation buffer (unless the caller's
+    // frames own it, and then it is not drawn).
+    if (depth > 0 && opt.fresnel && !opt.accumulation_owned && f.kind == SpecularFaceKind::Refractive &&
+        f.reflectance > 0.0)
+      req.accumulation = true;
+  }
   return req;
 }
 
@@ -393,9 +463,18 @@ SpecularResult render_specular(Context& ctx, const SpecularScene& scene, const S
   if (opt.translucency_samples < 1 || opt.translucency_samples > 1024)
     throw Error("specular: translucency.samples " + std::to_string(opt.translucency_samples) + " is outside 1..1024");
   const int depth = opt.enabled && !scene.faces.empty() ? opt.depth : 0;
-  ctx.require(specular_requirements(scene.faces, opt), "specular images (reflection.depth=" + std::to_string(depth) +
-                                                           ": the stencil counts " + std::to_string(depth) +
-                                                           " levels of recursion, section 5.2)");
+  const bool reflections =
+      opt.fresnel && std::any_of(scene.faces.begin(), scene.faces.end(), [](const SpecularFace& f) {
+        return f.kind == SpecularFaceKind::Refractive && f.reflectance > 0.0;
+      });
+  ctx.require(specular_requirements(scene.faces, opt),
+              "specular images (reflection.depth=" + std::to_string(depth) + ": the stencil counts " +
+                  std::to_string(depth) + " levels of recursion, section 5.2" +
+                  (reflections && depth > 0 && !opt.accumulation_owned
+                       ? "; a thin wall's reflection waits in the accumulation buffer, specular.fresnel=off leaves it "
+                         "out"
+                       : "") +
+                  ")");
   if (opt.stencil_limit > 0 && depth > 0 && static_cast<uint32_t>(depth) >= opt.stencil_limit)
     throw Error("specular: reflection.depth=" + std::to_string(depth) + " needs stencil values up to " +
                 std::to_string(depth) + ", but the shadows use the values from " + std::to_string(opt.stencil_limit) +

@@ -98,7 +98,9 @@ struct SpecularView {
   glm::dvec4 fog_plane{0.0};  // world: the fog coordinate is the distance from this plane
   double fog_start = 0.0, fog_end = 0.0;
   glm::vec4 fog_color{0.0f};
-  bool in_accumulation = false;  // inside a sheared image (the accumulation buffer is in use)
+  bool in_accumulation = false;     // inside a sheared image or a refractive face's reflection (the
+                                    // accumulation buffer is in use)
+  bool surface_reflection = false;  // the reflection of the refractive face `face` (its second image)
   // The eye the critical-angle test looks from: the real eye at level 0, then moved along the
   // light's path (reflected by mirrors, rotated by Snell's bend at each refraction), so that the
   // line from it to the next face's centre is the refracted ray. A tangent-law eye is displaced
@@ -119,6 +121,13 @@ struct SpecularFace {
   // The image's colour filter: image x weight x tint (a metal's F0, a glass's transmission colour);
   // 1 = none (the dissertation's grey weight of figure 3.12).
   glm::dvec3 tint{1.0};
+  // Refractive: the face's own reflection as a second image on the same pixels (a thin wall's
+  // Fresnel reflection): result = r x rt x reflection + (1 - r x rt) x (the refraction's blend).
+  // 0 = none. The face's pixels hold one image at a time, so the first composite waits in the
+  // accumulation buffer while the reflection is drawn and is blended back by the return
+  // (section 3.3.1's ACC RETURN through the blend function).
+  double reflectance = 0;
+  glm::dvec3 reflection_tint{1.0};
   double fog_distance = 0;  // translucency: fog range beyond the plane (0 = clear)
   double shear = 0;         // translucency: the stochastic shear's bound (0 = none)
   glm::vec4 fog_color{0.8f, 0.8f, 0.8f, 1.0f};
@@ -162,6 +171,10 @@ struct SpecularOptions {
   int clip_plane = 0;          // the user clip plane the technique uses
   uint32_t stencil_limit = 0;  // > 0: the scene's shadows use the stencil values from here up
                                // (SHAD_MIN); the recursion's values must stay below
+  bool fresnel = true;         // specular.fresnel: refractive faces' own reflections (SpecularFace::reflectance)
+  // The caller's accumulated frames own the accumulation buffer (soft shadows, antialiasing): no
+  // face may use it, so refractive faces' reflections are left out (counted as skipped).
+  bool accumulation_owned = false;
 };
 constexpr int kMaxSpecularDepth = 8;
 
@@ -172,13 +185,18 @@ struct SpecularLevelCount {
   // Of those, faces whose screen bounds missed the level's rectangle: culled on the CPU before
   // any pass (no push, mask, query or pop).
   int64_t view_culled = 0;
-  int64_t predicted = 0;  // n (n - 1)^(level - 1): every one of n faces mutually visible, no culling
+  int64_t predicted = 0;    // n (n - 1)^(level - 1): every one of n faces mutually visible, no culling
+  int64_t reflections = 0;  // refractive faces' own reflections drawn at this level (second images)
 };
 
 struct SpecularResult {
   int64_t images = 0;             // specular images drawn (each sheared sample counted once)
   int64_t wholly_reflective = 0;  // refractive faces taken as mirrors (beyond the critical angle)
   int64_t translucent_samples = 0;
+  int64_t reflections = 0;  // refractive faces' own reflections drawn (SpecularFace::reflectance)
+  // Reflections left out because the accumulation buffer was in use: the caller's accumulated
+  // frames, a sheared image, or another face's reflection being drawn around this one.
+  int64_t reflections_skipped = 0;
   std::vector<SpecularLevelCount> levels;  // levels 1..depth
 };
 
@@ -201,6 +219,10 @@ SpecularResult render_specular(Context& ctx, const SpecularScene& scene, const S
 // reflection (a refractive face beyond its critical angle is).
 SpecularView specular_child_view(const SpecularView& parent, const SpecularScene& scene, int face,
                                  const SpecularOptions& opt, int width, int height, bool* reflective = nullptr);
+// The reflection of face `face` from `parent` whatever its kind: a refractive face's own
+// reflection (SpecularFace::reflectance), with the mirror's viewpoint, winding and clip plane.
+SpecularView specular_reflection_view(const SpecularView& parent, const SpecularScene& scene, int face,
+                                      const SpecularOptions& opt, int width, int height);
 // Window coordinates of a world point under a level's full chain (projection, view, viewport,
 // image map), for width x height; w <= 0 behind the eye.
 glm::dvec3 specular_window(const SpecularView& v, const glm::dvec3& p, int width, int height);

@@ -194,6 +194,38 @@ TEST(PlainGltf, AThinPaneDoesNotBendAndASlabDoes) {
   EXPECT_LT(mean_abs(render(slab, unshadowed).rgb, ref), mean_abs(render(without_glass(slab), unshadowed).rgb, ref));
 }
 
+// A thin pane's own Fresnel reflection (specular.fresnel): a second image over its transmission,
+// as the reference's reflected ray adds it. The file's ior raised to 4 (F0 = 0.36) to make it
+// plain; the pipeline with the reflection is nearer the reference with it than without, and the
+// reflection moves the pane's pixels.
+TEST(PlainGltf, AThinPaneReflectsItsFresnelShare) {
+  Scene scene = plain("thin-pane");
+  for (SceneMaterial& m : scene.materials)
+    if (m.transmission > 0.0f) m.ior = 4.0f;
+  RenderSettings s;
+  s.exposure = 1.0f;  // one exposure for both (the meter sees the reflection)
+  RenderSettings off = s;
+  off.specular.fresnel = false;
+  const Frame with = render(scene, s), without = render(scene, off);
+  EXPECT_EQ(with.result.specular.reflections, 1);
+  EXPECT_EQ(without.result.specular.reflections, 0);
+  const double moved = share_differing(with.rgb, without.rgb);
+  EXPECT_GT(moved, 0.02) << "the reflection does not show";
+  // Where the reflection moved a pixel (the stripes' edges elsewhere are the reference's
+  // antialiasing against the pipeline's point samples, alike with and without).
+  const std::vector<glm::vec3> ref = reference(scene, s), ref_off = reference(scene, off);
+  double e_with = 0.0, e_without = 0.0, e_off = 0.0;
+  for (size_t i = 0; i < ref.size(); ++i) {
+    const glm::vec3 d = glm::abs(with.rgb[i] - without.rgb[i]);
+    if (std::max({d.r, d.g, d.b}) <= 0.05f) continue;
+    e_with += glm::dot(glm::abs(with.rgb[i] - ref[i]), glm::vec3(1.0f / 3.0f));
+    e_without += glm::dot(glm::abs(without.rgb[i] - ref[i]), glm::vec3(1.0f / 3.0f));
+    e_off += glm::dot(glm::abs(without.rgb[i] - ref_off[i]), glm::vec3(1.0f / 3.0f));
+  }
+  EXPECT_LT(e_with, 0.4 * e_without) << "with " << e_with << " without " << e_without << " off " << e_off;
+  EXPECT_LT(e_off, 0.6 * e_without) << "the reference does not follow specular.fresnel=off: " << e_with << " " << e_off;
+}
+
 // No lights, no camera: the default rig and the framing; neither black nor saturated.
 TEST(PlainGltf, ASceneWithoutLightsOrCameraIsFramedAndLit) {
   const Scene scene = plain("no-lights-no-camera");

@@ -371,5 +371,65 @@ TEST(Specular, TranslucencyIsSeededAndTouchesOnlyItsFace) {
   EXPECT_THROW(render(none, t.scene, o), Error);
 }
 
+// A thin wall's own reflection (a second image on the face, kept apart by the accumulation
+// buffer and blended back by the return): red seen through the pane, green behind the camera
+// seen in it, reflectance 1/4: the pane shows 3/4 red + 1/4 green within 1 LSB, and every pixel
+// off the pane keeps its bits.
+TEST(Specular, AThinWallReflectsOverItsTransmission) {
+  TestScene t;
+  t.objects.push_back(quad({0, 0, -4}, {0, 0, 1}, {0, 1, 0}, 20, 20, kRed));
+  t.objects.push_back(quad({0, 0, 4}, {0, 0, -1}, {0, 1, 0}, 20, 20, kGreen));
+  t.add_face(SpecularFaceKind::Refractive, quad({0, 0, -1.5f}, {0, 0, 1}, {0, 1, 0}, 1.0f, 0.8f, kWhite), 1.0, 1.0);
+  t.finish({0.2f, 0.1f, 2.0f}, {0, 0, -3});
+  SpecularOptions o;
+  o.depth = 1;
+  SpecularResult r;
+  const HardwareConfig h = hw();
+  const std::vector<uint8_t> plain = render(h, t.scene, o);  // reflectance 0: the transmission only
+  t.scene.faces[0].reflectance = 0.25;
+  const std::vector<uint8_t> a = render(h, t.scene, o, &r);
+  EXPECT_EQ(r.reflections, 1);
+  EXPECT_EQ(r.levels[0].reflections, 1);
+  SpecularOptions off = o;
+  off.enabled = false;
+  const std::vector<uint8_t> look = render(h, t.scene, off);
+  const uint32_t white = pack(kWhite);
+  int pane = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      if (pixel(look, x, y) != white) {
+        ASSERT_EQ(pixel(a, x, y), pixel(plain, x, y)) << "off the pane at " << x << "," << y;
+        continue;
+      }
+      ++pane;
+      ASSERT_EQ(pixel(plain, x, y), pack(kRed));
+      const size_t i = 4 * (static_cast<size_t>(y) * kW + static_cast<size_t>(x));
+      ASSERT_NEAR(a[i], 0.75 * 255, 1.0) << x << "," << y;
+      ASSERT_NEAR(a[i + 1], 0.25 * 255, 1.0) << x << "," << y;
+      ASSERT_EQ(a[i + 2], 0) << x << "," << y;
+    }
+  EXPECT_GT(pane, 2000);
+  // specular.fresnel=off, and the caller's accumulated frames owning the buffer: the
+  // transmission alone, bit for bit (the latter counted as skipped).
+  SpecularOptions no = o;
+  no.fresnel = false;
+  EXPECT_EQ(render(h, t.scene, no), plain);
+  SpecularOptions owned = o;
+  owned.accumulation_owned = true;
+  EXPECT_EQ(render(h, t.scene, owned, &r), plain);
+  EXPECT_EQ(r.reflections_skipped, 1);
+  EXPECT_EQ(r.reflections, 0);
+  // It needs the accumulation buffer, and says so before drawing.
+  HardwareConfig none = h;
+  none.accum_format = AccumFormat::None;
+  EXPECT_THROW(render(none, t.scene, o), Error);
+  EXPECT_EQ(render(none, t.scene, no), plain);
+  // The same bits for any tile size and thread count.
+  HardwareConfig tiled = h;
+  tiled.tile_size = 16;
+  tiled.threads = 2;
+  EXPECT_EQ(render(tiled, t.scene, o), a);
+}
+
 }  // namespace
 }  // namespace onyx

@@ -290,6 +290,7 @@ ReferenceSettings reference_settings(const RenderSettings& s) {
   r.seed = s.specular.seed;
   r.depth = s.reference_depth;
   r.shear_samples = s.reference_shear_samples;
+  r.fresnel = s.specular.fresnel;
   return r;
 }
 
@@ -307,6 +308,7 @@ RenderSettings ReferenceSettings::scene_settings() const {
   s.default_lights = default_lights;
   s.lighting_model = lighting_model;
   s.specular.seed = seed;
+  s.specular.fresnel = fresnel;
   return s;
 }
 
@@ -957,7 +959,22 @@ glm::dvec3 ReferenceTracer::Impl::shade(const SurfacePoint& sp, const ReferenceR
   }
   ++counts.specular;
   image = trace(r, sp.self(), child, rng, counts);
-  return w * f.face.tint * image + (1.0 - w) * lc;  // the multipass's tinted blend (figure 3.12)
+  const glm::dvec3 through = w * f.face.tint * image + (1.0 - w) * lc;  // the multipass's tinted blend (figure 3.12)
+  // A thin wall's own reflection over that (SpecularFace::reflectance): k R + (1 - k) through, as
+  // the multipass's return through the blend function.
+  const double rr = std::clamp(f.face.reflectance, 0.0, 1.0);
+  if (step.event != ReferenceEvent::Refraction || !(rr > 0.0) || !settings.fresnel) return through;
+  const glm::dvec3 k = rr * glm::clamp(f.face.reflection_tint, 0.0, 1.0);
+  if (!follows(st, largest(k), &counts)) return through;
+  PathState mirror = st;
+  ++mirror.level;
+  mirror.weight *= largest(k);
+  if (mirror.fog.on) mirror.fog.travel += sp.t;
+  counts.deepest = std::max(counts.deepest, mirror.level);
+  ++counts.specular;
+  const glm::dvec3 reflected =
+      trace({sp.p, reflect(ray.direction, glm::dvec3(f.face.plane)), eps, 1e30}, sp.self(), mirror, rng, counts);
+  return k * reflected + (1.0 - k) * through;
 }
 
 // ---- the public face ---------------------------------------------------------------------------

@@ -117,6 +117,7 @@ struct ReferenceSettings {
   int depth = -1;         // reference.depth: specular events; -1: auto (the weight threshold, the cap)
   int soft_samples = 1;   // reference.soft_samples on a disc light (1 with point lights)
   int shear_samples = 0;  // reference.shear_samples: N the multipass's shears; 0: auto
+  bool fresnel = true;    // specular.fresnel: a thin wall's own reflection over its transmission
   bool operator==(const ReferenceSettings&) const = default;
   // The frame's settings that say what the scene is (camera, standard materials, default lights,
   // exposure): prepare_scene's input, the frame's approximations at their defaults.

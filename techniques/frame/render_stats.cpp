@@ -99,12 +99,16 @@ nlohmann::json scene_stats_json(const std::string& name, const SceneRenderResult
     sp["images"] = sr.specular.images;
     sp["wholly_reflective"] = sr.specular.wholly_reflective;
     sp["translucent_samples"] = sr.specular.translucent_samples;
+    sp["fresnel"] = so.fresnel;
+    sp["reflections"] = sr.specular.reflections;
+    sp["reflections_skipped"] = sr.specular.reflections_skipped;
     nlohmann::json levels = nlohmann::json::array();
     for (const SpecularLevelCount& l : sr.specular.levels)
       levels.push_back({{"level", l.level},
                         {"images", l.images},
                         {"culled", l.culled},
                         {"view_culled", l.view_culled},
+                        {"reflections", l.reflections},
                         {"predicted", l.predicted}});
     sp["levels"] = levels;
   }

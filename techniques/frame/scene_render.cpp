@@ -699,6 +699,8 @@ SpecularFace specular_face_of(const Scene& scene, const SceneMesh& mesh, size_t 
   f.weight = f.kind == SpecularFaceKind::Refractive ? transmittance_of(*sm) : sm->reflectance;
   f.ior = sm->ior;
   f.tint = glm::dvec3(sm->specular_tint);
+  f.reflectance = f.kind == SpecularFaceKind::Refractive ? sm->surface_reflectance : 0.0;
+  f.reflection_tint = glm::dvec3(sm->surface_reflection_tint);
   f.fog_distance = sm->translucency_fog;
   f.shear = sm->shear_jitter;
   // Fog towards the glass's own colour in the room's light (the ambient level of the lighting).
@@ -891,7 +893,8 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
         ShadowCaster& gc = sh.casters[static_cast<size_t>(it - caster_mesh.begin())];
         gc = ShadowCaster{gc.name, {}, {}, {}, {}, false, ~uint64_t{0}};
       };
-      if (v.face >= 0 && ss.faces[static_cast<size_t>(v.face)].kind == SpecularFaceKind::Refractive)
+      if (v.face >= 0 && ss.faces[static_cast<size_t>(v.face)].kind == SpecularFaceKind::Refractive &&
+          !v.surface_reflection)
         uncast(face_of[static_cast<size_t>(v.face)].first);
       // The same for the blended meshes' filtered shadows inside every specular image: without
       // their light volumes they would be black there.
@@ -927,6 +930,7 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
   };
   r.specular_faces = ss.faces.size();
   SpecularOptions so = settings.specular;
+  so.accumulation_owned = fs.index >= 0;
   if (fs.index >= 0 && so.translucency_samples > 1) {
     // Inside an accumulated frame the accumulation buffer is the frame's: each frame draws one
     // sheared image (its own sample), and the frames' average is the shear's.
@@ -998,6 +1002,11 @@ SceneRenderResult render_scene_with(Context& ctx, const Scene& scene, const Rend
       level0_projection = ctx.matrix(MatrixMode::Projection);
       r.specular = draw_specular(ctx, scene, settings, opaque, blended, r.lights_used, r, fs);
       r.specular_active = true;
+      // The lights again under the camera: each level placed them under its own view, and the
+      // blended meshes, lines and points after the frame are lit in level 0's eye space.
+      ctx.load_matrix(view);
+      int ignored = 0;
+      set_lights(ctx, scene, ignored, fs);
     } else if (settings.shadows.enabled && r.lights_used > 0 && ctx.config().stencil_bits > 0) {
       if (settings.shadows.method == ShadowMethod::ZFail) infinite_far_plane(ctx);
       level0_projection = ctx.matrix(MatrixMode::Projection);

@@ -328,6 +328,11 @@ std::vector<SettingGroup> make_table() {
            also_reference(field<&S::materials, &StandardMaterialRules::max_roughness>(
                "specular.auto_roughness", Real<float>{0.0, 1.0},
                "with specular.auto: the roughness up to which a planar surface is a mirror or partially specular")),
+           also_reference(field<&S::specular, &SpecularOptions::fresnel>(
+               "specular.fresnel", OnOff{},
+               "a thin-walled transmitter's own Fresnel reflection (F0 of its ior) as a second image over its "
+               "transmission, the first kept in the accumulation buffer meanwhile (needs it; left out inside "
+               "accumulated frames: soft shadows, antialiasing)")),
            field<&S::specular, &SpecularOptions::cull>(
                "specular.cull", OnOff{},
                "a face whose mask draws nothing (an occlusion query) spawns no image; off draws every image the "
