@@ -194,6 +194,21 @@ struct Frame {
   }
 
   void draw_level(const SpecularView& v) {
+    draw_images(v);
+    // What is composited over the level's whole image, its faces' images in it (the blended
+    // meshes): with the level's state again, inside its area.
+    if (v.level > 0 && scene.draw_after) {
+      apply(v);
+      ctx.stencil(CompareFunc::Equal, 0, ThesisStencilPass::Keep, 0);
+      PassScope pass(ctx, PassKind::Composite,
+                     "over level " + std::to_string(v.level) + " " + scene.faces[static_cast<size_t>(v.face)].name);
+      scene.draw_after(ctx, v);
+      ctx.stencil(CompareFunc::Equal, 0, ThesisStencilPass::Keep, 0);
+    }
+  }
+
+  // The level's scene and, depth first, the images of the faces it shows.
+  void draw_images(const SpecularView& v) {
     apply(v);
     ctx.stencil(CompareFunc::Equal, 0, ThesisStencilPass::Keep, 0);
     {

@@ -148,6 +148,12 @@ struct SpecularScene {
   // EQUAL 0 (the level's area); the scene may use the values from SpecularOptions::stencil_limit
   // up (shadows, section 5.2) if it gives them back as 0 and sets EQUAL 0 again.
   std::function<void(Context&, const SpecularView& v)> draw_scene;
+  // Optional, at every level below 0: what is composited over the level's image once its faces'
+  // images are in it (the blended meshes; at level 0 the caller composites after the frame). The
+  // state as for draw_scene, the stencil test EQUAL 0 on entry; it may use the stencil bits above
+  // the recursion's (specular_stencil_bits(depth)) and Z buffers other than 0 if it gives the
+  // stencil back as it found it, and must leave Z buffer 0 alone outside the level's area.
+  std::function<void(Context&, const SpecularView& v)> draw_after;
   std::vector<SpecularFace> faces;
   glm::mat4 view{1.0f};  // the camera (level 0)
   glm::mat4 projection{1.0f};

@@ -47,6 +47,11 @@ namespace onyx {
 
 bool is_exact(TransparencyMethod m) { return m != TransparencyMethod::Wboit; }
 
+bool runs_in_stencil_area(TransparencyMethod m) {
+  return m == TransparencyMethod::Btf2 || m == TransparencyMethod::Btf1 || m == TransparencyMethod::FtbTz ||
+         m == TransparencyMethod::FtbCopy;
+}
+
 int stencil_bits_for_ids(size_t n) {
   int b = 0;
   while ((size_t{1} << b) <= n) ++b;
@@ -99,7 +104,18 @@ Requirements dz_requirements(const TransparencyOptions& opt, size_t surfaces) {
   const bool one_pass = m == TransparencyMethod::Btf1;
   const bool given = opt.opaque_zbuffer >= 0;
   Requirements req;
-  req.stencil_bits = stencil_layout(surfaces, opt.shrink).bits;
+  req.stencil_bits = opt.stencil_shift + stencil_layout(surfaces, opt.shrink).bits;
+  if (opt.stencil_area != 0) {
+    if (!runs_in_stencil_area(m) || !given)
+      throw Error(std::string(technique_name(m)) + " cannot composite inside a stencil area" +
+                  (given ? "" : " without the opaque image given"));
+    int top = 0;
+    while ((opt.stencil_area >> top) > 1u) ++top;
+    if ((opt.stencil_area & ((1u << req.stencil_bits) - 1u)) != 0)
+      throw Error(std::string(technique_name(m)) + ": the stencil area's bits must lie above the method's " +
+                  std::to_string(req.stencil_bits) + " bits");
+    req.stencil_bits = top + 1;
+  }
   req.depth_buffers = (btf || m == TransparencyMethod::FtbDz) ? 2 : 3;
   if (given && req.depth_buffers < opt.opaque_zbuffer + 1) req.depth_buffers = opt.opaque_zbuffer + 1;
   if (opt.reserved_zbuffer >= 0) {
@@ -123,6 +139,21 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
   const bool given = opt.opaque_zbuffer >= 0;  // the opaque image is already there
 
   ctx.require(dz_requirements(opt, n), technique_name(m));
+  // The stencil unit through the area (TransparencyOptions::stencil_area): the method's values
+  // shifted up, every test also asking that the area's bits read 0. The area's bits are the
+  // highest compared, so a GREATER test fails outside it whatever the tags; ALWAYS becomes EQUAL
+  // on the area alone (the reference keeps the tag for REPLACE).
+  const int sh = opt.stencil_shift;
+  const uint32_t area = opt.stencil_area;
+  auto stencil_func = [&](CompareFunc f, uint32_t ref, uint32_t mask) {
+    if (f == CompareFunc::Always && area != 0) ctx.stencil_func(CompareFunc::Equal, ref << sh, area);
+    else ctx.stencil_func(f, ref << sh, (mask << sh) | area);
+  };
+  auto stencil_write_mask = [&](uint32_t bits) { ctx.stencil_write_mask(bits << sh); };
+  auto clear_stencil = [&](uint32_t v) {
+    ctx.clear_stencil(v << sh);
+    ctx.clear(kClearStencil);
+  };
   if (opt.max_iterations < 1) throw Error(std::string(technique_name(m)) + ": max_iterations must be >= 1");
   if (m == TransparencyMethod::FtbDz && !scene.draw_opaque)
     throw Error(std::string(technique_name(m)) +
@@ -163,9 +194,8 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
     ctx.clear(kClearColor);
     ctx.depth_clear(previous, 0.0);  // ZMIN: every transparent fragment is farther than it
   }
-  ctx.stencil_write_mask(0xFFFFu & ((1u << st.bits) - 1u));
-  ctx.clear_stencil(0);  // no tags, every pixel open
-  ctx.clear(kClearStencil);
+  stencil_write_mask(0xFFFFu & ((1u << st.bits) - 1u));
+  clear_stencil(0);  // no tags, every pixel open
 
   // Surface i's tag and the drawing order (ties resolve to the first drawn).
   auto tag = [&](size_t i) { return static_cast<uint32_t>(btf ? i + 1 : n - i); };
@@ -199,10 +229,9 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
         ctx.copy_depth(opaque_z, current);
       }
       // This iteration's N bit, set everywhere; the tag writes clear it.
-      ctx.stencil_write_mask(n_now);
-      ctx.clear_stencil(n_now);
-      ctx.clear(kClearStencil);
-      ctx.stencil_write_mask(st.id_mask | n_now);
+      stencil_write_mask(n_now);
+      clear_stencil(n_now);
+      stencil_write_mask(st.id_mask | n_now);
       ctx.stencil_op(StencilOp::Keep, StencilOp::Keep, StencilOp::Replace);
       ctx.stencil_enable(true);
       ctx.depth_function(current, keep);
@@ -222,15 +251,15 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
         const uint32_t cmp_mask = st.id_mask | (opt.shrink ? n_open : 0u);
         for (size_t k = 0; k < n; ++k) {
           const size_t i = surface_at(k);
-          ctx.stencil_func(CompareFunc::Greater, tag(i), cmp_mask);  // tag > stored (closed: N set, larger)
+          stencil_func(CompareFunc::Greater, tag(i), cmp_mask);  // tag > stored (closed: N set, larger)
           scene.surfaces[i](ctx);
         }
       }
       ctx.depth_function(previous, past);  // (a) strictly past PREVIOUS
       for (size_t k = 0; k < n; ++k) {
         const size_t i = surface_at(k);
-        if (opt.shrink && it > 0) ctx.stencil_func(CompareFunc::Equal, tag(i), n_open);  // open pixels
-        else ctx.stencil_func(CompareFunc::Always, tag(i), 0u);
+        if (opt.shrink && it > 0) stencil_func(CompareFunc::Equal, tag(i), n_open);  // open pixels
+        else stencil_func(CompareFunc::Always, tag(i), 0u);
         scene.surfaces[i](ctx);
       }
       ctx.end_query();
@@ -264,11 +293,15 @@ TransparencyResult render_dz(Context& ctx, const TransparentScene& scene, const 
         ctx.alpha_blend_function(BlendFactor::OneMinusDstAlpha, BlendFactor::One);
       }
       for (size_t i = 0; i < n; ++i) {
-        ctx.stencil_func(CompareFunc::Equal, tag(i), st.id_mask | n_now);  // fresh tag
+        stencil_func(CompareFunc::Equal, tag(i), st.id_mask | n_now);  // fresh tag
         scene.surfaces[i](ctx);
       }
     }
     if (!btf) std::swap(previous, current);
+  }
+  if (area != 0) {  // the method's bits back to 0 (the area's owner counts on them)
+    stencil_write_mask(0xFFFFu & ((1u << st.bits) - 1u));
+    clear_stencil(0);
   }
   ctx.stencil_enable(false);
   ctx.stencil_write_mask(0xFFFFu & ((1u << ctx.config().stencil_bits) - 1u));

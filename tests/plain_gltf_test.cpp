@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "bench/reference/reference.hpp"
 #include "framebuffer/error.hpp"
 #include "scenes/conventions.hpp"
@@ -169,6 +171,68 @@ TEST(PlainGltf, BlendedMeshesAppearInsideSpecularImages) {
   EXPECT_GT(changed, 0.002) << "the pane is not in the mirror";
   EXPECT_LT(changed, 0.1);
   EXPECT_LT(mean_abs(with.rgb, ref), mean_abs(without.rgb, ref));
+}
+
+// Two blended panes crossing each other, seen in the mirror: the chosen transparency method
+// composites them fragment by fragment inside the mirror's image, as at level 0 (issue 23,
+// item 7); the mesh-level sort, the fallback (forced here by pinning two Z buffers, which leave
+// no room for the opaque depth's copy), lays one pane wholly over the other. Where the two
+// differ the method is the nearer to the reference.
+TEST(PlainGltf, TheTransparencyMethodCompositesInsideSpecularImages) {
+  Scene scene = plain("mirror-room");
+  const SceneMesh* blue = nullptr;
+  for (const SceneMesh& m : scene.meshes) {
+    const SceneMaterial& sm = scene.materials[static_cast<size_t>(m.material)];
+    if (sm.alpha_mode == AlphaMode::Blend && sm.base_color.b > sm.base_color.r) blue = &m;
+  }
+  ASSERT_NE(blue, nullptr);
+  SceneMesh cross = *blue;
+  cross.name = "crossing pane";
+  SceneMaterial yellow = scene.materials[static_cast<size_t>(blue->material)];
+  yellow.name = "yellow tint";
+  yellow.base_color = {0.9f, 0.8f, 0.1f, 0.5f};
+  cross.material = static_cast<int>(scene.materials.size());
+  scene.materials.push_back(yellow);
+  const glm::vec3 c = 0.5f * (blue->bounds_min + blue->bounds_max);
+  cross.world = glm::translate(glm::mat4(1.0f), c) * glm::rotate(glm::mat4(1.0f), 0.5f, glm::vec3(0, 1, 0)) *
+                glm::translate(glm::mat4(1.0f), -c) * blue->world;
+  scene.meshes.push_back(std::move(cross));
+  finalize(scene);
+
+  RenderSettings s;
+  s.exposure = 1.0f;
+  s.shadows.enabled = false;  // the panes' shadows are another test's
+  const Frame method = render(scene, s);
+  EXPECT_GT(method.result.blended_in_images.by_method, 0);
+  EXPECT_EQ(method.result.blended_in_images.by_sort, 0);
+
+  HardwareConfig pinned;
+  pinned.width = kW;
+  pinned.height = kH;
+  pinned.threads = 1;
+  pinned.depth_buffers = 2;
+  pinned = fit_hardware(pinned, frame_requirements(scene, s, kW, kH), {"width", "height", "threads", "depth_buffers"});
+  Context ctx(pinned);
+  Frame sorted;
+  sorted.result = render_scene(ctx, scene, s);
+  const ColorImage img = ctx.read_color(0);
+  for (size_t i = 0; i < static_cast<size_t>(kW) * kH; ++i)
+    sorted.rgb.emplace_back(img.rgba8[4 * i] / 255.0f, img.rgba8[4 * i + 1] / 255.0f, img.rgba8[4 * i + 2] / 255.0f);
+  EXPECT_GT(sorted.result.blended_in_images.by_sort, 0);
+  EXPECT_NE(sorted.result.blended_in_images.sort_reason.find("Z buffer"), std::string::npos)
+      << sorted.result.blended_in_images.sort_reason;
+
+  const double changed = share_differing(method.rgb, sorted.rgb);
+  EXPECT_GT(changed, 0.001) << "the crossing is not in the mirror";  // 30 pixels of 12,288 measured
+  const std::vector<glm::vec3> ref = reference(scene, s);
+  double e_method = 0.0, e_sorted = 0.0;
+  for (size_t i = 0; i < ref.size(); ++i) {
+    const glm::vec3 d = glm::abs(method.rgb[i] - sorted.rgb[i]);
+    if (std::max({d.r, d.g, d.b}) <= 0.05f) continue;
+    e_method += glm::dot(glm::abs(method.rgb[i] - ref[i]), glm::vec3(1.0f / 3.0f));
+    e_sorted += glm::dot(glm::abs(sorted.rgb[i] - ref[i]), glm::vec3(1.0f / 3.0f));
+  }
+  EXPECT_LT(e_method, 0.5 * e_sorted) << "method " << e_method << " sorted " << e_sorted;
 }
 
 // A thin pane (no KHR_materials_volume) is seen through without bending: the image equals the

@@ -111,6 +111,12 @@ nlohmann::json scene_stats_json(const std::string& name, const SceneRenderResult
                         {"reflections", l.reflections},
                         {"predicted", l.predicted}});
     sp["levels"] = levels;
+    const SceneRenderResult::InImages& bi = sr.blended_in_images;
+    if (bi.by_method + bi.by_sort > 0)
+      sp["blended_in_images"] = {{"method", to_string(s.effective_method())},
+                                 {"by_method", bi.by_method},
+                                 {"by_sort", bi.by_sort},
+                                 {"sort_reason", bi.sort_reason}};
   }
   nlohmann::json& il = extra["illumination"];
   il["lighting_model"] = to_string(s.lighting_model);

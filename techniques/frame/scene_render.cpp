@@ -595,6 +595,37 @@ namespace {
 
 // The meshes of a prepared scene as the frame draws them: the clipping surface (clip_mesh) and
 // marked ones apart, the blended and the opaque.
+// The transparency method's options inside a specular image: the opaque depth given in Z buffer
+// 1 (a copy) with Z buffer 0 reserved, the method's stencil values above the recursion's
+// `recursion_bits`, the level's area marked by the top stencil bit.
+TransparencyOptions in_image_transparency(const RenderSettings& settings, int recursion_bits, int stencil_bits) {
+  TransparencyOptions o = settings.transparency_options();
+  o.opaque_zbuffer = 1;
+  o.reserved_zbuffer = 0;
+  o.stencil_shift = recursion_bits;
+  o.stencil_area = stencil_bits > 0 ? 1u << (stencil_bits - 1) : 0u;
+  return o;
+}
+
+// Why the method of `o` cannot composite inside a specular image here ("" when it can): it
+// cannot run in a stencil area, the hardware lacks what it needs there, or the accumulation
+// buffer it uses is taken (a sheared image, a thin wall's reflection around the level).
+std::string in_image_refusal(const HardwareConfig& hw, TransparencyOptions o, size_t surfaces, bool in_accumulation) {
+  if (!runs_in_stencil_area(o.method))
+    return std::string(to_string(o.method)) + " cannot run inside a specular image's stencil area";
+  if (hw.stencil_bits < 1) return "the hardware has no stencil planes";
+  o.stencil_area = 1u << (hw.stencil_bits - 1);
+  try {
+    const Requirements req = transparency_requirements(o, surfaces);
+    check_requirements(hw, req, std::string(technique_name(o.method)) + " inside specular images");
+    if (req.accumulation && in_accumulation)
+      return std::string(to_string(o.method)) + " needs the accumulation buffer, which this image uses";
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 SceneContents count_contents(const Scene& scene, const SceneMesh* clip) {
   SceneContents c;
   c.clip_surface = clip != nullptr;
@@ -639,6 +670,16 @@ std::vector<TechniqueRequirement> frame_requirements(const Scene& input, const R
   if (!clip && settings.specular.enabled && !faces.empty() && settings.specular.depth > 0)
     out.push_back({"specular images (reflection.depth=" + std::to_string(settings.specular.depth) + ")",
                    specular_requirements(faces, settings.specular)});
+  if (!clip && settings.specular.enabled && !faces.empty() && settings.specular.depth > 0 && blended > 0 &&
+      settings.blended_in_images && runs_in_stencil_area(settings.effective_method())) {
+    // The method inside the specular images: its stencil bits above the recursion's and the
+    // area's mark above those, the opaque depth's copy beside Z buffer 0.
+    TransparencyOptions o = in_image_transparency(settings, specular_stencil_bits(settings.specular.depth), 0);
+    const int need = transparency_requirements(o, blended).stencil_bits + 1;
+    o.stencil_area = 1u << (need - 1);
+    out.push_back({std::string(technique_name(o.method)) + " inside specular images (transparency.in_images)",
+                   transparency_requirements(o, blended)});
+  }
   TransparencyOptions topt = settings.transparency_options();
   topt.opaque_zbuffer = 0;
   if (clip) {
@@ -922,12 +963,56 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       draw_opaque_lit(c, scene, v.view, lights, 0, items, counts, indirect_of(fs), v.face,
                       v.fog ? &v.fog_color : nullptr);
     }
-    if (v.level > 0 && settings.blended_in_images) draw_blended_in_image(c, scene, blended, v);
     if (v.level == 0) {
       r.meshes_drawn += counts.meshes_drawn;
       r.triangles += counts.triangles;
     }
   };
+  // The blended meshes over every specular image, once its faces' images are in it (item 7 of
+  // issue 23): with the chosen transparency method inside the level's stencil area where it can
+  // run there (in_image_transparency), else the mesh-level sort.
+  const int recursion_bits = specular_stencil_bits(settings.specular.depth);
+  if (settings.blended_in_images && !blended.empty())
+    ss.draw_after = [&, recursion_bits](Context& c, const SpecularView& v) {
+      c.lighting_enable(true);
+      c.load_matrix(v.view);  // the lights under this level's view again (the deeper levels moved them)
+      int ignored = 0;
+      set_lights(c, scene, ignored, fs);
+      TransparencyOptions topt = in_image_transparency(settings, recursion_bits, c.config().stencil_bits);
+      const std::string refusal = in_image_refusal(c.config(), topt, blended.size(), v.in_accumulation);
+      if (!refusal.empty()) {
+        ++r.blended_in_images.by_sort;
+        r.blended_in_images.sort_reason = refusal;
+        draw_blended_in_image(c, scene, blended, v);
+        return;
+      }
+      // The level's area marked in the stencil's top bit (everything else in the box, whose
+      // recursion count is not 0), its opaque depth copied to Z buffer 1: the method leaves Z
+      // buffer 0 (the parent levels' depths around the area) alone.
+      {
+        PassScope pass(c, PassKind::Stencil, "mark the level's area");
+        c.stencil_write_mask(topt.stencil_area);
+        c.stencil(CompareFunc::NotEqual, 0, ThesisStencilPass::Replace, topt.stencil_area);
+        c.apply_stencil();
+        c.stencil_write_mask(0xFFFFu & ((1u << c.config().stencil_bits) - 1u));
+      }
+      {
+        PassScope pass(c, PassKind::DepthOnly, "copy the level's opaque depth");
+        c.copy_depth(0, topt.opaque_zbuffer);
+      }
+      TransparentScene t;
+      for (const SceneMesh* m : blended)
+        t.surfaces.push_back([&scene, m, view = v.view](Context& cc) { draw_mesh(cc, scene, *m, view, true); });
+      render_transparency(c, t, topt);
+      ++r.blended_in_images.by_method;
+      {
+        PassScope pass(c, PassKind::Stencil, "unmark the level's area");
+        c.stencil_write_mask(topt.stencil_area);
+        c.clear_stencil(0);
+        c.clear(kClearStencil);
+        c.stencil_write_mask(0xFFFFu & ((1u << c.config().stencil_bits) - 1u));
+      }
+    };
   r.specular_faces = ss.faces.size();
   SpecularOptions so = settings.specular;
   so.accumulation_owned = fs.index >= 0;

@@ -133,6 +133,14 @@ struct SceneRenderResult {
   ScenePreparation prepared;  // prepare_scene's report
   size_t line_segments = 0;   // LINES, LINE_STRIP and LINE_LOOP primitives' segments drawn
   size_t points = 0;          // POINTS drawn (screen-aligned squares of points.size pixels)
+  // The blended meshes inside specular images (transparency.in_images): levels composited by the
+  // transparency method inside the level's stencil area, levels by the mesh-level sort, and why
+  // the sort (the method cannot run there, or the hardware has no room for it).
+  struct InImages {
+    int64_t by_method = 0;
+    int64_t by_sort = 0;
+    std::string sort_reason;
+  } blended_in_images;
 };
 
 // With soft_shadows.samples or aa.samples above 1: lcm(both) frames accumulated (section 6.1.2);
