@@ -233,6 +233,29 @@ TEST(PlainGltf, TheTransparencyMethodCompositesInsideSpecularImages) {
     e_sorted += glm::dot(glm::abs(sorted.rgb[i] - ref[i]), glm::vec3(1.0f / 3.0f));
   }
   EXPECT_LT(e_method, 0.5 * e_sorted) << "method " << e_method << " sorted " << e_sorted;
+
+  // Every method that runs inside a stencil area gives btf2's picture, within the few LSB the
+  // methods' 8-bit layers round apart (docs/decisions.md), and leaves the rest as it was. (Without
+  // the thin pane's reflection, whose image holds the accumulation buffer the ftb methods and
+  // btf1 use: there they fall back to the sort, which the first check below would catch.)
+  RenderSettings plain_glass = s;
+  plain_glass.specular.fresnel = false;
+  const Frame base = render(scene, plain_glass);
+  for (const TransparencyMethod m :
+       {TransparencyMethod::Btf1, TransparencyMethod::FtbTz, TransparencyMethod::FtbCopy}) {
+    RenderSettings sm = plain_glass;
+    sm.method = m;
+    sm.method_set = true;
+    const Frame other = render(scene, sm);
+    EXPECT_GT(other.result.blended_in_images.by_method, 0) << to_string(m);
+    EXPECT_EQ(other.result.blended_in_images.sort_reason, "") << to_string(m);
+    float worst = 0.0f;
+    for (size_t i = 0; i < other.rgb.size(); ++i) {
+      const glm::vec3 d = glm::abs(other.rgb[i] - base.rgb[i]);
+      worst = std::max({worst, d.r, d.g, d.b});
+    }
+    EXPECT_LE(worst, 3.0f / 255.0f + 1e-6f) << to_string(m);
+  }
 }
 
 // A thin pane (no KHR_materials_volume) is seen through without bending: the image equals the
