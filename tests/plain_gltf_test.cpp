@@ -258,6 +258,34 @@ TEST(PlainGltf, TheTransparencyMethodCompositesInsideSpecularImages) {
   }
 }
 
+// Accumulated frames (antialiasing, soft shadows) hold their sum in the one accumulation buffer:
+// a transparency method that keeps an image there is refused before drawing, naming both; btf2
+// composites inside them, in the specular images too.
+TEST(PlainGltf, AMethodThatHoldsTheAccumulationBufferIsRefusedWithAccumulatedFrames) {
+  const Scene scene = plain("mirror-room");
+  RenderSettings s;
+  s.exposure = 1.0f;
+  s.aa_samples = 2;
+  for (const TransparencyMethod m : {TransparencyMethod::Btf1, TransparencyMethod::FtbTz, TransparencyMethod::FtbCopy,
+                                     TransparencyMethod::DualPeel}) {
+    RenderSettings sm = s;
+    sm.method = m;
+    sm.method_set = true;
+    try {
+      render(scene, sm);
+      ADD_FAILURE() << to_string(m) << " was not refused";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("accumulation buffer"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("aa.samples"), std::string::npos) << e.what();
+    }
+  }
+  const Frame f = render(scene, s);
+  EXPECT_EQ(f.result.frames, 2);
+  EXPECT_GT(f.result.blended_in_images.by_method, 0);
+  EXPECT_EQ(f.result.specular.reflections, 0);  // the thin pane's reflection needs the buffer too
+  EXPECT_GT(f.result.specular.reflections_skipped, 0);
+}
+
 // A thin pane (no KHR_materials_volume) is seen through without bending: the image equals the
 // scene without the pane but where its tint and edges are; a slab (a volume) shifts the stripes
 // behind it, as the reference does.

@@ -979,7 +979,8 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       int ignored = 0;
       set_lights(c, scene, ignored, fs);
       TransparencyOptions topt = in_image_transparency(settings, recursion_bits, c.config().stencil_bits);
-      const std::string refusal = in_image_refusal(c.config(), topt, blended.size(), v.in_accumulation);
+      const std::string refusal =
+          in_image_refusal(c.config(), topt, blended.size(), v.in_accumulation || fs.index >= 0);
       if (!refusal.empty()) {
         ++r.blended_in_images.by_sort;
         r.blended_in_images.sort_reason = refusal;
@@ -1361,6 +1362,24 @@ SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSet
   jo.pixel_pattern = settings.aa_pattern;
   jo.seed = settings.specular.seed;
   const int frames = jitter_frame_count(jo);
+  if (frames > 1) {
+    // One accumulation buffer: the frames' sum lives in it from the first frame to the return, so
+    // a transparency method that keeps an image there (btf1, the ftb methods, dual peeling) would
+    // overwrite the sum in every frame after the first.
+    size_t blended = 0;
+    for (const SceneMesh& m : scene.meshes) blended += is_blended(scene, m) && !m.clip_surface ? 1 : 0;
+    if (settings.clip_mode == ClipMode::Transparent && clip_mesh(scene, settings.clip_surface)) ++blended;
+    TransparencyOptions topt = settings.transparency_options();
+    topt.opaque_zbuffer = 0;
+    if (blended > 0 && transparency_requirements(topt, blended).accumulation)
+      throw Error("transparency.method=" + std::string(to_string(topt.method)) +
+                  " keeps an image in the accumulation buffer, which the " + std::to_string(frames) +
+                  " accumulated frames of " +
+                  (settings.aa_samples > 1 && settings.soft_samples > 1 ? "aa.samples and soft_shadows.samples"
+                   : settings.aa_samples > 1                            ? "aa.samples"
+                                                                        : "soft_shadows.samples") +
+                  " hold: use btf2, wboit or reference with them (the hardware has one accumulation buffer)");
+  }
   // Section 6.1.2: whole frames with the point lights jittered over their discs (soft shadows)
   // and the camera over the pixel (antialiasing), accumulated (one frame: drawn as it is). Each
   // disc faces the scene: it is perpendicular to the light's direction to the centre of the
