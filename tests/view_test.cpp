@@ -14,6 +14,7 @@
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/scene_render.hpp"
 #include "tests/support/errors.hpp"
+#include "tests/support/scene_data.hpp"
 #include "tools/view/navigation.hpp"
 #include "tools/view/pass_order.hpp"
 #include "tools/view/script.hpp"
@@ -231,6 +232,150 @@ TEST(ViewSession, InvalidEditsAreRefusedAndChangesRestart) {
   EXPECT_EQ(s.settings().effective_method(), TransparencyMethod::FtbTz);
   // Pinned too small: the frame refuses (Context::require), and the Session says so.
   EXPECT_NE(s.set_hw("depth_buffers", "1"), "");
+}
+
+// The value of --set lighting.exposure in a command line (empty: not there), and how often it is given.
+std::string exposure_arg(const std::vector<std::string>& args, int* count = nullptr) {
+  std::string v;
+  int n = 0;
+  for (size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == "--set" && args[i + 1].rfind("lighting.exposure=", 0) == 0) {
+      v = args[i + 1].substr(std::string("lighting.exposure=").size());
+      ++n;
+    }
+  if (count) *count = n;
+  return v;
+}
+
+// lighting.exposure=auto: metered once from the first view; moving the camera (and dragging the
+// clipping surface) keeps it, every frame is drawn at it, and the command line pins it; meter_again
+// meters the current view; a setting changed meters too; lighting.exposure=VALUE fixes it.
+TEST(ViewSession, TheExposureIsMeteredOnceAndKeptAsTheCameraMoves) {
+  ViewOptions o;
+  o.scene = "mirrors";
+  o.width = 80;
+  o.height = 60;
+  o.samples = 1;
+  Session s(o);
+  const Scene scene = load_gltf(resolve_scene("mirrors"));
+  ASSERT_TRUE(s.exposure_auto());
+  const float first = s.exposure();
+  // The first view's meter is onyx render's auto exposure for the scene's camera.
+  EXPECT_EQ(first, scene_exposure(scene, RenderSettings{}, 80, 60));
+  EXPECT_TRUE(s.meter().metered);
+  EXPECT_GT(s.meter().lit, 0u);
+  s.restart();  // the window starts the first frame
+  EXPECT_EQ(complete_frame(s).figures.exposure, first);
+
+  Navigator& nav = s.navigator();
+  for (int step = 0; step < 4; ++step) {
+    nav.orbit(60, 15);
+    nav.walk(2, 0, 0);
+    s.camera_moved();
+    EXPECT_EQ(s.exposure(), first) << step;
+    const FrameResult r = complete_frame(s);
+    ASSERT_EQ(r.error, "");
+    EXPECT_EQ(r.figures.exposure, first) << step;
+    EXPECT_TRUE(r.figures.exposure_auto);
+  }
+  EXPECT_TRUE(s.moved_since_meter());
+  // The moved view meters otherwise: what the test shows is the value kept, not the view's.
+  const float here = scene_exposure(scene, s.settings(), 80, 60);
+  ASSERT_NE(here, first) << "the orbit should change what the meter sees for this test to mean something";
+  // The command line draws the same frame: the kept exposure, given once, reading back exactly.
+  int given = 0;
+  const std::string text = exposure_arg(s.command_line(), &given);
+  EXPECT_EQ(given, 1);
+  EXPECT_EQ(small_settings("lighting.exposure", text).exposure, first) << text;
+  // The settings keep auto; only the frames' settings pin it.
+  EXPECT_LT(s.settings().exposure, 0.0f);
+  EXPECT_EQ(s.frame_settings().exposure, first);
+
+  // Meter again: the current view's exposure.
+  EXPECT_TRUE(s.meter_again());
+  EXPECT_EQ(s.exposure(), here);
+  EXPECT_FALSE(s.moved_since_meter());
+  EXPECT_EQ(complete_frame(s).figures.exposure, here);
+
+  // A setting changed (not the navigation's keys) meters from the view of the moment.
+  nav.orbit(-120, -20);
+  s.camera_moved();
+  EXPECT_EQ(s.exposure(), here);
+  EXPECT_EQ(s.set("reflection.depth", "2"), "");
+  EXPECT_EQ(s.exposure(), scene_exposure(scene, s.settings(), 80, 60));
+
+  // lighting.exposure=VALUE fixes it: moving and meter_again keep the value.
+  EXPECT_EQ(s.set("lighting.exposure", "0.5"), "");
+  EXPECT_FALSE(s.exposure_auto());
+  EXPECT_EQ(s.exposure(), 0.5f);
+  EXPECT_FALSE(s.meter().metered);
+  nav.orbit(30, 0);
+  s.camera_moved();
+  EXPECT_FALSE(s.meter_again());
+  const FrameResult fixed = complete_frame(s);
+  EXPECT_EQ(fixed.figures.exposure, 0.5f);
+  EXPECT_FALSE(fixed.figures.exposure_auto);
+  EXPECT_EQ(exposure_arg(s.command_line(), &given), "0.5");
+  EXPECT_EQ(given, 1);
+  // Back to auto: metered again, from this view.
+  EXPECT_EQ(s.set("lighting.exposure", ""), "");
+  EXPECT_TRUE(s.exposure_auto());
+  EXPECT_EQ(s.exposure(), scene_exposure(scene, s.settings(), 80, 60));
+}
+
+// The image size follows the scene camera's aspectRatio where --width or --height is not given
+// (camera_image_size, as onyx render's); a size given whole is kept, with a note.
+TEST(ViewSession, TheCamerasAspectSetsTheImageSize) {
+  const std::string wide = (test::scene_data_dir() / "plain" / "two-cameras.gltf").string();  // 16:9
+  auto session = [&](int w, int h, bool wg, bool hg, const std::string& scene) {
+    ViewOptions o;
+    o.scene = scene;
+    o.width = w, o.height = h;
+    o.width_given = wg, o.height_given = hg;
+    o.samples = 1;
+    return std::make_unique<Session>(o);
+  };
+  {
+    auto s = session(640, 480, false, false, wide);
+    EXPECT_EQ(s->width(), 640);
+    EXPECT_EQ(s->height(), 360);
+    EXPECT_NE(s->size_line().find("640x360"), std::string::npos) << s->size_line();
+    EXPECT_NE(s->size_line().find("aspectRatio 1.778"), std::string::npos) << s->size_line();
+  }
+  {
+    auto s = session(160, 480, true, false, wide);
+    EXPECT_EQ(s->width(), 160);
+    EXPECT_EQ(s->height(), 90);
+    // The frame is drawn at that size, and the command line says it.
+    s->restart();
+    const FrameResult r = complete_frame(*s);
+    ASSERT_EQ(r.error, "");
+    EXPECT_EQ(r.picture.width, 160);
+    EXPECT_EQ(r.picture.height, 90);
+    const std::vector<std::string> args = s->command_line();
+    ASSERT_GE(args.size(), 5u);
+    EXPECT_EQ(std::vector<std::string>(args.begin() + 1, args.begin() + 5),
+              (std::vector<std::string>{"--width", "160", "--height", "90"}));
+  }
+  {
+    auto s = session(640, 90, false, true, wide);
+    EXPECT_EQ(s->width(), 160);
+    EXPECT_EQ(s->height(), 90);
+  }
+  {
+    // Both given, another shape: kept (the camera's vertical field of view, the window's aspect).
+    auto s = session(120, 120, true, true, wide);
+    EXPECT_EQ(s->width(), 120);
+    EXPECT_EQ(s->height(), 120);
+    EXPECT_EQ(s->size_line().rfind("note: camera 'Camera' has aspectRatio 1.778", 0), 0u) << s->size_line();
+  }
+  {
+    // No camera (the framing camera): the options' size.
+    auto s = session(640, 480, false, false, (test::scene_data_dir() / "plain" / "no-lights-no-camera.gltf").string());
+    EXPECT_EQ(s->width(), 640);
+    EXPECT_EQ(s->height(), 480);
+    EXPECT_NE(s->size_line().find("(the default)"), std::string::npos) << s->size_line();
+  }
 }
 
 }  // namespace

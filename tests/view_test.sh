@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # onyx view, the window, under Xvfb (started here with xvfb-run): scripted sessions whose
 # screenshots of the image area equal `onyx render` with the arguments the session reports
-# (navigation, settings, the clipping surface dragged, a scene camera), and whose pass browser
+# (navigation, settings, the clipping surface dragged, a scene camera), the exposure kept while the
+# camera moves and metered again on M, the window at the camera's aspect, and whose pass browser
 # pictures equal --dump-passes'; and the failures that need no display (a bad script line names
 # FILE:LINE; no display is a clear error).
 #   tests/view_test.sh ONYX
@@ -96,6 +97,60 @@ render_as "$dir/cam.args" --out "$dir/cam-render.png"
 same "$dir/cam.png" "$dir/cam-render.png" "two-cameras through camera 1"
 "$onyx" render "$plain" --width 96 --height 72 --camera 1 --out "$dir/cam-cli.png" >/dev/null
 same "$dir/cam.png" "$dir/cam-cli.png" "two-cameras: the window's camera 1 and --camera 1"
+
+# ---- the exposure: metered once, kept while the camera moves; M meters again ----
+cat >"$dir/exp.view" <<EOF
+wait
+drag left 80 60 120 70
+wait
+key w 3
+wait
+drag left 80 60 40 50
+wait
+stats $dir/exp.json
+screenshot $dir/exp.png
+command $dir/exp.args
+key m
+wait
+stats $dir/exp-m.json
+screenshot $dir/exp-m.png
+command $dir/exp-m.args
+EOF
+view mirrors --width 160 --height 120 --samples 1 --script "$dir/exp.view" >/dev/null || fail "the exposure session failed"
+# Every frame of the moving camera at the first view's exposure; metering again gives the moved
+# view's, which onyx render meters (auto) from the same camera.
+awk '/^lighting.exposure=/ { held = ""; next } held != "" { print held; held = "" } /^--set$/ { held = $0; next } { print }' \
+  "$dir/exp.args" >"$dir/exp-auto.args"
+grep -q '^lighting.exposure=' "$dir/exp.args" && ! grep -q 'exposure' "$dir/exp-auto.args" ||
+  fail "the command pins no exposure, or the pin was not taken out: $(cat "$dir/exp.args")"
+render_as "$dir/exp-auto.args" --out "$dir/exp-auto.png" --stats "$dir/exp-auto.json"
+python3 - "$dir/exp.json" "$dir/exp-m.json" "$dir/exp-auto.json" <<'PY' || fail "the exposure moved with the camera"
+import json, sys
+moving, metered, auto = (json.load(open(p)) for p in sys.argv[1:])
+e = moving["frame_exposures"]
+assert len(e) >= 4 and len(set(e)) == 1, e
+assert moving["exposure_auto"] and moving["exposure"] == e[0], moving
+assert metered["exposure"] != moving["exposure"], "the moved view should meter otherwise for this test to mean something"
+assert metered["frame_exposures"][-1] == metered["exposure"] == auto["illumination"]["exposure"], (metered, auto["illumination"])
+PY
+render_as "$dir/exp.args" --out "$dir/exp-render.png"
+same "$dir/exp.png" "$dir/exp-render.png" "mirrors moved, at the first view's exposure"
+render_as "$dir/exp-m.args" --out "$dir/exp-m-render.png"
+same "$dir/exp-m.png" "$dir/exp-m-render.png" "mirrors metered again"
+same "$dir/exp-m.png" "$dir/exp-auto.png" "mirrors metered again and onyx render's auto exposure"
+
+# ---- the window's shape: the camera's aspectRatio where no size is given ----
+printf 'wait\nscreenshot %s\ncommand %s\n' "$dir/wide.png" "$dir/wide.args" >"$dir/wide.view"
+view "$plain" --samples 1 --script "$dir/wide.view" >"$dir/wide.out" || fail "the aspect session failed"
+grep -q "the image is 640x360, the aspectRatio 1.778 of camera 'Camera'" "$dir/wide.out" ||
+  fail "the terminal line does not say the camera's aspect: $(cat "$dir/wide.out")"
+"$onyx" render "$plain" --width 640 --out "$dir/wide-cli.png" >/dev/null
+same "$dir/wide.png" "$dir/wide-cli.png" "two-cameras at its camera's aspect and onyx render --width 640"
+printf 'wait\n' >"$dir/square.view"
+view "$plain" --width 96 --height 96 --samples 1 --script "$dir/square.view" >"$dir/square.out" ||
+  fail "the square session failed"
+grep -q "note: camera 'Camera' has aspectRatio 1.778; the image's 96x96 is used" "$dir/square.out" ||
+  fail "a size given whole: no note: $(cat "$dir/square.out")"
 
 # ---- the pass browser: its pictures are --dump-passes' ----
 cat >"$dir/pass.view" <<EOF

@@ -1243,6 +1243,14 @@ Scene exposed_scene(const Scene& input, const RenderSettings& settings, int widt
 
 }  // namespace
 
+float scene_exposure(const Scene& input, const RenderSettings& settings, int width, int height, ExposureMeter* meter) {
+  if (settings.exposure >= 0.0f) return frame_exposure(input, settings, width, height, meter);
+  Scene prepared;
+  ScenePreparation report;
+  const bool changed = prepare_scene(input, settings, width, height, prepared, report);
+  return frame_exposure(changed ? prepared : input, settings, width, height, meter);
+}
+
 SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSettings& settings,
                                const std::function<void(const std::string&, int, int)>& progress) {
   // The ambient term: constant, none, or the radiosity solution's indirect part on the

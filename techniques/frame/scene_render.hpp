@@ -75,6 +75,12 @@ struct ScenePreparation {
 bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, int height, Scene& out,
                    ScenePreparation& report);
 
+// The exposure render_scene uses for `input` under `settings` at width x height: lighting.exposure
+// as set, or with auto (-1) frame_exposure's meter on the scene as prepare_scene makes it. onyx
+// view meters once and pins the value it returns (lighting.exposure=VALUE) while the camera moves.
+float scene_exposure(const Scene& input, const RenderSettings& settings, int width, int height,
+                     ExposureMeter* meter = nullptr);
+
 // The camera the frame looks through for `settings` at width x height (camera.* applied; the
 // framing camera for a scene without cameras): onyx view starts its navigation from it.
 SceneCamera view_camera(const Scene& scene, const RenderSettings& settings, int width, int height);

@@ -79,6 +79,7 @@ class App {
   void run_action(const Action& a);
   void draw_ui();
   void draw_frame_tab();
+  void draw_exposure();
   void draw_settings_tab();
   void draw_hardware_tab();
   void draw_passes_tab();
@@ -124,6 +125,7 @@ class App {
   // Timing: the first picture of each job (one sample), and the latency of the last change.
   uint64_t timed_job_ = 0;
   std::vector<double> frame_ms_;
+  std::vector<float> frame_exposures_;  // the exposure of each job's first picture
   double change_at_ = 0.0, latency_ms_ = -1.0;
   bool latency_pending_ = false;
   int frames_shown_ = 0;
@@ -269,6 +271,7 @@ void App::handle_event(const SDL_Event& e) {
       else if (k == SDLK_q) u = -1;
       else if (k == SDLK_c) clip_drag_ = !clip_drag_;
       else if (k == SDLK_h) overlay_ = !overlay_;
+      else if (k == SDLK_m && !s_.paused()) changed(), s_.meter_again();  // the latency counts the meter
       else if (k == SDLK_p) {
         if (s_.paused()) resume();
         else s_.pause();
@@ -334,6 +337,7 @@ void App::take_results() {
         if (r->job != timed_job_) {  // the first picture of a job: one sample drawn
           timed_job_ = r->job;
           frame_ms_.push_back(r->figures.ms);
+          frame_exposures_.push_back(r->figures.exposure);
           if (latency_pending_) latency_ms_ = now_ms() - change_at_, latency_pending_ = false;
         }
         if (r->complete) figures_ = r->figures;
@@ -390,22 +394,22 @@ void App::run_action(const Action& a) {
     waiting_on_ = &a;
   };
   if (a.verb == "set") {
+    changed();  // before: a setting changed meters the exposure, part of the change's latency
     const std::string err = s_.set(a.args[0], a.args[1]);
     if (!err.empty()) script_error(a, err);
-    changed();
   } else if (a.verb == "hw") {
     const std::string err = s_.set_hw(a.args[0], a.args[1]);
     if (!err.empty()) script_error(a, err);
     changed();
   } else if (a.verb == "camera") {
+    changed();
     const std::string err = s_.select_camera(static_cast<int>(a.numbers[0]));
     if (!err.empty()) script_error(a, err);
-    changed();
   } else if (a.verb == "key") {
     const int n = a.numbers.empty() ? 1 : static_cast<int>(a.numbers[0]);
     static const std::map<std::string, SDL_Keycode> keys = {
-        {"w", SDLK_w}, {"a", SDLK_a}, {"s", SDLK_s}, {"d", SDLK_d},       {"q", SDLK_q},
-        {"e", SDLK_e}, {"c", SDLK_c}, {"p", SDLK_p}, {"left", SDLK_LEFT}, {"right", SDLK_RIGHT}};
+        {"w", SDLK_w}, {"a", SDLK_a}, {"s", SDLK_s}, {"d", SDLK_d},       {"q", SDLK_q},        {"e", SDLK_e},
+        {"c", SDLK_c}, {"p", SDLK_p}, {"m", SDLK_m}, {"left", SDLK_LEFT}, {"right", SDLK_RIGHT}};
     for (int i = 0; i < n; ++i) {
       SDL_Event e{};
       e.type = SDL_KEYDOWN;
@@ -504,6 +508,10 @@ void App::run_action(const Action& a) {
     j["change_latency_ms"] = latency_ms_;
     j["pictures_shown"] = frames_shown_;
     j["passes"] = figures_.passes;
+    j["exposure"] = s_.exposure();
+    j["exposure_auto"] = s_.exposure_auto();
+    j["frame_exposures"] = frame_exposures_;
+    j["meter_ms"] = s_.meter().ms;  // the last meter's time (0 with a fixed exposure)
     OutputFiles out;
     out.declare(a.args[0], "stats");
     write_json_file(out, a.args[0], j);
@@ -541,7 +549,8 @@ void App::draw_frame_tab() {
   if (f.transparent)
     ImGui::Text("transparency: %d iterations, %d layers", f.transparency_iterations, f.transparency_layers);
   ImGui::Text("memory: %.1f bytes per pixel", f.bytes_per_pixel);
-  ImGui::Text("fragments: %llu   exposure: %.3g", static_cast<unsigned long long>(f.fragments), f.exposure);
+  ImGui::Text("fragments: %llu", static_cast<unsigned long long>(f.fragments));
+  draw_exposure();
   if (frame_ && frame_->complete) ImGui::Text("colour hash: %s", frame_->color_hash.c_str());
   if (latency_ms_ >= 0) ImGui::Text("last change to picture: %.0f ms", latency_ms_);
   ImGui::Separator();
@@ -581,6 +590,26 @@ void App::draw_frame_tab() {
   if (ImGui::Button("copy the command")) SDL_SetClipboardText(cmd.c_str());
   ImGui::TextDisabled("left drag orbit, right drag look, middle drag pan, wheel zoom");
   ImGui::TextDisabled("WASD/QE walk, C clip surface, P pause (pass browser), H overlay");
+  ImGui::TextDisabled("M meter the exposure again");
+}
+
+// The exposure every frame is drawn at: metered once (auto) and kept while the view moves, or
+// fixed by lighting.exposure.
+void App::draw_exposure() {
+  if (!s_.exposure_auto()) {
+    ImGui::Text("exposure: %.4g (fixed: lighting.exposure)", static_cast<double>(s_.exposure()));
+    return;
+  }
+  const ExposureMeter& m = s_.meter();
+  ImGui::Text("exposure: %.4g (auto: metered %s)", static_cast<double>(s_.exposure()),
+              s_.moved_since_meter() ? "from an earlier view" : "from this view");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "metered once from a %dx%d preview (%zu of %zu covered pixels lit, %.1f ms) when the session\n"
+        "started or a setting changed; kept while the camera moves (lighting.exposure=VALUE fixes it)",
+        m.width, m.height, m.lit, m.covered, m.ms);
+  ImGui::SameLine();
+  if (ImGui::SmallButton("meter again (M)")) changed(), s_.meter_again();
 }
 
 void App::draw_settings_tab() {

@@ -22,7 +22,9 @@ and the pass browser. While nothing moves the frame keeps adding antialiasing an
 samples through the accumulation buffer up to their settings' counts; any change restarts at one.
 
 options:
-  --width N, --height N   the image size (default 640x480)
+  --width N, --height N   the image size (default 640 wide; the height from the scene camera's
+                          aspectRatio, as onyx render's, or 480 without one; a size given whole
+                          is kept, the camera's vertical field of view with it)
   --set KEY=VALUE         a setting, as onyx render's (repeatable, each key once; onyx settings)
   --hw KEY=VALUE          pin a hardware key (repeatable); unpinned keys fit what the frame needs
   --camera N              look through the scene's camera N
@@ -41,6 +43,7 @@ mouse and keys (over the image):
   wheel        towards or away from the target  click    inspect a pixel (paused)
   W A S D      walk forward, left, back, right   H        the overlay on or off
   Q E          down, up                        Escape   quit
+                                               M        meter the exposure again
 
 The picture a complete frame shows is the one `onyx render` draws with the arguments the Frame
 tab prints (and the script's `command` action writes).
@@ -66,8 +69,8 @@ int main(int argc, char** argv) {
       if (a.is_help()) {
         std::cout << kUsage;
         return 0;
-      } else if (a.is("--width")) o.width = a.int_value(16, 4096);
-      else if (a.is("--height")) o.height = a.int_value(16, 4096);
+      } else if (a.is("--width")) o.width = a.int_value(16, 4096), o.width_given = true;
+      else if (a.is("--height")) o.height = a.int_value(16, 4096), o.height_given = true;
       else if (a.is("--set")) {
         const auto [k, v] = a.key_value();
         RenderSettings trial;
@@ -99,6 +102,7 @@ int main(int argc, char** argv) {
     view::Session session(o);
     for (const std::string& w : session.scene().warnings)
       std::cerr << "onyx view: warning: " << o.scene << ": " << w << "\n";
+    std::cout << "onyx view: " << o.scene << ": " << session.size_line() << "\n" << std::flush;
     return view::run_app(session, std::move(script), !script_file.empty());
   } catch (const Error& e) {
     std::cerr << "onyx view: " << e.what() << "\n";

@@ -37,7 +37,7 @@ constexpr Verb kVerbs[] = {
     {"quit", 0, 0, "quit"},
 };
 
-constexpr const char* kKeys[] = {"w", "a", "s", "d", "q", "e", "c", "p", "left", "right"};
+constexpr const char* kKeys[] = {"w", "a", "s", "d", "q", "e", "c", "p", "m", "left", "right"};
 constexpr const char* kBuffers[] = {"color", "depth0", "depth1", "depth2", "depth3", "stencil", "accum"};
 
 bool number(const std::string& s, double& out) {

@@ -6,7 +6,8 @@
 //   hw KEY=VALUE           pin a hardware key (--hw; an empty VALUE: unpin)
 //   camera N               look through the scene's camera N (navigation restarts there)
 //   key K [N]              press key K N times (default 1): w a s d q e walk, c toggles dragging
-//                          the clipping surface, p pauses or resumes, left/right step passes
+//                          the clipping surface, p pauses or resumes, m meters the exposure
+//                          again, left/right step passes
 //   drag BUTTON X0 Y0 X1 Y1 [STEPS]   a drag over the image (pixels from its top left): BUTTON
 //                          left orbits (or moves the clipping surface with c), right looks
 //                          around, middle pans; STEPS motion events (default 8)

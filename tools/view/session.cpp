@@ -1,8 +1,11 @@
 #include "tools/view/session.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "io/stats_json.hpp"
@@ -40,7 +43,7 @@ Picture running_average(const AccumImage& acc, const ColorImage& c, int done, in
   return pic;
 }
 
-Figures figures_of(const SceneRenderResult& sr, Context& ctx) {
+Figures figures_of(const SceneRenderResult& sr, Context& ctx, bool settings_exposure_auto) {
   Figures f;
   const FrameStats st = ctx.stats();
   f.passes = st.pass_count();
@@ -60,8 +63,30 @@ Figures figures_of(const SceneRenderResult& sr, Context& ctx) {
   const HardwareConfig& hw = ctx.config();
   f.bytes_per_pixel = bytes_per_pixel(hw);
   f.exposure = sr.prepared.exposure;
+  f.exposure_auto = settings_exposure_auto;
   f.camera = sr.prepared.camera;
   return f;
+}
+
+// The keys the navigation writes as the view moves: they do not meter the exposure again.
+bool navigation_key(const std::string& key) {
+  return key == "camera.position" || key == "camera.target" || key == "clip.offset";
+}
+
+// The image size (camera_image_size) and the line that says where it comes from.
+ImageSize view_image_size(const Scene& scene, const ViewOptions& o, int camera_index, std::string& line) {
+  ImageSize size = camera_image_size(scene, camera_index, o.width, o.height, o.width_given, o.height_given);
+  const size_t k = static_cast<size_t>(std::max(camera_index, 0));
+  const bool has_aspect = k < scene.cameras.size() && scene.cameras[k].perspective && scene.cameras[k].aspect > 0.0f;
+  const std::string wxh = std::to_string(size.width) + "x" + std::to_string(size.height);
+  char ratio[32] = "";
+  if (has_aspect) std::snprintf(ratio, sizeof ratio, "%.4g", static_cast<double>(scene.cameras[k].aspect));
+  if (!size.note.empty()) line = "note: " + size.note;
+  else if (has_aspect && !(o.width_given && o.height_given))
+    line = "the image is " + wxh + ", the aspectRatio " + ratio + " of camera '" + scene.cameras[k].name +
+           "' (--width or --height sets the size)";
+  else line = "the image is " + wxh + (o.width_given || o.height_given ? " (--width/--height)" : " (the default)");
+  return size;
 }
 
 }  // namespace
@@ -75,6 +100,13 @@ Session::Session(const ViewOptions& options) : options_(options) {
       std::any_of(sets_.begin(), sets_.end(), [](const auto& kv) { return kv.first == "aa.samples"; });
   if (!aa_given && options.samples > 1) sets_.emplace_back("aa.samples", std::to_string(options.samples));
   hw_sets_ = options.hw_sets;
+  {
+    RenderSettings s;
+    for (const auto& [k, v] : sets_) apply_setting(s, k, v);
+    const ImageSize size = view_image_size(scene_, options, s.camera_index, size_line_);
+    width_ = size.width;
+    height_ = size.height;
+  }
   apply();  // the keys were checked by the caller's parse
   if (!hw_error_.empty()) throw Error(hw_error_);
   glm::vec3 lo, hi;
@@ -119,16 +151,32 @@ std::string Session::value_of(const std::string& key) const {
   return {};
 }
 
-void Session::apply() {
+void Session::apply(bool meter) {
   RenderSettings s;
   for (const auto& [k, v] : sets_) apply_setting(s, k, v);
   settings_ = s;
+  std::string keys;
+  for (const auto& [k, v] : sets_)
+    if (!navigation_key(k)) keys += k + "=" + v + "\n";
   HardwareConfig base;
   base.width = width();
   base.height = height();
   std::vector<std::string> pinned;
   hw_error_.clear();
   try {
+    if (settings_.exposure >= 0.0f) {
+      exposure_ = settings_.exposure;
+      meter_ = ExposureMeter{};
+      metered_ = moved_since_meter_ = false;
+    } else if (meter || !metered_ || keys != metered_keys_) {
+      // Metered from the current view; kept (pinned) until a setting changes or meter_again.
+      metered_ = false;
+      meter_ = ExposureMeter{};
+      exposure_ = scene_exposure(scene_, settings_, width(), height(), &meter_);
+      metered_keys_ = keys;
+      metered_ = true;
+      moved_since_meter_ = false;
+    }
     for (const auto& [k, v] : hw_sets_) {
       base.set(k, v);
       pinned.push_back(k);
@@ -188,13 +236,39 @@ std::string Session::set_hw(const std::string& key, const std::string& value) {
   return {};
 }
 
+RenderSettings Session::frame_settings() const {
+  RenderSettings s = settings_;
+  s.exposure = exposure_;
+  return s;
+}
+
+namespace {
+
+// A float as text that the settings' parser (strtod, then to float) reads back as the same float:
+// the shortest that does, or 9 significant digits, which always do.
+std::string float_text(float v) {
+  char buf[32];
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string text(buf, r.ptr);
+  if (static_cast<float>(std::strtod(text.c_str(), nullptr)) == v) return text;
+  std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(v));
+  return buf;
+}
+
+}  // namespace
+
 std::vector<std::string> Session::command_line() const {
   std::vector<std::string> args{options_.scene, "--width", std::to_string(width()), "--height",
                                 std::to_string(height())};
   for (const auto& [k, v] : sets_) {
+    if (k == "lighting.exposure") continue;  // below, as the frames use it
     args.push_back("--set");
     args.push_back(k + "=" + v);
   }
+  // The exposure the frames are drawn at: the metered value when auto (onyx render would meter
+  // a moved camera's view again).
+  args.push_back("--set");
+  args.push_back("lighting.exposure=" + (exposure_auto() ? float_text(exposure_) : value_of("lighting.exposure")));
   for (const auto& [k, v] : hw_sets_) {
     args.push_back("--hw");
     args.push_back(k + "=" + v);
@@ -214,7 +288,16 @@ void Session::camera_moved() {
   assign(sets_, "camera.position", point_text(nav_.eye()));
   assign(sets_, "camera.target", point_text(nav_.target()));
   apply();
+  moved_since_meter_ = metered_;
   restart();
+}
+
+bool Session::meter_again() {
+  if (!exposure_auto()) return false;
+  const float before = exposure_;
+  apply(true);
+  restart();
+  return exposure_ != before;
 }
 
 std::string Session::select_camera(int index) {
@@ -310,10 +393,12 @@ void Session::restart() {
     frame_ = r;
     return;
   }
-  submit([this, s = settings_, hw = hw_](uint64_t job) { run_frame(job, s, hw); });
+  submit([this, s = frame_settings(), auto_exposure = exposure_auto(), hw = hw_](uint64_t job) {
+    run_frame(job, s, hw, auto_exposure);
+  });
 }
 
-void Session::run_frame(uint64_t job, RenderSettings s, HardwareConfig hw) {
+void Session::run_frame(uint64_t job, RenderSettings s, HardwareConfig hw, bool auto_exposure) {
   auto check = [&] {
     if (job_.load() != job) throw Cancelled{};
   };
@@ -339,6 +424,8 @@ void Session::run_frame(uint64_t job, RenderSettings s, HardwareConfig hw) {
       partial.samples_total = total;
       partial.figures.ms = last_sample_ms;
       partial.figures.total_ms = t - t0;
+      partial.figures.exposure = s.exposure;
+      partial.figures.exposure_auto = auto_exposure;
       partial.picture = done == 1 ? color_picture(ctx.read_color(0))
                                   : running_average(ctx.read_accum(), ctx.read_color(0), done, total);
       publish(std::move(partial));
@@ -347,7 +434,7 @@ void Session::run_frame(uint64_t job, RenderSettings s, HardwareConfig hw) {
     const ColorImage img = ctx.read_color(0);
     r.picture = color_picture(img);
     r.color_hash = hex64(fnv1a64(img.data(), img.bytes()));
-    r.figures = figures_of(sr, ctx);
+    r.figures = figures_of(sr, ctx, auto_exposure);
     r.samples_done = r.samples_total = sr.frames;
     const double t = now_ms();
     r.figures.total_ms = t - t0;
@@ -378,7 +465,9 @@ std::optional<FrameResult> Session::take_frame() {
 void Session::pause() {
   paused_ = true;
   paused_trace_.reset();
-  submit([this, s = settings_, hw = hw_](uint64_t job) { run_pause(job, s, hw); });
+  submit([this, s = frame_settings(), auto_exposure = exposure_auto(), hw = hw_](uint64_t job) {
+    run_pause(job, s, hw, auto_exposure);
+  });
 }
 
 void Session::resume() {
@@ -387,7 +476,7 @@ void Session::resume() {
   restart();
 }
 
-void Session::run_pause(uint64_t job, RenderSettings s, HardwareConfig hw) {
+void Session::run_pause(uint64_t job, RenderSettings s, HardwareConfig hw, bool auto_exposure) {
   PausedFrame p;
   p.job = job;
   try {
@@ -398,7 +487,7 @@ void Session::run_pause(uint64_t job, RenderSettings s, HardwareConfig hw) {
     const SceneRenderResult sr = render_scene(ctx, scene_, s, [&](const std::string&, int, int) {
       if (job_.load() != job) throw Cancelled{};
     });
-    p.figures = figures_of(sr, ctx);
+    p.figures = figures_of(sr, ctx, auto_exposure);
     ctx.read_color(0);
     ctx.stop_trace();
     p.trace = trace.str();

@@ -3,6 +3,14 @@
 //   to a RenderSettings, and the hardware keys pinned (--hw); an invalid edit is kept with its
 //   error and not applied;
 // - the camera (Navigator), written into camera.position and camera.target once moved;
+// - the exposure: with lighting.exposure=auto (the default) metered once (scene_exposure) when
+//   the session starts, when a setting changes and when asked (meter_again), not when the camera
+//   moves or the clipping surface is dragged: every frame is drawn at that value, pinned as
+//   lighting.exposure=VALUE, so the picture does not pump as the view moves and no frame draws
+//   the meter's preview; lighting.exposure=VALUE fixes it;
+// - the image size: the window's, the scene camera's aspectRatio setting the size not given
+//   (camera_image_size, as onyx render's); the projection keeps the camera's vertical field of
+//   view and takes the window's aspect;
 // - a worker thread that owns the Context: one job at a time, a newer job cancelling the
 //   running one (a frame, the pass list of a paused frame, one pass's pictures, one pixel's
 //   history). A frame of several samples (aa.samples, soft_shadows.samples: section 6.1.2's
@@ -47,7 +55,8 @@ struct Figures {
   int shad_zero = 0, shad_min = 0;  // the shadow volumes' stencil levels (chapter 4)
   double bytes_per_pixel = 0.0;     // framebuffer_memory of the configuration used
   uint64_t fragments = 0;
-  float exposure = 1.0f;
+  float exposure = 1.0f;      // the exposure the frame was drawn at (pinned: Session::exposure())
+  bool exposure_auto = true;  // metered (lighting.exposure=auto), or fixed by lighting.exposure
   std::string camera;
 };
 
@@ -92,7 +101,9 @@ struct ViewOptions {
   std::string scene;  // a bundled scene name or a .gltf/.glb file
   KeyValues sets;     // --set, in order
   KeyValues hw_sets;  // --hw (and --threads, --tile)
+  // --width, --height; a size not given follows the scene camera's aspectRatio (Session::width()).
   int width = 640, height = 480;
+  bool width_given = false, height_given = false;
   int samples = 8;  // the refinement budget: aa.samples unless --set gives it
   uint64_t max_bytes = 0;
 };
@@ -106,8 +117,12 @@ class Session {
 
   const Scene& scene() const { return scene_; }
   const ViewOptions& options() const { return options_; }
-  int width() const { return options_.width; }
-  int height() const { return options_.height; }
+  // The image size: the options' with the scene camera's aspectRatio (camera_image_size).
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // One line on the image size and where it comes from (the viewer prints it): the camera's
+  // aspect, or the options' size kept (camera_image_size's note).
+  const std::string& size_line() const { return size_line_; }
 
   // ---- settings ----
   // The text of a key as set, or empty when it is at its default.
@@ -117,13 +132,29 @@ class Session {
   std::string set_hw(const std::string& key, const std::string& value);  // empty value: unpin
   const KeyValues& sets() const { return sets_; }
   const KeyValues& hw_sets() const { return hw_sets_; }
+  // The settings as set (lighting.exposure as given: -1 for auto); frames are drawn from
+  // frame_settings(): these with the exposure pinned at exposure().
   const RenderSettings& settings() const { return settings_; }
+  RenderSettings frame_settings() const;
   // The configuration the frame uses: fit_hardware to the scene's needs, the pinned keys kept.
   const HardwareConfig& hardware() const { return hw_; }
   const std::string& hardware_error() const { return hw_error_; }
   // onyx render's arguments for the picture the window shows when complete (SCENE --width
-  // --height --set ... --hw ...).
+  // --height --set ... --hw ...; with auto exposure, --set lighting.exposure= the metered value,
+  // which onyx render would meter again from a moved camera).
   std::vector<std::string> command_line() const;
+
+  // ---- the exposure ----
+  // The exposure every frame is drawn at: lighting.exposure's value, or the last meter's.
+  float exposure() const { return exposure_; }
+  bool exposure_auto() const { return settings_.exposure < 0.0f; }
+  // What the last meter measured (metered false when lighting.exposure fixes the exposure), and
+  // whether the view moved since (the exposure is then an earlier view's).
+  const ExposureMeter& meter() const { return meter_; }
+  bool moved_since_meter() const { return moved_since_meter_; }
+  // Meter again from the current view (auto only) and restart the frame; returns whether the
+  // exposure changed.
+  bool meter_again();
 
   // ---- the camera ----
   Navigator& navigator() { return nav_; }
@@ -160,13 +191,15 @@ class Session {
   uint64_t current_job() const { return job_.load(); }
 
  private:
-  void apply();
+  // The settings and the fitted hardware from the keys; meters the exposure when the keys other
+  // than the navigation's (camera.position, camera.target, clip.offset) changed, or `meter`.
+  void apply(bool meter = false);
   // The navigator at the frame's camera, orbiting the point of its view nearest `centre`.
   void start_at_camera(const std::optional<glm::dvec3>& centre, double scale);
   void submit(std::function<void(uint64_t)> job);
   void worker_loop();
-  void run_frame(uint64_t job, RenderSettings s, HardwareConfig hw);
-  void run_pause(uint64_t job, RenderSettings s, HardwareConfig hw);
+  void run_frame(uint64_t job, RenderSettings s, HardwareConfig hw, bool auto_exposure);
+  void run_pause(uint64_t job, RenderSettings s, HardwareConfig hw, bool auto_exposure);
   void run_pass(uint64_t job, std::shared_ptr<const std::string> trace, int ordinal);
   void run_pixel(uint64_t job, std::shared_ptr<const std::string> trace, int x, int y);
 
@@ -174,6 +207,13 @@ class Session {
   Scene scene_;
   KeyValues sets_, hw_sets_;
   RenderSettings settings_;
+  int width_ = 0, height_ = 0;
+  std::string size_line_;
+  float exposure_ = 1.0f;
+  ExposureMeter meter_;
+  bool moved_since_meter_ = false;
+  std::string metered_keys_;  // the keys (navigation's left out) the exposure was metered for
+  bool metered_ = false;
   HardwareConfig hw_;
   std::string hw_error_;
   Navigator nav_;
