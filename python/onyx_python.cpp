@@ -24,6 +24,7 @@
 #include "io/stats_json.hpp"
 #include "pipeline/api.hpp"
 #include "scenes/bundled.hpp"
+#include "scenes/conventions.hpp"
 #include "scenes/gltf_loader.hpp"
 #include "techniques/frame/render_stats.hpp"
 #include "techniques/frame/scene_render.hpp"
@@ -166,6 +167,27 @@ RenderSettings settings_of(const py::dict& d) {
 }
 
 py::object json_to_py(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+// The image size as onyx render takes --width and --height (camera_image_size, docs/scenes.md):
+// None for a size not given; the default 512 wide, and a file camera's aspectRatio sets the size
+// not given (512 x 384 for 4:3). Both given in another shape: kept, and onyx render's note as a
+// Python warning (UserWarning).
+ImageSize image_size(const Scene& scene, int camera_index, const py::object& width, const py::object& height) {
+  const HardwareConfig defaults;
+  auto dimension = [](const py::object& v, int fallback, const char* what) {
+    if (v.is_none()) return fallback;
+    const int n = v.cast<int>();
+    if (n < 1 || n > HardwareConfig::kMaxDimension)
+      throw Error(std::string(what) + " " + std::to_string(n) + " is outside 1.." +
+                  std::to_string(HardwareConfig::kMaxDimension));
+    return n;
+  };
+  const ImageSize size =
+      camera_image_size(scene, camera_index, dimension(width, defaults.width, "width"),
+                        dimension(height, defaults.height, "height"), !width.is_none(), !height.is_none());
+  if (!size.note.empty()) py::module_::import("warnings").attr("warn")("onyx: note: " + size.note);
+  return size;
+}
 
 // The text a Python-started trace is written into, per Context (the stream must outlive the
 // recording; stop_trace hands the text back and forgets it).
@@ -570,11 +592,14 @@ PYBIND11_MODULE(onyx, m) {
       "every --set key: its values, default and help");
   m.def(
       "render",
-      [](const py::object& scene_arg, int width, int height, const py::dict& settings, const py::dict& hw) {
+      [](const py::object& scene_arg, const py::object& width_arg, const py::object& height_arg,
+         const py::dict& settings, const py::dict& hw) {
         const Scene scene = py::isinstance<Scene>(scene_arg)
                                 ? scene_arg.cast<Scene>()
                                 : load_gltf(resolve_scene(py::str(scene_arg).cast<std::string>()));
         const RenderSettings s = settings_of(settings);
+        const ImageSize size = image_size(scene, s.camera_index, width_arg, height_arg);
+        const int width = size.width, height = size.height;
         HardwareConfig base;
         base.width = width;
         base.height = height;
@@ -602,10 +627,13 @@ PYBIND11_MODULE(onyx, m) {
         out["stats"] = json_to_py(j);
         return out;
       },
-      py::arg("scene"), py::arg("width") = 512, py::arg("height") = 512, py::arg("settings") = py::dict(),
+      py::arg("scene"), py::arg("width") = py::none(), py::arg("height") = py::none(), py::arg("settings") = py::dict(),
       py::arg("hw") = py::dict(),
       "the frame of `onyx render SCENE --width W --height H --set K=V... --hw K=V...`: a dict with 'image' "
-      "(H x W x 4, rows top to bottom) and 'stats' (what --stats writes, color_hash included)");
+      "(H x W x 4, rows top to bottom) and 'stats' (what --stats writes, color_hash included; the exposure used "
+      "in stats['illumination']['exposure'], metered when stats['illumination']['exposure_auto']). width and "
+      "height as onyx render's: a size not given follows the scene camera's aspectRatio, 512 wide by default "
+      "(512 x 384 for 4:3, 512 x 512 without one)");
 
   m.def(
       "replay",
@@ -620,12 +648,16 @@ PYBIND11_MODULE(onyx, m) {
       "a trace (onyx render --trace) replayed, under its recorded hardware or with --hw overrides: the Context");
   m.def(
       "sweep",
-      [](const std::string& scene, const py::dict& grid, int width, int height, const py::dict& settings,
-         const py::dict& hw, int repeat, int reference_spp) {
+      [](const std::string& scene, const py::dict& grid, const py::object& width, const py::object& height,
+         const py::dict& settings, const py::dict& hw, int repeat, int reference_spp) {
         SweepOptions o;
         o.scene = scene;
-        o.hw.width = width;
-        o.hw.height = height;
+        {  // the size of the scene's camera, as onyx sweep takes it
+          const ImageSize size =
+              image_size(load_gltf(resolve_scene(scene)), settings_of(settings).camera_index, width, height);
+          o.hw.width = size.width;
+          o.hw.height = size.height;
+        }
         o.hw = hardware_of(hw, o.hw);
         for (const auto& [k, v] : settings) o.sets.emplace_back(py::str(k).cast<std::string>(), setting_text(v));
         for (const auto& [k, values] : grid) {
@@ -657,10 +689,10 @@ PYBIND11_MODULE(onyx, m) {
         }
         return rows;
       },
-      py::arg("scene"), py::arg("grid"), py::arg("width") = 128, py::arg("height") = 128,
+      py::arg("scene"), py::arg("grid"), py::arg("width") = py::none(), py::arg("height") = py::none(),
       py::arg("settings") = py::dict(), py::arg("hw") = py::dict(), py::arg("repeat") = 1, py::arg("reference_spp") = 0,
       "onyx sweep's rows: every combination of the grid rendered, timed, with its passes and hash (and its error "
-      "against the ray-traced reference with reference_spp > 0)");
+      "against the ray-traced reference with reference_spp > 0); width and height as onyx.render's (onyx sweep's)");
 
   // ---- image files (through the image file module, as onyx's own readers) ----
   m.def(

@@ -42,6 +42,37 @@ def test_render_is_onyx_renders_frame(tmp_path):
     assert image.shape == (48, 64, 4) and image.dtype == np.uint8
 
 
+def test_render_size_follows_the_cameras_aspect_as_onyx_renders(tmp_path):
+    # mirrors' camera is 4:3: the size not given is the camera's, as --width or --height alone gives it.
+    want = cli_stats(tmp_path, "mirrors", "--width", "64")
+    assert (want["hardware"]["width"], want["hardware"]["height"]) == (64, 48)
+    for kw in ({"width": 64}, {"height": 48}):
+        got = onyx.render("mirrors", **kw)
+        assert got["image"].shape == (48, 64, 4), kw
+        assert got["stats"]["color_hash"] == want["color_hash"], kw
+    # No size: 512 wide, as onyx render's default (two-cameras is 16:9).
+    wide = os.path.join(os.path.dirname(__file__), "..", "..", "scenes", "data", "plain", "two-cameras.gltf")
+    assert onyx.render(wide, settings={"aa.samples": 1})["image"].shape == (288, 512, 4)
+    # Both given in another shape: kept, with onyx render's note as a warning.
+    with pytest.warns(UserWarning, match="aspectRatio 1.333; the image's 40x40 is used"):
+        assert onyx.render("mirrors", width=40, height=40)["image"].shape == (40, 40, 4)
+    with pytest.raises(onyx.Error, match="width 0 is outside"):
+        onyx.render("mirrors", width=0)
+
+
+def test_render_reports_the_exposure_it_used(tmp_path):
+    want = cli_stats(tmp_path, "shadows", "--width", "48")
+    got = onyx.render("shadows", width=48)["stats"]["illumination"]
+    assert got["exposure_auto"] is True and got["exposure"] == want["illumination"]["exposure"]
+    assert got["exposure_meter"] == want["illumination"]["exposure_meter"]
+    assert got["exposure"] != 1.0  # metered, not the fixed default
+    fixed = onyx.render("shadows", width=48, settings={"lighting.exposure": 0.5})["stats"]["illumination"]
+    assert fixed["exposure_auto"] is False and fixed["exposure"] == 0.5
+    # The metered value, given back as a fixed one, draws the same frame.
+    again = onyx.render("shadows", width=48, settings={"lighting.exposure": repr(got["exposure"])})["stats"]
+    assert again["color_hash"] == want["color_hash"]
+
+
 def test_render_image_is_the_png_onyx_writes(tmp_path):
     png = tmp_path / "frame.png"
     cli("render", "glass-stack", "--width", "40", "--height", "30", "--out", str(png))
@@ -142,7 +173,7 @@ def test_errors_are_onyx_errors_naming_the_call():
 
 
 def test_sweep_rows_are_the_renders_of_their_settings():
-    rows = onyx.sweep("mirrors", grid={"reflection.depth": [0, 2]}, width=32, height=24)
+    rows = onyx.sweep("mirrors", grid={"reflection.depth": [0, 2]}, width=32)  # 32 x 24: the camera's 4:3
     assert [r["reflection.depth"] for r in rows] == ["0", "2"]
     for r in rows:
         want = onyx.render("mirrors", width=32, height=24, settings={"reflection.depth": r["reflection.depth"]})
