@@ -53,6 +53,7 @@ TEST(ViewScript, ParsesEveryAction) {
   EXPECT_EQ(a[4].numbers, (std::vector<double>{10, 20, 30, 40, 5}));
   EXPECT_EQ(a[5].numbers, (std::vector<double>{-2}));
   EXPECT_EQ(a[11].line, 14);
+  EXPECT_EQ(parse("key m\n")[0].args, std::vector<std::string>{"m"});  // meter the exposure again
 }
 
 TEST(ViewScript, ABadLineNamesFileLineAndWhatItShouldBe) {

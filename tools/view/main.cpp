@@ -20,6 +20,8 @@ bathroom) drawn by onyx's pipeline, live. The image area shows colour buffer 0, 
 beside it has the frame's figures (those of --stats), every --set key and the hardware budget,
 and the pass browser. While nothing moves the frame keeps adding antialiasing and soft-shadow
 samples through the accumulation buffer up to their settings' counts; any change restarts at one.
+The exposure (lighting.exposure=auto) is metered when the session starts, when a setting changes
+and on M, and kept while the camera moves; lighting.exposure=VALUE fixes it.
 
 options:
   --width N, --height N   the image size (default 640 wide; the height from the scene camera's
