@@ -927,6 +927,7 @@ glm::dvec3 ReferenceTracer::Impl::shade(const SurfacePoint& sp, const ReferenceR
   if (child.fog.on) child.fog.travel += sp.t;
   ReferenceRay r{sp.p, step.direction, eps, 1e30};
   glm::dvec3 image(0.0);
+  bool sampled = false;  // the image is the sheared rays' average
   if (step.event == ReferenceEvent::Refraction) {
     // Section 3.4's translucency: fog from the first translucent face on the path over the
     // distance travelled beyond it; the shear as refracted rays jittered like the multipass's
@@ -954,11 +955,13 @@ glm::dvec3 ReferenceTracer::Impl::shade(const SurfacePoint& sp, const ReferenceR
         image += trace(r, sp.self(), child, rng, counts);
       }
       image /= static_cast<double>(model.shear_samples);
-      return w * f.face.tint * image + (1.0 - w) * lc;
+      sampled = true;
     }
   }
-  ++counts.specular;
-  image = trace(r, sp.self(), child, rng, counts);
+  if (!sampled) {
+    ++counts.specular;
+    image = trace(r, sp.self(), child, rng, counts);
+  }
   const glm::dvec3 through = w * f.face.tint * image + (1.0 - w) * lc;  // the multipass's tinted blend (figure 3.12)
   // A thin wall's own reflection over that (SpecularFace::reflectance): k R + (1 - k) through, as
   // the multipass's return through the blend function.
