@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <map>
 
 #include "pipeline/api.hpp"
 #include "techniques/specular_math.hpp"
@@ -376,6 +377,7 @@ VirtualLight glass_light(size_t casters, size_t own_caster, size_t source, const
   for (size_t c = 0; c < casters; ++c)
     if (c != own_caster) st.casters.push_back(c);
   vl.stages.push_back(std::move(st));
+  vl.own_casters = {own_caster};
   if (filter && uv.size() == outline.size() && outline.size() >= 4) {
     // Texture coordinates of a receiver point P: where the ray from the light through P meets the
     // face's plane, X = (a P - L d(P)) / (a - d(P)), d the plane's distance; the face's (u, v) is
@@ -404,6 +406,185 @@ VirtualLight glass_light(size_t casters, size_t own_caster, size_t source, const
     }
   }
   return vl;
+}
+
+namespace {
+
+// A convex polygon of the plane seen from a point light (overlapping_lights): the central
+// projection onto the plane at unit distance along `axis`, in the basis (u, v).
+using Polygon2 = std::vector<glm::dvec2>;
+
+double signed_area(const Polygon2& p) {
+  double a = 0.0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const glm::dvec2 &x = p[i], &y = p[(i + 1) % p.size()];
+    a += x.x * y.y - x.y * y.x;
+  }
+  return 0.5 * a;
+}
+
+// The outline's part in front of the light (dot(x - L, axis) > 0, a little margin), projected;
+// counter-clockwise.
+Polygon2 project_outline(const std::vector<glm::dvec3>& outline, const glm::dvec3& l, const glm::dvec3& axis,
+                         const glm::dvec3& u, const glm::dvec3& v) {
+  std::vector<glm::dvec3> front;
+  auto depth = [&](const glm::dvec3& x) { return glm::dot(x - l, axis) - 1e-6 * glm::length(x - l); };
+  for (size_t i = 0; i < outline.size(); ++i) {
+    const glm::dvec3 &a = outline[i], &b = outline[(i + 1) % outline.size()];
+    const double da = depth(a), db = depth(b);
+    if (da > 0.0) front.push_back(a);
+    if ((da > 0.0) != (db > 0.0)) front.push_back(a + (b - a) * (da / (da - db)));
+  }
+  Polygon2 out;
+  for (const glm::dvec3& x : front) {
+    const glm::dvec3 q = (x - l) / glm::dot(x - l, axis);
+    out.emplace_back(glm::dot(q, u), glm::dot(q, v));
+  }
+  if (signed_area(out) < 0.0) std::reverse(out.begin(), out.end());
+  return out;
+}
+
+// Sutherland-Hodgman: the convex polygon p cut by the convex, counter-clockwise polygon c.
+Polygon2 intersect(Polygon2 p, const Polygon2& c) {
+  for (size_t i = 0; i < c.size() && !p.empty(); ++i) {
+    const glm::dvec2 a = c[i], e = c[(i + 1) % c.size()] - a;
+    auto inside = [&](const glm::dvec2& x) { return e.x * (x.y - a.y) - e.y * (x.x - a.x); };
+    Polygon2 next;
+    for (size_t k = 0; k < p.size(); ++k) {
+      const glm::dvec2 x = p[k], y = p[(k + 1) % p.size()];
+      const double dx = inside(x), dy = inside(y);
+      if (dx >= 0.0) next.push_back(x);
+      if ((dx >= 0.0) != (dy >= 0.0)) next.push_back(x + (y - x) * (dx / (dx - dy)));
+    }
+    p = std::move(next);
+  }
+  return p;
+}
+
+bool contains(const Polygon2& c, const Polygon2& p, double eps) {
+  for (size_t i = 0; i < c.size(); ++i) {
+    const glm::dvec2 a = c[i], e = c[(i + 1) % c.size()] - a;
+    for (const glm::dvec2& x : p)
+      if (e.x * (x.y - a.y) - e.y * (x.x - a.x) < -eps * glm::length(e)) return false;
+  }
+  return c.size() >= 3;
+}
+
+glm::dvec3 mean_colour(const Texture& t) {
+  glm::dvec3 sum(0.0);
+  for (uint32_t x : t.texels) sum += glm::dvec3(x & 0xFFu, (x >> 8) & 0xFFu, (x >> 16) & 0xFFu);
+  return t.texels.empty() ? glm::dvec3(1.0) : sum / (255.0 * static_cast<double>(t.texels.size()));
+}
+
+}  // namespace
+
+std::vector<VirtualLight> overlapping_lights(const std::vector<VirtualLight>& through, size_t casters, int max_faces) {
+  std::vector<VirtualLight> out;
+  if (max_faces < 2) return out;
+  // The lights through one face each, by source (and position: one frame's jitter).
+  std::map<std::pair<int, std::array<double, 4>>, std::vector<const VirtualLight*>> groups;
+  for (const VirtualLight& vl : through)
+    if (vl.active && vl.through && vl.own_casters.size() == 1 && vl.outlines.size() == 1 && vl.position.w != 0.0)
+      groups[{vl.source, {vl.position.x, vl.position.y, vl.position.z, vl.position.w}}].push_back(&vl);
+  for (const auto& [key, faces] : groups) {
+    const glm::dvec4 light = faces[0]->position;
+    const glm::dvec3 l = glm::dvec3(light) / light.w;
+    const size_t n = faces.size();
+    // Each set is projected from the light along its first face's mean direction: the set
+    // overlaps only inside that face's cone, which lies in front of the light along the axis.
+    // proj[r][j]: face j (any j) in the frame of first face r.
+    std::vector<std::vector<Polygon2>> proj(n);
+    std::vector<double> tiny(n, 0.0);
+    for (size_t r = 0; r < n; ++r) {
+      glm::dvec3 axis(0.0);
+      for (const glm::dvec3& p : faces[r]->outlines[0]) axis += glm::normalize(p - l);
+      if (!(glm::length(axis) > 0.0)) continue;
+      axis = glm::normalize(axis);
+      const glm::dvec3 u =
+          glm::normalize(glm::cross(axis, std::abs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+      const glm::dvec3 v = glm::cross(axis, u);
+      proj[r].resize(n);
+      for (size_t j = 0; j < n; ++j) proj[r][j] = project_outline(faces[j]->outlines[0], l, axis, u, v);
+      tiny[r] = 1e-9 * std::abs(signed_area(proj[r][r]));
+    }
+    auto same_mesh = [&](const std::vector<size_t>& set, size_t j) {  // a mesh filters the light once
+      return std::any_of(set.begin(), set.end(),
+                         [&](size_t s) { return faces[s]->own_casters[0] == faces[j]->own_casters[0]; });
+    };
+    // Face j's caster shadows all of the set's overlap q: q lies within j's outline and one of the
+    // set's faces lies wholly behind j's plane (every point beyond the set's faces is beyond j).
+    auto shadowed = [&](const std::vector<size_t>& set, const Polygon2& q) {
+      for (size_t j = 0; j < n; ++j) {
+        if (std::find(set.begin(), set.end(), j) != set.end() || same_mesh(set, j)) continue;
+        if (!contains(proj[set[0]][j], q, 1e-9)) continue;
+        for (size_t s : set)
+          if (std::all_of(faces[s]->outlines[0].begin(), faces[s]->outlines[0].end(),
+                          [&](const glm::dvec3& p) { return plane_distance(faces[j]->planes[0], p) < -1e-9; }))
+            return true;
+      }
+      return false;
+    };
+    auto emit = [&](const std::vector<size_t>& set) {
+      VirtualLight vl;
+      vl.source = faces[set[0]]->source;
+      vl.position = light;
+      vl.through = true;
+      vl.active = true;
+      LightStage st;
+      st.position = light;
+      st.source = true;
+      for (size_t s : set) {
+        const VirtualLight& f = *faces[s];
+        vl.name += (vl.name.empty() ? "" : " + ") + f.name;
+        vl.weight *= f.weight;
+        vl.color *= f.color;
+        vl.light_volumes.push_back(f.light_volumes[0]);
+        vl.planes.push_back(f.planes[0]);
+        vl.outlines.push_back(f.outlines[0]);
+        vl.own_casters.push_back(f.own_casters[0]);
+        if (f.filter && !vl.filter) {
+          vl.filter = f.filter;
+          std::copy(std::begin(f.filter_planes), std::end(f.filter_planes), std::begin(vl.filter_planes));
+        } else if (f.filter) {
+          vl.color *= mean_colour(*f.filter);
+        }
+      }
+      for (size_t c = 0; c < casters; ++c)
+        if (std::find(vl.own_casters.begin(), vl.own_casters.end(), c) == vl.own_casters.end()) st.casters.push_back(c);
+      vl.stages.push_back(std::move(st));
+      out.push_back(std::move(vl));
+    };
+    // The sets by size, smallest first (each once: its faces in ascending order), so that the cap
+    // leaves out the deepest overlaps.
+    struct Set {
+      std::vector<size_t> faces;
+      Polygon2 overlap;
+    };
+    std::vector<Set> level;
+    for (size_t r = 0; r < n; ++r)
+      if (!proj[r].empty() && tiny[r] > 0.0) level.push_back({{r}, proj[r][r]});
+    size_t emitted = 0;
+    for (int size = 2; size <= max_faces && !level.empty() && emitted < kMaxOverlapLights; ++size) {
+      std::vector<Set> next;
+      for (const Set& set : level)
+        for (size_t j = set.faces.back() + 1;
+             j < n && emitted < kMaxOverlapLights && next.size() < 4 * kMaxOverlapLights; ++j) {
+          if (same_mesh(set.faces, j)) continue;
+          const size_t r = set.faces[0];
+          Polygon2 q = intersect(set.overlap, proj[r][j]);
+          if (q.size() < 3 || !(std::abs(signed_area(q)) > tiny[r])) continue;
+          Set grown{set.faces, std::move(q)};
+          grown.faces.push_back(j);
+          if (!shadowed(grown.faces, grown.overlap)) {
+            emit(grown.faces);
+            ++emitted;
+          }
+          next.push_back(std::move(grown));
+        }
+      level = std::move(next);
+    }
+  }
+  return out;
 }
 
 VirtualLight mirror_light(const std::vector<ShadowCaster>& casters, size_t source, const glm::dvec4& light,

@@ -203,6 +203,9 @@ struct VirtualLight {
   bool through = false;
   const Texture* filter = nullptr;
   glm::dvec4 filter_planes[4]{};  // world texgen planes for (s, t, r, q): the projection from the light
+  // The casters whose faces it passes through, left out of its stages (glass_light's own caster;
+  // every face's of a light through several, overlapping_lights).
+  std::vector<size_t> own_casters;
 };
 VirtualLight mirror_light(const std::vector<ShadowCaster>& casters, size_t source, const glm::dvec4& light,
                           const glm::dvec4& plane, const std::vector<glm::dvec3>& outline, double weight,
@@ -229,6 +232,25 @@ VirtualLight glass_light(size_t casters, size_t own_caster, size_t source, const
                          const glm::dvec4& plane, const std::vector<glm::dvec3>& outline,
                          const std::vector<glm::dvec2>& uv, double transmittance, const glm::dvec3& color,
                          const Texture* filter, double extrusion, std::string name);
+
+// Light through several transmitting faces at once (figure 4.14's light volumes, where they
+// overlap): where the light passes faces A and B of two meshes, each one's light volume is
+// shadowed by the other's caster, so neither gives the light back there. The path through both is
+// a light of two events, as section 4.3's multiple bounces are: its light volume the intersection
+// of both faces' (each counted one down, as light_volumes.clip_levels=2 intersects a second
+// bounce's), its weight and colour the products of theirs, shadowed by every caster but the
+// faces' own.
+// - The sets: for each source light, every set of 2 .. max_faces of `through`'s active
+//   glass_lights of different casters whose light volumes overlap (their outlines, projected from
+//   the light, intersect) gives one such light.
+// - Left out: a set whose overlap some other face's caster shadows wholly (the overlap inside
+//   that face's outline, and one of the set's faces wholly behind its plane).
+// - The bound: sets smallest first, at most kMaxOverlapLights per source light (and a frontier of
+//   four times that). A region behind more faces than the sets taken stays dark.
+// - Filters: the first textured face's projected texture; any further textured face's texture by
+//   its mean colour (one texture unit).
+inline constexpr size_t kMaxOverlapLights = 256;
+std::vector<VirtualLight> overlapping_lights(const std::vector<VirtualLight>& through, size_t casters, int max_faces);
 
 struct ShadowLight {
   int index = 0;                    // the lighting unit's light

@@ -187,5 +187,46 @@ TEST(FilteredShadows, TheReferenceAgreesInTheShadow) {
   }
 }
 
+// Two overlapping panes (light_volumes.overlaps): a red one (alpha 0.5) at height 1.5 and a blue
+// one (alpha 0.5) at height 1.0 whose shadow lies inside the red one's around x = 1.9: there the
+// light passes both, (1, 0.5, 0.5) x (0.5, 0.5, 1) = (0.5, 0.25, 0.5) of it, as the reference gives
+// it; where it passes the red pane alone, (1, 0.5, 0.5). The blue pane's shadow on the floor is
+// x in [0.67, 2.27], |z| < 0.8; the camera sees the pane over x in [0, 1.4], |z| < 0.7.
+Scene two_pane_scene() {
+  const SceneMaterial red = red_blend();
+  Scene s = floor_scene(&red);
+  SceneMaterial blue = red;
+  blue.name = "blue tint";
+  blue.base_color = {0.0f, 0.0f, 1.0f, 0.5f};
+  s.materials.push_back(blue);
+  s.meshes.push_back(quad("blue pane", glm::vec3(0.6f, 1.0f, 0.0f), 0.6f, true, 2));
+  finalize(s);
+  return s;
+}
+
+TEST(FilteredShadows, TwoOverlappingPanesPassTheProductOfTheirFilters) {
+  const Scene bare = floor_scene(nullptr), with = two_pane_scene();
+  const std::vector<glm::vec3> unshadowed = frame(bare, settings(true));
+  const glm::dvec3 product = blend_filter(with.materials[1]) * blend_filter(with.materials[2]);
+  ASSERT_EQ(product, glm::dvec3(0.5, 0.25, 0.5));
+  const std::vector<glm::vec3> img = frame(with, settings(true)), ref = reference(with, settings(true));
+  for (const glm::vec3 p : {kShadowed, glm::vec3(2.1f, 0.0f, 0.4f), glm::vec3(1.6f, 0.0f, -0.3f)}) {
+    const glm::dvec3 lit = at(bare, unshadowed, p), got = at(with, img, p), want = at(with, ref, p);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(got[c], product[c] * lit[c], kLsb2) << "x " << p.x << " z " << p.z << " channel " << c;
+      EXPECT_NEAR(got[c], want[c], 3.0 / 255.0) << "x " << p.x << " z " << p.z << " channel " << c;
+    }
+  }
+  // Behind the red pane alone (|z| > 0.8): its filter only.
+  const glm::vec3 red_only(1.9f, 0.0f, 1.05f);
+  const glm::dvec3 lit_red = at(bare, unshadowed, red_only), got = at(with, img, red_only);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], blend_filter(with.materials[1])[c] * lit_red[c], kLsb2);
+  // Without the light through both, each pane's light is shadowed by the other pane: dark there.
+  RenderSettings single = settings(true);
+  single.overlaps = 1;
+  const glm::dvec3 lit = at(bare, unshadowed, kShadowed), dark = at(with, frame(with, single), kShadowed);
+  for (int c = 0; c < 3; ++c) EXPECT_LT(dark[c], 0.5 * product[c] * lit[c]) << "channel " << c;
+}
+
 }  // namespace
 }  // namespace onyx

@@ -808,3 +808,47 @@ TEST(ShadowVolumes, AClosedCastersNearCapIsItsDarkSideAndTheVolumeIsClosed) {
 
 }  // namespace
 }  // namespace onyx
+
+namespace onyx {
+namespace {
+
+// overlapping_lights: three panes of one outline stacked under a light (heights 3, 2, 1), so each
+// lower pane's cone from the light lies inside the ones above. Every pair and the triple overlap;
+// a set whose overlap lies inside another pane's outline and behind its plane is shadowed wholly
+// by that pane and left out: {1, 2} (by pane 0) and {0, 2} (by pane 1). Each light kept intersects
+// its faces' light volumes, multiplies their weights and colours, and leaves its faces' casters out
+// of its stage; max_faces 2 keeps the pair only, 1 none.
+TEST(ShadowVolumes, OverlappingPanesGetALightThroughEachSetOfThem) {
+  const glm::dvec4 light(0.0, 4.0, 0.0, 1.0);
+  std::vector<VirtualLight> panes;
+  const glm::dvec3 colors[3] = {{1.0, 0.5, 0.5}, {0.5, 1.0, 0.5}, {0.5, 0.5, 1.0}};
+  for (int i = 0; i < 3; ++i) {
+    const double h = 3.0 - i;
+    const std::vector<glm::dvec3> outline{{-0.5, h, 0.5}, {0.5, h, 0.5}, {0.5, h, -0.5}, {-0.5, h, -0.5}};
+    panes.push_back(glass_light(4, static_cast<size_t>(i), 0, light, {0, 1, 0, -h}, outline, {}, 0.9, colors[i],
+                                nullptr, 50.0, "pane " + std::to_string(i)));
+    ASSERT_TRUE(panes.back().active);
+  }
+  const std::vector<VirtualLight> all = overlapping_lights(panes, 4, 8);
+  std::vector<std::string> names;
+  for (const VirtualLight& vl : all) names.push_back(vl.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"pane 0 + pane 1", "pane 0 + pane 1 + pane 2"}));
+  ASSERT_EQ(all.size(), 2u);
+  const VirtualLight& triple = all[1];
+  EXPECT_EQ(triple.light_volumes.size(), 3u);
+  EXPECT_DOUBLE_EQ(triple.weight, 0.9 * 0.9 * 0.9);
+  EXPECT_EQ(triple.color, colors[0] * colors[1] * colors[2]);
+  ASSERT_EQ(triple.stages.size(), 1u);
+  EXPECT_EQ(triple.stages[0].casters, std::vector<size_t>{3});  // every caster but the three panes
+  EXPECT_TRUE(triple.stages[0].source);
+  EXPECT_EQ(overlapping_lights(panes, 4, 2).size(), 1u);
+  EXPECT_TRUE(overlapping_lights(panes, 4, 1).empty());
+  // A pane beside the others (its light volume meets none) joins no set.
+  const std::vector<glm::dvec3> aside{{2.5, 2.0, 0.5}, {3.5, 2.0, 0.5}, {3.5, 2.0, -0.5}, {2.5, 2.0, -0.5}};
+  panes.push_back(
+      glass_light(5, 4, 0, light, {0, 1, 0, -2.0}, aside, {}, 0.9, glm::dvec3(1.0), nullptr, 50.0, "aside"));
+  EXPECT_EQ(overlapping_lights(panes, 5, 8).size(), 2u);
+}
+
+}  // namespace
+}  // namespace onyx

@@ -436,6 +436,14 @@ void add_filtering(const Scene& scene, const RenderSettings& settings, const std
     }
 }
 
+// Where the light passes several transmitting faces, a light through all of them with the product
+// of their filters (overlapping_lights, up to light_volumes.overlaps faces; with shadows.filtered).
+void add_overlaps(const RenderSettings& settings, size_t casters, std::vector<VirtualLight>& lights) {
+  if (!settings.filtered_shadows) return;
+  std::vector<VirtualLight> more = overlapping_lights(lights, casters, settings.overlaps);
+  lights.insert(lights.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+}
+
 // The light accumulation with shadow volumes (chapter 4, section 6.1.1); the blended meshes cast
 // filtered shadows (add_filtering).
 ShadowResult draw_shadowed(Context& ctx, const Scene& scene, const RenderSettings& settings, const glm::mat4& view,
@@ -453,6 +461,7 @@ ShadowResult draw_shadowed(Context& ctx, const Scene& scene, const RenderSetting
   for (size_t l = 0; l < ss.lights.size(); ++l)
     add_filtering(scene, settings, filtering, ss.lights[l], l, ss.casters.size(), ss.casters.size() - filtering.size(),
                   extrusion, ss.virtual_lights);
+  add_overlaps(settings, ss.casters.size(), ss.virtual_lights);
   ss.draw_ambient = [&](Context& c) { draw_ambient_pass(c, scene, view, lights, 0, items, r, -1, indirect_of(fs)); };
   ss.draw_lit = [&](Context& c, int light, bool keep) {
     draw_lights_pass(c, scene, view, lights, 0, items, -1, light, keep);
@@ -868,6 +877,7 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       add_filtering(scene, settings, filtering, sl[l], l, casters.size(), casters.size() - filtering.size(), extrusion,
                     virtual_lights);
     }
+    add_overlaps(settings, casters.size(), virtual_lights);
   }
   const std::vector<Bounds> receivers = receiver_bounds(scene);
   ShadowVolumeCache frame_cache;  // one build per caster and light, every level reuses it

@@ -388,6 +388,11 @@ std::vector<SettingGroup> make_table() {
            field<&S::clip_levels>("light_volumes.clip_levels", IntRange<>{1, 2},
                                   "2: a twice-reflected light's volume is the intersection of both faces' volumes; 1: "
                                   "the last face's alone (cheaper, too much light)"),
+           field<&S::overlaps>("light_volumes.overlaps", IntRange<>{1, 16},
+                               "where the light passes several glass faces or blended panes of different meshes, "
+                               "a light through all of them (the intersection of their light volumes) with the "
+                               "product of their filters, for up to this many (with shadows.filtered); a region "
+                               "behind more stays dark; 1: none (each face's light is shadowed by the others)"),
        }},
       {"Illumination (chapter 6)",
        kReadByScenes,

@@ -124,6 +124,9 @@ struct RenderSettings {
   bool filtered_shadows = true;
   int specular_bounces = 1;  // shadows.specular_bounces: mirror bounces the light takes, 0..2
   int clip_levels = 2;       // light_volumes.clip_levels: a two-bounce light volume's faces intersected
+  // light_volumes.overlaps: the most transmitting faces (of different meshes) one light passes
+  // through that get a light of their own, the product of their filters (overlapping_lights)
+  int overlaps = 8;
   // ---- illumination (chapter 6), scenes only ----
   SpecularModel lighting_model = SpecularModel::Blinn;  // lighting.model
   PerPixelLighting per_pixel = PerPixelLighting::Auto;  // lighting.per_pixel
