@@ -13,6 +13,24 @@ glm::dvec3 blend_filter(const SceneMaterial& m) {
   return (1.0 - c.a) + c.a * glm::dvec3(c);
 }
 
+Texture blend_filter_texture(const SceneMaterial& m, const Texture& base) {
+  const glm::dvec4 f = glm::clamp(glm::dvec4(m.base_color), glm::dvec4(0.0), glm::dvec4(1.0));
+  Texture out;
+  out.width = base.width;
+  out.height = base.height;
+  out.texels.reserve(base.texels.size());
+  for (const uint32_t t : base.texels) {
+    const double a = f.a * static_cast<double>(t >> 24) / 255.0;
+    uint32_t texel = 0xFF000000u;
+    for (int c = 0; c < 3; ++c) {
+      const double v = (1.0 - a) + a * f[c] * static_cast<double>((t >> (8 * c)) & 0xFFu) / 255.0;
+      texel |= static_cast<uint32_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)) << (8 * c);
+    }
+    out.texels.push_back(texel);
+  }
+  return out;
+}
+
 Material material_of(const SceneMaterial& m, bool ambient_pass) {
   Material out;
   const glm::vec4 base = m.base_color;

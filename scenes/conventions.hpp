@@ -55,6 +55,12 @@ Material material_of(const SceneMaterial& m, bool ambient_pass);
 // pane and is filtered by its base colour (the material's factors, clamped to [0, 1]):
 // (1 - alpha) + alpha x base colour, per channel. Over a white ground a pane shows this colour.
 glm::dvec3 blend_filter(const SceneMaterial& m);
+// The same texel by texel for a textured BLEND material: alpha = the alpha factor x the texel's
+// alpha, base colour = the factor x the texel's colour (factors clamped to [0, 1]); each channel of
+// (1 - alpha) + alpha x base colour rounded to the nearest of 0..255, alpha 255. The frame's light
+// volume projects it from the light and the reference samples it where a shadow ray meets the
+// pane, so both filter by the same texels.
+Texture blend_filter_texture(const SceneMaterial& m, const Texture& base);
 
 // The projection and the view (modelview) of a scene's first camera for a width x height image,
 // or of framing_camera when it has none, in the float arithmetic the Context's own

@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "pipeline/api.hpp"
+#include "scenes/conventions.hpp"
 
 namespace onyx {
 
@@ -308,6 +309,14 @@ void finalize(Scene& scene) {
         m.faces.clear();
       }
     }
+  }
+  scene.filter_textures.assign(scene.materials.size(), Texture{});
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    const SceneMaterial& sm = scene.materials[i];
+    if (sm.alpha_mode == AlphaMode::Blend && sm.base_color_texture >= 0 &&
+        static_cast<size_t>(sm.base_color_texture) < scene.textures.size() &&
+        usable(scene.textures[static_cast<size_t>(sm.base_color_texture)]))
+      scene.filter_textures[i] = blend_filter_texture(sm, scene.textures[static_cast<size_t>(sm.base_color_texture)]);
   }
 }
 

@@ -220,6 +220,10 @@ struct Scene {
   std::vector<SceneLight> lights;
   std::vector<SceneCamera> cameras;
   std::vector<Texture> textures;  // RGBA8, row 0 at the bottom; indexed like glTF's textures
+  // Per material (finalize): an alphaMode BLEND material's base-colour texture as the light it
+  // passes, texel by texel (blend_filter_texture, scenes/conventions.hpp); empty (0 x 0) for the
+  // others. The frame's filtered shadows project it from the light; the reference samples it.
+  std::vector<Texture> filter_textures;
   // What the file has that is not drawn as the file means it (skins, morph targets, animations,
   // nothing to draw), one sentence each, for the terminal and --stats.
   std::vector<std::string> warnings;
@@ -227,7 +231,7 @@ struct Scene {
 
 // build_topology, update_bounds, and build_planar_faces for every specular mesh and every blended
 // one that meets the rule (the faces of a blended mesh's filtered shadow; one that does not keeps
-// none).
+// none); the filter textures of the blended materials with a base-colour texture.
 void finalize(Scene& scene);
 
 }  // namespace onyx

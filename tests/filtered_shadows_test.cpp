@@ -228,5 +228,47 @@ TEST(FilteredShadows, TwoOverlappingPanesPassTheProductOfTheirFilters) {
   for (int c = 0; c < 3; ++c) EXPECT_LT(dark[c], 0.5 * product[c] * lit[c]) << "channel " << c;
 }
 
+// A textured BLEND pane (alpha 0.5, white factors) filters by its texels: a 1 x 2 texture, red in
+// row 0 (v = 0, the pane's +z edge) and blue in row 1, gives (1, 0.5, 0.5) of the light in the
+// shadow's +z part and (0.5, 0.5, 1) in its -z part (the floor's z is the pane's times 1.6), as
+// the reference gives them; with light_volumes.filter=off the factors' filter, white: no shadow.
+TEST(FilteredShadows, ATexturedPaneFiltersByItsTexels) {
+  SceneMaterial pane = red_blend();
+  pane.name = "two colours";
+  pane.base_color = {1.0f, 1.0f, 1.0f, 0.5f};
+  pane.base_color_texture = 0;
+  Scene with = floor_scene(&pane);
+  Texture tex;
+  tex.width = 1;
+  tex.height = 2;
+  tex.texels = {0xFF0000FFu, 0xFFFF0000u};  // RGBA8, byte 0 = R: red, then blue
+  with.textures.push_back(tex);
+  with.meshes[1].texcoords = {{0, 0, 0, 1}, {1, 0, 0, 1}, {1, 1, 0, 1}, {0, 1, 0, 1}};  // quad(): v grows towards -z
+  finalize(with);
+  ASSERT_EQ(with.filter_textures.size(), 2u);
+  ASSERT_EQ(with.filter_textures[1].texels, (std::vector<uint32_t>{0xFF8080FFu, 0xFFFF8080u}));
+  const Scene bare = floor_scene(nullptr);
+  const std::vector<glm::vec3> unshadowed = frame(bare, settings(true)), img = frame(with, settings(true)),
+                               ref = reference(with, settings(true));
+  const glm::vec3 red_part(1.9f, 0.0f, 0.9f), blue_part(1.9f, 0.0f, -0.9f);
+  for (const auto& [p, filter] :
+       {std::pair{red_part, glm::dvec3(1.0, 0.5, 0.5)}, std::pair{blue_part, glm::dvec3(0.5, 0.5, 1.0)}}) {
+    const glm::dvec3 lit = at(bare, unshadowed, p), got = at(with, img, p), want = at(with, ref, p);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(got[c], filter[c] * lit[c], kLsb2) << "z " << p.z << " channel " << c;
+      EXPECT_NEAR(got[c], want[c], 3.0 / 255.0) << "z " << p.z << " channel " << c;
+    }
+  }
+  EXPECT_GT(at(with, img, red_part).r - at(with, img, red_part).b, 0.25 * at(bare, unshadowed, red_part).r);
+  EXPECT_GT(at(with, img, blue_part).b - at(with, img, blue_part).r, 0.25 * at(bare, unshadowed, blue_part).b);
+  RenderSettings factors = settings(true);
+  factors.light_filter = false;
+  const std::vector<glm::vec3> plain = frame(with, factors);
+  for (const glm::vec3 p : {red_part, blue_part}) {
+    const glm::dvec3 lit = at(bare, unshadowed, p), got = at(with, plain, p);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], lit[c], kLsb2) << "z " << p.z << " channel " << c;
+  }
+}
+
 }  // namespace
 }  // namespace onyx

@@ -109,6 +109,8 @@ struct MeshData {
   // blend_filter, where it has planar faces (the frame's light volumes need them).
   glm::dvec3 filter{1.0};
   bool filter_faces = false;
+  // A textured blended mesh's filter texel by texel (Scene::filter_textures), in place of filter.
+  const Texture* filter_texture = nullptr;
 };
 
 struct FaceData {
@@ -432,8 +434,10 @@ struct ReferenceTracer::Impl {
   // light): 1 where nothing is in the way, 0 behind an opaque surface; a glass mesh passes its
   // transmittance (times its texture, as light_volumes.filter, and with reference.blend_shadows
   // its tint) once, where the ray enters it; a blended mesh passes all (shadows.filtered=off) or,
-  // with reference.blend_shadows, (1 - alpha) + alpha x base colour (the material's factors, its
-  // texture left out, as the frame's light volumes do) once, where the ray first meets it.
+  // with reference.blend_shadows, (1 - alpha) + alpha x base colour once, where the ray first meets
+  // it: a textured one its filter texture's texel there (Scene::filter_textures, the texels'
+  // alpha and colour times the factors, as the frame's light volume projects it), an untextured
+  // one the factors'.
   glm::dvec3 transmission(const glm::dvec3& from, const Exclude& start, const glm::dvec3& target, bool directional,
                           ReferenceRayCounts& counts) const {
     ReferenceRay ray;
@@ -464,7 +468,15 @@ struct ReferenceTracer::Impl {
       if (md.blended) {
         if (model.blend_shadows && md.filter_faces && !has_entered(h.mesh)) {
           if (n_entered < entered.size()) entered[n_entered++] = h.mesh;
-          pass *= md.filter;
+          if (md.filter_texture) {
+            // Clamped at the edges, as the frame's light volume projects it (glass_light's filter).
+            TextureState clamp;
+            clamp.wrap_s = clamp.wrap_t = TexWrap::Clamp;
+            const std::array<float, 4> f = sample(*md.filter_texture, clamp, sp.uv.x, sp.uv.y);
+            pass *= glm::dvec3(f[0], f[1], f[2]);
+          } else {
+            pass *= md.filter;
+          }
         }
       } else if (!sp.back && !has_entered(h.mesh)) {  // entering a glass mesh the ray has not yet
         if (n_entered < entered.size()) entered[n_entered++] = h.mesh;
@@ -638,6 +650,9 @@ void ReferenceTracer::Impl::build(const Scene& input, const RenderSettings& fram
     if (md.blended) {
       md.filter = blend_filter(*sm);
       md.filter_faces = !m.faces.empty();
+      const size_t mi = static_cast<size_t>(m.material);
+      if (md.texture && mi < scene.filter_textures.size() && !scene.filter_textures[mi].texels.empty())
+        md.filter_texture = &scene.filter_textures[mi];
     }
     const unsigned mesh_id = static_cast<unsigned>(meshes.size());
     if (sm && sm->is_specular() && !md.blended) {

@@ -16,7 +16,7 @@
 //   soft_shadows.radius sampled with soft_shadows.samples > 1), glass passing its transmittance
 //   (times its texture and, with reference.blend_shadows, its tint), an alphaMode BLEND mesh none
 //   or, with reference.blend_shadows (the frame's shadows.filtered), (1 - alpha) + alpha x base
-//   colour;
+//   colour (a textured one texel by texel: Scene::filter_textures);
 //   one bounce of each light off every mirror and partially specular face (the exact virtual
 //   light, clipped by the face's outline);
 // - mirrors and partially specular faces (front side): Whitted reflection, w x reflected +

@@ -406,12 +406,22 @@ VirtualLight through_light(const Scene& scene, const RenderSettings& settings, c
   std::vector<glm::dvec3> outline;
   for (const glm::vec3& p : world_outline(mesh, pf)) outline.emplace_back(p);
   const SceneMaterial& sm = *material_ptr(scene, mesh);
-  if (sm.alpha_mode == AlphaMode::Blend)
-    return glass_light(casters, own, source, light, plane, outline, {}, 1.0, blend_filter(sm), nullptr, extrusion,
-                       name);
   std::vector<glm::dvec2> uv;
   if (!mesh.texcoords.empty())
     for (uint32_t vi : pf.outline) uv.emplace_back(mesh.texcoords[vi].x, mesh.texcoords[vi].y);
+  if (sm.alpha_mode == AlphaMode::Blend) {
+    // A textured pane filters by its texels' (1 - alpha) + alpha x colour (blend_filter_texture,
+    // built by finalize), projected from the light as glass's texture is (figure 4.14).
+    const size_t mi = static_cast<size_t>(mesh.material);
+    const Texture* filter = settings.light_filter && !uv.empty() && mi < scene.filter_textures.size() &&
+                                    !scene.filter_textures[mi].texels.empty()
+                                ? &scene.filter_textures[mi]
+                                : nullptr;
+    VirtualLight vl = glass_light(casters, own, source, light, plane, outline, uv, 1.0,
+                                  filter ? glm::dvec3(1.0) : blend_filter(sm), filter, extrusion, name);
+    if (filter && !vl.filter) vl.color = blend_filter(sm);  // a face the texture cannot be projected on
+    return vl;
+  }
   const Texture* filter = settings.light_filter && sm.base_color_texture >= 0 && !uv.empty()
                               ? &scene.textures[static_cast<size_t>(sm.base_color_texture)]
                               : nullptr;

@@ -376,7 +376,8 @@ std::vector<SettingGroup> make_table() {
                "casts no shadow"),
            field<&S::light_filter>("light_volumes.filter", OnOff{},
                                    "a textured glass filters the light through it by its texture projected from the "
-                                   "light (figure 4.14)"),
+                                   "light (figure 4.14), a textured blended pane by its texels' (1 - alpha) + alpha x "
+                                   "colour; off: by the material's factors"),
            also_reference(field<&S::filtered_shadows>(
                "shadows.filtered", OnOff{},
                "alphaMode BLEND meshes made of planar faces cast shadows that their light volumes fill with the "
