@@ -26,6 +26,7 @@ void ShadowResult::add(const ShadowResult& o) {
   prisms_skipped += o.prisms_skipped;
   volumes_jittered += o.volumes_jittered;
   generations += o.generations;
+  light_volumes_culled += o.light_volumes_culled;
 }
 
 uint32_t shadow_zero(int bits) { return bits <= 0 ? 0u : static_cast<uint32_t>((3ull << bits) / 4); }
@@ -945,10 +946,47 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
         }
       }
     }
+    const bool lighting_was = ctx.lighting().enabled;  // a culled light gives it back (below)
     begin_counting(name);
     std::vector<const std::vector<glm::vec3>*> lv;
     for (const auto& v : vl.light_volumes) lv.push_back(&v);
     count(lv, true, true, CompareFunc::Less, "light volume " + vl.name);
+    const uint32_t lit = r.shad_zero - static_cast<uint32_t>(vl.light_volumes.size());
+    if (opt.cull_light_volumes) {
+      // Does any pixel of the area hold a visible point inside the light volumes? Only there
+      // could the light be added (its shadows only raise the count). Every such pixel is covered by
+      // the first volume's faces (the view ray leaves it behind the point, on the kept side of a
+      // level's clip plane), so they are drawn with Z off, counting where the stencil holds the
+      // lit value: the occlusion counter's "something was drawn".
+      bool any = false;
+      {
+        PassScope pass(ctx, PassKind::ShadowVolume, "light volume query " + vl.name);
+        ctx.stencil_func(CompareFunc::Equal, lit, 0xFFFFu);
+        ctx.stencil_op(StencilOp::Keep, StencilOp::Keep, StencilOp::Keep);
+        ctx.depth_function(0, CompareFunc::Always);
+        ctx.cull_face(CullMode::None);
+        const int q = ctx.begin_query();
+        draw_list(ctx, vl.light_volumes[0]);
+        ctx.end_query();
+        any = ctx.query_result(q) > 0;
+      }
+      if (!any) {
+        // The state a lit pass would have left: colour writes, the lighting, all stencil bits.
+        ++r.light_volumes_culled;
+        ctx.lighting_enable(lighting_was);
+        ctx.cull_face(CullMode::Back);
+        ctx.color_mask(true, true, true, true);
+        ctx.stencil_write_mask(0xFFFFu);
+        if (area) {
+          PassScope pass(ctx, PassKind::Clear, "shadow values to 0");
+          ctx.stencil(CompareFunc::GEqual, r.shad_min, ThesisStencilPass::Replace, 0);
+          ctx.apply_stencil();
+        }
+        continue;
+      }
+      if (area) ctx.stencil_func(CompareFunc::Equal, r.shad_min, r.shad_min);
+      else ctx.stencil_func(CompareFunc::Always, 0, 0xFFFFu);
+    }
     std::vector<const std::vector<glm::vec3>*> lists;
     std::vector<const ShadowVolume*> all = own;
     for (const ShadowVolume& v : moved) all.push_back(&v);
@@ -980,7 +1018,7 @@ ShadowResult render_shadowed(Context& ctx, const ShadowScene& scene, const Shado
       ctx.texture_enable(true);
       ++r.filtered;
     }
-    light_where(r.shad_zero - static_cast<uint32_t>(vl.light_volumes.size()), li, name, vl.filter != nullptr);
+    light_where(lit, li, name, vl.filter != nullptr);
     if (vl.filter) {
       for (int k = 0; k < 4; ++k) ctx.texgen(k, TexGenMode::Off, glm::vec4(k == 0, k == 1, k == 2, k == 3));
       ctx.texture_enable(false);

@@ -291,6 +291,11 @@ struct ShadowOptions {
   bool level_area = false;
   // How the volumes of a jittered light (ShadowLight::jitter) follow it (soft_shadows.jitter).
   SoftShadowJitter jitter = SoftShadowJitter::Exact;
+  // After a virtual light's light volumes are counted, an occlusion query (one pass and a sync)
+  // asks whether any pixel of the area lies inside them; where none does, its shadows and its lit
+  // pass are left out (the image is the same). The scene renderer asks it inside specular images,
+  // where most virtual lights light nothing the image shows.
+  bool cull_light_volumes = false;
 };
 
 struct ShadowResult {
@@ -306,6 +311,7 @@ struct ShadowResult {
   int64_t prisms_skipped = 0;        // every-face prisms with no receiver behind them (built volumes)
   int64_t volumes_jittered = 0;      // stored volumes moved by a jitter approximation (not rebuilt)
   int64_t generations = 0;           // shadow generations: a real light's volumes counted for one image (section 7.2)
+  int64_t light_volumes_culled = 0;  // virtual lights whose light volumes held no pixel (cull_light_volumes)
   // Another frame part's counts added to these (the levels of a specular frame).
   void add(const ShadowResult& o);
   uint32_t shad_zero = 0, shad_min = 0;

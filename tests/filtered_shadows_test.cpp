@@ -270,5 +270,59 @@ TEST(FilteredShadows, ATexturedPaneFiltersByItsTexels) {
   }
 }
 
+// The red pane's shadow seen in a mirror (a specular image, level 1): a mirror in z = -3 facing
+// +z, from y = 2.5 to 3.5 (its reflected light reaches the floor only beyond z = 2, away from the
+// shadow); the camera at (1.9, 6.5, 2) sees the floor point (1.9, 0, 0.8), in the pane's shadow,
+// at the mirror image of it, (1.9, 0, -6.8), its reflected ray passing beside the pane. There the
+// light through the pane is red as the reference gives it; with shadows.filtered=off the pane
+// casts nothing in the image (the old frame), as the reference's off does.
+Scene mirror_scene(bool pane_too) {
+  const SceneMaterial red = red_blend();
+  Scene s = floor_scene(pane_too ? &red : nullptr);
+  SceneMaterial mm;
+  mm.name = "mirror";
+  mm.base_color = {0.9f, 0.9f, 0.9f, 1.0f};
+  mm.metallic = 1.0f;
+  mm.roughness = 0.0f;
+  mm.specular = SpecularKind::Mirror;
+  mm.specular_given = true;
+  mm.reflectance = 1.0f;
+  s.materials.push_back(mm);
+  SceneMesh m;
+  m.name = "mirror";
+  m.source = "mirror";
+  m.positions = {{-2.0f, 2.5f, -3.0f}, {4.0f, 2.5f, -3.0f}, {4.0f, 3.5f, -3.0f}, {-2.0f, 3.5f, -3.0f}};
+  m.normals.assign(4, glm::vec3(0.0f, 0.0f, 1.0f));
+  m.indices = {0, 1, 2, 0, 2, 3};
+  m.material = static_cast<int>(s.materials.size()) - 1;
+  s.meshes.push_back(m);
+  s.cameras[0].world =
+      glm::inverse(glm::lookAt(glm::vec3(1.9f, 6.5f, 2.0f), glm::vec3(1.9f, 2.8f, -3.0f), glm::vec3(0, 1, 0)));
+  finalize(s);
+  return s;
+}
+
+TEST(FilteredShadows, APanesShadowSeenInAMirrorIsFiltered) {
+  const Scene with = mirror_scene(true), bare = mirror_scene(false);
+  const glm::vec3 seen(1.9f, 0.0f, -6.8f);  // (1.9, 0, 0.8) in the mirror
+  const glm::dvec3 lit = at(bare, frame(bare, settings(true)), seen);
+  ASSERT_GT(lit.g, 0.1);
+  ASSERT_LT(lit.r, 0.95);
+  const glm::dvec3 got = at(with, frame(with, settings(true)), seen),
+                   want = at(with, reference(with, settings(true)), seen);
+  const glm::dvec3 filter = blend_filter(with.materials[1]);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(got[c], want[c], 3.0 / 255.0) << "channel " << c;
+    EXPECT_NEAR(got[c], filter[c] * lit[c], 3.0 / 255.0) << "channel " << c;
+  }
+  EXPECT_GT(got.r - got.g, 0.4 * lit.g);
+  const glm::dvec3 off = at(with, frame(with, settings(false)), seen);
+  const glm::dvec3 off_ref = at(with, reference(with, settings(false)), seen);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(off[c], at(bare, frame(bare, settings(false)), seen)[c], 1.0 / 255.0) << "channel " << c;
+    EXPECT_NEAR(off[c], off_ref[c], 3.0 / 255.0) << "channel " << c;
+  }
+}
+
 }  // namespace
 }  // namespace onyx

@@ -80,6 +80,7 @@ nlohmann::json scene_stats_json(const std::string& name, const SceneRenderResult
     sh["complexity"] = sr.shadows.complexity;
     sh["volumes_reclassified"] = sr.shadows.volumes_reclassified;
     sh["light_volumes"] = sr.shadows.light_volumes;
+    sh["light_volumes_culled"] = sr.shadows.light_volumes_culled;
     sh["prisms_skipped"] = sr.shadows.prisms_skipped;
     sh["shad_zero"] = sr.shadows.shad_zero;
     sh["shad_min"] = sr.shadows.shad_min;

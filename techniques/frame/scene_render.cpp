@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <iterator>
 #include <map>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -483,6 +484,28 @@ ShadowResult draw_shadowed(Context& ctx, const Scene& scene, const RenderSetting
   return res;
 }
 
+// Whether every vertex of a convex volume lies outside the pyramid a mirror's level shows: from
+// its eye through the face's outline, beyond the face (one separating plane of the pyramid; a
+// volume that only the pyramid's edges would separate is kept).
+bool outside_view(const std::vector<glm::vec3>& volume, const glm::dvec3& eye, const SpecularFace& f) {
+  std::vector<glm::dvec4> planes{f.plane};  // the kept side of the face, where the level draws
+  glm::dvec3 centre(0.0);
+  for (const glm::dvec3& p : f.outline) centre += p / static_cast<double>(f.outline.size());
+  for (size_t i = 0; i < f.outline.size(); ++i) {
+    const glm::dvec3 a = f.outline[i], b = f.outline[(i + 1) % f.outline.size()];
+    glm::dvec3 n = glm::cross(a - eye, b - eye);
+    if (!(glm::length(n) > 0.0)) return false;
+    n = glm::normalize(n);
+    if (glm::dot(n, centre - eye) < 0.0) n = -n;
+    planes.emplace_back(n, -glm::dot(n, eye));
+  }
+  for (const glm::dvec4& p : planes)
+    if (std::all_of(volume.begin(), volume.end(),
+                    [&](const glm::vec3& x) { return glm::dot(glm::dvec3(p), glm::dvec3(x)) + p.w < -1e-6; }))
+      return true;
+  return false;
+}
+
 // z-fail needs the far end of every volume drawn: the projection's far plane moved to infinity
 // (GL's infinite perspective: the same near plane, P[2][2] = -1, P[3][2] = -2 near).
 void infinite_far_plane(Context& ctx) {
@@ -889,6 +912,13 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
     }
     add_overlaps(settings, casters.size(), virtual_lights);
   }
+  // The lights through glass and blended panes (section 4.3's light volumes for refraction,
+  // figure 4.14), which every level draws with shadows.filtered (the mirrors' only the primary).
+  const bool through_in_levels = settings.filtered_shadows;
+  std::vector<VirtualLight> through_lights;
+  if (through_in_levels)
+    std::copy_if(virtual_lights.begin(), virtual_lights.end(), std::back_inserter(through_lights),
+                 [](const VirtualLight& vl) { return vl.through; });
   const std::vector<Bounds> receivers = receiver_bounds(scene);
   ShadowVolumeCache frame_cache;  // one build per caster and light, every level reuses it
   ShadowVolumeCache& cache = fs.cache ? *fs.cache : frame_cache;
@@ -901,27 +931,52 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
     if (shadowed) {
       ShadowScene sh;
       sh.casters = casters;
-      // A level seen through glass: the glass it is seen through casts no shadow in it (its light
-      // volume, which gives the light back behind it, is the primary image's only, so without this
-      // everything behind a pane would lie in the pane's shadow). An empty caster in its place
-      // keeps the others' indices (the volume cache's keys); its version marks it apart.
+      // A level seen through glass: the glass it is seen through casts no shadow in it (without
+      // its light volume everything behind the pane would lie in its shadow). An empty caster in
+      // its place keeps the others' indices (the volume cache's keys); its version marks it apart.
       auto uncast = [&](const SceneMesh* m) {
         const auto it = std::find(caster_mesh.begin(), caster_mesh.end(), m);
         if (it == caster_mesh.end()) return;
         ShadowCaster& gc = sh.casters[static_cast<size_t>(it - caster_mesh.begin())];
         gc = ShadowCaster{gc.name, {}, {}, {}, {}, false, ~uint64_t{0}};
       };
-      if (v.face >= 0 && ss.faces[static_cast<size_t>(v.face)].kind == SpecularFaceKind::Refractive)
-        uncast(face_of[static_cast<size_t>(v.face)].first);
-      // The same for the blended meshes' filtered shadows inside every specular image: without
-      // their light volumes they would be black there.
-      if (v.level > 0)
+      const SceneMesh* seen_through =
+          v.face >= 0 && ss.faces[static_cast<size_t>(v.face)].kind == SpecularFaceKind::Refractive
+              ? face_of[static_cast<size_t>(v.face)].first
+              : nullptr;
+      // With shadows.filtered the lights through glass and blended panes (their light volumes) are
+      // drawn in every level, so the panes and glass cast their shadows there as in the primary
+      // image (as the reference's shadow rays see them). A thin pane a level is seen through too:
+      // what lies behind it gets the light through it. A closed glass mesh keeps the rule above in
+      // the level seen through it, and its lights are left out there: its own faces, seen from
+      // inside and lit on their back by the two-sided lighting, lie on its volume's caps (a tie
+      // in depth: speckles). Without (shadows.filtered=off, the old images), the blended meshes
+      // cast no shadow inside any specular image either (they would be black there).
+      const bool own_rule = seen_through && (!through_in_levels || seen_through->closed_manifold);
+      if (own_rule) uncast(seen_through);
+      if (!through_in_levels && v.level > 0)
         for (const SceneMesh* m : filtering) uncast(m);
       sh.lights = shadow_lights(scene, lights, fs);
       sh.view = v.view;
       // Light from mirrors in the primary image only: inside a specular image every virtual light
       // would cost its passes again for light that is a few percent of the image's own.
-      if (v.level == 0) sh.virtual_lights = virtual_lights;
+      if (v.level == 0) {
+        sh.virtual_lights = virtual_lights;
+      } else if (through_in_levels) {
+        // Section 3.5's viewpoint culling for the light volumes: a mirror's level shows only the
+        // pyramid from its eye through the face, beyond the face; a light volume wholly outside it
+        // lights nothing there. (The occlusion query of cull_light_volumes takes the rest.)
+        const SpecularFace& f = ss.faces[static_cast<size_t>(v.face)];
+        const size_t own = own_rule
+                               ? static_cast<size_t>(std::find(caster_mesh.begin(), caster_mesh.end(), seen_through) -
+                                                     caster_mesh.begin())
+                               : casters.size();
+        for (const VirtualLight& vl : through_lights) {
+          if (std::find(vl.own_casters.begin(), vl.own_casters.end(), own) != vl.own_casters.end()) continue;
+          if (f.kind == SpecularFaceKind::Refractive || !outside_view(vl.light_volumes[0], v.eye(), f))
+            sh.virtual_lights.push_back(vl);
+        }
+      }
       sh.receivers = receivers;
       sh.draw_ambient = [&](Context& cc) {
         draw_ambient_pass(cc, scene, v.view, lights, 0, items, counts, v.face, indirect_of(fs));
@@ -933,6 +988,8 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
       so.extrusion = extrusion;
       so.level_area = true;
       if (v.level > 0) so.method = ShadowMethod::ZFail;  // the level's clip plane cuts z-pass's count
+      // A specular image shows a little of the scene: most lights through glass light none of it.
+      so.cull_light_volumes = v.level > 0;
       r.shadows.add(render_shadowed(c, sh, so, &cache));
       one_pass_lighting(c, lights, 0, indirect_of(fs));
     } else {
