@@ -187,5 +187,142 @@ TEST(FilteredShadows, TheReferenceAgreesInTheShadow) {
   }
 }
 
+// Two overlapping panes (light_volumes.overlaps): a red one (alpha 0.5) at height 1.5 and a blue
+// one (alpha 0.5) at height 1.0 whose shadow lies inside the red one's around x = 1.9: there the
+// light passes both, (1, 0.5, 0.5) x (0.5, 0.5, 1) = (0.5, 0.25, 0.5) of it, as the reference gives
+// it; where it passes the red pane alone, (1, 0.5, 0.5). The blue pane's shadow on the floor is
+// x in [0.67, 2.27], |z| < 0.8; the camera sees the pane over x in [0, 1.4], |z| < 0.7.
+Scene two_pane_scene() {
+  const SceneMaterial red = red_blend();
+  Scene s = floor_scene(&red);
+  SceneMaterial blue = red;
+  blue.name = "blue tint";
+  blue.base_color = {0.0f, 0.0f, 1.0f, 0.5f};
+  s.materials.push_back(blue);
+  s.meshes.push_back(quad("blue pane", glm::vec3(0.6f, 1.0f, 0.0f), 0.6f, true, 2));
+  finalize(s);
+  return s;
+}
+
+TEST(FilteredShadows, TwoOverlappingPanesPassTheProductOfTheirFilters) {
+  const Scene bare = floor_scene(nullptr), with = two_pane_scene();
+  const std::vector<glm::vec3> unshadowed = frame(bare, settings(true));
+  const glm::dvec3 product = blend_filter(with.materials[1]) * blend_filter(with.materials[2]);
+  ASSERT_EQ(product, glm::dvec3(0.5, 0.25, 0.5));
+  const std::vector<glm::vec3> img = frame(with, settings(true)), ref = reference(with, settings(true));
+  for (const glm::vec3 p : {kShadowed, glm::vec3(2.1f, 0.0f, 0.4f), glm::vec3(1.6f, 0.0f, -0.3f)}) {
+    const glm::dvec3 lit = at(bare, unshadowed, p), got = at(with, img, p), want = at(with, ref, p);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(got[c], product[c] * lit[c], kLsb2) << "x " << p.x << " z " << p.z << " channel " << c;
+      EXPECT_NEAR(got[c], want[c], 3.0 / 255.0) << "x " << p.x << " z " << p.z << " channel " << c;
+    }
+  }
+  // Behind the red pane alone (|z| > 0.8): its filter only.
+  const glm::vec3 red_only(1.9f, 0.0f, 1.05f);
+  const glm::dvec3 lit_red = at(bare, unshadowed, red_only), got = at(with, img, red_only);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], blend_filter(with.materials[1])[c] * lit_red[c], kLsb2);
+  // Without the light through both, each pane's light is shadowed by the other pane: dark there.
+  RenderSettings single = settings(true);
+  single.overlaps = 1;
+  const glm::dvec3 lit = at(bare, unshadowed, kShadowed), dark = at(with, frame(with, single), kShadowed);
+  for (int c = 0; c < 3; ++c) EXPECT_LT(dark[c], 0.5 * product[c] * lit[c]) << "channel " << c;
+}
+
+// A textured BLEND pane (alpha 0.5, white factors) filters by its texels: a 1 x 2 texture, red in
+// row 0 (v = 0, the pane's +z edge) and blue in row 1, gives (1, 0.5, 0.5) of the light in the
+// shadow's +z part and (0.5, 0.5, 1) in its -z part (the floor's z is the pane's times 1.6), as
+// the reference gives them; with light_volumes.filter=off the factors' filter, white: no shadow.
+TEST(FilteredShadows, ATexturedPaneFiltersByItsTexels) {
+  SceneMaterial pane = red_blend();
+  pane.name = "two colours";
+  pane.base_color = {1.0f, 1.0f, 1.0f, 0.5f};
+  pane.base_color_texture = 0;
+  Scene with = floor_scene(&pane);
+  Texture tex;
+  tex.width = 1;
+  tex.height = 2;
+  tex.texels = {0xFF0000FFu, 0xFFFF0000u};  // RGBA8, byte 0 = R: red, then blue
+  with.textures.push_back(tex);
+  with.meshes[1].texcoords = {{0, 0, 0, 1}, {1, 0, 0, 1}, {1, 1, 0, 1}, {0, 1, 0, 1}};  // quad(): v grows towards -z
+  finalize(with);
+  ASSERT_EQ(with.filter_textures.size(), 2u);
+  ASSERT_EQ(with.filter_textures[1].texels, (std::vector<uint32_t>{0xFF8080FFu, 0xFFFF8080u}));
+  const Scene bare = floor_scene(nullptr);
+  const std::vector<glm::vec3> unshadowed = frame(bare, settings(true)), img = frame(with, settings(true)),
+                               ref = reference(with, settings(true));
+  const glm::vec3 red_part(1.9f, 0.0f, 0.9f), blue_part(1.9f, 0.0f, -0.9f);
+  for (const auto& [p, filter] :
+       {std::pair{red_part, glm::dvec3(1.0, 0.5, 0.5)}, std::pair{blue_part, glm::dvec3(0.5, 0.5, 1.0)}}) {
+    const glm::dvec3 lit = at(bare, unshadowed, p), got = at(with, img, p), want = at(with, ref, p);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(got[c], filter[c] * lit[c], kLsb2) << "z " << p.z << " channel " << c;
+      EXPECT_NEAR(got[c], want[c], 3.0 / 255.0) << "z " << p.z << " channel " << c;
+    }
+  }
+  EXPECT_GT(at(with, img, red_part).r - at(with, img, red_part).b, 0.25 * at(bare, unshadowed, red_part).r);
+  EXPECT_GT(at(with, img, blue_part).b - at(with, img, blue_part).r, 0.25 * at(bare, unshadowed, blue_part).b);
+  RenderSettings factors = settings(true);
+  factors.light_filter = false;
+  const std::vector<glm::vec3> plain = frame(with, factors);
+  for (const glm::vec3 p : {red_part, blue_part}) {
+    const glm::dvec3 lit = at(bare, unshadowed, p), got = at(with, plain, p);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], lit[c], kLsb2) << "z " << p.z << " channel " << c;
+  }
+}
+
+// The red pane's shadow seen in a mirror (a specular image, level 1): a mirror in z = -3 facing
+// +z, from y = 2.5 to 3.5 (its reflected light reaches the floor only beyond z = 2, away from the
+// shadow); the camera at (1.9, 6.5, 2) sees the floor point (1.9, 0, 0.8), in the pane's shadow,
+// at the mirror image of it, (1.9, 0, -6.8), its reflected ray passing beside the pane. There the
+// light through the pane is red as the reference gives it; with shadows.filtered=off the pane
+// casts nothing in the image (the old frame), as the reference's off does.
+Scene mirror_scene(bool pane_too) {
+  const SceneMaterial red = red_blend();
+  Scene s = floor_scene(pane_too ? &red : nullptr);
+  SceneMaterial mm;
+  mm.name = "mirror";
+  mm.base_color = {0.9f, 0.9f, 0.9f, 1.0f};
+  mm.metallic = 1.0f;
+  mm.roughness = 0.0f;
+  mm.specular = SpecularKind::Mirror;
+  mm.specular_given = true;
+  mm.reflectance = 1.0f;
+  s.materials.push_back(mm);
+  SceneMesh m;
+  m.name = "mirror";
+  m.source = "mirror";
+  m.positions = {{-2.0f, 2.5f, -3.0f}, {4.0f, 2.5f, -3.0f}, {4.0f, 3.5f, -3.0f}, {-2.0f, 3.5f, -3.0f}};
+  m.normals.assign(4, glm::vec3(0.0f, 0.0f, 1.0f));
+  m.indices = {0, 1, 2, 0, 2, 3};
+  m.material = static_cast<int>(s.materials.size()) - 1;
+  s.meshes.push_back(m);
+  s.cameras[0].world =
+      glm::inverse(glm::lookAt(glm::vec3(1.9f, 6.5f, 2.0f), glm::vec3(1.9f, 2.8f, -3.0f), glm::vec3(0, 1, 0)));
+  finalize(s);
+  return s;
+}
+
+TEST(FilteredShadows, APanesShadowSeenInAMirrorIsFiltered) {
+  const Scene with = mirror_scene(true), bare = mirror_scene(false);
+  const glm::vec3 seen(1.9f, 0.0f, -6.8f);  // (1.9, 0, 0.8) in the mirror
+  const glm::dvec3 lit = at(bare, frame(bare, settings(true)), seen);
+  ASSERT_GT(lit.g, 0.1);
+  ASSERT_LT(lit.r, 0.95);
+  const glm::dvec3 got = at(with, frame(with, settings(true)), seen),
+                   want = at(with, reference(with, settings(true)), seen);
+  const glm::dvec3 filter = blend_filter(with.materials[1]);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(got[c], want[c], 3.0 / 255.0) << "channel " << c;
+    EXPECT_NEAR(got[c], filter[c] * lit[c], 3.0 / 255.0) << "channel " << c;
+  }
+  EXPECT_GT(got.r - got.g, 0.4 * lit.g);
+  const glm::dvec3 off = at(with, frame(with, settings(false)), seen);
+  const glm::dvec3 off_ref = at(with, reference(with, settings(false)), seen);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(off[c], at(bare, frame(bare, settings(false)), seen)[c], 1.0 / 255.0) << "channel " << c;
+    EXPECT_NEAR(off[c], off_ref[c], 3.0 / 255.0) << "channel " << c;
+  }
+}
+
 }  // namespace
 }  // namespace onyx

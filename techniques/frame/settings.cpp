@@ -384,7 +384,8 @@ std::vector<SettingGroup> make_table() {
                "casts no shadow"),
            field<&S::light_filter>("light_volumes.filter", OnOff{},
                                    "a textured glass filters the light through it by its texture projected from the "
-                                   "light (figure 4.14)"),
+                                   "light (figure 4.14), a textured blended pane by its texels' (1 - alpha) + alpha x "
+                                   "colour; off: by the material's factors"),
            also_reference(field<&S::filtered_shadows>(
                "shadows.filtered", OnOff{},
                "alphaMode BLEND meshes made of planar faces cast shadows that their light volumes fill with the "
@@ -396,6 +397,11 @@ std::vector<SettingGroup> make_table() {
            field<&S::clip_levels>("light_volumes.clip_levels", IntRange<>{1, 2},
                                   "2: a twice-reflected light's volume is the intersection of both faces' volumes; 1: "
                                   "the last face's alone (cheaper, too much light)"),
+           field<&S::overlaps>("light_volumes.overlaps", IntRange<>{1, 16},
+                               "where the light passes several glass faces or blended panes of different meshes, "
+                               "a light through all of them (the intersection of their light volumes) with the "
+                               "product of their filters, for up to this many (with shadows.filtered); a region "
+                               "behind more stays dark; 1: none (each face's light is shadowed by the others)"),
        }},
       {"Illumination (chapter 6)",
        kReadByScenes,
