@@ -670,6 +670,64 @@ VirtualLight second_bounce(const std::vector<ShadowCaster>& casters, const Virtu
   return vl;
 }
 
+std::vector<VirtualLight> mirror_through_panes(const VirtualLight& mirror,
+                                               const std::vector<const VirtualLight*>& panes,
+                                               const std::vector<ShadowCaster>& casters, double extrusion) {
+  std::vector<VirtualLight> out;
+  if (!mirror.active || mirror.through || mirror.planes.size() != 1 || mirror.stages.size() != 2) return out;
+  const glm::dvec4& mplane = mirror.planes[0];
+  const std::vector<glm::dvec3>& moutline = mirror.outlines[0];
+  // Do the outlines a and b overlap, seen from the point light l (b beyond a or before it)?
+  auto overlap = [&](const glm::dvec3& l, const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b) {
+    glm::dvec3 axis(0.0);
+    for (const glm::dvec3& p : a) axis += glm::normalize(p - l);
+    if (!(glm::length(axis) > 0.0)) return false;
+    axis = glm::normalize(axis);
+    const glm::dvec3 u =
+        glm::normalize(glm::cross(axis, std::abs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+    const glm::dvec3 v = glm::cross(axis, u);
+    const Polygon2 pa = project_outline(a, l, axis, u, v), pb = project_outline(b, l, axis, u, v);
+    const Polygon2 q = intersect(pa, pb);
+    return q.size() >= 3 && std::abs(signed_area(q)) > 1e-9 * std::abs(signed_area(pa));
+  };
+  const glm::dvec3 source = glm::dvec3(mirror.stages[1].position) / mirror.stages[1].position.w;
+  const glm::dvec3 virt = glm::dvec3(mirror.position) / mirror.position.w;
+  for (const VirtualLight* p : panes) {
+    if (!p->active || !p->through || p->source != mirror.source || p->own_casters.size() != 1 ||
+        p->outlines.size() != 1 || p->position.w == 0.0 || mirror.position.w == 0.0)
+      continue;
+    const std::vector<glm::dvec3>& o = p->outlines[0];
+    if (!std::all_of(o.begin(), o.end(), [&](const glm::dvec3& x) { return plane_distance(mplane, x) > 1e-9; }))
+      continue;
+    const size_t own = p->own_casters[0];
+    const std::string clipped_name = own < casters.size() ? casters[own].name + " (in front of a face)" : "";
+    glm::dvec3 color = p->color;
+    if (p->filter) color *= mean_colour(*p->filter);
+    for (int side = 0; side < 2; ++side) {  // 0: the pane after the bounce, 1: before it
+      if (side == 0 ? !overlap(virt, moutline, o) : !overlap(source, moutline, o)) continue;
+      VirtualLight vl = mirror;
+      vl.name = mirror.name + (side == 0 ? " then " : " after ") + p->name;
+      vl.weight *= p->weight;
+      vl.color *= color;
+      if (side == 0) {
+        vl.light_volumes.push_back(light_volume(mirror.position, o, extrusion));
+      } else {
+        // The pane's volume from the source, reflected: after the bounce, where the light that
+        // crossed the pane goes. A reflection turns the triangles inward: rewound.
+        std::vector<glm::vec3> lv = light_volume(p->position, o, extrusion);
+        for (glm::vec3& x : lv) x = glm::vec3(glm::dvec3(mirror.transform * glm::dvec4(glm::dvec3(x), 1.0)));
+        for (size_t i = 0; i + 2 < lv.size(); i += 3) std::swap(lv[i + 1], lv[i + 2]);
+        vl.light_volumes.push_back(std::move(lv));
+      }
+      LightStage& st = vl.stages[static_cast<size_t>(side)];  // mirror_light's {after, before}
+      std::erase(st.casters, own);
+      std::erase_if(st.clipped, [&](const ShadowCaster& c) { return c.name == clipped_name; });
+      out.push_back(std::move(vl));
+    }
+  }
+  return out;
+}
+
 bool eye_in_shadow(const ShadowCaster& c, const glm::dvec4& light, const glm::dvec3& eye) {
   // Section 4.1.2: the light-to-view segment against the caster's bounding box, then the caster,
   // then the distances: the hit must lie between the light and the eye.

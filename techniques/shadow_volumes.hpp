@@ -221,6 +221,19 @@ VirtualLight second_bounce(const std::vector<ShadowCaster>& casters, const Virtu
                            const std::vector<glm::dvec3>& outline, double weight, int clip_levels, double extrusion,
                            std::string name);
 
+// A mirror's light through a filtering pane (figure 4.14's light volumes on section 4.3's reflected
+// light): for `mirror` (a mirror_light) and each of `panes` (glass_lights of the same source, the
+// pane wholly in front of the mirror), the path that crosses the pane after the bounce (its light
+// volume from the virtual light) and the path that crosses it before (its light volume from the
+// source, reflected by the mirror), where that volume overlaps the mirror's. Each is the mirror's
+// light with the pane's volume as one more clip level, times the pane's colour (its texture by its
+// mean colour) and weight, its stage on that side of the bounce without the pane's caster. A path
+// that crosses the pane on both sides, or two panes, gets no light (the mirror light keeps the
+// panes as casters of both stages).
+std::vector<VirtualLight> mirror_through_panes(const VirtualLight& mirror,
+                                               const std::vector<const VirtualLight*>& panes,
+                                               const std::vector<ShadowCaster>& casters, double extrusion);
+
 // Light through a transparent face (section 4.3's light volumes for refraction, figure 4.14's
 // filtering): the light volume behind the face from the light itself (a thin slab displaces the
 // light by its thickness times 1 - 1/n, millimetres: the light is taken unrefracted), the light's

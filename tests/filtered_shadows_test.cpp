@@ -324,5 +324,68 @@ TEST(FilteredShadows, APanesShadowSeenInAMirrorIsFiltered) {
   }
 }
 
+// A mirror's light through a pane (mirror_through_panes): a light at (0, 3, 0), a mirror in x = 2
+// facing -x (y 0.5 .. 2.5, |z| < 1), whose light reaches the floor at x < 1.6, and the red pane at
+// height 1 over x in [0.1, 0.9]. The mirror's light that crosses the pane after the bounce falls on
+// x in [-1.85, -0.65], |z| < 0.6, beside the pane's own shadow (x in [0.15, 1.35]): there the floor
+// gets the direct light and the mirror's light times (1, 0.5, 0.5), as in the reference.
+Scene mirror_light_scene(bool pane_too) {
+  Scene s;
+  SceneMaterial white;
+  white.name = "white";
+  white.metallic = 0.0f;
+  white.roughness = 1.0f;
+  s.materials.push_back(white);
+  s.meshes.push_back(quad("floor", glm::vec3(0.0f), 4.0f, false, 0));
+  SceneMaterial mm;
+  mm.name = "mirror";
+  mm.base_color = {0.9f, 0.9f, 0.9f, 1.0f};
+  mm.metallic = 1.0f;
+  mm.roughness = 0.0f;
+  mm.specular = SpecularKind::Mirror;
+  mm.specular_given = true;
+  mm.reflectance = 1.0f;
+  s.materials.push_back(mm);
+  SceneMesh m;
+  m.name = "mirror";
+  m.source = "mirror";
+  m.positions = {{2.0f, 0.5f, -1.0f}, {2.0f, 0.5f, 1.0f}, {2.0f, 2.5f, 1.0f}, {2.0f, 2.5f, -1.0f}};
+  m.normals.assign(4, glm::vec3(-1.0f, 0.0f, 0.0f));
+  m.indices = {0, 1, 2, 0, 2, 3};
+  m.material = 1;
+  s.meshes.push_back(m);
+  if (pane_too) {
+    s.materials.push_back(red_blend());
+    s.meshes.push_back(quad("pane", glm::vec3(0.5f, 1.0f, 0.0f), 0.4f, true, 2));
+  }
+  SceneLight l;
+  l.name = "light";
+  l.position = glm::vec3(0.0f, 3.0f, 0.0f);
+  l.intensity = 12.0f;
+  s.lights.push_back(l);
+  SceneCamera c;
+  c.name = "camera";
+  c.yfov = glm::radians(60.0f);
+  c.znear = 0.1f;
+  c.zfar = 100.0f;
+  c.world = glm::inverse(glm::lookAt(glm::vec3(0.0f, 7.0f, 0.01f), glm::vec3(0.0f), glm::vec3(0, 0, -1)));
+  s.cameras.push_back(c);
+  finalize(s);
+  return s;
+}
+
+TEST(FilteredShadows, AMirrorsLightThroughAPaneIsFiltered) {
+  const Scene with = mirror_light_scene(true), bare = mirror_light_scene(false);
+  const glm::vec3 p(-1.25f, 0.0f, 0.0f);
+  const glm::dvec3 lit = at(bare, frame(bare, settings(true)), p);
+  ASSERT_LT(lit.r, 0.95);
+  const glm::dvec3 got = at(with, frame(with, settings(true)), p), want = at(with, reference(with, settings(true)), p);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 3.0 / 255.0) << "channel " << c;
+  // Red passes whole; green and blue lose half of the mirror's light (more than 2 LSB).
+  EXPECT_NEAR(got.r, lit.r, kLsb2);
+  EXPECT_LT(got.g, lit.g - kLsb2);
+  EXPECT_LT(got.b, lit.b - kLsb2);
+}
+
 }  // namespace
 }  // namespace onyx

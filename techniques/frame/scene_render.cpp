@@ -864,9 +864,10 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
   // and face, with the face's reflectance; through glass and blended meshes (figure 4.14).
   const double extrusion = shadow_extrusion(scene);  // the scene's bounds, once
   std::vector<VirtualLight> virtual_lights;
-  // The light from mirrors passes the blended meshes untouched, as before filtered shadows: as
-  // casters of its stages they shadowed it wholly, where the reference filters it, and darker
-  // than no filter at all (mirror-room's back wall; docs/shadows.md).
+  // A second bounce's light passes the blended meshes untouched, as before filtered shadows: as
+  // casters of its stages they would shadow it wholly, where the reference filters it (darker than
+  // no filter at all: mirror-room's back wall; docs/shadows.md). A first bounce's keeps them as
+  // casters and gets its light through each open pane apart (mirror_through_panes).
   const size_t first_filtering = casters.size() - filtering.size();
   auto unfiltered = [&](VirtualLight vl) {
     for (LightStage& st : vl.stages) {
@@ -880,13 +881,13 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
   if (shadowed && settings.light_volumes) {
     const std::vector<ShadowLight> sl = shadow_lights(scene, lights, fs);
     for (size_t l = 0; l < sl.size(); ++l) {
+      const size_t mirrors_begin = virtual_lights.size();
       for (size_t fi = 0; fi < ss.faces.size(); ++fi) {
         const SpecularFace& f = ss.faces[fi];
         const std::string name = f.name + " / light " + std::to_string(sl[l].index);
         if (f.kind != SpecularFaceKind::Refractive) {
           if (settings.specular_bounces < 1) continue;
-          VirtualLight vl =
-              unfiltered(mirror_light(casters, l, sl[l].position, f.plane, f.outline, f.weight, extrusion, name));
+          VirtualLight vl = mirror_light(casters, l, sl[l].position, f.plane, f.outline, f.weight, extrusion, name);
           if (!vl.active) continue;
           if (settings.specular_bounces >= 2)
             for (const SpecularFace& g : ss.faces) {
@@ -907,8 +908,22 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
                                         sl[l].position, extrusion, name);
         if (vl.active) virtual_lights.push_back(std::move(vl));
       }
+      const size_t panes_begin = virtual_lights.size();
       add_filtering(scene, settings, filtering, sl[l], l, casters.size(), casters.size() - filtering.size(), extrusion,
                     virtual_lights);
+      // The mirrors' light through the open panes, before or after the bounce.
+      std::vector<const VirtualLight*> panes;
+      for (size_t i = panes_begin; i < virtual_lights.size(); ++i)
+        if (!caster_mesh[virtual_lights[i].own_casters[0]]->closed_manifold) panes.push_back(&virtual_lights[i]);
+      std::vector<VirtualLight> through_panes;
+      for (size_t i = mirrors_begin; i < panes_begin; ++i)
+        if (!virtual_lights[i].through && virtual_lights[i].planes.size() == 1) {
+          std::vector<VirtualLight> more = mirror_through_panes(virtual_lights[i], panes, casters, extrusion);
+          through_panes.insert(through_panes.end(), std::make_move_iterator(more.begin()),
+                               std::make_move_iterator(more.end()));
+        }
+      virtual_lights.insert(virtual_lights.end(), std::make_move_iterator(through_panes.begin()),
+                            std::make_move_iterator(through_panes.end()));
     }
     add_overlaps(settings, casters.size(), virtual_lights);
   }
