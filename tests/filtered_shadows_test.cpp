@@ -270,15 +270,8 @@ TEST(FilteredShadows, ATexturedPaneFiltersByItsTexels) {
   }
 }
 
-// The red pane's shadow seen in a mirror (a specular image, level 1): a mirror in z = -3 facing
-// +z, from y = 2.5 to 3.5 (its reflected light reaches the floor only beyond z = 2, away from the
-// shadow); the camera at (1.9, 6.5, 2) sees the floor point (1.9, 0, 0.8), in the pane's shadow,
-// at the mirror image of it, (1.9, 0, -6.8), its reflected ray passing beside the pane. There the
-// light through the pane is red as the reference gives it; with shadows.filtered=off the pane
-// casts nothing in the image (the old frame), as the reference's off does.
-Scene mirror_scene(bool pane_too) {
-  const SceneMaterial red = red_blend();
-  Scene s = floor_scene(pane_too ? &red : nullptr);
+// A perfect mirror quad (extras.onyx's kind, reflectance 1) with the given corners and normal.
+void add_mirror(Scene& s, const std::vector<glm::vec3>& corners, const glm::vec3& normal) {
   SceneMaterial mm;
   mm.name = "mirror";
   mm.base_color = {0.9f, 0.9f, 0.9f, 1.0f};
@@ -291,11 +284,24 @@ Scene mirror_scene(bool pane_too) {
   SceneMesh m;
   m.name = "mirror";
   m.source = "mirror";
-  m.positions = {{-2.0f, 2.5f, -3.0f}, {4.0f, 2.5f, -3.0f}, {4.0f, 3.5f, -3.0f}, {-2.0f, 3.5f, -3.0f}};
-  m.normals.assign(4, glm::vec3(0.0f, 0.0f, 1.0f));
+  m.positions = corners;
+  m.normals.assign(corners.size(), normal);
   m.indices = {0, 1, 2, 0, 2, 3};
   m.material = static_cast<int>(s.materials.size()) - 1;
   s.meshes.push_back(m);
+}
+
+// The red pane's shadow seen in a mirror (a specular image, level 1): a mirror in z = -3 facing
+// +z, from y = 2.5 to 3.5 (its reflected light reaches the floor only beyond z = 2, away from the
+// shadow); the camera at (1.9, 6.5, 2) sees the floor point (1.9, 0, 0.8), in the pane's shadow,
+// at the mirror image of it, (1.9, 0, -6.8), its reflected ray passing beside the pane. There the
+// light through the pane is red as the reference gives it; with shadows.filtered=off the pane
+// casts nothing in the image (the old frame), as the reference's off does.
+Scene mirror_scene(bool pane_too) {
+  const SceneMaterial red = red_blend();
+  Scene s = floor_scene(pane_too ? &red : nullptr);
+  add_mirror(s, {{-2.0f, 2.5f, -3.0f}, {4.0f, 2.5f, -3.0f}, {4.0f, 3.5f, -3.0f}, {-2.0f, 3.5f, -3.0f}},
+             {0.0f, 0.0f, 1.0f});
   s.cameras[0].world =
       glm::inverse(glm::lookAt(glm::vec3(1.9f, 6.5f, 2.0f), glm::vec3(1.9f, 2.8f, -3.0f), glm::vec3(0, 1, 0)));
   finalize(s);
@@ -337,23 +343,8 @@ Scene mirror_light_scene(bool pane_too) {
   white.roughness = 1.0f;
   s.materials.push_back(white);
   s.meshes.push_back(quad("floor", glm::vec3(0.0f), 4.0f, false, 0));
-  SceneMaterial mm;
-  mm.name = "mirror";
-  mm.base_color = {0.9f, 0.9f, 0.9f, 1.0f};
-  mm.metallic = 1.0f;
-  mm.roughness = 0.0f;
-  mm.specular = SpecularKind::Mirror;
-  mm.specular_given = true;
-  mm.reflectance = 1.0f;
-  s.materials.push_back(mm);
-  SceneMesh m;
-  m.name = "mirror";
-  m.source = "mirror";
-  m.positions = {{2.0f, 0.5f, -1.0f}, {2.0f, 0.5f, 1.0f}, {2.0f, 2.5f, 1.0f}, {2.0f, 2.5f, -1.0f}};
-  m.normals.assign(4, glm::vec3(-1.0f, 0.0f, 0.0f));
-  m.indices = {0, 1, 2, 0, 2, 3};
-  m.material = 1;
-  s.meshes.push_back(m);
+  add_mirror(s, {{2.0f, 0.5f, -1.0f}, {2.0f, 0.5f, 1.0f}, {2.0f, 2.5f, 1.0f}, {2.0f, 2.5f, -1.0f}},
+             {-1.0f, 0.0f, 0.0f});
   if (pane_too) {
     s.materials.push_back(red_blend());
     s.meshes.push_back(quad("pane", glm::vec3(0.5f, 1.0f, 0.0f), 0.4f, true, 2));
