@@ -20,6 +20,24 @@ void draw_opaque_pass(Context& ctx, const TransparentScene& scene, int zbuffer, 
   if (scene.draw_opaque) scene.draw_opaque(ctx);
 }
 
+void area_stencil(Context& ctx, const TransparencyOptions& opt) {
+  if (opt.stencil_area == 0) {
+    ctx.stencil_enable(false);
+    return;
+  }
+  ctx.stencil_func(CompareFunc::Equal, 0, opt.stencil_area);
+  ctx.stencil_op(StencilOp::Keep, StencilOp::Keep, StencilOp::Keep);
+  ctx.stencil_enable(true);
+}
+
+std::vector<int> free_zbuffers(const TransparencyOptions& opt, int n) {
+  std::vector<int> out;
+  const int opaque = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer : 0;
+  for (int b = 0; static_cast<int>(out.size()) < n; ++b)
+    if (b != opaque && b != opt.reserved_zbuffer) out.push_back(b);
+  return out;
+}
+
 void restore_ordinary_state(Context& ctx) {
   ctx.color_write_mask(0xFFFFFFFFu);
   ctx.draw_buffer(0);

@@ -17,7 +17,8 @@ constexpr int kImage = 0, kMinMax = 1, kFront = 2;  // colour buffers
 Requirements dual_peel_requirements(const TransparencyOptions& opt) {
   const int opaque = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer : 0;
   Requirements req;
-  req.depth_buffers = std::max(3, opaque + 1);
+  const std::vector<int> own = free_zbuffers(opt, 2);
+  req.depth_buffers = std::max({3, opaque + 1, own[0] + 1, own[1] + 1});
   req.color_buffers = 3;
   req.accumulation = true;
   req.float_color = true;
@@ -35,15 +36,13 @@ TransparencyResult render_dual_peel(Context& ctx, const TransparentScene& scene,
                 ctx.config().describe());
   if (opt.max_iterations < 1) throw Error(std::string(kName) + ": max_iterations must be >= 1");
 
-  int free_buffers[2], nfree = 0;
-  for (int b = 0; nfree < 2; ++b)
-    if (b != opaque) free_buffers[nfree++] = b;
-  const int znear = free_buffers[0], zfar = free_buffers[1];
+  const std::vector<int> own = free_zbuffers(opt, 2);
+  const int znear = own[0], zfar = own[1];
 
   TransparencyResult result;
   result.method = TransparencyMethod::DualPeel;
   if (opt.opaque_zbuffer < 0) draw_opaque_pass(ctx, scene, opaque, "dual peel opaque");
-  ctx.stencil_enable(false);
+  area_stencil(ctx, opt);
   ctx.color_write_mask(0xFFFFFFFFu);
   ctx.depth_write(Context::kNoBuffer);
   {

@@ -47,11 +47,6 @@ namespace onyx {
 
 bool is_exact(TransparencyMethod m) { return m != TransparencyMethod::Wboit; }
 
-bool runs_in_stencil_area(TransparencyMethod m) {
-  return m == TransparencyMethod::Btf2 || m == TransparencyMethod::Btf1 || m == TransparencyMethod::FtbTz ||
-         m == TransparencyMethod::FtbCopy;
-}
-
 int stencil_bits_for_ids(size_t n) {
   int b = 0;
   while ((size_t{1} << b) <= n) ++b;
@@ -106,9 +101,8 @@ Requirements dz_requirements(const TransparencyOptions& opt, size_t surfaces) {
   Requirements req;
   req.stencil_bits = opt.stencil_shift + stencil_layout(surfaces, opt.shrink).bits;
   if (opt.stencil_area != 0) {
-    if (!runs_in_stencil_area(m) || !given)
-      throw Error(std::string(technique_name(m)) + " cannot composite inside a stencil area" +
-                  (given ? "" : " without the opaque image given"));
+    if (!given)
+      throw Error(std::string(technique_name(m)) + " composites inside a stencil area only over a given opaque image");
     int top = 0;
     while ((opt.stencil_area >> top) > 1u) ++top;
     if ((opt.stencil_area & ((1u << req.stencil_bits) - 1u)) != 0)
@@ -336,16 +330,21 @@ TransparencyResult render_transparency(Context& ctx, const TransparentScene& sce
 }
 
 Requirements transparency_requirements(const TransparencyOptions& opt, size_t surfaces) {
+  Requirements req;
   switch (opt.method) {
-    case TransparencyMethod::DualPeel: return dual_peel_requirements(opt);
-    case TransparencyMethod::Wboit: return wboit_requirements(opt);
-    case TransparencyMethod::Reference: {
-      Requirements req;
-      req.depth_buffers = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer + 1 : 1;
-      return req;
-    }
+    case TransparencyMethod::DualPeel: req = dual_peel_requirements(opt); break;
+    case TransparencyMethod::Wboit: req = wboit_requirements(opt); break;
+    case TransparencyMethod::Reference: req.depth_buffers = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer + 1 : 1; break;
     default: return dz_requirements(opt, surfaces);
   }
+  // The methods without stencil tags test only the area's bits (area_stencil), which lie above
+  // the area owner's (below stencil_shift).
+  if ((opt.stencil_area & ((1u << opt.stencil_shift) - 1u)) != 0)
+    throw Error(std::string(technique_name(opt.method)) + ": the stencil area's bits must lie above bit " +
+                std::to_string(opt.stencil_shift));
+  for (int b = 0; b < 32; ++b)
+    if ((opt.stencil_area >> b) & 1u) req.stencil_bits = std::max(req.stencil_bits, b + 1);
+  return req;
 }
 
 }  // namespace onyx

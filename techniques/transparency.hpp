@@ -66,17 +66,13 @@ struct TransparencyOptions {
   // >= 0: a Z buffer the method leaves alone (a clip surface's CLIPBUF, which draw_opaque tests
   // when ftb-dz redraws the clip rendering). DZ methods only.
   int reserved_zbuffer = -1;
-  // Inside a stencil-counted area (a specular image's level, section 5.2), DZ methods but ftb-dz
-  // (runs_in_stencil_area): the method's stencil values sit from bit `stencil_shift` up, and it
-  // touches only fragments where the bits of `stencil_area` read 0 (the area's mark, above the
-  // method's bits; never written). It leaves its own bits 0 at the end. 0: the whole screen.
+  // Inside a stencil-counted area (a specular image's level, section 5.2), the opaque image
+  // given: every method touches only fragments where the bits of `stencil_area` read 0 (the
+  // area's mark, never written); the DZ methods keep their tags from bit `stencil_shift` up,
+  // below the mark, and leave them 0 at the end. 0: the whole screen.
   int stencil_shift = 0;
   uint32_t stencil_area = 0;
 };
-// Whether a method can composite inside a stencil area (TransparencyOptions::stencil_area): the
-// DZ methods that take the opaque depth as given (not ftb-dz, which redraws it; not the others,
-// which turn the stencil test off).
-bool runs_in_stencil_area(TransparencyMethod m);
 
 struct TransparencyResult {
   TransparencyMethod method = TransparencyMethod::Btf2;

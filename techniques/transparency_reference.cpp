@@ -48,7 +48,7 @@ ReferenceComposite capture_reference(Context& ctx, const TransparentScene& scene
   rc.opaque = ctx.read_color(0);
   {
     PassScope pass(ctx, PassKind::Other, "reference capture");
-    ctx.stencil_enable(false);
+    area_stencil(ctx, opt);                           // inside a stencil area only its fragments
     ctx.depth_function(opaque_z, CompareFunc::Less);  // in front of the opaque surface
     ctx.depth_write(Context::kNoBuffer);
     ctx.color_write_mask(0);
@@ -122,6 +122,7 @@ TransparencyResult render_reference(Context& ctx, const TransparentScene& scene,
     ctx.draw_buffer(0);
     ctx.draw_pixels(rc.composite());
   }
+  restore_ordinary_state(ctx);
   TransparencyResult r;
   r.method = TransparencyMethod::Reference;
   r.iterations = 1;

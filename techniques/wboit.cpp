@@ -17,7 +17,7 @@ constexpr int kImage = 0, kAccum = 1, kReveal = 2;  // colour buffers
 Requirements wboit_requirements(const TransparencyOptions& opt) {
   const int opaque = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer : 0;
   Requirements req;
-  req.depth_buffers = opaque + 1;
+  req.depth_buffers = std::max(opaque, opt.reserved_zbuffer) + 1;
   req.color_buffers = 3;
   req.float_color = true;
   return req;
@@ -30,7 +30,7 @@ TransparencyResult render_wboit(Context& ctx, const TransparentScene& scene, con
 
   TransparencyResult result;
   result.method = TransparencyMethod::Wboit;
-  ctx.stencil_enable(false);
+  area_stencil(ctx, opt);
   ctx.color_write_mask(0xFFFFFFFFu);
   if (opt.opaque_zbuffer < 0) draw_opaque_pass(ctx, scene, opaque, "wboit opaque");
   depth_tests_off(ctx);

@@ -44,8 +44,8 @@ struct Frame {
   SceneRenderResult result;
 };
 
-Frame render(const Scene& scene, const RenderSettings& s = {}) {
-  Context ctx(small_hw(scene, s));
+Frame render_on(const Scene& scene, const RenderSettings& s, const HardwareConfig& hw) {
+  Context ctx(hw);
   Frame f;
   f.result = render_scene(ctx, scene, s);
   const ColorImage img = ctx.read_color(0);
@@ -58,6 +58,8 @@ Frame render(const Scene& scene, const RenderSettings& s = {}) {
   }
   return f;
 }
+
+Frame render(const Scene& scene, const RenderSettings& s = {}) { return render_on(scene, s, small_hw(scene, s)); }
 
 std::vector<glm::vec3> reference(const Scene& scene, const RenderSettings& s = {}) {
   return test::reference_rgb(scene, s, kW, kH, 4);
@@ -234,21 +236,29 @@ TEST(PlainGltf, TheTransparencyMethodCompositesInsideSpecularImages) {
   }
   EXPECT_LT(e_method, 0.5 * e_sorted) << "method " << e_method << " sorted " << e_sorted;
 
-  // Every method that runs inside a stencil area gives btf2's picture, within the few LSB the
-  // methods' 8-bit layers round apart (docs/decisions.md), and leaves the rest as it was. (Without
-  // the thin pane's reflection, whose image holds the accumulation buffer the ftb methods and
-  // btf1 use: there they fall back to the sort, which the first check below would catch.)
+  // Every method composites inside the images (the level's area marked, each method's tests
+  // asking for it): the exact ones give btf2's picture on the same hardware within the few LSB
+  // their 8-bit layers round apart (docs/decisions.md); wboit, approximate, only runs there. (Without
+  // the thin pane's reflection, whose image holds the accumulation buffer that btf1, the ftb
+  // methods and dual peeling use: there they fall back to the sort, which the first check below
+  // would catch.)
   RenderSettings plain_glass = s;
   plain_glass.specular.fresnel = false;
-  const Frame base = render(scene, plain_glass);
   for (const TransparencyMethod m :
-       {TransparencyMethod::Btf1, TransparencyMethod::FtbTz, TransparencyMethod::FtbCopy}) {
+       {TransparencyMethod::Btf1, TransparencyMethod::FtbDz, TransparencyMethod::FtbTz, TransparencyMethod::FtbCopy,
+        TransparencyMethod::DualPeel, TransparencyMethod::Wboit, TransparencyMethod::Reference}) {
     RenderSettings sm = plain_glass;
     sm.method = m;
     sm.method_set = true;
-    const Frame other = render(scene, sm);
+    HardwareConfig h = small_hw(scene, sm);
+    const HardwareConfig hb = small_hw(scene, plain_glass);  // btf2's own needs beside the method's
+    h.depth_buffers = std::max(h.depth_buffers, hb.depth_buffers);
+    h.stencil_bits = std::max(h.stencil_bits, hb.stencil_bits);
+    const Frame other = render_on(scene, sm, h), base = render_on(scene, plain_glass, h);
     EXPECT_GT(other.result.blended_in_images.by_method, 0) << to_string(m);
+    EXPECT_EQ(other.result.blended_in_images.by_sort, 0) << to_string(m);
     EXPECT_EQ(other.result.blended_in_images.sort_reason, "") << to_string(m);
+    if (m == TransparencyMethod::Wboit) continue;
     float worst = 0.0f;
     for (size_t i = 0; i < other.rgb.size(); ++i) {
       const glm::vec3 d = glm::abs(other.rgb[i] - base.rgb[i]);

@@ -653,8 +653,6 @@ TransparencyOptions in_image_transparency(const RenderSettings& settings, int re
 // cannot run in a stencil area, the hardware lacks what it needs there, or the accumulation
 // buffer it uses is taken (a sheared image, a thin wall's reflection around the level).
 std::string in_image_refusal(const HardwareConfig& hw, TransparencyOptions o, size_t surfaces, bool in_accumulation) {
-  if (!runs_in_stencil_area(o.method))
-    return std::string(to_string(o.method)) + " cannot run inside a specular image's stencil area";
   if (hw.stencil_bits < 1) return "the hardware has no stencil planes";
   o.stencil_area = 1u << (hw.stencil_bits - 1);
   try {
@@ -713,11 +711,11 @@ std::vector<TechniqueRequirement> frame_requirements(const Scene& input, const R
     out.push_back({"specular images (reflection.depth=" + std::to_string(settings.specular.depth) + ")",
                    specular_requirements(faces, settings.specular)});
   if (!clip && settings.specular.enabled && !faces.empty() && settings.specular.depth > 0 && blended > 0 &&
-      settings.blended_in_images && runs_in_stencil_area(settings.effective_method())) {
+      settings.blended_in_images) {
     // The method inside the specular images: its stencil bits above the recursion's and the
     // area's mark above those, the opaque depth's copy beside Z buffer 0.
     TransparencyOptions o = in_image_transparency(settings, specular_stencil_bits(settings.specular.depth), 0);
-    const int need = transparency_requirements(o, blended).stencil_bits + 1;
+    const int need = std::max(transparency_requirements(o, blended).stencil_bits, o.stencil_shift) + 1;
     o.stencil_area = 1u << (need - 1);
     out.push_back({std::string(technique_name(o.method)) + " inside specular images (transparency.in_images)",
                    transparency_requirements(o, blended)});
@@ -1094,10 +1092,16 @@ SpecularResult draw_specular(Context& ctx, const Scene& scene, const RenderSetti
         c.copy_depth(0, topt.opaque_zbuffer);
       }
       TransparentScene t;
+      t.draw_opaque = [&, level = v](Context& cc) {  // ftb-dz's opaque depth again: the level's objects
+        for (const DrawItem& d : items)
+          if (d.face < 0 || d.face != level.face) draw_item(cc, scene, d, level.view, true);
+      };
       for (const SceneMesh* m : blended)
         t.surfaces.push_back([&scene, m, view = v.view](Context& cc) { draw_mesh(cc, scene, *m, view, true); });
       render_transparency(c, t, topt);
       ++r.blended_in_images.by_method;
+      // Only Z buffer 0 tested from here on (the level's masks and blends test it alone).
+      for (int b = 1; b < c.config().depth_buffers; ++b) c.depth_function(b, CompareFunc::None);
       {
         PassScope pass(c, PassKind::Stencil, "unmark the level's area");
         c.stencil_write_mask(topt.stencil_area);

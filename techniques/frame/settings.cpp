@@ -277,10 +277,9 @@ std::vector<SettingGroup> make_table() {
            field<&S::blended_in_images>("transparency.in_images", OnOff{},
                                         "the blended meshes inside specular images too (mirrors, glass), over each "
                                         "image once its own images are in it: by transparency.method inside the "
-                                        "image's stencil area (btf2, btf1, ftb-tz, ftb-copy; a copy of the opaque "
-                                        "depth and stencil bits above the recursion's, fitted without --hw), else "
-                                        "sorted back to front per mesh (--stats specular.blended_in_images says "
-                                        "which and why)"),
+                                        "image's stencil area (a copy of the opaque depth and stencil bits above "
+                                        "the recursion's, fitted without --hw), else sorted back to front per mesh "
+                                        "(--stats specular.blended_in_images says which and why)"),
            field<&S::shrink>("transparency.shrink", OnOff{},
                              "the shrinking stencil area of section 3.3.2: a pixel where an iteration drew nothing is "
                              "closed for every later iteration"),
