@@ -487,7 +487,8 @@ std::vector<VirtualLight> overlapping_lights(const std::vector<VirtualLight>& th
   for (const VirtualLight& vl : through)
     if (vl.active && vl.through && vl.own_casters.size() == 1 && vl.outlines.size() == 1 && vl.position.w != 0.0)
       groups[{vl.source, {vl.position.x, vl.position.y, vl.position.z, vl.position.w}}].push_back(&vl);
-  for (const auto& [key, faces] : groups) {
+  for (const auto& group : groups) {
+    const std::vector<const VirtualLight*>& faces = group.second;  // (not a binding: lambdas capture it)
     const glm::dvec4 light = faces[0]->position;
     const glm::dvec3 l = glm::dvec3(light) / light.w;
     const size_t n = faces.size();
