@@ -41,6 +41,24 @@ SceneMesh quad(const std::string& name, glm::vec3 centre, float half, bool facin
   return m;
 }
 
+// A point light of `intensity` cd at `position`, the camera looking straight down from 7 m, and
+// the scene finalized.
+void light_and_camera(Scene& s, const glm::vec3& position, float intensity) {
+  SceneLight l;
+  l.name = "light";
+  l.position = position;
+  l.intensity = intensity;
+  s.lights.push_back(l);
+  SceneCamera c;
+  c.name = "camera";
+  c.yfov = glm::radians(60.0f);
+  c.znear = 0.1f;
+  c.zfar = 100.0f;
+  c.world = glm::inverse(glm::lookAt(glm::vec3(0.0f, 7.0f, 0.01f), glm::vec3(0.0f), glm::vec3(0, 0, -1)));
+  s.cameras.push_back(c);
+  finalize(s);
+}
+
 // The floor, and (unless `pane` is null) the pane at height 1.5 facing down, away from the light:
 // an open mesh shadows and passes light from either side.
 Scene floor_scene(const SceneMaterial* pane) {
@@ -55,19 +73,7 @@ Scene floor_scene(const SceneMaterial* pane) {
     s.materials.push_back(*pane);
     s.meshes.push_back(quad("pane", glm::vec3(0.0f, 1.5f, 0.0f), 0.8f, true, 1));
   }
-  SceneLight l;
-  l.name = "light";
-  l.position = kLight;
-  l.intensity = 25.0f;
-  s.lights.push_back(l);
-  SceneCamera c;
-  c.name = "camera";
-  c.yfov = glm::radians(60.0f);
-  c.znear = 0.1f;
-  c.zfar = 100.0f;
-  c.world = glm::inverse(glm::lookAt(glm::vec3(0.0f, 7.0f, 0.01f), glm::vec3(0.0f), glm::vec3(0, 0, -1)));
-  s.cameras.push_back(c);
-  finalize(s);
+  light_and_camera(s, kLight, 25.0f);
   return s;
 }
 
@@ -349,19 +355,7 @@ Scene mirror_light_scene(bool pane_too) {
     s.materials.push_back(red_blend());
     s.meshes.push_back(quad("pane", glm::vec3(0.5f, 1.0f, 0.0f), 0.4f, true, 2));
   }
-  SceneLight l;
-  l.name = "light";
-  l.position = glm::vec3(0.0f, 3.0f, 0.0f);
-  l.intensity = 12.0f;
-  s.lights.push_back(l);
-  SceneCamera c;
-  c.name = "camera";
-  c.yfov = glm::radians(60.0f);
-  c.znear = 0.1f;
-  c.zfar = 100.0f;
-  c.world = glm::inverse(glm::lookAt(glm::vec3(0.0f, 7.0f, 0.01f), glm::vec3(0.0f), glm::vec3(0, 0, -1)));
-  s.cameras.push_back(c);
-  finalize(s);
+  light_and_camera(s, glm::vec3(0.0f, 3.0f, 0.0f), 12.0f);
   return s;
 }
 
