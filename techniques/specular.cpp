@@ -15,6 +15,15 @@ glm::dvec3 SpecularView::eye() const {
   return glm::dvec3(e) / e.w;
 }
 
+namespace {
+
+// Whether face f draws its own reflection as a second image (a thin wall's Fresnel reflection).
+bool own_reflection(const SpecularFace& f, const SpecularOptions& opt) {
+  return opt.fresnel && f.kind == SpecularFaceKind::Refractive && f.reflectance > 0.0;
+}
+
+}  // namespace
+
 int specular_stencil_bits(int depth) {
   int bits = 0;
   while ((1 << bits) - 1 < depth) ++bits;
@@ -322,7 +331,7 @@ struct Frame {
         f.draw_surface(ctx, v.view);
         ctx.blend_function(BlendFactor::One, BlendFactor::Zero);
       }
-      if (f.kind == SpecularFaceKind::Refractive && !reflective && f.reflectance > 0.0 && opt.fresnel) {
+      if (own_reflection(f, opt) && !reflective) {
         if (opt.accumulation_owned || v.in_accumulation) ++result.reflections_skipped;
         else draw_reflection(v, f, face, count);
       }
@@ -464,9 +473,7 @@ Requirements specular_requirements(const std::vector<SpecularFace>& faces, const
     if (depth > 0 && f.shear * opt.shear_scale > 0.0 && opt.translucency_samples > 1) req.accumulation = true;
     // A refractive face's own reflection waits in the accumulation buffer (unless the caller's
     // frames own it, and then it is not drawn).
-    if (depth > 0 && opt.fresnel && !opt.accumulation_owned && f.kind == SpecularFaceKind::Refractive &&
-        f.reflectance > 0.0)
-      req.accumulation = true;
+    if (depth > 0 && !opt.accumulation_owned && own_reflection(f, opt)) req.accumulation = true;
   }
   return req;
 }
@@ -478,10 +485,8 @@ SpecularResult render_specular(Context& ctx, const SpecularScene& scene, const S
   if (opt.translucency_samples < 1 || opt.translucency_samples > 1024)
     throw Error("specular: translucency.samples " + std::to_string(opt.translucency_samples) + " is outside 1..1024");
   const int depth = opt.enabled && !scene.faces.empty() ? opt.depth : 0;
-  const bool reflections =
-      opt.fresnel && std::any_of(scene.faces.begin(), scene.faces.end(), [](const SpecularFace& f) {
-        return f.kind == SpecularFaceKind::Refractive && f.reflectance > 0.0;
-      });
+  const bool reflections = std::any_of(scene.faces.begin(), scene.faces.end(),
+                                       [&](const SpecularFace& f) { return own_reflection(f, opt); });
   ctx.require(specular_requirements(scene.faces, opt),
               "specular images (reflection.depth=" + std::to_string(depth) + ": the stencil counts " +
                   std::to_string(depth) + " levels of recursion, section 5.2" +

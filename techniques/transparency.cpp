@@ -34,6 +34,7 @@
 #include "techniques/transparency.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <string>
 #include <utility>
 
@@ -100,16 +101,6 @@ Requirements dz_requirements(const TransparencyOptions& opt, size_t surfaces) {
   const bool given = opt.opaque_zbuffer >= 0;
   Requirements req;
   req.stencil_bits = opt.stencil_shift + stencil_layout(surfaces, opt.shrink).bits;
-  if (opt.stencil_area != 0) {
-    if (!given)
-      throw Error(std::string(technique_name(m)) + " composites inside a stencil area only over a given opaque image");
-    int top = 0;
-    while ((opt.stencil_area >> top) > 1u) ++top;
-    if ((opt.stencil_area & ((1u << req.stencil_bits) - 1u)) != 0)
-      throw Error(std::string(technique_name(m)) + ": the stencil area's bits must lie above the method's " +
-                  std::to_string(req.stencil_bits) + " bits");
-    req.stencil_bits = top + 1;
-  }
   req.depth_buffers = (btf || m == TransparencyMethod::FtbDz) ? 2 : 3;
   if (given && req.depth_buffers < opt.opaque_zbuffer + 1) req.depth_buffers = opt.opaque_zbuffer + 1;
   if (opt.reserved_zbuffer >= 0) {
@@ -316,6 +307,8 @@ TransparencyResult render_transparency(Context& ctx, const TransparentScene& sce
   if (opt.opaque_zbuffer >= ctx.config().depth_buffers)
     throw Error("transparency: opaque_zbuffer " + std::to_string(opt.opaque_zbuffer) + " is not one of the " +
                 std::to_string(ctx.config().depth_buffers) + " Z buffers");
+  if (opt.stencil_area != 0)  // the area's bits on top of what each method checks itself
+    ctx.require(transparency_requirements(opt, scene.surfaces.size()), technique_name(opt.method));
   switch (opt.method) {
     case TransparencyMethod::Btf2:
     case TransparencyMethod::Btf1:
@@ -335,15 +328,20 @@ Requirements transparency_requirements(const TransparencyOptions& opt, size_t su
     case TransparencyMethod::DualPeel: req = dual_peel_requirements(opt); break;
     case TransparencyMethod::Wboit: req = wboit_requirements(opt); break;
     case TransparencyMethod::Reference: req.depth_buffers = opt.opaque_zbuffer >= 0 ? opt.opaque_zbuffer + 1 : 1; break;
-    default: return dz_requirements(opt, surfaces);
+    default: req = dz_requirements(opt, surfaces); break;
   }
-  // The methods without stencil tags test only the area's bits (area_stencil), which lie above
-  // the area owner's (below stencil_shift).
-  if ((opt.stencil_area & ((1u << opt.stencil_shift) - 1u)) != 0)
-    throw Error(std::string(technique_name(opt.method)) + ": the stencil area's bits must lie above bit " +
-                std::to_string(opt.stencil_shift));
-  for (int b = 0; b < 32; ++b)
-    if ((opt.stencil_area >> b) & 1u) req.stencil_bits = std::max(req.stencil_bits, b + 1);
+  if (opt.stencil_area != 0) {
+    // Inside a stencil area the area's bits lie above every bit the method (its tags) and the
+    // area's owner (below stencil_shift) use, and the opaque image is the owner's.
+    const int below = std::max(req.stencil_bits, opt.stencil_shift);
+    if (opt.opaque_zbuffer < 0)
+      throw Error(std::string(technique_name(opt.method)) +
+                  " composites inside a stencil area only over a given opaque image");
+    if ((opt.stencil_area & ((1u << below) - 1u)) != 0)
+      throw Error(std::string(technique_name(opt.method)) + ": the stencil area's bits must lie above the " +
+                  std::to_string(below) + " bits below them");
+    req.stencil_bits = std::bit_width(opt.stencil_area);
+  }
   return req;
 }
 

@@ -635,8 +635,6 @@ bool prepare_scene(const Scene& in, const RenderSettings& settings, int width, i
 
 namespace {
 
-// The meshes of a prepared scene as the frame draws them: the clipping surface (clip_mesh) and
-// marked ones apart, the blended and the opaque.
 // The transparency method's options inside a specular image: the opaque depth given in Z buffer
 // 1 (a copy) with Z buffer 0 reserved, the method's stencil values above the recursion's
 // `recursion_bits`, the level's area marked by the top stencil bit.
@@ -649,9 +647,9 @@ TransparencyOptions in_image_transparency(const RenderSettings& settings, int re
   return o;
 }
 
-// Why the method of `o` cannot composite inside a specular image here ("" when it can): it
-// cannot run in a stencil area, the hardware lacks what it needs there, or the accumulation
-// buffer it uses is taken (a sheared image, a thin wall's reflection around the level).
+// Why the method of `o` cannot composite inside a specular image here ("" when it can): the
+// hardware lacks what it needs there, or the accumulation buffer it uses is taken (accumulated
+// frames, a sheared image, a thin wall's reflection around the level).
 std::string in_image_refusal(const HardwareConfig& hw, TransparencyOptions o, size_t surfaces, bool in_accumulation) {
   if (hw.stencil_bits < 1) return "the hardware has no stencil planes";
   o.stencil_area = 1u << (hw.stencil_bits - 1);
@@ -666,6 +664,8 @@ std::string in_image_refusal(const HardwareConfig& hw, TransparencyOptions o, si
   return "";
 }
 
+// The meshes of a prepared scene as the frame draws them: the clipping surface (clip_mesh) and
+// marked ones apart, the blended and the opaque.
 SceneContents count_contents(const Scene& scene, const SceneMesh* clip) {
   SceneContents c;
   c.clip_surface = clip != nullptr;
@@ -1470,9 +1470,10 @@ SceneRenderResult render_scene(Context& ctx, const Scene& input, const RenderSet
     // One accumulation buffer: the frames' sum lives in it from the first frame to the return, so
     // a transparency method that keeps an image there (btf1, the ftb methods, dual peeling) would
     // overwrite the sum in every frame after the first.
-    size_t blended = 0;
-    for (const SceneMesh& m : scene.meshes) blended += is_blended(scene, m) && !m.clip_surface ? 1 : 0;
-    if (settings.clip_mode == ClipMode::Transparent && clip_mesh(scene, settings.clip_surface)) ++blended;
+    const SceneMesh* clip = clip_mesh(scene, settings.clip_surface);
+    const SceneContents contents = count_contents(scene, clip);
+    size_t blended = contents.blended_meshes;
+    if (clip && settings.clip_mode == ClipMode::Transparent && contents.opaque_meshes > 0) ++blended;
     TransparencyOptions topt = settings.transparency_options();
     topt.opaque_zbuffer = 0;
     if (blended > 0 && transparency_requirements(topt, blended).accumulation)
